@@ -1,0 +1,55 @@
+// Cell configuration files (JSON) -> the kernel's ssm_config, validated by the
+// kernel. Schema: spec/cell_config.schema.json. Adapter code (may allocate,
+// may throw); the kernel sees only the validated struct.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ssm/config/iso15066.hpp"
+#include "ssm/ssm.h"
+
+namespace ssm::config {
+
+// Every mistake: "<file>: <JSON pointer>: <value>: <reason>".
+class ConfigError : public std::runtime_error {
+public:
+    ConfigError(const std::string& file, const std::string& pointer, const std::string& value,
+                const std::string& reason);
+    const std::string& pointer() const { return pointer_; }
+    const std::string& reason() const { return reason_; }
+
+private:
+    std::string pointer_, reason_;
+};
+
+struct CellConfig {
+    std::string file;                  // as given
+    std::string name;
+    std::string keypoint_set;          // "COCO18", "BODY25" or "custom"
+    std::vector<std::string> human;    // human type names, kernel index order
+    std::vector<std::string> robot;    // robot keypoint names, kernel index order
+    std::shared_ptr<ssm_config> kernel;  // validated by ssm_config_validate
+    std::optional<IsoParams> iso_params;
+    std::optional<IsoResult> iso;      // when S_p came from ISO/TS 15066 terms
+    std::string canonical;             // canonical JSON text (sorted keys, numbers as doubles)
+    std::string hash;                  // SHA-256 of `canonical`
+
+    int human_index(const std::string& n) const;  // -1 when unknown
+    int robot_index(const std::string& n) const;
+};
+
+// Parses and validates; throws ConfigError. `file` labels the messages.
+CellConfig parse_cell_config(const std::string& text, const std::string& file);
+CellConfig load_cell_config(const std::string& path);
+
+// Canonical form used for the hash: keys sorted, no white space, every number
+// as a binary64 in shortest round-trip form (so 0.10, 0.1 and 1e-1 agree).
+std::string canonical_json(const nlohmann::json& j);
+
+}  // namespace ssm::config

@@ -1,0 +1,49 @@
+// ISO/TS 15066 protective separation distance, S_p = S_h + S_r + S_s + C + Z_d + Z_r.
+// Derivation of the kernel's two thresholds: spec/iso15066.md. Adapter code.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ssm::config {
+
+struct IsoParams {
+    std::optional<double> v_h;            // human approach speed, m/s (> 0); default ISO 13855
+    double v_r = 0.0;                     // robot speed towards the human at full speed, m/s
+    std::optional<double> v_r_reduced;    // at reduced speed; default 0.5 * v_r
+    double T_r = 0.0;                     // reaction time of the robot system, s
+    double sensing_latency = 0.0;         // exposure + pose estimation + transport, s (added to T_r)
+    std::optional<double> deceleration;   // constant braking deceleration, m/s^2
+    std::optional<double> T_s;            // stopping time at full speed, s
+    std::optional<double> stopping_distance;          // at full speed, m
+    std::optional<double> T_s_reduced;                // at reduced speed, s
+    std::optional<double> stopping_distance_reduced;  // at reduced speed, m
+    double C = 0.0;                       // intrusion distance (ISO 13855), m
+    double Z_d = 0.0;                     // human position uncertainty of the sensing, m
+    double Z_r = 0.0;                     // robot position uncertainty, m
+};
+
+struct IsoTerms {
+    double v_h = 0, v_r = 0, T_r = 0, T_s = 0;  // T_r includes the sensing latency
+    double S_h = 0, S_r = 0, S_s = 0, C = 0, Z_d = 0, Z_r = 0;
+    double S_p = 0;
+    std::string v_h_rule;   // how v_h was chosen
+    std::string stop_rule;  // how T_s and S_s were obtained
+};
+
+struct IsoResult {
+    IsoTerms full;     // at full speed: S_p(v_r)
+    IsoTerms reduced;  // at reduced speed: S_p(v_r_reduced)
+    double slow_time_s = 0;      // time for the robot to slow from v_r to v_r_reduced
+    double transient_m = 0;      // v_h * slow_time_s
+    double s_p_m = 0;            // kernel stop threshold = reduced.S_p
+    double s_p_red_m = 0;        // kernel reduced-speed threshold
+    std::string s_p_red_rule;
+};
+
+// Throws std::invalid_argument naming the parameter for impossible inputs
+// (v_h <= 0, v_r <= 0, v_r_reduced outside (0, v_r], negative times, ...).
+IsoResult derive_iso15066(const IsoParams& p);
+
+}  // namespace ssm::config

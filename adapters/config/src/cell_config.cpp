@@ -1,0 +1,526 @@
+// Cell configuration loader.
+// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013
+// SPDX-License-Identifier: Apache-2.0
+#include "ssm/config/cell_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "ssm/config/keypoint_sets.hpp"
+#include "ssm/config/sha256.hpp"
+
+namespace ssm::config {
+
+using nlohmann::json;
+
+ConfigError::ConfigError(const std::string& file, const std::string& pointer, const std::string& value,
+                         const std::string& reason)
+    : std::runtime_error(file + ": " + (pointer.empty() ? "/" : pointer) + ": " + value + ": " + reason),
+      pointer_(pointer.empty() ? "/" : pointer),
+      reason_(reason) {}
+
+int CellConfig::human_index(const std::string& n) const {
+    auto it = std::find(human.begin(), human.end(), n);
+    return it == human.end() ? -1 : int(it - human.begin());
+}
+int CellConfig::robot_index(const std::string& n) const {
+    auto it = std::find(robot.begin(), robot.end(), n);
+    return it == robot.end() ? -1 : int(it - robot.begin());
+}
+
+namespace {
+
+std::string show(const json& v) {
+    std::string s = v.dump();
+    if (s.size() > 60) s = s.substr(0, 57) + "...";
+    return s;
+}
+std::string escape_pointer(const std::string& key) {
+    std::string out;
+    for (char c : key) {
+        if (c == '~') out += "~0";
+        else if (c == '/') out += "~1";
+        else out += c;
+    }
+    return out;
+}
+
+// A JSON object read strictly: every key must be consumed, types checked.
+class Obj {
+public:
+    Obj(const std::string& file, const json& j, std::string ptr) : file_(file), j_(j), ptr_(std::move(ptr)) {
+        if (!j_.is_object()) fail_here(show(j_), "must be an object");
+    }
+    std::string at(const std::string& key) const { return ptr_ + "/" + escape_pointer(key); }
+    bool has(const std::string& key) const { return j_.contains(key); }
+    const json& get(const std::string& key) {
+        if (!has(key)) fail(key, "(absent)", "required key missing");
+        used_.insert(key);
+        return j_.at(key);
+    }
+    double number(const std::string& key) {
+        const json& v = get(key);
+        if (!v.is_number()) fail(key, show(v), "must be a number");
+        const double d = v.get<double>();
+        if (!std::isfinite(d)) fail(key, show(v), "must be finite");
+        return d;
+    }
+    double number_or(const std::string& key, double def) { return has(key) ? number(key) : def; }
+    std::optional<double> opt_number(const std::string& key) {
+        return has(key) ? std::optional<double>(number(key)) : std::nullopt;
+    }
+    std::string string(const std::string& key) {
+        const json& v = get(key);
+        if (!v.is_string()) fail(key, show(v), "must be a string");
+        return v.get<std::string>();
+    }
+    std::string choice(const std::string& key, const std::vector<std::string>& options, const std::string& def) {
+        if (!has(key)) return def;
+        const std::string s = string(key);
+        if (std::find(options.begin(), options.end(), s) == options.end()) {
+            std::string list;
+            for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
+            fail(key, show(json(s)), "must be one of " + list);
+        }
+        return s;
+    }
+    Obj object(const std::string& key) { return Obj(file_, get(key), at(key)); }
+    // Refuses any key not consumed (REQ-CFG-002).
+    void finish() const {
+        for (auto it = j_.begin(); it != j_.end(); ++it) {
+            if (!used_.count(it.key())) fail_key(it.key(), show(it.value()), "unknown key");
+        }
+    }
+    [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& why) const {
+        throw ConfigError(file_, at(key), value, why);
+    }
+    [[noreturn]] void fail_key(const std::string& key, const std::string& value, const std::string& why) const {
+        throw ConfigError(file_, at(key), value, why);
+    }
+    [[noreturn]] void fail_here(const std::string& value, const std::string& why) const {
+        throw ConfigError(file_, ptr_, value, why);
+    }
+    const std::string& ptr() const { return ptr_; }
+    const json& raw() const { return j_; }
+    void mark(const std::string& key) { used_.insert(key); }
+
+private:
+    const std::string& file_;
+    const json& j_;
+    std::string ptr_;
+    std::set<std::string> used_;
+};
+
+// Where each kernel value came from, to name it when the kernel refuses it.
+struct Provenance {
+    std::map<std::pair<uint32_t, uint32_t>, std::pair<std::string, std::string>> at;  // (field,index) -> (pointer, value)
+    void set(uint32_t field, uint32_t index, const std::string& ptr, const std::string& value) {
+        at[{field, index}] = {ptr, value};
+    }
+};
+
+std::string num_str(double v) { return json(v).dump(); }
+
+// Duplicate object keys are refused: nlohmann keeps the last one silently.
+json parse_strict(const std::string& text, const std::string& file) {
+    std::vector<std::set<std::string>> keys;
+    std::vector<std::string> path;
+    std::vector<bool> is_obj;
+    std::string dup;
+    std::string dup_ptr;
+    auto cb = [&](int /*depth*/, json::parse_event_t ev, json& parsed) {
+        switch (ev) {
+            case json::parse_event_t::object_start:
+                keys.emplace_back();
+                is_obj.push_back(true);
+                path.push_back("");
+                break;
+            case json::parse_event_t::array_start:
+                is_obj.push_back(false);
+                path.push_back("");
+                break;
+            case json::parse_event_t::object_end:
+            case json::parse_event_t::array_end:
+                if (!is_obj.empty() && is_obj.back()) keys.pop_back();
+                is_obj.pop_back();
+                path.pop_back();
+                break;
+            case json::parse_event_t::key: {
+                const std::string k = parsed.get<std::string>();
+                path.back() = k;
+                if (!keys.back().insert(k).second && dup.empty()) {
+                    dup = k;
+                    for (size_t d = 0; d + 1 < path.size(); ++d)
+                        if (is_obj[d]) dup_ptr += "/" + escape_pointer(path[d]);
+                    dup_ptr += "/" + escape_pointer(k);
+                }
+                break;
+            }
+            default:
+                break;
+        }
+        return true;
+    };
+    json j;
+    try {
+        j = json::parse(text, cb);
+    } catch (const json::parse_error& e) {
+        throw ConfigError(file, "/", "(file)", std::string("not valid JSON: ") + e.what());
+    } catch (const json::out_of_range& e) {
+        throw ConfigError(file, "/", "(file)", std::string("number out of range: ") + e.what());
+    }
+    if (!dup.empty()) throw ConfigError(file, dup_ptr, show(json(dup)), "duplicate key");
+    return j;
+}
+
+struct Offsets {
+    std::optional<double> h_s, h_compen;
+    std::string ptr_h_s, ptr_h_compen;
+};
+
+}  // namespace
+
+CellConfig parse_cell_config(const std::string& text, const std::string& file) {
+    const json root = parse_strict(text, file);
+    CellConfig cc;
+    cc.file = file;
+    cc.canonical = canonical_json(root);
+    cc.hash = sha256_hex(cc.canonical);
+    cc.kernel = std::make_shared<ssm_config>();
+    ssm_config& k = *cc.kernel;
+    ssm_config_init(&k);
+    Provenance prov;
+
+    Obj top(file, root, "");
+    const std::string format = top.string("format");
+    if (format != "ssm-cell/1") top.fail("format", show(json(format)), "must be \"ssm-cell/1\"");
+    cc.name = top.has("name") ? top.string("name") : std::string();
+    if (top.has("description")) (void)top.string("description");
+
+    // ---- human keypoints and groups
+    Obj human = top.object("human");
+    KeypointSet set;
+    {
+        const json& kp = human.get("keypoints");
+        if (kp.is_string()) {
+            if (!builtin_keypoint_set(kp.get<std::string>(), set)) {
+                human.fail("keypoints", show(kp), "unknown keypoint set (COCO18, BODY25, or a list of names)");
+            }
+        } else if (kp.is_array()) {
+            set.name = "custom";
+            std::set<std::string> seen;
+            for (size_t i = 0; i < kp.size(); ++i) {
+                const std::string p = human.at("keypoints") + "/" + std::to_string(i);
+                if (!kp[i].is_string() || kp[i].get<std::string>().empty())
+                    throw ConfigError(file, p, show(kp[i]), "must be a non-empty string");
+                if (!seen.insert(kp[i].get<std::string>()).second)
+                    throw ConfigError(file, p, show(kp[i]), "duplicate keypoint name");
+                set.names.push_back(kp[i].get<std::string>());
+            }
+        } else {
+            human.fail("keypoints", show(kp), "must be a keypoint set name or a list of names");
+        }
+    }
+    if (set.names.empty() || set.names.size() > SSM_MAX_HUMAN_TYPES) {
+        human.fail("keypoints", std::to_string(set.names.size()) + " keypoints",
+                   "must have 1.." + std::to_string(SSM_MAX_HUMAN_TYPES) + " keypoints");
+    }
+    cc.keypoint_set = set.name;
+    cc.human = set.names;
+    k.n_human = uint32_t(set.names.size());
+    auto human_idx = [&](const std::string& n) { return cc.human_index(n); };
+
+    std::map<std::string, std::vector<int>> groups;  // name -> members
+    for (const auto& [g, members] : set.groups) {
+        for (const auto& m : members) groups[g].push_back(human_idx(m));
+    }
+    std::vector<int> all(set.names.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = int(i);
+    groups["all"] = all;
+    if (human.has("groups")) {
+        Obj ug = human.object("groups");
+        for (auto it = ug.raw().begin(); it != ug.raw().end(); ++it) {
+            const std::string g = it.key();
+            ug.mark(g);
+            const std::string gp = ug.at(g);
+            if (human_idx(g) >= 0) throw ConfigError(file, gp, show(json(g)), "group name is a keypoint name");
+            if (groups.count(g)) throw ConfigError(file, gp, show(json(g)), "group name is already defined (built-in)");
+            if (!it.value().is_array() || it.value().empty())
+                throw ConfigError(file, gp, show(it.value()), "must be a non-empty list of keypoint names");
+            std::set<int> seen;
+            for (size_t i = 0; i < it.value().size(); ++i) {
+                const json& m = it.value()[i];
+                const std::string mp = gp + "/" + std::to_string(i);
+                if (!m.is_string()) throw ConfigError(file, mp, show(m), "must be a keypoint name");
+                const int idx = human_idx(m.get<std::string>());
+                if (idx < 0) throw ConfigError(file, mp, show(m), "unknown keypoint name");
+                if (!seen.insert(idx).second) throw ConfigError(file, mp, show(m), "duplicate member");
+                groups[g].push_back(idx);
+            }
+        }
+        ug.finish();
+    }
+
+    // ---- per-keypoint offsets: a keypoint beats a group, a smaller group beats a larger one.
+    struct Setting { double v; size_t specificity; std::string ptr; };
+    std::vector<std::optional<Setting>> hs(k.n_human), hc(k.n_human);
+    if (human.has("offsets")) {
+        Obj off = human.object("offsets");
+        for (auto it = off.raw().begin(); it != off.raw().end(); ++it) {
+            const std::string key = it.key();
+            off.mark(key);
+            std::vector<int> members;
+            size_t spec;
+            if (human_idx(key) >= 0) {
+                members = {human_idx(key)};
+                spec = 0;  // most specific
+            } else if (groups.count(key)) {
+                members = groups[key];
+                spec = members.size();
+            } else {
+                throw ConfigError(file, off.at(key), show(json(key)), "unknown keypoint or group name");
+            }
+            Obj entry = off.object(key);
+            for (const char* field : {"h_s", "h_compen"}) {
+                if (!entry.has(field)) continue;
+                const double v = entry.number(field);
+                auto& slot = std::string(field) == "h_s" ? hs : hc;
+                for (int m : members) {
+                    auto& cur = slot[size_t(m)];
+                    if (!cur || spec < cur->specificity) {
+                        cur = Setting{v, spec, entry.at(field)};
+                    } else if (spec == cur->specificity && cur->v != v) {
+                        throw ConfigError(file, entry.at(field), num_str(v),
+                                          "conflicts with " + cur->ptr + " for keypoint " + cc.human[size_t(m)] +
+                                              " (same specificity)");
+                    }
+                }
+            }
+            entry.finish();
+        }
+        off.finish();
+    }
+    for (uint32_t i = 0; i < k.n_human; ++i) {
+        k.h_s_m[i] = hs[i] ? hs[i]->v : 0.0;
+        k.h_compen_m[i] = hc[i] ? hc[i]->v : 0.0;
+        if (hs[i]) prov.set(SSM_FIELD_H_S, i, hs[i]->ptr, num_str(hs[i]->v));
+        if (hc[i]) prov.set(SSM_FIELD_H_COMPEN, i, hc[i]->ptr, num_str(hc[i]->v));
+    }
+
+    // ---- limbs
+    std::vector<LimbSpec> limbs;
+    std::vector<std::string> limb_ptr;
+    const bool custom = set.name == "custom";
+    if (human.has("limbs")) {
+        const json& l = human.get("limbs");
+        if (l.is_string()) {
+            const std::string s = l.get<std::string>();
+            if (s == "default") {
+                if (custom) human.fail("limbs", show(l), "a custom keypoint set has no default limbs");
+                limbs = set.default_limbs;
+                limb_ptr.assign(limbs.size(), human.at("limbs"));
+            } else if (s != "none") {
+                human.fail("limbs", show(l), "must be \"default\", \"none\" or a list of limbs");
+            }
+        } else if (l.is_array()) {
+            for (size_t i = 0; i < l.size(); ++i) {
+                Obj e(file, l[i], human.at("limbs") + "/" + std::to_string(i));
+                LimbSpec s{e.string("a"), e.string("b"), e.number("max_length")};
+                if (human_idx(s.a) < 0) e.fail("a", show(json(s.a)), "unknown keypoint name");
+                if (human_idx(s.b) < 0) e.fail("b", show(json(s.b)), "unknown keypoint name");
+                e.finish();
+                limbs.push_back(s);
+                limb_ptr.push_back(e.ptr());
+            }
+        } else {
+            human.fail("limbs", show(l), "must be \"default\", \"none\" or a list of limbs");
+        }
+    } else if (!custom) {
+        limbs = set.default_limbs;
+        limb_ptr.assign(limbs.size(), human.at("limbs") + " (default)");
+    }
+    if (limbs.size() > SSM_MAX_LIMBS) human.fail("limbs", std::to_string(limbs.size()) + " limbs", "too many limbs");
+    k.n_limbs = uint32_t(limbs.size());
+    for (size_t i = 0; i < limbs.size(); ++i) {
+        k.limbs[i] = ssm_limb{uint32_t(human_idx(limbs[i].a)), uint32_t(human_idx(limbs[i].b)), limbs[i].max_length_m};
+        const uint32_t ui = uint32_t(i);
+        prov.set(SSM_FIELD_LIMB_A, ui, limb_ptr[i] + "/a", show(json(limbs[i].a)));
+        prov.set(SSM_FIELD_LIMB_B, ui, limb_ptr[i] + "/b", show(json(limbs[i].b)));
+        prov.set(SSM_FIELD_LIMB_LENGTH, ui, limb_ptr[i] + "/max_length", num_str(limbs[i].max_length_m));
+    }
+    k.min_confidence = human.number_or("min_confidence", 0.1);
+    prov.set(SSM_FIELD_MIN_CONFIDENCE, SSM_NO_INDEX, human.at("min_confidence"), num_str(k.min_confidence));
+    k.missing_policy = human.choice("missing", {"skeleton", "stop"}, "skeleton") == "stop" ? SSM_MISSING_STOP
+                                                                                          : SSM_MISSING_SKELETON;
+    human.finish();
+
+    // ---- robot keypoints
+    Obj robot = top.object("robot");
+    {
+        const json& kps = robot.get("keypoints");
+        if (!kps.is_array() || kps.empty())
+            robot.fail("keypoints", show(kps), "must be a non-empty list of robot keypoints");
+        if (kps.size() > SSM_MAX_ROBOT_KEYPOINTS)
+            robot.fail("keypoints", std::to_string(kps.size()) + " keypoints",
+                       "at most " + std::to_string(SSM_MAX_ROBOT_KEYPOINTS) + " robot keypoints");
+        for (size_t j = 0; j < kps.size(); ++j) {
+            Obj e(file, kps[j], robot.at("keypoints") + "/" + std::to_string(j));
+            const std::string n = e.string("name");
+            if (n.empty()) e.fail("name", "\"\"", "must be a non-empty string");
+            if (cc.robot_index(n) >= 0) e.fail("name", show(json(n)), "duplicate robot keypoint name");
+            cc.robot.push_back(n);
+            const uint32_t uj = uint32_t(j);
+            k.r_s_m[j] = e.number_or("r_s", 0.0);
+            k.r_compen_m[j] = e.number_or("r_compen", 0.0);
+            prov.set(SSM_FIELD_R_S, uj, e.at("r_s"), num_str(k.r_s_m[j]));
+            prov.set(SSM_FIELD_R_COMPEN, uj, e.at("r_compen"), num_str(k.r_compen_m[j]));
+            e.finish();
+        }
+        k.n_robot = uint32_t(cc.robot.size());
+    }
+    robot.finish();
+
+    // ---- selectively modified pairs (a group expands to its members)
+    if (top.has("pairs")) {
+        const json& pairs = top.get("pairs");
+        if (!pairs.is_array()) top.fail("pairs", show(pairs), "must be a list");
+        std::map<std::pair<int, int>, std::string> seen;
+        for (size_t q = 0; q < pairs.size(); ++q) {
+            Obj e(file, pairs[q], "/pairs/" + std::to_string(q));
+            const std::string hn = e.string("human"), rn = e.string("robot");
+            std::vector<int> hm;
+            if (human_idx(hn) >= 0) hm = {human_idx(hn)};
+            else if (groups.count(hn)) hm = groups[hn];
+            else e.fail("human", show(json(hn)), "unknown keypoint or group name");
+            const int rj = cc.robot_index(rn);
+            if (rj < 0) e.fail("robot", show(json(rn)), "unknown robot keypoint name");
+            const double extra = e.number("extra");
+            e.finish();
+            for (int h : hm) {
+                auto key = std::make_pair(h, rj);
+                if (seen.count(key))
+                    e.fail("human", show(json(hn)), "pair " + cc.human[size_t(h)] + "/" + rn + " already given at " + seen[key]);
+                seen[key] = e.ptr();
+                if (k.n_pair_offsets >= SSM_MAX_PAIR_OFFSETS)
+                    e.fail("human", show(json(hn)), "more than " + std::to_string(SSM_MAX_PAIR_OFFSETS) + " pairs");
+                const uint32_t n = k.n_pair_offsets++;
+                k.pair_offsets[n] = ssm_pair_offset{uint32_t(h), uint32_t(rj), extra};
+                prov.set(SSM_FIELD_PAIR_EXTRA, n, e.at("extra"), num_str(extra));
+            }
+        }
+    }
+
+    // ---- separation: given, or from ISO/TS 15066
+    Obj sep = top.object("separation");
+    if (sep.has("iso15066")) {
+        if (sep.has("s_p") || sep.has("s_p_red"))
+            sep.fail("iso15066", "{...}", "give either s_p and s_p_red, or iso15066, not both");
+        Obj iso = sep.object("iso15066");
+        IsoParams p;
+        p.v_h = iso.opt_number("v_h");
+        p.v_r = iso.number("v_r");
+        p.v_r_reduced = iso.opt_number("v_r_reduced");
+        p.T_r = iso.number("T_r");
+        p.sensing_latency = iso.number_or("sensing_latency", 0.0);
+        p.deceleration = iso.opt_number("deceleration");
+        p.T_s = iso.opt_number("T_s");
+        p.stopping_distance = iso.opt_number("stopping_distance");
+        p.T_s_reduced = iso.opt_number("T_s_reduced");
+        p.stopping_distance_reduced = iso.opt_number("stopping_distance_reduced");
+        p.C = iso.number_or("C", 0.0);
+        p.Z_d = iso.number_or("Z_d", 0.0);
+        p.Z_r = iso.number_or("Z_r", 0.0);
+        iso.finish();
+        try {
+            cc.iso = derive_iso15066(p);
+        } catch (const std::invalid_argument& e) {
+            const std::string msg = e.what();
+            const std::string param = msg.substr(0, msg.find(':'));
+            const std::string why = msg.substr(msg.find(':') + 2);
+            const std::string value = iso.raw().contains(param) ? show(iso.raw()[param]) : "(absent)";
+            throw ConfigError(file, iso.at(param), value, why);
+        }
+        cc.iso_params = p;
+        k.s_p_m = cc.iso->s_p_m;
+        k.s_p_red_m = cc.iso->s_p_red_m;
+        prov.set(SSM_FIELD_S_P, SSM_NO_INDEX, sep.at("iso15066") + " (derived S_p)", num_str(k.s_p_m));
+        prov.set(SSM_FIELD_S_P_RED, SSM_NO_INDEX, sep.at("iso15066") + " (derived S_p_red)", num_str(k.s_p_red_m));
+    } else {
+        k.s_p_m = sep.number("s_p");
+        k.s_p_red_m = sep.number("s_p_red");
+        prov.set(SSM_FIELD_S_P, SSM_NO_INDEX, sep.at("s_p"), num_str(k.s_p_m));
+        prov.set(SSM_FIELD_S_P_RED, SSM_NO_INDEX, sep.at("s_p_red"), num_str(k.s_p_red_m));
+    }
+    sep.finish();
+
+    // ---- resume policy and data ages
+    if (top.has("resume")) {
+        Obj res = top.object("resume");
+        k.hysteresis_m = res.number_or("hysteresis", 0.0);
+        k.hold_s = res.number_or("hold", 0.0);
+        k.restart = res.choice("restart", {"manual", "automatic"}, "manual") == "automatic" ? SSM_RESTART_AUTOMATIC
+                                                                                           : SSM_RESTART_MANUAL;
+        prov.set(SSM_FIELD_HYSTERESIS, SSM_NO_INDEX, res.at("hysteresis"), num_str(k.hysteresis_m));
+        prov.set(SSM_FIELD_HOLD, SSM_NO_INDEX, res.at("hold"), num_str(k.hold_s));
+        res.finish();
+    } else {
+        k.hysteresis_m = 0.0;
+        k.hold_s = 0.0;
+        k.restart = SSM_RESTART_MANUAL;
+    }
+    if (top.has("data")) {
+        Obj d = top.object("data");
+        k.max_human_age_s = d.number_or("max_human_age", 0.2);
+        k.max_robot_age_s = d.number_or("max_robot_age", 0.2);
+        prov.set(SSM_FIELD_MAX_HUMAN_AGE, SSM_NO_INDEX, d.at("max_human_age"), num_str(k.max_human_age_s));
+        prov.set(SSM_FIELD_MAX_ROBOT_AGE, SSM_NO_INDEX, d.at("max_robot_age"), num_str(k.max_robot_age_s));
+        d.finish();
+    }
+    top.finish();
+
+    // ---- the kernel validates; its verdict is mapped back to the JSON (REQ-CFG-004).
+    ssm_config_error err;
+    ssm_config_error_init(&err);
+    if (ssm_config_validate(&k, &err) != SSM_OK) {
+        auto it = prov.at.find({err.field, err.index});
+        if (it == prov.at.end()) it = prov.at.find({err.field, SSM_NO_INDEX});
+        std::string ptr = it != prov.at.end() ? it->second.first : std::string("/");
+        std::string value = it != prov.at.end() ? it->second.second : num_str(err.value);
+        std::string why = ssm_reason_text(err.reason);
+        if (err.reason == SSM_REASON_TOO_LARGE) {
+            const bool limb = err.field == SSM_FIELD_LIMB_LENGTH;
+            const bool age = err.field == SSM_FIELD_MAX_HUMAN_AGE || err.field == SSM_FIELD_MAX_ROBOT_AGE;
+            const double max = limb ? SSM_MAX_LIMB_M
+                                    : age ? SSM_MAX_AGE_S
+                                          : err.field == SSM_FIELD_HOLD ? SSM_MAX_HOLD_S
+                                                                        : err.field == SSM_FIELD_HYSTERESIS
+                                                                              ? SSM_MAX_HYSTERESIS_M
+                                                                              : err.field == SSM_FIELD_MIN_CONFIDENCE ? 1.0 : SSM_MAX_OFFSET_M;
+            why = "must be <= " + num_str(max);
+        }
+        if (err.reason == SSM_REASON_DUPLICATE && err.field == SSM_FIELD_LIMB_A) why = "duplicate limb";
+        if (err.reason == SSM_REASON_BELOW_S_P) why = "must be >= s_p (" + num_str(k.s_p_m) + ")";
+        if (err.field == SSM_FIELD_H_S || err.field == SSM_FIELD_H_COMPEN) {
+            // Set through a group: say which keypoint the value reached.
+            const std::string own = "/offsets/" + escape_pointer(cc.human[err.index]) + "/";
+            if (it == prov.at.end()) ptr = "/human/offsets";
+            if (ptr.find(own) == std::string::npos) why += " (keypoint " + cc.human[err.index] + ")";
+        }
+        throw ConfigError(file, ptr, value, why);
+    }
+    return cc;
+}
+
+CellConfig load_cell_config(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ConfigError(path, "/", "(file)", "cannot open file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parse_cell_config(ss.str(), path);
+}
+
+}  // namespace ssm::config

@@ -1,0 +1,137 @@
+// Implements: REQ-CFG-010, REQ-CFG-011, REQ-CFG-012
+// SPDX-License-Identifier: Apache-2.0
+#include "ssm/config/iso15066.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace ssm::config {
+namespace {
+
+void require(bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument(what);
+}
+void non_negative(const std::optional<double>& v, const char* name) {
+    if (v) require(std::isfinite(*v) && *v >= 0.0, std::string(name) + ": must be finite and >= 0");
+}
+
+struct Stop {
+    double T_s, S_s;
+    std::string rule;
+};
+
+Stop stopping(const IsoParams& p, double v, bool reduced) {
+    if (p.deceleration) {
+        const double a = *p.deceleration;
+        return {v / a, v * v / (2.0 * a), "constant deceleration: T_s = v/a, S_s = v^2/(2a)"};
+    }
+    if (reduced && p.T_s_reduced && p.stopping_distance_reduced) {
+        return {*p.T_s_reduced, *p.stopping_distance_reduced, "given at reduced speed"};
+    }
+    if (reduced) {
+        return {*p.T_s, *p.stopping_distance,
+                "full-speed stopping data used at reduced speed (conservative)"};
+    }
+    return {*p.T_s, *p.stopping_distance, "given at full speed"};
+}
+
+IsoTerms terms(const IsoParams& p, double v_r, bool reduced) {
+    IsoTerms t;
+    t.v_r = v_r;
+    t.T_r = p.T_r + p.sensing_latency;
+    const Stop s = stopping(p, v_r, reduced);
+    t.T_s = s.T_s;
+    t.S_s = s.S_s;
+    t.stop_rule = s.rule;
+    t.S_r = v_r * t.T_r;
+    t.C = p.C;
+    t.Z_d = p.Z_d;
+    t.Z_r = p.Z_r;
+    auto total = [&](double v_h) {
+        return v_h * (t.T_r + t.T_s) + t.S_r + t.S_s + t.C + t.Z_d + t.Z_r;
+    };
+    if (p.v_h) {
+        t.v_h = *p.v_h;
+        t.v_h_rule = "given";
+        t.S_p = total(t.v_h);
+    } else {
+        // ISO 13855: K = 2000 mm/s; if S > 500 mm, K = 1600 mm/s but S >= 500 mm.
+        const double s2 = total(2.0);
+        if (s2 <= 0.5) {
+            t.v_h = 2.0;
+            t.v_h_rule = "ISO 13855: 2.0 m/s (separation <= 0.5 m)";
+            t.S_p = s2;
+        } else {
+            t.v_h = 1.6;
+            const double s16 = total(1.6);
+            if (s16 >= 0.5) {
+                t.v_h_rule = "ISO 13855: 1.6 m/s (separation > 0.5 m)";
+                t.S_p = s16;
+            } else {
+                t.v_h_rule = "ISO 13855: 1.6 m/s, separation raised to 0.5 m";
+                t.S_p = 0.5;
+            }
+        }
+    }
+    t.S_h = t.S_p - (t.S_r + t.S_s + t.C + t.Z_d + t.Z_r);
+    return t;
+}
+
+}  // namespace
+
+IsoResult derive_iso15066(const IsoParams& p) {
+    require(std::isfinite(p.v_r) && p.v_r > 0.0, "v_r: must be > 0");
+    if (p.v_h) require(std::isfinite(*p.v_h) && *p.v_h > 0.0, "v_h: must be > 0 (a human speed of 0 is never safe)");
+    const double v_red = p.v_r_reduced ? *p.v_r_reduced : 0.5 * p.v_r;
+    require(std::isfinite(v_red) && v_red > 0.0 && v_red <= p.v_r, "v_r_reduced: must be in (0, v_r]");
+    require(std::isfinite(p.T_r) && p.T_r >= 0.0, "T_r: must be finite and >= 0");
+    require(std::isfinite(p.sensing_latency) && p.sensing_latency >= 0.0,
+            "sensing_latency: must be finite and >= 0");
+    non_negative(p.T_s, "T_s");
+    non_negative(p.stopping_distance, "stopping_distance");
+    non_negative(p.T_s_reduced, "T_s_reduced");
+    non_negative(p.stopping_distance_reduced, "stopping_distance_reduced");
+    require(std::isfinite(p.C) && p.C >= 0.0, "C: must be finite and >= 0");
+    require(std::isfinite(p.Z_d) && p.Z_d >= 0.0, "Z_d: must be finite and >= 0");
+    require(std::isfinite(p.Z_r) && p.Z_r >= 0.0, "Z_r: must be finite and >= 0");
+    if (p.deceleration) {
+        require(std::isfinite(*p.deceleration) && *p.deceleration > 0.0, "deceleration: must be > 0");
+        require(!p.T_s && !p.stopping_distance && !p.T_s_reduced && !p.stopping_distance_reduced,
+                "deceleration: give either a deceleration or stopping time and distance, not both");
+    } else {
+        require(p.T_s.has_value() && p.stopping_distance.has_value(),
+                "T_s: give either deceleration, or both T_s and stopping_distance");
+        require(p.T_s_reduced.has_value() == p.stopping_distance_reduced.has_value(),
+                "T_s_reduced: give both T_s_reduced and stopping_distance_reduced, or neither");
+    }
+    IsoResult r;
+    r.full = terms(p, p.v_r, false);
+    r.reduced = terms(p, v_red, true);
+    // Slowing from v_r to v_red takes the reaction time plus the braking time.
+    double a = 0.0;
+    if (p.deceleration) {
+        a = *p.deceleration;
+    } else {
+        // Constant-deceleration estimates from the full-speed stop; take the smaller.
+        const double a_t = *p.T_s > 0.0 ? p.v_r / *p.T_s : INFINITY;
+        const double a_d = *p.stopping_distance > 0.0 ? p.v_r * p.v_r / (2.0 * *p.stopping_distance) : INFINITY;
+        a = std::min(a_t, a_d);
+    }
+    const double brake = std::isfinite(a) && a > 0.0 ? (p.v_r - v_red) / a : 0.0;
+    r.slow_time_s = r.full.T_r + brake;
+    r.transient_m = std::max(r.full.v_h, r.reduced.v_h) * r.slow_time_s;
+    r.s_p_m = r.reduced.S_p;
+    const double need = r.reduced.S_p + r.transient_m;
+    if (need > r.full.S_p) {
+        r.s_p_red_m = need;
+        r.s_p_red_rule = "S_p(v_r_reduced) + v_h * slow time (the person cannot reach S_p before the robot is slow)";
+    } else {
+        r.s_p_red_m = r.full.S_p;
+        r.s_p_red_rule = "S_p(v_r) (full-speed formula)";
+    }
+    return r;
+}
+
+}  // namespace ssm::config

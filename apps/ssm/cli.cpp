@@ -1,0 +1,104 @@
+// Implements: REQ-CLI-003, REQ-CFG-006
+// SPDX-License-Identifier: Apache-2.0
+#include "cli.hpp"
+
+#include <algorithm>
+#include <iostream>
+
+namespace ssm::cli {
+
+Args parse_args(int argc, char** argv, int first, const std::vector<std::string>& value_options,
+                const std::vector<std::string>& flags) {
+    Args a;
+    for (int i = first; i < argc; ++i) {
+        const std::string s = argv[i];
+        if (s == "-h" || s == "--help") {
+            a.help = true;
+        } else if (s.rfind("--", 0) == 0 && s.size() > 2) {
+            std::string key = s.substr(2), val;
+            const auto eq = key.find('=');
+            const bool has_eq = eq != std::string::npos;
+            if (has_eq) {
+                val = key.substr(eq + 1);
+                key = key.substr(0, eq);
+            }
+            if (std::find(value_options.begin(), value_options.end(), key) != value_options.end()) {
+                if (!has_eq) {
+                    if (i + 1 >= argc) throw UsageError("option --" + key + " needs a value");
+                    val = argv[++i];
+                }
+                a.options[key] = val;
+            } else if (std::find(flags.begin(), flags.end(), key) != flags.end()) {
+                if (has_eq) throw UsageError("option --" + key + " takes no value");
+                a.options[key] = "1";
+            } else {
+                throw UsageError("unknown option --" + key);
+            }
+        } else {
+            a.positional.push_back(s);
+        }
+    }
+    return a;
+}
+
+config::CellConfig load_locked(const std::string& path, const Args& a, std::ostream& log) {
+    config::CellConfig cc = config::load_cell_config(path);
+    log << "config: " << path << " sha256:" << cc.hash << "\n";
+    if (auto want = a.get("expect-hash")) {
+        std::string w = *want;
+        if (w.rfind("sha256:", 0) == 0) w = w.substr(7);
+        if (w != cc.hash) {
+            throw UsageError("configuration lock: " + path + " has sha256:" + cc.hash + ", expected sha256:" + w +
+                             "; refusing to run");
+        }
+    }
+    return cc;
+}
+
+namespace {
+const char* kUsage =
+    "usage: ssm <command> [options]\n"
+    "\n"
+    "Speed and separation monitoring kernel (ISO/TS 15066), after Svarny, Straka\n"
+    "and Hoffmann. Commands:\n"
+    "  matrix CONFIG [--format table|json|csv|markdown]   separation matrices S_g, S_d, S_d_red\n"
+    "  monitor CONFIG [FRAMES]                           the kernel on a stream of JSON frames\n"
+    "  iso CONFIG                                        ISO/TS 15066 term audit of S_p\n"
+    "  version                                           kernel and ABI version\n"
+    "\n"
+    "Every command takes --help and --expect-hash HASH (refuse any other configuration).\n";
+}  // namespace
+
+int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err) {
+    if (argc < 2) {
+        err << kUsage;
+        return 2;
+    }
+    const std::string cmd = argv[1];
+    try {
+        if (cmd == "-h" || cmd == "--help" || cmd == "help") {
+            out << kUsage;
+            return 0;
+        }
+        if (cmd == "version" || cmd == "--version") {
+            out << "ssm " << ssm_version_string() << " (kernel ABI " << ssm_abi_version() << ")\n";
+            return 0;
+        }
+        if (cmd == "matrix") return cmd_matrix(argc, argv, out, err);
+        if (cmd == "monitor") return cmd_monitor(argc, argv, in, out, err);
+        if (cmd == "iso") return cmd_iso(argc, argv, out, err);
+        err << "ssm: unknown command '" << cmd << "'\n" << kUsage;
+        return 2;
+    } catch (const UsageError& e) {
+        err << "ssm " << cmd << ": " << e.what() << "\n";
+        return 2;
+    } catch (const config::ConfigError& e) {
+        err << "ssm " << cmd << ": " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        err << "ssm " << cmd << ": " << e.what() << "\n";
+        return 1;
+    }
+}
+
+}  // namespace ssm::cli

@@ -1,0 +1,115 @@
+// `ssm matrix CONFIG [--format table|json|csv|markdown]`
+// Implements: REQ-CLI-001
+// SPDX-License-Identifier: Apache-2.0
+#include <cstdio>
+#include <iostream>
+#include <vector>
+
+#include "cli.hpp"
+
+namespace ssm::cli {
+namespace {
+const char* kHelp =
+    "usage: ssm matrix CONFIG [--format table|json|csv|markdown] [--expect-hash HASH]\n"
+    "\n"
+    "Prints the separation matrices of a cell configuration, rows human keypoints,\n"
+    "columns robot keypoints, in metres:\n"
+    "  S_g     = h_s + S_p + r_s (+ pair extra)       guaranteed minimal separation\n"
+    "  S_d     = h_compen + S_g + r_compen            keypoint separation distance (stop)\n"
+    "  S_d_red = S_d with S_p_red in place of S_p     reduced-speed distance\n"
+    "JSON: {\"config_hash\", \"human\", \"robot\", \"S_g\", \"S_d\", \"S_d_red\"}.\n";
+
+std::string fixed(double v, int digits) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*f", digits, v);
+    return b;
+}
+}  // namespace
+
+int cmd_matrix(int argc, char** argv, std::ostream& out, std::ostream& err) {
+    const Args a = parse_args(argc, argv, 2, {"format", "expect-hash"}, {});
+    if (a.help) {
+        out << kHelp;
+        return 0;
+    }
+    if (a.positional.size() != 1) throw UsageError("expected exactly one CONFIG argument (see --help)");
+    const std::string format = a.get("format").value_or("table");
+    if (format != "table" && format != "json" && format != "csv" && format != "markdown")
+        throw UsageError("--format: '" + format + "': must be table, json, csv or markdown");
+    const config::CellConfig cc = load_locked(a.positional[0], a, err);
+    const size_t nh = cc.human.size(), nr = cc.robot.size();
+    std::vector<double> g(nh * nr), d(nh * nr), r(nh * nr);
+    if (ssm_separation_matrices(cc.kernel.get(), g.data(), d.data(), r.data(), g.size(), nullptr) != SSM_OK)
+        throw std::runtime_error("kernel refused a validated configuration");
+    const std::vector<std::pair<const char*, const std::vector<double>*>> mats = {{"S_g", &g}, {"S_d", &d}, {"S_d_red", &r}};
+    if (format == "json") {
+        nlohmann::json j;
+        j["config_hash"] = cc.hash;
+        j["human"] = cc.human;
+        j["robot"] = cc.robot;
+        for (const auto& [name, m] : mats) {
+            nlohmann::json rows = nlohmann::json::array();
+            for (size_t i = 0; i < nh; ++i) {
+                nlohmann::json row = nlohmann::json::array();
+                for (size_t k = 0; k < nr; ++k) row.push_back((*m)[i * nr + k]);
+                rows.push_back(row);
+            }
+            j[name] = rows;
+        }
+        out << j.dump() << "\n";
+        return 0;
+    }
+    if (format == "csv") {
+        out << "# config_hash=" << cc.hash << "\n";
+        out << "matrix,human";
+        for (const auto& rn : cc.robot) out << "," << rn;
+        out << "\n";
+        for (const auto& [name, m] : mats)
+            for (size_t i = 0; i < nh; ++i) {
+                out << name << "," << cc.human[i];
+                for (size_t k = 0; k < nr; ++k) out << "," << nlohmann::json((*m)[i * nr + k]).dump();
+                out << "\n";
+            }
+        return 0;
+    }
+    const bool md = format == "markdown";
+    out << (md ? "Configuration `" : "config ") << cc.file << (md ? "`, sha256 `" : " sha256:") << cc.hash
+        << (md ? "`\n" : "\n");
+    for (const auto& [name, m] : mats) {
+        out << "\n" << (md ? "### " : "") << name << " (m)\n";
+        if (md) {
+            out << "\n| human \\ robot |";
+            for (const auto& rn : cc.robot) out << " " << rn << " |";
+            out << "\n|---|";
+            for (size_t k = 0; k < nr; ++k) out << "---|";
+            out << "\n";
+        } else {
+            char b[64];
+            std::snprintf(b, sizeof b, "%-12s", "");
+            out << b;
+            for (const auto& rn : cc.robot) {
+                std::snprintf(b, sizeof b, " %12s", rn.c_str());
+                out << b;
+            }
+            out << "\n";
+        }
+        for (size_t i = 0; i < nh; ++i) {
+            char b[64];
+            if (md) {
+                out << "| " << cc.human[i] << " |";
+                for (size_t k = 0; k < nr; ++k) out << " " << fixed((*m)[i * nr + k], 3) << " |";
+            } else {
+                std::snprintf(b, sizeof b, "%-12s", cc.human[i].c_str());
+                out << b;
+                for (size_t k = 0; k < nr; ++k) {
+                    std::snprintf(b, sizeof b, " %12.3f", (*m)[i * nr + k]);
+                    out << b;
+                }
+            }
+            out << "\n";
+        }
+    }
+    return 0;
+}
+
+}  // namespace ssm::cli

@@ -1,0 +1,224 @@
+// Implements: REQ-CLI-002
+// SPDX-License-Identifier: Apache-2.0
+#include "frames.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace ssm::cli {
+
+using nlohmann::json;
+
+bool seconds_to_ns(double s, int64_t& ns) {
+    if (!std::isfinite(s) || std::fabs(s) > 9.0e9) return false;
+    ns = static_cast<int64_t>(std::llround(s * 1e9));
+    return true;
+}
+
+namespace {
+bool number(const json& j, double& v) {
+    if (!j.is_number()) return false;
+    v = j.get<double>();
+    return true;
+}
+bool only_keys(const json& o, std::initializer_list<const char*> keys, std::string& problem, const std::string& where) {
+    for (auto it = o.begin(); it != o.end(); ++it) {
+        bool ok = false;
+        for (const char* k : keys) ok = ok || it.key() == k;
+        if (!ok) {
+            problem = where + ": unknown key \"" + it.key() + "\"";
+            return false;
+        }
+    }
+    return true;
+}
+}  // namespace
+
+bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f, std::string& problem,
+                 std::optional<double>& t) {
+    json j;
+    try {
+        j = json::parse(line);
+    } catch (const json::parse_error& e) {
+        problem = std::string("not valid JSON (") + e.what() + ")";
+        return false;
+    } catch (const json::out_of_range& e) {
+        problem = std::string("number out of range (") + e.what() + ")";
+        return false;
+    }
+    if (!j.is_object()) {
+        problem = "a frame must be a JSON object";
+        return false;
+    }
+    double tv = 0;
+    if (!j.contains("t") || !number(j["t"], tv)) {
+        problem = "/t: missing or not a number";
+        return false;
+    }
+    t = tv;
+    if (!only_keys(j, {"t", "now", "persons", "robot", "frame"}, problem, "frame")) return false;
+    f.t = tv;
+    if (!seconds_to_ns(tv, f.human_ns)) {
+        problem = "/t: time out of range";
+        return false;
+    }
+    std::memset(f.human.get(), 0, sizeof(ssm_human_input));
+    std::memset(f.robot.get(), 0, sizeof(ssm_robot_input));
+    f.human->struct_size = sizeof(ssm_human_input);
+    f.robot->struct_size = sizeof(ssm_robot_input);
+    f.human->capture_ns = f.human_ns;
+
+    // Robot: every configured keypoint, [x, y, z] in the robot frame.
+    if (!j.contains("robot") || !j["robot"].is_object()) {
+        problem = "/robot: missing or not an object";
+        return false;
+    }
+    const json& rj = j["robot"];
+    if (!only_keys(rj, {"t", "keypoints"}, problem, "/robot")) return false;
+    double rt = tv;
+    if (rj.contains("t") && !number(rj["t"], rt)) {
+        problem = "/robot/t: not a number";
+        return false;
+    }
+    if (!seconds_to_ns(rt, f.robot_ns)) {
+        problem = "/robot/t: time out of range";
+        return false;
+    }
+    f.robot->capture_ns = f.robot_ns;
+    if (!rj.contains("keypoints") || !rj["keypoints"].is_object()) {
+        problem = "/robot/keypoints: missing or not an object";
+        return false;
+    }
+    for (auto it = rj["keypoints"].begin(); it != rj["keypoints"].end(); ++it) {
+        if (cc.robot_index(it.key()) < 0) {
+            problem = "/robot/keypoints/" + it.key() + ": unknown robot keypoint";
+            return false;
+        }
+    }
+    f.robot->n_keypoints = uint32_t(cc.robot.size());
+    for (size_t k = 0; k < cc.robot.size(); ++k) {
+        const std::string where = "/robot/keypoints/" + cc.robot[k];
+        if (!rj["keypoints"].contains(cc.robot[k])) {
+            problem = where + ": missing (every robot keypoint is required)";
+            return false;
+        }
+        const json& p = rj["keypoints"][cc.robot[k]];
+        double v[3];
+        if (!p.is_array() || p.size() != 3 || !number(p[0], v[0]) || !number(p[1], v[1]) || !number(p[2], v[2])) {
+            problem = where + ": must be [x, y, z] (m)";
+            return false;
+        }
+        f.robot->kp[k] = ssm_vec3{v[0], v[1], v[2]};
+    }
+
+    // Persons: keypoints by name, [x, y, z, confidence]; absent = missing.
+    if (!j.contains("persons") || !j["persons"].is_array()) {
+        problem = "/persons: missing or not a list";
+        return false;
+    }
+    const json& ps = j["persons"];
+    if (ps.size() > SSM_MAX_PERSONS) {
+        problem = "/persons: " + std::to_string(ps.size()) + " persons, at most " + std::to_string(SSM_MAX_PERSONS);
+        return false;
+    }
+    f.human->n_persons = uint32_t(ps.size());
+    for (size_t p = 0; p < ps.size(); ++p) {
+        const std::string where = "/persons/" + std::to_string(p);
+        if (!ps[p].is_object() || !ps[p].contains("keypoints") || !ps[p]["keypoints"].is_object()) {
+            problem = where + "/keypoints: missing or not an object";
+            return false;
+        }
+        if (!only_keys(ps[p], {"keypoints", "id"}, problem, where)) return false;
+        for (auto it = ps[p]["keypoints"].begin(); it != ps[p]["keypoints"].end(); ++it) {
+            const int i = cc.human_index(it.key());
+            if (i < 0) {
+                problem = where + "/keypoints/" + it.key() + ": unknown human keypoint";
+                return false;
+            }
+            double v[4];
+            const json& a = it.value();
+            if (!a.is_array() || a.size() != 4 || !number(a[0], v[0]) || !number(a[1], v[1]) || !number(a[2], v[2]) ||
+                !number(a[3], v[3])) {
+                problem = where + "/keypoints/" + it.key() + ": must be [x, y, z, confidence]";
+                return false;
+            }
+            ssm_human_keypoint& k = f.human->persons[p].kp[i];
+            k.p = ssm_vec3{v[0], v[1], v[2]};
+            k.confidence = v[3];
+            k.valid = 1;
+        }
+    }
+    double now = std::max(tv, rt);
+    if (j.contains("now") && !number(j["now"], now)) {
+        problem = "/now: not a number";
+        return false;
+    }
+    if (!seconds_to_ns(now, f.now_ns)) {
+        problem = "/now: time out of range";
+        return false;
+    }
+    return true;
+}
+
+LineResult step_line(ssm_monitor& mon, const config::CellConfig& cc, const std::string& line, Frame& f,
+                     int64_t& last_now_ns) {
+    LineResult r;
+    std::memset(&r.decision, 0, sizeof r.decision);
+    r.decision.struct_size = sizeof r.decision;
+    ssm_status st;
+    if (parse_frame(line, cc, f, r.problem, r.t)) {
+        st = ssm_monitor_step(&mon, f.human.get(), f.robot.get(), f.now_ns, &r.decision);
+        last_now_ns = std::max(last_now_ns, f.now_ns);
+    } else {
+        std::memset(f.human.get(), 0, sizeof(ssm_human_input));
+        std::memset(f.robot.get(), 0, sizeof(ssm_robot_input));
+        f.human->struct_size = sizeof(ssm_human_input);
+        f.robot->struct_size = sizeof(ssm_robot_input);
+        f.human->n_persons = SSM_MAX_PERSONS + 1;
+        f.human->capture_ns = f.robot->capture_ns = last_now_ns;
+        f.robot->n_keypoints = uint32_t(cc.robot.size());
+        st = ssm_monitor_step(&mon, f.human.get(), f.robot.get(), last_now_ns, &r.decision);
+    }
+    if (st != SSM_OK) throw std::runtime_error(std::string("kernel step failed: ") + ssm_status_name(st));
+    return r;
+}
+
+std::string decision_line(const ssm_decision& d, const config::CellConfig& cc, std::optional<double> t,
+                          const std::string& problem, std::optional<long> frame_index) {
+    json o = json::object();
+    if (frame_index) o["frame"] = *frame_index;
+    o["t"] = t ? json(*t) : json(nullptr);
+    o["mode"] = ssm_mode_name(d.mode);
+    o["speed"] = d.speed_fraction;
+    if (d.has_pair) {
+        json pair = {{"person", d.pair.person}, {"human", cc.human.at(d.pair.human)}};
+        pair["robot"] = d.pair.robot == SSM_NO_INDEX ? json(nullptr) : json(cc.robot.at(d.pair.robot));
+        o["pair"] = pair;
+        if (d.pair.robot != SSM_NO_INDEX) {
+            o["distance"] = d.distance_m;
+            o["threshold"] = d.threshold_m;
+            o["margin"] = d.margin_m;
+        }
+    } else {
+        o["pair"] = nullptr;
+    }
+    json faults = json::array();
+    for (uint32_t b = 0; b < SSM_FAULT_COUNT; ++b)
+        if (d.faults & (1u << b)) faults.push_back(ssm_fault_name(1u << b));
+    if (!problem.empty()) faults.push_back("FRAME");
+    o["faults"] = faults;
+    json flags = json::array();
+    if (d.flags & SSM_FLAG_MISSING_BOUNDED) flags.push_back("MISSING_BOUNDED");
+    if (d.flags & SSM_FLAG_MISSING_UNBOUNDED) flags.push_back("MISSING_UNBOUNDED");
+    if (d.flags & SSM_FLAG_HOLDING) flags.push_back("HOLDING");
+    if (d.flags & SSM_FLAG_LATCHED) flags.push_back("LATCHED");
+    o["flags"] = flags;
+    if (!problem.empty()) o["problem"] = problem;
+    o["config_hash"] = cc.hash;
+    // A problem text may quote raw input bytes (cut UTF-8): replace, never throw.
+    return o.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace ssm::cli

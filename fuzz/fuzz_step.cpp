@@ -1,0 +1,88 @@
+// libFuzzer target: the monitor step on arbitrary inputs and timestamps.
+// Invariants: never NORMAL (nor REDUCED) on a non-finite input; speed matches
+// mode; a fault always gives STOP; the decision is never less severe than
+// the reference model's; the commanded mode is never less severe than the
+// step's own data (raw_mode).
+// Verifies: REQ-KER-020, REQ-KER-021, INV-02, INV-06, INV-07, INV-08, INV-10
+// SPDX-License-Identifier: Apache-2.0
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "../tests/property/reference_model.hpp"
+#include "byte_reader.hpp"
+#include "ssm/ssm.h"
+
+#define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    ssm_fuzz::ByteReader in(data, size);
+    static ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = 1 + in.below(SSM_MAX_HUMAN_TYPES);
+    c.n_robot = 1 + in.below(8);
+    for (uint32_t i = 0; i < c.n_human; ++i) { c.h_s_m[i] = in.sane(0, 0.3); c.h_compen_m[i] = in.sane(0, 0.3); }
+    for (uint32_t j = 0; j < c.n_robot; ++j) { c.r_s_m[j] = in.sane(0, 0.3); c.r_compen_m[j] = in.sane(0, 0.1); }
+    c.s_p_m = in.sane(0, 0.5);
+    c.s_p_red_m = c.s_p_m + in.sane(0, 0.5);
+    c.hysteresis_m = (in.u8() & 1u) ? in.sane(0, 0.1) : 0.0;
+    c.hold_s = (in.u8() & 1u) ? in.sane(0, 0.2) : 0.0;
+    c.max_human_age_s = in.sane(0.01, 1);
+    c.max_robot_age_s = in.sane(0.01, 1);
+    c.min_confidence = in.sane(0, 1);
+    c.restart = in.below(2);
+    c.missing_policy = in.below(2);
+    c.n_limbs = 0;
+    for (uint32_t i = 1; i < c.n_human; ++i)
+        if (in.u8() & 1u) c.limbs[c.n_limbs++] = ssm_limb{in.below(i), i, in.sane(0.01, 1)};
+    if (ssm_config_validate(&c, nullptr) != SSM_OK) return 0;
+    static ssm_monitor mon;
+    FUZZ_CHECK(ssm_monitor_init(&mon, &c, nullptr) == SSM_OK);
+
+    static ssm_human_input h;
+    static ssm_robot_input r;
+    int64_t now = 1000000000;
+    const uint32_t steps = 1 + in.below(6);
+    for (uint32_t s = 0; s < steps && !in.empty(); ++s) {
+        std::memset(&h, 0, sizeof h);
+        std::memset(&r, 0, sizeof r);
+        h.struct_size = sizeof h;
+        r.struct_size = sizeof r;
+        now += int64_t(in.below(300000000)) - ((in.u8() % 16 == 0) ? 400000000 : 0);
+        h.capture_ns = now - int64_t(in.below(600000000));
+        r.capture_ns = now - int64_t(in.below(600000000));
+        h.n_persons = in.below(SSM_MAX_PERSONS + 2);
+        r.n_keypoints = (in.u8() % 32 == 0) ? in.below(9) : c.n_robot;
+        bool nonfinite = false;
+        for (uint32_t j = 0; j < c.n_robot; ++j) {
+            r.kp[j] = {in.value(-1, 1), in.value(-1, 1), in.value(-1, 1)};
+            nonfinite = nonfinite || !std::isfinite(r.kp[j].x_m) || !std::isfinite(r.kp[j].y_m) ||
+                        !std::isfinite(r.kp[j].z_m);
+        }
+        const uint32_t np = h.n_persons < SSM_MAX_PERSONS ? h.n_persons : SSM_MAX_PERSONS;
+        for (uint32_t p = 0; p < np; ++p)
+            for (uint32_t i = 0; i < c.n_human; ++i) {
+                ssm_human_keypoint& k = h.persons[p].kp[i];
+                k.p = {in.value(-2, 2), in.value(-2, 2), in.value(-2, 2)};
+                k.confidence = in.value(0, 1);
+                k.valid = (in.u8() % 8 == 0) ? in.below(3) : 1u;
+                nonfinite = nonfinite || !std::isfinite(k.p.x_m) || !std::isfinite(k.p.y_m) ||
+                            !std::isfinite(k.p.z_m) || !std::isfinite(k.confidence);
+            }
+        ssm_decision d;
+        d.struct_size = sizeof d;
+        FUZZ_CHECK(ssm_monitor_step(&mon, &h, &r, now, &d) == SSM_OK);
+        FUZZ_CHECK(d.mode < SSM_MODE_COUNT);
+        const double speed[] = {0.0, SSM_REDUCED_SPEED_FRACTION, 1.0};
+        FUZZ_CHECK(d.speed_fraction == speed[d.mode]);
+        FUZZ_CHECK(d.mode <= d.raw_mode);
+        if (nonfinite) FUZZ_CHECK(d.mode == SSM_MODE_STOP && (d.faults & SSM_FAULT_NONFINITE));
+        if (d.faults != 0u) FUZZ_CHECK(d.mode == SSM_MODE_STOP);
+        const ref::Result want = ref::decide(c, h, r);
+        FUZZ_CHECK(d.raw_mode <= want.mode || d.faults != 0u);
+        if (d.faults == 0u && !want.near_boundary) FUZZ_CHECK(d.raw_mode == want.mode);
+        if (in.u8() % 16 == 0) FUZZ_CHECK(ssm_monitor_reset(&mon) == SSM_OK);
+    }
+    return 0;
+}

@@ -1,0 +1,366 @@
+/*
+ * ssm.h - the C API of the ssm-kernel certified boundary.
+ *
+ * Speed and separation monitoring (ISO/TS 15066) between robot keypoints and
+ * human keypoints, after Svarny, Straka and Hoffmann, "Toward safe separation
+ * distance monitoring from RGB-D sensors in human-robot interaction".
+ *
+ *   S_g[i][j]     = h_s[i] + S_p + r_s[j] + pair_extra[i][j]
+ *   S_d[i][j]     = h_compen[i] + S_g[i][j] + r_compen[j]
+ *   S_d_red[i][j] = h_compen[i] + h_s[i] + S_p_red + r_s[j] + r_compen[j] + pair_extra[i][j]
+ *
+ * This header is valid C99 and C++. All structs are caller-owned, fixed-size
+ * and pointer-free: they may be copied with memcpy and need no free call. The
+ * first field of every struct is its size (`struct_size`), checked at every
+ * entry. Units are in the field names: _m metres, _s seconds, _ns nanoseconds
+ * of a monotonic clock. Requirement and invariant IDs refer to spec/.
+ *
+ * Threading: the kernel has no globals and no mutable statics; distinct
+ * monitor structs may be used from distinct threads.
+ *
+ * Implements: REQ-KER-044, REQ-KER-010
+ *
+ * SPDX-License-Identifier: Apache-2.0
+ */
+#ifndef SSM_SSM_H
+#define SSM_SSM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(__GNUC__) || defined(__clang__)
+#define SSM_NODISCARD __attribute__((warn_unused_result))
+#else
+#define SSM_NODISCARD
+#endif
+
+/* ---------------------------------------------------------------- version */
+#define SSM_VERSION_MAJOR 0
+#define SSM_VERSION_MINOR 1
+#define SSM_VERSION_PATCH 0
+/* Incremented whenever a public struct changes layout or meaning. */
+#define SSM_ABI_VERSION 1u
+
+/* ------------------------------------------------------------- capacities */
+#define SSM_MAX_HUMAN_TYPES 32u      /* human keypoint types (COCO-18, BODY_25, custom) */
+#define SSM_MAX_ROBOT_KEYPOINTS 64u  /* robot keypoints */
+#define SSM_MAX_PERSONS 8u           /* persons per step */
+#define SSM_MAX_PAIR_OFFSETS 64u     /* selectively modified (human, robot) pairs */
+#define SSM_MAX_LIMBS 64u            /* skeleton limbs for the missing-keypoint bound */
+
+/* ------------------------------------------------ documented input ranges */
+/* REQ-KER-030: every offset, S_p and S_p_red lies in [0, SSM_MAX_OFFSET_M] and
+ * is not subnormal; limb lengths lie in (0, SSM_MAX_LIMB_M]. */
+#define SSM_MAX_OFFSET_M 10.0
+#define SSM_MAX_LIMB_M 3.0
+/* REQ-KER-031: every used coordinate satisfies |c| <= SSM_MAX_COORD_M. */
+#define SSM_MAX_COORD_M 100.0
+/* Upper bound on any threshold the kernel compares against: 6 offset terms of
+ * at most 10 m plus a skeleton path of at most 31 limbs of 3 m. */
+#define SSM_MAX_THRESHOLD_M 160.0
+/* REQ-KER-032: the squared-distance comparison uses thresholds inflated by this
+ * absolute margin (m^2), 2^-30. It exceeds the worst rounding error of the
+ * squared distance plus that of the squared threshold for inputs in the ranges
+ * above (proofs/gappa/). Physically it moves a threshold outwards by at most
+ * sqrt(2^-30) m = 30.5 um (at threshold 0) and by 2^-30/(2T) m above T. */
+#define SSM_SQUARED_MARGIN_M2 9.313225746154785e-10
+#define SSM_MAX_AGE_S 10.0
+#define SSM_MAX_HOLD_S 60.0
+#define SSM_MAX_HYSTERESIS_M 1.0
+#define SSM_REDUCED_SPEED_FRACTION 0.5
+
+#define SSM_NO_INDEX 0xFFFFFFFFu
+
+/* ----------------------------------------------------------------- status */
+typedef enum ssm_status {
+    SSM_OK = 0,
+    SSM_ERR_NULL_ARGUMENT = 1,   /* a required pointer is NULL */
+    SSM_ERR_STRUCT_SIZE = 2,     /* a struct_size field differs from sizeof */
+    SSM_ERR_ABI_VERSION = 3,     /* config abi_version differs from SSM_ABI_VERSION */
+    SSM_ERR_INVALID_CONFIG = 4,  /* configuration refused; see ssm_config_error */
+    SSM_ERR_NOT_INITIALIZED = 5, /* monitor was never (successfully) initialized */
+    SSM_ERR_BUFFER_TOO_SMALL = 6,
+    SSM_STATUS_COUNT = 7
+} ssm_status;
+
+/* Modes. Zero means safe: a zeroed decision reads STOP (REQ-KER-010). */
+typedef enum ssm_mode {
+    SSM_MODE_STOP = 0,
+    SSM_MODE_REDUCED = 1,
+    SSM_MODE_NORMAL = 2,
+    SSM_MODE_COUNT = 3
+} ssm_mode;
+
+/* Restart policy after a fault (REQ-KER-022). */
+typedef enum ssm_restart {
+    SSM_RESTART_MANUAL = 0,    /* faults latch STOP until ssm_monitor_reset */
+    SSM_RESTART_AUTOMATIC = 1, /* a fault holds STOP only while it is present */
+    SSM_RESTART_COUNT = 2
+} ssm_restart;
+
+/* Policy for missing or low-confidence human keypoints (REQ-KER-024). */
+typedef enum ssm_missing_policy {
+    SSM_MISSING_SKELETON = 0, /* bound through the skeleton limbs (default) */
+    SSM_MISSING_STOP = 1,     /* any missing keypoint of a detected person gives STOP */
+    SSM_MISSING_COUNT = 2
+} ssm_missing_policy;
+
+/* Fault flags (bit mask). All of these force STOP (REQ-KER-020). */
+#define SSM_FAULT_NONFINITE 0x0001u   /* NaN or infinity in the input */
+#define SSM_FAULT_RANGE 0x0002u       /* coordinate outside +-SSM_MAX_COORD_M */
+#define SSM_FAULT_STALE_HUMAN 0x0004u /* human data older than max_human_age_s */
+#define SSM_FAULT_STALE_ROBOT 0x0008u /* robot data older than max_robot_age_s */
+#define SSM_FAULT_TIME 0x0010u        /* time backwards, out of order, or from the future */
+#define SSM_FAULT_INPUT 0x0020u       /* bad count, confidence outside [0,1], bad valid flag */
+#define SSM_FAULT_COUNT 6u
+
+/* Decision flags (bit mask), informational; they do not latch. */
+#define SSM_FLAG_MISSING_BOUNDED 0x0001u   /* a missing keypoint was bounded via the skeleton */
+#define SSM_FLAG_MISSING_UNBOUNDED 0x0002u /* a missing keypoint could not be bounded: STOP */
+#define SSM_FLAG_HOLDING 0x0004u           /* clear, waiting for the hold time to resume */
+#define SSM_FLAG_LATCHED 0x0008u           /* a latched fault holds STOP (manual restart) */
+
+/* ---------------------------------------------------------- configuration */
+typedef struct ssm_pair_offset {
+    uint32_t human;  /* human keypoint type index */
+    uint32_t robot;  /* robot keypoint index */
+    double extra_m;  /* added to S_g, S_d and S_d_red of that pair, >= 0 */
+} ssm_pair_offset;
+
+typedef struct ssm_limb {
+    uint32_t a;             /* human keypoint type index */
+    uint32_t b;             /* human keypoint type index, != a */
+    double max_length_m;    /* upper bound on the distance between a and b */
+} ssm_limb;
+
+typedef struct ssm_config {
+    uint32_t struct_size;   /* = sizeof(ssm_config) */
+    uint32_t abi_version;   /* = SSM_ABI_VERSION */
+    uint32_t n_human;       /* human keypoint types, 1..SSM_MAX_HUMAN_TYPES */
+    uint32_t n_robot;       /* robot keypoints, 1..SSM_MAX_ROBOT_KEYPOINTS */
+    double h_s_m[SSM_MAX_HUMAN_TYPES];
+    double h_compen_m[SSM_MAX_HUMAN_TYPES];
+    double r_s_m[SSM_MAX_ROBOT_KEYPOINTS];
+    double r_compen_m[SSM_MAX_ROBOT_KEYPOINTS];
+    double s_p_m;           /* protective separation distance (stop) */
+    double s_p_red_m;       /* reduced-speed distance, >= s_p_m */
+    double hysteresis_m;    /* resume needs every pair clear by this margin */
+    double hold_s;          /* ... continuously for this time */
+    double max_human_age_s; /* human data older than this gives STOP, in (0, 10] */
+    double max_robot_age_s; /* robot data older than this gives STOP, in (0, 10] */
+    double min_confidence;  /* keypoints below this confidence are missing, [0, 1] */
+    uint32_t restart;       /* ssm_restart */
+    uint32_t missing_policy;/* ssm_missing_policy */
+    uint32_t n_pair_offsets;
+    uint32_t n_limbs;
+    ssm_pair_offset pair_offsets[SSM_MAX_PAIR_OFFSETS];
+    ssm_limb limbs[SSM_MAX_LIMBS];
+} ssm_config;
+
+/* Which configuration field a validation error names. */
+typedef enum ssm_field {
+    SSM_FIELD_NONE = 0,
+    SSM_FIELD_STRUCT_SIZE,
+    SSM_FIELD_ABI_VERSION,
+    SSM_FIELD_N_HUMAN,
+    SSM_FIELD_N_ROBOT,
+    SSM_FIELD_H_S,          /* index = human type */
+    SSM_FIELD_H_COMPEN,     /* index = human type */
+    SSM_FIELD_R_S,          /* index = robot keypoint */
+    SSM_FIELD_R_COMPEN,     /* index = robot keypoint */
+    SSM_FIELD_S_P,
+    SSM_FIELD_S_P_RED,
+    SSM_FIELD_HYSTERESIS,
+    SSM_FIELD_HOLD,
+    SSM_FIELD_MAX_HUMAN_AGE,
+    SSM_FIELD_MAX_ROBOT_AGE,
+    SSM_FIELD_MIN_CONFIDENCE,
+    SSM_FIELD_RESTART,
+    SSM_FIELD_MISSING_POLICY,
+    SSM_FIELD_N_PAIR_OFFSETS,
+    SSM_FIELD_PAIR_HUMAN,   /* index = pair offset entry */
+    SSM_FIELD_PAIR_ROBOT,
+    SSM_FIELD_PAIR_EXTRA,
+    SSM_FIELD_N_LIMBS,
+    SSM_FIELD_LIMB_A,       /* index = limb entry */
+    SSM_FIELD_LIMB_B,
+    SSM_FIELD_LIMB_LENGTH,
+    SSM_FIELD_COUNT
+} ssm_field;
+
+/* Why a field was refused. */
+typedef enum ssm_reason {
+    SSM_REASON_NONE = 0,
+    SSM_REASON_NOT_FINITE,     /* NaN or infinity */
+    SSM_REASON_NEGATIVE,       /* must be >= 0 */
+    SSM_REASON_NOT_POSITIVE,   /* must be > 0 */
+    SSM_REASON_SUBNORMAL,      /* subnormal, outside the documented range */
+    SSM_REASON_TOO_LARGE,      /* above the documented maximum */
+    SSM_REASON_OVER_CAPACITY,  /* count above the compile-time capacity */
+    SSM_REASON_ZERO_COUNT,     /* count must be >= 1 */
+    SSM_REASON_UNKNOWN_INDEX,  /* refers to a type or keypoint that does not exist */
+    SSM_REASON_DUPLICATE,      /* same pair or limb given twice */
+    SSM_REASON_BELOW_S_P,      /* S_p_red < S_p */
+    SSM_REASON_SELF_LIMB,      /* limb from a type to itself */
+    SSM_REASON_BAD_ENUM,       /* enum value out of range */
+    SSM_REASON_MISMATCH,       /* struct size or ABI version differs */
+    SSM_REASON_COUNT
+} ssm_reason;
+
+typedef struct ssm_config_error {
+    uint32_t struct_size; /* = sizeof(ssm_config_error) */
+    uint32_t field;       /* ssm_field */
+    uint32_t index;       /* element index for array fields, else SSM_NO_INDEX */
+    uint32_t reason;      /* ssm_reason */
+    double value;         /* the offending value (0 when not numeric) */
+} ssm_config_error;
+
+/* ------------------------------------------------------------------ input */
+typedef struct ssm_vec3 {
+    double x_m, y_m, z_m;
+} ssm_vec3;
+
+typedef struct ssm_human_keypoint {
+    ssm_vec3 p;         /* position in the robot frame */
+    double confidence;  /* [0, 1] */
+    uint32_t valid;     /* 1 = measured, 0 = missing; any other value is a fault */
+    uint32_t reserved;  /* set to 0 */
+} ssm_human_keypoint;
+
+typedef struct ssm_person {
+    ssm_human_keypoint kp[SSM_MAX_HUMAN_TYPES]; /* indexed by human type */
+} ssm_person;
+
+typedef struct ssm_human_input {
+    uint32_t struct_size; /* = sizeof(ssm_human_input) */
+    uint32_t n_persons;   /* 0..SSM_MAX_PERSONS; 0 = nobody detected */
+    int64_t capture_ns;   /* capture time of the human data */
+    ssm_person persons[SSM_MAX_PERSONS];
+} ssm_human_input;
+
+typedef struct ssm_robot_input {
+    uint32_t struct_size; /* = sizeof(ssm_robot_input) */
+    uint32_t n_keypoints; /* must equal the configuration's n_robot */
+    int64_t capture_ns;   /* capture time of the robot data */
+    ssm_vec3 kp[SSM_MAX_ROBOT_KEYPOINTS];
+} ssm_robot_input;
+
+/* ----------------------------------------------------------------- output */
+typedef struct ssm_pair_ref {
+    uint32_t person;      /* SSM_NO_INDEX when there is no pair */
+    uint32_t human;
+    uint32_t robot;       /* SSM_NO_INDEX for an unbounded missing keypoint */
+    uint32_t reserved;
+} ssm_pair_ref;
+
+typedef struct ssm_decision {
+    uint32_t struct_size;  /* = sizeof(ssm_decision) */
+    uint32_t mode;         /* ssm_mode commanded this step */
+    uint32_t raw_mode;     /* ssm_mode of this step's data alone, before hysteresis/hold */
+    uint32_t faults;       /* SSM_FAULT_* detected this step or latched */
+    uint32_t flags;        /* SSM_FLAG_* */
+    uint32_t has_pair;     /* 1 when `pair` is meaningful */
+    double speed_fraction; /* 0, SSM_REDUCED_SPEED_FRACTION or 1 */
+    ssm_pair_ref pair;     /* deciding pair */
+    double distance_m;     /* its distance (a lower bound for a bounded keypoint) */
+    double threshold_m;    /* its threshold: S_d in STOP, S_d_red otherwise */
+    double margin_m;       /* distance_m - threshold_m: the smallest margin */
+} ssm_decision;
+
+/* ---------------------------------------------------------------- monitor */
+/* Caller-owned monitor state. The fields are private to the kernel; they are
+ * visible only so that the caller can allocate the struct. memcpy-able. */
+typedef struct ssm_monitor {
+    uint32_t struct_size;    /* = sizeof(ssm_monitor), set by ssm_monitor_init */
+    uint32_t magic;          /* set when initialized with a valid configuration */
+    ssm_config cfg;
+    /* Precomputed at init (REQ-KER-002), indexed [robot][human] so that the
+     * inner loop runs over human types: linear thresholds and their squared,
+     * margin-inflated forms; the _h forms include the hysteresis margin. */
+    double s_d_m[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    double s_r_m[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    double s_d2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    double s_r2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    double s_dh2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    double s_rh2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    /* Shortest skeleton path length between human types, or a negative value
+     * where not connected. */
+    double path_m[SSM_MAX_HUMAN_TYPES][SSM_MAX_HUMAN_TYPES];
+    int64_t max_human_age_ns;
+    int64_t max_robot_age_ns;
+    int64_t hold_ns;
+    int64_t last_now_ns;
+    int64_t last_human_ns;
+    int64_t last_robot_ns;
+    int64_t pending_since_ns;
+    uint32_t have_last;      /* bit 0 now, bit 1 human, bit 2 robot */
+    uint32_t mode;           /* ssm_mode currently commanded */
+    uint32_t pending;        /* 1 while a less severe mode is waiting for the hold time */
+    uint32_t pending_mode;   /* least-released mode seen during the pending period */
+    uint32_t latched_faults;
+    uint32_t reserved;
+} ssm_monitor;
+
+/* --------------------------------------------------------------- functions */
+
+/* Version and capacities, also available as macros. */
+uint32_t ssm_abi_version(void);
+const char *ssm_version_string(void);
+uint32_t ssm_max_human_types(void);
+uint32_t ssm_max_robot_keypoints(void);
+uint32_t ssm_max_persons(void);
+
+/* Names for diagnostics; never NULL ("?" for an unknown value). */
+const char *ssm_status_name(uint32_t status);
+const char *ssm_mode_name(uint32_t mode);
+const char *ssm_field_name(uint32_t field);
+const char *ssm_reason_text(uint32_t reason);
+/* Name of one fault bit (e.g. SSM_FAULT_STALE_HUMAN -> "STALE_HUMAN"). */
+const char *ssm_fault_name(uint32_t fault_bit);
+
+/* Fills *cfg with struct_size, abi_version and safe defaults: no keypoints
+ * (so it does not validate until the caller sets them), manual restart,
+ * skeleton missing policy, hysteresis 0, hold 0, ages 0.2 s, confidence 0.1. */
+void ssm_config_init(ssm_config *cfg);
+
+/* Error record initialiser: struct_size set, no error. */
+void ssm_config_error_init(ssm_config_error *err);
+
+/* REQ-KER-001. Validates a configuration. On refusal returns
+ * SSM_ERR_INVALID_CONFIG (or STRUCT_SIZE/ABI_VERSION) and, when err is not
+ * NULL and sized, names the first bad field, its index, the reason and value. */
+SSM_NODISCARD ssm_status ssm_config_validate(const ssm_config *cfg, ssm_config_error *err);
+
+/* REQ-KER-002. Writes S_g, S_d and S_d_red, row-major [n_human][n_robot],
+ * into caller buffers of `capacity` doubles each (any may be NULL to skip).
+ * Validates the configuration first. INV-01: S_g <= S_d <= S_d_red. */
+SSM_NODISCARD ssm_status ssm_separation_matrices(const ssm_config *cfg, double *s_g, double *s_d,
+                                                 double *s_d_red, size_t capacity,
+                                                 ssm_config_error *err);
+
+/* REQ-KER-003. Validates cfg and initialises *mon (mode STOP, nothing latched).
+ * On any refusal *mon is left uninitialised (every step gives STOP). */
+SSM_NODISCARD ssm_status ssm_monitor_init(ssm_monitor *mon, const ssm_config *cfg,
+                                          ssm_config_error *err);
+
+/* REQ-KER-023. Clears latched faults and the time history; mode becomes STOP
+ * and leaving it needs a clear hold period as usual. */
+SSM_NODISCARD ssm_status ssm_monitor_reset(ssm_monitor *mon);
+
+/* REQ-KER-004..REQ-KER-026. One monitoring step. Pure: no clock, no I/O.
+ * Returns SSM_OK when a decision was computed (faults are reported in the
+ * decision, not as a status). On any other status, *out (when it is non-NULL
+ * and sized) holds STOP. Constant worst-case time: bounded by the capacities. */
+SSM_NODISCARD ssm_status ssm_monitor_step(ssm_monitor *mon, const ssm_human_input *human,
+                                          const ssm_robot_input *robot, int64_t now_ns,
+                                          ssm_decision *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SSM_SSM_H */

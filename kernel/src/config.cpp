@@ -1,0 +1,227 @@
+// Configuration validation and separation matrices.
+// SPDX-License-Identifier: Apache-2.0
+#include "internal.hpp"
+
+namespace ssm {
+namespace detail {
+namespace {
+
+struct Check {
+    ssm_config_error* err;
+    bool failed;
+    // Records the first failure only.
+    void fail(ssm_field field, uint32_t index, ssm_reason reason, double value) {
+        if (failed) {
+            return;
+        }
+        failed = true;
+        if (err != nullptr) {
+            err->field = static_cast<uint32_t>(field);
+            err->index = index;
+            err->reason = static_cast<uint32_t>(reason);
+            err->value = value;
+        }
+    }
+    // A length in [0, max] (lo_open: in (0, max]), finite, not subnormal.
+    void length(ssm_field field, uint32_t index, double v, double max, bool lo_open) {
+        if (!is_finite(v)) {
+            fail(field, index, SSM_REASON_NOT_FINITE, 0.0);
+        } else if (v < 0.0) {
+            fail(field, index, SSM_REASON_NEGATIVE, v);
+        } else if (lo_open && !(v > 0.0)) {
+            fail(field, index, SSM_REASON_NOT_POSITIVE, v);
+        } else if (is_subnormal(v)) {
+            fail(field, index, SSM_REASON_SUBNORMAL, v);
+        } else if (v > max) {
+            fail(field, index, SSM_REASON_TOO_LARGE, v);
+        }
+    }
+};
+
+}  // namespace
+
+// Implements: REQ-KER-001, REQ-KER-030, REQ-KER-033
+ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
+    if (cfg == nullptr) {
+        return SSM_ERR_NULL_ARGUMENT;
+    }
+    if (err != nullptr) {
+        if (err->struct_size != sizeof(ssm_config_error)) {
+            return SSM_ERR_STRUCT_SIZE;
+        }
+        err->field = SSM_FIELD_NONE;
+        err->index = SSM_NO_INDEX;
+        err->reason = SSM_REASON_NONE;
+        err->value = 0.0;
+    }
+    Check c{err, false};
+    if (cfg->struct_size != sizeof(ssm_config)) {
+        c.fail(SSM_FIELD_STRUCT_SIZE, SSM_NO_INDEX, SSM_REASON_MISMATCH,
+               static_cast<double>(cfg->struct_size));
+        return SSM_ERR_STRUCT_SIZE;
+    }
+    if (cfg->abi_version != SSM_ABI_VERSION) {
+        c.fail(SSM_FIELD_ABI_VERSION, SSM_NO_INDEX, SSM_REASON_MISMATCH,
+               static_cast<double>(cfg->abi_version));
+        return SSM_ERR_ABI_VERSION;
+    }
+    if (cfg->n_human == 0u) {
+        c.fail(SSM_FIELD_N_HUMAN, SSM_NO_INDEX, SSM_REASON_ZERO_COUNT, 0.0);
+    } else if (cfg->n_human > SSM_MAX_HUMAN_TYPES) {
+        c.fail(SSM_FIELD_N_HUMAN, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY,
+               static_cast<double>(cfg->n_human));
+    }
+    if (cfg->n_robot == 0u) {
+        c.fail(SSM_FIELD_N_ROBOT, SSM_NO_INDEX, SSM_REASON_ZERO_COUNT, 0.0);
+    } else if (cfg->n_robot > SSM_MAX_ROBOT_KEYPOINTS) {
+        c.fail(SSM_FIELD_N_ROBOT, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY,
+               static_cast<double>(cfg->n_robot));
+    }
+    if (c.failed) {
+        return SSM_ERR_INVALID_CONFIG;
+    }
+    for (uint32_t i = 0; i < cfg->n_human; ++i) {
+        c.length(SSM_FIELD_H_S, i, cfg->h_s_m[i], SSM_MAX_OFFSET_M, false);
+        c.length(SSM_FIELD_H_COMPEN, i, cfg->h_compen_m[i], SSM_MAX_OFFSET_M, false);
+    }
+    for (uint32_t j = 0; j < cfg->n_robot; ++j) {
+        c.length(SSM_FIELD_R_S, j, cfg->r_s_m[j], SSM_MAX_OFFSET_M, false);
+        c.length(SSM_FIELD_R_COMPEN, j, cfg->r_compen_m[j], SSM_MAX_OFFSET_M, false);
+    }
+    c.length(SSM_FIELD_S_P, SSM_NO_INDEX, cfg->s_p_m, SSM_MAX_OFFSET_M, false);
+    c.length(SSM_FIELD_S_P_RED, SSM_NO_INDEX, cfg->s_p_red_m, SSM_MAX_OFFSET_M, false);
+    if (!c.failed && cfg->s_p_red_m < cfg->s_p_m) {
+        c.fail(SSM_FIELD_S_P_RED, SSM_NO_INDEX, SSM_REASON_BELOW_S_P, cfg->s_p_red_m);
+    }
+    c.length(SSM_FIELD_HYSTERESIS, SSM_NO_INDEX, cfg->hysteresis_m, SSM_MAX_HYSTERESIS_M, false);
+    c.length(SSM_FIELD_HOLD, SSM_NO_INDEX, cfg->hold_s, SSM_MAX_HOLD_S, false);
+    c.length(SSM_FIELD_MAX_HUMAN_AGE, SSM_NO_INDEX, cfg->max_human_age_s, SSM_MAX_AGE_S, true);
+    c.length(SSM_FIELD_MAX_ROBOT_AGE, SSM_NO_INDEX, cfg->max_robot_age_s, SSM_MAX_AGE_S, true);
+    c.length(SSM_FIELD_MIN_CONFIDENCE, SSM_NO_INDEX, cfg->min_confidence, 1.0, false);
+    if (cfg->restart >= SSM_RESTART_COUNT) {
+        c.fail(SSM_FIELD_RESTART, SSM_NO_INDEX, SSM_REASON_BAD_ENUM,
+               static_cast<double>(cfg->restart));
+    }
+    if (cfg->missing_policy >= SSM_MISSING_COUNT) {
+        c.fail(SSM_FIELD_MISSING_POLICY, SSM_NO_INDEX, SSM_REASON_BAD_ENUM,
+               static_cast<double>(cfg->missing_policy));
+    }
+    if (cfg->n_pair_offsets > SSM_MAX_PAIR_OFFSETS) {
+        c.fail(SSM_FIELD_N_PAIR_OFFSETS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY,
+               static_cast<double>(cfg->n_pair_offsets));
+    } else {
+        for (uint32_t k = 0; k < cfg->n_pair_offsets; ++k) {
+            const ssm_pair_offset& p = cfg->pair_offsets[k];
+            if (p.human >= cfg->n_human) {
+                c.fail(SSM_FIELD_PAIR_HUMAN, k, SSM_REASON_UNKNOWN_INDEX,
+                       static_cast<double>(p.human));
+            } else if (p.robot >= cfg->n_robot) {
+                c.fail(SSM_FIELD_PAIR_ROBOT, k, SSM_REASON_UNKNOWN_INDEX,
+                       static_cast<double>(p.robot));
+            }
+            c.length(SSM_FIELD_PAIR_EXTRA, k, p.extra_m, SSM_MAX_OFFSET_M, false);
+            for (uint32_t q = 0; q < k; ++q) {
+                if (cfg->pair_offsets[q].human == p.human && cfg->pair_offsets[q].robot == p.robot) {
+                    c.fail(SSM_FIELD_PAIR_HUMAN, k, SSM_REASON_DUPLICATE,
+                           static_cast<double>(p.human));
+                }
+            }
+        }
+    }
+    if (cfg->n_limbs > SSM_MAX_LIMBS) {
+        c.fail(SSM_FIELD_N_LIMBS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY,
+               static_cast<double>(cfg->n_limbs));
+    } else {
+        for (uint32_t k = 0; k < cfg->n_limbs; ++k) {
+            const ssm_limb& l = cfg->limbs[k];
+            if (l.a >= cfg->n_human) {
+                c.fail(SSM_FIELD_LIMB_A, k, SSM_REASON_UNKNOWN_INDEX, static_cast<double>(l.a));
+            } else if (l.b >= cfg->n_human) {
+                c.fail(SSM_FIELD_LIMB_B, k, SSM_REASON_UNKNOWN_INDEX, static_cast<double>(l.b));
+            } else if (l.a == l.b) {
+                c.fail(SSM_FIELD_LIMB_B, k, SSM_REASON_SELF_LIMB, static_cast<double>(l.b));
+            }
+            c.length(SSM_FIELD_LIMB_LENGTH, k, l.max_length_m, SSM_MAX_LIMB_M, true);
+            for (uint32_t q = 0; q < k; ++q) {
+                const ssm_limb& o = cfg->limbs[q];
+                const bool same = (o.a == l.a && o.b == l.b) || (o.a == l.b && o.b == l.a);
+                if (same) {
+                    c.fail(SSM_FIELD_LIMB_A, k, SSM_REASON_DUPLICATE, static_cast<double>(l.a));
+                }
+            }
+        }
+    }
+    return c.failed ? SSM_ERR_INVALID_CONFIG : SSM_OK;
+}
+
+double pair_extra(const ssm_config& c, uint32_t i, uint32_t j) {
+    for (uint32_t k = 0; k < c.n_pair_offsets; ++k) {
+        if (c.pair_offsets[k].human == i && c.pair_offsets[k].robot == j) {
+            return c.pair_offsets[k].extra_m;
+        }
+    }
+    return 0.0;
+}
+
+}  // namespace detail
+}  // namespace ssm
+
+extern "C" {
+
+void ssm_config_init(ssm_config* cfg) {
+    if (cfg == nullptr) {
+        return;
+    }
+    *cfg = ssm_config{};
+    cfg->struct_size = sizeof(ssm_config);
+    cfg->abi_version = SSM_ABI_VERSION;
+    cfg->max_human_age_s = 0.2;
+    cfg->max_robot_age_s = 0.2;
+    cfg->min_confidence = 0.1;
+    cfg->restart = SSM_RESTART_MANUAL;
+    cfg->missing_policy = SSM_MISSING_SKELETON;
+}
+
+void ssm_config_error_init(ssm_config_error* err) {
+    if (err == nullptr) {
+        return;
+    }
+    *err = ssm_config_error{};
+    err->struct_size = sizeof(ssm_config_error);
+    err->index = SSM_NO_INDEX;
+}
+
+ssm_status ssm_config_validate(const ssm_config* cfg, ssm_config_error* err) {
+    return ssm::detail::validate(cfg, err);
+}
+
+// Implements: REQ-KER-002
+ssm_status ssm_separation_matrices(const ssm_config* cfg, double* s_g, double* s_d,
+                                   double* s_d_red, size_t capacity, ssm_config_error* err) {
+    const ssm_status st = ssm::detail::validate(cfg, err);
+    if (st != SSM_OK) {
+        return st;
+    }
+    const size_t need = static_cast<size_t>(cfg->n_human) * cfg->n_robot;
+    if ((s_g != nullptr || s_d != nullptr || s_d_red != nullptr) && capacity < need) {
+        return SSM_ERR_BUFFER_TOO_SMALL;
+    }
+    for (uint32_t i = 0; i < cfg->n_human; ++i) {
+        for (uint32_t j = 0; j < cfg->n_robot; ++j) {
+            const size_t k = static_cast<size_t>(i) * cfg->n_robot + j;
+            const double extra = ssm::detail::pair_extra(*cfg, i, j);
+            if (s_g != nullptr) {
+                s_g[k] = ssm::detail::sep_g(*cfg, i, j, extra);
+            }
+            if (s_d != nullptr) {
+                s_d[k] = ssm::detail::sep_d(*cfg, i, j, extra);
+            }
+            if (s_d_red != nullptr) {
+                s_d_red[k] = ssm::detail::sep_d_red(*cfg, i, j, extra);
+            }
+        }
+    }
+    return SSM_OK;
+}
+
+}  // extern "C"

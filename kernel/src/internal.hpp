@@ -1,0 +1,75 @@
+// Internal helpers of the certified kernel. Not part of the public API; tests
+// may include this header, adapters may not.
+//
+// Design rules of every kernel source (no heap, freestanding headers only,
+// loops bounded by the compile-time capacities, no recursion):
+// Implements: REQ-KER-041, REQ-KER-042, REQ-KER-043
+// SPDX-License-Identifier: Apache-2.0
+#ifndef SSM_KERNEL_INTERNAL_HPP
+#define SSM_KERNEL_INTERNAL_HPP
+
+#include <cstddef>
+#include <cstdint>
+
+#include "ssm/ssm.h"
+
+namespace ssm {
+namespace detail {
+
+constexpr uint32_t kMonitorMagic = 0x53534D31u;  // "SSM1"
+
+// Bit-level classification: immune to -ffinite-math-only (REQ-KER-020).
+inline uint64_t bits_of(double v) {
+    uint64_t b = 0;
+    __builtin_memcpy(&b, &v, sizeof b);
+    return b;
+}
+inline bool is_finite(double v) { return ((bits_of(v) >> 52) & 0x7FFu) != 0x7FFu; }
+inline bool is_subnormal(double v) {
+    const uint64_t b = bits_of(v);
+    return ((b >> 52) & 0x7FFu) == 0u && (b & 0x000FFFFFFFFFFFFFull) != 0u;
+}
+inline double abs_of(double v) { return v < 0.0 ? -v : v; }
+
+// Squared, margin-inflated threshold: fl(fl(t*t) + M).
+// Implements: REQ-KER-032
+inline double inflate_sq(double t) { return t * t + SSM_SQUARED_MARGIN_M2; }
+
+// The linear thresholds, summed left to right in exactly this order (the
+// floating-point proof in proofs/gappa/ models this order). REQ-KER-002.
+inline double sep_g(const ssm_config& c, uint32_t i, uint32_t j, double extra) {
+    return ((c.h_s_m[i] + c.s_p_m) + c.r_s_m[j]) + extra;
+}
+inline double sep_d(const ssm_config& c, uint32_t i, uint32_t j, double extra) {
+    return (c.h_compen_m[i] + sep_g(c, i, j, extra)) + c.r_compen_m[j];
+}
+inline double sep_d_red(const ssm_config& c, uint32_t i, uint32_t j, double extra) {
+    return (c.h_compen_m[i] + (((c.h_s_m[i] + c.s_p_red_m) + c.r_s_m[j]) + extra)) +
+           c.r_compen_m[j];
+}
+// Extra offset of a selectively modified pair (0 when none).
+double pair_extra(const ssm_config& c, uint32_t i, uint32_t j);
+
+// Validation of a configuration (REQ-KER-001); fills err when not NULL.
+ssm_status validate(const ssm_config* cfg, ssm_config_error* err);
+
+// Mode state machine (REQ-KER-011..013, REQ-KER-021..023). Pure function so
+// that tests and the Promela model (spec/model/mode.pml) use the same rules.
+struct ModeState {
+    uint32_t mode;          // ssm_mode commanded
+    uint32_t pending;       // 1 while waiting for the hold time
+    uint32_t pending_mode;  // least released mode seen while pending
+    int64_t pending_since_ns;
+};
+// raw: mode of this step's data with the thresholds; relaxed: with the
+// thresholds plus the hysteresis margin (relaxed <= raw); fault: a fault holds.
+ModeState mode_transition(ModeState s, uint32_t raw, uint32_t relaxed, bool fault, int64_t now_ns,
+                          int64_t hold_ns);
+
+// Seconds to nanoseconds, truncated towards zero; s must be in [0, 60].
+inline int64_t seconds_to_ns(double s) { return static_cast<int64_t>(s * 1e9); }
+
+}  // namespace detail
+}  // namespace ssm
+
+#endif

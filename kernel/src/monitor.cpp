@@ -1,0 +1,572 @@
+// Monitor: init, reset, step. No heap, no clock, no I/O, bounded loops.
+// SPDX-License-Identifier: Apache-2.0
+#include "internal.hpp"
+
+namespace ssm {
+namespace detail {
+namespace {
+
+constexpr double kFar = 1.0e6;  // larger than any distance in range (m)
+
+inline uint32_t mode_min(uint32_t a, uint32_t b) { return a < b ? a : b; }
+inline uint32_t level_of(bool stop, bool red) {
+    return stop ? SSM_MODE_STOP : (red ? SSM_MODE_REDUCED : SSM_MODE_NORMAL);
+}
+
+// The pair with the smallest margin d - S_d. Because S_d_red - S_d equals
+// S_p_red - S_p for every pair (REQ-KER-002), the same pair also has the
+// smallest margin to S_d_red (up to rounding ties).
+// Implements: REQ-KER-008
+struct Tracker {
+    double margin;    // (d - ext) - S_d
+    double distance;  // d - ext: a lower bound for a bounded keypoint
+    uint32_t person, human, robot;
+    uint32_t set;
+};
+
+struct Eval {
+    uint32_t raw;      // ssm_mode from the thresholds
+    uint32_t relaxed;  // ssm_mode from thresholds + hysteresis
+    uint32_t flags;
+    uint32_t unbounded_person, unbounded_human;
+    Tracker best;
+};
+
+struct RobotSoA {
+    double x[SSM_MAX_ROBOT_KEYPOINTS];
+    double y[SSM_MAX_ROBOT_KEYPOINTS];
+    double z[SSM_MAX_ROBOT_KEYPOINTS];
+};
+
+// One person's rows: the position used for each human type (its own, or its
+// nearest present skeleton neighbour's) and the path length added (ext).
+struct HumanSoA {
+    double x[SSM_MAX_HUMAN_TYPES];
+    double y[SSM_MAX_HUMAN_TYPES];
+    double z[SSM_MAX_HUMAN_TYPES];
+    double ext[SSM_MAX_HUMAN_TYPES];
+    uint32_t active[SSM_MAX_HUMAN_TYPES];  // 0: unbounded, excluded (person gives STOP)
+};
+
+inline bool present(const ssm_human_keypoint& k, double min_conf) {
+    return k.valid == 1u && k.confidence >= min_conf;
+}
+
+inline double dist2(const HumanSoA& h, uint32_t i, double rx, double ry, double rz) {
+    const double dx = h.x[i] - rx;
+    const double dy = h.y[i] - ry;
+    const double dz = h.z[i] - rz;
+    return dx * dx + dy * dy + dz * dz;  // left to right, no contraction (REQ-KER-032)
+}
+
+// Exact pass over one robot keypoint's column with square roots; runs only
+// when some pair of the column may beat the current smallest margin.
+void track_column(const ssm_monitor& m, const HumanSoA& h, double rx, double ry, double rz,
+                  uint32_t p, uint32_t j, Tracker& t) {
+    for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
+        if (h.active[i] == 0u) {
+            continue;
+        }
+        const double d2 = dist2(h, i, rx, ry, rz);
+        const double b = (m.s_d_m[j][i] + h.ext[i]) + t.margin;
+        if (!(d2 < b * b)) {  // cannot beat the current smallest margin
+            continue;
+        }
+        const double d = __builtin_sqrt(d2) - h.ext[i];
+        const double margin = d - m.s_d_m[j][i];
+        if (margin < t.margin) {
+            t.margin = margin;
+            t.distance = d;
+            t.person = p;
+            t.human = i;
+            t.robot = j;
+            t.set = 1u;
+        }
+    }
+}
+
+// Two lanes of doubles and the matching comparison masks (GCC/Clang vector
+// extensions, no header; one SSE2 register on baseline x86-64). Lane-wise
+// IEEE arithmetic, identical to the scalar expressions (no contraction).
+typedef double v2d __attribute__((vector_size(16)));
+typedef int64_t v2l __attribute__((vector_size(16)));
+inline v2d load2(const double* p) {
+    v2d v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
+inline bool any2(v2l m) { return (m[0] | m[1]) != 0; }
+constexpr uint32_t kLanes = 2u;
+static_assert(SSM_MAX_HUMAN_TYPES % kLanes == 0u, "human capacity must be a multiple of the lanes");
+
+// Every pair of one person: REQ-KER-004..006. Fast form for a person with
+// every keypoint present: precomputed squared thresholds, two lanes. Lanes
+// past n_human repeat the last type (init pads the tables the same way), so
+// they change nothing. The hysteresis level is computed only when it can
+// matter (kRelaxed): the caller passes false when the mode is NORMAL or the
+// hysteresis margin is 0 (then relaxed equals raw).
+template <bool kRelaxed>
+void eval_present(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, uint32_t p, Eval& e) {
+    const uint32_t nh = (m.cfg.n_human + kLanes - 1u) / kLanes * kLanes;
+    for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
+        const double rx = r.x[j], ry = r.y[j], rz = r.z[j];
+        const double* td = m.s_d_m[j];
+        const double* td2 = m.s_d2[j];
+        const double* tr2 = m.s_r2[j];
+        const double* tdh2 = m.s_dh2[j];
+        const double* trh2 = m.s_rh2[j];
+        const double mb = e.best.margin;
+        v2l stop = {0, 0}, red = stop, stop_h = stop, red_h = stop, cand = stop;
+        for (uint32_t i = 0; i < nh; i += kLanes) {
+            const v2d dx = load2(h.x + i) - rx;
+            const v2d dy = load2(h.y + i) - ry;
+            const v2d dz = load2(h.z + i) - rz;
+            const v2d d2 = dx * dx + dy * dy + dz * dz;  // as dist2()
+            // Equality counts as a violation (REQ-KER-005).
+            stop |= d2 <= load2(td2 + i);
+            red |= d2 <= load2(tr2 + i);
+            if (kRelaxed) {
+                stop_h |= d2 <= load2(tdh2 + i);
+                red_h |= d2 <= load2(trh2 + i);
+            }
+            // d - S_d < mb implies d2 < (S_d + mb)^2. The converse fails only
+            // when S_d + mb < 0; such a spurious candidate merely costs the
+            // exact pass below, which decides with square roots.
+            const v2d b = load2(td + i) + mb;
+            cand |= d2 < b * b;
+        }
+        const uint32_t raw = level_of(any2(stop), any2(red));
+        e.raw = mode_min(e.raw, raw);
+        e.relaxed = mode_min(e.relaxed, kRelaxed ? level_of(any2(stop_h), any2(red_h)) : raw);
+        if (any2(cand)) {
+            track_column(m, h, rx, ry, rz, p, j, e.best);
+        }
+    }
+}
+
+// General form: bounded missing keypoints (ext > 0) and unbounded ones
+// (inactive). Thresholds are widened by ext and squared here, with the same
+// functions as at init (REQ-KER-024, REQ-KER-032).
+void eval_general(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, uint32_t p, Eval& e) {
+    const uint32_t nh = m.cfg.n_human;
+    const double hy = m.cfg.hysteresis_m;
+    for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
+        const double rx = r.x[j], ry = r.y[j], rz = r.z[j];
+        bool stop = false, red = false, stop_h = false, red_h = false;
+        for (uint32_t i = 0; i < nh; ++i) {
+            if (h.active[i] == 0u) {
+                continue;
+            }
+            const double d2 = dist2(h, i, rx, ry, rz);
+            const double td = m.s_d_m[j][i] + h.ext[i];
+            const double tr = m.s_r_m[j][i] + h.ext[i];
+            stop = stop || (d2 <= inflate_sq(td));
+            red = red || (d2 <= inflate_sq(tr));
+            stop_h = stop_h || (d2 <= inflate_sq(td + hy));
+            red_h = red_h || (d2 <= inflate_sq(tr + hy));
+        }
+        e.raw = mode_min(e.raw, level_of(stop, red));
+        e.relaxed = mode_min(e.relaxed, level_of(stop_h, red_h));
+        track_column(m, h, rx, ry, rz, p, j, e.best);
+    }
+}
+
+// Implements: REQ-KER-024
+void eval_person(const ssm_monitor& m, const RobotSoA& r, const ssm_person& person, uint32_t p,
+                 Eval& e) {
+    const ssm_config& c = m.cfg;
+    HumanSoA h;
+    bool all_present = true;
+    for (uint32_t i = 0; i < c.n_human; ++i) {
+        const ssm_human_keypoint& k = person.kp[i];
+        h.active[i] = 1u;
+        h.ext[i] = 0.0;
+        uint32_t src = i;
+        if (!present(k, c.min_confidence)) {
+            all_present = false;
+            // Missing: nearest present neighbour along the limbs (REQ-KER-024).
+            uint32_t best = SSM_NO_INDEX;
+            double best_len = 0.0;
+            if (c.missing_policy == SSM_MISSING_SKELETON) {
+                for (uint32_t n = 0; n < c.n_human; ++n) {
+                    const double len = m.path_m[i][n];
+                    if (n != i && len > 0.0 && present(person.kp[n], c.min_confidence) &&
+                        (best == SSM_NO_INDEX || len < best_len)) {
+                        best = n;
+                        best_len = len;
+                    }
+                }
+            }
+            if (best == SSM_NO_INDEX) {
+                h.active[i] = 0u;
+                e.raw = SSM_MODE_STOP;
+                e.relaxed = SSM_MODE_STOP;
+                if ((e.flags & SSM_FLAG_MISSING_UNBOUNDED) == 0u) {
+                    e.unbounded_person = p;
+                    e.unbounded_human = i;
+                }
+                e.flags |= SSM_FLAG_MISSING_UNBOUNDED;
+            } else {
+                e.flags |= SSM_FLAG_MISSING_BOUNDED;
+                src = best;
+                h.ext[i] = best_len;
+            }
+        }
+        h.x[i] = person.kp[src].p.x_m;
+        h.y[i] = person.kp[src].p.y_m;
+        h.z[i] = person.kp[src].p.z_m;
+    }
+    if (all_present) {
+        // Pad the last lane group with copies of the last type (see eval_present).
+        const uint32_t padded = (c.n_human + kLanes - 1u) / kLanes * kLanes;
+        for (uint32_t i = c.n_human; i < padded; ++i) {
+            h.x[i] = h.x[c.n_human - 1u];
+            h.y[i] = h.y[c.n_human - 1u];
+            h.z[i] = h.z[c.n_human - 1u];
+        }
+        if (m.mode != SSM_MODE_NORMAL && c.hysteresis_m > 0.0) {
+            eval_present<true>(m, r, h, p, e);
+        } else {
+            eval_present<false>(m, r, h, p, e);
+        }
+    } else {
+        eval_general(m, r, h, p, e);
+    }
+}
+
+inline bool coord_ok(double v) { return abs_of(v) <= SSM_MAX_COORD_M; }
+
+// Fast gate on bit patterns, immune to floating-point flags: for |v|, the
+// unsigned order of the magnitude bits is the numeric order, and NaN and
+// infinity lie above every finite value. True when v is finite and |v| <= lim.
+inline uint64_t mag_bits(double v) { return bits_of(v) & 0x7FFFFFFFFFFFFFFFull; }
+inline int64_t over(double v, uint64_t lim_bits) {
+    return static_cast<int64_t>(mag_bits(v) > lim_bits);
+}
+
+// Detailed classification (REQ-KER-020); runs only when the fast gate fails.
+uint32_t classify_inputs(const ssm_monitor& m, const ssm_human_input& h, const ssm_robot_input& r,
+                         uint32_t np) {
+    uint32_t f = 0u;
+    for (uint32_t p = 0; p < np; ++p) {
+        for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
+            const ssm_human_keypoint& k = h.persons[p].kp[i];
+            const bool fin = is_finite(k.p.x_m) && is_finite(k.p.y_m) && is_finite(k.p.z_m) &&
+                             is_finite(k.confidence);
+            if (!fin) {
+                f |= SSM_FAULT_NONFINITE;
+            } else if (k.valid == 1u) {
+                if (!coord_ok(k.p.x_m) || !coord_ok(k.p.y_m) || !coord_ok(k.p.z_m)) {
+                    f |= SSM_FAULT_RANGE;
+                }
+                if (k.confidence < 0.0 || k.confidence > 1.0) {
+                    f |= SSM_FAULT_INPUT;
+                }
+            }
+            if (k.valid > 1u) {
+                f |= SSM_FAULT_INPUT;
+            }
+        }
+    }
+    for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
+        const ssm_vec3& v = r.kp[j];
+        if (!is_finite(v.x_m) || !is_finite(v.y_m) || !is_finite(v.z_m)) {
+            f |= SSM_FAULT_NONFINITE;
+        } else if (!coord_ok(v.x_m) || !coord_ok(v.y_m) || !coord_ok(v.z_m)) {
+            f |= SSM_FAULT_RANGE;
+        }
+    }
+    return f;
+}
+
+// Input checks: returns SSM_FAULT_* bits.
+// Implements: REQ-KER-020, REQ-KER-031
+uint32_t check_inputs(const ssm_monitor& m, const ssm_human_input& h, const ssm_robot_input& r) {
+    uint32_t f = 0u;
+    const uint32_t np = h.n_persons <= SSM_MAX_PERSONS ? h.n_persons : SSM_MAX_PERSONS;
+    if (h.n_persons > SSM_MAX_PERSONS) {
+        f |= SSM_FAULT_INPUT;
+    }
+    if (r.n_keypoints != m.cfg.n_robot) {
+        f |= SSM_FAULT_INPUT;
+    }
+    const uint64_t lim = bits_of(SSM_MAX_COORD_M);
+    const uint64_t one = bits_of(1.0);
+    int64_t bad = 0;
+    for (uint32_t p = 0; p < np; ++p) {
+        for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
+            const ssm_human_keypoint& k = h.persons[p].kp[i];
+            // Conservative: also flags out-of-range coordinates of invalid
+            // slots, which the detailed pass then accepts.
+            bad |= over(k.p.x_m, lim) | over(k.p.y_m, lim) | over(k.p.z_m, lim) |
+                   static_cast<int64_t>(bits_of(k.confidence) > one) |
+                   static_cast<int64_t>(k.valid > 1u);
+        }
+    }
+    for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
+        bad |= over(r.kp[j].x_m, lim) | over(r.kp[j].y_m, lim) | over(r.kp[j].z_m, lim);
+    }
+    if (bad != 0) {
+        f |= classify_inputs(m, h, r, np);
+    }
+    return f;
+}
+
+// Time checks (REQ-KER-021): backwards clock, out-of-order or future data, age.
+uint32_t check_time(const ssm_monitor& m, int64_t hc, int64_t rc, int64_t now) {
+    uint32_t f = 0u;
+    if ((m.have_last & 1u) != 0u && now < m.last_now_ns) {
+        f |= SSM_FAULT_TIME;
+    }
+    if (hc > now || ((m.have_last & 2u) != 0u && hc < m.last_human_ns)) {
+        f |= SSM_FAULT_TIME;
+    } else if (static_cast<uint64_t>(now) - static_cast<uint64_t>(hc) >
+               static_cast<uint64_t>(m.max_human_age_ns)) {
+        f |= SSM_FAULT_STALE_HUMAN;
+    }
+    if (rc > now || ((m.have_last & 4u) != 0u && rc < m.last_robot_ns)) {
+        f |= SSM_FAULT_TIME;
+    } else if (static_cast<uint64_t>(now) - static_cast<uint64_t>(rc) >
+               static_cast<uint64_t>(m.max_robot_age_ns)) {
+        f |= SSM_FAULT_STALE_ROBOT;
+    }
+    return f;
+}
+
+void write_stop(ssm_decision* out) {
+    if (out == nullptr || out->struct_size != sizeof(ssm_decision)) {
+        return;
+    }
+    *out = ssm_decision{};
+    out->struct_size = sizeof(ssm_decision);
+    out->mode = SSM_MODE_STOP;
+    out->raw_mode = SSM_MODE_STOP;
+    out->pair.person = out->pair.human = out->pair.robot = SSM_NO_INDEX;
+}
+
+double speed_of(uint32_t mode) {
+    return mode == SSM_MODE_NORMAL ? 1.0
+                                   : (mode == SSM_MODE_REDUCED ? SSM_REDUCED_SPEED_FRACTION : 0.0);
+}
+
+}  // namespace
+
+// Implements: REQ-KER-011, REQ-KER-012, REQ-KER-013, REQ-KER-022
+ModeState mode_transition(ModeState s, uint32_t raw, uint32_t relaxed, bool fault, int64_t now_ns,
+                          int64_t hold_ns) {
+    if (fault) {
+        s.mode = SSM_MODE_STOP;
+        s.pending = 0u;
+        return s;
+    }
+    if (raw < s.mode) {  // more severe: at once, in the same step
+        s.mode = raw;
+        s.pending = 0u;
+        return s;
+    }
+    if (relaxed <= s.mode) {  // not clear by the hysteresis margin
+        s.pending = 0u;
+        return s;
+    }
+    if (s.pending == 0u) {
+        s.pending = 1u;
+        s.pending_since_ns = now_ns;
+        s.pending_mode = relaxed;
+    } else {
+        s.pending_mode = mode_min(s.pending_mode, relaxed);
+    }
+    const uint64_t held =
+        static_cast<uint64_t>(now_ns) - static_cast<uint64_t>(s.pending_since_ns);
+    if (held >= static_cast<uint64_t>(hold_ns)) {
+        s.mode = s.pending_mode;
+        s.pending = 0u;
+    }
+    return s;
+}
+
+}  // namespace detail
+}  // namespace ssm
+
+using namespace ssm::detail;
+
+extern "C" {
+
+// Implements: REQ-KER-003, REQ-KER-026
+ssm_status ssm_monitor_init(ssm_monitor* mon, const ssm_config* cfg, ssm_config_error* err) {
+    if (mon == nullptr) {
+        return SSM_ERR_NULL_ARGUMENT;
+    }
+    mon->magic = 0u;  // not initialised until everything below succeeded
+    mon->struct_size = sizeof(ssm_monitor);
+    const ssm_status st = validate(cfg, err);
+    if (st != SSM_OK) {
+        return st;
+    }
+    mon->cfg = *cfg;
+    const ssm_config& c = mon->cfg;
+    const double h = c.hysteresis_m;
+    for (uint32_t i = 0; i < SSM_MAX_HUMAN_TYPES; ++i) {
+        for (uint32_t j = 0; j < SSM_MAX_ROBOT_KEYPOINTS; ++j) {
+            // Types past n_human repeat the last type (lane padding).
+            const uint32_t ti = i < c.n_human ? i : c.n_human - 1u;
+            double td = 0.0, tr = 0.0;
+            if (j < c.n_robot) {
+                const double extra = pair_extra(c, ti, j);
+                td = sep_d(c, ti, j, extra);
+                tr = sep_d_red(c, ti, j, extra);
+            }
+            mon->s_d_m[j][i] = td;
+            mon->s_r_m[j][i] = tr;
+            mon->s_d2[j][i] = inflate_sq(td);
+            mon->s_r2[j][i] = inflate_sq(tr);
+            mon->s_dh2[j][i] = inflate_sq(td + h);
+            mon->s_rh2[j][i] = inflate_sq(tr + h);
+        }
+    }
+    // Shortest skeleton paths (Floyd-Warshall, 32^3 bounded). -1 = unconnected.
+    for (uint32_t a = 0; a < SSM_MAX_HUMAN_TYPES; ++a) {
+        for (uint32_t b = 0; b < SSM_MAX_HUMAN_TYPES; ++b) {
+            mon->path_m[a][b] = a == b ? 0.0 : -1.0;
+        }
+    }
+    for (uint32_t k = 0; k < c.n_limbs; ++k) {
+        const ssm_limb& l = c.limbs[k];
+        mon->path_m[l.a][l.b] = l.max_length_m;
+        mon->path_m[l.b][l.a] = l.max_length_m;
+    }
+    for (uint32_t k = 0; k < SSM_MAX_HUMAN_TYPES; ++k) {
+        for (uint32_t a = 0; a < SSM_MAX_HUMAN_TYPES; ++a) {
+            for (uint32_t b = 0; b < SSM_MAX_HUMAN_TYPES; ++b) {
+                const double ak = mon->path_m[a][k], kb = mon->path_m[k][b];
+                if (ak < 0.0 || kb < 0.0) {
+                    continue;
+                }
+                const double via = ak + kb;
+                if (mon->path_m[a][b] < 0.0 || via < mon->path_m[a][b]) {
+                    mon->path_m[a][b] = via;
+                }
+            }
+        }
+    }
+    mon->max_human_age_ns = seconds_to_ns(c.max_human_age_s);
+    mon->max_robot_age_ns = seconds_to_ns(c.max_robot_age_s);
+    mon->hold_ns = seconds_to_ns(c.hold_s);
+    mon->latched_faults = 0u;
+    mon->reserved = 0u;
+    mon->magic = kMonitorMagic;
+    return ssm_monitor_reset(mon);
+}
+
+// Implements: REQ-KER-023
+ssm_status ssm_monitor_reset(ssm_monitor* mon) {
+    if (mon == nullptr) {
+        return SSM_ERR_NULL_ARGUMENT;
+    }
+    if (mon->struct_size != sizeof(ssm_monitor)) {
+        return SSM_ERR_STRUCT_SIZE;
+    }
+    if (mon->magic != kMonitorMagic) {
+        return SSM_ERR_NOT_INITIALIZED;
+    }
+    mon->mode = SSM_MODE_STOP;
+    mon->pending = 0u;
+    mon->pending_mode = SSM_MODE_STOP;
+    mon->pending_since_ns = 0;
+    mon->latched_faults = 0u;
+    mon->have_last = 0u;
+    mon->last_now_ns = mon->last_human_ns = mon->last_robot_ns = 0;
+    return SSM_OK;
+}
+
+// Implements: REQ-KER-004, REQ-KER-005, REQ-KER-006, REQ-KER-007, REQ-KER-010, REQ-KER-020,
+// REQ-KER-009, REQ-KER-021, REQ-KER-025, REQ-KER-026
+ssm_status ssm_monitor_step(ssm_monitor* mon, const ssm_human_input* human,
+                            const ssm_robot_input* robot, int64_t now_ns, ssm_decision* out) {
+    write_stop(out);
+    if (mon == nullptr || human == nullptr || robot == nullptr || out == nullptr) {
+        return SSM_ERR_NULL_ARGUMENT;
+    }
+    if (mon->struct_size != sizeof(ssm_monitor) || human->struct_size != sizeof(ssm_human_input) ||
+        robot->struct_size != sizeof(ssm_robot_input) ||
+        out->struct_size != sizeof(ssm_decision)) {
+        return SSM_ERR_STRUCT_SIZE;
+    }
+    if (mon->magic != kMonitorMagic) {
+        return SSM_ERR_NOT_INITIALIZED;
+    }
+    ssm_monitor& m = *mon;
+    uint32_t faults = check_time(m, human->capture_ns, robot->capture_ns, now_ns);
+    faults |= check_inputs(m, *human, *robot);
+
+    Eval e;
+    e.raw = SSM_MODE_NORMAL;
+    e.relaxed = SSM_MODE_NORMAL;
+    e.flags = 0u;
+    e.unbounded_person = e.unbounded_human = SSM_NO_INDEX;
+    e.best = Tracker{kFar, 0.0, SSM_NO_INDEX, SSM_NO_INDEX, SSM_NO_INDEX, 0u};
+    if (faults == 0u) {
+        RobotSoA r;
+        for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
+            r.x[j] = robot->kp[j].x_m;
+            r.y[j] = robot->kp[j].y_m;
+            r.z[j] = robot->kp[j].z_m;
+        }
+        for (uint32_t p = 0; p < human->n_persons; ++p) {
+            eval_person(m, r, human->persons[p], p, e);
+        }
+    } else {
+        e.raw = SSM_MODE_STOP;
+        e.relaxed = SSM_MODE_STOP;
+    }
+
+    if (m.cfg.restart == SSM_RESTART_MANUAL) {
+        m.latched_faults |= faults;
+    }
+    const uint32_t active = faults | m.latched_faults;
+
+    ModeState s{m.mode, m.pending, m.pending_mode, m.pending_since_ns};
+    s = mode_transition(s, e.raw, e.relaxed, active != 0u, now_ns, m.hold_ns);
+    m.mode = s.mode;
+    m.pending = s.pending;
+    m.pending_mode = s.pending_mode;
+    m.pending_since_ns = s.pending_since_ns;
+
+    // Time history keeps the latest accepted values (monotone).
+    if ((faults & SSM_FAULT_TIME) == 0u) {
+        m.last_now_ns = now_ns;
+        m.last_human_ns = human->capture_ns;
+        m.last_robot_ns = robot->capture_ns;
+        m.have_last = 7u;
+    }
+
+    out->mode = m.mode;
+    out->raw_mode = e.raw;
+    out->faults = active;
+    out->flags = e.flags | (m.pending != 0u ? SSM_FLAG_HOLDING : 0u) |
+                 (m.latched_faults != 0u ? SSM_FLAG_LATCHED : 0u);
+    out->speed_fraction = speed_of(m.mode);
+    if ((e.flags & SSM_FLAG_MISSING_UNBOUNDED) != 0u && e.raw == SSM_MODE_STOP &&
+        m.mode == SSM_MODE_STOP) {
+        out->has_pair = 1u;
+        out->pair.person = e.unbounded_person;
+        out->pair.human = e.unbounded_human;
+        out->pair.robot = SSM_NO_INDEX;
+    } else {
+        const Tracker& t = e.best;
+        if (t.set != 0u) {
+            // Threshold of the commanded mode: S_d in STOP, S_d_red otherwise.
+            const double thr = m.mode == SSM_MODE_STOP ? m.s_d_m[t.robot][t.human]
+                                                       : m.s_r_m[t.robot][t.human];
+            out->has_pair = 1u;
+            out->pair.person = t.person;
+            out->pair.human = t.human;
+            out->pair.robot = t.robot;
+            out->distance_m = t.distance;
+            out->threshold_m = thr;
+            out->margin_m = t.distance - thr;
+        }
+    }
+    return SSM_OK;
+}
+
+}  // extern "C"

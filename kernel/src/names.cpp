@@ -1,0 +1,73 @@
+// Version, capacities and diagnostic names. Read-only string tables only.
+// SPDX-License-Identifier: Apache-2.0
+#include "internal.hpp"
+
+#define SSM_STR2(x) #x
+#define SSM_STR(x) SSM_STR2(x)
+
+extern "C" {
+
+uint32_t ssm_abi_version(void) { return SSM_ABI_VERSION; }
+const char* ssm_version_string(void) {
+    return SSM_STR(SSM_VERSION_MAJOR) "." SSM_STR(SSM_VERSION_MINOR) "." SSM_STR(SSM_VERSION_PATCH);
+}
+uint32_t ssm_max_human_types(void) { return SSM_MAX_HUMAN_TYPES; }
+uint32_t ssm_max_robot_keypoints(void) { return SSM_MAX_ROBOT_KEYPOINTS; }
+uint32_t ssm_max_persons(void) { return SSM_MAX_PERSONS; }
+
+const char* ssm_status_name(uint32_t status) {
+    static const char* const names[SSM_STATUS_COUNT] = {
+        "OK", "NULL_ARGUMENT", "STRUCT_SIZE", "ABI_VERSION", "INVALID_CONFIG", "NOT_INITIALIZED",
+        "BUFFER_TOO_SMALL"};
+    return status < SSM_STATUS_COUNT ? names[status] : "?";
+}
+
+const char* ssm_mode_name(uint32_t mode) {
+    static const char* const names[SSM_MODE_COUNT] = {"STOP", "REDUCED", "NORMAL"};
+    return mode < SSM_MODE_COUNT ? names[mode] : "?";
+}
+
+const char* ssm_field_name(uint32_t field) {
+    static const char* const names[SSM_FIELD_COUNT] = {
+        "none",          "struct_size",     "abi_version",     "n_human",
+        "n_robot",       "h_s_m",           "h_compen_m",      "r_s_m",
+        "r_compen_m",    "s_p_m",           "s_p_red_m",       "hysteresis_m",
+        "hold_s",        "max_human_age_s", "max_robot_age_s", "min_confidence",
+        "restart",       "missing_policy",  "n_pair_offsets",  "pair_offsets.human",
+        "pair_offsets.robot", "pair_offsets.extra_m", "n_limbs", "limbs.a",
+        "limbs.b",       "limbs.max_length_m"};
+    return field < SSM_FIELD_COUNT ? names[field] : "?";
+}
+
+const char* ssm_reason_text(uint32_t reason) {
+    static const char* const names[SSM_REASON_COUNT] = {
+        "no error",
+        "must be finite",
+        "must be >= 0",
+        "must be > 0",
+        "must not be subnormal",
+        "above the documented maximum",
+        "count above capacity",
+        "count must be >= 1",
+        "refers to an unknown index",
+        "duplicate entry",
+        "must be >= s_p_m",
+        "limb must join two different types",
+        "unknown enumeration value",
+        "size or version mismatch"};
+    return reason < SSM_REASON_COUNT ? names[reason] : "?";
+}
+
+const char* ssm_fault_name(uint32_t fault_bit) {
+    switch (fault_bit) {
+        case SSM_FAULT_NONFINITE: return "NONFINITE";
+        case SSM_FAULT_RANGE: return "RANGE";
+        case SSM_FAULT_STALE_HUMAN: return "STALE_HUMAN";
+        case SSM_FAULT_STALE_ROBOT: return "STALE_ROBOT";
+        case SSM_FAULT_TIME: return "TIME";
+        case SSM_FAULT_INPUT: return "INPUT";
+        default: return "?";
+    }
+}
+
+}  // extern "C"

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs every Debian package the project needs, idempotently.
+# Usage: scripts/setup.sh [core|proofs|all]   (default: all)
+set -euo pipefail
+set_name=${1:-all}
+core=(build-essential cmake g++ python3 libgtest-dev librapidcheck-dev libbenchmark-dev
+      nlohmann-json3-dev libeigen3-dev clang-14 libclang-rt-14-dev gcovr cppcheck clang-tidy-14)
+proofs=(spin gappa coq libcoq-gappa)
+case "$set_name" in
+  core) want=("${core[@]}") ;;
+  proofs) want=("${proofs[@]}") ;;
+  all) want=("${core[@]}" "${proofs[@]}") ;;
+  *) echo "setup.sh: unknown set '$set_name' (core|proofs|all)" >&2; exit 2 ;;
+esac
+missing=()
+for p in "${want[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#want[@]} packages present"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

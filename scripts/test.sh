@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh Debian 12 machine: installs what it
+# needs, builds with ASan+UBSan, runs every test (unit, property, corpus
+# replay, audits, trace, CLI), then fuzzes each target for a bounded time with
+# clang's libFuzzer and checks the proofs.
+#   SSM_FUZZ_SECONDS  seconds per fuzz target (default 20; 0 skips fuzzing)
+#   SSM_JOBS          build parallelism (default: nproc)
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+cd "$here"
+jobs=${SSM_JOBS:-$(nproc)}
+fuzz_seconds=${SSM_FUZZ_SECONDS:-20}
+start=$(date +%s)
+step() { echo; echo "== $* ($(( $(date +%s) - start )) s)"; }
+
+step "set-up"
+scripts/setup.sh all
+
+step "configure and build (gcc, ASan+UBSan)"
+cmake -S . -B build/test -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSSM_SANITIZE=ON -DSSM_BUILD_BENCH=ON >/dev/null
+cmake --build build/test -j"$jobs"
+
+step "ctest"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+(cd build/test && ctest --output-on-failure -j"$jobs")
+
+if [ "$fuzz_seconds" -gt 0 ]; then
+  step "fuzz (clang-14 libFuzzer, ASan+UBSan, ${fuzz_seconds} s per target)"
+  CC=clang-14 CXX=clang++-14 cmake -S . -B build/fuzz -DSSM_FUZZ=ON -DSSM_BUILD_TESTS=OFF \
+    -DSSM_BUILD_BENCH=OFF -DSSM_BUILD_ADAPTERS=ON >/dev/null
+  cmake --build build/fuzz -j"$jobs"
+  for t in build/fuzz/fuzz/fuzz_*; do
+    [ -x "$t" ] || continue
+    name=$(basename "$t")
+    scratch=build/fuzz/scratch/$name
+    rm -rf "$scratch" && mkdir -p "$scratch"
+    # Scratch directory first: new inputs go there, never into the committed corpus.
+    echo "-- $name"
+    "$t" -max_total_time="$fuzz_seconds" -print_final_stats=1 "$scratch" "fuzz/corpus/$name" \
+      2>build/fuzz/$name.log || { tail -40 build/fuzz/$name.log; echo "fuzz: $name found a failure"; exit 1; }
+    grep -E "stat::number_of_executed_units|Done " build/fuzz/$name.log | tail -2
+  done
+fi
+
+step "done in $(( $(date +%s) - start )) s"

@@ -1,0 +1,72 @@
+# Test suite. Tests are built without the kernel's strict flags (as F Prime
+# builds flight code stricter than its tests) but with -Wall -Wextra.
+find_package(GTest REQUIRED)
+find_package(rapidcheck CONFIG REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+set(SSM_TEST_RC_PARAMS "max_success=300 seed=20261213" CACHE STRING "RapidCheck parameters for ctest")
+
+function(ssm_gtest name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ssm::kernel GTest::gtest GTest::gtest_main)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  if(SSM_COVERAGE)
+    target_compile_options(${name} PRIVATE --coverage)
+    target_link_options(${name} PRIVATE --coverage)
+  endif()
+  add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
+endfunction()
+
+ssm_gtest(test_paper_tables unit/test_paper_tables.cpp)
+ssm_gtest(test_config_validation unit/test_config_validation.cpp)
+ssm_gtest(test_monitor unit/test_monitor.cpp)
+
+add_executable(test_properties property/test_properties.cpp property/reference_model.cpp)
+target_link_libraries(test_properties PRIVATE ssm::kernel rapidcheck rapidcheck_gtest GTest::gtest GTest::gtest_main)
+if(SSM_COVERAGE)
+  target_compile_options(test_properties PRIVATE --coverage)
+  target_link_options(test_properties PRIVATE --coverage)
+endif()
+add_test(NAME test_properties COMMAND test_properties --gtest_brief=1)
+set_tests_properties(test_properties PROPERTIES ENVIRONMENT "RC_PARAMS=${SSM_TEST_RC_PARAMS}")
+
+# The C API is valid C99: compile a C program against it, pedantic, and run it.
+add_executable(test_c_api c_api/test_c99.c)
+set_source_files_properties(c_api/test_c99.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic-errors;-Wall;-Wextra;-Werror")
+target_link_libraries(test_c_api PRIVATE ssm::kernel)
+set_target_properties(test_c_api PROPERTIES LINKER_LANGUAGE CXX)
+add_test(NAME test_c_api COMMAND test_c_api)
+
+# Allocation trap with a positive control.
+ssm_gtest(test_alloc_trap unit/test_alloc_trap.cpp)
+
+# Audit of the kernel objects: no allocation or exception symbols; stack usage.
+add_test(NAME audit_kernel_symbols
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_symbols.py $<TARGET_OBJECTS:ssm_kernel_audit>
+  COMMAND_EXPAND_LISTS)
+add_test(NAME audit_kernel_stack
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_stack.py
+          --max-frame 8192 --report ${CMAKE_BINARY_DIR}/stack_usage.txt $<TARGET_OBJECTS:ssm_kernel_audit>
+  COMMAND_EXPAND_LISTS)
+add_test(NAME audit_kernel_includes
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_includes.py ${PROJECT_SOURCE_DIR}/kernel)
+add_test(NAME audit_trace
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/trace_check.py --root ${PROJECT_SOURCE_DIR}
+          --out ${CMAKE_BINARY_DIR}/trace_matrix.md)
+add_test(NAME audit_kernel_flags
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_flags.py ${CMAKE_BINARY_DIR})
+
+# ---- adapters and the ssm command
+if(SSM_BUILD_ADAPTERS)
+  function(ssm_adapter_test name)
+    ssm_gtest(${name} ${ARGN})
+    target_link_libraries(${name} PRIVATE ssm::adapter_config)
+    target_compile_definitions(${name} PRIVATE SSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endfunction()
+  ssm_adapter_test(test_iso15066 unit/test_iso15066.cpp)
+  ssm_adapter_test(test_cell_config unit/test_cell_config.cpp)
+  ssm_adapter_test(test_cli cli/test_cli.cpp)
+  target_link_libraries(test_cli PRIVATE ssm_cli)
+  add_test(NAME test_trace_checker
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trace/test_trace_check.py ${PROJECT_SOURCE_DIR}/tools/trace_check.py)
+endif()

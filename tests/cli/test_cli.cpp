@@ -1,0 +1,219 @@
+// The `ssm` command, driven in-process through ssm::cli::run.
+// Verifies: REQ-CLI-001, REQ-CLI-002, REQ-CLI-003, REQ-CLI-004, REQ-CFG-006
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+const fs::path kRoot = SSM_SOURCE_DIR;
+struct Result {
+    int rc;
+    std::string out, err;
+};
+Result run(std::vector<std::string> args, const std::string& input = "") {
+    args.insert(args.begin(), "ssm");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    std::istringstream in(input);
+    std::ostringstream out, err;
+    const int rc = ssm::cli::run(int(argv.size()), argv.data(), in, out, err);
+    return {rc, out.str(), err.str()};
+}
+std::string scenario(char s) { return (kRoot / "examples/paper" / (std::string("scenario_") + s + ".json")).string(); }
+std::vector<json> lines(const std::string& s) {
+    std::vector<json> v;
+    std::istringstream in(s);
+    std::string l;
+    while (std::getline(in, l)) v.push_back(json::parse(l));
+    return v;
+}
+// A frame with the right wrist at (x, 0, 0) and everything else far away.
+std::string frame(double t, double wrist_x, const std::string& extra = "") {
+    json kp = json::object();
+    for (const char* n : {"nose", "neck", "r_shoulder", "r_elbow", "l_shoulder", "l_elbow", "l_wrist", "r_hip",
+                          "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear"})
+        kp[n] = {2.0, 2.0, 2.0, 0.9};
+    kp["r_elbow"] = {wrist_x + 0.3, 0.0, 0.0, 0.9};
+    kp["r_wrist"] = {wrist_x, 0.0, 0.0, 0.9};
+    json f = {{"t", t},
+              {"persons", json::array({{{"keypoints", kp}}})},
+              {"robot", {{"keypoints", {{"end_effector", {0.0, 0.0, 0.0}}, {"wrist", {-1.0, -1.0, -1.0}},
+                                        {"elbow", {-1.0, -1.2, -1.0}}}}}}};
+    std::string s = f.dump();
+    if (!extra.empty()) s = s.substr(0, s.size() - 1) + "," + extra + "}";
+    return s;
+}
+}  // namespace
+
+TEST(Cli, MatrixJsonReproducesTablesIIToIV) {
+    struct Row { char s; double sd_nose, sd_wrist, sr_nose, sr_wrist; };
+    for (const Row r : {Row{'a', 0.21, 0.26, 0.36, 0.41}, Row{'b', 0.36, 0.26, 0.51, 0.41},
+                        Row{'c', 0.46, 0.36, 0.61, 0.51}}) {
+        const Result res = run({"matrix", scenario(r.s), "--format", "json"});
+        ASSERT_EQ(0, res.rc) << res.err;
+        const json j = json::parse(res.out);
+        EXPECT_EQ(64u, j["config_hash"].get<std::string>().size());
+        const auto& h = j["human"];
+        const auto& rb = j["robot"];
+        const size_t nose = size_t(std::find(h.begin(), h.end(), "nose") - h.begin());
+        const size_t wrist = size_t(std::find(h.begin(), h.end(), "r_wrist") - h.begin());
+        const size_t ee = size_t(std::find(rb.begin(), rb.end(), "end_effector") - rb.begin());
+        EXPECT_NEAR(r.sd_nose, j["S_d"][nose][ee].get<double>(), 1e-12);
+        EXPECT_NEAR(r.sd_wrist, j["S_d"][wrist][ee].get<double>(), 1e-12);
+        EXPECT_NEAR(r.sr_nose, j["S_d_red"][nose][ee].get<double>(), 1e-12);
+        EXPECT_NEAR(r.sr_wrist, j["S_d_red"][wrist][ee].get<double>(), 1e-12);
+        EXPECT_NE(std::string::npos, res.err.find("sha256:" + j["config_hash"].get<std::string>()));
+    }
+}
+
+TEST(Cli, MatrixOtherFormats) {
+    Result t = run({"matrix", scenario('a')});
+    ASSERT_EQ(0, t.rc);
+    EXPECT_NE(std::string::npos, t.out.find("S_d_red (m)"));
+    EXPECT_NE(std::string::npos, t.out.find("r_wrist             0.410"));
+    Result m = run({"matrix", scenario('b'), "--format=markdown"});
+    ASSERT_EQ(0, m.rc);
+    EXPECT_NE(std::string::npos, m.out.find("| nose | 0.360 |"));
+    Result c = run({"matrix", scenario('c'), "--format", "csv"});
+    ASSERT_EQ(0, c.rc);
+    EXPECT_NE(std::string::npos, c.out.find("# config_hash="));
+    EXPECT_NE(std::string::npos, c.out.find("S_d,nose,0.46"));
+    Result bad = run({"matrix", scenario('a'), "--format", "xml"});
+    EXPECT_EQ(2, bad.rc);
+    EXPECT_NE(std::string::npos, bad.err.find("--format: 'xml'"));
+}
+
+TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
+    for (const char* c : {"matrix", "monitor", "iso"}) {
+        const Result r = run({c, "--help"});
+        EXPECT_EQ(0, r.rc) << c;
+        EXPECT_EQ(0u, r.out.rfind(std::string("usage: ssm ") + c, 0)) << r.out;
+    }
+    EXPECT_EQ(0, run({"--help"}).rc);
+    EXPECT_EQ(0, run({"version"}).rc);
+    EXPECT_EQ(2, run({"frobnicate"}).rc);
+    EXPECT_EQ(2, run({"matrix"}).rc);
+    EXPECT_EQ(2, run({"matrix", scenario('a'), "--bogus"}).rc);
+    const Result missing = run({"matrix", "/nonexistent/cell.json"});
+    EXPECT_EQ(1, missing.rc);
+    EXPECT_NE(std::string::npos, missing.err.find("/nonexistent/cell.json: /: (file): cannot open file"));
+}
+
+TEST(Cli, ExpectHashIsAConfigurationLock) {
+    const Result m = run({"matrix", scenario('a'), "--format", "json"});
+    const std::string hash = json::parse(m.out)["config_hash"];
+    EXPECT_EQ(0, run({"matrix", scenario('a'), "--expect-hash", hash}).rc);
+    EXPECT_EQ(0, run({"iso", scenario('a'), "--expect-hash", "sha256:" + hash}).rc);
+    const Result locked = run({"monitor", scenario('b'), "--expect-hash", hash}, frame(1.0, 1.0));
+    EXPECT_EQ(2, locked.rc);
+    EXPECT_NE(std::string::npos, locked.err.find("configuration lock"));
+    EXPECT_TRUE(locked.out.empty());  // nothing ran
+}
+
+TEST(Cli, IsoReportsEveryTerm) {
+    const fs::path tmp = fs::temp_directory_path() / "ssm_test_iso.json";
+    std::ofstream(tmp) << R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18"},
+      "robot":{"keypoints":[{"name":"tool","r_compen":0.05}]},
+      "separation":{"iso15066":{"v_r":0.25,"T_r":0.05,"sensing_latency":0.05,"deceleration":2.5,"Z_d":0.02}}})";
+    const Result r = run({"iso", tmp.string(), "--format", "json"});
+    ASSERT_EQ(0, r.rc) << r.err;
+    const json j = json::parse(r.out);
+    EXPECT_NEAR(0.335625, j["s_p"].get<double>(), 1e-12);
+    EXPECT_NEAR(0.635625, j["s_p_red"].get<double>(), 1e-12);
+    for (const char* k : {"S_h", "S_r", "S_s", "C", "Z_d", "Z_r", "S_p", "v_h", "T_r", "T_s"}) {
+        EXPECT_TRUE(j["full_speed"].contains(k)) << k;
+        EXPECT_TRUE(j["reduced_speed"].contains(k)) << k;
+    }
+    const Result text = run({"iso", tmp.string()});
+    EXPECT_NE(std::string::npos, text.out.find("S_h = v_h (T_r + T_s)"));
+    EXPECT_NE(std::string::npos, text.out.find("Kernel thresholds: S_p = 0.3356 m"));
+    const Result given = run({"iso", scenario('a')});
+    EXPECT_NE(std::string::npos, given.out.find("given directly"));
+    fs::remove(tmp);
+}
+
+TEST(Cli, MonitorScenarioAApproachStopAndResume) {
+    std::string in;
+    const double xs[] = {1.0, 0.5, 0.40, 0.30, 0.25, 0.20, 0.30, 0.45, 1.0};
+    for (size_t k = 0; k < 9; ++k) in += frame(1.0 + 0.1 * double(k), xs[k]) + "\n";
+    const Result r = run({"monitor", scenario('a')}, in);
+    ASSERT_EQ(0, r.rc) << r.err;
+    const auto d = lines(r.out);
+    ASSERT_EQ(9u, d.size());
+    const char* want[] = {"NORMAL", "NORMAL", "REDUCED", "REDUCED", "STOP", "STOP", "REDUCED", "NORMAL", "NORMAL"};
+    for (size_t k = 0; k < 9; ++k) {
+        EXPECT_EQ(want[k], d[k]["mode"].get<std::string>()) << "frame " << k;
+        EXPECT_EQ(d[k]["config_hash"], d[0]["config_hash"]);
+    }
+    EXPECT_EQ("r_wrist", d[4]["pair"]["human"]);
+    EXPECT_EQ("end_effector", d[4]["pair"]["robot"]);
+    EXPECT_NEAR(0.26, d[4]["threshold"].get<double>(), 1e-12);
+    EXPECT_EQ(0.0, d[4]["speed"].get<double>());
+    EXPECT_EQ(0.5, d[2]["speed"].get<double>());
+}
+
+TEST(Cli, MonitorRecordedFrameFileWithMalformedLines) {
+    // tests/data/frames/malformed.jsonl: good frames mixed with broken lines.
+    const Result r = run({"monitor", scenario('a'), (kRoot / "tests/data/frames/malformed.jsonl").string()});
+    ASSERT_EQ(0, r.rc) << r.err;
+    const auto d = lines(r.out);
+    std::ifstream expect(kRoot / "tests/data/frames/malformed.expect");
+    std::string want_line;
+    size_t k = 0;
+    while (std::getline(expect, want_line)) {
+        if (want_line.empty() || want_line[0] == '#') continue;
+        std::istringstream w(want_line);
+        std::string mode, fault;
+        w >> mode >> fault;
+        ASSERT_LT(k, d.size());
+        EXPECT_EQ(mode, d[k]["mode"].get<std::string>()) << "decision " << k << ": " << d[k].dump();
+        const auto& f = d[k]["faults"];
+        if (fault == "-") EXPECT_TRUE(f.empty()) << "decision " << k << ": " << d[k].dump();
+        else EXPECT_NE(f.end(), std::find(f.begin(), f.end(), fault)) << "decision " << k << ": " << d[k].dump();
+        ++k;
+    }
+    EXPECT_EQ(k, d.size());
+    EXPECT_GE(k, 10u);
+    EXPECT_NE(std::string::npos, r.err.find("number out of range"));
+    EXPECT_NE(std::string::npos, r.err.find("unknown human keypoint"));
+}
+
+TEST(Cli, MonitorStaleAndBackwardsTimestamps) {
+    std::string in = frame(1.0, 1.0) + "\n" +
+                     frame(1.1, 1.0, "\"now\":1.7") + "\n" +   // 0.6 s old > 0.5 s
+                     frame(1.8, 1.0) + "\n" +
+                     frame(1.5, 1.0) + "\n" +                   // backwards
+                     frame(1.9, 1.0) + "\n";
+    const Result r = run({"monitor", scenario('a')}, in);
+    ASSERT_EQ(0, r.rc);
+    const auto d = lines(r.out);
+    ASSERT_EQ(5u, d.size());
+    EXPECT_EQ("NORMAL", d[0]["mode"]);
+    EXPECT_EQ("STOP", d[1]["mode"]);
+    EXPECT_EQ("STALE_HUMAN", d[1]["faults"][0]);
+    EXPECT_EQ("NORMAL", d[2]["mode"]);  // automatic restart, hold 0
+    EXPECT_EQ("STOP", d[3]["mode"]);
+    EXPECT_EQ("TIME", d[3]["faults"][0]);
+    EXPECT_EQ("NORMAL", d[4]["mode"]);
+}
+
+// Regression (found by fuzz_frames): a parse error quoting a cut UTF-8
+// sequence must still give a decision line, not an exception.
+TEST(Cli, MalformedLineWithCutUtf8StillGivesADecision) {
+    const std::string bad = std::string("{\"t\": 1.0, \"persons\": [\xe2\x82");
+    const Result r = run({"monitor", scenario('a')}, bad + "\n" + frame(1.1, 1.0) + "\n");
+    ASSERT_EQ(0, r.rc) << r.err;
+    const auto d = lines(r.out);
+    ASSERT_EQ(2u, d.size());
+    EXPECT_EQ("STOP", d[0]["mode"]);
+    EXPECT_EQ("FRAME", d[0]["faults"].back());
+    EXPECT_EQ("NORMAL", d[1]["mode"]);
+}

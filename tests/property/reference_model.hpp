@@ -1,0 +1,30 @@
+// A small, obviously-correct reference model of the kernel's decision,
+// written independently for the tests: long double, square roots, Dijkstra.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "ssm/ssm.h"
+
+namespace ref {
+
+struct Result {
+    uint32_t mode;         // ssm_mode from the data alone (no hysteresis)
+    bool fault;            // the kernel must report a fault
+    bool near_boundary;    // some pair lies within the kernel's margin band
+    long double min_margin_stop;  // min over pairs of d - S_d (lower bound form)
+    long double min_margin_red;
+    bool any_pair;
+};
+
+// Thresholds of pair (i, j) in long double.
+long double s_d(const ssm_config& c, uint32_t i, uint32_t j);
+long double s_d_red(const ssm_config& c, uint32_t i, uint32_t j);
+
+// Shortest path lengths over the limbs from type `from` (negative = unreachable).
+std::vector<long double> skeleton_paths(const ssm_config& c, uint32_t from);
+
+Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r);
+
+}  // namespace ref

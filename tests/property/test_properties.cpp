@@ -1,0 +1,369 @@
+// RapidCheck properties, one per invariant, against the reference model.
+// Seed fixed by ctest (RC_PARAMS); a failure prints a reproduce= string.
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <vector>
+
+#include "../../kernel/src/internal.hpp"
+#include "reference_model.hpp"
+
+namespace {
+
+constexpr int64_t kT0 = 1'000'000'000;
+
+double offset_gen() {
+    // Mostly ordinary offsets; sometimes 0 or exactly representable values.
+    const int kind = *rc::gen::inRange(0, 10);
+    if (kind == 0) return 0.0;
+    if (kind == 1) return 0.25;
+    return *rc::gen::inRange(0, 500000) / 1e6;
+}
+
+ssm_config gen_config() {
+    ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = uint32_t(*rc::gen::inRange(1, 19));
+    c.n_robot = uint32_t(*rc::gen::inRange(1, 9));
+    for (uint32_t i = 0; i < c.n_human; ++i) { c.h_s_m[i] = offset_gen(); c.h_compen_m[i] = offset_gen(); }
+    for (uint32_t j = 0; j < c.n_robot; ++j) { c.r_s_m[j] = offset_gen(); c.r_compen_m[j] = offset_gen(); }
+    c.s_p_m = offset_gen();
+    c.s_p_red_m = c.s_p_m + offset_gen();
+    c.min_confidence = *rc::gen::inRange(0, 100) / 100.0;
+    c.restart = SSM_RESTART_AUTOMATIC;
+    c.missing_policy = *rc::gen::inRange(0, 5) == 0 ? SSM_MISSING_STOP : SSM_MISSING_SKELETON;
+    c.max_human_age_s = 1.0;
+    c.max_robot_age_s = 1.0;
+    // A random forest of limbs: each type i > 0 joins an earlier type with some probability.
+    for (uint32_t i = 1; i < c.n_human; ++i) {
+        if (*rc::gen::inRange(0, 10) < 8) {
+            ssm_limb& l = c.limbs[c.n_limbs++];
+            l.a = uint32_t(*rc::gen::inRange(0, int(i)));
+            l.b = i;
+            l.max_length_m = *rc::gen::inRange(1, 600) / 1000.0;
+        }
+    }
+    const int npairs = *rc::gen::inRange(0, 4);
+    for (int k = 0; k < npairs; ++k) {
+        const uint32_t hi = uint32_t(*rc::gen::inRange(0, int(c.n_human)));
+        const uint32_t rj = uint32_t(*rc::gen::inRange(0, int(c.n_robot)));
+        bool dup = false;
+        for (uint32_t q = 0; q < c.n_pair_offsets; ++q)
+            dup = dup || (c.pair_offsets[q].human == hi && c.pair_offsets[q].robot == rj);
+        if (!dup) c.pair_offsets[c.n_pair_offsets++] = ssm_pair_offset{hi, rj, offset_gen()};
+    }
+    RC_ASSERT(ssm_config_validate(&c, nullptr) == SSM_OK);
+    return c;
+}
+
+double coord() { return *rc::gen::inRange(-2000000, 2000000) / 1e6; }
+
+struct Scene {
+    ssm_human_input h;
+    ssm_robot_input r;
+};
+
+Scene gen_scene(const ssm_config& c, int min_persons = 0) {
+    Scene s;
+    std::memset(&s, 0, sizeof s);
+    s.h.struct_size = sizeof s.h;
+    s.r.struct_size = sizeof s.r;
+    s.h.capture_ns = kT0;
+    s.r.capture_ns = kT0;
+    s.r.n_keypoints = c.n_robot;
+    for (uint32_t j = 0; j < c.n_robot; ++j) s.r.kp[j] = {coord() / 2, coord() / 2, coord() / 2};
+    s.h.n_persons = uint32_t(*rc::gen::inRange(min_persons, 4));
+    for (uint32_t p = 0; p < s.h.n_persons; ++p)
+        for (uint32_t i = 0; i < c.n_human; ++i) {
+            ssm_human_keypoint& k = s.h.persons[p].kp[i];
+            k.p = {coord(), coord(), coord()};
+            k.confidence = *rc::gen::inRange(0, 101) / 100.0;
+            k.valid = *rc::gen::inRange(0, 10) < 9 ? 1u : 0u;
+        }
+    // Boundary cases: put some keypoint at (almost) exactly a threshold.
+    if (s.h.n_persons > 0 && *rc::gen::inRange(0, 3) == 0) {
+        const uint32_t i = uint32_t(*rc::gen::inRange(0, int(c.n_human)));
+        const uint32_t j = uint32_t(*rc::gen::inRange(0, int(c.n_robot)));
+        const bool red = *rc::gen::arbitrary<bool>();
+        const double t = double(red ? ref::s_d_red(c, i, j) : ref::s_d(c, i, j));
+        const double nudge = double(*rc::gen::inRange(-3, 4)) * 1e-12;
+        ssm_human_keypoint& k = s.h.persons[0].kp[i];
+        k.p = s.r.kp[j];
+        k.p.x_m += t + nudge;
+        k.valid = 1;
+        k.confidence = 1.0;
+    }
+    return s;
+}
+
+// Fisher-Yates with generated indices (shrinks towards the identity).
+std::vector<uint32_t> shuffled(std::vector<uint32_t> v) {
+    for (size_t k = v.size(); k > 1; --k) {
+        const size_t j = size_t(*rc::gen::inRange(0, int(k)));
+        std::swap(v[k - 1], v[j]);
+    }
+    return v;
+}
+
+struct Run {
+    std::unique_ptr<ssm_monitor> mon = std::make_unique<ssm_monitor>();
+    explicit Run(const ssm_config& c) { RC_ASSERT(ssm_monitor_init(mon.get(), &c, nullptr) == SSM_OK); }
+    ssm_decision step(const Scene& s, int64_t now = kT0) {
+        ssm_decision d;
+        std::memset(&d, 0, sizeof d);
+        d.struct_size = sizeof d;
+        RC_ASSERT(ssm_monitor_step(mon.get(), &s.h, &s.r, now, &d) == SSM_OK);
+        return d;
+    }
+};
+
+// One step of a fresh monitor with hysteresis 0 and hold 0: the commanded mode
+// is the data's mode.
+ssm_decision decide_once(const ssm_config& c, const Scene& s) {
+    Run run(c);
+    return run.step(s);
+}
+
+}  // namespace
+
+// Verifies: INV-01, REQ-KER-002
+RC_GTEST_PROP(Invariants, SeparationMatricesAreOrdered, ()) {
+    const ssm_config c = gen_config();
+    const size_t n = size_t{c.n_human} * c.n_robot;
+    std::vector<double> g(n), d(n), r(n);
+    RC_ASSERT(ssm_separation_matrices(&c, g.data(), d.data(), r.data(), n, nullptr) == SSM_OK);
+    for (size_t k = 0; k < n; ++k) {
+        RC_ASSERT(g[k] <= d[k]);
+        RC_ASSERT(d[k] <= r[k]);
+        RC_ASSERT(std::fabs(d[k] - double(ref::s_d(c, uint32_t(k / c.n_robot), uint32_t(k % c.n_robot)))) < 1e-12);
+    }
+}
+
+// Verifies: INV-02, REQ-KER-004, REQ-KER-005, REQ-KER-006, REQ-KER-024, REQ-KER-032
+RC_GTEST_PROP(Invariants, DecisionEqualsReferenceAndIsNeverLessSevere, ()) {
+    const ssm_config c = gen_config();
+    const Scene s = gen_scene(c);
+    const ref::Result want = ref::decide(c, s.h, s.r);
+    const ssm_decision got = decide_once(c, s);
+    RC_ASSERT(got.mode <= want.mode);          // never less severe than real arithmetic
+    if (!want.near_boundary) RC_ASSERT(got.mode == want.mode);
+    RC_ASSERT((got.faults != 0u) == want.fault);
+    if (got.has_pair && got.pair.robot != SSM_NO_INDEX && !want.fault) {
+        const long double m = got.mode == SSM_MODE_STOP ? want.min_margin_stop : want.min_margin_red;
+        RC_ASSERT(std::fabs((long double)got.margin_m - m) < 1e-9L);
+    }
+}
+
+// Verifies: INV-03
+RC_GTEST_PROP(Invariants, MovingAHumanKeypointCloserNeverRelaxes, ()) {
+    ssm_config c = gen_config();
+    c.n_robot = 1;  // closer to the only robot keypoint = every distance shrinks
+    c.n_pair_offsets = 0;
+    Scene s = gen_scene(c, 1);
+    s.r.n_keypoints = 1;
+    const ssm_decision before = decide_once(c, s);
+    const uint32_t p = uint32_t(*rc::gen::inRange(0, int(s.h.n_persons)));
+    const uint32_t i = uint32_t(*rc::gen::inRange(0, int(c.n_human)));
+    const double lambda = *rc::gen::inRange(0, 990) / 1000.0;
+    ssm_vec3& k = s.h.persons[p].kp[i].p;
+    const ssm_vec3 r = s.r.kp[0];
+    k = {r.x_m + lambda * (k.x_m - r.x_m), r.y_m + lambda * (k.y_m - r.y_m), r.z_m + lambda * (k.z_m - r.z_m)};
+    const ssm_decision after = decide_once(c, s);
+    RC_ASSERT(after.mode <= before.mode);
+}
+
+// Verifies: INV-04
+RC_GTEST_PROP(Invariants, RaisingAnyOffsetNeverRelaxes, ()) {
+    const ssm_config c = gen_config();
+    const Scene s = gen_scene(c);
+    const ssm_decision before = decide_once(c, s);
+    ssm_config up = c;
+    const double delta = *rc::gen::inRange(0, 300000) / 1e6;
+    switch (*rc::gen::inRange(0, 7)) {
+        case 0: up.h_s_m[*rc::gen::inRange(0, int(c.n_human))] += delta; break;
+        case 1: up.h_compen_m[*rc::gen::inRange(0, int(c.n_human))] += delta; break;
+        case 2: up.r_s_m[*rc::gen::inRange(0, int(c.n_robot))] += delta; break;
+        case 3: up.r_compen_m[*rc::gen::inRange(0, int(c.n_robot))] += delta; break;
+        case 4: up.s_p_m += delta; up.s_p_red_m += delta; break;
+        case 5: up.s_p_red_m += delta; break;
+        default:
+            if (up.n_pair_offsets > 0) up.pair_offsets[0].extra_m += delta;
+            else up.limbs[0].max_length_m = std::min(3.0, up.limbs[0].max_length_m + delta);
+            break;
+    }
+    RC_PRE(ssm_config_validate(&up, nullptr) == SSM_OK);
+    const ssm_decision after = decide_once(up, s);
+    RC_ASSERT(after.mode <= before.mode);
+}
+
+// Verifies: INV-05, REQ-KER-025
+RC_GTEST_PROP(Invariants, OrderOfPersonsAndKeypointsDoesNotMatter, ()) {
+    const ssm_config c = gen_config();
+    const Scene s = gen_scene(c);
+    const ssm_decision base = decide_once(c, s);
+    // Permute persons, human types (with limbs and pair offsets) and robot keypoints.
+    std::vector<uint32_t> pp(s.h.n_persons), hp(c.n_human), rp(c.n_robot);
+    std::iota(pp.begin(), pp.end(), 0u);
+    std::iota(hp.begin(), hp.end(), 0u);
+    std::iota(rp.begin(), rp.end(), 0u);
+    pp = shuffled(pp);
+    hp = shuffled(hp);  // new index of old type i is hp[i]
+    rp = shuffled(rp);
+    ssm_config c2 = c;
+    for (uint32_t i = 0; i < c.n_human; ++i) { c2.h_s_m[hp[i]] = c.h_s_m[i]; c2.h_compen_m[hp[i]] = c.h_compen_m[i]; }
+    for (uint32_t j = 0; j < c.n_robot; ++j) { c2.r_s_m[rp[j]] = c.r_s_m[j]; c2.r_compen_m[rp[j]] = c.r_compen_m[j]; }
+    for (uint32_t k = 0; k < c.n_limbs; ++k) { c2.limbs[k].a = hp[c.limbs[k].a]; c2.limbs[k].b = hp[c.limbs[k].b]; }
+    for (uint32_t k = 0; k < c.n_pair_offsets; ++k) {
+        c2.pair_offsets[k].human = hp[c.pair_offsets[k].human];
+        c2.pair_offsets[k].robot = rp[c.pair_offsets[k].robot];
+    }
+    Scene s2 = s;
+    for (uint32_t p = 0; p < s.h.n_persons; ++p)
+        for (uint32_t i = 0; i < c.n_human; ++i) s2.h.persons[pp[p]].kp[hp[i]] = s.h.persons[p].kp[i];
+    for (uint32_t j = 0; j < c.n_robot; ++j) s2.r.kp[rp[j]] = s.r.kp[j];
+    const ssm_decision perm = decide_once(c2, s2);
+    RC_ASSERT(perm.mode == base.mode);
+    RC_ASSERT(perm.faults == base.faults);
+    RC_ASSERT(perm.has_pair == base.has_pair);
+    if (base.has_pair && base.pair.robot != SSM_NO_INDEX) RC_ASSERT(std::fabs(perm.margin_m - base.margin_m) < 1e-12);
+}
+
+// Verifies: INV-06, REQ-KER-020
+RC_GTEST_PROP(Invariants, NonFiniteAnywhereGivesStop, ()) {
+    const ssm_config c = gen_config();
+    Scene s = gen_scene(c);
+    const double bad = *rc::gen::element(std::numeric_limits<double>::quiet_NaN(),
+                                         std::numeric_limits<double>::infinity(),
+                                         -std::numeric_limits<double>::infinity(),
+                                         std::numeric_limits<double>::signaling_NaN());
+    if (s.h.n_persons > 0 && *rc::gen::arbitrary<bool>()) {
+        ssm_human_keypoint& k = s.h.persons[*rc::gen::inRange(0, int(s.h.n_persons))]
+                                    .kp[*rc::gen::inRange(0, int(c.n_human))];
+        double* fields[] = {&k.p.x_m, &k.p.y_m, &k.p.z_m, &k.confidence};
+        *fields[*rc::gen::inRange(0, 4)] = bad;
+        k.valid = uint32_t(*rc::gen::inRange(0, 2));
+    } else {
+        ssm_vec3& v = s.r.kp[*rc::gen::inRange(0, int(c.n_robot))];
+        double* fields[] = {&v.x_m, &v.y_m, &v.z_m};
+        *fields[*rc::gen::inRange(0, 3)] = bad;
+    }
+    const ssm_decision d = decide_once(c, s);
+    RC_ASSERT(d.mode == uint32_t(SSM_MODE_STOP));
+    RC_ASSERT(d.speed_fraction == 0.0);
+    RC_ASSERT((d.faults & SSM_FAULT_NONFINITE) != 0u);
+}
+
+// Verifies: INV-07, REQ-KER-007
+RC_GTEST_PROP(Invariants, SpeedFractionMatchesMode, ()) {
+    const ssm_config c = gen_config();
+    const ssm_decision d = decide_once(c, gen_scene(c));
+    const double want[] = {0.0, SSM_REDUCED_SPEED_FRACTION, 1.0};
+    RC_ASSERT(d.mode < 3u);
+    RC_ASSERT(d.speed_fraction == want[d.mode]);
+}
+
+// ---- Model-based test of the resume rules (REQ-KER-011/012/022/023) ----
+// The reference keeps the whole history and decides from it.
+namespace {
+struct HistoryModel {
+    struct Entry { uint32_t raw, relaxed; bool fault; int64_t t; };
+    std::vector<Entry> hist;
+    std::vector<uint32_t> modes;
+    int64_t hold_ns;
+    bool manual;
+    bool latched = false;
+    uint32_t step(uint32_t raw, uint32_t relaxed, bool fault, int64_t t) {
+        if (manual && fault) latched = true;
+        const bool f = fault || latched;
+        hist.push_back({raw, relaxed, f, t});
+        const uint32_t prev = modes.empty() ? SSM_MODE_STOP : modes.back();
+        uint32_t m = prev;
+        if (f) m = SSM_MODE_STOP;
+        else if (raw < prev) m = raw;
+        else {
+            // Streak: latest steps (since the mode last changed) with relaxed > prev.
+            size_t k = hist.size();
+            uint32_t least = SSM_MODE_NORMAL;
+            while (k > 0 && k - 1 >= first_of_mode() && hist[k - 1].relaxed > prev && !hist[k - 1].fault &&
+                   !(hist[k - 1].raw < prev)) {
+                least = std::min(least, hist[k - 1].relaxed);
+                --k;
+            }
+            if (k < hist.size() && t - hist[k].t >= hold_ns) m = least;
+        }
+        if (m != prev) mode_start = hist.size();  // next step starts a fresh streak
+        modes.push_back(m);
+        return m;
+    }
+    void reset() { latched = false; modes.push_back(SSM_MODE_STOP); mode_start = hist.size(); }
+    size_t mode_start = 0;
+    size_t first_of_mode() const { return mode_start; }
+};
+}  // namespace
+
+// Verifies: INV-08, INV-09, INV-10, REQ-KER-011, REQ-KER-012, REQ-KER-022, REQ-KER-023
+RC_GTEST_PROP(Invariants, ResumeRulesMatchHistoryModel, ()) {
+    // One human type and one robot keypoint; S_d = 0.3, S_d_red = 0.6.
+    ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = 1;
+    c.n_robot = 1;
+    c.s_p_m = 0.3;
+    c.s_p_red_m = 0.6;
+    c.hysteresis_m = *rc::gen::element(0.0, 0.05, 0.1);
+    c.hold_s = *rc::gen::element(0.0, 0.1, 0.25);
+    c.max_human_age_s = 1.0;
+    c.max_robot_age_s = 1.0;
+    c.min_confidence = 0.0;
+    c.restart = *rc::gen::arbitrary<bool>() ? SSM_RESTART_MANUAL : SSM_RESTART_AUTOMATIC;
+    auto mon = std::make_unique<ssm_monitor>();
+    RC_ASSERT(ssm_monitor_init(mon.get(), &c, nullptr) == SSM_OK);
+    HistoryModel model;
+    model.hold_ns = ssm::detail::seconds_to_ns(c.hold_s);
+    model.manual = c.restart == SSM_RESTART_MANUAL;
+    int64_t t = kT0;
+    const int n = *rc::gen::inRange(1, 60);
+    for (int k = 0; k < n; ++k) {
+        const int action = *rc::gen::inRange(0, 20);
+        if (action == 0) {
+            RC_ASSERT(ssm_monitor_reset(mon.get()) == SSM_OK);
+            model.reset();
+            continue;
+        }
+        t += *rc::gen::element<int64_t>(0, 20'000'000, 50'000'000, 100'000'000);
+        const double d = *rc::gen::element(0.1, 0.3, 0.32, 0.38, 0.5, 0.62, 0.65, 0.75, 1.5);
+        const bool fault = action == 1;
+        ssm_human_input h;
+        std::memset(&h, 0, sizeof h);
+        h.struct_size = sizeof h;
+        h.capture_ns = t;
+        h.n_persons = 1;
+        h.persons[0].kp[0] = {{d, 0, 0}, fault ? std::numeric_limits<double>::quiet_NaN() : 1.0, 1, 0};
+        ssm_robot_input r;
+        std::memset(&r, 0, sizeof r);
+        r.struct_size = sizeof r;
+        r.capture_ns = t;
+        r.n_keypoints = 1;
+        ssm_decision out;
+        std::memset(&out, 0, sizeof out);
+        out.struct_size = sizeof out;
+        RC_ASSERT(ssm_monitor_step(mon.get(), &h, &r, t, &out) == SSM_OK);
+        const auto level = [&](double extra) {
+            return d <= 0.3 + extra ? SSM_MODE_STOP : (d <= 0.6 + extra ? SSM_MODE_REDUCED : SSM_MODE_NORMAL);
+        };
+        const uint32_t raw = fault ? SSM_MODE_STOP : uint32_t(level(0));
+        const uint32_t relaxed = fault ? SSM_MODE_STOP : uint32_t(level(c.hysteresis_m));
+        const uint32_t want = model.step(raw, relaxed, fault, t);
+        RC_ASSERT(out.mode == want);
+        RC_ASSERT(out.mode <= raw);  // INV-08: never less severe than this step's data
+        if (out.faults != 0u) RC_ASSERT(out.mode == uint32_t(SSM_MODE_STOP));  // INV-10
+    }
+}

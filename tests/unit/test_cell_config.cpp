@@ -1,0 +1,128 @@
+// Cell configuration files: loading, groups, precedence, hash, errors.
+// Verifies: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-005, REQ-CFG-013
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "ssm/config/cell_config.hpp"
+#include "ssm/config/sha256.hpp"
+
+using namespace ssm::config;
+namespace fs = std::filesystem;
+
+namespace {
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+std::string trim(std::string s) {
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+    return s;
+}
+const fs::path kRoot = SSM_SOURCE_DIR;
+}  // namespace
+
+TEST(Sha256, FipsVectors) {
+    EXPECT_EQ("e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855", sha256_hex(""));
+    EXPECT_EQ("ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad", sha256_hex("abc"));
+    EXPECT_EQ("248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1",
+              sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"));
+    EXPECT_EQ("cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0",
+              sha256_hex(std::string(1000000, 'a')));
+}
+
+TEST(CellConfig, PaperScenariosLoadAndMatchTheKernelTables) {
+    for (const char* s : {"a", "b", "c"}) {
+        const CellConfig cc = load_cell_config((kRoot / "examples/paper" / (std::string("scenario_") + s + ".json")).string());
+        EXPECT_EQ("COCO18", cc.keypoint_set);
+        ASSERT_EQ(18u, cc.human.size());
+        ASSERT_EQ(3u, cc.robot.size());
+        const ssm_config& k = *cc.kernel;
+        EXPECT_DOUBLE_EQ(0.25, k.h_compen_m[cc.human_index("neck")]);
+        EXPECT_DOUBLE_EQ(0.10, k.h_compen_m[cc.human_index("l_eye")]);
+        EXPECT_DOUBLE_EQ(0.15, k.h_compen_m[cc.human_index("r_wrist")]);
+        EXPECT_DOUBLE_EQ(0.0, k.h_compen_m[cc.human_index("l_ankle")]);
+        EXPECT_DOUBLE_EQ(0.06, k.r_compen_m[cc.robot_index("end_effector")]);
+        EXPECT_DOUBLE_EQ(s[0] == 'a' ? 0.0 : 0.15, k.h_s_m[cc.human_index("r_ear")]);
+        EXPECT_DOUBLE_EQ(0.0, k.h_s_m[cc.human_index("r_wrist")]);
+        EXPECT_DOUBLE_EQ(s[0] == 'c' ? 0.10 : 0.0, k.r_s_m[cc.robot_index("end_effector")]);
+        EXPECT_EQ(17u, k.n_limbs);
+        EXPECT_EQ(64u, cc.hash.size());
+    }
+}
+
+TEST(CellConfig, HashIgnoresKeyOrderWhiteSpaceAndNumberSpelling) {
+    const std::string a = R"({"format":"ssm-cell/1","human":{"keypoints":["a","b"]},
+        "robot":{"keypoints":[{"name":"ee","r_compen":0.06}]},"separation":{"s_p":0.05,"s_p_red":0.2}})";
+    const std::string b = R"({ "separation": {"s_p_red": 2e-1, "s_p": 0.050},
+        "robot": {"keypoints": [{"r_compen": 6.0e-2, "name": "ee"}]},
+        "human": {"keypoints": ["a", "b"]}, "format": "ssm-cell/1" })";
+    const std::string c = R"({"format":"ssm-cell/1","human":{"keypoints":["a","b"]},
+        "robot":{"keypoints":[{"name":"ee","r_compen":0.07}]},"separation":{"s_p":0.05,"s_p_red":0.2}})";
+    const std::string d = R"({"format":"ssm-cell/1","human":{"keypoints":["b","a"]},
+        "robot":{"keypoints":[{"name":"ee","r_compen":0.06}]},"separation":{"s_p":0.05,"s_p_red":0.2}})";
+    EXPECT_EQ(parse_cell_config(a, "a").hash, parse_cell_config(b, "b").hash);
+    EXPECT_NE(parse_cell_config(a, "a").hash, parse_cell_config(c, "c").hash);
+    EXPECT_NE(parse_cell_config(a, "a").hash, parse_cell_config(d, "d").hash);  // array order matters
+    EXPECT_EQ(canonical_json(nlohmann::json::parse("[1, 1.0, 0.10]")), "[1.0,1.0,0.1]");
+}
+
+TEST(CellConfig, MoreSpecificOffsetWins) {
+    const std::string t = R"({"format":"ssm-cell/1",
+      "human":{"keypoints":"BODY25","groups":{"face":["nose","r_eye","l_eye"]},
+               "offsets":{"all":{"h_s":0.01,"h_compen":0.02},"head":{"h_s":0.2},"face":{"h_s":0.3},
+                          "nose":{"h_s":0.4},"feet":{"h_compen":0.05}}},
+      "robot":{"keypoints":[{"name":"tool"}]},"separation":{"s_p":0.1,"s_p_red":0.3},
+      "pairs":[{"human":"wrists","robot":"tool","extra":0.05}]})";
+    const CellConfig cc = parse_cell_config(t, "t.json");
+    const ssm_config& k = *cc.kernel;
+    EXPECT_EQ(25u, k.n_human);
+    EXPECT_DOUBLE_EQ(0.4, k.h_s_m[cc.human_index("nose")]);    // keypoint
+    EXPECT_DOUBLE_EQ(0.3, k.h_s_m[cc.human_index("l_eye")]);   // face (3) beats head (6)
+    EXPECT_DOUBLE_EQ(0.2, k.h_s_m[cc.human_index("l_ear")]);   // head beats all
+    EXPECT_DOUBLE_EQ(0.01, k.h_s_m[cc.human_index("r_knee")]); // all
+    EXPECT_DOUBLE_EQ(0.05, k.h_compen_m[cc.human_index("l_heel")]);
+    EXPECT_DOUBLE_EQ(0.02, k.h_compen_m[cc.human_index("nose")]);
+    EXPECT_EQ(2u, k.n_pair_offsets);  // the group expands to both wrists
+    EXPECT_EQ(24u, k.n_limbs);        // BODY_25 default limbs
+    EXPECT_DOUBLE_EQ(0.2, k.max_human_age_s);  // defaults
+    EXPECT_EQ(uint32_t(SSM_RESTART_MANUAL), k.restart);
+}
+
+TEST(CellConfig, IsoSeparationFeedsTheKernel) {
+    const std::string t = R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18"},
+      "robot":{"keypoints":[{"name":"tool","r_compen":0.05}]},
+      "separation":{"iso15066":{"v_h":1.6,"v_r":1.0,"T_r":0.1,"sensing_latency":0.05,"deceleration":2.0,
+                                "Z_d":0.05,"Z_r":0.01}}})";
+    const CellConfig cc = parse_cell_config(t, "iso.json");
+    ASSERT_TRUE(cc.iso.has_value());
+    EXPECT_NEAR(0.8375, cc.kernel->s_p_m, 1e-12);
+    EXPECT_NEAR(1.50, cc.kernel->s_p_red_m, 1e-12);
+}
+
+// tests/data/bad_configs/: every file must fail with exactly its .expect message.
+TEST(CellConfig, BadConfigurationsGiveTheirErrors) {
+    const fs::path dir = kRoot / "tests/data/bad_configs";
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        if (e.path().extension() != ".json") continue;
+        ++n;
+        const std::string name = e.path().filename().string();
+        fs::path expect = e.path();
+        expect.replace_extension(".expect");
+        ASSERT_TRUE(fs::exists(expect)) << name << " has no .expect file";
+        const std::string want = trim(slurp(expect));
+        try {
+            parse_cell_config(slurp(e.path()), name);
+            ADD_FAILURE() << name << ": accepted, expected: " << want;
+        } catch (const ConfigError& err) {
+            EXPECT_EQ(want, std::string(err.what())) << name;
+        }
+    }
+    EXPECT_GE(n, 30);
+}

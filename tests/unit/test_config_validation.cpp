@@ -1,0 +1,153 @@
+// Configuration validation: the first bad field is named, with index and reason.
+// Verifies: REQ-KER-001, REQ-KER-003, REQ-KER-030, REQ-KER-033, REQ-KER-026
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include "../support/paper_config.hpp"
+
+using namespace ssm_test;
+
+namespace {
+struct Bad {
+    std::string name;
+    std::function<void(ssm_config&)> mutate;
+    ssm_status status;
+    ssm_field field;
+    uint32_t index;
+    ssm_reason reason;
+};
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
+const double kSub = std::numeric_limits<double>::denorm_min();
+}  // namespace
+
+TEST(ConfigValidation, PaperConfigurationsAreValid) {
+    for (char s : {'A', 'B', 'C'}) {
+        ssm_config c = paper_config(s);
+        ssm_config_error e; ssm_config_error_init(&e);
+        EXPECT_EQ(SSM_OK, ssm_config_validate(&c, &e));
+        EXPECT_EQ(SSM_FIELD_NONE, e.field);
+    }
+}
+
+TEST(ConfigValidation, DefaultInitIsNotValidUntilKeypointsAreSet) {
+    ssm_config c; ssm_config_init(&c);
+    ssm_config_error e; ssm_config_error_init(&e);
+    EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_config_validate(&c, &e));
+    EXPECT_EQ(SSM_FIELD_N_HUMAN, e.field);
+    EXPECT_EQ(SSM_REASON_ZERO_COUNT, e.reason);
+}
+
+TEST(ConfigValidation, EveryBadFieldIsNamed) {
+    const std::vector<Bad> cases = {
+        {"struct size", [](ssm_config& c) { c.struct_size = 4; }, SSM_ERR_STRUCT_SIZE, SSM_FIELD_STRUCT_SIZE, SSM_NO_INDEX, SSM_REASON_MISMATCH},
+        {"abi", [](ssm_config& c) { c.abi_version = 99; }, SSM_ERR_ABI_VERSION, SSM_FIELD_ABI_VERSION, SSM_NO_INDEX, SSM_REASON_MISMATCH},
+        {"n_human over", [](ssm_config& c) { c.n_human = 33; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_HUMAN, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY},
+        {"n_robot zero", [](ssm_config& c) { c.n_robot = 0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_ROBOT, SSM_NO_INDEX, SSM_REASON_ZERO_COUNT},
+        {"n_robot over", [](ssm_config& c) { c.n_robot = 65; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_ROBOT, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY},
+        {"h_s negative", [](ssm_config& c) { c.h_s_m[3] = -0.1; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_H_S, 3, SSM_REASON_NEGATIVE},
+        {"h_s nan", [](ssm_config& c) { c.h_s_m[0] = kNaN; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_H_S, 0, SSM_REASON_NOT_FINITE},
+        {"h_compen inf", [](ssm_config& c) { c.h_compen_m[5] = kInf; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_H_COMPEN, 5, SSM_REASON_NOT_FINITE},
+        {"h_compen subnormal", [](ssm_config& c) { c.h_compen_m[2] = kSub; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_H_COMPEN, 2, SSM_REASON_SUBNORMAL},
+        {"r_s too large", [](ssm_config& c) { c.r_s_m[1] = 10.5; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_R_S, 1, SSM_REASON_TOO_LARGE},
+        {"r_compen negative", [](ssm_config& c) { c.r_compen_m[2] = -1e-3; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_R_COMPEN, 2, SSM_REASON_NEGATIVE},
+        {"s_p nan", [](ssm_config& c) { c.s_p_m = kNaN; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_S_P, SSM_NO_INDEX, SSM_REASON_NOT_FINITE},
+        {"s_p_red below s_p", [](ssm_config& c) { c.s_p_red_m = 0.04; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_S_P_RED, SSM_NO_INDEX, SSM_REASON_BELOW_S_P},
+        {"s_p_red negative", [](ssm_config& c) { c.s_p_red_m = -0.2; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_S_P_RED, SSM_NO_INDEX, SSM_REASON_NEGATIVE},
+        {"hysteresis too large", [](ssm_config& c) { c.hysteresis_m = 2.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_HYSTERESIS, SSM_NO_INDEX, SSM_REASON_TOO_LARGE},
+        {"hold negative", [](ssm_config& c) { c.hold_s = -1.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_HOLD, SSM_NO_INDEX, SSM_REASON_NEGATIVE},
+        {"human age zero", [](ssm_config& c) { c.max_human_age_s = 0.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MAX_HUMAN_AGE, SSM_NO_INDEX, SSM_REASON_NOT_POSITIVE},
+        {"robot age too long", [](ssm_config& c) { c.max_robot_age_s = 11.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MAX_ROBOT_AGE, SSM_NO_INDEX, SSM_REASON_TOO_LARGE},
+        {"confidence > 1", [](ssm_config& c) { c.min_confidence = 1.5; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MIN_CONFIDENCE, SSM_NO_INDEX, SSM_REASON_TOO_LARGE},
+        {"restart enum", [](ssm_config& c) { c.restart = 7; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_RESTART, SSM_NO_INDEX, SSM_REASON_BAD_ENUM},
+        {"missing enum", [](ssm_config& c) { c.missing_policy = 2; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MISSING_POLICY, SSM_NO_INDEX, SSM_REASON_BAD_ENUM},
+        {"pairs over", [](ssm_config& c) { c.n_pair_offsets = 65; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_PAIR_OFFSETS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY},
+        {"pair human unknown", [](ssm_config& c) { c.n_pair_offsets = 1; c.pair_offsets[0] = {18, 0, 0.1}; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_PAIR_HUMAN, 0, SSM_REASON_UNKNOWN_INDEX},
+        {"pair robot unknown", [](ssm_config& c) { c.n_pair_offsets = 1; c.pair_offsets[0] = {1, 3, 0.1}; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_PAIR_ROBOT, 0, SSM_REASON_UNKNOWN_INDEX},
+        {"pair extra negative", [](ssm_config& c) { c.n_pair_offsets = 1; c.pair_offsets[0] = {1, 2, -0.1}; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_PAIR_EXTRA, 0, SSM_REASON_NEGATIVE},
+        {"pair duplicate", [](ssm_config& c) { c.n_pair_offsets = 2; c.pair_offsets[0] = {1, 2, 0.1}; c.pair_offsets[1] = {1, 2, 0.2}; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_PAIR_HUMAN, 1, SSM_REASON_DUPLICATE},
+        {"limbs over", [](ssm_config& c) { c.n_limbs = 65; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_LIMBS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY},
+        {"limb unknown a", [](ssm_config& c) { c.limbs[4].a = 40; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_A, 4, SSM_REASON_UNKNOWN_INDEX},
+        {"limb unknown b", [](ssm_config& c) { c.limbs[2].b = 18; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_B, 2, SSM_REASON_UNKNOWN_INDEX},
+        {"limb self", [](ssm_config& c) { c.limbs[0].b = c.limbs[0].a; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_B, 0, SSM_REASON_SELF_LIMB},
+        {"limb zero length", [](ssm_config& c) { c.limbs[6].max_length_m = 0.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_LENGTH, 6, SSM_REASON_NOT_POSITIVE},
+        {"limb too long", [](ssm_config& c) { c.limbs[6].max_length_m = 3.5; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_LENGTH, 6, SSM_REASON_TOO_LARGE},
+        {"limb duplicate reversed", [](ssm_config& c) { c.limbs[1] = {c.limbs[0].b, c.limbs[0].a, 0.3}; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_A, 1, SSM_REASON_DUPLICATE},
+    };
+    for (const Bad& b : cases) {
+        SCOPED_TRACE(b.name);
+        ssm_config c = paper_config('A');
+        b.mutate(c);
+        ssm_config_error e; ssm_config_error_init(&e);
+        EXPECT_EQ(b.status, ssm_config_validate(&c, &e));
+        EXPECT_EQ(uint32_t(b.field), e.field) << ssm_field_name(e.field);
+        EXPECT_EQ(b.index, e.index);
+        EXPECT_EQ(uint32_t(b.reason), e.reason) << ssm_reason_text(e.reason);
+        EXPECT_STRNE("?", ssm_field_name(e.field));
+        // An invalid configuration never yields a running monitor (REQ-KER-003).
+        static ssm_monitor mon;
+        std::memset(&mon, 0, sizeof mon);
+        EXPECT_NE(SSM_OK, ssm_monitor_init(&mon, &c, nullptr));
+        ssm_human_input h = empty_human(0);
+        ssm_robot_input r = robot_at(0, 3, 1, 1, 1);
+        ssm_decision d = blank_decision();
+        EXPECT_EQ(SSM_ERR_NOT_INITIALIZED, ssm_monitor_step(&mon, &h, &r, 0, &d));
+        EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+        EXPECT_EQ(0.0, d.speed_fraction);
+    }
+}
+
+TEST(ConfigValidation, FirstBadFieldWins) {
+    ssm_config c = paper_config('A');
+    c.h_s_m[4] = -1;
+    c.s_p_m = kNaN;
+    ssm_config_error e; ssm_config_error_init(&e);
+    EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_config_validate(&c, &e));
+    EXPECT_EQ(uint32_t(SSM_FIELD_H_S), e.field);
+    EXPECT_EQ(4u, e.index);
+    EXPECT_EQ(-1.0, e.value);
+}
+
+TEST(ConfigValidation, NullAndBadErrorRecord) {
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_config_validate(nullptr, nullptr));
+    ssm_config c = paper_config('A');
+    ssm_config_error e; ssm_config_error_init(&e);
+    e.struct_size = 3;
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_config_validate(&c, &e));
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&c, nullptr));
+}
+
+TEST(ConfigValidation, EqualThresholdsAndBoundaryValuesAccepted) {
+    ssm_config c = paper_config('A');
+    c.s_p_red_m = c.s_p_m;  // equal is allowed
+    c.h_s_m[0] = SSM_MAX_OFFSET_M;
+    c.limbs[0].max_length_m = SSM_MAX_LIMB_M;
+    c.min_confidence = 1.0;
+    c.max_human_age_s = SSM_MAX_AGE_S;
+    c.hold_s = SSM_MAX_HOLD_S;
+    c.hysteresis_m = SSM_MAX_HYSTERESIS_M;
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&c, nullptr));
+}
+
+TEST(ConfigValidation, NamesAreTotal) {
+    for (uint32_t f = 0; f < SSM_FIELD_COUNT; ++f) EXPECT_STRNE("?", ssm_field_name(f));
+    for (uint32_t r = 0; r < SSM_REASON_COUNT; ++r) EXPECT_STRNE("?", ssm_reason_text(r));
+    for (uint32_t s = 0; s < SSM_STATUS_COUNT; ++s) EXPECT_STRNE("?", ssm_status_name(s));
+    for (uint32_t m = 0; m < SSM_MODE_COUNT; ++m) EXPECT_STRNE("?", ssm_mode_name(m));
+    for (uint32_t b = 0; b < SSM_FAULT_COUNT; ++b) EXPECT_STRNE("?", ssm_fault_name(1u << b));
+    EXPECT_STREQ("?", ssm_field_name(SSM_FIELD_COUNT));
+    EXPECT_STREQ("?", ssm_reason_text(SSM_REASON_COUNT));
+    EXPECT_STREQ("?", ssm_status_name(SSM_STATUS_COUNT));
+    EXPECT_STREQ("?", ssm_mode_name(SSM_MODE_COUNT));
+    EXPECT_STREQ("?", ssm_fault_name(0x8000u));
+    EXPECT_EQ(SSM_ABI_VERSION, ssm_abi_version());
+    EXPECT_STREQ("0.1.0", ssm_version_string());
+    EXPECT_EQ(SSM_MAX_HUMAN_TYPES, ssm_max_human_types());
+    EXPECT_EQ(SSM_MAX_ROBOT_KEYPOINTS, ssm_max_robot_keypoints());
+    EXPECT_EQ(SSM_MAX_PERSONS, ssm_max_persons());
+}

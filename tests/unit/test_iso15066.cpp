@@ -1,0 +1,114 @@
+// Golden tests of the ISO/TS 15066 arithmetic, hand-computed in spec/iso15066.md.
+// Verifies: REQ-CFG-010, REQ-CFG-011, REQ-CFG-012
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "ssm/config/iso15066.hpp"
+
+using ssm::config::derive_iso15066;
+using ssm::config::IsoParams;
+
+namespace {
+constexpr double kTol = 1e-12;
+}
+
+TEST(Iso15066, Set1GivenHumanSpeedConstantDeceleration) {
+    IsoParams p;
+    p.v_h = 1.6; p.v_r = 1.0; p.T_r = 0.1; p.sensing_latency = 0.05; p.deceleration = 2.0;
+    p.Z_d = 0.05; p.Z_r = 0.01;
+    const auto r = derive_iso15066(p);
+    EXPECT_NEAR(0.15, r.full.T_r, kTol);
+    EXPECT_NEAR(0.5, r.full.T_s, kTol);
+    EXPECT_NEAR(1.04, r.full.S_h, kTol);
+    EXPECT_NEAR(0.15, r.full.S_r, kTol);
+    EXPECT_NEAR(0.25, r.full.S_s, kTol);
+    EXPECT_NEAR(1.50, r.full.S_p, kTol);
+    EXPECT_NEAR(0.64, r.reduced.S_h, kTol);
+    EXPECT_NEAR(0.075, r.reduced.S_r, kTol);
+    EXPECT_NEAR(0.0625, r.reduced.S_s, kTol);
+    EXPECT_NEAR(0.8375, r.reduced.S_p, kTol);
+    EXPECT_NEAR(0.40, r.slow_time_s, kTol);
+    EXPECT_NEAR(0.64, r.transient_m, kTol);
+    EXPECT_NEAR(1.50, r.s_p_red_m, kTol);
+    EXPECT_NEAR(0.8375, r.s_p_m, kTol);
+    EXPECT_EQ("given", r.full.v_h_rule);
+}
+
+TEST(Iso15066, Set2IsoDefaultTwoMetresPerSecondAndTransient) {
+    IsoParams p;
+    p.v_r = 0.25; p.T_r = 0.05; p.sensing_latency = 0.05; p.deceleration = 2.5; p.Z_d = 0.02;
+    const auto r = derive_iso15066(p);
+    EXPECT_EQ(2.0, r.full.v_h);
+    EXPECT_NEAR(0.4575, r.full.S_p, kTol);
+    EXPECT_EQ(2.0, r.reduced.v_h);
+    EXPECT_NEAR(0.335625, r.reduced.S_p, kTol);
+    EXPECT_NEAR(0.15, r.slow_time_s, kTol);
+    EXPECT_NEAR(0.635625, r.s_p_red_m, kTol);
+    EXPECT_NEAR(0.335625, r.s_p_m, kTol);
+}
+
+TEST(Iso15066, Set3IsoDefaultOnePointSixGivenStoppingData) {
+    IsoParams p;
+    p.v_r = 1.5; p.v_r_reduced = 0.75; p.T_r = 0.1; p.sensing_latency = 0.1; p.T_s = 0.3;
+    p.stopping_distance = 0.2; p.C = 0.1; p.Z_d = 0.05; p.Z_r = 0.02;
+    const auto r = derive_iso15066(p);
+    EXPECT_EQ(1.6, r.full.v_h);
+    EXPECT_NEAR(0.8, r.full.S_h, kTol);
+    EXPECT_NEAR(1.47, r.full.S_p, kTol);
+    EXPECT_NEAR(0.2, r.reduced.S_s, kTol);  // full-speed stopping data reused
+    EXPECT_NEAR(1.32, r.reduced.S_p, kTol);
+    EXPECT_NEAR(0.35, r.slow_time_s, kTol);
+    EXPECT_NEAR(1.88, r.s_p_red_m, kTol);
+    EXPECT_NEAR(1.32, r.s_p_m, kTol);
+}
+
+TEST(Iso15066, Set4FloorOfHalfAMetre) {
+    IsoParams p;
+    p.v_r = 0.2; p.T_r = 0.15; p.deceleration = 2.0;
+    const auto r = derive_iso15066(p);
+    EXPECT_EQ(1.6, r.full.v_h);
+    EXPECT_NEAR(0.5, r.full.S_p, kTol);
+    EXPECT_NEAR(0.46, r.full.S_h, kTol);
+    EXPECT_NE(std::string::npos, r.full.v_h_rule.find("0.5 m"));
+    EXPECT_EQ(2.0, r.reduced.v_h);
+    EXPECT_NEAR(0.4175, r.reduced.S_p, kTol);
+    EXPECT_NEAR(0.2, r.slow_time_s, kTol);
+    EXPECT_NEAR(0.8175, r.s_p_red_m, kTol);
+}
+
+TEST(Iso15066, Set5StoppingDataAtBothSpeeds) {
+    IsoParams p;
+    p.v_h = 2.0; p.v_r = 0.8; p.v_r_reduced = 0.3; p.T_r = 0.08; p.sensing_latency = 0.12;
+    p.T_s = 0.4; p.stopping_distance = 0.16; p.T_s_reduced = 0.15; p.stopping_distance_reduced = 0.0225;
+    p.Z_d = 0.03; p.Z_r = 0.01;
+    const auto r = derive_iso15066(p);
+    EXPECT_NEAR(1.56, r.full.S_p, kTol);
+    EXPECT_NEAR(0.8225, r.reduced.S_p, kTol);
+    EXPECT_NEAR(0.45, r.slow_time_s, kTol);
+    EXPECT_NEAR(1.7225, r.s_p_red_m, kTol);
+    EXPECT_NEAR(0.8225, r.s_p_m, kTol);
+}
+
+TEST(Iso15066, ImpossibleParametersAreRefusedByName) {
+    auto base = [] { IsoParams p; p.v_r = 1.0; p.T_r = 0.1; p.deceleration = 2.0; return p; };
+    struct Case { const char* name; IsoParams p; };
+    IsoParams a = base(); a.v_h = 0.0;
+    IsoParams b = base(); b.v_r = 0.0;
+    IsoParams c = base(); c.v_r_reduced = 1.5;
+    IsoParams d = base(); d.T_s = 0.3;  // both deceleration and stopping time
+    IsoParams e = base(); e.deceleration.reset();  // neither
+    IsoParams f = base(); f.T_r = -0.1;
+    IsoParams g = base(); g.Z_d = -0.01;
+    IsoParams h = base(); h.deceleration = 0.0;
+    for (const Case& k : {Case{"v_h", a}, Case{"v_r", b}, Case{"v_r_reduced", c}, Case{"deceleration", d},
+                          Case{"T_s", e}, Case{"T_r", f}, Case{"Z_d", g}, Case{"deceleration", h}}) {
+        try {
+            derive_iso15066(k.p);
+            ADD_FAILURE() << k.name << " accepted";
+        } catch (const std::invalid_argument& ex) {
+            EXPECT_EQ(0u, std::string(ex.what()).rfind(k.name, 0)) << ex.what();
+        }
+    }
+}

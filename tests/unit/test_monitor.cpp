@@ -1,0 +1,383 @@
+// Monitor step semantics: decisions, faults, time, missing keypoints, resume.
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "../../kernel/src/internal.hpp"
+#include "../support/paper_config.hpp"
+
+using namespace ssm_test;
+
+namespace {
+constexpr long long kMs = 1000000;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Fixture {
+    std::unique_ptr<ssm_monitor> mon = std::make_unique<ssm_monitor>();
+    long long t = 1000 * kMs;
+    explicit Fixture(const ssm_config& c) {
+        ssm_config_error e; ssm_config_error_init(&e);
+        EXPECT_EQ(SSM_OK, ssm_monitor_init(mon.get(), &c, &e)) << ssm_field_name(e.field);
+    }
+    // One step with the right wrist of person 0 at distance `d` along +x from
+    // the end effector at (0,0,0); other robot keypoints and human types far away.
+    ssm_decision wrist_at(double d, long long dt = 50 * kMs) {
+        t += dt;
+        ssm_human_input h = empty_human(t);
+        h.n_persons = 1;
+        for (unsigned i = 0; i < kCocoCount; ++i) {
+            ssm_human_keypoint& k = h.persons[0].kp[i];
+            k.p = {3.0, 3.0 + 0.01 * i, 3.0};
+            k.confidence = 0.9;
+            k.valid = 1;
+        }
+        h.persons[0].kp[kRWrist].p = {d, 0.0, 0.0};
+        return step(h);
+    }
+    ssm_robot_input robot() const {
+        ssm_robot_input r = robot_at(t, kRobotCount, 0, 0, 0);
+        r.kp[kRobotWrist] = {-5.0, -5.0, -5.0};
+        r.kp[kRobotElbow] = {-5.0, -5.2, -5.0};
+        return r;
+    }
+    ssm_decision step(const ssm_human_input& h) {
+        ssm_robot_input r = robot();
+        ssm_decision d = blank_decision();
+        EXPECT_EQ(SSM_OK, ssm_monitor_step(mon.get(), &h, &r, t, &d));
+        return d;
+    }
+};
+}  // namespace
+
+// Verifies: REQ-KER-005, REQ-KER-006, REQ-KER-007, REQ-KER-008, REQ-KER-013
+TEST(Monitor, PaperScenarioAWristApproachAndLeave) {
+    Fixture f(paper_config('A'));  // S_d = 0.26, S_d_red = 0.41 for wrist/end effector
+    ssm_decision d = f.wrist_at(1.0);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+    EXPECT_EQ(1.0, d.speed_fraction);
+    ASSERT_EQ(1u, d.has_pair);
+    EXPECT_EQ(uint32_t(kRWrist), d.pair.human);
+    EXPECT_EQ(uint32_t(kEndEffector), d.pair.robot);
+    EXPECT_NEAR(1.0, d.distance_m, 1e-12);
+    EXPECT_NEAR(0.41, d.threshold_m, 1e-12);
+    EXPECT_NEAR(0.59, d.margin_m, 1e-12);
+    d = f.wrist_at(0.40);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.mode);
+    EXPECT_EQ(0.5, d.speed_fraction);
+    EXPECT_NEAR(-0.01, d.margin_m, 1e-12);
+    d = f.wrist_at(0.25);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_EQ(0.0, d.speed_fraction);
+    EXPECT_NEAR(0.26, d.threshold_m, 1e-12);
+    EXPECT_NEAR(-0.01, d.margin_m, 1e-12);
+    d = f.wrist_at(0.30);  // margin 0, hold 0: follows the data at once
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.mode);
+    d = f.wrist_at(0.9);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+    EXPECT_EQ(0u, d.faults);
+}
+
+// Verifies: REQ-KER-005, INV-02
+TEST(Monitor, EqualityCountsAsViolation) {
+    ssm_config c = paper_config('A');
+    c.s_p_m = 0.25;  // S_d(wrist, ee) = 0.15 + 0.25 + 0.06 = 0.46
+    c.s_p_red_m = 0.5;
+    Fixture f(c);
+    // 0.5 is exact in binary64, the threshold 0.46 is not; test exact equality
+    // via a threshold that is exactly representable: h_compen 0.25+0.25 = 0.5.
+    ssm_config c2 = paper_config('A');
+    c2.h_compen_m[kRWrist] = 0.25;
+    c2.r_compen_m[kEndEffector] = 0.0;
+    c2.s_p_m = 0.25;
+    c2.s_p_red_m = 0.75;
+    Fixture g(c2);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), g.wrist_at(0.5).mode);      // d == S_d
+    // Within the conservative band (REQ-KER-032): SSM_SQUARED_MARGIN_M2/(2T) =
+    // 0.93 nm above T = 0.5 m still counts as a violation; beyond it does not.
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), g.wrist_at(std::nextafter(0.5, 1.0)).mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), g.wrist_at(0.5 + 0.9e-9).mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), g.wrist_at(0.5 + 1.0e-9).mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), g.wrist_at(1.0).mode);   // d == S_d_red
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), g.wrist_at(1.0 + 1e-6).mode);
+}
+
+// Verifies: REQ-KER-009
+TEST(Monitor, NobodyDetectedMeansNoHumanConstraint) {
+    Fixture f(paper_config('A'));
+    f.t += 10 * kMs;
+    ssm_decision d = f.step(empty_human(f.t));
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+    EXPECT_EQ(0u, d.has_pair);
+}
+
+// Verifies: REQ-KER-020, INV-06
+TEST(Monitor, NonFiniteInputGivesStopWithFault) {
+    Fixture f(paper_config('A'));
+    ASSERT_EQ(uint32_t(SSM_MODE_NORMAL), f.wrist_at(2.0).mode);
+    ssm_human_input h = empty_human(f.t += 10 * kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    h.persons[0].kp[7].p.y_m = kNaN;
+    ssm_decision d = f.step(h);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_TRUE(d.faults & SSM_FAULT_NONFINITE);
+    // Automatic restart: clears when the input is good again (hold 0).
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), f.wrist_at(2.0).mode);
+    // Non-finite in an invalid slot is still a fault ("anywhere in the input").
+    h = empty_human(f.t += 10 * kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    h.persons[0].kp[3].valid = 0;
+    h.persons[0].kp[3].confidence = std::numeric_limits<double>::infinity();
+    EXPECT_TRUE(f.step(h).faults & SSM_FAULT_NONFINITE);
+}
+
+// Verifies: REQ-KER-020, REQ-KER-031
+TEST(Monitor, RangeAndInputFaults) {
+    Fixture f(paper_config('A'));
+    ssm_human_input h = empty_human(f.t += 10 * kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    h.persons[0].kp[2].p.x_m = 100.5;
+    ssm_decision d = f.step(h);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_TRUE(d.faults & SSM_FAULT_RANGE);
+    h.persons[0].kp[2].p.x_m = 3;
+    h.persons[0].kp[2].confidence = 1.5;
+    h.capture_ns = f.t += 10 * kMs;
+    EXPECT_TRUE(f.step(h).faults & SSM_FAULT_INPUT);
+    h.persons[0].kp[2].confidence = 0.5;
+    h.persons[0].kp[2].valid = 2;
+    EXPECT_TRUE(f.step(h).faults & SSM_FAULT_INPUT);
+    h.persons[0].kp[2].valid = 1;
+    h.n_persons = SSM_MAX_PERSONS + 1;
+    EXPECT_TRUE(f.step(h).faults & SSM_FAULT_INPUT);
+    h.n_persons = 1;
+    ssm_robot_input r = f.robot();
+    r.n_keypoints = 2;
+    ssm_decision out = blank_decision();
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &out));
+    EXPECT_TRUE(out.faults & SSM_FAULT_INPUT);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), out.mode);
+    r = f.robot();
+    r.kp[1].z_m = -101;
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &out));
+    EXPECT_TRUE(out.faults & SSM_FAULT_RANGE);
+    r.kp[1].z_m = kNaN;
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &out));
+    EXPECT_TRUE(out.faults & SSM_FAULT_NONFINITE);
+}
+
+// Verifies: REQ-KER-021
+TEST(Monitor, StaleBackwardsOutOfOrderAndFutureData) {
+    Fixture f(paper_config('A'));  // max ages 0.5 s
+    ASSERT_EQ(uint32_t(SSM_MODE_NORMAL), f.wrist_at(2.0).mode);
+    ssm_human_input h = empty_human(f.t);
+    ssm_robot_input r = f.robot();
+    ssm_decision d = blank_decision();
+    // Stale human: now is 0.6 s after capture.
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t + 600 * kMs, &d));
+    EXPECT_TRUE(d.faults & SSM_FAULT_STALE_HUMAN);
+    EXPECT_TRUE(d.faults & SSM_FAULT_STALE_ROBOT);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    // Exactly at the allowed age is not stale.
+    f.t += 600 * kMs;
+    h.capture_ns = f.t - 500 * kMs;
+    r.capture_ns = f.t;
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_EQ(0u, d.faults);
+    // Clock backwards.
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t - 1, &d));
+    EXPECT_TRUE(d.faults & SSM_FAULT_TIME);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    // Out-of-order human data.
+    f.t += kMs;
+    h.capture_ns = f.t - 502 * kMs;  // before the last accepted capture
+    r.capture_ns = f.t;
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_TRUE(d.faults & SSM_FAULT_TIME);
+    // Data from the future.
+    h.capture_ns = f.t + 1;
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_TRUE(d.faults & SSM_FAULT_TIME);
+    r.capture_ns = f.t + 1;
+    h.capture_ns = f.t;
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_TRUE(d.faults & SSM_FAULT_TIME);
+    // Extreme timestamps do not overflow into "fresh".
+    h.capture_ns = std::numeric_limits<int64_t>::min();
+    r.capture_ns = f.t;
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_NE(0u, d.faults);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+}
+
+// Verifies: REQ-KER-022, REQ-KER-023, INV-10
+TEST(Monitor, ManualRestartLatchesUntilReset) {
+    ssm_config c = paper_config('A');
+    c.restart = SSM_RESTART_MANUAL;
+    Fixture f(c);
+    ASSERT_EQ(uint32_t(SSM_MODE_NORMAL), f.wrist_at(2.0).mode);
+    ssm_human_input h = empty_human(f.t += 10 * kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    h.persons[0].kp[0].p.x_m = kNaN;
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), f.step(h).mode);
+    for (int k = 0; k < 5; ++k) {
+        ssm_decision d = f.wrist_at(2.0);
+        EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+        EXPECT_TRUE(d.faults & SSM_FAULT_NONFINITE);
+        EXPECT_TRUE(d.flags & SSM_FLAG_LATCHED);
+    }
+    ASSERT_EQ(SSM_OK, ssm_monitor_reset(f.mon.get()));
+    ssm_decision d = f.wrist_at(2.0);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+    EXPECT_EQ(0u, d.faults);
+}
+
+// Verifies: REQ-KER-011, REQ-KER-012, INV-08, INV-09
+TEST(Monitor, HysteresisAndHoldDelayResumeButNotStop) {
+    ssm_config c = paper_config('A');
+    c.hysteresis_m = 0.05;
+    c.hold_s = 0.2;
+    Fixture f(c);
+    // Initial STOP until clear for the hold time.
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), f.wrist_at(2.0).mode);
+    EXPECT_TRUE(f.wrist_at(2.0, 100 * kMs).flags & SSM_FLAG_HOLDING);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), f.wrist_at(2.0, 100 * kMs).mode);
+    // Stop at once.
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), f.wrist_at(0.2).mode);
+    // Cleared S_d but within the hysteresis margin (0.26 < 0.28 <= 0.31): stays STOP.
+    for (int k = 0; k < 6; ++k) EXPECT_EQ(uint32_t(SSM_MODE_STOP), f.wrist_at(0.28).mode);
+    // Clear by the margin (0.35 > 0.31) for less than the hold time: still STOP.
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), f.wrist_at(0.35).mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), f.wrist_at(0.35, 100 * kMs).mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), f.wrist_at(0.35, 100 * kMs).mode);
+    // A relapse restarts the hold.
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), f.wrist_at(1.0).mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), f.wrist_at(0.44, 100 * kMs).mode);  // within margin of 0.41
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), f.wrist_at(1.0, 100 * kMs).mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), f.wrist_at(1.0, 100 * kMs).mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), f.wrist_at(1.0, 100 * kMs).mode);
+}
+
+// Verifies: REQ-KER-024
+TEST(Monitor, MissingKeypointBoundedThroughSkeleton) {
+    Fixture f(paper_config('A'));
+    // Wrist missing; the right elbow is present at 0.60 m; the limb elbow-wrist
+    // is at most 0.35 m: wrist may be at 0.25 m < S_d(wrist)=0.26: STOP.
+    ssm_human_input h = empty_human(f.t += 10 * kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    h.persons[0].kp[kRWrist].valid = 0;
+    h.persons[0].kp[kRElbow].p = {0.60, 0.0, 0.0};
+    ssm_decision d = f.step(h);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
+    EXPECT_EQ(uint32_t(kRWrist), d.pair.human);
+    EXPECT_NEAR(0.25, d.distance_m, 1e-12);  // lower bound 0.60 - 0.35
+    // Low confidence counts as missing.
+    h.persons[0].kp[kRWrist].valid = 1;
+    h.persons[0].kp[kRWrist].confidence = 0.05;
+    h.persons[0].kp[kRWrist].p = {5, 5, 5};
+    h.capture_ns = f.t += 10 * kMs;
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), f.step(h).mode);
+    // Far enough: elbow at 1.0: wrist lower bound 0.65 > 0.41: NORMAL.
+    h.persons[0].kp[kRElbow].p = {1.0, 0.0, 0.0};
+    h.capture_ns = f.t += 10 * kMs;
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), f.step(h).mode);
+    // Only one present keypoint, with no limb to it from the others? In COCO
+    // every type is connected; drop all but the nose: the others are bounded
+    // through the skeleton from the nose.
+    for (unsigned i = 1; i < kCocoCount; ++i) h.persons[0].kp[i].valid = 0;
+    h.capture_ns = f.t += 10 * kMs;
+    d = f.step(h);
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
+    EXPECT_FALSE(d.flags & SSM_FLAG_MISSING_UNBOUNDED);
+}
+
+// Verifies: REQ-KER-024
+TEST(Monitor, UnboundedMissingKeypointGivesStop) {
+    ssm_config c = paper_config('A');
+    c.n_limbs = 0;  // no skeleton: nothing can be bounded
+    Fixture f(c);
+    ssm_human_input h = empty_human(f.t += 10 * kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    h.persons[0].kp[kLAnkle].valid = 0;
+    ssm_decision d = f.step(h);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_UNBOUNDED);
+    EXPECT_EQ(uint32_t(kLAnkle), d.pair.human);
+    EXPECT_EQ(SSM_NO_INDEX, d.pair.robot);
+    // A person with no present keypoint at all also gives STOP.
+    Fixture g(paper_config('A'));
+    h = empty_human(g.t += 10 * kMs);
+    h.n_persons = 1;
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), g.step(h).mode);
+    // Policy STOP: any missing keypoint stops.
+    ssm_config s = paper_config('A');
+    s.missing_policy = SSM_MISSING_STOP;
+    Fixture k(s);
+    h = empty_human(k.t += 10 * kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    h.persons[0].kp[kLEar].valid = 0;
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), k.step(h).mode);
+}
+
+// Verifies: REQ-KER-010, REQ-KER-026
+TEST(Monitor, ApiMisuseWritesStop) {
+    Fixture f(paper_config('A'));
+    ssm_human_input h = empty_human(f.t);
+    ssm_robot_input r = f.robot();
+    ssm_decision d = blank_decision();
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_step(f.mon.get(), nullptr, &r, f.t, &d));
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    d = blank_decision();
+    h.struct_size = 8;
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_EQ(0.0, d.speed_fraction);
+    h.struct_size = sizeof h;
+    ssm_decision zero;
+    std::memset(&zero, 0, sizeof zero);  // a zeroed decision reads STOP
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), zero.mode);
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_init(nullptr, nullptr, nullptr));
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_reset(nullptr));
+    auto fresh = std::make_unique<ssm_monitor>();
+    std::memset(fresh.get(), 0, sizeof(ssm_monitor));
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_monitor_reset(fresh.get()));
+    fresh->struct_size = sizeof(ssm_monitor);
+    EXPECT_EQ(SSM_ERR_NOT_INITIALIZED, ssm_monitor_reset(fresh.get()));
+}
+
+// Verifies: REQ-KER-026
+TEST(Monitor, StateIsMemcpyable) {
+    Fixture f(paper_config('A'));
+    f.wrist_at(0.35);
+    auto copy = std::make_unique<ssm_monitor>();
+    std::memcpy(copy.get(), f.mon.get(), sizeof(ssm_monitor));
+    ssm_human_input h = empty_human(f.t += 50 * kMs);
+    place_person(h, 0, kCocoCount, 0.3, 0.0, 0.0);
+    ssm_robot_input r = f.robot();
+    ssm_decision a = blank_decision(), b = blank_decision();
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &a));
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(copy.get(), &h, &r, f.t, &b));
+    EXPECT_EQ(0, std::memcmp(&a, &b, sizeof a));
+    EXPECT_EQ(0, std::memcmp(f.mon.get(), copy.get(), sizeof(ssm_monitor)));
+}
+
+// Verifies: REQ-KER-011, REQ-KER-013
+TEST(ModeTransition, TableOfCases) {
+    using ssm::detail::ModeState;
+    using ssm::detail::mode_transition;
+    ModeState s{SSM_MODE_NORMAL, 0, 0, 0};
+    s = mode_transition(s, SSM_MODE_REDUCED, SSM_MODE_REDUCED, false, 10, 0);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), s.mode);
+    s = mode_transition(s, SSM_MODE_NORMAL, SSM_MODE_NORMAL, true, 20, 0);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), s.mode);
+    s = mode_transition(s, SSM_MODE_NORMAL, SSM_MODE_NORMAL, false, 30, 100);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), s.mode);
+    EXPECT_EQ(1u, s.pending);
+    s = mode_transition(s, SSM_MODE_NORMAL, SSM_MODE_REDUCED, false, 90, 100);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), s.mode);
+    s = mode_transition(s, SSM_MODE_NORMAL, SSM_MODE_NORMAL, false, 130, 100);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), s.mode);  // least released mode of the period
+}
