@@ -21,7 +21,7 @@ ssm_gtest(test_paper_tables unit/test_paper_tables.cpp)
 ssm_gtest(test_config_validation unit/test_config_validation.cpp)
 ssm_gtest(test_monitor unit/test_monitor.cpp)
 
-add_executable(test_properties property/test_properties.cpp property/reference_model.cpp)
+add_executable(test_properties property/test_properties.cpp property/reference_model.cpp property/test_mode_model.cpp)
 target_link_libraries(test_properties PRIVATE ssm::kernel rapidcheck rapidcheck_gtest GTest::gtest GTest::gtest_main)
 if(SSM_COVERAGE)
   target_compile_options(test_properties PRIVATE --coverage)
@@ -69,4 +69,19 @@ if(SSM_BUILD_ADAPTERS)
   target_link_libraries(test_cli PRIVATE ssm_cli)
   add_test(NAME test_trace_checker
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trace/test_trace_check.py ${PROJECT_SOURCE_DIR}/tools/trace_check.py)
+endif()
+# The configuration schema against the shipped and the bad configurations
+# (Debian's python3 with python3-jsonschema, installed by scripts/setup.sh).
+add_test(NAME audit_config_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_schema.py ${PROJECT_SOURCE_DIR})
+
+# Machine-checked proofs (Gappa + Coq certificates, Coq, spin), compared with
+# proofs/results.json. Runs about 40 s.
+find_program(SSM_GAPPA gappa)
+find_program(SSM_COQC coqc)
+find_program(SSM_SPIN spin)
+if(SSM_GAPPA AND SSM_COQC AND SSM_SPIN)
+  add_test(NAME proofs COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/proofs/check_proofs.py)
+  set_tests_properties(proofs PROPERTIES TIMEOUT 900)
+else()
+  message(WARNING "gappa, coqc or spin missing: the proofs test is not registered (scripts/setup.sh proofs)")
 endif()

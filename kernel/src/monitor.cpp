@@ -522,10 +522,10 @@ ssm_status ssm_monitor_step(ssm_monitor* mon, const ssm_human_input* human,
     if (m.cfg.restart == SSM_RESTART_MANUAL) {
         m.latched_faults |= faults;
     }
-    const uint32_t active = faults | m.latched_faults;
+    const uint32_t fault_active = faults | m.latched_faults;
 
     ModeState s{m.mode, m.pending, m.pending_mode, m.pending_since_ns};
-    s = mode_transition(s, e.raw, e.relaxed, active != 0u, now_ns, m.hold_ns);
+    s = mode_transition(s, e.raw, e.relaxed, fault_active != 0u, now_ns, m.hold_ns);
     m.mode = s.mode;
     m.pending = s.pending;
     m.pending_mode = s.pending_mode;
@@ -541,7 +541,7 @@ ssm_status ssm_monitor_step(ssm_monitor* mon, const ssm_human_input* human,
 
     out->mode = m.mode;
     out->raw_mode = e.raw;
-    out->faults = active;
+    out->faults = fault_active;
     out->flags = e.flags | (m.pending != 0u ? SSM_FLAG_HOLDING : 0u) |
                  (m.latched_faults != 0u ? SSM_FLAG_LATCHED : 0u);
     out->speed_fraction = speed_of(m.mode);
