@@ -1,6 +1,6 @@
 # The certified boundary. C++17, no heap, no exceptions, no RTTI, freestanding
 # headers only. See spec/CAVEATS.md.
-set(SSM_KERNEL_SOURCES src/config.cpp src/monitor.cpp src/names.cpp)
+set(SSM_KERNEL_SOURCES src/config.cpp src/monitor.cpp src/names.cpp src/fk.cpp)
 
 # Strict warning set and code-generation rules for the kernel only.
 # Implements: REQ-KER-040

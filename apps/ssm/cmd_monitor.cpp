@@ -17,6 +17,8 @@ const char* kHelp =
     "Frame: {\"t\": s, \"now\": s (optional, default max(t, robot.t)),\n"
     "        \"persons\": [{\"keypoints\": {\"nose\": [x, y, z, confidence], ...}}],\n"
     "        \"robot\": {\"t\": s (optional), \"keypoints\": {\"end_effector\": [x, y, z], ...}}}\n"
+    "   or, with a kinematic chain in the configuration (robot.chain):\n"
+    "        \"robot\": {\"t\": s, \"joints\": {\"LShoulderPitch\": rad, ...}} (keypoints by the kernel's FK)\n"
     "Positions in the robot frame (m); a human keypoint absent from the object is missing.\n"
     "Decision: {\"t\", \"mode\": STOP|REDUCED|NORMAL, \"speed\": 0|0.5|1, \"pair\": {\"person\",\n"
     "        \"human\", \"robot\"}, \"distance\", \"threshold\", \"margin\", \"faults\", \"flags\",\n"
@@ -46,6 +48,8 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
     ssm_config_error_init(&e);
     if (ssm_monitor_init(mon.get(), cc.kernel.get(), &e) != SSM_OK)
         throw std::runtime_error("kernel refused a validated configuration");
+    if (cc.chain && ssm_monitor_set_chain(mon.get(), cc.chain.get(), &e) != SSM_OK)
+        throw std::runtime_error(std::string("kernel refused the chain: ") + ssm_field_name(e.field));
     Frame f;
     int64_t last_now = 0;
     std::string line;

@@ -1,4 +1,4 @@
-// Implements: REQ-CLI-002
+// Implements: REQ-CLI-002, REQ-CLI-005
 // SPDX-License-Identifier: Apache-2.0
 #include "frames.hpp"
 
@@ -76,7 +76,7 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
         return false;
     }
     const json& rj = j["robot"];
-    if (!only_keys(rj, {"t", "keypoints"}, problem, "/robot")) return false;
+    if (!only_keys(rj, {"t", "keypoints", "joints"}, problem, "/robot")) return false;
     double rt = tv;
     if (rj.contains("t") && !number(rj["t"], rt)) {
         problem = "/robot/t: not a number";
@@ -87,18 +87,57 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
         return false;
     }
     f.robot->capture_ns = f.robot_ns;
-    if (!rj.contains("keypoints") || !rj["keypoints"].is_object()) {
+    f.use_joints = rj.contains("joints");
+    if (f.use_joints) {
+        // Joint encoder values by name, rad or m (REQ-CLI-005).
+        if (rj.contains("keypoints")) {
+            problem = "/robot: give either keypoints or joints, not both";
+            return false;
+        }
+        if (!cc.chain) {
+            problem = "/robot/joints: the configuration has no kinematic chain (robot.chain)";
+            return false;
+        }
+        const json& js = rj["joints"];
+        if (!js.is_object()) {
+            problem = "/robot/joints: must be an object of joint values";
+            return false;
+        }
+        std::memset(f.joints.get(), 0, sizeof(ssm_joint_input));
+        f.joints->struct_size = sizeof(ssm_joint_input);
+        f.joints->capture_ns = f.robot_ns;
+        f.joints->n_joints = uint32_t(cc.joint_names.size());
+        for (auto it = js.begin(); it != js.end(); ++it) {
+            if (cc.joint_index(it.key()) < 0) {
+                problem = "/robot/joints/" + it.key() + ": unknown joint of chain " + cc.chain_name;
+                return false;
+            }
+        }
+        for (size_t k = 0; k < cc.joint_names.size(); ++k) {
+            const std::string where = "/robot/joints/" + cc.joint_names[k];
+            double v = 0;
+            if (!js.contains(cc.joint_names[k])) {
+                problem = where + ": missing (every joint is required)";
+                return false;
+            }
+            if (!number(js[cc.joint_names[k]], v)) {
+                problem = where + ": must be a number";
+                return false;
+            }
+            f.joints->q[k] = v;
+        }
+    } else if (!rj.contains("keypoints") || !rj["keypoints"].is_object()) {
         problem = "/robot/keypoints: missing or not an object";
         return false;
     }
-    for (auto it = rj["keypoints"].begin(); it != rj["keypoints"].end(); ++it) {
+    if (!f.use_joints) for (auto it = rj["keypoints"].begin(); it != rj["keypoints"].end(); ++it) {
         if (cc.robot_index(it.key()) < 0) {
             problem = "/robot/keypoints/" + it.key() + ": unknown robot keypoint";
             return false;
         }
     }
     f.robot->n_keypoints = uint32_t(cc.robot.size());
-    for (size_t k = 0; k < cc.robot.size(); ++k) {
+    for (size_t k = 0; k < cc.robot.size() && !f.use_joints; ++k) {
         const std::string where = "/robot/keypoints/" + cc.robot[k];
         if (!rj["keypoints"].contains(cc.robot[k])) {
             problem = where + ": missing (every robot keypoint is required)";
@@ -169,7 +208,8 @@ LineResult step_line(ssm_monitor& mon, const config::CellConfig& cc, const std::
     r.decision.struct_size = sizeof r.decision;
     ssm_status st;
     if (parse_frame(line, cc, f, r.problem, r.t)) {
-        st = ssm_monitor_step(&mon, f.human.get(), f.robot.get(), f.now_ns, &r.decision);
+        st = f.use_joints ? ssm_monitor_step_joints(&mon, f.human.get(), f.joints.get(), f.now_ns, &r.decision)
+                          : ssm_monitor_step(&mon, f.human.get(), f.robot.get(), f.now_ns, &r.decision);
         last_now_ns = std::max(last_now_ns, f.now_ns);
     } else {
         std::memset(f.human.get(), 0, sizeof(ssm_human_input));

@@ -15,6 +15,8 @@ struct Frame {
     int64_t human_ns = 0, robot_ns = 0, now_ns = 0;
     std::unique_ptr<ssm_human_input> human = std::make_unique<ssm_human_input>();
     std::unique_ptr<ssm_robot_input> robot = std::make_unique<ssm_robot_input>();
+    std::unique_ptr<ssm_joint_input> joints = std::make_unique<ssm_joint_input>();
+    bool use_joints = false;  // "robot": {"joints": {...}}: keypoints by the kernel's FK
 };
 
 // Parses one frame line. On a malformed line returns false and sets `problem`

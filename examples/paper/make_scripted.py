@@ -9,8 +9,11 @@ frame files (robot frame, metres, 10 Hz), deterministic:
                     wrist only slowed it (scenario B)
   approach_c.jsonl  the same motion as B for scenario C (thresholds 0.10 m out)
 
-The end effector moves back and forth in front of the chest (+-4 cm, 0.5 Hz),
-the wrist and elbow keypoints follow it. Usage: make_scripted.py OUTDIR"""
+The Nao's left arm moves back and forth in front of the chest (shoulder roll
++-0.25 rad at 0.5 Hz); frames carry its joint values, and the kernel computes
+the arm keypoints by forward kinematics. The person is placed relative to the
+end effector computed here by the same chain (shared/reference/domain.md
+section 5). Usage: make_scripted.py OUTDIR"""
 import json
 import math
 import os
@@ -20,10 +23,41 @@ NAMES = ["nose", "neck", "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_el
          "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear"]
 
 
+def rot(axis, q):
+    c, s = math.cos(q), math.sin(q)
+    if axis == "x":
+        return [[1, 0, 0], [0, c, -s], [0, s, c]]
+    if axis == "y":
+        return [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+    return [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+
+
+def mul(a, b):
+    return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+
+
+def apply(r, v):
+    return [sum(r[i][k] * v[k] for k in range(3)) for i in range(3)]
+
+
+def nao_left_arm_ee(q):
+    """End effector of Tr(0,98,100) Ry Rz Tr(105,15,0) Rx Rz Tr(55.95,0,0) Rx Tr(57.75,0,-12.31) (m)."""
+    p, r, ey, er, wy = q
+    R = mul(rot("y", p), rot("z", r))
+    t = [0.0, 0.098, 0.100]
+    t = [t[i] + apply(R, [0.105, 0.015, 0.0])[i] for i in range(3)]
+    R = mul(R, mul(rot("x", ey), rot("z", er)))
+    t = [t[i] + apply(R, [0.05595, 0.0, 0.0])[i] for i in range(3)]
+    R = mul(R, rot("x", wy))
+    return [t[i] + apply(R, [0.05775, 0.0, -0.01231])[i] for i in range(3)]
+
+
+JOINTS = ["LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw"]
+
+
 def robot(t):
-    y = 0.04 * math.sin(math.pi * t)  # back and forth
-    ee = [0.20, 0.11 + y, 0.09]
-    return {"end_effector": ee, "wrist": [ee[0] - 0.058, ee[1], ee[2] + 0.012], "elbow": [ee[0] - 0.114, ee[1] - 0.015, ee[2] + 0.012]}
+    q = [0.5, 0.1 + 0.25 * math.sin(math.pi * t), -1.2, -1.0, 0.0]  # hand swings in front of the chest
+    return {n: round(v, 9) for n, v in zip(JOINTS, q)}, nao_left_arm_ee(q)
 
 
 def body(nose_d, wrist_d, ee):
@@ -72,10 +106,10 @@ def write(path, script, duration):
         n = int(round(duration * 10))
         for k in range(n + 1):
             t = round(k * 0.1, 3)
-            r = robot(t)
+            joints, ee = robot(t)
             nose, wrist = script(t)
-            frame = {"t": t, "persons": [{"keypoints": body(nose, wrist, r["end_effector"])}],
-                     "robot": {"t": t, "keypoints": {k2: [round(v, 6) for v in v2] for k2, v2 in r.items()}}}
+            frame = {"t": t, "persons": [{"keypoints": body(nose, wrist, ee)}],
+                     "robot": {"t": t, "joints": joints}}
             f.write(json.dumps(frame, separators=(",", ":")) + "\n")
 
 

@@ -66,6 +66,18 @@ struct ModeState {
 ModeState mode_transition(ModeState s, uint32_t raw, uint32_t relaxed, bool fault, int64_t now_ns,
                           int64_t hold_ns);
 
+// One monitoring step after the API checks (monitor.cpp); extra_faults are
+// faults found by the caller (joint checks), always forcing STOP.
+void step_impl(ssm_monitor& m, const ssm_human_input& h, const ssm_robot_input& r, int64_t now_ns,
+               uint32_t extra_faults, ssm_decision& out);
+
+// sin and cos without libm (fk.cpp); absolute error below 1e-15 for
+// |x| <= SSM_MAX_JOINT_ANGLE_RAD.
+void sin_cos(double x, double& s, double& c);
+
+// Validation of a kinematic tree (fk.cpp, REQ-KER-051).
+ssm_status validate_chain(const ssm_chain* c, ssm_config_error* err);
+
 // Seconds to nanoseconds, truncated towards zero; s must be in [0, 60].
 inline int64_t seconds_to_ns(double s) { return static_cast<int64_t>(s * 1e9); }
 

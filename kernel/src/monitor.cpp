@@ -452,7 +452,7 @@ ssm_status ssm_monitor_init(ssm_monitor* mon, const ssm_config* cfg, ssm_config_
     mon->max_robot_age_ns = seconds_to_ns(c.max_robot_age_s);
     mon->hold_ns = seconds_to_ns(c.hold_s);
     mon->latched_faults = 0u;
-    mon->reserved = 0u;
+    mon->has_chain = 0u;
     mon->magic = kMonitorMagic;
     return ssm_monitor_reset(mon);
 }
@@ -494,9 +494,25 @@ ssm_status ssm_monitor_step(ssm_monitor* mon, const ssm_human_input* human,
     if (mon->magic != kMonitorMagic) {
         return SSM_ERR_NOT_INITIALIZED;
     }
-    ssm_monitor& m = *mon;
+    step_impl(*mon, *human, *robot, now_ns, 0u, *out);
+    return SSM_OK;
+}
+
+}  // extern "C"
+
+namespace ssm {
+namespace detail {
+
+// The step after the API checks; `extra_faults` carries faults found by the
+// caller (the joint checks of ssm_monitor_step_joints).
+void step_impl(ssm_monitor& m, const ssm_human_input& hin, const ssm_robot_input& rin, int64_t now_ns,
+               uint32_t extra_faults, ssm_decision& dec) {
+    const ssm_human_input* human = &hin;
+    const ssm_robot_input* robot = &rin;
+    ssm_decision* out = &dec;
     uint32_t faults = check_time(m, human->capture_ns, robot->capture_ns, now_ns);
     faults |= check_inputs(m, *human, *robot);
+    faults |= extra_faults;
 
     Eval e;
     e.raw = SSM_MODE_NORMAL;
@@ -566,7 +582,7 @@ ssm_status ssm_monitor_step(ssm_monitor* mon, const ssm_human_input* human,
             out->margin_m = t.distance - thr;
         }
     }
-    return SSM_OK;
 }
 
-}  // extern "C"
+}  // namespace detail
+}  // namespace ssm

@@ -18,7 +18,7 @@ uint32_t ssm_max_persons(void) { return SSM_MAX_PERSONS; }
 const char* ssm_status_name(uint32_t status) {
     static const char* const names[SSM_STATUS_COUNT] = {
         "OK", "NULL_ARGUMENT", "STRUCT_SIZE", "ABI_VERSION", "INVALID_CONFIG", "NOT_INITIALIZED",
-        "BUFFER_TOO_SMALL"};
+        "BUFFER_TOO_SMALL", "NO_CHAIN"};
     return status < SSM_STATUS_COUNT ? names[status] : "?";
 }
 
@@ -35,7 +35,10 @@ const char* ssm_field_name(uint32_t field) {
         "hold_s",        "max_human_age_s", "max_robot_age_s", "min_confidence",
         "restart",       "missing_policy",  "n_pair_offsets",  "pair_offsets.human",
         "pair_offsets.robot", "pair_offsets.extra_m", "n_limbs", "limbs.a",
-        "limbs.b",       "limbs.max_length_m"};
+        "limbs.b",       "limbs.max_length_m",  "chain.struct_size", "chain.n_joints",
+        "chain.n_keypoints", "chain.base", "joints.parent", "joints.type",
+        "joints.origin", "joints.axis", "joints.limits", "chain.keypoints.joint",
+        "chain.keypoints.offset_m"};
     return field < SSM_FIELD_COUNT ? names[field] : "?";
 }
 
@@ -54,7 +57,10 @@ const char* ssm_reason_text(uint32_t reason) {
         "must be >= s_p_m",
         "limb must join two different types",
         "unknown enumeration value",
-        "size or version mismatch"};
+        "size or version mismatch",
+        "must be an orthonormal right-handed rotation",
+        "must be a unit vector",
+        "lower limit above upper limit"};
     return reason < SSM_REASON_COUNT ? names[reason] : "?";
 }
 
@@ -66,6 +72,7 @@ const char* ssm_fault_name(uint32_t fault_bit) {
         case SSM_FAULT_STALE_ROBOT: return "STALE_ROBOT";
         case SSM_FAULT_TIME: return "TIME";
         case SSM_FAULT_INPUT: return "INPUT";
+        case SSM_FAULT_JOINT: return "JOINT";
         default: return "?";
     }
 }

@@ -217,3 +217,38 @@ TEST(Cli, MalformedLineWithCutUtf8StillGivesADecision) {
     EXPECT_EQ("FRAME", d[0]["faults"].back());
     EXPECT_EQ("NORMAL", d[1]["mode"]);
 }
+
+// Verifies: REQ-CLI-005, REQ-CFG-020
+TEST(Cli, MonitorJointFramesUseTheKernelForwardKinematics) {
+    auto jframe = [](double t, double roll, const std::string& extra_joint = "") {
+        json kp = json::object();
+        for (const char* n : {"nose", "neck", "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist",
+                              "r_hip", "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear"})
+            kp[n] = {2.0, 2.0, 2.0, 0.9};
+        // The end effector at all-zero angles but elbow roll -0.0349 is near (0.2187, 0.113, 0.0877);
+        // put the right wrist 0.2 m in front of it.
+        kp["r_wrist"] = {0.42, 0.113, 0.088, 0.9};
+        json joints = {{"LShoulderPitch", 0.0}, {"LShoulderRoll", roll}, {"LElbowYaw", 0.0},
+                       {"LElbowRoll", -0.0349}, {"LWristYaw", 0.0}};
+        if (!extra_joint.empty()) joints[extra_joint] = 0.0;
+        return json({{"t", t}, {"persons", json::array({{{"keypoints", kp}}})},
+                     {"robot", {{"joints", joints}}}}).dump();
+    };
+    std::string in = jframe(1.0, 0.0) + "\n" +            // wrist 0.20 m from the end effector: STOP
+                     jframe(1.1, 1.3) + "\n" +            // arm swung left (roll 1.3 rad): clear
+                     jframe(1.2, 2.0) + "\n" +            // roll outside [-0.3142, 1.3265]: JOINT fault
+                     jframe(1.3, 0.0, "RShoulderPitch") + "\n";  // unknown joint of the chain
+    const Result r = run({"monitor", scenario('a')}, in);
+    ASSERT_EQ(0, r.rc) << r.err;
+    const auto d = lines(r.out);
+    ASSERT_EQ(4u, d.size());
+    EXPECT_EQ("STOP", d[0]["mode"]);
+    EXPECT_EQ("end_effector", d[0]["pair"]["robot"]);
+    EXPECT_NEAR(0.2013, d[0]["distance"].get<double>(), 1e-3);
+    EXPECT_EQ("NORMAL", d[1]["mode"]);
+    EXPECT_EQ("STOP", d[2]["mode"]);
+    EXPECT_EQ("JOINT", d[2]["faults"][0]);
+    EXPECT_EQ("STOP", d[3]["mode"]);
+    EXPECT_EQ("FRAME", d[3]["faults"].back());
+    EXPECT_NE(std::string::npos, d[3]["problem"].get<std::string>().find("unknown joint"));
+}

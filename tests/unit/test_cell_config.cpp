@@ -53,6 +53,10 @@ TEST(CellConfig, PaperScenariosLoadAndMatchTheKernelTables) {
         EXPECT_DOUBLE_EQ(s[0] == 'c' ? 0.10 : 0.0, k.r_s_m[cc.robot_index("end_effector")]);
         EXPECT_EQ(17u, k.n_limbs);
         EXPECT_EQ(64u, cc.hash.size());
+        ASSERT_TRUE(cc.chain != nullptr);  // Nao left arm by the kernel's FK
+        EXPECT_EQ("nao_left_arm", cc.chain_name);
+        EXPECT_EQ(5u, cc.joint_names.size());
+        EXPECT_EQ((std::vector<std::string>{"end_effector", "wrist", "elbow"}), cc.robot);
     }
 }
 

@@ -1,5 +1,5 @@
 // Cell configuration loader.
-// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013
+// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013, REQ-CFG-020
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/config/cell_config.hpp"
 
@@ -12,6 +12,7 @@
 
 #include "ssm/config/keypoint_sets.hpp"
 #include "ssm/config/sha256.hpp"
+#include "ssm/robots/robots.hpp"
 
 namespace ssm::config {
 
@@ -30,6 +31,10 @@ int CellConfig::human_index(const std::string& n) const {
 int CellConfig::robot_index(const std::string& n) const {
     auto it = std::find(robot.begin(), robot.end(), n);
     return it == robot.end() ? -1 : int(it - robot.begin());
+}
+int CellConfig::joint_index(const std::string& n) const {
+    auto it = std::find(joint_names.begin(), joint_names.end(), n);
+    return it == joint_names.end() ? -1 : int(it - joint_names.begin());
 }
 
 namespace {
@@ -358,9 +363,74 @@ CellConfig parse_cell_config(const std::string& text, const std::string& file) {
                                                                                           : SSM_MISSING_SKELETON;
     human.finish();
 
-    // ---- robot keypoints
+    // ---- robot keypoints: listed, or from a built-in kinematic chain (REQ-CFG-020)
     Obj robot = top.object("robot");
-    {
+    if (robot.has("chain")) {
+        const std::string cname = robot.string("chain");
+        robots::BuiltinChain b;
+        try {
+            b = robots::builtin_chain(cname);
+        } catch (const std::invalid_argument&) {
+            std::string list;
+            for (const auto& n : robots::builtin_chain_names()) list += (list.empty() ? "" : ", ") + n;
+            robot.fail("chain", show(json(cname)), "unknown chain (" + list + ")");
+        }
+        if (robot.has("base")) {
+            Obj base = robot.object("base");
+            double xyz[3] = {0, 0, 0}, rpy[3] = {0, 0, 0};
+            for (const char* key : {"xyz", "rpy"}) {
+                if (!base.has(key)) continue;
+                const json& v = base.get(key);
+                double* dst = std::string(key) == "xyz" ? xyz : rpy;
+                if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+                    base.fail(key, show(v), "must be [x, y, z] numbers");
+                for (int i = 0; i < 3; ++i) dst[i] = v[size_t(i)].get<double>();
+            }
+            base.finish();
+            const Eigen::Matrix3d R = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+                                       Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+                                       Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX())).toRotationMatrix();
+            for (int i = 0; i < 3; ++i) {
+                for (int j = 0; j < 3; ++j) b.chain.base_rot[3 * i + j] = R(i, j);
+                b.chain.base_xyz_m[i] = xyz[i];
+            }
+            ssm_config_error ce;
+            ssm_config_error_init(&ce);
+            if (ssm_chain_validate(&b.chain, &ce) != SSM_OK)
+                throw ConfigError(file, robot.at("base"), "{...}", ssm_reason_text(ce.reason));
+        }
+        cc.chain = std::make_shared<ssm_chain>(b.chain);
+        cc.chain_name = cname;
+        cc.joint_names = b.joint_names;
+        cc.robot = b.keypoint_names;
+        k.n_robot = uint32_t(cc.robot.size());
+        for (size_t j = 0; j < cc.robot.size(); ++j) {
+            k.r_s_m[j] = 0.0;
+            k.r_compen_m[j] = b.r_compen_m[j];
+            prov.set(SSM_FIELD_R_COMPEN, uint32_t(j), robot.at("chain") + " (built-in r_compen)", num_str(b.r_compen_m[j]));
+        }
+        if (robot.has("keypoints")) {  // overrides of r_s / r_compen by name
+            const json& kps = robot.get("keypoints");
+            if (!kps.is_array()) robot.fail("keypoints", show(kps), "must be a list of robot keypoints");
+            std::set<std::string> seen;
+            for (size_t q = 0; q < kps.size(); ++q) {
+                Obj e(file, kps[q], robot.at("keypoints") + "/" + std::to_string(q));
+                const std::string n = e.string("name");
+                const int j = cc.robot_index(n);
+                if (j < 0) e.fail("name", show(json(n)), "not a keypoint of chain " + cname);
+                if (!seen.insert(n).second) e.fail("name", show(json(n)), "duplicate robot keypoint name");
+                if (e.has("r_s")) {
+                    k.r_s_m[j] = e.number("r_s");
+                    prov.set(SSM_FIELD_R_S, uint32_t(j), e.at("r_s"), num_str(k.r_s_m[j]));
+                }
+                if (e.has("r_compen")) {
+                    k.r_compen_m[j] = e.number("r_compen");
+                    prov.set(SSM_FIELD_R_COMPEN, uint32_t(j), e.at("r_compen"), num_str(k.r_compen_m[j]));
+                }
+                e.finish();
+            }
+        }
+    } else {
         const json& kps = robot.get("keypoints");
         if (!kps.is_array() || kps.empty())
             robot.fail("keypoints", show(kps), "must be a non-empty list of robot keypoints");

@@ -51,6 +51,7 @@ extern "C" {
 #define SSM_MAX_PERSONS 8u           /* persons per step */
 #define SSM_MAX_PAIR_OFFSETS 64u     /* selectively modified (human, robot) pairs */
 #define SSM_MAX_LIMBS 64u            /* skeleton limbs for the missing-keypoint bound */
+#define SSM_MAX_JOINTS 16u           /* joints of a robot kinematic tree (REQ-KER-050) */
 
 /* ------------------------------------------------ documented input ranges */
 /* REQ-KER-030: every offset, S_p and S_p_red lies in [0, SSM_MAX_OFFSET_M] and
@@ -68,6 +69,10 @@ extern "C" {
  * above (proofs/gappa/). Physically it moves a threshold outwards by at most
  * sqrt(2^-30) m = 30.5 um (at threshold 0) and by 2^-30/(2T) m above T. */
 #define SSM_SQUARED_MARGIN_M2 9.313225746154785e-10
+/* REQ-KER-051: revolute joint limits within +-SSM_MAX_JOINT_ANGLE_RAD, prismatic
+ * within +-SSM_MAX_JOINT_TRAVEL_M, fixed translations within SSM_MAX_OFFSET_M. */
+#define SSM_MAX_JOINT_ANGLE_RAD 12.566370614359172
+#define SSM_MAX_JOINT_TRAVEL_M 10.0
 #define SSM_MAX_AGE_S 10.0
 #define SSM_MAX_HOLD_S 60.0
 #define SSM_MAX_HYSTERESIS_M 1.0
@@ -84,7 +89,8 @@ typedef enum ssm_status {
     SSM_ERR_INVALID_CONFIG = 4,  /* configuration refused; see ssm_config_error */
     SSM_ERR_NOT_INITIALIZED = 5, /* monitor was never (successfully) initialized */
     SSM_ERR_BUFFER_TOO_SMALL = 6,
-    SSM_STATUS_COUNT = 7
+    SSM_ERR_NO_CHAIN = 7,        /* a joint step on a monitor without a kinematic chain */
+    SSM_STATUS_COUNT = 8
 } ssm_status;
 
 /* Modes. Zero means safe: a zeroed decision reads STOP (REQ-KER-010). */
@@ -116,7 +122,8 @@ typedef enum ssm_missing_policy {
 #define SSM_FAULT_STALE_ROBOT 0x0008u /* robot data older than max_robot_age_s */
 #define SSM_FAULT_TIME 0x0010u        /* time backwards, out of order, or from the future */
 #define SSM_FAULT_INPUT 0x0020u       /* bad count, confidence outside [0,1], bad valid flag */
-#define SSM_FAULT_COUNT 6u
+#define SSM_FAULT_JOINT 0x0040u       /* joint value non-finite, outside its limits, or wrong count */
+#define SSM_FAULT_COUNT 7u
 
 /* Decision flags (bit mask), informational; they do not latch. */
 #define SSM_FLAG_MISSING_BOUNDED 0x0001u   /* a missing keypoint was bounded via the skeleton */
@@ -189,6 +196,17 @@ typedef enum ssm_field {
     SSM_FIELD_LIMB_A,       /* index = limb entry */
     SSM_FIELD_LIMB_B,
     SSM_FIELD_LIMB_LENGTH,
+    SSM_FIELD_CHAIN_STRUCT_SIZE,
+    SSM_FIELD_CHAIN_N_JOINTS,
+    SSM_FIELD_CHAIN_N_KEYPOINTS, /* must equal the configuration's n_robot */
+    SSM_FIELD_CHAIN_BASE,
+    SSM_FIELD_JOINT_PARENT,     /* index = joint */
+    SSM_FIELD_JOINT_TYPE,
+    SSM_FIELD_JOINT_ORIGIN,
+    SSM_FIELD_JOINT_AXIS,
+    SSM_FIELD_JOINT_LIMITS,
+    SSM_FIELD_CHAIN_KEYPOINT_JOINT,  /* index = keypoint */
+    SSM_FIELD_CHAIN_KEYPOINT_OFFSET,
     SSM_FIELD_COUNT
 } ssm_field;
 
@@ -208,6 +226,9 @@ typedef enum ssm_reason {
     SSM_REASON_SELF_LIMB,      /* limb from a type to itself */
     SSM_REASON_BAD_ENUM,       /* enum value out of range */
     SSM_REASON_MISMATCH,       /* struct size or ABI version differs */
+    SSM_REASON_NOT_ROTATION,   /* not an orthonormal, right-handed rotation (1e-9) */
+    SSM_REASON_NOT_UNIT,       /* axis not of unit length (1e-9) */
+    SSM_REASON_BAD_LIMITS,     /* lower > upper */
     SSM_REASON_COUNT
 } ssm_reason;
 
@@ -271,6 +292,53 @@ typedef struct ssm_decision {
     double margin_m;       /* distance_m - threshold_m: the smallest margin */
 } ssm_decision;
 
+/* --------------------------------------------------- kinematic tree (FK) */
+/* REQ-KER-050. A tree of up to SSM_MAX_JOINTS joints; joint k's frame is its
+ * parent's frame (the chain base for SSM_NO_INDEX) times the fixed origin
+ * transform, times the joint motion: a rotation by q about `axis` (revolute)
+ * or a translation by q along `axis` (prismatic). A keypoint is a point at
+ * `offset_m` in the frame of joint `joint` (SSM_NO_INDEX: the base frame).
+ * Rotations are row-major 3x3. Computed with the kernel's own sin/cos
+ * (absolute error below 1e-15 for |q| <= SSM_MAX_JOINT_ANGLE_RAD). */
+typedef enum ssm_joint_type {
+    SSM_JOINT_REVOLUTE = 0,
+    SSM_JOINT_PRISMATIC = 1,
+    SSM_JOINT_TYPE_COUNT = 2
+} ssm_joint_type;
+
+typedef struct ssm_joint {
+    uint32_t parent;           /* an earlier joint, or SSM_NO_INDEX for the base */
+    uint32_t type;             /* ssm_joint_type */
+    double origin_rot[9];      /* joint frame in the parent frame, row-major */
+    double origin_xyz_m[3];
+    double axis[3];            /* unit vector in the joint frame */
+    double lower, upper;       /* limits, rad or m */
+} ssm_joint;
+
+typedef struct ssm_chain_keypoint {
+    uint32_t joint;            /* frame the keypoint moves with, or SSM_NO_INDEX */
+    uint32_t reserved;
+    double offset_m[3];
+} ssm_chain_keypoint;
+
+typedef struct ssm_chain {
+    uint32_t struct_size;      /* = sizeof(ssm_chain) */
+    uint32_t n_joints;         /* 1..SSM_MAX_JOINTS */
+    uint32_t n_keypoints;      /* = the configuration's n_robot */
+    uint32_t reserved;
+    double base_rot[9];        /* chain base in the robot frame, row-major */
+    double base_xyz_m[3];
+    ssm_joint joints[SSM_MAX_JOINTS];
+    ssm_chain_keypoint keypoints[SSM_MAX_ROBOT_KEYPOINTS];
+} ssm_chain;
+
+typedef struct ssm_joint_input {
+    uint32_t struct_size;      /* = sizeof(ssm_joint_input) */
+    uint32_t n_joints;         /* must equal the chain's n_joints */
+    int64_t capture_ns;        /* capture time of the encoder values */
+    double q[SSM_MAX_JOINTS];  /* rad (revolute) or m (prismatic) */
+} ssm_joint_input;
+
 /* ---------------------------------------------------------------- monitor */
 /* Caller-owned monitor state. The fields are private to the kernel; they are
  * visible only so that the caller can allocate the struct. memcpy-able. */
@@ -302,7 +370,8 @@ typedef struct ssm_monitor {
     uint32_t pending;        /* 1 while a less severe mode is waiting for the hold time */
     uint32_t pending_mode;   /* least-released mode seen during the pending period */
     uint32_t latched_faults;
-    uint32_t reserved;
+    uint32_t has_chain;      /* 1 after ssm_monitor_set_chain */
+    ssm_chain chain;
 } ssm_monitor;
 
 /* --------------------------------------------------------------- functions */
@@ -358,6 +427,34 @@ SSM_NODISCARD ssm_status ssm_monitor_reset(ssm_monitor *mon);
 SSM_NODISCARD ssm_status ssm_monitor_step(ssm_monitor *mon, const ssm_human_input *human,
                                           const ssm_robot_input *robot, int64_t now_ns,
                                           ssm_decision *out);
+
+/* REQ-KER-050/051. Validates a kinematic tree (parents before children, valid
+ * types, orthonormal right-handed rotations, unit axes, finite ordered limits
+ * within range, keypoints on existing joints). */
+SSM_NODISCARD ssm_status ssm_chain_validate(const ssm_chain *chain, ssm_config_error *err);
+
+/* Forward kinematics of a chain: keypoint positions (chain base applied) for
+ * joint values q[0..n_q), written to out[0..n_keypoints). Validates the chain
+ * (SSM_ERR_INVALID_CONFIG), needs n_q == n_joints and out_capacity >=
+ * n_keypoints (SSM_ERR_BUFFER_TOO_SMALL). Pure maths: joint limits are NOT
+ * checked here (ssm_monitor_step_joints checks them), so reference poses
+ * outside the limits can be evaluated. */
+SSM_NODISCARD ssm_status ssm_chain_forward(const ssm_chain *chain, const double *q, size_t n_q,
+                                           ssm_vec3 *out, size_t out_capacity);
+
+/* Attaches a validated chain to an initialised monitor; its n_keypoints must
+ * equal the configuration's n_robot. Resets the monitor (mode STOP). */
+SSM_NODISCARD ssm_status ssm_monitor_set_chain(ssm_monitor *mon, const ssm_chain *chain,
+                                               ssm_config_error *err);
+
+/* REQ-KER-052. A monitoring step with joint encoder values instead of robot
+ * keypoint positions: the keypoints are computed inside the kernel by forward
+ * kinematics. A joint value that is non-finite or outside its limits, or a
+ * wrong joint count, gives STOP with SSM_FAULT_JOINT. Otherwise as
+ * ssm_monitor_step (the joint capture time is the robot data's time). */
+SSM_NODISCARD ssm_status ssm_monitor_step_joints(ssm_monitor *mon, const ssm_human_input *human,
+                                                 const ssm_joint_input *joints, int64_t now_ns,
+                                                 ssm_decision *out);
 
 #ifdef __cplusplus
 }

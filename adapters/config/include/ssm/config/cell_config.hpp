@@ -35,6 +35,9 @@ struct CellConfig {
     std::vector<std::string> human;    // human type names, kernel index order
     std::vector<std::string> robot;    // robot keypoint names, kernel index order
     std::shared_ptr<ssm_config> kernel;  // validated by ssm_config_validate
+    std::shared_ptr<ssm_chain> chain;  // when the robot keypoints come from joint values (validated)
+    std::string chain_name;
+    std::vector<std::string> joint_names;  // chain order
     std::optional<IsoParams> iso_params;
     std::optional<IsoResult> iso;      // when S_p came from ISO/TS 15066 terms
     std::string canonical;             // canonical JSON text (sorted keys, numbers as doubles)
@@ -42,6 +45,7 @@ struct CellConfig {
 
     int human_index(const std::string& n) const;  // -1 when unknown
     int robot_index(const std::string& n) const;
+    int joint_index(const std::string& n) const;
 };
 
 // Parses and validates; throws ConfigError. `file` labels the messages.

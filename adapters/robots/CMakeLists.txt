@@ -1,0 +1,6 @@
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_library(ssm_adapter_robots STATIC src/nao.cpp src/fk_eigen.cpp)
+add_library(ssm::adapter_robots ALIAS ssm_adapter_robots)
+target_include_directories(ssm_adapter_robots PUBLIC include)
+target_link_libraries(ssm_adapter_robots PUBLIC ssm::kernel Eigen3::Eigen)
+target_compile_options(ssm_adapter_robots PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow)

@@ -1,0 +1,265 @@
+// Kernel forward kinematics: Nao reference poses, sin/cos accuracy, chain
+// validation, the joint step, and a property against the Eigen reference.
+// Verifies: REQ-KER-050, REQ-KER-051, REQ-KER-052, REQ-ROB-001, REQ-ROB-002
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+
+#include "../../kernel/src/internal.hpp"
+#include "ssm/robots/robots.hpp"
+
+using ssm::robots::builtin_chain;
+
+namespace {
+std::vector<ssm_vec3> fk(const ssm_chain& c, const std::vector<double>& q) {
+    std::vector<ssm_vec3> out(c.n_keypoints);
+    EXPECT_EQ(SSM_OK, ssm_chain_forward(&c, q.data(), q.size(), out.data(), out.size()));
+    return out;
+}
+void expect_mm(const ssm_vec3& p, double x, double y, double z) {
+    EXPECT_NEAR(x / 1000.0, p.x_m, 1e-12);
+    EXPECT_NEAR(y / 1000.0, p.y_m, 1e-12);
+    EXPECT_NEAR(z / 1000.0, p.z_m, 1e-12);
+}
+}  // namespace
+
+// The reference poses of shared/reference/domain.md section 5 (mm, torso frame).
+TEST(Fk, NaoLeftArmReferencePoses) {
+    const auto b = builtin_chain("nao_left_arm");
+    ASSERT_EQ(5u, b.chain.n_joints);
+    ASSERT_EQ((std::vector<std::string>{"end_effector", "wrist", "elbow"}), b.keypoint_names);
+    EXPECT_EQ((std::vector<double>{0.06, 0.05, 0.06}), b.r_compen_m);
+    auto p = fk(b.chain, {0, 0, 0, 0, 0});  // outside the elbow-roll limit: valid as maths
+    expect_mm(p[2], 105, 113, 100);
+    expect_mm(p[1], 160.95, 113, 100);
+    expect_mm(p[0], 218.7, 113, 87.69);
+    p = fk(b.chain, {M_PI / 2, 0, 0, 0, 0});
+    expect_mm(p[2], 0, 113, -5);
+    expect_mm(p[1], 0, 113, -60.95);
+    expect_mm(p[0], -12.31, 113, -118.7);
+}
+
+TEST(Fk, NaoRightArmIsTheMirror) {
+    const auto l = builtin_chain("nao_left_arm");
+    const auto r = builtin_chain("nao_right_arm");
+    const std::vector<double> ql = {0.3, 0.2, -0.4, -0.5, 0.1};
+    const std::vector<double> qr = {0.3, -0.2, 0.4, 0.5, -0.1};  // mirrored roll and yaw
+    const auto pl = fk(l.chain, ql), pr = fk(r.chain, qr);
+    for (size_t k = 0; k < 3; ++k) {
+        EXPECT_NEAR(pl[k].x_m, pr[k].x_m, 1e-12);
+        EXPECT_NEAR(pl[k].y_m, -pr[k].y_m, 1e-12);
+        EXPECT_NEAR(pl[k].z_m, pr[k].z_m, 1e-12);
+    }
+    EXPECT_EQ("RElbowRoll", r.joint_names[3]);
+    EXPECT_DOUBLE_EQ(0.0349, r.chain.joints[3].lower);
+    const auto both = builtin_chain("nao_arms");
+    EXPECT_EQ(10u, both.chain.n_joints);
+    EXPECT_EQ(6u, both.chain.n_keypoints);
+    EXPECT_EQ("r_elbow", both.keypoint_names[5]);
+    EXPECT_THROW(builtin_chain("pepper"), std::invalid_argument);
+}
+
+TEST(Fk, KernelSinCosIsAccurate) {
+    double worst = 0.0;
+    for (int k = -400000; k <= 400000; ++k) {
+        const double x = SSM_MAX_JOINT_ANGLE_RAD * k / 400000.0;
+        double s = 0, c = 0;
+        ssm::detail::sin_cos(x, s, c);
+        worst = std::max({worst, std::fabs(s - std::sin(x)), std::fabs(c - std::cos(x))});
+    }
+    EXPECT_LT(worst, 1e-15);
+    RecordProperty("sin_cos_worst_abs_error", std::to_string(worst));
+}
+
+TEST(Fk, ChainValidationNamesTheBadField) {
+    struct Case { const char* name; void (*mutate)(ssm_chain&); ssm_field field; uint32_t index; ssm_reason reason; };
+    const Case cases[] = {
+        {"forward parent", [](ssm_chain& c) { c.joints[1].parent = 3; }, SSM_FIELD_JOINT_PARENT, 1, SSM_REASON_UNKNOWN_INDEX},
+        {"self parent", [](ssm_chain& c) { c.joints[2].parent = 2; }, SSM_FIELD_JOINT_PARENT, 2, SSM_REASON_UNKNOWN_INDEX},
+        {"type", [](ssm_chain& c) { c.joints[0].type = 5; }, SSM_FIELD_JOINT_TYPE, 0, SSM_REASON_BAD_ENUM},
+        {"axis", [](ssm_chain& c) { c.joints[3].axis[0] = 0.5; }, SSM_FIELD_JOINT_AXIS, 3, SSM_REASON_NOT_UNIT},
+        {"axis nan", [](ssm_chain& c) { c.joints[3].axis[2] = NAN; }, SSM_FIELD_JOINT_AXIS, 3, SSM_REASON_NOT_UNIT},
+        {"rotation", [](ssm_chain& c) { c.joints[4].origin_rot[0] = 2.0; }, SSM_FIELD_JOINT_ORIGIN, 4, SSM_REASON_NOT_ROTATION},
+        {"reflection", [](ssm_chain& c) { c.joints[4].origin_rot[8] = -1.0; }, SSM_FIELD_JOINT_ORIGIN, 4, SSM_REASON_NOT_ROTATION},
+        {"origin far", [](ssm_chain& c) { c.joints[2].origin_xyz_m[0] = 11.0; }, SSM_FIELD_JOINT_ORIGIN, 2, SSM_REASON_TOO_LARGE},
+        {"limits reversed", [](ssm_chain& c) { c.joints[1].lower = 2.0; }, SSM_FIELD_JOINT_LIMITS, 1, SSM_REASON_BAD_LIMITS},
+        {"limits too wide", [](ssm_chain& c) { c.joints[1].upper = 13.0; }, SSM_FIELD_JOINT_LIMITS, 1, SSM_REASON_TOO_LARGE},
+        {"limits infinite", [](ssm_chain& c) { c.joints[1].upper = INFINITY; }, SSM_FIELD_JOINT_LIMITS, 1, SSM_REASON_NOT_FINITE},
+        {"keypoint joint", [](ssm_chain& c) { c.keypoints[1].joint = 5; }, SSM_FIELD_CHAIN_KEYPOINT_JOINT, 1, SSM_REASON_UNKNOWN_INDEX},
+        {"keypoint offset", [](ssm_chain& c) { c.keypoints[0].offset_m[1] = NAN; }, SSM_FIELD_CHAIN_KEYPOINT_OFFSET, 0, SSM_REASON_TOO_LARGE},
+        {"no joints", [](ssm_chain& c) { c.n_joints = 0; }, SSM_FIELD_CHAIN_N_JOINTS, SSM_NO_INDEX, SSM_REASON_ZERO_COUNT},
+        {"too many joints", [](ssm_chain& c) { c.n_joints = 17; }, SSM_FIELD_CHAIN_N_JOINTS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY},
+        {"base", [](ssm_chain& c) { c.base_rot[1] = 0.3; }, SSM_FIELD_CHAIN_BASE, SSM_NO_INDEX, SSM_REASON_NOT_ROTATION},
+    };
+    for (const Case& k : cases) {
+        SCOPED_TRACE(k.name);
+        ssm_chain c = builtin_chain("nao_left_arm").chain;
+        k.mutate(c);
+        ssm_config_error e;
+        ssm_config_error_init(&e);
+        EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_chain_validate(&c, &e));
+        EXPECT_EQ(uint32_t(k.field), e.field) << ssm_field_name(e.field);
+        EXPECT_EQ(k.index, e.index);
+        EXPECT_EQ(uint32_t(k.reason), e.reason) << ssm_reason_text(e.reason);
+        EXPECT_STRNE("?", ssm_field_name(e.field));
+    }
+}
+
+namespace {
+// Scenario A cell with the Nao left arm; the person's wrist at `pos`.
+struct JointRig {
+    std::unique_ptr<ssm_monitor> mon = std::make_unique<ssm_monitor>();
+    ssm::robots::BuiltinChain arm = builtin_chain("nao_left_arm");
+    int64_t t = 1'000'000'000;
+    JointRig() {
+        ssm_config c;
+        ssm_config_init(&c);
+        c.n_human = 1;
+        c.n_robot = 3;
+        c.h_compen_m[0] = 0.15;
+        for (int j = 0; j < 3; ++j) c.r_compen_m[j] = arm.r_compen_m[j];
+        c.s_p_m = 0.05;
+        c.s_p_red_m = 0.20;
+        c.restart = SSM_RESTART_AUTOMATIC;
+        EXPECT_EQ(SSM_OK, ssm_monitor_init(mon.get(), &c, nullptr));
+        EXPECT_EQ(SSM_OK, ssm_monitor_set_chain(mon.get(), &arm.chain, nullptr));
+    }
+    ssm_decision step(const std::vector<double>& q, ssm_vec3 wrist, uint32_t n = 5) {
+        t += 20'000'000;
+        ssm_human_input h;
+        std::memset(&h, 0, sizeof h);
+        h.struct_size = sizeof h;
+        h.capture_ns = t;
+        h.n_persons = 1;
+        h.persons[0].kp[0] = {wrist, 0.9, 1, 0};
+        ssm_joint_input j;
+        std::memset(&j, 0, sizeof j);
+        j.struct_size = sizeof j;
+        j.capture_ns = t;
+        j.n_joints = n;
+        for (size_t k = 0; k < q.size(); ++k) j.q[k] = q[k];
+        ssm_decision d;
+        d.struct_size = sizeof d;
+        EXPECT_EQ(SSM_OK, ssm_monitor_step_joints(mon.get(), &h, &j, t, &d));
+        return d;
+    }
+};
+const std::vector<double> kPose = {0.2, 0.1, -0.5, -0.6, 0.0};
+}  // namespace
+
+TEST(Fk, JointStepComputesKeypointsInTheKernel) {
+    JointRig rig;
+    const auto p = fk(rig.arm.chain, kPose);
+    // Wrist of the person 0.30 m in front of the end effector: S_d = 0.26, S_d_red = 0.41.
+    ssm_decision d = rig.step(kPose, {p[0].x_m + 0.30, p[0].y_m, p[0].z_m});
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.mode);
+    EXPECT_EQ(0u, d.pair.robot);
+    EXPECT_NEAR(0.30, d.distance_m, 1e-12);
+    d = rig.step(kPose, {p[0].x_m + 0.20, p[0].y_m, p[0].z_m});
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    d = rig.step(kPose, {p[0].x_m + 2.0, p[0].y_m, p[0].z_m});
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+}
+
+TEST(Fk, JointFaultsGiveStop) {
+    JointRig rig;
+    const ssm_vec3 far = {3.0, 0.0, 0.0};
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), rig.step(kPose, far).mode);
+    std::vector<double> q = kPose;
+    q[3] = 0.0;  // elbow roll outside its limit [-1.5446, -0.0349]
+    ssm_decision d = rig.step(q, far);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_TRUE(d.faults & SSM_FAULT_JOINT);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), rig.step(kPose, far).mode);
+    q = kPose;
+    q[0] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(rig.step(q, far).faults & SSM_FAULT_JOINT);
+    EXPECT_TRUE(rig.step(kPose, far, 4).faults & SSM_FAULT_JOINT);  // wrong joint count
+    q = kPose;
+    q[4] = 1.8238;  // exactly at the limit is allowed
+    EXPECT_EQ(0u, rig.step(q, far).faults);
+    // Without a chain: refused with a STOP decision.
+    auto bare = std::make_unique<ssm_monitor>();
+    ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = 1; c.n_robot = 3; c.s_p_m = 0.05; c.s_p_red_m = 0.2;
+    ASSERT_EQ(SSM_OK, ssm_monitor_init(bare.get(), &c, nullptr));
+    ssm_human_input h;
+    std::memset(&h, 0, sizeof h);
+    h.struct_size = sizeof h;
+    ssm_joint_input j;
+    std::memset(&j, 0, sizeof j);
+    j.struct_size = sizeof j;
+    ssm_decision out;
+    std::memset(&out, 0xFF, sizeof out);
+    out.struct_size = sizeof out;
+    EXPECT_EQ(SSM_ERR_NO_CHAIN, ssm_monitor_step_joints(bare.get(), &h, &j, 0, &out));
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), out.mode);
+    // A chain whose keypoint count differs from the configuration is refused.
+    ssm_chain two = rig.arm.chain;
+    two.n_keypoints = 2;
+    ssm_config_error e;
+    ssm_config_error_init(&e);
+    EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_monitor_set_chain(bare.get(), &two, &e));
+    EXPECT_EQ(uint32_t(SSM_FIELD_CHAIN_N_KEYPOINTS), e.field);
+}
+
+// Random trees and joint vectors: the kernel's FK equals the Eigen reference
+// within 1e-12 m (translations up to 1 m, up to 16 joints).
+RC_GTEST_PROP(FkProperty, KernelEqualsEigen, ()) {
+    ssm_chain c;
+    std::memset(&c, 0, sizeof c);
+    c.struct_size = sizeof c;
+    auto unit = [] {
+        double a[3];
+        double n = 0;
+        do {
+            for (double& v : a) v = *rc::gen::inRange(-1000, 1001) / 1000.0;
+            n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        } while (n < 0.1);
+        return std::array<double, 3>{a[0] / n, a[1] / n, a[2] / n};
+    };
+    auto rotation = [&](double* r) {
+        const auto ax = unit();
+        const double ang = *rc::gen::inRange(-3141, 3142) / 1000.0;
+        Eigen::Matrix3d m = Eigen::AngleAxisd(ang, Eigen::Vector3d(ax[0], ax[1], ax[2])).toRotationMatrix();
+        for (int i = 0; i < 3; ++i) for (int j = 0; j < 3; ++j) r[3 * i + j] = m(i, j);
+    };
+    rotation(c.base_rot);
+    for (double& v : c.base_xyz_m) v = *rc::gen::inRange(-1000, 1001) / 1000.0;
+    c.n_joints = uint32_t(*rc::gen::inRange(1, 17));
+    std::vector<double> q(c.n_joints);
+    for (uint32_t k = 0; k < c.n_joints; ++k) {
+        ssm_joint& j = c.joints[k];
+        j.parent = k == 0 || *rc::gen::inRange(0, 5) == 0 ? SSM_NO_INDEX : uint32_t(*rc::gen::inRange(0, int(k)));
+        j.type = *rc::gen::inRange(0, 4) == 0 ? SSM_JOINT_PRISMATIC : SSM_JOINT_REVOLUTE;
+        rotation(j.origin_rot);
+        for (double& v : j.origin_xyz_m) v = *rc::gen::inRange(-1000, 1001) / 1000.0;
+        const auto ax = unit();
+        for (int i = 0; i < 3; ++i) j.axis[i] = ax[size_t(i)];
+        const double lim = j.type == SSM_JOINT_REVOLUTE ? SSM_MAX_JOINT_ANGLE_RAD : 1.0;
+        j.lower = -lim;
+        j.upper = lim;
+        q[k] = lim * (*rc::gen::inRange(-100000, 100001) / 100000.0);
+    }
+    c.n_keypoints = uint32_t(*rc::gen::inRange(1, 9));
+    for (uint32_t k = 0; k < c.n_keypoints; ++k) {
+        c.keypoints[k].joint = *rc::gen::inRange(0, 6) == 0 ? SSM_NO_INDEX : uint32_t(*rc::gen::inRange(0, int(c.n_joints)));
+        for (double& v : c.keypoints[k].offset_m) v = *rc::gen::inRange(-300, 301) / 1000.0;
+    }
+    RC_ASSERT(ssm_chain_validate(&c, nullptr) == SSM_OK);
+    std::vector<ssm_vec3> got(c.n_keypoints);
+    RC_ASSERT(ssm_chain_forward(&c, q.data(), q.size(), got.data(), got.size()) == SSM_OK);
+    const auto want = ssm::robots::forward_eigen(c, q);
+    for (uint32_t k = 0; k < c.n_keypoints; ++k) {
+        RC_ASSERT(std::fabs(got[k].x_m - want[k].x()) < 1e-12);
+        RC_ASSERT(std::fabs(got[k].y_m - want[k].y()) < 1e-12);
+        RC_ASSERT(std::fabs(got[k].z_m - want[k].z()) < 1e-12);
+    }
+}
