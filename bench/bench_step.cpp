@@ -91,6 +91,90 @@ void BM_ScalarSqrtBaseline(benchmark::State& st) {
     st.counters["pairs"] = double(st.range(0) * st.range(1) * st.range(2));
 }
 
+// Issue 8: forward kinematics of a 7-joint arm with 8 keypoints inside the
+// kernel plus the decision against 25 human keypoints, per step; beside it
+// the same step with the 8 keypoint positions given (FK cost = the difference).
+struct ArmCase {
+    std::unique_ptr<ssm_monitor> mon = std::make_unique<ssm_monitor>();
+    std::unique_ptr<ssm_human_input> h = std::make_unique<ssm_human_input>();
+    std::unique_ptr<ssm_joint_input> q = std::make_unique<ssm_joint_input>();
+    std::unique_ptr<ssm_robot_input> r = std::make_unique<ssm_robot_input>();
+    ArmCase() {
+        ssm_config c;
+        ssm_config_init(&c);
+        c.n_human = 25;
+        c.n_robot = 8;
+        for (unsigned i = 0; i < 25; ++i) c.h_compen_m[i] = 0.1;
+        for (unsigned j = 0; j < 8; ++j) c.r_compen_m[j] = 0.08;
+        c.s_p_m = 0.1; c.s_p_red_m = 0.3; c.max_human_age_s = 10; c.max_robot_age_s = 10;
+        c.restart = SSM_RESTART_AUTOMATIC;
+        if (ssm_monitor_init(mon.get(), &c, nullptr) != SSM_OK) std::abort();
+        ssm_chain ch;
+        std::memset(&ch, 0, sizeof ch);
+        ch.struct_size = sizeof ch;
+        ch.base_rot[0] = ch.base_rot[4] = ch.base_rot[8] = 1.0;
+        ch.n_joints = 7;
+        const double axes[7][3] = {{0, 0, 1}, {0, 1, 0}, {0, 0, 1}, {0, -1, 0}, {0, 0, 1}, {0, 1, 0}, {0, 0, 1}};
+        for (unsigned k = 0; k < 7; ++k) {
+            ssm_joint& j = ch.joints[k];
+            j.parent = k == 0 ? SSM_NO_INDEX : k - 1;
+            j.type = SSM_JOINT_REVOLUTE;
+            j.origin_rot[0] = j.origin_rot[4] = j.origin_rot[8] = 1.0;
+            j.origin_xyz_m[2] = k == 0 ? 0.34 : 0.2;
+            for (int a = 0; a < 3; ++a) j.axis[a] = axes[k][a];
+            j.lower = -2.9; j.upper = 2.9;
+        }
+        ch.n_keypoints = 8;
+        for (unsigned k = 0; k < 8; ++k) {
+            ch.keypoints[k].joint = k == 0 ? SSM_NO_INDEX : k - 1;
+            ch.keypoints[k].offset_m[2] = 0.1;
+        }
+        if (ssm_monitor_set_chain(mon.get(), &ch, nullptr) != SSM_OK) std::abort();
+        std::memset(h.get(), 0, sizeof *h);
+        h->struct_size = sizeof *h;
+        h->n_persons = 1;
+        for (unsigned i = 0; i < 25; ++i) h->persons[0].kp[i] = {{2.0 + 0.01 * i, 0.5, 1.0}, 0.9, 1, 0};
+        std::memset(q.get(), 0, sizeof *q);
+        q->struct_size = sizeof *q;
+        q->n_joints = 7;
+        const double pose[7] = {0.1, 0.4, -0.2, -1.2, 0.3, 1.0, 0.2};
+        for (unsigned k = 0; k < 7; ++k) q->q[k] = pose[k];
+        std::memset(r.get(), 0, sizeof *r);
+        r->struct_size = sizeof *r;
+        r->n_keypoints = 8;
+        if (ssm_chain_forward(&ch, q->q, 7, r->kp, 8) != SSM_OK) std::abort();
+    }
+};
+
+void BM_ArmJointsStep(benchmark::State& st) {
+    ArmCase c;
+    ssm_decision d;
+    d.struct_size = sizeof d;
+    int64_t t = 1000;
+    for (auto _ : st) {
+        c.h->capture_ns = c.q->capture_ns = t;
+        if (ssm_monitor_step_joints(c.mon.get(), c.h.get(), c.q.get(), t, &d) != SSM_OK) std::abort();
+        benchmark::DoNotOptimize(d);
+        t += 1000;
+    }
+    if (d.mode != SSM_MODE_NORMAL) st.SkipWithError("scene not clear");
+}
+void BM_ArmPositionsStep(benchmark::State& st) {
+    ArmCase c;
+    ssm_decision d;
+    d.struct_size = sizeof d;
+    int64_t t = 1000;
+    for (auto _ : st) {
+        c.h->capture_ns = c.r->capture_ns = t;
+        if (ssm_monitor_step(c.mon.get(), c.h.get(), c.r.get(), t, &d) != SSM_OK) std::abort();
+        benchmark::DoNotOptimize(d);
+        t += 1000;
+    }
+    if (d.mode != SSM_MODE_NORMAL) st.SkipWithError("scene not clear");
+}
+BENCHMARK(BM_ArmJointsStep);
+BENCHMARK(BM_ArmPositionsStep);
+
 #define SSM_CASES ->Args({1, 18, 3})->Args({1, 25, 16})->Args({8, 25, 32})
 BENCHMARK(BM_KernelStep) SSM_CASES;
 BENCHMARK(BM_ScalarSqrtBaseline) SSM_CASES;

@@ -1,9 +1,10 @@
 # Fuzz targets. With SSM_FUZZ (clang): libFuzzer binaries with ASan+UBSan.
 # Otherwise: the same targets linked with replay_main.cpp, and each committed
 # corpus replayed as a regression test in the normal test run.
-set(SSM_FUZZ_TARGETS fuzz_step fuzz_config)
+set(SSM_FUZZ_TARGETS fuzz_step fuzz_config fuzz_fk)
 set(SSM_FUZZ_EXTRA_fuzz_step ${PROJECT_SOURCE_DIR}/tests/property/reference_model.cpp)
 set(SSM_FUZZ_EXTRA_fuzz_config "")
+set(SSM_FUZZ_EXTRA_fuzz_fk "")
 if(SSM_BUILD_ADAPTERS)
   list(APPEND SSM_FUZZ_TARGETS fuzz_loader fuzz_frames)
   set(SSM_FUZZ_LIBS_fuzz_loader ssm::adapter_config)
