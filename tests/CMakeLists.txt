@@ -69,6 +69,11 @@ if(SSM_BUILD_ADAPTERS)
   ssm_adapter_test(test_fk unit/test_fk.cpp)
   target_link_libraries(test_fk PRIVATE ssm::adapter_robots rapidcheck rapidcheck_gtest)
   set_tests_properties(test_fk PROPERTIES ENVIRONMENT "RC_PARAMS=${SSM_TEST_RC_PARAMS}")
+  ssm_adapter_test(test_robot_side unit/test_robot_side.cpp)
+  add_test(NAME test_naoqi_bridge
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/robots/test_naoqi_bridge.py
+            $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
+  target_link_libraries(test_robot_side PRIVATE ssm::adapter_robots)
   find_package(urdfdom REQUIRED)
   ssm_adapter_test(test_urdf unit/test_urdf.cpp)
   target_link_libraries(test_urdf PRIVATE ssm::adapter_robots ${urdfdom_LIBRARIES})

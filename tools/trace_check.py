@@ -109,7 +109,7 @@ def main():
             elif kind == "Verifies" and in_ver:
                 ver[ident].add(rel)
             else:
-                problems.append(f"{rel}: '{kind}: {ident}' in a file that cannot {kind.lower()[:-1]}")
+                problems.append(f"{rel}: '{kind}: {ident}' in a file that cannot {dict(Implements='implement', Verifies='verify')[kind]}")
     for ident in sorted(defs):
         if ident.startswith(("REQ-", "INV-")) and not ver[ident]:
             problems.append(f"{ident}: nothing verifies it")

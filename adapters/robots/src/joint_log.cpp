@@ -1,0 +1,145 @@
+// Implements: REQ-ROB-004
+// SPDX-License-Identifier: Apache-2.0
+#include "ssm/robots/joint_log.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+namespace ssm::robots {
+namespace {
+bool ends_with(const std::string& s, const std::string& e) {
+    return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+double parse_number(const std::string& cell, const std::string& where) {
+    size_t used = 0;
+    double v = 0;
+    try {
+        v = std::stod(cell, &used);
+    } catch (const std::exception&) {
+        throw JointLogError(where + ": '" + cell + "' is not a number");
+    }
+    if (used != cell.size() || !std::isfinite(v)) throw JointLogError(where + ": '" + cell + "' is not a finite number");
+    return v;
+}
+std::vector<std::string> split(const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) {
+        while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+        while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
+        out.push_back(cell);
+    }
+    if (!line.empty() && line.back() == ',') out.push_back("");
+    return out;
+}
+void check_time(const JointLog& log, double t, const std::string& where) {
+    if (!log.t.empty() && t < log.t.back())
+        throw JointLogError(where + ": time " + std::to_string(t) + " s goes backwards");
+}
+}  // namespace
+
+JointLog read_joint_log(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw JointLogError(path + ": cannot open file");
+    JointLog log;
+    std::string line;
+    size_t lineno = 0;
+    if (ends_with(path, ".csv")) {
+        if (!std::getline(in, line)) throw JointLogError(path + ":1: empty file (needs a header t,<joint>,...)");
+        ++lineno;
+        const auto head = split(line);
+        if (head.empty() || head[0] != "t") throw JointLogError(path + ":1: the first column must be t");
+        std::set<std::string> seen;
+        for (size_t k = 1; k < head.size(); ++k) {
+            if (head[k].empty() || !seen.insert(head[k]).second)
+                throw JointLogError(path + ":1: column " + std::to_string(k + 1) + ": empty or duplicate joint name");
+            log.joints.push_back(head[k]);
+        }
+        while (std::getline(in, line)) {
+            ++lineno;
+            if (line.find_first_not_of(" \r") == std::string::npos) continue;
+            const std::string where = path + ":" + std::to_string(lineno);
+            const auto cells = split(line);
+            if (cells.size() != head.size())
+                throw JointLogError(where + ": " + std::to_string(cells.size()) + " columns, header has " + std::to_string(head.size()));
+            const double t = parse_number(cells[0], where + ": t");
+            check_time(log, t, where);
+            std::vector<double> q;
+            for (size_t k = 1; k < cells.size(); ++k) q.push_back(parse_number(cells[k], where + ": " + head[k]));
+            log.t.push_back(t);
+            log.q.push_back(q);
+        }
+    } else if (ends_with(path, ".jsonl") || ends_with(path, ".ndjson")) {
+        while (std::getline(in, line)) {
+            ++lineno;
+            if (line.find_first_not_of(" \r") == std::string::npos) continue;
+            const std::string where = path + ":" + std::to_string(lineno);
+            nlohmann::ordered_json j;
+            try {
+                j = nlohmann::ordered_json::parse(line);
+            } catch (const std::exception& e) {
+                throw JointLogError(where + ": not valid JSON (" + e.what() + ")");
+            }
+            if (!j.is_object() || !j.contains("t") || !j["t"].is_number() || !j.contains("joints") || !j["joints"].is_object())
+                throw JointLogError(where + ": must be {\"t\": s, \"joints\": {name: value}}");
+            if (log.joints.empty())
+                for (auto it = j["joints"].begin(); it != j["joints"].end(); ++it) log.joints.push_back(it.key());
+            if (j["joints"].size() != log.joints.size())
+                throw JointLogError(where + ": " + std::to_string(j["joints"].size()) + " joints, the first line has " +
+                                    std::to_string(log.joints.size()));
+            std::vector<double> q;
+            for (const auto& n : log.joints) {
+                if (!j["joints"].contains(n) || !j["joints"][n].is_number()) throw JointLogError(where + ": joint " + n + ": missing or not a number");
+                q.push_back(j["joints"][n].get<double>());
+            }
+            const double t = j["t"].get<double>();
+            check_time(log, t, where);
+            log.t.push_back(t);
+            log.q.push_back(q);
+        }
+    } else {
+        throw JointLogError(path + ": unknown format (use .csv or .jsonl)");
+    }
+    if (log.t.empty()) throw JointLogError(path + ": no samples");
+    return log;
+}
+
+std::string joint_line(const JointLog& log, size_t k) {
+    nlohmann::ordered_json j = {{"t", log.t.at(k)}, {"joints", nlohmann::ordered_json::object()}};
+    for (size_t n = 0; n < log.joints.size(); ++n) j["joints"][log.joints[n]] = log.q.at(k).at(n);
+    return j.dump();
+}
+
+void write_joint_log(const std::string& path, const JointLog& log) {
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp);
+        if (!out) throw JointLogError(tmp + ": cannot write");
+        if (ends_with(path, ".csv")) {
+            out << "t";
+            for (const auto& n : log.joints) out << "," << n;
+            out << "\n";
+            char b[64];
+            for (size_t k = 0; k < log.t.size(); ++k) {
+                std::snprintf(b, sizeof b, "%.9f", log.t[k]);
+                out << b;
+                for (double v : log.q[k]) {
+                    std::snprintf(b, sizeof b, ",%.17g", v);
+                    out << b;
+                }
+                out << "\n";
+            }
+        } else {
+            for (size_t k = 0; k < log.t.size(); ++k) out << joint_line(log, k) << "\n";
+        }
+        if (!out) throw JointLogError(tmp + ": write failed");
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) throw JointLogError(path + ": cannot rename the temporary file");
+}
+
+}  // namespace ssm::robots
