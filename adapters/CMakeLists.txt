@@ -2,3 +2,4 @@
 # reaches the kernel only through its C API (kernel/include/ssm/ssm.h).
 add_subdirectory(robots)
 add_subdirectory(config)
+add_subdirectory(perception)

@@ -5,7 +5,7 @@ set -euo pipefail
 set_name=${1:-all}
 core=(build-essential cmake g++ python3 libgtest-dev librapidcheck-dev libbenchmark-dev
       nlohmann-json3-dev libeigen3-dev clang-14 libclang-rt-14-dev gcovr cppcheck clang-tidy-14
-      python3-jsonschema liburdfdom-dev)
+      python3-jsonschema liburdfdom-dev libopencv-dev)
 proofs=(spin gappa coq libcoq-gappa)
 case "$set_name" in
   core) want=("${core[@]}") ;;

@@ -74,6 +74,8 @@ if(SSM_BUILD_ADAPTERS)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/robots/test_naoqi_bridge.py
             $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
   target_link_libraries(test_robot_side PRIVATE ssm::adapter_robots)
+  ssm_adapter_test(test_perception unit/test_perception.cpp)
+  target_link_libraries(test_perception PRIVATE ssm::adapter_perception)
   find_package(urdfdom REQUIRED)
   ssm_adapter_test(test_urdf unit/test_urdf.cpp)
   target_link_libraries(test_urdf PRIVATE ssm::adapter_robots ${urdfdom_LIBRARIES})

@@ -64,6 +64,7 @@ const char* kUsage =
     "  matrix CONFIG [--format table|json|csv|markdown]   separation matrices S_g, S_d, S_d_red\n"
     "  monitor CONFIG [FRAMES]                           the kernel on a stream of JSON frames\n"
     "  iso CONFIG                                        ISO/TS 15066 term audit of S_p\n"
+    "  calibrate PAIRS [--out FILE]                      camera-to-robot transform from point pairs\n"
     "  version                                           kernel and ABI version\n"
     "\n"
     "Every command takes --help and --expect-hash HASH (refuse any other configuration).\n";
@@ -87,6 +88,7 @@ int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream
         if (cmd == "matrix") return cmd_matrix(argc, argv, out, err);
         if (cmd == "monitor") return cmd_monitor(argc, argv, in, out, err);
         if (cmd == "iso") return cmd_iso(argc, argv, out, err);
+        if (cmd == "calibrate") return cmd_calibrate(argc, argv, out, err);
         err << "ssm: unknown command '" << cmd << "'\n" << kUsage;
         return 2;
     } catch (const UsageError& e) {

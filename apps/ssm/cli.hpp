@@ -36,6 +36,7 @@ config::CellConfig load_locked(const std::string& path, const Args& a, std::ostr
 int cmd_matrix(int argc, char** argv, std::ostream& out, std::ostream& err);
 int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err);
 int cmd_iso(int argc, char** argv, std::ostream& out, std::ostream& err);
+int cmd_calibrate(int argc, char** argv, std::ostream& out, std::ostream& err);
 int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err);
 
 }  // namespace ssm::cli

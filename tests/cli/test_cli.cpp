@@ -92,7 +92,7 @@ TEST(Cli, MatrixOtherFormats) {
 }
 
 TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
-    for (const char* c : {"matrix", "monitor", "iso"}) {
+    for (const char* c : {"matrix", "monitor", "iso", "calibrate"}) {
         const Result r = run({c, "--help"});
         EXPECT_EQ(0, r.rc) << c;
         EXPECT_EQ(0u, r.out.rfind(std::string("usage: ssm ") + c, 0)) << r.out;
@@ -251,4 +251,24 @@ TEST(Cli, MonitorJointFramesUseTheKernelForwardKinematics) {
     EXPECT_EQ("STOP", d[3]["mode"]);
     EXPECT_EQ("FRAME", d[3]["faults"].back());
     EXPECT_NE(std::string::npos, d[3]["problem"].get<std::string>().find("unknown joint"));
+}
+
+// Verifies: REQ-PER-004
+TEST(Cli, CalibrateFromPairs) {
+    const fs::path dir = fs::temp_directory_path();
+    std::ofstream(dir / "ssm_pairs.csv") << "cx,cy,cz,rx,ry,rz\n"
+                                            "0,0,1, 1,0,0\n"
+                                            "1,0,1, 1,1,0\n"
+                                            "0,1,1, 0,0,0\n"
+                                            "1,1,2, 0,1,1\n";  // robot = Rz(90 deg) camera + (1,0,-1)
+    const Result r = run({"calibrate", (dir / "ssm_pairs.csv").string(), "--out", (dir / "ssm_cal.json").string()});
+    ASSERT_EQ(0, r.rc) << r.err;
+    EXPECT_NE(std::string::npos, r.out.find("t = 1.000000 0.000000 -1.000000 m"));
+    EXPECT_NE(std::string::npos, r.out.find("max residual 0.000000 m"));
+    const json cal = json::parse(std::ifstream(dir / "ssm_cal.json"));
+    EXPECT_NEAR(-1.0, cal["rotation"][1].get<double>(), 1e-12);
+    std::ofstream(dir / "ssm_pairs2.json") << R"([{"camera":[0,0,1],"robot":[0,0,0]},{"camera":[1,0,1],"robot":[1,0,0]}])";
+    const Result few = run({"calibrate", (dir / "ssm_pairs2.json").string()});
+    EXPECT_EQ(1, few.rc);
+    EXPECT_NE(std::string::npos, few.err.find("at least 3 non-collinear pairs"));
 }

@@ -1,0 +1,63 @@
+// Depth lifting (16-bit depth aligned to colour) and the camera-to-robot
+// transform, with its rigid calibration (Kabsch/Umeyama without scale).
+// Adapter code.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "ssm/perception/camera.hpp"
+
+namespace ssm::perception {
+
+// A 16-bit depth image (raw units; 0 = no data), row-major.
+struct DepthImage {
+    int width = 0, height = 0;
+    std::vector<uint16_t> raw;
+    uint16_t at(int u, int v) const { return raw[size_t(v) * size_t(width) + size_t(u)]; }
+};
+DepthImage load_depth_png(const std::string& path);  // 16-bit PNG (OpenCV IMREAD_ANYDEPTH)
+
+struct LiftParams {
+    int window = 2;            // half size: a (2w+1)^2 window around the keypoint
+    int min_valid = 5;         // fewer valid pixels: no trustworthy depth
+    double min_depth_m = 0.2;  // range limits of a valid pixel
+    double max_depth_m = 6.0;
+    double max_spread_m = 0.10;  // valid pixels must agree: |z - median| <= this, counted again
+};
+
+// The depth of a keypoint: the median of the valid pixels of the window
+// (raw != 0, within the range), after dropping pixels farther than
+// max_spread_m from it (depth edges, outliers); nullopt when fewer than
+// min_valid remain. Never a point at zero depth.
+std::optional<double> keypoint_depth(const DepthImage& d, double depth_scale, double u, double v, const LiftParams& p);
+
+// Pixel + depth -> camera point -> robot frame (p_robot = R p_camera + t).
+struct CameraToRobot {
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    Eigen::Vector3d apply(const Eigen::Vector3d& p) const { return R * p + t; }
+};
+CameraToRobot load_calibration(const std::string& path);  // {"rotation": [9, row-major], "translation_m": [3]}
+void save_calibration(const std::string& path, const CameraToRobot& c, double rms_m, double max_m, size_t pairs);
+
+struct CalibrationError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+struct Fit {
+    CameraToRobot transform;
+    double rms_m = 0, max_m = 0;
+};
+// Rigid fit robot = R camera + t (Eigen::umeyama without scale). Refuses fewer
+// than 3 pairs, non-finite points, and (nearly) collinear camera points.
+Fit fit_rigid(const std::vector<Eigen::Vector3d>& camera, const std::vector<Eigen::Vector3d>& robot);
+// Point pairs from JSON ([{"camera": [x,y,z], "robot": [x,y,z]}]) or CSV
+// (cx,cy,cz,rx,ry,rz with a header line).
+void load_pairs(const std::string& path, std::vector<Eigen::Vector3d>& camera, std::vector<Eigen::Vector3d>& robot);
+
+}  // namespace ssm::perception

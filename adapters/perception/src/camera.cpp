@@ -1,0 +1,403 @@
+// Implements: REQ-PER-002
+// SPDX-License-Identifier: Apache-2.0
+#include "ssm/perception/camera.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/core/persistence.hpp>
+#include <map>
+#include <sstream>
+#include <vector>
+
+namespace ssm::perception {
+namespace {
+
+constexpr double kEps = 2.220446049250313e-16;
+
+Eigen::Vector2d distort(const Intrinsics& in, double x, double y) {
+    const auto& k = in.coeffs;
+    switch (in.model) {
+        case Distortion::None:
+            return {x, y};
+        case Distortion::ModifiedBrownConrady:
+        case Distortion::InverseBrownConrady: {  // tangential terms from the radially scaled point
+            const double r2 = x * x + y * y;
+            const double f = 1 + k[0] * r2 + k[1] * r2 * r2 + k[4] * r2 * r2 * r2;
+            const double xf = x * f, yf = y * f;
+            return {xf + 2 * k[2] * xf * yf + k[3] * (r2 + 2 * xf * xf), yf + 2 * k[3] * xf * yf + k[2] * (r2 + 2 * yf * yf)};
+        }
+        case Distortion::BrownConrady: {  // tangential terms from the undistorted point
+            const double r2 = x * x + y * y;
+            const double f = 1 + k[0] * r2 + k[1] * r2 * r2 + k[4] * r2 * r2 * r2;
+            return {x * f + 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x), y * f + 2 * k[3] * x * y + k[2] * (r2 + 2 * y * y)};
+        }
+        case Distortion::FTheta: {
+            const double r = std::max(std::sqrt(x * x + y * y), kEps);
+            const double rd = 1.0 / k[0] * std::atan(2 * r * std::tan(k[0] / 2.0));
+            return {x * rd / r, y * rd / r};
+        }
+        case Distortion::KannalaBrandt4: {
+            const double r = std::max(std::sqrt(x * x + y * y), kEps);
+            const double th = std::atan(r), t2 = th * th;
+            const double rd = th * (1 + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3]))));
+            return {x * rd / r, y * rd / r};
+        }
+    }
+    return {x, y};
+}
+
+}  // namespace
+
+Distortion distortion_from_name(const std::string& n) {
+    if (n == "none" || n == "RS2_DISTORTION_NONE") return Distortion::None;
+    if (n == "modified_brown_conrady" || n == "RS2_DISTORTION_MODIFIED_BROWN_CONRADY") return Distortion::ModifiedBrownConrady;
+    if (n == "inverse_brown_conrady" || n == "RS2_DISTORTION_INVERSE_BROWN_CONRADY") return Distortion::InverseBrownConrady;
+    if (n == "ftheta" || n == "RS2_DISTORTION_FTHETA") return Distortion::FTheta;
+    if (n == "brown_conrady" || n == "plumb_bob" || n == "RS2_DISTORTION_BROWN_CONRADY") return Distortion::BrownConrady;
+    if (n == "kannala_brandt4" || n == "equidistant" || n == "RS2_DISTORTION_KANNALA_BRANDT4") return Distortion::KannalaBrandt4;
+    throw CameraError("unknown distortion model '" + n +
+                      "' (none, modified_brown_conrady, inverse_brown_conrady, ftheta, brown_conrady/plumb_bob, kannala_brandt4/equidistant)");
+}
+
+std::string distortion_name(Distortion d) {
+    switch (d) {
+        case Distortion::None: return "none";
+        case Distortion::ModifiedBrownConrady: return "modified_brown_conrady";
+        case Distortion::InverseBrownConrady: return "inverse_brown_conrady";
+        case Distortion::FTheta: return "ftheta";
+        case Distortion::BrownConrady: return "brown_conrady";
+        case Distortion::KannalaBrandt4: return "kannala_brandt4";
+    }
+    return "?";
+}
+
+std::optional<Eigen::Vector2d> project(const Intrinsics& in, const Eigen::Vector3d& p) {
+    if (!(p.z() > 0) || !p.allFinite()) return std::nullopt;
+    const Eigen::Vector2d d = distort(in, p.x() / p.z(), p.y() / p.z());
+    if (!d.allFinite()) return std::nullopt;
+    return Eigen::Vector2d(d.x() * in.fx + in.ppx, d.y() * in.fy + in.ppy);
+}
+
+std::optional<Eigen::Vector3d> deproject(const Intrinsics& in, double u, double v, double z) {
+    if (!(z > 0) || !std::isfinite(u) || !std::isfinite(v) || !std::isfinite(z)) return std::nullopt;
+    const double xo = (u - in.ppx) / in.fx, yo = (v - in.ppy) / in.fy;
+    double x = xo, y = yo;
+    const auto& k = in.coeffs;
+    switch (in.model) {
+        case Distortion::None:
+            break;
+        case Distortion::ModifiedBrownConrady:
+        case Distortion::InverseBrownConrady:
+        case Distortion::BrownConrady: {
+            bool converged = false;
+            for (int it = 0; it < 200; ++it) {
+                const double r2 = x * x + y * y;
+                const double icdist = 1.0 / (1 + ((k[4] * r2 + k[1]) * r2 + k[0]) * r2);
+                double dx, dy;
+                if (in.model == Distortion::BrownConrady) {
+                    dx = 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x);
+                    dy = 2 * k[3] * x * y + k[2] * (r2 + 2 * y * y);
+                } else {
+                    const double xq = x / icdist, yq = y / icdist;
+                    dx = 2 * k[2] * xq * yq + k[3] * (r2 + 2 * xq * xq);
+                    dy = 2 * k[3] * xq * yq + k[2] * (r2 + 2 * yq * yq);
+                }
+                const double nx = (xo - dx) * icdist, ny = (yo - dy) * icdist;
+                const double change = std::fabs(nx - x) + std::fabs(ny - y);
+                x = nx;
+                y = ny;
+                if (!std::isfinite(x) || !std::isfinite(y)) return std::nullopt;
+                if (change < 1e-16) {
+                    converged = true;
+                    break;
+                }
+            }
+            const Eigen::Vector2d back = distort(in, x, y);
+            if (!converged && (std::fabs(back.x() - xo) + std::fabs(back.y() - yo)) > 1e-12) return std::nullopt;
+            break;
+        }
+        case Distortion::FTheta: {
+            const double rd = std::max(std::sqrt(x * x + y * y), kEps);
+            if (!(k[0] * rd < M_PI / 2)) return std::nullopt;
+            const double r = std::tan(k[0] * rd) / (2 * std::tan(k[0] / 2.0));  // exact inverse of the projection
+            x *= r / rd;
+            y *= r / rd;
+            break;
+        }
+        case Distortion::KannalaBrandt4: {
+            const double rd = std::max(std::sqrt(x * x + y * y), kEps);
+            double th = rd;
+            for (int it = 0; it < 50; ++it) {  // Newton on theta (1 + k1 t^2 + ...) = rd
+                const double t2 = th * th;
+                const double f = th * (1 + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3])))) - rd;
+                const double df = 1 + t2 * (3 * k[0] + t2 * (5 * k[1] + t2 * (7 * k[2] + t2 * 9 * k[3])));
+                if (df == 0) return std::nullopt;
+                const double step = f / df;
+                th -= step;
+                if (std::fabs(step) < 1e-16) break;
+            }
+            if (!(th >= 0 && th < M_PI / 2)) return std::nullopt;
+            const double r = std::tan(th);
+            x *= r / rd;
+            y *= r / rd;
+            break;
+        }
+    }
+    return Eigen::Vector3d(z * x, z * y, z);
+}
+
+namespace {
+
+void check(const Intrinsics& in, const std::string& path) {
+    auto bad = [&](const std::string& f, double v) {
+        throw CameraError(path + ": " + f + ": " + std::to_string(v) + ": must be finite and > 0");
+    };
+    if (in.width <= 0) bad("width", in.width);
+    if (in.height <= 0) bad("height", in.height);
+    if (!(in.fx > 0) || !std::isfinite(in.fx)) bad("fx", in.fx);
+    if (!(in.fy > 0) || !std::isfinite(in.fy)) bad("fy", in.fy);
+    if (!std::isfinite(in.ppx) || !std::isfinite(in.ppy)) throw CameraError(path + ": ppx/ppy: must be finite");
+    for (double c : in.coeffs)
+        if (!std::isfinite(c)) throw CameraError(path + ": coeffs: must be finite");
+    if (in.model == Distortion::FTheta && !(in.coeffs[0] > 0)) throw CameraError(path + ": coeffs[0]: F-theta needs w > 0");
+    if (!(in.depth_scale > 0)) bad("depth_scale", in.depth_scale);
+}
+
+// An image dimension: a whole number in [1, 100000] (checked before any cast).
+int dimension(double v, const std::string& path, const char* field) {
+    if (!(v >= 1 && v <= 100000) || v != std::floor(v))
+        throw CameraError(path + ": " + field + ": " + std::to_string(v) + ": must be a whole number of pixels in [1, 100000]");
+    return int(v);
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw CameraError(path + ": cannot open file");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+std::vector<double> numbers_in(const std::string& s) {
+    std::vector<double> out;
+    std::stringstream ss(s);
+    std::string tok;
+    while (ss >> tok) {
+        while (!tok.empty() && (tok.back() == ',' || tok.back() == ']')) tok.pop_back();
+        while (!tok.empty() && (tok.front() == '[')) tok.erase(tok.begin());
+        if (tok.empty()) continue;
+        try {
+            size_t used = 0;
+            const double v = std::stod(tok, &used);
+            if (used == tok.size()) out.push_back(v);
+        } catch (...) {
+        }
+    }
+    return out;
+}
+
+void from_k(Intrinsics& in, const std::vector<double>& K, const std::string& path, const std::string& field) {
+    if (K.size() != 9) throw CameraError(path + ": " + field + ": " + std::to_string(K.size()) + " numbers, a 3x3 matrix needs 9");
+    in.fx = K[0];
+    in.ppx = K[2];
+    in.fy = K[4];
+    in.ppy = K[5];
+}
+
+void from_d(Intrinsics& in, const std::vector<double>& D, const std::string& path, const std::string& field) {
+    if (D.size() > 5) throw CameraError(path + ": " + field + ": " + std::to_string(D.size()) + " coefficients, at most 5 supported");
+    in.coeffs = {0, 0, 0, 0, 0};
+    for (size_t k = 0; k < D.size(); ++k) in.coeffs[k] = D[k];
+    bool any = false;
+    for (double c : D) any = any || c != 0.0;
+    if (in.model == Distortion::None && any) in.model = Distortion::BrownConrady;
+}
+
+}  // namespace
+
+Intrinsics load_opencv_filestorage_unchecked(const std::string& path);
+
+Intrinsics load_rs2_json(const std::string& path) {
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(slurp(path));
+    } catch (const nlohmann::json::exception& e) {
+        throw CameraError(path + ": not valid JSON: " + e.what());
+    }
+    Intrinsics in;
+    auto num = [&](const char* k) {
+        if (!j.contains(k) || !j[k].is_number()) throw CameraError(path + ": /" + std::string(k) + ": missing or not a number");
+        return j[k].get<double>();
+    };
+    in.width = dimension(num("width"), path, "/width");
+    in.height = dimension(num("height"), path, "/height");
+    in.ppx = num("ppx");
+    in.ppy = num("ppy");
+    in.fx = num("fx");
+    in.fy = num("fy");
+    if (!j.contains("model") || !j["model"].is_string()) throw CameraError(path + ": /model: missing or not a string");
+    try {
+        in.model = distortion_from_name(j["model"].get<std::string>());
+    } catch (const CameraError& e) {
+        throw CameraError(path + ": /model: " + e.what());
+    }
+    if (!j.contains("coeffs") || !j["coeffs"].is_array() || j["coeffs"].size() != 5)
+        throw CameraError(path + ": /coeffs: must be a list of 5 numbers");
+    for (size_t k = 0; k < 5; ++k) {
+        if (!j["coeffs"][k].is_number()) throw CameraError(path + ": /coeffs/" + std::to_string(k) + ": not a number");
+        in.coeffs[k] = j["coeffs"][k].get<double>();
+    }
+    if (j.contains("depth_scale")) in.depth_scale = num("depth_scale");
+    check(in, path);
+    return in;
+}
+
+Intrinsics load_opencv_filestorage(const std::string& path) {
+    try {
+        return load_opencv_filestorage_unchecked(path);
+    } catch (const cv::Exception& e) {
+        throw CameraError(path + ": not OpenCV FileStorage: " + e.msg);
+    }
+}
+
+Intrinsics load_opencv_filestorage_unchecked(const std::string& path) {
+    cv::FileStorage fs;
+    try {
+        if (!fs.open(path, cv::FileStorage::READ)) throw CameraError(path + ": cannot open as OpenCV FileStorage");
+    } catch (const cv::Exception& e) {
+        throw CameraError(path + ": not OpenCV FileStorage: " + e.msg);
+    }
+    auto node = [&](std::initializer_list<const char*> names) {
+        for (const char* n : names) {
+            cv::FileNode f = fs[n];
+            if (!f.empty()) return f;
+        }
+        return cv::FileNode();
+    };
+    Intrinsics in;
+    cv::Mat K, D;
+    cv::FileNode kn = node({"camera_matrix", "Camera_Matrix", "K"});
+    if (kn.empty()) throw CameraError(path + ": camera_matrix: missing");
+    kn >> K;
+    if (K.rows * K.cols != 9) throw CameraError(path + ": camera_matrix: must be 3x3");
+    K.convertTo(K, CV_64F);
+    from_k(in, std::vector<double>(K.begin<double>(), K.end<double>()), path, "camera_matrix");
+    cv::FileNode dn = node({"distortion_coefficients", "Distortion_Coefficients", "D"});
+    if (!dn.empty()) {
+        dn >> D;
+        D.convertTo(D, CV_64F);
+        from_d(in, std::vector<double>(D.begin<double>(), D.end<double>()), path, "distortion_coefficients");
+    }
+    cv::FileNode w = node({"image_width", "image_Width", "width"}), h = node({"image_height", "image_Height", "height"});
+    if (w.empty() || h.empty()) throw CameraError(path + ": image_width/image_height: missing");
+    if (!w.isInt() || !h.isInt()) throw CameraError(path + ": image_width/image_height: must be integers");
+    in.width = dimension(double(int(w)), path, "image_width");
+    in.height = dimension(double(int(h)), path, "image_height");
+    check(in, path);
+    return in;
+}
+
+Intrinsics load_ros_camera_info(const std::string& path) {
+    const std::string text = slurp(path);
+    Intrinsics in;
+    const bool ini = path.size() >= 4 && path.compare(path.size() - 4, 4, ".ini") == 0;
+    if (ini) {
+        // camera_calibration_parsers INI: [image] width/height, [name] camera matrix, distortion, ...
+        std::stringstream ss(text);
+        std::string line, key;
+        std::map<std::string, std::string> values;
+        while (std::getline(ss, line)) {
+            while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+            if (line.empty() || line[0] == '#') continue;
+            if (line[0] == '[') continue;
+            if (std::isalpha(static_cast<unsigned char>(line[0]))) {
+                key = line;
+                values[key] = "";
+            } else if (!key.empty()) {
+                values[key] += " " + line;
+            }
+        }
+        auto need = [&](const char* k) {
+            if (!values.count(k)) throw CameraError(path + ": [" + std::string(k) + "]: missing");
+            return numbers_in(values[k]);
+        };
+        const auto w = need("width"), h = need("height");
+        if (w.size() != 1 || h.size() != 1) throw CameraError(path + ": width/height: must be one number each");
+        in.width = dimension(w[0], path, "width");
+        in.height = dimension(h[0], path, "height");
+        from_k(in, need("camera matrix"), path, "camera matrix");
+        from_d(in, need("distortion"), path, "distortion");
+    } else {
+        // ROS camera_info YAML: image_width, image_height, camera_matrix: {rows, cols, data: [...]},
+        // distortion_model, distortion_coefficients: {data: [...]}.
+        // Top-level "key: value" lines, and "key:" blocks with a "data: [...]" list.
+        std::vector<std::string> lines;
+        {
+            std::stringstream ls(text);
+            std::string l;
+            while (std::getline(ls, l)) {
+                while (!l.empty() && (l.back() == '\r' || l.back() == ' ')) l.pop_back();
+                lines.push_back(l);
+            }
+        }
+        auto scalar = [&](const std::string& k) -> std::optional<std::string> {
+            for (const auto& l : lines)
+                if (l.rfind(k + ":", 0) == 0) {
+                    std::string v = l.substr(k.size() + 1);
+                    v.erase(0, std::min(v.find_first_not_of(" \t"), v.size()));
+                    return v;
+                }
+            return std::nullopt;
+        };
+        auto data = [&](const std::string& k) {
+            for (size_t i = 0; i < lines.size(); ++i) {
+                if (lines[i].rfind(k + ":", 0) != 0) continue;
+                std::string joined;
+                for (size_t j = i + 1; j < lines.size() && (lines[j].empty() || lines[j][0] == ' '); ++j) joined += " " + lines[j];
+                const size_t d = joined.find("data:");
+                const size_t open = joined.find('[', d == std::string::npos ? 0 : d);
+                const size_t close = joined.find(']', open == std::string::npos ? 0 : open);
+                if (d == std::string::npos || open == std::string::npos || close == std::string::npos) break;
+                return numbers_in(joined.substr(open + 1, close - open - 1));
+            }
+            throw CameraError(path + ": " + k + "/data: missing");
+        };
+        const auto w = scalar("image_width"), h = scalar("image_height");
+        if (!w || !h) throw CameraError(path + ": image_width/image_height: missing");
+        try {
+            in.width = dimension(std::stod(*w), path, "image_width");
+            in.height = dimension(std::stod(*h), path, "image_height");
+        } catch (const CameraError&) {
+            throw;
+        } catch (const std::exception&) {
+            throw CameraError(path + ": image_width/image_height: not numbers");
+        }
+        from_k(in, data("camera_matrix"), path, "camera_matrix");
+        if (auto model = scalar("distortion_model")) {
+            std::string m = *model;
+            while (!m.empty() && (m.back() == ' ' || m.back() == '\r')) m.pop_back();
+            if (m != "plumb_bob" && m != "rational_polynomial" && m != "equidistant")
+                throw CameraError(path + ": distortion_model: '" + m + "': not supported (plumb_bob, equidistant)");
+            if (m == "rational_polynomial") throw CameraError(path + ": distortion_model: 'rational_polynomial': not supported (8 coefficients)");
+            in.model = m == "equidistant" ? Distortion::KannalaBrandt4 : Distortion::BrownConrady;
+        }
+        const Distortion keep = in.model;
+        from_d(in, data("distortion_coefficients"), path, "distortion_coefficients");
+        if (keep != Distortion::None) in.model = keep;
+    }
+    check(in, path);
+    return in;
+}
+
+Intrinsics load_intrinsics(const std::string& path) {
+    const std::string text = slurp(path);
+    if (text.rfind("%YAML", 0) == 0 || text.find("!!opencv-matrix") != std::string::npos ||
+        text.find("\"opencv_storage\"") != std::string::npos)
+        return load_opencv_filestorage(path);
+    if (text.find("\"fx\"") != std::string::npos) return load_rs2_json(path);
+    return load_ros_camera_info(path);
+}
+
+}  // namespace ssm::perception

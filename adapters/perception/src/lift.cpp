@@ -1,0 +1,171 @@
+// Implements: REQ-PER-003, REQ-PER-004
+// SPDX-License-Identifier: Apache-2.0
+#include "ssm/perception/lift.hpp"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+namespace ssm::perception {
+
+DepthImage load_depth_png(const std::string& path) {
+    const cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH);
+    if (m.empty()) throw CameraError(path + ": cannot read the image");
+    if (m.type() != CV_16UC1)
+        throw CameraError(path + ": not a 16-bit single-channel depth image (a colourised 8-bit depth PNG is not metric)");
+    DepthImage d;
+    d.width = m.cols;
+    d.height = m.rows;
+    d.raw.assign(m.begin<uint16_t>(), m.end<uint16_t>());
+    return d;
+}
+
+std::optional<double> keypoint_depth(const DepthImage& d, double scale, double u, double v, const LiftParams& p) {
+    if (!std::isfinite(u) || !std::isfinite(v)) return std::nullopt;
+    const int cu = int(std::lround(u)), cv_ = int(std::lround(v));
+    if (cu < 0 || cv_ < 0 || cu >= d.width || cv_ >= d.height) return std::nullopt;
+    double buf[(2 * 32 + 1) * (2 * 32 + 1)];
+    const int w = std::clamp(p.window, 0, 32);
+    int n = 0;
+    for (int y = std::max(0, cv_ - w); y <= std::min(d.height - 1, cv_ + w); ++y)
+        for (int x = std::max(0, cu - w); x <= std::min(d.width - 1, cu + w); ++x) {
+            const uint16_t r = d.at(x, y);
+            const double z = r * scale;
+            if (r != 0 && z >= p.min_depth_m && z <= p.max_depth_m) buf[n++] = z;
+        }
+    if (n < p.min_valid || n == 0) return std::nullopt;
+    std::nth_element(buf, buf + n / 2, buf + n);
+    const double med = buf[n / 2];
+    int kept = 0;
+    for (int k = 0; k < n; ++k)
+        if (std::fabs(buf[k] - med) <= p.max_spread_m) buf[kept++] = buf[k];
+    if (kept < p.min_valid) return std::nullopt;
+    std::nth_element(buf, buf + kept / 2, buf + kept);
+    const double z = buf[kept / 2];
+    return z > 0 ? std::optional<double>(z) : std::nullopt;
+}
+
+CameraToRobot load_calibration(const std::string& path) {
+    std::ifstream f(path);
+    if (!f) throw CalibrationError(path + ": cannot open file");
+    nlohmann::json j;
+    try {
+        f >> j;
+    } catch (const std::exception& e) {
+        throw CalibrationError(path + ": not valid JSON: " + e.what());
+    }
+    CameraToRobot c;
+    if (!j.contains("rotation") || !j["rotation"].is_array() || j["rotation"].size() != 9)
+        throw CalibrationError(path + ": /rotation: must be 9 numbers (row-major 3x3)");
+    if (!j.contains("translation_m") || !j["translation_m"].is_array() || j["translation_m"].size() != 3)
+        throw CalibrationError(path + ": /translation_m: must be 3 numbers");
+    for (int k = 0; k < 9; ++k) c.R(k / 3, k % 3) = j["rotation"][k].get<double>();
+    for (int k = 0; k < 3; ++k) c.t(k) = j["translation_m"][k].get<double>();
+    if (!c.R.allFinite() || !c.t.allFinite() || (c.R * c.R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+        std::fabs(c.R.determinant() - 1.0) > 1e-6)
+        throw CalibrationError(path + ": /rotation: not an orthonormal right-handed rotation");
+    return c;
+}
+
+void save_calibration(const std::string& path, const CameraToRobot& c, double rms, double mx, size_t pairs) {
+    nlohmann::json j;
+    j["rotation"] = nlohmann::json::array();
+    for (int k = 0; k < 9; ++k) j["rotation"].push_back(c.R(k / 3, k % 3));
+    j["translation_m"] = {c.t(0), c.t(1), c.t(2)};
+    j["fit"] = {{"pairs", pairs}, {"rms_m", rms}, {"max_m", mx}, {"method", "rigid Kabsch/Umeyama (no scale)"}};
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream o(tmp);
+        if (!o) throw CalibrationError(tmp + ": cannot write");
+        o << j.dump(1) << "\n";
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) throw CalibrationError(path + ": cannot rename");
+}
+
+Fit fit_rigid(const std::vector<Eigen::Vector3d>& cam, const std::vector<Eigen::Vector3d>& rob) {
+    if (cam.size() != rob.size()) throw CalibrationError("calibration: " + std::to_string(cam.size()) + " camera points but " + std::to_string(rob.size()) + " robot points");
+    if (cam.size() < 3) throw CalibrationError("calibration: " + std::to_string(cam.size()) + " point pairs: at least 3 non-collinear pairs are needed");
+    Eigen::Matrix3Xd src(3, cam.size()), dst(3, rob.size());
+    for (size_t k = 0; k < cam.size(); ++k) {
+        if (!cam[k].allFinite() || !rob[k].allFinite()) throw CalibrationError("calibration: pair " + std::to_string(k) + ": not finite");
+        src.col(Eigen::Index(k)) = cam[k];
+        dst.col(Eigen::Index(k)) = rob[k];
+    }
+    const Eigen::Matrix3Xd centred = src.colwise() - src.rowwise().mean();
+    const Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(centred);
+    const Eigen::Vector3d s = svd.singularValues();
+    if (!(s(0) > 1e-9) || s(1) / s(0) < 1e-6)
+        throw CalibrationError("calibration: the camera points are (nearly) collinear: no unique rotation");
+    const Eigen::Matrix4d T = Eigen::umeyama(src, dst, false);
+    Fit f;
+    f.transform.R = T.topLeftCorner<3, 3>();
+    f.transform.t = T.topRightCorner<3, 1>();
+    double sum = 0;
+    for (size_t k = 0; k < cam.size(); ++k) {
+        const double e = (f.transform.apply(cam[k]) - rob[k]).norm();
+        sum += e * e;
+        f.max_m = std::max(f.max_m, e);
+    }
+    f.rms_m = std::sqrt(sum / double(cam.size()));
+    return f;
+}
+
+void load_pairs(const std::string& path, std::vector<Eigen::Vector3d>& cam, std::vector<Eigen::Vector3d>& rob) {
+    std::ifstream f(path);
+    if (!f) throw CalibrationError(path + ": cannot open file");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string text = ss.str();
+    cam.clear();
+    rob.clear();
+    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
+        std::stringstream in(text);
+        std::string line;
+        size_t lineno = 0;
+        while (std::getline(in, line)) {
+            ++lineno;
+            if (lineno == 1 || line.find_first_not_of(" \r") == std::string::npos) continue;  // header
+            std::stringstream ls(line);
+            std::string cell;
+            std::vector<double> v;
+            while (std::getline(ls, cell, ',')) {
+                try {
+                    size_t used = 0;
+                    v.push_back(std::stod(cell, &used));
+                } catch (...) {
+                    throw CalibrationError(path + ":" + std::to_string(lineno) + ": '" + cell + "' is not a number");
+                }
+            }
+            if (v.size() != 6) throw CalibrationError(path + ":" + std::to_string(lineno) + ": needs 6 numbers cx,cy,cz,rx,ry,rz");
+            cam.emplace_back(v[0], v[1], v[2]);
+            rob.emplace_back(v[3], v[4], v[5]);
+        }
+        return;
+    }
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(text);
+    } catch (const std::exception& e) {
+        throw CalibrationError(path + ": not valid JSON: " + e.what());
+    }
+    const nlohmann::json& list = j.is_object() && j.contains("pairs") ? j["pairs"] : j;
+    if (!list.is_array()) throw CalibrationError(path + ": must be a list of {\"camera\": [x,y,z], \"robot\": [x,y,z]}");
+    for (size_t k = 0; k < list.size(); ++k) {
+        for (const char* side : {"camera", "robot"}) {
+            const auto& e = list[k];
+            if (!e.is_object() || !e.contains(side) || !e[side].is_array() || e[side].size() != 3 || !e[side][0].is_number() ||
+                !e[side][1].is_number() || !e[side][2].is_number())
+                throw CalibrationError(path + ": /" + std::to_string(k) + "/" + side + ": must be [x, y, z] (m)");
+        }
+        const auto& e = list[k];
+        cam.emplace_back(e["camera"][0].get<double>(), e["camera"][1].get<double>(), e["camera"][2].get<double>());
+        rob.emplace_back(e["robot"][0].get<double>(), e["robot"][1].get<double>(), e["robot"][2].get<double>());
+    }
+}
+
+}  // namespace ssm::perception

@@ -1,0 +1,186 @@
+// Implements: REQ-PER-001
+// SPDX-License-Identifier: Apache-2.0
+#include "ssm/perception/openpose.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace ssm::perception {
+namespace {
+using nlohmann::json;
+
+const std::vector<std::string> kBody25 = {
+    "nose", "neck", "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist", "mid_hip",
+    "r_hip", "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear",
+    "l_big_toe", "l_small_toe", "l_heel", "r_big_toe", "r_small_toe", "r_heel"};
+const std::vector<std::string> kCoco18 = {
+    "nose", "neck", "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist", "r_hip",
+    "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear"};
+// BODY_25B (OpenPose experimental): COCO-17 order, then upper neck, head top, feet.
+const std::vector<std::string> kBody25B = {
+    "nose", "l_eye", "r_eye", "l_ear", "r_ear", "l_shoulder", "r_shoulder", "l_elbow", "r_elbow", "l_wrist",
+    "r_wrist", "l_hip", "r_hip", "l_knee", "r_knee", "l_ankle", "r_ankle", "neck", "head_top",
+    "l_big_toe", "l_small_toe", "l_heel", "r_big_toe", "r_small_toe", "r_heel"};
+const std::vector<std::string> kCoco17 = {
+    "nose", "l_eye", "r_eye", "l_ear", "r_ear", "l_shoulder", "r_shoulder", "l_elbow", "r_elbow",
+    "l_wrist", "r_wrist", "l_hip", "r_hip", "l_knee", "r_knee", "l_ankle", "r_ankle"};
+
+json parse_file(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw PoseError(path + ": cannot open file");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    try {
+        return json::parse(ss.str());
+    } catch (const json::exception& e) {
+        throw PoseError(path + ": not valid JSON: " + e.what());
+    }
+}
+
+// Natural order: digit runs compare by value (cam01.9 < cam01.10).
+bool natural_less(const std::string& a, const std::string& b) {
+    size_t i = 0, j = 0;
+    while (i < a.size() && j < b.size()) {
+        if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+            size_t ie = i, je = j;
+            while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+            while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+            const std::string na = a.substr(i, ie - i), nb = b.substr(j, je - j);
+            const std::string sa = na.substr(std::min(na.find_first_not_of('0'), na.size()));
+            const std::string sb = nb.substr(std::min(nb.find_first_not_of('0'), nb.size()));
+            if (sa.size() != sb.size()) return sa.size() < sb.size();
+            if (sa != sb) return sa < sb;
+            i = ie;
+            j = je;
+        } else {
+            if (a[i] != b[j]) return a[i] < b[j];
+            ++i;
+            ++j;
+        }
+    }
+    return a.size() - i < b.size() - j;
+}
+
+}  // namespace
+
+PoseModel pose_model_from_name(const std::string& n) {
+    if (n == "BODY25") return PoseModel::Body25;
+    if (n == "COCO18") return PoseModel::Coco18;
+    if (n == "BODY25B") return PoseModel::Body25B;
+    if (n == "COCO17") return PoseModel::Coco17;
+    throw PoseError("unknown pose model '" + n + "' (BODY25, COCO18, BODY25B, COCO17)");
+}
+
+const std::vector<std::string>& pose_model_names(PoseModel m) {
+    switch (m) {
+        case PoseModel::Body25: return kBody25;
+        case PoseModel::Coco18: return kCoco18;
+        case PoseModel::Body25B: return kBody25B;
+        case PoseModel::Coco17: return kCoco17;
+    }
+    return kBody25;
+}
+
+Frame2D read_openpose(const std::string& path, PoseModel model) {
+    if (model == PoseModel::Coco17) throw PoseError(path + ": COCO-17 files are read with read_coco17");
+    const json j = parse_file(path);
+    Frame2D f;
+    f.file = path;
+    if (!j.is_object()) throw PoseError(path + ": not an OpenPose frame (a JSON object with \"people\")");
+    if (j.contains("version")) {
+        if (!j["version"].is_number()) throw PoseError(path + ": /version: not a number");
+        f.version = j["version"].get<double>();
+        if (f.version < 1.0 || f.version > 1.3 + 1e-9)
+            throw PoseError(path + ": /version: " + std::to_string(f.version) + ": only versions 1.0 to 1.3 are supported");
+    }
+    if (!j.contains("people") || !j["people"].is_array()) throw PoseError(path + ": /people: missing or not a list");
+    const size_t n = pose_model_names(model).size();
+    for (size_t p = 0; p < j["people"].size(); ++p) {
+        const json& person = j["people"][p];
+        const std::string where = path + ": /people/" + std::to_string(p);
+        if (!person.is_object() || (!person.contains("pose_keypoints_2d") && !person.contains("pose_keypoints")))
+            throw PoseError(where + "/pose_keypoints_2d: missing");
+        const json& k = person.contains("pose_keypoints_2d") ? person["pose_keypoints_2d"] : person["pose_keypoints"];
+        if (!k.is_array()) throw PoseError(where + "/pose_keypoints_2d: not a list");
+        if (k.size() != 3 * n)
+            throw PoseError(where + "/pose_keypoints_2d: " + std::to_string(k.size()) + " numbers, " +
+                            std::to_string(3 * n) + " expected for this model (" + std::to_string(n) + " keypoints x 3)");
+        Person2D out;
+        if (person.contains("person_id") && person["person_id"].is_array() && !person["person_id"].empty() &&
+            person["person_id"][0].is_number())
+            out.person_id = person["person_id"][0].get<long>();
+        for (size_t i = 0; i < n; ++i) {
+            for (size_t c = 0; c < 3; ++c)
+                if (!k[3 * i + c].is_number())
+                    throw PoseError(where + "/pose_keypoints_2d/" + std::to_string(3 * i + c) + ": not a number");
+            Keypoint2D kp{k[3 * i].get<double>(), k[3 * i + 1].get<double>(), k[3 * i + 2].get<double>(), false};
+            if (kp.confidence < 0 || kp.confidence > 1 || !std::isfinite(kp.x) || !std::isfinite(kp.y))
+                throw PoseError(where + "/pose_keypoints_2d/" + std::to_string(3 * i + 2) + ": confidence " +
+                                std::to_string(kp.confidence) + " outside [0, 1]");
+            kp.present = !(kp.x == 0 && kp.y == 0 && kp.confidence == 0) && kp.confidence > 0;
+            out.kp.push_back(kp);
+        }
+        f.people.push_back(out);
+    }
+    return f;
+}
+
+std::vector<std::string> openpose_folder(const std::string& dir) {
+    namespace fs = std::filesystem;
+    if (!fs::is_directory(dir)) throw PoseError(dir + ": not a directory");
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end(), natural_less);
+    if (files.empty()) throw PoseError(dir + ": no .json frame files");
+    return files;
+}
+
+std::vector<Frame2D> read_coco17(const std::string& path) {
+    const json j = parse_file(path);
+    const json* list = nullptr;
+    bool annotations = false;
+    if (j.is_array()) {
+        list = &j;
+    } else if (j.is_object() && j.contains("annotations") && j["annotations"].is_array()) {
+        list = &j["annotations"];
+        annotations = true;
+    } else {
+        throw PoseError(path + ": not a COCO keypoint file (a results list, or an object with \"annotations\")");
+    }
+    std::map<long, Frame2D> by_image;
+    for (size_t a = 0; a < list->size(); ++a) {
+        const json& e = (*list)[a];
+        const std::string where = path + ": /" + (annotations ? std::string("annotations/") : std::string()) + std::to_string(a);
+        if (!e.is_object() || !e.contains("keypoints") || !e["keypoints"].is_array())
+            throw PoseError(where + "/keypoints: missing");
+        if (e.contains("category_id") && e["category_id"].is_number() && e["category_id"].get<long>() != 1) continue;  // not a person
+        const json& k = e["keypoints"];
+        if (k.size() != 51) throw PoseError(where + "/keypoints: " + std::to_string(k.size()) + " numbers, COCO-17 has 51");
+        if (!e.contains("image_id") || !e["image_id"].is_number()) throw PoseError(where + "/image_id: missing");
+        const long img = e["image_id"].get<long>();
+        Person2D p;
+        for (size_t i = 0; i < 17; ++i) {
+            for (size_t c = 0; c < 3; ++c)
+                if (!k[3 * i + c].is_number()) throw PoseError(where + "/keypoints/" + std::to_string(3 * i + c) + ": not a number");
+            const double v = k[3 * i + 2].get<double>();
+            Keypoint2D kp{k[3 * i].get<double>(), k[3 * i + 1].get<double>(), 0.0, v > 0};
+            // Annotations: v = 1 (occluded) or 2 (visible) are labelled points; results: v is a score.
+            kp.confidence = kp.present ? (annotations ? 1.0 : std::min(1.0, v)) : 0.0;
+            p.kp.push_back(kp);
+        }
+        Frame2D& f = by_image[img];
+        f.file = path + "#image_id=" + std::to_string(img);
+        f.people.push_back(p);
+    }
+    std::vector<Frame2D> out;
+    for (auto& [id, f] : by_image) out.push_back(f);
+    return out;
+}
+
+}  // namespace ssm::perception

@@ -1,0 +1,251 @@
+// Perception adapters: camera model (six distortion models), intrinsics
+// loaders, OpenPose and COCO-17 readers on real fixtures, depth lifting,
+// camera-to-robot calibration.
+// Verifies: REQ-PER-001, REQ-PER-002, REQ-PER-003, REQ-PER-004
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "ssm/perception/camera.hpp"
+#include "ssm/perception/lift.hpp"
+#include "ssm/perception/openpose.hpp"
+
+using namespace ssm::perception;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kData = std::string(SSM_SOURCE_DIR) + "/tests/data/perception/";
+
+Intrinsics d435() {
+    Intrinsics in;
+    in.width = 640; in.height = 480;
+    in.fx = in.fy = 384.207489013672;
+    in.ppx = 319.480407714844;
+    in.ppy = 236.351501464844;
+    return in;
+}
+Intrinsics sr300(Distortion m) {
+    Intrinsics in;
+    in.width = 640; in.height = 480;
+    in.fx = in.fy = 475.900726318359375;
+    in.ppx = 310.743988037109375;
+    in.ppy = 245.1811676025390625;
+    in.model = m;
+    in.coeffs = {0.14655706286430358887, 0.078352205455303192139, 0.0026113723870366811752,
+                 0.0029218809213489294052, 0.066788062453269958496};
+    return in;
+}
+std::string msg(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+}  // namespace
+
+TEST(Camera, D435ReferenceVector) {
+    const auto p = deproject(d435(), 400, 300, 1500 * 0.001);
+    ASSERT_TRUE(p.has_value());
+    EXPECT_NEAR(0.3143598, p->x(), 5e-8);
+    EXPECT_NEAR(0.2484927, p->y(), 5e-8);
+    EXPECT_NEAR(1.5, p->z(), 1e-15);
+}
+
+TEST(Camera, RoundTripsForEveryModel) {
+    std::vector<Intrinsics> models = {d435(), sr300(Distortion::InverseBrownConrady), sr300(Distortion::ModifiedBrownConrady)};
+    Intrinsics bc = load_intrinsics(kData + "camera/ros/turtlebot3_autorace_camerav2_320x240_30fps.yaml");
+    ASSERT_EQ(Distortion::BrownConrady, bc.model);
+    models.push_back(bc);
+    Intrinsics ft = d435();
+    ft.model = Distortion::FTheta;
+    ft.coeffs = {0.9, 0, 0, 0, 0};
+    models.push_back(ft);
+    Intrinsics kb = d435();
+    kb.model = Distortion::KannalaBrandt4;
+    kb.coeffs = {-0.012, 0.0031, -0.0009, 0.0002, 0};
+    models.push_back(kb);
+    for (const Intrinsics& in : models) {
+        SCOPED_TRACE(distortion_name(in.model));
+        double worst_px = 0, worst_m = 0;
+        int n = 0;
+        for (int u = 0; u < in.width; u += in.width / 16)
+            for (int v = 0; v < in.height; v += in.height / 12)
+                for (double z : {0.3, 1.0, 2.5, 6.0}) {
+                    const auto p = deproject(in, u, v, z);
+                    ASSERT_TRUE(p.has_value()) << u << "," << v;
+                    const auto px = project(in, *p);
+                    ASSERT_TRUE(px.has_value());
+                    worst_px = std::max(worst_px, (px.value() - Eigen::Vector2d(u, v)).norm());
+                    const auto back = deproject(in, px->x(), px->y(), z);
+                    worst_m = std::max(worst_m, (*back - *p).norm());
+                    ++n;
+                }
+        EXPECT_LT(worst_px, 1e-9);
+        EXPECT_LT(worst_m, 1e-12);
+        EXPECT_GT(n, 400);
+    }
+}
+
+TEST(Camera, LoadersOnEveryCameraFixture) {
+    const Intrinsics tb = load_intrinsics(kData + "camera/ros/turtlebot3_autorace_camerav2_320x240_30fps.yaml");
+    EXPECT_EQ(320, tb.width);
+    EXPECT_DOUBLE_EQ(164.595714370777, tb.fx);
+    EXPECT_DOUBLE_EQ(108.2763701447475, tb.ppy);
+    EXPECT_DOUBLE_EQ(-0.2909375306628219, tb.coeffs[0]);  // K, not the rectified P
+    for (const char* f : {"kinova_kortex_vision_default_depth_calib_424x240.ini", "kinova_kortex_vision_default_depth_calib_480x270.ini",
+                          "kinova_kortex_vision_default_color_calib_640x480.ini"}) {
+        const Intrinsics k = load_intrinsics(kData + "camera/ros/" + f);
+        EXPECT_GT(k.fx, 100.0) << f;
+        EXPECT_EQ(Distortion::None, k.model) << f;
+    }
+    const Intrinsics ki = load_intrinsics(kData + "camera/ros/kinova_kortex_vision_default_depth_calib_424x240.ini");
+    EXPECT_EQ(424, ki.width);
+    EXPECT_DOUBLE_EQ(314.624969482422, ki.fx);
+    EXPECT_DOUBLE_EQ(212.25749206543, ki.ppx);
+    const Intrinsics cv = load_intrinsics(kData + "camera/opencv/opencv_tutorial_out_camera_data.yml");
+    EXPECT_EQ(640, cv.width);
+    EXPECT_DOUBLE_EQ(657.46697810243404, cv.fx);
+    EXPECT_EQ(Distortion::BrownConrady, cv.model);
+    EXPECT_DOUBLE_EQ(-0.57843596847939704, cv.coeffs[4]);
+    const std::string rs = (fs::temp_directory_path() / "ssm_rs2.json").string();
+    std::ofstream(rs) << R"({"width":640,"height":480,"ppx":310.74,"ppy":245.18,"fx":475.9,"fy":475.9,
+        "model":"inverse_brown_conrady","coeffs":[0.1465,0.0783,0.0026,0.0029,0.0667],"depth_scale":0.000125})";
+    const Intrinsics r = load_intrinsics(rs);
+    EXPECT_EQ(Distortion::InverseBrownConrady, r.model);
+    EXPECT_DOUBLE_EQ(0.000125, r.depth_scale);
+    std::ofstream(rs) << R"({"width":640,"height":480,"ppx":310.74,"ppy":245.18,"fx":0,"fy":475.9,"model":"none","coeffs":[0,0,0,0,0]})";
+    EXPECT_NE(std::string::npos, msg([&] { load_intrinsics(rs); }).find("fx: 0.000000: must be finite and > 0"));
+    std::ofstream(rs) << R"({"width":640,"height":480,"ppx":1,"ppy":1,"fx":1,"fy":1,"model":"fisheye9","coeffs":[0,0,0,0,0]})";
+    EXPECT_NE(std::string::npos, msg([&] { load_intrinsics(rs); }).find("/model: unknown distortion model 'fisheye9'"));
+    fs::remove(rs);
+}
+
+TEST(OpenPose, RealOutputShapes) {
+    // BODY_25 v1.2, run with --face --hand; 3 body keypoints missing.
+    const Frame2D spin = read_openpose(kData + "openpose/spin/im1010_openpose.json", PoseModel::Body25);
+    EXPECT_DOUBLE_EQ(1.2, spin.version);
+    ASSERT_EQ(1u, spin.people.size());
+    int missing = 0;
+    for (const auto& k : spin.people[0].kp) missing += !k.present;
+    EXPECT_EQ(3, missing);
+    // BODY_25 v1.3 with person_id, one missing keypoint, a very large image.
+    const Frame2D pro = read_openpose(kData + "openpose/prohmr/pexels-anete-lusina-4793258_keypoints.json", PoseModel::Body25);
+    EXPECT_DOUBLE_EQ(1.3, pro.version);
+    EXPECT_EQ(-1, pro.people[0].person_id);
+    // BODY_25B, chosen by configuration: several people, many missing keypoints.
+    const Frame2D b = read_openpose(kData + "openpose/pose2sim/cam1_json/cam01.0037.json", PoseModel::Body25B);
+    ASSERT_EQ(3u, b.people.size());
+    std::vector<int> miss;
+    for (const auto& p : b.people) {
+        int m = 0;
+        for (const auto& k : p.kp) m += !k.present;
+        miss.push_back(m);
+    }
+    std::sort(miss.begin(), miss.end());
+    EXPECT_EQ(11, miss[1]);
+    EXPECT_EQ(13, miss[2]);
+    // The BODY_25B order on a real frame: neck between nose and shoulders, head top above the eyes.
+    const Frame2D f0 = read_openpose(kData + "openpose/pose2sim/cam1_json/cam01.0000.json", PoseModel::Body25B);
+    const auto& names = pose_model_names(PoseModel::Body25B);
+    auto y = [&](const char* n) { return f0.people[0].kp[size_t(std::find(names.begin(), names.end(), n) - names.begin())].y; };
+    EXPECT_GT(y("neck"), y("nose"));
+    EXPECT_LT(y("neck"), y("l_shoulder"));
+    EXPECT_LT(y("head_top"), y("l_eye"));
+    EXPECT_GT(y("l_heel"), y("l_knee"));
+    // A file that is not what it claims: 75 numbers read as COCO-18.
+    EXPECT_NE(std::string::npos, msg([] { read_openpose(kData + "openpose/spin/im1010_openpose.json", PoseModel::Coco18); })
+                                     .find("/people/0/pose_keypoints_2d: 75 numbers, 54 expected"));
+    EXPECT_NE(std::string::npos, msg([] { read_openpose(kData + "coco17/mmpose_test_coco.json", PoseModel::Body25); }).find("/people: missing"));
+    // A folder of frames in natural order.
+    const auto files = openpose_folder(kData + "openpose/pose2sim/cam1_json");
+    ASSERT_EQ(4u, files.size());
+    EXPECT_NE(std::string::npos, files[3].find("cam01.0037.json"));
+    // people: [] (nobody seen) and a single-line 1.3 file written here.
+    const std::string t = (fs::temp_directory_path() / "ssm_000000000000_keypoints.json").string();
+    std::ofstream(t) << R"({"version":1.3,"people":[]})";
+    EXPECT_TRUE(read_openpose(t, PoseModel::Coco18).people.empty());
+    fs::remove(t);
+}
+
+TEST(Coco17, AnnotationsAndResults) {
+    const auto ann = read_coco17(kData + "coco17/mmpose_test_coco.json");
+    EXPECT_EQ(4u, ann.size());
+    size_t persons = 0;
+    for (const auto& f : ann) persons += f.people.size();
+    EXPECT_GE(persons, 4u);
+    const auto res = read_coco17(kData + "coco17/cocoapi_person_keypoints_val2014_fakekeypoints100_results.json");
+    EXPECT_GT(res.size(), 10u);
+    size_t absent = 0, total = 0;
+    for (const auto& f : res)
+        for (const auto& p : f.people)
+            for (const auto& k : p.kp) {
+                absent += !k.present;  // v = 0 (filled with the box centroid) is missing
+                ++total;
+            }
+    EXPECT_EQ(125u * 17u, total);
+    EXPECT_GT(absent, 0u);
+    EXPECT_EQ(17u, pose_model_names(PoseModel::Coco17).size());
+}
+
+TEST(Lift, RobustDepthWithHolesEdgesAndOutliers) {
+    DepthImage d;
+    d.width = 640;
+    d.height = 480;
+    d.raw.assign(size_t(640 * 480), 1000);  // 1.0 m at scale 0.001
+    LiftParams p;
+    EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 100, 100, p), 1e-12);
+    // Holes: the window mostly zeros -> fewer than min_valid -> no depth (not zero).
+    for (int y = 195; y <= 205; ++y)
+        for (int x = 195; x <= 205; ++x) d.raw[size_t(y * 640 + x)] = 0;
+    d.raw[size_t(200 * 640 + 200)] = 1000;
+    EXPECT_FALSE(keypoint_depth(d, 0.001, 200, 200, p).has_value());
+    // An outlier (65 m glint) in the window is ignored.
+    d.raw[size_t(300 * 640 + 301)] = 65000;
+    EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 300, 300, p), 1e-12);
+    // A depth edge: the left columns at 1.0 m, the right at 3.0 m: the majority wins.
+    for (int y = 0; y < 480; ++y)
+        for (int x = 402; x < 640; ++x) d.raw[size_t(y * 640 + x)] = 3000;
+    EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 401, 250, p), 1e-12);
+    EXPECT_NEAR(3.0, *keypoint_depth(d, 0.001, 403, 250, p), 1e-12);
+    // Range limits and the image border.
+    LiftParams near = p;
+    near.max_depth_m = 0.5;
+    EXPECT_FALSE(keypoint_depth(d, 0.001, 100, 100, near).has_value());
+    EXPECT_FALSE(keypoint_depth(d, 0.001, -3, 10, p).has_value());
+    EXPECT_FALSE(keypoint_depth(d, 0.001, 10, 480.6, p).has_value());
+    EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 0, 0, p), 1e-12);  // corner: 9 valid pixels
+}
+
+TEST(Calibration, RecoversAKnownTransformUnderNoise) {
+    CameraToRobot truth;
+    truth.R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, -1.0, 0.4).normalized()).toRotationMatrix();
+    truth.t = Eigen::Vector3d(0.3, -1.2, 0.8);
+    std::mt19937 g(42);
+    std::uniform_real_distribution<double> box(-0.5, 0.5);
+    for (double noise : {0.0, 0.001, 0.005, 0.02}) {
+        std::normal_distribution<double> n(0.0, noise);
+        std::vector<Eigen::Vector3d> cam, rob;
+        for (int k = 0; k < 20; ++k) {
+            const Eigen::Vector3d c(box(g), box(g), 1.5 + box(g));
+            cam.push_back(c);
+            rob.push_back(truth.apply(c) + Eigen::Vector3d(n(g), n(g), n(g)));
+        }
+        const Fit f = fit_rigid(cam, rob);
+        const double rot_err = Eigen::AngleAxisd(f.transform.R * truth.R.transpose()).angle();
+        const double t_err = (f.transform.t - truth.t).norm();
+        std::printf("calibration: noise %.3f m -> rotation error %.2e rad, translation error %.2e m, rms %.2e m, max %.2e m\n",
+                    noise, rot_err, t_err, f.rms_m, f.max_m);
+        EXPECT_LT(rot_err, 1e-9 + 10 * noise);
+        EXPECT_LT(t_err, 1e-9 + 10 * noise);
+        EXPECT_NEAR(f.transform.R.determinant(), 1.0, 1e-12);
+    }
+    EXPECT_NE(std::string::npos, msg([] { fit_rigid({{0, 0, 1}, {1, 0, 1}}, {{0, 0, 0}, {1, 0, 0}}); }).find("at least 3"));
+    EXPECT_NE(std::string::npos, msg([] { fit_rigid({{0, 0, 1}, {1, 0, 1}, {2, 0, 1}}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}); })
+                                     .find("collinear"));
+}
