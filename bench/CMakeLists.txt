@@ -1,3 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_step bench_step.cpp)
 target_link_libraries(bench_step PRIVATE ssm::kernel benchmark::benchmark)
+if(SSM_BUILD_ADAPTERS)
+  add_executable(bench_lift bench_lift.cpp)
+  target_link_libraries(bench_lift PRIVATE ssm::adapter_perception benchmark::benchmark)
+endif()

@@ -81,6 +81,7 @@ if(SSM_BUILD_ADAPTERS)
   target_link_libraries(test_urdf PRIVATE ssm::adapter_robots ${urdfdom_LIBRARIES})
   target_include_directories(test_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
   target_link_libraries(test_cli PRIVATE ssm_cli)
+  target_link_libraries(test_cli PRIVATE ssm::adapter_perception)
   add_test(NAME test_trace_checker
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trace/test_trace_check.py ${PROJECT_SOURCE_DIR}/tools/trace_check.py)
 endif()

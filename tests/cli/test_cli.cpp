@@ -92,7 +92,7 @@ TEST(Cli, MatrixOtherFormats) {
 }
 
 TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
-    for (const char* c : {"matrix", "monitor", "iso", "calibrate"}) {
+    for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift"}) {
         const Result r = run({c, "--help"});
         EXPECT_EQ(0, r.rc) << c;
         EXPECT_EQ(0u, r.out.rfind(std::string("usage: ssm ") + c, 0)) << r.out;
@@ -271,4 +271,30 @@ TEST(Cli, CalibrateFromPairs) {
     const Result few = run({"calibrate", (dir / "ssm_pairs2.json").string()});
     EXPECT_EQ(1, few.rc);
     EXPECT_NE(std::string::npos, few.err.find("at least 3 non-collinear pairs"));
+}
+
+#include "../support/make_session.hpp"
+
+// Verifies: REQ-PER-005, REQ-CLI-005
+TEST(Cli, LiftThenMonitorEndToEnd) {
+    const auto syn = ssm_test::make_session((fs::temp_directory_path() / "ssm_session_cli").string(),
+                                            (kRoot / "tests/data/joints/nao_left_arm.csv").string());
+    const std::string frames = syn.dir + "/frames.jsonl";
+    const Result lift = run({"lift", syn.dir, "--out", frames});
+    ASSERT_EQ(0, lift.rc) << lift.err;
+    EXPECT_NE(std::string::npos, lift.err.find("16 keypoints lifted, 2 missing"));
+    std::ifstream in(frames);
+    std::string line;
+    ASSERT_TRUE(std::getline(in, line));
+    const json f = json::parse(line);
+    EXPECT_NEAR(syn.truth[0].x(), f["persons"][0]["keypoints"]["nose"][0].get<double>(), 1e-9);
+    EXPECT_FALSE(f["persons"][0]["keypoints"].contains("r_wrist"));
+    EXPECT_DOUBLE_EQ(0.02, f["robot"]["t"].get<double>());  // latest joint sample at or before t = 0.03
+    const Result mon = run({"monitor", scenario('a'), frames});
+    ASSERT_EQ(0, mon.rc) << mon.err;
+    const auto d = lines(mon.out);
+    ASSERT_EQ(1u, d.size());
+    EXPECT_TRUE(d[0]["faults"].empty()) << d[0].dump();
+    EXPECT_NE(d[0]["flags"].end(), std::find(d[0]["flags"].begin(), d[0]["flags"].end(), "MISSING_BOUNDED"));
+    fs::remove_all(syn.dir);
 }

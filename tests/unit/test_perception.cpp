@@ -13,6 +13,9 @@
 #include "ssm/perception/camera.hpp"
 #include "ssm/perception/lift.hpp"
 #include "ssm/perception/openpose.hpp"
+#include "ssm/perception/session.hpp"
+
+#include "../support/make_session.hpp"
 
 using namespace ssm::perception;
 namespace fs = std::filesystem;
@@ -248,4 +251,30 @@ TEST(Calibration, RecoversAKnownTransformUnderNoise) {
     EXPECT_NE(std::string::npos, msg([] { fit_rigid({{0, 0, 1}, {1, 0, 1}}, {{0, 0, 0}, {1, 0, 0}}); }).find("at least 3"));
     EXPECT_NE(std::string::npos, msg([] { fit_rigid({{0, 0, 1}, {1, 0, 1}, {2, 0, 1}}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}); })
                                      .find("collinear"));
+}
+
+
+
+// Verifies: REQ-PER-005
+TEST(Session, LiftsToTheRobotFrameAndLeavesUntrustworthyKeypointsMissing) {
+    const auto syn = ssm_test::make_session((fs::temp_directory_path() / "ssm_session_unit").string());
+    const Session s = load_session(syn.dir);
+    ASSERT_EQ(1u, s.frames.size());
+    EXPECT_DOUBLE_EQ(0.000125, s.intrinsics.depth_scale);
+    const Frame2D f = read_openpose(s.frames[0].keypoints, s.model);
+    const auto persons = lift_frame(s, f, load_depth_png(s.frames[0].depth));
+    ASSERT_EQ(1u, persons.size());
+    for (size_t i = 0; i < 18; ++i) {
+        SCOPED_TRACE(i);
+        if (int(i) == syn.hole || int(i) == syn.undetected) {
+            EXPECT_FALSE(persons[0].kp[i].present);  // missing, not a point at zero depth
+            continue;
+        }
+        ASSERT_TRUE(persons[0].kp[i].present);
+        EXPECT_LT((persons[0].kp[i].p - syn.truth[i]).norm(), 1e-9);
+        EXPECT_DOUBLE_EQ(0.8, persons[0].kp[i].confidence);
+    }
+    std::ofstream(syn.dir + "/session.json") << R"({"format":"ssm-session/1","pose_model":"BODY26"})";
+    EXPECT_NE(std::string::npos, msg([&] { load_session(syn.dir); }).find("/pose_model: unknown pose model 'BODY26'"));
+    fs::remove_all(syn.dir);
 }

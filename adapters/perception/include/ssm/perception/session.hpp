@@ -1,0 +1,48 @@
+// Recorded sessions (spec/session.md): session.json plus frame folders tying
+// together keypoint files, aligned 16-bit depth, colour, intrinsics, the
+// camera-to-robot calibration, depth scale, timestamps and a joint log.
+// The reader yields, per frame, every person's keypoints in the robot frame
+// (missing where OpenPose or the depth has nothing trustworthy). Adapter code.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ssm/perception/camera.hpp"
+#include "ssm/perception/lift.hpp"
+#include "ssm/perception/openpose.hpp"
+
+namespace ssm::perception {
+
+struct SessionFrame {
+    double t = 0;             // capture time, s
+    std::string keypoints;    // OpenPose JSON (paths absolute after loading)
+    std::string depth;        // 16-bit PNG aligned to colour
+    std::string color;        // optional
+};
+
+struct Session {
+    std::string dir;
+    PoseModel model = PoseModel::Coco18;
+    Intrinsics intrinsics;
+    CameraToRobot calibration;
+    LiftParams lift;
+    std::vector<SessionFrame> frames;
+    std::string joints;       // optional joint log (CSV or JSON lines)
+};
+
+struct Keypoint3D {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();  // robot frame, m
+    double confidence = 0;
+    bool present = false;
+};
+struct Person3D {
+    std::vector<Keypoint3D> kp;  // pose_model_names(model) order
+};
+
+Session load_session(const std::string& dir);  // throws CameraError/PoseError naming file and field
+// Lifts one frame: OpenPose pixels + depth -> camera -> robot frame.
+std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth);
+
+}  // namespace ssm::perception

@@ -1,0 +1,90 @@
+// `ssm lift SESSION [--out FRAMES.jsonl]`
+// Implements: REQ-PER-005
+// SPDX-License-Identifier: Apache-2.0
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "cli.hpp"
+#include "ssm/perception/session.hpp"
+#include "ssm/robots/joint_log.hpp"
+
+namespace ssm::cli {
+namespace {
+const char* kHelp =
+    "usage: ssm lift SESSION [--out FRAMES.jsonl]\n"
+    "\n"
+    "Lifts a recorded session (spec/session.md) to 3D: every OpenPose keypoint with\n"
+    "trustworthy depth (window median of the aligned 16-bit depth) is deprojected\n"
+    "with the intrinsics and moved to the robot frame with the calibration; the others\n"
+    "are left out (missing, for the kernel to bound). Writes one `ssm monitor` frame\n"
+    "line per frame, with the latest joint sample of the session's joint log at or\n"
+    "before the frame time as robot.joints (no joint log: no robot part, which\n"
+    "`ssm monitor` refuses). Names are those of the session's pose model.\n";
+}  // namespace
+
+int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
+    const Args a = parse_args(argc, argv, 2, {"out"}, {});
+    if (a.help) {
+        out << kHelp;
+        return 0;
+    }
+    if (a.positional.size() != 1) throw UsageError("expected exactly one SESSION argument (see --help)");
+    const perception::Session s = perception::load_session(a.positional[0]);
+    std::optional<robots::JointLog> joints;
+    if (!s.joints.empty()) joints = robots::read_joint_log(s.joints);
+    const auto& names = perception::pose_model_names(s.model);
+    std::ofstream file;
+    std::string tmp;
+    std::ostream* dst = &out;
+    if (auto o = a.get("out")) {
+        tmp = *o + ".tmp";
+        file.open(tmp);
+        if (!file) throw UsageError(tmp + ": cannot write");
+        dst = &file;
+    }
+    size_t lifted = 0, missing = 0;
+    for (size_t k = 0; k < s.frames.size(); ++k) {
+        const perception::SessionFrame& sf = s.frames[k];
+        const perception::Frame2D f2d = perception::read_openpose(sf.keypoints, s.model);
+        const perception::DepthImage depth = perception::load_depth_png(sf.depth);
+        const auto persons = perception::lift_frame(s, f2d, depth);
+        nlohmann::json frame = {{"t", sf.t}, {"persons", nlohmann::json::array()}};
+        for (const auto& p : persons) {
+            nlohmann::json kp = nlohmann::json::object();
+            for (size_t i = 0; i < p.kp.size(); ++i) {
+                if (!p.kp[i].present) {
+                    ++missing;
+                    continue;
+                }
+                ++lifted;
+                kp[names[i]] = {p.kp[i].p.x(), p.kp[i].p.y(), p.kp[i].p.z(), p.kp[i].confidence};
+            }
+            frame["persons"].push_back({{"keypoints", kp}});
+        }
+        if (joints) {
+            size_t best = 0;
+            bool found = false;
+            for (size_t n = 0; n < joints->t.size() && joints->t[n] <= sf.t + 1e-9; ++n) {
+                best = n;
+                found = true;
+            }
+            if (found) {
+                nlohmann::json jv = nlohmann::json::object();
+                for (size_t n = 0; n < joints->joints.size(); ++n) jv[joints->joints[n]] = joints->q[best][n];
+                frame["robot"] = {{"t", joints->t[best]}, {"joints", jv}};
+            }
+        }
+        *dst << frame.dump() << "\n";
+        if ((k + 1) % 50 == 0 || k + 1 == s.frames.size())
+            err << "ssm lift: " << (k + 1) << "/" << s.frames.size() << " frames\n";
+    }
+    if (!tmp.empty()) {
+        file.close();
+        if (std::rename(tmp.c_str(), a.get("out")->c_str()) != 0) throw UsageError(*a.get("out") + ": cannot rename");
+    }
+    err << "ssm lift: " << lifted << " keypoints lifted, " << missing << " missing (no detection or no trustworthy depth)\n";
+    return 0;
+}
+
+}  // namespace ssm::cli
