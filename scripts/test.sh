@@ -25,6 +25,17 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd build/test && ctest --output-on-failure -j"$jobs")
 
+step "coverage of kernel/ (gcov build, gate: 100% lines and branches)"
+cmake -S . -B build/coverage -DCMAKE_BUILD_TYPE=Debug -DSSM_COVERAGE=ON -DSSM_BUILD_BENCH=OFF >/dev/null
+cmake --build build/coverage -j"$jobs"
+find build/coverage -name '*.gcda' -delete
+# The audits inspect the non-instrumented objects and the proofs use no
+# kernel code: they are not needed for coverage.
+(cd build/coverage && ctest -j"$jobs" -E 'proofs|audit_' --output-on-failure >/dev/null)
+gcovr -r . build/coverage --filter 'kernel/' --exclude-throw-branches \
+  --txt build/coverage/kernel_coverage.txt --json-summary build/coverage/kernel_coverage.json \
+  --fail-under-line 100 --fail-under-branch 100 --print-summary
+
 if [ "$fuzz_seconds" -gt 0 ]; then
   step "fuzz (clang-14 libFuzzer, ASan+UBSan, ${fuzz_seconds} s per target)"
   CC=clang-14 CXX=clang++-14 cmake -S . -B build/fuzz -DSSM_FUZZ=ON -DSSM_BUILD_TESTS=OFF \

@@ -561,8 +561,7 @@ void step_impl(ssm_monitor& m, const ssm_human_input& hin, const ssm_robot_input
     out->flags = e.flags | (m.pending != 0u ? SSM_FLAG_HOLDING : 0u) |
                  (m.latched_faults != 0u ? SSM_FLAG_LATCHED : 0u);
     out->speed_fraction = speed_of(m.mode);
-    if ((e.flags & SSM_FLAG_MISSING_UNBOUNDED) != 0u && e.raw == SSM_MODE_STOP &&
-        m.mode == SSM_MODE_STOP) {
+    if ((e.flags & SSM_FLAG_MISSING_UNBOUNDED) != 0u) {  // implies raw and commanded STOP
         out->has_pair = 1u;
         out->pair.person = e.unbounded_person;
         out->pair.human = e.unbounded_human;

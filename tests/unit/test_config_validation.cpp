@@ -78,6 +78,7 @@ TEST(ConfigValidation, EveryBadFieldIsNamed) {
         {"limb zero length", [](ssm_config& c) { c.limbs[6].max_length_m = 0.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_LENGTH, 6, SSM_REASON_NOT_POSITIVE},
         {"limb too long", [](ssm_config& c) { c.limbs[6].max_length_m = 3.5; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_LENGTH, 6, SSM_REASON_TOO_LARGE},
         {"limb duplicate reversed", [](ssm_config& c) { c.limbs[1] = {c.limbs[0].b, c.limbs[0].a, 0.3}; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_A, 1, SSM_REASON_DUPLICATE},
+        {"limb duplicate same way", [](ssm_config& c) { c.limbs[1] = {c.limbs[0].a, c.limbs[0].b, 0.2}; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_A, 1, SSM_REASON_DUPLICATE},
     };
     for (const Bad& b : cases) {
         SCOPED_TRACE(b.name);

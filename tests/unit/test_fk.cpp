@@ -180,6 +180,9 @@ TEST(Fk, JointFaultsGiveStop) {
     q = kPose;
     q[0] = std::numeric_limits<double>::quiet_NaN();
     EXPECT_TRUE(rig.step(q, far).faults & SSM_FAULT_JOINT);
+    q = kPose;
+    q[2] = -2.1;  // elbow yaw below its lower limit -2.0857
+    EXPECT_TRUE(rig.step(q, far).faults & SSM_FAULT_JOINT);
     EXPECT_TRUE(rig.step(kPose, far, 4).faults & SSM_FAULT_JOINT);  // wrong joint count
     q = kPose;
     q[4] = 1.8238;  // exactly at the limit is allowed
@@ -262,4 +265,87 @@ RC_GTEST_PROP(FkProperty, KernelEqualsEigen, ()) {
         RC_ASSERT(std::fabs(got[k].y_m - want[k].y()) < 1e-12);
         RC_ASSERT(std::fabs(got[k].z_m - want[k].z()) < 1e-12);
     }
+}
+
+// Rare validation branches and API misuse of the FK entry points.
+// Verifies: REQ-KER-051, REQ-KER-052
+TEST(Fk, ApiMisuseAndEveryValidationOperand) {
+    const ssm_chain good = builtin_chain("nao_left_arm").chain;
+    ssm_config_error e;
+    ssm_config_error_init(&e);
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_chain_validate(nullptr, &e));
+    ssm_config_error small = e;
+    small.struct_size = 2;
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_chain_validate(&good, &small));
+    ssm_chain c = good;
+    c.struct_size = 12;
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_chain_validate(&c, &e));
+    EXPECT_EQ(uint32_t(SSM_FIELD_CHAIN_STRUCT_SIZE), e.field);
+    auto field_of = [&](void (*mut)(ssm_chain&)) {
+        ssm_chain k = good;
+        mut(k);
+        ssm_config_error_init(&e);
+        EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_chain_validate(&k, &e));
+        EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_chain_validate(&k, nullptr));
+        return std::make_pair(e.field, e.reason);
+    };
+    EXPECT_EQ(std::make_pair(uint32_t(SSM_FIELD_CHAIN_N_KEYPOINTS), uint32_t(SSM_REASON_ZERO_COUNT)), field_of([](ssm_chain& k) { k.n_keypoints = 0; }));
+    EXPECT_EQ(std::make_pair(uint32_t(SSM_FIELD_CHAIN_N_KEYPOINTS), uint32_t(SSM_REASON_OVER_CAPACITY)), field_of([](ssm_chain& k) { k.n_keypoints = 65; }));
+    EXPECT_EQ(std::make_pair(uint32_t(SSM_FIELD_CHAIN_BASE), uint32_t(SSM_REASON_TOO_LARGE)), field_of([](ssm_chain& k) { k.base_xyz_m[1] = 11.0; }));
+    EXPECT_EQ(std::make_pair(uint32_t(SSM_FIELD_CHAIN_BASE), uint32_t(SSM_REASON_TOO_LARGE)), field_of([](ssm_chain& k) { k.base_xyz_m[2] = -11.0; }));
+    EXPECT_EQ(std::make_pair(uint32_t(SSM_FIELD_CHAIN_BASE), uint32_t(SSM_REASON_NOT_ROTATION)), field_of([](ssm_chain& k) { k.base_rot[4] = NAN; }));
+    EXPECT_EQ(std::make_pair(uint32_t(SSM_FIELD_JOINT_ORIGIN), uint32_t(SSM_REASON_TOO_LARGE)), field_of([](ssm_chain& k) { k.joints[1].origin_xyz_m[2] = NAN; }));
+    EXPECT_EQ(std::make_pair(uint32_t(SSM_FIELD_JOINT_LIMITS), uint32_t(SSM_REASON_NOT_FINITE)), field_of([](ssm_chain& k) { k.joints[1].lower = NAN; }));
+    EXPECT_EQ(std::make_pair(uint32_t(SSM_FIELD_JOINT_LIMITS), uint32_t(SSM_REASON_TOO_LARGE)), field_of([](ssm_chain& k) { k.joints[1].lower = -13.0; }));
+    EXPECT_EQ(std::make_pair(uint32_t(SSM_FIELD_JOINT_LIMITS), uint32_t(SSM_REASON_TOO_LARGE)),
+              field_of([](ssm_chain& k) { k.joints[1].type = SSM_JOINT_PRISMATIC; k.joints[1].lower = -0.5; k.joints[1].upper = 10.5; }));
+    // ssm_chain_forward argument checks.
+    double q[5] = {0, 0, 0, -0.5, 0};
+    ssm_vec3 out[3];
+    c = good;
+    c.joints[0].parent = 4;
+    EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_chain_forward(&c, q, 5, out, 3));
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_chain_forward(&good, nullptr, 5, out, 3));
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_chain_forward(&good, q, 5, nullptr, 3));
+    EXPECT_EQ(SSM_ERR_BUFFER_TOO_SMALL, ssm_chain_forward(&good, q, 4, out, 3));
+    EXPECT_EQ(SSM_ERR_BUFFER_TOO_SMALL, ssm_chain_forward(&good, q, 5, out, 2));
+    // ssm_monitor_set_chain and ssm_monitor_step_joints argument checks.
+    JointRig rig;
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_set_chain(nullptr, &good, nullptr));
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_set_chain(rig.mon.get(), nullptr, nullptr));
+    c = good;
+    c.joints[2].type = 9;
+    EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_monitor_set_chain(rig.mon.get(), &c, nullptr));
+    auto bare = std::make_unique<ssm_monitor>();
+    std::memset(bare.get(), 0, sizeof(ssm_monitor));
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_monitor_set_chain(bare.get(), &good, nullptr));
+    bare->struct_size = sizeof(ssm_monitor);
+    EXPECT_EQ(SSM_ERR_NOT_INITIALIZED, ssm_monitor_set_chain(bare.get(), &good, nullptr));
+    ssm_human_input h;
+    std::memset(&h, 0, sizeof h);
+    h.struct_size = sizeof h;
+    ssm_joint_input j;
+    std::memset(&j, 0, sizeof j);
+    j.struct_size = sizeof j;
+    ssm_decision d;
+    d.struct_size = sizeof d;
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_step_joints(nullptr, &h, &j, 0, &d));
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_step_joints(rig.mon.get(), nullptr, &j, 0, &d));
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_step_joints(rig.mon.get(), &h, nullptr, 0, &d));
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_step_joints(rig.mon.get(), &h, &j, 0, nullptr));
+    j.struct_size = 5;
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_monitor_step_joints(rig.mon.get(), &h, &j, 0, &d));
+    j.struct_size = sizeof j;
+    h.struct_size = 9;
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_monitor_step_joints(rig.mon.get(), &h, &j, 0, &d));
+    h.struct_size = sizeof h;
+    d.struct_size = 9;  // a wrong-sized output is refused and not written
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_monitor_step_joints(rig.mon.get(), &h, &j, 0, &d));
+    EXPECT_EQ(9u, d.struct_size);
+    d.struct_size = sizeof d;
+    rig.mon->struct_size = 3;
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_monitor_step_joints(rig.mon.get(), &h, &j, 0, &d));
+    rig.mon->struct_size = sizeof(ssm_monitor);
+    EXPECT_EQ(SSM_ERR_NOT_INITIALIZED, ssm_monitor_step_joints(bare.get(), &h, &j, 0, &d));
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
 }

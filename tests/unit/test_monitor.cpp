@@ -381,3 +381,80 @@ TEST(ModeTransition, TableOfCases) {
     s = mode_transition(s, SSM_MODE_NORMAL, SSM_MODE_NORMAL, false, 130, 100);
     EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), s.mode);  // least released mode of the period
 }
+
+// Every operand of the input checks and of the API checks, one at a time.
+// Verifies: REQ-KER-020, REQ-KER-026, REQ-KER-010, REQ-KER-024
+TEST(Monitor, EachInputCheckOnItsOwn) {
+    Fixture f(paper_config('A'));
+    auto human_fault = [&](void (*mut)(ssm_human_keypoint&)) {
+        ssm_human_input h = empty_human(f.t += kMs);
+        place_person(h, 0, kCocoCount, 3, 3, 3);
+        mut(h.persons[0].kp[5]);
+        return f.step(h).faults;
+    };
+    EXPECT_EQ(SSM_FAULT_RANGE, human_fault([](ssm_human_keypoint& k) { k.p.y_m = -100.5; }));
+    EXPECT_EQ(SSM_FAULT_RANGE, human_fault([](ssm_human_keypoint& k) { k.p.z_m = 101.0; }));
+    EXPECT_EQ(SSM_FAULT_INPUT, human_fault([](ssm_human_keypoint& k) { k.confidence = -0.1; }));
+    EXPECT_EQ(0u, human_fault([](ssm_human_keypoint& k) { k.valid = 0; k.p.x_m = 500.0; }));  // an invalid slot may hold anything finite
+    auto robot_fault = [&](void (*mut)(ssm_vec3&)) {
+        ssm_human_input h = empty_human(f.t += kMs);
+        ssm_robot_input r = f.robot();
+        mut(r.kp[2]);
+        ssm_decision d = blank_decision();
+        EXPECT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+        return d.faults;
+    };
+    EXPECT_EQ(SSM_FAULT_RANGE, robot_fault([](ssm_vec3& v) { v.x_m = 100.25; }));
+    EXPECT_EQ(SSM_FAULT_RANGE, robot_fault([](ssm_vec3& v) { v.y_m = 200.0; }));
+    EXPECT_EQ(SSM_FAULT_RANGE, robot_fault([](ssm_vec3& v) { v.z_m = -200.0; }));
+    EXPECT_EQ(SSM_FAULT_NONFINITE, robot_fault([](ssm_vec3& v) { v.z_m = NAN; }));
+    // API checks, one argument at a time.
+    ssm_human_input h = empty_human(f.t);
+    ssm_robot_input r = f.robot();
+    ssm_decision d = blank_decision();
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_step(nullptr, &h, &r, f.t, &d));
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_step(f.mon.get(), &h, nullptr, f.t, &d));
+    EXPECT_EQ(SSM_ERR_NULL_ARGUMENT, ssm_monitor_step(f.mon.get(), &h, &r, f.t, nullptr));
+    r.struct_size = 3;
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    r.struct_size = sizeof r;
+    d.struct_size = 7;  // a wrong-sized output is not written
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_EQ(7u, d.struct_size);
+    d.struct_size = sizeof d;
+    f.mon->struct_size = 1;
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    f.mon->struct_size = sizeof(ssm_monitor);
+    ssm_config_init(nullptr);        // tolerated
+    ssm_config_error_init(nullptr);  // tolerated
+    ssm_config bad = paper_config('A');
+    bad.s_p_m = -1;
+    double buf[64];
+    EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_separation_matrices(&bad, buf, nullptr, nullptr, 64, nullptr));
+    EXPECT_EQ(SSM_ERR_BUFFER_TOO_SMALL, ssm_separation_matrices(&(f.mon->cfg), nullptr, buf, nullptr, 3, nullptr));
+    EXPECT_EQ(SSM_ERR_BUFFER_TOO_SMALL, ssm_separation_matrices(&(f.mon->cfg), nullptr, nullptr, buf, 3, nullptr));
+}
+
+// A skeleton with a cycle: the shortest path is found through a later limb.
+// Verifies: REQ-KER-024
+TEST(Monitor, SkeletonShortestPathThroughACycle) {
+    ssm_config c = paper_config('A');
+    c.n_limbs = 3;
+    c.limbs[0] = {kRWrist, kRElbow, 2.5};    // direct but long
+    c.limbs[1] = {kRElbow, kRShoulder, 0.3};
+    c.limbs[2] = {kRShoulder, kRWrist, 0.4};  // wrist-shoulder-elbow: 0.7 < 2.5
+    Fixture f(c);
+    EXPECT_NEAR(0.7, f.mon->path_m[kRWrist][kRElbow], 1e-15);
+    ssm_human_input h = empty_human(f.t += kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    h.persons[0].kp[kRWrist].valid = 0;
+    h.persons[0].kp[kRShoulder].valid = 0;
+    // Wrist missing: nearest present neighbour is the elbow via the shoulder (0.7 m);
+    // the shoulder is missing too, bounded from the elbow (0.3 m). Elbow 1.0 m away:
+    // wrist lower bound 0.3 m < S_d_red 0.41: REDUCED, not NORMAL.
+    h.persons[0].kp[kRElbow].p = {1.0, 0.0, 0.0};
+    const ssm_decision d = f.step(h);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.mode);
+    EXPECT_EQ(uint32_t(kRWrist), d.pair.human);
+    EXPECT_NEAR(0.3, d.distance_m, 1e-12);
+}
