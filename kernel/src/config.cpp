@@ -15,12 +15,7 @@ struct Check {
             return;
         }
         failed = true;
-        if (err != nullptr) {
-            err->field = static_cast<uint32_t>(field);
-            err->index = index;
-            err->reason = static_cast<uint32_t>(reason);
-            err->value = value;
-        }
+        write_error(err, field, index, reason, value);
     }
     // A length in [0, max] (lo_open: in (0, max]), finite, not subnormal.
     void length(ssm_field field, uint32_t index, double v, double max, bool lo_open) {
@@ -45,14 +40,8 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
     if (cfg == nullptr) {
         return SSM_ERR_NULL_ARGUMENT;
     }
-    if (err != nullptr) {
-        if (err->struct_size != sizeof(ssm_config_error)) {
-            return SSM_ERR_STRUCT_SIZE;
-        }
-        err->field = SSM_FIELD_NONE;
-        err->index = SSM_NO_INDEX;
-        err->reason = SSM_REASON_NONE;
-        err->value = 0.0;
+    if (!reset_error(err)) {
+        return SSM_ERR_STRUCT_SIZE;
     }
     Check c{err, false};
     if (cfg->struct_size != sizeof(ssm_config)) {

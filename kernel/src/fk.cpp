@@ -109,13 +109,8 @@ bool translation_ok(const double t[3]) {
            abs_of(t[2]) <= SSM_MAX_OFFSET_M;
 }
 
-void fail(ssm_config_error* err, ssm_field f, uint32_t index, ssm_reason reason, double value) {
-    if (err != nullptr) {
-        err->field = static_cast<uint32_t>(f);
-        err->index = index;
-        err->reason = static_cast<uint32_t>(reason);
-        err->value = value;
-    }
+inline void fail(ssm_config_error* err, ssm_field f, uint32_t index, ssm_reason reason, double value) {
+    write_error(err, f, index, reason, value);
 }
 
 // Forward kinematics of a validated chain into out[0..n_keypoints).
@@ -175,11 +170,8 @@ ssm_status validate_chain(const ssm_chain* c, ssm_config_error* err) {
     if (c == nullptr) {
         return SSM_ERR_NULL_ARGUMENT;
     }
-    if (err != nullptr) {
-        if (err->struct_size != sizeof(ssm_config_error)) {
-            return SSM_ERR_STRUCT_SIZE;
-        }
-        fail(err, SSM_FIELD_NONE, SSM_NO_INDEX, SSM_REASON_NONE, 0.0);
+    if (!reset_error(err)) {
+        return SSM_ERR_STRUCT_SIZE;
     }
     if (c->struct_size != sizeof(ssm_chain)) {
         fail(err, SSM_FIELD_CHAIN_STRUCT_SIZE, SSM_NO_INDEX, SSM_REASON_MISMATCH, static_cast<double>(c->struct_size));

@@ -31,6 +31,24 @@ inline bool is_subnormal(double v) {
 }
 inline double abs_of(double v) { return v < 0.0 ? -v : v; }
 
+// The caller's error record (may be NULL): write one error, or check its size
+// and clear it before a validation (false: wrong struct_size).
+inline void write_error(ssm_config_error* err, ssm_field field, uint32_t index, ssm_reason reason, double value) {
+    if (err != nullptr) {
+        err->field = static_cast<uint32_t>(field);
+        err->index = index;
+        err->reason = static_cast<uint32_t>(reason);
+        err->value = value;
+    }
+}
+inline bool reset_error(ssm_config_error* err) {
+    if (err != nullptr && err->struct_size != sizeof(ssm_config_error)) {
+        return false;
+    }
+    write_error(err, SSM_FIELD_NONE, SSM_NO_INDEX, SSM_REASON_NONE, 0.0);
+    return true;
+}
+
 // Squared, margin-inflated threshold: fl(fl(t*t) + M).
 // Implements: REQ-KER-032
 inline double inflate_sq(double t) { return t * t + SSM_SQUARED_MARGIN_M2; }
