@@ -505,13 +505,10 @@ namespace detail {
 
 // The step after the API checks; `extra_faults` carries faults found by the
 // caller (the joint checks of ssm_monitor_step_joints).
-void step_impl(ssm_monitor& m, const ssm_human_input& hin, const ssm_robot_input& rin, int64_t now_ns,
-               uint32_t extra_faults, ssm_decision& dec) {
-    const ssm_human_input* human = &hin;
-    const ssm_robot_input* robot = &rin;
-    ssm_decision* out = &dec;
-    uint32_t faults = check_time(m, human->capture_ns, robot->capture_ns, now_ns);
-    faults |= check_inputs(m, *human, *robot);
+void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_input& robot,
+               int64_t now_ns, uint32_t extra_faults, ssm_decision& out) {
+    uint32_t faults = check_time(m, human.capture_ns, robot.capture_ns, now_ns);
+    faults |= check_inputs(m, human, robot);
     faults |= extra_faults;
 
     Eval e;
@@ -523,12 +520,12 @@ void step_impl(ssm_monitor& m, const ssm_human_input& hin, const ssm_robot_input
     if (faults == 0u) {
         RobotSoA r;
         for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
-            r.x[j] = robot->kp[j].x_m;
-            r.y[j] = robot->kp[j].y_m;
-            r.z[j] = robot->kp[j].z_m;
+            r.x[j] = robot.kp[j].x_m;
+            r.y[j] = robot.kp[j].y_m;
+            r.z[j] = robot.kp[j].z_m;
         }
-        for (uint32_t p = 0; p < human->n_persons; ++p) {
-            eval_person(m, r, human->persons[p], p, e);
+        for (uint32_t p = 0; p < human.n_persons; ++p) {
+            eval_person(m, r, human.persons[p], p, e);
         }
     } else {
         e.raw = SSM_MODE_STOP;
@@ -550,35 +547,35 @@ void step_impl(ssm_monitor& m, const ssm_human_input& hin, const ssm_robot_input
     // Time history keeps the latest accepted values (monotone).
     if ((faults & SSM_FAULT_TIME) == 0u) {
         m.last_now_ns = now_ns;
-        m.last_human_ns = human->capture_ns;
-        m.last_robot_ns = robot->capture_ns;
+        m.last_human_ns = human.capture_ns;
+        m.last_robot_ns = robot.capture_ns;
         m.have_last = 7u;
     }
 
-    out->mode = m.mode;
-    out->raw_mode = e.raw;
-    out->faults = fault_active;
-    out->flags = e.flags | (m.pending != 0u ? SSM_FLAG_HOLDING : 0u) |
+    out.mode = m.mode;
+    out.raw_mode = e.raw;
+    out.faults = fault_active;
+    out.flags = e.flags | (m.pending != 0u ? SSM_FLAG_HOLDING : 0u) |
                  (m.latched_faults != 0u ? SSM_FLAG_LATCHED : 0u);
-    out->speed_fraction = speed_of(m.mode);
+    out.speed_fraction = speed_of(m.mode);
     if ((e.flags & SSM_FLAG_MISSING_UNBOUNDED) != 0u) {  // implies raw and commanded STOP
-        out->has_pair = 1u;
-        out->pair.person = e.unbounded_person;
-        out->pair.human = e.unbounded_human;
-        out->pair.robot = SSM_NO_INDEX;
+        out.has_pair = 1u;
+        out.pair.person = e.unbounded_person;
+        out.pair.human = e.unbounded_human;
+        out.pair.robot = SSM_NO_INDEX;
     } else {
         const Tracker& t = e.best;
         if (t.set != 0u) {
             // Threshold of the commanded mode: S_d in STOP, S_d_red otherwise.
             const double thr = m.mode == SSM_MODE_STOP ? m.s_d_m[t.robot][t.human]
                                                        : m.s_r_m[t.robot][t.human];
-            out->has_pair = 1u;
-            out->pair.person = t.person;
-            out->pair.human = t.human;
-            out->pair.robot = t.robot;
-            out->distance_m = t.distance;
-            out->threshold_m = thr;
-            out->margin_m = t.distance - thr;
+            out.has_pair = 1u;
+            out.pair.person = t.person;
+            out.pair.human = t.human;
+            out.pair.robot = t.robot;
+            out.distance_m = t.distance;
+            out.threshold_m = thr;
+            out.margin_m = t.distance - thr;
         }
     }
 }
