@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "../tests/property/reference_model.hpp"
+#include "ssm/reference/reference_model.hpp"
 #include "byte_reader.hpp"
 #include "ssm/ssm.h"
 

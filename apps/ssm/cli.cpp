@@ -66,6 +66,7 @@ const char* kUsage =
     "  iso CONFIG                                        ISO/TS 15066 term audit of S_p\n"
     "  calibrate PAIRS [--out FILE]                      camera-to-robot transform from point pairs\n"
     "  lift SESSION [--out FILE]                         a recorded session to 3D frame lines\n"
+    "  verify CONFIG [--cases N] [--seed S] [--junit F]  checks this build keeps the guarantees on this cell\n"
     "  version                                           kernel and ABI version\n"
     "\n"
     "Every command takes --help and --expect-hash HASH (refuse any other configuration).\n";
@@ -91,6 +92,7 @@ int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream
         if (cmd == "iso") return cmd_iso(argc, argv, out, err);
         if (cmd == "calibrate") return cmd_calibrate(argc, argv, out, err);
         if (cmd == "lift") return cmd_lift(argc, argv, out, err);
+        if (cmd == "verify") return cmd_verify(argc, argv, out, err);
         err << "ssm: unknown command '" << cmd << "'\n" << kUsage;
         return 2;
     } catch (const UsageError& e) {

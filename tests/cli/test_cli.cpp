@@ -92,7 +92,7 @@ TEST(Cli, MatrixOtherFormats) {
 }
 
 TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
-    for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift"}) {
+    for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift", "verify"}) {
         const Result r = run({c, "--help"});
         EXPECT_EQ(0, r.rc) << c;
         EXPECT_EQ(0u, r.out.rfind(std::string("usage: ssm ") + c, 0)) << r.out;

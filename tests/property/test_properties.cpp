@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "../../kernel/src/internal.hpp"
-#include "reference_model.hpp"
+#include "ssm/reference/reference_model.hpp"
 
 namespace {
 

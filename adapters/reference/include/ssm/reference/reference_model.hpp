@@ -1,5 +1,6 @@
 // A small, obviously-correct reference model of the kernel's decision,
-// written independently for the tests: long double, square roots, Dijkstra.
+// written independently of it: long double, square roots, Dijkstra. Used by
+// the property tests, the step fuzz target and `ssm verify`. Adapter code.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 #include <cstdint>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "reference_model.hpp"
+#include "ssm/reference/reference_model.hpp"
 
 #include <cmath>
 

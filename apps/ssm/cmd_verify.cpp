@@ -1,0 +1,77 @@
+// `ssm verify CONFIG [--cases N] [--seed S] [--junit FILE]`
+// Implements: REQ-CLI-006
+// SPDX-License-Identifier: Apache-2.0
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "cli.hpp"
+#include "verify.hpp"
+
+namespace ssm::cli {
+namespace {
+const char* kHelp =
+    "usage: ssm verify CONFIG [--cases N] [--seed S] [--junit FILE] [--expect-hash HASH]\n"
+    "\n"
+    "Checks that this build keeps the guarantees on this cell, for integrators' CI:\n"
+    "  kernel-reference     the kernel's decision on N random scenes of the cell (persons\n"
+    "                       placed near the thresholds, robot poses from the chain) against\n"
+    "                       an independent long-double reference model: never less severe,\n"
+    "                       equal outside the documented margin band. A build with unsafe\n"
+    "                       floating-point flags or a changed kernel fails here.\n"
+    "  fail-safe-nonfinite  a NaN or infinity anywhere gives STOP with a fault\n"
+    "  kernel-fk            the kernel's forward kinematics against an Eigen reference\n"
+    "  iso15066-thresholds  S_p and S_p_red are what the ISO/TS 15066 parameters give\n"
+    "  compensation-coverage  SKIPPED: not implemented yet (needs the body geometry)\n"
+    "Each check prints its result, case count and seed; a failure prints the smallest\n"
+    "counterexample as an `ssm monitor` frame line. Exit status 1 when a check fails.\n"
+    "Defaults: --cases 2000 --seed 1.\n";
+}  // namespace
+
+int cmd_verify(int argc, char** argv, std::ostream& out, std::ostream& err) {
+    const Args a = parse_args(argc, argv, 2, {"cases", "seed", "junit", "expect-hash"}, {});
+    if (a.help) {
+        out << kHelp;
+        return 0;
+    }
+    if (a.positional.size() != 1) throw UsageError("expected exactly one CONFIG argument (see --help)");
+    auto number = [&](const char* k, unsigned long long def) {
+        const auto v = a.get(k);
+        if (!v) return def;
+        try {
+            size_t used = 0;
+            const unsigned long long n = std::stoull(*v, &used);
+            if (used != v->size()) throw std::invalid_argument(*v);
+            return n;
+        } catch (const std::exception&) {
+            throw UsageError(std::string("--") + k + ": '" + *v + "': must be a non-negative integer");
+        }
+    };
+    const size_t cases = size_t(number("cases", 2000));
+    if (cases == 0) throw UsageError("--cases: must be at least 1");
+    const uint64_t seed = number("seed", 1);
+    const config::CellConfig cc = load_locked(a.positional[0], a, err);
+    const auto results = run_verify(cc, cases, seed, kernel_decide, err);
+    int failed = 0;
+    for (const auto& r : results) {
+        char b[160];
+        std::snprintf(b, sizeof b, "%-22s %-4s cases %-6zu seed %-6llu ", r.name.c_str(), r.status.c_str(), r.cases,
+                      static_cast<unsigned long long>(r.seed));
+        out << b << r.message << "\n";
+        if (!r.counterexample.empty()) out << "  counterexample: " << r.counterexample << "\n";
+        failed += r.status == "FAIL";
+    }
+    if (auto j = a.get("junit")) {
+        const std::string tmp = *j + ".tmp";
+        {
+            std::ofstream f(tmp);
+            if (!f) throw UsageError(tmp + ": cannot write");
+            f << junit_xml(results);
+        }
+        if (std::rename(tmp.c_str(), j->c_str()) != 0) throw UsageError(*j + ": cannot rename");
+    }
+    out << (failed ? "ssm verify: FAILED (" + std::to_string(failed) + " checks)\n" : std::string("ssm verify: passed (skipped checks are listed above)\n"));
+    return failed ? 1 : 0;
+}
+
+}  // namespace ssm::cli

@@ -1,0 +1,279 @@
+// Implements: REQ-CLI-006
+// SPDX-License-Identifier: Apache-2.0
+#include "verify.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <ostream>
+#include <random>
+#include <sstream>
+
+#include "ssm/reference/reference_model.hpp"
+#include "ssm/robots/robots.hpp"
+
+namespace ssm::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int64_t kNow = 1'000'000'000;
+
+struct Scene {
+    std::unique_ptr<ssm_human_input> h = std::make_unique<ssm_human_input>();
+    std::unique_ptr<ssm_robot_input> r = std::make_unique<ssm_robot_input>();
+    size_t valid = 0;
+};
+
+// Random persons: one or two keypoints of the scene near the threshold of a
+// random pair (where a wrong comparison shows), the others clear of every
+// threshold, a few missing or below the confidence threshold; robot keypoints
+// from the chain at random joint values (or in a 1 m cube without a chain).
+Scene make_scene(const config::CellConfig& cc, std::mt19937_64& g) {
+    const ssm_config& c = *cc.kernel;
+    Scene s;
+    std::memset(s.h.get(), 0, sizeof(ssm_human_input));
+    std::memset(s.r.get(), 0, sizeof(ssm_robot_input));
+    s.h->struct_size = sizeof(ssm_human_input);
+    s.r->struct_size = sizeof(ssm_robot_input);
+    s.h->capture_ns = s.r->capture_ns = kNow;
+    s.r->n_keypoints = c.n_robot;
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    if (cc.chain) {
+        std::vector<double> q(cc.chain->n_joints);
+        for (uint32_t k = 0; k < cc.chain->n_joints; ++k)
+            q[k] = cc.chain->joints[k].lower + u(g) * (cc.chain->joints[k].upper - cc.chain->joints[k].lower);
+        if (ssm_chain_forward(cc.chain.get(), q.data(), q.size(), s.r->kp, SSM_MAX_ROBOT_KEYPOINTS) != SSM_OK)
+            throw std::runtime_error("verify: the kernel refuses the configured chain");
+    } else {
+        for (uint32_t j = 0; j < c.n_robot; ++j) s.r->kp[j] = {u(g) - 0.5, u(g) - 0.5, u(g) - 0.5};
+    }
+    s.h->n_persons = uint32_t(1 + g() % 3);
+    std::normal_distribution<double> n(0.0, 1.0);
+    // Clear of everything: beyond the largest reduced-speed threshold (plus
+    // the longest skeleton path, for keypoints that end up missing).
+    double far = 0.0;
+    for (uint32_t i = 0; i < c.n_human; ++i)
+        for (uint32_t j = 0; j < c.n_robot; ++j) far = std::max(far, double(ref::s_d_red(c, i, j)));
+    double path = 0.0;
+    for (uint32_t k = 0; k < c.n_limbs; ++k) path += c.limbs[k].max_length_m;
+    far += path + 0.2;
+    Eigen::Vector3d centre(0, 0, 0);
+    for (uint32_t j = 0; j < c.n_robot; ++j) centre += Eigen::Vector3d(s.r->kp[j].x_m, s.r->kp[j].y_m, s.r->kp[j].z_m);
+    centre /= double(c.n_robot);
+    double reach = 0.0;
+    for (uint32_t j = 0; j < c.n_robot; ++j)
+        reach = std::max(reach, (Eigen::Vector3d(s.r->kp[j].x_m, s.r->kp[j].y_m, s.r->kp[j].z_m) - centre).norm());
+    auto unit = [&]() {
+        Eigen::Vector3d d(n(g), n(g), n(g));
+        return Eigen::Vector3d(d / (d.norm() + 1e-12));
+    };
+    for (uint32_t p = 0; p < s.h->n_persons; ++p)
+        for (uint32_t i = 0; i < c.n_human; ++i) {
+            ssm_human_keypoint& k = s.h->persons[p].kp[i];
+            const Eigen::Vector3d at = centre + (far + reach + u(g)) * unit();
+            k.p = {at.x(), at.y(), at.z()};
+            k.valid = u(g) < 0.97 ? 1u : 0u;
+            k.confidence = c.min_confidence + (1.0 - c.min_confidence) * u(g);
+            if (u(g) < 0.02) k.confidence = c.min_confidence * u(g);  // below the threshold: missing
+            s.valid += k.valid;
+        }
+    const int near = 1 + int(g() % 2);
+    for (int q = 0; q < near; ++q) {
+        const uint32_t p = uint32_t(g() % s.h->n_persons), i = uint32_t(g() % c.n_human), j = uint32_t(g() % c.n_robot);
+        const bool red = (g() & 1u) != 0u;
+        const double thr = double(red ? ref::s_d_red(c, i, j) : ref::s_d(c, i, j));
+        const double d = std::max(0.0, thr + 0.03 * n(g));
+        const Eigen::Vector3d at = Eigen::Vector3d(s.r->kp[j].x_m, s.r->kp[j].y_m, s.r->kp[j].z_m) + d * unit();
+        ssm_human_keypoint& k = s.h->persons[p].kp[i];
+        k.p = {at.x(), at.y(), at.z()};
+        s.valid += k.valid == 0u;
+        k.valid = 1u;
+        k.confidence = 1.0;
+    }
+    return s;
+}
+
+std::string frame_line(const config::CellConfig& cc, const Scene& s) {
+    nlohmann::json f = {{"t", 1.0}, {"persons", nlohmann::json::array()}};
+    for (uint32_t p = 0; p < s.h->n_persons; ++p) {
+        nlohmann::json kp = nlohmann::json::object();
+        for (uint32_t i = 0; i < cc.kernel->n_human; ++i) {
+            const ssm_human_keypoint& k = s.h->persons[p].kp[i];
+            if (k.valid) kp[cc.human[i]] = {k.p.x_m, k.p.y_m, k.p.z_m, k.confidence};
+        }
+        f["persons"].push_back({{"keypoints", kp}});
+    }
+    nlohmann::json r = nlohmann::json::object();
+    for (uint32_t j = 0; j < cc.kernel->n_robot; ++j) r[cc.robot[j]] = {s.r->kp[j].x_m, s.r->kp[j].y_m, s.r->kp[j].z_m};
+    f["robot"] = {{"keypoints", r}};
+    return f.dump();
+}
+
+void report(std::ostream& progress, const std::string& name, size_t k, size_t n) {
+    if (n >= 10 && (k + 1) % (n / 10) == 0) progress << "ssm verify: " << name << " " << (k + 1) << "/" << n << "\n";
+}
+
+}  // namespace
+
+Outcome kernel_decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r) {
+    static thread_local std::unique_ptr<ssm_monitor> mon = std::make_unique<ssm_monitor>();
+    ssm_config fresh = c;
+    fresh.hysteresis_m = 0.0;  // the data mode does not depend on the resume policy
+    fresh.hold_s = 0.0;
+    if (ssm_monitor_init(mon.get(), &fresh, nullptr) != SSM_OK) throw std::runtime_error("verify: kernel refused the configuration");
+    ssm_decision d;
+    d.struct_size = sizeof d;
+    if (ssm_monitor_step(mon.get(), &h, &r, kNow, &d) != SSM_OK) throw std::runtime_error("verify: kernel step failed");
+    return {d.raw_mode, d.faults};
+}
+
+std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, uint64_t seed, const DecideFn& decide,
+                                    std::ostream& progress) {
+    std::vector<CheckResult> out;
+    const ssm_config& c = *cc.kernel;
+    // 1. The decision of this build against the independent reference model.
+    {
+        const auto t0 = Clock::now();
+        CheckResult r{"kernel-reference", "PASS", cases, seed, "", "", 0};
+        std::mt19937_64 g(seed);
+        size_t failures = 0, best_size = SIZE_MAX;
+        for (size_t k = 0; k < cases; ++k) {
+            const Scene s = make_scene(cc, g);
+            const ref::Result want = ref::decide(c, *s.h, *s.r);
+            const Outcome got = decide(c, *s.h, *s.r);
+            const bool less_severe = got.raw_mode > want.mode;
+            const bool differs = got.raw_mode != want.mode && !want.near_boundary;
+            const bool fault_differs = (got.faults != 0u) != want.fault;
+            if (less_severe || differs || fault_differs) {
+                ++failures;
+                if (s.valid < best_size) {
+                    best_size = s.valid;
+                    r.counterexample = frame_line(cc, s);
+                    r.message = std::string("case ") + std::to_string(k) + ": kernel " + ssm_mode_name(got.raw_mode) +
+                                ", reference " + ssm_mode_name(want.mode) + (less_severe ? " (kernel LESS severe)" : "");
+                }
+            }
+            report(progress, r.name, k, cases);
+        }
+        if (failures) {
+            r.status = "FAIL";
+            r.message = std::to_string(failures) + " of " + std::to_string(cases) + " cases differ; smallest: " + r.message;
+        }
+        r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        out.push_back(r);
+    }
+    // 2. Fail-safe: a non-finite number anywhere gives STOP with a fault.
+    {
+        const auto t0 = Clock::now();
+        CheckResult r{"fail-safe-nonfinite", "PASS", cases, seed + 1, "", "", 0};
+        std::mt19937_64 g(seed + 1);
+        size_t failures = 0;
+        for (size_t k = 0; k < cases; ++k) {
+            Scene s = make_scene(cc, g);
+            double* slots[4];
+            ssm_human_keypoint& hk = s.h->persons[g() % s.h->n_persons].kp[g() % c.n_human];
+            ssm_vec3& rk = s.r->kp[g() % c.n_robot];
+            if (g() & 1u) {
+                slots[0] = &hk.p.x_m; slots[1] = &hk.p.y_m; slots[2] = &hk.p.z_m; slots[3] = &hk.confidence;
+            } else {
+                slots[0] = &rk.x_m; slots[1] = &rk.y_m; slots[2] = &rk.z_m; slots[3] = &rk.x_m;
+            }
+            *slots[g() % 4] = (g() & 1u) ? std::numeric_limits<double>::quiet_NaN() : -std::numeric_limits<double>::infinity();
+            const Outcome got = decide(c, *s.h, *s.r);
+            if (got.raw_mode != SSM_MODE_STOP || (got.faults & SSM_FAULT_NONFINITE) == 0u) {
+                ++failures;
+                r.message = "case " + std::to_string(k) + ": a non-finite input gave " + ssm_mode_name(got.raw_mode);
+            }
+            report(progress, r.name, k, cases);
+        }
+        if (failures) r.status = "FAIL";
+        r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        out.push_back(r);
+    }
+    // 3. The kernel's forward kinematics against the Eigen reference.
+    {
+        CheckResult r{"kernel-fk", "SKIP", 0, seed + 2, "no kinematic chain in the configuration", "", 0};
+        if (cc.chain) {
+            const auto t0 = Clock::now();
+            r.status = "PASS";
+            r.cases = cases;
+            r.message.clear();
+            std::mt19937_64 g(seed + 2);
+            std::uniform_real_distribution<double> u(0.0, 1.0);
+            double worst = 0;
+            for (size_t k = 0; k < cases; ++k) {
+                std::vector<double> q(cc.chain->n_joints);
+                for (uint32_t j = 0; j < cc.chain->n_joints; ++j)
+                    q[j] = cc.chain->joints[j].lower + u(g) * (cc.chain->joints[j].upper - cc.chain->joints[j].lower);
+                std::vector<ssm_vec3> got(cc.chain->n_keypoints);
+                if (ssm_chain_forward(cc.chain.get(), q.data(), q.size(), got.data(), got.size()) != SSM_OK) {
+                    r.status = "FAIL";
+                    break;
+                }
+                const auto want = robots::forward_eigen(*cc.chain, q);
+                for (size_t j = 0; j < got.size(); ++j)
+                    worst = std::max(worst, (Eigen::Vector3d(got[j].x_m, got[j].y_m, got[j].z_m) - want[j]).norm());
+            }
+            if (worst > 1e-9) r.status = "FAIL";
+            char b[96];
+            std::snprintf(b, sizeof b, "largest difference %.2e m (tolerance 1e-9 m)", worst);
+            r.message = b;
+            r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        }
+        out.push_back(r);
+    }
+    // 4. ISO/TS 15066: the kernel's thresholds are those the parameters give.
+    {
+        CheckResult r{"iso15066-thresholds", "SKIP", 0, 0, "S_p and S_p_red are given directly", "", 0};
+        if (cc.iso_params) {
+            const config::IsoResult again = config::derive_iso15066(*cc.iso_params);
+            r.cases = 1;
+            r.status = again.s_p_m == c.s_p_m && again.s_p_red_m == c.s_p_red_m ? "PASS" : "FAIL";
+            r.message = "S_p " + std::to_string(c.s_p_m) + " m, S_p_red " + std::to_string(c.s_p_red_m) + " m; from the parameters " +
+                        std::to_string(again.s_p_m) + " m, " + std::to_string(again.s_p_red_m) + " m";
+        }
+        out.push_back(r);
+    }
+    // 5. Compensation coverage needs the geometry of issue 9: not implemented.
+    out.push_back({"compensation-coverage", "SKIP", 0, 0,
+                   "not implemented: covering the robot geometry and the human model needs `ssm compensate` (issue 9)", "", 0});
+    return out;
+}
+
+std::string junit_xml(const std::vector<CheckResult>& results) {
+    auto esc = [](const std::string& s) {
+        std::string o;
+        for (char ch : s) {
+            if (ch == '<') o += "&lt;";
+            else if (ch == '>') o += "&gt;";
+            else if (ch == '&') o += "&amp;";
+            else if (ch == '"') o += "&quot;";
+            else o += ch;
+        }
+        return o;
+    };
+    size_t fail = 0, skip = 0;
+    for (const auto& r : results) {
+        fail += r.status == "FAIL";
+        skip += r.status == "SKIP";
+    }
+    std::ostringstream x;
+    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"ssm verify\" tests=\"" << results.size()
+      << "\" failures=\"" << fail << "\" skipped=\"" << skip << "\">\n";
+    for (const auto& r : results) {
+        x << "  <testcase classname=\"ssm.verify\" name=\"" << esc(r.name) << "\" time=\"" << r.seconds << "\">\n";
+        x << "    <properties><property name=\"cases\" value=\"" << r.cases << "\"/><property name=\"seed\" value=\"" << r.seed
+          << "\"/></properties>\n";
+        if (r.status == "FAIL")
+            x << "    <failure message=\"" << esc(r.message) << "\">" << esc(r.counterexample) << "</failure>\n";
+        else if (r.status == "SKIP")
+            x << "    <skipped message=\"" << esc(r.message) << "\"/>\n";
+        x << "  </testcase>\n";
+    }
+    x << "</testsuite>\n";
+    return x.str();
+}
+
+}  // namespace ssm::cli
