@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <stdexcept>
 
 namespace ssm::cli {
@@ -107,13 +108,28 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
         f.joints->struct_size = sizeof(ssm_joint_input);
         f.joints->capture_ns = f.robot_ns;
         f.joints->n_joints = uint32_t(cc.joint_names.size());
+        // A URDF chain's frames name its input joints; mimic joints are filled from their masters.
+        const std::vector<std::string>& inputs = cc.urdf ? cc.urdf->input_joints : cc.joint_names;
         for (auto it = js.begin(); it != js.end(); ++it) {
-            if (cc.joint_index(it.key()) < 0) {
+            if (std::find(inputs.begin(), inputs.end(), it.key()) == inputs.end()) {
                 problem = "/robot/joints/" + it.key() + ": unknown joint of chain " + cc.chain_name;
                 return false;
             }
         }
-        for (size_t k = 0; k < cc.joint_names.size(); ++k) {
+        if (cc.urdf) {
+            std::map<std::string, double> named;
+            for (const std::string& n : inputs) {
+                double v = 0;
+                if (!js.contains(n) || !number(js[n], v)) {
+                    problem = "/robot/joints/" + n + ": missing or not a number (every joint is required)";
+                    return false;
+                }
+                named[n] = v;
+            }
+            const std::vector<double> q = cc.urdf->joint_values(named);
+            for (size_t k = 0; k < q.size(); ++k) f.joints->q[k] = q[k];
+        }
+        for (size_t k = 0; k < cc.joint_names.size() && !cc.urdf; ++k) {
             const std::string where = "/robot/joints/" + cc.joint_names[k];
             double v = 0;
             if (!js.contains(cc.joint_names[k])) {

@@ -298,3 +298,29 @@ TEST(Cli, LiftThenMonitorEndToEnd) {
     EXPECT_NE(d[0]["flags"].end(), std::find(d[0]["flags"].begin(), d[0]["flags"].end(), "MISSING_BOUNDED"));
     fs::remove_all(syn.dir);
 }
+
+// Verifies: REQ-CFG-021, REQ-CLI-005
+TEST(Cli, UrdfArmCellMonitorsJointFrames) {
+    const std::string cell = (kRoot / "examples/urdf/panda_cell.json").string();
+    const auto cc = ssm::config::load_cell_config(cell);
+    ASSERT_TRUE(cc.urdf != nullptr);
+    EXPECT_EQ(6u, cc.robot.size());
+    EXPECT_EQ(1u, cc.urdf->mimics.size());  // panda_finger_joint2 follows panda_finger_joint1
+    auto jframe = [&](double t, const std::string& extra) {
+        json joints = json::object();
+        for (const auto& n : cc.urdf->input_joints) joints[n] = 0.0;
+        joints["panda_joint4"] = -1.5;  // within [-3.0718, -0.0698]
+        joints["panda_finger_joint1"] = 0.02;
+        if (!extra.empty()) joints[extra] = 0.0;
+        json kp = {{"nose", {2.0, 0.0, 1.2, 0.9}}, {"neck", {2.0, 0.0, 1.1, 0.9}}};
+        return json({{"t", t}, {"persons", json::array({{{"keypoints", kp}}})}, {"robot", {{"joints", joints}}}}).dump();
+    };
+    const Result r = run({"monitor", cell}, jframe(1.0, "") + "\n" + jframe(1.1, "panda_finger_joint2") + "\n");
+    ASSERT_EQ(0, r.rc) << r.err;
+    const auto d = lines(r.out);
+    ASSERT_EQ(2u, d.size());
+    EXPECT_TRUE(d[0]["faults"].empty()) << d[0].dump();  // manual restart starts in STOP (hold 0.5 s), no fault
+    EXPECT_EQ("FRAME", d[1]["faults"].back());            // a mimic joint is not an input
+    const Result bad = run({"matrix", (kRoot / "tests/data/bad_configs/46_urdf_missing_file.json").string()});
+    EXPECT_EQ(1, bad.rc);
+}

@@ -1,5 +1,5 @@
 // Cell configuration loader.
-// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013, REQ-CFG-020
+// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013, REQ-CFG-020, REQ-CFG-021
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/config/cell_config.hpp"
 
@@ -365,7 +365,56 @@ CellConfig parse_cell_config(const std::string& text, const std::string& file) {
 
     // ---- robot keypoints: listed, or from a built-in kinematic chain (REQ-CFG-020)
     Obj robot = top.object("robot");
-    if (robot.has("chain")) {
+    if (robot.has("urdf")) {
+        // A URDF arm (REQ-CFG-021): file (relative to this configuration),
+        // base link, and keypoints on links with offsets and r_s / r_compen.
+        if (robot.has("chain")) robot.fail("urdf", "{...}", "give either chain or urdf, not both");
+        Obj u = robot.object("urdf");
+        const std::string ufile = u.string("file");
+        const std::string base = u.string("base");
+        const json& kps = u.get("keypoints");
+        if (!kps.is_array() || kps.empty()) u.fail("keypoints", show(kps), "must be a non-empty list of {name, link, offset, r_s, r_compen}");
+        std::vector<robots::UrdfKeypoint> specs;
+        std::vector<std::pair<double, double>> offs;
+        for (size_t q = 0; q < kps.size(); ++q) {
+            Obj e(file, kps[q], u.at("keypoints") + "/" + std::to_string(q));
+            robots::UrdfKeypoint s{e.string("name"), e.string("link"), {0, 0, 0}};
+            if (e.has("offset")) {
+                const json& o = e.get("offset");
+                if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() || !o[2].is_number())
+                    e.fail("offset", show(o), "must be [x, y, z] (m)");
+                for (int a = 0; a < 3; ++a) s.offset_m[size_t(a)] = o[size_t(a)].get<double>();
+            }
+            for (const auto& prev : specs)
+                if (prev.name == s.name) e.fail("name", show(json(s.name)), "duplicate robot keypoint name");
+            offs.emplace_back(e.number_or("r_s", 0.0), e.number_or("r_compen", 0.0));
+            e.finish();
+            specs.push_back(s);
+        }
+        u.finish();
+        std::string upath = ufile;
+        if (!ufile.empty() && ufile[0] != '/') {
+            const size_t slash = file.find_last_of('/');
+            upath = (slash == std::string::npos ? std::string(".") : file.substr(0, slash)) + "/" + ufile;
+        }
+        try {
+            cc.urdf = std::make_shared<robots::UrdfChain>(robots::chain_from_urdf(upath, base, specs));
+        } catch (const robots::UrdfError& e) {
+            throw ConfigError(file, u.at("file"), show(json(ufile)), e.what());
+        }
+        cc.chain = std::make_shared<ssm_chain>(cc.urdf->chain);
+        cc.chain_name = "urdf:" + ufile;
+        cc.joint_names = cc.urdf->joint_names;
+        cc.robot = cc.urdf->keypoint_names;
+        k.n_robot = uint32_t(cc.robot.size());
+        for (size_t j = 0; j < specs.size(); ++j) {
+            k.r_s_m[j] = offs[j].first;
+            k.r_compen_m[j] = offs[j].second;
+            const std::string at = u.at("keypoints") + "/" + std::to_string(j);
+            prov.set(SSM_FIELD_R_S, uint32_t(j), at + "/r_s", num_str(offs[j].first));
+            prov.set(SSM_FIELD_R_COMPEN, uint32_t(j), at + "/r_compen", num_str(offs[j].second));
+        }
+    } else if (robot.has("chain")) {
         const std::string cname = robot.string("chain");
         robots::BuiltinChain b;
         try {

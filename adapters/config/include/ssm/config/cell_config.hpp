@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ssm/config/iso15066.hpp"
+#include "ssm/robots/urdf_chain.hpp"
 #include "ssm/ssm.h"
 
 namespace ssm::config {
@@ -38,6 +39,7 @@ struct CellConfig {
     std::shared_ptr<ssm_chain> chain;  // when the robot keypoints come from joint values (validated)
     std::string chain_name;
     std::vector<std::string> joint_names;  // chain order
+    std::shared_ptr<robots::UrdfChain> urdf;  // when the chain comes from a URDF (mimic joints filled by the adapter)
     std::optional<IsoParams> iso_params;
     std::optional<IsoResult> iso;      // when S_p came from ISO/TS 15066 terms
     std::string canonical;             // canonical JSON text (sorted keys, numbers as doubles)
