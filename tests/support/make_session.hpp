@@ -1,7 +1,8 @@
 // Writes a small synthetic recorded session for tests: COCO-18 keypoints of
 // one person at known camera-frame points, a 16-bit depth image with their
 // depths painted around each pixel on a 3 m background, one keypoint over a
-// depth hole and one not detected. Returns the true robot-frame points.
+// depth hole and one not detected (no skeleton check: the points are not a
+// body). Returns the true robot-frame points.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 #include <Eigen/Geometry>
@@ -64,6 +65,7 @@ inline SyntheticSession make_session(const std::string& dir, const std::string& 
         << nlohmann::json({{"version", 1.3}, {"people", {{{"person_id", {-1}}, {"pose_keypoints_2d", kp}}}}}).dump();
     nlohmann::json sj = {{"format", "ssm-session/1"}, {"pose_model", "COCO18"}, {"intrinsics", "intrinsics.json"},
                          {"calibration", "calibration.json"},
+                         {"lift", {{"skeleton_slack", -1}}},  // the points are not a body: no skeleton check
                          {"frames", {{{"t", 0.03}, {"keypoints", "keypoints/000000_keypoints.json"}, {"depth", "depth/000000.png"}}}}};
     if (!joints_csv.empty()) {
         fs::copy_file(joints_csv, dir + "/joints.csv");

@@ -211,11 +211,20 @@ TEST(Lift, RobustDepthWithHolesEdgesAndOutliers) {
     // An outlier (65 m glint) in the window is ignored.
     d.raw[size_t(300 * 640 + 301)] = 65000;
     EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 300, 300, p), 1e-12);
-    // A depth edge: the left columns at 1.0 m, the right at 3.0 m: the majority wins.
+    // A depth edge: the left columns at 1.0 m, the right at 3.0 m: the surface
+    // under the keypoint wins.
     for (int y = 0; y < 480; ++y)
         for (int x = 402; x < 640; ++x) d.raw[size_t(y * 640 + x)] = 3000;
     EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 401, 250, p), 1e-12);
     EXPECT_NEAR(3.0, *keypoint_depth(d, 0.001, 403, 250, p), 1e-12);
+    // A hole under the keypoint on the silhouette: the nearest surface with at
+    // least min_valid pixels (the body, not the background behind it).
+    d.raw[size_t(250 * 640 + 403)] = 0;
+    EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 403, 250, p), 1e-12);
+    // A near glint under the keypoint (fewer than min_valid pixels) is skipped.
+    d.raw[size_t(250 * 640 + 500)] = 500;
+    d.raw[size_t(251 * 640 + 500)] = 500;
+    EXPECT_NEAR(3.0, *keypoint_depth(d, 0.001, 500, 250, p), 1e-12);
     // Range limits and the image border.
     LiftParams near = p;
     near.max_depth_m = 0.5;
@@ -277,4 +286,65 @@ TEST(Session, LiftsToTheRobotFrameAndLeavesUntrustworthyKeypointsMissing) {
     std::ofstream(syn.dir + "/session.json") << R"({"format":"ssm-session/1","pose_model":"BODY26"})";
     EXPECT_NE(std::string::npos, msg([&] { load_session(syn.dir); }).find("/pose_model: unknown pose model 'BODY26'"));
     fs::remove_all(syn.dir);
+}
+
+// Verifies: REQ-PER-006
+TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
+    // A standing person 2 m in front of a pinhole camera (camera = robot frame),
+    // on a 4 m background; the nose's window covers an occluder at 0.8 m, the
+    // l_wrist's pixel lies just off the silhouette (background all around).
+    Session s;
+    s.model = PoseModel::Coco18;
+    s.intrinsics.width = 640;
+    s.intrinsics.height = 480;
+    s.intrinsics.fx = s.intrinsics.fy = 500;
+    s.intrinsics.ppx = 320;
+    s.intrinsics.ppy = 240;
+    s.intrinsics.depth_scale = 0.001;
+    const double z = 2.0;
+    const std::vector<Eigen::Vector2d> body = {  // x, y in metres at z = 2 m, COCO-18 order
+        {0, -0.65}, {0, -0.5}, {-0.18, -0.5}, {-0.2, -0.2}, {-0.2, 0.05}, {0.18, -0.5}, {0.2, -0.2}, {0.2, 0.05},
+        {-0.09, 0.0}, {-0.09, 0.43}, {-0.09, 0.85}, {0.09, 0.0}, {0.09, 0.43}, {0.09, 0.85},
+        {-0.03, -0.68}, {0.03, -0.68}, {-0.07, -0.66}, {0.07, -0.66}};
+    DepthImage d;
+    d.width = 640;
+    d.height = 480;
+    d.raw.assign(size_t(640 * 480), 4000);
+    Frame2D f;
+    Person2D p;
+    for (size_t i = 0; i < body.size(); ++i) {
+        Keypoint2D k;
+        k.x = 320 + 500 * body[i].x() / z;
+        k.y = 240 + 500 * body[i].y() / z;
+        k.confidence = 0.9;
+        k.present = true;
+        p.kp.push_back(k);
+        const bool off_silhouette = i == 7;
+        for (int dy = -3; dy <= 3; ++dy)
+            for (int dx = -3; dx <= 3; ++dx)
+                if (!off_silhouette) d.raw[size_t((int(std::lround(k.y)) + dy) * 640 + int(std::lround(k.x)) + dx)] = 2000;
+    }
+    const int nu = int(std::lround(p.kp[0].x)), nv = int(std::lround(p.kp[0].y));
+    for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) d.raw[size_t((nv + dy) * 640 + nu + dx)] = 800;  // occluder over the nose
+    f.people.push_back(p);
+    const auto lifted = lift_frame(s, f, d);
+    ASSERT_EQ(1u, lifted.size());
+    EXPECT_FALSE(lifted[0].kp[0].present);  // nose on the occluder: 1.2 m off its eyes and neck
+    EXPECT_FALSE(lifted[0].kp[7].present);  // l_wrist on the background: 2 m behind its elbow
+    for (size_t i = 1; i < body.size(); ++i)
+        if (i != 7) EXPECT_TRUE(lifted[0].kp[i].present) << i;
+    // Without the check both survive at the wrong depth.
+    s.lift.skeleton_slack_m = -1;
+    const auto raw = lift_frame(s, f, d);
+    EXPECT_TRUE(raw[0].kp[0].present);
+    EXPECT_NEAR(0.8, raw[0].kp[0].p.z(), 1e-9);
+    EXPECT_TRUE(raw[0].kp[7].present);
+    EXPECT_NEAR(4.0, raw[0].kp[7].p.z(), 1e-9);
+    // A set merely disconnected (r_elbow not detected) stays: r_wrist has no
+    // agreeing or disagreeing limb to the rest.
+    s.lift.skeleton_slack_m = 0.15;
+    f.people[0].kp[3].present = false;
+    const auto gap = lift_frame(s, f, d);
+    EXPECT_TRUE(gap[0].kp[4].present);
 }

@@ -39,14 +39,32 @@ std::optional<double> keypoint_depth(const DepthImage& d, double scale, double u
             if (r != 0 && z >= p.min_depth_m && z <= p.max_depth_m) buf[n++] = z;
         }
     if (n < p.min_valid || n == 0) return std::nullopt;
-    std::nth_element(buf, buf + n / 2, buf + n);
-    const double med = buf[n / 2];
-    int kept = 0;
-    for (int k = 0; k < n; ++k)
-        if (std::fabs(buf[k] - med) <= p.max_spread_m) buf[kept++] = buf[k];
-    if (kept < p.min_valid) return std::nullopt;
-    std::nth_element(buf, buf + kept / 2, buf + kept);
-    const double z = buf[kept / 2];
+    // The surface under the keypoint: the valid pixels within max_spread of
+    // the centre pixel, when there are at least min_valid of them. Else (the
+    // centre is a hole, a glint or just off the silhouette) the nearest
+    // surface: the first run of at least min_valid depths agreeing within
+    // max_spread, scanning from the camera outwards (a keypoint lies on the
+    // body, in front of whatever is behind it). Its median. A keypoint lifted
+    // onto the wrong surface is caught by lift_frame's skeleton check.
+    std::sort(buf, buf + n);
+    int lo = -1, hi = -1;
+    const uint16_t rc = d.at(cu, cv_);
+    const double zc = rc * scale;
+    if (rc != 0 && zc >= p.min_depth_m && zc <= p.max_depth_m) {
+        lo = int(std::lower_bound(buf, buf + n, zc - p.max_spread_m) - buf);
+        hi = int(std::upper_bound(buf, buf + n, zc + p.max_spread_m) - buf);
+        if (hi - lo < p.min_valid) lo = hi = -1;
+    }
+    for (int i = 0, j = 0; lo < 0 && i + p.min_valid <= n; ++i) {
+        if (j < i) j = i;
+        while (j < n && buf[j] - buf[i] <= p.max_spread_m) ++j;
+        if (j - i >= p.min_valid) {
+            lo = i;
+            hi = j;
+        }
+    }
+    if (lo < 0) return std::nullopt;
+    const double z = buf[lo + (hi - lo) / 2];
     return z > 0 ? std::optional<double>(z) : std::nullopt;
 }
 

@@ -1,4 +1,4 @@
-// Implements: REQ-PER-005
+// Implements: REQ-PER-005, REQ-PER-006
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/perception/session.hpp"
 
@@ -52,6 +52,8 @@ Session load_session(const std::string& dir) {
         s.lift.min_depth_m = num("min_depth", s.lift.min_depth_m);
         s.lift.max_depth_m = num("max_depth", s.lift.max_depth_m);
         s.lift.max_spread_m = num("max_spread", s.lift.max_spread_m);
+        s.lift.skeleton_slack_m = num("skeleton_slack", s.lift.skeleton_slack_m);
+        s.lift.skeleton_min_confidence = num("skeleton_min_confidence", s.lift.skeleton_min_confidence);
         if (s.lift.window < 0 || s.lift.window > 32 || s.lift.min_valid < 1 || !(s.lift.min_depth_m < s.lift.max_depth_m))
             throw CameraError(path + ": /lift: window in [0, 32], min_valid >= 1, min_depth < max_depth");
     }
@@ -70,12 +72,80 @@ Session load_session(const std::string& dir) {
     return s;
 }
 
+std::vector<SkeletonLimb> skeleton_limbs(PoseModel model) {
+    // The bounds of the cell configuration's default limbs (adapters/config keypoint_sets.cpp).
+    static const struct {
+        const char *a, *b;
+        double m;
+    } kLimbs[] = {{"neck", "r_shoulder", 0.30}, {"neck", "l_shoulder", 0.30}, {"r_shoulder", "r_elbow", 0.40},
+                  {"r_elbow", "r_wrist", 0.35},  {"l_shoulder", "l_elbow", 0.40}, {"l_elbow", "l_wrist", 0.35},
+                  {"r_hip", "r_knee", 0.55},     {"r_knee", "r_ankle", 0.55},     {"l_hip", "l_knee", 0.55},
+                  {"l_knee", "l_ankle", 0.55},   {"neck", "nose", 0.30},          {"nose", "r_eye", 0.08},
+                  {"r_eye", "r_ear", 0.15},      {"nose", "l_eye", 0.08},         {"l_eye", "l_ear", 0.15},
+                  {"neck", "mid_hip", 0.70},     {"mid_hip", "r_hip", 0.20},      {"mid_hip", "l_hip", 0.20},
+                  {"l_ankle", "l_big_toe", 0.30}, {"l_big_toe", "l_small_toe", 0.10}, {"l_ankle", "l_heel", 0.15},
+                  {"r_ankle", "r_big_toe", 0.30}, {"r_big_toe", "r_small_toe", 0.10}, {"r_ankle", "r_heel", 0.15}};
+    const auto& names = pose_model_names(model);
+    auto idx = [&](const char* n) {
+        for (size_t i = 0; i < names.size(); ++i)
+            if (names[i] == n) return i;
+        return names.size();
+    };
+    std::vector<SkeletonLimb> out;
+    for (const auto& l : kLimbs) {
+        const size_t a = idx(l.a), b = idx(l.b);
+        if (a < names.size() && b < names.size()) out.push_back({a, b, l.m});
+    }
+    const bool has_mid_hip = idx("mid_hip") < names.size();
+    if (!has_mid_hip) {
+        const size_t n = idx("neck"), r = idx("r_hip"), l = idx("l_hip");
+        if (n < names.size() && r < names.size()) out.push_back({n, r, 0.70});
+        if (n < names.size() && l < names.size()) out.push_back({n, l, 0.70});
+    }
+    return out;
+}
+
+namespace {
+// Keeps the largest set of keypoints connected by agreeing limbs.
+void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf) {
+    const size_t n = p.kp.size();
+    std::vector<size_t> comp(n);
+    for (size_t i = 0; i < n; ++i) comp[i] = i;
+    auto root = [&](size_t i) {
+        while (comp[i] != i) i = comp[i] = comp[comp[i]];
+        return i;
+    };
+    for (const SkeletonLimb& l : limbs) {
+        if (l.a >= n || l.b >= n || !p.kp[l.a].present || !p.kp[l.b].present) continue;
+        if ((p.kp[l.a].p - p.kp[l.b].p).norm() <= l.max_m + slack) comp[root(l.a)] = root(l.b);
+    }
+    std::vector<size_t> size(n, 0);
+    for (size_t i = 0; i < n; ++i)
+        if (p.kp[i].present && p.kp[i].confidence >= min_conf) ++size[root(i)];
+    size_t best = n;
+    for (size_t i = 0; i < n; ++i)
+        if (p.kp[i].present && (best == n || size[root(i)] > size[best])) best = root(i);
+    // Another set is dropped when a limb joins it to the kept set and disagrees
+    // (merely disconnected sets, e.g. behind a missing keypoint, stay).
+    std::vector<char> drop(n, 0);
+    for (const SkeletonLimb& l : limbs) {
+        if (l.a >= n || l.b >= n || !p.kp[l.a].present || !p.kp[l.b].present) continue;
+        const size_t ra = root(l.a), rb = root(l.b);
+        if (ra == best && rb != best) drop[rb] = 1;
+        if (rb == best && ra != best) drop[ra] = 1;
+    }
+    for (size_t i = 0; i < n; ++i)
+        if (p.kp[i].present && drop[root(i)]) p.kp[i].present = false;
+}
+}  // namespace
+
 std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth) {
     if (depth.width != s.intrinsics.width || depth.height != s.intrinsics.height)
         throw CameraError(f2d.file + ": depth image " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
                           " does not match the intrinsics " + std::to_string(s.intrinsics.width) + "x" +
                           std::to_string(s.intrinsics.height) + " (depth must be aligned to colour)");
     std::vector<Person3D> out;
+    const std::vector<SkeletonLimb> limbs = skeleton_limbs(s.model);
     for (const Person2D& p : f2d.people) {
         Person3D q;
         for (const Keypoint2D& k : p.kp) {
@@ -93,6 +163,7 @@ std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const Dep
             }
             q.kp.push_back(r);
         }
+        if (s.lift.skeleton_slack_m >= 0) skeleton_check(q, limbs, s.lift.skeleton_slack_m, s.lift.skeleton_min_confidence);
         out.push_back(q);
     }
     return out;

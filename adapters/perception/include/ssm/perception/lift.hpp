@@ -28,13 +28,18 @@ struct LiftParams {
     int min_valid = 5;         // fewer valid pixels: no trustworthy depth
     double min_depth_m = 0.2;  // range limits of a valid pixel
     double max_depth_m = 6.0;
-    double max_spread_m = 0.10;  // valid pixels must agree: |z - median| <= this, counted again
+    double max_spread_m = 0.10;  // the pixels of one surface agree within this
+    // Skeleton consistency (lift_frame): keypoints farther from every present
+    // skeleton neighbour than the limb bound plus this are dropped; < 0: off.
+    double skeleton_slack_m = 0.15;
+    double skeleton_min_confidence = 0.1;  // only keypoints this confident decide which set is kept
 };
 
-// The depth of a keypoint: the median of the valid pixels of the window
-// (raw != 0, within the range), after dropping pixels farther than
-// max_spread_m from it (depth edges, outliers); nullopt when fewer than
-// min_valid remain. Never a point at zero depth.
+// The depth of a keypoint: the median of one surface of the window (valid:
+// raw != 0 and within the range): the pixels within max_spread_m of the
+// centre pixel when at least min_valid; else the nearest surface, the first
+// run of at least min_valid depths agreeing within max_spread_m from the
+// camera outwards; nullopt when there is neither. Never a point at zero depth.
 std::optional<double> keypoint_depth(const DepthImage& d, double depth_scale, double u, double v, const LiftParams& p);
 
 // Pixel + depth -> camera point -> robot frame (p_robot = R p_camera + t).

@@ -42,7 +42,17 @@ struct Person3D {
 };
 
 Session load_session(const std::string& dir);  // throws CameraError/PoseError naming file and field
-// Lifts one frame: OpenPose pixels + depth -> camera -> robot frame.
+// Lifts one frame: OpenPose pixels + depth -> camera -> robot frame. Then the
+// skeleton check: two lifted keypoints joined by a limb agree when they are no
+// farther apart than the limb's bound (skeleton_limbs) plus skeleton_slack_m;
+// of each person only the largest set of keypoints connected by agreeing
+// limbs is kept, the others become missing (a keypoint lifted onto an
+// occluder in front, or onto the background behind, does not survive).
+struct SkeletonLimb {
+    size_t a, b;     // indices in pose_model_names(model)
+    double max_m;    // keypoint-to-keypoint bound (the cell configuration's defaults)
+};
+std::vector<SkeletonLimb> skeleton_limbs(PoseModel model);
 std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth);
 
 }  // namespace ssm::perception
