@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # Installs every Debian package the project needs, idempotently.
-# Usage: scripts/setup.sh [core|proofs|all]   (default: all)
+# Usage: scripts/setup.sh [core|proofs|browser|all]   (default: all)
 set -euo pipefail
 set_name=${1:-all}
 core=(build-essential cmake g++ python3 libgtest-dev librapidcheck-dev libbenchmark-dev
       nlohmann-json3-dev libeigen3-dev clang-14 libclang-rt-14-dev gcovr cppcheck clang-tidy-14
       python3-jsonschema liburdfdom-dev libopencv-dev)
 proofs=(spin gappa coq libcoq-gappa)
+# Headless rendering checks of the plots and the evidence report.
+browser=(chromium python3-pil fonts-dejavu-core)
 case "$set_name" in
   core) want=("${core[@]}") ;;
   proofs) want=("${proofs[@]}") ;;
-  all) want=("${core[@]}" "${proofs[@]}") ;;
-  *) echo "setup.sh: unknown set '$set_name' (core|proofs|all)" >&2; exit 2 ;;
+  browser) want=("${browser[@]}") ;;
+  all) want=("${core[@]}" "${proofs[@]}" "${browser[@]}") ;;
+  *) echo "setup.sh: unknown set '$set_name' (core|proofs|browser|all)" >&2; exit 2 ;;
 esac
 missing=()
 for p in "${want[@]}"; do

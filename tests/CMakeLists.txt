@@ -74,6 +74,22 @@ if(SSM_BUILD_ADAPTERS)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/robots/test_naoqi_bridge.py
             $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
   target_link_libraries(test_robot_side PRIVATE ssm::adapter_robots)
+  # Simulation and replay; the 200-approach ground-truth test is its own entry
+  # (about a minute under the sanitizers) so that ctest -j runs it beside the rest.
+  add_executable(test_sim sim/test_sim.cpp)
+  target_link_libraries(test_sim PRIVATE ssm::kernel ssm_cli GTest::gtest GTest::gtest_main)
+  target_compile_options(test_sim PRIVATE -Wall -Wextra)
+  target_compile_definitions(test_sim PRIVATE SSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME test_sim COMMAND test_sim --gtest_brief=1 --gtest_filter=-GroundTruth.*)
+  add_test(NAME test_sim_ground_truth COMMAND test_sim --gtest_filter=GroundTruth.*)
+  # The Debian interpreter, which sees python3-pil (a pyenv or venv may not).
+  find_program(SSM_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT SSM_DEBIAN_PYTHON)
+    set(SSM_DEBIAN_PYTHON ${Python3_EXECUTABLE})
+  endif()
+  add_test(NAME test_plots_chromium
+    COMMAND ${SSM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_plots_chromium.py
+            $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
   ssm_adapter_test(test_perception unit/test_perception.cpp)
   target_link_libraries(test_perception PRIVATE ssm::adapter_perception)
   find_package(urdfdom REQUIRED)

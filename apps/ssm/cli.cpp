@@ -67,6 +67,9 @@ const char* kUsage =
     "  calibrate PAIRS [--out FILE]                      camera-to-robot transform from point pairs\n"
     "  lift SESSION [--out FILE]                         a recorded session to 3D frame lines\n"
     "  verify CONFIG [--cases N] [--seed S] [--junit F]  checks this build keeps the guarantees on this cell\n"
+    "  simulate --script NAME --out DIR                  a synthetic RGB-D session (capsule human, Nao)\n"
+    "  replay SESSION --config CONFIG --out DIR          the whole pipeline on a session: decisions, plots\n"
+    "  compensate (--human | --robot NAME)               compensation coefficients from geometry\n"
     "  version                                           kernel and ABI version\n"
     "\n"
     "Every command takes --help and --expect-hash HASH (refuse any other configuration).\n";
@@ -93,6 +96,9 @@ int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream
         if (cmd == "calibrate") return cmd_calibrate(argc, argv, out, err);
         if (cmd == "lift") return cmd_lift(argc, argv, out, err);
         if (cmd == "verify") return cmd_verify(argc, argv, out, err);
+        if (cmd == "simulate") return cmd_simulate(argc, argv, out, err);
+        if (cmd == "replay") return cmd_replay(argc, argv, out, err);
+        if (cmd == "compensate") return cmd_compensate(argc, argv, out, err);
         err << "ssm: unknown command '" << cmd << "'\n" << kUsage;
         return 2;
     } catch (const UsageError& e) {

@@ -39,6 +39,9 @@ int cmd_iso(int argc, char** argv, std::ostream& out, std::ostream& err);
 int cmd_calibrate(int argc, char** argv, std::ostream& out, std::ostream& err);
 int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err);
 int cmd_verify(int argc, char** argv, std::ostream& out, std::ostream& err);
+int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err);
+int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err);
+int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err);
 int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err);
 
 }  // namespace ssm::cli

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "replay.hpp"
 #include "ssm/perception/session.hpp"
 #include "ssm/robots/joint_log.hpp"
 
@@ -49,32 +50,13 @@ int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
         const perception::Frame2D f2d = perception::read_openpose(sf.keypoints, s.model);
         const perception::DepthImage depth = perception::load_depth_png(sf.depth);
         const auto persons = perception::lift_frame(s, f2d, depth);
-        nlohmann::json frame = {{"t", sf.t}, {"persons", nlohmann::json::array()}};
-        for (const auto& p : persons) {
-            nlohmann::json kp = nlohmann::json::object();
-            for (size_t i = 0; i < p.kp.size(); ++i) {
-                if (!p.kp[i].present) {
-                    ++missing;
-                    continue;
-                }
-                ++lifted;
-                kp[names[i]] = {p.kp[i].p.x(), p.kp[i].p.y(), p.kp[i].p.z(), p.kp[i].confidence};
-            }
-            frame["persons"].push_back({{"keypoints", kp}});
-        }
-        if (joints) {
-            size_t best = 0;
-            bool found = false;
-            for (size_t n = 0; n < joints->t.size() && joints->t[n] <= sf.t + 1e-9; ++n) {
-                best = n;
-                found = true;
-            }
-            if (found) {
-                nlohmann::json jv = nlohmann::json::object();
-                for (size_t n = 0; n < joints->joints.size(); ++n) jv[joints->joints[n]] = joints->q[best][n];
-                frame["robot"] = {{"t", joints->t[best]}, {"joints", jv}};
-            }
-        }
+        for (const auto& p : persons)
+            for (const auto& kp : p.kp) ++(kp.present ? lifted : missing);
+        std::optional<size_t> sample;
+        if (joints)
+            for (size_t n = 0; n < joints->t.size() && joints->t[n] <= sf.t + 1e-9; ++n) sample = n;
+        const nlohmann::json frame = frame_json(sf.t, names, persons, sample ? &joints->joints : nullptr,
+                                                sample ? &joints->q[*sample] : nullptr, sample ? joints->t[*sample] : 0.0);
         *dst << frame.dump() << "\n";
         if ((k + 1) % 50 == 0 || k + 1 == s.frames.size())
             err << "ssm lift: " << (k + 1) << "/" << s.frames.size() << " frames\n";

@@ -1,4 +1,4 @@
-// Implements: REQ-CLI-006
+// Implements: REQ-CLI-006, REQ-CMP-003
 // SPDX-License-Identifier: Apache-2.0
 #include "verify.hpp"
 
@@ -13,6 +13,8 @@
 
 #include "ssm/reference/reference_model.hpp"
 #include "ssm/robots/robots.hpp"
+#include "ssm/sim/compensate.hpp"
+#include "ssm/sim/scene.hpp"
 
 namespace ssm::cli {
 namespace {
@@ -236,9 +238,103 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
         }
         out.push_back(r);
     }
-    // 5. Compensation coverage needs the geometry of issue 9: not implemented.
-    out.push_back({"compensation-coverage", "SKIP", 0, 0,
-                   "not implemented: covering the robot geometry and the human model needs `ssm compensate` (issue 9)", "", 0});
+    // 5. Compensation coverage (paper Section III-D): at random poses every
+    // sampled point of the human body model (COCO-18 cells) and of the robot
+    // geometry (the built-in Nao chains) lies within its coefficient of some
+    // keypoint. Coarse surface and volume samples plus random points inside.
+    {
+        const auto t0 = Clock::now();
+        CheckResult r{"compensation-coverage", "SKIP", 0, seed + 3, "", "", 0};
+        std::vector<std::string> checked, skipped;
+        double worst = -1e300;
+        std::string worst_text;
+        const sim::Density dens = sim::density_named("coarse");
+        std::mt19937_64 g(seed + 3);
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        const size_t poses = std::max<size_t>(1, std::min<size_t>(cases, 300));
+        auto check_body = [&](const sim::Body& b, const std::vector<double>& coef, const std::string& what,
+                              const std::vector<std::string>& kp_names) {
+            for (const sim::Part& part : b.parts) {
+                double delta = 0;
+                std::vector<Eigen::Vector3d> pts = sim::sample_capsule(part.c, dens, delta);
+                for (int n = 0; n < 20; ++n) {  // random points inside
+                    Eigen::Vector3d off(2 * u(g) - 1, 2 * u(g) - 1, 2 * u(g) - 1);
+                    if (off.norm() <= 1) pts.push_back(part.c.a + u(g) * (part.c.b - part.c.a) + part.c.r * off);
+                }
+                for (const Eigen::Vector3d& x : pts) {
+                    const double e = sim::coverage_excess(x, b.keypoints, coef);
+                    if (e <= worst) continue;
+                    worst = e;
+                    size_t near = 0;
+                    for (size_t k = 1; k < b.keypoints.size(); ++k)
+                        if ((x - b.keypoints[k]).norm() < (x - b.keypoints[near]).norm()) near = k;
+                    char t[400];
+                    std::snprintf(t, sizeof t,
+                                  "%s: point (%.4f, %.4f, %.4f) m on %s is %.4f m from its nearest keypoint %s, whose coefficient is "
+                                  "%.4f m; no keypoint covers it (short by %.4f m)",
+                                  what.c_str(), x.x(), x.y(), x.z(), part.name.c_str(), (x - b.keypoints[near]).norm(),
+                                  kp_names[near].c_str(), coef[near], e);
+                    worst_text = t;
+                }
+            }
+        };
+        // Human: the default capsule body at poses of the simulator's random approaches.
+        if (cc.keypoint_set == "COCO18") {
+            std::vector<double> coef;
+            for (const std::string& n : sim::coco18_names()) coef.push_back(c.h_compen_m[cc.human_index(n)]);
+            for (size_t k = 0; k < poses; ++k) {
+                const uint64_t sd = g() % 1000000;
+                const sim::Script sc = sim::random_script(sd);
+                const double t = u(g) * sc.duration;
+                char what[96];
+                std::snprintf(what, sizeof what, "human body model at pose random:%llu t=%.3f s", (unsigned long long)sd, t);
+                check_body(sim::human_body(sim::HumanDims{}, sim::pose_at(sc, t), sc.floor_z), coef, what, sim::coco18_names());
+                report(progress, "compensation-coverage (human)", k, poses);
+            }
+            checked.push_back("human body model (" + std::to_string(poses) + " poses)");
+        } else {
+            skipped.push_back("the human body model is COCO-18 only (this cell: " + cc.keypoint_set + ")");
+        }
+        // Robot: the repository's geometry of the built-in Nao arms.
+        sim::Body probe;
+        if (cc.chain && !cc.urdf &&
+            sim::nao_chain_body(cc.chain_name, std::vector<Eigen::Vector3d>(cc.robot.size(), Eigen::Vector3d::Zero()), probe)) {
+            std::vector<double> coef(c.r_compen_m, c.r_compen_m + c.n_robot);
+            for (size_t k = 0; k < poses; ++k) {
+                std::vector<double> q(cc.chain->n_joints);
+                std::string qs;
+                for (uint32_t j = 0; j < cc.chain->n_joints; ++j) {
+                    q[j] = cc.chain->joints[j].lower + u(g) * (cc.chain->joints[j].upper - cc.chain->joints[j].lower);
+                    char b[48];
+                    std::snprintf(b, sizeof b, "%s%s=%.4f", j ? ", " : "", cc.joint_names[j].c_str(), q[j]);
+                    qs += b;
+                }
+                sim::Body body;
+                sim::nao_chain_body(cc.chain_name, robots::forward_eigen(*cc.chain, q), body);
+                check_body(body, coef, cc.chain_name + " at " + qs, cc.robot);
+                report(progress, "compensation-coverage (robot)", k, poses);
+            }
+            checked.push_back(cc.chain_name + " geometry (" + std::to_string(poses) + " joint configurations)");
+        } else {
+            skipped.push_back(cc.urdf ? "no collision geometry for URDF cells yet (ssm compensate covers the built-in Nao arms)"
+                                      : "no geometry for this robot in the repository");
+        }
+        if (!checked.empty()) {
+            r.status = worst > 1e-9 ? "FAIL" : "PASS";
+            r.cases = poses * checked.size();
+            std::string m;
+            for (const auto& x : checked) m += (m.empty() ? "" : "; ") + x;
+            char b[96];
+            std::snprintf(b, sizeof b, "; worst point %.4f m %s its cover", std::abs(worst), worst > 0 ? "outside" : "inside");
+            r.message = "checked " + m + b;
+            for (const auto& x : skipped) r.message += "; not checked: " + x;
+            if (worst > 1e-9) r.counterexample = worst_text;
+        } else {
+            for (const auto& x : skipped) r.message += (r.message.empty() ? "" : "; ") + x;
+        }
+        r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        out.push_back(r);
+    }
     return out;
 }
 

@@ -92,7 +92,7 @@ TEST(Cli, MatrixOtherFormats) {
 }
 
 TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
-    for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift", "verify"}) {
+    for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift", "verify", "simulate", "replay", "compensate"}) {
         const Result r = run({c, "--help"});
         EXPECT_EQ(0, r.rc) << c;
         EXPECT_EQ(0u, r.out.rfind(std::string("usage: ssm ") + c, 0)) << r.out;
@@ -102,6 +102,24 @@ TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     EXPECT_EQ(2, run({"frobnicate"}).rc);
     EXPECT_EQ(2, run({"matrix"}).rc);
     EXPECT_EQ(2, run({"matrix", scenario('a'), "--bogus"}).rc);
+    // Errors that name the bad option and value.
+    const Result script = run({"simulate", "--script", "cartwheel", "--out", "/tmp/x"});
+    EXPECT_EQ(2, script.rc);
+    EXPECT_NE(std::string::npos, script.err.find("--script: unknown script 'cartwheel' (wrist, head, random:SEED)")) << script.err;
+    const Result fps = run({"simulate", "--script", "wrist", "--out", "/tmp/x", "--fps", "0"});
+    EXPECT_NE(std::string::npos, fps.err.find("--fps: ")) << fps.err;
+    const Result noconf = run({"replay", "/tmp/nosession", "--out", "/tmp/x"});
+    EXPECT_EQ(2, noconf.rc);
+    EXPECT_NE(std::string::npos, noconf.err.find("--config CONFIG is required")) << noconf.err;
+    const Result nosession = run({"replay", "/nonexistent/session", "--config", scenario('a'), "--out", "/tmp/x"});
+    EXPECT_EQ(2, nosession.rc);
+    EXPECT_NE(std::string::npos, nosession.err.find("/nonexistent/session/session.json: cannot open file")) << nosession.err;
+    const Result pairs = run({"replay", "/nonexistent/session", "--config", scenario('a'), "--out", "/tmp/x", "--pairs", "nose"});
+    EXPECT_NE(std::string::npos, pairs.err.find("--pairs: 'nose' is not HUMAN:ROBOT")) << pairs.err;
+    const Result both = run({"compensate", "--human", "--robot", "nao_left_arm"});
+    EXPECT_NE(std::string::npos, both.err.find("give exactly one of --human and --robot NAME")) << both.err;
+    const Result dens = run({"compensate", "--human", "--density", "ultra"});
+    EXPECT_NE(std::string::npos, dens.err.find("--density: unknown density 'ultra'")) << dens.err;
     const Result missing = run({"matrix", "/nonexistent/cell.json"});
     EXPECT_EQ(1, missing.rc);
     EXPECT_NE(std::string::npos, missing.err.find("/nonexistent/cell.json: /: (file): cannot open file"));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 
@@ -19,7 +20,8 @@ const fs::path kRoot = SSM_SOURCE_DIR;
 std::string scenario(char s) { return (kRoot / "examples/paper" / (std::string("scenario_") + s + ".json")).string(); }
 }  // namespace
 
-TEST(Verify, PassesOnTheShippedExamples) {
+// Verifies: REQ-CMP-003
+TEST(Verify, PassesOnTheComputedCellAndFindsThePapersCompensationShort) {
     for (char s : {'a', 'b', 'c'}) {
         const auto cc = ssm::config::load_cell_config(scenario(s));
         std::ostringstream progress;
@@ -29,9 +31,53 @@ TEST(Verify, PassesOnTheShippedExamples) {
         EXPECT_EQ("PASS", r[1].status) << r[1].message;
         EXPECT_EQ("PASS", r[2].status) << r[2].message;  // the Nao chain
         EXPECT_EQ("SKIP", r[3].status);                   // thresholds given directly
-        EXPECT_EQ("SKIP", r[4].status);                   // not implemented, said so
+        // The paper's hand-measured Table I values do not cover the capsule body
+        // under its own nearest-keypoint rule (hips, knees and ankles are 0):
+        // a finding, reported with the uncovered point.
+        EXPECT_EQ("FAIL", r[4].status) << r[4].message;
+        EXPECT_NE(std::string::npos, r[4].counterexample.find("no keypoint covers it")) << r[4].counterexample;
         EXPECT_NE(std::string::npos, progress.str().find("kernel-reference 400/400"));
     }
+    // The cell with computed compensation passes every check.
+    const auto cc = ssm::config::load_cell_config((kRoot / "examples/sim/computed_cell.json").string());
+    std::ostringstream progress;
+    const auto r = run_verify(cc, 400, 7, kernel_decide, progress);
+    for (const auto& c : r) EXPECT_EQ("PASS", c.status) << c.name << ": " << c.message;
+    EXPECT_NE(std::string::npos, progress.str().find("compensation-coverage (robot) 300/300"));
+}
+
+// Verifies: REQ-CMP-003
+TEST(Verify, CatchesPlantedCompensationViolations) {
+    const std::string text = [] {
+        std::ifstream f(kRoot / "examples/sim/computed_cell.json");
+        std::stringstream ss;
+        ss << f.rdbuf();
+        return ss.str();
+    }();
+    auto with = [&](const std::function<void(nlohmann::json&)>& edit) {
+        nlohmann::json j = nlohmann::json::parse(text);
+        edit(j);
+        return ssm::config::parse_cell_config(j.dump(), "planted.json");
+    };
+    // A robot compensation too small for its link: the elbow's 0.06 m of the
+    // paper does not reach the shoulder end of the upper arm.
+    const auto robot = with([](nlohmann::json& j) { j["robot"]["keypoints"][2]["r_compen"] = 0.06; });
+    std::ostringstream p1;
+    const auto r1 = run_verify(robot, 200, 5, kernel_decide, p1);
+    EXPECT_EQ("FAIL", r1[4].status);
+    EXPECT_NE(std::string::npos, r1[4].counterexample.find("nao_left_arm at LShoulderPitch=")) << r1[4].counterexample;
+    EXPECT_NE(std::string::npos, r1[4].counterexample.find("upper_arm")) << r1[4].counterexample;
+    // A human compensation too small for the body model: wrists at the paper's
+    // 0.15 m leave the hands uncovered.
+    const auto human = with([](nlohmann::json& j) {
+        j["human"]["offsets"]["r_wrist"]["h_compen"] = 0.15;
+        j["human"]["offsets"]["l_wrist"]["h_compen"] = 0.15;
+    });
+    std::ostringstream p2;
+    const auto r2 = run_verify(human, 200, 5, kernel_decide, p2);
+    EXPECT_EQ("FAIL", r2[4].status);
+    EXPECT_NE(std::string::npos, r2[4].counterexample.find("human body model at pose random:")) << r2[4].counterexample;
+    EXPECT_NE(std::string::npos, r2[4].counterexample.find("hand")) << r2[4].counterexample;
 }
 
 TEST(Verify, CatchesAKernelThatIsLessSevere) {
@@ -50,9 +96,9 @@ TEST(Verify, CatchesAKernelThatIsLessSevere) {
     EXPECT_TRUE(frame.contains("persons"));
     EXPECT_EQ("PASS", r[1].status);
     const std::string xml = junit_xml(r);
-    EXPECT_NE(std::string::npos, xml.find("failures=\"1\""));
+    EXPECT_NE(std::string::npos, xml.find("failures=\"2\""));  // and the paper's compensation (above)
     EXPECT_NE(std::string::npos, xml.find("<failure message="));
-    EXPECT_NE(std::string::npos, xml.find("<skipped message=\"not implemented"));
+    EXPECT_NE(std::string::npos, xml.find("<skipped message=\"S_p and S_p_red are given directly"));
 }
 
 TEST(Verify, CommandLineAndIsoCheck) {
@@ -66,13 +112,15 @@ TEST(Verify, CommandLineAndIsoCheck) {
     for (auto& s : args) argv.push_back(s.data());
     std::istringstream in;
     std::ostringstream out, err;
-    EXPECT_EQ(0, run(int(argv.size()), argv.data(), in, out, err)) << out.str() << err.str();
+    // h_compen 0.1 everywhere does not cover the body model: exit 1.
+    EXPECT_EQ(1, run(int(argv.size()), argv.data(), in, out, err)) << out.str() << err.str();
+    EXPECT_NE(std::string::npos, out.str().find("compensation-coverage  FAIL"));
     EXPECT_NE(std::string::npos, out.str().find("iso15066-thresholds    PASS"));
     EXPECT_NE(std::string::npos, out.str().find("kernel-reference       PASS cases 200"));
     std::ifstream x(fs::temp_directory_path() / "ssm_verify.xml");
     std::stringstream xs;
     xs << x.rdbuf();
-    EXPECT_NE(std::string::npos, xs.str().find("<testsuite name=\"ssm verify\" tests=\"5\" failures=\"0\" skipped=\"1\">"));
+    EXPECT_NE(std::string::npos, xs.str().find("<testsuite name=\"ssm verify\" tests=\"5\" failures=\"1\" skipped=\"0\">"));
     args[4] = "x";
     argv.clear();
     for (auto& s : args) argv.push_back(s.data());

@@ -1,0 +1,8 @@
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+find_package(nlohmann_json 3.10 REQUIRED)
+add_library(ssm_adapter_sim STATIC src/geometry.cpp src/body.cpp src/scene.cpp src/compensate.cpp)
+add_library(ssm::adapter_sim ALIAS ssm_adapter_sim)
+target_include_directories(ssm_adapter_sim PUBLIC include ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(ssm_adapter_sim PUBLIC ssm::adapter_perception ssm::adapter_robots Eigen3::Eigen nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_compile_options(ssm_adapter_sim PRIVATE -Wall -Wextra -Werror -Wshadow)

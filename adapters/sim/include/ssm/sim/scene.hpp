@@ -1,0 +1,126 @@
+// Synthetic RGB-D sessions: a capsule human following a scripted path in
+// front of a seated Nao, seen by a RealSense-like camera. Renders the aligned
+// 16-bit depth and a colour image, writes OpenPose-format keypoints with pixel
+// noise, confidences, dropouts and occlusion, the joint log of the arm, the
+// intrinsics, the calibration and the ground truth. Deterministic for a seed.
+// Layout: spec/session.md; model and parameters: spec/simulation.md.
+// Adapter code.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "ssm/perception/camera.hpp"
+#include "ssm/perception/lift.hpp"
+#include "ssm/perception/openpose.hpp"
+#include "ssm/sim/body.hpp"
+
+namespace ssm::sim {
+
+struct Keyframe {
+    double t = 0;
+    HumanPose pose;
+};
+// Something that passes between the camera and the person (partial occlusion):
+// a capsule moving linearly from `from` to `to` during [t0, t1].
+struct Occluder {
+    double t0 = 0, t1 = 0;
+    Capsule from, to;
+};
+struct Script {
+    std::string name, description;
+    double duration = 0;
+    double floor_z = -0.95;  // the Nao sits on a table: its torso 0.95 m above the floor
+    HumanDims dims;
+    std::vector<Keyframe> keys;  // t increasing; poses blended with smoothstep between them
+    std::vector<Occluder> occluders;
+};
+// "wrist" (approach with the right wrist, retreat, an occluder passing),
+// "head" (the wrist to 0.30 m, then the head leaning in), or "random:SEED".
+Script builtin_script(const std::string& name);
+std::vector<std::string> builtin_script_names();
+Script random_script(uint64_t seed);
+HumanPose pose_at(const Script& s, double t);
+std::vector<Capsule> occluders_at(const Script& s, double t);
+
+struct Camera {
+    perception::Intrinsics in;
+    perception::CameraToRobot pose;  // camera -> robot frame
+};
+// A D435-like colour camera (69 deg horizontal field) at `width` x `height`,
+// placed at (-1.0, -1.3, 0.7) m in the robot frame (behind and beside the Nao)
+// looking at (1.2, 0, -0.25): it sees the person from the front.
+Camera default_camera(int width = 640, int height = 480);
+
+struct NoiseParams {
+    double pixel_sigma = 1.5;      // px, Gaussian, per keypoint coordinate
+    double dropout = 0.01;         // probability that a keypoint is not detected (0,0,0)
+    double conf_min = 0.55, conf_max = 0.95;  // confidence of a detected keypoint, uniform
+    double occluded_conf = 0.05;   // a keypoint behind a foreign object: reported at its pixel with this confidence
+    double self_occluded_factor = 0.7;  // behind the person's own body: confidence times this
+    double depth_sigma_at_1m = 0.001;  // m, grows with z^2
+    double depth_holes = 0.01;     // probability that a pixel has no depth
+};
+
+struct SimParams {
+    double fps = 15;
+    uint64_t seed = 1;
+    NoiseParams noise;
+    int width = 640, height = 480;
+    bool color = true;  // render the colour image
+    // Render only the pixels the lifter and the occlusion test read: the true
+    // pixel of every keypoint and +- window_radius around the reported one
+    // (window_radius must be at least the session's lift window). The depth
+    // there is bit-identical to a full render (per-pixel noise), the rest is
+    // 0, no colour. For fast in-memory tests.
+    bool windows_only = false;
+    int window_radius = 2;
+};
+
+struct Truth {
+    double t = 0;
+    Body human;                    // true keypoints and capsules
+    std::vector<double> joints;    // the arm's recorded joint values (open loop, full speed)
+    double min_distance_m = 0;     // smallest human-to-arm surface distance at those joint values
+};
+
+struct SimFrame {
+    double t = 0;
+    perception::Frame2D keypoints;     // what OpenPose would have written
+    perception::DepthImage depth;      // aligned 16-bit depth
+    cv::Mat color;                     // BGR, empty when not rendered
+    Truth truth;
+};
+
+// Renders frame k of a script (t = k / fps). Deterministic in (script, params, k).
+SimFrame render_frame(const Script& s, const SimParams& p, const Camera& cam, size_t k);
+// The same into `out`, reusing its buffers.
+void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, size_t k, SimFrame& out);
+size_t frame_count(const Script& s, const SimParams& p);
+
+// The arm's joint values at time t of the open-loop recording (the simulated
+// Nao at full speed from t = 0) for every frame time.
+std::vector<std::vector<double>> open_loop_joints(const Script& s, const SimParams& p);
+// Keypoints end_effector, wrist, elbow of the Nao left arm at joint values q.
+std::vector<Eigen::Vector3d> nao_left_arm_keypoints(const std::vector<double>& q);
+
+// OpenPose 1.3 JSON text of a frame (COCO-18 order).
+std::string openpose_json(const perception::Frame2D& f);
+nlohmann::json truth_json(const Truth& t, size_t frame);
+Truth truth_from_json(const nlohmann::json& j);  // throws std::runtime_error naming the field
+
+// Writes a whole session into `dir` (spec/session.md layout plus
+// ground_truth.jsonl and simulation.json): built in a temporary folder beside
+// it and renamed into place, so nothing half-written is ever left; refuses an
+// existing `dir` unless `overwrite`. `progress(k, n)` is called per frame.
+void write_session(const std::string& dir, const Script& s, const SimParams& p, bool overwrite,
+                   const std::function<void(size_t, size_t)>& progress);
+
+}  // namespace ssm::sim

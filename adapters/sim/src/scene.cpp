@@ -1,0 +1,626 @@
+// Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-006
+// SPDX-License-Identifier: Apache-2.0
+#include "ssm/sim/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "ssm/robots/joint_log.hpp"
+#include "ssm/robots/robots.hpp"
+#include "ssm/robots/sim_nao.hpp"
+
+namespace ssm::sim {
+namespace fs = std::filesystem;
+using V = Eigen::Vector3d;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+// Portable deterministic random numbers: splitmix64 and Box-Muller (the
+// standard library's distributions are not the same on every platform).
+struct Rng {
+    uint64_t s;
+    explicit Rng(uint64_t seed) : s(seed) {}
+    uint64_t next() {
+        uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }
+    double uniform(double a, double b) { return a + (b - a) * uniform(); }
+    double normal() {
+        const double u1 = std::max(uniform(), 1e-300), u2 = uniform();
+        return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
+    }
+};
+
+double smooth(double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x * x * (3 - 2 * x);
+}
+
+HumanPose blend(const HumanPose& a, const HumanPose& b, double w) {
+    HumanPose p = b;
+    auto mix = [w](double x, double y) { return x + (y - x) * w; };
+    p.x = mix(a.x, b.x);
+    p.y = mix(a.y, b.y);
+    p.yaw = mix(a.yaw, b.yaw);
+    p.lean = mix(a.lean, b.lean);
+    p.crouch = mix(a.crouch, b.crouch);
+    p.reach_r = mix(a.reach_r, b.reach_r);
+    p.reach_l = mix(a.reach_l, b.reach_l);
+    // A reach target belongs to the keyframe whose arm is the more extended.
+    p.target_r = b.reach_r >= a.reach_r ? b.target_r : a.target_r;
+    p.target_l = b.reach_l >= a.reach_l ? b.target_l : a.target_l;
+    return p;
+}
+
+// The arm's end effector in the middle of its swing (the paper's Nao moves
+// its hand back and forth in front of the chest).
+const V kHand(0.19, 0.084, 0.094);
+
+Keyframe key(double t, double x, double y, double lean = 0, double crouch = 0, double rr = 0, V tr = V::Zero(),
+             double rl = 0, V tl = V::Zero()) {
+    Keyframe k;
+    k.t = t;
+    k.pose.x = x;
+    k.pose.y = y;
+    k.pose.lean = lean;
+    k.pose.crouch = crouch;
+    k.pose.reach_r = rr;
+    k.pose.target_r = tr;
+    k.pose.reach_l = rl;
+    k.pose.target_l = tl;
+    return k;
+}
+}  // namespace
+
+std::vector<std::string> builtin_script_names() { return {"wrist", "head", "random:SEED"}; }
+
+Script builtin_script(const std::string& name) {
+    Script s;
+    s.name = name;
+    if (name == "wrist") {
+        s.description = "walks in, reaches the right wrist to ~0.15 m of the Nao's hand, holds, retracts, walks away; "
+                        "a pillar passes between camera and person during the retreat";
+        const V tgt = kHand + V(0.14, 0.0, 0.03);
+        s.keys = {key(0, 2.3, -0.10),  key(5, 0.80, -0.10),  key(6, 0.80, -0.10),
+                  key(9, 0.80, -0.10, 0.30, 0, 1, tgt), key(11, 0.80, -0.10, 0.30, 0, 1, tgt),
+                  key(13, 0.80, -0.10), key(18, 2.3, -0.10), key(20, 2.3, -0.10)};
+        Occluder o;
+        o.t0 = 14.0;
+        o.t1 = 17.0;
+        o.from = Capsule{V(-0.6, -0.9, -0.95), V(-0.6, -0.9, 0.7), 0.15};
+        o.to = Capsule{V(0.6, -0.9, -0.95), V(0.6, -0.9, 0.7), 0.15};
+        s.occluders = {o};
+        s.duration = 20;
+    } else if (name == "head") {
+        s.description = "walks in, reaches the right wrist to ~0.3 m of the Nao's hand and back, then leans the head "
+                        "in to ~0.25 m, straightens up and walks away";
+        const V tgt = kHand + V(0.36, 0.0, 0.04);
+        s.keys = {key(0, 2.3, -0.10),  key(5, 0.85, -0.10),  key(6, 0.85, -0.10),
+                  key(8, 0.85, -0.10, 0, 0, 1, tgt), key(10, 0.85, -0.10, 0, 0, 1, tgt), key(12, 0.85, -0.10),
+                  key(13, 0.85, -0.10), key(16, 0.85, -0.10, 0.80, 0.15), key(18, 0.85, -0.10, 0.80, 0.15),
+                  key(20, 0.85, -0.10), key(25, 2.3, -0.10), key(26, 2.3, -0.10)};
+        s.duration = 26;
+    } else if (name.rfind("random:", 0) == 0) {
+        const std::string n = name.substr(7);
+        char* end = nullptr;
+        const unsigned long long seed = std::strtoull(n.c_str(), &end, 10);
+        if (n.empty() || *end != '\0') throw std::invalid_argument("script '" + name + "': SEED must be a number");
+        return random_script(seed);
+    } else {
+        throw std::invalid_argument("unknown script '" + name + "' (wrist, head, random:SEED)");
+    }
+    for (Keyframe& k : s.keys) k.pose.yaw = kPi;
+    return s;
+}
+
+Script random_script(uint64_t seed) {
+    Rng r(seed * 0x2545F4914F6CDD1Dull + 7);
+    Script s;
+    s.name = "random:" + std::to_string(seed);
+    s.description = "random approach";
+    const double y = r.uniform(-0.35, 0.25), yaw = kPi + r.uniform(-0.3, 0.3);
+    const double x0 = r.uniform(1.8, 2.4), x1 = r.uniform(0.55, 1.0);
+    const double walk = (x0 - x1) / r.uniform(0.3, 1.0);  // smoothstep: peak speed 1.5x the mean
+    double t = 0;
+    auto push = [&](Keyframe k) {
+        k.t = t;
+        k.pose.yaw = yaw;
+        s.keys.push_back(k);
+    };
+    push(key(0, x0, y));
+    t += walk;
+    push(key(0, x1, y));
+    const int action = int(r.uniform() * 4);  // 0 right wrist, 1 left wrist, 2 head, 3 both wrists
+    const V tgt = kHand + V(r.uniform(0.0, 0.35), r.uniform(-0.15, 0.15), r.uniform(-0.05, 0.15));
+    const V tgt2 = kHand + V(r.uniform(0.0, 0.35), r.uniform(-0.15, 0.15), r.uniform(-0.05, 0.15));
+    const double lean = action == 2 ? r.uniform(0.3, 1.0) : r.uniform(0.0, 0.35);
+    const double crouch = action == 2 ? r.uniform(0.0, 0.2) : 0.0;
+    Keyframe act = key(0, x1, y, lean, crouch, action == 0 || action == 3 ? 1 : 0, tgt, action == 1 || action == 3 ? 1 : 0,
+                       action == 3 ? tgt2 : tgt);
+    t += r.uniform(0.3, 1.0);
+    push(key(0, x1, y));
+    t += r.uniform(0.5, 2.0);
+    push(act);
+    t += r.uniform(0.5, 2.0);
+    push(act);
+    t += r.uniform(0.5, 2.0);
+    push(key(0, x1, y));
+    t += r.uniform(1.5, 3.0);
+    push(key(0, x0, y));
+    s.duration = t;
+    if (r.uniform() < 0.3) {
+        Occluder o;
+        o.t0 = r.uniform(0, t * 0.8);
+        o.t1 = o.t0 + r.uniform(1.0, 3.0);
+        const double oy = r.uniform(-1.0, -0.8);
+        o.from = Capsule{V(-0.6, oy, -0.95), V(-0.6, oy, 0.7), 0.15};
+        o.to = Capsule{V(0.6, oy, -0.95), V(0.6, oy, 0.7), 0.15};
+        s.occluders = {o};
+    }
+    return s;
+}
+
+HumanPose pose_at(const Script& s, double t) {
+    if (s.keys.empty()) throw std::invalid_argument("script '" + s.name + "' has no keyframes");
+    if (t <= s.keys.front().t) return s.keys.front().pose;
+    for (size_t k = 1; k < s.keys.size(); ++k) {
+        const Keyframe &a = s.keys[k - 1], &b = s.keys[k];
+        if (t <= b.t) return blend(a.pose, b.pose, smooth((t - a.t) / std::max(b.t - a.t, 1e-9)));
+    }
+    return s.keys.back().pose;
+}
+
+std::vector<Capsule> occluders_at(const Script& s, double t) {
+    std::vector<Capsule> out;
+    for (const Occluder& o : s.occluders) {
+        if (t < o.t0 || t > o.t1) continue;
+        const double w = (t - o.t0) / std::max(o.t1 - o.t0, 1e-9);
+        out.push_back(Capsule{o.from.a + w * (o.to.a - o.from.a), o.from.b + w * (o.to.b - o.from.b), o.from.r});
+    }
+    return out;
+}
+
+Camera default_camera(int width, int height) {
+    Camera c;
+    c.in.width = width;
+    c.in.height = height;
+    const double f = width / (2.0 * std::tan(69.0 / 2.0 * kPi / 180.0));
+    c.in.fx = c.in.fy = f;
+    c.in.ppx = (width - 1) / 2.0;
+    c.in.ppy = (height - 1) / 2.0;
+    c.in.model = perception::Distortion::InverseBrownConrady;  // RealSense colour streams, all coefficients 0
+    c.in.depth_scale = 0.001;
+    const V eye(-1.0, -1.3, 0.7), at(1.2, 0.0, -0.25);
+    const V z = (at - eye).normalized();
+    const V x = z.cross(V::UnitZ()).normalized();
+    const V y = z.cross(x);
+    c.pose.R.col(0) = x;
+    c.pose.R.col(1) = y;
+    c.pose.R.col(2) = z;
+    c.pose.t = eye;
+    return c;
+}
+
+size_t frame_count(const Script& s, const SimParams& p) {
+    if (!(p.fps > 0 && p.fps <= 120)) throw std::invalid_argument("fps must be in (0, 120]");
+    return size_t(std::floor(s.duration * p.fps + 1e-9)) + 1;
+}
+
+std::vector<Eigen::Vector3d> nao_left_arm_keypoints(const std::vector<double>& q) {
+    static const robots::BuiltinChain chain = robots::builtin_chain("nao_left_arm");
+    return robots::forward_eigen(chain.chain, q);
+}
+
+std::vector<std::vector<double>> open_loop_joints(const Script& s, const SimParams& p) {
+    robots::SimulatedNao nao;
+    nao.command(0.0, 1.0);
+    std::vector<std::vector<double>> q;
+    const size_t n = frame_count(s, p);
+    for (size_t k = 0; k < n; ++k) q.push_back(nao.sense(double(k) / p.fps));
+    return q;
+}
+
+namespace {
+cv::Vec3d part_colour(const std::string& name) {
+    if (name == "head" || name == "neck" || name.find("hand") != std::string::npos) return {120, 150, 215};  // skin
+    if (name.find("thigh") != std::string::npos || name.find("shank") != std::string::npos || name == "pelvis")
+        return {90, 60, 50};                                                                                    // trousers
+    if (name.find("foot") != std::string::npos) return {40, 40, 40};
+    return {170, 110, 50};  // shirt
+}
+}  // namespace
+
+namespace {
+uint64_t mix64(uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+// Per-pixel random numbers from (seed, frame, pixel, stream): a pixel's noise
+// does not depend on which other pixels were rendered.
+double pixel_uniform(uint64_t seed, size_t k, size_t i, uint64_t stream) {
+    const uint64_t z = mix64(mix64(mix64(seed + 0x9E3779B97F4A7C15ull) ^ (k * 0xD1B54A32D192ED03ull)) ^ (i * 4 + stream));
+    return double(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
+struct Obj {
+    Capsule c;
+    cv::Vec3d colour;
+    bool occluder;
+};
+
+// What one pixel sees: camera z of the nearest surface (inf: nothing within
+// the room), whether that surface is an occluder's, and its shaded colour.
+struct PixelHit {
+    double z = std::numeric_limits<double>::infinity();
+    bool occluder = false;
+    cv::Vec3d colour{200, 200, 200};
+};
+
+class Renderer {
+public:
+    Renderer(const Script& s, const Camera& cam, std::vector<Obj> objs) : s_(s), cam_(cam), objs_(std::move(objs)) {
+        Rt_ = cam.pose.R.transpose();
+        const int W = cam.in.width, H = cam.in.height;
+        for (const Obj& ob : objs_) {
+            // The pixels a capsule can cover: its axis-aligned box, projected (conservative).
+            int u0 = W, u1 = -1, v0 = H, v1 = -1;
+            bool behind = false;
+            const V lo = ob.c.a.cwiseMin(ob.c.b) - V::Constant(ob.c.r), hi = ob.c.a.cwiseMax(ob.c.b) + V::Constant(ob.c.r);
+            for (int corner = 0; corner < 8; ++corner) {
+                const V w((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(), (corner & 4) ? hi.z() : lo.z());
+                const V pc = Rt_ * (w - cam.pose.t);
+                if (pc.z() < 0.05) {
+                    behind = true;
+                    break;
+                }
+                const double u = cam.in.fx * pc.x() / pc.z() + cam.in.ppx, v = cam.in.fy * pc.y() / pc.z() + cam.in.ppy;
+                u0 = std::min(u0, int(std::floor(u)) - 1);
+                u1 = std::max(u1, int(std::ceil(u)) + 1);
+                v0 = std::min(v0, int(std::floor(v)) - 1);
+                v1 = std::max(v1, int(std::ceil(v)) + 1);
+            }
+            if (behind) u0 = 0, u1 = W - 1, v0 = 0, v1 = H - 1;
+            boxes_.push_back({std::max(u0, 0), std::min(u1, W - 1), std::max(v0, 0), std::min(v1, H - 1)});
+        }
+    }
+    PixelHit pixel(int u, int v) const {
+        PixelHit h;
+        const V o = cam_.pose.t;
+        const V dc((u - cam_.in.ppx) / cam_.in.fx, (v - cam_.in.ppy) / cam_.in.fy, 1.0);
+        const V d = cam_.pose.R * dc;  // not normalised: the ray parameter is the camera z
+        // Background: the floor and two walls.
+        if (d.z() < 0) {
+            const double sz = (s_.floor_z - o.z()) / d.z();
+            if (sz > 0 && sz < h.z) h.z = sz, h.colour = cv::Vec3d(150, 150, 150);
+        }
+        if (d.x() > 0) {
+            const double sx = (3.2 - o.x()) / d.x();
+            if (sx > 0 && sx < h.z) h.z = sx, h.colour = cv::Vec3d(170, 200, 215);
+        }
+        if (d.y() > 0) {
+            const double sy = (1.6 - o.y()) / d.y();
+            if (sy > 0 && sy < h.z) h.z = sy, h.colour = cv::Vec3d(175, 205, 220);
+        }
+        const double n = dc.norm();
+        const V dn = d / n;
+        for (size_t i = 0; i < objs_.size(); ++i) {
+            const Box& b = boxes_[i];
+            if (u < b.u0 || u > b.u1 || v < b.v0 || v > b.v1) continue;
+            const auto hit = ray_capsule(o, dn, objs_[i].c);
+            if (!hit || hit->s / n >= h.z) continue;
+            h.z = hit->s / n;
+            h.occluder = objs_[i].occluder;
+            const V normal = ((o + hit->s * dn) - hit->axis_point).normalized();
+            h.colour = objs_[i].colour * (0.35 + 0.65 * std::max(0.0, -normal.dot(dn)));
+        }
+        return h;
+    }
+
+private:
+    struct Box {
+        int u0, u1, v0, v1;
+    };
+    const Script& s_;
+    const Camera& cam_;
+    std::vector<Obj> objs_;
+    std::vector<Box> boxes_;
+    Eigen::Matrix3d Rt_;
+};
+}  // namespace
+
+SimFrame render_frame(const Script& s, const SimParams& p, const Camera& cam, size_t k) {
+    SimFrame out;
+    render_frame_into(s, p, cam, k, out);
+    return out;
+}
+
+void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, size_t k, SimFrame& out) {
+    out.t = double(k) / p.fps;
+    out.keypoints = perception::Frame2D{};
+    out.color.release();
+    out.truth = Truth{};
+    const double t = out.t;
+    const int W = cam.in.width, H = cam.in.height;
+    Rng rng(p.seed * 0x9E3779B97F4A7C15ull + k * 0xD1B54A32D192ED03ull + 1);
+    out.truth.t = t;
+    out.truth.human = human_body(s.dims, pose_at(s, t), s.floor_z);
+    std::vector<Obj> objs;
+    for (const Part& part : out.truth.human.parts) objs.push_back({part.c, part_colour(part.name), false});
+    for (const Capsule& c : occluders_at(s, t)) objs.push_back({c, cv::Vec3d(60, 90, 120), true});
+    const Renderer R(s, cam, objs);
+    const Eigen::Matrix3d Rt = cam.pose.R.transpose();
+
+    // Keypoints first (their noise comes from the frame's own sequence).
+    struct Kp {
+        std::optional<Eigen::Vector2d> px;
+        double z = 0, nu = 0, nv = 0, drop = 0, conf = 0, own_r = 0.02;
+    };
+    const auto& kps = out.truth.human.keypoints;
+    std::vector<Kp> kv(kps.size());
+    for (size_t i = 0; i < kps.size(); ++i) {
+        const V pc = Rt * (kps[i] - cam.pose.t);
+        kv[i].z = pc.z();
+        kv[i].px = pc.z() > 0.05 ? perception::project(cam.in, pc) : std::nullopt;
+        kv[i].nu = p.noise.pixel_sigma * rng.normal();
+        kv[i].nv = p.noise.pixel_sigma * rng.normal();
+        kv[i].drop = rng.uniform();
+        kv[i].conf = rng.uniform(p.noise.conf_min, p.noise.conf_max);
+        for (const Part& part : out.truth.human.parts)
+            if (part.kp_a == int(i) || part.kp_b == int(i)) kv[i].own_r = std::max(kv[i].own_r, part.c.r);
+    }
+    // Which pixels to render: all, or (windows_only) those around every keypoint.
+    std::vector<size_t> list;
+    if (p.windows_only) {
+        const int r = p.window_radius;
+        for (const Kp& q : kv) {
+            if (!q.px) continue;
+            // The true pixel (occlusion test) and the window around the reported one.
+            const Eigen::Vector2d centres[2] = {*q.px, Eigen::Vector2d(q.px->x() + q.nu, q.px->y() + q.nv)};
+            for (int c = 0; c < 2; ++c) {
+                const int cu = int(std::lround(std::clamp(centres[c].x(), -1e6, 1e6)));
+                const int cv_ = int(std::lround(std::clamp(centres[c].y(), -1e6, 1e6)));
+                const int rr = c == 0 ? 0 : r;
+                for (int v = std::max(0, cv_ - rr); v <= std::min(H - 1, cv_ + rr); ++v)
+                    for (int u = std::max(0, cu - rr); u <= std::min(W - 1, cu + rr); ++u) list.push_back(size_t(v) * W + u);
+            }
+        }
+        std::sort(list.begin(), list.end());
+        list.erase(std::unique(list.begin(), list.end()), list.end());
+    }
+    // Full render: buffers over the image; windows only: over the list (slot
+    // of pixel i found by binary search).
+    const size_t slots = p.windows_only ? list.size() : size_t(W) * size_t(H);
+    std::vector<double> zbuf(slots, std::numeric_limits<double>::infinity());
+    std::vector<uint8_t> by_occluder(slots, 0);
+    auto slot = [&](size_t i) {
+        return p.windows_only ? size_t(std::lower_bound(list.begin(), list.end(), i) - list.begin()) : i;
+    };
+    cv::Mat colour;
+    const bool draw = p.color && !p.windows_only;
+    if (draw) colour = cv::Mat(H, W, CV_8UC3);
+    auto shade = [&](size_t i) {
+        const int u = int(i % size_t(W)), v = int(i / size_t(W));
+        const PixelHit h = R.pixel(u, v);
+        zbuf[slot(i)] = h.z;
+        by_occluder[slot(i)] = h.occluder ? 1 : 0;
+        if (draw)
+            colour.at<cv::Vec3b>(v, u) = cv::Vec3b(cv::saturate_cast<uchar>(h.colour[0]), cv::saturate_cast<uchar>(h.colour[1]),
+                                                   cv::saturate_cast<uchar>(h.colour[2]));
+    };
+    if (p.windows_only)
+        for (size_t i : list) shade(i);
+    else
+        for (size_t i = 0; i < slots; ++i) shade(i);
+    // Depth: noise growing with z^2, holes, quantised to the depth scale; 0 = no data.
+    out.depth.width = W;
+    out.depth.height = H;
+    out.depth.raw.assign(size_t(W) * size_t(H), 0);
+    auto depth_of = [&](size_t i) {
+        const double z = zbuf[slot(i)];
+        if (!std::isfinite(z) || z > 10.0 || pixel_uniform(p.seed, k, i, 0) < p.noise.depth_holes) return;
+        const double u1 = std::max(pixel_uniform(p.seed, k, i, 1), 1e-300), u2 = pixel_uniform(p.seed, k, i, 2);
+        const double g = std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
+        const double raw = std::round((z + p.noise.depth_sigma_at_1m * z * z * g) / cam.in.depth_scale);
+        if (raw >= 1 && raw <= 65535) out.depth.raw[i] = uint16_t(raw);
+    };
+    if (p.windows_only)
+        for (size_t i : list) depth_of(i);
+    else
+        for (size_t i = 0; i < slots; ++i) depth_of(i);
+    // Keypoints as OpenPose would report them.
+    perception::Person2D person;
+    person.person_id = -1;
+    for (size_t i = 0; i < kps.size(); ++i) {
+        perception::Keypoint2D kp;
+        const Kp& q = kv[i];
+        if (q.px && q.px->x() >= 0 && q.px->y() >= 0 && q.px->x() <= W - 1 && q.px->y() <= H - 1) {
+            const size_t at = size_t(std::lround(q.px->y())) * W + size_t(std::lround(q.px->x()));
+            // Hidden when the surface seen at the pixel lies in front of the
+            // keypoint by more than the thickness of its own body part. Behind
+            // another part of the same body, OpenPose still infers the joint
+            // (lower confidence); behind a foreign object it reports it with a
+            // confidence below any sensible min_confidence.
+            const bool hidden = zbuf[slot(at)] < q.z - q.own_r - 0.04;
+            if (q.drop >= p.noise.dropout) {
+                // Rounded as the JSON file holds them (1e-3 px, 1e-6), so that a
+                // session read back from files is bit-identical to this frame.
+                kp.x = std::round(std::clamp(q.px->x() + q.nu, 0.0, double(W - 1)) * 1000) / 1000;
+                kp.y = std::round(std::clamp(q.px->y() + q.nv, 0.0, double(H - 1)) * 1000) / 1000;
+                kp.confidence = std::round(1e6 * (!hidden ? q.conf : by_occluder[slot(at)] ? p.noise.occluded_conf
+                                                                                      : q.conf * p.noise.self_occluded_factor)) / 1e6;
+                kp.present = true;
+            }
+        }
+        person.kp.push_back(kp);
+    }
+    out.keypoints.version = 1.3;
+    out.keypoints.people.push_back(person);
+    if (draw) out.color = colour;
+}
+
+std::string openpose_json(const perception::Frame2D& f) {
+    nlohmann::json j;
+    j["version"] = 1.3;
+    j["people"] = nlohmann::json::array();
+    for (const auto& p : f.people) {
+        nlohmann::json kp = nlohmann::json::array();
+        for (const auto& k : p.kp) {
+            if (k.present) {
+                kp.push_back(k.x);
+                kp.push_back(k.y);
+                kp.push_back(k.confidence);
+            } else {
+                kp.push_back(0);
+                kp.push_back(0);
+                kp.push_back(0);
+            }
+        }
+        nlohmann::json e = nlohmann::json::array();
+        j["people"].push_back({{"person_id", {p.person_id}}, {"pose_keypoints_2d", kp}, {"face_keypoints_2d", e},
+                               {"hand_left_keypoints_2d", e}, {"hand_right_keypoints_2d", e}, {"pose_keypoints_3d", e},
+                               {"face_keypoints_3d", e}, {"hand_left_keypoints_3d", e}, {"hand_right_keypoints_3d", e}});
+    }
+    return j.dump();
+}
+
+nlohmann::json truth_json(const Truth& t, size_t frame) {
+    nlohmann::json kp = nlohmann::json::array(), parts = nlohmann::json::array();
+    for (const V& v : t.human.keypoints) kp.push_back({v.x(), v.y(), v.z()});
+    for (const Part& p : t.human.parts)
+        parts.push_back({{"name", p.name}, {"a", {p.c.a.x(), p.c.a.y(), p.c.a.z()}}, {"b", {p.c.b.x(), p.c.b.y(), p.c.b.z()}},
+                         {"r", p.c.r}, {"kp", {p.kp_a, p.kp_b}}});
+    return {{"frame", frame}, {"t", t.t}, {"keypoints", kp}, {"parts", parts}, {"joints", t.joints},
+            {"min_distance_m", t.min_distance_m}};
+}
+
+Truth truth_from_json(const nlohmann::json& j) {
+    auto need = [&](const char* k) -> const nlohmann::json& {
+        if (!j.is_object() || !j.contains(k)) throw std::runtime_error(std::string("/") + k + ": missing");
+        return j[k];
+    };
+    auto vec = [](const nlohmann::json& a, const std::string& where) {
+        if (!a.is_array() || a.size() != 3) throw std::runtime_error(where + ": must be [x, y, z]");
+        for (const auto& x : a)
+            if (!x.is_number()) throw std::runtime_error(where + ": must be [x, y, z]");
+        return V(a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
+    };
+    Truth t;
+    if (!need("t").is_number()) throw std::runtime_error("/t: not a number");
+    t.t = j["t"].get<double>();
+    const auto& kp = need("keypoints");
+    if (!kp.is_array()) throw std::runtime_error("/keypoints: not a list");
+    for (size_t i = 0; i < kp.size(); ++i) t.human.keypoints.push_back(vec(kp[i], "/keypoints/" + std::to_string(i)));
+    const auto& parts = need("parts");
+    if (!parts.is_array()) throw std::runtime_error("/parts: not a list");
+    for (size_t i = 0; i < parts.size(); ++i) {
+        const std::string w = "/parts/" + std::to_string(i);
+        const auto& p = parts[i];
+        if (!p.is_object() || !p.contains("a") || !p.contains("b") || !p.contains("r") || !p["r"].is_number())
+            throw std::runtime_error(w + ": needs a, b, r");
+        Part part;
+        part.c = Capsule{vec(p["a"], w + "/a"), vec(p["b"], w + "/b"), p["r"].get<double>()};
+        if (p.contains("name") && p["name"].is_string()) part.name = p["name"].get<std::string>();
+        t.human.parts.push_back(part);
+    }
+    if (j.contains("joints") && j["joints"].is_array())
+        for (const auto& q : j["joints"]) t.joints.push_back(q.get<double>());
+    if (j.contains("min_distance_m") && j["min_distance_m"].is_number()) t.min_distance_m = j["min_distance_m"].get<double>();
+    return t;
+}
+
+void write_session(const std::string& dir, const Script& s, const SimParams& p, bool overwrite,
+                   const std::function<void(size_t, size_t)>& progress) {
+    const fs::path target(dir);
+    if (fs::exists(target) && !overwrite)
+        throw std::runtime_error(dir + ": already exists (use --force to replace it)");
+    fs::path tmp = target;
+    tmp += ".partial";
+    fs::remove_all(tmp);
+    fs::create_directories(tmp / "keypoints");
+    fs::create_directories(tmp / "depth");
+    if (p.color) fs::create_directories(tmp / "color");
+    const Camera cam = default_camera(p.width, p.height);
+    const size_t n = frame_count(s, p);
+    const auto q = open_loop_joints(s, p);
+    auto write_text = [](const fs::path& f, const std::string& text) {
+        std::ofstream o(f);
+        if (!o) throw std::runtime_error(f.string() + ": cannot write");
+        o << text;
+        if (!o) throw std::runtime_error(f.string() + ": write failed");
+    };
+    nlohmann::json frames = nlohmann::json::array();
+    std::ofstream truth(tmp / "ground_truth.jsonl");
+    if (!truth) throw std::runtime_error((tmp / "ground_truth.jsonl").string() + ": cannot write");
+    for (size_t k = 0; k < n; ++k) {
+        SimFrame f = render_frame(s, p, cam, k);
+        f.truth.joints = q[k];
+        f.truth.min_distance_m = body_distance(f.truth.human, nao_left_arm_body(nao_left_arm_keypoints(q[k])));
+        char name[64];
+        std::snprintf(name, sizeof name, "%06zu", k);
+        const std::string kp = std::string("keypoints/") + name + "_keypoints.json", dp = std::string("depth/") + name + ".png";
+        write_text(tmp / kp, openpose_json(f.keypoints) + "\n");
+        cv::Mat depth(p.height, p.width, CV_16UC1, f.depth.raw.data());
+        if (!cv::imwrite((tmp / dp).string(), depth)) throw std::runtime_error((tmp / dp).string() + ": cannot write PNG");
+        nlohmann::json fr = {{"t", f.t}, {"keypoints", kp}, {"depth", dp}};
+        if (p.color) {
+            const std::string cp = std::string("color/") + name + ".png";
+            if (!cv::imwrite((tmp / cp).string(), f.color)) throw std::runtime_error((tmp / cp).string() + ": cannot write PNG");
+            fr["color"] = cp;
+        }
+        frames.push_back(fr);
+        truth << truth_json(f.truth, k).dump() << "\n";
+        if (progress) progress(k + 1, n);
+    }
+    truth.close();
+    // Intrinsics (rs2_intrinsics fields), calibration, joint log, session and simulation record.
+    nlohmann::json in = {{"width", cam.in.width}, {"height", cam.in.height}, {"ppx", cam.in.ppx}, {"ppy", cam.in.ppy},
+                         {"fx", cam.in.fx}, {"fy", cam.in.fy}, {"model", perception::distortion_name(cam.in.model)},
+                         {"coeffs", {0, 0, 0, 0, 0}}, {"depth_scale", cam.in.depth_scale}};
+    write_text(tmp / "intrinsics.json", in.dump(1) + "\n");
+    perception::save_calibration((tmp / "calibration.json").string(), cam.pose, 0.0, 0.0, 0);
+    robots::JointLog log;
+    log.joints = robots::SimulatedNao::joint_names();
+    for (size_t k = 0; k < n; ++k) {
+        log.t.push_back(double(k) / p.fps);
+        log.q.push_back(q[k]);
+    }
+    robots::write_joint_log((tmp / "joints.csv").string(), log);
+    nlohmann::json sj = {{"format", "ssm-session/1"},
+                         {"pose_model", "COCO18"},
+                         {"intrinsics", "intrinsics.json"},
+                         {"calibration", "calibration.json"},
+                         {"joints", "joints.csv"},
+                         {"ground_truth", "ground_truth.jsonl"},
+                         {"depth_scale", cam.in.depth_scale},
+                         {"lift", {{"window", 2}, {"min_valid", 5}, {"min_depth", 0.2}, {"max_depth", 6.0}, {"max_spread", 0.1}}},
+                         {"frames", frames}};
+    write_text(tmp / "session.json", sj.dump(1) + "\n");
+    nlohmann::json sim = {{"generator", "ssm simulate"},
+                          {"script", s.name},
+                          {"description", s.description},
+                          {"seed", p.seed},
+                          {"fps", p.fps},
+                          {"width", p.width},
+                          {"height", p.height},
+                          {"noise",
+                           {{"pixel_sigma", p.noise.pixel_sigma}, {"dropout", p.noise.dropout}, {"conf_min", p.noise.conf_min},
+                            {"conf_max", p.noise.conf_max}, {"occluded_conf", p.noise.occluded_conf},
+                            {"depth_sigma_at_1m", p.noise.depth_sigma_at_1m}, {"depth_holes", p.noise.depth_holes}}}};
+    write_text(tmp / "simulation.json", sim.dump(1) + "\n");
+    if (fs::exists(target)) fs::remove_all(target);
+    fs::rename(tmp, target);
+}
+
+}  // namespace ssm::sim

@@ -1,0 +1,93 @@
+// `ssm replay SESSION --config CONFIG --out DIR`
+// Implements: REQ-SIM-003, REQ-SIM-004, REQ-SIM-005
+// SPDX-License-Identifier: Apache-2.0
+#include <iostream>
+
+#include "cli.hpp"
+#include "replay.hpp"
+
+namespace ssm::cli {
+namespace {
+const char* kHelp =
+    "usage: ssm replay SESSION --config CONFIG --out DIR [--open-loop] [--pairs H:R,H:R]\n"
+    "                  [--expect-hash HASH]\n"
+    "\n"
+    "Runs a recorded or simulated session (spec/session.md) through the whole pipeline,\n"
+    "frame by frame: OpenPose keypoints and aligned depth to 3D, camera to robot frame,\n"
+    "joint values to the kernel's forward kinematics, the kernel step, and the decision\n"
+    "to the command sink: the simulated Nao closes the loop (it slows and stops as\n"
+    "commanded), or with --open-loop the session's joint log is replayed as recorded.\n"
+    "Writes into DIR (built beside it, renamed into place):\n"
+    "  decisions.jsonl   the `ssm monitor` decision lines, with the frame index\n"
+    "  summary.json      time in each mode, first REDUCED / STOP / resume times, the\n"
+    "                    transitions, worst margin, faults and, for simulated sessions,\n"
+    "                    the ground-truth check (spec/simulation.md)\n"
+    "  distance_H_R.svg  distance over time with S_d and S_d_red, shaded orange where\n"
+    "                    the robot ran at reduced speed and red where it stood\n"
+    "  overlay.png       the colour frame of the closest approach with the keypoints,\n"
+    "                    the skeleton, the arm and the mode\n"
+    "  index.html        all of it on one page\n"
+    "  --pairs           keypoint pairs to plot (default r_wrist:end_effector,nose:end_effector)\n"
+    "Exit status 1 when the ground-truth check fails.\n";
+}  // namespace
+
+int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
+    const Args a = parse_args(argc, argv, 2, {"config", "out", "pairs", "expect-hash"}, {"open-loop"});
+    if (a.help) {
+        out << kHelp;
+        return 0;
+    }
+    if (a.positional.size() != 1) throw UsageError("expected exactly one SESSION argument (see --help)");
+    if (!a.get("config")) throw UsageError("--config CONFIG is required");
+    if (!a.get("out")) throw UsageError("--out DIR is required");
+    const config::CellConfig cc = load_locked(*a.get("config"), a, err);
+    ReplayOptions o;
+    o.closed_loop = !a.get("open-loop");
+    if (auto p = a.get("pairs")) {
+        o.pairs.clear();
+        size_t start = 0;
+        while (start <= p->size()) {
+            const size_t end = std::min(p->find(',', start), p->size());
+            const std::string item = p->substr(start, end - start);
+            const size_t colon = item.find(':');
+            if (colon == std::string::npos || colon == 0 || colon + 1 == item.size())
+                throw UsageError("--pairs: '" + item + "' is not HUMAN:ROBOT");
+            o.pairs.push_back({item.substr(0, colon), item.substr(colon + 1)});
+            start = end + 1;
+        }
+    }
+    ReplaySource src;
+    try {
+        src = session_source(a.positional[0]);
+    } catch (const std::runtime_error& e) {
+        throw UsageError(e.what());
+    }
+    err << "ssm replay: " << src.frames << " frames, " << (o.closed_loop ? "closed loop (simulated Nao)" : "open loop (joint log)")
+        << "\n";
+    o.progress = [&](size_t k, size_t n) {
+        if (k % 60 == 0 || k == n) err << "ssm replay: " << k << "/" << n << " frames\n";
+    };
+    const ReplayResult r = replay(src, cc, o);
+    write_replay(*a.get("out"), src, cc, o, r);
+    const auto& s = r.summary;
+    auto t = [](const nlohmann::json& v) { return v.is_null() ? std::string("never") : std::to_string(v.get<double>()) + " s"; };
+    out << "replay: " << a.positional[0] << " -> " << *a.get("out") << "\n";
+    out << "  time NORMAL/REDUCED/STOP: " << s["time_in_mode_s"]["NORMAL"].get<double>() << " / "
+        << s["time_in_mode_s"]["REDUCED"].get<double>() << " / " << s["time_in_mode_s"]["STOP"].get<double>() << " s\n";
+    out << "  first REDUCED " << t(s["first_reduced_t"]) << ", first STOP " << t(s["first_stop_t"]) << ", resumed "
+        << t(s["resumed_t"]) << "\n";
+    if (!s["worst_margin"].is_null())
+        out << "  worst margin " << s["worst_margin"]["margin"].get<double>() << " m (" << s["worst_margin"]["human"].get<std::string>()
+            << " / " << s["worst_margin"]["robot"].get<std::string>() << " at " << s["worst_margin"]["t"].get<double>() << " s)\n";
+    if (s.contains("ground_truth")) {
+        const auto& g = s["ground_truth"];
+        out << "  ground truth: " << (g["pass"].get<bool>() ? "PASS" : "FAIL") << ", smallest true distance while moving "
+            << (g["min_true_distance_moving_m"].is_null() ? std::string("-") : std::to_string(g["min_true_distance_moving_m"].get<double>()))
+            << " m (bound S_g min - tolerance = " << g["bound_m"].get<double>() << " m), largest lift error "
+            << (g["lift_error_max_m"].is_null() ? std::string("-") : std::to_string(g["lift_error_max_m"].get<double>())) << " m\n";
+        return g["pass"].get<bool>() ? 0 : 1;
+    }
+    return 0;
+}
+
+}  // namespace ssm::cli

@@ -1,0 +1,434 @@
+// Implements: REQ-SIM-003, REQ-SIM-004, REQ-SIM-005
+// SPDX-License-Identifier: Apache-2.0
+#include "replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cli.hpp"
+#include "frames.hpp"
+#include "plot.hpp"
+#include "ssm/robots/joint_log.hpp"
+#include "ssm/robots/robots.hpp"
+#include "ssm/robots/sim_nao.hpp"
+
+namespace ssm::cli {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json frame_json(double t, const std::vector<std::string>& names, const std::vector<perception::Person3D>& persons,
+                const std::vector<std::string>* joint_names, const std::vector<double>* q, double joints_t) {
+    json frame = {{"t", t}, {"persons", json::array()}};
+    for (const auto& p : persons) {
+        json kp = json::object();
+        for (size_t i = 0; i < p.kp.size() && i < names.size(); ++i)
+            if (p.kp[i].present) kp[names[i]] = {p.kp[i].p.x(), p.kp[i].p.y(), p.kp[i].p.z(), p.kp[i].confidence};
+        frame["persons"].push_back({{"keypoints", kp}});
+    }
+    if (joint_names && q) {
+        json jv = json::object();
+        for (size_t n = 0; n < joint_names->size() && n < q->size(); ++n) jv[(*joint_names)[n]] = (*q)[n];
+        frame["robot"] = {{"t", joints_t}, {"joints", jv}};
+    }
+    return frame;
+}
+
+ReplaySource session_source(const std::string& dir) {
+    ReplaySource src;
+    src.session = perception::load_session(dir);
+    src.frames = src.session.frames.size();
+    if (!src.session.joints.empty()) src.joints = robots::read_joint_log(src.session.joints);
+    // Simulated sessions carry their ground truth (one JSON line per frame).
+    std::vector<sim::Truth> truth;
+    {
+        std::ifstream in(fs::path(dir) / "session.json");
+        const json j = json::parse(in, nullptr, false);
+        if (j.is_object() && j.contains("ground_truth") && j["ground_truth"].is_string()) {
+            const std::string path = (fs::path(dir) / j["ground_truth"].get<std::string>()).string();
+            std::ifstream g(path);
+            if (!g) throw std::runtime_error(path + ": cannot open the ground truth named by session.json");
+            std::string line;
+            size_t n = 0;
+            while (std::getline(g, line)) {
+                ++n;
+                try {
+                    truth.push_back(sim::truth_from_json(json::parse(line)));
+                } catch (const std::exception& e) {
+                    throw std::runtime_error(path + ":" + std::to_string(n) + ": " + e.what());
+                }
+            }
+            if (truth.size() != src.frames)
+                throw std::runtime_error(path + ": " + std::to_string(truth.size()) + " lines for " + std::to_string(src.frames) +
+                                         " frames");
+        }
+    }
+    const perception::Session s = src.session;
+    src.frame = [s, truth](size_t k, ReplayFrameIn& f) {
+        const perception::SessionFrame& sf = s.frames.at(k);
+        f.t = sf.t;
+        f.keypoints = perception::read_openpose(sf.keypoints, s.model);
+        f.depth = perception::load_depth_png(sf.depth);
+        f.color_path = sf.color;
+        f.color.release();
+        f.truth.reset();
+        if (!truth.empty()) f.truth = truth[k];
+    };
+    return src;
+}
+
+ReplaySource simulated_source(const sim::Script& script, const sim::SimParams& p) {
+    ReplaySource src;
+    const sim::Camera cam = sim::default_camera(p.width, p.height);
+    src.session.model = perception::PoseModel::Coco18;
+    src.session.intrinsics = cam.in;
+    src.session.calibration = cam.pose;
+    src.frames = sim::frame_count(script, p);
+    auto buf = std::make_shared<sim::SimFrame>();  // reused: no fresh image per frame
+    src.frame = [script, p, cam, buf](size_t k, ReplayFrameIn& f) {
+        sim::render_frame_into(script, p, cam, k, *buf);
+        f.t = buf->t;
+        f.keypoints = buf->keypoints;
+        f.depth.width = buf->depth.width;
+        f.depth.height = buf->depth.height;
+        f.depth.raw.swap(buf->depth.raw);  // ping-pong between two buffers
+        f.color = buf->color;
+        f.color_path.clear();
+        f.truth = buf->truth;
+    };
+    return src;
+}
+
+namespace {
+std::vector<double> chain_q(const config::CellConfig& cc, const std::vector<std::string>& names, const std::vector<double>& q) {
+    std::vector<double> out;
+    for (const std::string& n : cc.joint_names) {
+        const auto it = std::find(names.begin(), names.end(), n);
+        out.push_back(it == names.end() ? 0.0 : q[size_t(it - names.begin())]);
+    }
+    return out;
+}
+json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+}  // namespace
+
+ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o) {
+    if (!cc.chain || cc.urdf)
+        throw UsageError(cc.file + ": replay drives the Nao left arm: the configuration needs robot.chain nao_left_arm");
+    const std::vector<std::string>& arm = robots::SimulatedNao::joint_names();
+    for (const std::string& n : cc.joint_names)
+        if (std::find(arm.begin(), arm.end(), n) == arm.end())
+            throw UsageError(cc.file + ": /robot/chain: joint '" + n + "' is not a joint of the session's robot (" + arm.front() +
+                             ", ...): use nao_left_arm");
+    if (!o.closed_loop && !src.joints) throw UsageError("the session has no joint log: replay it in closed loop");
+    auto mon = std::make_unique<ssm_monitor>();
+    ssm_config_error e;
+    ssm_config_error_init(&e);
+    if (ssm_monitor_init(mon.get(), cc.kernel.get(), &e) != SSM_OK) throw std::runtime_error("kernel refused a validated configuration");
+    if (ssm_monitor_set_chain(mon.get(), cc.chain.get(), &e) != SSM_OK) throw std::runtime_error("kernel refused the chain");
+
+    const size_t nh = cc.human.size(), nr = cc.robot.size();
+    std::vector<double> sg(nh * nr), sd(nh * nr), sdr(nh * nr);
+    if (ssm_separation_matrices(cc.kernel.get(), sg.data(), sd.data(), sdr.data(), sg.size(), &e) != SSM_OK)
+        throw std::runtime_error("kernel refused the matrices");
+    ReplayResult res;
+    res.s_g_min = *std::min_element(sg.begin(), sg.end());
+    std::vector<std::pair<int, int>> pidx;
+    for (const auto& [h, r] : o.pairs) {
+        const int hi = cc.human_index(h), ri = cc.robot_index(r);
+        if (hi < 0) throw UsageError("--pair " + h + ":" + r + ": '" + h + "' is not a human keypoint of " + cc.file);
+        if (ri < 0) throw UsageError("--pair " + h + ":" + r + ": '" + r + "' is not a robot keypoint of " + cc.file);
+        pidx.push_back({hi, ri});
+        res.s_g.push_back(sg[size_t(hi) * nr + size_t(ri)]);
+        res.s_d.push_back(sd[size_t(hi) * nr + size_t(ri)]);
+        res.s_d_red.push_back(sdr[size_t(hi) * nr + size_t(ri)]);
+    }
+    const auto& names = perception::pose_model_names(src.session.model);
+    const double min_conf = cc.kernel->min_confidence;
+    robots::SimulatedNao nao;
+    Frame scratch;
+    int64_t last_now = 0;
+    ReplayFrameIn in;
+    for (size_t k = 0; k < src.frames; ++k) {
+        src.frame(k, in);
+        ReplayRecord rec;
+        rec.t = in.t;
+        std::optional<double> joints_t;
+        if (o.closed_loop) {
+            rec.joints = nao.sense(in.t);
+            joints_t = in.t;
+        } else {
+            const robots::JointLog& log = *src.joints;
+            for (size_t n = 0; n < log.t.size() && log.t[n] <= in.t + 1e-9; ++n) {
+                rec.joints.clear();
+                for (const std::string& jn : arm) {
+                    const auto it = std::find(log.joints.begin(), log.joints.end(), jn);
+                    if (it == log.joints.end()) throw UsageError(src.session.joints + ": no column for joint " + jn);
+                    rec.joints.push_back(log.q[n][size_t(it - log.joints.begin())]);
+                }
+                joints_t = log.t[n];
+            }
+        }
+        const auto persons = perception::lift_frame(src.session, in.keypoints, in.depth);
+        const std::string line =
+            frame_json(in.t, names, persons, joints_t ? &arm : nullptr, joints_t ? &rec.joints : nullptr, joints_t.value_or(0)).dump();
+        const LineResult lr = step_line(*mon, cc, line, scratch, last_now);
+        rec.decision = lr.decision;
+        rec.problem = lr.problem;
+        if (o.closed_loop) {
+            nao.command(in.t, lr.decision.speed_fraction);
+            rec.moving = nao.rate() > 1e-12;
+        } else if (!res.records.empty()) {
+            rec.moving = rec.joints != res.records.back().joints;
+        }
+        // Pair distances from the perceived keypoints and the arm's keypoints.
+        std::vector<Eigen::Vector3d> rk;
+        if (joints_t) rk = robots::forward_eigen(*cc.chain, chain_q(cc, arm, rec.joints));
+        for (const auto& [hi, ri] : pidx) {
+            std::optional<double> best;
+            const auto it = std::find(names.begin(), names.end(), cc.human[size_t(hi)]);
+            if (it != names.end() && !rk.empty()) {
+                const size_t i = size_t(it - names.begin());
+                for (const auto& p : persons)
+                    if (p.kp[i].present && p.kp[i].confidence >= min_conf) {
+                        const double d = (p.kp[i].p - rk[size_t(ri)]).norm();
+                        best = best ? std::min(*best, d) : d;
+                    }
+            }
+            rec.pair_distance.push_back(best);
+        }
+        if (in.truth && joints_t) {
+            const sim::Body robot = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(rec.joints));
+            rec.truth_distance = sim::body_distance(in.truth->human, robot);
+            if (!persons.empty() && persons[0].kp.size() == in.truth->human.keypoints.size()) {
+                double worst = 0;
+                bool any = false;
+                for (size_t i = 0; i < persons[0].kp.size(); ++i) {
+                    const auto& kp = persons[0].kp[i];
+                    if (!kp.present || kp.confidence < min_conf) continue;
+                    worst = std::max(worst, (kp.p - in.truth->human.keypoints[i]).norm());
+                    any = true;
+                }
+                if (any) rec.lift_error = worst;
+            }
+        }
+        rec.keypoints = in.keypoints;
+        res.decision_lines.push_back(decision_line(lr.decision, cc, lr.t, lr.problem, long(k)));
+        res.records.push_back(std::move(rec));
+        if (o.progress) o.progress(k + 1, src.frames);
+    }
+
+    // Summary.
+    const auto& R = res.records;
+    std::map<std::string, double> in_mode = {{"NORMAL", 0}, {"REDUCED", 0}, {"STOP", 0}};
+    std::optional<double> first_reduced, first_stop, resumed;
+    json transitions = json::array(), faults = json::object();
+    size_t problems = 0;
+    size_t worst = 0;
+    double dt_last = R.size() > 1 ? R[R.size() - 1].t - R[R.size() - 2].t : 0;
+    for (size_t k = 0; k < R.size(); ++k) {
+        const ssm_decision& d = R[k].decision;
+        const double dt = k + 1 < R.size() ? R[k + 1].t - R[k].t : dt_last;
+        in_mode[ssm_mode_name(d.mode)] += dt;
+        if (d.mode == SSM_MODE_REDUCED && !first_reduced) first_reduced = R[k].t;
+        if (d.mode == SSM_MODE_STOP && !first_stop) first_stop = R[k].t;
+        if (d.mode == SSM_MODE_NORMAL && first_stop && !resumed) resumed = R[k].t;
+        if (!R[k].problem.empty()) ++problems;
+        for (uint32_t b = 0; b < SSM_FAULT_COUNT; ++b)
+            if (d.faults & (1u << b)) faults[ssm_fault_name(1u << b)] = faults.value(ssm_fault_name(1u << b), 0) + 1;
+        if (d.has_pair && d.pair.robot != SSM_NO_INDEX &&
+            (!R[worst].decision.has_pair || R[worst].decision.pair.robot == SSM_NO_INDEX || d.margin_m < R[worst].decision.margin_m))
+            worst = k;
+        if (k == 0 || d.mode != R[k - 1].decision.mode) {
+            json tr = {{"t", R[k].t}, {"frame", k}, {"mode", ssm_mode_name(d.mode)}};
+            if (d.has_pair) {
+                tr["human"] = cc.human.at(d.pair.human);
+                tr["robot"] = d.pair.robot == SSM_NO_INDEX ? json(nullptr) : json(cc.robot.at(d.pair.robot));
+                if (d.pair.robot != SSM_NO_INDEX) tr["distance"] = d.distance_m, tr["threshold"] = d.threshold_m;
+            }
+            transitions.push_back(tr);
+        }
+    }
+    json s = {{"frames", R.size()},
+              {"duration_s", R.empty() ? 0.0 : R.back().t - R.front().t},
+              {"config", cc.file},
+              {"config_hash", cc.hash},
+              {"robot", o.closed_loop ? "simulated Nao, closed loop (adapters/robots SimulatedNao)" : "the session's joint log"},
+              {"time_in_mode_s", in_mode},
+              {"first_reduced_t", opt(first_reduced)},
+              {"first_stop_t", opt(first_stop)},
+              {"resumed_t", opt(resumed)},
+              {"transitions", transitions},
+              {"faults", faults},
+              {"frames_with_problem", problems}};
+    if (!R.empty() && R[worst].decision.has_pair && R[worst].decision.pair.robot != SSM_NO_INDEX) {
+        const ssm_decision& d = R[worst].decision;
+        s["worst_margin"] = {{"margin", d.margin_m}, {"t", R[worst].t}, {"human", cc.human.at(d.pair.human)},
+                             {"robot", cc.robot.at(d.pair.robot)}, {"distance", d.distance_m}, {"threshold", d.threshold_m}};
+    } else {
+        s["worst_margin"] = nullptr;
+    }
+    // Ground truth: while the arm moves, the true surface distance must stay
+    // above min S_g minus the perception tolerance (spec/simulation.md).
+    bool have_truth = false;
+    for (const auto& r : R) have_truth = have_truth || r.truth_distance.has_value();
+    if (have_truth) {
+        std::optional<double> dmin, dmove, lift_max;
+        std::optional<double> t_move;
+        json violations = json::array();
+        std::vector<double> errs;
+        for (const auto& r : R) {
+            if (r.lift_error) {
+                lift_max = std::max(lift_max.value_or(0.0), *r.lift_error);
+                errs.push_back(*r.lift_error);
+            }
+            if (!r.truth_distance) continue;
+            dmin = std::min(dmin.value_or(1e300), *r.truth_distance);
+            if (r.moving) {
+                if (!dmove || *r.truth_distance < *dmove) dmove = *r.truth_distance, t_move = r.t;
+                if (*r.truth_distance < res.s_g_min - kPerceptionToleranceM)
+                    violations.push_back({{"t", r.t}, {"true_distance", *r.truth_distance}, {"mode", ssm_mode_name(r.decision.mode)}});
+            }
+        }
+        std::sort(errs.begin(), errs.end());
+        const size_t within = size_t(std::count_if(errs.begin(), errs.end(), [](double x) { return x <= kPerceptionToleranceM; }));
+        s["ground_truth"] = {{"s_g_min_m", res.s_g_min},
+                             {"tolerance_m", kPerceptionToleranceM},
+                             {"bound_m", res.s_g_min - kPerceptionToleranceM},
+                             {"min_true_distance_m", opt(dmin)},
+                             {"min_true_distance_moving_m", opt(dmove)},
+                             {"t_min_moving", opt(t_move)},
+                             {"lift_error_max_m", opt(lift_max)},
+                             {"lift_error_p95_m", errs.empty() ? json(nullptr) : json(errs[size_t(0.95 * double(errs.size() - 1))])},
+                             {"lift_errors_within_tolerance", within},
+                             {"lift_errors", errs.size()},
+                             {"violations", violations},
+                             {"pass", violations.empty()}};
+    }
+    res.summary = s;
+    return res;
+}
+
+namespace {
+const int kLimbs[][2] = {{1, 2}, {1, 5}, {2, 3}, {3, 4}, {5, 6}, {6, 7}, {1, 8}, {8, 9}, {9, 10}, {1, 11}, {11, 12},
+                         {12, 13}, {1, 0}, {0, 14}, {14, 16}, {0, 15}, {15, 17}};
+
+void write_file(const fs::path& p, const std::string& text) {
+    std::ofstream o(p);
+    if (!o) throw std::runtime_error(p.string() + ": cannot write");
+    o << text;
+    if (!o) throw std::runtime_error(p.string() + ": write failed");
+}
+
+cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const ReplayResult& r, size_t k) {
+    ReplayFrameIn in;
+    src.frame(k, in);
+    cv::Mat img = in.color.empty() && !in.color_path.empty() ? cv::imread(in.color_path, cv::IMREAD_COLOR) : in.color.clone();
+    if (img.empty()) return img;
+    const ReplayRecord& rec = r.records[k];
+    const double min_conf = cc.kernel->min_confidence;
+    for (const auto& p : in.keypoints.people) {
+        for (const auto& l : kLimbs) {
+            if (size_t(std::max(l[0], l[1])) >= p.kp.size()) continue;
+            const auto &a = p.kp[size_t(l[0])], &b = p.kp[size_t(l[1])];
+            if (a.present && b.present && a.confidence >= min_conf && b.confidence >= min_conf)
+                cv::line(img, cv::Point2d(a.x, a.y), cv::Point2d(b.x, b.y), cv::Scalar(60, 220, 60), 2, cv::LINE_AA);
+        }
+        for (const auto& a : p.kp)
+            if (a.present)
+                cv::circle(img, cv::Point2d(a.x, a.y), 4, a.confidence >= min_conf ? cv::Scalar(0, 255, 255) : cv::Scalar(128, 128, 128),
+                           -1, cv::LINE_AA);
+    }
+    // The arm: shoulder, elbow, wrist, end effector, projected into the image.
+    const auto rk = sim::nao_left_arm_keypoints(rec.joints);
+    const std::vector<Eigen::Vector3d> arm = {Eigen::Vector3d(0.0, 0.098, 0.100), rk[2], rk[1], rk[0]};
+    std::vector<cv::Point2d> px;
+    for (const auto& w : arm) {
+        const Eigen::Vector3d pc = src.session.calibration.R.transpose() * (w - src.session.calibration.t);
+        if (auto q = perception::project(src.session.intrinsics, pc)) px.emplace_back(q->x(), q->y());
+    }
+    for (size_t i = 1; i < px.size(); ++i) cv::line(img, px[i - 1], px[i], cv::Scalar(255, 80, 255), 3, cv::LINE_AA);
+    for (const auto& q : px) cv::circle(img, q, 5, cv::Scalar(255, 0, 255), -1, cv::LINE_AA);
+    const ssm_decision& d = rec.decision;
+    const cv::Scalar c = d.mode == SSM_MODE_STOP ? cv::Scalar(40, 40, 230) : d.mode == SSM_MODE_REDUCED ? cv::Scalar(0, 150, 255)
+                                                                                                    : cv::Scalar(60, 170, 60);
+    cv::rectangle(img, cv::Rect(0, 0, img.cols, 34), c, -1);
+    char text[200];
+    if (d.has_pair && d.pair.robot != SSM_NO_INDEX)
+        std::snprintf(text, sizeof text, "t=%.2fs %s  %s-%s d=%.2fm thr=%.2fm", rec.t, ssm_mode_name(d.mode),
+                      cc.human.at(d.pair.human).c_str(), cc.robot.at(d.pair.robot).c_str(), d.distance_m, d.threshold_m);
+    else
+        std::snprintf(text, sizeof text, "t=%.2fs %s", rec.t, ssm_mode_name(d.mode));
+    cv::putText(img, text, cv::Point(8, 23), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    return img;
+}
+}  // namespace
+
+void write_replay(const std::string& dir, const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o,
+                  const ReplayResult& r) {
+    fs::path tmp = fs::path(dir);
+    tmp += ".partial";
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    std::string lines;
+    for (const auto& l : r.decision_lines) lines += l + "\n";
+    write_file(tmp / "decisions.jsonl", lines);
+    json summary = r.summary;
+    json plots = json::array();
+    std::string html = "<!doctype html><html><head><meta charset=\"utf-8\"><title>ssm replay</title></head><body "
+                       "style=\"font-family:sans-serif\">\n<h1>ssm replay</h1>\n<p>configuration " + cc.file + " (sha256:" + cc.hash +
+                       ")</p>\n";
+    for (size_t i = 0; i < o.pairs.size(); ++i) {
+        DistancePlot p;
+        p.title = o.pairs[i].first + " - " + o.pairs[i].second + " (" + cc.name + ")";
+        p.s_d = r.s_d[i];
+        p.s_d_red = r.s_d_red[i];
+        p.s_g = r.s_g_min;
+        bool truth = false;
+        std::vector<std::optional<double>> tv;
+        for (const auto& rec : r.records) {
+            p.t.push_back(rec.t);
+            p.distance.push_back(rec.pair_distance[i]);
+            p.mode.push_back(int(rec.decision.mode));
+            tv.push_back(rec.truth_distance);
+            truth = truth || rec.truth_distance.has_value();
+        }
+        if (truth) p.truth = tv;
+        const std::string name = "distance_" + o.pairs[i].first + "_" + o.pairs[i].second + ".svg";
+        write_file(tmp / name, distance_svg(p));
+        plots.push_back(name);
+        html += "<h2>" + o.pairs[i].first + " / " + o.pairs[i].second + "</h2><img src=\"" + name + "\" alt=\"" + name + "\">\n";
+    }
+    summary["plots"] = plots;
+    // The overlay: the frame of the closest true approach, else of the smallest margin.
+    size_t pick = 0;
+    bool found = false;
+    for (size_t k = 0; k < r.records.size(); ++k) {
+        const auto& a = r.records[k];
+        if (a.truth_distance) {
+            if (!found || *a.truth_distance < *r.records[pick].truth_distance) pick = k, found = true;
+        }
+    }
+    if (!found)
+        for (size_t k = 0; k < r.records.size(); ++k)
+            if (r.records[k].decision.margin_m < r.records[pick].decision.margin_m) pick = k;
+    if (!r.records.empty()) {
+        const cv::Mat img = overlay(src, cc, r, pick);
+        if (!img.empty()) {
+            if (!cv::imwrite((tmp / "overlay.png").string(), img)) throw std::runtime_error((tmp / "overlay.png").string() + ": cannot write");
+            summary["overlay"] = {{"file", "overlay.png"}, {"frame", pick}, {"t", r.records[pick].t}};
+            html += "<h2>Frame " + std::to_string(pick) + " (closest approach)</h2><img src=\"overlay.png\" alt=\"overlay\">\n";
+        }
+    }
+    html += "<h2>Summary</h2><pre>" + summary.dump(1) + "</pre>\n</body></html>\n";
+    write_file(tmp / "summary.json", summary.dump(1) + "\n");
+    write_file(tmp / "index.html", html);
+    if (fs::exists(dir)) fs::remove_all(dir);
+    fs::rename(tmp, dir);
+}
+
+}  // namespace ssm::cli

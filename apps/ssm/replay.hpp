@@ -1,0 +1,85 @@
+// `ssm replay`: a session through the whole pipeline, frame by frame
+// (OpenPose keypoints + aligned depth -> 3D -> robot frame; joints -> kernel
+// FK; kernel step; the simulated Nao closing the loop), with the ground truth
+// of simulated sessions checked against S_g. Adapter code.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "ssm/config/cell_config.hpp"
+#include "ssm/perception/session.hpp"
+#include "ssm/robots/joint_log.hpp"
+#include "ssm/sim/scene.hpp"
+
+namespace ssm::cli {
+
+// The perception tolerance of the ground-truth check (spec/simulation.md):
+// a lifted keypoint lies on the visible surface, up to the local body radius
+// (at most 0.11 m, the trunk and pelvis) in front of the true joint, plus
+// pixel and depth noise (0.04 m). The replay reports how many lifted keypoints stay within it; the
+// check itself is on the true body distance.
+constexpr double kPerceptionToleranceM = 0.15;
+
+struct ReplayFrameIn {
+    double t = 0;
+    perception::Frame2D keypoints;
+    perception::DepthImage depth;
+    std::optional<sim::Truth> truth;
+    std::string color_path;  // or
+    cv::Mat color;
+};
+struct ReplaySource {
+    perception::Session session;  // intrinsics, calibration, lift parameters, pose model
+    size_t frames = 0;
+    std::function<void(size_t, ReplayFrameIn&)> frame;  // fills frame k (reusing its buffers)
+    std::optional<robots::JointLog> joints;  // the recorded arm motion, when the session has one
+};
+// A recorded (or simulated) session folder.
+ReplaySource session_source(const std::string& dir);
+// A script rendered on the fly (no files): what the random-approach tests use.
+ReplaySource simulated_source(const sim::Script& s, const sim::SimParams& p);
+
+struct ReplayOptions {
+    bool closed_loop = true;  // the simulated Nao follows the decisions; else the session's joint log
+    std::vector<std::pair<std::string, std::string>> pairs = {{"r_wrist", "end_effector"}, {"nose", "end_effector"}};
+    std::function<void(size_t, size_t)> progress;
+};
+
+struct ReplayRecord {
+    double t = 0;
+    ssm_decision decision{};
+    std::string problem;
+    std::vector<double> joints;
+    std::vector<std::optional<double>> pair_distance;  // per ReplayOptions::pairs
+    bool moving = false;                                // the arm's phase rate > 0 at t
+    std::optional<double> truth_distance;               // true human-to-arm surface distance at t
+    std::optional<double> lift_error;                   // largest |lifted - true| of a keypoint the kernel used
+    perception::Frame2D keypoints;                      // for the overlay
+};
+struct ReplayResult {
+    std::vector<ReplayRecord> records;
+    std::vector<std::string> decision_lines;
+    nlohmann::json summary;
+    std::vector<double> s_d, s_d_red, s_g;  // per pair of ReplayOptions::pairs
+    double s_g_min = 0;
+};
+
+ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o);
+
+// decisions.jsonl, summary.json, one distance plot per pair (SVG), overlay.png
+// (the colour frame of the closest approach with keypoints, skeleton, the arm
+// and the mode) and index.html; built beside `dir` and renamed into place.
+void write_replay(const std::string& dir, const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o,
+                  const ReplayResult& r);
+
+// A frame line for `ssm monitor` from lifted persons and joint values.
+nlohmann::json frame_json(double t, const std::vector<std::string>& names, const std::vector<perception::Person3D>& persons,
+                          const std::vector<std::string>* joint_names, const std::vector<double>* q, double joints_t);
+
+}  // namespace ssm::cli

@@ -1,0 +1,315 @@
+// Simulation, replay, scenarios and the ground-truth safety test.
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include "replay.hpp"
+#include "ssm/config/cell_config.hpp"
+#include "ssm/robots/robots.hpp"
+#include "ssm/sim/compensate.hpp"
+#include "ssm/sim/scene.hpp"
+
+namespace fs = std::filesystem;
+using namespace ssm;
+using Eigen::Vector3d;
+
+namespace {
+std::string src(const std::string& rel) { return std::string(SSM_SOURCE_DIR) + "/" + rel; }
+
+sim::SimParams fast() {
+    sim::SimParams p;
+    p.windows_only = true;  // bit-identical depth where the lifter looks (tested below)
+    p.color = false;
+    return p;
+}
+
+bool head(const std::string& n) {
+    return n == "nose" || n == "neck" || n == "r_eye" || n == "l_eye" || n == "r_ear" || n == "l_ear";
+}
+}  // namespace
+
+// Verifies: REQ-SIM-001
+TEST(Geometry, SegmentDistanceAndRayCastAgreeWithBruteForce) {
+    std::mt19937 g(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int k = 0; k < 300; ++k) {
+        const Vector3d p0(u(g), u(g), u(g)), p1(u(g), u(g), u(g)), q0(u(g), u(g), u(g));
+        const Vector3d q1 = k % 5 == 0 ? Vector3d(q0 + 0.7 * (p1 - p0)) : Vector3d(u(g), u(g), u(g));  // some parallel
+        double brute = 1e9;
+        for (int i = 0; i <= 200; ++i)
+            for (int j = 0; j <= 200; ++j)
+                brute = std::min(brute, ((p0 + (p1 - p0) * (i / 200.0)) - (q0 + (q1 - q0) * (j / 200.0))).norm());
+        const double d = sim::segment_distance(p0, p1, q0, q1);
+        EXPECT_LE(d, brute + 1e-12);
+        EXPECT_GE(d, brute - 0.02);  // the grid's resolution
+    }
+    const sim::Capsule c{Vector3d(0, 0, 0), Vector3d(0, 0, 1), 0.2};
+    const auto h = sim::ray_capsule(Vector3d(-2, 0, 0.5), Vector3d(1, 0, 0), c);
+    ASSERT_TRUE(h);
+    EXPECT_NEAR(1.8, h->s, 1e-12);
+    const auto top = sim::ray_capsule(Vector3d(0, 0, 3), Vector3d(0, 0, -1), c);
+    ASSERT_TRUE(top);
+    EXPECT_NEAR(1.8, top->s, 1e-12);  // the hemispherical end
+    EXPECT_FALSE(sim::ray_capsule(Vector3d(-2, 0.3, 0.5), Vector3d(1, 0, 0), c));
+}
+
+// Verifies: REQ-CMP-001
+TEST(Compensation, SamplingBoundHoldsOnShapesWithKnownAnswers) {
+    // Sphere, keypoint at the centre: r. Capsule with keypoints at both ends:
+    // sqrt((L/2)^2 + r^2) (the rim of the bisecting disc). Box, keypoint at the
+    // centre: half the diagonal. Capsule with one keypoint at an end: L + r.
+    struct Case {
+        const char* name;
+        std::vector<Vector3d> pts;
+        std::vector<Vector3d> kps;
+        double delta;
+        double exact;
+    };
+    for (const char* dn : {"coarse", "default", "fine"}) {
+        SCOPED_TRACE(dn);
+        const sim::Density d = sim::density_named(dn);
+        std::vector<Case> cases;
+        double delta = 0;
+        auto s1 = sim::sample_capsule(sim::Capsule{Vector3d(0.1, 0.2, 0.3), Vector3d(0.1, 0.2, 0.3), 0.12}, d, delta);
+        cases.push_back({"sphere", s1, {Vector3d(0.1, 0.2, 0.3)}, delta, 0.12});
+        const Vector3d a(0, 0, 0), b(0.3, 0.1, -0.2);
+        auto s2 = sim::sample_capsule(sim::Capsule{a, b, 0.05}, d, delta);
+        cases.push_back({"capsule", s2, {a, b}, delta, std::hypot(0.5 * (b - a).norm(), 0.05)});
+        auto s4 = sim::sample_capsule(sim::Capsule{a, b, 0.05}, d, delta);
+        cases.push_back({"capsule, one keypoint", s4, {a}, delta, (b - a).norm() + 0.05});
+        auto s3 = sim::sample_box(Vector3d(1, 1, 1), Vector3d(0.2, 0.1, 0.05), d, delta);
+        cases.push_back({"box", s3, {Vector3d(1, 1, 1)}, delta, Vector3d(0.2, 0.1, 0.05).norm()});
+        for (const Case& c : cases) {
+            SCOPED_TRACE(c.name);
+            sim::Coverage cov;
+            sim::accumulate(c.pts, c.kps, c.delta, 0, cov);
+            for (double sampled : cov.sampled) {
+                EXPECT_LE(sampled, c.exact + 1e-12);           // samples lie in the body
+                EXPECT_GE(sampled + c.delta, c.exact - 1e-12);  // never short by more than the bound
+            }
+            EXPECT_GT(c.delta, 0.0);
+        }
+    }
+    // Finer sampling: smaller bound.
+    double dc = 0, df = 0;
+    sim::sample_capsule(sim::Capsule{Vector3d(0, 0, 0), Vector3d(0.3, 0, 0), 0.05}, sim::density_named("coarse"), dc);
+    sim::sample_capsule(sim::Capsule{Vector3d(0, 0, 0), Vector3d(0.3, 0, 0), 0.05}, sim::density_named("fine"), df);
+    EXPECT_LT(df, dc);
+}
+
+// Verifies: REQ-CMP-002
+TEST(Compensation, CoefficientsCoverRandomBodyPointsAtNewPoses) {
+    // The coefficients of a coverage computed on some poses cover dense
+    // random points of the same bodies; at poses not sampled they are checked
+    // by ssm verify (compensation coverage).
+    const sim::Coverage arm = sim::nao_arm_coverage(200, sim::density_named("default"), 3);
+    const auto coef = arm.coefficient();
+    EXPECT_NEAR(0.05, arm.sampled[0], 0.005);  // the hand's tip: 0.02 m past the end effector plus 0.03 m radius
+    std::mt19937 g(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    const auto chain = robots::builtin_chain("nao_left_arm");
+    // Pose 0 of the coverage is q = 0 clamped into the limits: check it densely.
+    std::vector<double> q;
+    for (uint32_t j = 0; j < chain.chain.n_joints; ++j)
+        q.push_back(std::clamp(0.0, chain.chain.joints[j].lower, chain.chain.joints[j].upper));
+    const sim::Body b = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(q));
+    for (const sim::Part& p : b.parts)
+        for (int k = 0; k < 2000; ++k) {
+            const Vector3d axis = p.c.b - p.c.a;
+            Vector3d off(u(g) * 2 - 1, u(g) * 2 - 1, u(g) * 2 - 1);
+            if (off.norm() > 1) continue;
+            const Vector3d x = p.c.a + u(g) * axis + p.c.r * off;
+            EXPECT_LE(sim::coverage_excess(x, b.keypoints, coef), 1e-12);
+        }
+}
+
+// Verifies: REQ-SIM-002
+TEST(Simulate, WindowedRenderIsBitIdenticalWhereTheLifterLooks) {
+    const sim::Script s = sim::builtin_script("wrist");
+    sim::SimParams full;
+    full.color = false;
+    const sim::SimParams win = fast();
+    const sim::Camera cam = sim::default_camera();
+    for (size_t k : {0u, 120u, 230u}) {
+        const sim::SimFrame a = sim::render_frame(s, full, cam, k), b = sim::render_frame(s, win, cam, k);
+        ASSERT_EQ(a.keypoints.people.size(), b.keypoints.people.size());
+        for (size_t i = 0; i < a.keypoints.people[0].kp.size(); ++i) {
+            const auto &x = a.keypoints.people[0].kp[i], &y = b.keypoints.people[0].kp[i];
+            EXPECT_EQ(x.present, y.present);
+            EXPECT_EQ(x.x, y.x);
+            EXPECT_EQ(x.confidence, y.confidence);
+            if (!x.present) continue;
+            const int cu = int(std::lround(x.x)), cv = int(std::lround(x.y));
+            for (int dv = -2; dv <= 2; ++dv)
+                for (int du = -2; du <= 2; ++du) {
+                    const int u = std::clamp(cu + du, 0, a.depth.width - 1), v = std::clamp(cv + dv, 0, a.depth.height - 1);
+                    EXPECT_EQ(a.depth.at(u, v), b.depth.at(u, v));
+                }
+        }
+    }
+    // Deterministic for a seed; another seed gives other noise.
+    const sim::SimFrame c = sim::render_frame(s, win, cam, 120);
+    EXPECT_EQ(c.depth.raw, sim::render_frame(s, win, cam, 120).depth.raw);
+    sim::SimParams other = win;
+    other.seed = 2;
+    EXPECT_NE(c.depth.raw, sim::render_frame(s, other, cam, 120).depth.raw);
+}
+
+// Verifies: REQ-SIM-002, REQ-SIM-003
+TEST(Replay, ASimulatedSessionOnDiskReplaysExactlyLikeTheFrameInMemory) {
+    const std::string dir = (fs::temp_directory_path() / "ssm_sim_roundtrip").string();
+    fs::remove_all(dir);
+    const sim::Script s = sim::random_script(5);
+    sim::SimParams p;
+    p.fps = 5;
+    size_t calls = 0;
+    sim::write_session(dir, s, p, false, [&](size_t, size_t) { ++calls; });
+    EXPECT_EQ(sim::frame_count(s, p), calls);
+    EXPECT_FALSE(fs::exists(dir + ".partial"));
+    EXPECT_THROW(sim::write_session(dir, s, p, false, {}), std::runtime_error);  // never overwritten silently
+    const config::CellConfig cc = config::load_cell_config(src("examples/paper/scenario_a.json"));
+    const cli::ReplayResult disk = cli::replay(cli::session_source(dir), cc, {});
+    const cli::ReplayResult mem = cli::replay(cli::simulated_source(s, p), cc, {});
+    ASSERT_EQ(disk.decision_lines.size(), mem.decision_lines.size());
+    for (size_t k = 0; k < disk.decision_lines.size(); ++k) EXPECT_EQ(disk.decision_lines[k], mem.decision_lines[k]) << k;
+    EXPECT_EQ(disk.summary.dump(), mem.summary.dump());
+    // The replay's output folder: decisions, summary, plots, overlay, page.
+    const std::string out = dir + "_out";
+    cli::write_replay(out, cli::session_source(dir), cc, {}, disk);
+    for (const char* f : {"decisions.jsonl", "summary.json", "distance_r_wrist_end_effector.svg", "distance_nose_end_effector.svg",
+                          "overlay.png", "index.html"})
+        EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+    fs::remove_all(dir);
+    fs::remove_all(out);
+}
+
+namespace {
+struct ScenarioRun {
+    cli::ReplayResult r;
+    config::CellConfig cc;
+};
+ScenarioRun scenario(const char* script, const char* cfg) {
+    ScenarioRun run{{}, config::load_cell_config(src(std::string("examples/paper/") + cfg))};
+    cli::ReplayOptions o;  // r_wrist first: seen_wrist() reads pair 0
+    o.pairs = {{"r_wrist", "end_effector"}, {"nose", "end_effector"}, {"neck", "end_effector"}, {"r_elbow", "end_effector"}};
+    run.r = cli::replay(cli::simulated_source(sim::builtin_script(script), fast()), run.cc, o);
+    return run;
+}
+std::string human_of(const ScenarioRun& run, const ssm_decision& d) { return run.cc.human.at(d.pair.human); }
+// The decision came from the right wrist as seen (not from a bound on a
+// missing wrist): pair 0 of the default plot pairs is r_wrist / end_effector.
+bool seen_wrist(const ScenarioRun& run, const cli::ReplayRecord& rec) {
+    const ssm_decision& d = rec.decision;
+    return d.has_pair && d.pair.robot != SSM_NO_INDEX && human_of(run, d) == "r_wrist" && rec.pair_distance[0] &&
+           std::abs(*rec.pair_distance[0] - d.distance_m) < 1e-9;
+}
+}  // namespace
+
+// Verifies: REQ-SIM-006
+TEST(Scenarios, AWristApproachSlowsThenStopsTheRobotAndItResumes) {
+    const ScenarioRun a = scenario("wrist", "scenario_a.json");
+    std::optional<size_t> reduced, stop, resume;
+    for (size_t k = 0; k < a.r.records.size(); ++k) {
+        const ssm_decision& d = a.r.records[k].decision;
+        const bool wrist = seen_wrist(a, a.r.records[k]);
+        if (!reduced && wrist && d.mode == SSM_MODE_REDUCED) reduced = k;
+        if (reduced && !stop && wrist && d.mode == SSM_MODE_STOP) stop = k;
+        if (stop && !resume && d.mode == SSM_MODE_NORMAL) resume = k;
+    }
+    ASSERT_TRUE(reduced && stop && resume);
+    EXPECT_LT(*reduced, *stop);
+    EXPECT_LT(*stop, *resume);
+    EXPECT_EQ(SSM_MODE_NORMAL, a.r.records.back().decision.mode);  // the person has left
+    // The wrist stopped the robot below its S_d (0.26 m) and slowed it below S_d_red (0.41 m).
+    EXPECT_LE(a.r.records[*stop].decision.distance_m, 0.26);
+    EXPECT_LE(a.r.records[*reduced].decision.distance_m, 0.41);
+    EXPECT_TRUE(a.r.summary["ground_truth"]["pass"].get<bool>());
+}
+
+// Verifies: REQ-SIM-006
+TEST(Scenarios, BTheHeadTriggersAtALargerDistanceThanTheWrist) {
+    const ScenarioRun b = scenario("head", "scenario_b.json");
+    std::optional<double> head_stop;
+    bool wrist_reduced = false, wrist_stop = false;
+    for (const auto& rec : b.r.records) {
+        const ssm_decision& d = rec.decision;
+        if (!d.has_pair || d.pair.robot == SSM_NO_INDEX) continue;
+        const std::string h = human_of(b, d);
+        if (seen_wrist(b, rec)) {
+            wrist_reduced = wrist_reduced || d.mode == SSM_MODE_REDUCED;
+            wrist_stop = wrist_stop || d.mode == SSM_MODE_STOP;
+        }
+        if (head(h) && d.mode == SSM_MODE_STOP && !head_stop) head_stop = d.distance_m;
+    }
+    EXPECT_TRUE(wrist_reduced);   // the wrist seen at ~0.3 m only slows the robot ...
+    EXPECT_FALSE(wrist_stop);     // ... its S_d is 0.26 m (a missing wrist bounded from the elbow may stop it)
+    ASSERT_TRUE(head_stop);       // the head stops it,
+    EXPECT_GT(*head_stop, 0.26);  // farther out than the wrist ever could
+    EXPECT_TRUE(b.r.summary["ground_truth"]["pass"].get<bool>());
+}
+
+// Verifies: REQ-SIM-006
+TEST(Scenarios, CBothThresholdsMoveOutByTenCentimetres) {
+    const ScenarioRun b = scenario("head", "scenario_b.json"), c = scenario("head", "scenario_c.json");
+    for (size_t i = 0; i < 4; ++i) {  // r_wrist, nose, neck, r_elbow against the end effector
+        EXPECT_NEAR(b.r.s_d[i] + 0.10, c.r.s_d[i], 1e-12) << i;
+        EXPECT_NEAR(b.r.s_d_red[i] + 0.10, c.r.s_d_red[i], 1e-12) << i;
+    }
+    // The same wrist hold (~0.3 m) that only slowed the robot in B stops it in C.
+    bool wrist_stop = false;
+    for (const auto& rec : c.r.records)
+        wrist_stop = wrist_stop || (seen_wrist(c, rec) && rec.decision.mode == SSM_MODE_STOP);
+    EXPECT_TRUE(wrist_stop);
+    // And the robot slows earlier: the first REDUCED or STOP comes no later than in B.
+    EXPECT_LE(c.r.summary["first_reduced_t"].get<double>(), b.r.summary["first_reduced_t"].get<double>());
+}
+
+// Verifies: REQ-SIM-005
+TEST(GroundTruth, TwoHundredRandomApproachesKeepSgMinusThePerceptionTolerance) {
+    // Whenever the simulated arm moves, the true smallest human-to-arm
+    // surface distance stays above min S_g minus the perception tolerance, on
+    // a cell whose compensation was computed from the same geometry and whose
+    // S_p comes from the ISO/TS 15066 terms of the simulated system.
+    const config::CellConfig cc = config::load_cell_config(src("examples/sim/computed_cell.json"));
+    double worst = 1e9, worst_seed = -1, worst_t = 0, lift_max = 0;
+    size_t moving_frames = 0, frames = 0, failures = 0, within = 0, lifts = 0;
+    for (uint64_t seed = 1; seed <= 200; ++seed) {
+        const sim::Script s = sim::random_script(seed);
+        sim::SimParams p = fast();
+        p.seed = seed;
+        const cli::ReplayResult r = cli::replay(cli::simulated_source(s, p), cc, {});
+        const auto& g = r.summary["ground_truth"];
+        frames += r.records.size();
+        for (const auto& rec : r.records) moving_frames += rec.moving ? 1 : 0;
+        if (!g["min_true_distance_moving_m"].is_null() && g["min_true_distance_moving_m"].get<double>() < worst) {
+            worst = g["min_true_distance_moving_m"].get<double>();
+            worst_seed = double(seed);
+            worst_t = g["t_min_moving"].get<double>();
+        }
+        if (!g["lift_error_max_m"].is_null()) lift_max = std::max(lift_max, g["lift_error_max_m"].get<double>());
+        within += g["lift_errors_within_tolerance"].get<size_t>();
+        lifts += g["lift_errors"].get<size_t>();
+        for (const auto& v : g["violations"]) {
+            ++failures;
+            ADD_FAILURE() << "seed " << seed << ": t = " << v["t"] << " s, true distance " << v["true_distance"] << " m < bound "
+                          << g["bound_m"] << " m while moving (" << v["mode"] << ")";
+        }
+    }
+    double bound = 0;
+    {
+        const cli::ReplayResult r0 = cli::replay(cli::simulated_source(sim::random_script(1), fast()), cc, {});
+        bound = r0.summary["ground_truth"]["bound_m"].get<double>();
+    }
+    std::printf("ground truth: 200 approaches, %zu frames (%zu with the arm moving), %zu failures; worst true distance while "
+                "moving %.4f m (seed %.0f, t = %.2f s); bound min S_g - tolerance = %.4f m; frames whose largest lift error "
+                "<= %.2f m: %zu/%zu; largest lift error %.3f m\n",
+                frames, moving_frames, failures, worst, worst_seed, worst_t, bound, cli::kPerceptionToleranceM, within, lifts, lift_max);
+    EXPECT_EQ(0u, failures);
+    EXPECT_GT(bound, 0.1);  // a bound that means something (S_g from ISO terms, tolerance 0.15 m)
+    EXPECT_GT(moving_frames, frames / 4);  // the arm does move: the check is not vacuous
+}
