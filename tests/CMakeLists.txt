@@ -87,6 +87,9 @@ if(SSM_BUILD_ADAPTERS)
   if(NOT SSM_DEBIAN_PYTHON)
     set(SSM_DEBIAN_PYTHON ${Python3_EXECUTABLE})
   endif()
+  add_test(NAME test_evidence
+    COMMAND ${SSM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/evidence/test_evidence.py
+            $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_BINARY_DIR})
   add_test(NAME test_plots_chromium
     COMMAND ${SSM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_plots_chromium.py
             $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)

@@ -70,6 +70,7 @@ const char* kUsage =
     "  simulate --script NAME --out DIR                  a synthetic RGB-D session (capsule human, Nao)\n"
     "  replay SESSION --config CONFIG --out DIR          the whole pipeline on a session: decisions, plots\n"
     "  compensate (--human | --robot NAME)               compensation coefficients from geometry\n"
+    "  evidence CONFIG --out DIR [--quick]               certification evidence: report.html + index.json\n"
     "  version                                           kernel and ABI version\n"
     "\n"
     "Every command takes --help and --expect-hash HASH (refuse any other configuration).\n";
@@ -99,6 +100,7 @@ int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream
         if (cmd == "simulate") return cmd_simulate(argc, argv, out, err);
         if (cmd == "replay") return cmd_replay(argc, argv, out, err);
         if (cmd == "compensate") return cmd_compensate(argc, argv, out, err);
+        if (cmd == "evidence") return cmd_evidence(argc, argv, out, err);
         err << "ssm: unknown command '" << cmd << "'\n" << kUsage;
         return 2;
     } catch (const UsageError& e) {

@@ -333,7 +333,9 @@ TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
     EXPECT_FALSE(lifted[0].kp[0].present);  // nose on the occluder: 1.2 m off its eyes and neck
     EXPECT_FALSE(lifted[0].kp[7].present);  // l_wrist on the background: 2 m behind its elbow
     for (size_t i = 1; i < body.size(); ++i)
-        if (i != 7) EXPECT_TRUE(lifted[0].kp[i].present) << i;
+        if (i != 7) {
+            EXPECT_TRUE(lifted[0].kp[i].present) << i;
+        }
     // Without the check both survive at the wrong depth.
     s.lift.skeleton_slack_m = -1;
     const auto raw = lift_frame(s, f, d);
