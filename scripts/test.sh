@@ -30,9 +30,9 @@ cmake -S . -B build/coverage -DCMAKE_BUILD_TYPE=Debug -DSSM_COVERAGE=ON -DSSM_BU
 cmake --build build/coverage -j"$jobs"
 find build/coverage -name '*.gcda' -delete
 # The audits inspect the non-instrumented objects and the proofs use no
-# kernel code, and the simulation tests add nothing to the kernel's coverage
+# kernel code, and the simulation and evidence tests add nothing to the kernel's coverage
 # (they are slow unoptimised): they are not run here.
-(cd build/coverage && ctest -j"$jobs" -E 'proofs|audit_|test_sim|test_plots' --output-on-failure >/dev/null)
+(cd build/coverage && ctest -j"$jobs" -E 'proofs|audit_|test_sim|test_plots|test_evidence' --output-on-failure >/dev/null)
 gcovr -r . build/coverage --filter 'kernel/' --exclude-throw-branches \
   --txt build/coverage/kernel_coverage.txt --json-summary build/coverage/kernel_coverage.json \
   --fail-under-line 100 --fail-under-branch 100 --print-summary
