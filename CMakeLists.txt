@@ -34,12 +34,16 @@ if(SSM_BUILD_ADAPTERS)
   add_subdirectory(apps)
 endif()
 
+# enable_testing() before fuzz/, whose corpus replays are tests too.
+if(SSM_BUILD_TESTS AND NOT SSM_FUZZ)
+  enable_testing()
+endif()
+
 if(SSM_FUZZ OR SSM_BUILD_TESTS)
   add_subdirectory(fuzz)
 endif()
 
 if(SSM_BUILD_TESTS AND NOT SSM_FUZZ)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 
