@@ -1,17 +1,22 @@
-// `ssm compensate --human | --robot nao_left_arm [options]`
-// Implements: REQ-CMP-001, REQ-CMP-002
+// `ssm compensate --human | --robot nao_left_arm | --cell CONFIG [options]`
+// Implements: REQ-CMP-001, REQ-CMP-002, REQ-CMP-004
 // SPDX-License-Identifier: Apache-2.0
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "cli.hpp"
+#include "ssm/config/cell_config.hpp"
 #include "ssm/sim/compensate.hpp"
+#include "ssm/sim/mesh.hpp"
+#include "ssm/sim/urdf_geometry.hpp"
 
 namespace ssm::cli {
 namespace {
 const char* kHelp =
-    "usage: ssm compensate (--human | --robot nao_left_arm) [--poses N] [--density coarse|default|fine]\n"
+    "usage: ssm compensate (--human | --robot nao_left_arm | --cell CONFIG) [--poses N]\n"
+    "                      [--density coarse|default|fine]\n"
     "                      [--seed S] [--out FRAGMENT.json]\n"
     "\n"
     "Compensation coefficients from geometry (the paper's Section III-D, spec/compensation.md):\n"
@@ -24,24 +29,30 @@ const char* kHelp =
     "                    poses of the simulator's random approaches\n"
     "  --robot NAME      nao_left_arm: the arm geometry from the published link lengths,\n"
     "                    over joint values drawn uniformly within the limits\n"
+    "  --cell CONFIG     the URDF robot of a cell configuration (robot.urdf): the collision\n"
+    "                    geometry of every moving link (boxes, cylinders, spheres, STL and OBJ\n"
+    "                    meshes, surface and inside), the configuration's keypoints, joint\n"
+    "                    values drawn uniformly within the URDF limits\n"
     "  --poses N         poses (default 400 human, 4000 robot)\n"
     "  --density D       sampling density (default: default)\n"
     "  --out FILE        write the configuration fragment there (atomically); else stdout\n"
     "The fragment: {\"human\": {\"offsets\": {NAME: {\"h_compen\": m}}}} or\n"
-    "{\"robot\": {\"keypoints\": [{\"name\", \"r_compen\"}]}}, with a \"compensation\" record of\n"
+    "{\"robot\": {\"keypoints\": [{\"name\", \"r_compen\"}]}} (for --cell: {\"robot\": {\"urdf\":\n"
+    "{\"keypoints\": [{\"name\", \"link\", \"offset\", \"r_s\", \"r_compen\"}]}}}), with a \"compensation\" record of\n"
     "the sampling (density, delta, poses, samples, seed, the sampled maxima).\n";
 }  // namespace
 
 int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, {"robot", "poses", "density", "seed", "out"}, {"human"});
+    const Args a = parse_args(argc, argv, 2, {"robot", "cell", "poses", "density", "seed", "out"}, {"human"});
     if (a.help) {
         out << kHelp;
         return 0;
     }
     if (!a.positional.empty()) throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");
-    const bool human = a.get("human").has_value();
-    if (human == a.get("robot").has_value()) throw UsageError("give exactly one of --human and --robot NAME");
-    if (!human && *a.get("robot") != "nao_left_arm")
+    const bool human = a.get("human").has_value(), cell = a.get("cell").has_value();
+    if (int(human) + int(a.get("robot").has_value()) + int(cell) != 1)
+        throw UsageError("give exactly one of --human, --robot NAME and --cell CONFIG");
+    if (a.get("robot") && *a.get("robot") != "nao_left_arm")
         throw UsageError("--robot: '" + *a.get("robot") + "': only nao_left_arm has a geometry in the repository");
     auto whole = [&](const char* k, long def) {
         const auto v = a.get(k);
@@ -61,9 +72,34 @@ int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) 
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--density: ") + e.what());
     }
-    err << "ssm compensate: " << (human ? "human body model" : "nao_left_arm") << ", " << poses << " poses, density " << dname
-        << "\n";
-    const sim::Coverage c = human ? sim::human_coverage(poses, d, seed) : sim::nao_arm_coverage(poses, d, seed);
+    std::optional<config::CellConfig> cc;
+    std::optional<sim::RobotGeometry> geo;
+    if (cell) {
+        try {
+            cc = config::load_cell_config(*a.get("cell"));
+        } catch (const config::ConfigError& e) {
+            throw UsageError(std::string("--cell: ") + e.what());
+        }
+        if (!cc->urdf) throw UsageError("--cell: " + *a.get("cell") + ": robot is not a URDF (robot.urdf); use --robot for built-in chains");
+        err << "ssm compensate: reading the collision geometry of " << cc->urdf->file << " below " << cc->urdf->base_link << "\n";
+        try {
+            geo = sim::load_robot_geometry(cc->urdf->file, cc->urdf->base_link, d);
+        } catch (const std::runtime_error& e) {
+            throw UsageError(std::string("--cell: ") + e.what());
+        }
+        for (const auto& l : geo->links) {
+            err << "  " << l.link << ": " << l.samples.size() << " samples, delta " << l.delta << " m";
+            for (const auto& sh : l.shapes) err << "; " << sh;
+            err << "\n";
+        }
+        for (const auto& l : geo->static_links) err << "  " << l << ": fixed to the base, not assigned (static)\n";
+        for (const auto& w : geo->warnings) err << "  warning: " << w << "\n";
+    }
+    err << "ssm compensate: " << (human ? "human body model" : cell ? "URDF robot of " + *a.get("cell") : "nao_left_arm") << ", "
+        << poses << " poses, density " << dname << "\n";
+    const sim::Coverage c = human ? sim::human_coverage(poses, d, seed)
+                            : cell ? sim::urdf_coverage(*geo, cc->urdf->specs, poses, seed)
+                                   : sim::nao_arm_coverage(poses, d, seed);
     const std::vector<double> coef = c.coefficient();
     nlohmann::json frag, rec;
     auto round_up = [](double x) { return std::ceil(x * 1000.0 - 1e-9) / 1000.0; };  // mm, never down
@@ -75,7 +111,21 @@ int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) 
            {"seed", seed},
            {"sampled_max_m", nlohmann::json::object()}};
     for (size_t k = 0; k < c.names.size(); ++k) rec["sampled_max_m"][c.names[k]] = c.sampled[k];
-    if (human) {
+    if (cell) {
+        rec["urdf"] = cc->urdf->file;
+        rec["static_links"] = geo->static_links;
+        rec["warnings"] = geo->warnings;
+        nlohmann::json links = nlohmann::json::array();
+        for (const auto& l : geo->links) links.push_back({{"link", l.link}, {"samples", l.samples.size()}, {"delta_m", l.delta}, {"shapes", l.shapes}});
+        rec["links"] = links;
+        nlohmann::json kps = nlohmann::json::array();
+        for (size_t k = 0; k < c.names.size(); ++k) {
+            const auto& sp = cc->urdf->specs[k];
+            kps.push_back({{"name", sp.name}, {"link", sp.link}, {"offset", sp.offset_m}, {"r_s", cc->kernel->r_s_m[k]},
+                           {"r_compen", round_up(coef[k])}});
+        }
+        frag["robot"] = {{"urdf", {{"keypoints", kps}}}};
+    } else if (human) {
         nlohmann::json off = nlohmann::json::object();
         for (size_t k = 0; k < c.names.size(); ++k) off[c.names[k]] = {{"h_compen", round_up(coef[k])}};
         frag["human"] = {{"offsets", off}};

@@ -15,6 +15,7 @@
 #include "ssm/robots/robots.hpp"
 #include "ssm/sim/compensate.hpp"
 #include "ssm/sim/scene.hpp"
+#include "ssm/sim/urdf_geometry.hpp"
 
 namespace ssm::cli {
 namespace {
@@ -240,7 +241,7 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
     }
     // 5. Compensation coverage (paper Section III-D): at random poses every
     // sampled point of the human body model (COCO-18 cells) and of the robot
-    // geometry (the built-in Nao chains) lies within its coefficient of some
+    // geometry (the built-in Nao chains, or a URDF cell's collision geometry) lies within its coefficient of some
     // keypoint. Coarse surface and volume samples plus random points inside.
     {
         const auto t0 = Clock::now();
@@ -315,9 +316,51 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
                 report(progress, "compensation-coverage (robot)", k, poses);
             }
             checked.push_back(cc.chain_name + " geometry (" + std::to_string(poses) + " joint configurations)");
+        } else if (cc.urdf) {
+            // URDF: the collision geometry of every moving link (REQ-CMP-004),
+            // coarse samples of the surfaces and insides, in the base frame.
+            const sim::RobotGeometry geo = sim::load_robot_geometry(cc.urdf->file, cc.urdf->base_link, dens);
+            std::vector<double> coef(c.r_compen_m, c.r_compen_m + c.n_robot);
+            uint64_t st = seed + 5;
+            for (size_t k = 0; k < poses; ++k) {
+                const std::vector<double> q = sim::draw_joints(geo, st, k == 0);
+                const auto T = geo.link_poses(q);
+                const std::vector<Eigen::Vector3d> kp = sim::keypoint_positions(T, cc.urdf->specs);
+                for (const sim::LinkGeometry& lg : geo.links) {
+                    const Eigen::Isometry3d& L = T.at(lg.link);
+                    for (const Eigen::Vector3d& x0 : lg.samples) {
+                        const Eigen::Vector3d x = L * x0;
+                        const double e = sim::coverage_excess(x, kp, coef);
+                        if (e <= worst) continue;
+                        worst = e;
+                        size_t near = 0;
+                        for (size_t j = 1; j < kp.size(); ++j)
+                            if ((x - kp[j]).norm() < (x - kp[near]).norm()) near = j;
+                        std::string qs;
+                        for (size_t j = 0; j < q.size(); ++j) {
+                            char b[64];
+                            std::snprintf(b, sizeof b, "%s%s=%.4f", j ? ", " : "", geo.joints[j].c_str(), q[j]);
+                            qs += b;
+                        }
+                        char t[400];
+                        std::snprintf(t, sizeof t,
+                                      "point (%.4f, %.4f, %.4f) m (base frame) of link %s is %.4f m from its nearest keypoint %s, whose "
+                                      "coefficient is %.4f m; no keypoint covers it (short by %.4f m)",
+                                      x.x(), x.y(), x.z(), lg.link.c_str(), (x - kp[near]).norm(), cc.robot[near].c_str(), coef[near], e);
+                        worst_text = std::string(t) + "; at " + qs;
+                    }
+                }
+                report(progress, "compensation-coverage (robot)", k, poses);
+            }
+            checked.push_back("URDF collision geometry of " + std::to_string(geo.links.size()) + " moving links (" + std::to_string(poses) +
+                              " joint configurations)");
+            if (!geo.static_links.empty()) {
+                std::string sl;
+                for (const auto& l : geo.static_links) sl += (sl.empty() ? "" : ", ") + l;
+                skipped.push_back("static links " + sl + " (fixed to the base)");
+            }
         } else {
-            skipped.push_back(cc.urdf ? "no collision geometry for URDF cells yet (ssm compensate covers the built-in Nao arms)"
-                                      : "no geometry for this robot in the repository");
+            skipped.push_back("no geometry for this robot in the repository");
         }
         if (!checked.empty()) {
             r.status = worst > 1e-9 ? "FAIL" : "PASS";

@@ -117,12 +117,33 @@ TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     const Result pairs = run({"replay", "/nonexistent/session", "--config", scenario('a'), "--out", "/tmp/x", "--pairs", "nose"});
     EXPECT_NE(std::string::npos, pairs.err.find("--pairs: 'nose' is not HUMAN:ROBOT")) << pairs.err;
     const Result both = run({"compensate", "--human", "--robot", "nao_left_arm"});
-    EXPECT_NE(std::string::npos, both.err.find("give exactly one of --human and --robot NAME")) << both.err;
+    EXPECT_NE(std::string::npos, both.err.find("give exactly one of --human, --robot NAME and --cell CONFIG")) << both.err;
+    const Result notUrdf = run({"compensate", "--cell", scenario('a')});
+    EXPECT_EQ(2, notUrdf.rc);
+    EXPECT_NE(std::string::npos, notUrdf.err.find("robot is not a URDF (robot.urdf)")) << notUrdf.err;
     const Result dens = run({"compensate", "--human", "--density", "ultra"});
     EXPECT_NE(std::string::npos, dens.err.find("--density: unknown density 'ultra'")) << dens.err;
     const Result missing = run({"matrix", "/nonexistent/cell.json"});
     EXPECT_EQ(1, missing.rc);
     EXPECT_NE(std::string::npos, missing.err.find("/nonexistent/cell.json: /: (file): cannot open file"));
+}
+
+// `ssm compensate --cell`: the URDF robot's coefficients as a drop-in
+// robot.urdf.keypoints list (names, links, offsets, r_s, r_compen).
+// Verifies: REQ-CMP-004
+TEST(Cli, CompensateCellWritesAUrdfKeypointFragment) {
+    const std::string cell = (kRoot / "examples/urdf/ur5_cell.json").string();
+    const Result r = run({"compensate", "--cell", cell, "--poses", "5", "--density", "coarse"});
+    ASSERT_EQ(0, r.rc) << r.err;
+    const json f = json::parse(r.out);
+    const json& kps = f["robot"]["urdf"]["keypoints"];
+    ASSERT_EQ(8u, kps.size());
+    EXPECT_EQ("shoulder", kps[0]["name"]);
+    EXPECT_EQ("shoulder_link", kps[0]["link"]);
+    for (const json& k : kps) EXPECT_GT(k["r_compen"].get<double>(), f["compensation"]["delta_m"].get<double>());
+    EXPECT_EQ(std::vector<std::string>{"base_link"}, f["compensation"]["static_links"].get<std::vector<std::string>>());
+    EXPECT_EQ(7u, f["compensation"]["links"].size());
+    EXPECT_NE(std::string::npos, r.err.find("fixed to the base, not assigned (static)")) << r.err;
 }
 
 TEST(Cli, ExpectHashIsAConfigurationLock) {
@@ -322,7 +343,7 @@ TEST(Cli, UrdfArmCellMonitorsJointFrames) {
     const std::string cell = (kRoot / "examples/urdf/panda_cell.json").string();
     const auto cc = ssm::config::load_cell_config(cell);
     ASSERT_TRUE(cc.urdf != nullptr);
-    EXPECT_EQ(6u, cc.robot.size());
+    EXPECT_EQ(7u, cc.robot.size());
     EXPECT_EQ(1u, cc.urdf->mimics.size());  // panda_finger_joint2 follows panda_finger_joint1
     auto jframe = [&](double t, const std::string& extra) {
         json joints = json::object();

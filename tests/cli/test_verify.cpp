@@ -127,3 +127,33 @@ TEST(Verify, CommandLineAndIsoCheck) {
     EXPECT_EQ(2, run(int(argv.size()), argv.data(), in, out, err));
     fs::remove(tmp);
 }
+
+// The URDF cells: the shipped Panda, iiwa and UR5 cells (compensation from
+// their collision meshes) pass; an elbow coefficient too small for the UR5's
+// forearm fails with the link, the point and the joint values.
+// Verifies: REQ-CMP-003, REQ-CMP-004
+TEST(Verify, UrdfCellsPassAndAPlantedLinkViolationFails) {
+    const std::pair<const char*, const char*> cells[] = {
+        {"panda_cell", "10 moving links"}, {"iiwa_cell", "7 moving links"}, {"ur5_cell", "7 moving links"}};
+    for (const auto& [cell, links] : cells) {
+        const auto cc = ssm::config::load_cell_config((kRoot / "examples/urdf" / (std::string(cell) + ".json")).string());
+        std::ostringstream progress;
+        const auto r = run_verify(cc, 200, 7, kernel_decide, progress);
+        for (const auto& c : r) EXPECT_EQ("PASS", c.status) << cell << " " << c.name << ": " << c.message;
+        EXPECT_NE(std::string::npos, r[4].message.find(std::string("URDF collision geometry of ") + links)) << r[4].message;
+    }
+    std::ifstream f(kRoot / "examples/urdf/ur5_cell.json");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    nlohmann::json j = nlohmann::json::parse(ss.str());
+    j["robot"]["urdf"]["file"] = (kRoot / "tests/data/urdf/ur5.urdf").string();
+    for (auto& k : j["robot"]["urdf"]["keypoints"])
+        if (k["name"] == "elbow") k["r_compen"] = 0.05;
+    const auto cc = ssm::config::parse_cell_config(j.dump(), "planted_ur5.json");
+    std::ostringstream progress;
+    const auto r = run_verify(cc, 200, 7, kernel_decide, progress);
+    EXPECT_EQ("FAIL", r[4].status) << r[4].message;
+    EXPECT_NE(std::string::npos, r[4].counterexample.find("of link ")) << r[4].counterexample;
+    EXPECT_NE(std::string::npos, r[4].counterexample.find("no keypoint covers it")) << r[4].counterexample;
+    EXPECT_NE(std::string::npos, r[4].counterexample.find("elbow_joint=")) << r[4].counterexample;
+}

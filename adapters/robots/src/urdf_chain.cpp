@@ -66,6 +66,9 @@ UrdfChain chain_from_urdf(const std::string& path, const std::string& base_link,
     }
     UrdfChain out{};
     std::memset(&out.chain, 0, sizeof out.chain);
+    out.file = path;
+    out.base_link = base_link;
+    out.specs = kps;
     out.chain.struct_size = sizeof(ssm_chain);
     out.chain.base_rot[0] = out.chain.base_rot[4] = out.chain.base_rot[8] = 1.0;
     std::map<std::string, Anchor> anchor = {{base_link, Anchor{SSM_NO_INDEX, Eigen::Isometry3d::Identity()}}};

@@ -25,9 +25,9 @@ double uni(uint64_t& s) { return double(next(s) >> 11) * (1.0 / 9007199254740992
 
 Density density_named(const std::string& n) {
     Density d;
-    if (n == "coarse") return Density{3, 6, 1, 2, 3};
+    if (n == "coarse") return Density{3, 6, 1, 2, 3, 0.02, 0.04};
     if (n == "default") return d;
-    if (n == "fine") return Density{24, 48, 6, 12, 24};
+    if (n == "fine") return Density{24, 48, 6, 12, 24, 0.004, 0.008};
     throw std::invalid_argument("unknown density '" + n + "' (coarse, default, fine)");
 }
 
@@ -73,6 +73,23 @@ std::vector<V> sample_capsule(const Capsule& c, const Density& d, double& delta)
     const double cyl = std::hypot(L / (2.0 * d.axial), radial + arc);
     const double cap = radial + arc + c.r * kPi / (4.0 * d.polar);
     delta = std::max(L > 1e-12 ? cyl : 0.0, cap);
+    return out;
+}
+
+std::vector<V> sample_cylinder(double r, double length, const Density& d, double& delta) {
+    if (d.axial < 1 || d.around < 3 || d.radial < 1) throw std::invalid_argument("density too small");
+    std::vector<V> out;
+    for (int i = 0; i <= d.axial; ++i) {
+        const V o(0, 0, length * (double(i) / d.axial - 0.5));
+        out.push_back(o);
+        for (int m = 1; m <= d.radial; ++m)
+            for (int j = 0; j < d.around; ++j) {
+                const double th = 2 * kPi * j / d.around, rho = r * m / d.radial;
+                out.push_back(o + V(rho * std::cos(th), rho * std::sin(th), 0));
+            }
+    }
+    // As the capsule's cylinder part (sample_capsule).
+    delta = std::hypot(length / (2.0 * d.axial), r / (2.0 * d.radial) + r * kPi / d.around);
     return out;
 }
 

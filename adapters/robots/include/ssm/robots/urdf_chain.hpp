@@ -34,6 +34,8 @@ struct UrdfChain {
     };
     std::vector<Mimic> mimics;
     std::vector<std::string> input_joints;  // joints whose values the caller gives
+    std::string file, base_link;            // as loaded
+    std::vector<UrdfKeypoint> specs;        // the keypoints as given (link and offset)
     // Joint values in kernel order from named input values (fills mimic
     // joints); throws UrdfError naming a missing joint.
     std::vector<double> joint_values(const std::map<std::string, double>& named) const;

@@ -22,12 +22,18 @@ struct Density {
     int radial = 4;   // layers from the axis to the surface
     int polar = 8;    // polar intervals of a hemispherical end
     int box = 16;     // intervals per box edge
+    double mesh_surface = 0.008;  // m, longest edge of the subdivided mesh triangles
+    double mesh_volume = 0.016;   // m, spacing of the grid inside a mesh
 };
 Density density_named(const std::string& name);  // coarse, default, fine; throws std::invalid_argument
 
 // Samples of a capsule (a = b: a sphere) and of an axis-aligned box given by
 // its centre and half sizes; `delta` is set to the covering radius.
 std::vector<Eigen::Vector3d> sample_capsule(const Capsule& c, const Density& d, double& delta);
+// A solid cylinder of radius r and length `length` along z, centred at the
+// origin (the URDF convention), on the capsule's cylinder grid (both end
+// discs are grid stations).
+std::vector<Eigen::Vector3d> sample_cylinder(double r, double length, const Density& d, double& delta);
 std::vector<Eigen::Vector3d> sample_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, const Density& d,
                                         double& delta);
 

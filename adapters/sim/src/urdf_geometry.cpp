@@ -1,0 +1,273 @@
+// Implements: REQ-CMP-004
+// SPDX-License-Identifier: Apache-2.0
+#include "ssm/sim/urdf_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <urdf_parser/urdf_parser.h>
+
+#include "ssm/sim/mesh.hpp"
+
+namespace ssm::sim {
+using V = Eigen::Vector3d;
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Isometry3d to_iso(const urdf::Pose& p) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+    T.translation() = V(p.position.x, p.position.y, p.position.z);
+    return T;
+}
+
+bool exists(const std::string& p) { return bool(std::ifstream(p)); }
+
+std::string dir_of(const std::string& p) {
+    const size_t s = p.find_last_of('/');
+    return s == std::string::npos ? std::string(".") : p.substr(0, s);
+}
+
+// spec/compensation.md, "Mesh files".
+std::string resolve_mesh(const std::string& urdf, const std::string& uri, const std::string& link) {
+    const std::string dir = dir_of(urdf);
+    if (uri.rfind("file://", 0) == 0) {
+        const std::string p = uri.substr(7);
+        if (exists(p)) return p;
+        throw robots::UrdfError(urdf + ": link '" + link + "': mesh '" + uri + "' not found");
+    }
+    if (uri.rfind("package://", 0) == 0) {
+        std::string rest = uri.substr(10);
+        std::vector<std::string> tried;
+        while (!rest.empty()) {
+            const std::string p = dir + "/" + rest;
+            if (exists(p)) return p;
+            tried.push_back(p);
+            const size_t s = rest.find('/');
+            if (s == std::string::npos) break;
+            rest = rest.substr(s + 1);
+        }
+        std::string t;
+        for (const auto& x : tried) t += (t.empty() ? "" : ", ") + x;
+        throw robots::UrdfError(urdf + ": link '" + link + "': mesh '" + uri + "' not found (tried " + t + ")");
+    }
+    const std::string p = !uri.empty() && uri[0] == '/' ? uri : dir + "/" + uri;
+    if (exists(p)) return p;
+    throw robots::UrdfError(urdf + ": link '" + link + "': mesh '" + uri + "' not found (" + p + ")");
+}
+
+std::string fmt(double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", x);
+    return b;
+}
+
+uint64_t next(uint64_t& s) {
+    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+double uni(uint64_t& s) { return double(next(s) >> 11) * (1.0 / 9007199254740992.0); }
+
+}  // namespace
+
+std::map<std::string, Eigen::Isometry3d> RobotGeometry::link_poses(const std::vector<double>& q) const {
+    if (q.size() != joints.size()) throw std::invalid_argument("link_poses: " + std::to_string(q.size()) + " values for " +
+                                                               std::to_string(joints.size()) + " joints");
+    std::map<std::string, double> value;
+    for (size_t k = 0; k < joints.size(); ++k) value[joints[k]] = q[k];
+    std::vector<Eigen::Isometry3d> T(nodes.size());
+    std::map<std::string, Eigen::Isometry3d> out;
+    for (size_t k = 0; k < nodes.size(); ++k) {
+        const Node& n = nodes[k];
+        Eigen::Isometry3d parent = n.parent < 0 ? Eigen::Isometry3d::Identity() : T[size_t(n.parent)];
+        Eigen::Isometry3d m = parent * n.origin;
+        if (n.type != 0) {
+            double v = 0;
+            if (n.input >= 0) v = q[size_t(n.input)];
+            else if (!n.mimic.empty()) {
+                auto it = value.find(n.mimic);
+                v = n.multiplier * (it == value.end() ? 0.0 : it->second) + n.offset;
+            }
+            if (n.type == 1) m.rotate(Eigen::AngleAxisd(v, n.axis));
+            else m.translate(v * n.axis);
+        }
+        T[k] = m;
+        out[n.link] = m;
+    }
+    return out;
+}
+
+RobotGeometry load_robot_geometry(const std::string& path, const std::string& base, const Density& d) {
+    if (!exists(path)) throw robots::UrdfError(path + ": cannot open file");
+    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
+    if (!model) throw robots::UrdfError(path + ": not a valid URDF (liburdfdom refused it)");
+    const urdf::LinkConstSharedPtr root = model->getLink(base);
+    if (!root) throw robots::UrdfError(path + ": base link '" + base + "' not in the model");
+    RobotGeometry g;
+    g.file = path;
+    g.base = base;
+    // Breadth-first over the tree below the base (parents first).
+    std::vector<std::pair<urdf::LinkConstSharedPtr, int>> queue;
+    std::vector<bool> moves;  // per node: some joint between it and the base moves
+    for (const auto& c : root->child_links) queue.emplace_back(c, -1);
+    std::vector<urdf::LinkConstSharedPtr> link_of;
+    for (size_t qi = 0; qi < queue.size(); ++qi) {
+        const auto [l, parent] = queue[qi];
+        const urdf::JointConstSharedPtr j = l->parent_joint;
+        RobotGeometry::Node n;
+        n.link = l->name;
+        n.joint = j->name;
+        n.parent = parent;
+        n.origin = to_iso(j->parent_to_joint_origin_transform);
+        bool m = parent >= 0 && moves[size_t(parent)];
+        switch (j->type) {
+            case urdf::Joint::FIXED: n.type = 0; break;
+            case urdf::Joint::REVOLUTE:
+            case urdf::Joint::CONTINUOUS: n.type = 1; break;
+            case urdf::Joint::PRISMATIC: n.type = 2; break;
+            default:
+                throw robots::UrdfError(path + ": joint '" + j->name + "': unsupported type (floating and planar joints have no limits to sample)");
+        }
+        if (n.type != 0) {
+            V axis(j->axis.x, j->axis.y, j->axis.z);
+            if (axis.norm() < 1e-12) throw robots::UrdfError(path + ": joint '" + j->name + "': zero axis");
+            n.axis = axis.normalized();
+            m = true;
+            if (j->mimic) {
+                n.mimic = j->mimic->joint_name;
+                n.multiplier = j->mimic->multiplier;
+                n.offset = j->mimic->offset;
+            } else {
+                n.input = int(g.joints.size());
+                g.joints.push_back(j->name);
+                if (j->type == urdf::Joint::CONTINUOUS) {
+                    g.lower.push_back(-kPi);
+                    g.upper.push_back(kPi);
+                } else {
+                    if (!j->limits) throw robots::UrdfError(path + ": joint '" + j->name + "': no <limit>");
+                    g.lower.push_back(j->limits->lower);
+                    g.upper.push_back(j->limits->upper);
+                }
+            }
+        }
+        g.nodes.push_back(n);
+        moves.push_back(m);
+        link_of.push_back(l);
+        for (const auto& c : l->child_links) queue.emplace_back(c, int(g.nodes.size() - 1));
+    }
+    // Collision geometry per link (the base itself is static).
+    auto add_static = [&](const urdf::LinkConstSharedPtr& l) {
+        if (!l->collision_array.empty() || l->collision) g.static_links.push_back(l->name);
+    };
+    add_static(root);
+    for (size_t k = 0; k < g.nodes.size(); ++k) {
+        const urdf::LinkConstSharedPtr& l = link_of[k];
+        std::vector<urdf::CollisionSharedPtr> cols = l->collision_array;
+        if (cols.empty() && l->collision) cols.push_back(l->collision);
+        if (cols.empty()) continue;
+        if (!moves[k]) {
+            add_static(l);
+            continue;
+        }
+        LinkGeometry lg;
+        lg.link = l->name;
+        for (const auto& col : cols) {
+            if (!col->geometry) continue;
+            const Eigen::Isometry3d T = to_iso(col->origin);
+            std::vector<V> pts;
+            double delta = 0;
+            std::string what;
+            switch (col->geometry->type) {
+                case urdf::Geometry::SPHERE: {
+                    const double r = static_cast<const urdf::Sphere&>(*col->geometry).radius;
+                    pts = sample_capsule(Capsule{V::Zero(), V::Zero(), r}, d, delta);
+                    what = "sphere r " + fmt(r);
+                    break;
+                }
+                case urdf::Geometry::BOX: {
+                    const urdf::Vector3 s = static_cast<const urdf::Box&>(*col->geometry).dim;
+                    pts = sample_box(V::Zero(), V(s.x, s.y, s.z) / 2, d, delta);
+                    what = "box " + fmt(s.x) + "x" + fmt(s.y) + "x" + fmt(s.z);
+                    break;
+                }
+                case urdf::Geometry::CYLINDER: {
+                    const auto& c = static_cast<const urdf::Cylinder&>(*col->geometry);
+                    pts = sample_cylinder(c.radius, c.length, d, delta);
+                    what = "cylinder r " + fmt(c.radius) + " length " + fmt(c.length);
+                    break;
+                }
+                case urdf::Geometry::MESH: {
+                    const auto& me = static_cast<const urdf::Mesh&>(*col->geometry);
+                    const std::string file = resolve_mesh(path, me.filename, l->name);
+                    Mesh mesh = load_mesh(file);
+                    for (V& x : mesh.v) x = x.cwiseProduct(V(me.scale.x, me.scale.y, me.scale.z));
+                    const MeshCheck chk = check_mesh(mesh);
+                    if (!chk.closed())
+                        g.warnings.push_back(l->name + ": mesh " + file + " is not closed (" + std::to_string(chk.open_edges) +
+                                             " open, " + std::to_string(chk.nonmanifold_edges) +
+                                             " non-manifold edges): its inside is the winding-number solid");
+                    try {
+                        pts = sample_mesh(mesh, d.mesh_surface, d.mesh_volume, delta);
+                    } catch (const MeshError& e) {
+                        throw MeshError(file + " (link '" + l->name + "'): " + e.what());
+                    }
+                    what = "mesh " + file + " (" + std::to_string(mesh.f.size()) + " triangles, " + (chk.closed() ? "closed" : "open") + ")";
+                    break;
+                }
+                default: continue;
+            }
+            for (V& x : pts) x = T * x;
+            lg.samples.insert(lg.samples.end(), pts.begin(), pts.end());
+            lg.delta = std::max(lg.delta, delta);
+            lg.shapes.push_back(what);
+        }
+        if (lg.samples.empty()) continue;
+        g.delta = std::max(g.delta, lg.delta);
+        g.samples += lg.samples.size();
+        g.links.push_back(std::move(lg));
+    }
+    if (g.links.empty()) throw robots::UrdfError(path + ": no moving link below '" + base + "' has collision geometry");
+    return g;
+}
+
+std::vector<V> keypoint_positions(const std::map<std::string, Eigen::Isometry3d>& poses, const std::vector<robots::UrdfKeypoint>& kps) {
+    std::vector<V> out;
+    for (const auto& k : kps) {
+        auto it = poses.find(k.link);
+        if (it == poses.end()) throw robots::UrdfError("keypoint " + k.name + ": link '" + k.link + "' is not below the base");
+        out.push_back(it->second * V(k.offset_m[0], k.offset_m[1], k.offset_m[2]));
+    }
+    return out;
+}
+
+std::vector<double> draw_joints(const RobotGeometry& g, uint64_t& s, bool zero) {
+    std::vector<double> q(g.joints.size());
+    for (size_t j = 0; j < q.size(); ++j)
+        q[j] = zero ? std::clamp(0.0, g.lower[j], g.upper[j]) : g.lower[j] + (g.upper[j] - g.lower[j]) * uni(s);
+    return q;
+}
+
+Coverage urdf_coverage(const RobotGeometry& g, const std::vector<robots::UrdfKeypoint>& kps, int poses, uint64_t seed) {
+    if (poses < 1) throw std::invalid_argument("poses must be >= 1");
+    Coverage c;
+    for (const auto& k : kps) c.names.push_back(k.name);
+    uint64_t s = seed * 0x2545F4914F6CDD1Dull + 7;
+    for (int p = 0; p < poses; ++p) {
+        const auto T = g.link_poses(draw_joints(g, s, p == 0));
+        const std::vector<V> world = keypoint_positions(T, kps);
+        for (const LinkGeometry& lg : g.links) {
+            // Distances in the link frame: move the keypoints there.
+            const Eigen::Isometry3d inv = T.at(lg.link).inverse();
+            std::vector<V> local;
+            for (const V& x : world) local.push_back(inv * x);
+            accumulate(lg.samples, local, lg.delta, double(p), c);
+        }
+        ++c.poses;
+    }
+    return c;
+}
+
+}  // namespace ssm::sim
