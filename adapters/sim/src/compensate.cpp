@@ -9,18 +9,14 @@
 
 #include "ssm/robots/robots.hpp"
 #include "ssm/sim/scene.hpp"
+#include "ssm/sim/splitmix.hpp"
 
 namespace ssm::sim {
 using V = Eigen::Vector3d;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-uint64_t next(uint64_t& s) {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-double uni(uint64_t& s) { return double(next(s) >> 11) * (1.0 / 9007199254740992.0); }
+uint64_t next(uint64_t& s) { return splitmix_next(s); }
+double uni(uint64_t& s) { return splitmix_uniform(s); }
 }  // namespace
 
 Density density_named(const std::string& n) {

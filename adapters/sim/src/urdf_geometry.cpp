@@ -9,6 +9,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "ssm/sim/mesh.hpp"
+#include "ssm/sim/splitmix.hpp"
 
 namespace ssm::sim {
 using V = Eigen::Vector3d;
@@ -63,13 +64,7 @@ std::string fmt(double x) {
     return b;
 }
 
-uint64_t next(uint64_t& s) {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-double uni(uint64_t& s) { return double(next(s) >> 11) * (1.0 / 9007199254740992.0); }
+double uni(uint64_t& s) { return splitmix_uniform(s); }
 
 }  // namespace
 
