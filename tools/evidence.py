@@ -13,7 +13,8 @@ absolute paths inside it: the same inputs give the same bytes).
 
   evidence.py CONFIG --out DIR --ssm SSM --build BUILD [--quick] [--coverage-build DIR] [--fuzz-build DIR]
 
---quick runs the fast tests only and replays the scenario at 5 frames/s.
+--quick runs the fast kernel tests only (not the proofs, the simulation or the
+CLI tests: those are NOT RUN in its report) and replays the scenario at 5 frames/s.
 Implements: REQ-EVD-001, REQ-EVD-002
 """
 import argparse
@@ -32,7 +33,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 QUICK_TESTS = ["test_paper_tables", "test_config_validation", "test_monitor", "test_properties", "test_c_api",
                "test_alloc_trap", "audit_kernel_symbols", "audit_kernel_stack", "audit_kernel_includes",
                "audit_kernel_flags", "audit_trace", "audit_config_schema", "test_iso15066", "test_cell_config",
-               "test_fk", "test_verify", "proofs"]
+               "test_fk"]
 # Which ctest entries run a verifying file (others: the file's stem).
 FILE_TESTS = {
     "tests/property/test_properties.cpp": ["test_properties"],

@@ -1,0 +1,103 @@
+// `ssm capture --out SESSION --calibration FILE (--frames N | --seconds S) [options]`
+// Implements: REQ-PER-007
+// SPDX-License-Identifier: Apache-2.0
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "cli.hpp"
+#ifdef SSM_HAVE_REALSENSE
+#include "ssm/realsense/capture.hpp"
+#endif
+
+namespace ssm::cli {
+namespace {
+const char* kHelp =
+    "usage: ssm capture --out SESSION --calibration FILE (--frames N | --seconds S)\n"
+    "                   [--serial SERIAL | --bag FILE.bag] [--width 640] [--height 480] [--fps 30]\n"
+    "                   [--pose-model COCO18|BODY25|BODY25B] [--no-color] [--force]\n"
+    "\n"
+    "Live RealSense capture (librealsense2) into the recorded-session layout of\n"
+    "spec/session.md: depth aligned to colour (rs2::align), 16-bit depth and colour\n"
+    "PNGs, the colour stream's intrinsics with the device's depth scale, the\n"
+    "calibration (copied), and session.json. Then run OpenPose on the colour frames,\n"
+    "  openpose --image_dir SESSION/color --write_json SESSION/keypoints\n"
+    "and `ssm lift SESSION` or `ssm replay SESSION`. Written as SESSION.partial and\n"
+    "renamed at the end: an interrupted or failed capture leaves nothing at SESSION.\n"
+    "Frames whose timestamp does not increase are dropped and counted.\n"
+    "  --serial S     the device with this serial number (default: the first)\n"
+    "  --bag FILE     play a .bag recording instead of a device\n"
+    "\n"
+    "Only in builds configured with -DSSM_WITH_REALSENSE=ON (the SDK is not a Debian\n"
+    "package; scripts/build_librealsense.sh builds it). This build: ";
+std::string build_note() {
+#ifdef SSM_HAVE_REALSENSE
+    return "with librealsense " + std::to_string(RS2_API_MAJOR_VERSION) + "." + std::to_string(RS2_API_MINOR_VERSION) + "." +
+           std::to_string(RS2_API_PATCH_VERSION) + ".\n";
+#else
+    return "without librealsense.\n";
+#endif
+}
+}  // namespace
+
+int cmd_capture(int argc, char** argv, std::ostream& out, std::ostream& err) {
+    const Args a = parse_args(argc, argv, 2,
+                              {"out", "calibration", "frames", "seconds", "serial", "bag", "width", "height", "fps", "pose-model"},
+                              {"no-color", "force"});
+    if (a.help) {
+        out << kHelp << build_note();
+        return 0;
+    }
+#ifndef SSM_HAVE_REALSENSE
+    (void)err;
+    throw UsageError("this build has no RealSense support: configure with -DSSM_WITH_REALSENSE=ON after "
+                     "scripts/build_librealsense.sh (README.md, \"Live capture\")");
+#else
+    if (!a.positional.empty()) throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");
+    if (!a.get("out")) throw UsageError("--out SESSION is required");
+    if (!a.get("calibration")) throw UsageError("--calibration FILE is required (ssm calibrate --out writes one)");
+    if (a.get("frames").has_value() == a.get("seconds").has_value()) throw UsageError("give exactly one of --frames N and --seconds S");
+    if (a.get("serial") && a.get("bag")) throw UsageError("give --serial or --bag, not both");
+    auto whole = [&](const char* k, long def, long lo, long hi) {
+        const auto v = a.get(k);
+        if (!v) return def;
+        char* end = nullptr;
+        const long x = std::strtol(v->c_str(), &end, 10);
+        if (v->empty() || *end != '\0' || x < lo || x > hi)
+            throw UsageError(std::string("--") + k + ": '" + *v + "' must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
+        return x;
+    };
+    realsense::CaptureOptions o;
+    o.out = *a.get("out");
+    o.calibration = *a.get("calibration");
+    o.pose_model = a.get("pose-model").value_or("COCO18");
+    o.overwrite = a.get("force").has_value();
+    o.color = !a.get("no-color").has_value();
+    o.frames = size_t(whole("frames", 0, 1, 10000000));
+    if (auto s = a.get("seconds")) {
+        char* end = nullptr;
+        o.seconds = std::strtod(s->c_str(), &end);
+        if (s->empty() || *end != '\0' || !(o.seconds > 0) || o.seconds > 1e6)
+            throw UsageError("--seconds: '" + *s + "' must be a positive number of seconds");
+    }
+    const int w = int(whole("width", 640, 1, 10000)), h = int(whole("height", 480, 1, 10000)), fps = int(whole("fps", 30, 1, 1000));
+    err << "ssm capture: " << (a.get("bag") ? "recording " + *a.get("bag") : "device " + a.get("serial").value_or("(first)")) << " -> "
+        << o.out << "\n";
+    try {
+        const realsense::CaptureSummary s = realsense::capture_pipeline(
+            a.get("serial").value_or(""), a.get("bag").value_or(""), w, h, fps, o, [&](size_t n) {
+                if (n % 30 == 0) err << "  " << n << " frames\n";
+            });
+        err << "ssm capture: " << s.frames << " frames (" << s.width << "x" << s.height << ", " << s.duration_s << " s, depth scale "
+            << s.depth_scale << " m); skipped " << s.skipped_incomplete << " incomplete, " << s.skipped_out_of_order
+            << " out of order\n";
+        out << o.out << "\n";
+    } catch (const realsense::CaptureError& e) {
+        err << "ssm capture: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+#endif
+}
+
+}  // namespace ssm::cli
