@@ -18,6 +18,7 @@ option(SSM_BUILD_ADAPTERS "Build the adapters and the ssm command" ON)
 option(SSM_SANITIZE "Build everything (except the kernel audit objects) with ASan+UBSan" OFF)
 option(SSM_COVERAGE "Instrument the kernel and the tests for gcov" OFF)
 option(SSM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(SSM_WITH_REALSENSE "Live capture through librealsense2 (not a Debian package: scripts/build_librealsense.sh)" OFF)
 
 if(SSM_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package the project needs, idempotently.
-# Usage: scripts/setup.sh [core|proofs|browser|all]   (default: all)
+# Usage: scripts/setup.sh [core|proofs|browser|realsense|all]   (default: all;
+# realsense is not in all: it serves the optional live-capture build only)
 set -euo pipefail
 set_name=${1:-all}
 core=(build-essential cmake g++ python3 libgtest-dev librapidcheck-dev libbenchmark-dev
@@ -9,12 +10,15 @@ core=(build-essential cmake g++ python3 libgtest-dev librapidcheck-dev libbenchm
 proofs=(spin gappa coq libcoq-gappa)
 # Headless rendering checks of the plots and the evidence report.
 browser=(chromium python3-pil fonts-dejavu-core)
+# scripts/build_librealsense.sh: npm fetches the SDK source, libusb and udev for its backend.
+realsense=(npm libusb-1.0-0-dev libudev-dev pkg-config)
 case "$set_name" in
   core) want=("${core[@]}") ;;
   proofs) want=("${proofs[@]}") ;;
   browser) want=("${browser[@]}") ;;
+  realsense) want=("${core[@]}" "${realsense[@]}") ;;
   all) want=("${core[@]}" "${proofs[@]}" "${browser[@]}") ;;
-  *) echo "setup.sh: unknown set '$set_name' (core|proofs|browser|all)" >&2; exit 2 ;;
+  *) echo "setup.sh: unknown set '$set_name' (core|proofs|browser|realsense|all)" >&2; exit 2 ;;
 esac
 missing=()
 for p in "${want[@]}"; do

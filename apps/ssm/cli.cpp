@@ -69,7 +69,8 @@ const char* kUsage =
     "  verify CONFIG [--cases N] [--seed S] [--junit F]  checks this build keeps the guarantees on this cell\n"
     "  simulate --script NAME --out DIR                  a synthetic RGB-D session (capsule human, Nao)\n"
     "  replay SESSION --config CONFIG --out DIR          the whole pipeline on a session: decisions, plots\n"
-    "  compensate (--human | --robot NAME)               compensation coefficients from geometry\n"
+    "  compensate (--human | --robot NAME | --cell CONFIG)  compensation coefficients from geometry\n"
+    "  capture --out SESSION --calibration FILE          live RealSense capture (builds with librealsense2)\n"
     "  evidence CONFIG --out DIR [--quick]               certification evidence: report.html + index.json\n"
     "  version                                           kernel and ABI version\n"
     "\n"
@@ -101,6 +102,7 @@ int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream
         if (cmd == "replay") return cmd_replay(argc, argv, out, err);
         if (cmd == "compensate") return cmd_compensate(argc, argv, out, err);
         if (cmd == "evidence") return cmd_evidence(argc, argv, out, err);
+        if (cmd == "capture") return cmd_capture(argc, argv, out, err);
         err << "ssm: unknown command '" << cmd << "'\n" << kUsage;
         return 2;
     } catch (const UsageError& e) {

@@ -43,6 +43,7 @@ int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err);
 int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err);
 int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err);
 int cmd_evidence(int argc, char** argv, std::ostream& out, std::ostream& err);
+int cmd_capture(int argc, char** argv, std::ostream& out, std::ostream& err);
 int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err);
 
 }  // namespace ssm::cli

@@ -92,7 +92,7 @@ TEST(Cli, MatrixOtherFormats) {
 }
 
 TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
-    for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift", "verify", "simulate", "replay", "compensate"}) {
+    for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift", "verify", "simulate", "replay", "compensate", "capture"}) {
         const Result r = run({c, "--help"});
         EXPECT_EQ(0, r.rc) << c;
         EXPECT_EQ(0u, r.out.rfind(std::string("usage: ssm ") + c, 0)) << r.out;
@@ -118,6 +118,12 @@ TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     EXPECT_NE(std::string::npos, pairs.err.find("--pairs: 'nose' is not HUMAN:ROBOT")) << pairs.err;
     const Result both = run({"compensate", "--human", "--robot", "nao_left_arm"});
     EXPECT_NE(std::string::npos, both.err.find("give exactly one of --human, --robot NAME and --cell CONFIG")) << both.err;
+    // Without the SDK, capture says how to get it (never a silent no-op).
+    if (run({"capture", "--help"}).out.find("This build: without librealsense") != std::string::npos) {
+        const Result cap = run({"capture", "--out", "/tmp/x", "--calibration", "/tmp/c.json", "--frames", "1"});
+        EXPECT_EQ(2, cap.rc);
+        EXPECT_NE(std::string::npos, cap.err.find("this build has no RealSense support: configure with -DSSM_WITH_REALSENSE=ON")) << cap.err;
+    }
     const Result notUrdf = run({"compensate", "--cell", scenario('a')});
     EXPECT_EQ(2, notUrdf.rc);
     EXPECT_NE(std::string::npos, notUrdf.err.find("robot is not a URDF (robot.urdf)")) << notUrdf.err;
