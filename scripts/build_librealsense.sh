@@ -19,6 +19,7 @@ if [ -f "$prefix/lib/cmake/realsense2/realsense2Config.cmake" ] || [ -f "$prefix
   exit 0
 fi
 scripts/setup.sh realsense
+command -v npm >/dev/null || scripts/setup.sh npm
 src=$root/build/deps/src
 mkdir -p "$src"
 cd "$src"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package the project needs, idempotently.
-# Usage: scripts/setup.sh [core|proofs|browser|realsense|all]   (default: all;
-# realsense is not in all: it serves the optional live-capture build only)
+# Usage: scripts/setup.sh [core|proofs|browser|realsense|npm|all]   (default: all;
+# realsense and npm are not in all: they serve the optional live-capture build only)
 set -euo pipefail
 set_name=${1:-all}
 core=(build-essential cmake g++ python3 libgtest-dev librapidcheck-dev libbenchmark-dev
@@ -10,15 +10,18 @@ core=(build-essential cmake g++ python3 libgtest-dev librapidcheck-dev libbenchm
 proofs=(spin gappa coq libcoq-gappa)
 # Headless rendering checks of the plots and the evidence report.
 browser=(chromium python3-pil fonts-dejavu-core)
-# scripts/build_librealsense.sh: npm fetches the SDK source, libusb and udev for its backend.
-realsense=(npm libusb-1.0-0-dev libudev-dev pkg-config)
+# scripts/build_librealsense.sh: libusb and udev for the SDK's backend; npm (only where no
+# npm command is installed otherwise) fetches its source.
+realsense=(libusb-1.0-0-dev libudev-dev pkg-config)
+npm=(npm)
 case "$set_name" in
   core) want=("${core[@]}") ;;
   proofs) want=("${proofs[@]}") ;;
   browser) want=("${browser[@]}") ;;
   realsense) want=("${core[@]}" "${realsense[@]}") ;;
+  npm) want=("${npm[@]}") ;;
   all) want=("${core[@]}" "${proofs[@]}" "${browser[@]}") ;;
-  *) echo "setup.sh: unknown set '$set_name' (core|proofs|browser|realsense|all)" >&2; exit 2 ;;
+  *) echo "setup.sh: unknown set '$set_name' (core|proofs|browser|realsense|npm|all)" >&2; exit 2 ;;
 esac
 missing=()
 for p in "${want[@]}"; do
