@@ -26,13 +26,16 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd build/test && ctest --output-on-failure -j"$jobs")
 
 step "coverage of kernel/ (gcov build, gate: 100% lines and branches)"
+# The kernel's own tests and its fuzz corpora (they reach every line and
+# branch; the adapter, CLI and simulation tests are slow unoptimised and the
+# ASan run above has them): only those are built and run here.
+kernel_tests="test_paper_tables test_config_validation test_monitor test_properties test_c_api test_alloc_trap test_fk"
+kernel_fuzz="fuzz_step fuzz_config fuzz_fk"
 cmake -S . -B build/coverage -DCMAKE_BUILD_TYPE=Debug -DSSM_COVERAGE=ON -DSSM_BUILD_BENCH=OFF >/dev/null
-cmake --build build/coverage -j"$jobs"
+cmake --build build/coverage -j"$jobs" --target $kernel_tests $(for f in $kernel_fuzz; do echo "${f}_replay"; done)
 find build/coverage -name '*.gcda' -delete
-# The audits inspect the non-instrumented objects and the proofs use no
-# kernel code, and the simulation and evidence tests add nothing to the kernel's coverage
-# (they are slow unoptimised): they are not run here.
-(cd build/coverage && ctest -j"$jobs" -E 'proofs|audit_|test_sim|test_plots|test_evidence' --output-on-failure >/dev/null)
+(cd build/coverage && ctest -j"$jobs" --output-on-failure \
+  -R "^($(echo $kernel_tests $(for f in $kernel_fuzz; do echo "${f}_corpus"; done) | tr ' ' '|'))\$" >/dev/null)
 gcovr -r . build/coverage --filter 'kernel/' --exclude-throw-branches \
   --txt build/coverage/kernel_coverage.txt --json-summary build/coverage/kernel_coverage.json \
   --fail-under-line 100 --fail-under-branch 100 --print-summary
