@@ -248,7 +248,7 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
         CheckResult r{"compensation-coverage", "SKIP", 0, seed + 3, "", "", 0};
         std::vector<std::string> checked, skipped;
         double worst = -1e300;
-        std::string worst_text;
+        std::string worst_text, unreadable;
         const sim::Density dens = sim::density_named("coarse");
         std::mt19937_64 g(seed + 3);
         std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -319,10 +319,18 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
         } else if (cc.urdf) {
             // URDF: the collision geometry of every moving link (REQ-CMP-004),
             // coarse samples of the surfaces and insides, in the base frame.
-            const sim::RobotGeometry geo = sim::load_robot_geometry(cc.urdf->file, cc.urdf->base_link, dens);
+            sim::RobotGeometry geo;
+            bool readable = true;
+            try {
+                geo = sim::load_robot_geometry(cc.urdf->file, cc.urdf->base_link, dens);
+            } catch (const std::exception& e) {
+                // Geometry that cannot be read cannot be vouched for: a failure, not a skip.
+                readable = false;
+                unreadable = std::string("the robot's collision geometry cannot be read: ") + e.what();
+            }
             std::vector<double> coef(c.r_compen_m, c.r_compen_m + c.n_robot);
             uint64_t st = seed + 5;
-            for (size_t k = 0; k < poses; ++k) {
+            for (size_t k = 0; readable && k < poses; ++k) {
                 const std::vector<double> q = sim::draw_joints(geo, st, k == 0);
                 const auto T = geo.link_poses(q);
                 const std::vector<Eigen::Vector3d> kp = sim::keypoint_positions(T, cc.urdf->specs);
@@ -362,7 +370,11 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
         } else {
             skipped.push_back("no geometry for this robot in the repository");
         }
-        if (!checked.empty()) {
+        if (!unreadable.empty()) {
+            r.status = "FAIL";
+            r.message = unreadable;
+            r.counterexample = unreadable;
+        } else if (!checked.empty()) {
             r.status = worst > 1e-9 ? "FAIL" : "PASS";
             r.cases = poses * checked.size();
             std::string m;

@@ -8,6 +8,7 @@
 #include <functional>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "cli.hpp"
 #include "verify.hpp"
@@ -156,4 +157,18 @@ TEST(Verify, UrdfCellsPassAndAPlantedLinkViolationFails) {
     EXPECT_NE(std::string::npos, r[4].counterexample.find("of link ")) << r[4].counterexample;
     EXPECT_NE(std::string::npos, r[4].counterexample.find("no keypoint covers it")) << r[4].counterexample;
     EXPECT_NE(std::string::npos, r[4].counterexample.find("elbow_joint=")) << r[4].counterexample;
+    // Geometry that cannot be read (a mesh that is not there) fails the check, naming why.
+    const fs::path urdf = fs::temp_directory_path() / ("ssm_verify_lost_mesh_" + std::to_string(::getpid()) + ".urdf");
+    std::ofstream(urdf) << "<robot name='r'><link name='a'/><link name='b'><collision><geometry><mesh filename='gone.stl'/>"
+                           "</geometry></collision></link><joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
+                           "<axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>";
+    nlohmann::json lost = nlohmann::json::parse(ss.str());
+    lost["robot"]["urdf"] = {{"file", urdf.string()}, {"base", "a"}, {"keypoints", {{{"name", "k"}, {"link", "b"}, {"r_compen", 0.1}}}}};
+    const auto lc = ssm::config::parse_cell_config(lost.dump(), "lost_mesh.json");
+    std::ostringstream p2;
+    const auto r2 = run_verify(lc, 50, 7, kernel_decide, p2);
+    EXPECT_EQ("FAIL", r2[4].status) << r2[4].message;
+    EXPECT_NE(std::string::npos, r2[4].counterexample.find("collision geometry cannot be read")) << r2[4].counterexample;
+    EXPECT_NE(std::string::npos, r2[4].counterexample.find("gone.stl")) << r2[4].counterexample;
+    fs::remove(urdf);
 }
