@@ -34,7 +34,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         const MeshCheck c = check_mesh(m);
         FUZZ_CHECK(c.triangles == m.f.size());
         FUZZ_CHECK(std::isfinite(winding_number(m, Eigen::Vector3d(0.01, 0.02, 0.03))));
-        if (m.f.size() <= 64) {
+        // Sampling cost grows with the extent cubed: only meshes within 2 m
+        // here (the size guard of sample_mesh has a unit test).
+        Eigen::Vector3d lo = m.v[m.f[0][0]], hi = lo;
+        for (const auto& f : m.f)
+            for (uint32_t i : f) lo = lo.cwiseMin(m.v[i]), hi = hi.cwiseMax(m.v[i]);
+        const double extent = (hi - lo).maxCoeff();
+        if (m.f.size() <= 64 && extent <= 2.0) {
             try {
                 double delta = 0;
                 for (const auto& x : sample_mesh(m, 0.05, 0.1, delta)) FUZZ_CHECK(std::isfinite(x.x()) && std::isfinite(x.z()));

@@ -99,6 +99,15 @@ TEST(Mesh, RefusesBadFilesNamingFileLineAndToken) {
     write(dae, "<COLLADA/>");
     EXPECT_NE(error_of(dae.string()).find("mesh format '.dae' is not read"), std::string::npos);
     EXPECT_NE(error_of(scratch("missing.stl").string()).find("cannot open file"), std::string::npos);
+    // A mesh in millimetres read as metres: refused before sampling, with its extent.
+    double delta = 0;
+    try {
+        sim::sample_mesh(sim::box_mesh(Vector3d(200, 100, 300)), 0.008, 0.016, delta);
+        ADD_FAILURE() << "no error";
+    } catch (const sim::MeshError& e) {
+        EXPECT_NE(std::string(e.what()).find("spans 200 x 100 x 300 m"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("in millimetres without a scale?"), std::string::npos) << e.what();
+    }
 }
 
 // Verifies: REQ-CMP-004
