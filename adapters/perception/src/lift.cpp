@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/perception/lift.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -114,15 +115,24 @@ Fit fit_rigid(const std::vector<Eigen::Vector3d>& cam, const std::vector<Eigen::
         src.col(Eigen::Index(k)) = cam[k];
         dst.col(Eigen::Index(k)) = rob[k];
     }
-    const Eigen::Matrix3Xd centred = src.colwise() - src.rowwise().mean();
-    const Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(centred);
-    const Eigen::Vector3d s = svd.singularValues();
-    if (!(s(0) > 1e-9) || s(1) / s(0) < 1e-6)
+    // Kabsch (no scale): the rotation from the SVD of the 3x3 cross-covariance
+    // of the centred points, with the reflection removed.
+    const Eigen::Vector3d cs = src.rowwise().mean(), cd = dst.rowwise().mean();
+    const Eigen::Matrix3Xd a = src.colwise() - cs, b = dst.colwise() - cd;
+    // Collinear camera points: the second singular value of the centred set
+    // (the square root of its scatter's second eigenvalue) vanishes.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> scatter(a * a.transpose(), Eigen::EigenvaluesOnly);
+    const Eigen::Vector3d ev = scatter.eigenvalues().cwiseMax(0.0);  // ascending
+    const double s0 = std::sqrt(ev(2)), s1 = std::sqrt(ev(1));
+    if (!(s0 > 1e-9) || s1 / s0 < 1e-6)
         throw CalibrationError("calibration: the camera points are (nearly) collinear: no unique rotation");
-    const Eigen::Matrix4d T = Eigen::umeyama(src, dst, false);
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(b * a.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
+    const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
     Fit f;
-    f.transform.R = T.topLeftCorner<3, 3>();
-    f.transform.t = T.topRightCorner<3, 1>();
+    f.transform.R = R;
+    f.transform.t = cd - R * cs;
     double sum = 0;
     for (size_t k = 0; k < cam.size(); ++k) {
         const double e = (f.transform.apply(cam[k]) - rob[k]).norm();
