@@ -9,3 +9,5 @@ endif()
 target_compile_options(ssm_cli PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow)
 add_executable(ssm main.cpp)
 target_link_libraries(ssm PRIVATE ssm_cli)
+# The heavy headers every command includes, parsed once (build time of the main command).
+target_precompile_headers(ssm_cli PRIVATE <nlohmann/json.hpp> <Eigen/Geometry> <string> <vector> <map> <ostream>)

@@ -58,7 +58,7 @@ struct Fit {
     CameraToRobot transform;
     double rms_m = 0, max_m = 0;
 };
-// Rigid fit robot = R camera + t (Eigen::umeyama without scale). Refuses fewer
+// Rigid fit robot = R camera + t (Kabsch, no scale). Refuses fewer
 // than 3 pairs, non-finite points, and (nearly) collinear camera points.
 Fit fit_rigid(const std::vector<Eigen::Vector3d>& camera, const std::vector<Eigen::Vector3d>& robot);
 // Point pairs from JSON ([{"camera": [x,y,z], "robot": [x,y,z]}]) or CSV
