@@ -106,6 +106,10 @@ CaptureSummary capture(const std::function<bool(rs2::frameset&)>& next, float de
                 continue;
             }
             const double stamp = color.get_timestamp() / 1000.0;
+            if (!std::isfinite(stamp)) {  // a time the session cannot order
+                ++s.skipped_out_of_order;
+                continue;
+            }
             if (s.frames == 0) t0 = stamp;
             const double t = stamp - t0;
             if (s.frames > 0 && !(t > last)) {
