@@ -3,6 +3,8 @@
 #include "cli.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <iostream>
 
 namespace ssm::cli {
@@ -76,6 +78,17 @@ const char* kUsage =
     "\n"
     "Every command takes --help and --expect-hash HASH (refuse any other configuration).\n";
 }  // namespace
+
+long whole_option(const Args& a, const std::string& key, long def, long lo, long hi) {
+    const auto v = a.get(key);
+    if (!v) return def;
+    char* end = nullptr;
+    errno = 0;
+    const long x = std::strtol(v->c_str(), &end, 10);
+    if (v->empty() || *end != '\0' || errno != 0 || x < lo || x > hi)
+        throw UsageError("--" + key + ": '" + *v + "' must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
+    return x;
+}
 
 int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err) {
     if (argc < 2) {

@@ -29,6 +29,10 @@ struct Args {
 Args parse_args(int argc, char** argv, int first, const std::vector<std::string>& value_options,
                 const std::vector<std::string>& flags);
 
+// The whole-number value of option `key` in lo..hi, or `def` when absent;
+// throws UsageError naming the option and the value.
+long whole_option(const Args& a, const std::string& key, long def, long lo, long hi);
+
 // Loads CONFIG, prints "config: FILE sha256:HASH" to `log`, enforces
 // --expect-hash (REQ-CFG-006). Throws ConfigError or UsageError.
 config::CellConfig load_locked(const std::string& path, const Args& a, std::ostream& log);

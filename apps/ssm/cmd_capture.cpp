@@ -58,29 +58,20 @@ int cmd_capture(int argc, char** argv, std::ostream& out, std::ostream& err) {
     if (!a.get("calibration")) throw UsageError("--calibration FILE is required (ssm calibrate --out writes one)");
     if (a.get("frames").has_value() == a.get("seconds").has_value()) throw UsageError("give exactly one of --frames N and --seconds S");
     if (a.get("serial") && a.get("bag")) throw UsageError("give --serial or --bag, not both");
-    auto whole = [&](const char* k, long def, long lo, long hi) {
-        const auto v = a.get(k);
-        if (!v) return def;
-        char* end = nullptr;
-        const long x = std::strtol(v->c_str(), &end, 10);
-        if (v->empty() || *end != '\0' || x < lo || x > hi)
-            throw UsageError(std::string("--") + k + ": '" + *v + "' must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
-        return x;
-    };
     realsense::CaptureOptions o;
     o.out = *a.get("out");
     o.calibration = *a.get("calibration");
     o.pose_model = a.get("pose-model").value_or("COCO18");
     o.overwrite = a.get("force").has_value();
     o.color = !a.get("no-color").has_value();
-    o.frames = size_t(whole("frames", 0, 1, 10000000));
+    o.frames = size_t(whole_option(a, "frames", 0, 1, 10000000));
     if (auto s = a.get("seconds")) {
         char* end = nullptr;
         o.seconds = std::strtod(s->c_str(), &end);
         if (s->empty() || *end != '\0' || !(o.seconds > 0) || o.seconds > 1e6)
             throw UsageError("--seconds: '" + *s + "' must be a positive number of seconds");
     }
-    const int w = int(whole("width", 640, 1, 10000)), h = int(whole("height", 480, 1, 10000)), fps = int(whole("fps", 30, 1, 1000));
+    const int w = int(whole_option(a, "width", 640, 1, 10000)), h = int(whole_option(a, "height", 480, 1, 10000)), fps = int(whole_option(a, "fps", 30, 1, 1000));
     err << "ssm capture: " << (a.get("bag") ? "recording " + *a.get("bag") : "device " + a.get("serial").value_or("(first)")) << " -> "
         << o.out << "\n";
     try {

@@ -54,17 +54,8 @@ int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) 
         throw UsageError("give exactly one of --human, --robot NAME and --cell CONFIG");
     if (a.get("robot") && *a.get("robot") != "nao_left_arm")
         throw UsageError("--robot: '" + *a.get("robot") + "': only nao_left_arm has a geometry in the repository");
-    auto whole = [&](const char* k, long def) {
-        const auto v = a.get(k);
-        if (!v) return def;
-        char* end = nullptr;
-        const long x = std::strtol(v->c_str(), &end, 10);
-        if (v->empty() || *end != '\0' || x < 1 || x > 10000000)
-            throw UsageError(std::string("--") + k + ": '" + *v + "' must be a whole number >= 1");
-        return x;
-    };
-    const int poses = int(whole("poses", human ? 400 : 4000));
-    const uint64_t seed = uint64_t(whole("seed", 1));
+    const int poses = int(whole_option(a, "poses", human ? 400 : 4000, 1, 10000000));
+    const uint64_t seed = uint64_t(whole_option(a, "seed", 1, 1, 10000000));
     const std::string dname = a.get("density").value_or("default");
     sim::Density d;
     try {

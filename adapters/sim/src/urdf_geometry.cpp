@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <set>
 #include <urdf_parser/urdf_parser.h>
 
 #include "ssm/sim/mesh.hpp"
