@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <ostream>
 #include <random>
@@ -253,6 +254,24 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
         std::mt19937_64 g(seed + 3);
         std::uniform_real_distribution<double> u(0.0, 1.0);
         const size_t poses = std::max<size_t>(1, std::min<size_t>(cases, 300));
+        // One body point: when it is the worst so far, remember it with the
+        // nearest keypoint as the counterexample ("WHAT: point (x) m WHERE is ...").
+        auto consider = [&](const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& kps, const std::vector<double>& coef,
+                            const std::vector<std::string>& kp_names, const std::function<std::string()>& what,
+                            const std::string& where) {
+            const double e = sim::coverage_excess(x, kps, coef);
+            if (e <= worst) return;
+            worst = e;
+            size_t near = 0;
+            for (size_t k = 1; k < kps.size(); ++k)
+                if ((x - kps[k]).norm() < (x - kps[near]).norm()) near = k;
+            char t[400];
+            std::snprintf(t, sizeof t,
+                          "point (%.4f, %.4f, %.4f) m %s is %.4f m from its nearest keypoint %s, whose coefficient is "
+                          "%.4f m; no keypoint covers it (short by %.4f m)",
+                          x.x(), x.y(), x.z(), where.c_str(), (x - kps[near]).norm(), kp_names[near].c_str(), coef[near], e);
+            worst_text = what() + ": " + t;
+        };
         auto check_body = [&](const sim::Body& b, const std::vector<double>& coef, const std::string& what,
                               const std::vector<std::string>& kp_names) {
             for (const sim::Part& part : b.parts) {
@@ -262,21 +281,7 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
                     Eigen::Vector3d off(2 * u(g) - 1, 2 * u(g) - 1, 2 * u(g) - 1);
                     if (off.norm() <= 1) pts.push_back(part.c.a + u(g) * (part.c.b - part.c.a) + part.c.r * off);
                 }
-                for (const Eigen::Vector3d& x : pts) {
-                    const double e = sim::coverage_excess(x, b.keypoints, coef);
-                    if (e <= worst) continue;
-                    worst = e;
-                    size_t near = 0;
-                    for (size_t k = 1; k < b.keypoints.size(); ++k)
-                        if ((x - b.keypoints[k]).norm() < (x - b.keypoints[near]).norm()) near = k;
-                    char t[400];
-                    std::snprintf(t, sizeof t,
-                                  "%s: point (%.4f, %.4f, %.4f) m on %s is %.4f m from its nearest keypoint %s, whose coefficient is "
-                                  "%.4f m; no keypoint covers it (short by %.4f m)",
-                                  what.c_str(), x.x(), x.y(), x.z(), part.name.c_str(), (x - b.keypoints[near]).norm(),
-                                  kp_names[near].c_str(), coef[near], e);
-                    worst_text = t;
-                }
+                for (const Eigen::Vector3d& x : pts) consider(x, b.keypoints, coef, kp_names, [&] { return what; }, "on " + part.name);
             }
         };
         // Human: the default capsule body at poses of the simulator's random approaches.
@@ -320,43 +325,31 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
             // URDF: the collision geometry of every moving link (REQ-CMP-004),
             // coarse samples of the surfaces and insides, in the base frame.
             sim::RobotGeometry geo;
-            bool readable = true;
             try {
                 geo = sim::load_robot_geometry(cc.urdf->file, cc.urdf->base_link, dens);
             } catch (const std::exception& e) {
                 // Geometry that cannot be read cannot be vouched for: a failure, not a skip.
-                readable = false;
                 unreadable = std::string("the robot's collision geometry cannot be read: ") + e.what();
             }
             std::vector<double> coef(c.r_compen_m, c.r_compen_m + c.n_robot);
             uint64_t st = seed + 5;
-            for (size_t k = 0; readable && k < poses; ++k) {
+            for (size_t k = 0; unreadable.empty() && k < poses; ++k) {
                 const std::vector<double> q = sim::draw_joints(geo, st, k == 0);
                 const auto T = geo.link_poses(q);
                 const std::vector<Eigen::Vector3d> kp = sim::keypoint_positions(T, cc.urdf->specs);
+                auto at_q = [&] {
+                    std::string qs = "URDF robot at ";
+                    for (size_t j = 0; j < q.size(); ++j) {
+                        char b[64];
+                        std::snprintf(b, sizeof b, "%s%s=%.4f", j ? ", " : "", geo.joints[j].c_str(), q[j]);
+                        qs += b;
+                    }
+                    return qs;
+                };
                 for (const sim::LinkGeometry& lg : geo.links) {
                     const Eigen::Isometry3d& L = T.at(lg.link);
-                    for (const Eigen::Vector3d& x0 : lg.samples) {
-                        const Eigen::Vector3d x = L * x0;
-                        const double e = sim::coverage_excess(x, kp, coef);
-                        if (e <= worst) continue;
-                        worst = e;
-                        size_t near = 0;
-                        for (size_t j = 1; j < kp.size(); ++j)
-                            if ((x - kp[j]).norm() < (x - kp[near]).norm()) near = j;
-                        std::string qs;
-                        for (size_t j = 0; j < q.size(); ++j) {
-                            char b[64];
-                            std::snprintf(b, sizeof b, "%s%s=%.4f", j ? ", " : "", geo.joints[j].c_str(), q[j]);
-                            qs += b;
-                        }
-                        char t[400];
-                        std::snprintf(t, sizeof t,
-                                      "point (%.4f, %.4f, %.4f) m (base frame) of link %s is %.4f m from its nearest keypoint %s, whose "
-                                      "coefficient is %.4f m; no keypoint covers it (short by %.4f m)",
-                                      x.x(), x.y(), x.z(), lg.link.c_str(), (x - kp[near]).norm(), cc.robot[near].c_str(), coef[near], e);
-                        worst_text = std::string(t) + "; at " + qs;
-                    }
+                    const std::string where = "(base frame) of link " + lg.link;
+                    for (const Eigen::Vector3d& x0 : lg.samples) consider(L * x0, kp, coef, cc.robot, at_q, where);
                 }
                 report(progress, "compensation-coverage (robot)", k, poses);
             }
