@@ -51,3 +51,20 @@ endif()
 if(SSM_BUILD_BENCH AND NOT SSM_FUZZ)
   add_subdirectory(bench)
 endif()
+
+# What this build is, for the evidence bundle (tools/evidence.py): recorded by
+# the build itself, not read from the tools on PATH at report time.
+# Implements: REQ-EVD-003
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _ssm_bt)
+set(_ssm_kernel_flags "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_ssm_bt}}")
+file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/build_info.json CONTENT "{
+ \"project_version\": \"${PROJECT_VERSION}\",
+ \"build_type\": \"${CMAKE_BUILD_TYPE}\",
+ \"cxx_compiler\": {\"id\": \"${CMAKE_CXX_COMPILER_ID}\", \"version\": \"${CMAKE_CXX_COMPILER_VERSION}\", \"path\": \"${CMAKE_CXX_COMPILER}\"},
+ \"c_compiler\": {\"id\": \"${CMAKE_C_COMPILER_ID}\", \"version\": \"${CMAKE_C_COMPILER_VERSION}\"},
+ \"options\": {\"SSM_SANITIZE\": \"${SSM_SANITIZE}\", \"SSM_COVERAGE\": \"${SSM_COVERAGE}\", \"SSM_FUZZ\": \"${SSM_FUZZ}\", \"SSM_BUILD_TESTS\": \"${SSM_BUILD_TESTS}\"},
+ \"kernel_compile_flags\": \"$<JOIN:$<TARGET_PROPERTY:ssm_kernel,COMPILE_OPTIONS>, > ${_ssm_kernel_flags}\",
+ \"kernel_compile_definitions\": \"$<JOIN:$<TARGET_PROPERTY:ssm_kernel,COMPILE_DEFINITIONS>, >\",
+ \"kernel_library\": \"$<TARGET_FILE:ssm_kernel>\"
+}
+")

@@ -10,8 +10,13 @@
           "errors: 0" and no trail file (spin and pan exit 0 on violations).
   mutants each mutant of the model or of the margin must break at least one
           property (the checks can fail).
-  constants the proofs' constants equal the kernel's (kernel/include/ssm/ssm.h)
-          and the kernel sums thresholds in the order the proofs model.
+  static  every Gappa range hypothesis appears once per name and equals the
+          kernel's range (kernel/include/ssm/ssm.h; derived bounds must contain
+          what the kernel guarantees); every free variable has one; every
+          expression the proofs model is parsed from the kernel's source and
+          compared operation by operation (order, rounding) with the proof's.
+  margin  decision.g with a smaller margin must not be provable.
+  --self-test plants a mutant for each static refusal and requires it.
 
 Fails on any failure, and when the proved/total counts differ from
 proofs/results.json (--update rewrites it). Verifies: INV-02, INV-03, INV-04,
@@ -25,6 +30,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+from fractions import Fraction
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ALLOWED_AXIOMS = {"ClassicalDedekindReals.sig_not_dec", "ClassicalDedekindReals.sig_forall_dec",
@@ -165,61 +171,395 @@ def check_spin(work):
     return res
 
 
-def header_constants():
-    h = open(os.path.join(ROOT, "kernel/include/ssm/ssm.h")).read()
+def header_constants(root):
+    h = open(os.path.join(root, "kernel/include/ssm/ssm.h")).read()
     c = {}
     for m in re.finditer(r"#define\s+(SSM_\w+)\s+([0-9.eE+\-]+)u?\b", h):
         c[m.group(1)] = float(m.group(2))
     return c
 
 
-def check_constants(work):
-    res = {"checked": 0}
-    c = header_constants()
+# ------------------------------------------------------------------ static ties
+# Each Gappa file's range hypotheses, as functions of the kernel's constants
+# (ssm.h). A hypothesis must be on this list, appear exactly once, and equal
+# the kernel's range ("exact"), or contain the bound the kernel guarantees
+# ("contains", for a derived error bound).
+COORD = ("exact", lambda c: (-c["SSM_MAX_COORD_M"], c["SSM_MAX_COORD_M"]))
+OFFSET = ("exact", lambda c: (0.0, c["SSM_MAX_OFFSET_M"]))
+PATH = ("exact", lambda c: (0.0, (c["SSM_MAX_HUMAN_TYPES"] - 1) * c["SSM_MAX_LIMB_M"]))
+HYS = ("exact", lambda c: (0.0, c["SSM_MAX_HYSTERESIS_M"]))
+
+
+def path_rounding(c):
+    """|L - ext|: at most SSM_MAX_HUMAN_TYPES nested roundings (Floyd-Warshall
+    depth) of non-negative sums, each relative error 2^-53, of a value at most
+    PATH (proofs/README.md)."""
+    depth = c["SSM_MAX_HUMAN_TYPES"]
+    top = (c["SSM_MAX_HUMAN_TYPES"] - 1) * c["SSM_MAX_LIMB_M"]
+    u = Fraction(1, 2 ** 53)
+    e = Fraction(top) * ((1 + u) ** int(depth) - 1) / (1 - u) ** int(depth)  # exact
+    return (-float(e), float(e))
+
+
+RANGES = {
+    "decision.g": dict({v: COORD for v in ("hx", "hy", "hz", "rx", "ry", "rz")},
+                       **{v: OFFSET for v in ("hs", "sp", "rs", "ex", "hc", "rc")},
+                       ext=PATH, hys=HYS, **{"L - ext": ("contains", path_rounding)}),
+    "squared_distance.g": {v: COORD for v in ("hx", "hy", "hz", "rx", "ry", "rz")},
+    "squared_threshold.g": dict({v: OFFSET for v in ("hs", "sp", "rs", "ex", "hc", "rc")},
+                                ext=PATH, hys=HYS, **{"L - ext": ("contains", path_rounding)}),
+}
+# Named constants of the proofs and the kernel constant each one is.
+CONSTANTS = {"M": "SSM_SQUARED_MARGIN_M2"}
+
+# Expression ties: (kernel file, regex whose group 1 is the kernel's C
+# expression, {C text: Gappa name}, Gappa files, Gappa name, Gappa names
+# inlined into it before comparing).
+XY = [("h.x[i]", "hx"), ("h.y[i]", "hy"), ("h.z[i]", "hz"), ("rx", "rx"), ("ry", "ry"), ("rz", "rz")]
+XYV = [("load2(h.x + i)", "hx"), ("load2(h.y + i)", "hy"), ("load2(h.z + i)", "hz"), ("rx", "rx"),
+       ("ry", "ry"), ("rz", "rz")]
+DIST = ("decision.g", "squared_distance.g")
+THR = ("decision.g", "squared_threshold.g")
+TIES = [
+    ("kernel/src/monitor.cpp", r"const double dx = (h\.x\[i\] - rx);", XY, DIST, "dx", ()),
+    ("kernel/src/monitor.cpp", r"const double dy = (h\.y\[i\] - ry);", XY, DIST, "dy", ()),
+    ("kernel/src/monitor.cpp", r"const double dz = (h\.z\[i\] - rz);", XY, DIST, "dz", ()),
+    ("kernel/src/monitor.cpp", r"return (dx \* dx \+ dy \* dy \+ dz \* dz);", [], DIST, "d2", ()),
+    ("kernel/src/monitor.cpp", r"const v2d dx = (load2\(h\.x \+ i\) - rx);", XYV, DIST, "dx", ()),
+    ("kernel/src/monitor.cpp", r"const v2d dy = (load2\(h\.y \+ i\) - ry);", XYV, DIST, "dy", ()),
+    ("kernel/src/monitor.cpp", r"const v2d dz = (load2\(h\.z \+ i\) - rz);", XYV, DIST, "dz", ()),
+    ("kernel/src/monitor.cpp", r"const v2d d2 = (dx \* dx \+ dy \* dy \+ dz \* dz);", [], DIST, "d2", ()),
+    ("kernel/src/internal.hpp", r"inline double sep_g\([^)]*\) \{\s*return ([^;]*);",
+     [("c.h_s_m[i]", "hs"), ("c.s_p_m", "sp"), ("c.r_s_m[j]", "rs"), ("extra", "ex")], THR, "sg", ()),
+    ("kernel/src/internal.hpp", r"inline double sep_d\([^)]*\) \{\s*return ([^;]*);",
+     [("sep_g(c, i, j, extra)", "sg"), ("c.h_compen_m[i]", "hc"), ("c.r_compen_m[j]", "rc")], THR, "sd", ()),
+    ("kernel/src/internal.hpp", r"inline double sep_d_red\([^)]*\) \{\s*return ([^;]*);",
+     [("c.h_s_m[i]", "hs"), ("c.s_p_red_m", "sp"), ("c.r_s_m[j]", "rs"), ("extra", "ex"),
+      ("c.h_compen_m[i]", "hc"), ("c.r_compen_m[j]", "rc")], THR, "sd", ("sg",)),
+    ("kernel/src/monitor.cpp", r"const double td = (m\.s_d_m\[j\]\[i\] \+ h\.ext\[i\]);",
+     [("m.s_d_m[j][i]", "sd"), ("h.ext[i]", "ext")], THR, "td", ()),
+    ("kernel/src/monitor.cpp", r"const double tr = (m\.s_d_red_m\[j\]\[i\] \+ h\.ext\[i\]);",
+     [("m.s_d_red_m[j][i]", "sd"), ("h.ext[i]", "ext")], THR, "td", ()),
+    ("kernel/src/monitor.cpp", r"stop_h = stop_h \|\| \(d2 <= inflate_sq\((td \+ hys)\)\);",
+     [("td", "td"), ("hys", "hys")], THR, "th", ()),
+    ("kernel/src/monitor.cpp", r"red_h = red_h \|\| \(d2 <= inflate_sq\((tr \+ hys)\)\);",
+     [("tr", "td"), ("hys", "hys")], THR, "th", ()),
+    ("kernel/src/monitor.cpp", r"mon->s_d_hys2\[j\]\[i\] = inflate_sq\((td \+ hys)\);",
+     [("td", "td"), ("hys", "hys")], THR, "th", ()),
+    ("kernel/src/monitor.cpp", r"mon->s_d_red_hys2\[j\]\[i\] = inflate_sq\((tr \+ hys)\);",
+     [("tr", "td"), ("hys", "hys")], THR, "th", ()),
+    ("kernel/src/internal.hpp", r"inline double inflate_sq\(double t\) \{ return ([^;]*); \}",
+     [("t", "th"), ("SSM_SQUARED_MARGIN_M2", "M")], THR, "T2", ()),
+]
+# Comparisons and data flow the proofs assume, verbatim.
+NEEDLES = [
+    ("kernel/src/monitor.cpp", "stop = stop || (d2 <= inflate_sq(td));"),
+    ("kernel/src/monitor.cpp", "red = red || (d2 <= inflate_sq(tr));"),
+    ("kernel/src/monitor.cpp", "stop |= d2 <= load2(td2 + i);"),
+    ("kernel/src/monitor.cpp", "red |= d2 <= load2(tr2 + i);"),
+    ("kernel/src/monitor.cpp", "stop_h |= d2 <= load2(tdh2 + i);"),
+    ("kernel/src/monitor.cpp", "red_h |= d2 <= load2(trh2 + i);"),
+    ("kernel/src/monitor.cpp", "mon->s_d2[j][i] = inflate_sq(td);"),
+    ("kernel/src/monitor.cpp", "mon->s_d_red2[j][i] = inflate_sq(tr);"),
+    ("kernel/src/monitor.cpp", "const double hys = m.cfg.hysteresis_m;"),
+    ("kernel/src/monitor.cpp", "const double hys = c.hysteresis_m;"),
+]
+
+
+def tokens(text):
+    out = []
+    for m in re.finditer(r"\s*([A-Za-z_][A-Za-z_0-9]*|0x[0-9a-fA-Fp\-.]+|[0-9.]+(?:[eE][+-]?[0-9]+)?|[-+*(),])", text):
+        out.append(m.group(1))
+    if "".join(out) != re.sub(r"\s+", "", text):
+        raise ValueError(f"cannot tokenise `{text}`")
+    return out
+
+
+def parse(text):
+    """+ - * with C precedence, left-associative; rnd(e) kept as ('rnd', e)."""
+    toks = tokens(text)
+    pos = [0]
+
+    def peek():
+        return toks[pos[0]] if pos[0] < len(toks) else None
+
+    def take(t=None):
+        tok = peek()
+        if t is not None and tok != t:
+            raise ValueError(f"expected `{t}` in `{text}`, got `{tok}`")
+        pos[0] += 1
+        return tok
+
+    def atom():
+        tok = take()
+        if tok == "(":
+            e = expr()
+            take(")")
+            return e
+        if tok == "rnd" and peek() == "(":
+            take("(")
+            e = expr()
+            take(")")
+            return ("rnd", e)
+        if tok is None or not re.match(r"[A-Za-z_0-9]", tok):
+            raise ValueError(f"unexpected `{tok}` in `{text}`")
+        return tok
+
+    def term():
+        e = atom()
+        while peek() == "*":
+            take()
+            e = ("*", e, atom())
+        return e
+
+    def expr():
+        e = term()
+        while peek() in ("+", "-"):
+            op = take()
+            e = (op, e, term())
+        return e
+
+    e = expr()
+    if peek() is not None:
+        raise ValueError(f"trailing `{peek()}` in `{text}`")
+    return e
+
+
+def strip_rnd(e, name, where):
+    """The Gappa expression without rnd(); every operation must be rounded
+    (the kernel rounds every binary64 operation)."""
+    if isinstance(e, str):
+        return e
+    if e[0] == "rnd":
+        inner = e[1]
+        if isinstance(inner, str) or inner[0] == "rnd":
+            problems.append(f"{where}: `{name}` rounds something that is not an operation")
+            return strip_rnd(inner, name, where)
+        return (inner[0], strip_rnd(inner[1], name, where), strip_rnd(inner[2], name, where))
+    problems.append(f"{where}: `{name}` has an unrounded `{e[0]}` (the kernel rounds every operation)")
+    return (e[0], strip_rnd(e[1], name, where), strip_rnd(e[2], name, where))
+
+
+def inline(e, defs, names):
+    if isinstance(e, str):
+        return inline(defs[e], defs, names) if e in names else e
+    if e[0] == "rnd":
+        return ("rnd", inline(e[1], defs, names))
+    return (e[0], inline(e[1], defs, names), inline(e[2], defs, names))
+
+
+def show(e):
+    if isinstance(e, str):
+        return e
+    if e[0] == "rnd":
+        return f"rnd({show(e[1])})"
+    return f"({show(e[1])} {e[0]} {show(e[2])})"
+
+
+def read_gappa(path):
+    """Definitions, range hypotheses [(subject, lo, hi)], @FIX subjects, and
+    the free variables of a Gappa file."""
+    text = re.sub(r"#[^\n]*", "", open(path).read())
+    defs = {}
+    for m in re.finditer(r"^\s*([A-Za-z_]\w*)\s*=\s*([^;]*);", text, flags=re.M):
+        defs[m.group(1)] = m.group(2).strip()
+    goal = re.search(r"\{(.*?)->", text, flags=re.S)
+    hyp = goal.group(1) if goal else ""
+    ranges = [(m.group(1).strip(), m.group(2), m.group(3)) for m in
+              re.finditer(r"(?:^|/\\)\s*([^/{}]*?)\s+in\s+\[\s*([^,\]]+)\s*,\s*([^\]]+)\]", hyp)]
+    fixes = re.findall(r"@FIX\((\w+)\s*,", hyp)
+    used = set()
+    for expr in list(defs.values()) + [r[0] for r in ranges]:
+        expr = re.sub(r"0x[0-9a-fA-F.]+p[-+]?[0-9]+", " ", expr)
+        used |= {t for t in re.findall(r"[A-Za-z_]\w*", expr) if t != "rnd"}
+    free = sorted(used - set(defs))
+    return defs, ranges, fixes, free
+
+
+def num(text):
+    text = text.strip()
+    neg = text.startswith("-")
+    body = text[1:] if neg else text
+    v = float.fromhex(body) if body.lower().startswith("0x") else float(body)
+    return -v if neg else v
+
+
+def check_static(root):
+    """Range hypotheses against the kernel's constants and the proofs'
+    expressions against the kernel's source, without running any prover."""
+    res = {"ranges_checked": 0, "expressions_checked": 0, "constants_checked": 0, "needles_checked": 0}
+    c = header_constants(root)
+    gdir = os.path.join(root, "proofs/gappa")
+    files = sorted(n for n in os.listdir(gdir) if n.endswith(".g"))
+    parsed = {}
+    for name in files:
+        if name not in RANGES:
+            problems.append(f"gappa {name}: no range table in check_proofs.py (every input range must be tied)")
+            continue
+        defs, ranges, fixes, free = read_gappa(os.path.join(gdir, name))
+        parsed[name] = defs
+        seen = {}
+        for subject, lo, hi in ranges:
+            if subject in seen:
+                problems.append(f"gappa {name}: `{subject}` has more than one range hypothesis "
+                                f"([{seen[subject][0]}, {seen[subject][1]}] and [{lo}, {hi}]): one name, one meaning")
+                continue
+            seen[subject] = (lo, hi)
+            if subject in defs:
+                problems.append(f"gappa {name}: `{subject}` is both defined and given a range")
+            want = RANGES[name].get(subject)
+            if want is None:
+                problems.append(f"gappa {name}: range hypothesis on `{subject}` models no kernel constant")
+                continue
+            kind, fn = want
+            klo, khi = fn(c)
+            plo, phi = num(lo), num(hi)
+            res["ranges_checked"] += 1
+            ok = (plo == klo and phi == khi) if kind == "exact" else (plo <= klo and phi >= khi)
+            if not ok:
+                rel = "equal" if kind == "exact" else "contain"
+                problems.append(f"gappa {name}: `{subject} in [{lo}, {hi}]` does not {rel} the kernel's "
+                                f"[{klo!r}, {khi!r}]")
+        for subject in RANGES[name]:
+            if subject not in seen:
+                problems.append(f"gappa {name}: no range hypothesis for `{subject}`")
+        covered = set()
+        for subject in seen:
+            covered |= set(re.findall(r"[A-Za-z_]\w*", subject))
+        for v in free:
+            if v not in covered:
+                problems.append(f"gappa {name}: free variable `{v}` has no range hypothesis")
+        for v in sorted(set(fixes)):
+            if fixes.count(v) > 1:
+                problems.append(f"gappa {name}: `{v}` has more than one @FIX hypothesis")
+        for const, kname in CONSTANTS.items():
+            if const in defs:
+                res["constants_checked"] += 1
+                if num(defs[const]) != c[kname]:
+                    problems.append(f"gappa {name}: constant {const} = {defs[const]} != kernel {kname} = {c[kname]!r}")
+    sources = {}
+    for kfile, pattern, mapping, gfiles, gname, inl in TIES:
+        src = sources.setdefault(kfile, open(os.path.join(root, kfile)).read())
+        m = re.search(pattern, src)
+        if not m:
+            problems.append(f"kernel no longer computes as the proof models: no match for /{pattern}/ in {kfile}")
+            continue
+        ctext = m.group(1)
+        for k, v in sorted(mapping, key=lambda kv: -len(kv[0])):
+            ctext = ctext.replace(k, "\x00" + v + "\x00")
+        ctext = ctext.replace("\x00", " ")
+        try:
+            kexpr = parse(ctext)
+        except ValueError as e:
+            problems.append(f"{kfile}: cannot read the kernel expression for `{gname}`: {e}")
+            continue
+        for gfile in gfiles:
+            defs = parsed.get(gfile)
+            if defs is None or gname not in defs:
+                problems.append(f"gappa {gfile}: no definition of `{gname}` (tied to {kfile})")
+                continue
+            res["expressions_checked"] += 1
+            try:
+                gexpr = inline(parse(defs[gname]), {k: parse(v) for k, v in defs.items()}, inl)
+            except ValueError as e:
+                problems.append(f"gappa {gfile}: cannot read `{gname}`: {e}")
+                continue
+            gplain = strip_rnd(gexpr, gname, f"gappa {gfile}")
+            if gplain != kexpr:
+                problems.append(f"expression `{gname}`: proof {gfile} computes {show(gplain)}, "
+                                f"kernel {kfile} computes {show(kexpr)}")
+    for kfile, needle in NEEDLES:
+        src = sources.setdefault(kfile, open(os.path.join(root, kfile)).read())
+        res["needles_checked"] += 1
+        if needle not in src:
+            problems.append(f"kernel no longer computes as the proof models: missing `{needle}` in {kfile}")
+    return res
+
+
+def check_margin(work):
+    """A smaller margin must not be provable (the margin is needed)."""
     g = open(os.path.join(ROOT, "proofs/gappa/decision.g")).read()
-    want = {
-        "margin": (float.fromhex(re.search(r"M = (0x[0-9a-fp\-]+);", g).group(1)), c["SSM_SQUARED_MARGIN_M2"]),
-        "coordinate": (float(re.search(r"hx in \[-(\d+), (\d+)\]", g).group(2)), c["SSM_MAX_COORD_M"]),
-        "offset": (float(re.search(r"hs in \[0, (\d+)\]", g).group(1)), c["SSM_MAX_OFFSET_M"]),
-        "skeleton path": (float(re.search(r"ext in \[0, (\d+)\]", g).group(1)),
-                          (c["SSM_MAX_HUMAN_TYPES"] - 1) * c["SSM_MAX_LIMB_M"]),
-        "hysteresis": (float(re.search(r"hy in \[0, (\d+)\]", g).group(1)), c["SSM_MAX_HYSTERESIS_M"]),
-    }
-    for name, (proof, kernel) in want.items():
-        res["checked"] += 1
-        if proof != kernel:
-            problems.append(f"constant {name}: proof {proof!r} != kernel {kernel!r}")
-    # A smaller margin must not be provable (the margin is needed, the check can fail).
     mutant = os.path.join(work, "decision_small_margin.g")
     open(mutant, "w").write(g.replace("M = 0x1p-30;", "M = 0x1p-36;"))
     r = run(["gappa", mutant])
-    res["checked"] += 1
     if r.returncode == 0:
         problems.append("gappa: decision.g is still proved with a margin of 2^-36 (the proof does not depend on M)")
-    # The kernel sums and squares exactly as modelled.
-    src = open(os.path.join(ROOT, "kernel/src/internal.hpp")).read() + open(os.path.join(ROOT, "kernel/src/monitor.cpp")).read()
-    for needle in ["return ((c.h_s_m[i] + c.s_p_m) + c.r_s_m[j]) + extra;",
-                   "return (c.h_compen_m[i] + sep_g(c, i, j, extra)) + c.r_compen_m[j];",
-                   "inline double inflate_sq(double t) { return t * t + SSM_SQUARED_MARGIN_M2; }",
-                   "const double td = m.s_d_m[j][i] + h.ext[i];",
-                   "stop_h = stop_h || (d2 <= inflate_sq(td + hy));",
-                   "return dx * dx + dy * dy + dz * dz;",
-                   "const v2d d2 = dx * dx + dy * dy + dz * dz;"]:
-        res["checked"] += 1
-        if needle not in src:
-            problems.append(f"kernel no longer computes as the proof models: missing `{needle}`")
-    return res
+    return {"mutants": 1, "mutants_killed": 0 if r.returncode == 0 else 1}
+
+
+# Planted faults that the static checks must refuse (--self-test): (name,
+# file, old, new, a word the refusal must contain).
+STATIC_MUTANTS = [
+    ("one name for two quantities (the hy bug)", "proofs/gappa/decision.g", "hys", "hy", "more than one range"),
+    ("range narrower than the kernel's", "proofs/gappa/decision.g", "hs in [0, 10]", "hs in [0, 5]", "does not equal"),
+    ("kernel range widened", "kernel/include/ssm/ssm.h", "#define SSM_MAX_OFFSET_M 10.0", "#define SSM_MAX_OFFSET_M 20.0",
+     "does not equal"),
+    ("path rounding bound too small", "proofs/gappa/decision.g", "L - ext in [-0x1p-41, 0x1p-41]",
+     "L - ext in [-0x1p-50, 0x1p-50]", "does not contain"),
+    ("range hypothesis dropped", "proofs/gappa/squared_threshold.g", "sp in [0, 10] /\\ ", "", "no range hypothesis"),
+    ("proof sums in another order", "proofs/gappa/decision.g", "sg = rnd(rnd(rnd(hs + sp) + rs) + ex);",
+     "sg = rnd(rnd(hs + rnd(sp + rs)) + ex);", "computes"),
+    ("kernel sums in another order", "kernel/src/internal.hpp", "return ((c.h_s_m[i] + c.s_p_m) + c.r_s_m[j]) + extra;",
+     "return (c.h_s_m[i] + (c.s_p_m + c.r_s_m[j])) + extra;", "computes"),
+    ("kernel adds hysteresis to S_d_red instead of td", "kernel/src/monitor.cpp",
+     "stop_h = stop_h || (d2 <= inflate_sq(td + hys));", "stop_h = stop_h || (d2 <= inflate_sq(tr + hys));",
+     "no longer computes"),
+    ("proof leaves an operation unrounded", "proofs/gappa/squared_threshold.g", "td = rnd(sd + ext);", "td = sd + ext;",
+     "unrounded"),
+    ("proof margin differs from the kernel", "proofs/gappa/squared_threshold.g", "M = 0x1p-30;", "M = 0x1p-29;",
+     "constant M"),
+    ("vector loop drops the z term", "kernel/src/monitor.cpp", "const v2d d2 = dx * dx + dy * dy + dz * dz;",
+     "const v2d d2 = dx * dx + dy * dy;", "no longer computes"),
+]
+
+
+def self_test():
+    """Every planted mutant must make check_static refuse, with the expected
+    kind of message; the unmutated tree must pass."""
+    global problems
+    failures = []
+    problems = []
+    check_static(ROOT)
+    if problems:
+        failures.append(f"unmutated tree refused: {problems}")
+    for name, rel, old, new, word in STATIC_MUTANTS:
+        tmp = tempfile.mkdtemp(prefix="ssm_proof_mutant_")
+        for sub in ("proofs/gappa", "kernel/src", "kernel/include/ssm"):
+            shutil.copytree(os.path.join(ROOT, sub), os.path.join(tmp, sub))
+        path = os.path.join(tmp, rel)
+        text = open(path).read()
+        if old not in text:
+            failures.append(f"mutant '{name}': `{old}` not found in {rel}")
+            continue
+        open(path, "w").write(text.replace(old, new))
+        problems = []
+        check_static(tmp)
+        hit = [p for p in problems if word in p]
+        print(f"proofs self-test: mutant '{name}': " + (f"refused: {hit[0]}" if hit else "NOT refused"))
+        if not hit:
+            failures.append(f"mutant '{name}' not refused (got {problems})")
+        shutil.rmtree(tmp)
+    for f in failures:
+        print("proofs self-test: FAIL:", f)
+    n = len(STATIC_MUTANTS)
+    print(f"proofs self-test: {n + 1 - len(failures)} passed, {len(failures)} failed")
+    return 1 if failures else 0
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--update", action="store_true", help="rewrite proofs/results.json")
     ap.add_argument("--work", help="scratch directory (default: a temporary one)")
+    ap.add_argument("--self-test", action="store_true",
+                    help="plant each static mutant and require the checker to refuse it (no prover runs)")
     a = ap.parse_args()
+    if a.self_test:
+        return self_test()
     work = a.work or tempfile.mkdtemp(prefix="ssm_proofs_")
     os.makedirs(work, exist_ok=True)
     results = {}
-    for tool, fn in (("gappa", check_gappa), ("coq", check_coq), ("spin", check_spin), ("constants", check_constants)):
+    for tool, fn in (("static", lambda w: check_static(ROOT)), ("gappa", check_gappa), ("margin", check_margin),
+                     ("coq", check_coq), ("spin", check_spin)):
         print(f"proofs: checking {tool} ...", flush=True)
         results[tool] = fn(work)
         print(f"proofs: {tool}: {json.dumps(results[tool], sort_keys=True)}", flush=True)

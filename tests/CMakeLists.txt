@@ -53,6 +53,13 @@ add_test(NAME audit_kernel_includes
 add_test(NAME audit_trace
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/trace_check.py --root ${PROJECT_SOURCE_DIR}
           --out ${CMAKE_BINARY_DIR}/trace_matrix.md)
+# cppcheck and clang-tidy on the kernel: every finding fixed or dispositioned
+# in kernel/static_analysis.json (and the gate shown to fail without one).
+add_test(NAME audit_kernel_static_analysis
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/static_analysis.py --build ${CMAKE_BINARY_DIR})
+add_test(NAME test_static_analysis_gate
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/test_static_analysis.py
+          ${PROJECT_SOURCE_DIR}/tools/static_analysis.py ${CMAKE_BINARY_DIR})
 add_test(NAME audit_kernel_flags
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_flags.py ${CMAKE_BINARY_DIR})
 
@@ -120,6 +127,10 @@ endif()
 # The configuration schema against the shipped and the bad configurations
 # (Debian's python3 with python3-jsonschema, installed by scripts/setup.sh).
 add_test(NAME audit_config_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_schema.py ${PROJECT_SOURCE_DIR})
+
+# The proof checker's static refusals, each shown to fire on a planted mutant
+# (needs no prover).
+add_test(NAME proofs_checker_mutants COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/proofs/check_proofs.py --self-test)
 
 # Machine-checked proofs (Gappa + Coq certificates, Coq, spin), compared with
 # proofs/results.json. Runs about 40 s.

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "ssm/sim/urdf_geometry.hpp"
 
 namespace ssm::cli {
 namespace {
@@ -17,7 +18,9 @@ const char* kHelp =
     "  S_g     = h_s + S_p + r_s (+ pair extra)       guaranteed minimal separation\n"
     "  S_d     = h_compen + S_g + r_compen            keypoint separation distance (stop)\n"
     "  S_d_red = S_d with S_p_red in place of S_p     reduced-speed distance\n"
-    "JSON: {\"config_hash\", \"human\", \"robot\", \"S_g\", \"S_d\", \"S_d_red\"}.\n";
+    "JSON: {\"config_hash\", \"human\", \"robot\", \"inputs\", \"S_g\", \"S_d\", \"S_d_red\"};\n"
+    "\"inputs\" lists every file the decision depends on (the configuration, a URDF and its\n"
+    "collision meshes) as resolved by this command.\n";
 
 std::string fixed(double v, int digits) {
     char b[64];
@@ -47,6 +50,14 @@ int cmd_matrix(int argc, char** argv, std::ostream& out, std::ostream& err) {
         j["config_hash"] = cc.hash;
         j["human"] = cc.human;
         j["robot"] = cc.robot;
+        // Every file the decision depends on, as this command resolved it.
+        nlohmann::json inputs = nlohmann::json::array();
+        inputs.push_back({{"role", "config"}, {"path", cc.file}});
+        if (cc.urdf) {
+            inputs.push_back({{"role", "urdf"}, {"path", cc.urdf_path}});
+            for (const auto& f : sim::collision_mesh_files(cc.urdf_path)) inputs.push_back({{"role", "mesh"}, {"path", f}});
+        }
+        j["inputs"] = inputs;
         for (const auto& [name, m] : mats) {
             nlohmann::json rows = nlohmann::json::array();
             for (size_t i = 0; i < nh; ++i) {

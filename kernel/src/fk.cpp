@@ -51,8 +51,8 @@ double cos_poly(double r) {
 
 void compose(const Frame& a, const double r[9], const double t[3], Frame& out) {
     Frame o;
-    for (uint32_t i = 0; i < 3u; ++i) {
-        for (uint32_t j = 0; j < 3u; ++j) {
+    for (size_t i = 0; i < 3u; ++i) {  // size_t: 3u * i indexes without widening
+        for (size_t j = 0; j < 3u; ++j) {
             o.r[3u * i + j] = a.r[3u * i] * r[j] + a.r[3u * i + 1u] * r[3u + j] + a.r[3u * i + 2u] * r[6u + j];
         }
         o.t[i] = a.r[3u * i] * t[0] + a.r[3u * i + 1u] * t[1] + a.r[3u * i + 2u] * t[2] + a.t[i];
@@ -90,8 +90,8 @@ bool is_rotation(const double r[9]) {
     if (!finite_all(r, 9u)) {
         return false;
     }
-    for (uint32_t i = 0; i < 3u; ++i) {
-        for (uint32_t j = 0; j < 3u; ++j) {
+    for (size_t i = 0; i < 3u; ++i) {
+        for (size_t j = 0; j < 3u; ++j) {
             const double d = r[3u * i] * r[3u * j] + r[3u * i + 1u] * r[3u * j + 1u] + r[3u * i + 2u] * r[3u * j + 2u];
             const double want = i == j ? 1.0 : 0.0;
             if (abs_of(d - want) > 1e-9) {

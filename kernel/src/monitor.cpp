@@ -112,9 +112,9 @@ void eval_present(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, ui
         const double rx = r.x[j], ry = r.y[j], rz = r.z[j];
         const double* td = m.s_d_m[j];
         const double* td2 = m.s_d2[j];
-        const double* tr2 = m.s_r2[j];
-        const double* tdh2 = m.s_dh2[j];
-        const double* trh2 = m.s_rh2[j];
+        const double* tr2 = m.s_d_red2[j];
+        const double* tdh2 = m.s_d_hys2[j];
+        const double* trh2 = m.s_d_red_hys2[j];
         const double mb = e.best.margin;
         v2l stop = {0, 0}, red = stop, stop_h = stop, red_h = stop, cand = stop;
         for (uint32_t i = 0; i < nh; i += kLanes) {
@@ -149,7 +149,7 @@ void eval_present(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, ui
 // functions as at init (REQ-KER-024, REQ-KER-032).
 void eval_general(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, uint32_t p, Eval& e) {
     const uint32_t nh = m.cfg.n_human;
-    const double hy = m.cfg.hysteresis_m;
+    const double hys = m.cfg.hysteresis_m;
     for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
         const double rx = r.x[j], ry = r.y[j], rz = r.z[j];
         bool stop = false, red = false, stop_h = false, red_h = false;
@@ -159,11 +159,11 @@ void eval_general(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, ui
             }
             const double d2 = dist2(h, i, rx, ry, rz);
             const double td = m.s_d_m[j][i] + h.ext[i];
-            const double tr = m.s_r_m[j][i] + h.ext[i];
+            const double tr = m.s_d_red_m[j][i] + h.ext[i];
             stop = stop || (d2 <= inflate_sq(td));
             red = red || (d2 <= inflate_sq(tr));
-            stop_h = stop_h || (d2 <= inflate_sq(td + hy));
-            red_h = red_h || (d2 <= inflate_sq(tr + hy));
+            stop_h = stop_h || (d2 <= inflate_sq(td + hys));
+            red_h = red_h || (d2 <= inflate_sq(tr + hys));
         }
         e.raw = mode_min(e.raw, level_of(stop, red));
         e.relaxed = mode_min(e.relaxed, level_of(stop_h, red_h));
@@ -404,7 +404,7 @@ ssm_status ssm_monitor_init(ssm_monitor* mon, const ssm_config* cfg, ssm_config_
     }
     mon->cfg = *cfg;
     const ssm_config& c = mon->cfg;
-    const double h = c.hysteresis_m;
+    const double hys = c.hysteresis_m;
     for (uint32_t i = 0; i < SSM_MAX_HUMAN_TYPES; ++i) {
         for (uint32_t j = 0; j < SSM_MAX_ROBOT_KEYPOINTS; ++j) {
             // Types past n_human repeat the last type (lane padding).
@@ -416,11 +416,11 @@ ssm_status ssm_monitor_init(ssm_monitor* mon, const ssm_config* cfg, ssm_config_
                 tr = sep_d_red(c, ti, j, extra);
             }
             mon->s_d_m[j][i] = td;
-            mon->s_r_m[j][i] = tr;
+            mon->s_d_red_m[j][i] = tr;
             mon->s_d2[j][i] = inflate_sq(td);
-            mon->s_r2[j][i] = inflate_sq(tr);
-            mon->s_dh2[j][i] = inflate_sq(td + h);
-            mon->s_rh2[j][i] = inflate_sq(tr + h);
+            mon->s_d_red2[j][i] = inflate_sq(tr);
+            mon->s_d_hys2[j][i] = inflate_sq(td + hys);
+            mon->s_d_red_hys2[j][i] = inflate_sq(tr + hys);
         }
     }
     // Shortest skeleton paths (Floyd-Warshall, 32^3 bounded). -1 = unconnected.
@@ -568,7 +568,7 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
         if (t.set != 0u) {
             // Threshold of the commanded mode: S_d in STOP, S_d_red otherwise.
             const double thr = m.mode == SSM_MODE_STOP ? m.s_d_m[t.robot][t.human]
-                                                       : m.s_r_m[t.robot][t.human];
+                                                       : m.s_d_red_m[t.robot][t.human];
             out.has_pair = 1u;
             out.pair.person = t.person;
             out.pair.human = t.human;

@@ -402,6 +402,7 @@ CellConfig parse_cell_config(const std::string& text, const std::string& file) {
         } catch (const robots::UrdfError& e) {
             throw ConfigError(file, u.at("file"), show(json(ufile)), e.what());
         }
+        cc.urdf_path = upath;
         cc.chain = std::make_shared<ssm_chain>(cc.urdf->chain);
         cc.chain_name = "urdf:" + ufile;
         cc.joint_names = cc.urdf->joint_names;

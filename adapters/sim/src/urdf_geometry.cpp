@@ -94,6 +94,22 @@ std::map<std::string, Eigen::Isometry3d> RobotGeometry::link_poses(const std::ve
     return out;
 }
 
+std::vector<std::string> collision_mesh_files(const std::string& path) {
+    if (!exists(path)) throw robots::UrdfError(path + ": cannot open file");
+    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
+    if (!model) throw robots::UrdfError(path + ": not a valid URDF (liburdfdom refused it)");
+    std::vector<urdf::LinkSharedPtr> links;
+    model->getLinks(links);
+    std::vector<std::string> files;
+    for (const auto& l : links)
+        for (const auto& col : l->collision_array)
+            if (col && col->geometry && col->geometry->type == urdf::Geometry::MESH) {
+                const std::string f = resolve_mesh(path, static_cast<const urdf::Mesh&>(*col->geometry).filename, l->name);
+                if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
+            }
+    return files;
+}
+
 RobotGeometry load_robot_geometry(const std::string& path, const std::string& base, const Density& d) {
     if (!exists(path)) throw robots::UrdfError(path + ": cannot open file");
     const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);

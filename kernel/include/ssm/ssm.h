@@ -348,13 +348,14 @@ typedef struct ssm_monitor {
     ssm_config cfg;
     /* Precomputed at init (REQ-KER-002), indexed [robot][human] so that the
      * inner loop runs over human types: linear thresholds and their squared,
-     * margin-inflated forms; the _h forms include the hysteresis margin. */
+     * margin-inflated forms (suffix 2); the _hys forms include the hysteresis
+     * margin. Names follow the spec: S_d and S_d_red. */
     double s_d_m[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
-    double s_r_m[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    double s_d_red_m[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
     double s_d2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
-    double s_r2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
-    double s_dh2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
-    double s_rh2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    double s_d_red2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    double s_d_hys2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    double s_d_red_hys2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
     /* Shortest skeleton path length between human types, or a negative value
      * where not connected. */
     double path_m[SSM_MAX_HUMAN_TYPES][SSM_MAX_HUMAN_TYPES];

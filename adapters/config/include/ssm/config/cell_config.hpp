@@ -40,6 +40,7 @@ struct CellConfig {
     std::string chain_name;
     std::vector<std::string> joint_names;  // chain order
     std::shared_ptr<robots::UrdfChain> urdf;  // when the chain comes from a URDF (mimic joints filled by the adapter)
+    std::string urdf_path;                    // that URDF, resolved against the configuration's folder
     std::optional<IsoParams> iso_params;
     std::optional<IsoResult> iso;      // when S_p came from ISO/TS 15066 terms
     std::string canonical;             // canonical JSON text (sorted keys, numbers as doubles)

@@ -62,6 +62,11 @@ struct RobotGeometry {
 // URDF). Throws robots::UrdfError or MeshError naming the file and link.
 RobotGeometry load_robot_geometry(const std::string& urdf, const std::string& base, const Density& d);
 
+// The mesh files the collision elements of `urdf` reference, resolved as
+// load_robot_geometry resolves them, in link order, without duplicates (the
+// evidence bundle copies them). Throws robots::UrdfError naming a missing file.
+std::vector<std::string> collision_mesh_files(const std::string& urdf);
+
 // Keypoint positions (base frame) of `kps` at the link poses.
 std::vector<Eigen::Vector3d> keypoint_positions(const std::map<std::string, Eigen::Isometry3d>& poses,
                                                 const std::vector<robots::UrdfKeypoint>& kps);
