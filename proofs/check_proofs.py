@@ -21,6 +21,7 @@
 Fails on any failure, and when the proved/total counts differ from
 proofs/results.json (--update rewrites it). Verifies: INV-02, INV-03, INV-04,
 INV-09, INV-10, INV-11, INV-12, REQ-KER-032, REQ-KER-024
+Implements: REQ-PRF-001 (the static refusals)
 Usage: check_proofs.py [--update] [--work DIR]"""
 import argparse
 import json
@@ -550,6 +551,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--update", action="store_true", help="rewrite proofs/results.json")
     ap.add_argument("--work", help="scratch directory (default: a temporary one)")
+    ap.add_argument("--json", help="write this run's results and problems here (the evidence bundle)")
     ap.add_argument("--self-test", action="store_true",
                     help="plant each static mutant and require the checker to refuse it (no prover runs)")
     a = ap.parse_args()
@@ -574,6 +576,10 @@ def main():
         committed = json.load(open(path))
         if committed != results:
             problems.append(f"results differ from proofs/results.json: committed {json.dumps(committed, sort_keys=True)}, now {json.dumps(results, sort_keys=True)}")
+    if a.json:
+        with open(a.json + ".tmp", "w") as f:
+            json.dump({"results": results, "problems": problems}, f, indent=1, sort_keys=True)
+        os.replace(a.json + ".tmp", a.json)
     for p in problems:
         print("proofs: FAIL:", p)
     n_ok = sum(r.get("proved", 0) for r in results.values())

@@ -32,6 +32,8 @@ step "coverage of kernel/ (gcov build, gate: 100% lines and branches)"
 kernel_tests="test_paper_tables test_config_validation test_monitor test_properties test_c_api test_alloc_trap test_fk"
 kernel_fuzz="fuzz_step fuzz_config fuzz_fk"
 cmake -S . -B build/coverage -DCMAKE_BUILD_TYPE=Debug -DSSM_COVERAGE=ON -DSSM_BUILD_BENCH=OFF >/dev/null
+rm -f build/coverage/source_state.json build/coverage/kernel_coverage.json
+coverage_state=$(python3 tools/source_state.py)
 cmake --build build/coverage -j"$jobs" --target $kernel_tests $(for f in $kernel_fuzz; do echo "${f}_replay"; done)
 find build/coverage -name '*.gcda' -delete
 (cd build/coverage && ctest -j"$jobs" --output-on-failure \
@@ -39,12 +41,16 @@ find build/coverage -name '*.gcda' -delete
 gcovr -r . build/coverage --filter 'kernel/' --exclude-throw-branches \
   --txt build/coverage/kernel_coverage.txt --json-summary build/coverage/kernel_coverage.json \
   --fail-under-line 100 --fail-under-branch 100 --print-summary
+# The source state these results belong to (ssm evidence matches it).
+echo "$coverage_state" > build/coverage/source_state.json
 
 if [ "$fuzz_seconds" -gt 0 ]; then
   step "fuzz (clang-14 libFuzzer, ASan+UBSan, ${fuzz_seconds} s per target)"
   CC=clang-14 CXX=clang++-14 cmake -S . -B build/fuzz -DSSM_FUZZ=ON -DSSM_BUILD_TESTS=OFF \
     -DSSM_BUILD_BENCH=OFF -DSSM_BUILD_ADAPTERS=ON >/dev/null
   cmake --build build/fuzz -j"$jobs"
+  rm -f build/fuzz/source_state.json build/fuzz/fuzz_*.log
+  fuzz_state=$(python3 tools/source_state.py)
   for t in build/fuzz/fuzz/fuzz_*; do
     [ -x "$t" ] || continue
     name=$(basename "$t")
@@ -56,6 +62,7 @@ if [ "$fuzz_seconds" -gt 0 ]; then
       2>build/fuzz/$name.log || { tail -40 build/fuzz/$name.log; echo "fuzz: $name found a failure"; exit 1; }
     grep -E "stat::number_of_executed_units|Done " build/fuzz/$name.log | tail -2
   done
+  echo "$fuzz_state" > build/fuzz/source_state.json
 fi
 
 step "done in $(( $(date +%s) - start )) s"

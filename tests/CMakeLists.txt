@@ -60,6 +60,8 @@ add_test(NAME audit_kernel_static_analysis
 add_test(NAME test_static_analysis_gate
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/test_static_analysis.py
           ${PROJECT_SOURCE_DIR}/tools/static_analysis.py ${CMAKE_BINARY_DIR})
+add_test(NAME test_mutation_list
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/test_mutation_list.py ${PROJECT_SOURCE_DIR})
 add_test(NAME audit_kernel_flags
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_flags.py ${CMAKE_BINARY_DIR})
 
@@ -108,6 +110,8 @@ if(SSM_BUILD_ADAPTERS)
   add_test(NAME test_evidence
     COMMAND ${SSM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/evidence/test_evidence.py
             $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_BINARY_DIR})
+  add_test(NAME test_evidence_headline
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/evidence/test_headline.py $<TARGET_FILE:ssm>)
   add_test(NAME test_plots_chromium
     COMMAND ${SSM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_plots_chromium.py
             $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
@@ -130,7 +134,8 @@ add_test(NAME audit_config_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURC
 
 # The proof checker's static refusals, each shown to fire on a planted mutant
 # (needs no prover).
-add_test(NAME proofs_checker_mutants COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/proofs/check_proofs.py --self-test)
+add_test(NAME test_proof_checker COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/proofs/test_proof_checker.py
+         ${PROJECT_SOURCE_DIR}/proofs/check_proofs.py)
 
 # Machine-checked proofs (Gappa + Coq certificates, Coq, spin), compared with
 # proofs/results.json. Runs about 40 s.

@@ -9,16 +9,25 @@ fuzz targets and proofs that verify it, the test results, kernel coverage
 the strict warning set), the allocation-free and stack-usage audits, tool and
 compiler versions, the source commit and the scenario plots; as a
 self-contained report.html and a deterministic index.json (no times, no
-absolute paths inside it: the same inputs give the same bytes).
+absolute paths inside it: the same inputs give the same bytes, however the
+configuration's path was spelled; the run date is in run.json beside it).
 
-  evidence.py CONFIG --out DIR --ssm SSM --build BUILD [--quick] [--coverage-build DIR] [--fuzz-build DIR]
+  evidence.py CONFIG --out DIR --ssm SSM --build BUILD [--quick] [--coverage-build DIR]
+              [--fuzz-build DIR] [--expect-hash HASH]
 
---quick runs the fast kernel tests only (not the proofs, the simulation or the
-CLI tests: those are NOT RUN in its report) and replays the scenario at 5 frames/s.
-Implements: REQ-EVD-001, REQ-EVD-002
+The headline is PASS only when every requirement has a verifying artifact that
+ran in this bundle and passed, every ssm verify check passed, all tests ran,
+and coverage, fuzzing (of this source state) and the proofs ran and passed;
+FAIL when anything failed; otherwise INCOMPLETE with what did not run. --quick
+runs the fast kernel tests only and is never PASS. Exit 0 PASS, 1 FAIL,
+2 usage error (no such configuration or build), 3 INCOMPLETE.
+Every input file (configuration, URDF, meshes) is copied into DIR/inputs and
+everything runs on that copy.
+Implements: REQ-EVD-001, REQ-EVD-002, REQ-EVD-003
 """
 import argparse
 import base64
+import datetime
 import hashlib
 import html
 import json
@@ -28,6 +37,9 @@ import shutil
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import source_state  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 QUICK_TESTS = ["test_paper_tables", "test_config_validation", "test_monitor", "test_properties", "test_c_api",
@@ -47,6 +59,8 @@ FILE_TESTS = {
     "tests/trace/test_trace_check.py": ["test_trace_checker"],
     "tests/sim/test_sim.cpp": ["test_sim", "test_sim_ground_truth"],
     "proofs/check_proofs.py": ["proofs"],
+    "tests/evidence/test_headline.py": ["test_evidence_headline"],
+    "tests/audit/test_static_analysis.py": ["test_static_analysis_gate", "audit_kernel_static_analysis"],
     "spec/model/mode.pml": ["proofs"],
 }
 done_steps = []
@@ -88,7 +102,7 @@ def ctest_tests(build):
     return tests
 
 
-def run_tests(build, names, tests):
+def run_tests(build, names, tests, extra_args=None):
     results = {}
     for k, name in enumerate(names):
         t = tests.get(name)
@@ -102,7 +116,7 @@ def run_tests(build, names, tests):
             env[key] = val
         if name == "test_properties" and "RC_PARAMS" in env:
             env["RC_PARAMS"] = re.sub(r"max_success=\d+", "max_success=100", env["RC_PARAMS"])
-        cmd = list(t["command"])
+        cmd = list(t["command"]) + list((extra_args or {}).get(name, []))
         xml = None
         if cmd and os.path.basename(cmd[0]).startswith("test_") and not cmd[0].endswith(".py") and len(cmd) >= 1:
             xml = tempfile.mktemp(suffix=".xml")
@@ -168,6 +182,120 @@ def svg_inline(path):
     return text[text.find("<svg"):]
 
 
+def sha256_file(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def scrub(text, build):
+    """Absolute paths of this checkout and of the build, made relative."""
+    for base, tag in ((os.path.abspath(build), "<build>"), (ROOT, "<source>")):
+        text = text.replace(base + "/", tag + "/").replace(base, tag)
+    return text
+
+
+def build_identity(ssm, build):
+    """What was evaluated: the ssm binary and the kernel library by SHA-256,
+    and the build type, compilers and kernel flags as the build recorded them
+    (build_info.json, compile_commands.json), not as the tools on PATH say."""
+    ident = {"ssm": {"file": os.path.basename(ssm), "sha256": sha256_file(ssm)}}
+    info_path = os.path.join(build, "build_info.json")
+    missing = []
+    if os.path.isfile(info_path):
+        info = json.load(open(info_path))
+        lib = info.pop("kernel_library", "")
+        info["cxx_compiler"]["path"] = scrub(info["cxx_compiler"].get("path", ""), build)
+        ident["build"] = info
+        if lib and os.path.isfile(lib):
+            ident["kernel_library"] = {"file": scrub(lib, build), "sha256": sha256_file(lib)}
+        else:
+            missing.append("the kernel library of BUILD is not built")
+    else:
+        missing.append("BUILD has no build_info.json (configured by an older ssm-kernel)")
+    cc = os.path.join(build, "compile_commands.json")
+    cmds = []
+    if os.path.isfile(cc):
+        for e in json.load(open(cc)):
+            if "/ssm_kernel.dir/" in e.get("command", "") or "/ssm_kernel.dir/" in e.get("output", ""):
+                cmds.append(scrub(e.get("command", " ".join(e.get("arguments", []))), build))
+    if cmds:
+        ident["kernel_compile_commands"] = sorted(cmds)
+    else:
+        missing.append("BUILD records no kernel compile commands (compile_commands.json)")
+    ident["incomplete"] = missing
+    return ident
+
+
+def copy_inputs(inputs, dest):
+    """Copies every input file into dest, keeping their layout relative to
+    their common folder (so the copied configuration still finds its URDF
+    and meshes); returns [(role, path in dest, sha256)] and the copied
+    configuration's path relative to dest."""
+    paths = [os.path.realpath(i["path"]) for i in inputs]
+    common = os.path.commonpath([os.path.dirname(p) for p in paths])
+    rows, config_rel = [], None
+    for i, p in zip(inputs, paths):
+        rel_path = os.path.relpath(p, common)
+        target = os.path.join(dest, rel_path)
+        os.makedirs(os.path.dirname(target), exist_ok=True)
+        shutil.copyfile(p, target)
+        rows.append({"role": i["role"], "file": "inputs/" + rel_path, "sha256": sha256_file(target)})
+        if i["role"] == "config" and config_rel is None:
+            config_rel = "inputs/" + rel_path
+    return rows, config_rel
+
+
+def headline(ix):
+    """PASS only when everything that the bundle claims ran here and passed:
+    every requirement has a verifying artifact that ran and passed, every
+    ssm verify check passed, the tests ran (not quick mode), coverage, fuzz
+    and proofs ran for this source state, and the build is identified.
+    Otherwise FAIL (something failed) or INCOMPLETE with what did not run."""
+    not_run = []
+    if ix["mode"] == "quick":
+        not_run.append("quick mode: only the fast tests ran")
+    tests = ix.get("tests", {})
+    ran = [n for n, r in tests.items() if r["verdict"] != "NOT RUN"]
+    if not ran:
+        not_run.append("no tests ran: BUILD has no tests (configure with SSM_BUILD_TESTS=ON, e.g. the test preset)")
+    elif len(ran) < len(tests):
+        not_run.append(f"{len(tests) - len(ran)} of {len(tests)} tests did not run")
+    reqs = [r for r in ix.get("trace", {}).get("rows", []) if r["id"].startswith("REQ-")]
+    unverified = [r["id"] for r in reqs if r["verdict"] not in ("PASS", "PARTIAL", "FAIL")]
+    if unverified:
+        not_run.append(f"{len(unverified)} of {len(reqs)} requirements have no verifying artifact that ran and passed")
+    skipped = [c["check"] for c in ix.get("verify", {}).get("checks", []) if c["verdict"] not in ("PASS", "FAIL")]
+    if skipped or not ix.get("verify", {}).get("checks"):
+        not_run.append("ssm verify checks not run: " + (", ".join(skipped) or "none reported"))
+    for key, what in (("coverage", "kernel coverage"), ("fuzz", "fuzz campaigns"), ("proofs", "proofs")):
+        v = ix.get(key, {}).get("verdict", "NOT RUN")
+        if v != "PASS" and v != "FAIL":
+            not_run.append(f"{what}: {ix.get(key, {}).get('detail', 'not run')}")
+    if ix.get("identity", {}).get("incomplete"):
+        not_run.append("build identity: " + "; ".join(ix["identity"]["incomplete"]))
+    failed = sorted(set(ix.get("failed", [])))
+    verdict = "FAIL" if failed else ("INCOMPLETE" if not_run else "PASS")
+    return {"verdict": verdict, "failed": failed, "not_run": not_run,
+            "counts": {"requirements": len(reqs), "requirements_unverified": len(unverified),
+                       "tests": len(tests), "tests_run": len(ran), "failed": len(failed)}}
+
+
+def results_state(folder):
+    """Where results of scripts/test.sh in `folder` belong to the source
+    state now: None, or why they cannot be used."""
+    stamp = os.path.join(folder, "source_state.json")
+    if not os.path.isfile(stamp):
+        return f"no source_state.json in {rel(folder)} (results of an unknown source state)"
+    here = source_state.state()
+    then = json.load(open(stamp))
+    if then.get("commit") != here["commit"] or then.get("diff_sha256") != here["diff_sha256"]:
+        return f"results in {rel(folder)} belong to another source state (commit {then.get('commit', '?')[:12]})"
+    return None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("config")
@@ -176,33 +304,58 @@ def main():
     ap.add_argument("--build", required=True, help="the build whose tests are run (ctest tree)")
     ap.add_argument("--coverage-build", default=os.path.join(ROOT, "build/coverage"))
     ap.add_argument("--fuzz-build", default=os.path.join(ROOT, "build/fuzz"))
+    ap.add_argument("--expect-hash", help="refuse any other configuration (as every ssm command)")
     ap.add_argument("--quick", action="store_true")
     a = ap.parse_args()
     if not os.path.isfile(a.config):
-        sys.exit(f"ssm evidence: {a.config}: no such configuration file")
+        print(f"ssm evidence: {a.config}: no such configuration file", file=sys.stderr)
+        return 2
+    if not os.path.isdir(a.build):
+        print(f"ssm evidence: --build {a.build}: no such build directory", file=sys.stderr)
+        return 2
+    if not os.path.isfile(os.path.join(a.build, "CMakeCache.txt")):
+        print(f"ssm evidence: --build {a.build}: not a CMake build directory (no CMakeCache.txt)", file=sys.stderr)
+        return 2
     out = os.path.abspath(a.out)
-    work = out + ".partial"
+    work = f"{out}.partial-{os.getpid()}"
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    index = {"format": "ssm-evidence/1", "mode": "quick" if a.quick else "full"}
-    failed = []
+    try:
+        return collect(a, out, work)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
-    # 1. Configuration, hash, matrices, ISO terms, verify.
-    progress("configuration, matrices, ISO/TS 15066 audit")
-    shutil.copy(a.config, os.path.join(work, "config.json"))
-    rc, mat, err = run([a.ssm, "matrix", a.config, "--format", "json"])
+
+def collect(a, out, work):
+    index = {"format": "ssm-evidence/2", "mode": "quick" if a.quick else "full"}
+    failed = []
+    ssm = os.path.abspath(a.ssm)
+    build = os.path.abspath(a.build)
+
+    # 1. Inputs: every file the decision depends on, copied into the bundle;
+    # everything below runs on the copy, by a path that does not depend on how
+    # the user spelled theirs.
+    progress("configuration, inputs, matrices, ISO/TS 15066 audit")
+    lock = ["--expect-hash", a.expect_hash] if a.expect_hash else []
+    rc, mat, err = run([ssm, "matrix", a.config, "--format", "json"] + lock)
     if rc != 0:
-        sys.exit(f"ssm evidence: {a.config}: {err.strip()}")
+        print(f"ssm evidence: {err.strip()}", file=sys.stderr)
+        return 2 if rc == 2 else 1
+    inputs, config = copy_inputs(json.loads(mat)["inputs"], os.path.join(work, "inputs"))
+    rc, mat, err = run([ssm, "matrix", config, "--format", "json"], cwd=work)
+    if rc != 0:
+        print(f"ssm evidence: the bundle's copy of the inputs does not load: {err.strip()}", file=sys.stderr)
+        return 1
     matrices = json.loads(mat)
-    index["config"] = {"file": os.path.basename(a.config), "sha256": matrices["config_hash"],
-                       "file_sha256": hashlib.sha256(open(a.config, "rb").read()).hexdigest()}
+    matrices.pop("inputs", None)
+    index["config"] = {"file": config, "sha256": matrices["config_hash"], "file_sha256": sha256_file(os.path.join(work, config))}
+    index["inputs"] = inputs
     index["matrices"] = matrices
-    rc, iso, err = run([a.ssm, "iso", a.config])
+    rc, iso, err = run([ssm, "iso", config], cwd=work)
     index["iso15066"] = {"exit": rc, "audit": iso.strip().splitlines()}
     progress("ssm verify (kernel vs reference, fail-safe, FK, ISO, compensation coverage)")
-    junit = os.path.join(work, "verify.xml")
-    rc, vout, verr = run([a.ssm, "verify", a.config, "--cases", "500" if a.quick else "5000", "--seed", "1",
-                          "--junit", junit])
+    rc, vout, verr = run([ssm, "verify", config, "--cases", "500" if a.quick else "5000", "--seed", "1",
+                          "--junit", "verify.xml"], cwd=work)
     checks = []
     for line in vout.splitlines():
         m = re.match(r"^(\S+)\s+(PASS|FAIL|SKIP)\s+cases (\d+)\s+seed (\d+)\s*(.*)$", line)
@@ -213,99 +366,119 @@ def main():
             checks[-1]["counterexample"] = line[len("  counterexample: "):]
     index["verify"] = {"exit": rc, "checks": checks}
     failed += [f"verify: {c['check']}" for c in checks if c["verdict"] == "FAIL"]
+    if rc != 0 and not checks:
+        failed.append("verify: did not run (" + verr.strip()[-200:] + ")")
 
-    # 2. Tests, properties, fuzz corpora, proofs, audits.
-    tests = ctest_tests(a.build)
+    # 2. Build identity.
+    index["identity"] = build_identity(ssm, build)
+
+    # 3. Tests, properties, fuzz corpora, proofs, audits.
+    tests = ctest_tests(build)
     names = sorted(tests) if not a.quick else [n for n in QUICK_TESTS if n in tests]
-    results = run_tests(a.build, names, tests)
+    proofs_json = os.path.join(work, ".proofs_run.json")
+    results = run_tests(build, names, tests, {"proofs": ["--json", proofs_json]})
     for n in sorted(tests):
         results.setdefault(n, {"verdict": "NOT RUN", "detail": "quick mode"})
     index["tests"] = results
     failed += [f"test: {n}" for n, r in results.items() if r["verdict"] == "FAIL"]
 
-    # 3. Requirements trace with verdicts.
+    # 4. Requirements trace with verdicts.
     progress("requirements trace")
     rows, problems, trc = trace(results)
     index["trace"] = {"rows": rows, "problems": problems}
     failed += [f"requirement: {r['id']}" for r in rows if r["verdict"] == "FAIL"]
     failed += [f"trace: {p}" for p in problems]
 
-    # 4. Coverage of kernel/ (from the coverage build of scripts/test.sh).
+    # 5. Coverage of kernel/ (from the coverage build of scripts/test.sh, for this source state).
     cov = os.path.join(a.coverage_build, "kernel_coverage.json")
-    if os.path.exists(cov):
+    stale = results_state(a.coverage_build)
+    if os.path.exists(cov) and stale is None:
         c = json.load(open(cov))
         index["coverage"] = {"source": "gcovr summary of " + rel(a.coverage_build),
                              "lines": [c.get("line_covered"), c.get("line_total"), c.get("line_percent")],
                              "branches": [c.get("branch_covered"), c.get("branch_total"), c.get("branch_percent")],
                              "verdict": "PASS" if c.get("line_percent") == 100.0 and c.get("branch_percent") == 100.0 else "FAIL"}
     else:
-        index["coverage"] = {"verdict": "NOT RUN", "detail": "no coverage build (scripts/test.sh makes build/coverage)"}
+        index["coverage"] = {"verdict": "NOT RUN", "detail": stale if os.path.exists(cov) else
+                             f"no coverage results in {rel(a.coverage_build)} (scripts/test.sh makes build/coverage)"}
     if index["coverage"]["verdict"] == "FAIL":
         failed.append("coverage below 100 %")
 
-    # 5. Fuzzing campaigns (logs of scripts/test.sh) and corpus replays.
-    fuzz = {}
+    # 6. Fuzzing campaigns (logs of scripts/test.sh, for this source state).
     fdir = a.fuzz_build
-    for name in sorted(f[:-4] for f in (os.listdir(fdir) if os.path.isdir(fdir) else []) if f.startswith("fuzz_") and f.endswith(".log")):
-        text = open(os.path.join(fdir, name + ".log"), errors="replace").read()
-        units = re.findall(r"stat::number_of_executed_units:\s*(\d+)", text)
-        fuzz[name] = {"executed_units": int(units[-1]) if units else None,
-                      "verdict": "PASS" if "Done " in text and "ERROR" not in text else "FAIL"}
-    index["fuzz"] = fuzz or {"verdict": "NOT RUN", "detail": "no fuzz logs (scripts/test.sh fuzzes each target)"}
-
-    # 6. Static analysis of the kernel.
-    progress("static analysis (cppcheck, clang-tidy)")
-    srcs = sorted(os.path.join("kernel/src", f) for f in os.listdir(os.path.join(ROOT, "kernel/src")) if f.endswith(".cpp"))
-    rc, o, e = run(["cppcheck", "--enable=warning,style,performance,portability", "--std=c++17", "--language=c++",
-                    "--inline-suppr", "--quiet", "-Ikernel/include", "--template={file}:{line}: {severity}: {id}: {message}"]
-                   + srcs, cwd=ROOT, timeout=600)
-    cpp_findings = sorted(l for l in e.splitlines() if re.match(r"^kernel/", l))
-    index["static_analysis"] = {"cppcheck": {"version": first_line(["cppcheck", "--version"]), "exit": rc,
-                                             "findings": cpp_findings}}
-    tidy_checks = "bugprone-*,cert-*,clang-analyzer-*,performance-*,portability-*,-cert-err58-cpp"
-    cc_json = os.path.join(a.build, "compile_commands.json")
-    if shutil.which("clang-tidy-14") and os.path.exists(cc_json):
-        rc, o, e = run(["clang-tidy-14", "-p", a.build, f"--checks=-*,{tidy_checks}", "--quiet"]
-                       + [os.path.join(ROOT, s) for s in srcs], cwd=ROOT, timeout=900)
-        tidy = sorted(set(re.sub(r"^" + re.escape(ROOT) + "/", "", l) for l in o.splitlines()
-                          if re.search(r": (warning|error): ", l)))
-        index["static_analysis"]["clang_tidy"] = {"version": first_line(["clang-tidy-14", "--version"]),
-                                                  "checks": tidy_checks, "findings": tidy}
+    logs = sorted(f[:-4] for f in (os.listdir(fdir) if os.path.isdir(fdir) else []) if f.startswith("fuzz_") and f.endswith(".log"))
+    stale = results_state(fdir)
+    if logs and stale is None:
+        targets = {}
+        for name in logs:
+            text = open(os.path.join(fdir, name + ".log"), errors="replace").read()
+            units = re.findall(r"stat::number_of_executed_units:\s*(\d+)", text)
+            targets[name] = {"executed_units": int(units[-1]) if units else None,
+                             "verdict": "PASS" if "Done " in text and "ERROR" not in text else "FAIL"}
+        bad = [n for n, t in targets.items() if t["verdict"] == "FAIL"]
+        index["fuzz"] = {"verdict": "FAIL" if bad else "PASS", "targets": targets}
+        failed += [f"fuzz: {n}" for n in bad]
     else:
-        index["static_analysis"]["clang_tidy"] = {"verdict": "NOT RUN", "detail": "clang-tidy-14 or compile_commands.json missing"}
-    flags = re.findall(r"-W[\w=-]+|-f[\w-]+", open(os.path.join(ROOT, "kernel/CMakeLists.txt")).read())
-    index["static_analysis"]["strict_warnings"] = {"flags": sorted(set(flags)),
-                                                  "verdict": results.get("audit_kernel_flags", {}).get("verdict", "NOT RUN"),
-                                                  "detail": "the kernel builds with these and -Werror; audit_kernel_flags checks them"}
+        index["fuzz"] = {"verdict": "NOT RUN", "detail": stale if logs else
+                         f"no fuzz logs in {rel(fdir)} (scripts/test.sh fuzzes each target)"}
 
-    # 7. Allocation-free and stack usage.
-    stack = os.path.join(a.build, "stack_usage.txt")
+    # 7. Static analysis: kernel gated on dispositions, adapters counted.
+    progress("static analysis (cppcheck, clang-tidy)")
+    sa_json = os.path.join(work, ".static.json")
+    rc, so, se = run([sys.executable, os.path.join(ROOT, "tools/static_analysis.py"), "--build", build, "--adapters",
+                      "--json", sa_json], timeout=1800)
+    if os.path.exists(sa_json):
+        sa = json.load(open(sa_json))
+        os.remove(sa_json)
+        sa["verdict"] = "PASS" if rc == 0 else "FAIL"
+    else:
+        sa = {"verdict": "NOT RUN", "detail": (so + se).strip()[-400:]}
+    if sa["verdict"] == "FAIL":
+        failed.append("static analysis: undispositioned kernel finding")
+    flags = re.findall(r"-W[\w=-]+|-f[\w-]+", open(os.path.join(ROOT, "kernel/CMakeLists.txt")).read())
+    sa["strict_warnings"] = {"flags": sorted(set(flags)),
+                             "verdict": results.get("audit_kernel_flags", {}).get("verdict", "NOT RUN"),
+                             "detail": "the kernel builds with these and -Werror; audit_kernel_flags checks them"}
+    index["static_analysis"] = sa
+
+    # 8. Allocation-free and stack usage.
+    stack = os.path.join(build, "stack_usage.txt")
     index["kernel_audits"] = {
         "allocation_free_symbols": results.get("audit_kernel_symbols", {}).get("verdict", "NOT RUN"),
         "allocation_trap": results.get("test_alloc_trap", {}).get("verdict", "NOT RUN"),
         "stack_usage": results.get("audit_kernel_stack", {}).get("verdict", "NOT RUN"),
-        "stack_report": open(stack).read().splitlines() if os.path.exists(stack) else [],
+        "stack_report": open(stack).read().splitlines() if os.path.exists(stack) and
+        results.get("audit_kernel_stack", {}).get("verdict") == "PASS" else [],
     }
 
-    # 8. Versions and source commit.
-    rc, commit, _ = run(["git", "-C", ROOT, "rev-parse", "HEAD"])
-    rc2, dirty, _ = run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"])
-    index["source"] = {"commit": commit.strip() if rc == 0 else "unknown", "modified_files": len(dirty.splitlines()) if rc2 == 0 else None}
-    index["tools"] = {k: first_line(v) for k, v in {
-        "gcc": ["gcc", "--version"], "g++": ["g++", "--version"], "clang-14": ["clang-14", "--version"],
+    # 9. Source state and the tools (versions at report time, labelled so;
+    # the compilers that built the kernel are in identity).
+    index["source"] = source_state.state()
+    index["tools_at_report_time"] = {k: first_line(v) for k, v in {
         "cmake": ["cmake", "--version"], "gcovr": ["gcovr", "--version"], "coqc": ["coqc", "--version"],
         "gappa": ["gappa", "--version"], "spin": ["spin", "-V"], "python3": [sys.executable, "--version"],
         "chromium": ["chromium", "--version"]}.items()}
-    index["proofs"] = {"verdict": results.get("proofs", {}).get("verdict", "NOT RUN"),
-                       "results": json.load(open(os.path.join(ROOT, "proofs/results.json")))}
 
-    # 9. Scenario plots: the cell on a simulated wrist approach.
+    # 10. Proofs: this bundle's run, and the committed counts apart.
+    committed = json.load(open(os.path.join(ROOT, "proofs/results.json")))
+    if os.path.exists(proofs_json):
+        pr = json.load(open(proofs_json))
+        os.remove(proofs_json)
+        index["proofs"] = {"verdict": results["proofs"]["verdict"], "this_run": pr["results"],
+                           "problems": pr["problems"], "committed_counts": committed}
+    else:
+        why = results.get("proofs", {}).get("detail", "the proofs test is not in this build")
+        index["proofs"] = {"verdict": "NOT RUN", "detail": why, "committed_counts": committed}
+    mut = os.path.join(ROOT, "tools/mutation/results.json")
+    index["mutation"] = json.load(open(mut)) if os.path.exists(mut) else {"verdict": "NOT RUN", "detail": "no mutation run"}
+
+    # 11. Scenario plots: the cell on a simulated wrist approach.
     progress("scenario replay for the plots")
-    sess, rep = os.path.join(work, ".session"), os.path.join(work, "replay")
     fps = "5" if a.quick else "15"
-    rc1, _, e1 = run([a.ssm, "simulate", "--script", "wrist", "--seed", "1", "--fps", fps, "--out", sess])
-    rc2, rout, e2 = run([a.ssm, "replay", sess, "--config", a.config, "--out", rep]) if rc1 == 0 else (1, "", e1)
-    shutil.rmtree(sess, ignore_errors=True)
+    rc1, _, e1 = run([ssm, "simulate", "--script", "wrist", "--seed", "1", "--fps", fps, "--out", ".session"], cwd=work)
+    rc2, rout, e2 = run([ssm, "replay", ".session", "--config", config, "--out", "replay"], cwd=work) if rc1 == 0 else (1, "", e1)
+    shutil.rmtree(os.path.join(work, ".session"), ignore_errors=True)
+    rep = os.path.join(work, "replay")
     if os.path.exists(os.path.join(rep, "summary.json")):
         s = json.load(open(os.path.join(rep, "summary.json")))
         index["scenario"] = {"script": "wrist", "fps": int(fps), "seed": 1, "exit": rc2, "plots": s.get("plots", []),
@@ -314,87 +487,154 @@ def main():
     else:
         index["scenario"] = {"verdict": "FAIL", "detail": (e1 + e2)[-800:]}
         failed.append("scenario replay")
-    if rc2 not in (0,):
+    if rc2 != 0:
         failed.append("scenario replay: ground truth" if rc2 == 1 else "scenario replay")
 
     index["failed"] = sorted(set(failed))
-    blob = json.dumps(index, indent=1, sort_keys=True, ensure_ascii=False) + "\n"
+    index["headline"] = headline(index)
+    blob = scrub(json.dumps(index, indent=1, sort_keys=True, ensure_ascii=False) + "\n", build)
+    digest = hashlib.sha256(blob.encode()).hexdigest()
     open(os.path.join(work, "index.json"), "w", encoding="utf-8").write(blob)
-    open(os.path.join(work, "index.json.sha256"), "w").write(hashlib.sha256(blob.encode()).hexdigest() + "  index.json\n")
-    write_html(work, index, rep)
-    shutil.rmtree(out, ignore_errors=True)
+    open(os.path.join(work, "index.json.sha256"), "w").write(digest + "  index.json\n")
+    # Outside the hashed part: when this bundle was made.
+    open(os.path.join(work, "run.json"), "w").write(json.dumps(
+        {"generated_utc": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+         "index_sha256": digest}) + "\n")
+    write_html(work, json.loads(blob), rep)
+    # Replace the previous bundle only now, whole.
+    old = f"{out}.old-{os.getpid()}"
+    if os.path.exists(out):
+        os.rename(out, old)
     os.rename(work, out)
-    print(f"evidence: {out}/report.html, {out}/index.json (sha256 {hashlib.sha256(blob.encode()).hexdigest()[:16]}...)")
+    shutil.rmtree(old, ignore_errors=True)
+    hl = index["headline"]
+    print(f"evidence: {out}/report.html, {out}/index.json (sha256 {digest[:16]}...)")
     n_req = sum(1 for r in rows if r["id"].startswith("REQ-"))
     print(f"  requirements: {n_req}, " + ", ".join(f"{v} {sum(1 for r in rows if r['id'].startswith('REQ-') and r['verdict'] == v)}"
                                                  for v in ("PASS", "PARTIAL", "NOT RUN", "FAIL", "NO VERIFICATION")))
-    print(f"  tests run: {sum(1 for r in results.values() if r['verdict'] != 'NOT RUN')}, failed: "
-          f"{sum(1 for r in results.values() if r['verdict'] == 'FAIL')}; coverage: {index['coverage']['verdict']}")
-    if index["failed"]:
-        print("FAILED:\n  " + "\n  ".join(index["failed"]))
-        return 1
-    print("nothing failed")
-    return 0
+    print(f"  tests run: {hl['counts']['tests_run']} of {hl['counts']['tests']}, failed: "
+          f"{sum(1 for r in results.values() if r['verdict'] == 'FAIL')}; coverage: {index['coverage']['verdict']}; "
+          f"fuzz: {index['fuzz']['verdict']}; proofs: {index['proofs']['verdict']}")
+    print(f"{hl['verdict']}")
+    for f in hl["failed"]:
+        print(f"  failed: {f}")
+    for n in hl["not_run"]:
+        print(f"  not run: {n}")
+    return {"PASS": 0, "FAIL": 1, "INCOMPLETE": 3}[hl["verdict"]]
 
 
 def badge(v):
-    colour = {"PASS": "#1a7f37", "FAIL": "#cf222e", "SKIP": "#9a6700", "PARTIAL": "#9a6700", "NOT RUN": "#57606a"}.get(v, "#57606a")
+    """A verdict. NOT RUN is drawn as an outline, never like a result."""
+    if v in ("NOT RUN", "NO VERIFICATION", "SKIP"):
+        return f'<span class="nr">{html.escape(str(v).lower())}</span>'
+    colour = {"PASS": "#1a7f37", "FAIL": "#cf222e", "PARTIAL": "#9a6700", "INCOMPLETE": "#9a6700"}.get(v, "#57606a")
     return f'<span class="b" style="background:{colour}">{html.escape(str(v))}</span>'
+
+
+def table(head, rows):
+    e = html.escape
+    return ("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in head) + "</tr>" +
+            "".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows) + "</table>")
 
 
 def write_html(work, ix, rep):
     e = html.escape
+    hl = ix["headline"]
+    ident = ix["identity"]
     h = ['<!doctype html><html><head><meta charset="utf-8"><title>ssm evidence</title><style>',
          "body{font-family:DejaVu Sans,sans-serif;margin:24px;max-width:1200px;color:#1f2328}",
          "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #d0d7de;padding:3px 6px;font-size:12px;vertical-align:top}",
-         "th{background:#f6f8fa}.b{color:white;padding:1px 6px;border-radius:3px;font-size:11px}pre{background:#f6f8fa;padding:8px;font-size:11px;overflow:auto}",
+         "th{background:#f6f8fa}.b{color:white;padding:1px 6px;border-radius:3px;font-size:11px}",
+         ".nr{color:#57606a;border:1px dashed #8c959f;padding:0 5px;border-radius:3px;font-size:11px;font-style:italic}",
+         ".head{font-size:28px;padding:4px 14px}pre{background:#f6f8fa;padding:8px;font-size:11px;overflow:auto}",
          "</style></head><body>",
          f"<h1>ssm-kernel certification evidence</h1><p>Configuration <b>{e(ix['config']['file'])}</b>, canonical sha256 "
-         f"<code>{e(ix['config']['sha256'])}</code>; source commit <code>{e(ix['source']['commit'])}</code>; mode {e(ix['mode'])}.</p>"]
-    h.append("<h2>Summary</h2>")
-    h.append("<p>" + (badge("FAIL") + " " + e(", ".join(ix["failed"])) if ix["failed"] else badge("PASS") + " nothing failed") + "</p>")
+         f"<code>{e(ix['config']['sha256'])}</code>; source commit <code>{e(ix['source']['commit'])}</code>"
+         f"{' (tree modified: ' + str(ix['source'].get('modified_files')) + ' files)' if ix['source'].get('dirty') else ''}; "
+         f"mode {e(ix['mode'])}.</p>"]
+    colour = {"PASS": "#1a7f37", "FAIL": "#cf222e"}.get(hl["verdict"], "#9a6700")
+    h.append(f'<h2>Verdict</h2><p><span class="b head" style="background:{colour}">{e(hl["verdict"])}</span></p>')
+    c = hl["counts"]
+    h.append(f"<p>{c['requirements'] - c['requirements_unverified']} of {c['requirements']} requirements verified by an artifact "
+             f"that ran in this bundle; {c['tests_run']} of {c['tests']} tests ran; {c['failed']} failures.</p>")
+    if hl["failed"]:
+        h.append("<p>Failed:</p><ul>" + "".join(f"<li>{e(f)}</li>" for f in hl["failed"]) + "</ul>")
+    if hl["not_run"]:
+        h.append("<p>Did not run (so this bundle cannot say PASS):</p><ul>" + "".join(f"<li>{e(n)}</li>" for n in hl["not_run"]) + "</ul>")
+    h.append("<h2>What was evaluated</h2>")
+    rows = [["ssm binary", e(ident["ssm"]["file"]), f"<code>{e(ident['ssm']['sha256'])}</code>"]]
+    if "kernel_library" in ident:
+        rows.append(["kernel library", e(ident["kernel_library"]["file"]), f"<code>{e(ident['kernel_library']['sha256'])}</code>"])
+    for i in ix["inputs"]:
+        rows.append([e(i["role"]), e(i["file"]), f"<code>{e(i['sha256'])}</code>"])
+    h.append(table(["what", "file", "sha256"], rows))
+    if "build" in ident:
+        b = ident["build"]
+        h.append(f"<p>Build type {e(b['build_type'])}; C++ compiler {e(b['cxx_compiler']['id'])} {e(b['cxx_compiler']['version'])}; "
+                 f"options {e(json.dumps(b['options'], sort_keys=True))}</p><p>Kernel compile flags (as the build recorded them):</p>"
+                 f"<pre>{e(b['kernel_compile_flags'])}</pre>")
+    if ident.get("incomplete"):
+        h.append("<p>" + badge("NOT RUN") + " " + e("; ".join(ident["incomplete"])) + "</p>")
     m = ix["matrices"]
     for key in ("S_g", "S_d", "S_d_red"):
-        h.append(f"<h3>{key} (m)</h3><table><tr><th></th>" + "".join(f"<th>{e(r)}</th>" for r in m["robot"]) + "</tr>")
-        for i, name in enumerate(m["human"]):
-            h.append(f"<tr><th>{e(name)}</th>" + "".join(f"<td>{v:.3f}</td>" for v in m[key][i]) + "</tr>")
-        h.append("</table>")
+        h.append(f"<h3>{key} (m)</h3>" + table([""] + m["robot"], [[f"<b>{e(name)}</b>"] + [f"{v:.3f}" for v in m[key][i]]
+                                                                  for i, name in enumerate(m["human"])]))
     h.append("<h2>ISO/TS 15066 term audit</h2><pre>" + e("\n".join(ix["iso15066"]["audit"])) + "</pre>")
-    h.append("<h2>ssm verify</h2><table><tr><th>check</th><th>verdict</th><th>cases</th><th>seed</th><th>message / counterexample</th></tr>")
-    for c in ix["verify"]["checks"]:
-        h.append(f"<tr><td>{e(c['check'])}</td><td>{badge(c['verdict'])}</td><td>{c['cases']}</td><td>{c['seed']}</td>"
-                 f"<td>{e(c['message'])}<br><i>{e(c.get('counterexample', ''))}</i></td></tr>")
-    h.append("</table>")
-    h.append("<h2>Requirements trace</h2><table><tr><th>ID</th><th>verdict</th><th>statement</th><th>implemented by</th><th>verified by</th></tr>")
-    for r in ix["trace"]["rows"]:
-        ver = "<br>".join(f"{e(v['file'])} ({e(v['kind'])}) {badge(v['verdict'])}" for v in r["verified_by"])
-        h.append(f"<tr><td>{e(r['id'])}</td><td>{badge(r['verdict'])}</td><td>{e(r['statement'])}</td>"
-                 f"<td>{'<br>'.join(e(x) for x in r['implemented_by'])}</td><td>{ver}</td></tr>")
-    h.append("</table>")
-    h.append("<h2>Tests</h2><table><tr><th>test</th><th>verdict</th><th>cases</th></tr>")
-    for n, r in sorted(ix["tests"].items()):
-        h.append(f"<tr><td>{e(n)}</td><td>{badge(r['verdict'])}</td><td>{r.get('cases', '')}</td></tr>")
-    h.append("</table>")
+    h.append("<h2>ssm verify</h2>" + table(["check", "verdict", "cases", "seed", "message / counterexample"], [
+        [e(c["check"]), badge(c["verdict"]), c["cases"], c["seed"], f"{e(c['message'])}<br><i>{e(c.get('counterexample', ''))}</i>"]
+        for c in ix["verify"]["checks"]]))
+    h.append("<h2>Requirements trace</h2>" + table(["ID", "verdict", "statement", "implemented by", "verified by"], [
+        [e(r["id"]), badge(r["verdict"]), e(r["statement"]), "<br>".join(e(x) for x in r["implemented_by"]),
+         "<br>".join(f"{e(v['file'])} ({e(v['kind'])}) {badge(v['verdict'])}" for v in r["verified_by"])]
+        for r in ix["trace"]["rows"]]))
+    ran = {n: r for n, r in ix["tests"].items() if r["verdict"] != "NOT RUN"}
+    h.append(f"<h2>Tests</h2><p>{len(ran)} ran in this bundle.</p>" + table(["test", "verdict", "cases"], [
+        [e(n), badge(r["verdict"]), r.get("cases", "")] for n, r in sorted(ran.items())]))
+    notrun = sorted(n for n in ix["tests"] if n not in ran)
+    if notrun:
+        h.append(f"<p>{badge('NOT RUN')} {len(notrun)} tests of this build did not run: {e(', '.join(notrun))}</p>")
     cov = ix["coverage"]
     h.append("<h2>Coverage of kernel/</h2><p>" + badge(cov["verdict"]) + " " +
              (f"lines {cov['lines'][0]}/{cov['lines'][1]} ({cov['lines'][2]} %), branches {cov['branches'][0]}/{cov['branches'][1]} "
               f"({cov['branches'][2]} %)" if "lines" in cov else e(cov.get("detail", ""))) + "</p>")
-    h.append("<h2>Fuzzing</h2><pre>" + e(json.dumps(ix["fuzz"], indent=1, sort_keys=True)) + "</pre>")
-    h.append("<h2>Proofs</h2><p>" + badge(ix["proofs"]["verdict"]) + "</p><pre>" +
-             e(json.dumps(ix["proofs"]["results"], indent=1, sort_keys=True)[:6000]) + "</pre>")
+    fz = ix["fuzz"]
+    h.append("<h2>Fuzzing</h2><p>" + badge(fz["verdict"]) + " " + e(fz.get("detail", "")) + "</p>")
+    if "targets" in fz:
+        h.append(table(["target", "verdict", "executed inputs"], [[e(n), badge(t["verdict"]), t["executed_units"]]
+                                                                  for n, t in sorted(fz["targets"].items())]))
+    pr = ix["proofs"]
+    h.append("<h2>Proofs</h2><p>" + badge(pr["verdict"]) + " " + e(pr.get("detail", "")) + "</p>")
+    if "this_run" in pr:
+        h.append("<p>Run for this bundle:</p><pre>" + e(json.dumps(pr["this_run"], indent=1, sort_keys=True)) + "</pre>")
+        if pr["problems"]:
+            h.append("<pre>" + e("\n".join(pr["problems"])) + "</pre>")
+    h.append("<p>Committed counts (proofs/results.json; not a result of this bundle):</p><pre>" +
+             e(json.dumps(pr["committed_counts"], sort_keys=True)) + "</pre>")
+    mu = ix["mutation"]
+    h.append("<h2>Mutation testing of kernel/src</h2>")
+    if "score" in mu:
+        h.append(f"<p>{badge(mu.get('verdict', 'NOT RUN'))} score {mu['score']:.1%}: {mu['killed']} killed of {mu['compiled']} "
+                 f"mutants that compiled ({mu['equivalent']} equivalent, listed with reasons, excluded); source commit "
+                 f"<code>{e(mu.get('commit', ''))}</code></p>")
+        h.append(table(["survivor", "file:line", "mutation"], [[str(k + 1), e(f"{s['file']}:{s['line']}"), e(s["mutation"])]
+                                                                for k, s in enumerate(mu.get("survivors", []))]))
+    else:
+        h.append("<p>" + badge("NOT RUN") + " " + e(mu.get("detail", "")) + "</p>")
     sa = ix["static_analysis"]
-    h.append("<h2>Static analysis of the kernel</h2>")
-    h.append(f"<p>cppcheck ({e(sa['cppcheck']['version'])}): {len(sa['cppcheck']['findings'])} findings</p><pre>" +
-             e("\n".join(sa["cppcheck"]["findings"]) or "none") + "</pre>")
-    ct = sa["clang_tidy"]
-    h.append(f"<p>clang-tidy ({e(ct.get('version', ''))}, checks {e(ct.get('checks', ''))}): "
-             f"{len(ct.get('findings', [])) if 'findings' in ct else e(ct.get('detail', ''))} findings</p><pre>" +
-             e("\n".join(ct.get("findings", [])) or "none") + "</pre>")
+    h.append("<h2>Static analysis</h2><p>Kernel " + badge(sa["verdict"]) + "</p>")
+    if "kernel" in sa:
+        h.append(table(["file:line", "tool", "check", "message", "disposition"], [
+            [e(f"{f['file']}:{f['line']}"), e(f["tool"]), e(f["id"]), e(f["message"]),
+             e(f.get("disposition", "")) or badge("FAIL")] for f in sa["kernel"]["findings"]]))
+    if "adapters" in sa:
+        ad = sa["adapters"]
+        h.append(f"<p>Adapters and apps ({ad['files']} files, cppcheck, not gated): " +
+                 e(", ".join(f"{k} {v}" for k, v in ad["counts"].items()) or "no findings") + f"; {e(ad['clang_tidy'])}.</p>")
     h.append("<p>Strict warning set " + badge(sa["strict_warnings"]["verdict"]) + ": <code>" + e(" ".join(sa["strict_warnings"]["flags"])) + "</code></p>")
     ka = ix["kernel_audits"]
     h.append("<h2>Allocation-free and stack usage</h2><p>symbols " + badge(ka["allocation_free_symbols"]) + " allocation trap " +
              badge(ka["allocation_trap"]) + " stack " + badge(ka["stack_usage"]) + "</p><pre>" + e("\n".join(ka["stack_report"][:60])) + "</pre>")
-    h.append("<h2>Tools</h2><table>" + "".join(f"<tr><td>{e(k)}</td><td>{e(v)}</td></tr>" for k, v in sorted(ix["tools"].items())) + "</table>")
+    h.append("<h2>Tools at report time</h2>" + table(["tool", "version"], [[e(k), e(v)] for k, v in sorted(ix["tools_at_report_time"].items())]))
     h.append("<h2>Scenario</h2>")
     sc = ix.get("scenario", {})
     h.append("<pre>" + e(json.dumps(sc.get("summary", sc), indent=1, sort_keys=True)[:4000]) + "</pre>")

@@ -11,7 +11,7 @@ listed with counts per check (not gated).
 
 BUILD holds compile_commands.json (for clang-tidy). Exit 0 when every kernel
 finding is dispositioned, 1 otherwise, 2 when a tool is missing.
-Verifies: REQ-EVD-004
+Implements: REQ-EVD-004
 """
 import argparse
 import collections

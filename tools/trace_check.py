@@ -25,7 +25,7 @@ SHAPE_RE = re.compile(r"\b((?:REQ|INV|ASM)-[A-Z0-9]+(?:-[A-Z0-9]+)*)\b")
 CITE_RE = re.compile(r"\b(Implements|Verifies):")
 SCAN_EXT = (".h", ".hpp", ".c", ".cpp", ".py", ".sh", ".txt", ".cmake", ".md", ".v", ".pml",
             ".g", ".mlw", ".json", ".yml", ".yaml")
-IMPL_DIRS = ("kernel", "adapters", "apps", "scripts", ".ci", "tools")
+IMPL_DIRS = ("kernel", "adapters", "apps", "scripts", ".ci", "tools", "proofs/check_proofs.py")
 VERIFY_DIRS = ("tests", "fuzz", "proofs", "spec/model", "bench")
 SKIP_DIRS = {"build", ".git", "corpus", "node_modules"}
 

@@ -9,8 +9,9 @@
 
 namespace ssm::cli {
 
-Args parse_args(int argc, char** argv, int first, const std::vector<std::string>& value_options,
-                const std::vector<std::string>& flags) {
+Args parse_args(int argc, char** argv, int first, const CommandSpec& spec) {
+    std::vector<std::string> value_options, flags;
+    for (const Option& o : spec.options) (o.metavar.empty() ? flags : value_options).push_back(o.name);
     Args a;
     for (int i = first; i < argc; ++i) {
         const std::string s = argv[i];
@@ -41,6 +42,31 @@ Args parse_args(int argc, char** argv, int first, const std::vector<std::string>
         }
     }
     return a;
+}
+
+std::vector<const CommandSpec*> command_specs() {
+    return {&matrix_spec(), &iso_spec(), &calibrate_spec(), &lift_spec(), &monitor_spec(), &verify_spec(), &replay_spec(), &simulate_spec(), &compensate_spec(), &evidence_spec(), &capture_spec()};
+}
+
+std::string help_text(const CommandSpec& spec) {
+    std::string h = "usage: ssm " + spec.name + (spec.synopsis.empty() ? "" : " " + spec.synopsis) +
+                    (spec.options.empty() ? "" : " [options]") + "\n\n" + spec.description;
+    if (!h.empty() && h.back() != '\n') h += "\n";
+    std::vector<std::pair<std::string, std::string>> rows;
+    for (const Option& o : spec.options) rows.emplace_back("--" + o.name + (o.metavar.empty() ? "" : " " + o.metavar), o.help);
+    rows.emplace_back("-h, --help", "this text");
+    size_t w = 0;
+    for (const auto& r : rows) w = std::max(w, r.first.size());
+    h += "\nOptions:\n";
+    for (const auto& [left, right] : rows) {
+        std::string pad(w + 2 - left.size(), ' ');
+        // Continuation lines of a multi-line help text line up under its first line.
+        std::string text;
+        for (char c : right) text += c == '\n' ? "\n" + std::string(w + 4, ' ') : std::string(1, c);
+        h += "  " + left + pad + text + "\n";
+    }
+    h += "\nExit status: " + spec.exit_status + ".\n";
+    return h;
 }
 
 config::CellConfig load_locked(const std::string& path, const Args& a, std::ostream& log) {
@@ -76,7 +102,9 @@ const char* kUsage =
     "  evidence CONFIG --out DIR [--quick]               certification evidence: report.html + index.json\n"
     "  version                                           kernel and ABI version\n"
     "\n"
-    "Every command takes --help and --expect-hash HASH (refuse any other configuration).\n";
+    "Every command takes --help. Commands that read a cell configuration (matrix, monitor,\n"
+    "iso, verify, replay, compensate --cell, evidence) take --expect-hash HASH and refuse\n"
+    "any other configuration. Exit status: 0 success, 1 failure, 2 usage error.\n";
 }  // namespace
 
 long whole_option(const Args& a, const std::string& key, long def, long lo, long hi) {

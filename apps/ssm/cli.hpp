@@ -25,9 +25,25 @@ struct Args {
         return it == options.end() ? std::nullopt : std::optional<std::string>(it->second);
     }
 };
-// `value_options`: options that take a value; `flags`: options without.
-Args parse_args(int argc, char** argv, int first, const std::vector<std::string>& value_options,
-                const std::vector<std::string>& flags);
+// One option of a command: its name (without --), the metavariable of its
+// value (empty: a flag without value) and its help line.
+struct Option {
+    std::string name, metavar, help;
+};
+// A command's definition: the parser accepts exactly `options` (and --help),
+// and --help is generated from the same table (REQ-CLI-007).
+struct CommandSpec {
+    std::string name;         // "matrix"
+    std::string synopsis;     // positional arguments and required options, e.g. "CONFIG [FRAMES]"
+    std::string description;  // paragraphs without the option list
+    std::vector<Option> options;
+    std::string exit_status = "0 success, 1 failure, 2 usage error";
+};
+Args parse_args(int argc, char** argv, int first, const CommandSpec& spec);
+// usage line, description, one line per option, -h/--help, exit status.
+std::string help_text(const CommandSpec& spec);
+// Every command's definition (for tests: help and parser agree).
+std::vector<const CommandSpec*> command_specs();
 
 // The whole-number value of option `key` in lo..hi, or `def` when absent;
 // throws UsageError naming the option and the value.
@@ -37,6 +53,17 @@ long whole_option(const Args& a, const std::string& key, long def, long lo, long
 // --expect-hash (REQ-CFG-006). Throws ConfigError or UsageError.
 config::CellConfig load_locked(const std::string& path, const Args& a, std::ostream& log);
 
+const CommandSpec& matrix_spec();
+const CommandSpec& iso_spec();
+const CommandSpec& calibrate_spec();
+const CommandSpec& lift_spec();
+const CommandSpec& monitor_spec();
+const CommandSpec& verify_spec();
+const CommandSpec& replay_spec();
+const CommandSpec& simulate_spec();
+const CommandSpec& compensate_spec();
+const CommandSpec& evidence_spec();
+const CommandSpec& capture_spec();
 int cmd_matrix(int argc, char** argv, std::ostream& out, std::ostream& err);
 int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err);
 int cmd_iso(int argc, char** argv, std::ostream& out, std::ostream& err);

@@ -8,23 +8,28 @@
 #include "ssm/perception/lift.hpp"
 
 namespace ssm::cli {
-namespace {
-const char* kHelp =
-    "usage: ssm calibrate PAIRS [--out CALIBRATION.json]\n"
-    "\n"
-    "Fits the camera-to-robot transform (robot = R camera + t) from point pairs: the\n"
-    "same points (a marker on the end effector at N >= 3 non-collinear poses, 10+ in\n"
-    "practice) measured in the camera and computed by forward kinematics. Rigid\n"
-    "Kabsch/Umeyama, no scale. PAIRS: JSON [{\"camera\": [x,y,z], \"robot\": [x,y,z]}, ...]\n"
-    "or CSV with a header and the columns cx,cy,cz,rx,ry,rz (m).\n"
-    "Prints R, t, the RMS and the largest residual; --out writes the calibration file\n"
-    "({\"rotation\": [9, row-major], \"translation_m\": [3]}) read by the perception adapter.\n";
-}  // namespace
+
+const CommandSpec& calibrate_spec() {
+    static const CommandSpec spec{
+        "calibrate", "PAIRS",
+        "Fits the camera-to-robot transform (robot = R camera + t) from point pairs: the\n"
+        "same points (a marker on the end effector at N >= 3 non-collinear poses, 10+ in\n"
+        "practice) measured in the camera and computed by forward kinematics. Rigid\n"
+        "Kabsch/Umeyama, no scale. PAIRS: JSON [{\"camera\": [x,y,z], \"robot\": [x,y,z]}, ...]\n"
+        "or CSV with a header and the columns cx,cy,cz,rx,ry,rz (m).\n"
+        "Prints R, t, the RMS and the largest residual.\n"
+        "",
+        {
+        {"out", "FILE",
+        "write the calibration file ({\"rotation\": [9, row-major],\n"
+        "\"translation_m\": [3]}) read by the perception adapter"}}};
+    return spec;
+}
 
 int cmd_calibrate(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, {"out"}, {});
+    const Args a = parse_args(argc, argv, 2, calibrate_spec());
     if (a.help) {
-        out << kHelp;
+        out << help_text(calibrate_spec());
         return 0;
     }
     if (a.positional.size() != 1) throw UsageError("expected exactly one PAIRS argument (see --help)");

@@ -12,24 +12,6 @@
 
 namespace ssm::cli {
 namespace {
-const char* kHelp =
-    "usage: ssm capture --out SESSION --calibration FILE (--frames N | --seconds S)\n"
-    "                   [--serial SERIAL | --bag FILE.bag] [--width 640] [--height 480] [--fps 30]\n"
-    "                   [--pose-model COCO18|BODY25|BODY25B] [--no-color] [--force]\n"
-    "\n"
-    "Live RealSense capture (librealsense2) into the recorded-session layout of\n"
-    "spec/session.md: depth aligned to colour (rs2::align), 16-bit depth and colour\n"
-    "PNGs, the colour stream's intrinsics with the device's depth scale, the\n"
-    "calibration (copied), and session.json. Then run OpenPose on the colour frames,\n"
-    "  openpose --image_dir SESSION/color --write_json SESSION/keypoints\n"
-    "and `ssm lift SESSION` or `ssm replay SESSION`. Written as SESSION.partial and\n"
-    "renamed at the end: an interrupted or failed capture leaves nothing at SESSION.\n"
-    "Frames whose timestamp does not increase are dropped and counted.\n"
-    "  --serial S     the device with this serial number (default: the first)\n"
-    "  --bag FILE     play a .bag recording instead of a device\n"
-    "\n"
-    "Only in builds configured with -DSSM_WITH_REALSENSE=ON (the SDK is not a Debian\n"
-    "package; scripts/build_librealsense.sh builds it). This build: ";
 std::string build_note() {
 #ifdef SSM_HAVE_REALSENSE
     return "with librealsense " + std::to_string(RS2_API_MAJOR_VERSION) + "." + std::to_string(RS2_API_MINOR_VERSION) + "." +
@@ -40,12 +22,54 @@ std::string build_note() {
 }
 }  // namespace
 
+const CommandSpec& capture_spec() {
+    static const CommandSpec spec{
+        "capture", "--out SESSION --calibration FILE (--frames N | --seconds S)",
+std::string(
+        "Live RealSense capture (librealsense2) into the recorded-session layout of\n"
+        "spec/session.md: depth aligned to colour (rs2::align), 16-bit depth and colour\n"
+        "PNGs, the colour stream's intrinsics with the device's depth scale, the\n"
+        "calibration (copied), and session.json. Then run OpenPose on the colour frames,\n"
+        "  openpose --image_dir SESSION/color --write_json SESSION/keypoints\n"
+        "and `ssm lift SESSION` or `ssm replay SESSION`. Written as SESSION.partial and\n"
+        "renamed at the end: an interrupted or failed capture leaves nothing at SESSION.\n"
+        "Frames whose timestamp does not increase are dropped and counted.\n"
+        "\n"
+        "Only in builds configured with -DSSM_WITH_REALSENSE=ON (the SDK is not a Debian\n"
+        "package; scripts/build_librealsense.sh builds it). This build: " +
+        build_note()),
+        {
+        {"out", "SESSION",
+        "output session folder"},
+        {"calibration", "FILE",
+        "camera-to-robot calibration (ssm calibrate --out)"},
+        {"frames", "N",
+        "frames to record"},
+        {"seconds", "S",
+        "seconds to record"},
+        {"serial", "SERIAL",
+        "the device with this serial number (default: the first)"},
+        {"bag", "FILE",
+        "play a .bag recording instead of a device"},
+        {"width", "W",
+        "stream width (default 640)"},
+        {"height", "H",
+        "stream height (default 480)"},
+        {"fps", "F",
+        "frame rate (default 30)"},
+        {"pose-model", "M",
+        "COCO18, BODY25 or BODY25B (written into session.json)"},
+        {"no-color", "",
+        "no colour images"},
+        {"force", "",
+        "replace an existing SESSION"}}};
+    return spec;
+}
+
 int cmd_capture(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2,
-                              {"out", "calibration", "frames", "seconds", "serial", "bag", "width", "height", "fps", "pose-model"},
-                              {"no-color", "force"});
+    const Args a = parse_args(argc, argv, 2, capture_spec());
     if (a.help) {
-        out << kHelp << build_note();
+        out << help_text(capture_spec());
         return 0;
     }
 #ifndef SSM_HAVE_REALSENSE

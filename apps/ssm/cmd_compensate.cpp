@@ -13,39 +13,50 @@
 #include "ssm/sim/urdf_geometry.hpp"
 
 namespace ssm::cli {
-namespace {
-const char* kHelp =
-    "usage: ssm compensate (--human | --robot nao_left_arm | --cell CONFIG) [--poses N]\n"
-    "                      [--density coarse|default|fine]\n"
-    "                      [--seed S] [--out FRAGMENT.json]\n"
-    "\n"
-    "Compensation coefficients from geometry (the paper's Section III-D, spec/compensation.md):\n"
-    "every point of the body, sampled on the surface and inside, is assigned to its\n"
-    "nearest keypoint; a keypoint's coefficient is the largest distance to a point\n"
-    "assigned to it, maximised over poses, plus the covering radius delta of the\n"
-    "sampling (every body point lies within delta of a sample, so the coefficients\n"
-    "cover the whole body at the sampled poses).\n"
-    "  --human           the default capsule body (spec/simulation.md) in COCO-18, over\n"
-    "                    poses of the simulator's random approaches\n"
-    "  --robot NAME      nao_left_arm: the arm geometry from the published link lengths,\n"
-    "                    over joint values drawn uniformly within the limits\n"
-    "  --cell CONFIG     the URDF robot of a cell configuration (robot.urdf): the collision\n"
-    "                    geometry of every moving link (boxes, cylinders, spheres, STL and OBJ\n"
-    "                    meshes, surface and inside), the configuration's keypoints, joint\n"
-    "                    values drawn uniformly within the URDF limits\n"
-    "  --poses N         poses (default 400 human, 4000 robot)\n"
-    "  --density D       sampling density (default: default)\n"
-    "  --out FILE        write the configuration fragment there (atomically); else stdout\n"
-    "The fragment: {\"human\": {\"offsets\": {NAME: {\"h_compen\": m}}}} or\n"
-    "{\"robot\": {\"keypoints\": [{\"name\", \"r_compen\"}]}} (for --cell: {\"robot\": {\"urdf\":\n"
-    "{\"keypoints\": [{\"name\", \"link\", \"offset\", \"r_s\", \"r_compen\"}]}}}), with a \"compensation\" record of\n"
-    "the sampling (density, delta, poses, samples, seed, the sampled maxima).\n";
-}  // namespace
+
+const CommandSpec& compensate_spec() {
+    static const CommandSpec spec{
+        "compensate", "(--human | --robot nao_left_arm | --cell CONFIG)",
+        "Compensation coefficients from geometry (the paper's Section III-D, spec/compensation.md):\n"
+        "every point of the body, sampled on the surface and inside, is assigned to its\n"
+        "nearest keypoint; a keypoint's coefficient is the largest distance to a point\n"
+        "assigned to it, maximised over poses, plus the covering radius delta of the\n"
+        "sampling (every body point lies within delta of a sample, so the coefficients\n"
+        "cover the whole body at the sampled poses).\n"
+        "The fragment: {\"human\": {\"offsets\": {NAME: {\"h_compen\": m}}}} or\n"
+        "{\"robot\": {\"keypoints\": [{\"name\", \"r_compen\"}]}} (for --cell: {\"robot\": {\"urdf\":\n"
+        "{\"keypoints\": [{\"name\", \"link\", \"offset\", \"r_s\", \"r_compen\"}]}}}), with a \"compensation\" record of\n"
+        "the sampling (density, delta, poses, samples, seed, the sampled maxima).\n"
+        "",
+        {
+        {"human", "",
+        "the default capsule body (spec/simulation.md) in COCO-18, over\n"
+        "poses of the simulator's random approaches"},
+        {"robot", "NAME",
+        "nao_left_arm: the arm geometry from the published link lengths,\n"
+        "over joint values drawn uniformly within the limits"},
+        {"cell", "CONFIG",
+        "the URDF robot of a cell configuration (robot.urdf): the collision\n"
+        "geometry of every moving link (boxes, cylinders, spheres, STL and OBJ\n"
+        "meshes, surface and inside), the configuration's keypoints, joint\n"
+        "values drawn uniformly within the URDF limits"},
+        {"poses", "N",
+        "poses (default 400 human, 4000 robot)"},
+        {"density", "D",
+        "sampling density: coarse, default or fine"},
+        {"seed", "S",
+        "seed (default 1)"},
+        {"out", "FILE",
+        "write the configuration fragment there (atomically); else stdout"},
+        {"expect-hash", "HASH",
+        "with --cell: refuse to run unless the configuration's sha256 is HASH"}}};
+    return spec;
+}
 
 int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, {"robot", "cell", "poses", "density", "seed", "out"}, {"human"});
+    const Args a = parse_args(argc, argv, 2, compensate_spec());
     if (a.help) {
-        out << kHelp;
+        out << help_text(compensate_spec());
         return 0;
     }
     if (!a.positional.empty()) throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");
@@ -65,9 +76,10 @@ int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) 
     }
     std::optional<config::CellConfig> cc;
     std::optional<sim::RobotGeometry> geo;
+    if (a.get("expect-hash") && !cell) throw UsageError("--expect-hash: only with --cell CONFIG");
     if (cell) {
         try {
-            cc = config::load_cell_config(*a.get("cell"));
+            cc = load_locked(*a.get("cell"), a, err);
         } catch (const config::ConfigError& e) {
             throw UsageError(std::string("--cell: ") + e.what());
         }

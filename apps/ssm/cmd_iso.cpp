@@ -8,14 +8,6 @@
 
 namespace ssm::cli {
 namespace {
-const char* kHelp =
-    "usage: ssm iso CONFIG [--format text|json] [--expect-hash HASH]\n"
-    "\n"
-    "Reports the ISO/TS 15066 protective separation distance\n"
-    "  S_p = S_h + S_r + S_s + C + Z_d + Z_r\n"
-    "term by term, at full robot speed (gives S_p_red, the reduced-speed threshold)\n"
-    "and at reduced speed (gives S_p, the stop threshold); see spec/iso15066.md.\n"
-    "A configuration that gives s_p and s_p_red directly is reported as such.\n";
 
 nlohmann::json terms_json(const config::IsoTerms& t) {
     return {{"v_h", t.v_h}, {"v_h_rule", t.v_h_rule}, {"v_r", t.v_r}, {"T_r", t.T_r}, {"T_s", t.T_s},
@@ -36,10 +28,27 @@ void print_terms(std::ostream& out, const char* title, const config::IsoTerms& t
 }
 }  // namespace
 
+const CommandSpec& iso_spec() {
+    static const CommandSpec spec{
+        "iso", "CONFIG",
+        "Reports the ISO/TS 15066 protective separation distance\n"
+        "  S_p = S_h + S_r + S_s + C + Z_d + Z_r\n"
+        "term by term, at full robot speed (gives S_p_red, the reduced-speed threshold)\n"
+        "and at reduced speed (gives S_p, the stop threshold); see spec/iso15066.md.\n"
+        "A configuration that gives s_p and s_p_red directly is reported as such.\n"
+        "",
+        {
+        {"format", "F",
+        "text (default) or json"},
+        {"expect-hash", "HASH",
+        "refuse to run unless the configuration's sha256 is HASH"}}};
+    return spec;
+}
+
 int cmd_iso(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, {"format", "expect-hash"}, {});
+    const Args a = parse_args(argc, argv, 2, iso_spec());
     if (a.help) {
-        out << kHelp;
+        out << help_text(iso_spec());
         return 0;
     }
     if (a.positional.size() != 1) throw UsageError("expected exactly one CONFIG argument (see --help)");

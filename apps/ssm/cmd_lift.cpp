@@ -11,23 +11,28 @@
 #include "ssm/robots/joint_log.hpp"
 
 namespace ssm::cli {
-namespace {
-const char* kHelp =
-    "usage: ssm lift SESSION [--out FRAMES.jsonl]\n"
-    "\n"
-    "Lifts a recorded session (spec/session.md) to 3D: every OpenPose keypoint with\n"
-    "trustworthy depth (window median of the aligned 16-bit depth) is deprojected\n"
-    "with the intrinsics and moved to the robot frame with the calibration; the others\n"
-    "are left out (missing, for the kernel to bound). Writes one `ssm monitor` frame\n"
-    "line per frame, with the latest joint sample of the session's joint log at or\n"
-    "before the frame time as robot.joints (no joint log: no robot part, which\n"
-    "`ssm monitor` refuses). Names are those of the session's pose model.\n";
-}  // namespace
+
+const CommandSpec& lift_spec() {
+    static const CommandSpec spec{
+        "lift", "SESSION",
+        "Lifts a recorded session (spec/session.md) to 3D: every OpenPose keypoint with\n"
+        "trustworthy depth (window median of the aligned 16-bit depth) is deprojected\n"
+        "with the intrinsics and moved to the robot frame with the calibration; the others\n"
+        "are left out (missing, for the kernel to bound). Writes one `ssm monitor` frame\n"
+        "line per frame, with the latest joint sample of the session's joint log at or\n"
+        "before the frame time as robot.joints (no joint log: no robot part, which\n"
+        "`ssm monitor` refuses). Names are those of the session's pose model.\n"
+        "",
+        {
+        {"out", "FILE",
+        "write the frame lines there (default: standard output)"}}};
+    return spec;
+}
 
 int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, {"out"}, {});
+    const Args a = parse_args(argc, argv, 2, lift_spec());
     if (a.help) {
-        out << kHelp;
+        out << help_text(lift_spec());
         return 0;
     }
     if (a.positional.size() != 1) throw UsageError("expected exactly one SESSION argument (see --help)");

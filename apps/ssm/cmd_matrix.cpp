@@ -10,17 +10,6 @@
 
 namespace ssm::cli {
 namespace {
-const char* kHelp =
-    "usage: ssm matrix CONFIG [--format table|json|csv|markdown] [--expect-hash HASH]\n"
-    "\n"
-    "Prints the separation matrices of a cell configuration, rows human keypoints,\n"
-    "columns robot keypoints, in metres:\n"
-    "  S_g     = h_s + S_p + r_s (+ pair extra)       guaranteed minimal separation\n"
-    "  S_d     = h_compen + S_g + r_compen            keypoint separation distance (stop)\n"
-    "  S_d_red = S_d with S_p_red in place of S_p     reduced-speed distance\n"
-    "JSON: {\"config_hash\", \"human\", \"robot\", \"inputs\", \"S_g\", \"S_d\", \"S_d_red\"};\n"
-    "\"inputs\" lists every file the decision depends on (the configuration, a URDF and its\n"
-    "collision meshes) as resolved by this command.\n";
 
 std::string fixed(double v, int digits) {
     char b[64];
@@ -29,10 +18,30 @@ std::string fixed(double v, int digits) {
 }
 }  // namespace
 
+const CommandSpec& matrix_spec() {
+    static const CommandSpec spec{
+        "matrix", "CONFIG",
+        "Prints the separation matrices of a cell configuration, rows human keypoints,\n"
+        "columns robot keypoints, in metres:\n"
+        "  S_g     = h_s + S_p + r_s (+ pair extra)       guaranteed minimal separation\n"
+        "  S_d     = h_compen + S_g + r_compen            keypoint separation distance (stop)\n"
+        "  S_d_red = S_d with S_p_red in place of S_p     reduced-speed distance\n"
+        "JSON: {\"config_hash\", \"human\", \"robot\", \"inputs\", \"S_g\", \"S_d\", \"S_d_red\"};\n"
+        "\"inputs\" lists every file the decision depends on (the configuration, a URDF and its\n"
+        "collision meshes) as resolved by this command.\n"
+        "",
+        {
+        {"format", "F",
+        "table (default), json, csv or markdown"},
+        {"expect-hash", "HASH",
+        "refuse to run unless the configuration's sha256 is HASH"}}};
+    return spec;
+}
+
 int cmd_matrix(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, {"format", "expect-hash"}, {});
+    const Args a = parse_args(argc, argv, 2, matrix_spec());
     if (a.help) {
-        out << kHelp;
+        out << help_text(matrix_spec());
         return 0;
     }
     if (a.positional.size() != 1) throw UsageError("expected exactly one CONFIG argument (see --help)");

@@ -8,29 +8,34 @@
 #include "frames.hpp"
 
 namespace ssm::cli {
-namespace {
-const char* kHelp =
-    "usage: ssm monitor CONFIG [FRAMES] [--expect-hash HASH]\n"
-    "\n"
-    "Runs the kernel on a stream of frames, one JSON object a line, from FRAMES or\n"
-    "standard input, and writes one decision line per frame line.\n"
-    "Frame: {\"t\": s, \"now\": s (optional, default max(t, robot.t)),\n"
-    "        \"persons\": [{\"keypoints\": {\"nose\": [x, y, z, confidence], ...}}],\n"
-    "        \"robot\": {\"t\": s (optional), \"keypoints\": {\"end_effector\": [x, y, z], ...}}}\n"
-    "   or, with a kinematic chain in the configuration (robot.chain):\n"
-    "        \"robot\": {\"t\": s, \"joints\": {\"LShoulderPitch\": rad, ...}} (keypoints by the kernel's FK)\n"
-    "Positions in the robot frame (m); a human keypoint absent from the object is missing.\n"
-    "Decision: {\"t\", \"mode\": STOP|REDUCED|NORMAL, \"speed\": 0|0.5|1, \"pair\": {\"person\",\n"
-    "        \"human\", \"robot\"}, \"distance\", \"threshold\", \"margin\", \"faults\", \"flags\",\n"
-    "        \"config_hash\"}.\n"
-    "A malformed line gives a STOP decision with the fault FRAME and a \"problem\",\n"
-    "and a message on standard error; it is never skipped.\n";
-}  // namespace
+
+const CommandSpec& monitor_spec() {
+    static const CommandSpec spec{
+        "monitor", "CONFIG [FRAMES]",
+        "Runs the kernel on a stream of frames, one JSON object a line, from FRAMES or\n"
+        "standard input (FRAMES - or absent), and writes one decision line per frame line.\n"
+        "Frame: {\"t\": s, \"now\": s (optional, default max(t, robot.t)),\n"
+        "        \"persons\": [{\"keypoints\": {\"nose\": [x, y, z, confidence], ...}}],\n"
+        "        \"robot\": {\"t\": s (optional), \"keypoints\": {\"end_effector\": [x, y, z], ...}}}\n"
+        "   or, with a kinematic chain in the configuration (robot.chain):\n"
+        "        \"robot\": {\"t\": s, \"joints\": {\"LShoulderPitch\": rad, ...}} (keypoints by the kernel's FK)\n"
+        "Positions in the robot frame (m); a human keypoint absent from the object is missing.\n"
+        "Decision: {\"t\", \"mode\": STOP|REDUCED|NORMAL, \"speed\": 0|0.5|1, \"pair\": {\"person\",\n"
+        "        \"human\", \"robot\"}, \"distance\", \"threshold\", \"margin\", \"faults\", \"flags\",\n"
+        "        \"config_hash\"}.\n"
+        "A malformed line gives a STOP decision with the fault FRAME and a \"problem\",\n"
+        "and a message on standard error; it is never skipped.\n"
+        "",
+        {
+        {"expect-hash", "HASH",
+        "refuse to run unless the configuration's sha256 is HASH"}}};
+    return spec;
+}
 
 int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, {"expect-hash"}, {});
+    const Args a = parse_args(argc, argv, 2, monitor_spec());
     if (a.help) {
-        out << kHelp;
+        out << help_text(monitor_spec());
         return 0;
     }
     if (a.positional.empty() || a.positional.size() > 2)

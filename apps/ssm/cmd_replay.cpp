@@ -7,34 +7,45 @@
 #include "replay.hpp"
 
 namespace ssm::cli {
-namespace {
-const char* kHelp =
-    "usage: ssm replay SESSION --config CONFIG --out DIR [--open-loop] [--pairs H:R,H:R]\n"
-    "                  [--expect-hash HASH]\n"
-    "\n"
-    "Runs a recorded or simulated session (spec/session.md) through the whole pipeline,\n"
-    "frame by frame: OpenPose keypoints and aligned depth to 3D, camera to robot frame,\n"
-    "joint values to the kernel's forward kinematics, the kernel step, and the decision\n"
-    "to the command sink: the simulated Nao closes the loop (it slows and stops as\n"
-    "commanded), or with --open-loop the session's joint log is replayed as recorded.\n"
-    "Writes into DIR (built beside it, renamed into place):\n"
-    "  decisions.jsonl   the `ssm monitor` decision lines, with the frame index\n"
-    "  summary.json      time in each mode, first REDUCED / STOP / resume times, the\n"
-    "                    transitions, worst margin, faults and, for simulated sessions,\n"
-    "                    the ground-truth check (spec/simulation.md)\n"
-    "  distance_H_R.svg  distance over time with S_d and S_d_red, shaded orange where\n"
-    "                    the robot ran at reduced speed and red where it stood\n"
-    "  overlay.png       the colour frame of the closest approach with the keypoints,\n"
-    "                    the skeleton, the arm and the mode\n"
-    "  index.html        all of it on one page\n"
-    "  --pairs           keypoint pairs to plot (default r_wrist:end_effector,nose:end_effector)\n"
-    "Exit status 1 when the ground-truth check fails.\n";
-}  // namespace
+
+const CommandSpec& replay_spec() {
+    static const CommandSpec spec{
+        "replay", "SESSION --config CONFIG --out DIR",
+        "Runs a recorded or simulated session (spec/session.md) through the whole pipeline,\n"
+        "frame by frame: OpenPose keypoints and aligned depth to 3D, camera to robot frame,\n"
+        "joint values to the kernel's forward kinematics, the kernel step, and the decision\n"
+        "to the command sink: the simulated Nao closes the loop (it slows and stops as\n"
+        "commanded), or with --open-loop the session's joint log is replayed as recorded.\n"
+        "Writes into DIR (built beside it, renamed into place):\n"
+        "  decisions.jsonl   the `ssm monitor` decision lines, with the frame index\n"
+        "  summary.json      time in each mode, first REDUCED / STOP / resume times, the\n"
+        "                    transitions, worst margin, faults and, for simulated sessions,\n"
+        "                    the ground-truth check (spec/simulation.md)\n"
+        "  distance_H_R.svg  distance over time with S_d and S_d_red, shaded orange where\n"
+        "                    the robot ran at reduced speed and red where it stood\n"
+        "  overlay.png       the colour frame of the closest approach with the keypoints,\n"
+        "                    the skeleton, the arm and the mode\n"
+        "  index.html        all of it on one page\n"
+        "",
+        {
+        {"config", "CONFIG",
+        "the cell configuration"},
+        {"out", "DIR",
+        "output folder"},
+        {"open-loop", "",
+        "replay the session's joint log instead of the simulated Nao"},
+        {"pairs", "H:R,H:R",
+        "keypoint pairs to plot (default r_wrist:end_effector,nose:end_effector)"},
+        {"expect-hash", "HASH",
+        "refuse to run unless the configuration's sha256 is HASH"}},
+        "0 success, 1 failure (the ground-truth check failed), 2 usage error"};
+    return spec;
+}
 
 int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, {"config", "out", "pairs", "expect-hash"}, {"open-loop"});
+    const Args a = parse_args(argc, argv, 2, replay_spec());
     if (a.help) {
-        out << kHelp;
+        out << help_text(replay_spec());
         return 0;
     }
     if (a.positional.size() != 1) throw UsageError("expected exactly one SESSION argument (see --help)");

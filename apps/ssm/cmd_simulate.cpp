@@ -8,27 +8,6 @@
 
 namespace ssm::cli {
 namespace {
-const char* kHelp =
-    "usage: ssm simulate --script NAME --out DIR [--seed S] [--fps F] [--width W --height H]\n"
-    "                    [--pixel-noise PX] [--dropout P] [--no-color] [--force]\n"
-    "\n"
-    "Writes a synthetic RGB-D session in the recorded-session layout (spec/session.md):\n"
-    "a capsule human (COCO-18 keypoints, spec/simulation.md) follows a scripted path in\n"
-    "front of a seated Nao whose left arm swings back and forth (full speed, open loop);\n"
-    "rendered aligned 16-bit depth and colour, OpenPose 1.3 JSON with pixel noise,\n"
-    "confidences, dropouts and occlusion, the joint log, intrinsics, calibration and\n"
-    "ground_truth.jsonl (true keypoints, body capsules, true smallest body distance).\n"
-    "Deterministic for a seed. The folder is built beside DIR and renamed into place.\n"
-    "\n"
-    "  --script NAME     wrist (scenario A: the wrist approaches), head (scenarios B, C:\n"
-    "                    the wrist to 0.3 m, then the head), random:SEED\n"
-    "  --seed S          noise seed (default 1)\n"
-    "  --fps F           frame rate (default 15)\n"
-    "  --width/--height  image size (default 640 x 480)\n"
-    "  --pixel-noise PX  keypoint noise sigma (default 1.5)\n"
-    "  --dropout P       probability that a keypoint is not detected (default 0.01)\n"
-    "  --no-color        no colour images\n"
-    "  --force           replace an existing DIR\n";
 
 double number(const Args& a, const char* k, double def) {
     const auto v = a.get(k);
@@ -45,11 +24,46 @@ double number(const Args& a, const char* k, double def) {
 }
 }  // namespace
 
+const CommandSpec& simulate_spec() {
+    static const CommandSpec spec{
+        "simulate", "--script NAME --out DIR",
+        "Writes a synthetic RGB-D session in the recorded-session layout (spec/session.md):\n"
+        "a capsule human (COCO-18 keypoints, spec/simulation.md) follows a scripted path in\n"
+        "front of a seated Nao whose left arm swings back and forth (full speed, open loop);\n"
+        "rendered aligned 16-bit depth and colour, OpenPose 1.3 JSON with pixel noise,\n"
+        "confidences, dropouts and occlusion, the joint log, intrinsics, calibration and\n"
+        "ground_truth.jsonl (true keypoints, body capsules, true smallest body distance).\n"
+        "Deterministic for a seed. The folder is built beside DIR and renamed into place.\n"
+        "",
+        {
+        {"script", "NAME",
+        "wrist (scenario A: the wrist approaches), head (scenarios B, C:\n"
+        "the wrist to 0.3 m, then the head), random:SEED"},
+        {"out", "DIR",
+        "output folder"},
+        {"seed", "S",
+        "noise seed (default 1)"},
+        {"fps", "F",
+        "frame rate (default 15)"},
+        {"width", "W",
+        "image width (default 640)"},
+        {"height", "H",
+        "image height (default 480)"},
+        {"pixel-noise", "PX",
+        "keypoint noise sigma in pixels (default 1.5)"},
+        {"dropout", "P",
+        "probability that a keypoint is not detected (default 0.01)"},
+        {"no-color", "",
+        "no colour images"},
+        {"force", "",
+        "replace an existing DIR"}}};
+    return spec;
+}
+
 int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, {"script", "out", "seed", "fps", "width", "height", "pixel-noise", "dropout"},
-                              {"no-color", "force"});
+    const Args a = parse_args(argc, argv, 2, simulate_spec());
     if (a.help) {
-        out << kHelp;
+        out << help_text(simulate_spec());
         return 0;
     }
     if (!a.positional.empty()) throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");

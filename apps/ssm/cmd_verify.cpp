@@ -9,29 +9,43 @@
 #include "verify.hpp"
 
 namespace ssm::cli {
-namespace {
-const char* kHelp =
-    "usage: ssm verify CONFIG [--cases N] [--seed S] [--junit FILE] [--expect-hash HASH]\n"
-    "\n"
-    "Checks that this build keeps the guarantees on this cell, for integrators' CI:\n"
-    "  kernel-reference     the kernel's decision on N random scenes of the cell (persons\n"
-    "                       placed near the thresholds, robot poses from the chain) against\n"
-    "                       an independent long-double reference model: never less severe,\n"
-    "                       equal outside the documented margin band. A build with unsafe\n"
-    "                       floating-point flags or a changed kernel fails here.\n"
-    "  fail-safe-nonfinite  a NaN or infinity anywhere gives STOP with a fault\n"
-    "  kernel-fk            the kernel's forward kinematics against an Eigen reference\n"
-    "  iso15066-thresholds  S_p and S_p_red are what the ISO/TS 15066 parameters give\n"
-    "  compensation-coverage  SKIPPED: not implemented yet (needs the body geometry)\n"
-    "Each check prints its result, case count and seed; a failure prints the smallest\n"
-    "counterexample as an `ssm monitor` frame line. Exit status 1 when a check fails.\n"
-    "Defaults: --cases 2000 --seed 1.\n";
-}  // namespace
+
+const CommandSpec& verify_spec() {
+    static const CommandSpec spec{
+        "verify", "CONFIG",
+        "Checks that this build keeps the guarantees on this cell, for integrators' CI:\n"
+        "  kernel-reference     the kernel's decision on N random scenes of the cell (persons\n"
+        "                       placed near the thresholds, robot poses from the chain) against\n"
+        "                       an independent long-double reference model: never less severe,\n"
+        "                       equal outside the documented margin band. A build with unsafe\n"
+        "                       floating-point flags or a changed kernel fails here.\n"
+        "  fail-safe-nonfinite  a NaN or infinity anywhere gives STOP with a fault\n"
+        "  kernel-fk            the kernel's forward kinematics against an Eigen reference\n"
+        "  iso15066-thresholds  S_p and S_p_red are what the ISO/TS 15066 parameters give\n"
+        "  compensation-coverage  at random poses, every sampled point of the human body model\n"
+        "                       (COCO-18 cells), of the Nao arm geometry or of a URDF arm's\n"
+        "                       collision geometry lies within its keypoint's coefficient\n"
+        "                       (spec/compensation.md); a failure names the point and the pose\n"
+        "Each check prints its result, case count and seed; a failure prints the smallest\n"
+        "counterexample as an `ssm monitor` frame line.\n"
+        "",
+        {
+        {"cases", "N",
+        "random scenes per check (default 2000)"},
+        {"seed", "S",
+        "seed (default 1)"},
+        {"junit", "FILE",
+        "also write the results as JUnit XML"},
+        {"expect-hash", "HASH",
+        "refuse to run unless the configuration's sha256 is HASH"}},
+        "0 every check passed, 1 a check failed, 2 usage error"};
+    return spec;
+}
 
 int cmd_verify(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, {"cases", "seed", "junit", "expect-hash"}, {});
+    const Args a = parse_args(argc, argv, 2, verify_spec());
     if (a.help) {
-        out << kHelp;
+        out << help_text(verify_spec());
         return 0;
     }
     if (a.positional.size() != 1) throw UsageError("expected exactly one CONFIG argument (see --help)");

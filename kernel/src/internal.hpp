@@ -1,8 +1,9 @@
 // Internal helpers of the certified kernel. Not part of the public API; tests
 // may include this header, adapters may not.
 //
-// Design rules of every kernel source (no heap, freestanding headers only,
-// loops bounded by the compile-time capacities, no recursion):
+// Design rules of every kernel source: no heap, freestanding headers only,
+// loops bounded by the compile-time capacities, no recursion, no exceptions,
+// no RTTI (checked by tests/audit/ and the kernel's compile flags).
 // Implements: REQ-KER-041, REQ-KER-042, REQ-KER-043
 // SPDX-License-Identifier: Apache-2.0
 #ifndef SSM_KERNEL_INTERNAL_HPP

@@ -3,8 +3,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include "cli.hpp"
@@ -92,7 +95,7 @@ TEST(Cli, MatrixOtherFormats) {
 }
 
 TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
-    for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift", "verify", "simulate", "replay", "compensate", "capture"}) {
+    for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift", "verify", "simulate", "replay", "compensate", "capture", "evidence"}) {
         const Result r = run({c, "--help"});
         EXPECT_EQ(0, r.rc) << c;
         EXPECT_EQ(0u, r.out.rfind(std::string("usage: ssm ") + c, 0)) << r.out;
@@ -132,6 +135,62 @@ TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     const Result missing = run({"matrix", "/nonexistent/cell.json"});
     EXPECT_EQ(1, missing.rc);
     EXPECT_NE(std::string::npos, missing.err.find("/nonexistent/cell.json: /: (file): cannot open file"));
+}
+
+// Every command's --help lists exactly the options its parser accepts: the
+// options named anywhere in the help text (description included) are the
+// parser's table, each is accepted, and an option outside it is refused. The
+// top-level usage names only options of the command on its line.
+// Verifies: REQ-CLI-007
+std::set<std::string> options_named(const std::string& full) {
+    // Another program's command line quoted in a help text (OpenPose) is not ours.
+    const std::string text = std::regex_replace(full, std::regex("\\n +openpose [^\\n]*"), "\n");
+    std::set<std::string> out;
+    const std::regex re("(^|[^A-Za-z0-9-])--([a-z][a-z0-9-]*)");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it)
+        out.insert((*it)[2]);
+    return out;
+}
+TEST(Cli, HelpListsExactlyTheOptionsTheParserAccepts) {
+    std::set<std::string> seen;
+    for (const ssm::cli::CommandSpec* spec : ssm::cli::command_specs()) {
+        seen.insert(spec->name);
+        const Result r = run({spec->name, "--help"});
+        ASSERT_EQ(0, r.rc) << spec->name;
+        EXPECT_EQ(ssm::cli::help_text(*spec), r.out) << spec->name << ": --help is not generated from its table";
+        std::set<std::string> table = {"help"};
+        for (const auto& o : spec->options) table.insert(o.name);
+        EXPECT_EQ(table, options_named(r.out)) << spec->name;
+        for (const auto& o : spec->options) {
+            std::vector<std::string> args = {"ssm", spec->name, "--" + o.name};
+            if (!o.metavar.empty()) args.push_back("1");
+            std::vector<char*> argv;
+            for (auto& x : args) argv.push_back(x.data());
+            EXPECT_NO_THROW(ssm::cli::parse_args(int(argv.size()), argv.data(), 2, *spec)) << spec->name << " --" << o.name;
+        }
+        std::string bogus = "--not-an-option";
+        std::vector<char*> argv = {bogus.data(), bogus.data(), bogus.data()};
+        EXPECT_THROW(ssm::cli::parse_args(3, argv.data(), 2, *spec), ssm::cli::UsageError) << spec->name;
+    }
+    // Every command of the top-level usage has a table, and its line names only its options.
+    const std::string usage = run({"--help"}).out;
+    std::istringstream in(usage);
+    std::string line;
+    size_t commands = 0;
+    while (std::getline(in, line)) {
+        std::smatch m;
+        if (!std::regex_match(line, m, std::regex("^  ([a-z]+) (.*)$"))) continue;
+        const std::string name = m[1];
+        if (name == "version") continue;
+        ++commands;
+        const auto specs = ssm::cli::command_specs();
+        const auto it = std::find_if(specs.begin(), specs.end(), [&](const auto* s) { return s->name == name; });
+        ASSERT_NE(specs.end(), it) << "top-level usage names '" << name << "', which has no option table";
+        std::set<std::string> table;
+        for (const auto& o : (*it)->options) table.insert(o.name);
+        for (const auto& o : options_named(m[2])) EXPECT_TRUE(table.count(o)) << name << ": --" << o << " in the top-level usage";
+    }
+    EXPECT_EQ(seen.size(), commands);
 }
 
 // `ssm compensate --cell`: the URDF robot's coefficients as a drop-in

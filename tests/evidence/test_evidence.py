@@ -1,13 +1,18 @@
 #!/usr/bin/env python3
-"""The evidence bundle in quick mode (REQ-EVD-001, REQ-EVD-002).
+"""The evidence bundle in quick mode (REQ-EVD-001, REQ-EVD-002, REQ-EVD-003).
 
-Runs `ssm evidence examples/paper/scenario_a.json --quick` twice; checks that
-the two index.json files are byte-identical, that every requirement row has a
-verdict, that the failures listed are the expected finding (the paper's
-compensation values do not cover the body model) and nothing else, and takes a
-headless Chromium screenshot of report.html that must not be blank.
+Runs `ssm evidence examples/paper/scenario_a.json --quick` three times at once,
+twice by a relative path and once by an absolute, differently spelled one;
+checks that the index.json files are byte-identical, that every requirement row
+has a verdict, that the failures listed are the expected finding (the paper's
+compensation values do not cover the body model) and nothing else, that the
+verdict is FAIL with quick mode listed as not run, that the build identity and
+the copied inputs are there, and takes a headless Chromium screenshot of
+report.html that must not be blank. Then: a cell that passes every check in
+quick mode is INCOMPLETE (exit 3), never PASS; a build folder that does not
+exist is a usage error (exit 2); a configured build without tests is INCOMPLETE.
 Usage: test_evidence.py SSM CONFIG BUILD
-Verifies: REQ-EVD-001, REQ-EVD-002
+Verifies: REQ-EVD-001, REQ-EVD-002, REQ-EVD-003
 """
 import json
 import os
@@ -27,27 +32,61 @@ def main():
     try:
         outs = []
         procs = []
-        for k in (1, 2):  # both at once: the same inputs, concurrently
+        root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+        computed = os.path.join(root, "examples/sim/computed_cell.json")
+        spelled = os.path.join(os.path.dirname(os.path.abspath(config)), "..", "paper", os.path.basename(config))
+        none = ["--coverage-build", os.path.join(tmp, "none"), "--fuzz-build", os.path.join(tmp, "none")]
+        for k, cfg in enumerate([config, config, spelled, computed]):  # at once: the same inputs, concurrently
             out = os.path.join(tmp, f"run{k}")
             outs.append(out)
-            procs.append(subprocess.Popen([ssm, "evidence", config, "--out", out, "--quick", "--build", build,
-                                           "--coverage-build", os.path.join(tmp, "none"), "--fuzz-build", os.path.join(tmp, "none")],
+            procs.append(subprocess.Popen([ssm, "evidence", cfg, "--out", out, "--quick", "--build", build] + none,
                                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True))
         results = [p.communicate() + (p.returncode,) for p in procs]
-        for out, (so, se, rc) in zip(outs, results):
+        for k, (out, (so, se, rc)) in enumerate(zip(outs, results)):
             print(so)
-            if rc not in (0, 1) or not os.path.exists(os.path.join(out, "index.json")):
+            want = 3 if k == 3 else 1
+            if rc != want or not os.path.exists(os.path.join(out, "index.json")):
+                print(f"exit {rc}, expected {want}")
                 print(se[-3000:])
                 return 1
             if "ssm evidence: requirements trace" not in se:
                 print("no progress on standard error")
                 return 1
         a = open(os.path.join(outs[0], "index.json"), "rb").read()
-        b = open(os.path.join(outs[1], "index.json"), "rb").read()
         failures = []
-        if a != b:
-            failures.append("the two index.json files differ")
+        for k in (1, 2):
+            if open(os.path.join(outs[k], "index.json"), "rb").read() != a:
+                failures.append(f"index.json of run {k} differs from run 0" + (" (absolute path)" if k == 2 else ""))
         ix = json.loads(a)
+        hl = ix["headline"]
+        if hl["verdict"] != "FAIL" or not any("quick mode" in n for n in hl["not_run"]):
+            failures.append(f"scenario_a quick: headline {hl}")
+        for n in ("coverage", "fuzz"):
+            if ix[n]["verdict"] != "NOT RUN":
+                failures.append(f"{n}: {ix[n]['verdict']} without results")
+        if len(ix["identity"]["ssm"]["sha256"]) != 64 or "kernel_compile_commands" not in ix["identity"]:
+            failures.append(f"no build identity: {ix['identity']}")
+        if "-ffp-contract=off" not in ix["identity"].get("build", {}).get("kernel_compile_flags", ""):
+            failures.append("kernel flags not recorded")
+        if [i["role"] for i in ix["inputs"]] != ["config"] or not os.path.isfile(os.path.join(outs[0], ix["inputs"][0]["file"])):
+            failures.append(f"inputs not copied: {ix['inputs']}")
+        if "/work/" in a.decode() or tmp in a.decode():
+            failures.append("index.json holds an absolute path")
+        ix3 = json.load(open(os.path.join(outs[3], "index.json")))
+        if ix3["headline"]["verdict"] != "INCOMPLETE" or ix3["failed"]:
+            failures.append(f"a passing cell in quick mode: {ix3['headline']} (failed {ix3['failed']})")
+        r = subprocess.run([ssm, "evidence", config, "--out", os.path.join(tmp, "x"), "--build", os.path.join(tmp, "nope")],
+                           capture_output=True, text=True)
+        if r.returncode != 2 or "no such build directory" not in r.stderr or os.path.exists(os.path.join(tmp, "x")):
+            failures.append(f"missing --build: exit {r.returncode}, {r.stderr.strip()}")
+        notests = os.path.join(tmp, "notests")
+        subprocess.run(["cmake", "-S", root, "-B", notests, "-DSSM_BUILD_TESTS=OFF", "-DSSM_BUILD_ADAPTERS=OFF",
+                        "-DSSM_BUILD_BENCH=OFF"], check=True, capture_output=True)
+        r = subprocess.run([ssm, "evidence", computed, "--out", os.path.join(tmp, "y"), "--quick", "--build", notests] + none,
+                           capture_output=True, text=True)
+        print(r.stdout)
+        if r.returncode != 3 or "no tests ran" not in r.stdout:
+            failures.append(f"build without tests: exit {r.returncode}: {r.stdout[-800:]} {r.stderr[-800:]}")
         reqs = [r for r in ix["trace"]["rows"] if r["id"].startswith("REQ-")]
         if len(reqs) < 60:
             failures.append(f"only {len(reqs)} requirement rows")
@@ -63,13 +102,14 @@ def main():
         if ix["failed"] != ["verify: compensation-coverage"]:
             failures.append(f"unexpected failures: {ix['failed']}")
         for key in ("config", "matrices", "iso15066", "verify", "tests", "coverage", "fuzz", "static_analysis",
-                    "kernel_audits", "source", "tools", "proofs", "scenario"):
+                    "kernel_audits", "source", "tools_at_report_time", "proofs", "scenario", "identity", "inputs", "headline",
+                    "mutation"):
             if key not in ix:
                 failures.append(f"index.json has no {key}")
-        if not ix["static_analysis"]["cppcheck"]["version"].startswith("Cppcheck"):
+        if not ix["static_analysis"].get("kernel", {}).get("cppcheck_version", "").startswith("Cppcheck"):
             failures.append("cppcheck did not run")
-        if "findings" not in ix["static_analysis"]["clang_tidy"]:
-            failures.append("clang-tidy did not run")
+        if ix["static_analysis"]["verdict"] != "PASS" or "adapters" not in ix["static_analysis"]:
+            failures.append(f"static analysis: {ix['static_analysis'].get('verdict')}")
         if ix["kernel_audits"]["allocation_free_symbols"] != "PASS" or ix["kernel_audits"]["stack_usage"] != "PASS":
             failures.append("kernel audits not passed")
         report = os.path.join(outs[0], "report.html")

@@ -1,0 +1,38 @@
+#!/usr/bin/env python3
+"""The mutant generator of tools/mutation/mutate.py: every operator class is
+generated, nothing is mutated inside comments, strings, preprocessor lines or
+cast brackets, and each mutant's old token is at its recorded position.
+Usage: test_mutation_list.py ROOT
+Verifies: REQ-EVD-005"""
+import os
+import re
+import sys
+
+root = sys.argv[1]
+sys.path.insert(0, os.path.join(root, "tools/mutation"))
+import mutate  # noqa: E402
+
+failures = []
+allm = [m for f in mutate.FILES for m in mutate.mutants_of(f)]
+kinds = {m["old"] for m in allm}
+for want in ("<", "<=", ">", ">=", "==", "!=", "&&", "||", "+", "-", "*", "0u", "1u", "true", "false"):
+    if want not in kinds:
+        failures.append(f"no mutant of `{want}`")
+for m in allm:
+    text = open(os.path.join(root, m["file"])).read()
+    if text[m["pos"]:m["pos"] + len(m["old"])] != m["old"]:
+        failures.append(f"{m['file']}:{m['line']}: token not at its position")
+    line = text.splitlines()[m["line"] - 1]
+    code = line.split("//")[0]
+    if line.lstrip().startswith(("#", "//", "*", "/*")):
+        failures.append(f"{m['file']}:{m['line']}: mutant in a comment or preprocessor line: {line.strip()}")
+    col = m["pos"] - (text.rfind("\n", 0, m["pos"]) + 1)
+    if col >= len(code):
+        failures.append(f"{m['file']}:{m['line']}: mutant in a trailing comment: {line.strip()}")
+    if m["old"] in ("<", ">") and re.search(r"static_cast$", line[:col].rstrip()):
+        failures.append(f"{m['file']}:{m['line']}: mutant of a cast bracket")
+print(f"{len(allm)} mutants of {len(mutate.FILES)} files; operators {sorted(kinds)}")
+for f in failures[:20]:
+    print("FAIL:", f)
+print(f"{1 if not failures else 0} passed, {1 if failures else 0} failed")
+sys.exit(1 if failures else 0)

@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""The evidence verdict never overstates (REQ-EVD-003): on a synthetic index in
+which everything ran and passed the headline is PASS (so PASS is reachable),
+and each missing piece alone turns it into INCOMPLETE, each failure into FAIL.
+Also: a URDF cell's bundle copies the URDF and every collision mesh, and the
+copy loads with the same configuration hash.
+Usage: test_headline.py SSM
+Verifies: REQ-EVD-003"""
+import copy
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import evidence  # noqa: E402
+
+ssm = sys.argv[1]
+failures = []
+complete = {
+    "mode": "full",
+    "tests": {"test_monitor": {"verdict": "PASS"}, "proofs": {"verdict": "PASS"}},
+    "trace": {"rows": [{"id": "REQ-KER-001", "verdict": "PASS"}, {"id": "REQ-KER-002", "verdict": "PARTIAL"},
+                       {"id": "INV-01", "verdict": "n/a"}]},
+    "verify": {"checks": [{"check": "kernel-reference", "verdict": "PASS"}]},
+    "coverage": {"verdict": "PASS"}, "fuzz": {"verdict": "PASS"}, "proofs": {"verdict": "PASS"},
+    "identity": {"incomplete": []}, "failed": [],
+}
+got = evidence.headline(complete)["verdict"]
+if got != "PASS":
+    failures.append(f"complete index: {got}")
+
+
+def expect(name, change, want):
+    ix = copy.deepcopy(complete)
+    change(ix)
+    hl = evidence.headline(ix)
+    ok = hl["verdict"] == want
+    print(f"{name}: {hl['verdict']} {hl['not_run'] or hl['failed']}" + ("" if ok else f"  (expected {want})"))
+    if not ok:
+        failures.append(name)
+
+
+expect("quick mode", lambda ix: ix.update(mode="quick"), "INCOMPLETE")
+expect("no tests", lambda ix: ix.update(tests={}), "INCOMPLETE")
+expect("a test not run", lambda ix: ix["tests"].update(test_x={"verdict": "NOT RUN"}), "INCOMPLETE")
+expect("a requirement not run", lambda ix: ix["trace"]["rows"].append({"id": "REQ-" + "X", "verdict": "NOT RUN"}), "INCOMPLETE")
+expect("a requirement unverified", lambda ix: ix["trace"]["rows"].append({"id": "REQ-" + "Y", "verdict": "NO VERIFICATION"}), "INCOMPLETE")
+expect("a verify check skipped", lambda ix: ix["verify"]["checks"].append({"check": "c", "verdict": "SKIP"}), "INCOMPLETE")
+expect("no verify checks", lambda ix: ix["verify"].update(checks=[]), "INCOMPLETE")
+for key in ("coverage", "fuzz", "proofs"):
+    expect(f"{key} not run", lambda ix, k=key: ix.update({k: {"verdict": "NOT RUN", "detail": "x"}}), "INCOMPLETE")
+expect("identity missing", lambda ix: ix["identity"].update(incomplete=["no build_info.json"]), "INCOMPLETE")
+expect("a failure", lambda ix: ix.update(failed=["test: test_monitor"]), "FAIL")
+expect("a failure while incomplete", lambda ix: ix.update(failed=["x"], mode="quick"), "FAIL")
+
+# The bundle's inputs of a URDF cell: the URDF and its meshes, copied so that
+# the copy loads with the same hash.
+tmp = tempfile.mkdtemp(prefix="ssm_inputs_")
+try:
+    cell = os.path.join(ROOT, "examples/urdf/ur5_cell.json")
+    j = json.loads(subprocess.run([ssm, "matrix", cell, "--format", "json"], capture_output=True, text=True, check=True).stdout)
+    roles = [i["role"] for i in j["inputs"]]
+    if roles[:2] != ["config", "urdf"] or roles.count("mesh") < 5:
+        failures.append(f"UR5 cell inputs: {roles}")
+    rows, config = evidence.copy_inputs(j["inputs"], os.path.join(tmp, "inputs"))
+    for r in rows:
+        if not os.path.isfile(os.path.join(tmp, r["file"])):
+            failures.append(f"not copied: {r['file']}")
+    k = json.loads(subprocess.run([ssm, "matrix", config, "--format", "json"], cwd=tmp, capture_output=True, text=True,
+                                  check=True).stdout)
+    if k["config_hash"] != j["config_hash"] or any(os.path.isabs(i["path"]) and not i["path"].startswith(tmp)
+                                                    for i in k["inputs"]):
+        failures.append(f"the copy does not load the same cell: {k['config_hash']} vs {j['config_hash']}, {k['inputs']}")
+    print(f"UR5 cell: {len(rows)} input files copied, the copy loads with the same hash")
+finally:
+    shutil.rmtree(tmp, ignore_errors=True)
+for f in failures:
+    print("FAIL:", f)
+print(f"{14 + 1 - len(failures)} passed, {len(failures)} failed")
+sys.exit(1 if failures else 0)

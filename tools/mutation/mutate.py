@@ -1,0 +1,186 @@
+#!/usr/bin/env python3
+"""Mutation testing of the kernel (kernel/src): single-token mutants, each built
+and run against the kernel's own tests. Run on demand, not in the default test
+run (one mutant costs a rebuild of one kernel file and the test links).
+
+  mutate.py [--sample N] [--seed S] [--jobs J] [--list] [--out FILE]
+
+Operators: relational (< <= > >= == !=, each to its neighbours), logical
+(&& ||), arithmetic (+ - * /, binary only), boolean literals, and the integer
+and floating-point constants 0, 1, 2 (to a neighbour). A mutant that does not
+compile is not counted; a mutant is killed when a kernel test fails or times
+out. Mutants listed in tools/mutation/equivalent.json (file, line, mutation,
+reason) are reported apart and left out of the score. Writes the score and every
+surviving mutant to tools/mutation/results.json (the evidence bundle shows it).
+The work happens in a copy of the tree under build/mutation, so the checkout
+is never modified.
+Implements: REQ-EVD-005
+"""
+import argparse
+import json
+import os
+import random
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import source_state  # noqa: E402
+
+FILES = ["kernel/src/monitor.cpp", "kernel/src/config.cpp", "kernel/src/fk.cpp", "kernel/src/internal.hpp",
+         "kernel/src/names.cpp"]
+TESTS = ["test_paper_tables", "test_config_validation", "test_monitor", "test_properties", "test_c_api", "test_alloc_trap",
+         "test_fk"]
+SWAPS = {"<": ["<=", ">"], "<=": ["<", ">="], ">": [">=", "<"], ">=": [">", "<="], "==": ["!="], "!=": ["=="],
+         "&&": ["||"], "||": ["&&"], "+": ["-"], "-": ["+"], "*": ["/"], "/": ["*"], "true": ["false"], "false": ["true"]}
+CONSTS = {"0u": ["1u"], "1u": ["0u", "2u"], "2u": ["1u", "3u"], "0.0": ["1.0"], "1.0": ["0.0", "2.0"], "0": ["1"], "1": ["0", "2"]}
+TOKEN = re.compile(r"//[^\n]*|/\*.*?\*/|\"(?:\\.|[^\"\\])*\"|'(?:\\.|[^'\\])*'|#[^\n]*|"
+                   r"0x[0-9A-Fa-f]+[uUlL]*|\d+\.\d*(?:[eE][-+]?\d+)?|\d+[uUlL]*|[A-Za-z_]\w*|"
+                   r"<<=|>>=|->|\+\+|--|<<|>>|<=|>=|==|!=|&&|\|\||[-+*/%<>=!&|^~?:;,.(){}\[\]]|\s+", re.S)
+UNARY_BEFORE = {"(", ",", "=", "return", "?", ":", "[", "{", "}", ";", "<", ">", "<=", ">=", "==", "!=", "&&", "||", "+", "-", "*",
+                "/", "!", "+=", "-=", "*=", "/="}
+
+
+def mutants_of(rel_path):
+    text = open(os.path.join(ROOT, rel_path)).read()
+    toks = [(m.start(), m.group(0)) for m in TOKEN.finditer(text)]
+    out = []
+    prev = None
+    in_cast = False  # between static_cast< and its >
+    for k, (pos, tok) in enumerate(toks):
+        if tok.isspace() or tok.startswith(("//", "/*", "#", '"', "'")):
+            continue
+        line = text.count("\n", 0, pos) + 1
+        src_line = text.splitlines()[line - 1]
+        skip = "static_assert" in src_line or "template" in src_line or "#" in src_line.split("//")[0][:1]
+        nxt = next((t for _, t in toks[k + 1:] if not t.isspace()), None)
+        cands = []
+        if tok in SWAPS and not skip:
+            binary = tok not in ("+", "-", "*") or (prev is not None and prev not in UNARY_BEFORE)
+            # < and > of casts and templates are not comparisons.
+            if tok == "<" and prev in ("static_cast", "reinterpret_cast", "const_cast", "template"):
+                binary = False
+                in_cast = True
+            elif tok == ">" and in_cast:
+                binary = False
+                in_cast = False
+            if tok == "*" and (nxt in (")", ",", ">") or prev in ("const", "double", "char", "void", "uint32_t")):
+                binary = False
+            if binary or tok in ("true", "false"):
+                cands = SWAPS[tok]
+        elif tok in CONSTS and not skip and prev not in ("[",) and nxt != "]":
+            cands = CONSTS[tok]
+        for c in cands:
+            out.append({"file": rel_path, "line": line, "pos": pos, "old": tok, "new": c,
+                        "mutation": f"{tok} -> {c} in `{src_line.strip()[:100]}`"})
+        prev = tok
+    return out
+
+
+def sh(cmd, cwd, timeout=None):
+    try:
+        r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+        return r.returncode, r.stdout + r.stderr
+    except subprocess.TimeoutExpired:
+        return 124, "timeout"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sample", type=int, default=0, help="run N mutants drawn at random (0: all)")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    ap.add_argument("--list", action="store_true", help="list the mutants and stop")
+    ap.add_argument("--out", default=os.path.join(ROOT, "tools/mutation/results.json"))
+    a = ap.parse_args()
+    if a.sample < 0:
+        ap.error("--sample must be >= 0")
+    allm = [m for f in FILES for m in mutants_of(f)]
+    for k, m in enumerate(allm):
+        m["id"] = k
+    if a.list:
+        for m in allm:
+            print(f"{m['id']}: {m['file']}:{m['line']}: {m['mutation']}")
+        print(f"{len(allm)} mutants")
+        return 0
+    equiv = json.load(open(os.path.join(ROOT, "tools/mutation/equivalent.json")))["equivalent"]
+    chosen = allm if a.sample == 0 else sorted(random.Random(a.seed).sample(allm, min(a.sample, len(allm))), key=lambda m: m["id"])
+    work = os.path.join(ROOT, "build/mutation")
+    src = os.path.join(work, "src")
+    build = os.path.join(work, "build")
+    shutil.rmtree(src, ignore_errors=True)
+    files = subprocess.run(["git", "-C", ROOT, "ls-files"], capture_output=True, text=True, check=True).stdout.split()
+    for f in files:
+        os.makedirs(os.path.dirname(os.path.join(src, f)) or src, exist_ok=True)
+        if os.path.isfile(os.path.join(ROOT, f)):
+            shutil.copy2(os.path.join(ROOT, f), os.path.join(src, f))
+    print(f"mutate: {len(chosen)} of {len(allm)} mutants; configuring and building the kernel tests once", flush=True)
+    rc, log = sh(["cmake", "-S", src, "-B", build, "-DCMAKE_BUILD_TYPE=Release", "-DSSM_BUILD_BENCH=OFF"], work)
+    if rc != 0:
+        print(log[-2000:])
+        return 2
+    build_cmd = ["cmake", "--build", build, "-j", str(a.jobs), "--target"] + TESTS
+    rc, log = sh(build_cmd, work)
+    if rc != 0:
+        print(log[-2000:])
+        return 2
+    env_tests = [os.path.join(build, "tests", t) for t in TESTS]
+    rc, log = sh(["ctest", "--test-dir", build, "-R", "^(" + "|".join(TESTS) + ")$", "-j", str(a.jobs)], work, 900)
+    if rc != 0:
+        print("mutate: the unmutated kernel fails its tests:\n" + log[-2000:])
+        return 2
+    killed, survived, failed_build, equivalent = [], [], [], []
+    start = time.time()
+    for n, m in enumerate(chosen):
+        path = os.path.join(src, m["file"])
+        orig = open(path).read()
+        assert orig[m["pos"]:m["pos"] + len(m["old"])] == m["old"]
+        open(path, "w").write(orig[:m["pos"]] + m["new"] + orig[m["pos"] + len(m["old"]):])
+        try:
+            rc, log = sh(build_cmd, work, 600)
+            if rc != 0:
+                failed_build.append(m)
+                verdict = "does not compile"
+            else:
+                rc, log = sh(["ctest", "--test-dir", build, "-R", "^(" + "|".join(TESTS) + ")$", "-j", str(a.jobs),
+                              "--timeout", "120", "--stop-on-failure"], work, 900)
+                eq = next((e for e in equiv if e["file"] == m["file"] and e["line"] == m["line"] and e["old"] == m["old"]
+                           and e["new"] == m["new"]), None)
+                if rc != 0:
+                    killed.append(m)
+                    verdict = "killed"
+                elif eq:
+                    equivalent.append(dict(m, reason=eq["reason"]))
+                    verdict = "equivalent"
+                else:
+                    survived.append(m)
+                    verdict = "SURVIVED"
+        finally:
+            open(path, "w").write(orig)
+        el = time.time() - start
+        print(f"mutate: {n + 1}/{len(chosen)} {m['file']}:{m['line']} {m['old']} -> {m['new']}: {verdict} "
+              f"({el / (n + 1):.0f} s each)", flush=True)
+    sh(build_cmd, work, 600)
+    compiled = len(killed) + len(survived)
+    score = len(killed) / compiled if compiled else 0.0
+    result = {"tool": "tools/mutation/mutate.py", "source": source_state.state(), "mutants_total": len(allm),
+              "sample": a.sample, "seed": a.seed, "run": len(chosen), "not_compiling": len(failed_build),
+              "compiled": compiled, "killed": len(killed), "equivalent": len(equivalent), "score": score,
+              "verdict": "PASS" if score >= 0.95 else "FAIL", "target": 0.95,
+              "survivors": [{k: m[k] for k in ("file", "line", "old", "new", "mutation")} for m in survived],
+              "equivalent_mutants": [{k: m[k] for k in ("file", "line", "mutation", "reason")} for m in equivalent],
+              "tests": TESTS}
+    with open(a.out + ".tmp", "w") as f:
+        json.dump(result, f, indent=1, sort_keys=True)
+        f.write("\n")
+    os.replace(a.out + ".tmp", a.out)
+    print(f"mutate: score {score:.1%} ({len(killed)} killed of {compiled} compiled; {len(survived)} survived, "
+          f"{len(equivalent)} equivalent, {len(failed_build)} did not compile); {a.out}")
+    return 0 if score >= 0.95 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
