@@ -1,4 +1,4 @@
-add_library(ssm_cli STATIC cli.cpp cmd_matrix.cpp cmd_monitor.cpp cmd_iso.cpp cmd_calibrate.cpp cmd_lift.cpp cmd_verify.cpp verify.cpp frames.cpp cmd_simulate.cpp cmd_replay.cpp cmd_compensate.cpp cmd_evidence.cpp cmd_capture.cpp replay.cpp plot.cpp)
+add_library(ssm_cli STATIC cli.cpp cmd_matrix.cpp cmd_monitor.cpp cmd_iso.cpp cmd_calibrate.cpp cmd_lift.cpp cmd_verify.cpp verify.cpp frames.cpp cmd_simulate.cpp cmd_replay.cpp cmd_compensate.cpp cmd_evidence.cpp cmd_capture.cpp replay.cpp ground_truth.cpp plot.cpp)
 target_include_directories(ssm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ssm_cli PUBLIC ssm::adapter_config ssm::adapter_perception ssm::adapter_reference ssm::adapter_sim)
 target_compile_definitions(ssm_cli PRIVATE SSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SSM_BUILD_DIR="${CMAKE_BINARY_DIR}")

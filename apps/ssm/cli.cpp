@@ -1,4 +1,4 @@
-// Implements: REQ-CLI-003, REQ-CFG-006
+// Implements: REQ-CLI-003, REQ-CFG-006, REQ-CLI-007
 // SPDX-License-Identifier: Apache-2.0
 #include "cli.hpp"
 

@@ -92,11 +92,16 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
             << " / " << s["worst_margin"]["robot"].get<std::string>() << " at " << s["worst_margin"]["t"].get<double>() << " s)\n";
     if (s.contains("ground_truth")) {
         const auto& g = s["ground_truth"];
-        out << "  ground truth: " << (g["pass"].get<bool>() ? "PASS" : "FAIL") << ", smallest true distance while moving "
-            << (g["min_true_distance_moving_m"].is_null() ? std::string("-") : std::to_string(g["min_true_distance_moving_m"].get<double>()))
-            << " m (bound S_g min - tolerance = " << g["bound_m"].get<double>() << " m), largest lift error "
-            << (g["lift_error_max_m"].is_null() ? std::string("-") : std::to_string(g["lift_error_max_m"].get<double>())) << " m\n";
-        return g["pass"].get<bool>() ? 0 : 1;
+        const std::string verdict = g["verdict"].get<std::string>();
+        out << "  ground truth: " << verdict;
+        if (g.contains("worst_margin_to_s_g_m") && !g["worst_margin_to_s_g_m"].is_null())
+            out << "; worst margin to the pair's S_g while moving " << g["worst_margin_to_s_g_m"].get<double>() << " m (tolerance "
+                << g["tolerance_m"].get<double>() << " m; " << g["violation_count"].get<size_t>() << " instants below S_g - tolerance, "
+                << g["violations_at_zero_tolerance"].get<size_t>() << " below S_g); premise violated in "
+                << g["premise_frames_violated"].get<size_t>() << " of " << g["frames_bodies_within_max_s_g"].get<size_t>()
+                << " frames with the bodies within max S_g";
+        out << "\n";
+        return verdict == "FAIL" ? 1 : 0;
     }
     return 0;
 }

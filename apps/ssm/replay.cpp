@@ -13,6 +13,7 @@
 
 #include "cli.hpp"
 #include "frames.hpp"
+#include "ground_truth.hpp"
 #include "plot.hpp"
 #include "ssm/robots/joint_log.hpp"
 #include "ssm/robots/robots.hpp"
@@ -66,8 +67,19 @@ ReplaySource session_source(const std::string& dir) {
             if (truth.size() != src.frames)
                 throw std::runtime_error(path + ": " + std::to_string(truth.size()) + " lines for " + std::to_string(src.frames) +
                                          " frames");
+            // The script, for the ground truth between frames.
+            std::ifstream sf(fs::path(dir) / "simulation.json");
+            const json sj = json::parse(sf, nullptr, false);
+            if (sj.is_object() && sj.contains("script") && sj["script"].is_string()) {
+                try {
+                    src.script = sim::builtin_script(sj["script"].get<std::string>());
+                } catch (const std::exception&) {
+                    src.script.reset();  // an unknown script: checked at frame times only (reported)
+                }
+            }
         }
     }
+    for (const auto& f : src.session.frames) src.times.push_back(f.t);
     const perception::Session s = src.session;
     src.frame = [s, truth](size_t k, ReplayFrameIn& f) {
         const perception::SessionFrame& sf = s.frames.at(k);
@@ -89,6 +101,8 @@ ReplaySource simulated_source(const sim::Script& script, const sim::SimParams& p
     src.session.intrinsics = cam.in;
     src.session.calibration = cam.pose;
     src.frames = sim::frame_count(script, p);
+    for (size_t k = 0; k < src.frames; ++k) src.times.push_back(double(k) / p.fps);
+    src.script = script;
     auto buf = std::make_shared<sim::SimFrame>();  // reused: no fresh image per frame
     src.frame = [script, p, cam, buf](size_t k, ReplayFrameIn& f) {
         sim::render_frame_into(script, p, cam, k, *buf);
@@ -147,6 +161,30 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
         res.s_d.push_back(sd[size_t(hi) * nr + size_t(ri)]);
         res.s_d_red.push_back(sdr[size_t(hi) * nr + size_t(ri)]);
     }
+    // S_g in the bodies' keypoint order (COCO-18 human, the Nao arm's
+    // end_effector, wrist, elbow), when the cell monitors all of them.
+    std::optional<PairThresholds> pair_sg;
+    {
+        const std::vector<std::string> arm_kp = {"end_effector", "wrist", "elbow"};
+        PairThresholds t;
+        bool ok = true;
+        for (const std::string& hn : sim::coco18_names()) {
+            const int hi = cc.human_index(hn);
+            ok = ok && hi >= 0;
+            std::vector<double> row;
+            for (const std::string& rn : arm_kp) {
+                const int ri = cc.robot_index(rn);
+                ok = ok && ri >= 0;
+                row.push_back(ok ? sg[size_t(hi) * nr + size_t(ri)] : 0.0);
+                t.max_s_g = std::max(t.max_s_g, row.back());
+            }
+            t.s_g.push_back(row);
+        }
+        if (ok) pair_sg = t;
+    }
+    std::vector<TruthSample> truth_samples;
+    std::vector<LiftErrors> lift_errors;
+    bool between_checked = o.closed_loop && src.script.has_value();
     const auto& names = perception::pose_model_names(src.session.model);
     const double min_conf = cc.kernel->min_confidence;
     robots::SimulatedNao nao;
@@ -179,8 +217,23 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
         const LineResult lr = step_line(*mon, cc, line, scratch, last_now);
         rec.decision = lr.decision;
         rec.problem = lr.problem;
+        // Why the robot is not at full speed (the summary reports first times per cause).
+        if (lr.decision.mode != SSM_MODE_NORMAL) {
+            const ssm_decision& d = lr.decision;
+            if (d.faults != 0) rec.cause = "fault";
+            else if (d.flags & SSM_FLAG_MISSING_UNBOUNDED) rec.cause = "unbounded_person";
+            else {
+                rec.cause = "measured";
+                if (d.has_pair && d.pair.person < persons.size()) {
+                    const auto it = std::find(names.begin(), names.end(), cc.human.at(d.pair.human));
+                    const size_t i = size_t(it - names.begin());
+                    if (it != names.end() && !(persons[d.pair.person].kp[i].present && persons[d.pair.person].kp[i].confidence >= min_conf))
+                        rec.cause = "bounded_missing";
+                }
+            }
+        }
         if (o.closed_loop) {
-            nao.command(in.t, lr.decision.speed_fraction);
+            nao.command(in.t, o.test_force_normal ? 1.0 : lr.decision.speed_fraction);
             rec.moving = nao.rate() > 1e-12;
         } else if (!res.records.empty()) {
             rec.moving = rec.joints != res.records.back().joints;
@@ -204,17 +257,52 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
         if (in.truth && joints_t) {
             const sim::Body robot = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(rec.joints));
             rec.truth_distance = sim::body_distance(in.truth->human, robot);
+            LiftErrors le;
             if (!persons.empty() && persons[0].kp.size() == in.truth->human.keypoints.size()) {
                 double worst = 0;
                 bool any = false;
                 for (size_t i = 0; i < persons[0].kp.size(); ++i) {
                     const auto& kp = persons[0].kp[i];
                     if (!kp.present || kp.confidence < min_conf) continue;
-                    worst = std::max(worst, (kp.p - in.truth->human.keypoints[i]).norm());
+                    const double err = (kp.p - in.truth->human.keypoints[i]).norm();
+                    worst = std::max(worst, err);
                     any = true;
+                    le.all.push_back({int(i), err});
+                    if (err > kPerceptionToleranceM) le.over.push_back({int(i), err});
                 }
                 if (any) rec.lift_error = worst;
             }
+            lift_errors.push_back(le);
+            if (pair_sg) {
+                TruthSample ts;
+                ts.t = in.t;
+                ts.moving = rec.moving;
+                ts.frame = k;
+                if (ts.moving) ts.truth = instant_truth(in.truth->human, robot, *pair_sg);  // only moving instants are checked
+                ts.body_distance = *rec.truth_distance;
+                truth_samples.push_back(ts);
+                // Between this frame and the next: the script's person and a copy
+                // of the simulated Nao under the commands given so far, at 4x the
+                // frame rate.
+                if (between_checked && k + 1 < src.frames) {
+                    robots::SimulatedNao ahead = nao;
+                    const double dt = src.times[k + 1] - in.t;
+                    for (int m = 1; m < 4; ++m) {
+                        TruthSample b;
+                        b.t = in.t + dt * m / 4.0;
+                        b.at_frame = false;
+                        b.frame = k;
+                        const sim::Body rb = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(ahead.sense(b.t)));
+                        b.moving = ahead.rate() > 1e-12;
+                        const sim::Body hb = sim::human_body(src.script->dims, sim::pose_at(*src.script, b.t), src.script->floor_z);
+                        if (b.moving) b.truth = instant_truth(hb, rb, *pair_sg);
+                        b.body_distance = sim::body_distance(hb, rb);
+                        truth_samples.push_back(b);
+                    }
+                }
+            }
+        } else {
+            lift_errors.push_back({});
         }
         rec.keypoints = in.keypoints;
         res.decision_lines.push_back(decision_line(lr.decision, cc, lr.t, lr.problem, long(k)));
@@ -253,6 +341,25 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
             transitions.push_back(tr);
         }
     }
+    // The same first times per cause, so that a one-frame dropout is not
+    // reported as "the robot stopped" for a measured approach.
+    json by_cause = json::object();
+    for (const char* cause : {"measured", "bounded_missing", "unbounded_person", "fault"}) {
+        std::optional<double> fr, fs, rs;
+        for (size_t k = 0; k < R.size(); ++k) {
+            const ssm_decision& d = R[k].decision;
+            if (R[k].cause == cause && d.mode == SSM_MODE_REDUCED && !fr) fr = R[k].t;
+            if (R[k].cause == cause && d.mode == SSM_MODE_STOP && !fs) fs = R[k].t;
+            if (d.mode == SSM_MODE_NORMAL && fs && !rs) rs = R[k].t;
+        }
+        size_t frames_stop = 0, frames_reduced = 0;
+        for (const auto& r : R) {
+            frames_stop += r.cause == cause && r.decision.mode == SSM_MODE_STOP;
+            frames_reduced += r.cause == cause && r.decision.mode == SSM_MODE_REDUCED;
+        }
+        by_cause[cause] = {{"first_reduced_t", opt(fr)}, {"first_stop_t", opt(fs)}, {"resumed_t", opt(rs)},
+                           {"frames_stop", frames_stop}, {"frames_reduced", frames_reduced}};
+    }
     json s = {{"frames", R.size()},
               {"duration_s", R.empty() ? 0.0 : R.back().t - R.front().t},
               {"config", cc.file},
@@ -262,6 +369,7 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
               {"first_reduced_t", opt(first_reduced)},
               {"first_stop_t", opt(first_stop)},
               {"resumed_t", opt(resumed)},
+              {"by_cause", by_cause},
               {"transitions", transitions},
               {"faults", faults},
               {"frames_with_problem", problems}};
@@ -272,42 +380,15 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
     } else {
         s["worst_margin"] = nullptr;
     }
-    // Ground truth: while the arm moves, the true surface distance must stay
-    // above min S_g minus the perception tolerance (spec/simulation.md).
+    // Ground truth (spec/simulation.md): per pair, while the arm moves.
     bool have_truth = false;
     for (const auto& r : R) have_truth = have_truth || r.truth_distance.has_value();
-    if (have_truth) {
-        std::optional<double> dmin, dmove, lift_max;
-        std::optional<double> t_move;
-        json violations = json::array();
-        std::vector<double> errs;
-        for (const auto& r : R) {
-            if (r.lift_error) {
-                lift_max = std::max(lift_max.value_or(0.0), *r.lift_error);
-                errs.push_back(*r.lift_error);
-            }
-            if (!r.truth_distance) continue;
-            dmin = std::min(dmin.value_or(1e300), *r.truth_distance);
-            if (r.moving) {
-                if (!dmove || *r.truth_distance < *dmove) dmove = *r.truth_distance, t_move = r.t;
-                if (*r.truth_distance < res.s_g_min - kPerceptionToleranceM)
-                    violations.push_back({{"t", r.t}, {"true_distance", *r.truth_distance}, {"mode", ssm_mode_name(r.decision.mode)}});
-            }
-        }
-        std::sort(errs.begin(), errs.end());
-        const size_t within = size_t(std::count_if(errs.begin(), errs.end(), [](double x) { return x <= kPerceptionToleranceM; }));
-        s["ground_truth"] = {{"s_g_min_m", res.s_g_min},
-                             {"tolerance_m", kPerceptionToleranceM},
-                             {"bound_m", res.s_g_min - kPerceptionToleranceM},
-                             {"min_true_distance_m", opt(dmin)},
-                             {"min_true_distance_moving_m", opt(dmove)},
-                             {"t_min_moving", opt(t_move)},
-                             {"lift_error_max_m", opt(lift_max)},
-                             {"lift_error_p95_m", errs.empty() ? json(nullptr) : json(errs[size_t(0.95 * double(errs.size() - 1))])},
-                             {"lift_errors_within_tolerance", within},
-                             {"lift_errors", errs.size()},
-                             {"violations", violations},
-                             {"pass", violations.empty()}};
+    if (have_truth && pair_sg) {
+        s["ground_truth"] = ground_truth_summary(truth_samples, lift_errors, sim::coco18_names(), {"end_effector", "wrist", "elbow"},
+                                                 kPerceptionToleranceM, between_checked);
+    } else if (have_truth) {
+        s["ground_truth"] = {{"verdict", "incomplete: the cell does not monitor every COCO-18 keypoint and the arm's three"},
+                             {"pass", false}};
     }
     res.summary = s;
     return res;

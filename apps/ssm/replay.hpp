@@ -39,6 +39,8 @@ struct ReplaySource {
     size_t frames = 0;
     std::function<void(size_t, ReplayFrameIn&)> frame;  // fills frame k (reusing its buffers)
     std::optional<robots::JointLog> joints;  // the recorded arm motion, when the session has one
+    std::vector<double> times;               // frame times (s)
+    std::optional<sim::Script> script;       // simulated sessions: the script (ground truth between frames)
 };
 // A recorded (or simulated) session folder.
 ReplaySource session_source(const std::string& dir);
@@ -49,6 +51,10 @@ struct ReplayOptions {
     bool closed_loop = true;  // the simulated Nao follows the decisions; else the session's joint log
     std::vector<std::pair<std::string, std::string>> pairs = {{"r_wrist", "end_effector"}, {"nose", "end_effector"}};
     std::function<void(size_t, size_t)> progress;
+    // Fault injection for the tests only (never in the kernel, no command-line
+    // option): the robot is commanded full speed whatever the kernel decided,
+    // so the ground-truth check must fail.
+    bool test_force_normal = false;
 };
 
 struct ReplayRecord {
@@ -60,6 +66,7 @@ struct ReplayRecord {
     bool moving = false;                                // the arm's phase rate > 0 at t
     std::optional<double> truth_distance;               // true human-to-arm surface distance at t
     std::optional<double> lift_error;                   // largest |lifted - true| of a keypoint the kernel used
+    std::string cause;  // why the robot was not at full speed: fault, unbounded_person, bounded_missing, measured ("" NORMAL)
     perception::Frame2D keypoints;                      // for the overlay
 };
 struct ReplayResult {

@@ -6,8 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
 #include <random>
 
+#include "ground_truth.hpp"
 #include "replay.hpp"
 #include "ssm/config/cell_config.hpp"
 #include "ssm/robots/robots.hpp"
@@ -228,7 +232,8 @@ TEST(Scenarios, AWristApproachSlowsThenStopsTheRobotAndItResumes) {
     // The wrist stopped the robot below its S_d (0.26 m) and slowed it below S_d_red (0.41 m).
     EXPECT_LE(a.r.records[*stop].decision.distance_m, 0.26);
     EXPECT_LE(a.r.records[*reduced].decision.distance_m, 0.41);
-    EXPECT_TRUE(a.r.summary["ground_truth"]["pass"].get<bool>());
+    // No pair falls below its S_g - tolerance while the arm moves.
+    EXPECT_EQ(0u, a.r.summary["ground_truth"]["violation_count"].get<size_t>()) << a.r.summary["ground_truth"].dump();
 }
 
 // Verifies: REQ-SIM-006
@@ -250,7 +255,7 @@ TEST(Scenarios, BTheHeadTriggersAtALargerDistanceThanTheWrist) {
     EXPECT_FALSE(wrist_stop);     // ... its S_d is 0.26 m (a missing wrist bounded from the elbow may stop it)
     ASSERT_TRUE(head_stop);       // the head stops it,
     EXPECT_GT(*head_stop, 0.26);  // farther out than the wrist ever could
-    EXPECT_TRUE(b.r.summary["ground_truth"]["pass"].get<bool>());
+    EXPECT_EQ(0u, b.r.summary["ground_truth"]["violation_count"].get<size_t>());
 }
 
 // Verifies: REQ-SIM-006
@@ -269,47 +274,136 @@ TEST(Scenarios, CBothThresholdsMoveOutByTenCentimetres) {
     EXPECT_LE(c.r.summary["first_reduced_t"].get<double>(), b.r.summary["first_reduced_t"].get<double>());
 }
 
+// The check can fail: fault injection in the replay harness (never in the
+// kernel) and a cell whose compensation does not cover the body model.
 // Verifies: REQ-SIM-005
-TEST(GroundTruth, TwoHundredRandomApproachesKeepSgMinusThePerceptionTolerance) {
-    // Whenever the simulated arm moves, the true smallest human-to-arm
-    // surface distance stays above min S_g minus the perception tolerance, on
-    // a cell whose compensation was computed from the same geometry and whose
-    // S_p comes from the ISO/TS 15066 terms of the simulated system.
+TEST(GroundTruthCheck, FailsWhenTheRobotIgnoresTheKernel) {
     const config::CellConfig cc = config::load_cell_config(src("examples/sim/computed_cell.json"));
-    double worst = 1e9, worst_seed = -1, worst_t = 0, lift_max = 0;
-    size_t moving_frames = 0, frames = 0, failures = 0, within = 0, lifts = 0;
+    cli::ReplayOptions o;
+    const cli::ReplayResult ok = cli::replay(cli::simulated_source(sim::builtin_script("wrist"), fast()), cc, o);
+    EXPECT_EQ("PASS", ok.summary["ground_truth"]["verdict"].get<std::string>()) << ok.summary["ground_truth"].dump();
+    o.test_force_normal = true;
+    const cli::ReplayResult bad = cli::replay(cli::simulated_source(sim::builtin_script("wrist"), fast()), cc, o);
+    const auto& g = bad.summary["ground_truth"];
+    EXPECT_EQ("FAIL", g["verdict"].get<std::string>()) << g.dump();
+    EXPECT_GT(g["violation_count"].get<size_t>(), 0u);
+    EXPECT_FALSE(g["pass_at_zero_tolerance"].get<bool>());
+}
+
+// Verifies: REQ-SIM-005
+TEST(GroundTruthCheck, FailsWhenTheCompensationDoesNotCoverTheBody) {
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(src("examples/sim/computed_cell.json")));
+    std::function<void(nlohmann::json&)> zero = [&](nlohmann::json& o) {
+        if (o.is_object()) {
+            for (auto& [k, v] : o.items()) {
+                if (k == "h_compen" || k == "r_compen") v = 0.0;
+                else zero(v);
+            }
+        } else if (o.is_array()) {
+            for (auto& v : o) zero(v);
+        }
+    };
+    zero(j);
+    const config::CellConfig cc = config::parse_cell_config(j.dump(), "computed_cell_without_compensation.json");
+    // The head leaning in: pairs fall below their S_g by more than the tolerance.
+    const cli::ReplayResult r = cli::replay(cli::simulated_source(sim::builtin_script("head"), fast()), cc, {});
+    EXPECT_EQ("FAIL", r.summary["ground_truth"]["verdict"].get<std::string>()) << r.summary["ground_truth"].dump();
+    // The wrist approach stays within the tolerance, but not within S_g itself:
+    // never PASS, and the zero-tolerance count says why.
+    const cli::ReplayResult w = cli::replay(cli::simulated_source(sim::builtin_script("wrist"), fast()), cc, {});
+    EXPECT_NE("PASS", w.summary["ground_truth"]["verdict"].get<std::string>());
+    EXPECT_GT(w.summary["ground_truth"]["violations_at_zero_tolerance"].get<size_t>(), 0u);
+    EXPECT_FALSE(w.summary["ground_truth"]["pass_at_zero_tolerance"].get<bool>());
+}
+
+// The verdict's other outcomes, on constructed samples: a robot that never
+// moves gives no verdict; a lift error over the tolerance while the bodies are
+// within max S_g makes the premise violated (never a silent PASS); without the
+// check between frames the result is incomplete.
+// Verifies: REQ-SIM-005
+TEST(GroundTruthCheck, NoMotionNoVerdictAndThePremiseCounts) {
+    cli::TruthSample near;
+    near.moving = true;
+    near.truth.margin = 0.05;
+    near.truth.human = 4;
+    near.truth.robot = 0;
+    near.truth.near = true;
+    near.frame = 0;
+    cli::LiftErrors fine, off;
+    fine.all = {{4, 0.02}};
+    off.all = {{4, 0.30}};
+    off.over = {{4, 0.30}};
+    const auto names = sim::coco18_names();
+    const std::vector<std::string> rn = {"end_effector", "wrist", "elbow"};
+    auto verdict = [&](std::vector<cli::TruthSample> s, std::vector<cli::LiftErrors> l, bool between) {
+        return cli::ground_truth_summary(s, l, names, rn, 0.15, between)["verdict"].get<std::string>();
+    };
+    EXPECT_EQ("PASS", verdict({near}, {fine}, true));
+    cli::TruthSample still = near;
+    still.moving = false;
+    EXPECT_EQ("no verdict: the robot never moved", verdict({still}, {fine}, true));
+    EXPECT_EQ("premise violated", verdict({near}, {off}, true));
+    EXPECT_EQ("incomplete: not checked between frames", verdict({near}, {fine}, false));
+    cli::TruthSample below = near;
+    below.truth.margin = -0.2;
+    EXPECT_EQ("FAIL", verdict({below}, {fine}, true));
+    EXPECT_EQ("FAIL", verdict({below}, {off}, true));  // a violation is a failure whatever the premise
+    const auto g = cli::ground_truth_summary({near}, {off}, names, rn, 0.15, true);
+    EXPECT_EQ(1u, g["lift_errors_per_keypoint"]["r_wrist"]["over_tolerance"].get<size_t>());
+}
+
+// Verifies: REQ-SIM-005
+TEST(GroundTruth, TwoHundredRandomApproachesKeepEveryPairAboveItsSgMinusTheTolerance) {
+    // Whenever the simulated arm moves (at the frames and at 4x the frame rate
+    // between them), every pair's true distance stays above that pair's S_g
+    // minus the perception tolerance, on a cell whose compensation was
+    // computed from the same geometry and whose S_p comes from the ISO/TS
+    // 15066 terms of the simulated system.
+    const config::CellConfig cc = config::load_cell_config(src("examples/sim/computed_cell.json"));
+    std::map<std::string, size_t> verdicts;
+    double worst = 1e9, worst_seed = -1, worst_t = 0;
+    size_t instants = 0, moving_frames = 0, frames = 0, failures = 0, below_sg = 0, premise = 0, relevant = 0;
+    size_t lifted = 0, over = 0;
     for (uint64_t seed = 1; seed <= 200; ++seed) {
         const sim::Script s = sim::random_script(seed);
         sim::SimParams p = fast();
         p.seed = seed;
         const cli::ReplayResult r = cli::replay(cli::simulated_source(s, p), cc, {});
         const auto& g = r.summary["ground_truth"];
+        ++verdicts[g["verdict"].get<std::string>()];
         frames += r.records.size();
-        for (const auto& rec : r.records) moving_frames += rec.moving ? 1 : 0;
-        if (!g["min_true_distance_moving_m"].is_null() && g["min_true_distance_moving_m"].get<double>() < worst) {
-            worst = g["min_true_distance_moving_m"].get<double>();
-            worst_seed = double(seed);
-            worst_t = g["t_min_moving"].get<double>();
+        moving_frames += g["frames_moving"].get<size_t>();
+        instants += g["instants_moving"].get<size_t>();
+        below_sg += g["violations_at_zero_tolerance"].get<size_t>();
+        premise += g["premise_frames_violated"].get<size_t>();
+        relevant += g["frames_bodies_within_max_s_g"].get<size_t>();
+        for (const auto& [k, v] : g["lift_errors_per_keypoint"].items()) {
+            lifted += v["lifted"].get<size_t>();
+            over += v["over_tolerance"].get<size_t>();
         }
-        if (!g["lift_error_max_m"].is_null()) lift_max = std::max(lift_max, g["lift_error_max_m"].get<double>());
-        within += g["lift_errors_within_tolerance"].get<size_t>();
-        lifts += g["lift_errors"].get<size_t>();
+        if (!g["worst_margin_to_s_g_m"].is_null() && g["worst_margin_to_s_g_m"].get<double>() < worst) {
+            worst = g["worst_margin_to_s_g_m"].get<double>();
+            worst_seed = double(seed);
+            worst_t = g["t_worst_margin"].get<double>();
+        }
+        EXPECT_TRUE(g["between_frames_checked"].get<bool>());
         for (const auto& v : g["violations"]) {
             ++failures;
-            ADD_FAILURE() << "seed " << seed << ": t = " << v["t"] << " s, true distance " << v["true_distance"] << " m < bound "
-                          << g["bound_m"] << " m while moving (" << v["mode"] << ")";
+            ADD_FAILURE() << "seed " << seed << ": t = " << v["t"] << " s, " << v["human"] << "/" << v["robot"]
+                          << " true distance >= " << v["true_distance_lower_bound"] << " m, margin to S_g "
+                          << v["margin_to_s_g"] << " m";
         }
     }
-    double bound = 0;
-    {
-        const cli::ReplayResult r0 = cli::replay(cli::simulated_source(sim::random_script(1), fast()), cc, {});
-        bound = r0.summary["ground_truth"]["bound_m"].get<double>();
-    }
-    std::printf("ground truth: 200 approaches, %zu frames (%zu with the arm moving), %zu failures; worst true distance while "
-                "moving %.4f m (seed %.0f, t = %.2f s); bound min S_g - tolerance = %.4f m; frames whose largest lift error "
-                "<= %.2f m: %zu/%zu; largest lift error %.3f m\n",
-                frames, moving_frames, failures, worst, worst_seed, worst_t, bound, cli::kPerceptionToleranceM, within, lifts, lift_max);
+    std::string vs;
+    for (const auto& [k, n] : verdicts) vs += (vs.empty() ? "" : ", ") + k + " " + std::to_string(n);
+    std::printf("ground truth: 200 approaches, %zu frames (%zu with the arm moving, %zu instants checked at 4x the frame "
+                "rate); verdicts: %s; instants below S_g - %.2f m: %zu; below S_g: %zu; worst margin to a pair's S_g "
+                "%.4f m (seed %.0f, t = %.2f s); premise violated in %zu of %zu moving frames with the bodies within max "
+                "S_g; lifted keypoints over the tolerance %zu/%zu\n",
+                frames, moving_frames, instants, vs.c_str(), cli::kPerceptionToleranceM, failures, below_sg, worst, worst_seed,
+                worst_t, premise, relevant, over, lifted);
     EXPECT_EQ(0u, failures);
-    EXPECT_GT(bound, 0.1);  // a bound that means something (S_g from ISO terms, tolerance 0.15 m)
-    EXPECT_GT(moving_frames, frames / 4);  // the arm does move: the check is not vacuous
+    EXPECT_EQ(0u, verdicts["FAIL"]);
+    EXPECT_GT(verdicts["PASS"], 100u);           // the check passes for most approaches, not only "premise violated"
+    EXPECT_GT(moving_frames, frames / 4);        // the arm does move: the check is not vacuous
 }
