@@ -613,9 +613,12 @@ def write_html(work, ix, rep):
     mu = ix["mutation"]
     h.append("<h2>Mutation testing of kernel/src</h2>")
     if "score" in mu:
-        h.append(f"<p>{badge(mu.get('verdict', 'NOT RUN'))} score {mu['score']:.1%}: {mu['killed']} killed of {mu['compiled']} "
-                 f"mutants that compiled ({mu['equivalent']} equivalent, listed with reasons, excluded); source commit "
-                 f"<code>{e(mu.get('commit', ''))}</code></p>")
+        sample = f"a random sample of {mu['run']} of {mu['mutants_total']} mutants (seed {mu['seed']})" if mu.get("sample") else \
+            f"all {mu['mutants_total']} mutants"
+        h.append(f"<p>{badge(mu.get('verdict', 'NOT RUN'))} score {mu['score']:.1%} (target {mu.get('target', 0.95):.0%}) on {e(sample)}: "
+                 f"{mu['killed']} killed of {mu['compiled']} that compiled ({mu['not_compiling']} did not compile; "
+                 f"{mu['equivalent']} equivalent, listed with reasons, excluded); run on source commit "
+                 f"<code>{e(mu.get('source', {}).get('commit', ''))}</code> (not necessarily this bundle's).</p>")
         h.append(table(["survivor", "file:line", "mutation"], [[str(k + 1), e(f"{s['file']}:{s['line']}"), e(s["mutation"])]
                                                                 for k, s in enumerate(mu.get("survivors", []))]))
     else:

@@ -284,6 +284,15 @@ TEST(Monitor, MissingKeypointBoundedThroughSkeleton) {
     h.persons[0].kp[kRElbow].p = {1.0, 0.0, 0.0};
     h.capture_ns = f.t += 10 * kMs;
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), f.step(h).mode);
+    // Between the two: elbow at 0.65, wrist lower bound 0.30 in (0.26, 0.41]:
+    // REDUCED from the bounded keypoint (a mutant that drops the REDUCED test
+    // of the general path, `red || ...` as `red && ...`, gave NORMAL here).
+    h.persons[0].kp[kRElbow].p = {0.65, 0.0, 0.0};
+    h.capture_ns = f.t += 10 * kMs;
+    d = f.step(h);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.mode);
+    EXPECT_EQ(uint32_t(kRWrist), d.pair.human);
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
     // Only one present keypoint, with no limb to it from the others? In COCO
     // every type is connected; drop all but the nose: the others are bounded
     // through the skeleton from the nose.
@@ -457,4 +466,31 @@ TEST(Monitor, SkeletonShortestPathThroughACycle) {
     EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.mode);
     EXPECT_EQ(uint32_t(kRWrist), d.pair.human);
     EXPECT_NEAR(0.3, d.distance_m, 1e-12);
+}
+
+// At the full capacity of 32 human types (an even count: no lane padding),
+// every type is evaluated with its own coordinates: keypoint 0 near the robot
+// stops it although keypoint 31 is far away. (A mutant of the padding count,
+// (n + kLanes - 0) / kLanes * kLanes, wrote past the x row into y[0] and made
+// keypoint 0 look far.)
+// Verifies: REQ-KER-004, REQ-KER-005
+TEST(Monitor, FullHumanCapacityUsesEveryTypesOwnCoordinates) {
+    ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = SSM_MAX_HUMAN_TYPES;
+    c.n_robot = 1;
+    c.s_p_m = 0.1;
+    c.s_p_red_m = 0.2;
+    c.missing_policy = SSM_MISSING_STOP;
+    Fixture f(c);
+    ssm_human_input h = empty_human(f.t += 10 * kMs);
+    place_person(h, 0, SSM_MAX_HUMAN_TYPES, 3.0, 3.0, 3.0);
+    h.persons[0].kp[0].p = {0.05, 0.0, 0.0};
+    h.persons[0].kp[SSM_MAX_HUMAN_TYPES - 1].p = {50.0, 60.0, 70.0};
+    ssm_robot_input r = robot_at(f.t, 1, 0, 0, 0);
+    ssm_decision d = blank_decision();
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_EQ(0u, d.pair.human);
+    EXPECT_NEAR(0.05, d.distance_m, 1e-12);
 }
