@@ -116,7 +116,7 @@ def main():
     for f in files:
         os.makedirs(os.path.dirname(os.path.join(src, f)) or src, exist_ok=True)
         if os.path.isfile(os.path.join(ROOT, f)):
-            shutil.copy2(os.path.join(ROOT, f), os.path.join(src, f))
+            shutil.copy(os.path.join(ROOT, f), os.path.join(src, f))  # fresh mtimes: no stale object survives a rerun
     print(f"mutate: {len(chosen)} of {len(allm)} mutants; configuring and building the kernel tests once", flush=True)
     rc, log = sh(["cmake", "-S", src, "-B", build, "-DCMAKE_BUILD_TYPE=Release", "-DSSM_BUILD_BENCH=OFF"], work)
     if rc != 0:
