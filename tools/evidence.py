@@ -266,7 +266,8 @@ def headline(ix):
     reqs = [r for r in ix.get("trace", {}).get("rows", []) if r["id"].startswith("REQ-")]
     unverified = [r["id"] for r in reqs if r["verdict"] not in ("PASS", "PARTIAL", "FAIL")]
     if unverified:
-        not_run.append(f"{len(unverified)} of {len(reqs)} requirements have no verifying artifact that ran and passed")
+        not_run.append(f"{len(unverified)} of {len(reqs)} requirements have no verifying artifact that ran and passed: "
+                       + ", ".join(unverified[:10]) + (" ..." if len(unverified) > 10 else ""))
     skipped = [c["check"] for c in ix.get("verify", {}).get("checks", []) if c["verdict"] not in ("PASS", "FAIL")]
     if skipped or not ix.get("verify", {}).get("checks"):
         not_run.append("ssm verify checks not run: " + (", ".join(skipped) or "none reported"))

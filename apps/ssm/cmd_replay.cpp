@@ -94,6 +94,9 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
         const auto& g = s["ground_truth"];
         const std::string verdict = g["verdict"].get<std::string>();
         out << "  ground truth: " << verdict;
+        if (g.contains("pass_at_zero_tolerance"))
+            out << " at tolerance " << g["tolerance_m"].get<double>() << " m (at tolerance 0: "
+                << (g["pass_at_zero_tolerance"].get<bool>() ? "no pair below its S_g" : "pairs below their S_g") << ")";
         if (g.contains("worst_margin_to_s_g_m") && !g["worst_margin_to_s_g_m"].is_null())
             out << "; worst margin to the pair's S_g while moving " << g["worst_margin_to_s_g_m"].get<double>() << " m (tolerance "
                 << g["tolerance_m"].get<double>() << " m; " << g["violation_count"].get<size_t>() << " instants below S_g - tolerance, "
