@@ -169,7 +169,8 @@ def main():
     result = {"tool": "tools/mutation/mutate.py", "source": source_state.state(), "mutants_total": len(allm),
               "sample": a.sample, "seed": a.seed, "run": len(chosen), "not_compiling": len(failed_build),
               "compiled": compiled, "killed": len(killed), "equivalent": len(equivalent), "score": score,
-              "verdict": "PASS" if score >= 0.95 else "FAIL", "target": 0.95,
+              # A sample never passes: the target is on every mutant.
+              "verdict": ("PASS" if score >= 0.95 else "FAIL") if len(chosen) == len(allm) else "INCOMPLETE", "target": 0.95,
               "survivors": [{k: m[k] for k in ("file", "line", "old", "new", "mutation")} for m in survived],
               "equivalent_mutants": [{k: m[k] for k in ("file", "line", "mutation", "reason")} for m in equivalent],
               "tests": TESTS}
