@@ -87,7 +87,13 @@ def first_line(cmd):
 
 
 def rel(path):
-    return os.path.relpath(path, ROOT) if os.path.isabs(path) else path
+    """A path as the report shows it: relative to the source tree, or, for a folder outside it,
+    its last component marked as such (the report holds no absolute path and no path that
+    depends on where the tree or a temporary folder happens to be)."""
+    r = os.path.relpath(os.path.abspath(path), ROOT)
+    if r == ".." or r.startswith(".." + os.sep):
+        return os.path.basename(os.path.normpath(path)) + " (outside the source tree)"
+    return r
 
 
 def ctest_tests(build):

@@ -70,7 +70,7 @@ def main():
             failures.append("kernel flags not recorded")
         if [i["role"] for i in ix["inputs"]] != ["config"] or not os.path.isfile(os.path.join(outs[0], ix["inputs"][0]["file"])):
             failures.append(f"inputs not copied: {ix['inputs']}")
-        if "/work/" in a.decode() or tmp in a.decode():
+        if any(s in a.decode() for s in ("/work/", root, tmp, os.path.basename(tmp))):
             failures.append("index.json holds an absolute path")
         ix3 = json.load(open(os.path.join(outs[3], "index.json")))
         if ix3["headline"]["verdict"] != "INCOMPLETE" or ix3["failed"]:
