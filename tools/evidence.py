@@ -23,7 +23,7 @@ runs the fast kernel tests only and is never PASS. Exit 0 PASS, 1 FAIL,
 2 usage error (no such configuration or build), 3 INCOMPLETE.
 Every input file (configuration, URDF, meshes) is copied into DIR/inputs and
 everything runs on that copy.
-Implements: REQ-EVD-001, REQ-EVD-002, REQ-EVD-003
+Implements: REQ-EVD-001, REQ-EVD-002, REQ-EVD-003, REQ-PER-008
 """
 import argparse
 import base64
@@ -142,7 +142,26 @@ def run_tests(build, names, tests, extra_args=None):
     return results
 
 
-def trace(results):
+BUILD_CONDITION = re.compile(r"only in builds (?:configured )?with -D(SSM_[A-Z_]+)=ON")
+
+
+def cache_options(build):
+    """The build's SSM_* options from its CMakeCache.txt (ON/OFF values as booleans)."""
+    opts = {}
+    path = os.path.join(build, "CMakeCache.txt")
+    if os.path.isfile(path):
+        for line in open(path, encoding="utf-8", errors="replace"):
+            m = re.match(r"(SSM_[A-Z_]+):BOOL=(\S+)", line)
+            if m:
+                opts[m.group(1)] = m.group(2).upper() in ("ON", "TRUE", "1", "YES")
+    return opts
+
+
+def trace(results, options=None):
+    """Requirement rows with a verdict each. A requirement whose statement says it exists
+    "only in builds with -DSSM_X=ON" is NOT IN BUILD (outside this build's scope, never a
+    pass) when the build has SSM_X off."""
+    options = options or {}
     tmp = tempfile.mktemp(suffix=".json")
     rc, out, err = run([sys.executable, os.path.join(ROOT, "tools/trace_check.py"), "--root", ROOT, "--json", tmp])
     rows = json.load(open(tmp))["rows"] if os.path.exists(tmp) else []
@@ -168,7 +187,10 @@ def trace(results):
                     else "property" if "/property/" in v else "audit" if "/audit/" in v else "test")
             items.append({"file": v, "kind": kind, "tests": names, "verdict": vv})
         vs = [i["verdict"] for i in items]
-        if not items:
+        cond = BUILD_CONDITION.search(r["statement"])
+        if cond and not options.get(cond.group(1), False):
+            verdict = "NOT IN BUILD"
+        elif not items:
             verdict = "NO VERIFICATION" if r["id"].startswith("REQ-") else "n/a"
         elif "FAIL" in vs:
             verdict = "FAIL"
@@ -179,6 +201,7 @@ def trace(results):
         else:
             verdict = "NOT RUN"
         out_rows.append({"id": r["id"], "statement": r["statement"], "method": r.get("method", ""),
+                         "build_condition": cond.group(1) if cond else None,
                          "implemented_by": r["implemented_by"], "verified_by": items, "verdict": verdict})
     return out_rows, problems, rc
 
@@ -256,7 +279,7 @@ def copy_inputs(inputs, dest):
 
 def headline(ix):
     """PASS only when everything that the bundle claims ran here and passed:
-    every requirement has a verifying artifact that ran and passed, every
+    every verifying artifact of every requirement in the build ran and passed, every
     ssm verify check passed, the tests ran (not quick mode), coverage, fuzz
     and proofs ran for this source state, and the build is identified.
     Otherwise FAIL (something failed) or INCOMPLETE with what did not run."""
@@ -270,10 +293,13 @@ def headline(ix):
     elif len(ran) < len(tests):
         not_run.append(f"{len(tests) - len(ran)} of {len(tests)} tests did not run")
     reqs = [r for r in ix.get("trace", {}).get("rows", []) if r["id"].startswith("REQ-")]
-    unverified = [r["id"] for r in reqs if r["verdict"] not in ("PASS", "PARTIAL", "FAIL")]
+    outside = [r for r in reqs if r["verdict"] == "NOT IN BUILD"]
+    inscope = [r for r in reqs if r["verdict"] != "NOT IN BUILD"]
+    unverified = [r["id"] for r in inscope if r["verdict"] not in ("PASS", "FAIL")]
     if unverified:
-        not_run.append(f"{len(unverified)} of {len(reqs)} requirements have no verifying artifact that ran and passed: "
-                       + ", ".join(unverified[:10]) + (" ..." if len(unverified) > 10 else ""))
+        not_run.append(f"{len(unverified)} of {len(inscope)} requirements of this build are not verified by artifacts "
+                       "that all ran and passed: " + ", ".join(unverified[:10]) + (" ..." if len(unverified) > 10 else ""))
+    scope = [f"{r['id']} is outside this build (-D{r['build_condition']}=OFF)" for r in outside]
     skipped = [c["check"] for c in ix.get("verify", {}).get("checks", []) if c["verdict"] not in ("PASS", "FAIL")]
     if skipped or not ix.get("verify", {}).get("checks"):
         not_run.append("ssm verify checks not run: " + (", ".join(skipped) or "none reported"))
@@ -285,8 +311,9 @@ def headline(ix):
         not_run.append("build identity: " + "; ".join(ix["identity"]["incomplete"]))
     failed = sorted(set(ix.get("failed", [])))
     verdict = "FAIL" if failed else ("INCOMPLETE" if not_run else "PASS")
-    return {"verdict": verdict, "failed": failed, "not_run": not_run,
-            "counts": {"requirements": len(reqs), "requirements_unverified": len(unverified),
+    return {"verdict": verdict, "failed": failed, "not_run": not_run, "scope": scope,
+            "counts": {"requirements": len(reqs), "requirements_outside_build": len(outside),
+                       "requirements_unverified": len(unverified),
                        "tests": len(tests), "tests_run": len(ran), "failed": len(failed)}}
 
 
@@ -391,7 +418,7 @@ def collect(a, out, work):
 
     # 4. Requirements trace with verdicts.
     progress("requirements trace")
-    rows, problems, trc = trace(results)
+    rows, problems, trc = trace(results, cache_options(a.build))
     index["trace"] = {"rows": rows, "problems": problems}
     failed += [f"requirement: {r['id']}" for r in rows if r["verdict"] == "FAIL"]
     failed += [f"trace: {p}" for p in problems]
@@ -518,7 +545,8 @@ def collect(a, out, work):
     print(f"evidence: {out}/report.html, {out}/index.json (sha256 {digest[:16]}...)")
     n_req = sum(1 for r in rows if r["id"].startswith("REQ-"))
     print(f"  requirements: {n_req}, " + ", ".join(f"{v} {sum(1 for r in rows if r['id'].startswith('REQ-') and r['verdict'] == v)}"
-                                                 for v in ("PASS", "PARTIAL", "NOT RUN", "FAIL", "NO VERIFICATION")))
+                                                 for v in ("PASS", "PARTIAL", "NOT RUN", "FAIL", "NO VERIFICATION",
+                                                           "NOT IN BUILD")))
     print(f"  tests run: {hl['counts']['tests_run']} of {hl['counts']['tests']}, failed: "
           f"{sum(1 for r in results.values() if r['verdict'] == 'FAIL')}; coverage: {index['coverage']['verdict']}; "
           f"fuzz: {index['fuzz']['verdict']}; proofs: {index['proofs']['verdict']}")
@@ -527,12 +555,14 @@ def collect(a, out, work):
         print(f"  failed: {f}")
     for n in hl["not_run"]:
         print(f"  not run: {n}")
+    for n in hl.get("scope", []):
+        print(f"  scope: {n}")
     return {"PASS": 0, "FAIL": 1, "INCOMPLETE": 3}[hl["verdict"]]
 
 
 def badge(v):
     """A verdict. NOT RUN is drawn as an outline, never like a result."""
-    if v in ("NOT RUN", "NO VERIFICATION", "SKIP"):
+    if v in ("NOT RUN", "NO VERIFICATION", "SKIP", "NOT IN BUILD"):
         return f'<span class="nr">{html.escape(str(v).lower())}</span>'
     colour = {"PASS": "#1a7f37", "FAIL": "#cf222e", "PARTIAL": "#9a6700", "INCOMPLETE": "#9a6700"}.get(v, "#57606a")
     return f'<span class="b" style="background:{colour}">{html.escape(str(v))}</span>'
@@ -568,6 +598,9 @@ def write_html(work, ix, rep):
         h.append("<p>Failed:</p><ul>" + "".join(f"<li>{e(f)}</li>" for f in hl["failed"]) + "</ul>")
     if hl["not_run"]:
         h.append("<p>Did not run (so this bundle cannot say PASS):</p><ul>" + "".join(f"<li>{e(n)}</li>" for n in hl["not_run"]) + "</ul>")
+    if hl.get("scope"):
+        h.append("<p>Scope: the verdict is for this build's configuration; these requirements are outside it "
+                 "and are not claimed:</p><ul>" + "".join(f"<li>{e(n)}</li>" for n in hl["scope"]) + "</ul>")
     h.append("<h2>What was evaluated</h2>")
     rows = [["ssm binary", e(ident["ssm"]["file"]), f"<code>{e(ident['ssm']['sha256'])}</code>"]]
     if "kernel_library" in ident:

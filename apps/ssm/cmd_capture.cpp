@@ -1,5 +1,5 @@
 // `ssm capture --out SESSION --calibration FILE (--frames N | --seconds S) [options]`
-// Implements: REQ-PER-007
+// Implements: REQ-PER-007, REQ-PER-008
 // SPDX-License-Identifier: Apache-2.0
 #include <cstdlib>
 #include <iostream>

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -121,12 +122,6 @@ TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     EXPECT_NE(std::string::npos, pairs.err.find("--pairs: 'nose' is not HUMAN:ROBOT")) << pairs.err;
     const Result both = run({"compensate", "--human", "--robot", "nao_left_arm"});
     EXPECT_NE(std::string::npos, both.err.find("give exactly one of --human, --robot NAME and --cell CONFIG")) << both.err;
-    // Without the SDK, capture says how to get it (never a silent no-op).
-    if (run({"capture", "--help"}).out.find("This build: without librealsense") != std::string::npos) {
-        const Result cap = run({"capture", "--out", "/tmp/x", "--calibration", "/tmp/c.json", "--frames", "1"});
-        EXPECT_EQ(2, cap.rc);
-        EXPECT_NE(std::string::npos, cap.err.find("this build has no RealSense support: configure with -DSSM_WITH_REALSENSE=ON")) << cap.err;
-    }
     const Result notUrdf = run({"compensate", "--cell", scenario('a')});
     EXPECT_EQ(2, notUrdf.rc);
     EXPECT_NE(std::string::npos, notUrdf.err.find("robot is not a URDF (robot.urdf)")) << notUrdf.err;
@@ -427,4 +422,23 @@ TEST(Cli, UrdfArmCellMonitorsJointFrames) {
     EXPECT_EQ("FRAME", d[1]["faults"].back());            // a mimic joint is not an input
     const Result bad = run({"matrix", (kRoot / "tests/data/bad_configs/46_urdf_missing_file.json").string()});
     EXPECT_EQ(1, bad.rc);
+}
+
+// Verifies: REQ-PER-008
+TEST(Cli, CaptureSaysWhetherThisBuildHasTheSdk) {
+    // Without the SDK, capture says how to get it and refuses (never a silent
+    // no-op); with it, --help says so (test_capture verifies the capture).
+    const Result help = run({"capture", "--help"});
+    EXPECT_EQ(0, help.rc);
+#ifdef SSM_TEST_WITH_REALSENSE
+    EXPECT_NE(std::string::npos, help.out.find("This build: with librealsense")) << help.out;
+#else
+    EXPECT_NE(std::string::npos, help.out.find("This build: without librealsense")) << help.out;
+    const std::string dest = (fs::temp_directory_path() / ("ssm_capture_refused_" + std::to_string(::getpid()))).string();
+    const Result cap = run({"capture", "--out", dest, "--calibration", "/tmp/c.json", "--frames", "1"});
+    EXPECT_EQ(2, cap.rc);
+    EXPECT_NE(std::string::npos, cap.err.find("this build has no RealSense support: configure with -DSSM_WITH_REALSENSE=ON")) << cap.err;
+    EXPECT_FALSE(fs::exists(dest)) << "a refused capture left its destination";
+    EXPECT_FALSE(fs::exists(dest + ".partial")) << "a refused capture left its destination";
+#endif
 }

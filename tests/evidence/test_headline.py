@@ -23,7 +23,7 @@ failures = []
 complete = {
     "mode": "full",
     "tests": {"test_monitor": {"verdict": "PASS"}, "proofs": {"verdict": "PASS"}},
-    "trace": {"rows": [{"id": "REQ-KER-001", "verdict": "PASS"}, {"id": "REQ-KER-002", "verdict": "PARTIAL"},
+    "trace": {"rows": [{"id": "REQ-KER-001", "verdict": "PASS"}, {"id": "REQ-KER-002", "verdict": "PASS"},
                        {"id": "INV-01", "verdict": "n/a"}]},
     "verify": {"checks": [{"check": "kernel-reference", "verdict": "PASS"}]},
     "coverage": {"verdict": "PASS"}, "fuzz": {"verdict": "PASS"}, "proofs": {"verdict": "PASS"},
@@ -49,6 +49,33 @@ expect("no tests", lambda ix: ix.update(tests={}), "INCOMPLETE")
 expect("a test not run", lambda ix: ix["tests"].update(test_x={"verdict": "NOT RUN"}), "INCOMPLETE")
 expect("a requirement not run", lambda ix: ix["trace"]["rows"].append({"id": "REQ-" + "X", "verdict": "NOT RUN"}), "INCOMPLETE")
 expect("a requirement unverified", lambda ix: ix["trace"]["rows"].append({"id": "REQ-" + "Y", "verdict": "NO VERIFICATION"}), "INCOMPLETE")
+expect("a requirement partly verified", lambda ix: ix["trace"]["rows"].append({"id": "REQ-" + "Z", "verdict": "PARTIAL"}), "INCOMPLETE")
+expect("a requirement outside the build", lambda ix: ix["trace"]["rows"].append(
+    {"id": "REQ-" + "W", "verdict": "NOT IN BUILD", "build_condition": "SSM_WITH_X"}), "PASS")
+ix = copy.deepcopy(complete)
+ix["trace"]["rows"].append({"id": "REQ-" + "W", "verdict": "NOT IN BUILD", "build_condition": "SSM_WITH_X"})
+if evidence.headline(ix)["scope"] != ["REQ-" + "W is outside this build (-DSSM_WITH_X=OFF)"]:
+    failures.append(f"scope not stated: {evidence.headline(ix)}")
+# The spec's build condition is what the evidence reads, and an OFF build puts it out of scope.
+spec = open(os.path.join(ROOT, "spec/requirements.md"), encoding="utf-8").read()
+row = next(line for line in spec.splitlines() if line.startswith("| REQ-PER-007 "))
+m = evidence.BUILD_CONDITION.search(row)
+if not m or m.group(1) != "SSM_WITH_REALSENSE":
+    failures.append(f"REQ-PER-007 has no build condition the evidence reads: {row[:120]}")
+tmpc = tempfile.mkdtemp(prefix="ssm_cache_")
+with open(os.path.join(tmpc, "CMakeCache.txt"), "w") as f:
+    f.write("SSM_WITH_REALSENSE:BOOL=OFF\nSSM_BUILD_TESTS:BOOL=ON\n")
+if evidence.cache_options(tmpc) != {"SSM_WITH_REALSENSE": False, "SSM_BUILD_TESTS": True}:
+    failures.append(f"cache options: {evidence.cache_options(tmpc)}")
+rows, _, _ = evidence.trace({}, evidence.cache_options(tmpc))
+per7 = [r for r in rows if r["id"] == "REQ-PER-007"]
+if not per7 or per7[0]["verdict"] != "NOT IN BUILD":
+    failures.append(f"REQ-PER-007 in a build without the SDK: {per7}")
+rows, _, _ = evidence.trace({}, {"SSM_WITH_REALSENSE": True})
+per7 = [r for r in rows if r["id"] == "REQ-PER-007"]
+if not per7 or per7[0]["verdict"] != "NOT RUN":
+    failures.append(f"REQ-PER-007 in a build with the SDK and no test run: {per7}")
+shutil.rmtree(tmpc)
 expect("a verify check skipped", lambda ix: ix["verify"]["checks"].append({"check": "c", "verdict": "SKIP"}), "INCOMPLETE")
 expect("no verify checks", lambda ix: ix["verify"].update(checks=[]), "INCOMPLETE")
 for key in ("coverage", "fuzz", "proofs"):
