@@ -154,7 +154,11 @@ RC_GTEST_PROP(Invariants, DecisionEqualsReferenceAndIsNeverLessSevere, ()) {
     const ref::Result want = ref::decide(c, s.h, s.r);
     const ssm_decision got = decide_once(c, s);
     RC_ASSERT(got.mode <= want.mode);          // never less severe than real arithmetic
-    if (!want.near_boundary) RC_ASSERT(got.mode == want.mode);
+    RC_ASSERT(got.raw_mode <= want.mode);      // the data's mode too (a fresh monitor commands
+    if (!want.near_boundary) {                 // it through the relaxed thresholds)
+        RC_ASSERT(got.mode == want.mode);
+        RC_ASSERT(got.raw_mode == want.mode);
+    }
     RC_ASSERT((got.faults != 0u) == want.fault);
     if (got.has_pair && got.pair.robot != SSM_NO_INDEX && !want.fault) {
         const long double m = got.mode == SSM_MODE_STOP ? want.min_margin_stop : want.min_margin_red;

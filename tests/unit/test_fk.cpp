@@ -349,3 +349,75 @@ TEST(Fk, ApiMisuseAndEveryValidationOperand) {
     EXPECT_EQ(SSM_ERR_NOT_INITIALIZED, ssm_monitor_step_joints(bare.get(), &h, &j, 0, &d));
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
 }
+
+// At these angles near the top of the reduced range |r| <= pi/4 the kernel's
+// cos is the correctly rounded value (long double reference); a polynomial
+// one term shorter (without 1/18!) is one ulp off at each of them.
+// Verifies: REQ-KER-051
+TEST(Fk, KernelCosIsCorrectlyRoundedAtTheTopOfTheRange) {
+    for (const double x : {-0.7804171652380246, -0.7715763429951977, -0.7825124173716971, 0.7320539995352409}) {
+        double s = 0, c = 0;
+        ssm::detail::sin_cos(x, s, c);
+        EXPECT_EQ(static_cast<double>(cosl(static_cast<long double>(x))), c) << x;
+    }
+}
+
+// Limits that are allowed, exactly at the boundary (each one found unguarded
+// by mutation testing).
+// Verifies: REQ-KER-050
+TEST(Fk, ChainValidationAcceptsItsExactLimits) {
+    auto valid = [](const ssm_chain& c) {
+        ssm_config_error e;
+        ssm_config_error_init(&e);
+        const ssm_status st = ssm_chain_validate(&c, &e);
+        EXPECT_EQ(SSM_OK, st) << ssm_field_name(e.field) << " " << e.index << " " << ssm_reason_text(e.reason);
+        return st == SSM_OK;
+    };
+    // SSM_MAX_JOINTS joints: the arm's five, then a chain of copies of the last.
+    ssm_chain full = builtin_chain("nao_left_arm").chain;
+    for (uint32_t k = full.n_joints; k < SSM_MAX_JOINTS; ++k) {
+        full.joints[k] = full.joints[full.n_joints - 1];
+        full.joints[k].parent = k - 1;
+    }
+    full.n_joints = SSM_MAX_JOINTS;
+    EXPECT_TRUE(valid(full));
+    // A joint whose limits coincide (fixed in practice) is allowed.
+    ssm_chain fixed = builtin_chain("nao_left_arm").chain;
+    fixed.joints[1].lower = fixed.joints[1].upper;
+    EXPECT_TRUE(valid(fixed));
+    // Keypoint slots beyond n_keypoints are not part of the chain.
+    ssm_chain slots = builtin_chain("nao_left_arm").chain;
+    slots.keypoints[slots.n_keypoints].joint = 99;
+    slots.keypoints[slots.n_keypoints].offset_m[0] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(valid(slots));
+    // A vector field's error carries no value (ssm.h: 0 when not numeric).
+    ssm_chain far = builtin_chain("nao_left_arm").chain;
+    far.joints[2].origin_xyz_m[0] = 11.0;
+    ssm_config_error e;
+    ssm_config_error_init(&e);
+    EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_chain_validate(&far, &e));
+    EXPECT_EQ(uint32_t(SSM_FIELD_JOINT_ORIGIN), e.field);
+    EXPECT_EQ(0.0, e.value);
+}
+
+namespace {
+// Fills a stretch of stack below the caller with NaN bit patterns, so that a
+// value the step forgot to initialise is NaN rather than a lucky zero.
+__attribute__((noinline)) void paint_stack() {
+    volatile unsigned char buf[32768];
+    for (size_t k = 0; k < sizeof buf; ++k) buf[k] = 0xFF;
+}
+}  // namespace
+
+// With a joint fault the step reports exactly that fault: the robot keypoints
+// it did not compute are zero, not whatever was on the stack.
+// Verifies: REQ-KER-052
+TEST(Fk, JointFaultIsTheOnlyFault) {
+    JointRig rig;
+    std::vector<double> q = kPose;
+    q[3] = 0.0;  // outside its limit
+    paint_stack();
+    const ssm_decision d = rig.step(q, {3.0, 0.0, 0.0});
+    EXPECT_EQ(uint32_t(SSM_FAULT_JOINT), d.faults);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+}

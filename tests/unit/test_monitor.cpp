@@ -494,3 +494,105 @@ TEST(Monitor, FullHumanCapacityUsesEveryTypesOwnCoordinates) {
     EXPECT_EQ(0u, d.pair.human);
     EXPECT_NEAR(0.05, d.distance_m, 1e-12);
 }
+
+// Boundaries that mutation testing found unguarded (tools/mutation): each
+// assertion below fails for one single-token change of kernel/src.
+// Verifies: REQ-KER-020, REQ-KER-021
+TEST(Monitor, InputAndTimeChecksAtTheirExactLimits) {
+    Fixture f(paper_config('A'));  // max ages 0.5 s
+    ASSERT_EQ(uint32_t(SSM_MODE_NORMAL), f.wrist_at(2.0).mode);
+    // Robot data exactly at its allowed age is not stale (the human side is tested above).
+    f.t += 600 * kMs;
+    ssm_human_input h = empty_human(f.t);
+    ssm_robot_input r = f.robot();
+    r.capture_ns = f.t - 500 * kMs;
+    ssm_decision d = blank_decision();
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_EQ(0u, d.faults);
+    f.t += kMs;
+    r.capture_ns = f.t - 500 * kMs - 1;  // one nanosecond too old, and newer than the last accepted
+    h.capture_ns = f.t;
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_EQ(uint32_t(SSM_FAULT_STALE_ROBOT), d.faults);
+
+    // A valid keypoint of confidence exactly 0 is in range: when another keypoint
+    // sends the frame to the detailed checks, only that one's fault is reported.
+    Fixture g(paper_config('A'));
+    h = empty_human(g.t += 10 * kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    h.persons[0].kp[3].confidence = 0.0;
+    h.persons[0].kp[2].p.x_m = 100.5;  // RANGE: the detailed pass runs
+    d = g.step(h);
+    EXPECT_EQ(uint32_t(SSM_FAULT_RANGE), d.faults);
+    // Slots beyond n_human are not inputs, even when the detailed pass runs.
+    h.capture_ns = g.t += 10 * kMs;
+    h.persons[0].kp[kCocoCount].p = {kNaN, kNaN, kNaN};
+    h.persons[0].kp[kCocoCount].confidence = 7.0;
+    h.persons[0].kp[kCocoCount].valid = 1;
+    d = g.step(h);
+    EXPECT_EQ(uint32_t(SSM_FAULT_RANGE), d.faults);
+    h.persons[0].kp[2].p.x_m = 3.0;
+    h.capture_ns = g.t += 10 * kMs;
+    d = g.step(h);
+    EXPECT_EQ(0u, d.faults);
+}
+
+// Verifies: REQ-KER-007, REQ-KER-013
+TEST(Monitor, FlagsAreExactlyTheConditionsThatHold) {
+    Fixture f(paper_config('A'));
+    ssm_decision d = f.wrist_at(1.0);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+    EXPECT_EQ(0u, d.flags);  // no missing keypoint, no hold, no latch
+    EXPECT_EQ(0u, d.faults);
+}
+
+// A bounded missing keypoint leaves the person on the general path; there the
+// data's own mode (raw_mode) must still reach STOP, not only the commanded mode.
+// Verifies: REQ-KER-024
+TEST(Monitor, GeneralPathReachesStopInTheDataMode) {
+    Fixture f(paper_config('A'));
+    ASSERT_EQ(uint32_t(SSM_MODE_NORMAL), f.wrist_at(2.0).mode);
+    f.t += 50 * kMs;
+    ssm_human_input h = empty_human(f.t);
+    h.n_persons = 1;
+    for (unsigned i = 0; i < kCocoCount; ++i) {
+        ssm_human_keypoint& k = h.persons[0].kp[i];
+        k.p = {3.0, 3.0 + 0.01 * i, 3.0};
+        k.confidence = 0.9;
+        k.valid = 1;
+    }
+    h.persons[0].kp[kRWrist].p = {0.1, 0.0, 0.0};
+    h.persons[0].kp[kNose].valid = 0;  // missing, bounded through the skeleton
+    const ssm_decision d = f.step(h);
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.raw_mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+}
+
+// Two human types at one position with equal S_d tie bit for bit; the
+// pre-filter lets the second through for this distance (2.4 % of random
+// distances do), so the tie rule itself is what names the first.
+// Verifies: REQ-KER-008
+TEST(Monitor, ExactTieNamesTheFirstPair) {
+    ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = 2;
+    c.n_robot = 1;
+    c.s_p_m = 0.5608489999999999;
+    c.s_p_red_m = 0.75;
+    c.restart = SSM_RESTART_AUTOMATIC;
+    Fixture f(c);
+    ssm_human_input h = empty_human(f.t += 10 * kMs);
+    h.n_persons = 1;
+    for (unsigned i = 0; i < 2; ++i) h.persons[0].kp[i] = {{2.6608266489465167, 0.0, 0.0}, 0.9, 1, 0};
+    ssm_robot_input r = robot_at(f.t, 1, 0, 0, 0);
+    ssm_decision d = blank_decision();
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    ASSERT_EQ(1u, d.has_pair);
+    // The tie is real: the pre-filter bound b = S_d + margin squares above d^2.
+    const double d2 = 2.6608266489465167 * 2.6608266489465167;
+    const double b = c.s_p_m + ((std::sqrt(d2) - 0.0) - c.s_p_m);
+    ASSERT_LT(d2, b * b);
+    EXPECT_EQ(0u, d.pair.human);
+    EXPECT_EQ(0u, d.pair.robot);
+}

@@ -94,8 +94,13 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--list", action="store_true", help="list the mutants and stop")
-    ap.add_argument("--out", default=os.path.join(ROOT, "tools/mutation/results.json"))
+    ap.add_argument("--rerun", metavar="RESULTS",
+                    help="run only the survivors listed in RESULTS (matched by file, line and tokens); "
+                         "a partial run, so INCOMPLETE; writes build/mutation/rerun.json unless --out")
+    ap.add_argument("--out", default=None)
     a = ap.parse_args()
+    if a.out is None:
+        a.out = os.path.join(ROOT, "build/mutation/rerun.json" if a.rerun else "tools/mutation/results.json")
     if a.sample < 0:
         ap.error("--sample must be >= 0")
     allm = [m for f in FILES for m in mutants_of(f)]
@@ -108,6 +113,17 @@ def main():
         return 0
     equiv = json.load(open(os.path.join(ROOT, "tools/mutation/equivalent.json")))["equivalent"]
     chosen = allm if a.sample == 0 else sorted(random.Random(a.seed).sample(allm, min(a.sample, len(allm))), key=lambda m: m["id"])
+    if a.rerun:
+        try:
+            wanted = {(m["file"], m["line"], m["old"], m["new"], m["mutation"]) for m in json.load(open(a.rerun))["survivors"]}
+        except (OSError, ValueError, KeyError, TypeError) as ex:
+            ap.error(f"--rerun {a.rerun}: not a mutation results file ({ex})")
+        chosen = [m for m in allm if (m["file"], m["line"], m["old"], m["new"], m["mutation"]) in wanted]
+        # A line with the same token twice gives two mutants with one description: both run.
+        gone = wanted - {(m["file"], m["line"], m["old"], m["new"], m["mutation"]) for m in chosen}
+        if gone:
+            print(f"mutate: {len(gone)} of the survivors in {a.rerun} no longer match the source", flush=True)
+        os.makedirs(os.path.dirname(a.out), exist_ok=True)
     work = os.path.join(ROOT, "build/mutation")
     src = os.path.join(work, "src")
     build = os.path.join(work, "build")
@@ -167,7 +183,7 @@ def main():
     compiled = len(killed) + len(survived)
     score = len(killed) / compiled if compiled else 0.0
     result = {"tool": "tools/mutation/mutate.py", "source": source_state.state(), "mutants_total": len(allm),
-              "sample": a.sample, "seed": a.seed, "run": len(chosen), "not_compiling": len(failed_build),
+              "sample": a.sample, "seed": a.seed, "rerun_of": a.rerun, "run": len(chosen), "not_compiling": len(failed_build),
               "compiled": compiled, "killed": len(killed), "equivalent": len(equivalent), "score": score,
               # A sample never passes: the target is on every mutant.
               "verdict": ("PASS" if score >= 0.95 else "FAIL") if len(chosen) == len(allm) else "INCOMPLETE", "target": 0.95,
