@@ -3,7 +3,7 @@ add_library(ssm_adapter_config STATIC
   src/cell_config.cpp src/keypoint_sets.cpp src/iso15066.cpp src/sha256.cpp src/canonical.cpp)
 add_library(ssm::adapter_config ALIAS ssm_adapter_config)
 target_include_directories(ssm_adapter_config PUBLIC include)
-target_link_libraries(ssm_adapter_config PUBLIC ssm::kernel ssm::adapter_robots nlohmann_json::nlohmann_json)
+target_link_libraries(ssm_adapter_config PUBLIC ssm::kernel ssm::adapter_json ssm::adapter_robots nlohmann_json::nlohmann_json)
 target_compile_options(ssm_adapter_config PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow)
 if(SSM_COVERAGE)
   target_compile_options(ssm_adapter_config PRIVATE --coverage)

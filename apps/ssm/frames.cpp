@@ -8,6 +8,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "ssm/json/strict.hpp"
+
 namespace ssm::cli {
 
 using nlohmann::json;
@@ -19,6 +21,8 @@ bool seconds_to_ns(double s, int64_t& ns) {
 }
 
 namespace {
+const ssm::json::Limits kFrameLimits{1u << 20, 16};  // a frame line: at most 1 MiB, 16 levels
+
 bool number(const json& j, double& v) {
     if (!j.is_number()) return false;
     v = j.get<double>();
@@ -41,12 +45,11 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
                  std::optional<double>& t) {
     json j;
     try {
-        j = json::parse(line);
-    } catch (const json::parse_error& e) {
-        problem = std::string("not valid JSON (") + e.what() + ")";
-        return false;
-    } catch (const json::out_of_range& e) {
-        problem = std::string("number out of range (") + e.what() + ")";
+        // The strict reader: a duplicate key anywhere (a second keypoint, a
+        // second "persons") is a bad frame, never last-wins (REQ-INP-001).
+        j = ssm::json::parse(line, "frame", kFrameLimits);
+    } catch (const ssm::json::InputError& e) {
+        problem = e.pointer() + ": " + e.value() + ": " + e.reason();
         return false;
     }
     if (!j.is_object()) {

@@ -2,6 +2,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "replay.hpp"
 
+#include <sstream>
+
+#include "ssm/json/strict.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -47,36 +51,48 @@ ReplaySource session_source(const std::string& dir) {
     if (!src.session.joints.empty()) src.joints = robots::read_joint_log(src.session.joints);
     // Simulated sessions carry their ground truth (one JSON line per frame).
     std::vector<sim::Truth> truth;
-    {
-        std::ifstream in(fs::path(dir) / "session.json");
-        const json j = json::parse(in, nullptr, false);
-        if (j.is_object() && j.contains("ground_truth") && j["ground_truth"].is_string()) {
-            const std::string path = (fs::path(dir) / j["ground_truth"].get<std::string>()).string();
-            std::ifstream g(path);
-            if (!g) throw std::runtime_error(path + ": cannot open the ground truth named by session.json");
-            std::string line;
-            size_t n = 0;
-            while (std::getline(g, line)) {
-                ++n;
-                try {
-                    truth.push_back(sim::truth_from_json(json::parse(line)));
-                } catch (const std::exception& e) {
-                    throw std::runtime_error(path + ":" + std::to_string(n) + ": " + e.what());
-                }
+    if (!src.session.ground_truth.empty()) {
+        const std::string path = src.session.ground_truth;
+        std::istringstream g(ssm::json::read_file(path, std::size_t(1) << 30));
+        std::string line;
+        size_t n = 0;
+        while (std::getline(g, line)) {
+            ++n;
+            const std::string where = path + ":" + std::to_string(n);
+            try {
+                truth.push_back(sim::truth_from_json(ssm::json::parse(line, where)));
+            } catch (const ssm::json::InputError&) {
+                throw;
+            } catch (const std::exception& e) {
+                throw std::runtime_error(where + ": " + e.what());
             }
-            if (truth.size() != src.frames)
-                throw std::runtime_error(path + ": " + std::to_string(truth.size()) + " lines for " + std::to_string(src.frames) +
-                                         " frames");
-            // The script, for the ground truth between frames.
-            std::ifstream sf(fs::path(dir) / "simulation.json");
-            const json sj = json::parse(sf, nullptr, false);
-            if (sj.is_object() && sj.contains("script") && sj["script"].is_string()) {
-                try {
-                    src.script = sim::builtin_script(sj["script"].get<std::string>());
-                } catch (const std::exception&) {
-                    src.script.reset();  // an unknown script: checked at frame times only (reported)
-                }
-            }
+        }
+        if (truth.size() != src.frames)
+            throw std::runtime_error(path + ": " + std::to_string(truth.size()) + " lines for " + std::to_string(src.frames) +
+                                     " frames");
+        // The script, for the ground truth between frames: simulation.json, read strictly.
+        const std::string spath = (fs::path(dir) / "simulation.json").string();
+        const json sj = ssm::json::parse_file(spath);
+        ssm::json::Obj so(spath, sj, "");
+        (void)so.string("generator");
+        const std::string script = so.string("script");
+        (void)so.string_or("description", "");
+        if (!so.get("seed").is_number_integer()) so.fail("seed", ssm::json::show(sj["seed"]), "must be an integer");
+        (void)so.number("fps");
+        (void)so.integer("width", 1, 100000);
+        (void)so.integer("height", 1, 100000);
+        if (so.has("noise")) {
+            ssm::json::Obj no = so.object("noise");
+            for (const char* k : {"pixel_sigma", "dropout", "conf_min", "conf_max", "occluded_conf", "depth_sigma_at_1m",
+                                  "depth_holes"})
+                (void)no.number(k);
+            no.finish();
+        }
+        so.finish();
+        try {
+            src.script = sim::builtin_script(script);
+        } catch (const std::exception&) {
+            src.script.reset();  // an unknown script: checked at frame times only (reported, never PASS)
         }
     }
     for (const auto& f : src.session.frames) src.times.push_back(f.t);

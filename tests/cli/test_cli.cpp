@@ -117,7 +117,7 @@ TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     EXPECT_NE(std::string::npos, noconf.err.find("--config CONFIG is required")) << noconf.err;
     const Result nosession = run({"replay", "/nonexistent/session", "--config", scenario('a'), "--out", "/tmp/x"});
     EXPECT_EQ(2, nosession.rc);
-    EXPECT_NE(std::string::npos, nosession.err.find("/nonexistent/session/session.json: cannot open file")) << nosession.err;
+    EXPECT_NE(std::string::npos, nosession.err.find("/nonexistent/session/session.json: /: (file): cannot open file")) << nosession.err;
     const Result pairs = run({"replay", "/nonexistent/session", "--config", scenario('a'), "--out", "/tmp/x", "--pairs", "nose"});
     EXPECT_NE(std::string::npos, pairs.err.find("--pairs: 'nose' is not HUMAN:ROBOT")) << pairs.err;
     const Result both = run({"compensate", "--human", "--robot", "nao_left_arm"});

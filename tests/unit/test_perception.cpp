@@ -284,7 +284,7 @@ TEST(Session, LiftsToTheRobotFrameAndLeavesUntrustworthyKeypointsMissing) {
         EXPECT_DOUBLE_EQ(0.8, persons[0].kp[i].confidence);
     }
     std::ofstream(syn.dir + "/session.json") << R"({"format":"ssm-session/1","pose_model":"BODY26"})";
-    EXPECT_NE(std::string::npos, msg([&] { load_session(syn.dir); }).find("/pose_model: unknown pose model 'BODY26'"));
+    EXPECT_NE(std::string::npos, msg([&] { load_session(syn.dir); }).find("/pose_model: \"BODY26\": unknown pose model 'BODY26'"));
     fs::remove_all(syn.dir);
 }
 

@@ -18,11 +18,6 @@ namespace ssm::config {
 
 using nlohmann::json;
 
-ConfigError::ConfigError(const std::string& file, const std::string& pointer, const std::string& value,
-                         const std::string& reason)
-    : std::runtime_error(file + ": " + (pointer.empty() ? "/" : pointer) + ": " + value + ": " + reason),
-      pointer_(pointer.empty() ? "/" : pointer),
-      reason_(reason) {}
 
 int CellConfig::human_index(const std::string& n) const {
     auto it = std::find(human.begin(), human.end(), n);
@@ -39,85 +34,17 @@ int CellConfig::joint_index(const std::string& n) const {
 
 namespace {
 
-std::string show(const json& v) {
-    std::string s = v.dump();
-    if (s.size() > 60) s = s.substr(0, 57) + "...";
-    return s;
-}
-std::string escape_pointer(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
-}
+using ssm::json::escape_pointer;
+using ssm::json::show;
 
-// A JSON object read strictly: every key must be consumed, types checked.
-class Obj {
+// A JSON object read strictly (the one strict reader, adapters/json).
+class Obj : public ssm::json::Obj {
 public:
-    Obj(const std::string& file, const json& j, std::string ptr) : file_(file), j_(j), ptr_(std::move(ptr)) {
-        if (!j_.is_object()) fail_here(show(j_), "must be an object");
-    }
-    std::string at(const std::string& key) const { return ptr_ + "/" + escape_pointer(key); }
-    bool has(const std::string& key) const { return j_.contains(key); }
-    const json& get(const std::string& key) {
-        if (!has(key)) fail(key, "(absent)", "required key missing");
-        used_.insert(key);
-        return j_.at(key);
-    }
-    double number(const std::string& key) {
-        const json& v = get(key);
-        if (!v.is_number()) fail(key, show(v), "must be a number");
-        const double d = v.get<double>();
-        if (!std::isfinite(d)) fail(key, show(v), "must be finite");
-        return d;
-    }
-    double number_or(const std::string& key, double def) { return has(key) ? number(key) : def; }
-    std::optional<double> opt_number(const std::string& key) {
-        return has(key) ? std::optional<double>(number(key)) : std::nullopt;
-    }
-    std::string string(const std::string& key) {
-        const json& v = get(key);
-        if (!v.is_string()) fail(key, show(v), "must be a string");
-        return v.get<std::string>();
-    }
-    std::string choice(const std::string& key, const std::vector<std::string>& options, const std::string& def) {
-        if (!has(key)) return def;
-        const std::string s = string(key);
-        if (std::find(options.begin(), options.end(), s) == options.end()) {
-            std::string list;
-            for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
-            fail(key, show(json(s)), "must be one of " + list);
-        }
-        return s;
-    }
-    Obj object(const std::string& key) { return Obj(file_, get(key), at(key)); }
-    // Refuses any key not consumed (REQ-CFG-002).
-    void finish() const {
-        for (auto it = j_.begin(); it != j_.end(); ++it) {
-            if (!used_.count(it.key())) fail_key(it.key(), show(it.value()), "unknown key");
-        }
-    }
-    [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& why) const {
-        throw ConfigError(file_, at(key), value, why);
-    }
+    using ssm::json::Obj::Obj;
+    Obj object(const std::string& key) { return Obj(file(), get(key), at(key)); }
     [[noreturn]] void fail_key(const std::string& key, const std::string& value, const std::string& why) const {
-        throw ConfigError(file_, at(key), value, why);
+        fail(key, value, why);
     }
-    [[noreturn]] void fail_here(const std::string& value, const std::string& why) const {
-        throw ConfigError(file_, ptr_, value, why);
-    }
-    const std::string& ptr() const { return ptr_; }
-    const json& raw() const { return j_; }
-    void mark(const std::string& key) { used_.insert(key); }
-
-private:
-    const std::string& file_;
-    const json& j_;
-    std::string ptr_;
-    std::set<std::string> used_;
 };
 
 // Where each kernel value came from, to name it when the kernel refuses it.
@@ -130,58 +57,6 @@ struct Provenance {
 
 std::string num_str(double v) { return json(v).dump(); }
 
-// Duplicate object keys are refused: nlohmann keeps the last one silently.
-json parse_strict(const std::string& text, const std::string& file) {
-    std::vector<std::set<std::string>> keys;
-    std::vector<std::string> path;
-    std::vector<bool> is_obj;
-    std::string dup;
-    std::string dup_ptr;
-    auto cb = [&](int /*depth*/, json::parse_event_t ev, json& parsed) {
-        switch (ev) {
-            case json::parse_event_t::object_start:
-                keys.emplace_back();
-                is_obj.push_back(true);
-                path.push_back("");
-                break;
-            case json::parse_event_t::array_start:
-                is_obj.push_back(false);
-                path.push_back("");
-                break;
-            case json::parse_event_t::object_end:
-            case json::parse_event_t::array_end:
-                if (!is_obj.empty() && is_obj.back()) keys.pop_back();
-                is_obj.pop_back();
-                path.pop_back();
-                break;
-            case json::parse_event_t::key: {
-                const std::string k = parsed.get<std::string>();
-                path.back() = k;
-                if (!keys.back().insert(k).second && dup.empty()) {
-                    dup = k;
-                    for (size_t d = 0; d + 1 < path.size(); ++d)
-                        if (is_obj[d]) dup_ptr += "/" + escape_pointer(path[d]);
-                    dup_ptr += "/" + escape_pointer(k);
-                }
-                break;
-            }
-            default:
-                break;
-        }
-        return true;
-    };
-    json j;
-    try {
-        j = json::parse(text, cb);
-    } catch (const json::parse_error& e) {
-        throw ConfigError(file, "/", "(file)", std::string("not valid JSON: ") + e.what());
-    } catch (const json::out_of_range& e) {
-        throw ConfigError(file, "/", "(file)", std::string("number out of range: ") + e.what());
-    }
-    if (!dup.empty()) throw ConfigError(file, dup_ptr, show(json(dup)), "duplicate key");
-    return j;
-}
-
 struct Offsets {
     std::optional<double> h_s, h_compen;
     std::string ptr_h_s, ptr_h_compen;
@@ -189,8 +64,24 @@ struct Offsets {
 
 }  // namespace
 
+namespace {
+CellConfig parse_cell_config_impl(const std::string& text, const std::string& file);
+}
+
+// Every error of the strict reader is a ConfigError of the file.
 CellConfig parse_cell_config(const std::string& text, const std::string& file) {
-    const json root = parse_strict(text, file);
+    try {
+        return parse_cell_config_impl(text, file);
+    } catch (const ConfigError&) {
+        throw;
+    } catch (const ssm::json::InputError& e) {
+        throw ConfigError(e.file(), e.pointer(), e.value(), e.reason());
+    }
+}
+
+namespace {
+CellConfig parse_cell_config_impl(const std::string& text, const std::string& file) {
+    const json root = ssm::json::parse(text, file, ssm::json::Limits{}, "(file)");
     CellConfig cc;
     cc.file = file;
     cc.canonical = canonical_json(root);
@@ -634,13 +525,16 @@ CellConfig parse_cell_config(const std::string& text, const std::string& file) {
     }
     return cc;
 }
+}  // namespace
 
 CellConfig load_cell_config(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ConfigError(path, "/", "(file)", "cannot open file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parse_cell_config(ss.str(), path);
+    std::string text;
+    try {
+        text = ssm::json::read_file(path);
+    } catch (const ssm::json::InputError& e) {
+        throw ConfigError(e.file(), e.pointer(), e.value(), e.reason());
+    }
+    return parse_cell_config(text, path);
 }
 
 }  // namespace ssm::config

@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/perception/camera.hpp"
 
+#include "ssm/json/strict.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -172,12 +174,13 @@ int dimension(double v, const std::string& path, const char* field) {
     return int(v);
 }
 
+// Through the strict reader's file rules: regular files only, bounded size.
 std::string slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw CameraError(path + ": cannot open file");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
+    try {
+        return ssm::json::read_file(path);
+    } catch (const ssm::json::InputError& e) {
+        throw CameraError(e.what());
+    }
 }
 
 std::vector<double> numbers_in(const std::string& s) {
@@ -220,36 +223,31 @@ void from_d(Intrinsics& in, const std::vector<double>& D, const std::string& pat
 Intrinsics load_opencv_filestorage_unchecked(const std::string& path);
 
 Intrinsics load_rs2_json(const std::string& path) {
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(slurp(path));
-    } catch (const nlohmann::json::exception& e) {
-        throw CameraError(path + ": not valid JSON: " + e.what());
-    }
     Intrinsics in;
-    auto num = [&](const char* k) {
-        if (!j.contains(k) || !j[k].is_number()) throw CameraError(path + ": /" + std::string(k) + ": missing or not a number");
-        return j[k].get<double>();
-    };
-    in.width = dimension(num("width"), path, "/width");
-    in.height = dimension(num("height"), path, "/height");
-    in.ppx = num("ppx");
-    in.ppy = num("ppy");
-    in.fx = num("fx");
-    in.fy = num("fy");
-    if (!j.contains("model") || !j["model"].is_string()) throw CameraError(path + ": /model: missing or not a string");
     try {
-        in.model = distortion_from_name(j["model"].get<std::string>());
-    } catch (const CameraError& e) {
-        throw CameraError(path + ": /model: " + e.what());
+        const nlohmann::json j = ssm::json::parse_file(path);
+        ssm::json::Obj o(path, j, "");
+        const double w = o.number("width"), h = o.number("height");
+        in.width = dimension(w, path, "/width");
+        in.height = dimension(h, path, "/height");
+        in.ppx = o.number("ppx");
+        in.ppy = o.number("ppy");
+        in.fx = o.number("fx");
+        in.fy = o.number("fy");
+        const std::string model = o.string("model");
+        try {
+            in.model = distortion_from_name(model);
+        } catch (const CameraError& e) {
+            throw CameraError(path + ": /model: " + e.what());
+        }
+        const nlohmann::json& c = o.array("coeffs");
+        if (c.size() != 5) o.fail("coeffs", ssm::json::show(c), "must be a list of 5 numbers");
+        for (size_t k = 0; k < 5; ++k) in.coeffs[k] = ssm::json::number_at(path, "/coeffs/" + std::to_string(k), c[k]);
+        in.depth_scale = o.number_or("depth_scale", in.depth_scale);
+        o.finish();
+    } catch (const ssm::json::InputError& e) {
+        throw CameraError(e.what());
     }
-    if (!j.contains("coeffs") || !j["coeffs"].is_array() || j["coeffs"].size() != 5)
-        throw CameraError(path + ": /coeffs: must be a list of 5 numbers");
-    for (size_t k = 0; k < 5; ++k) {
-        if (!j["coeffs"][k].is_number()) throw CameraError(path + ": /coeffs/" + std::to_string(k) + ": not a number");
-        in.coeffs[k] = j["coeffs"][k].get<double>();
-    }
-    if (j.contains("depth_scale")) in.depth_scale = num("depth_scale");
     check(in, path);
     return in;
 }
@@ -264,8 +262,10 @@ Intrinsics load_opencv_filestorage(const std::string& path) {
 
 Intrinsics load_opencv_filestorage_unchecked(const std::string& path) {
     cv::FileStorage fs;
+    const std::string text = slurp(path);  // regular file, bounded: OpenCV never opens a FIFO or /dev/zero
     try {
-        if (!fs.open(path, cv::FileStorage::READ)) throw CameraError(path + ": cannot open as OpenCV FileStorage");
+        if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY))
+            throw CameraError(path + ": cannot open as OpenCV FileStorage");
     } catch (const cv::Exception& e) {
         throw CameraError(path + ": not OpenCV FileStorage: " + e.msg);
     }

@@ -6,9 +6,12 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "ssm/json/strict.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
@@ -69,24 +72,32 @@ std::optional<double> keypoint_depth(const DepthImage& d, double scale, double u
     return z > 0 ? std::optional<double>(z) : std::nullopt;
 }
 
+// The strict reader (REQ-INP-001, REQ-INP-002): the keys save_calibration
+// writes and nothing else; every element a finite number.
 CameraToRobot load_calibration(const std::string& path) {
-    std::ifstream f(path);
-    if (!f) throw CalibrationError(path + ": cannot open file");
-    nlohmann::json j;
-    try {
-        f >> j;
-    } catch (const std::exception& e) {
-        throw CalibrationError(path + ": not valid JSON: " + e.what());
-    }
     CameraToRobot c;
-    if (!j.contains("rotation") || !j["rotation"].is_array() || j["rotation"].size() != 9)
-        throw CalibrationError(path + ": /rotation: must be 9 numbers (row-major 3x3)");
-    if (!j.contains("translation_m") || !j["translation_m"].is_array() || j["translation_m"].size() != 3)
-        throw CalibrationError(path + ": /translation_m: must be 3 numbers");
-    for (int k = 0; k < 9; ++k) c.R(k / 3, k % 3) = j["rotation"][k].get<double>();
-    for (int k = 0; k < 3; ++k) c.t(k) = j["translation_m"][k].get<double>();
-    if (!c.R.allFinite() || !c.t.allFinite() || (c.R * c.R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
-        std::fabs(c.R.determinant() - 1.0) > 1e-6)
+    try {
+        const nlohmann::json j = ssm::json::parse_file(path);
+        ssm::json::Obj o(path, j, "");
+        const nlohmann::json& r = o.array("rotation");
+        if (r.size() != 9) o.fail("rotation", ssm::json::show(r), "must be 9 numbers (row-major 3x3)");
+        const nlohmann::json& t = o.array("translation_m");
+        if (t.size() != 3) o.fail("translation_m", ssm::json::show(t), "must be 3 numbers");
+        for (int k = 0; k < 9; ++k) c.R(k / 3, k % 3) = ssm::json::number_at(path, "/rotation/" + std::to_string(k), r[k]);
+        for (int k = 0; k < 3; ++k) c.t(k) = ssm::json::number_at(path, "/translation_m/" + std::to_string(k), t[k]);
+        if (o.has("fit")) {  // the fit record of ssm calibrate: informative, but read strictly too
+            ssm::json::Obj fit = o.object("fit");
+            (void)fit.integer("pairs", 0, INT64_MAX);
+            (void)fit.number("rms_m");
+            (void)fit.number("max_m");
+            (void)fit.string("method");
+            fit.finish();
+        }
+        o.finish();
+    } catch (const ssm::json::InputError& e) {
+        throw CalibrationError(e.what());
+    }
+    if ((c.R * c.R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || std::fabs(c.R.determinant() - 1.0) > 1e-6)
         throw CalibrationError(path + ": /rotation: not an orthonormal right-handed rotation");
     return c;
 }
@@ -144,11 +155,12 @@ Fit fit_rigid(const std::vector<Eigen::Vector3d>& cam, const std::vector<Eigen::
 }
 
 void load_pairs(const std::string& path, std::vector<Eigen::Vector3d>& cam, std::vector<Eigen::Vector3d>& rob) {
-    std::ifstream f(path);
-    if (!f) throw CalibrationError(path + ": cannot open file");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    const std::string text = ss.str();
+    std::string text;
+    try {
+        text = ssm::json::read_file(path);
+    } catch (const ssm::json::InputError& e) {
+        throw CalibrationError(e.what());
+    }
     cam.clear();
     rob.clear();
     if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
@@ -175,24 +187,35 @@ void load_pairs(const std::string& path, std::vector<Eigen::Vector3d>& cam, std:
         }
         return;
     }
-    nlohmann::json j;
     try {
-        j = nlohmann::json::parse(text);
-    } catch (const std::exception& e) {
-        throw CalibrationError(path + ": not valid JSON: " + e.what());
-    }
-    const nlohmann::json& list = j.is_object() && j.contains("pairs") ? j["pairs"] : j;
-    if (!list.is_array()) throw CalibrationError(path + ": must be a list of {\"camera\": [x,y,z], \"robot\": [x,y,z]}");
-    for (size_t k = 0; k < list.size(); ++k) {
-        for (const char* side : {"camera", "robot"}) {
-            const auto& e = list[k];
-            if (!e.is_object() || !e.contains(side) || !e[side].is_array() || e[side].size() != 3 || !e[side][0].is_number() ||
-                !e[side][1].is_number() || !e[side][2].is_number())
-                throw CalibrationError(path + ": /" + std::to_string(k) + "/" + side + ": must be [x, y, z] (m)");
+        const nlohmann::json j = ssm::json::parse(text, path);
+        std::string base;
+        const nlohmann::json* list = &j;
+        if (j.is_object()) {
+            ssm::json::Obj top(path, j, "");
+            list = &top.array("pairs");
+            top.finish();
+            base = "/pairs";
         }
-        const auto& e = list[k];
-        cam.emplace_back(e["camera"][0].get<double>(), e["camera"][1].get<double>(), e["camera"][2].get<double>());
-        rob.emplace_back(e["robot"][0].get<double>(), e["robot"][1].get<double>(), e["robot"][2].get<double>());
+        if (!list->is_array()) throw CalibrationError(path + ": must be a list of {\"camera\": [x,y,z], \"robot\": [x,y,z]}");
+        for (size_t k = 0; k < list->size(); ++k) {
+            const std::string at = base + "/" + std::to_string(k);
+            ssm::json::Obj e(path, (*list)[k], at);
+            Eigen::Vector3d v[2];
+            int n = 0;
+            for (const char* side : {"camera", "robot"}) {
+                const nlohmann::json& a = e.array(side);
+                if (a.size() != 3) e.fail(side, ssm::json::show(a), "must be [x, y, z] (m)");
+                for (int c = 0; c < 3; ++c)
+                    v[n](c) = ssm::json::number_at(path, at + "/" + side + "/" + std::to_string(c), a[size_t(c)]);
+                ++n;
+            }
+            e.finish();
+            cam.push_back(v[0]);
+            rob.push_back(v[1]);
+        }
+    } catch (const ssm::json::InputError& e) {
+        throw CalibrationError(e.what());
     }
 }
 

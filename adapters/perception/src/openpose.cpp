@@ -4,11 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+
+#include "ssm/json/strict.hpp"
 
 namespace ssm::perception {
 namespace {
@@ -30,15 +34,39 @@ const std::vector<std::string> kCoco17 = {
     "nose", "l_eye", "r_eye", "l_ear", "r_ear", "l_shoulder", "r_shoulder", "l_elbow", "r_elbow",
     "l_wrist", "r_wrist", "l_hip", "r_hip", "l_knee", "r_knee", "l_ankle", "r_ankle"};
 
+// Through the strict reader (REQ-INP-001): a second "people" array or a
+// second key anywhere is refused, never last-wins; special files refused.
 json parse_file(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw PoseError(path + ": cannot open file");
-    std::stringstream ss;
-    ss << f.rdbuf();
     try {
-        return json::parse(ss.str());
-    } catch (const json::exception& e) {
-        throw PoseError(path + ": not valid JSON: " + e.what());
+        return ssm::json::parse_file(path);
+    } catch (const ssm::json::InputError& e) {
+        throw PoseError(e.what());
+    }
+}
+
+// Keys written by OpenPose 1.0 to 1.7 (--write_json); anything else is refused.
+const std::set<std::string> kTopKeys = {"version", "people", "part_candidates"};
+const std::set<std::string> kPersonKeys = {
+    "person_id", "pose_keypoints_2d", "face_keypoints_2d", "hand_left_keypoints_2d", "hand_right_keypoints_2d",
+    "pose_keypoints_3d", "face_keypoints_3d", "hand_left_keypoints_3d", "hand_right_keypoints_3d",
+    "pose_keypoints", "face_keypoints", "hand_left_keypoints", "hand_right_keypoints"};
+// COCO keypoint results and annotation files (cocodataset.org/#format-data).
+const std::set<std::string> kCocoTopKeys = {"info", "licenses", "images", "annotations", "categories"};
+const std::set<std::string> kCocoEntryKeys = {"id", "image_id", "category_id", "keypoints", "num_keypoints", "score",
+                                              "bbox", "area", "iscrowd", "segmentation"};
+
+void only_keys(const json& o, const std::set<std::string>& keys, const std::string& where) {
+    for (auto it = o.begin(); it != o.end(); ++it)
+        if (!keys.count(it.key()))
+            throw PoseError(where + "/" + ssm::json::escape_pointer(it.key()) + ": " + ssm::json::show(it.value()) +
+                            ": unknown key");
+}
+
+long integer_of(const json& v, const std::string& where) {
+    try {
+        return static_cast<long>(ssm::json::integer_at("", "", v, INT64_MIN, INT64_MAX));
+    } catch (const ssm::json::InputError& e) {
+        throw PoseError(where + ": " + e.value() + ": " + e.reason());
     }
 }
 
@@ -99,21 +127,32 @@ Frame2D read_openpose(const std::string& path, PoseModel model) {
             throw PoseError(path + ": /version: " + std::to_string(f.version) + ": only versions 1.0 to 1.3 are supported");
     }
     if (!j.contains("people") || !j["people"].is_array()) throw PoseError(path + ": /people: missing or not a list");
+    only_keys(j, kTopKeys, path + ": ");
     const size_t n = pose_model_names(model).size();
     for (size_t p = 0; p < j["people"].size(); ++p) {
         const json& person = j["people"][p];
         const std::string where = path + ": /people/" + std::to_string(p);
         if (!person.is_object() || (!person.contains("pose_keypoints_2d") && !person.contains("pose_keypoints")))
             throw PoseError(where + "/pose_keypoints_2d: missing");
+        only_keys(person, kPersonKeys, where);
+        if (person.contains("pose_keypoints_2d") && person.contains("pose_keypoints"))
+            throw PoseError(where + "/pose_keypoints: both pose_keypoints (1.0) and pose_keypoints_2d: which one holds the pose?");
         const json& k = person.contains("pose_keypoints_2d") ? person["pose_keypoints_2d"] : person["pose_keypoints"];
         if (!k.is_array()) throw PoseError(where + "/pose_keypoints_2d: not a list");
         if (k.size() != 3 * n)
             throw PoseError(where + "/pose_keypoints_2d: " + std::to_string(k.size()) + " numbers, " +
                             std::to_string(3 * n) + " expected for this model (" + std::to_string(n) + " keypoints x 3)");
         Person2D out;
-        if (person.contains("person_id") && person["person_id"].is_array() && !person["person_id"].empty() &&
-            person["person_id"][0].is_number())
-            out.person_id = person["person_id"][0].get<long>();
+        if (person.contains("person_id")) {
+            // OpenPose writes [id] (-1 without tracking); a bare integer is accepted too.
+            const json& id = person["person_id"];
+            if (id.is_array()) {
+                if (id.size() != 1) throw PoseError(where + "/person_id: " + ssm::json::show(id) + ": must hold one integer");
+                out.person_id = integer_of(id[0], where + "/person_id/0");
+            } else {
+                out.person_id = integer_of(id, where + "/person_id");
+            }
+        }
         for (size_t i = 0; i < n; ++i) {
             for (size_t c = 0; c < 3; ++c)
                 if (!k[3 * i + c].is_number())
@@ -148,6 +187,7 @@ std::vector<Frame2D> read_coco17(const std::string& path) {
     if (j.is_array()) {
         list = &j;
     } else if (j.is_object() && j.contains("annotations") && j["annotations"].is_array()) {
+        only_keys(j, kCocoTopKeys, path + ": ");
         list = &j["annotations"];
         annotations = true;
     } else {
@@ -159,11 +199,12 @@ std::vector<Frame2D> read_coco17(const std::string& path) {
         const std::string where = path + ": /" + (annotations ? std::string("annotations/") : std::string()) + std::to_string(a);
         if (!e.is_object() || !e.contains("keypoints") || !e["keypoints"].is_array())
             throw PoseError(where + "/keypoints: missing");
-        if (e.contains("category_id") && e["category_id"].is_number() && e["category_id"].get<long>() != 1) continue;  // not a person
+        only_keys(e, kCocoEntryKeys, where);
+        if (e.contains("category_id") && integer_of(e["category_id"], where + "/category_id") != 1) continue;  // not a person
         const json& k = e["keypoints"];
         if (k.size() != 51) throw PoseError(where + "/keypoints: " + std::to_string(k.size()) + " numbers, COCO-17 has 51");
-        if (!e.contains("image_id") || !e["image_id"].is_number()) throw PoseError(where + "/image_id: missing");
-        const long img = e["image_id"].get<long>();
+        if (!e.contains("image_id")) throw PoseError(where + "/image_id: missing");
+        const long img = integer_of(e["image_id"], where + "/image_id");
         Person2D p;
         for (size_t i = 0; i < 17; ++i) {
             for (size_t c = 0; c < 3; ++c)

@@ -4,70 +4,84 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstdint>
 #include <nlohmann/json.hpp>
+
+#include "ssm/json/strict.hpp"
 
 namespace ssm::perception {
 namespace fs = std::filesystem;
 
+// The strict reader (REQ-INP-001, REQ-INP-002): every key of spec/session.md
+// and nothing else; a misspelt lift option is refused, never ignored.
 Session load_session(const std::string& dir) {
     const std::string path = (fs::path(dir) / "session.json").string();
-    std::ifstream in(path);
-    if (!in) throw CameraError(path + ": cannot open file (a session is a folder with session.json)");
-    nlohmann::json j;
-    try {
-        in >> j;
-    } catch (const std::exception& e) {
-        throw CameraError(path + ": not valid JSON: " + e.what());
-    }
-    auto str = [&](const nlohmann::json& o, const char* k, const std::string& where) {
-        if (!o.contains(k) || !o[k].is_string()) throw CameraError(path + ": " + where + "/" + k + ": missing or not a string");
-        return o[k].get<std::string>();
-    };
-    auto rel = [&](const std::string& p) { return (fs::path(dir) / p).string(); };
-    if (str(j, "format", "") != "ssm-session/1") throw CameraError(path + ": /format: must be \"ssm-session/1\"");
     Session s;
     s.dir = dir;
+    auto rel = [&](const std::string& p) { return (fs::path(dir) / p).string(); };
     try {
-        s.model = pose_model_from_name(str(j, "pose_model", ""));
-    } catch (const PoseError& e) {
-        throw CameraError(path + ": /pose_model: " + e.what());
-    }
-    if (s.model == PoseModel::Coco17) throw CameraError(path + ": /pose_model: COCO17 files hold many images; convert to frames first");
-    s.intrinsics = load_intrinsics(rel(str(j, "intrinsics", "")));
-    if (j.contains("depth_scale")) {
-        if (!j["depth_scale"].is_number() || !(j["depth_scale"].get<double>() > 0))
-            throw CameraError(path + ": /depth_scale: must be a number > 0");
-        s.intrinsics.depth_scale = j["depth_scale"].get<double>();
-    }
-    s.calibration = load_calibration(rel(str(j, "calibration", "")));
-    if (j.contains("lift")) {
-        const auto& l = j["lift"];
-        auto num = [&](const char* k, double def) {
-            if (!l.contains(k)) return def;
-            if (!l[k].is_number()) throw CameraError(path + ": /lift/" + k + ": not a number");
-            return l[k].get<double>();
-        };
-        s.lift.window = int(num("window", s.lift.window));
-        s.lift.min_valid = int(num("min_valid", s.lift.min_valid));
-        s.lift.min_depth_m = num("min_depth", s.lift.min_depth_m);
-        s.lift.max_depth_m = num("max_depth", s.lift.max_depth_m);
-        s.lift.max_spread_m = num("max_spread", s.lift.max_spread_m);
-        s.lift.skeleton_slack_m = num("skeleton_slack", s.lift.skeleton_slack_m);
-        s.lift.skeleton_min_confidence = num("skeleton_min_confidence", s.lift.skeleton_min_confidence);
-        if (s.lift.window < 0 || s.lift.window > 32 || s.lift.min_valid < 1 || !(s.lift.min_depth_m < s.lift.max_depth_m))
-            throw CameraError(path + ": /lift: window in [0, 32], min_valid >= 1, min_depth < max_depth");
-    }
-    if (j.contains("joints")) s.joints = rel(str(j, "joints", ""));
-    if (!j.contains("frames") || !j["frames"].is_array() || j["frames"].empty())
-        throw CameraError(path + ": /frames: missing or empty");
-    for (size_t k = 0; k < j["frames"].size(); ++k) {
-        const auto& f = j["frames"][k];
-        const std::string where = "/frames/" + std::to_string(k);
-        if (!f.is_object() || !f.contains("t") || !f["t"].is_number()) throw CameraError(path + ": " + where + "/t: missing or not a number");
-        SessionFrame sf{f["t"].get<double>(), rel(str(f, "keypoints", where)), rel(str(f, "depth", where)), ""};
-        if (f.contains("color")) sf.color = rel(str(f, "color", where));
-        if (!s.frames.empty() && sf.t < s.frames.back().t) throw CameraError(path + ": " + where + "/t: time goes backwards");
-        s.frames.push_back(sf);
+        nlohmann::json j;
+        try {
+            j = ssm::json::parse_file(path);
+        } catch (const ssm::json::InputError& e) {
+            if (!fs::exists(path)) throw CameraError(std::string(e.what()) + " (a session is a folder with session.json)");
+            throw;
+        }
+        ssm::json::Obj o(path, j, "");
+        if (o.string("format") != "ssm-session/1") o.fail("format", ssm::json::show(j["format"]), "must be \"ssm-session/1\"");
+        const std::string model = o.string("pose_model");
+        try {
+            s.model = pose_model_from_name(model);
+        } catch (const PoseError& e) {
+            o.fail("pose_model", ssm::json::show(j["pose_model"]), e.what());
+        }
+        if (s.model == PoseModel::Coco17)
+            o.fail("pose_model", "\"COCO17\"", "COCO17 files hold many images; convert to frames first");
+        s.intrinsics = load_intrinsics(rel(o.string("intrinsics")));
+        if (o.has("depth_scale")) {
+            const double ds = o.number("depth_scale");
+            if (!(ds > 0)) o.fail("depth_scale", ssm::json::show(j["depth_scale"]), "must be a number > 0");
+            s.intrinsics.depth_scale = ds;
+        }
+        s.calibration = load_calibration(rel(o.string("calibration")));
+        if (o.has("lift")) {
+            ssm::json::Obj l = o.object("lift");
+            s.lift.window = int(l.integer_or("window", 0, 32, s.lift.window));
+            s.lift.min_valid = int(l.integer_or("min_valid", 1, 65 * 65, s.lift.min_valid));
+            s.lift.min_depth_m = l.number_or("min_depth", s.lift.min_depth_m);
+            s.lift.max_depth_m = l.number_or("max_depth", s.lift.max_depth_m);
+            s.lift.max_spread_m = l.number_or("max_spread", s.lift.max_spread_m);
+            s.lift.skeleton_slack_m = l.number_or("skeleton_slack", s.lift.skeleton_slack_m);
+            s.lift.skeleton_min_confidence = l.number_or("skeleton_min_confidence", s.lift.skeleton_min_confidence);
+            l.finish();
+            if (!(s.lift.min_depth_m < s.lift.max_depth_m))
+                o.fail("lift", ssm::json::show(j["lift"]), "min_depth must be below max_depth");
+        }
+        if (o.has("joints")) s.joints = rel(o.string("joints"));
+        if (o.has("ground_truth")) s.ground_truth = rel(o.string("ground_truth"));  // read by ssm replay
+        if (o.has("capture")) {  // the record of ssm capture
+            ssm::json::Obj c = o.object("capture");
+            (void)c.string("generator");
+            (void)c.string("librealsense");
+            (void)c.integer("skipped_incomplete", 0, INT64_MAX);
+            (void)c.integer("skipped_out_of_order", 0, INT64_MAX);
+            c.finish();
+        }
+        const nlohmann::json& frames = o.array("frames");
+        if (frames.empty()) o.fail("frames", "[]", "no frames");
+        for (size_t k = 0; k < frames.size(); ++k) {
+            const std::string where = "/frames/" + std::to_string(k);
+            ssm::json::Obj f(path, frames[k], where);
+            SessionFrame sf{f.number("t"), rel(f.string("keypoints")), rel(f.string("depth")), ""};
+            if (f.has("color")) sf.color = rel(f.string("color"));
+            f.finish();
+            if (!s.frames.empty() && sf.t < s.frames.back().t)
+                f.fail("t", ssm::json::show(frames[k]["t"]), "time goes backwards");
+            s.frames.push_back(sf);
+        }
+        o.finish();
+    } catch (const ssm::json::InputError& e) {
+        throw CameraError(e.what());
     }
     return s;
 }

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "ssm/json/strict.hpp"
 #include <set>
 #include <sstream>
 
@@ -44,8 +46,13 @@ void check_time(const JointLog& log, double t, const std::string& where) {
 }  // namespace
 
 JointLog read_joint_log(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw JointLogError(path + ": cannot open file");
+    // A regular file of bounded size (REQ-INP-003): never a FIFO or /dev/zero.
+    std::istringstream in;
+    try {
+        in.str(ssm::json::read_file(path, std::size_t(1) << 30));
+    } catch (const ssm::json::InputError& e) {
+        throw JointLogError(e.what());
+    }
     JointLog log;
     std::string line;
     size_t lineno = 0;
@@ -81,12 +88,19 @@ JointLog read_joint_log(const std::string& path) {
             const std::string where = path + ":" + std::to_string(lineno);
             nlohmann::ordered_json j;
             try {
+                // The strict reader first (a duplicate joint is refused, never last-wins),
+                // then the same text in file order (the first line's order names the columns).
+                const nlohmann::json strict = ssm::json::parse(line, where, ssm::json::Limits{1u << 20, 8});
+                ssm::json::Obj o(where, strict, "");
+                (void)o.number("t");
+                ssm::json::Obj joints = o.object("joints");
+                for (auto it = strict["joints"].begin(); it != strict["joints"].end(); ++it) (void)joints.number(it.key());
+                joints.finish();
+                o.finish();
                 j = nlohmann::ordered_json::parse(line);
-            } catch (const std::exception& e) {
-                throw JointLogError(where + ": not valid JSON (" + e.what() + ")");
+            } catch (const ssm::json::InputError& e) {
+                throw JointLogError(e.what());
             }
-            if (!j.is_object() || !j.contains("t") || !j["t"].is_number() || !j.contains("joints") || !j["joints"].is_object())
-                throw JointLogError(where + ": must be {\"t\": s, \"joints\": {name: value}}");
             if (log.joints.empty())
                 for (auto it = j["joints"].begin(); it != j["joints"].end(); ++it) log.joints.push_back(it.key());
             if (j["joints"].size() != log.joints.size())

@@ -12,21 +12,16 @@
 #include <nlohmann/json.hpp>
 
 #include "ssm/config/iso15066.hpp"
+#include "ssm/json/strict.hpp"
 #include "ssm/robots/urdf_chain.hpp"
 #include "ssm/ssm.h"
 
 namespace ssm::config {
 
 // Every mistake: "<file>: <JSON pointer>: <value>: <reason>".
-class ConfigError : public std::runtime_error {
+class ConfigError : public ssm::json::InputError {
 public:
-    ConfigError(const std::string& file, const std::string& pointer, const std::string& value,
-                const std::string& reason);
-    const std::string& pointer() const { return pointer_; }
-    const std::string& reason() const { return reason_; }
-
-private:
-    std::string pointer_, reason_;
+    using ssm::json::InputError::InputError;
 };
 
 struct CellConfig {

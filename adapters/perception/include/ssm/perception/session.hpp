@@ -30,6 +30,7 @@ struct Session {
     LiftParams lift;
     std::vector<SessionFrame> frames;
     std::string joints;       // optional joint log (CSV or JSON lines)
+    std::string ground_truth;  // simulated sessions: the ground-truth JSON lines (empty: none)
 };
 
 struct Keypoint3D {

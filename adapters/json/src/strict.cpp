@@ -1,0 +1,258 @@
+// The strict JSON reader.
+// Implements: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004
+// SPDX-License-Identifier: Apache-2.0
+#include "ssm/json/strict.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+
+namespace ssm::json {
+
+InputError::InputError(const std::string& file, const std::string& pointer, const std::string& value,
+                       const std::string& reason)
+    : std::runtime_error(file + ": " + (pointer.empty() ? "/" : pointer) + ": " + value + ": " + reason),
+      file_(file),
+      pointer_(pointer.empty() ? "/" : pointer),
+      value_(value),
+      reason_(reason) {}
+
+namespace {
+
+[[noreturn]] void file_error(const std::string& path, const std::string& why) {
+    throw InputError(path, "/", "(file)", why);
+}
+
+const char* kind_of(mode_t m) {
+    if (S_ISDIR(m)) return "a directory";
+    if (S_ISFIFO(m)) return "a FIFO";
+    if (S_ISCHR(m)) return "a character device";
+    if (S_ISBLK(m)) return "a block device";
+    if (S_ISSOCK(m)) return "a socket";
+    return "not a regular file";
+}
+
+struct Fd {
+    int fd;
+    ~Fd() {
+        if (fd >= 0) ::close(fd);
+    }
+};
+
+// The library's message without its "[json.exception.parse_error.101] " tag.
+std::string without_prefix(const std::string& what) {
+    const auto at = what.find("] ");
+    return what.compare(0, 16, "[json.exception.") == 0 && at != std::string::npos ? what.substr(at + 2) : what;
+}
+
+// Thrown from the parser callback; caught in parse() and turned into InputError.
+struct Stop {
+    std::string pointer, value, reason;
+};
+
+}  // namespace
+
+std::string read_file(const std::string& path, std::size_t max_bytes) {
+    // O_NONBLOCK: opening a FIFO without a writer must not block; the type is
+    // checked on the descriptor (no race between a stat and the open).
+    Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+    if (f.fd < 0) file_error(path, std::string("cannot open file (") + std::strerror(errno) + ")");
+    struct stat st {};
+    if (::fstat(f.fd, &st) != 0) file_error(path, std::string("cannot stat file (") + std::strerror(errno) + ")");
+    if (!S_ISREG(st.st_mode)) file_error(path, std::string("is ") + kind_of(st.st_mode) + ", not a regular file");
+    if (st.st_size < 0 || static_cast<unsigned long long>(st.st_size) > max_bytes)
+        file_error(path, "larger than " + std::to_string(max_bytes) + " bytes (" + std::to_string(st.st_size) + ")");
+    std::string out;
+    out.resize(static_cast<std::size_t>(st.st_size));
+    std::size_t have = 0;
+    char extra[4096];
+    for (;;) {
+        char* dst = have < out.size() ? &out[have] : extra;
+        const std::size_t room = have < out.size() ? out.size() - have : sizeof extra;
+        const ssize_t n = ::read(f.fd, dst, room);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            file_error(path, std::string("read error (") + std::strerror(errno) + ")");
+        }
+        if (n == 0) break;
+        if (dst == extra) {  // the file grew while being read
+            if (out.size() + std::size_t(n) > max_bytes) file_error(path, "larger than " + std::to_string(max_bytes) + " bytes");
+            out.append(extra, std::size_t(n));
+            have = out.size();
+        } else {
+            have += std::size_t(n);
+        }
+    }
+    out.resize(have);
+    return out;
+}
+
+std::string escape_pointer(const std::string& key) {
+    std::string out;
+    for (char c : key) {
+        if (c == '~') out += "~0";
+        else if (c == '/') out += "~1";
+        else out += c;
+    }
+    return out;
+}
+
+std::string show(const json& v) {
+    std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
+    if (s.size() > 60) s = s.substr(0, 57) + "...";
+    return s;
+}
+
+json parse(const std::string& text, const std::string& source, const Limits& lim, const char* whole) {
+    if (text.size() > lim.max_bytes)
+        throw InputError(source, "/", whole, "larger than " + std::to_string(lim.max_bytes) + " bytes");
+    // The path of keys and indices to the current value, for pointers.
+    struct Level {
+        bool object;
+        std::set<std::string> keys;
+        std::string key;
+        std::size_t index;
+    };
+    std::vector<Level> stack;
+    auto pointer = [&](std::size_t upto) {
+        std::string p;
+        for (std::size_t d = 0; d < upto && d < stack.size(); ++d) {
+            const Level& l = stack[d];
+            p += "/" + (l.object ? escape_pointer(l.key) : std::to_string(l.index));
+        }
+        return p.empty() ? std::string("/") : p;
+    };
+    auto value_done = [&]() {  // a value of the enclosing array ended
+        if (!stack.empty() && !stack.back().object) ++stack.back().index;
+    };
+    auto cb = [&](int /*depth*/, json::parse_event_t ev, json& parsed) -> bool {
+        switch (ev) {
+            case json::parse_event_t::object_start:
+            case json::parse_event_t::array_start:
+                if (int(stack.size()) >= lim.max_depth)
+                    throw Stop{pointer(stack.size()), "(nesting)",
+                               "nested deeper than " + std::to_string(lim.max_depth) + " levels"};
+                stack.push_back(Level{ev == json::parse_event_t::object_start, {}, {}, 0});
+                break;
+            case json::parse_event_t::object_end:
+            case json::parse_event_t::array_end:
+                stack.pop_back();
+                value_done();
+                break;
+            case json::parse_event_t::key: {
+                const std::string k = parsed.get<std::string>();
+                Level& l = stack.back();
+                l.key = k;
+                if (!l.keys.insert(k).second) throw Stop{pointer(stack.size()), show(json(k)), "duplicate key"};
+                break;
+            }
+            case json::parse_event_t::value:
+                value_done();
+                break;
+        }
+        return true;
+    };
+    try {
+        return json::parse(text, cb);
+    } catch (const Stop& s) {
+        throw InputError(source, s.pointer, s.value, s.reason);
+    } catch (const json::parse_error& e) {
+        throw InputError(source, "/", whole, "not valid JSON: " + without_prefix(e.what()));
+    } catch (const json::out_of_range& e) {
+        throw InputError(source, "/", whole, "number out of range: " + without_prefix(e.what()));
+    } catch (const json::exception& e) {
+        throw InputError(source, "/", whole, "not valid JSON: " + without_prefix(e.what()));
+    }
+}
+
+json parse_file(const std::string& path, const Limits& lim) {
+    return parse(read_file(path, lim.max_bytes), path, lim, "(file)");
+}
+
+Obj::Obj(const std::string& file, const json& j, std::string ptr) : file_(file), j_(j), ptr_(std::move(ptr)) {
+    if (!j_.is_object()) fail_here(show(j_), "must be an object");
+}
+
+const json& Obj::get(const std::string& key) {
+    if (!has(key)) fail(key, "(absent)", "required key missing");
+    used_.insert(key);
+    return j_.at(key);
+}
+
+double Obj::number(const std::string& key) { return number_at(file_, at(key), get(key)); }
+
+std::optional<double> Obj::opt_number(const std::string& key) {
+    return has(key) ? std::optional<double>(number(key)) : std::nullopt;
+}
+
+int64_t Obj::integer(const std::string& key, int64_t lo, int64_t hi) { return integer_at(file_, at(key), get(key), lo, hi); }
+
+bool Obj::boolean(const std::string& key) {
+    const json& v = get(key);
+    if (!v.is_boolean()) fail(key, show(v), "must be true or false");
+    return v.get<bool>();
+}
+
+std::string Obj::string(const std::string& key) {
+    const json& v = get(key);
+    if (!v.is_string()) fail(key, show(v), "must be a string");
+    return v.get<std::string>();
+}
+
+std::string Obj::choice(const std::string& key, const std::vector<std::string>& options, const std::string& def) {
+    if (!has(key)) return def;
+    const std::string s = string(key);
+    if (std::find(options.begin(), options.end(), s) == options.end()) {
+        std::string list;
+        for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
+        fail(key, show(json(s)), "must be one of " + list);
+    }
+    return s;
+}
+
+const json& Obj::array(const std::string& key) {
+    const json& v = get(key);
+    if (!v.is_array()) fail(key, show(v), "must be an array");
+    return v;
+}
+
+void Obj::finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+        if (!used_.count(it.key())) fail(it.key(), show(it.value()), "unknown key");
+    }
+}
+
+void Obj::fail(const std::string& key, const std::string& value, const std::string& why) const {
+    throw InputError(file_, at(key), value, why);
+}
+
+void Obj::fail_here(const std::string& value, const std::string& why) const { throw InputError(file_, ptr_, value, why); }
+
+int64_t integer_at(const std::string& file, const std::string& ptr, const json& v, int64_t lo, int64_t hi) {
+    int64_t n = 0;
+    if (v.is_number_integer()) {
+        if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(INT64_MAX))
+            throw InputError(file, ptr, show(v), "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        n = v.get<int64_t>();
+    } else {
+        throw InputError(file, ptr, show(v), v.is_number() ? "must be an integer (no fraction or exponent)"
+                                                          : "must be an integer");
+    }
+    if (n < lo || n > hi)
+        throw InputError(file, ptr, show(v), "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return n;
+}
+
+double number_at(const std::string& file, const std::string& ptr, const json& v) {
+    if (!v.is_number()) throw InputError(file, ptr, show(v), "must be a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) throw InputError(file, ptr, show(v), "must be finite");
+    return d;
+}
+
+}  // namespace ssm::json

@@ -1,0 +1,126 @@
+// The strict reader: duplicates, nesting, sizes, special files, types, messages.
+// Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004
+// SPDX-License-Identifier: Apache-2.0
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include "ssm/json/strict.hpp"
+
+namespace fs = std::filesystem;
+using ssm::json::InputError;
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string::npos, std::string(e.what()).find("[json.exception")) << e.what();
+        return e.what();
+    }
+    return "(no error)";
+}
+std::string parse_error(const std::string& text, const ssm::json::Limits& lim = {}) {
+    return error_of([&] { (void)ssm::json::parse(text, "in.json", lim); });
+}
+fs::path scratch(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("ssm_test_strict_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d / name;
+}
+}  // namespace
+
+TEST(StrictJson, DuplicateKeysAreRefusedAtEveryDepthWithTheirPointer) {
+    EXPECT_EQ("in.json: /a: \"a\": duplicate key", parse_error(R"({"a":1,"a":2})"));
+    EXPECT_EQ("in.json: /persons/0/keypoints/r_wrist: \"r_wrist\": duplicate key",
+              parse_error(R"({"persons":[{"keypoints":{"r_wrist":[1,2,3],"r_wrist":[4,5,6]}}]})"));
+    EXPECT_EQ("in.json: /x/2/y: \"y\": duplicate key", parse_error(R"({"x":[1,{"y":1},{"y":1,"y":1}]})"));
+    EXPECT_EQ("in.json: /x/1/0/k: \"k\": duplicate key", parse_error(R"({"x":[[1],[{"k":1,"k":2}]]})"));
+    // A pointer escapes / and ~.
+    EXPECT_EQ("in.json: /a~1b~0: \"a/b~\": duplicate key", parse_error(R"({"a/b~":1,"a/b~":2})"));
+    // The same key in sibling objects is no duplicate.
+    EXPECT_NO_THROW((void)ssm::json::parse(R"({"p":[{"a":1},{"a":2}],"q":{"a":3}})", "in.json"));
+}
+
+TEST(StrictJson, NestingIsBoundedBeforeAnythingIsBuilt) {
+    const std::string deep = std::string(200000, '[') + std::string(200000, ']');
+    EXPECT_EQ("in.json: /0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/"
+              "0/0/0/0/0/0/0/0/0/0/0/0: (nesting): nested deeper than 64 levels",
+              parse_error(deep));
+    const std::string objs = [] {
+        std::string s;
+        for (int k = 0; k < 50000; ++k) s += "{\"a\":";
+        s += "1";
+        for (int k = 0; k < 50000; ++k) s += "}";
+        return s;
+    }();
+    EXPECT_NE(std::string::npos, parse_error(objs).find("nested deeper than 64 levels"));
+    EXPECT_NE(std::string::npos, parse_error("[[[1]]]", {1u << 20, 2}).find("/0/0: (nesting): nested deeper than 2 levels"));
+    EXPECT_NO_THROW((void)ssm::json::parse("[[1]]", "in.json", {1u << 20, 2}));
+}
+
+TEST(StrictJson, SizeSyntaxAndNumbers) {
+    EXPECT_EQ("in.json: /: (input): larger than 10 bytes", parse_error("[1,2,3,4,5,6]", {10, 64}));
+    EXPECT_NE(std::string::npos, parse_error("{\"a\":1,}").find("in.json: /: (input): not valid JSON: parse error"));
+    EXPECT_NE(std::string::npos, parse_error("[NaN]").find("not valid JSON"));
+    EXPECT_NE(std::string::npos, parse_error("[1e400]").find("number out of range"));
+    EXPECT_NE(std::string::npos, parse_error("").find("not valid JSON"));
+    EXPECT_NE(std::string::npos, parse_error("{} {}").find("not valid JSON"));
+}
+
+TEST(StrictJson, SpecialFilesAreRefusedAtOnceNamingWhatTheyAre) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ("/dev/zero: /: (file): is a character device, not a regular file",
+              error_of([] { (void)ssm::json::read_file("/dev/zero"); }));
+    EXPECT_NE(std::string::npos, error_of([] { (void)ssm::json::parse_file("/dev/urandom"); }).find("character device"));
+    const fs::path fifo = scratch("fifo");
+    fs::remove(fifo);
+    ASSERT_EQ(0, ::mkfifo(fifo.c_str(), 0600));
+    EXPECT_EQ(fifo.string() + ": /: (file): is a FIFO, not a regular file",
+              error_of([&] { (void)ssm::json::read_file(fifo.string()); }));
+    const fs::path dir = scratch("dir");
+    fs::create_directories(dir);
+    EXPECT_EQ(dir.string() + ": /: (file): is a directory, not a regular file",
+              error_of([&] { (void)ssm::json::read_file(dir.string()); }));
+    EXPECT_NE(std::string::npos,
+              error_of([] { (void)ssm::json::read_file("/nonexistent/x.json"); }).find("cannot open file (No such file or directory)"));
+    const fs::path big = scratch("big.json");
+    std::ofstream(big) << std::string(2000, ' ') << "[]";
+    EXPECT_NE(std::string::npos, error_of([&] { (void)ssm::json::read_file(big.string(), 1000); }).find("larger than 1000 bytes (2002)"));
+    EXPECT_EQ(std::string(2000, ' ') + "[]", ssm::json::read_file(big.string(), 2002));
+    // Through a symbolic link the target's type counts.
+    const fs::path link = scratch("zero.json");
+    fs::remove(link);
+    fs::create_symlink("/dev/zero", link);
+    EXPECT_NE(std::string::npos, error_of([&] { (void)ssm::json::parse_file(link.string()); }).find("character device"));
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
+    fs::remove_all(fifo.parent_path());
+}
+
+TEST(StrictJson, ObjRefusesUnknownKeysWrongTypesAndFractions) {
+    const auto j = ssm::json::parse(R"({"n":2,"f":2.9,"e":2.0,"s":"x","b":true,"o":{"k":1},"extra":[1]})", "in.json");
+    ssm::json::Obj o("in.json", j, "");
+    EXPECT_EQ(2, o.integer("n", 0, 10));
+    EXPECT_EQ("in.json: /f: 2.9: must be an integer (no fraction or exponent)", error_of([&] { o.integer("f", 0, 10); }));
+    EXPECT_EQ("in.json: /e: 2.0: must be an integer (no fraction or exponent)", error_of([&] { o.integer("e", 0, 10); }));
+    EXPECT_EQ("in.json: /n: 2: must be an integer in [3, 10]", error_of([&] { o.integer("n", 3, 10); }));
+    EXPECT_EQ("in.json: /s: \"x\": must be a number", error_of([&] { o.number("s"); }));
+    EXPECT_EQ("in.json: /n: 2: must be a string", error_of([&] { o.string("n"); }));
+    EXPECT_EQ("in.json: /s: \"x\": must be true or false", error_of([&] { o.boolean("s"); }));
+    EXPECT_TRUE(o.boolean("b"));
+    EXPECT_EQ("in.json: /missing: (absent): required key missing", error_of([&] { o.number("missing"); }));
+    ssm::json::Obj inner = o.object("o");
+    EXPECT_EQ("in.json: /o/k: 1: unknown key", error_of([&] { inner.finish(); }));
+    (void)inner.integer("k", 0, 1);
+    EXPECT_NO_THROW(inner.finish());
+    EXPECT_EQ("in.json: /extra: [1]: unknown key", error_of([&] { o.finish(); }));
+    EXPECT_EQ("in.json: /: [1]: must be an object",
+              error_of([] { ssm::json::Obj("in.json", ssm::json::json::array({1}), ""); }));
+}
