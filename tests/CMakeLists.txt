@@ -80,6 +80,11 @@ if(SSM_BUILD_ADAPTERS)
   target_link_libraries(test_fk PRIVATE ssm::adapter_robots rapidcheck rapidcheck_gtest)
   set_tests_properties(test_fk PROPERTIES ENVIRONMENT "RC_PARAMS=${SSM_TEST_RC_PARAMS}")
   ssm_adapter_test(test_robot_side unit/test_robot_side.cpp)
+  add_test(NAME test_monitor_stream
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_monitor_stream.py $<TARGET_FILE:ssm>
+            ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
+  add_test(NAME test_robustness
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/robustness/robustness.py run $<TARGET_FILE:ssm>)
   add_test(NAME test_naoqi_bridge
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/robots/test_naoqi_bridge.py
             $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)

@@ -1,7 +1,16 @@
 // `ssm monitor CONFIG [FRAMES]`
-// Implements: REQ-CLI-002
+// Implements: REQ-CLI-002, REQ-CLI-008
 // SPDX-License-Identifier: Apache-2.0
-#include <fstream>
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
 #include <iostream>
 
 #include "cli.hpp"
@@ -23,14 +32,117 @@ const CommandSpec& monitor_spec() {
         "Decision: {\"t\", \"mode\": STOP|REDUCED|NORMAL, \"speed\": 0|0.5|1, \"pair\": {\"person\",\n"
         "        \"human\", \"robot\"}, \"distance\", \"threshold\", \"margin\", \"faults\", \"flags\",\n"
         "        \"config_hash\"}.\n"
-        "A malformed line gives a STOP decision with the fault FRAME and a \"problem\",\n"
-        "and a message on standard error; it is never skipped.\n"
+        "A malformed, blank or over-long (1 MiB) line gives a STOP decision with the fault\n"
+        "FRAME and a \"problem\", and a message on standard error; it is never skipped.\n"
+        "Every decision line is flushed as it is written. When no line arrives within the\n"
+        "deadline, a STOP decision with the kernel's stale-data faults is written, again at\n"
+        "each deadline, until frames return (then the cell's resume rules apply). The end\n"
+        "of the input gives a last STOP decision with the problem \"end of input\".\n"
+        "FRAMES may be a regular file, a FIFO (waits for its writer) or a character device.\n"
         "",
         {
+        {"deadline", "MS",
+        "longest wait for a line before a STOP (default: the cell's smaller maximum\n"
+        "data age; 0: none)"},
         {"expect-hash", "HASH",
         "refuse to run unless the configuration's sha256 is HASH"}}};
     return spec;
 }
+
+namespace {
+
+constexpr size_t kMaxLine = size_t(1) << 20;  // a frame line: at most 1 MiB (REQ-INP-004)
+
+// Lines from a descriptor, with a deadline: poll() never blocks longer than
+// the time left, a line above kMaxLine is reported (and the rest of it
+// skipped) instead of filling memory, and data that never forms a line (as
+// /dev/zero) still lets the deadline fire.
+class LineSource {
+public:
+    enum Kind { kLine, kTooLong, kTimeout, kEnd, kError };
+    explicit LineSource(int fd) : fd_(fd) {}
+    // deadline_ms < 0: none.
+    Kind next(std::string& line, int64_t deadline_ms, std::string& error) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (;;) {
+            const size_t nl = buf_.find('\n', scanned_);
+            if (nl != std::string::npos) {
+                line.assign(buf_, 0, nl);
+                buf_.erase(0, nl + 1);
+                scanned_ = 0;
+                if (skipping_) {
+                    skipping_ = false;
+                    continue;  // the tail of a line already reported as too long
+                }
+                return kLine;
+            }
+            scanned_ = buf_.size();
+            if (buf_.size() > kMaxLine) {
+                buf_.clear();
+                scanned_ = 0;
+                if (!skipping_) {
+                    skipping_ = true;
+                    return kTooLong;
+                }
+            }
+            if (eof_) {
+                if (buf_.empty() || skipping_) return kEnd;
+                line.swap(buf_);
+                buf_.clear();
+                scanned_ = 0;
+                return kLine;
+            }
+            int wait = -1;
+            if (deadline_ms >= 0) {
+                const auto spent = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0).count();
+                if (spent >= deadline_ms) return kTimeout;
+                wait = int(std::min<int64_t>(deadline_ms - spent, 1 << 30));
+            }
+            pollfd p{fd_, POLLIN, 0};
+            const int pr = ::poll(&p, 1, wait);
+            if (pr < 0) {
+                if (errno == EINTR) continue;
+                error = std::string("poll: ") + std::strerror(errno);
+                return kError;
+            }
+            if (pr == 0) return kTimeout;
+            char chunk[65536];
+            const ssize_t n = ::read(fd_, chunk, sizeof chunk);
+            if (n < 0) {
+                if (errno == EINTR || errno == EAGAIN) continue;
+                error = std::string("read error: ") + std::strerror(errno);
+                return kError;
+            }
+            if (n == 0) {
+                eof_ = true;
+                continue;
+            }
+            buf_.append(chunk, size_t(n));
+        }
+    }
+
+private:
+    int fd_;
+    std::string buf_;
+    size_t scanned_ = 0;
+    bool skipping_ = false, eof_ = false;
+};
+
+// FRAMES: a regular file, a FIFO or a character device (a stream); a
+// directory or socket is refused naming it.
+int open_frames(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw UsageError(path + ": cannot open frames file (" + std::strerror(errno) + ")");
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !(S_ISREG(st.st_mode) || S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode))) {
+        ::close(fd);
+        throw UsageError(path + ": is " + (S_ISDIR(st.st_mode) ? "a directory" : "not a file or stream") +
+                         ", not a frames file");
+    }
+    return fd;
+}
+
+}  // namespace
 
 int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err) {
     const Args a = parse_args(argc, argv, 2, monitor_spec());
@@ -41,13 +153,20 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
     if (a.positional.empty() || a.positional.size() > 2)
         throw UsageError("expected CONFIG [FRAMES] (see --help)");
     const config::CellConfig cc = load_locked(a.positional[0], a, err);
-    std::ifstream file;
-    std::istream* src = &in;
-    if (a.positional.size() == 2 && a.positional[1] != "-") {
-        file.open(a.positional[1]);
-        if (!file) throw UsageError(a.positional[1] + ": cannot open frames file");
-        src = &file;
+    // The deadline: by default the cell's smaller maximum data age.
+    int64_t deadline_ms = int64_t(std::llround(1000.0 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s)));
+    if (const auto d = a.get("deadline")) {
+        char* end = nullptr;
+        const double v = std::strtod(d->c_str(), &end);
+        if (end == d->c_str() || *end != '\0' || !(v >= 0.0 && v <= 3600000.0) || v != std::floor(v))
+            throw UsageError("--deadline: '" + *d + "' is not a whole number of milliseconds in [0, 3600000]");
+        deadline_ms = v == 0.0 ? -1 : int64_t(v);
     }
+    // A descriptor (the real standard input or FRAMES) is read with the
+    // deadline; a stream handed in by an embedding caller (tests) line by line.
+    int fd = -1;
+    if (a.positional.size() == 2 && a.positional[1] != "-") fd = open_frames(a.positional[1]);
+    else if (&in == &std::cin) fd = 0;
     auto mon = std::make_unique<ssm_monitor>();
     ssm_config_error e;
     ssm_config_error_init(&e);
@@ -57,16 +176,54 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
         throw std::runtime_error(std::string("kernel refused the chain: ") + ssm_field_name(e.field));
     Frame f;
     int64_t last_now = 0;
-    std::string line;
+    bool last_ok = false;
+    int64_t line_now = 0;  // the kernel time after the last line
     long lineno = 0;
-    while (std::getline(*src, line)) {
+    auto emit = [&](const LineResult& r, bool frame_fault) {
+        if (!r.problem.empty()) err << "ssm monitor: " << (frame_fault ? "line " + std::to_string(lineno) + ": " : "") << r.problem << "\n";
+        out << decision_line(r.decision, cc, r.t, r.problem, std::nullopt, frame_fault) << std::endl;  // flushed
+    };
+    LineSource source(fd);
+    std::string line, error;
+    auto last_line = std::chrono::steady_clock::now();
+    for (;;) {
+        LineSource::Kind k;
+        if (fd >= 0) {
+            k = source.next(line, deadline_ms, error);
+        } else {
+            k = std::getline(in, line) ? (line.size() > kMaxLine ? LineSource::kTooLong : LineSource::kLine) : LineSource::kEnd;
+        }
+        if (k == LineSource::kTimeout) {
+            const int64_t elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - last_line).count();
+            emit(step_stale(*mon, cc, "no frame within the deadline (" + std::to_string(deadline_ms) + " ms)", f, last_ok,
+                            line_now, elapsed, last_now),
+                 false);
+            continue;
+        }
+        if (k == LineSource::kEnd || k == LineSource::kError) {
+            const int64_t elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - last_line).count();
+            emit(step_stale(*mon, cc, k == LineSource::kEnd ? "end of input" : error, f, last_ok, line_now, elapsed, last_now),
+                 false);
+            if (k == LineSource::kError) {
+                err << "ssm monitor: " << error << "\n";
+                return 1;
+            }
+            return 0;
+        }
         ++lineno;
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank lines carry no frame
+        last_line = std::chrono::steady_clock::now();
+        if (k == LineSource::kLine && line.size() > kMaxLine) k = LineSource::kTooLong;
+        if (k == LineSource::kTooLong) {
+            emit(step_bad(*mon, cc, "line longer than " + std::to_string(kMaxLine) + " bytes", f, last_now), true);
+            last_ok = false;
+            line_now = last_now;
+            continue;
+        }
         const LineResult r = step_line(*mon, cc, line, f, last_now);
-        if (!r.problem.empty()) err << "ssm monitor: line " << lineno << ": " << r.problem << "\n";
-        out << decision_line(r.decision, cc, r.t, r.problem, std::nullopt) << "\n";
+        last_ok = r.problem.empty();
+        line_now = last_now;
+        emit(r, true);
     }
-    return 0;
 }
 
 }  // namespace ssm::cli

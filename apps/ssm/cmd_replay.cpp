@@ -3,6 +3,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <iostream>
 
+#include <filesystem>
+
 #include "cli.hpp"
 #include "replay.hpp"
 
@@ -71,7 +73,9 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
     try {
         src = session_source(a.positional[0]);
     } catch (const std::runtime_error& e) {
-        throw UsageError(e.what());
+        // A SESSION that names nothing is a usage error; a bad session is a failure (exit 1).
+        if (!std::filesystem::exists(a.positional[0])) throw UsageError(e.what());
+        throw;
     }
     err << "ssm replay: " << src.frames << " frames, " << (o.closed_loop ? "closed loop (simulated Nao)" : "open loop (joint log)")
         << "\n";

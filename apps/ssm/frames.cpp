@@ -1,4 +1,4 @@
-// Implements: REQ-CLI-002, REQ-CLI-005
+// Implements: REQ-CLI-002, REQ-CLI-005, REQ-CLI-008, REQ-INP-001
 // SPDX-License-Identifier: Apache-2.0
 #include "frames.hpp"
 
@@ -33,7 +33,21 @@ bool only_keys(const json& o, std::initializer_list<const char*> keys, std::stri
         bool ok = false;
         for (const char* k : keys) ok = ok || it.key() == k;
         if (!ok) {
-            problem = where + ": unknown key \"" + it.key() + "\"";
+            problem = where + "/" + ssm::json::escape_pointer(it.key()) + ": " + ssm::json::show(it.value()) + ": unknown key";
+            return false;
+        }
+    }
+    return true;
+}
+// n numbers [a0, ...]: names the element that is not a number.
+bool numbers(const json& a, size_t n, double* v, const std::string& where, const char* shape, std::string& problem) {
+    if (!a.is_array() || a.size() != n) {
+        problem = where + ": " + ssm::json::show(a) + ": must be " + shape;
+        return false;
+    }
+    for (size_t k = 0; k < n; ++k) {
+        if (!number(a[k], v[k])) {
+            problem = where + "/" + std::to_string(k) + ": " + ssm::json::show(a[k]) + ": must be a number";
             return false;
         }
     }
@@ -62,7 +76,7 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
         return false;
     }
     t = tv;
-    if (!only_keys(j, {"t", "now", "persons", "robot", "frame"}, problem, "frame")) return false;
+    if (!only_keys(j, {"t", "now", "persons", "robot", "frame"}, problem, "")) return false;
     f.t = tv;
     if (!seconds_to_ns(tv, f.human_ns)) {
         problem = "/t: time out of range";
@@ -164,10 +178,7 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
         }
         const json& p = rj["keypoints"][cc.robot[k]];
         double v[3];
-        if (!p.is_array() || p.size() != 3 || !number(p[0], v[0]) || !number(p[1], v[1]) || !number(p[2], v[2])) {
-            problem = where + ": must be [x, y, z] (m)";
-            return false;
-        }
+        if (!numbers(p, 3, v, where, "[x, y, z] (m)", problem)) return false;
         f.robot->kp[k] = ssm_vec3{v[0], v[1], v[2]};
     }
 
@@ -196,12 +207,9 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
                 return false;
             }
             double v[4];
-            const json& a = it.value();
-            if (!a.is_array() || a.size() != 4 || !number(a[0], v[0]) || !number(a[1], v[1]) || !number(a[2], v[2]) ||
-                !number(a[3], v[3])) {
-                problem = where + "/keypoints/" + it.key() + ": must be [x, y, z, confidence]";
+            if (!numbers(it.value(), 4, v, where + "/keypoints/" + ssm::json::escape_pointer(it.key()), "[x, y, z, confidence]",
+                         problem))
                 return false;
-            }
             ssm_human_keypoint& k = f.human->persons[p].kp[i];
             k.p = ssm_vec3{v[0], v[1], v[2]};
             k.confidence = v[3];
@@ -225,27 +233,60 @@ LineResult step_line(ssm_monitor& mon, const config::CellConfig& cc, const std::
     LineResult r;
     std::memset(&r.decision, 0, sizeof r.decision);
     r.decision.struct_size = sizeof r.decision;
-    ssm_status st;
-    if (parse_frame(line, cc, f, r.problem, r.t)) {
-        st = f.use_joints ? ssm_monitor_step_joints(&mon, f.human.get(), f.joints.get(), f.now_ns, &r.decision)
-                          : ssm_monitor_step(&mon, f.human.get(), f.robot.get(), f.now_ns, &r.decision);
-        last_now_ns = std::max(last_now_ns, f.now_ns);
-    } else {
-        std::memset(f.human.get(), 0, sizeof(ssm_human_input));
-        std::memset(f.robot.get(), 0, sizeof(ssm_robot_input));
-        f.human->struct_size = sizeof(ssm_human_input);
-        f.robot->struct_size = sizeof(ssm_robot_input);
-        f.human->n_persons = SSM_MAX_PERSONS + 1;
-        f.human->capture_ns = f.robot->capture_ns = last_now_ns;
-        f.robot->n_keypoints = uint32_t(cc.robot.size());
-        st = ssm_monitor_step(&mon, f.human.get(), f.robot.get(), last_now_ns, &r.decision);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) return step_bad(mon, cc, "blank line: no frame", f, last_now_ns);
+    if (!parse_frame(line, cc, f, r.problem, r.t)) {
+        const std::optional<double> t = r.t;
+        r = step_bad(mon, cc, r.problem, f, last_now_ns);
+        r.t = t;
+        return r;
     }
+    const ssm_status st = f.use_joints ? ssm_monitor_step_joints(&mon, f.human.get(), f.joints.get(), f.now_ns, &r.decision)
+                                       : ssm_monitor_step(&mon, f.human.get(), f.robot.get(), f.now_ns, &r.decision);
+    last_now_ns = std::max(last_now_ns, f.now_ns);
+    if (st != SSM_OK) throw std::runtime_error(std::string("kernel step failed: ") + ssm_status_name(st));
+    return r;
+}
+
+LineResult step_bad(ssm_monitor& mon, const config::CellConfig& cc, const std::string& problem, Frame& f,
+                    int64_t& last_now_ns) {
+    LineResult r;
+    std::memset(&r.decision, 0, sizeof r.decision);
+    r.decision.struct_size = sizeof r.decision;
+    r.problem = problem;
+    std::memset(f.human.get(), 0, sizeof(ssm_human_input));
+    std::memset(f.robot.get(), 0, sizeof(ssm_robot_input));
+    f.human->struct_size = sizeof(ssm_human_input);
+    f.robot->struct_size = sizeof(ssm_robot_input);
+    f.human->n_persons = SSM_MAX_PERSONS + 1;
+    f.human->capture_ns = f.robot->capture_ns = last_now_ns;
+    f.robot->n_keypoints = uint32_t(cc.robot.size());
+    f.use_joints = false;
+    const ssm_status st = ssm_monitor_step(&mon, f.human.get(), f.robot.get(), last_now_ns, &r.decision);
+    if (st != SSM_OK) throw std::runtime_error(std::string("kernel step failed: ") + ssm_status_name(st));
+    return r;
+}
+
+LineResult step_stale(ssm_monitor& mon, const config::CellConfig& cc, const std::string& problem, Frame& f, bool last_ok,
+                      int64_t line_now_ns, int64_t elapsed_ns, int64_t& last_now_ns) {
+    if (!last_ok) return step_bad(mon, cc, problem, f, last_now_ns);
+    LineResult r;
+    std::memset(&r.decision, 0, sizeof r.decision);
+    r.decision.struct_size = sizeof r.decision;
+    r.problem = problem;
+    // Past both maximum ages: the kernel finds the data stale (age > max).
+    const double max_age_s = std::max(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s);
+    const int64_t past = int64_t(max_age_s * 1e9) + 1;
+    // The kernel time of the last line plus the wall time since (never backwards).
+    last_now_ns = std::max(last_now_ns, line_now_ns + std::max(elapsed_ns, past));
+    f.now_ns = last_now_ns;
+    const ssm_status st = f.use_joints ? ssm_monitor_step_joints(&mon, f.human.get(), f.joints.get(), f.now_ns, &r.decision)
+                                       : ssm_monitor_step(&mon, f.human.get(), f.robot.get(), f.now_ns, &r.decision);
     if (st != SSM_OK) throw std::runtime_error(std::string("kernel step failed: ") + ssm_status_name(st));
     return r;
 }
 
 std::string decision_line(const ssm_decision& d, const config::CellConfig& cc, std::optional<double> t,
-                          const std::string& problem, std::optional<long> frame_index) {
+                          const std::string& problem, std::optional<long> frame_index, bool frame_fault) {
     json o = json::object();
     if (frame_index) o["frame"] = *frame_index;
     o["t"] = t ? json(*t) : json(nullptr);
@@ -266,7 +307,7 @@ std::string decision_line(const ssm_decision& d, const config::CellConfig& cc, s
     json faults = json::array();
     for (uint32_t b = 0; b < SSM_FAULT_COUNT; ++b)
         if (d.faults & (1u << b)) faults.push_back(ssm_fault_name(1u << b));
-    if (!problem.empty()) faults.push_back("FRAME");
+    if (!problem.empty() && frame_fault) faults.push_back("FRAME");
     o["faults"] = faults;
     json flags = json::array();
     if (d.flags & SSM_FLAG_MISSING_BOUNDED) flags.push_back("MISSING_BOUNDED");

@@ -36,9 +36,24 @@ struct LineResult {
 LineResult step_line(ssm_monitor& mon, const config::CellConfig& cc, const std::string& line, Frame& scratch,
                      int64_t& last_now_ns);
 
-// One decision line (no trailing newline).
+// A line that is no frame (too long, unreadable): steps the kernel with an
+// input it must refuse, as for a malformed line; `problem` says why.
+LineResult step_bad(ssm_monitor& mon, const config::CellConfig& cc, const std::string& problem, Frame& scratch,
+                    int64_t& last_now_ns);
+
+// No frame arrived (the deadline passed, or the input ended): steps the kernel
+// with the last frame's data at the time of the last line plus the wall time
+// since, but at least past the maximum data age, so the kernel's own
+// stale-data faults give STOP and its resume and restart rules apply to the
+// frames that follow. `last_ok` says whether `scratch` holds the last frame
+// that parsed; otherwise the refused input of step_bad is used.
+LineResult step_stale(ssm_monitor& mon, const config::CellConfig& cc, const std::string& problem, Frame& scratch,
+                      bool last_ok, int64_t line_now_ns, int64_t elapsed_ns, int64_t& last_now_ns);
+
+// One decision line (no trailing newline). A "problem" marks the frame fault
+// FRAME unless `frame_fault` is false (a missing frame is no bad frame).
 std::string decision_line(const ssm_decision& d, const config::CellConfig& cc, std::optional<double> t,
-                          const std::string& problem, std::optional<long> frame_index);
+                          const std::string& problem, std::optional<long> frame_index, bool frame_fault = true);
 
 // Seconds to monotonic nanoseconds; false when not representable.
 bool seconds_to_ns(double s, int64_t& ns);

@@ -32,11 +32,19 @@ Result run(std::vector<std::string> args, const std::string& input = "") {
     return {rc, out.str(), err.str()};
 }
 std::string scenario(char s) { return (kRoot / "examples/paper" / (std::string("scenario_") + s + ".json")).string(); }
+// The decision lines of `ssm monitor`, without the last one, which must be the
+// STOP that the end of the input gives.
 std::vector<json> lines(const std::string& s) {
     std::vector<json> v;
     std::istringstream in(s);
     std::string l;
     while (std::getline(in, l)) v.push_back(json::parse(l));
+    EXPECT_FALSE(v.empty());
+    if (!v.empty()) {
+        EXPECT_EQ("STOP", v.back()["mode"]) << v.back().dump();
+        EXPECT_EQ("end of input", v.back().value("problem", "")) << v.back().dump();
+        v.pop_back();
+    }
     return v;
 }
 // A frame with the right wrist at (x, 0, 0) and everything else far away.

@@ -87,7 +87,8 @@ class BridgeTest(unittest.TestCase):
         r = subprocess.run([SSM, "monitor", CONFIG], input="\n".join(frames) + "\n", capture_output=True, text=True)
         self.assertEqual(0, r.returncode, r.stderr)
         decisions = [json.loads(l) for l in r.stdout.splitlines()]
-        self.assertEqual(len(frames), len(decisions))
+        self.assertEqual(len(frames) + 1, len(decisions))  # the last: STOP at the end of input
+        self.assertEqual("end of input", decisions.pop().get("problem"))
         for d in decisions:
             self.assertNotIn("FRAME", d["faults"], d)
             self.assertNotIn("JOINT", d["faults"], d)

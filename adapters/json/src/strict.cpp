@@ -45,9 +45,23 @@ struct Fd {
 };
 
 // The library's message without its "[json.exception.parse_error.101] " tag.
+// Bytes of the input quoted by the library are shown as \xNN unless printable
+// ASCII, so a message is always valid UTF-8 text.
 std::string without_prefix(const std::string& what) {
     const auto at = what.find("] ");
-    return what.compare(0, 16, "[json.exception.") == 0 && at != std::string::npos ? what.substr(at + 2) : what;
+    const std::string m = what.compare(0, 16, "[json.exception.") == 0 && at != std::string::npos ? what.substr(at + 2) : what;
+    std::string out;
+    for (unsigned char c : m) {
+        if (c >= 0x20 && c < 0x7F) {
+            out += char(c);
+        } else {
+            static const char* hex = "0123456789abcdef";
+            out += "\\x";
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        }
+    }
+    return out;
 }
 
 // Thrown from the parser callback; caught in parse() and turned into InputError.

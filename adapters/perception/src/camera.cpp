@@ -393,10 +393,15 @@ Intrinsics load_ros_camera_info(const std::string& path) {
 
 Intrinsics load_intrinsics(const std::string& path) {
     const std::string text = slurp(path);
-    if (text.rfind("%YAML", 0) == 0 || text.find("!!opencv-matrix") != std::string::npos ||
-        text.find("\"opencv_storage\"") != std::string::npos)
+    if (text.rfind("%YAML", 0) == 0 || text.find("opencv-matrix") != std::string::npos ||
+        text.find("opencv_storage") != std::string::npos)
         return load_opencv_filestorage(path);
-    if (text.find("\"fx\"") != std::string::npos) return load_rs2_json(path);
+    // Any other .json (or text that starts as JSON) is librealsense JSON, read strictly.
+    const size_t first = text.find_first_not_of(" \t\r\n");
+    const bool json_name = path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+    if (json_name || (first != std::string::npos && (text[first] == '{' || text[first] == '[')) ||
+        text.find("\"fx\"") != std::string::npos)
+        return load_rs2_json(path);
     return load_ros_camera_info(path);
 }
 
