@@ -75,6 +75,8 @@ if(SSM_BUILD_ADAPTERS)
   ssm_adapter_test(test_iso15066 unit/test_iso15066.cpp)
   ssm_adapter_test(test_cell_config unit/test_cell_config.cpp)
   ssm_adapter_test(test_strict_json unit/test_strict_json.cpp)
+  ssm_adapter_test(test_output unit/test_output.cpp)
+  target_link_libraries(test_output PRIVATE ssm::adapter_output)
   ssm_adapter_test(test_cli cli/test_cli.cpp)
   ssm_adapter_test(test_fk unit/test_fk.cpp)
   target_link_libraries(test_fk PRIVATE ssm::adapter_robots rapidcheck rapidcheck_gtest)
@@ -82,6 +84,9 @@ if(SSM_BUILD_ADAPTERS)
   ssm_adapter_test(test_robot_side unit/test_robot_side.cpp)
   add_test(NAME test_monitor_stream
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_monitor_stream.py $<TARGET_FILE:ssm>
+            ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
+  add_test(NAME test_outputs
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_outputs.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
   add_test(NAME test_robustness
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/robustness/robustness.py run $<TARGET_FILE:ssm>)

@@ -1,6 +1,7 @@
 // Implements: REQ-CLI-003, REQ-CFG-006, REQ-CLI-007
 // SPDX-License-Identifier: Apache-2.0
 #include "cli.hpp"
+#include "ssm/output/atomic.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -118,6 +119,8 @@ long whole_option(const Args& a, const std::string& key, long def, long lo, long
     return x;
 }
 
+int dispatch(const std::string& cmd, int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err);
+
 int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err) {
     if (argc < 2) {
         err << kUsage;
@@ -133,19 +136,10 @@ int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream
             out << "ssm " << ssm_version_string() << " (kernel ABI " << ssm_abi_version() << ")\n";
             return 0;
         }
-        if (cmd == "matrix") return cmd_matrix(argc, argv, out, err);
-        if (cmd == "monitor") return cmd_monitor(argc, argv, in, out, err);
-        if (cmd == "iso") return cmd_iso(argc, argv, out, err);
-        if (cmd == "calibrate") return cmd_calibrate(argc, argv, out, err);
-        if (cmd == "lift") return cmd_lift(argc, argv, out, err);
-        if (cmd == "verify") return cmd_verify(argc, argv, out, err);
-        if (cmd == "simulate") return cmd_simulate(argc, argv, out, err);
-        if (cmd == "replay") return cmd_replay(argc, argv, out, err);
-        if (cmd == "compensate") return cmd_compensate(argc, argv, out, err);
-        if (cmd == "evidence") return cmd_evidence(argc, argv, out, err);
-        if (cmd == "capture") return cmd_capture(argc, argv, out, err);
-        err << "ssm: unknown command '" << cmd << "'\n" << kUsage;
-        return 2;
+        const int rc = dispatch(cmd, argc, argv, in, out, err);
+        // A result on standard output that could not be written whole is a failure (REQ-OUT-003).
+        output::check_written(out, "standard output");
+        return rc;
     } catch (const UsageError& e) {
         err << "ssm " << cmd << ": " << e.what() << "\n";
         return 2;
@@ -156,6 +150,22 @@ int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream
         err << "ssm " << cmd << ": " << e.what() << "\n";
         return 1;
     }
+}
+
+int dispatch(const std::string& cmd, int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err) {
+    if (cmd == "matrix") return cmd_matrix(argc, argv, out, err);
+    if (cmd == "monitor") return cmd_monitor(argc, argv, in, out, err);
+    if (cmd == "iso") return cmd_iso(argc, argv, out, err);
+    if (cmd == "calibrate") return cmd_calibrate(argc, argv, out, err);
+    if (cmd == "lift") return cmd_lift(argc, argv, out, err);
+    if (cmd == "verify") return cmd_verify(argc, argv, out, err);
+    if (cmd == "simulate") return cmd_simulate(argc, argv, out, err);
+    if (cmd == "replay") return cmd_replay(argc, argv, out, err);
+    if (cmd == "compensate") return cmd_compensate(argc, argv, out, err);
+    if (cmd == "evidence") return cmd_evidence(argc, argv, out, err);
+    if (cmd == "capture") return cmd_capture(argc, argv, out, err);
+    err << "ssm: unknown command '" << cmd << "'\n" << kUsage;
+    return 2;
 }
 
 }  // namespace ssm::cli

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "cli.hpp"
+#include "ssm/output/atomic.hpp"
 #include "ssm/config/cell_config.hpp"
 #include "ssm/sim/compensate.hpp"
 #include "ssm/sim/mesh.hpp"
@@ -146,13 +147,7 @@ int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) 
         err << line;
     }
     if (auto o = a.get("out")) {
-        const std::string tmp = *o + ".tmp";
-        {
-            std::ofstream f(tmp);
-            if (!f) throw UsageError(tmp + ": cannot write");
-            f << frag.dump(2) << "\n";
-        }
-        if (std::rename(tmp.c_str(), o->c_str()) != 0) throw UsageError(*o + ": cannot rename");
+        output::write_file(*o, frag.dump(2) + "\n");
     } else {
         out << frag.dump(2) << "\n";
     }

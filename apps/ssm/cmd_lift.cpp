@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "ssm/output/atomic.hpp"
 #include "replay.hpp"
 #include "ssm/perception/session.hpp"
 #include "ssm/robots/joint_log.hpp"
@@ -40,15 +41,9 @@ int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
     std::optional<robots::JointLog> joints;
     if (!s.joints.empty()) joints = robots::read_joint_log(s.joints);
     const auto& names = perception::pose_model_names(s.model);
-    std::ofstream file;
-    std::string tmp;
-    std::ostream* dst = &out;
-    if (auto o = a.get("out")) {
-        tmp = *o + ".tmp";
-        file.open(tmp);
-        if (!file) throw UsageError(tmp + ": cannot write");
-        dst = &file;
-    }
+    // --out: written whole or not at all; standard output: checked at the end.
+    std::unique_ptr<output::AtomicFile> file;
+    if (auto o = a.get("out")) file = std::make_unique<output::AtomicFile>(*o);
     size_t lifted = 0, missing = 0;
     for (size_t k = 0; k < s.frames.size(); ++k) {
         const perception::SessionFrame& sf = s.frames[k];
@@ -62,14 +57,12 @@ int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
             for (size_t n = 0; n < joints->t.size() && joints->t[n] <= sf.t + 1e-9; ++n) sample = n;
         const nlohmann::json frame = frame_json(sf.t, names, persons, sample ? &joints->joints : nullptr,
                                                 sample ? &joints->q[*sample] : nullptr, sample ? joints->t[*sample] : 0.0);
-        *dst << frame.dump() << "\n";
+        if (file) file->write(frame.dump() + "\n");
+        else out << frame.dump() << "\n";
         if ((k + 1) % 50 == 0 || k + 1 == s.frames.size())
             err << "ssm lift: " << (k + 1) << "/" << s.frames.size() << " frames\n";
     }
-    if (!tmp.empty()) {
-        file.close();
-        if (std::rename(tmp.c_str(), a.get("out")->c_str()) != 0) throw UsageError(*a.get("out") + ": cannot rename");
-    }
+    if (file) file->commit();
     err << "ssm lift: " << lifted << " keypoints lifted, " << missing << " missing (no detection or no trustworthy depth)\n";
     return 0;
 }

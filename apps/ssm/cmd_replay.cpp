@@ -28,6 +28,8 @@ const CommandSpec& replay_spec() {
         "  overlay.png       the colour frame of the closest approach with the keypoints,\n"
         "                    the skeleton, the arm and the mode\n"
         "  index.html        all of it on one page\n"
+        "An existing DIR that is not empty is replaced only with --force, and never when it\n"
+        "is or holds the session, the configuration or the current directory.\n"
         "",
         {
         {"config", "CONFIG",
@@ -36,6 +38,8 @@ const CommandSpec& replay_spec() {
         "output folder"},
         {"open-loop", "",
         "replay the session's joint log instead of the simulated Nao"},
+        {"force", "",
+        "replace an existing non-empty DIR"},
         {"pairs", "H:R,H:R",
         "keypoint pairs to plot (default r_wrist:end_effector,nose:end_effector)"},
         {"expect-hash", "HASH",
@@ -56,6 +60,7 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const config::CellConfig cc = load_locked(*a.get("config"), a, err);
     ReplayOptions o;
     o.closed_loop = !a.get("open-loop");
+    o.force = a.get("force").has_value();
     if (auto p = a.get("pairs")) {
         o.pairs.clear();
         size_t start = 0;

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "ssm/output/atomic.hpp"
 #include "verify.hpp"
 
 namespace ssm::cli {
@@ -76,13 +77,7 @@ int cmd_verify(int argc, char** argv, std::ostream& out, std::ostream& err) {
         failed += r.status == "FAIL";
     }
     if (auto j = a.get("junit")) {
-        const std::string tmp = *j + ".tmp";
-        {
-            std::ofstream f(tmp);
-            if (!f) throw UsageError(tmp + ": cannot write");
-            f << junit_xml(results);
-        }
-        if (std::rename(tmp.c_str(), j->c_str()) != 0) throw UsageError(*j + ": cannot rename");
+        output::write_file(*j, junit_xml(results));
     }
     out << (failed ? "ssm verify: FAILED (" + std::to_string(failed) + " checks)\n" : std::string("ssm verify: passed (skipped checks are listed above)\n"));
     return failed ? 1 : 0;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "ssm/json/strict.hpp"
+#include "ssm/output/atomic.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -467,10 +468,9 @@ cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const Rep
 
 void write_replay(const std::string& dir, const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o,
                   const ReplayResult& r) {
-    fs::path tmp = fs::path(dir);
-    tmp += ".partial";
-    fs::remove_all(tmp);
-    fs::create_directories(tmp);
+    // Never over the session it reads or the configuration (REQ-OUT-002).
+    output::AtomicDir out(dir, o.force, {src.session.dir, cc.file});
+    const fs::path tmp = out.tmp();
     std::string lines;
     for (const auto& l : r.decision_lines) lines += l + "\n";
     write_file(tmp / "decisions.jsonl", lines);
@@ -524,8 +524,7 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
     html += "<h2>Summary</h2><pre>" + summary.dump(1) + "</pre>\n</body></html>\n";
     write_file(tmp / "summary.json", summary.dump(1) + "\n");
     write_file(tmp / "index.html", html);
-    if (fs::exists(dir)) fs::remove_all(dir);
-    fs::rename(tmp, dir);
+    out.commit();
 }
 
 }  // namespace ssm::cli

@@ -55,6 +55,7 @@ struct ReplayOptions {
     // option): the robot is commanded full speed whatever the kernel decided,
     // so the ground-truth check must fail.
     bool test_force_normal = false;
+    bool force = false;  // replace an existing non-empty DIR (never the session or the configuration)
 };
 
 struct ReplayRecord {

@@ -174,7 +174,8 @@ TEST(Replay, ASimulatedSessionOnDiskReplaysExactlyLikeTheFrameInMemory) {
     size_t calls = 0;
     sim::write_session(dir, s, p, false, [&](size_t, size_t) { ++calls; });
     EXPECT_EQ(sim::frame_count(s, p), calls);
-    EXPECT_FALSE(fs::exists(dir + ".partial"));
+    for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))  // no temporary left beside it
+        EXPECT_NE(0u, e.path().filename().string().rfind("ssm_sim_roundtrip.tmp-", 0)) << e.path();
     EXPECT_THROW(sim::write_session(dir, s, p, false, {}), std::runtime_error);  // never overwritten silently
     const config::CellConfig cc = config::load_cell_config(src("examples/paper/scenario_a.json"));
     const cli::ReplayResult disk = cli::replay(cli::session_source(dir), cc, {});

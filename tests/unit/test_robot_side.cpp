@@ -42,7 +42,8 @@ TEST(JointLog, ReadsTheCommittedCsvAndRoundTrips) {
         EXPECT_EQ(log.joints, back.joints);
         EXPECT_EQ(log.t, back.t);
         EXPECT_EQ(log.q, back.q);  // exact: %.17g and JSON round-trip
-        EXPECT_FALSE(fs::exists(p + ".tmp"));
+        for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))  // no temporary left beside it
+            EXPECT_NE(0u, e.path().filename().string().rfind(fs::path(p).filename().string() + ".tmp-", 0)) << e.path();
         fs::remove(p);
     }
     EXPECT_EQ("{\"t\":0.0,\"joints\":{\"LShoulderPitch\":0.5,\"LShoulderRoll\":0.1,\"LElbowYaw\":-1.2,\"LElbowRoll\":-1.0,\"LWristYaw\":0.0}}",

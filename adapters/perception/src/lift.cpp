@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ssm/json/strict.hpp"
+#include "ssm/output/atomic.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
@@ -108,13 +109,7 @@ void save_calibration(const std::string& path, const CameraToRobot& c, double rm
     for (int k = 0; k < 9; ++k) j["rotation"].push_back(c.R(k / 3, k % 3));
     j["translation_m"] = {c.t(0), c.t(1), c.t(2)};
     j["fit"] = {{"pairs", pairs}, {"rms_m", rms}, {"max_m", mx}, {"method", "rigid Kabsch/Umeyama (no scale)"}};
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream o(tmp);
-        if (!o) throw CalibrationError(tmp + ": cannot write");
-        o << j.dump(1) << "\n";
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) throw CalibrationError(path + ": cannot rename");
+    ssm::output::write_file(path, j.dump(1) + "\n");  // whole or not at all (REQ-OUT-001)
 }
 
 Fit fit_rigid(const std::vector<Eigen::Vector3d>& cam, const std::vector<Eigen::Vector3d>& rob) {

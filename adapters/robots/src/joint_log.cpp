@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ssm/json/strict.hpp"
+#include "ssm/output/atomic.hpp"
 #include <set>
 #include <sstream>
 
@@ -130,30 +131,25 @@ std::string joint_line(const JointLog& log, size_t k) {
 }
 
 void write_joint_log(const std::string& path, const JointLog& log) {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp);
-        if (!out) throw JointLogError(tmp + ": cannot write");
-        if (ends_with(path, ".csv")) {
-            out << "t";
-            for (const auto& n : log.joints) out << "," << n;
-            out << "\n";
-            char b[64];
-            for (size_t k = 0; k < log.t.size(); ++k) {
-                std::snprintf(b, sizeof b, "%.9f", log.t[k]);
+    std::ostringstream out;
+    if (ends_with(path, ".csv")) {
+        out << "t";
+        for (const auto& n : log.joints) out << "," << n;
+        out << "\n";
+        char b[64];
+        for (size_t k = 0; k < log.t.size(); ++k) {
+            std::snprintf(b, sizeof b, "%.9f", log.t[k]);
+            out << b;
+            for (double v : log.q[k]) {
+                std::snprintf(b, sizeof b, ",%.17g", v);
                 out << b;
-                for (double v : log.q[k]) {
-                    std::snprintf(b, sizeof b, ",%.17g", v);
-                    out << b;
-                }
-                out << "\n";
             }
-        } else {
-            for (size_t k = 0; k < log.t.size(); ++k) out << joint_line(log, k) << "\n";
+            out << "\n";
         }
-        if (!out) throw JointLogError(tmp + ": write failed");
+    } else {
+        for (size_t k = 0; k < log.t.size(); ++k) out << joint_line(log, k) << "\n";
     }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) throw JointLogError(path + ": cannot rename the temporary file");
+    ssm::output::write_file(path, out.str());  // whole or not at all (REQ-OUT-001)
 }
 
 }  // namespace ssm::robots

@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/sim/scene.hpp"
 
+#include "ssm/output/atomic.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -543,11 +545,8 @@ Truth truth_from_json(const nlohmann::json& j) {
 void write_session(const std::string& dir, const Script& s, const SimParams& p, bool overwrite,
                    const std::function<void(size_t, size_t)>& progress) {
     const fs::path target(dir);
-    if (fs::exists(target) && !overwrite)
-        throw std::runtime_error(dir + ": already exists (use --force to replace it)");
-    fs::path tmp = target;
-    tmp += ".partial";
-    fs::remove_all(tmp);
+    ssm::output::AtomicDir out(dir, overwrite);  // REQ-OUT-002: whole or not at all, never over what it must not
+    const fs::path tmp = out.tmp();
     fs::create_directories(tmp / "keypoints");
     fs::create_directories(tmp / "depth");
     if (p.color) fs::create_directories(tmp / "color");
@@ -619,8 +618,7 @@ void write_session(const std::string& dir, const Script& s, const SimParams& p, 
                             {"conf_max", p.noise.conf_max}, {"occluded_conf", p.noise.occluded_conf},
                             {"depth_sigma_at_1m", p.noise.depth_sigma_at_1m}, {"depth_holes", p.noise.depth_holes}}}};
     write_text(tmp / "simulation.json", sim.dump(1) + "\n");
-    if (fs::exists(target)) fs::remove_all(target);
-    fs::rename(tmp, target);
+    out.commit();
 }
 
 }  // namespace ssm::sim

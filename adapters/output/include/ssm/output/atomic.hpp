@@ -1,0 +1,68 @@
+// The one output module: files and folders written whole or not at all
+// (spec/outputs.md). Outside the certified boundary; throws OutputError.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <filesystem>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ssm::output {
+
+class OutputError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// A file written under a unique temporary name beside its target and moved
+// into place by commit(): every write, the fsync and the close are checked,
+// then rename(2). Destroyed without commit() (an error, an exception), it
+// removes the temporary and the target keeps its previous contents.
+class AtomicFile {
+public:
+    explicit AtomicFile(std::string target);
+    ~AtomicFile();
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+    void write(const std::string& data);
+    void commit();
+    const std::string& target() const { return target_; }
+
+private:
+    std::string target_, tmp_;
+    int fd_ = -1;
+    bool done_ = false;
+};
+
+// write_file(path, data): AtomicFile in one call.
+void write_file(const std::string& target, const std::string& data);
+
+// A folder built under a unique temporary name beside its target and moved
+// into place by commit() (an atomic exchange with an existing target, whose
+// old contents are then removed). Refused at construction: a target that
+// exists and is not an empty folder unless `force`; and, even with `force`, a
+// target that is the current directory, one of `inputs` or a folder holding
+// either (so `--force` never deletes what the command reads or the caller
+// stands in). Destroyed without commit(), it removes the temporary folder.
+class AtomicDir {
+public:
+    AtomicDir(std::string target, bool force, const std::vector<std::string>& inputs = {});
+    ~AtomicDir();
+    AtomicDir(const AtomicDir&) = delete;
+    AtomicDir& operator=(const AtomicDir&) = delete;
+    const std::filesystem::path& tmp() const { return tmp_; }
+    void commit();
+
+private:
+    std::filesystem::path target_, tmp_;
+    bool done_ = false;
+};
+
+// Flushes a stream the command wrote its result to (standard output) and
+// throws when any write failed (a full disk, /dev/full, a closed pipe), so
+// that a truncated result never ends with exit status 0.
+void check_written(std::ostream& out, const std::string& what);
+
+}  // namespace ssm::output
