@@ -1,8 +1,9 @@
 // `ssm monitor CONFIG [FRAMES]`
-// Implements: REQ-CLI-002, REQ-CLI-008
+// Implements: REQ-CLI-002, REQ-CLI-008, REQ-CLI-009
 // SPDX-License-Identifier: Apache-2.0
 #include <fcntl.h>
 #include <poll.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -39,6 +40,9 @@ const CommandSpec& monitor_spec() {
         "each deadline, until frames return (then the cell's resume rules apply). The end\n"
         "of the input gives a last STOP decision with the problem \"end of input\".\n"
         "FRAMES may be a regular file, a FIFO (waits for its writer) or a character device.\n"
+        "With manual restart, latched faults hold STOP until the operator releases them:\n"
+        "send SIGUSR1 (kill -USR1 PID); the release is written as a STOP decision line\n"
+        "with the problem \"latch released (SIGUSR1)...\" and the next frames decide.\n"
         "",
         {
         {"deadline", "MS",
@@ -51,6 +55,11 @@ const CommandSpec& monitor_spec() {
 
 namespace {
 
+// SIGUSR1 asks to release a manual-restart latch (REQ-CLI-009): the handler
+// only sets this flag; the loop acts on it between lines.
+volatile sig_atomic_t g_release = 0;
+extern "C" void on_release(int) { g_release = 1; }
+
 constexpr size_t kMaxLine = size_t(1) << 20;  // a frame line: at most 1 MiB (REQ-INP-004)
 
 // Lines from a descriptor, with a deadline: poll() never blocks longer than
@@ -59,12 +68,16 @@ constexpr size_t kMaxLine = size_t(1) << 20;  // a frame line: at most 1 MiB (RE
 // /dev/zero) still lets the deadline fire.
 class LineSource {
 public:
-    enum Kind { kLine, kTooLong, kTimeout, kEnd, kError };
+    enum Kind { kLine, kTooLong, kTimeout, kEnd, kError, kRelease };
     explicit LineSource(int fd) : fd_(fd) {}
     // deadline_ms < 0: none.
     Kind next(std::string& line, int64_t deadline_ms, std::string& error) {
         const auto t0 = std::chrono::steady_clock::now();
         for (;;) {
+            if (g_release) {
+                g_release = 0;
+                return kRelease;
+            }
             const size_t nl = buf_.find('\n', scanned_);
             if (nl != std::string::npos) {
                 line.assign(buf_, 0, nl);
@@ -184,6 +197,10 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
         out << decision_line(r.decision, cc, r.t, r.problem, std::nullopt, frame_fault) << std::endl;  // flushed
     };
     LineSource source(fd);
+    struct sigaction sa {};
+    sa.sa_handler = on_release;  // no SA_RESTART: poll() returns EINTR and the loop sees the flag
+    sigemptyset(&sa.sa_mask);
+    if (fd >= 0) ::sigaction(SIGUSR1, &sa, nullptr);
     std::string line, error;
     auto last_line = std::chrono::steady_clock::now();
     for (;;) {
@@ -192,6 +209,24 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
             k = source.next(line, deadline_ms, error);
         } else {
             k = std::getline(in, line) ? (line.size() > kMaxLine ? LineSource::kTooLong : LineSource::kLine) : LineSource::kEnd;
+        }
+        if (k == LineSource::kRelease) {
+            // The operator's acknowledgement, outside the data stream: latched faults
+            // and the time history are cleared, the mode stays STOP until frames decide.
+            if (ssm_monitor_reset(mon.get()) != SSM_OK) throw std::runtime_error("kernel refused the reset");
+            ssm_decision d;
+            std::memset(&d, 0, sizeof d);
+            d.struct_size = sizeof d;
+            d.mode = SSM_MODE_STOP;
+            d.raw_mode = SSM_MODE_STOP;
+            d.speed_fraction = 0.0;
+            last_ok = false;
+            last_now = line_now = 0;
+            err << "ssm monitor: latch released (SIGUSR1)\n";
+            out << decision_line(d, cc, std::nullopt, "latch released (SIGUSR1): STOP until the next frames decide",
+                                 std::nullopt, false)
+                << std::endl;
+            continue;
         }
         if (k == LineSource::kTimeout) {
             const int64_t elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - last_line).count();

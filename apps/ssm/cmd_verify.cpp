@@ -32,9 +32,9 @@ const CommandSpec& verify_spec() {
         "",
         {
         {"cases", "N",
-        "random scenes per check (default 2000)"},
+        "random scenes per check, 1..10000000 (default 2000)"},
         {"seed", "S",
-        "seed (default 1)"},
+        "seed, 0..2147483647 (default 1)"},
         {"junit", "FILE",
         "also write the results as JUnit XML"},
         {"expect-hash", "HASH",
@@ -50,21 +50,9 @@ int cmd_verify(int argc, char** argv, std::ostream& out, std::ostream& err) {
         return 0;
     }
     if (a.positional.size() != 1) throw UsageError("expected exactly one CONFIG argument (see --help)");
-    auto number = [&](const char* k, unsigned long long def) {
-        const auto v = a.get(k);
-        if (!v) return def;
-        try {
-            size_t used = 0;
-            const unsigned long long n = std::stoull(*v, &used);
-            if (used != v->size()) throw std::invalid_argument(*v);
-            return n;
-        } catch (const std::exception&) {
-            throw UsageError(std::string("--") + k + ": '" + *v + "': must be a non-negative integer");
-        }
-    };
-    const size_t cases = size_t(number("cases", 2000));
-    if (cases == 0) throw UsageError("--cases: must be at least 1");
-    const uint64_t seed = number("seed", 1);
+    // Ranges checked: "-1" is no huge number of cases (std::stoull wraps it).
+    const size_t cases = size_t(whole_option(a, "cases", 2000, 1, 10000000));
+    const uint64_t seed = uint64_t(whole_option(a, "seed", 1, 0, 2147483647));
     const config::CellConfig cc = load_locked(a.positional[0], a, err);
     const auto results = run_verify(cc, cases, seed, kernel_decide, err);
     int failed = 0;
@@ -77,8 +65,9 @@ int cmd_verify(int argc, char** argv, std::ostream& out, std::ostream& err) {
         failed += r.status == "FAIL";
     }
     if (auto j = a.get("junit")) {
-        output::write_file(*j, junit_xml(results));
+        output::write_file(*j, junit_xml(results, cc.file, cc.hash));
     }
+    out << "ssm verify: configuration " << cc.file << " sha256:" << cc.hash << "\n";
     out << (failed ? "ssm verify: FAILED (" + std::to_string(failed) + " checks)\n" : std::string("ssm verify: passed (skipped checks are listed above)\n"));
     return failed ? 1 : 0;
 }

@@ -386,7 +386,7 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
     return out;
 }
 
-std::string junit_xml(const std::vector<CheckResult>& results) {
+std::string junit_xml(const std::vector<CheckResult>& results, const std::string& config, const std::string& config_hash) {
     auto esc = [](const std::string& s) {
         std::string o;
         for (char ch : s) {
@@ -406,6 +406,9 @@ std::string junit_xml(const std::vector<CheckResult>& results) {
     std::ostringstream x;
     x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"ssm verify\" tests=\"" << results.size()
       << "\" failures=\"" << fail << "\" skipped=\"" << skip << "\">\n";
+    if (!config_hash.empty())
+        x << "  <properties><property name=\"config\" value=\"" << esc(config) << "\"/><property name=\"config_hash\" value=\""
+          << esc(config_hash) << "\"/></properties>\n";
     for (const auto& r : results) {
         x << "  <testcase classname=\"ssm.verify\" name=\"" << esc(r.name) << "\" time=\"" << r.seconds << "\">\n";
         x << "    <properties><property name=\"cases\" value=\"" << r.cases << "\"/><property name=\"seed\" value=\"" << r.seed

@@ -32,6 +32,8 @@ Outcome kernel_decide(const ssm_config& c, const ssm_human_input& h, const ssm_r
 
 std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, uint64_t seed, const DecideFn& decide,
                                     std::ostream& progress);
-std::string junit_xml(const std::vector<CheckResult>& results);
+// JUnit XML of the results; the suite's properties name the configuration and its hash.
+std::string junit_xml(const std::vector<CheckResult>& results, const std::string& config = "",
+                      const std::string& config_hash = "");
 
 }  // namespace ssm::cli

@@ -450,3 +450,19 @@ TEST(Cli, CaptureSaysWhetherThisBuildHasTheSdk) {
     EXPECT_FALSE(fs::exists(dest + ".partial")) << "a refused capture left its destination";
 #endif
 }
+
+// Verifies: REQ-CLI-007
+TEST(Cli, NumericOptionsAreRangeChecked) {
+    for (const char* bad : {"-1", "0", "2.5", "1e3", "", "99999999999"}) {
+        const Result r = run({"verify", scenario('a'), "--cases", bad});
+        EXPECT_EQ(2, r.rc) << bad;
+        EXPECT_NE(std::string::npos, r.err.find("--cases: '" + std::string(bad) + "' must be a whole number in 1..10000000"))
+            << r.err;
+    }
+    const Result seed = run({"verify", scenario('a'), "--seed", "-3"});
+    EXPECT_EQ(2, seed.rc);
+    EXPECT_NE(std::string::npos, seed.err.find("--seed: '-3' must be a whole number in 0..2147483647")) << seed.err;
+    const Result dl = run({"monitor", scenario('a'), "--deadline", "1.5"});
+    EXPECT_EQ(2, dl.rc);
+    EXPECT_NE(std::string::npos, dl.err.find("--deadline: '1.5' is not a whole number of milliseconds")) << dl.err;
+}

@@ -6,9 +6,10 @@
   again at each deadline, then NORMAL once frames return (automatic restart);
 - a blank line is a bad frame (STOP, FRAME); an over-long line is a bad frame;
 - the end of the input gives a last STOP decision "end of input";
+- with manual restart, SIGUSR1 releases the latch, logged as a STOP line;
 - --deadline is checked.
 Usage: test_monitor_stream.py SSM CELL
-Verifies: REQ-CLI-002, REQ-CLI-008
+Verifies: REQ-CLI-002, REQ-CLI-008, REQ-CLI-009
 """
 import json
 import select
@@ -84,6 +85,37 @@ if d is None or d["mode"] != "STOP" or d.get("problem") != "end of input":
     failures.append(f"end of input: {d}")
 if p.wait(10) != 0:
     failures.append(f"exit {p.returncode}")
+p.stderr.read()
+
+# Manual restart: a bad frame latches STOP; good frames do not release it; SIGUSR1 does.
+import os
+import signal
+import tempfile
+manual = json.load(open(cell))
+manual["resume"]["restart"] = "manual"
+mcell = os.path.join(tempfile.mkdtemp(prefix="ssm_stream_"), "manual.json")
+json.dump(manual, open(mcell, "w"))
+p = subprocess.Popen([ssm, "monitor", mcell, "--deadline", "0"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                     stderr=subprocess.PIPE, text=True, bufsize=1)
+seq = []
+for line in ("{bad\n", frame(1.0), frame(1.02)):
+    p.stdin.write(line)
+    p.stdin.flush()
+    seq.append(read_decision(p, 5))
+if any(x is None or x["mode"] != "STOP" for x in seq) or "LATCHED" not in seq[-1]["flags"]:
+    failures.append(f"manual restart: a bad frame must latch STOP: {seq}")
+p.send_signal(signal.SIGUSR1)
+d = read_decision(p, 5)
+if d is None or d["mode"] != "STOP" or "latch released (SIGUSR1)" not in d.get("problem", "") or d["faults"]:
+    failures.append(f"SIGUSR1: no release line: {d}")
+p.stdin.write(frame(1.04))
+p.stdin.flush()
+d = read_decision(p, 5)
+if d is None or d["mode"] != "NORMAL" or "LATCHED" in d["flags"]:
+    failures.append(f"after the release, a good frame: {d}")
+p.stdin.close()
+p.wait(10)
+p.stdout.read()
 p.stderr.read()
 
 r = subprocess.run([ssm, "monitor", cell, "--deadline", "-5"], input="", capture_output=True, text=True)

@@ -102,6 +102,7 @@ TEST(Verify, CatchesAKernelThatIsLessSevere) {
     EXPECT_NE(std::string::npos, xml.find("<skipped message=\"S_p and S_p_red are given directly"));
 }
 
+// Verifies: REQ-CLI-006, REQ-CFG-022
 TEST(Verify, CommandLineAndIsoCheck) {
     const fs::path tmp = fs::temp_directory_path() / "ssm_verify_iso.json";
     std::ofstream(tmp) << R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18","offsets":{"all":{"h_compen":0.1}}},
@@ -122,6 +123,10 @@ TEST(Verify, CommandLineAndIsoCheck) {
     std::stringstream xs;
     xs << x.rdbuf();
     EXPECT_NE(std::string::npos, xs.str().find("<testsuite name=\"ssm verify\" tests=\"5\" failures=\"1\" skipped=\"0\">"));
+    // The report and the JUnit file name the configuration's hash (REQ-CFG-022).
+    const std::string hash = ssm::config::load_cell_config(tmp.string()).hash;
+    EXPECT_NE(std::string::npos, xs.str().find("<property name=\"config_hash\" value=\"" + hash + "\"/>")) << xs.str();
+    EXPECT_NE(std::string::npos, out.str().find("ssm verify: configuration " + tmp.string() + " sha256:" + hash)) << out.str();
     args[4] = "x";
     argv.clear();
     for (auto& s : args) argv.push_back(s.data());
@@ -157,18 +162,20 @@ TEST(Verify, UrdfCellsPassAndAPlantedLinkViolationFails) {
     EXPECT_NE(std::string::npos, r[4].counterexample.find("of link ")) << r[4].counterexample;
     EXPECT_NE(std::string::npos, r[4].counterexample.find("no keypoint covers it")) << r[4].counterexample;
     EXPECT_NE(std::string::npos, r[4].counterexample.find("elbow_joint=")) << r[4].counterexample;
-    // Geometry that cannot be read (a mesh that is not there) fails the check, naming why.
+    // Geometry that cannot be read (a mesh that is not there) is refused when the
+    // cell loads (the hash covers every mesh, REQ-CFG-022), naming the link and the mesh.
     const fs::path urdf = fs::temp_directory_path() / ("ssm_verify_lost_mesh_" + std::to_string(::getpid()) + ".urdf");
     std::ofstream(urdf) << "<robot name='r'><link name='a'/><link name='b'><collision><geometry><mesh filename='gone.stl'/>"
                            "</geometry></collision></link><joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
                            "<axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>";
     nlohmann::json lost = nlohmann::json::parse(ss.str());
     lost["robot"]["urdf"] = {{"file", urdf.string()}, {"base", "a"}, {"keypoints", {{{"name", "k"}, {"link", "b"}, {"r_compen", 0.1}}}}};
-    const auto lc = ssm::config::parse_cell_config(lost.dump(), "lost_mesh.json");
-    std::ostringstream p2;
-    const auto r2 = run_verify(lc, 50, 7, kernel_decide, p2);
-    EXPECT_EQ("FAIL", r2[4].status) << r2[4].message;
-    EXPECT_NE(std::string::npos, r2[4].counterexample.find("collision geometry cannot be read")) << r2[4].counterexample;
-    EXPECT_NE(std::string::npos, r2[4].counterexample.find("gone.stl")) << r2[4].counterexample;
+    try {
+        (void)ssm::config::parse_cell_config(lost.dump(), "lost_mesh.json");
+        ADD_FAILURE() << "a cell whose mesh is missing loaded";
+    } catch (const ssm::config::ConfigError& e) {
+        EXPECT_NE(std::string::npos, std::string(e.what()).find("lost_mesh.json: /robot/urdf/file: ")) << e.what();
+        EXPECT_NE(std::string::npos, std::string(e.what()).find("link 'b': mesh 'gone.stl' not found")) << e.what();
+    }
     fs::remove(urdf);
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "ssm/config/cell_config.hpp"
 #include "ssm/config/sha256.hpp"
@@ -129,4 +130,50 @@ TEST(CellConfig, BadConfigurationsGiveTheirErrors) {
         }
     }
     EXPECT_GE(n, 30);
+}
+
+// The hash covers the URDF and its meshes (spec/config-hash.md): a copy
+// elsewhere keeps it; a changed joint origin or mesh byte changes it.
+// Verifies: REQ-CFG-022
+TEST(CellConfig, HashCoversTheUrdfAndItsMeshes) {
+    const CellConfig orig = load_cell_config((kRoot / "examples/urdf/ur5_cell.json").string());
+    ASSERT_FALSE(orig.referenced.empty());
+    EXPECT_EQ(0u, orig.referenced.rfind("file ../../tests/data/urdf/ur5.urdf sha256:", 0)) << orig.referenced;
+    EXPECT_NE(std::string::npos, orig.referenced.find("\nmesh ")) << orig.referenced;
+    EXPECT_EQ(sha256_hex(orig.canonical + "\n" + orig.referenced), orig.hash);
+    // The paper's cells reference nothing: the hash of the canonical text alone.
+    const CellConfig paper = load_cell_config((kRoot / "examples/paper/scenario_a.json").string());
+    EXPECT_TRUE(paper.referenced.empty());
+    EXPECT_EQ(sha256_hex(paper.canonical), paper.hash);
+
+    // A copy of the tree's relevant part elsewhere: same hash.
+    const fs::path d = fs::temp_directory_path() / ("ssm_test_hash_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d / "examples/urdf");
+    fs::create_directories(d / "tests/data");
+    fs::copy(kRoot / "examples/urdf/ur5_cell.json", d / "examples/urdf/ur5_cell.json");
+    fs::copy(kRoot / "tests/data/urdf", d / "tests/data/urdf", fs::copy_options::recursive);
+    const std::string cell = (d / "examples/urdf/ur5_cell.json").string();
+    EXPECT_EQ(orig.hash, load_cell_config(cell).hash);
+    // A joint origin changed in the URDF: another hash.
+    const fs::path urdf = d / "tests/data/urdf/ur5.urdf";
+    std::string text = slurp(urdf);
+    const std::string from = "<origin rpy=\"0.0 0.0 0.0\" xyz=\"0.0 0.0 0.089159\"/>";
+    const size_t at = text.find(from);
+    ASSERT_NE(std::string::npos, at) << "the UR5 shoulder origin moved in the fixture";
+    text.replace(at, from.size(), "<origin rpy=\"0.0 0.0 0.0\" xyz=\"0.0 0.0 0.089160\"/>");
+    std::ofstream(urdf) << text;
+    const std::string h1 = load_cell_config(cell).hash;
+    EXPECT_NE(orig.hash, h1);
+    // A byte of a mesh changed: another hash again.
+    fs::path mesh;
+    for (const auto& e : fs::recursive_directory_iterator(d / "tests/data/urdf/meshes"))
+        if (e.is_regular_file() && orig.referenced.find(e.path().filename().string()) != std::string::npos) {
+            mesh = e.path();
+            break;
+        }
+    ASSERT_FALSE(mesh.empty());
+    { std::ofstream(mesh, std::ios::app) << " "; }
+    EXPECT_NE(h1, load_cell_config(cell).hash);
+    fs::remove_all(d);
 }

@@ -1,7 +1,7 @@
 // Perception adapters: camera model (six distortion models), intrinsics
 // loaders, OpenPose and COCO-17 readers on real fixtures, depth lifting,
 // camera-to-robot calibration.
-// Verifies: REQ-PER-001, REQ-PER-002, REQ-PER-003, REQ-PER-004
+// Verifies: REQ-PER-001, REQ-PER-002, REQ-PER-003, REQ-PER-004, REQ-PER-009
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <unistd.h>
 
 #include "ssm/perception/camera.hpp"
 #include "ssm/perception/lift.hpp"
@@ -349,4 +350,53 @@ TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
     f.people[0].kp[3].present = false;
     const auto gap = lift_frame(s, f, d);
     EXPECT_TRUE(gap[0].kp[4].present);
+}
+
+// Only a 16-bit single-channel PNG is depth; OpenCV would turn the others into
+// a plausible grey image.
+// Verifies: REQ-PER-009
+TEST(Depth, OnlySixteenBitGreyPngIsDepth) {
+    const fs::path d = fs::temp_directory_path() / ("ssm_test_depth_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    auto err = [](const std::string& p) {
+        try {
+            (void)load_depth_png(p);
+        } catch (const CameraError& e) {
+            return std::string(e.what());
+        }
+        return std::string("(accepted)");
+    };
+    const struct {
+        const char* name;
+        int type;
+        const char* what;
+    } cases[] = {{"rgb16.png", CV_16UC3, "a 16-bit RGB PNG"}, {"rgba16.png", CV_16UC4, "a 16-bit RGBA PNG"},
+                 {"grey8.png", CV_8UC1, "an 8-bit grey PNG"},
+                 {"rgb8.png", CV_8UC3, "an 8-bit RGB PNG"}};
+    for (const auto& c : cases) {
+        const std::string p = (d / c.name).string();
+        ASSERT_TRUE(cv::imwrite(p, cv::Mat(4, 5, c.type, cv::Scalar::all(1000 % (c.type == CV_8UC1 || c.type == CV_8UC3 ? 256 : 65536))))) << c.name;
+        const std::string e = err(p);
+        EXPECT_NE(std::string::npos, e.find(p + ": ")) << e;
+        EXPECT_NE(std::string::npos, e.find("PNG, not a 16-bit single-channel depth image")) << e;
+        EXPECT_NE(std::string::npos, e.find(std::string(c.what).substr(2))) << e;
+    }
+    const std::string good = (d / "grey16.png").string();
+    ASSERT_TRUE(cv::imwrite(good, cv::Mat(4, 5, CV_16UC1, cv::Scalar(1234))));
+    // Grey+alpha (OpenCV does not write it): the header of a grey PNG with colour type 4.
+    {
+        std::ifstream g(good, std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(g)), std::istreambuf_iterator<char>());
+        bytes[25] = 4;
+        std::ofstream((d / "ga16.png").string(), std::ios::binary) << bytes;
+        EXPECT_NE(std::string::npos, err((d / "ga16.png").string()).find("a 16-bit grey+alpha PNG, not a 16-bit single-channel"));
+    }
+    const DepthImage img = load_depth_png(good);
+    EXPECT_EQ(5, img.width);
+    EXPECT_EQ(4, img.height);
+    EXPECT_EQ(1234, img.at(2, 3));
+    std::ofstream(d / "fake.png") << "not a png at all, just text";
+    EXPECT_NE(std::string::npos, err((d / "fake.png").string()).find("not a PNG image"));
+    EXPECT_NE(std::string::npos, err(d.string()).find("is a directory, not a regular file"));
+    fs::remove_all(d);
 }

@@ -1,5 +1,5 @@
 // Cell configuration loader.
-// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013, REQ-CFG-020, REQ-CFG-021
+// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013, REQ-CFG-020, REQ-CFG-021, REQ-CFG-022
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/config/cell_config.hpp"
 
@@ -56,6 +56,15 @@ struct Provenance {
 };
 
 std::string num_str(double v) { return json(v).dump(); }
+
+// A file the cell references, read for the hash (regular, at most 256 MiB).
+std::string read_referenced(const std::string& path, const std::string& cell, const std::string& ptr) {
+    try {
+        return ssm::json::read_file(path, std::size_t(256) << 20);
+    } catch (const ssm::json::InputError& e) {
+        throw ConfigError(cell, ptr, show(json(path)), e.reason());
+    }
+}
 
 struct Offsets {
     std::optional<double> h_s, h_compen;
@@ -294,6 +303,17 @@ CellConfig parse_cell_config_impl(const std::string& text, const std::string& fi
             throw ConfigError(file, u.at("file"), show(json(ufile)), e.what());
         }
         cc.urdf_path = upath;
+        // The hash covers what the decision depends on beyond the cell text: the
+        // URDF and every collision mesh it references (spec/config-hash.md).
+        std::string refs = "file " + ufile + " sha256:" + sha256_hex(read_referenced(upath, file, u.at("file"))) + "\n";
+        try {
+            for (const auto& m : robots::collision_meshes(upath))
+                refs += "mesh " + m.uri + " sha256:" + sha256_hex(read_referenced(m.path, file, u.at("file"))) + "\n";
+        } catch (const robots::UrdfError& e) {
+            throw ConfigError(file, u.at("file"), show(json(ufile)), e.what());
+        }
+        cc.referenced = refs;
+        cc.hash = sha256_hex(cc.canonical + "\n" + refs);  // a cell without references: sha256(canonical)
         cc.chain = std::make_shared<ssm_chain>(cc.urdf->chain);
         cc.chain_name = "urdf:" + ufile;
         cc.joint_names = cc.urdf->joint_names;

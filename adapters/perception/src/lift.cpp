@@ -1,4 +1,4 @@
-// Implements: REQ-PER-003, REQ-PER-004
+// Implements: REQ-PER-003, REQ-PER-004, REQ-PER-009, REQ-INP-001, REQ-INP-002, REQ-INP-003
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/perception/lift.hpp"
 
@@ -18,11 +18,38 @@
 
 namespace ssm::perception {
 
+namespace {
+// What a PNG holds, from its IHDR chunk (bit depth and colour type).
+std::string png_kind(const std::string& bytes) {
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (bytes.size() < 33 || bytes.compare(0, 8, std::string(reinterpret_cast<const char*>(sig), 8)) != 0 ||
+        bytes.compare(12, 4, "IHDR") != 0)
+        return "";
+    const int depth = static_cast<unsigned char>(bytes[24]), colour = static_cast<unsigned char>(bytes[25]);
+    const char* what = colour == 0 ? "grey" : colour == 2 ? "RGB" : colour == 3 ? "palette" : colour == 4 ? "grey+alpha"
+                     : colour == 6 ? "RGBA" : "unknown colour type";
+    return std::to_string(depth) + "-bit " + what;
+}
+}  // namespace
+
+// Only a single-channel 16-bit PNG is metric depth (REQ-PER-009): OpenCV would
+// turn a 16-bit RGB or grey+alpha image into a plausible grey one.
 DepthImage load_depth_png(const std::string& path) {
-    const cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH);
-    if (m.empty()) throw CameraError(path + ": cannot read the image");
-    if (m.type() != CV_16UC1)
-        throw CameraError(path + ": not a 16-bit single-channel depth image (a colourised 8-bit depth PNG is not metric)");
+    std::string bytes;
+    try {
+        bytes = ssm::json::read_file(path, std::size_t(256) << 20);
+    } catch (const ssm::json::InputError& e) {
+        throw CameraError(e.what());
+    }
+    const std::string kind = png_kind(bytes);
+    if (kind.empty()) throw CameraError(path + ": not a PNG image");
+    if (kind != "16-bit grey")
+        throw CameraError(path + ": " + (kind[0] == '8' ? "an " : "a ") + kind +
+                          " PNG, not a 16-bit single-channel depth image (a colourised or 8-bit "
+                          "depth image is not metric)");
+    const cv::Mat m = cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, bytes.data()), cv::IMREAD_UNCHANGED);
+    if (m.empty()) throw CameraError(path + ": cannot decode the PNG");
+    if (m.type() != CV_16UC1) throw CameraError(path + ": not a 16-bit single-channel depth image");
     DepthImage d;
     d.width = m.cols;
     d.height = m.rows;

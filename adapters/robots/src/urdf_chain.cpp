@@ -140,4 +140,57 @@ UrdfChain chain_from_urdf(const std::string& path, const std::string& base_link,
     return out;
 }
 
+namespace {
+bool readable(const std::string& p) { return bool(std::ifstream(p)); }
+std::string folder_of(const std::string& p) {
+    const size_t s = p.find_last_of('/');
+    return s == std::string::npos ? std::string(".") : p.substr(0, s);
+}
+}  // namespace
+
+// spec/compensation.md, "Mesh files".
+std::string resolve_mesh(const std::string& urdf, const std::string& uri, const std::string& link) {
+    const std::string dir = folder_of(urdf);
+    if (uri.rfind("file://", 0) == 0) {
+        const std::string p = uri.substr(7);
+        if (readable(p)) return p;
+        throw robots::UrdfError(urdf + ": link '" + link + "': mesh '" + uri + "' not found");
+    }
+    if (uri.rfind("package://", 0) == 0) {
+        std::string rest = uri.substr(10);
+        std::vector<std::string> tried;
+        while (!rest.empty()) {
+            const std::string p = dir + "/" + rest;
+            if (readable(p)) return p;
+            tried.push_back(p);
+            const size_t s = rest.find('/');
+            if (s == std::string::npos) break;
+            rest = rest.substr(s + 1);
+        }
+        std::string t;
+        for (const auto& x : tried) t += (t.empty() ? "" : ", ") + x;
+        throw robots::UrdfError(urdf + ": link '" + link + "': mesh '" + uri + "' not found (tried " + t + ")");
+    }
+    const std::string p = !uri.empty() && uri[0] == '/' ? uri : dir + "/" + uri;
+    if (readable(p)) return p;
+    throw robots::UrdfError(urdf + ": link '" + link + "': mesh '" + uri + "' not found (" + p + ")");
+}
+
+std::vector<MeshRef> collision_meshes(const std::string& path) {
+    if (!readable(path)) throw UrdfError(path + ": cannot open file");
+    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
+    if (!model) throw UrdfError(path + ": not a valid URDF (liburdfdom refused it)");
+    std::vector<urdf::LinkSharedPtr> links;
+    model->getLinks(links);
+    std::vector<MeshRef> out;
+    for (const auto& l : links)
+        for (const auto& col : l->collision_array)
+            if (col && col->geometry && col->geometry->type == urdf::Geometry::MESH) {
+                const std::string uri = static_cast<const urdf::Mesh&>(*col->geometry).filename;
+                const std::string f = resolve_mesh(path, uri, l->name);
+                if (std::none_of(out.begin(), out.end(), [&](const MeshRef& m) { return m.path == f; })) out.push_back({uri, f});
+            }
+    return out;
+}
+
 }  // namespace ssm::robots

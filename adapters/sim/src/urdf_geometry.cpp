@@ -24,38 +24,7 @@ Eigen::Isometry3d to_iso(const urdf::Pose& p) {
 
 bool exists(const std::string& p) { return bool(std::ifstream(p)); }
 
-std::string dir_of(const std::string& p) {
-    const size_t s = p.find_last_of('/');
-    return s == std::string::npos ? std::string(".") : p.substr(0, s);
-}
 
-// spec/compensation.md, "Mesh files".
-std::string resolve_mesh(const std::string& urdf, const std::string& uri, const std::string& link) {
-    const std::string dir = dir_of(urdf);
-    if (uri.rfind("file://", 0) == 0) {
-        const std::string p = uri.substr(7);
-        if (exists(p)) return p;
-        throw robots::UrdfError(urdf + ": link '" + link + "': mesh '" + uri + "' not found");
-    }
-    if (uri.rfind("package://", 0) == 0) {
-        std::string rest = uri.substr(10);
-        std::vector<std::string> tried;
-        while (!rest.empty()) {
-            const std::string p = dir + "/" + rest;
-            if (exists(p)) return p;
-            tried.push_back(p);
-            const size_t s = rest.find('/');
-            if (s == std::string::npos) break;
-            rest = rest.substr(s + 1);
-        }
-        std::string t;
-        for (const auto& x : tried) t += (t.empty() ? "" : ", ") + x;
-        throw robots::UrdfError(urdf + ": link '" + link + "': mesh '" + uri + "' not found (tried " + t + ")");
-    }
-    const std::string p = !uri.empty() && uri[0] == '/' ? uri : dir + "/" + uri;
-    if (exists(p)) return p;
-    throw robots::UrdfError(urdf + ": link '" + link + "': mesh '" + uri + "' not found (" + p + ")");
-}
 
 std::string fmt(double x) {
     char b[32];
@@ -95,18 +64,8 @@ std::map<std::string, Eigen::Isometry3d> RobotGeometry::link_poses(const std::ve
 }
 
 std::vector<std::string> collision_mesh_files(const std::string& path) {
-    if (!exists(path)) throw robots::UrdfError(path + ": cannot open file");
-    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
-    if (!model) throw robots::UrdfError(path + ": not a valid URDF (liburdfdom refused it)");
-    std::vector<urdf::LinkSharedPtr> links;
-    model->getLinks(links);
     std::vector<std::string> files;
-    for (const auto& l : links)
-        for (const auto& col : l->collision_array)
-            if (col && col->geometry && col->geometry->type == urdf::Geometry::MESH) {
-                const std::string f = resolve_mesh(path, static_cast<const urdf::Mesh&>(*col->geometry).filename, l->name);
-                if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
-            }
+    for (const auto& m : robots::collision_meshes(path)) files.push_back(m.path);
     return files;
 }
 
@@ -211,7 +170,7 @@ RobotGeometry load_robot_geometry(const std::string& path, const std::string& ba
                 }
                 case urdf::Geometry::MESH: {
                     const auto& me = static_cast<const urdf::Mesh&>(*col->geometry);
-                    const std::string file = resolve_mesh(path, me.filename, l->name);
+                    const std::string file = robots::resolve_mesh(path, me.filename, l->name);
                     Mesh mesh = load_mesh(file);
                     for (V& x : mesh.v) x = x.cwiseProduct(V(me.scale.x, me.scale.y, me.scale.z));
                     const MeshCheck chk = check_mesh(mesh);

@@ -39,7 +39,8 @@ struct CellConfig {
     std::optional<IsoParams> iso_params;
     std::optional<IsoResult> iso;      // when S_p came from ISO/TS 15066 terms
     std::string canonical;             // canonical JSON text (sorted keys, numbers as doubles)
-    std::string hash;                  // SHA-256 of `canonical`
+    std::string hash;                  // SHA-256 of `canonical`, then "\n" + `referenced` when not empty
+    std::string referenced;            // "file URI sha256:H" / "mesh URI sha256:H" lines of the referenced files
 
     int human_index(const std::string& n) const;  // -1 when unknown
     int robot_index(const std::string& n) const;

@@ -51,4 +51,17 @@ struct UrdfChain {
 UrdfChain chain_from_urdf(const std::string& path, const std::string& base_link,
                           const std::vector<UrdfKeypoint>& keypoints);
 
+// A collision mesh reference of a URDF: the filename as written and the file
+// it resolves to ("package://a/b.stl" is looked up as a/b.stl, then b.stl...
+// below the URDF's folder after dropping the leading components one by one;
+// "file://" and plain paths relative to the URDF). Throws UrdfError naming the
+// URDF, the link and the paths tried.
+std::string resolve_mesh(const std::string& urdf, const std::string& uri, const std::string& link);
+struct MeshRef {
+    std::string uri;   // as written in the URDF
+    std::string path;  // resolved
+};
+// The collision meshes of a URDF in link order, without duplicates.
+std::vector<MeshRef> collision_meshes(const std::string& urdf);
+
 }  // namespace ssm::robots
