@@ -23,7 +23,7 @@ import tempfile
 
 from PIL import Image
 
-VERDICTS = {"PASS", "PARTIAL", "NOT RUN", "FAIL"}
+VERDICTS = {"PASS", "PARTIAL", "NOT RUN", "FAIL", "NOT IN BUILD"}
 
 
 def main():

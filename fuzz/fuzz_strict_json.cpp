@@ -1,0 +1,98 @@
+// libFuzzer target: the strict JSON reader on arbitrary text, against an
+// independent check (nlohmann's SAX interface with its own key sets and depth).
+// Invariants: accepted text is valid JSON without duplicate keys and at most
+// 64 levels deep, and parses to the same value as the plain parser; a
+// duplicate or over-deep input is refused with that reason; every message is
+// "FILE: POINTER: VALUE: REASON", valid UTF-8 text without library tags.
+// Verifies: REQ-INP-001, REQ-INP-004
+// SPDX-License-Identifier: Apache-2.0
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "ssm/json/strict.hpp"
+
+#define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
+
+namespace {
+using nlohmann::json;
+
+// Independent: duplicate keys and depth by SAX events.
+struct Check : json::json_sax_t {
+    std::vector<std::set<std::string>> keys;
+    size_t depth = 0, max_depth = 0;
+    bool dup = false;
+    bool null() override { return true; }
+    bool boolean(bool) override { return true; }
+    bool number_integer(number_integer_t) override { return true; }
+    bool number_unsigned(number_unsigned_t) override { return true; }
+    bool number_float(number_float_t, const string_t&) override { return true; }
+    bool string(string_t&) override { return true; }
+    bool binary(binary_t&) override { return true; }
+    bool start_object(std::size_t) override {
+        keys.emplace_back();
+        max_depth = std::max(max_depth, ++depth);
+        return true;
+    }
+    bool key(string_t& k) override {
+        dup = dup || !keys.back().insert(k).second;
+        return true;
+    }
+    bool end_object() override {
+        keys.pop_back();
+        --depth;
+        return true;
+    }
+    bool start_array(std::size_t) override {
+        max_depth = std::max(max_depth, ++depth);
+        return true;
+    }
+    bool end_array() override {
+        --depth;
+        return true;
+    }
+    bool parse_error(std::size_t, const std::string&, const json::exception&) override { return false; }
+};
+// Valid UTF-8 without control characters (keys in pointers may be any text).
+bool utf8_text(const std::string& s) {
+    for (size_t i = 0; i < s.size();) {
+        const unsigned char c = static_cast<unsigned char>(s[i]);
+        size_t n = c < 0x80 ? 0 : (c >> 5) == 6 ? 1 : (c >> 4) == 14 ? 2 : (c >> 3) == 30 ? 3 : 9;
+        if (n == 9 || (n == 0 && c < 0x20) || i + n >= s.size()) return false;
+        for (size_t k = 1; k <= n; ++k)
+            if ((static_cast<unsigned char>(s[i + k]) >> 6) != 2) return false;
+        i += n + 1;
+    }
+    return true;
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    Check c;
+    const bool valid = json::sax_parse(text, &c);  // strict: the whole input
+    try {
+        const json v = ssm::json::parse(text, "fuzz.json");
+        FUZZ_CHECK(valid);
+        FUZZ_CHECK(!c.dup);
+        FUZZ_CHECK(c.max_depth <= 64);
+        FUZZ_CHECK(v == json::parse(text));
+    } catch (const ssm::json::InputError& e) {
+        const std::string msg = e.what();
+        FUZZ_CHECK(msg.rfind("fuzz.json: /", 0) == 0);
+        // No library tag before the library's text (the input itself may hold the words).
+        const std::string& why = e.reason();
+        FUZZ_CHECK(why.rfind("[json.exception", 0) != 0);
+        FUZZ_CHECK(why.rfind("not valid JSON: [json.exception", 0) != 0);
+        FUZZ_CHECK(why.rfind("number out of range: [json.exception", 0) != 0);
+        FUZZ_CHECK(utf8_text(msg));
+        // The events before a syntax error still reach the independent check.
+        if (e.reason() == "duplicate key") FUZZ_CHECK(c.dup);
+        if (e.reason().rfind("nested deeper than", 0) == 0) FUZZ_CHECK(c.max_depth > 64);
+        // Valid, shallow enough and without duplicates: never refused.
+        FUZZ_CHECK(!(valid && !c.dup && c.max_depth <= 64));
+    }
+    return 0;
+}
