@@ -228,31 +228,40 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
     return true;
 }
 
-LineResult step_line(ssm_monitor& mon, const config::CellConfig& cc, const std::string& line, Frame& f,
-                     int64_t& last_now_ns) {
+namespace {
+LineResult fresh_result(const std::string& problem = "") {
     LineResult r;
     std::memset(&r.decision, 0, sizeof r.decision);
     r.decision.struct_size = sizeof r.decision;
+    r.problem = problem;
+    return r;
+}
+// The kernel step on the frame's data (joint values through the kernel's FK, or keypoints).
+void step_frame(ssm_monitor& mon, Frame& f, ssm_decision& d) {
+    const ssm_status st = f.use_joints ? ssm_monitor_step_joints(&mon, f.human.get(), f.joints.get(), f.now_ns, &d)
+                                       : ssm_monitor_step(&mon, f.human.get(), f.robot.get(), f.now_ns, &d);
+    if (st != SSM_OK) throw std::runtime_error(std::string("kernel step failed: ") + ssm_status_name(st));
+}
+}  // namespace
+
+LineResult step_line(ssm_monitor& mon, const config::CellConfig& cc, const std::string& line, Frame& f,
+                     int64_t& last_now_ns) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) return step_bad(mon, cc, "blank line: no frame", f, last_now_ns);
+    LineResult r = fresh_result();
     if (!parse_frame(line, cc, f, r.problem, r.t)) {
         const std::optional<double> t = r.t;
         r = step_bad(mon, cc, r.problem, f, last_now_ns);
         r.t = t;
         return r;
     }
-    const ssm_status st = f.use_joints ? ssm_monitor_step_joints(&mon, f.human.get(), f.joints.get(), f.now_ns, &r.decision)
-                                       : ssm_monitor_step(&mon, f.human.get(), f.robot.get(), f.now_ns, &r.decision);
+    step_frame(mon, f, r.decision);
     last_now_ns = std::max(last_now_ns, f.now_ns);
-    if (st != SSM_OK) throw std::runtime_error(std::string("kernel step failed: ") + ssm_status_name(st));
     return r;
 }
 
 LineResult step_bad(ssm_monitor& mon, const config::CellConfig& cc, const std::string& problem, Frame& f,
                     int64_t& last_now_ns) {
-    LineResult r;
-    std::memset(&r.decision, 0, sizeof r.decision);
-    r.decision.struct_size = sizeof r.decision;
-    r.problem = problem;
+    LineResult r = fresh_result(problem);
     std::memset(f.human.get(), 0, sizeof(ssm_human_input));
     std::memset(f.robot.get(), 0, sizeof(ssm_robot_input));
     f.human->struct_size = sizeof(ssm_human_input);
@@ -261,27 +270,22 @@ LineResult step_bad(ssm_monitor& mon, const config::CellConfig& cc, const std::s
     f.human->capture_ns = f.robot->capture_ns = last_now_ns;
     f.robot->n_keypoints = uint32_t(cc.robot.size());
     f.use_joints = false;
-    const ssm_status st = ssm_monitor_step(&mon, f.human.get(), f.robot.get(), last_now_ns, &r.decision);
-    if (st != SSM_OK) throw std::runtime_error(std::string("kernel step failed: ") + ssm_status_name(st));
+    f.now_ns = last_now_ns;
+    step_frame(mon, f, r.decision);
     return r;
 }
 
 LineResult step_stale(ssm_monitor& mon, const config::CellConfig& cc, const std::string& problem, Frame& f, bool last_ok,
                       int64_t line_now_ns, int64_t elapsed_ns, int64_t& last_now_ns) {
     if (!last_ok) return step_bad(mon, cc, problem, f, last_now_ns);
-    LineResult r;
-    std::memset(&r.decision, 0, sizeof r.decision);
-    r.decision.struct_size = sizeof r.decision;
-    r.problem = problem;
+    LineResult r = fresh_result(problem);
     // Past both maximum ages: the kernel finds the data stale (age > max).
     const double max_age_s = std::max(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s);
     const int64_t past = int64_t(max_age_s * 1e9) + 1;
     // The kernel time of the last line plus the wall time since (never backwards).
     last_now_ns = std::max(last_now_ns, line_now_ns + std::max(elapsed_ns, past));
     f.now_ns = last_now_ns;
-    const ssm_status st = f.use_joints ? ssm_monitor_step_joints(&mon, f.human.get(), f.joints.get(), f.now_ns, &r.decision)
-                                       : ssm_monitor_step(&mon, f.human.get(), f.robot.get(), f.now_ns, &r.decision);
-    if (st != SSM_OK) throw std::runtime_error(std::string("kernel step failed: ") + ssm_status_name(st));
+    step_frame(mon, f, r.decision);
     return r;
 }
 

@@ -26,6 +26,9 @@ struct Fixture {
     // the end effector at (0,0,0); other robot keypoints and human types far away.
     ssm_decision wrist_at(double d, long long dt = 50 * kMs) {
         t += dt;
+        return step(person_with_wrist_at(d));
+    }
+    ssm_human_input person_with_wrist_at(double d) const {
         ssm_human_input h = empty_human(t);
         h.n_persons = 1;
         for (unsigned i = 0; i < kCocoCount; ++i) {
@@ -35,7 +38,7 @@ struct Fixture {
             k.valid = 1;
         }
         h.persons[0].kp[kRWrist].p = {d, 0.0, 0.0};
-        return step(h);
+        return h;
     }
     ssm_robot_input robot() const {
         ssm_robot_input r = robot_at(t, kRobotCount, 0, 0, 0);
@@ -553,15 +556,7 @@ TEST(Monitor, GeneralPathReachesStopInTheDataMode) {
     Fixture f(paper_config('A'));
     ASSERT_EQ(uint32_t(SSM_MODE_NORMAL), f.wrist_at(2.0).mode);
     f.t += 50 * kMs;
-    ssm_human_input h = empty_human(f.t);
-    h.n_persons = 1;
-    for (unsigned i = 0; i < kCocoCount; ++i) {
-        ssm_human_keypoint& k = h.persons[0].kp[i];
-        k.p = {3.0, 3.0 + 0.01 * i, 3.0};
-        k.confidence = 0.9;
-        k.valid = 1;
-    }
-    h.persons[0].kp[kRWrist].p = {0.1, 0.0, 0.0};
+    ssm_human_input h = f.person_with_wrist_at(0.1);
     h.persons[0].kp[kNose].valid = 0;  // missing, bounded through the skeleton
     const ssm_decision d = f.step(h);
     EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
