@@ -60,6 +60,9 @@ FILE_TESTS = {
     "tests/sim/test_sim.cpp": ["test_sim", "test_sim_ground_truth"],
     "proofs/check_proofs.py": ["proofs"],
     "tests/evidence/test_headline.py": ["test_evidence_headline"],
+    "tests/robustness/robustness.py": ["test_robustness"],
+    "tests/cli/test_monitor_stream.py": ["test_monitor_stream"],
+    "tests/cli/test_outputs.py": ["test_outputs"],
     "tests/audit/test_static_analysis.py": ["test_static_analysis_gate", "audit_kernel_static_analysis"],
     "spec/model/mode.pml": ["proofs"],
 }
