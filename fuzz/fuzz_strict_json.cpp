@@ -4,7 +4,7 @@
 // 64 levels deep, and parses to the same value as the plain parser; a
 // duplicate or over-deep input is refused with that reason; every message is
 // "FILE: POINTER: VALUE: REASON", valid UTF-8 text without library tags.
-// Verifies: REQ-INP-001, REQ-INP-004
+// Verifies: REQ-INP-001
 // SPDX-License-Identifier: Apache-2.0
 #include <cstdio>
 #include <cstdlib>

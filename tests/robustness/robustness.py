@@ -315,8 +315,6 @@ def run_case(ssm, case, docs, session0, work):
         return None
     if t == "frame":  # a whole frame line replaced: a bad frame, STOP
         dec = json.loads(r.stdout.splitlines()[0]) if r.stdout.strip() else {}
-        if op == "empty":  # a blank line carries no frame today (no decision); see the open issue
-            return None
         if dec.get("mode") != "STOP" or "FRAME" not in dec.get("faults", []):
             return f"not a STOP with FRAME: exit {r.returncode}, {r.stdout.strip()[:200]} {err.strip()[:200]}"
         return None
