@@ -55,11 +55,15 @@ const std::set<std::string> kCocoTopKeys = {"info", "licenses", "images", "annot
 const std::set<std::string> kCocoEntryKeys = {"id", "image_id", "category_id", "keypoints", "num_keypoints", "score",
                                               "bbox", "area", "iscrowd", "segmentation"};
 
-void only_keys(const json& o, const std::set<std::string>& keys, const std::string& where) {
-    for (auto it = o.begin(); it != o.end(); ++it)
-        if (!keys.count(it.key()))
-            throw PoseError(where + "/" + ssm::json::escape_pointer(it.key()) + ": " + ssm::json::show(it.value()) +
-                            ": unknown key");
+// Unknown keys through the strict reader's own check (Obj::finish).
+void only_keys(const json& o, const std::set<std::string>& keys, const std::string& file, const std::string& ptr) {
+    try {
+        ssm::json::Obj obj(file, o, ptr);
+        for (const auto& k : keys) obj.mark(k);
+        obj.finish();
+    } catch (const ssm::json::InputError& e) {
+        throw PoseError(e.what());
+    }
 }
 
 long integer_of(const json& v, const std::string& where) {
@@ -127,14 +131,14 @@ Frame2D read_openpose(const std::string& path, PoseModel model) {
             throw PoseError(path + ": /version: " + std::to_string(f.version) + ": only versions 1.0 to 1.3 are supported");
     }
     if (!j.contains("people") || !j["people"].is_array()) throw PoseError(path + ": /people: missing or not a list");
-    only_keys(j, kTopKeys, path + ": ");
+    only_keys(j, kTopKeys, path, "");
     const size_t n = pose_model_names(model).size();
     for (size_t p = 0; p < j["people"].size(); ++p) {
         const json& person = j["people"][p];
         const std::string where = path + ": /people/" + std::to_string(p);
         if (!person.is_object() || (!person.contains("pose_keypoints_2d") && !person.contains("pose_keypoints")))
             throw PoseError(where + "/pose_keypoints_2d: missing");
-        only_keys(person, kPersonKeys, where);
+        only_keys(person, kPersonKeys, path, "/people/" + std::to_string(p));
         if (person.contains("pose_keypoints_2d") && person.contains("pose_keypoints"))
             throw PoseError(where + "/pose_keypoints: both pose_keypoints (1.0) and pose_keypoints_2d: which one holds the pose?");
         const json& k = person.contains("pose_keypoints_2d") ? person["pose_keypoints_2d"] : person["pose_keypoints"];
@@ -187,7 +191,7 @@ std::vector<Frame2D> read_coco17(const std::string& path) {
     if (j.is_array()) {
         list = &j;
     } else if (j.is_object() && j.contains("annotations") && j["annotations"].is_array()) {
-        only_keys(j, kCocoTopKeys, path + ": ");
+        only_keys(j, kCocoTopKeys, path, "");
         list = &j["annotations"];
         annotations = true;
     } else {
@@ -199,7 +203,7 @@ std::vector<Frame2D> read_coco17(const std::string& path) {
         const std::string where = path + ": /" + (annotations ? std::string("annotations/") : std::string()) + std::to_string(a);
         if (!e.is_object() || !e.contains("keypoints") || !e["keypoints"].is_array())
             throw PoseError(where + "/keypoints: missing");
-        only_keys(e, kCocoEntryKeys, where);
+        only_keys(e, kCocoEntryKeys, path, (annotations ? std::string("/annotations/") : std::string("/")) + std::to_string(a));
         if (e.contains("category_id") && integer_of(e["category_id"], where + "/category_id") != 1) continue;  // not a person
         const json& k = e["keypoints"];
         if (k.size() != 51) throw PoseError(where + "/keypoints: " + std::to_string(k.size()) + " numbers, COCO-17 has 51");
