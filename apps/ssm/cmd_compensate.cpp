@@ -79,17 +79,18 @@ int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) 
     std::optional<sim::RobotGeometry> geo;
     if (a.get("expect-hash") && !cell) throw UsageError("--expect-hash: only with --cell CONFIG");
     if (cell) {
+        // A cell that cannot be read is a failure (exit 1), not a usage error.
         try {
             cc = load_locked(*a.get("cell"), a, err);
         } catch (const config::ConfigError& e) {
-            throw UsageError(std::string("--cell: ") + e.what());
+            throw std::runtime_error(std::string("--cell: ") + e.what());
         }
         if (!cc->urdf) throw UsageError("--cell: " + *a.get("cell") + ": robot is not a URDF (robot.urdf); use --robot for built-in chains");
         err << "ssm compensate: reading the collision geometry of " << cc->urdf->file << " below " << cc->urdf->base_link << "\n";
         try {
             geo = sim::load_robot_geometry(cc->urdf->file, cc->urdf->base_link, d);
         } catch (const std::runtime_error& e) {
-            throw UsageError(std::string("--cell: ") + e.what());
+            throw std::runtime_error(std::string("--cell: ") + e.what());
         }
         for (const auto& l : geo->links) {
             err << "  " << l.link << ": " << l.samples.size() << " samples, delta " << l.delta << " m";

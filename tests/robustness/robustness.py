@@ -9,7 +9,9 @@ that input and the expected outcome:
 
   targets  cell (ssm matrix), frame (ssm monitor), session, intrinsics,
            calibration, openpose, joints (ssm lift of a session), simulation,
-           truth (ssm replay of a simulated session), pairs (ssm calibrate)
+           truth (ssm replay of a simulated session), pairs (ssm calibrate),
+           urdf (ssm matrix, compensate --cell and verify of a URDF cell:
+           edits of tests/robustness/arm.urdf listed in URDF_EDITS)
   ops      duplicate   the object at `pointer` gets its first key twice
            unknown     the object at `pointer` gets the key "zz_unknown"
            type        the value at `pointer` is replaced by one of a wrong type
@@ -25,7 +27,7 @@ The bases are the paper's scenario A cell, a frame line of it, a small
 simulated session (ssm simulate, deterministic), its JSON-lines joint log and
 a calibration pairs file. Each base is also run unchanged (control cases):
 a suite whose base is refused proves nothing.
-Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004
+Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004, REQ-ROB-007, REQ-CMP-005
 """
 import concurrent.futures
 import copy
@@ -47,6 +49,89 @@ SIM = ["simulate", "--script", "wrist", "--fps", "1", "--width", "160", "--heigh
 SESSION_FILES = {"session": "session.json", "intrinsics": "intrinsics.json", "calibration": "calibration.json",
                  "openpose": "keypoints/000000_keypoints.json", "joints": "joints.jsonl",
                  "simulation": "simulation.json"}
+# URDF cases: an edit (old text, new text) of tests/robustness/arm.urdf, the
+# reason the refusal must give, and the commands that must refuse it ("cell":
+# ssm matrix, which builds the chain and hashes the meshes; "geometry": ssm
+# compensate --cell, which samples the collision geometry; "coverage": ssm
+# verify, whose coverage check samples it too). spec/urdf.md, REQ-ROB-007.
+URDF = os.path.join(HERE, "arm.urdf")
+URDF_CELL = os.path.join(HERE, "arm_cell.json")
+SPHERE = '<sphere radius="0.05"/>'
+BOX = '<collision><origin xyz="0 0 0.2"/><geometry><box size="0.1 0.1 0.4"/></geometry></collision>'
+MESH = '<collision><geometry><mesh filename="cube.obj" scale="0.05 0.05 0.05"/></geometry></collision>'
+FLANGE = '<joint name="flange"'
+WRIST_LIMIT = '<axis xyz="1 0 0"/>'
+BOTH = ["cell", "geometry"]
+URDF_EDITS = {
+    "two_parents": (FLANGE, '<joint name="second" type="fixed"><parent link="base"/><child link="hand"/></joint>' + FLANGE,
+                    "link 'hand' has two parents: joint 'wrist' (from 'lower') and joint 'second' (from 'base')", BOTH),
+    "cycle": ('<link name="tool"/>', '<link name="tool"/><link name="c1"/><link name="c2"/>'
+              '<joint name="jc1" type="fixed"><parent link="c1"/><child link="c2"/></joint>'
+              '<joint name="jc2" type="fixed"><parent link="c2"/><child link="c1"/></joint>', "the joints form a cycle", BOTH),
+    "own_parent": ('<parent link="hand"/><child link="tool"/>', '<parent link="tool"/><child link="tool"/>',
+                   "joint 'flange': link 'tool' is its own parent", BOTH),
+    "undeclared_link": ('<child link="tool"/>', '<child link="nowhere"/>', "joint 'flange': link 'nowhere' is not declared", BOTH),
+    "no_child": ('<child link="tool"/>', '', "joint 'flange': needs <parent link=...> and <child link=...>", BOTH),
+    "mimic_missing": (WRIST_LIMIT, WRIST_LIMIT + '<mimic joint="nothere"/>', "joint 'wrist': mimics joint 'nothere', which does not exist", BOTH),
+    "mimic_self": (WRIST_LIMIT, WRIST_LIMIT + '<mimic joint="wrist"/>', "joint 'wrist': mimics itself", BOTH),
+    "mimic_no_joint": (WRIST_LIMIT, WRIST_LIMIT + '<mimic/>', "joint 'wrist': <mimic> without a joint", BOTH),
+    "duplicate_link": ('<link name="tool"/>', '<link name="tool"/><link name="tool"/>', "link 'tool' declared twice", BOTH),
+    "duplicate_joint": (FLANGE, '<joint name="flange" type="fixed"><parent link="base"/><child link="c"/></joint><link name="c"/>' + FLANGE,
+                        "joint 'flange' declared twice", BOTH),
+    "link_without_name": ('<link name="tool"/>', '<link name="tool"/><link/>', "a <link> without a name", BOTH),
+    "joint_without_name": (FLANGE, '<joint type="fixed"><parent link="tool"/><child link="c"/></joint><link name="c"/>' + FLANGE,
+                           "a <joint> without a name", BOTH),
+    "two_robots": ("</robot>", '</robot>\n<robot name="second"/>', "more than one top-level element", BOTH),
+    "root_not_robot": ('<?xml version="1.0"?>', '<?xml version="1.0"?>\n<model/>', "the root element is not <robot>", BOTH),
+    "not_xml": ("</robot>", "", "not XML", BOTH),
+    "capsule": (SPHERE, '<capsule radius="0.05" length="0.1"/>',
+                "link 'lower': collision 2: geometry <capsule> is not a URDF shape (sphere, box, cylinder, mesh)", BOTH),
+    "empty_geometry": (SPHERE, "", "link 'lower': collision 2: empty <geometry>", BOTH),
+    "no_geometry": ('<geometry>' + SPHERE + '</geometry>', "", "link 'lower': collision 2: no <geometry>", BOTH),
+    "two_geometries": ('<geometry>' + SPHERE + '</geometry>', '<geometry>' + SPHERE + '</geometry><geometry>' + SPHERE + '</geometry>',
+                       "link 'lower': collision 2: more than one <geometry>", BOTH),
+    "two_shapes": (SPHERE, SPHERE + SPHERE, "link 'lower': collision 2: <geometry> with more than one shape", BOTH),
+    "sphere_zero": (SPHERE, '<sphere radius="0"/>', "<sphere> radius '0' must be positive", BOTH),
+    "sphere_negative": (SPHERE, '<sphere radius="-0.05"/>', "<sphere> radius '-0.05' must be positive", BOTH),
+    "sphere_nan": (SPHERE, '<sphere radius="nan"/>', "<sphere> radius 'nan' is not 1 finite number", BOTH),
+    "sphere_inf": (SPHERE, '<sphere radius="inf"/>', "<sphere> radius 'inf' is not 1 finite number", BOTH),
+    "sphere_text": (SPHERE, '<sphere radius="0.05m"/>', "<sphere> radius '0.05m' is not 1 finite number", BOTH),
+    "sphere_no_radius": (SPHERE, '<sphere/>', "<sphere> without 'radius'", BOTH),
+    "box_zero": ('size="0.1 0.1 0.4"/></geometry></collision>', 'size="0.1 0 0.4"/></geometry></collision>',
+                 "link 'upper': collision 1: <box> size '0.1 0 0.4' must be positive", BOTH),
+    "box_two_values": ('size="0.1 0.1 0.4"/></geometry></collision>', 'size="0.1 0.1"/></geometry></collision>',
+                       "<box> size '0.1 0.1' is not 3 finite numbers", BOTH),
+    "box_four_values": ('size="0.1 0.1 0.4"/></geometry></collision>', 'size="0.1 0.1 0.4 1"/></geometry></collision>',
+                        "<box> size '0.1 0.1 0.4 1' is not 3 finite numbers", BOTH),
+    "cylinder_no_length": ('<cylinder radius="0.04" length="0.3"/></geometry></collision>', '<cylinder radius="0.04"/></geometry></collision>',
+                           "<cylinder> without 'length'", BOTH),
+    "cylinder_negative": ('<cylinder radius="0.04" length="0.3"/></geometry></collision>',
+                          '<cylinder radius="-0.04" length="0.3"/></geometry></collision>', "<cylinder> radius '-0.04' must be positive", BOTH),
+    "mesh_scale_zero": (MESH, MESH.replace('scale="0.05 0.05 0.05"', 'scale="0.05 0 0.05"'),
+                        "link 'hand': collision 1: <mesh> scale '0.05 0 0.05' must be positive", BOTH),
+    "mesh_scale_negative": (MESH, MESH.replace('scale="0.05 0.05 0.05"', 'scale="-0.05 0.05 0.05"'),
+                            "<mesh> scale '-0.05 0.05 0.05' must be positive", BOTH),
+    "mesh_scale_nan": (MESH, MESH.replace('scale="0.05 0.05 0.05"', 'scale="nan 0.05 0.05"'),
+                       "<mesh> scale 'nan 0.05 0.05' is not 3 finite numbers", BOTH),
+    "mesh_scale_one_value": (MESH, MESH.replace('scale="0.05 0.05 0.05"', 'scale="0.05"'),
+                             "<mesh> scale '0.05' is not 3 finite numbers", BOTH),
+    "mesh_no_filename": (MESH, MESH.replace('filename="cube.obj" ', ''), "link 'hand': collision 1: <mesh> without a filename", BOTH),
+    "mesh_missing_file": (MESH, MESH.replace('cube.obj', 'nothere.obj'), "link 'hand': mesh 'nothere.obj' not found", BOTH),
+    "mesh_no_faces": (MESH, MESH.replace('cube.obj', 'flat.obj'), "flat.obj: no faces", ["geometry", "coverage"]),
+    "mesh_unknown_format": (MESH, MESH.replace('cube.obj', 'cube.dae'), "mesh format '.dae' is not read", ["geometry"]),
+    "visual_without_collision": (MESH, "", "link 'hand' moves with joint 'wrist' and has visual geometry but no <collision>",
+                                 ["geometry", "coverage"]),
+    "nan_origin": ('<origin xyz="0.35 0 0"/>', '<origin xyz="nan 0 0"/>', "not a valid URDF (liburdfdom:", BOTH),
+    "ball_joint": ('<joint name="wrist" type="revolute">', '<joint name="wrist" type="ball">', "not a valid URDF (liburdfdom:", BOTH),
+    "floating_joint": ('<joint name="wrist" type="revolute">', '<joint name="wrist" type="floating">',
+                       "joint 'wrist': unsupported type", BOTH),
+    "no_limit": ('<limit lower="-1.5" upper="1.5" effort="1" velocity="1"/>\n  </joint>\n  <joint name="flange"',
+                 '\n  </joint>\n  <joint name="flange"', "not a valid URDF (liburdfdom:", BOTH),
+}
+URDF_WHOLE = ["fifo", "directory", "dev_zero", "dev_urandom", "empty", "huge"]
+URDF_REASONS = {"fifo": "is a FIFO, not a regular file", "directory": "is a directory, not a regular file",
+                "dev_zero": "is a character device", "dev_urandom": "is a character device", "empty": "not XML",
+                "huge": "larger than"}
 # Integers of the bases (a fraction there must be refused, never truncated).
 INTEGERS = {"session": ["/lift/window", "/lift/min_valid"], "openpose": ["/people/0/person_id/0"],
             "simulation": ["/seed", "/width", "/height"], "intrinsics": ["/width", "/height"]}
@@ -205,6 +290,11 @@ def generate(ssm):
                 if target == "frame" and op in ("fifo", "directory", "dev_zero", "dev_urandom"):
                     continue  # the frames file of ssm monitor: below, as a file
                 cases.append({"target": target, "op": op})
+    cases.append({"target": "urdf", "op": "control"})
+    for op, (_, _, reason, _) in URDF_EDITS.items():
+        cases.append({"target": "urdf", "op": op, "expect_reason": reason})
+    for op in URDF_WHOLE:
+        cases.append({"target": "urdf", "op": op, "expect_reason": URDF_REASONS[op]})
     for op in ("fifo", "directory", "dev_zero", "dev_urandom"):
         cases.append({"target": "frames_file", "op": op})
         cases.append({"target": "joints", "op": op})
@@ -253,10 +343,58 @@ def place(path, op, text=None):
             f.write(text)
 
 
+def run_urdf(ssm, case, d):
+    """A URDF case: the base cell beside an edited (or special) arm.urdf; each
+    command the case names must refuse it, naming the URDF and the reason."""
+    op = case["op"]
+    for f in (URDF_CELL, os.path.join(HERE, "cube.obj")):
+        shutil.copy(f, d)
+    with open(os.path.join(d, "flat.obj"), "w") as f:
+        f.write("# vertices and no face\nv 0 0 0\nv 1 0 0\nv 0 1 0\n")
+    shutil.copy(os.path.join(HERE, "cube.obj"), os.path.join(d, "cube.dae"))
+    base = open(URDF).read()
+    path, cell = os.path.join(d, "arm.urdf"), os.path.join(d, "arm_cell.json")
+    if op == "control":
+        text, commands = base, ["cell", "geometry", "coverage"]
+    elif op in URDF_EDITS:
+        old, new, _, commands = URDF_EDITS[op]
+        if base.count(old) != 1:
+            return f"the edit's text occurs {base.count(old)} times in arm.urdf"
+        text = base.replace(old, new)
+    else:
+        text, commands = {"empty": "", "huge": " " * (17 << 20) + base}.get(op), BOTH
+    place(path, op, text)
+    out = os.path.join(d, "out")
+    argv = {"cell": [ssm, "matrix", cell],
+            "geometry": [ssm, "compensate", "--cell", cell, "--poses", "5", "--density", "coarse", "--out", out],
+            "coverage": [ssm, "verify", cell, "--cases", "20"]}
+    for c in commands:
+        try:
+            r = sh(argv[c], timeout=60)
+        except subprocess.TimeoutExpired:
+            return f"{c}: no answer within 60 s"
+        err = r.stderr + (r.stdout if c == "coverage" else "")
+        if op == "control":
+            if r.returncode != 0:
+                return f"{c}: the unchanged base is refused: exit {r.returncode}: {err.strip()[-300:]}"
+            continue
+        if r.returncode != 1:
+            return f"{c}: exit {r.returncode}, expected 1: {err.strip()[-300:]}"
+        if "Traceback" in err or "terminate called" in err or "AddressSanitizer" in err or " at line " in err:
+            return f"{c}: crash or raw library text: {err.strip()[-300:]}"
+        if path not in err or case["expect_reason"] not in err:
+            return f"{c}: the message does not name {path} and {case['expect_reason']!r}: {err.strip()[-400:]}"
+        if os.path.exists(out):
+            return f"{c}: a refused run left its output"
+    return None
+
+
 def run_case(ssm, case, docs, session0, work):
     d = os.path.join(work, case["id"])
     os.makedirs(d)
     t, op = case["target"], case["op"]
+    if t == "urdf":
+        return run_urdf(ssm, case, d)
     text = None
     if op not in ("fifo", "directory", "dev_zero", "dev_urandom"):
         if op == "control":

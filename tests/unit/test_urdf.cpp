@@ -162,5 +162,5 @@ TEST(Urdf, ErrorsNameTheProblem) {
     EXPECT_NE(std::string::npos, msg([] { chain_from_urdf(kDir + "missing.urdf", "base", {{"x", "upper", {0, 0, 0}}}); })
                                      .find("cannot open file"));
     EXPECT_NE(std::string::npos, msg([] { chain_from_urdf(kDir + "SOURCES.md", "base", {{"x", "upper", {0, 0, 0}}}); })
-                                     .find("not a valid URDF"));
+                                     .find("SOURCES.md: not XML"));
 }

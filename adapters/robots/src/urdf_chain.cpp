@@ -1,6 +1,7 @@
-// Implements: REQ-ROB-003
+// Implements: REQ-ROB-003, REQ-ROB-007
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/robots/urdf_chain.hpp"
+#include "ssm/robots/urdf_model.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -44,9 +45,7 @@ std::vector<double> UrdfChain::joint_values(const std::map<std::string, double>&
 }
 
 UrdfChain chain_from_urdf(const std::string& path, const std::string& base_link, const std::vector<UrdfKeypoint>& kps) {
-    if (!std::ifstream(path)) throw UrdfError(path + ": cannot open file");
-    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
-    if (!model) throw UrdfError(path + ": not a valid URDF (liburdfdom refused it)");
+    const urdf::ModelInterfaceSharedPtr model = load_urdf(path);
     if (!model->getLink(base_link)) throw UrdfError(path + ": base link '" + base_link + "' not in the model");
     if (kps.empty() || kps.size() > SSM_MAX_ROBOT_KEYPOINTS) throw UrdfError(path + ": need 1..64 keypoints");
 
@@ -177,9 +176,7 @@ std::string resolve_mesh(const std::string& urdf, const std::string& uri, const 
 }
 
 std::vector<MeshRef> collision_meshes(const std::string& path) {
-    if (!readable(path)) throw UrdfError(path + ": cannot open file");
-    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
-    if (!model) throw UrdfError(path + ": not a valid URDF (liburdfdom refused it)");
+    const urdf::ModelInterfaceSharedPtr model = load_urdf(path);
     std::vector<urdf::LinkSharedPtr> links;
     model->getLinks(links);
     std::vector<MeshRef> out;

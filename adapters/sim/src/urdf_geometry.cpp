@@ -1,12 +1,12 @@
-// Implements: REQ-CMP-004
+// Implements: REQ-CMP-004, REQ-CMP-005
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/sim/urdf_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <urdf_parser/urdf_parser.h>
+#include <urdf_model/model.h>
 
+#include "ssm/robots/urdf_model.hpp"
 #include "ssm/sim/mesh.hpp"
 #include "ssm/sim/splitmix.hpp"
 
@@ -21,10 +21,6 @@ Eigen::Isometry3d to_iso(const urdf::Pose& p) {
     T.translation() = V(p.position.x, p.position.y, p.position.z);
     return T;
 }
-
-bool exists(const std::string& p) { return bool(std::ifstream(p)); }
-
-
 
 std::string fmt(double x) {
     char b[32];
@@ -70,9 +66,7 @@ std::vector<std::string> collision_mesh_files(const std::string& path) {
 }
 
 RobotGeometry load_robot_geometry(const std::string& path, const std::string& base, const Density& d) {
-    if (!exists(path)) throw robots::UrdfError(path + ": cannot open file");
-    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
-    if (!model) throw robots::UrdfError(path + ": not a valid URDF (liburdfdom refused it)");
+    const urdf::ModelInterfaceSharedPtr model = robots::load_urdf(path);
     const urdf::LinkConstSharedPtr root = model->getLink(base);
     if (!root) throw robots::UrdfError(path + ": base link '" + base + "' not in the model");
     RobotGeometry g;
@@ -136,15 +130,23 @@ RobotGeometry load_robot_geometry(const std::string& path, const std::string& ba
         const urdf::LinkConstSharedPtr& l = link_of[k];
         std::vector<urdf::CollisionSharedPtr> cols = l->collision_array;
         if (cols.empty() && l->collision) cols.push_back(l->collision);
-        if (cols.empty()) continue;
         if (!moves[k]) {
-            add_static(l);
+            if (!cols.empty()) add_static(l);
+            continue;
+        }
+        // A moving link with a body (visual geometry) must have collision
+        // geometry, or the coefficients would silently leave it out; a link
+        // with neither is a frame (spec/urdf.md).
+        if (cols.empty()) {
+            if (!l->visual_array.empty() || l->visual)
+                throw robots::UrdfError(path + ": link '" + l->name + "' moves with joint '" + g.nodes[k].joint +
+                                        "' and has visual geometry but no <collision>: its body cannot be covered");
             continue;
         }
         LinkGeometry lg;
         lg.link = l->name;
         for (const auto& col : cols) {
-            if (!col->geometry) continue;
+            if (!col->geometry) throw robots::UrdfError(path + ": link '" + l->name + "': a <collision> without geometry");
             const Eigen::Isometry3d T = to_iso(col->origin);
             std::vector<V> pts;
             double delta = 0;
@@ -171,7 +173,12 @@ RobotGeometry load_robot_geometry(const std::string& path, const std::string& ba
                 case urdf::Geometry::MESH: {
                     const auto& me = static_cast<const urdf::Mesh&>(*col->geometry);
                     const std::string file = robots::resolve_mesh(path, me.filename, l->name);
-                    Mesh mesh = load_mesh(file);
+                    Mesh mesh;
+                    try {
+                        mesh = load_mesh(file);
+                    } catch (const MeshError& e) {
+                        throw MeshError(path + ": link '" + l->name + "': " + e.what());
+                    }
                     for (V& x : mesh.v) x = x.cwiseProduct(V(me.scale.x, me.scale.y, me.scale.z));
                     const MeshCheck chk = check_mesh(mesh);
                     if (!chk.closed())
@@ -186,14 +193,16 @@ RobotGeometry load_robot_geometry(const std::string& path, const std::string& ba
                     what = "mesh " + file + " (" + std::to_string(mesh.f.size()) + " triangles, " + (chk.closed() ? "closed" : "open") + ")";
                     break;
                 }
-                default: continue;
+                default:
+                    throw robots::UrdfError(path + ": link '" + l->name + "': a collision shape of unknown type");
             }
+            if (pts.empty())
+                throw robots::UrdfError(path + ": link '" + l->name + "': its " + what + " gives no sample points");
             for (V& x : pts) x = T * x;
             lg.samples.insert(lg.samples.end(), pts.begin(), pts.end());
             lg.delta = std::max(lg.delta, delta);
             lg.shapes.push_back(what);
         }
-        if (lg.samples.empty()) continue;
         g.delta = std::max(g.delta, lg.delta);
         g.samples += lg.samples.size();
         g.links.push_back(std::move(lg));
