@@ -1,5 +1,5 @@
 // `ssm lift SESSION [--out FRAMES.jsonl]`
-// Implements: REQ-PER-005
+// Implements: REQ-PER-005, REQ-PER-010
 // SPDX-License-Identifier: Apache-2.0
 #include <cstdio>
 #include <fstream>
@@ -19,7 +19,10 @@ const CommandSpec& lift_spec() {
         "Lifts a recorded session (spec/session.md) to 3D: every OpenPose keypoint with\n"
         "trustworthy depth (window median of the aligned 16-bit depth) is deprojected\n"
         "with the intrinsics and moved to the robot frame with the calibration; the others\n"
-        "are left out (missing, for the kernel to bound). Writes one `ssm monitor` frame\n"
+        "are left out (missing, for the kernel to bound) and counted by reason on standard\n"
+        "error (not detected, outside the image, without trustworthy depth, not\n"
+        "deprojectable, dropped by the skeleton check; detections outside the image are\n"
+        "named, the first ten). Writes one `ssm monitor` frame\n"
         "line per frame, with the latest joint sample of the session's joint log at or\n"
         "before the frame time as robot.joints (no joint log: no robot part, which\n"
         "`ssm monitor` refuses). Names are those of the session's pose model.\n"
@@ -44,14 +47,23 @@ int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
     // --out: written whole or not at all; standard output: checked at the end.
     std::unique_ptr<output::AtomicFile> file;
     if (auto o = a.get("out")) file = std::make_unique<output::AtomicFile>(*o);
-    size_t lifted = 0, missing = 0;
+    perception::LiftCounts counts;
+    size_t shown = 0;
     for (size_t k = 0; k < s.frames.size(); ++k) {
         const perception::SessionFrame& sf = s.frames[k];
         const perception::Frame2D f2d = perception::read_openpose(sf.keypoints, s.model);
         const perception::DepthImage depth = perception::load_depth_png(sf.depth);
         const auto persons = perception::lift_frame(s, f2d, depth);
-        for (const auto& p : persons)
-            for (const auto& kp : p.kp) ++(kp.present ? lifted : missing);
+        counts.add(persons);
+        // A detection outside the image is named (the first ten) and counted (REQ-PER-010).
+        for (size_t p = 0; p < persons.size(); ++p)
+            for (size_t i = 0; i < persons[p].kp.size(); ++i) {
+                const perception::Keypoint3D& kp = persons[p].kp[i];
+                if (kp.why != perception::Missing::outside_image || shown++ >= 10) continue;
+                char b[96];
+                std::snprintf(b, sizeof b, "(%.1f, %.1f) is outside the %dx%d image", kp.u, kp.v, depth.width, depth.height);
+                err << "ssm lift: " << sf.keypoints << ": person " << p << ": " << names[i] << " at " << b << " (missing)\n";
+            }
         std::optional<size_t> sample;
         if (joints)
             for (size_t n = 0; n < joints->t.size() && joints->t[n] <= sf.t + 1e-9; ++n) sample = n;
@@ -63,7 +75,7 @@ int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
             err << "ssm lift: " << (k + 1) << "/" << s.frames.size() << " frames\n";
     }
     if (file) file->commit();
-    err << "ssm lift: " << lifted << " keypoints lifted, " << missing << " missing (no detection or no trustworthy depth)\n";
+    err << "ssm lift: keypoints: " << counts.text() << "\n";
     return 0;
 }
 

@@ -96,6 +96,11 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
         << s["time_in_mode_s"]["REDUCED"].get<double>() << " / " << s["time_in_mode_s"]["STOP"].get<double>() << " s\n";
     out << "  first REDUCED " << t(s["first_reduced_t"]) << ", first STOP " << t(s["first_stop_t"]) << ", resumed "
         << t(s["resumed_t"]) << "\n";
+    const auto& kc = s["keypoints"];
+    out << "  keypoints: " << kc["lifted"].get<size_t>() << " lifted, " << kc["not_detected"].get<size_t>() << " not detected, "
+        << kc["outside_image"].get<size_t>() << " outside the image, " << kc["no_depth"].get<size_t>() << " without trustworthy depth, "
+        << kc["not_deprojected"].get<size_t>() << " not deprojectable, " << kc["skeleton_dropped"].get<size_t>()
+        << " dropped by the skeleton check\n";
     if (!s["worst_margin"].is_null())
         out << "  worst margin " << s["worst_margin"]["margin"].get<double>() << " m (" << s["worst_margin"]["human"].get<std::string>()
             << " / " << s["worst_margin"]["robot"].get<std::string>() << " at " << s["worst_margin"]["t"].get<double>() << " s)\n";

@@ -147,6 +147,18 @@ std::vector<double> chain_q(const config::CellConfig& cc, const std::vector<std:
 json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 }  // namespace
 
+namespace {
+json keypoint_counts(const perception::LiftCounts& c) {
+    using perception::Missing;
+    return {{"lifted", c[Missing::none]},
+            {"not_detected", c[Missing::not_detected]},
+            {"outside_image", c[Missing::outside_image]},
+            {"no_depth", c[Missing::no_depth]},
+            {"not_deprojected", c[Missing::not_deprojected]},
+            {"skeleton_dropped", c[Missing::skeleton]}};
+}
+}  // namespace
+
 ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o) {
     if (!cc.chain || cc.urdf)
         throw UsageError(cc.file + ": replay drives the Nao left arm: the configuration needs robot.chain nao_left_arm");
@@ -208,6 +220,7 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
     Frame scratch;
     int64_t last_now = 0;
     ReplayFrameIn in;
+    perception::LiftCounts counts;  // every missing keypoint counted by reason (REQ-PER-010)
     for (size_t k = 0; k < src.frames; ++k) {
         src.frame(k, in);
         ReplayRecord rec;
@@ -229,6 +242,7 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
             }
         }
         const auto persons = perception::lift_frame(src.session, in.keypoints, in.depth);
+        counts.add(persons);
         const std::string line =
             frame_json(in.t, names, persons, joints_t ? &arm : nullptr, joints_t ? &rec.joints : nullptr, joints_t.value_or(0)).dump();
         const LineResult lr = step_line(*mon, cc, line, scratch, last_now);
@@ -389,7 +403,8 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
               {"by_cause", by_cause},
               {"transitions", transitions},
               {"faults", faults},
-              {"frames_with_problem", problems}};
+              {"frames_with_problem", problems},
+              {"keypoints", keypoint_counts(counts)}};
     if (!R.empty() && R[worst].decision.has_pair && R[worst].decision.pair.robot != SSM_NO_INDEX) {
         const ssm_decision& d = R[worst].decision;
         s["worst_margin"] = {{"margin", d.margin_m}, {"t", R[worst].t}, {"human", cc.human.at(d.pair.human)},

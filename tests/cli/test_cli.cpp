@@ -382,14 +382,16 @@ TEST(Cli, CalibrateFromPairs) {
 
 #include "../support/make_session.hpp"
 
-// Verifies: REQ-PER-005, REQ-CLI-005
+// Verifies: REQ-PER-005, REQ-PER-010, REQ-CLI-005
 TEST(Cli, LiftThenMonitorEndToEnd) {
     const auto syn = ssm_test::make_session((fs::temp_directory_path() / "ssm_session_cli").string(),
                                             (kRoot / "tests/data/joints/nao_left_arm.csv").string());
     const std::string frames = syn.dir + "/frames.jsonl";
     const Result lift = run({"lift", syn.dir, "--out", frames});
     ASSERT_EQ(0, lift.rc) << lift.err;
-    EXPECT_NE(std::string::npos, lift.err.find("16 keypoints lifted, 2 missing"));
+    EXPECT_NE(std::string::npos, lift.err.find("keypoints: 16 lifted, 1 not detected, 0 outside the image, 1 without trustworthy depth, "
+                                               "0 not deprojectable, 0 dropped by the skeleton check"))
+        << lift.err;
     std::ifstream in(frames);
     std::string line;
     ASSERT_TRUE(std::getline(in, line));
@@ -403,6 +405,17 @@ TEST(Cli, LiftThenMonitorEndToEnd) {
     ASSERT_EQ(1u, d.size());
     EXPECT_TRUE(d[0]["faults"].empty()) << d[0].dump();
     EXPECT_NE(d[0]["flags"].end(), std::find(d[0]["flags"].begin(), d[0]["flags"].end(), "MISSING_BOUNDED"));
+    // A detection outside the image is named and counted, not dropped silently (REQ-PER-010).
+    const std::string kpf = syn.dir + "/keypoints/000000_keypoints.json";
+    json op = json::parse(std::ifstream(kpf));
+    op["people"][0]["pose_keypoints_2d"][0] = 5000.0;  // the nose, far right of the image
+    std::ofstream(kpf) << op.dump();
+    const Result out = run({"lift", syn.dir});
+    ASSERT_EQ(0, out.rc) << out.err;
+    EXPECT_NE(std::string::npos, out.err.find(kpf + ": person 0: nose at (5000.0, ")) << out.err;
+    EXPECT_NE(std::string::npos, out.err.find(") is outside the ")) << out.err;
+    EXPECT_NE(std::string::npos, out.err.find("keypoints: 15 lifted, 1 not detected, 1 outside the image")) << out.err;
+    EXPECT_FALSE(json::parse(out.out.substr(0, out.out.find('\n')))["persons"][0]["keypoints"].contains("nose"));
     fs::remove_all(syn.dir);
 }
 

@@ -1,7 +1,7 @@
 // Perception adapters: camera model (six distortion models), intrinsics
 // loaders, OpenPose and COCO-17 readers on real fixtures, depth lifting,
 // camera-to-robot calibration.
-// Verifies: REQ-PER-001, REQ-PER-002, REQ-PER-003, REQ-PER-004, REQ-PER-009
+// Verifies: REQ-PER-001, REQ-PER-002, REQ-PER-003, REQ-PER-004, REQ-PER-009, REQ-PER-010
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
@@ -350,6 +350,74 @@ TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
     f.people[0].kp[3].present = false;
     const auto gap = lift_frame(s, f, d);
     EXPECT_TRUE(gap[0].kp[4].present);
+}
+
+// Every keypoint that does not reach the kernel says why, and is counted
+// (a detection outside the image is not silently dropped).
+// Verifies: REQ-PER-010
+TEST(Session, EveryMissingKeypointIsCountedWithItsReason) {
+    Session s;
+    s.model = PoseModel::Coco18;
+    s.intrinsics.width = 640;
+    s.intrinsics.height = 480;
+    s.intrinsics.fx = s.intrinsics.fy = 500;
+    s.intrinsics.ppx = 320;
+    s.intrinsics.ppy = 240;
+    s.intrinsics.depth_scale = 0.001;
+    s.lift.skeleton_slack_m = -1;  // no skeleton check here: each reason alone
+    DepthImage d;
+    d.width = 640;
+    d.height = 480;
+    d.raw.assign(size_t(640 * 480), 2000);
+    for (int y = 100; y < 140; ++y)
+        for (int x = 100; x < 140; ++x) d.raw[size_t(y * 640 + x)] = 0;  // a hole
+    Frame2D f;
+    Person2D p;
+    const double px[][2] = {{320, 240}, {639.4, 479.4}, {639.6, 240}, {-0.6, 240}, {320, 479.6}, {120, 120}, {1e300, 0}, {0, 0}};
+    for (const auto& uv : px) {
+        Keypoint2D k;
+        k.x = uv[0];
+        k.y = uv[1];
+        k.confidence = 0.9;
+        k.present = true;
+        p.kp.push_back(k);
+    }
+    p.kp[7].present = false;  // not detected
+    p.kp.resize(18);          // the rest: not detected
+    f.people.push_back(p);
+    const auto lifted = lift_frame(s, f, d);
+    ASSERT_EQ(1u, lifted.size());
+    const Missing want[] = {Missing::none, Missing::none, Missing::outside_image, Missing::outside_image, Missing::outside_image,
+                            Missing::no_depth, Missing::outside_image, Missing::not_detected};
+    for (size_t i = 0; i < 8; ++i) {
+        EXPECT_EQ(want[i], lifted[0].kp[i].why) << i;
+        EXPECT_EQ(want[i] == Missing::none, lifted[0].kp[i].present) << i;
+    }
+    LiftCounts c;
+    c.add(lifted);
+    c.add(lifted);
+    EXPECT_EQ(4u, c[Missing::none]);
+    EXPECT_EQ(8u, c[Missing::outside_image]);
+    EXPECT_EQ(2u, c[Missing::no_depth]);
+    EXPECT_EQ(2u * 11u, c[Missing::not_detected]);
+    EXPECT_EQ("4 lifted, 22 not detected, 8 outside the image, 2 without trustworthy depth, 0 not deprojectable, "
+              "0 dropped by the skeleton check", c.text());
+    // The skeleton check's drops say so too.
+    s.lift.skeleton_slack_m = 0.15;
+    Frame2D g;
+    Person2D q;
+    q.kp.resize(18);
+    for (int i : {1, 2}) {  // neck and r_shoulder, 2 m apart in depth
+        q.kp[size_t(i)].x = 320 + 40 * i;
+        q.kp[size_t(i)].y = 240;
+        q.kp[size_t(i)].confidence = 0.9;
+        q.kp[size_t(i)].present = true;
+    }
+    for (int y = 230; y < 250; ++y)
+        for (int x = 390; x < 410; ++x) d.raw[size_t(y * 640 + x)] = 4000;
+    g.people.push_back(q);
+    const auto dropped = lift_frame(s, g, d);
+    EXPECT_EQ(1, int(dropped[0].kp[1].why == Missing::skeleton) + int(dropped[0].kp[2].why == Missing::skeleton));
 }
 
 // Only a 16-bit single-channel PNG is depth; OpenCV would turn the others into

@@ -57,10 +57,15 @@ DepthImage load_depth_png(const std::string& path) {
     return d;
 }
 
+bool in_image(const DepthImage& d, double u, double v) {
+    if (!std::isfinite(u) || !std::isfinite(v) || std::fabs(u) > 1e9 || std::fabs(v) > 1e9) return false;
+    const long cu = std::lround(u), cv_ = std::lround(v);
+    return cu >= 0 && cv_ >= 0 && cu < d.width && cv_ < d.height;
+}
+
 std::optional<double> keypoint_depth(const DepthImage& d, double scale, double u, double v, const LiftParams& p) {
-    if (!std::isfinite(u) || !std::isfinite(v)) return std::nullopt;
+    if (!in_image(d, u, v)) return std::nullopt;
     const int cu = int(std::lround(u)), cv_ = int(std::lround(v));
-    if (cu < 0 || cv_ < 0 || cu >= d.width || cv_ >= d.height) return std::nullopt;
     double buf[(2 * 32 + 1) * (2 * 32 + 1)];
     const int w = std::clamp(p.window, 0, 32);
     int n = 0;

@@ -1,4 +1,4 @@
-// Implements: REQ-PER-005, REQ-PER-006
+// Implements: REQ-PER-005, REQ-PER-006, REQ-PER-010
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/perception/session.hpp"
 
@@ -149,9 +149,35 @@ void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double 
         if (rb == best && ra != best) drop[ra] = 1;
     }
     for (size_t i = 0; i < n; ++i)
-        if (p.kp[i].present && drop[root(i)]) p.kp[i].present = false;
+        if (p.kp[i].present && drop[root(i)]) {
+            p.kp[i].present = false;
+            p.kp[i].why = Missing::skeleton;
+        }
 }
 }  // namespace
+
+const char* missing_name(Missing m) {
+    switch (m) {
+        case Missing::none: return "lifted";
+        case Missing::not_detected: return "not detected";
+        case Missing::outside_image: return "outside the image";
+        case Missing::no_depth: return "without trustworthy depth";
+        case Missing::not_deprojected: return "not deprojectable";
+        case Missing::skeleton: return "dropped by the skeleton check";
+    }
+    return "?";
+}
+
+void LiftCounts::add(const std::vector<Person3D>& persons) {
+    for (const Person3D& p : persons)
+        for (const Keypoint3D& k : p.kp) ++by[static_cast<int>(k.present ? Missing::none : k.why)];
+}
+
+std::string LiftCounts::text() const {
+    std::string t;
+    for (int m = 0; m < 6; ++m) t += (m ? ", " : "") + std::to_string(by[m]) + " " + missing_name(static_cast<Missing>(m));
+    return t;
+}
 
 std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth) {
     if (depth.width != s.intrinsics.width || depth.height != s.intrinsics.height)
@@ -163,16 +189,21 @@ std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const Dep
     for (const Person2D& p : f2d.people) {
         Person3D q;
         for (const Keypoint2D& k : p.kp) {
+            // Missing keypoints are bounded by the kernel; each records why (REQ-PER-010).
             Keypoint3D r;
+            r.u = k.x;
+            r.v = k.y;
             if (k.present) {
                 const auto z = keypoint_depth(depth, s.intrinsics.depth_scale, k.x, k.y, s.lift);
-                if (z) {
-                    const auto pc = deproject(s.intrinsics, k.x, k.y, *z);
-                    if (pc) {
-                        r.p = s.calibration.apply(*pc);
-                        r.confidence = k.confidence;
-                        r.present = true;  // else missing: the kernel bounds it
-                    }
+                const auto pc = z ? deproject(s.intrinsics, k.x, k.y, *z) : std::nullopt;
+                if (!in_image(depth, k.x, k.y)) r.why = Missing::outside_image;
+                else if (!z) r.why = Missing::no_depth;
+                else if (!pc) r.why = Missing::not_deprojected;
+                else {
+                    r.p = s.calibration.apply(*pc);
+                    r.confidence = k.confidence;
+                    r.present = true;
+                    r.why = Missing::none;
                 }
             }
             q.kp.push_back(r);

@@ -40,6 +40,8 @@ struct LiftParams {
 // centre pixel when at least min_valid; else the nearest surface, the first
 // run of at least min_valid depths agreeing within max_spread_m from the
 // camera outwards; nullopt when there is neither. Never a point at zero depth.
+// The pixel (u, v), rounded to the nearest, lies inside the image.
+bool in_image(const DepthImage& d, double u, double v);
 std::optional<double> keypoint_depth(const DepthImage& d, double depth_scale, double u, double v, const LiftParams& p);
 
 // Pixel + depth -> camera point -> robot frame (p_robot = R p_camera + t).

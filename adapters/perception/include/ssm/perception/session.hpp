@@ -33,13 +33,33 @@ struct Session {
     std::string ground_truth;  // simulated sessions: the ground-truth JSON lines (empty: none)
 };
 
+// Why a keypoint is missing after lifting (REQ-PER-010): each is counted and
+// reported by ssm lift and ssm replay, none is dropped silently.
+enum class Missing : unsigned char {
+    none,             // lifted (present)
+    not_detected,     // OpenPose gave no detection (confidence 0)
+    outside_image,    // a detection whose pixel lies outside the image
+    no_depth,         // no trustworthy depth around the pixel
+    not_deprojected,  // the intrinsics could not deproject the pixel
+    skeleton,         // lifted, then dropped by the skeleton check
+};
+const char* missing_name(Missing m);
 struct Keypoint3D {
     Eigen::Vector3d p = Eigen::Vector3d::Zero();  // robot frame, m
     double confidence = 0;
     bool present = false;
+    Missing why = Missing::not_detected;
+    double u = 0, v = 0;  // the detection's pixel (for reports)
 };
 struct Person3D {
     std::vector<Keypoint3D> kp;  // pose_model_names(model) order
+};
+// Keypoints by outcome, over any number of lifted frames.
+struct LiftCounts {
+    std::size_t by[6] = {0, 0, 0, 0, 0, 0};  // indexed by Missing
+    void add(const std::vector<Person3D>& persons);
+    std::size_t operator[](Missing m) const { return by[static_cast<int>(m)]; }
+    std::string text() const;  // "N lifted, N not detected, N outside the image, ..."
 };
 
 Session load_session(const std::string& dir);  // throws CameraError/PoseError naming file and field
