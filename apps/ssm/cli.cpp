@@ -1,4 +1,4 @@
-// Implements: REQ-CLI-003, REQ-CFG-006, REQ-CLI-007
+// Implements: REQ-CLI-003, REQ-CFG-006, REQ-CLI-007, REQ-CLI-010
 // SPDX-License-Identifier: Apache-2.0
 #include "cli.hpp"
 #include "ssm/output/atomic.hpp"
@@ -11,36 +11,47 @@
 namespace ssm::cli {
 
 Args parse_args(int argc, char** argv, int first, const CommandSpec& spec) {
-    std::vector<std::string> value_options, flags;
-    for (const Option& o : spec.options) (o.metavar.empty() ? flags : value_options).push_back(o.name);
     Args a;
+    bool options_end = false;
     for (int i = first; i < argc; ++i) {
         const std::string s = argv[i];
+        if (options_end || s == "-" || s.empty() || s[0] != '-') {
+            if (s == "-" && int(a.positional.size()) != spec.dash_positional)
+                throw UsageError("'-' (standard input) is not accepted as argument " + std::to_string(a.positional.size() + 1) +
+                                 " (see --help)");
+            a.positional.push_back(s);
+            continue;
+        }
+        if (s == "--") {
+            options_end = true;
+            continue;
+        }
         if (s == "-h" || s == "--help") {
             a.help = true;
-        } else if (s.rfind("--", 0) == 0 && s.size() > 2) {
-            std::string key = s.substr(2), val;
-            const auto eq = key.find('=');
-            const bool has_eq = eq != std::string::npos;
-            if (has_eq) {
-                val = key.substr(eq + 1);
-                key = key.substr(0, eq);
-            }
-            if (std::find(value_options.begin(), value_options.end(), key) != value_options.end()) {
-                if (!has_eq) {
-                    if (i + 1 >= argc) throw UsageError("option --" + key + " needs a value");
-                    val = argv[++i];
-                }
-                a.options[key] = val;
-            } else if (std::find(flags.begin(), flags.end(), key) != flags.end()) {
-                if (has_eq) throw UsageError("option --" + key + " takes no value");
-                a.options[key] = "1";
-            } else {
-                throw UsageError("unknown option --" + key);
-            }
-        } else {
-            a.positional.push_back(s);
+            continue;
         }
+        if (s.rfind("--", 0) != 0) throw UsageError("unknown option " + s + " (options are --name; see --help)");
+        std::string key = s.substr(2), val;
+        const auto eq = key.find('=');
+        const bool has_eq = eq != std::string::npos;
+        if (has_eq) {
+            val = key.substr(eq + 1);
+            key = key.substr(0, eq);
+        }
+        const auto o = std::find_if(spec.options.begin(), spec.options.end(), [&](const Option& x) { return x.name == key; });
+        if (o == spec.options.end()) throw UsageError("unknown option --" + key + " (see --help)");
+        if (a.options.count(key)) throw UsageError("option --" + key + " given twice");
+        if (o->metavar.empty()) {
+            if (has_eq) throw UsageError("option --" + key + " takes no value");
+            a.options[key] = "1";
+            continue;
+        }
+        if (!has_eq) {
+            if (i + 1 >= argc) throw UsageError("option --" + key + " needs a value");
+            val = argv[++i];
+        }
+        if (val == "-" && !o->dash) throw UsageError("option --" + key + ": '-' (standard input or output) is not accepted here");
+        a.options[key] = val;
     }
     return a;
 }
@@ -54,7 +65,8 @@ std::string help_text(const CommandSpec& spec) {
                     (spec.options.empty() ? "" : " [options]") + "\n\n" + spec.description;
     if (!h.empty() && h.back() != '\n') h += "\n";
     std::vector<std::pair<std::string, std::string>> rows;
-    for (const Option& o : spec.options) rows.emplace_back("--" + o.name + (o.metavar.empty() ? "" : " " + o.metavar), o.help);
+    for (const Option& o : spec.options)
+        rows.emplace_back("--" + o.name + (o.metavar.empty() ? "" : " " + o.metavar), o.help + (o.dash ? " ('-': standard output)" : ""));
     rows.emplace_back("-h, --help", "this text");
     size_t w = 0;
     for (const auto& r : rows) w = std::max(w, r.first.size());
@@ -66,7 +78,8 @@ std::string help_text(const CommandSpec& spec) {
         for (char c : right) text += c == '\n' ? "\n" + std::string(w + 4, ' ') : std::string(1, c);
         h += "  " + left + pad + text + "\n";
     }
-    h += "\nExit status: " + spec.exit_status + ".\n";
+    h += "\nOptions are given once each; \"--\" ends them.\n";
+    h += "Exit status: " + spec.exit_status + ".\n";
     return h;
 }
 

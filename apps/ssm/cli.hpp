@@ -27,8 +27,11 @@ struct Args {
 };
 // One option of a command: its name (without --), the metavariable of its
 // value (empty: a flag without value) and its help line.
+// `dash`: the value "-" means standard output (or input); any other option
+// refuses "-" rather than create a file of that name.
 struct Option {
     std::string name, metavar, help;
+    bool dash = false;
 };
 // A command's definition: the parser accepts exactly `options` (and --help),
 // and --help is generated from the same table (REQ-CLI-007).
@@ -38,7 +41,12 @@ struct CommandSpec {
     std::string description;  // paragraphs without the option list
     std::vector<Option> options;
     std::string exit_status = "0 success, 1 failure, 2 usage error";
+    int dash_positional = -1;  // the positional argument (index) that may be "-" for standard input
 };
+// Strict (REQ-CLI-010): an unknown option, an option given twice, a flag with
+// a value or a value option without one is a UsageError; "--" ends the
+// options (everything after it is positional); "-" is accepted only where the
+// table says it means standard input or output.
 Args parse_args(int argc, char** argv, int first, const CommandSpec& spec);
 // usage line, description, one line per option, -h/--help, exit status.
 std::string help_text(const CommandSpec& spec);

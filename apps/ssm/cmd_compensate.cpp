@@ -48,7 +48,7 @@ const CommandSpec& compensate_spec() {
         {"seed", "S",
         "seed (default 1)"},
         {"out", "FILE",
-        "write the configuration fragment there (atomically); else stdout"},
+        "write the configuration fragment there (atomically); else stdout", true},
         {"expect-hash", "HASH",
         "with --cell: refuse to run unless the configuration's sha256 is HASH"}}};
     return spec;
@@ -148,7 +148,8 @@ int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) 
         err << line;
     }
     if (auto o = a.get("out")) {
-        output::write_file(*o, frag.dump(2) + "\n");
+        if (*o == "-") out << frag.dump(2) << "\n";
+        else output::write_file(*o, frag.dump(2) + "\n");
     } else {
         out << frag.dump(2) << "\n";
     }

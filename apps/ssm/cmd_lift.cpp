@@ -29,7 +29,7 @@ const CommandSpec& lift_spec() {
         "",
         {
         {"out", "FILE",
-        "write the frame lines there (default: standard output)"}}};
+        "write the frame lines there (default: standard output)", true}}};
     return spec;
 }
 
@@ -46,7 +46,7 @@ int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const auto& names = perception::pose_model_names(s.model);
     // --out: written whole or not at all; standard output: checked at the end.
     std::unique_ptr<output::AtomicFile> file;
-    if (auto o = a.get("out")) file = std::make_unique<output::AtomicFile>(*o);
+    if (auto o = a.get("out"); o && *o != "-") file = std::make_unique<output::AtomicFile>(*o);
     perception::LiftCounts counts;
     size_t shown = 0;
     for (size_t k = 0; k < s.frames.size(); ++k) {

@@ -49,7 +49,8 @@ const CommandSpec& monitor_spec() {
         "longest wait for a line before a STOP (default: the cell's smaller maximum\n"
         "data age; 0: none)"},
         {"expect-hash", "HASH",
-        "refuse to run unless the configuration's sha256 is HASH"}}};
+        "refuse to run unless the configuration's sha256 is HASH"}},
+        "0 success, 1 failure, 2 usage error", 1};
     return spec;
 }
 

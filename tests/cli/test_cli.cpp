@@ -196,6 +196,66 @@ TEST(Cli, HelpListsExactlyTheOptionsTheParserAccepts) {
     EXPECT_EQ(seen.size(), commands);
 }
 
+// The parser is strict the same way for every command (REQ-CLI-010).
+// Verifies: REQ-CLI-010
+TEST(Cli, EveryCommandRefusesRepeatedOptionsShortOptionsAndAStrayDash) {
+    auto parse = [](const ssm::cli::CommandSpec& spec, std::vector<std::string> args) {
+        args.insert(args.begin(), {"ssm", spec.name});
+        std::vector<char*> argv;
+        for (auto& x : args) argv.push_back(x.data());
+        try {
+            (void)ssm::cli::parse_args(int(argv.size()), argv.data(), 2, spec);
+            return std::string("(accepted)");
+        } catch (const ssm::cli::UsageError& e) {
+            return std::string(e.what());
+        }
+    };
+    for (const ssm::cli::CommandSpec* spec : ssm::cli::command_specs()) {
+        SCOPED_TRACE(spec->name);
+        for (const auto& o : spec->options) {
+            const std::vector<std::string> once = o.metavar.empty() ? std::vector<std::string>{"--" + o.name}
+                                                                    : std::vector<std::string>{"--" + o.name, "1"};
+            std::vector<std::string> twice = once;
+            twice.insert(twice.end(), once.begin(), once.end());
+            EXPECT_EQ("option --" + o.name + " given twice", parse(*spec, twice));
+            if (o.metavar.empty()) continue;
+            EXPECT_EQ(o.dash ? std::string("(accepted)") : "option --" + o.name + ": '-' (standard input or output) is not accepted here",
+                      parse(*spec, {"--" + o.name, "-"}));
+            EXPECT_EQ(o.dash ? std::string("(accepted)") : "option --" + o.name + ": '-' (standard input or output) is not accepted here",
+                      parse(*spec, {"--" + o.name + "=-"}));
+        }
+        EXPECT_EQ("unknown option -x (options are --name; see --help)", parse(*spec, {"-x"}));
+        // After "--" everything is an argument, even what looks like an option.
+        EXPECT_EQ("(accepted)", parse(*spec, {"--", "--not-an-option", "-x"}));
+        const std::string dash = parse(*spec, {"a", "-"});
+        EXPECT_EQ(spec->dash_positional == 1 ? std::string("(accepted)")
+                                             : "'-' (standard input) is not accepted as argument 2 (see --help)",
+                  dash);
+    }
+    // "--" really ends the options: a CONFIG named like an option is a file to read.
+    const Result named = run({"matrix", "--", "--help"});
+    EXPECT_EQ(1, named.rc);
+    EXPECT_NE(std::string::npos, named.err.find("--help: /: (file): cannot open file")) << named.err;
+    // "-" where it means standard output writes there and never a file named "-".
+    const auto cwd = fs::current_path();
+    const fs::path tmp = fs::temp_directory_path() / "ssm_cli_dash";
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    fs::current_path(tmp);
+    const Result frag = run({"compensate", "--robot", "nao_left_arm", "--poses", "3", "--density", "coarse", "--out", "-"});
+    const Result bad = run({"calibrate", (kRoot / "tests/robustness/pairs.json").string(), "--out", "-"});
+    fs::current_path(cwd);
+    EXPECT_EQ(0, frag.rc) << frag.err;
+    EXPECT_NE(std::string::npos, frag.out.find("\"r_compen\"")) << frag.out;
+    EXPECT_EQ(2, bad.rc);
+    EXPECT_FALSE(fs::exists(tmp / "-"));
+    fs::remove_all(tmp);
+    // monitor's FRAMES "-" is standard input.
+    const Result mon = run({"monitor", scenario('a'), "-"}, "{\"t\": 0}\n");
+    EXPECT_EQ(0, mon.rc) << mon.err;
+    EXPECT_EQ(2u, std::count(mon.out.begin(), mon.out.end(), '\n'));  // the frame's STOP and the end of input
+}
+
 // `ssm compensate --cell`: the URDF robot's coefficients as a drop-in
 // robot.urdf.keypoints list (names, links, offsets, r_s, r_compen).
 // Verifies: REQ-CMP-004
