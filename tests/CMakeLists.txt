@@ -122,7 +122,7 @@ if(SSM_BUILD_ADAPTERS)
     COMMAND ${SSM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/evidence/test_evidence.py
             $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_BINARY_DIR})
   add_test(NAME test_evidence_headline
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/evidence/test_headline.py $<TARGET_FILE:ssm>)
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/evidence/test_headline.py $<TARGET_FILE:ssm> ${CMAKE_BINARY_DIR})
   add_test(NAME test_plots_chromium
     COMMAND ${SSM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_plots_chromium.py
             $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)

@@ -160,6 +160,16 @@ def cache_options(build):
     return opts
 
 
+def test_names(path):
+    """The ctest entries that run a verifying file: FILE_TESTS, else the file's stem
+    (fuzz targets: their corpus replay, STEM_corpus)."""
+    names = FILE_TESTS.get(path)
+    if names is None:
+        stem = os.path.splitext(os.path.basename(path))[0]
+        names = [stem + "_corpus"] if path.startswith("fuzz/") else [stem]
+    return names
+
+
 def trace(results, options=None):
     """Requirement rows with a verdict each. A requirement whose statement says it exists
     "only in builds with -DSSM_X=ON" is NOT IN BUILD (outside this build's scope, never a
@@ -175,10 +185,7 @@ def trace(results, options=None):
     for r in rows:
         items = []
         for v in r["verified_by"]:
-            names = FILE_TESTS.get(v)
-            if names is None:
-                stem = os.path.splitext(os.path.basename(v))[0]
-                names = [stem + "_corpus"] if v.startswith("fuzz/") else [stem]
+            names = test_names(v)
             verdicts = [results.get(n, {"verdict": "NOT RUN"})["verdict"] for n in names]
             if "FAIL" in verdicts:
                 vv = "FAIL"

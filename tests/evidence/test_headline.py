@@ -4,7 +4,10 @@ which everything ran and passed the headline is PASS (so PASS is reachable),
 and each missing piece alone turns it into INCOMPLETE, each failure into FAIL.
 Also: a URDF cell's bundle copies the URDF and every collision mesh, and the
 copy loads with the same configuration hash.
-Usage: test_headline.py SSM
+And every file that verifies a requirement maps to a ctest entry this build
+registers (a verifying file under a name the map does not know would be NOT
+RUN for ever), unless all its requirements are outside this build's scope.
+Usage: test_headline.py SSM BUILD
 Verifies: REQ-EVD-003"""
 import copy
 import json
@@ -18,8 +21,32 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import evidence  # noqa: E402
 
-ssm = sys.argv[1]
+ssm, build = sys.argv[1], sys.argv[2]
 failures = []
+
+# Every verifying file runs under a registered ctest name.
+import re  # noqa: E402
+listed = subprocess.run(["ctest", "-N", "--test-dir", build], capture_output=True, text=True).stdout
+registered = set(re.findall(r"Test\s+#\d+: (\S+)", listed))
+if len(registered) < 10:
+    failures.append(f"ctest -N in {build} lists {len(registered)} tests")
+rows_json = tempfile.mktemp(suffix=".json")
+subprocess.run([sys.executable, os.path.join(ROOT, "tools/trace_check.py"), "--root", ROOT, "--json", rows_json], capture_output=True)
+rows = json.load(open(rows_json))["rows"]
+os.remove(rows_json)
+options = evidence.cache_options(build)
+checked = 0
+for v in sorted({v for r in rows for v in r["verified_by"]}):
+    missing = [n for n in evidence.test_names(v) if n not in registered]
+    if not missing:
+        checked += 1
+        continue
+    conds = [evidence.BUILD_CONDITION.search(r["statement"]) for r in rows if v in r["verified_by"]]
+    if all(c and not options.get(c.group(1), False) for c in conds):
+        continue  # e.g. the capture test of a build without the RealSense SDK
+    failures.append(f"{v} verifies requirements but its test {', '.join(missing)} is not registered in {build}")
+if checked < 30:
+    failures.append(f"only {checked} verifying files map to registered tests")
 complete = {
     "mode": "full",
     "tests": {"test_monitor": {"verdict": "PASS"}, "proofs": {"verdict": "PASS"}},
