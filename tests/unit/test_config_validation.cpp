@@ -135,6 +135,19 @@ TEST(ConfigValidation, EqualThresholdsAndBoundaryValuesAccepted) {
     EXPECT_EQ(SSM_OK, ssm_config_validate(&c, nullptr));
 }
 
+// Slots past n_human and n_robot are not part of the configuration.
+TEST(ConfigValidation, SlotsBeyondTheCountsAreNotValidated) {
+    ssm_config c = paper_config('A');
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    c.r_s_m[c.n_robot] = nan;
+    c.r_compen_m[c.n_robot] = -1.0;
+    c.h_s_m[c.n_human] = nan;
+    c.h_compen_m[c.n_human] = -1.0;
+    ssm_config_error e;
+    ssm_config_error_init(&e);
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&c, &e)) << ssm_field_name(e.field) << " " << e.index;
+}
+
 TEST(ConfigValidation, NamesAreTotal) {
     for (uint32_t f = 0; f < SSM_FIELD_COUNT; ++f) EXPECT_STRNE("?", ssm_field_name(f));
     for (uint32_t r = 0; r < SSM_REASON_COUNT; ++r) EXPECT_STRNE("?", ssm_reason_text(r));

@@ -400,6 +400,50 @@ TEST(Fk, ChainValidationAcceptsItsExactLimits) {
     EXPECT_EQ(0.0, e.value);
 }
 
+// The first element of every vector is checked like the others, the
+// determinant against its own tolerance, and a limit error reports the value
+// that is beyond the limit (killers of surviving mutants, tools/mutation).
+// Verifies: REQ-KER-050
+TEST(Fk, ChainValidationChecksEveryElementAndReportsTheOffendingValue) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    auto refuse = [](const ssm_chain& c, ssm_field field, ssm_reason reason) {
+        ssm_config_error e;
+        ssm_config_error_init(&e);
+        EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_chain_validate(&c, &e));
+        EXPECT_EQ(uint32_t(field), e.field) << ssm_field_name(e.field);
+        EXPECT_EQ(uint32_t(reason), e.reason) << ssm_reason_text(e.reason);
+        return e;
+    };
+    // NaN in the first axis element: n2 is NaN too, which no tolerance test
+    // catches; only the finiteness check does.
+    ssm_chain axis = builtin_chain("nao_left_arm").chain;
+    axis.joints[1].axis[0] = nan;
+    EXPECT_EQ(1u, refuse(axis, SSM_FIELD_JOINT_AXIS, SSM_REASON_NOT_UNIT).index);
+    // Orthonormal within 1e-9 (rows of squared length 1 + 9.8e-10) but a
+    // determinant 1 + 1.47e-9: refused on the determinant alone.
+    ssm_chain scaled = builtin_chain("nao_left_arm").chain;
+    const double s = 1.0 + 4.9e-10;
+    for (int k = 0; k < 9; ++k) scaled.base_rot[k] = k % 4 == 0 ? s : 0.0;
+    refuse(scaled, SSM_FIELD_CHAIN_BASE, SSM_REASON_NOT_ROTATION);
+    // lower exactly at the limit (allowed), upper beyond it: the error names upper.
+    ssm_chain lim = builtin_chain("nao_left_arm").chain;
+    lim.joints[0].type = SSM_JOINT_REVOLUTE;
+    lim.joints[0].lower = -SSM_MAX_JOINT_ANGLE_RAD;
+    lim.joints[0].upper = SSM_MAX_JOINT_ANGLE_RAD + 1.0;
+    EXPECT_EQ(SSM_MAX_JOINT_ANGLE_RAD + 1.0, refuse(lim, SSM_FIELD_JOINT_LIMITS, SSM_REASON_TOO_LARGE).value);
+    // A successful validation leaves the error record cleared, value included.
+    ssm_config_error e;
+    ssm_config_error_init(&e);
+    e.value = 5.0;
+    e.field = SSM_FIELD_JOINT_AXIS;
+    const ssm_chain ok = builtin_chain("nao_left_arm").chain;
+    EXPECT_EQ(SSM_OK, ssm_chain_validate(&ok, &e));
+    EXPECT_EQ(uint32_t(SSM_FIELD_NONE), e.field);
+    EXPECT_EQ(uint32_t(SSM_REASON_NONE), e.reason);
+    EXPECT_EQ(SSM_NO_INDEX, e.index);
+    EXPECT_EQ(0.0, e.value);
+}
+
 namespace {
 // Fills a stretch of stack below the caller with NaN bit patterns, so that a
 // value the step forgot to initialise is NaN rather than a lucky zero.

@@ -317,6 +317,8 @@ TEST(Monitor, UnboundedMissingKeypointGivesStop) {
     ssm_decision d = f.step(h);
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
     EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_UNBOUNDED);
+    EXPECT_EQ(1u, d.has_pair);  // exactly 1 (ssm.h), naming the keypoint without a robot partner
+    EXPECT_EQ(0u, d.pair.person);
     EXPECT_EQ(uint32_t(kLAnkle), d.pair.human);
     EXPECT_EQ(SSM_NO_INDEX, d.pair.robot);
     // A person with no present keypoint at all also gives STOP.
@@ -590,4 +592,88 @@ TEST(Monitor, ExactTieNamesTheFirstPair) {
     ASSERT_LT(d2, b * b);
     EXPECT_EQ(0u, d.pair.human);
     EXPECT_EQ(0u, d.pair.robot);
+}
+
+// Exact equality at the squared thresholds of the data path (REQ-KER-005):
+// with S_d_red = 1.0 exactly, the stored squared threshold is 1 + 2^-30
+// (REQ-KER-032's margin), and x = 1 + 2^-31 has fl(x * x) = 1 + 2^-30
+// exactly; that distance is a violation of S_d_red, and of S_d + hysteresis.
+// Verifies: REQ-KER-005, REQ-KER-013, REQ-KER-032
+TEST(Monitor, SquaredThresholdEqualityOnTheDataPath) {
+    const double x = 1.0 + 0x1p-31;
+    ASSERT_EQ(1.0 + 0x1p-30, x * x);
+    ASSERT_EQ(1.0 + 0x1p-30, 1.0 * 1.0 + SSM_SQUARED_MARGIN_M2);
+    ssm_config c = paper_config('A');
+    c.h_compen_m[kRWrist] = 0.25;
+    c.r_compen_m[kEndEffector] = 0.0;
+    c.s_p_m = 0.25;      // S_d = 0.5
+    c.s_p_red_m = 0.75;  // S_d_red = 1.0
+    Fixture f(c);
+    const ssm_decision red = f.wrist_at(x);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), red.raw_mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), red.mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), f.wrist_at(std::nextafter(x, 2.0) + 1e-6).mode);
+    // Hysteresis 0.5: leaving STOP needs d beyond S_d + 0.5 = 1.0; at x the
+    // relaxed decision is still STOP, so STOP holds although the data say REDUCED.
+    c.hysteresis_m = 0.5;
+    Fixture g(c);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), g.wrist_at(0.1).mode);
+    const ssm_decision held = g.wrist_at(x);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), held.raw_mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), held.mode);
+}
+
+// The hysteresis of the general path (a bounded missing keypoint elsewhere)
+// widens S_d_red too: REDUCED holds while d is within S_d_red + hysteresis.
+// Verifies: REQ-KER-013, REQ-KER-024
+TEST(Monitor, GeneralPathHysteresisHoldsReduced) {
+    ssm_config c = paper_config('A');  // S_d = 0.26, S_d_red = 0.41 for wrist / end effector
+    c.hysteresis_m = 0.05;
+    Fixture f(c);
+    auto at = [&](double d) {
+        f.t += 50 * kMs;
+        ssm_human_input h = f.person_with_wrist_at(d);
+        h.persons[0].kp[kNose].valid = 0;  // missing, bounded through the skeleton: the general path
+        return f.step(h);
+    };
+    ASSERT_EQ(uint32_t(SSM_MODE_STOP), at(0.2).mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), at(0.35).mode);  // beyond 0.26 + 0.05
+    const ssm_decision d = at(0.44);                       // beyond 0.41, within 0.41 + 0.05
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), at(0.47).mode);
+}
+
+// Person slots beyond n_persons are never read, also when the detailed input
+// classification runs (here because of an out-of-range coordinate in a slot
+// marked invalid, which it then accepts).
+// Verifies: REQ-KER-020, REQ-KER-031
+TEST(Monitor, PersonSlotsBeyondTheCountAreNotRead) {
+    Fixture f(paper_config('A'));
+    f.t += 50 * kMs;
+    ssm_human_input h = f.person_with_wrist_at(2.0);
+    h.persons[0].kp[kLEar].valid = 0;
+    h.persons[0].kp[kLEar].p = {1e6, 0.0, 0.0};  // invalid slot: its coordinates do not count
+    for (auto& k : h.persons[1].kp) {
+        k.p = {kNaN, kNaN, kNaN};
+        k.valid = 1;
+    }
+    const ssm_decision d = f.step(h);
+    EXPECT_EQ(0u, d.faults);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+}
+
+// A pair offset counts only within n_pair_offsets (REQ-KER-002): the slot
+// past the count does not change the pair's thresholds.
+// Verifies: REQ-KER-002
+TEST(Monitor, PairOffsetSlotsBeyondTheCountAreIgnored) {
+    ssm_config c = paper_config('A');
+    c.n_pair_offsets = 0;
+    c.pair_offsets[0] = {kRWrist, kEndEffector, 1.0};
+    Fixture f(c);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), f.wrist_at(0.30).mode);  // S_d 0.26, not 1.26
+    c.n_pair_offsets = 1;
+    Fixture g(c);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), g.wrist_at(0.30).mode);
 }
