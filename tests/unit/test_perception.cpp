@@ -289,11 +289,10 @@ TEST(Session, LiftsToTheRobotFrameAndLeavesUntrustworthyKeypointsMissing) {
     fs::remove_all(syn.dir);
 }
 
-// Verifies: REQ-PER-006
-TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
-    // A standing person 2 m in front of a pinhole camera (camera = robot frame),
-    // on a 4 m background; the nose's window covers an occluder at 0.8 m, the
-    // l_wrist's pixel lies just off the silhouette (background all around).
+namespace {
+// A COCO-18 session with a 640x480 pinhole camera (f 500 px, depth in mm) at
+// the robot frame's origin.
+Session pinhole_session() {
     Session s;
     s.model = PoseModel::Coco18;
     s.intrinsics.width = 640;
@@ -302,6 +301,16 @@ TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
     s.intrinsics.ppx = 320;
     s.intrinsics.ppy = 240;
     s.intrinsics.depth_scale = 0.001;
+    return s;
+}
+}  // namespace
+
+// Verifies: REQ-PER-006
+TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
+    // A standing person 2 m in front of a pinhole camera (camera = robot frame),
+    // on a 4 m background; the nose's window covers an occluder at 0.8 m, the
+    // l_wrist's pixel lies just off the silhouette (background all around).
+    Session s = pinhole_session();
     const double z = 2.0;
     const std::vector<Eigen::Vector2d> body = {  // x, y in metres at z = 2 m, COCO-18 order
         {0, -0.65}, {0, -0.5}, {-0.18, -0.5}, {-0.2, -0.2}, {-0.2, 0.05}, {0.18, -0.5}, {0.2, -0.2}, {0.2, 0.05},
@@ -356,14 +365,7 @@ TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
 // (a detection outside the image is not silently dropped).
 // Verifies: REQ-PER-010
 TEST(Session, EveryMissingKeypointIsCountedWithItsReason) {
-    Session s;
-    s.model = PoseModel::Coco18;
-    s.intrinsics.width = 640;
-    s.intrinsics.height = 480;
-    s.intrinsics.fx = s.intrinsics.fy = 500;
-    s.intrinsics.ppx = 320;
-    s.intrinsics.ppy = 240;
-    s.intrinsics.depth_scale = 0.001;
+    Session s = pinhole_session();
     s.lift.skeleton_slack_m = -1;  // no skeleton check here: each reason alone
     DepthImage d;
     d.width = 640;
