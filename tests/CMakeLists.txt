@@ -36,6 +36,8 @@ set_source_files_properties(c_api/test_c99.c PROPERTIES COMPILE_OPTIONS "-std=c9
 target_link_libraries(test_c_api PRIVATE ssm::kernel)
 set_target_properties(test_c_api PROPERTIES LINKER_LANGUAGE CXX)
 add_test(NAME test_c_api COMMAND test_c_api)
+# The installed kernel as a C, CMake and pkg-config user consumes it (REQ-KER-061).
+add_test(NAME test_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_SOURCE_DIR})
 
 # Allocation trap with a positive control.
 ssm_gtest(test_alloc_trap unit/test_alloc_trap.cpp)

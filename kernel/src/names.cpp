@@ -77,4 +77,54 @@ const char* ssm_fault_name(uint32_t fault_bit) {
     }
 }
 
+const char* ssm_flag_name(uint32_t flag_bit) {
+    switch (flag_bit) {
+        case SSM_FLAG_MISSING_BOUNDED: return "MISSING_BOUNDED";
+        case SSM_FLAG_MISSING_UNBOUNDED: return "MISSING_UNBOUNDED";
+        case SSM_FLAG_HOLDING: return "HOLDING";
+        case SSM_FLAG_LATCHED: return "LATCHED";
+        default: return "?";
+    }
+}
+
+// Implements: REQ-KER-060
+size_t ssm_monitor_size(void) { return sizeof(ssm_monitor); }
+size_t ssm_monitor_alignment(void) { return alignof(ssm_monitor); }
+
+void ssm_human_input_init(ssm_human_input* human) {
+    if (human != nullptr) {
+        __builtin_memset(human, 0, sizeof *human);
+        human->struct_size = static_cast<uint32_t>(sizeof *human);
+    }
+}
+void ssm_robot_input_init(ssm_robot_input* robot) {
+    if (robot != nullptr) {
+        __builtin_memset(robot, 0, sizeof *robot);
+        robot->struct_size = static_cast<uint32_t>(sizeof *robot);
+    }
+}
+void ssm_joint_input_init(ssm_joint_input* joints) {
+    if (joints != nullptr) {
+        __builtin_memset(joints, 0, sizeof *joints);
+        joints->struct_size = static_cast<uint32_t>(sizeof *joints);
+    }
+}
+void ssm_chain_init(ssm_chain* chain) {
+    if (chain != nullptr) {
+        __builtin_memset(chain, 0, sizeof *chain);
+        chain->struct_size = static_cast<uint32_t>(sizeof *chain);
+    }
+}
+void ssm_decision_init(ssm_decision* out) {
+    if (out != nullptr) {
+        __builtin_memset(out, 0, sizeof *out);
+        out->struct_size = static_cast<uint32_t>(sizeof *out);
+        out->mode = static_cast<uint32_t>(SSM_MODE_STOP);
+        out->raw_mode = static_cast<uint32_t>(SSM_MODE_STOP);
+        out->pair.person = SSM_NO_INDEX;
+        out->pair.human = SSM_NO_INDEX;
+        out->pair.robot = SSM_NO_INDEX;
+    }
+}
+
 }  // extern "C"

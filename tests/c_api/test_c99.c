@@ -1,5 +1,5 @@
 /* The C API used from strict C99, as an integrator would embed it.
- * Verifies: REQ-KER-044, REQ-KER-010, REQ-KER-005
+ * Verifies: REQ-KER-044, REQ-KER-010, REQ-KER-005, REQ-KER-060
  * SPDX-License-Identifier: Apache-2.0 */
 #include <stdio.h>
 #include <stdlib.h>
@@ -81,6 +81,53 @@ int main(void) {
     d.struct_size = 1; /* wrong size: refused, nothing written */
     st = ssm_monitor_step(&mon, &human, &robot, 4000, &d);
     CHECK(st == SSM_ERR_STRUCT_SIZE);
+
+    /* The conveniences a binding needs (REQ-KER-060). */
+    CHECK(ssm_monitor_size() == sizeof(ssm_monitor));
+    CHECK(ssm_monitor_alignment() >= 8u && ssm_monitor_alignment() <= 64u);
+    CHECK((ssm_monitor_alignment() & (ssm_monitor_alignment() - 1u)) == 0u);
+    {
+        static ssm_human_input h2;
+        static ssm_robot_input r2;
+        static ssm_joint_input j2;
+        static ssm_chain c2;
+        ssm_decision d2;
+        memset(&h2, 0xAB, sizeof h2);
+        memset(&r2, 0xAB, sizeof r2);
+        memset(&j2, 0xAB, sizeof j2);
+        memset(&c2, 0xAB, sizeof c2);
+        memset(&d2, 0xAB, sizeof d2);
+        ssm_human_input_init(&h2);
+        ssm_robot_input_init(&r2);
+        ssm_joint_input_init(&j2);
+        ssm_chain_init(&c2);
+        ssm_decision_init(&d2);
+        CHECK(h2.struct_size == sizeof h2 && h2.n_persons == 0u && h2.capture_ns == 0 &&
+              h2.persons[SSM_MAX_PERSONS - 1u].kp[SSM_MAX_HUMAN_TYPES - 1u].valid == 0u);
+        CHECK(r2.struct_size == sizeof r2 && r2.n_keypoints == 0u && r2.kp[SSM_MAX_ROBOT_KEYPOINTS - 1u].z_m == 0.0);
+        CHECK(j2.struct_size == sizeof j2 && j2.n_joints == 0u && j2.q[SSM_MAX_JOINTS - 1u] == 0.0);
+        CHECK(c2.struct_size == sizeof c2 && c2.n_joints == 0u && c2.keypoints[SSM_MAX_ROBOT_KEYPOINTS - 1u].joint == 0u);
+        CHECK(d2.struct_size == sizeof d2 && d2.mode == SSM_MODE_STOP && d2.raw_mode == SSM_MODE_STOP &&
+              d2.speed_fraction == 0.0 && d2.has_pair == 0u && d2.faults == 0u && d2.flags == 0u &&
+              d2.pair.person == SSM_NO_INDEX && d2.pair.human == SSM_NO_INDEX && d2.pair.robot == SSM_NO_INDEX &&
+              d2.margin_m == 0.0);
+        /* An initialised input is accepted as it stands: nobody there, an empty robot. */
+        r2.n_keypoints = 1;
+        r2.capture_ns = h2.capture_ns = 5000;
+        st = ssm_monitor_step(&mon, &h2, &r2, 5000, &d2);
+        CHECK(st == SSM_OK && d2.faults == 0u);
+        ssm_human_input_init(NULL);
+        ssm_robot_input_init(NULL);
+        ssm_joint_input_init(NULL);
+        ssm_chain_init(NULL);
+        ssm_decision_init(NULL);
+    }
+    CHECK(strcmp(ssm_flag_name(SSM_FLAG_MISSING_BOUNDED), "MISSING_BOUNDED") == 0);
+    CHECK(strcmp(ssm_flag_name(SSM_FLAG_MISSING_UNBOUNDED), "MISSING_UNBOUNDED") == 0);
+    CHECK(strcmp(ssm_flag_name(SSM_FLAG_HOLDING), "HOLDING") == 0);
+    CHECK(strcmp(ssm_flag_name(SSM_FLAG_LATCHED), "LATCHED") == 0);
+    CHECK(strcmp(ssm_flag_name(0x0010u), "?") == 0);
+    CHECK(strcmp(ssm_flag_name(SSM_FLAG_HOLDING | SSM_FLAG_LATCHED), "?") == 0);
 
     if (failures == 0) {
         printf("c99 api: 1 passed, 0 failed\n");

@@ -124,6 +124,9 @@ def main():
         if gone:
             print(f"mutate: {len(gone)} of the survivors in {a.rerun} no longer match the source", flush=True)
         os.makedirs(os.path.dirname(a.out), exist_ok=True)
+    # The source state of the copy that is mutated, taken before copying (the
+    # checkout may change while the run goes on).
+    state = source_state.state()
     work = os.path.join(ROOT, "build/mutation")
     src = os.path.join(work, "src")
     build = os.path.join(work, "build")
@@ -182,7 +185,7 @@ def main():
     sh(build_cmd, work, 600)
     compiled = len(killed) + len(survived)
     score = len(killed) / compiled if compiled else 0.0
-    result = {"tool": "tools/mutation/mutate.py", "source": source_state.state(), "mutants_total": len(allm),
+    result = {"tool": "tools/mutation/mutate.py", "source": state, "mutants_total": len(allm),
               "sample": a.sample, "seed": a.seed, "rerun_of": a.rerun, "run": len(chosen), "not_compiling": len(failed_build),
               "compiled": compiled, "killed": len(killed), "equivalent": len(equivalent), "score": score,
               # A sample never passes: the target is on every mutant.

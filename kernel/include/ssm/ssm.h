@@ -34,8 +34,12 @@ extern "C" {
 
 #if defined(__GNUC__) || defined(__clang__)
 #define SSM_NODISCARD __attribute__((warn_unused_result))
+/* The shared library is built with hidden visibility: only SSM_API names
+ * (all ssm_*) are exported, through a version script too (REQ-KER-061). */
+#define SSM_API __attribute__((visibility("default")))
 #else
 #define SSM_NODISCARD
+#define SSM_API
 #endif
 
 /* ---------------------------------------------------------------- version */
@@ -378,61 +382,77 @@ typedef struct ssm_monitor {
 /* --------------------------------------------------------------- functions */
 
 /* Version and capacities, also available as macros. */
-uint32_t ssm_abi_version(void);
-const char *ssm_version_string(void);
-uint32_t ssm_max_human_types(void);
-uint32_t ssm_max_robot_keypoints(void);
-uint32_t ssm_max_persons(void);
+SSM_API uint32_t ssm_abi_version(void);
+SSM_API const char *ssm_version_string(void);
+SSM_API uint32_t ssm_max_human_types(void);
+SSM_API uint32_t ssm_max_robot_keypoints(void);
+SSM_API uint32_t ssm_max_persons(void);
 
 /* Names for diagnostics; never NULL ("?" for an unknown value). */
-const char *ssm_status_name(uint32_t status);
-const char *ssm_mode_name(uint32_t mode);
-const char *ssm_field_name(uint32_t field);
-const char *ssm_reason_text(uint32_t reason);
+SSM_API const char *ssm_status_name(uint32_t status);
+SSM_API const char *ssm_mode_name(uint32_t mode);
+SSM_API const char *ssm_field_name(uint32_t field);
+SSM_API const char *ssm_reason_text(uint32_t reason);
 /* Name of one fault bit (e.g. SSM_FAULT_STALE_HUMAN -> "STALE_HUMAN"). */
-const char *ssm_fault_name(uint32_t fault_bit);
+SSM_API const char *ssm_fault_name(uint32_t fault_bit);
+/* Name of one flag bit (e.g. SSM_FLAG_HOLDING -> "HOLDING"). */
+SSM_API const char *ssm_flag_name(uint32_t flag_bit);
+
+/* REQ-KER-060. Size and alignment of ssm_monitor as this library was built,
+ * so that a binding allocates exactly what the kernel writes. */
+SSM_API size_t ssm_monitor_size(void);
+SSM_API size_t ssm_monitor_alignment(void);
+
+/* REQ-KER-060. Initialisers: every byte zero, struct_size set. The inputs
+ * are empty (no person, no keypoint, time 0); the decision is STOP with
+ * speed 0 and no pair (pair indices SSM_NO_INDEX). NULL is ignored. */
+SSM_API void ssm_human_input_init(ssm_human_input *human);
+SSM_API void ssm_robot_input_init(ssm_robot_input *robot);
+SSM_API void ssm_joint_input_init(ssm_joint_input *joints);
+SSM_API void ssm_chain_init(ssm_chain *chain);
+SSM_API void ssm_decision_init(ssm_decision *out);
 
 /* Fills *cfg with struct_size, abi_version and safe defaults: no keypoints
  * (so it does not validate until the caller sets them), manual restart,
  * skeleton missing policy, hysteresis 0, hold 0, ages 0.2 s, confidence 0.1. */
-void ssm_config_init(ssm_config *cfg);
+SSM_API void ssm_config_init(ssm_config *cfg);
 
 /* Error record initialiser: struct_size set, no error. */
-void ssm_config_error_init(ssm_config_error *err);
+SSM_API void ssm_config_error_init(ssm_config_error *err);
 
 /* REQ-KER-001. Validates a configuration. On refusal returns
  * SSM_ERR_INVALID_CONFIG (or STRUCT_SIZE/ABI_VERSION) and, when err is not
  * NULL and sized, names the first bad field, its index, the reason and value. */
-SSM_NODISCARD ssm_status ssm_config_validate(const ssm_config *cfg, ssm_config_error *err);
+SSM_API SSM_NODISCARD ssm_status ssm_config_validate(const ssm_config *cfg, ssm_config_error *err);
 
 /* REQ-KER-002. Writes S_g, S_d and S_d_red, row-major [n_human][n_robot],
  * into caller buffers of `capacity` doubles each (any may be NULL to skip).
  * Validates the configuration first. INV-01: S_g <= S_d <= S_d_red. */
-SSM_NODISCARD ssm_status ssm_separation_matrices(const ssm_config *cfg, double *s_g, double *s_d,
-                                                 double *s_d_red, size_t capacity,
-                                                 ssm_config_error *err);
+SSM_API SSM_NODISCARD ssm_status ssm_separation_matrices(const ssm_config *cfg, double *s_g, double *s_d,
+                                                         double *s_d_red, size_t capacity,
+                                                         ssm_config_error *err);
 
 /* REQ-KER-003. Validates cfg and initialises *mon (mode STOP, nothing latched).
  * On any refusal *mon is left uninitialised (every step gives STOP). */
-SSM_NODISCARD ssm_status ssm_monitor_init(ssm_monitor *mon, const ssm_config *cfg,
-                                          ssm_config_error *err);
+SSM_API SSM_NODISCARD ssm_status ssm_monitor_init(ssm_monitor *mon, const ssm_config *cfg,
+                                                  ssm_config_error *err);
 
 /* REQ-KER-023. Clears latched faults and the time history; mode becomes STOP
  * and leaving it needs a clear hold period as usual. */
-SSM_NODISCARD ssm_status ssm_monitor_reset(ssm_monitor *mon);
+SSM_API SSM_NODISCARD ssm_status ssm_monitor_reset(ssm_monitor *mon);
 
 /* REQ-KER-004..REQ-KER-026. One monitoring step. Pure: no clock, no I/O.
  * Returns SSM_OK when a decision was computed (faults are reported in the
  * decision, not as a status). On any other status, *out (when it is non-NULL
  * and sized) holds STOP. Constant worst-case time: bounded by the capacities. */
-SSM_NODISCARD ssm_status ssm_monitor_step(ssm_monitor *mon, const ssm_human_input *human,
-                                          const ssm_robot_input *robot, int64_t now_ns,
-                                          ssm_decision *out);
+SSM_API SSM_NODISCARD ssm_status ssm_monitor_step(ssm_monitor *mon, const ssm_human_input *human,
+                                                  const ssm_robot_input *robot, int64_t now_ns,
+                                                  ssm_decision *out);
 
 /* REQ-KER-050/051. Validates a kinematic tree (parents before children, valid
  * types, orthonormal right-handed rotations, unit axes, finite ordered limits
  * within range, keypoints on existing joints). */
-SSM_NODISCARD ssm_status ssm_chain_validate(const ssm_chain *chain, ssm_config_error *err);
+SSM_API SSM_NODISCARD ssm_status ssm_chain_validate(const ssm_chain *chain, ssm_config_error *err);
 
 /* Forward kinematics of a chain: keypoint positions (chain base applied) for
  * joint values q[0..n_q), written to out[0..n_keypoints). Validates the chain
@@ -440,22 +460,22 @@ SSM_NODISCARD ssm_status ssm_chain_validate(const ssm_chain *chain, ssm_config_e
  * n_keypoints (SSM_ERR_BUFFER_TOO_SMALL). Pure maths: joint limits are NOT
  * checked here (ssm_monitor_step_joints checks them), so reference poses
  * outside the limits can be evaluated. */
-SSM_NODISCARD ssm_status ssm_chain_forward(const ssm_chain *chain, const double *q, size_t n_q,
-                                           ssm_vec3 *out, size_t out_capacity);
+SSM_API SSM_NODISCARD ssm_status ssm_chain_forward(const ssm_chain *chain, const double *q, size_t n_q,
+                                                   ssm_vec3 *out, size_t out_capacity);
 
 /* Attaches a validated chain to an initialised monitor; its n_keypoints must
  * equal the configuration's n_robot. Resets the monitor (mode STOP). */
-SSM_NODISCARD ssm_status ssm_monitor_set_chain(ssm_monitor *mon, const ssm_chain *chain,
-                                               ssm_config_error *err);
+SSM_API SSM_NODISCARD ssm_status ssm_monitor_set_chain(ssm_monitor *mon, const ssm_chain *chain,
+                                                       ssm_config_error *err);
 
 /* REQ-KER-052. A monitoring step with joint encoder values instead of robot
  * keypoint positions: the keypoints are computed inside the kernel by forward
  * kinematics. A joint value that is non-finite or outside its limits, or a
  * wrong joint count, gives STOP with SSM_FAULT_JOINT. Otherwise as
  * ssm_monitor_step (the joint capture time is the robot data's time). */
-SSM_NODISCARD ssm_status ssm_monitor_step_joints(ssm_monitor *mon, const ssm_human_input *human,
-                                                 const ssm_joint_input *joints, int64_t now_ns,
-                                                 ssm_decision *out);
+SSM_API SSM_NODISCARD ssm_status ssm_monitor_step_joints(ssm_monitor *mon, const ssm_human_input *human,
+                                                         const ssm_joint_input *joints, int64_t now_ns,
+                                                         ssm_decision *out);
 
 #ifdef __cplusplus
 }
