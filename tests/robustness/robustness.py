@@ -117,6 +117,8 @@ URDF_EDITS = {
                              "<mesh> scale '0.05' is not 3 finite numbers", BOTH),
     "mesh_no_filename": (MESH, MESH.replace('filename="cube.obj" ', ''), "link 'hand': collision 1: <mesh> without a filename", BOTH),
     "mesh_missing_file": (MESH, MESH.replace('cube.obj', 'nothere.obj'), "link 'hand': mesh 'nothere.obj' not found", BOTH),
+    "mesh_fifo": (MESH, MESH.replace('cube.obj', 'pipe.obj'), "is a FIFO, not a regular file", BOTH),
+    "mesh_directory": (MESH, MESH.replace('cube.obj', 'folder.obj'), "is a directory, not a regular file", BOTH),
     "mesh_no_faces": (MESH, MESH.replace('cube.obj', 'flat.obj'), "flat.obj: no faces", ["geometry", "coverage"]),
     "mesh_unknown_format": (MESH, MESH.replace('cube.obj', 'cube.dae'), "mesh format '.dae' is not read", ["geometry"]),
     "visual_without_collision": (MESH, "", "link 'hand' moves with joint 'wrist' and has visual geometry but no <collision>",
@@ -128,6 +130,8 @@ URDF_EDITS = {
     "no_limit": ('<limit lower="-1.5" upper="1.5" effort="1" velocity="1"/>\n  </joint>\n  <joint name="flange"',
                  '\n  </joint>\n  <joint name="flange"', "not a valid URDF (liburdfdom:", BOTH),
 }
+# A special file as a mesh is refused naming the mesh (not the URDF).
+URDF_NAMED = {"mesh_fifo": "pipe.obj", "mesh_directory": "folder.obj"}
 URDF_WHOLE = ["fifo", "directory", "dev_zero", "dev_urandom", "empty", "huge"]
 URDF_REASONS = {"fifo": "is a FIFO, not a regular file", "directory": "is a directory, not a regular file",
                 "dev_zero": "is a character device", "dev_urandom": "is a character device", "empty": "not XML",
@@ -352,6 +356,8 @@ def run_urdf(ssm, case, d):
     with open(os.path.join(d, "flat.obj"), "w") as f:
         f.write("# vertices and no face\nv 0 0 0\nv 1 0 0\nv 0 1 0\n")
     shutil.copy(os.path.join(HERE, "cube.obj"), os.path.join(d, "cube.dae"))
+    os.mkfifo(os.path.join(d, "pipe.obj"))
+    os.makedirs(os.path.join(d, "folder.obj"))
     base = open(URDF).read()
     path, cell = os.path.join(d, "arm.urdf"), os.path.join(d, "arm_cell.json")
     if op == "control":
@@ -382,8 +388,9 @@ def run_urdf(ssm, case, d):
             return f"{c}: exit {r.returncode}, expected 1: {err.strip()[-300:]}"
         if "Traceback" in err or "terminate called" in err or "AddressSanitizer" in err or " at line " in err:
             return f"{c}: crash or raw library text: {err.strip()[-300:]}"
-        if path not in err or case["expect_reason"] not in err:
-            return f"{c}: the message does not name {path} and {case['expect_reason']!r}: {err.strip()[-400:]}"
+        named = os.path.join(d, URDF_NAMED[op]) if op in URDF_NAMED else path
+        if named not in err or case["expect_reason"] not in err:
+            return f"{c}: the message does not name {named} and {case['expect_reason']!r}: {err.strip()[-400:]}"
         if os.path.exists(out):
             return f"{c}: a refused run left its output"
     return None

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <cstring>
 #include <set>
@@ -140,7 +141,13 @@ UrdfChain chain_from_urdf(const std::string& path, const std::string& base_link,
 }
 
 namespace {
-bool readable(const std::string& p) { return bool(std::ifstream(p)); }
+// Exists (following links), judged without opening it: opening a FIFO would
+// block until a writer comes. What it is, the bounded reader decides later
+// (a FIFO, device or directory is refused there, naming the file).
+bool readable(const std::string& p) {
+    std::error_code ec;
+    return std::filesystem::exists(p, ec);
+}
 std::string folder_of(const std::string& p) {
     const size_t s = p.find_last_of('/');
     return s == std::string::npos ? std::string(".") : p.substr(0, s);

@@ -14,17 +14,21 @@
 
 #include <Eigen/Geometry>
 
+#include "ssm/json/strict.hpp"
+
 namespace ssm::sim {
 using V = Eigen::Vector3d;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
+// Through the bounded reader of every input (REQ-INP-003): a FIFO, device or
+// directory given as a mesh is refused at once, and a mesh is at most 256 MiB.
 std::string read_all(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw MeshError(path + ": cannot open file");
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
+    try {
+        return ssm::json::read_file(path, std::size_t(256) << 20);
+    } catch (const ssm::json::InputError& e) {
+        throw MeshError(path + ": " + e.reason());
+    }
 }
 
 bool finite(const V& x) { return std::isfinite(x.x()) && std::isfinite(x.y()) && std::isfinite(x.z()); }
