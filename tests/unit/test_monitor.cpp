@@ -677,3 +677,47 @@ TEST(Monitor, PairOffsetSlotsBeyondTheCountAreIgnored) {
     Fixture g(c);
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), g.wrist_at(0.30).mode);
 }
+
+namespace {
+// Fills a stretch of stack below the caller with zero bytes, so that a lane
+// the step forgot to fill holds 0.0 (a point at the robot's origin) rather
+// than whatever an earlier call left there.
+__attribute__((noinline)) void zero_stack() {
+    volatile unsigned char buf[65536];
+    for (size_t k = 0; k < sizeof buf; ++k) buf[k] = 0;
+}
+}  // namespace
+
+// With an odd number of human types the last lane group is padded with the
+// last type: its coordinates (all three) and its thresholds, never those of
+// the configuration slot past n_human, which is not part of the
+// configuration and may hold anything.
+// Verifies: REQ-KER-004, REQ-KER-005
+TEST(Monitor, OddTypeCountPadsWithTheLastTypeOnly) {
+    ssm_config c = paper_config('A');
+    c.n_human = 3;  // nose, neck, r_shoulder
+    c.n_limbs = 1;  // nose - neck
+    c.limbs[0] = {kNose, kNeck, 0.3};
+    for (unsigned i = 3; i < SSM_MAX_HUMAN_TYPES; ++i) {
+        c.h_compen_m[i] = 5.0;  // slots past the count: ignored
+        c.h_s_m[i] = 5.0;
+    }
+    Fixture f(c);
+    auto person = [&](double z_last) {
+        ssm_human_input h = empty_human(f.t += 50 * kMs);
+        h.n_persons = 1;
+        for (unsigned i = 0; i < 3; ++i) {
+            h.persons[0].kp[i].p = {1.0, 0.2 * i, 0.0};
+            h.persons[0].kp[i].confidence = 0.9;
+            h.persons[0].kp[i].valid = 1;
+        }
+        h.persons[0].kp[2].p = {0.1, 0.0, z_last};  // r_shoulder: 3 m above the end effector
+        return h;
+    };
+    ssm_human_input h = person(3.0);
+    zero_stack();
+    ssm_decision d = f.step(h);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode) << "a padding lane used a threshold or coordinate of no type";
+    h = person(0.2);  // the real last type close: STOP from its own lane
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), f.step(h).mode);
+}
