@@ -48,6 +48,7 @@ TEST(ConfigValidation, EveryBadFieldIsNamed) {
         {"struct size", [](ssm_config& c) { c.struct_size = 4; }, SSM_ERR_STRUCT_SIZE, SSM_FIELD_STRUCT_SIZE, SSM_NO_INDEX, SSM_REASON_MISMATCH},
         {"abi", [](ssm_config& c) { c.abi_version = 99; }, SSM_ERR_ABI_VERSION, SSM_FIELD_ABI_VERSION, SSM_NO_INDEX, SSM_REASON_MISMATCH},
         {"n_human over", [](ssm_config& c) { c.n_human = 33; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_HUMAN, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY},
+        {"n_human zero", [](ssm_config& c) { c.n_human = 0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_HUMAN, SSM_NO_INDEX, SSM_REASON_ZERO_COUNT},
         {"n_robot zero", [](ssm_config& c) { c.n_robot = 0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_ROBOT, SSM_NO_INDEX, SSM_REASON_ZERO_COUNT},
         {"n_robot over", [](ssm_config& c) { c.n_robot = 65; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_ROBOT, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY},
         {"h_s negative", [](ssm_config& c) { c.h_s_m[3] = -0.1; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_H_S, 3, SSM_REASON_NEGATIVE},
@@ -91,6 +92,7 @@ TEST(ConfigValidation, EveryBadFieldIsNamed) {
         EXPECT_EQ(uint32_t(b.reason), e.reason) << ssm_reason_text(e.reason);
         // A value that is no number is reported as 0 (ssm.h), never as itself.
         if (b.reason == SSM_REASON_NOT_FINITE) EXPECT_EQ(0.0, e.value);
+        if (b.reason == SSM_REASON_ZERO_COUNT) EXPECT_EQ(0.0, e.value);  // the count itself
         EXPECT_STRNE("?", ssm_field_name(e.field));
         // An invalid configuration never yields a running monitor (REQ-KER-003).
         static ssm_monitor mon;
