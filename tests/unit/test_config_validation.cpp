@@ -63,6 +63,7 @@ TEST(ConfigValidation, EveryBadFieldIsNamed) {
         {"hysteresis too large", [](ssm_config& c) { c.hysteresis_m = 2.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_HYSTERESIS, SSM_NO_INDEX, SSM_REASON_TOO_LARGE},
         {"hold negative", [](ssm_config& c) { c.hold_s = -1.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_HOLD, SSM_NO_INDEX, SSM_REASON_NEGATIVE},
         {"human age zero", [](ssm_config& c) { c.max_human_age_s = 0.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MAX_HUMAN_AGE, SSM_NO_INDEX, SSM_REASON_NOT_POSITIVE},
+        {"robot age zero", [](ssm_config& c) { c.max_robot_age_s = 0.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MAX_ROBOT_AGE, SSM_NO_INDEX, SSM_REASON_NOT_POSITIVE},
         {"robot age too long", [](ssm_config& c) { c.max_robot_age_s = 11.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MAX_ROBOT_AGE, SSM_NO_INDEX, SSM_REASON_TOO_LARGE},
         {"confidence > 1", [](ssm_config& c) { c.min_confidence = 1.5; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MIN_CONFIDENCE, SSM_NO_INDEX, SSM_REASON_TOO_LARGE},
         {"restart enum", [](ssm_config& c) { c.restart = 7; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_RESTART, SSM_NO_INDEX, SSM_REASON_BAD_ENUM},
