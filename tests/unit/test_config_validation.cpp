@@ -138,6 +138,22 @@ TEST(ConfigValidation, EqualThresholdsAndBoundaryValuesAccepted) {
     c.hold_s = SSM_MAX_HOLD_S;
     c.hysteresis_m = SSM_MAX_HYSTERESIS_M;
     EXPECT_EQ(SSM_OK, ssm_config_validate(&c, nullptr));
+    // Every limb and pair-offset slot in use: SSM_MAX_LIMBS distinct limbs,
+    // SSM_MAX_PAIR_OFFSETS distinct pairs (18 x 3 = 54 pairs exist: use 22
+    // human types of a custom set).
+    ssm_config full = paper_config('A');
+    full.n_human = 22;
+    full.n_limbs = SSM_MAX_LIMBS;
+    uint32_t k = 0;
+    for (uint32_t a = 0; a < full.n_human && k < SSM_MAX_LIMBS; ++a)
+        for (uint32_t b = a + 1; b < full.n_human && k < SSM_MAX_LIMBS; ++b) full.limbs[k++] = {a, b, 1.0};
+    full.n_pair_offsets = SSM_MAX_PAIR_OFFSETS;
+    k = 0;
+    for (uint32_t i = 0; i < full.n_human && k < SSM_MAX_PAIR_OFFSETS; ++i)
+        for (uint32_t j = 0; j < full.n_robot && k < SSM_MAX_PAIR_OFFSETS; ++j) full.pair_offsets[k++] = {i, j, 0.01};
+    ssm_config_error e;
+    ssm_config_error_init(&e);
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&full, &e)) << ssm_field_name(e.field) << " " << e.index;
 }
 
 // Slots past n_human and n_robot are not part of the configuration.
