@@ -362,6 +362,18 @@ TEST(Fk, KernelCosIsCorrectlyRoundedAtTheTopOfTheRange) {
     }
 }
 
+// Points near pi/4 where the last Taylor term decides the rounding of sin
+// (found by mutation testing: doubling 1/17! changed none of the tolerance
+// tests); at each the kernel's sin is the correctly rounded value.
+TEST(Fk, KernelSinIsCorrectlyRoundedWhereTheLastTermCounts) {
+    for (const double x : {0.7190641834234063, -0.7809325430388376, 0.7833703311329347, -0.7596927965510812,
+                           0.7448507835521407, -0.7646583968171061}) {
+        double s = 0, c = 0;
+        ssm::detail::sin_cos(x, s, c);
+        EXPECT_EQ(static_cast<double>(sinl(static_cast<long double>(x))), s) << x;
+    }
+}
+
 // Limits that are allowed, exactly at the boundary (each one found unguarded
 // by mutation testing).
 // Verifies: REQ-KER-050
