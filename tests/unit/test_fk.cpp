@@ -443,6 +443,25 @@ TEST(Fk, ChainValidationChecksEveryElementAndReportsTheOffendingValue) {
     lim.joints[0].lower = -SSM_MAX_JOINT_ANGLE_RAD;
     lim.joints[0].upper = SSM_MAX_JOINT_ANGLE_RAD + 1.0;
     EXPECT_EQ(SSM_MAX_JOINT_ANGLE_RAD + 1.0, refuse(lim, SSM_FIELD_JOINT_LIMITS, SSM_REASON_TOO_LARGE).value);
+    // Row 0 of a rotation is checked like the others: squared length 1 + 1.5e-9
+    // is refused although the determinant (1 + 0.75e-9) is within its tolerance.
+    ssm_chain row0 = builtin_chain("nao_left_arm").chain;
+    for (int k = 0; k < 9; ++k) row0.base_rot[k] = k % 4 == 0 ? 1.0 : 0.0;
+    row0.base_rot[0] = std::sqrt(1.0 + 1.5e-9);
+    EXPECT_EQ(0.0, refuse(row0, SSM_FIELD_CHAIN_BASE, SSM_REASON_NOT_ROTATION).value);
+    // The base translation: each element up to SSM_MAX_OFFSET_M inclusive; beyond,
+    // refused with no value (a vector field).
+    ssm_chain base = builtin_chain("nao_left_arm").chain;
+    base.base_xyz_m[0] = -SSM_MAX_OFFSET_M;
+    base.base_xyz_m[1] = SSM_MAX_OFFSET_M;
+    base.base_xyz_m[2] = SSM_MAX_OFFSET_M;
+    {
+        ssm_config_error e0;
+        ssm_config_error_init(&e0);
+        EXPECT_EQ(SSM_OK, ssm_chain_validate(&base, &e0)) << ssm_field_name(e0.field);
+    }
+    base.base_xyz_m[2] = std::nextafter(SSM_MAX_OFFSET_M, 11.0);
+    EXPECT_EQ(0.0, refuse(base, SSM_FIELD_CHAIN_BASE, SSM_REASON_TOO_LARGE).value);
     // A successful validation leaves the error record cleared, value included.
     ssm_config_error e;
     ssm_config_error_init(&e);
