@@ -462,6 +462,14 @@ TEST(Fk, ChainValidationChecksEveryElementAndReportsTheOffendingValue) {
     }
     base.base_xyz_m[2] = std::nextafter(SSM_MAX_OFFSET_M, 11.0);
     EXPECT_EQ(0.0, refuse(base, SSM_FIELD_CHAIN_BASE, SSM_REASON_TOO_LARGE).value);
+    // The joint type's enum ends before SSM_JOINT_TYPE_COUNT; a non-finite
+    // limit is reported without a value.
+    ssm_chain type = builtin_chain("nao_left_arm").chain;
+    type.joints[2].type = SSM_JOINT_TYPE_COUNT;
+    EXPECT_EQ(double(SSM_JOINT_TYPE_COUNT), refuse(type, SSM_FIELD_JOINT_TYPE, SSM_REASON_BAD_ENUM).value);
+    ssm_chain lim_nan = builtin_chain("nao_left_arm").chain;
+    lim_nan.joints[3].lower = nan;
+    EXPECT_EQ(0.0, refuse(lim_nan, SSM_FIELD_JOINT_LIMITS, SSM_REASON_NOT_FINITE).value);
     // A successful validation leaves the error record cleared, value included.
     ssm_config_error e;
     ssm_config_error_init(&e);
