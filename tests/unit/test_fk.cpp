@@ -503,4 +503,5 @@ TEST(Fk, JointFaultIsTheOnlyFault) {
     const ssm_decision d = rig.step(q, {3.0, 0.0, 0.0});
     EXPECT_EQ(uint32_t(SSM_FAULT_JOINT), d.faults);
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_EQ(0u, d.has_pair);  // a faulted step names no pair
 }
