@@ -363,11 +363,13 @@ TEST(Fk, KernelCosIsCorrectlyRoundedAtTheTopOfTheRange) {
 }
 
 // Points near pi/4 where the last Taylor term decides the rounding of sin
-// (found by mutation testing: doubling 1/17! changed none of the tolerance
-// tests); at each the kernel's sin is the correctly rounded value.
+// (found by mutation testing: doubling or dropping 1/17! changed none of the
+// tolerance tests); at each the kernel's sin is the correctly rounded value.
 TEST(Fk, KernelSinIsCorrectlyRoundedWhereTheLastTermCounts) {
+    // (The last four also change when the 1/17! term is dropped.)
     for (const double x : {0.7190641834234063, -0.7809325430388376, 0.7833703311329347, -0.7596927965510812,
-                           0.7448507835521407, -0.7646583968171061}) {
+                           0.7448507835521407, -0.7646583968171061, 0.7847651539308739, -0.7849231344589382,
+                           0.7852436466528991, -0.7829634447214514}) {
         double s = 0, c = 0;
         ssm::detail::sin_cos(x, s, c);
         EXPECT_EQ(static_cast<double>(sinl(static_cast<long double>(x))), s) << x;
