@@ -92,8 +92,9 @@ TEST(ConfigValidation, EveryBadFieldIsNamed) {
         EXPECT_EQ(b.index, e.index);
         EXPECT_EQ(uint32_t(b.reason), e.reason) << ssm_reason_text(e.reason);
         // A value that is no number is reported as 0 (ssm.h), never as itself.
-        if (b.reason == SSM_REASON_NOT_FINITE) EXPECT_EQ(0.0, e.value);
-        if (b.reason == SSM_REASON_ZERO_COUNT) EXPECT_EQ(0.0, e.value);  // the count itself
+        if (b.reason == SSM_REASON_NOT_FINITE || b.reason == SSM_REASON_ZERO_COUNT) {
+            EXPECT_EQ(0.0, e.value);  // a zero count reports the count itself, 0
+        }
         EXPECT_STRNE("?", ssm_field_name(e.field));
         // An invalid configuration never yields a running monitor (REQ-KER-003).
         static ssm_monitor mon;
