@@ -58,11 +58,14 @@ struct Provenance {
 std::string num_str(double v) { return json(v).dump(); }
 
 // A file the cell references, read for the hash (regular, at most 256 MiB).
-std::string read_referenced(const std::string& path, const std::string& cell, const std::string& ptr) {
+// The refusal shows the value at `ptr` as written and names the file read in
+// full in its reason (a shortened value could hide which file it was).
+std::string read_referenced(const std::string& path, const std::string& cell, const std::string& ptr,
+                            const std::string& written) {
     try {
         return ssm::json::read_file(path, std::size_t(256) << 20);
     } catch (const ssm::json::InputError& e) {
-        throw ConfigError(cell, ptr, show(json(path)), e.reason());
+        throw ConfigError(cell, ptr, show(json(written)), path + ": " + e.reason());
     }
 }
 
@@ -305,10 +308,10 @@ CellConfig parse_cell_config_impl(const std::string& text, const std::string& fi
         cc.urdf_path = upath;
         // The hash covers what the decision depends on beyond the cell text: the
         // URDF and every collision mesh it references (spec/config-hash.md).
-        std::string refs = "file " + ufile + " sha256:" + sha256_hex(read_referenced(upath, file, u.at("file"))) + "\n";
+        std::string refs = "file " + ufile + " sha256:" + sha256_hex(read_referenced(upath, file, u.at("file"), ufile)) + "\n";
         try {
             for (const auto& m : robots::collision_meshes(upath))
-                refs += "mesh " + m.uri + " sha256:" + sha256_hex(read_referenced(m.path, file, u.at("file"))) + "\n";
+                refs += "mesh " + m.uri + " sha256:" + sha256_hex(read_referenced(m.path, file, u.at("file"), ufile)) + "\n";
         } catch (const robots::UrdfError& e) {
             throw ConfigError(file, u.at("file"), show(json(ufile)), e.what());
         }
