@@ -167,6 +167,18 @@ TEST(Fk, JointStepComputesKeypointsInTheKernel) {
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
 }
 
+// Joint slots past n_joints are not values of the chain: not read, not checked.
+// Verifies: REQ-KER-051
+TEST(Fk, JointSlotsBeyondTheCountAreNotRead) {
+    JointRig rig;
+    const ssm_vec3 far = {3.0, 0.0, 0.0};
+    std::vector<double> q = kPose;
+    q.resize(SSM_MAX_JOINTS, std::numeric_limits<double>::quiet_NaN());
+    const ssm_decision d = rig.step(q, far);
+    EXPECT_EQ(0u, d.faults);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+}
+
 TEST(Fk, JointFaultsGiveStop) {
     JointRig rig;
     const ssm_vec3 far = {3.0, 0.0, 0.0};

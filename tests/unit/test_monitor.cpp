@@ -500,6 +500,29 @@ TEST(Monitor, FullHumanCapacityUsesEveryTypesOwnCoordinates) {
     EXPECT_NEAR(0.05, d.distance_m, 1e-12);
 }
 
+// The same for the robot side: 64 robot keypoints, the last one next to the
+// person, every other one far away.
+// Verifies: REQ-KER-004, REQ-KER-005
+TEST(Monitor, FullRobotCapacityUsesEveryKeypointsOwnCoordinates) {
+    ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = 1;
+    c.n_robot = SSM_MAX_ROBOT_KEYPOINTS;
+    c.s_p_m = 0.1;
+    c.s_p_red_m = 0.2;
+    Fixture f(c);
+    ssm_human_input h = empty_human(f.t += 10 * kMs);
+    place_person(h, 0, 1, 0.0, 0.0, 0.0);
+    ssm_robot_input r = robot_at(f.t, SSM_MAX_ROBOT_KEYPOINTS, 5.0, 0.0, 0.0);
+    r.kp[SSM_MAX_ROBOT_KEYPOINTS - 1] = {0.05, 0.0, 0.0};
+    ssm_decision d = blank_decision();
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_EQ(0u, d.faults);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_EQ(SSM_MAX_ROBOT_KEYPOINTS - 1, d.pair.robot);
+    EXPECT_NEAR(0.05, d.distance_m, 1e-12);
+}
+
 // Boundaries that mutation testing found unguarded (tools/mutation): each
 // assertion below fails for one single-token change of kernel/src.
 // Verifies: REQ-KER-020, REQ-KER-021
@@ -643,6 +666,84 @@ TEST(Monitor, GeneralPathHysteresisHoldsReduced) {
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode);
     EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.mode);
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), at(0.47).mode);
+}
+
+// The same equality at S_d_red + hysteresis on the general path: a distance
+// whose square is exactly that threshold's inflated square holds REDUCED.
+// Verifies: REQ-KER-013, REQ-KER-024, REQ-KER-032
+TEST(Monitor, GeneralPathReducedHysteresisEquality) {
+    const double x = 1.0 + 0x1p-31;
+    ASSERT_EQ(1.0 + 0x1p-30, x * x);
+    ssm_config c = paper_config('A');
+    c.h_compen_m[kRWrist] = 0.25;
+    c.r_compen_m[kEndEffector] = 0.0;
+    c.s_p_m = 0.25;      // S_d = 0.5
+    c.s_p_red_m = 0.5;   // S_d_red = 0.75
+    c.hysteresis_m = 0.25;  // S_d_red + hysteresis = 1.0
+    Fixture f(c);
+    auto at = [&](double d) {
+        f.t += 50 * kMs;
+        ssm_human_input h = f.person_with_wrist_at(d);
+        h.persons[0].kp[kNose].valid = 0;  // the general path
+        return f.step(h);
+    };
+    ASSERT_EQ(uint32_t(SSM_MODE_REDUCED), at(0.9).mode);  // from the initial STOP: within 1.0
+    const ssm_decision held = at(x);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), held.raw_mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), held.mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), at(std::nextafter(x, 2.0) + 1e-6).mode);
+}
+
+// Of two present neighbours at the same summed limb length, the missing
+// keypoint is evaluated at the one with the lower type index.
+// Verifies: REQ-KER-024
+TEST(Monitor, MissingKeypointTieTakesTheLowerNeighbour) {
+    ssm_config c = paper_config('A');
+    c.n_limbs = 2;
+    c.limbs[0] = {kNeck, kNose, 1.0};
+    c.limbs[1] = {kNeck, kRWrist, 1.0};
+    Fixture f(c);
+    f.t += 50 * kMs;
+    ssm_human_input h = f.person_with_wrist_at(1.0);  // nose far away, wrist 1 m out
+    h.persons[0].kp[kNeck].valid = 0;
+    const ssm_decision d = f.step(h);
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
+    // At the nose (+1 m) the neck is far; at the wrist (+1 m) it would be a STOP.
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+    EXPECT_EQ(uint32_t(kRWrist), d.pair.human);
+    // The same limbs with the wrist first in index order: the wrist is then
+    // not lower, so the nose stays the one used (the order of limbs does not matter).
+    c.limbs[0] = {kNeck, kRWrist, 1.0};
+    c.limbs[1] = {kNeck, kNose, 1.0};
+    Fixture g(c);
+    g.t += 50 * kMs;
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), g.step(h).mode);
+}
+
+// The time history keeps the latest accepted values: a step with a time
+// fault does not move it, so the clock stays checked against the last good step.
+// Verifies: REQ-KER-021
+TEST(Monitor, TimeHistoryMovesOnlyOnAcceptedSteps) {
+    Fixture f(paper_config('A'));
+    ssm_robot_input r = f.robot();
+    ssm_decision d = blank_decision();
+    auto step = [&](long long now, long long capture) {
+        ssm_human_input h = f.person_with_wrist_at(2.0);
+        h.capture_ns = capture;
+        r.capture_ns = capture;
+        EXPECT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, now, &d));
+        return d.faults;
+    };
+    const long long t = f.t;
+    EXPECT_EQ(0u, step(t, t - 10 * kMs));
+    // The clock goes back (captures are before now, so only the clock is wrong).
+    EXPECT_EQ(uint32_t(SSM_FAULT_TIME), step(t - 5 * kMs, t - 10 * kMs));
+    // Still behind the last accepted step: still a time fault.
+    EXPECT_EQ(uint32_t(SSM_FAULT_TIME), step(t - 2 * kMs, t - 10 * kMs));
+    EXPECT_EQ(0u, step(t + kMs, t - 10 * kMs));
+    // A capture older than the last accepted one (same clock direction).
+    EXPECT_EQ(0u, step(t + 2 * kMs, t));
+    EXPECT_EQ(uint32_t(SSM_FAULT_TIME), step(t + 3 * kMs, t - kMs));
 }
 
 // Person slots beyond n_persons are never read, also when the detailed input

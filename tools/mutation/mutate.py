@@ -80,9 +80,14 @@ def mutants_of(rel_path):
     return out
 
 
+BUILD_FLAGS = ["-DCMAKE_BUILD_TYPE=RelWithDebInfo", "-DSSM_SANITIZE=ON", "-DSSM_BUILD_BENCH=OFF"]
+TEST_ENV = {"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=1", "UBSAN_OPTIONS": "print_stacktrace=1:halt_on_error=1"}
+
+
 def sh(cmd, cwd, timeout=None):
     try:
-        r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+        r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout,
+                           env=dict(os.environ, **TEST_ENV))
         return r.returncode, r.stdout + r.stderr
     except subprocess.TimeoutExpired:
         return 124, "timeout"
@@ -137,7 +142,9 @@ def main():
         if os.path.isfile(os.path.join(ROOT, f)):
             shutil.copy(os.path.join(ROOT, f), os.path.join(src, f))  # fresh mtimes: no stale object survives a rerun
     print(f"mutate: {len(chosen)} of {len(allm)} mutants; configuring and building the kernel tests once", flush=True)
-    rc, log = sh(["cmake", "-S", src, "-B", build, "-DCMAKE_BUILD_TYPE=Release", "-DSSM_BUILD_BENCH=OFF"], work)
+    # The tests are built and run as scripts/test.sh builds and runs them
+    # (ASan and UBSan, which also catch a loop bound mutated past an array).
+    rc, log = sh(["cmake", "-S", src, "-B", build] + BUILD_FLAGS, work)
     if rc != 0:
         print(log[-2000:])
         return 2
@@ -192,7 +199,7 @@ def main():
               "verdict": ("PASS" if score >= 0.95 else "FAIL") if len(chosen) == len(allm) else "INCOMPLETE", "target": 0.95,
               "survivors": [{k: m[k] for k in ("file", "line", "old", "new", "mutation")} for m in survived],
               "equivalent_mutants": [{k: m[k] for k in ("file", "line", "mutation", "reason")} for m in equivalent],
-              "tests": TESTS}
+              "tests": TESTS, "build": BUILD_FLAGS}
     with open(a.out + ".tmp", "w") as f:
         json.dump(result, f, indent=1, sort_keys=True)
         f.write("\n")
