@@ -4,6 +4,7 @@ generated, nothing is mutated inside comments, strings, preprocessor lines or
 cast brackets, and each mutant's old token is at its recorded position.
 Usage: test_mutation_list.py ROOT
 Verifies: REQ-EVD-005"""
+import json
 import os
 import re
 import sys
@@ -31,7 +32,15 @@ for m in allm:
         failures.append(f"{m['file']}:{m['line']}: mutant in a trailing comment: {line.strip()}")
     if m["old"] in ("<", ">") and re.search(r"static_cast$", line[:col].rstrip()):
         failures.append(f"{m['file']}:{m['line']}: mutant of a cast bracket")
-print(f"{len(allm)} mutants of {len(mutate.FILES)} files; operators {sorted(kinds)}")
+# Every listed equivalent names exactly one mutant of today's source: an entry
+# cannot silently cover a second place with the same code, nor a changed line.
+equiv = json.load(open(os.path.join(root, "tools/mutation/equivalent.json")))["equivalent"]
+for e in equiv:
+    n = sum(1 for m in allm if (m["file"], m["code"], m["col"], m["old"], m["new"]) ==
+            (e["file"], e["code"], e["col"], e["old"], e["new"]))
+    if n != 1:
+        failures.append(f"equivalent.json {e['file']}:{e['line']} {e['old']} -> {e['new']}: names {n} mutants")
+print(f"{len(allm)} mutants of {len(mutate.FILES)} files; operators {sorted(kinds)}; {len(equiv)} equivalents")
 for f in failures[:20]:
     print("FAIL:", f)
 print(f"{1 if not failures else 0} passed, {1 if failures else 0} failed")

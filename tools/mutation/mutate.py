@@ -9,7 +9,7 @@ Operators: relational (< <= > >= == !=, each to its neighbours), logical
 (&& ||), arithmetic (+ - * /, binary only), boolean literals, and the integer
 and floating-point constants 0, 1, 2 (to a neighbour). A mutant that does not
 compile is not counted; a mutant is killed when a kernel test fails or times
-out. Mutants listed in tools/mutation/equivalent.json (file, line, mutation,
+out. Mutants listed in tools/mutation/equivalent.json (file, code of the line, column, tokens,
 reason) are reported apart and left out of the score. Writes the score and every
 surviving mutant to tools/mutation/results.json (the evidence bundle shows it).
 The work happens in a copy of the tree under build/mutation, so the checkout
@@ -73,8 +73,15 @@ def mutants_of(rel_path):
                 cands = SWAPS[tok]
         elif tok in CONSTS and not skip and prev not in ("[",) and nxt != "]":
             cands = CONSTS[tok]
+        # Where the token stands, independent of the line number: the code of
+        # its line and its column in the stripped line (equivalent.json keys).
+        code = src_line.strip()
+        # With the two lines before it: a loop header written twice in a file is two places.
+        before = [l.strip() for l in text.splitlines()[:line - 1] if l.strip()][-2:]
+        code = " \u23ce ".join(before + [code])
+        col = pos - (text.rfind("\n", 0, pos) + 1) - (len(src_line) - len(src_line.lstrip()))
         for c in cands:
-            out.append({"file": rel_path, "line": line, "pos": pos, "old": tok, "new": c,
+            out.append({"file": rel_path, "line": line, "pos": pos, "old": tok, "new": c, "code": code, "col": col,
                         "mutation": f"{tok} -> {c} in `{src_line.strip()[:100]}`"})
         prev = tok
     return out
@@ -117,6 +124,14 @@ def main():
         print(f"{len(allm)} mutants")
         return 0
     equiv = json.load(open(os.path.join(ROOT, "tools/mutation/equivalent.json")))["equivalent"]
+    for e in equiv:  # each entry names exactly one mutant of today's source
+        n = sum(1 for m in allm if e["file"] == m["file"] and e["code"] == m["code"] and e["col"] == m["col"]
+                and e["old"] == m["old"] and e["new"] == m["new"])
+        if n > 1:
+            ap.error(f"equivalent.json: {e['file']}:{e['line']} {e['old']} -> {e['new']} names {n} mutants; add context")
+        if n == 0:
+            print(f"mutate: equivalent.json: {e['file']}:{e['line']} {e['old']} -> {e['new']} no longer matches the "
+                  "source (the line changed): not applied, review it", flush=True)
     chosen = allm if a.sample == 0 else sorted(random.Random(a.seed).sample(allm, min(a.sample, len(allm))), key=lambda m: m["id"])
     if a.rerun:
         try:
@@ -173,8 +188,8 @@ def main():
             else:
                 rc, log = sh(["ctest", "--test-dir", build, "-R", "^(" + "|".join(TESTS) + ")$", "-j", str(a.jobs),
                               "--timeout", "120", "--stop-on-failure"], work, 900)
-                eq = next((e for e in equiv if e["file"] == m["file"] and e["line"] == m["line"] and e["old"] == m["old"]
-                           and e["new"] == m["new"]), None)
+                eq = next((e for e in equiv if e["file"] == m["file"] and e["code"] == m["code"] and e["col"] == m["col"]
+                           and e["old"] == m["old"] and e["new"] == m["new"]), None)
                 if rc != 0:
                     killed.append(m)
                     verdict = "killed"
