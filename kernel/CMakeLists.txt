@@ -2,6 +2,8 @@
 # headers only. See spec/CAVEATS.md.
 set(SSM_KERNEL_SOURCES src/config.cpp src/monitor.cpp src/names.cpp src/fk.cpp)
 
+# Implements: REQ-KER-046 (kernel/src formatted by the root .clang-format and
+# clean under the root .clang-tidy; tests/audit/check_format.py, tools/static_analysis.py)
 # Strict warning set and code-generation rules for the kernel only.
 # Implements: REQ-KER-040
 set(SSM_KERNEL_FLAGS
@@ -22,6 +24,13 @@ add_library(ssm_kernel STATIC ${SSM_KERNEL_SOURCES})
 add_library(ssm::kernel ALIAS ssm_kernel)
 target_include_directories(ssm_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(ssm_kernel PRIVATE ${SSM_KERNEL_FLAGS})
+
+# The kernel's white-box tests only (tests/unit, tests/property): the internal
+# header kernel/src/internal.hpp. Not installed, not part of the C API.
+add_library(ssm_kernel_internal INTERFACE)
+add_library(ssm::kernel_internal ALIAS ssm_kernel_internal)
+target_include_directories(ssm_kernel_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ssm_kernel_internal INTERFACE ssm_kernel)
 
 # Implements: REQ-KER-061
 # The shared library (REQ-KER-061): position-independent, SONAME from the

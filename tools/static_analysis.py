@@ -25,7 +25,18 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CPPCHECK = ["cppcheck", "--enable=warning,style,performance,portability", "--std=c++17", "--language=c++",
             "--inline-suppr", "--quiet", "-Ikernel/include", "--template={file}:{line}: {severity}: {id}: {message}"]
-TIDY_CHECKS = "bugprone-*,cert-*,clang-analyzer-*,performance-*,portability-*,-cert-err58-cpp"
+
+
+def tidy_checks():
+    """The Checks of the root .clang-tidy (one list for editors, CI and the evidence)."""
+    for line in open(os.path.join(ROOT, ".clang-tidy")):
+        m = re.match(r"\s*Checks:\s*'([^']*)'", line)
+        if m:
+            return ",".join(c for c in m.group(1).split(",") if c != "-*")
+    raise SystemExit("static_analysis: .clang-tidy has no Checks line")
+
+
+TIDY_CHECKS = tidy_checks()
 
 
 def sources(folder, exts=(".cpp",)):

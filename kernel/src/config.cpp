@@ -6,6 +6,35 @@ namespace ssm {
 namespace detail {
 namespace {
 
+// The upper limit of each length, time and confidence field of the
+// configuration (REQ-KER-001); -1 for a field without one. The one table:
+// validation and ssm_field_max both read it.
+double field_max(uint32_t field) {
+    switch (field) {
+        case SSM_FIELD_H_S:
+        case SSM_FIELD_H_COMPEN:
+        case SSM_FIELD_R_S:
+        case SSM_FIELD_R_COMPEN:
+        case SSM_FIELD_S_P:
+        case SSM_FIELD_S_P_RED:
+        case SSM_FIELD_PAIR_EXTRA:
+            return SSM_MAX_OFFSET_M;
+        case SSM_FIELD_HYSTERESIS:
+            return SSM_MAX_HYSTERESIS_M;
+        case SSM_FIELD_HOLD:
+            return SSM_MAX_HOLD_S;
+        case SSM_FIELD_MAX_HUMAN_AGE:
+        case SSM_FIELD_MAX_ROBOT_AGE:
+            return SSM_MAX_AGE_S;
+        case SSM_FIELD_MIN_CONFIDENCE:
+            return 1.0;
+        case SSM_FIELD_LIMB_LENGTH:
+            return SSM_MAX_LIMB_M;
+        default:
+            return -1.0;
+    }
+}
+
 struct Check {
     ssm_config_error* err;
     bool failed;
@@ -17,8 +46,10 @@ struct Check {
         failed = true;
         write_error(err, field, index, reason, value);
     }
-    // A length in [0, max] (lo_open: in (0, max]), finite, not subnormal.
-    void length(ssm_field field, uint32_t index, double v, double max, bool lo_open) {
+    // A length in [0, max] (lo_open: in (0, max]), finite, not subnormal;
+    // max is the field's limit (field_max).
+    void length(ssm_field field, uint32_t index, double v, bool lo_open) {
+        const double max = field_max(field);
         if (!is_finite(v)) {
             fail(field, index, SSM_REASON_NOT_FINITE, 0.0);
         } else if (v < 0.0) {
@@ -70,23 +101,23 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
         return SSM_ERR_INVALID_CONFIG;
     }
     for (uint32_t i = 0; i < cfg->n_human; ++i) {
-        c.length(SSM_FIELD_H_S, i, cfg->h_s_m[i], SSM_MAX_OFFSET_M, false);
-        c.length(SSM_FIELD_H_COMPEN, i, cfg->h_compen_m[i], SSM_MAX_OFFSET_M, false);
+        c.length(SSM_FIELD_H_S, i, cfg->h_s_m[i], false);
+        c.length(SSM_FIELD_H_COMPEN, i, cfg->h_compen_m[i], false);
     }
     for (uint32_t j = 0; j < cfg->n_robot; ++j) {
-        c.length(SSM_FIELD_R_S, j, cfg->r_s_m[j], SSM_MAX_OFFSET_M, false);
-        c.length(SSM_FIELD_R_COMPEN, j, cfg->r_compen_m[j], SSM_MAX_OFFSET_M, false);
+        c.length(SSM_FIELD_R_S, j, cfg->r_s_m[j], false);
+        c.length(SSM_FIELD_R_COMPEN, j, cfg->r_compen_m[j], false);
     }
-    c.length(SSM_FIELD_S_P, SSM_NO_INDEX, cfg->s_p_m, SSM_MAX_OFFSET_M, false);
-    c.length(SSM_FIELD_S_P_RED, SSM_NO_INDEX, cfg->s_p_red_m, SSM_MAX_OFFSET_M, false);
+    c.length(SSM_FIELD_S_P, SSM_NO_INDEX, cfg->s_p_m, false);
+    c.length(SSM_FIELD_S_P_RED, SSM_NO_INDEX, cfg->s_p_red_m, false);
     if (!c.failed && cfg->s_p_red_m < cfg->s_p_m) {
         c.fail(SSM_FIELD_S_P_RED, SSM_NO_INDEX, SSM_REASON_BELOW_S_P, cfg->s_p_red_m);
     }
-    c.length(SSM_FIELD_HYSTERESIS, SSM_NO_INDEX, cfg->hysteresis_m, SSM_MAX_HYSTERESIS_M, false);
-    c.length(SSM_FIELD_HOLD, SSM_NO_INDEX, cfg->hold_s, SSM_MAX_HOLD_S, false);
-    c.length(SSM_FIELD_MAX_HUMAN_AGE, SSM_NO_INDEX, cfg->max_human_age_s, SSM_MAX_AGE_S, true);
-    c.length(SSM_FIELD_MAX_ROBOT_AGE, SSM_NO_INDEX, cfg->max_robot_age_s, SSM_MAX_AGE_S, true);
-    c.length(SSM_FIELD_MIN_CONFIDENCE, SSM_NO_INDEX, cfg->min_confidence, 1.0, false);
+    c.length(SSM_FIELD_HYSTERESIS, SSM_NO_INDEX, cfg->hysteresis_m, false);
+    c.length(SSM_FIELD_HOLD, SSM_NO_INDEX, cfg->hold_s, false);
+    c.length(SSM_FIELD_MAX_HUMAN_AGE, SSM_NO_INDEX, cfg->max_human_age_s, true);
+    c.length(SSM_FIELD_MAX_ROBOT_AGE, SSM_NO_INDEX, cfg->max_robot_age_s, true);
+    c.length(SSM_FIELD_MIN_CONFIDENCE, SSM_NO_INDEX, cfg->min_confidence, false);
     if (cfg->restart >= SSM_RESTART_COUNT) {
         c.fail(SSM_FIELD_RESTART, SSM_NO_INDEX, SSM_REASON_BAD_ENUM,
                static_cast<double>(cfg->restart));
@@ -108,9 +139,10 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
                 c.fail(SSM_FIELD_PAIR_ROBOT, k, SSM_REASON_UNKNOWN_INDEX,
                        static_cast<double>(p.robot));
             }
-            c.length(SSM_FIELD_PAIR_EXTRA, k, p.extra_m, SSM_MAX_OFFSET_M, false);
+            c.length(SSM_FIELD_PAIR_EXTRA, k, p.extra_m, false);
             for (uint32_t q = 0; q < k; ++q) {
-                if (cfg->pair_offsets[q].human == p.human && cfg->pair_offsets[q].robot == p.robot) {
+                if (cfg->pair_offsets[q].human == p.human &&
+                    cfg->pair_offsets[q].robot == p.robot) {
                     c.fail(SSM_FIELD_PAIR_HUMAN, k, SSM_REASON_DUPLICATE,
                            static_cast<double>(p.human));
                 }
@@ -130,7 +162,7 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
             } else if (l.a == l.b) {
                 c.fail(SSM_FIELD_LIMB_B, k, SSM_REASON_SELF_LIMB, static_cast<double>(l.b));
             }
-            c.length(SSM_FIELD_LIMB_LENGTH, k, l.max_length_m, SSM_MAX_LIMB_M, true);
+            c.length(SSM_FIELD_LIMB_LENGTH, k, l.max_length_m, true);
             for (uint32_t q = 0; q < k; ++q) {
                 const ssm_limb& o = cfg->limbs[q];
                 const bool same = (o.a == l.a && o.b == l.b) || (o.a == l.b && o.b == l.a);
@@ -184,9 +216,12 @@ ssm_status ssm_config_validate(const ssm_config* cfg, ssm_config_error* err) {
     return ssm::detail::validate(cfg, err);
 }
 
+// Implements: REQ-KER-060
+double ssm_field_max(uint32_t field) { return ssm::detail::field_max(field); }
+
 // Implements: REQ-KER-002
-ssm_status ssm_separation_matrices(const ssm_config* cfg, double* s_g, double* s_d,
-                                   double* s_d_red, size_t capacity, ssm_config_error* err) {
+ssm_status ssm_separation_matrices(const ssm_config* cfg, double* s_g, double* s_d, double* s_d_red,
+                                   size_t capacity, ssm_config_error* err) {
     const ssm_status st = ssm::detail::validate(cfg, err);
     if (st != SSM_OK) {
         return st;

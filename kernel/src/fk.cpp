@@ -25,27 +25,27 @@ constexpr double kTwoOverPi = 6.36619772367581382433e-01;
 // terms are below 2e-19 (sin, r^19/19!) and 1.5e-18 (cos, r^20/20!).
 double sin_poly(double r) {
     const double z = r * r;
-    double p = 1.0 / 355687428096000.0;             //  1/17!
-    p = p * z - 1.0 / 1307674368000.0;               // -1/15!
-    p = p * z + 1.0 / 6227020800.0;                  //  1/13!
-    p = p * z - 1.0 / 39916800.0;                    // -1/11!
-    p = p * z + 1.0 / 362880.0;                      //  1/9!
-    p = p * z - 1.0 / 5040.0;                        // -1/7!
-    p = p * z + 1.0 / 120.0;                         //  1/5!
-    p = p * z - 1.0 / 6.0;                           // -1/3!
+    double p = 1.0 / 355687428096000.0;  //  1/17!
+    p = p * z - 1.0 / 1307674368000.0;   // -1/15!
+    p = p * z + 1.0 / 6227020800.0;      //  1/13!
+    p = p * z - 1.0 / 39916800.0;        // -1/11!
+    p = p * z + 1.0 / 362880.0;          //  1/9!
+    p = p * z - 1.0 / 5040.0;            // -1/7!
+    p = p * z + 1.0 / 120.0;             //  1/5!
+    p = p * z - 1.0 / 6.0;               // -1/3!
     return r + r * (z * p);
 }
 double cos_poly(double r) {
     const double z = r * r;
-    double p = 1.0 / 6402373705728000.0;             //  1/18!
-    p = p * z - 1.0 / 20922789888000.0;              // -1/16!
-    p = p * z + 1.0 / 87178291200.0;                 //  1/14!
-    p = p * z - 1.0 / 479001600.0;                   // -1/12!
-    p = p * z + 1.0 / 3628800.0;                     //  1/10!
-    p = p * z - 1.0 / 40320.0;                       // -1/8!
-    p = p * z + 1.0 / 720.0;                         //  1/6!
-    p = p * z - 1.0 / 24.0;                          // -1/4!
-    p = p * z + 0.5;                                 //  1/2!
+    double p = 1.0 / 6402373705728000.0;  //  1/18!
+    p = p * z - 1.0 / 20922789888000.0;   // -1/16!
+    p = p * z + 1.0 / 87178291200.0;      //  1/14!
+    p = p * z - 1.0 / 479001600.0;        // -1/12!
+    p = p * z + 1.0 / 3628800.0;          //  1/10!
+    p = p * z - 1.0 / 40320.0;            // -1/8!
+    p = p * z + 1.0 / 720.0;              //  1/6!
+    p = p * z - 1.0 / 24.0;               // -1/4!
+    p = p * z + 0.5;                      //  1/2!
     return 1.0 - z * p;
 }
 
@@ -53,7 +53,8 @@ void compose(const Frame& a, const double r[9], const double t[3], Frame& out) {
     Frame o;
     for (size_t i = 0; i < 3u; ++i) {  // size_t: 3u * i indexes without widening
         for (size_t j = 0; j < 3u; ++j) {
-            o.r[3u * i + j] = a.r[3u * i] * r[j] + a.r[3u * i + 1u] * r[3u + j] + a.r[3u * i + 2u] * r[6u + j];
+            o.r[3u * i + j] =
+                a.r[3u * i] * r[j] + a.r[3u * i + 1u] * r[3u + j] + a.r[3u * i + 2u] * r[6u + j];
         }
         o.t[i] = a.r[3u * i] * t[0] + a.r[3u * i + 1u] * t[1] + a.r[3u * i + 2u] * t[2] + a.t[i];
     }
@@ -92,7 +93,8 @@ bool is_rotation(const double r[9]) {
     }
     for (size_t i = 0; i < 3u; ++i) {
         for (size_t j = 0; j < 3u; ++j) {
-            const double d = r[3u * i] * r[3u * j] + r[3u * i + 1u] * r[3u * j + 1u] + r[3u * i + 2u] * r[3u * j + 2u];
+            const double d = r[3u * i] * r[3u * j] + r[3u * i + 1u] * r[3u * j + 1u] +
+                             r[3u * i + 2u] * r[3u * j + 2u];
             const double want = i == j ? 1.0 : 0.0;
             if (abs_of(d - want) > 1e-9) {
                 return false;
@@ -105,11 +107,12 @@ bool is_rotation(const double r[9]) {
 }
 
 bool translation_ok(const double t[3]) {
-    return finite_all(t, 3u) && abs_of(t[0]) <= SSM_MAX_OFFSET_M && abs_of(t[1]) <= SSM_MAX_OFFSET_M &&
-           abs_of(t[2]) <= SSM_MAX_OFFSET_M;
+    return finite_all(t, 3u) && abs_of(t[0]) <= SSM_MAX_OFFSET_M &&
+           abs_of(t[1]) <= SSM_MAX_OFFSET_M && abs_of(t[2]) <= SSM_MAX_OFFSET_M;
 }
 
-inline void fail(ssm_config_error* err, ssm_field f, uint32_t index, ssm_reason reason, double value) {
+inline void fail(ssm_config_error* err, ssm_field f, uint32_t index, ssm_reason reason,
+                 double value) {
     write_error(err, f, index, reason, value);
 }
 
@@ -159,10 +162,22 @@ void sin_cos(double x, double& s, double& c) {
     const double r = (x - kd * kPio2Hi) - kd * kPio2Lo;
     const double sr = sin_poly(r), cr = cos_poly(r);
     switch (static_cast<uint32_t>(k & 3)) {
-        case 0u: s = sr; c = cr; break;
-        case 1u: s = cr; c = -sr; break;
-        case 2u: s = -sr; c = -cr; break;
-        default: s = -cr; c = sr; break;
+        case 0u:
+            s = sr;
+            c = cr;
+            break;
+        case 1u:
+            s = cr;
+            c = -sr;
+            break;
+        case 2u:
+            s = -sr;
+            c = -cr;
+            break;
+        default:
+            s = -cr;
+            c = sr;
+            break;
     }
 }
 
@@ -174,12 +189,14 @@ ssm_status validate_chain(const ssm_chain* c, ssm_config_error* err) {
         return SSM_ERR_STRUCT_SIZE;
     }
     if (c->struct_size != sizeof(ssm_chain)) {
-        fail(err, SSM_FIELD_CHAIN_STRUCT_SIZE, SSM_NO_INDEX, SSM_REASON_MISMATCH, static_cast<double>(c->struct_size));
+        fail(err, SSM_FIELD_CHAIN_STRUCT_SIZE, SSM_NO_INDEX, SSM_REASON_MISMATCH,
+             static_cast<double>(c->struct_size));
         return SSM_ERR_STRUCT_SIZE;
     }
     if (c->n_joints == 0u || c->n_joints > SSM_MAX_JOINTS) {
         fail(err, SSM_FIELD_CHAIN_N_JOINTS, SSM_NO_INDEX,
-             c->n_joints == 0u ? SSM_REASON_ZERO_COUNT : SSM_REASON_OVER_CAPACITY, static_cast<double>(c->n_joints));
+             c->n_joints == 0u ? SSM_REASON_ZERO_COUNT : SSM_REASON_OVER_CAPACITY,
+             static_cast<double>(c->n_joints));
         return SSM_ERR_INVALID_CONFIG;
     }
     if (c->n_keypoints == 0u || c->n_keypoints > SSM_MAX_ROBOT_KEYPOINTS) {
@@ -199,7 +216,8 @@ ssm_status validate_chain(const ssm_chain* c, ssm_config_error* err) {
     for (uint32_t k = 0; k < c->n_joints; ++k) {
         const ssm_joint& j = c->joints[k];
         if (j.parent != SSM_NO_INDEX && j.parent >= k) {
-            fail(err, SSM_FIELD_JOINT_PARENT, k, SSM_REASON_UNKNOWN_INDEX, static_cast<double>(j.parent));
+            fail(err, SSM_FIELD_JOINT_PARENT, k, SSM_REASON_UNKNOWN_INDEX,
+                 static_cast<double>(j.parent));
             return SSM_ERR_INVALID_CONFIG;
         }
         if (j.type >= SSM_JOINT_TYPE_COUNT) {
@@ -219,7 +237,8 @@ ssm_status validate_chain(const ssm_chain* c, ssm_config_error* err) {
             fail(err, SSM_FIELD_JOINT_AXIS, k, SSM_REASON_NOT_UNIT, n2);
             return SSM_ERR_INVALID_CONFIG;
         }
-        const double lim = j.type == SSM_JOINT_REVOLUTE ? SSM_MAX_JOINT_ANGLE_RAD : SSM_MAX_JOINT_TRAVEL_M;
+        const double lim =
+            j.type == SSM_JOINT_REVOLUTE ? SSM_MAX_JOINT_ANGLE_RAD : SSM_MAX_JOINT_TRAVEL_M;
         if (!is_finite(j.lower) || !is_finite(j.upper)) {
             fail(err, SSM_FIELD_JOINT_LIMITS, k, SSM_REASON_NOT_FINITE, 0.0);
             return SSM_ERR_INVALID_CONFIG;
@@ -229,14 +248,16 @@ ssm_status validate_chain(const ssm_chain* c, ssm_config_error* err) {
             return SSM_ERR_INVALID_CONFIG;
         }
         if (abs_of(j.lower) > lim || abs_of(j.upper) > lim) {
-            fail(err, SSM_FIELD_JOINT_LIMITS, k, SSM_REASON_TOO_LARGE, abs_of(j.lower) > lim ? j.lower : j.upper);
+            fail(err, SSM_FIELD_JOINT_LIMITS, k, SSM_REASON_TOO_LARGE,
+                 abs_of(j.lower) > lim ? j.lower : j.upper);
             return SSM_ERR_INVALID_CONFIG;
         }
     }
     for (uint32_t k = 0; k < c->n_keypoints; ++k) {
         const ssm_chain_keypoint& kp = c->keypoints[k];
         if (kp.joint != SSM_NO_INDEX && kp.joint >= c->n_joints) {
-            fail(err, SSM_FIELD_CHAIN_KEYPOINT_JOINT, k, SSM_REASON_UNKNOWN_INDEX, static_cast<double>(kp.joint));
+            fail(err, SSM_FIELD_CHAIN_KEYPOINT_JOINT, k, SSM_REASON_UNKNOWN_INDEX,
+                 static_cast<double>(kp.joint));
             return SSM_ERR_INVALID_CONFIG;
         }
         if (!translation_ok(kp.offset_m)) {
@@ -254,7 +275,9 @@ using namespace ssm::detail;
 
 extern "C" {
 
-ssm_status ssm_chain_validate(const ssm_chain* chain, ssm_config_error* err) { return validate_chain(chain, err); }
+ssm_status ssm_chain_validate(const ssm_chain* chain, ssm_config_error* err) {
+    return validate_chain(chain, err);
+}
 
 ssm_status ssm_chain_forward(const ssm_chain* chain, const double* q, size_t n_q, ssm_vec3* out,
                              size_t out_capacity) {
@@ -296,18 +319,16 @@ ssm_status ssm_monitor_set_chain(ssm_monitor* mon, const ssm_chain* chain, ssm_c
     return ssm_monitor_reset(mon);
 }
 
-ssm_status ssm_monitor_step_joints(ssm_monitor* mon, const ssm_human_input* human, const ssm_joint_input* joints,
-                                   int64_t now_ns, ssm_decision* out) {
-    if (out != nullptr && out->struct_size == sizeof(ssm_decision)) {
-        *out = ssm_decision{};
-        out->struct_size = sizeof(ssm_decision);
-        out->pair.person = out->pair.human = out->pair.robot = SSM_NO_INDEX;
-    }
+ssm_status ssm_monitor_step_joints(ssm_monitor* mon, const ssm_human_input* human,
+                                   const ssm_joint_input* joints, int64_t now_ns,
+                                   ssm_decision* out) {
+    ssm::detail::write_stop(out);
     if (mon == nullptr || human == nullptr || joints == nullptr || out == nullptr) {
         return SSM_ERR_NULL_ARGUMENT;
     }
     if (mon->struct_size != sizeof(ssm_monitor) || human->struct_size != sizeof(ssm_human_input) ||
-        joints->struct_size != sizeof(ssm_joint_input) || out->struct_size != sizeof(ssm_decision)) {
+        joints->struct_size != sizeof(ssm_joint_input) ||
+        out->struct_size != sizeof(ssm_decision)) {
         return SSM_ERR_STRUCT_SIZE;
     }
     if (mon->magic != kMonitorMagic) {

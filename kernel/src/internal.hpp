@@ -34,7 +34,8 @@ inline double abs_of(double v) { return v < 0.0 ? -v : v; }
 
 // The caller's error record (may be NULL): write one error, or check its size
 // and clear it before a validation (false: wrong struct_size).
-inline void write_error(ssm_config_error* err, ssm_field field, uint32_t index, ssm_reason reason, double value) {
+inline void write_error(ssm_config_error* err, ssm_field field, uint32_t index, ssm_reason reason,
+                        double value) {
     if (err != nullptr) {
         err->field = static_cast<uint32_t>(field);
         err->index = index;
@@ -89,6 +90,10 @@ ModeState mode_transition(ModeState s, uint32_t raw, uint32_t relaxed, bool faul
 // faults found by the caller (joint checks), always forcing STOP.
 void step_impl(ssm_monitor& m, const ssm_human_input& h, const ssm_robot_input& r, int64_t now_ns,
                uint32_t extra_faults, ssm_decision& out);
+
+// A STOP decision without a pair into out (ssm_decision_init) when out is a
+// decision of this ABI; a step refused at the API writes it first (REQ-KER-010).
+void write_stop(ssm_decision* out);
 
 // sin and cos without libm (fk.cpp); absolute error below 1e-15 for
 // |x| <= SSM_MAX_JOINT_ANGLE_RAD.

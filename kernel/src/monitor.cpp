@@ -333,23 +333,18 @@ uint32_t check_time(const ssm_monitor& m, int64_t hc, int64_t rc, int64_t now) {
     return f;
 }
 
-void write_stop(ssm_decision* out) {
-    if (out == nullptr || out->struct_size != sizeof(ssm_decision)) {
-        return;
-    }
-    *out = ssm_decision{};
-    out->struct_size = sizeof(ssm_decision);
-    out->mode = SSM_MODE_STOP;
-    out->raw_mode = SSM_MODE_STOP;
-    out->pair.person = out->pair.human = out->pair.robot = SSM_NO_INDEX;
-}
-
 double speed_of(uint32_t mode) {
     return mode == SSM_MODE_NORMAL ? 1.0
                                    : (mode == SSM_MODE_REDUCED ? SSM_REDUCED_SPEED_FRACTION : 0.0);
 }
 
 }  // namespace
+
+void write_stop(ssm_decision* out) {
+    if (out != nullptr && out->struct_size == sizeof(ssm_decision)) {
+        ssm_decision_init(out);
+    }
+}
 
 // Implements: REQ-KER-011, REQ-KER-012, REQ-KER-013, REQ-KER-022
 ModeState mode_transition(ModeState s, uint32_t raw, uint32_t relaxed, bool fault, int64_t now_ns,
@@ -375,8 +370,7 @@ ModeState mode_transition(ModeState s, uint32_t raw, uint32_t relaxed, bool faul
     } else {
         s.pending_mode = mode_min(s.pending_mode, relaxed);
     }
-    const uint64_t held =
-        static_cast<uint64_t>(now_ns) - static_cast<uint64_t>(s.pending_since_ns);
+    const uint64_t held = static_cast<uint64_t>(now_ns) - static_cast<uint64_t>(s.pending_since_ns);
     if (held >= static_cast<uint64_t>(hold_ns)) {
         s.mode = s.pending_mode;
         s.pending = 0u;
@@ -487,8 +481,7 @@ ssm_status ssm_monitor_step(ssm_monitor* mon, const ssm_human_input* human,
         return SSM_ERR_NULL_ARGUMENT;
     }
     if (mon->struct_size != sizeof(ssm_monitor) || human->struct_size != sizeof(ssm_human_input) ||
-        robot->struct_size != sizeof(ssm_robot_input) ||
-        out->struct_size != sizeof(ssm_decision)) {
+        robot->struct_size != sizeof(ssm_robot_input) || out->struct_size != sizeof(ssm_decision)) {
         return SSM_ERR_STRUCT_SIZE;
     }
     if (mon->magic != kMonitorMagic) {
@@ -556,7 +549,7 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
     out.raw_mode = e.raw;
     out.faults = fault_active;
     out.flags = e.flags | (m.pending != 0u ? SSM_FLAG_HOLDING : 0u) |
-                 (m.latched_faults != 0u ? SSM_FLAG_LATCHED : 0u);
+                (m.latched_faults != 0u ? SSM_FLAG_LATCHED : 0u);
     out.speed_fraction = speed_of(m.mode);
     if ((e.flags & SSM_FLAG_MISSING_UNBOUNDED) != 0u) {  // implies raw and commanded STOP
         out.has_pair = 1u;
@@ -567,8 +560,8 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
         const Tracker& t = e.best;
         if (t.set != 0u) {
             // Threshold of the commanded mode: S_d in STOP, S_d_red otherwise.
-            const double thr = m.mode == SSM_MODE_STOP ? m.s_d_m[t.robot][t.human]
-                                                       : m.s_d_red_m[t.robot][t.human];
+            const double thr =
+                m.mode == SSM_MODE_STOP ? m.s_d_m[t.robot][t.human] : m.s_d_red_m[t.robot][t.human];
             out.has_pair = 1u;
             out.pair.person = t.person;
             out.pair.human = t.human;

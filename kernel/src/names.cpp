@@ -16,9 +16,16 @@ uint32_t ssm_max_robot_keypoints(void) { return SSM_MAX_ROBOT_KEYPOINTS; }
 uint32_t ssm_max_persons(void) { return SSM_MAX_PERSONS; }
 
 const char* ssm_status_name(uint32_t status) {
-    static const char* const names[SSM_STATUS_COUNT] = {
-        "OK", "NULL_ARGUMENT", "STRUCT_SIZE", "ABI_VERSION", "INVALID_CONFIG", "NOT_INITIALIZED",
-        "BUFFER_TOO_SMALL", "NO_CHAIN"};
+    // clang-format off (a data table, laid out by hand)
+    static const char* const names[SSM_STATUS_COUNT] = {"OK",
+                                                        "NULL_ARGUMENT",
+                                                        "STRUCT_SIZE",
+                                                        "ABI_VERSION",
+                                                        "INVALID_CONFIG",
+                                                        "NOT_INITIALIZED",
+                                                        "BUFFER_TOO_SMALL",
+                                                        "NO_CHAIN"};
+    // clang-format on
     return status < SSM_STATUS_COUNT ? names[status] : "?";
 }
 
@@ -28,17 +35,45 @@ const char* ssm_mode_name(uint32_t mode) {
 }
 
 const char* ssm_field_name(uint32_t field) {
-    static const char* const names[SSM_FIELD_COUNT] = {
-        "none",          "struct_size",     "abi_version",     "n_human",
-        "n_robot",       "h_s_m",           "h_compen_m",      "r_s_m",
-        "r_compen_m",    "s_p_m",           "s_p_red_m",       "hysteresis_m",
-        "hold_s",        "max_human_age_s", "max_robot_age_s", "min_confidence",
-        "restart",       "missing_policy",  "n_pair_offsets",  "pair_offsets.human",
-        "pair_offsets.robot", "pair_offsets.extra_m", "n_limbs", "limbs.a",
-        "limbs.b",       "limbs.max_length_m",  "chain.struct_size", "chain.n_joints",
-        "chain.n_keypoints", "chain.base", "joints.parent", "joints.type",
-        "joints.origin", "joints.axis", "joints.limits", "chain.keypoints.joint",
-        "chain.keypoints.offset_m"};
+    // clang-format off (a data table, laid out by hand)
+    static const char* const names[SSM_FIELD_COUNT] = {"none",
+                                                       "struct_size",
+                                                       "abi_version",
+                                                       "n_human",
+                                                       "n_robot",
+                                                       "h_s_m",
+                                                       "h_compen_m",
+                                                       "r_s_m",
+                                                       "r_compen_m",
+                                                       "s_p_m",
+                                                       "s_p_red_m",
+                                                       "hysteresis_m",
+                                                       "hold_s",
+                                                       "max_human_age_s",
+                                                       "max_robot_age_s",
+                                                       "min_confidence",
+                                                       "restart",
+                                                       "missing_policy",
+                                                       "n_pair_offsets",
+                                                       "pair_offsets.human",
+                                                       "pair_offsets.robot",
+                                                       "pair_offsets.extra_m",
+                                                       "n_limbs",
+                                                       "limbs.a",
+                                                       "limbs.b",
+                                                       "limbs.max_length_m",
+                                                       "chain.struct_size",
+                                                       "chain.n_joints",
+                                                       "chain.n_keypoints",
+                                                       "chain.base",
+                                                       "joints.parent",
+                                                       "joints.type",
+                                                       "joints.origin",
+                                                       "joints.axis",
+                                                       "joints.limits",
+                                                       "chain.keypoints.joint",
+                                                       "chain.keypoints.offset_m"};
+    // clang-format on
     return field < SSM_FIELD_COUNT ? names[field] : "?";
 }
 
@@ -66,24 +101,37 @@ const char* ssm_reason_text(uint32_t reason) {
 
 const char* ssm_fault_name(uint32_t fault_bit) {
     switch (fault_bit) {
-        case SSM_FAULT_NONFINITE: return "NONFINITE";
-        case SSM_FAULT_RANGE: return "RANGE";
-        case SSM_FAULT_STALE_HUMAN: return "STALE_HUMAN";
-        case SSM_FAULT_STALE_ROBOT: return "STALE_ROBOT";
-        case SSM_FAULT_TIME: return "TIME";
-        case SSM_FAULT_INPUT: return "INPUT";
-        case SSM_FAULT_JOINT: return "JOINT";
-        default: return "?";
+        case SSM_FAULT_NONFINITE:
+            return "NONFINITE";
+        case SSM_FAULT_RANGE:
+            return "RANGE";
+        case SSM_FAULT_STALE_HUMAN:
+            return "STALE_HUMAN";
+        case SSM_FAULT_STALE_ROBOT:
+            return "STALE_ROBOT";
+        case SSM_FAULT_TIME:
+            return "TIME";
+        case SSM_FAULT_INPUT:
+            return "INPUT";
+        case SSM_FAULT_JOINT:
+            return "JOINT";
+        default:
+            return "?";
     }
 }
 
 const char* ssm_flag_name(uint32_t flag_bit) {
     switch (flag_bit) {
-        case SSM_FLAG_MISSING_BOUNDED: return "MISSING_BOUNDED";
-        case SSM_FLAG_MISSING_UNBOUNDED: return "MISSING_UNBOUNDED";
-        case SSM_FLAG_HOLDING: return "HOLDING";
-        case SSM_FLAG_LATCHED: return "LATCHED";
-        default: return "?";
+        case SSM_FLAG_MISSING_BOUNDED:
+            return "MISSING_BOUNDED";
+        case SSM_FLAG_MISSING_UNBOUNDED:
+            return "MISSING_UNBOUNDED";
+        case SSM_FLAG_HOLDING:
+            return "HOLDING";
+        case SSM_FLAG_LATCHED:
+            return "LATCHED";
+        default:
+            return "?";
     }
 }
 

@@ -13,7 +13,7 @@
 #include <numeric>
 #include <vector>
 
-#include "../../kernel/src/internal.hpp"
+#include "internal.hpp"  // ssm::kernel_internal
 #include "ssm/reference/reference_model.hpp"
 
 namespace {

@@ -170,12 +170,64 @@ TEST(ConfigValidation, SlotsBeyondTheCountsAreNotValidated) {
     EXPECT_EQ(SSM_OK, ssm_config_validate(&c, &e)) << ssm_field_name(e.field) << " " << e.index;
 }
 
+// ssm_field_max is the limit validation applies: the limit passes, the next
+// double above it is TOO_LARGE, for every field that has one.
+// Verifies: REQ-KER-060, REQ-KER-001
+TEST(ConfigValidation, FieldMaxIsTheLimitValidationApplies) {
+    struct Case {
+        uint32_t field;
+        double* (*slot)(ssm_config&);
+    };
+    const Case cases[] = {
+        {SSM_FIELD_H_S, [](ssm_config& c) { return &c.h_s_m[0]; }},
+        {SSM_FIELD_H_COMPEN, [](ssm_config& c) { return &c.h_compen_m[0]; }},
+        {SSM_FIELD_R_S, [](ssm_config& c) { return &c.r_s_m[0]; }},
+        {SSM_FIELD_R_COMPEN, [](ssm_config& c) { return &c.r_compen_m[0]; }},
+        {SSM_FIELD_S_P, [](ssm_config& c) { return &c.s_p_m; }},
+        {SSM_FIELD_S_P_RED, [](ssm_config& c) { return &c.s_p_red_m; }},
+        {SSM_FIELD_PAIR_EXTRA, [](ssm_config& c) { return &c.pair_offsets[0].extra_m; }},
+        {SSM_FIELD_HYSTERESIS, [](ssm_config& c) { return &c.hysteresis_m; }},
+        {SSM_FIELD_HOLD, [](ssm_config& c) { return &c.hold_s; }},
+        {SSM_FIELD_MAX_HUMAN_AGE, [](ssm_config& c) { return &c.max_human_age_s; }},
+        {SSM_FIELD_MAX_ROBOT_AGE, [](ssm_config& c) { return &c.max_robot_age_s; }},
+        {SSM_FIELD_MIN_CONFIDENCE, [](ssm_config& c) { return &c.min_confidence; }},
+        {SSM_FIELD_LIMB_LENGTH, [](ssm_config& c) { return &c.limbs[0].max_length_m; }},
+    };
+    uint32_t with_limit = 0;
+    for (uint32_t f = 0; f < SSM_FIELD_COUNT; ++f) with_limit += ssm_field_max(f) > 0.0 ? 1u : 0u;
+    EXPECT_EQ(sizeof cases / sizeof cases[0], with_limit) << "a field with a limit is not tested here";
+    for (const Case& k : cases) {
+        ssm_config c;
+        ssm_config_init(&c);
+        c.n_human = 2;
+        c.n_robot = 1;
+        c.n_pair_offsets = 1;
+        c.n_limbs = 1;
+        c.limbs[0] = {0, 1, 0.5};
+        const double max = ssm_field_max(k.field);
+        ASSERT_GT(max, 0.0) << ssm_field_name(k.field);
+        if (k.field == SSM_FIELD_S_P) c.s_p_red_m = max;  // S_p_red >= S_p
+        *k.slot(c) = max;
+        ssm_config_error e;
+        ssm_config_error_init(&e);
+        EXPECT_EQ(SSM_OK, ssm_config_validate(&c, &e)) << ssm_field_name(k.field) << " " << ssm_field_name(e.field);
+        *k.slot(c) = std::nextafter(max, 1e9);
+        EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_config_validate(&c, &e)) << ssm_field_name(k.field);
+        EXPECT_EQ(k.field, e.field);
+        EXPECT_EQ(uint32_t(SSM_REASON_TOO_LARGE), e.reason) << ssm_field_name(k.field);
+    }
+    EXPECT_EQ(-1.0, ssm_field_max(SSM_FIELD_N_HUMAN));
+    EXPECT_EQ(-1.0, ssm_field_max(SSM_FIELD_COUNT));
+}
+
 TEST(ConfigValidation, NamesAreTotal) {
     for (uint32_t f = 0; f < SSM_FIELD_COUNT; ++f) EXPECT_STRNE("?", ssm_field_name(f));
     for (uint32_t r = 0; r < SSM_REASON_COUNT; ++r) EXPECT_STRNE("?", ssm_reason_text(r));
     for (uint32_t s = 0; s < SSM_STATUS_COUNT; ++s) EXPECT_STRNE("?", ssm_status_name(s));
     for (uint32_t m = 0; m < SSM_MODE_COUNT; ++m) EXPECT_STRNE("?", ssm_mode_name(m));
     for (uint32_t b = 0; b < SSM_FAULT_COUNT; ++b) EXPECT_STRNE("?", ssm_fault_name(1u << b));
+    for (uint32_t b = 0; b < SSM_FLAG_COUNT; ++b) EXPECT_STRNE("?", ssm_flag_name(1u << b));
+    EXPECT_STREQ("?", ssm_flag_name(1u << SSM_FLAG_COUNT));
     EXPECT_STREQ("?", ssm_field_name(SSM_FIELD_COUNT));
     EXPECT_STREQ("?", ssm_reason_text(SSM_REASON_COUNT));
     EXPECT_STREQ("?", ssm_status_name(SSM_STATUS_COUNT));

@@ -11,8 +11,9 @@
 #include <limits>
 #include <memory>
 
-#include "../../kernel/src/internal.hpp"
+#include "internal.hpp"  // ssm::kernel_internal
 #include "ssm/robots/robots.hpp"
+#include "../support/stack.hpp"
 
 using ssm::robots::builtin_chain;
 
@@ -497,15 +498,6 @@ TEST(Fk, ChainValidationChecksEveryElementAndReportsTheOffendingValue) {
     EXPECT_EQ(0.0, e.value);
 }
 
-namespace {
-// Fills a stretch of stack below the caller with NaN bit patterns, so that a
-// value the step forgot to initialise is NaN rather than a lucky zero.
-__attribute__((noinline)) void paint_stack() {
-    volatile unsigned char buf[32768];
-    for (size_t k = 0; k < sizeof buf; ++k) buf[k] = 0xFF;
-}
-}  // namespace
-
 // With a joint fault the step reports exactly that fault: the robot keypoints
 // it did not compute are zero, not whatever was on the stack.
 // Verifies: REQ-KER-052
@@ -513,7 +505,7 @@ TEST(Fk, JointFaultIsTheOnlyFault) {
     JointRig rig;
     std::vector<double> q = kPose;
     q[3] = 0.0;  // outside its limit
-    paint_stack();
+    ssm_test::fill_stack(0xFF);  // NaN bit patterns: a value the step forgot is NaN, not a lucky zero
     const ssm_decision d = rig.step(q, {3.0, 0.0, 0.0});
     EXPECT_EQ(uint32_t(SSM_FAULT_JOINT), d.faults);
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);

@@ -6,8 +6,9 @@
 #include <limits>
 #include <memory>
 
-#include "../../kernel/src/internal.hpp"
+#include "internal.hpp"  // ssm::kernel_internal
 #include "../support/paper_config.hpp"
+#include "../support/stack.hpp"
 
 using namespace ssm_test;
 
@@ -779,16 +780,6 @@ TEST(Monitor, PairOffsetSlotsBeyondTheCountAreIgnored) {
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), g.wrist_at(0.30).mode);
 }
 
-namespace {
-// Fills a stretch of stack below the caller with zero bytes, so that a lane
-// the step forgot to fill holds 0.0 (a point at the robot's origin) rather
-// than whatever an earlier call left there.
-__attribute__((noinline)) void zero_stack() {
-    volatile unsigned char buf[65536];
-    for (size_t k = 0; k < sizeof buf; ++k) buf[k] = 0;
-}
-}  // namespace
-
 // With an odd number of human types the last lane group is padded with the
 // last type: its coordinates (all three) and its thresholds, never those of
 // the configuration slot past n_human, which is not part of the
@@ -816,7 +807,9 @@ TEST(Monitor, OddTypeCountPadsWithTheLastTypeOnly) {
         return h;
     };
     ssm_human_input h = person(3.0);
-    zero_stack();
+    // Zero bytes below: a lane the step forgot to fill holds 0.0 (a point at
+    // the robot's origin) rather than whatever an earlier call left there.
+    ssm_test::fill_stack(0x00);
     ssm_decision d = f.step(h);
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode) << "a padding lane used a threshold or coordinate of no type";
     h = person(0.2);  // the real last type close: STOP from its own lane

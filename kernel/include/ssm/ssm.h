@@ -134,6 +134,7 @@ typedef enum ssm_missing_policy {
 #define SSM_FLAG_MISSING_UNBOUNDED 0x0002u /* a missing keypoint could not be bounded: STOP */
 #define SSM_FLAG_HOLDING 0x0004u           /* clear, waiting for the hold time to resume */
 #define SSM_FLAG_LATCHED 0x0008u           /* a latched fault holds STOP (manual restart) */
+#define SSM_FLAG_COUNT 4u                  /* the flags are bits 0 .. SSM_FLAG_COUNT - 1 */
 
 /* ---------------------------------------------------------- configuration */
 typedef struct ssm_pair_offset {
@@ -392,6 +393,11 @@ SSM_API uint32_t ssm_max_persons(void);
 SSM_API const char *ssm_status_name(uint32_t status);
 SSM_API const char *ssm_mode_name(uint32_t mode);
 SSM_API const char *ssm_field_name(uint32_t field);
+/* The upper limit ssm_config_validate applies to a length, time or
+ * confidence field of the configuration (SSM_FIELD_H_S -> SSM_MAX_OFFSET_M,
+ * SSM_FIELD_HOLD -> SSM_MAX_HOLD_S, ...), for a message that names it after
+ * SSM_REASON_TOO_LARGE; -1.0 for every other field. */
+SSM_API double ssm_field_max(uint32_t field);
 SSM_API const char *ssm_reason_text(uint32_t reason);
 /* Name of one fault bit (e.g. SSM_FAULT_STALE_HUMAN -> "STALE_HUMAN"). */
 SSM_API const char *ssm_fault_name(uint32_t fault_bit);
