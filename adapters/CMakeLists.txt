@@ -1,5 +1,15 @@
 # Adapters: outside the certified boundary. Each adapter is its own target and
 # reaches the kernel only through its C API (kernel/include/ssm/ssm.h).
+
+# Implements: REQ-ARC-001 (each target links, and so may include, only what it
+# lists in target_link_libraries; tests/audit/check_layers.py holds them to it)
+# One warning set for every adapter target and the command (ARCHITECTURE.md).
+set(SSM_ADAPTER_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow)
+function(ssm_adapter_warnings target)
+  target_compile_options(${target} PRIVATE ${SSM_ADAPTER_WARNINGS})
+endfunction()
+
+add_subdirectory(model)
 add_subdirectory(json)
 add_subdirectory(output)
 add_subdirectory(reference)
@@ -7,6 +17,8 @@ add_subdirectory(robots)
 add_subdirectory(config)
 add_subdirectory(perception)
 add_subdirectory(sim)
+add_subdirectory(pipeline)
+add_subdirectory(verify)
 if(SSM_WITH_REALSENSE)
   add_subdirectory(realsense)
 endif()

@@ -13,7 +13,7 @@ if(SSM_BUILD_ADAPTERS)
   set(SSM_FUZZ_LIBS_fuzz_session ssm::adapter_perception)
   set(SSM_FUZZ_LIBS_fuzz_urdf ssm::adapter_robots)
   set(SSM_FUZZ_LIBS_fuzz_loader ssm::adapter_config)
-  set(SSM_FUZZ_LIBS_fuzz_frames ssm_cli)
+  set(SSM_FUZZ_LIBS_fuzz_frames ssm::adapter_pipeline)
 endif()
 
 function(ssm_fuzz_target name)

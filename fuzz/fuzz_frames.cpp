@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "frames.hpp"
+#include "ssm/pipeline/frames.hpp"
 
 #define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
 
@@ -27,16 +27,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         init = true;
     }
     const std::string line(reinterpret_cast<const char*>(data), size);
-    static ssm::cli::Frame f;
+    static ssm::pipeline::Frame f;
     int64_t last_now = 0;
-    const ssm::cli::LineResult r = ssm::cli::step_line(mon, cc, line, f, last_now);
+    const ssm::pipeline::LineResult r = ssm::pipeline::step_line(mon, cc, line, f, last_now);
     const ssm_decision& d = r.decision;
     const double speed[] = {0.0, SSM_REDUCED_SPEED_FRACTION, 1.0};
     FUZZ_CHECK(d.mode < SSM_MODE_COUNT);
     FUZZ_CHECK(d.speed_fraction == speed[d.mode]);
     FUZZ_CHECK(d.mode <= d.raw_mode);
     if (!r.problem.empty()) FUZZ_CHECK(d.mode == SSM_MODE_STOP && d.faults != 0u);
-    const std::string out = ssm::cli::decision_line(d, cc, r.t, r.problem, std::nullopt);
+    const std::string out = ssm::pipeline::decision_line(d, cc, r.t, r.problem, std::nullopt);
     FUZZ_CHECK(out.find("\"config_hash\"") != std::string::npos);
     ssm_monitor_reset(&mon) == SSM_OK ? void() : std::abort();
     return 0;

@@ -20,9 +20,10 @@ endfunction()
 ssm_gtest(test_paper_tables unit/test_paper_tables.cpp)
 ssm_gtest(test_config_validation unit/test_config_validation.cpp)
 ssm_gtest(test_monitor unit/test_monitor.cpp)
+target_link_libraries(test_monitor PRIVATE ssm::kernel_internal)
 
 add_executable(test_properties property/test_properties.cpp property/test_mode_model.cpp)
-target_link_libraries(test_properties PRIVATE ssm::kernel ssm::adapter_reference rapidcheck rapidcheck_gtest GTest::gtest GTest::gtest_main)
+target_link_libraries(test_properties PRIVATE ssm::kernel ssm::kernel_internal ssm::adapter_reference rapidcheck rapidcheck_gtest GTest::gtest GTest::gtest_main)
 if(SSM_COVERAGE)
   target_compile_options(test_properties PRIVATE --coverage)
   target_link_options(test_properties PRIVATE --coverage)
@@ -52,6 +53,10 @@ add_test(NAME audit_kernel_stack
   COMMAND_EXPAND_LISTS)
 add_test(NAME audit_kernel_includes
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_includes.py ${PROJECT_SOURCE_DIR}/kernel)
+add_test(NAME audit_kernel_format
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_format.py ${PROJECT_SOURCE_DIR})
+add_test(NAME audit_layers
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_layers.py ${PROJECT_SOURCE_DIR})
 add_test(NAME audit_trace
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/trace_check.py --root ${PROJECT_SOURCE_DIR}
           --out ${CMAKE_BINARY_DIR}/trace_matrix.md)
@@ -81,7 +86,7 @@ if(SSM_BUILD_ADAPTERS)
   target_link_libraries(test_output PRIVATE ssm::adapter_output)
   ssm_adapter_test(test_cli cli/test_cli.cpp)
   ssm_adapter_test(test_fk unit/test_fk.cpp)
-  target_link_libraries(test_fk PRIVATE ssm::adapter_robots rapidcheck rapidcheck_gtest)
+  target_link_libraries(test_fk PRIVATE ssm::kernel_internal ssm::adapter_robots rapidcheck rapidcheck_gtest)
   set_tests_properties(test_fk PROPERTIES ENVIRONMENT "RC_PARAMS=${SSM_TEST_RC_PARAMS}")
   ssm_adapter_test(test_robot_side unit/test_robot_side.cpp)
   add_test(NAME test_monitor_stream
@@ -99,7 +104,7 @@ if(SSM_BUILD_ADAPTERS)
   # Simulation and replay; the 200-approach ground-truth test is its own entry
   # (about a minute under the sanitizers) so that ctest -j runs it beside the rest.
   add_executable(test_sim sim/test_sim.cpp)
-  target_link_libraries(test_sim PRIVATE ssm::kernel ssm_cli GTest::gtest GTest::gtest_main)
+  target_link_libraries(test_sim PRIVATE ssm::kernel ssm::adapter_pipeline GTest::gtest GTest::gtest_main)
   target_compile_options(test_sim PRIVATE -Wall -Wextra)
   target_compile_definitions(test_sim PRIVATE SSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME test_sim COMMAND test_sim --gtest_brief=1 --gtest_filter=-GroundTruth.*)
@@ -129,7 +134,7 @@ if(SSM_BUILD_ADAPTERS)
     COMMAND ${SSM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_plots_chromium.py
             $<TARGET_FILE:ssm> ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
   ssm_adapter_test(test_perception unit/test_perception.cpp)
-  target_link_libraries(test_perception PRIVATE ssm::adapter_perception)
+  target_link_libraries(test_perception PRIVATE ssm::adapter_perception ssm::adapter_config)
   find_package(urdfdom REQUIRED)
   ssm_adapter_test(test_urdf unit/test_urdf.cpp)
   target_link_libraries(test_urdf PRIVATE ssm::adapter_robots ${urdfdom_LIBRARIES})
@@ -139,8 +144,9 @@ if(SSM_BUILD_ADAPTERS)
     target_compile_definitions(test_cli PRIVATE SSM_TEST_WITH_REALSENSE)
   endif()
   target_link_libraries(test_cli PRIVATE ssm::adapter_perception)
+  add_test(NAME test_install_ssm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install_ssm.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   ssm_adapter_test(test_verify cli/test_verify.cpp)
-  target_link_libraries(test_verify PRIVATE ssm_cli)
+  target_link_libraries(test_verify PRIVATE ssm_cli ssm::adapter_verify)
   add_test(NAME test_trace_checker
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trace/test_trace_check.py ${PROJECT_SOURCE_DIR}/tools/trace_check.py)
 endif()

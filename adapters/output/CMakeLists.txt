@@ -4,7 +4,7 @@
 add_library(ssm_adapter_output STATIC src/atomic.cpp)
 add_library(ssm::adapter_output ALIAS ssm_adapter_output)
 target_include_directories(ssm_adapter_output PUBLIC include)
-target_compile_options(ssm_adapter_output PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow)
+ssm_adapter_warnings(ssm_adapter_output)
 if(SSM_COVERAGE)
   target_compile_options(ssm_adapter_output PRIVATE --coverage)
 endif()

@@ -12,4 +12,4 @@ target_link_libraries(ssm_adapter_robots PUBLIC ssm::kernel ssm::adapter_json ss
 target_include_directories(ssm_adapter_robots PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_include_directories(ssm_adapter_robots PRIVATE ${TINYXML_INCLUDE_DIR})
 target_link_libraries(ssm_adapter_robots PRIVATE ${urdfdom_LIBRARIES} console_bridge::console_bridge ${TINYXML_LIBRARY})
-target_compile_options(ssm_adapter_robots PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow)
+ssm_adapter_warnings(ssm_adapter_robots)

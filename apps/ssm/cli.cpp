@@ -153,7 +153,7 @@ int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream
         // A result on standard output that could not be written whole is a failure (REQ-OUT-003).
         output::check_written(out, "standard output");
         return rc;
-    } catch (const UsageError& e) {
+    } catch (const pipeline::RequestError& e) {  // UsageError included
         err << "ssm " << cmd << ": " << e.what() << "\n";
         return 2;
     } catch (const config::ConfigError& e) {

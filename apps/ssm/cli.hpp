@@ -8,11 +8,13 @@
 #include <vector>
 
 #include "ssm/config/cell_config.hpp"
+#include "ssm/pipeline/errors.hpp"
 
 namespace ssm::cli {
 
-struct UsageError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+// A bad command line. Like a pipeline RequestError it exits with 2.
+struct UsageError : pipeline::RequestError {
+    using pipeline::RequestError::RequestError;
 };
 
 // Parsed arguments: positionals and --key value / --flag options.

@@ -1,13 +1,17 @@
 // `ssm evidence CONFIG --out DIR [--quick] [--build DIR]`: runs the evidence
-// collector (tools/evidence.py) of this source tree with this executable and
-// this build.
-// Implements: REQ-EVD-001
+// collector (tools/evidence.py) of the source tree that BUILD was configured
+// from (its CMakeCache.txt), with this executable and that build. BUILD
+// defaults to the build tree this executable lies in; nothing of the source
+// or build location is compiled into the binary.
+// Implements: REQ-EVD-001, REQ-CLI-011
 // SPDX-License-Identifier: Apache-2.0
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <climits>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "cli.hpp"
@@ -39,7 +43,8 @@ const CommandSpec& evidence_spec() {
         {"out", "DIR",
         "output folder (replaced whole at the end)"},
         {"build", "BUILD",
-        "the build whose tests run (default: the build of this executable)"},
+        "the build whose tests run (default: the build tree this executable lies in; an\n"
+        "installed ssm has none and needs --build)"},
         {"coverage-build", "DIR",
         "the coverage build of scripts/test.sh (default build/coverage)"},
         {"fuzz-build", "DIR",
@@ -51,6 +56,32 @@ const CommandSpec& evidence_spec() {
         "0 PASS, 1 FAIL, 2 usage error, 3 INCOMPLETE"};
     return spec;
 }
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The build tree `exe` lies in: the nearest folder above it with a CMakeCache.txt.
+std::optional<fs::path> enclosing_build(const fs::path& exe) {
+    for (fs::path d = exe.parent_path(); !d.empty(); d = d.parent_path()) {
+        if (fs::is_regular_file(d / "CMakeCache.txt")) return d;
+        if (d == d.root_path()) break;
+    }
+    return std::nullopt;
+}
+
+// The source tree BUILD was configured from (CMAKE_HOME_DIRECTORY in its cache).
+fs::path source_of(const fs::path& build) {
+    if (!fs::is_directory(build)) throw UsageError("--build " + build.string() + ": no such build directory");
+    std::ifstream in(build / "CMakeCache.txt");
+    if (!in) throw UsageError("--build " + build.string() + ": not a CMake build tree (no readable CMakeCache.txt)");
+    const std::string key = "CMAKE_HOME_DIRECTORY:INTERNAL=";
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind(key, 0) == 0) return line.substr(key.size());
+    throw UsageError(build.string() + "/CMakeCache.txt: no CMAKE_HOME_DIRECTORY (not a CMake build tree)");
+}
+
+}  // namespace
 
 int cmd_evidence(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const Args a = parse_args(argc, argv, 2, evidence_spec());
@@ -64,8 +95,14 @@ int cmd_evidence(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
     if (n <= 0) throw UsageError("cannot find this executable (/proc/self/exe)");
     self[n] = '\0';
-    std::vector<std::string> args = {"python3", std::string(SSM_SOURCE_DIR) + "/tools/evidence.py", a.positional[0],
-                                     "--out", *a.get("out"), "--ssm", self, "--build", a.get("build").value_or(SSM_BUILD_DIR)};
+    std::optional<fs::path> build = a.get("build") ? std::optional<fs::path>(*a.get("build")) : enclosing_build(self);
+    if (!build)
+        throw UsageError(std::string(self) + " lies in no build tree (an installed ssm): name the test build with --build BUILD");
+    const fs::path tool = source_of(*build) / "tools" / "evidence.py";
+    if (!fs::is_regular_file(tool))
+        throw UsageError("the source of " + build->string() + " has no " + tool.string());
+    std::vector<std::string> args = {"python3", tool.string(), a.positional[0], "--out", *a.get("out"), "--ssm", self,
+                                     "--build", build->string()};
     for (const char* k : {"coverage-build", "fuzz-build", "expect-hash"})
         if (auto v = a.get(k)) args.insert(args.end(), {std::string("--") + k, *v});
     if (a.get("quick")) args.push_back("--quick");

@@ -7,11 +7,12 @@
 
 #include "cli.hpp"
 #include "ssm/output/atomic.hpp"
-#include "replay.hpp"
+#include "ssm/pipeline/replay.hpp"
 #include "ssm/perception/session.hpp"
 #include "ssm/robots/joint_log.hpp"
 
 namespace ssm::cli {
+using namespace ssm::pipeline;
 
 const CommandSpec& lift_spec() {
     static const CommandSpec spec{

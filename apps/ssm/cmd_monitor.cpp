@@ -15,9 +15,10 @@
 #include <iostream>
 
 #include "cli.hpp"
-#include "frames.hpp"
+#include "ssm/pipeline/frames.hpp"
 
 namespace ssm::cli {
+using namespace ssm::pipeline;
 
 const CommandSpec& monitor_spec() {
     static const CommandSpec spec{

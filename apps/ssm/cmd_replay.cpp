@@ -6,9 +6,10 @@
 #include <filesystem>
 
 #include "cli.hpp"
-#include "replay.hpp"
+#include "ssm/pipeline/replay.hpp"
 
 namespace ssm::cli {
+using namespace ssm::pipeline;
 
 const CommandSpec& replay_spec() {
     static const CommandSpec spec{

@@ -7,9 +7,10 @@
 
 #include "cli.hpp"
 #include "ssm/output/atomic.hpp"
-#include "verify.hpp"
+#include "ssm/verify/verify.hpp"
 
 namespace ssm::cli {
+using namespace ssm::verify;
 
 const CommandSpec& verify_spec() {
     static const CommandSpec spec{

@@ -11,10 +11,11 @@
 #include <unistd.h>
 
 #include "cli.hpp"
-#include "verify.hpp"
+#include "ssm/verify/verify.hpp"
 
 namespace fs = std::filesystem;
-using namespace ssm::cli;
+using namespace ssm::verify;
+using ssm::cli::run;
 
 namespace {
 const fs::path kRoot = SSM_SOURCE_DIR;

@@ -11,8 +11,8 @@
 #include <map>
 #include <random>
 
-#include "ground_truth.hpp"
-#include "replay.hpp"
+#include "ssm/pipeline/ground_truth.hpp"
+#include "ssm/pipeline/replay.hpp"
 #include "ssm/config/cell_config.hpp"
 #include "ssm/robots/robots.hpp"
 #include "ssm/sim/compensate.hpp"
@@ -178,14 +178,14 @@ TEST(Replay, ASimulatedSessionOnDiskReplaysExactlyLikeTheFrameInMemory) {
         EXPECT_NE(0u, e.path().filename().string().rfind("ssm_sim_roundtrip.tmp-", 0)) << e.path();
     EXPECT_THROW(sim::write_session(dir, s, p, false, {}), std::runtime_error);  // never overwritten silently
     const config::CellConfig cc = config::load_cell_config(src("examples/paper/scenario_a.json"));
-    const cli::ReplayResult disk = cli::replay(cli::session_source(dir), cc, {});
-    const cli::ReplayResult mem = cli::replay(cli::simulated_source(s, p), cc, {});
+    const pipeline::ReplayResult disk = pipeline::replay(pipeline::session_source(dir), cc, {});
+    const pipeline::ReplayResult mem = pipeline::replay(pipeline::simulated_source(s, p), cc, {});
     ASSERT_EQ(disk.decision_lines.size(), mem.decision_lines.size());
     for (size_t k = 0; k < disk.decision_lines.size(); ++k) EXPECT_EQ(disk.decision_lines[k], mem.decision_lines[k]) << k;
     EXPECT_EQ(disk.summary.dump(), mem.summary.dump());
     // The replay's output folder: decisions, summary, plots, overlay, page.
     const std::string out = dir + "_out";
-    cli::write_replay(out, cli::session_source(dir), cc, {}, disk);
+    pipeline::write_replay(out, pipeline::session_source(dir), cc, {}, disk);
     for (const char* f : {"decisions.jsonl", "summary.json", "distance_r_wrist_end_effector.svg", "distance_nose_end_effector.svg",
                           "overlay.png", "index.html"})
         EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
@@ -195,20 +195,20 @@ TEST(Replay, ASimulatedSessionOnDiskReplaysExactlyLikeTheFrameInMemory) {
 
 namespace {
 struct ScenarioRun {
-    cli::ReplayResult r;
+    pipeline::ReplayResult r;
     config::CellConfig cc;
 };
 ScenarioRun scenario(const char* script, const char* cfg) {
     ScenarioRun run{{}, config::load_cell_config(src(std::string("examples/paper/") + cfg))};
-    cli::ReplayOptions o;  // r_wrist first: seen_wrist() reads pair 0
+    pipeline::ReplayOptions o;  // r_wrist first: seen_wrist() reads pair 0
     o.pairs = {{"r_wrist", "end_effector"}, {"nose", "end_effector"}, {"neck", "end_effector"}, {"r_elbow", "end_effector"}};
-    run.r = cli::replay(cli::simulated_source(sim::builtin_script(script), fast()), run.cc, o);
+    run.r = pipeline::replay(pipeline::simulated_source(sim::builtin_script(script), fast()), run.cc, o);
     return run;
 }
 std::string human_of(const ScenarioRun& run, const ssm_decision& d) { return run.cc.human.at(d.pair.human); }
 // The decision came from the right wrist as seen (not from a bound on a
 // missing wrist): pair 0 of the default plot pairs is r_wrist / end_effector.
-bool seen_wrist(const ScenarioRun& run, const cli::ReplayRecord& rec) {
+bool seen_wrist(const ScenarioRun& run, const pipeline::ReplayRecord& rec) {
     const ssm_decision& d = rec.decision;
     return d.has_pair && d.pair.robot != SSM_NO_INDEX && human_of(run, d) == "r_wrist" && rec.pair_distance[0] &&
            std::abs(*rec.pair_distance[0] - d.distance_m) < 1e-9;
@@ -280,11 +280,11 @@ TEST(Scenarios, CBothThresholdsMoveOutByTenCentimetres) {
 // Verifies: REQ-SIM-005
 TEST(GroundTruthCheck, FailsWhenTheRobotIgnoresTheKernel) {
     const config::CellConfig cc = config::load_cell_config(src("examples/sim/computed_cell.json"));
-    cli::ReplayOptions o;
-    const cli::ReplayResult ok = cli::replay(cli::simulated_source(sim::builtin_script("wrist"), fast()), cc, o);
+    pipeline::ReplayOptions o;
+    const pipeline::ReplayResult ok = pipeline::replay(pipeline::simulated_source(sim::builtin_script("wrist"), fast()), cc, o);
     EXPECT_EQ("PASS", ok.summary["ground_truth"]["verdict"].get<std::string>()) << ok.summary["ground_truth"].dump();
     o.test_force_normal = true;
-    const cli::ReplayResult bad = cli::replay(cli::simulated_source(sim::builtin_script("wrist"), fast()), cc, o);
+    const pipeline::ReplayResult bad = pipeline::replay(pipeline::simulated_source(sim::builtin_script("wrist"), fast()), cc, o);
     const auto& g = bad.summary["ground_truth"];
     EXPECT_EQ("FAIL", g["verdict"].get<std::string>()) << g.dump();
     EXPECT_GT(g["violation_count"].get<size_t>(), 0u);
@@ -307,11 +307,11 @@ TEST(GroundTruthCheck, FailsWhenTheCompensationDoesNotCoverTheBody) {
     zero(j);
     const config::CellConfig cc = config::parse_cell_config(j.dump(), "computed_cell_without_compensation.json");
     // The head leaning in: pairs fall below their S_g by more than the tolerance.
-    const cli::ReplayResult r = cli::replay(cli::simulated_source(sim::builtin_script("head"), fast()), cc, {});
+    const pipeline::ReplayResult r = pipeline::replay(pipeline::simulated_source(sim::builtin_script("head"), fast()), cc, {});
     EXPECT_EQ("FAIL", r.summary["ground_truth"]["verdict"].get<std::string>()) << r.summary["ground_truth"].dump();
     // The wrist approach stays within the tolerance, but not within S_g itself:
     // never PASS, and the zero-tolerance count says why.
-    const cli::ReplayResult w = cli::replay(cli::simulated_source(sim::builtin_script("wrist"), fast()), cc, {});
+    const pipeline::ReplayResult w = pipeline::replay(pipeline::simulated_source(sim::builtin_script("wrist"), fast()), cc, {});
     EXPECT_NE("PASS", w.summary["ground_truth"]["verdict"].get<std::string>());
     EXPECT_GT(w.summary["ground_truth"]["violations_at_zero_tolerance"].get<size_t>(), 0u);
     EXPECT_FALSE(w.summary["ground_truth"]["pass_at_zero_tolerance"].get<bool>());
@@ -323,33 +323,33 @@ TEST(GroundTruthCheck, FailsWhenTheCompensationDoesNotCoverTheBody) {
 // check between frames the result is incomplete.
 // Verifies: REQ-SIM-005
 TEST(GroundTruthCheck, NoMotionNoVerdictAndThePremiseCounts) {
-    cli::TruthSample near;
+    pipeline::TruthSample near;
     near.moving = true;
     near.truth.margin = 0.05;
     near.truth.human = 4;
     near.truth.robot = 0;
     near.truth.near = true;
     near.frame = 0;
-    cli::LiftErrors fine, off;
+    pipeline::LiftErrors fine, off;
     fine.all = {{4, 0.02}};
     off.all = {{4, 0.30}};
     off.over = {{4, 0.30}};
     const auto names = sim::coco18_names();
     const std::vector<std::string> rn = {"end_effector", "wrist", "elbow"};
-    auto verdict = [&](std::vector<cli::TruthSample> s, std::vector<cli::LiftErrors> l, bool between) {
-        return cli::ground_truth_summary(s, l, names, rn, 0.15, between)["verdict"].get<std::string>();
+    auto verdict = [&](std::vector<pipeline::TruthSample> s, std::vector<pipeline::LiftErrors> l, bool between) {
+        return pipeline::ground_truth_summary(s, l, names, rn, 0.15, between)["verdict"].get<std::string>();
     };
     EXPECT_EQ("PASS", verdict({near}, {fine}, true));
-    cli::TruthSample still = near;
+    pipeline::TruthSample still = near;
     still.moving = false;
     EXPECT_EQ("no verdict: the robot never moved", verdict({still}, {fine}, true));
     EXPECT_EQ("premise violated", verdict({near}, {off}, true));
     EXPECT_EQ("incomplete: not checked between frames", verdict({near}, {fine}, false));
-    cli::TruthSample below = near;
+    pipeline::TruthSample below = near;
     below.truth.margin = -0.2;
     EXPECT_EQ("FAIL", verdict({below}, {fine}, true));
     EXPECT_EQ("FAIL", verdict({below}, {off}, true));  // a violation is a failure whatever the premise
-    const auto g = cli::ground_truth_summary({near}, {off}, names, rn, 0.15, true);
+    const auto g = pipeline::ground_truth_summary({near}, {off}, names, rn, 0.15, true);
     EXPECT_EQ(1u, g["lift_errors_per_keypoint"]["r_wrist"]["over_tolerance"].get<size_t>());
 }
 
@@ -369,7 +369,7 @@ TEST(GroundTruth, TwoHundredRandomApproachesKeepEveryPairAboveItsSgMinusTheToler
         const sim::Script s = sim::random_script(seed);
         sim::SimParams p = fast();
         p.seed = seed;
-        const cli::ReplayResult r = cli::replay(cli::simulated_source(s, p), cc, {});
+        const pipeline::ReplayResult r = pipeline::replay(pipeline::simulated_source(s, p), cc, {});
         const auto& g = r.summary["ground_truth"];
         ++verdicts[g["verdict"].get<std::string>()];
         frames += r.records.size();
@@ -401,7 +401,7 @@ TEST(GroundTruth, TwoHundredRandomApproachesKeepEveryPairAboveItsSgMinusTheToler
                 "rate); verdicts: %s; instants below S_g - %.2f m: %zu; below S_g: %zu; worst margin to a pair's S_g "
                 "%.4f m (seed %.0f, t = %.2f s); premise violated in %zu of %zu moving frames with the bodies within max "
                 "S_g; lifted keypoints over the tolerance %zu/%zu\n",
-                frames, moving_frames, instants, vs.c_str(), cli::kPerceptionToleranceM, failures, below_sg, worst, worst_seed,
+                frames, moving_frames, instants, vs.c_str(), pipeline::kPerceptionToleranceM, failures, below_sg, worst, worst_seed,
                 worst_t, premise, relevant, over, lifted);
     EXPECT_EQ(0u, failures);
     EXPECT_EQ(0u, verdicts["FAIL"]);

@@ -15,6 +15,8 @@
 #include "ssm/perception/lift.hpp"
 #include "ssm/perception/openpose.hpp"
 #include "ssm/perception/session.hpp"
+#include "ssm/config/keypoint_sets.hpp"
+#include "ssm/model/body.hpp"
 
 #include "../support/make_session.hpp"
 
@@ -469,4 +471,35 @@ TEST(Depth, OnlySixteenBitGreyPngIsDepth) {
     EXPECT_NE(std::string::npos, err((d / "fake.png").string()).find("not a PNG image"));
     EXPECT_NE(std::string::npos, err(d.string()).find("is a directory, not a regular file"));
     fs::remove_all(d);
+}
+
+// The skeleton check's limbs are the configuration's default limbs, bound for
+// bound (one table, ASM-04), for both built-in sets; the other pose models get
+// every limb of that table their keypoints carry.
+// Verifies: REQ-PER-006
+TEST(Skeleton, LimbsAreTheConfigurationsDefaultLimbs) {
+    const std::pair<const char*, ssm::perception::PoseModel> sets[] = {{"COCO18", ssm::perception::PoseModel::Coco18},
+                                                                       {"BODY25", ssm::perception::PoseModel::Body25}};
+    for (const auto& [name, model] : sets) {
+        ssm::config::KeypointSet ks;
+        ASSERT_TRUE(ssm::config::builtin_keypoint_set(name, ks));
+        const auto& names = ssm::perception::pose_model_names(model);
+        EXPECT_EQ(ks.names, names) << name;
+        const auto limbs = ssm::perception::skeleton_limbs(model);
+        ASSERT_EQ(ks.default_limbs.size(), limbs.size()) << name;
+        for (size_t i = 0; i < limbs.size(); ++i) {
+            EXPECT_EQ(ks.default_limbs[i].a, names[limbs[i].a]) << name << " limb " << i;
+            EXPECT_EQ(ks.default_limbs[i].b, names[limbs[i].b]) << name << " limb " << i;
+            EXPECT_EQ(ks.default_limbs[i].max_length_m, limbs[i].max_m) << name << " limb " << i;
+        }
+    }
+    // COCO-18: 17 limbs (15 of the table, the neck to each hip).
+    EXPECT_EQ(17u, ssm::model::default_limbs(ssm::model::coco18_names()).size());
+    // BODY_25: 24 (mid_hip joins the hips; the feet).
+    EXPECT_EQ(24u, ssm::model::default_limbs(ssm::model::body25_names()).size());
+    // COCO-17 has no neck: only the limbs among its keypoints.
+    for (const auto& l : ssm::model::default_limbs(ssm::model::coco17_names())) {
+        EXPECT_NE("neck", l.a);
+        EXPECT_NE("neck", l.b);
+    }
 }

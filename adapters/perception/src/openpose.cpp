@@ -13,26 +13,11 @@
 #include <sstream>
 
 #include "ssm/json/strict.hpp"
+#include "ssm/model/body.hpp"
 
 namespace ssm::perception {
 namespace {
 using nlohmann::json;
-
-const std::vector<std::string> kBody25 = {
-    "nose", "neck", "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist", "mid_hip",
-    "r_hip", "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear",
-    "l_big_toe", "l_small_toe", "l_heel", "r_big_toe", "r_small_toe", "r_heel"};
-const std::vector<std::string> kCoco18 = {
-    "nose", "neck", "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist", "r_hip",
-    "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear"};
-// BODY_25B (OpenPose experimental): COCO-17 order, then upper neck, head top, feet.
-const std::vector<std::string> kBody25B = {
-    "nose", "l_eye", "r_eye", "l_ear", "r_ear", "l_shoulder", "r_shoulder", "l_elbow", "r_elbow", "l_wrist",
-    "r_wrist", "l_hip", "r_hip", "l_knee", "r_knee", "l_ankle", "r_ankle", "neck", "head_top",
-    "l_big_toe", "l_small_toe", "l_heel", "r_big_toe", "r_small_toe", "r_heel"};
-const std::vector<std::string> kCoco17 = {
-    "nose", "l_eye", "r_eye", "l_ear", "r_ear", "l_shoulder", "r_shoulder", "l_elbow", "r_elbow",
-    "l_wrist", "r_wrist", "l_hip", "r_hip", "l_knee", "r_knee", "l_ankle", "r_ankle"};
 
 // Through the strict reader (REQ-INP-001): a second "people" array or a
 // second key anywhere is refused, never last-wins; special files refused.
@@ -110,12 +95,12 @@ PoseModel pose_model_from_name(const std::string& n) {
 
 const std::vector<std::string>& pose_model_names(PoseModel m) {
     switch (m) {
-        case PoseModel::Body25: return kBody25;
-        case PoseModel::Coco18: return kCoco18;
-        case PoseModel::Body25B: return kBody25B;
-        case PoseModel::Coco17: return kCoco17;
+        case PoseModel::Body25: return model::body25_names();
+        case PoseModel::Coco18: return model::coco18_names();
+        case PoseModel::Body25B: return model::body25b_names();
+        case PoseModel::Coco17: return model::coco17_names();
     }
-    return kBody25;
+    return model::body25_names();
 }
 
 Frame2D read_openpose(const std::string& path, PoseModel model) {

@@ -2,12 +2,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/perception/session.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "ssm/json/strict.hpp"
+#include "ssm/model/body.hpp"
 
 namespace ssm::perception {
 namespace fs = std::filesystem;
@@ -87,35 +89,11 @@ Session load_session(const std::string& dir) {
 }
 
 std::vector<SkeletonLimb> skeleton_limbs(PoseModel model) {
-    // The bounds of the cell configuration's default limbs (adapters/config keypoint_sets.cpp).
-    static const struct {
-        const char *a, *b;
-        double m;
-    } kLimbs[] = {{"neck", "r_shoulder", 0.30}, {"neck", "l_shoulder", 0.30}, {"r_shoulder", "r_elbow", 0.40},
-                  {"r_elbow", "r_wrist", 0.35},  {"l_shoulder", "l_elbow", 0.40}, {"l_elbow", "l_wrist", 0.35},
-                  {"r_hip", "r_knee", 0.55},     {"r_knee", "r_ankle", 0.55},     {"l_hip", "l_knee", 0.55},
-                  {"l_knee", "l_ankle", 0.55},   {"neck", "nose", 0.30},          {"nose", "r_eye", 0.08},
-                  {"r_eye", "r_ear", 0.15},      {"nose", "l_eye", 0.08},         {"l_eye", "l_ear", 0.15},
-                  {"neck", "mid_hip", 0.70},     {"mid_hip", "r_hip", 0.20},      {"mid_hip", "l_hip", 0.20},
-                  {"l_ankle", "l_big_toe", 0.30}, {"l_big_toe", "l_small_toe", 0.10}, {"l_ankle", "l_heel", 0.15},
-                  {"r_ankle", "r_big_toe", 0.30}, {"r_big_toe", "r_small_toe", 0.10}, {"r_ankle", "r_heel", 0.15}};
+    // The cell configuration's default limbs: one table (ssm/model/body.hpp, ASM-04).
     const auto& names = pose_model_names(model);
-    auto idx = [&](const char* n) {
-        for (size_t i = 0; i < names.size(); ++i)
-            if (names[i] == n) return i;
-        return names.size();
-    };
+    auto idx = [&](const std::string& n) { return size_t(std::find(names.begin(), names.end(), n) - names.begin()); };
     std::vector<SkeletonLimb> out;
-    for (const auto& l : kLimbs) {
-        const size_t a = idx(l.a), b = idx(l.b);
-        if (a < names.size() && b < names.size()) out.push_back({a, b, l.m});
-    }
-    const bool has_mid_hip = idx("mid_hip") < names.size();
-    if (!has_mid_hip) {
-        const size_t n = idx("neck"), r = idx("r_hip"), l = idx("l_hip");
-        if (n < names.size() && r < names.size()) out.push_back({n, r, 0.70});
-        if (n < names.size() && l < names.size()) out.push_back({n, l, 0.70});
-    }
+    for (const model::Limb& l : model::default_limbs(names)) out.push_back({idx(l.a), idx(l.b), l.max_length_m});
     return out;
 }
 

@@ -1,6 +1,6 @@
 // Implements: REQ-CLI-002, REQ-CLI-005, REQ-CLI-008, REQ-INP-001
 // SPDX-License-Identifier: Apache-2.0
-#include "frames.hpp"
+#include "ssm/pipeline/frames.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include "ssm/json/strict.hpp"
 
-namespace ssm::cli {
+namespace ssm::pipeline {
 
 using nlohmann::json;
 
@@ -53,6 +53,154 @@ bool numbers(const json& a, size_t n, double* v, const std::string& where, const
     }
     return true;
 }
+// Joint encoder values by name, rad or m (REQ-CLI-005).
+bool parse_joints(const json& rj, const config::CellConfig& cc, Frame& f, std::string& problem) {
+    if (rj.contains("keypoints")) {
+        problem = "/robot: give either keypoints or joints, not both";
+        return false;
+    }
+    if (!cc.chain) {
+        problem = "/robot/joints: the configuration has no kinematic chain (robot.chain)";
+        return false;
+    }
+    const json& js = rj["joints"];
+    if (!js.is_object()) {
+        problem = "/robot/joints: must be an object of joint values";
+        return false;
+    }
+    std::memset(f.joints.get(), 0, sizeof(ssm_joint_input));
+    f.joints->struct_size = sizeof(ssm_joint_input);
+    f.joints->capture_ns = f.robot_ns;
+    f.joints->n_joints = uint32_t(cc.joint_names.size());
+    // A URDF chain's frames name its input joints; mimic joints are filled from their masters.
+    const std::vector<std::string>& inputs = cc.urdf ? cc.urdf->input_joints : cc.joint_names;
+    for (auto it = js.begin(); it != js.end(); ++it) {
+        if (std::find(inputs.begin(), inputs.end(), it.key()) == inputs.end()) {
+            problem = "/robot/joints/" + it.key() + ": unknown joint of chain " + cc.chain_name;
+            return false;
+        }
+    }
+    if (cc.urdf) {
+        std::map<std::string, double> named;
+        for (const std::string& n : inputs) {
+            double v = 0;
+            if (!js.contains(n) || !number(js[n], v)) {
+                problem = "/robot/joints/" + n + ": missing or not a number (every joint is required)";
+                return false;
+            }
+            named[n] = v;
+        }
+        const std::vector<double> q = cc.urdf->joint_values(named);
+        for (size_t k = 0; k < q.size(); ++k) f.joints->q[k] = q[k];
+        return true;
+    }
+    for (size_t k = 0; k < cc.joint_names.size(); ++k) {
+        const std::string where = "/robot/joints/" + cc.joint_names[k];
+        double v = 0;
+        if (!js.contains(cc.joint_names[k])) {
+            problem = where + ": missing (every joint is required)";
+            return false;
+        }
+        if (!number(js[cc.joint_names[k]], v)) {
+            problem = where + ": must be a number";
+            return false;
+        }
+        f.joints->q[k] = v;
+    }
+    return true;
+}
+
+// Every configured robot keypoint, [x, y, z] in the robot frame.
+bool parse_robot_keypoints(const json& rj, const config::CellConfig& cc, Frame& f, std::string& problem) {
+    if (!rj.contains("keypoints") || !rj["keypoints"].is_object()) {
+        problem = "/robot/keypoints: missing or not an object";
+        return false;
+    }
+    for (auto it = rj["keypoints"].begin(); it != rj["keypoints"].end(); ++it) {
+        if (cc.robot_index(it.key()) < 0) {
+            problem = "/robot/keypoints/" + it.key() + ": unknown robot keypoint";
+            return false;
+        }
+    }
+    for (size_t k = 0; k < cc.robot.size(); ++k) {
+        const std::string where = "/robot/keypoints/" + cc.robot[k];
+        if (!rj["keypoints"].contains(cc.robot[k])) {
+            problem = where + ": missing (every robot keypoint is required)";
+            return false;
+        }
+        const json& p = rj["keypoints"][cc.robot[k]];
+        double v[3];
+        if (!numbers(p, 3, v, where, "[x, y, z] (m)", problem)) return false;
+        f.robot->kp[k] = ssm_vec3{v[0], v[1], v[2]};
+    }
+    return true;
+}
+
+// The robot: its capture time, then joint values or keypoints.
+bool parse_robot(const json& j, const config::CellConfig& cc, Frame& f, double tv, double& rt, std::string& problem) {
+    if (!j.contains("robot") || !j["robot"].is_object()) {
+        problem = "/robot: missing or not an object";
+        return false;
+    }
+    const json& rj = j["robot"];
+    if (!only_keys(rj, {"t", "keypoints", "joints"}, problem, "/robot")) return false;
+    rt = tv;
+    if (rj.contains("t") && !number(rj["t"], rt)) {
+        problem = "/robot/t: not a number";
+        return false;
+    }
+    if (!seconds_to_ns(rt, f.robot_ns)) {
+        problem = "/robot/t: time out of range";
+        return false;
+    }
+    f.robot->capture_ns = f.robot_ns;
+    f.use_joints = rj.contains("joints");
+    if (f.use_joints) {
+        if (!parse_joints(rj, cc, f, problem)) return false;
+        f.robot->n_keypoints = uint32_t(cc.robot.size());
+        return true;
+    }
+    f.robot->n_keypoints = uint32_t(cc.robot.size());
+    return parse_robot_keypoints(rj, cc, f, problem);
+}
+
+// Persons: keypoints by name, [x, y, z, confidence]; absent = missing.
+bool parse_persons(const json& j, const config::CellConfig& cc, Frame& f, std::string& problem) {
+    if (!j.contains("persons") || !j["persons"].is_array()) {
+        problem = "/persons: missing or not a list";
+        return false;
+    }
+    const json& ps = j["persons"];
+    if (ps.size() > SSM_MAX_PERSONS) {
+        problem = "/persons: " + std::to_string(ps.size()) + " persons, at most " + std::to_string(SSM_MAX_PERSONS);
+        return false;
+    }
+    f.human->n_persons = uint32_t(ps.size());
+    for (size_t p = 0; p < ps.size(); ++p) {
+        const std::string where = "/persons/" + std::to_string(p);
+        if (!ps[p].is_object() || !ps[p].contains("keypoints") || !ps[p]["keypoints"].is_object()) {
+            problem = where + "/keypoints: missing or not an object";
+            return false;
+        }
+        if (!only_keys(ps[p], {"keypoints", "id"}, problem, where)) return false;
+        for (auto it = ps[p]["keypoints"].begin(); it != ps[p]["keypoints"].end(); ++it) {
+            const int i = cc.human_index(it.key());
+            if (i < 0) {
+                problem = where + "/keypoints/" + it.key() + ": unknown human keypoint";
+                return false;
+            }
+            double v[4];
+            if (!numbers(it.value(), 4, v, where + "/keypoints/" + ssm::json::escape_pointer(it.key()),
+                         "[x, y, z, confidence]", problem))
+                return false;
+            ssm_human_keypoint& k = f.human->persons[p].kp[i];
+            k.p = ssm_vec3{v[0], v[1], v[2]};
+            k.confidence = v[3];
+            k.valid = 1;
+        }
+    }
+    return true;
+}
 }  // namespace
 
 bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f, std::string& problem,
@@ -87,135 +235,8 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
     f.human->struct_size = sizeof(ssm_human_input);
     f.robot->struct_size = sizeof(ssm_robot_input);
     f.human->capture_ns = f.human_ns;
-
-    // Robot: every configured keypoint, [x, y, z] in the robot frame.
-    if (!j.contains("robot") || !j["robot"].is_object()) {
-        problem = "/robot: missing or not an object";
-        return false;
-    }
-    const json& rj = j["robot"];
-    if (!only_keys(rj, {"t", "keypoints", "joints"}, problem, "/robot")) return false;
     double rt = tv;
-    if (rj.contains("t") && !number(rj["t"], rt)) {
-        problem = "/robot/t: not a number";
-        return false;
-    }
-    if (!seconds_to_ns(rt, f.robot_ns)) {
-        problem = "/robot/t: time out of range";
-        return false;
-    }
-    f.robot->capture_ns = f.robot_ns;
-    f.use_joints = rj.contains("joints");
-    if (f.use_joints) {
-        // Joint encoder values by name, rad or m (REQ-CLI-005).
-        if (rj.contains("keypoints")) {
-            problem = "/robot: give either keypoints or joints, not both";
-            return false;
-        }
-        if (!cc.chain) {
-            problem = "/robot/joints: the configuration has no kinematic chain (robot.chain)";
-            return false;
-        }
-        const json& js = rj["joints"];
-        if (!js.is_object()) {
-            problem = "/robot/joints: must be an object of joint values";
-            return false;
-        }
-        std::memset(f.joints.get(), 0, sizeof(ssm_joint_input));
-        f.joints->struct_size = sizeof(ssm_joint_input);
-        f.joints->capture_ns = f.robot_ns;
-        f.joints->n_joints = uint32_t(cc.joint_names.size());
-        // A URDF chain's frames name its input joints; mimic joints are filled from their masters.
-        const std::vector<std::string>& inputs = cc.urdf ? cc.urdf->input_joints : cc.joint_names;
-        for (auto it = js.begin(); it != js.end(); ++it) {
-            if (std::find(inputs.begin(), inputs.end(), it.key()) == inputs.end()) {
-                problem = "/robot/joints/" + it.key() + ": unknown joint of chain " + cc.chain_name;
-                return false;
-            }
-        }
-        if (cc.urdf) {
-            std::map<std::string, double> named;
-            for (const std::string& n : inputs) {
-                double v = 0;
-                if (!js.contains(n) || !number(js[n], v)) {
-                    problem = "/robot/joints/" + n + ": missing or not a number (every joint is required)";
-                    return false;
-                }
-                named[n] = v;
-            }
-            const std::vector<double> q = cc.urdf->joint_values(named);
-            for (size_t k = 0; k < q.size(); ++k) f.joints->q[k] = q[k];
-        }
-        for (size_t k = 0; k < cc.joint_names.size() && !cc.urdf; ++k) {
-            const std::string where = "/robot/joints/" + cc.joint_names[k];
-            double v = 0;
-            if (!js.contains(cc.joint_names[k])) {
-                problem = where + ": missing (every joint is required)";
-                return false;
-            }
-            if (!number(js[cc.joint_names[k]], v)) {
-                problem = where + ": must be a number";
-                return false;
-            }
-            f.joints->q[k] = v;
-        }
-    } else if (!rj.contains("keypoints") || !rj["keypoints"].is_object()) {
-        problem = "/robot/keypoints: missing or not an object";
-        return false;
-    }
-    if (!f.use_joints) for (auto it = rj["keypoints"].begin(); it != rj["keypoints"].end(); ++it) {
-        if (cc.robot_index(it.key()) < 0) {
-            problem = "/robot/keypoints/" + it.key() + ": unknown robot keypoint";
-            return false;
-        }
-    }
-    f.robot->n_keypoints = uint32_t(cc.robot.size());
-    for (size_t k = 0; k < cc.robot.size() && !f.use_joints; ++k) {
-        const std::string where = "/robot/keypoints/" + cc.robot[k];
-        if (!rj["keypoints"].contains(cc.robot[k])) {
-            problem = where + ": missing (every robot keypoint is required)";
-            return false;
-        }
-        const json& p = rj["keypoints"][cc.robot[k]];
-        double v[3];
-        if (!numbers(p, 3, v, where, "[x, y, z] (m)", problem)) return false;
-        f.robot->kp[k] = ssm_vec3{v[0], v[1], v[2]};
-    }
-
-    // Persons: keypoints by name, [x, y, z, confidence]; absent = missing.
-    if (!j.contains("persons") || !j["persons"].is_array()) {
-        problem = "/persons: missing or not a list";
-        return false;
-    }
-    const json& ps = j["persons"];
-    if (ps.size() > SSM_MAX_PERSONS) {
-        problem = "/persons: " + std::to_string(ps.size()) + " persons, at most " + std::to_string(SSM_MAX_PERSONS);
-        return false;
-    }
-    f.human->n_persons = uint32_t(ps.size());
-    for (size_t p = 0; p < ps.size(); ++p) {
-        const std::string where = "/persons/" + std::to_string(p);
-        if (!ps[p].is_object() || !ps[p].contains("keypoints") || !ps[p]["keypoints"].is_object()) {
-            problem = where + "/keypoints: missing or not an object";
-            return false;
-        }
-        if (!only_keys(ps[p], {"keypoints", "id"}, problem, where)) return false;
-        for (auto it = ps[p]["keypoints"].begin(); it != ps[p]["keypoints"].end(); ++it) {
-            const int i = cc.human_index(it.key());
-            if (i < 0) {
-                problem = where + "/keypoints/" + it.key() + ": unknown human keypoint";
-                return false;
-            }
-            double v[4];
-            if (!numbers(it.value(), 4, v, where + "/keypoints/" + ssm::json::escape_pointer(it.key()), "[x, y, z, confidence]",
-                         problem))
-                return false;
-            ssm_human_keypoint& k = f.human->persons[p].kp[i];
-            k.p = ssm_vec3{v[0], v[1], v[2]};
-            k.confidence = v[3];
-            k.valid = 1;
-        }
-    }
+    if (!parse_robot(j, cc, f, tv, rt, problem) || !parse_persons(j, cc, f, problem)) return false;
     double now = std::max(tv, rt);
     if (j.contains("now") && !number(j["now"], now)) {
         problem = "/now: not a number";
@@ -314,10 +335,8 @@ std::string decision_line(const ssm_decision& d, const config::CellConfig& cc, s
     if (!problem.empty() && frame_fault) faults.push_back("FRAME");
     o["faults"] = faults;
     json flags = json::array();
-    if (d.flags & SSM_FLAG_MISSING_BOUNDED) flags.push_back("MISSING_BOUNDED");
-    if (d.flags & SSM_FLAG_MISSING_UNBOUNDED) flags.push_back("MISSING_UNBOUNDED");
-    if (d.flags & SSM_FLAG_HOLDING) flags.push_back("HOLDING");
-    if (d.flags & SSM_FLAG_LATCHED) flags.push_back("LATCHED");
+    for (uint32_t b = 0; b < SSM_FLAG_COUNT; ++b)
+        if (d.flags & (1u << b)) flags.push_back(ssm_flag_name(1u << b));
     o["flags"] = flags;
     if (!problem.empty()) o["problem"] = problem;
     o["config_hash"] = cc.hash;
@@ -325,4 +344,4 @@ std::string decision_line(const ssm_decision& d, const config::CellConfig& cc, s
     return o.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-}  // namespace ssm::cli
+}  // namespace ssm::pipeline

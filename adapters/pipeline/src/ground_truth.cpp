@@ -1,6 +1,6 @@
 // Implements: REQ-SIM-005
 // SPDX-License-Identifier: Apache-2.0
-#include "ground_truth.hpp"
+#include "ssm/pipeline/ground_truth.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include "ssm/sim/compensate.hpp"
 
-namespace ssm::cli {
+namespace ssm::pipeline {
 namespace {
 using V = Eigen::Vector3d;
 using nlohmann::json;
@@ -145,4 +145,4 @@ json ground_truth_summary(const std::vector<TruthSample>& samples, const std::ve
             {"lift_errors_per_keypoint", per_kp}};
 }
 
-}  // namespace ssm::cli
+}  // namespace ssm::pipeline

@@ -1,6 +1,6 @@
 // Implements: REQ-SIM-004
 // SPDX-License-Identifier: Apache-2.0
-#include "plot.hpp"
+#include "ssm/pipeline/plot.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include "ssm/ssm.h"
 
-namespace ssm::cli {
+namespace ssm::pipeline {
 namespace {
 std::string num(double v) {
     char b[32];
@@ -129,4 +129,4 @@ std::string distance_svg(const DistancePlot& p) {
     return s.str();
 }
 
-}  // namespace ssm::cli
+}  // namespace ssm::pipeline

@@ -1,6 +1,6 @@
 // Implements: REQ-SIM-003, REQ-SIM-004, REQ-SIM-005
 // SPDX-License-Identifier: Apache-2.0
-#include "replay.hpp"
+#include "ssm/pipeline/replay.hpp"
 
 #include <sstream>
 
@@ -16,15 +16,15 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "cli.hpp"
-#include "frames.hpp"
-#include "ground_truth.hpp"
-#include "plot.hpp"
+#include "ssm/pipeline/errors.hpp"
+#include "ssm/pipeline/frames.hpp"
+#include "ssm/pipeline/ground_truth.hpp"
+#include "ssm/pipeline/plot.hpp"
 #include "ssm/robots/joint_log.hpp"
 #include "ssm/robots/robots.hpp"
 #include "ssm/robots/sim_nao.hpp"
 
-namespace ssm::cli {
+namespace ssm::pipeline {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -157,278 +157,351 @@ json keypoint_counts(const perception::LiftCounts& c) {
             {"not_deprojected", c[Missing::not_deprojected]},
             {"skeleton_dropped", c[Missing::skeleton]}};
 }
-}  // namespace
+// One replay: the step loop (perception -> kernel -> simulated Nao), then the
+// summary and the ground truth. Adapter code.
+class Replayer {
+public:
+    Replayer(const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o)
+        : src_(src), cc_(cc), o_(o), arm_(robots::SimulatedNao::joint_names()),
+          names_(perception::pose_model_names(src.session.model)), min_conf_(cc.kernel->min_confidence) {}
 
-ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o) {
-    if (!cc.chain || cc.urdf)
-        throw UsageError(cc.file + ": replay drives the Nao left arm: the configuration needs robot.chain nao_left_arm");
-    const std::vector<std::string>& arm = robots::SimulatedNao::joint_names();
-    for (const std::string& n : cc.joint_names)
-        if (std::find(arm.begin(), arm.end(), n) == arm.end())
-            throw UsageError(cc.file + ": /robot/chain: joint '" + n + "' is not a joint of the session's robot (" + arm.front() +
-                             ", ...): use nao_left_arm");
-    if (!o.closed_loop && !src.joints) throw UsageError("the session has no joint log: replay it in closed loop");
-    auto mon = std::make_unique<ssm_monitor>();
-    ssm_config_error e;
-    ssm_config_error_init(&e);
-    if (ssm_monitor_init(mon.get(), cc.kernel.get(), &e) != SSM_OK) throw std::runtime_error("kernel refused a validated configuration");
-    if (ssm_monitor_set_chain(mon.get(), cc.chain.get(), &e) != SSM_OK) throw std::runtime_error("kernel refused the chain");
-
-    const size_t nh = cc.human.size(), nr = cc.robot.size();
-    std::vector<double> sg(nh * nr), sd(nh * nr), sdr(nh * nr);
-    if (ssm_separation_matrices(cc.kernel.get(), sg.data(), sd.data(), sdr.data(), sg.size(), &e) != SSM_OK)
-        throw std::runtime_error("kernel refused the matrices");
-    ReplayResult res;
-    res.s_g_min = *std::min_element(sg.begin(), sg.end());
-    std::vector<std::pair<int, int>> pidx;
-    for (const auto& [h, r] : o.pairs) {
-        const int hi = cc.human_index(h), ri = cc.robot_index(r);
-        if (hi < 0) throw UsageError("--pair " + h + ":" + r + ": '" + h + "' is not a human keypoint of " + cc.file);
-        if (ri < 0) throw UsageError("--pair " + h + ":" + r + ": '" + r + "' is not a robot keypoint of " + cc.file);
-        pidx.push_back({hi, ri});
-        res.s_g.push_back(sg[size_t(hi) * nr + size_t(ri)]);
-        res.s_d.push_back(sd[size_t(hi) * nr + size_t(ri)]);
-        res.s_d_red.push_back(sdr[size_t(hi) * nr + size_t(ri)]);
+    ReplayResult run() {
+        check_request();
+        start_kernel();
+        thresholds();
+        between_checked_ = o_.closed_loop && src_.script.has_value();
+        for (size_t k = 0; k < src_.frames; ++k) {
+            step(k);
+            if (o_.progress) o_.progress(k + 1, src_.frames);
+        }
+        summarize();
+        return std::move(res_);
     }
-    // S_g in the bodies' keypoint order (COCO-18 human, the Nao arm's
-    // end_effector, wrist, elbow), when the cell monitors all of them.
-    std::optional<PairThresholds> pair_sg;
-    {
-        const std::vector<std::string> arm_kp = {"end_effector", "wrist", "elbow"};
+
+private:
+    void check_request() const {
+        if (!cc_.chain || cc_.urdf)
+            throw RequestError(cc_.file + ": replay drives the Nao left arm: the configuration needs robot.chain nao_left_arm");
+        for (const std::string& n : cc_.joint_names)
+            if (std::find(arm_.begin(), arm_.end(), n) == arm_.end())
+                throw RequestError(cc_.file + ": /robot/chain: joint '" + n + "' is not a joint of the session's robot (" +
+                                   arm_.front() + ", ...): use nao_left_arm");
+        if (!o_.closed_loop && !src_.joints) throw RequestError("the session has no joint log: replay it in closed loop");
+    }
+
+    void start_kernel() {
+        ssm_config_error e;
+        ssm_config_error_init(&e);
+        if (ssm_monitor_init(mon_.get(), cc_.kernel.get(), &e) != SSM_OK)
+            throw std::runtime_error("kernel refused a validated configuration");
+        if (ssm_monitor_set_chain(mon_.get(), cc_.chain.get(), &e) != SSM_OK) throw std::runtime_error("kernel refused the chain");
+    }
+
+    // The thresholds of the requested pairs, and S_g in the bodies' keypoint
+    // order (COCO-18 human, the Nao arm's end_effector, wrist, elbow) when the
+    // cell monitors all of them.
+    void thresholds() {
+        const size_t nh = cc_.human.size(), nr = cc_.robot.size();
+        std::vector<double> sg(nh * nr), sd(nh * nr), sdr(nh * nr);
+        ssm_config_error e;
+        ssm_config_error_init(&e);
+        if (ssm_separation_matrices(cc_.kernel.get(), sg.data(), sd.data(), sdr.data(), sg.size(), &e) != SSM_OK)
+            throw std::runtime_error("kernel refused the matrices");
+        res_.s_g_min = *std::min_element(sg.begin(), sg.end());
+        for (const auto& [h, r] : o_.pairs) {
+            const int hi = cc_.human_index(h), ri = cc_.robot_index(r);
+            if (hi < 0) throw RequestError("--pair " + h + ":" + r + ": '" + h + "' is not a human keypoint of " + cc_.file);
+            if (ri < 0) throw RequestError("--pair " + h + ":" + r + ": '" + r + "' is not a robot keypoint of " + cc_.file);
+            pidx_.push_back({hi, ri});
+            res_.s_g.push_back(sg[size_t(hi) * nr + size_t(ri)]);
+            res_.s_d.push_back(sd[size_t(hi) * nr + size_t(ri)]);
+            res_.s_d_red.push_back(sdr[size_t(hi) * nr + size_t(ri)]);
+        }
         PairThresholds t;
         bool ok = true;
         for (const std::string& hn : sim::coco18_names()) {
-            const int hi = cc.human_index(hn);
+            const int hi = cc_.human_index(hn);
             ok = ok && hi >= 0;
             std::vector<double> row;
-            for (const std::string& rn : arm_kp) {
-                const int ri = cc.robot_index(rn);
+            for (const std::string& rn : kArmKeypoints) {
+                const int ri = cc_.robot_index(rn);
                 ok = ok && ri >= 0;
                 row.push_back(ok ? sg[size_t(hi) * nr + size_t(ri)] : 0.0);
                 t.max_s_g = std::max(t.max_s_g, row.back());
             }
             t.s_g.push_back(row);
         }
-        if (ok) pair_sg = t;
+        if (ok) pair_sg_ = t;
     }
-    std::vector<TruthSample> truth_samples;
-    std::vector<LiftErrors> lift_errors;
-    bool between_checked = o.closed_loop && src.script.has_value();
-    const auto& names = perception::pose_model_names(src.session.model);
-    const double min_conf = cc.kernel->min_confidence;
-    robots::SimulatedNao nao;
-    Frame scratch;
-    int64_t last_now = 0;
-    ReplayFrameIn in;
-    perception::LiftCounts counts;  // every missing keypoint counted by reason (REQ-PER-010)
-    for (size_t k = 0; k < src.frames; ++k) {
-        src.frame(k, in);
+
+    // One frame: joints, lifting, the kernel step, the robot, and what is measured.
+    void step(size_t k) {
+        src_.frame(k, in_);
         ReplayRecord rec;
-        rec.t = in.t;
-        std::optional<double> joints_t;
-        if (o.closed_loop) {
-            rec.joints = nao.sense(in.t);
-            joints_t = in.t;
-        } else {
-            const robots::JointLog& log = *src.joints;
-            for (size_t n = 0; n < log.t.size() && log.t[n] <= in.t + 1e-9; ++n) {
-                rec.joints.clear();
-                for (const std::string& jn : arm) {
-                    const auto it = std::find(log.joints.begin(), log.joints.end(), jn);
-                    if (it == log.joints.end()) throw UsageError(src.session.joints + ": no column for joint " + jn);
-                    rec.joints.push_back(log.q[n][size_t(it - log.joints.begin())]);
-                }
-                joints_t = log.t[n];
-            }
-        }
-        const auto persons = perception::lift_frame(src.session, in.keypoints, in.depth);
-        counts.add(persons);
-        const std::string line =
-            frame_json(in.t, names, persons, joints_t ? &arm : nullptr, joints_t ? &rec.joints : nullptr, joints_t.value_or(0)).dump();
-        const LineResult lr = step_line(*mon, cc, line, scratch, last_now);
+        rec.t = in_.t;
+        const std::optional<double> joints_t = joints(rec);
+        const auto persons = perception::lift_frame(src_.session, in_.keypoints, in_.depth);
+        counts_.add(persons);
+        const std::string line = frame_json(in_.t, names_, persons, joints_t ? &arm_ : nullptr,
+                                            joints_t ? &rec.joints : nullptr, joints_t.value_or(0))
+                                     .dump();
+        const LineResult lr = step_line(*mon_, cc_, line, scratch_, last_now_);
         rec.decision = lr.decision;
         rec.problem = lr.problem;
-        // Why the robot is not at full speed (the summary reports first times per cause).
-        if (lr.decision.mode != SSM_MODE_NORMAL) {
-            const ssm_decision& d = lr.decision;
-            if (d.faults != 0) rec.cause = "fault";
-            else if (d.flags & SSM_FLAG_MISSING_UNBOUNDED) rec.cause = "unbounded_person";
-            else {
-                rec.cause = "measured";
-                if (d.has_pair && d.pair.person < persons.size()) {
-                    const auto it = std::find(names.begin(), names.end(), cc.human.at(d.pair.human));
-                    const size_t i = size_t(it - names.begin());
-                    if (it != names.end() && !(persons[d.pair.person].kp[i].present && persons[d.pair.person].kp[i].confidence >= min_conf))
-                        rec.cause = "bounded_missing";
-                }
+        rec.cause = cause(lr.decision, persons);
+        if (o_.closed_loop) {
+            nao_.command(in_.t, o_.test_force_normal ? 1.0 : lr.decision.speed_fraction);
+            rec.moving = nao_.rate() > 1e-12;
+        } else if (!res_.records.empty()) {
+            rec.moving = rec.joints != res_.records.back().joints;
+        }
+        pair_distances(rec, persons, joints_t.has_value());
+        if (in_.truth && joints_t) {
+            truth(k, rec, persons);
+        } else {
+            lift_errors_.push_back({});
+        }
+        rec.keypoints = in_.keypoints;
+        res_.decision_lines.push_back(decision_line(lr.decision, cc_, lr.t, lr.problem, long(k)));
+        res_.records.push_back(std::move(rec));
+    }
+
+    // The joint values of this frame: the simulated Nao's (closed loop) or the
+    // log's sample at or before it (open loop); their time, if any.
+    std::optional<double> joints(ReplayRecord& rec) {
+        if (o_.closed_loop) {
+            rec.joints = nao_.sense(in_.t);
+            return in_.t;
+        }
+        std::optional<double> joints_t;
+        const robots::JointLog& log = *src_.joints;
+        for (size_t n = 0; n < log.t.size() && log.t[n] <= in_.t + 1e-9; ++n) {
+            rec.joints.clear();
+            for (const std::string& jn : arm_) {
+                const auto it = std::find(log.joints.begin(), log.joints.end(), jn);
+                if (it == log.joints.end()) throw RequestError(src_.session.joints + ": no column for joint " + jn);
+                rec.joints.push_back(log.q[n][size_t(it - log.joints.begin())]);
             }
+            joints_t = log.t[n];
         }
-        if (o.closed_loop) {
-            nao.command(in.t, o.test_force_normal ? 1.0 : lr.decision.speed_fraction);
-            rec.moving = nao.rate() > 1e-12;
-        } else if (!res.records.empty()) {
-            rec.moving = rec.joints != res.records.back().joints;
+        return joints_t;
+    }
+
+    bool counts_as_present(const perception::Person3D& p, size_t i) const {
+        return p.kp[i].present && p.kp[i].confidence >= min_conf_;
+    }
+
+    // Why the robot is not at full speed (the summary reports first times per cause).
+    std::string cause(const ssm_decision& d, const std::vector<perception::Person3D>& persons) const {
+        if (d.mode == SSM_MODE_NORMAL) return "";
+        if (d.faults != 0) return "fault";
+        if (d.flags & SSM_FLAG_MISSING_UNBOUNDED) return "unbounded_person";
+        if (d.has_pair && d.pair.person < persons.size()) {
+            const auto it = std::find(names_.begin(), names_.end(), cc_.human.at(d.pair.human));
+            if (it != names_.end() && !counts_as_present(persons[d.pair.person], size_t(it - names_.begin())))
+                return "bounded_missing";
         }
-        // Pair distances from the perceived keypoints and the arm's keypoints.
+        return "measured";
+    }
+
+    // Pair distances from the perceived keypoints and the arm's keypoints.
+    void pair_distances(ReplayRecord& rec, const std::vector<perception::Person3D>& persons, bool have_joints) const {
         std::vector<Eigen::Vector3d> rk;
-        if (joints_t) rk = robots::forward_eigen(*cc.chain, chain_q(cc, arm, rec.joints));
-        for (const auto& [hi, ri] : pidx) {
+        if (have_joints) rk = robots::forward_eigen(*cc_.chain, chain_q(cc_, arm_, rec.joints));
+        for (const auto& [hi, ri] : pidx_) {
             std::optional<double> best;
-            const auto it = std::find(names.begin(), names.end(), cc.human[size_t(hi)]);
-            if (it != names.end() && !rk.empty()) {
-                const size_t i = size_t(it - names.begin());
+            const auto it = std::find(names_.begin(), names_.end(), cc_.human[size_t(hi)]);
+            if (it != names_.end() && !rk.empty()) {
+                const size_t i = size_t(it - names_.begin());
                 for (const auto& p : persons)
-                    if (p.kp[i].present && p.kp[i].confidence >= min_conf) {
+                    if (counts_as_present(p, i)) {
                         const double d = (p.kp[i].p - rk[size_t(ri)]).norm();
                         best = best ? std::min(*best, d) : d;
                     }
             }
             rec.pair_distance.push_back(best);
         }
-        if (in.truth && joints_t) {
-            const sim::Body robot = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(rec.joints));
-            rec.truth_distance = sim::body_distance(in.truth->human, robot);
-            LiftErrors le;
-            if (!persons.empty() && persons[0].kp.size() == in.truth->human.keypoints.size()) {
-                double worst = 0;
-                bool any = false;
-                for (size_t i = 0; i < persons[0].kp.size(); ++i) {
-                    const auto& kp = persons[0].kp[i];
-                    if (!kp.present || kp.confidence < min_conf) continue;
-                    const double err = (kp.p - in.truth->human.keypoints[i]).norm();
-                    worst = std::max(worst, err);
-                    any = true;
-                    le.all.push_back({int(i), err});
-                    if (err > kPerceptionToleranceM) le.over.push_back({int(i), err});
-                }
-                if (any) rec.lift_error = worst;
-            }
-            lift_errors.push_back(le);
-            if (pair_sg) {
-                TruthSample ts;
-                ts.t = in.t;
-                ts.moving = rec.moving;
-                ts.frame = k;
-                if (ts.moving) ts.truth = instant_truth(in.truth->human, robot, *pair_sg);  // only moving instants are checked
-                ts.body_distance = *rec.truth_distance;
-                truth_samples.push_back(ts);
-                // Between this frame and the next: the script's person and a copy
-                // of the simulated Nao under the commands given so far, at 4x the
-                // frame rate.
-                if (between_checked && k + 1 < src.frames) {
-                    robots::SimulatedNao ahead = nao;
-                    const double dt = src.times[k + 1] - in.t;
-                    for (int m = 1; m < 4; ++m) {
-                        TruthSample b;
-                        b.t = in.t + dt * m / 4.0;
-                        b.at_frame = false;
-                        b.frame = k;
-                        const sim::Body rb = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(ahead.sense(b.t)));
-                        b.moving = ahead.rate() > 1e-12;
-                        const sim::Body hb = sim::human_body(src.script->dims, sim::pose_at(*src.script, b.t), src.script->floor_z);
-                        if (b.moving) b.truth = instant_truth(hb, rb, *pair_sg);
-                        b.body_distance = sim::body_distance(hb, rb);
-                        truth_samples.push_back(b);
-                    }
-                }
-            }
-        } else {
-            lift_errors.push_back({});
-        }
-        rec.keypoints = in.keypoints;
-        res.decision_lines.push_back(decision_line(lr.decision, cc, lr.t, lr.problem, long(k)));
-        res.records.push_back(std::move(rec));
-        if (o.progress) o.progress(k + 1, src.frames);
     }
 
-    // Summary.
-    const auto& R = res.records;
-    std::map<std::string, double> in_mode = {{"NORMAL", 0}, {"REDUCED", 0}, {"STOP", 0}};
-    std::optional<double> first_reduced, first_stop, resumed;
-    json transitions = json::array(), faults = json::object();
-    size_t problems = 0;
-    size_t worst = 0;
-    double dt_last = R.size() > 1 ? R[R.size() - 1].t - R[R.size() - 2].t : 0;
-    for (size_t k = 0; k < R.size(); ++k) {
-        const ssm_decision& d = R[k].decision;
-        const double dt = k + 1 < R.size() ? R[k + 1].t - R[k].t : dt_last;
-        in_mode[ssm_mode_name(d.mode)] += dt;
-        if (d.mode == SSM_MODE_REDUCED && !first_reduced) first_reduced = R[k].t;
-        if (d.mode == SSM_MODE_STOP && !first_stop) first_stop = R[k].t;
-        if (d.mode == SSM_MODE_NORMAL && first_stop && !resumed) resumed = R[k].t;
-        if (!R[k].problem.empty()) ++problems;
-        for (uint32_t b = 0; b < SSM_FAULT_COUNT; ++b)
-            if (d.faults & (1u << b)) faults[ssm_fault_name(1u << b)] = faults.value(ssm_fault_name(1u << b), 0) + 1;
-        if (d.has_pair && d.pair.robot != SSM_NO_INDEX &&
-            (!R[worst].decision.has_pair || R[worst].decision.pair.robot == SSM_NO_INDEX || d.margin_m < R[worst].decision.margin_m))
-            worst = k;
-        if (k == 0 || d.mode != R[k - 1].decision.mode) {
-            json tr = {{"t", R[k].t}, {"frame", k}, {"mode", ssm_mode_name(d.mode)}};
-            if (d.has_pair) {
-                tr["human"] = cc.human.at(d.pair.human);
-                tr["robot"] = d.pair.robot == SSM_NO_INDEX ? json(nullptr) : json(cc.robot.at(d.pair.robot));
-                if (d.pair.robot != SSM_NO_INDEX) tr["distance"] = d.distance_m, tr["threshold"] = d.threshold_m;
+    // Ground truth of a simulated frame: body distance, lift errors per
+    // keypoint, the per-pair truth while the arm moves, and between frames.
+    void truth(size_t k, ReplayRecord& rec, const std::vector<perception::Person3D>& persons) {
+        const sim::Body robot = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(rec.joints));
+        rec.truth_distance = sim::body_distance(in_.truth->human, robot);
+        LiftErrors le;
+        if (!persons.empty() && persons[0].kp.size() == in_.truth->human.keypoints.size()) {
+            double worst = 0;
+            bool any = false;
+            for (size_t i = 0; i < persons[0].kp.size(); ++i) {
+                if (!counts_as_present(persons[0], i)) continue;
+                const double err = (persons[0].kp[i].p - in_.truth->human.keypoints[i]).norm();
+                worst = std::max(worst, err);
+                any = true;
+                le.all.push_back({int(i), err});
+                if (err > kPerceptionToleranceM) le.over.push_back({int(i), err});
             }
-            transitions.push_back(tr);
+            if (any) rec.lift_error = worst;
+        }
+        lift_errors_.push_back(le);
+        if (!pair_sg_) return;
+        TruthSample ts;
+        ts.t = in_.t;
+        ts.moving = rec.moving;
+        ts.frame = k;
+        if (ts.moving) ts.truth = instant_truth(in_.truth->human, robot, *pair_sg_);  // only moving instants are checked
+        ts.body_distance = *rec.truth_distance;
+        truth_samples_.push_back(ts);
+        if (between_checked_ && k + 1 < src_.frames) truth_between(k);
+    }
+
+    // Between this frame and the next: the script's person and a copy of the
+    // simulated Nao under the commands given so far, at 4x the frame rate.
+    void truth_between(size_t k) {
+        robots::SimulatedNao ahead = nao_;
+        const double dt = src_.times[k + 1] - in_.t;
+        for (int m = 1; m < 4; ++m) {
+            TruthSample b;
+            b.t = in_.t + dt * m / 4.0;
+            b.at_frame = false;
+            b.frame = k;
+            const sim::Body rb = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(ahead.sense(b.t)));
+            b.moving = ahead.rate() > 1e-12;
+            const sim::Body hb = sim::human_body(src_.script->dims, sim::pose_at(*src_.script, b.t), src_.script->floor_z);
+            if (b.moving) b.truth = instant_truth(hb, rb, *pair_sg_);
+            b.body_distance = sim::body_distance(hb, rb);
+            truth_samples_.push_back(b);
         }
     }
-    // The same first times per cause, so that a one-frame dropout is not
-    // reported as "the robot stopped" for a measured approach.
-    json by_cause = json::object();
-    for (const char* cause : {"measured", "bounded_missing", "unbounded_person", "fault"}) {
-        std::optional<double> fr, fs, rs;
+
+    // The summary: time per mode, first times, transitions, faults, the worst
+    // margin, first times per cause, keypoint counts and the ground truth.
+    void summarize() {
+        const auto& R = res_.records;
+        std::map<std::string, double> in_mode = {{"NORMAL", 0}, {"REDUCED", 0}, {"STOP", 0}};
+        std::optional<double> first_reduced, first_stop, resumed;
+        json transitions = json::array(), faults = json::object();
+        size_t problems = 0;
+        size_t worst = 0;
+        const double dt_last = R.size() > 1 ? R[R.size() - 1].t - R[R.size() - 2].t : 0;
         for (size_t k = 0; k < R.size(); ++k) {
             const ssm_decision& d = R[k].decision;
-            if (R[k].cause == cause && d.mode == SSM_MODE_REDUCED && !fr) fr = R[k].t;
-            if (R[k].cause == cause && d.mode == SSM_MODE_STOP && !fs) fs = R[k].t;
-            if (d.mode == SSM_MODE_NORMAL && fs && !rs) rs = R[k].t;
+            const double dt = k + 1 < R.size() ? R[k + 1].t - R[k].t : dt_last;
+            in_mode[ssm_mode_name(d.mode)] += dt;
+            if (d.mode == SSM_MODE_REDUCED && !first_reduced) first_reduced = R[k].t;
+            if (d.mode == SSM_MODE_STOP && !first_stop) first_stop = R[k].t;
+            if (d.mode == SSM_MODE_NORMAL && first_stop && !resumed) resumed = R[k].t;
+            if (!R[k].problem.empty()) ++problems;
+            for (uint32_t b = 0; b < SSM_FAULT_COUNT; ++b)
+                if (d.faults & (1u << b)) faults[ssm_fault_name(1u << b)] = faults.value(ssm_fault_name(1u << b), 0) + 1;
+            if (d.has_pair && d.pair.robot != SSM_NO_INDEX &&
+                (!R[worst].decision.has_pair || R[worst].decision.pair.robot == SSM_NO_INDEX ||
+                 d.margin_m < R[worst].decision.margin_m))
+                worst = k;
+            if (k == 0 || d.mode != R[k - 1].decision.mode) transitions.push_back(transition(R[k], k));
         }
-        size_t frames_stop = 0, frames_reduced = 0;
-        for (const auto& r : R) {
-            frames_stop += r.cause == cause && r.decision.mode == SSM_MODE_STOP;
-            frames_reduced += r.cause == cause && r.decision.mode == SSM_MODE_REDUCED;
-        }
-        by_cause[cause] = {{"first_reduced_t", opt(fr)}, {"first_stop_t", opt(fs)}, {"resumed_t", opt(rs)},
-                           {"frames_stop", frames_stop}, {"frames_reduced", frames_reduced}};
+        json s = {{"frames", R.size()},
+                  {"duration_s", R.empty() ? 0.0 : R.back().t - R.front().t},
+                  {"config", cc_.file},
+                  {"config_hash", cc_.hash},
+                  {"robot", o_.closed_loop ? "simulated Nao, closed loop (adapters/robots SimulatedNao)" : "the session's joint log"},
+                  {"time_in_mode_s", in_mode},
+                  {"first_reduced_t", opt(first_reduced)},
+                  {"first_stop_t", opt(first_stop)},
+                  {"resumed_t", opt(resumed)},
+                  {"by_cause", by_cause()},
+                  {"transitions", transitions},
+                  {"faults", faults},
+                  {"frames_with_problem", problems},
+                  {"keypoints", keypoint_counts(counts_)}};
+        s["worst_margin"] = worst_margin(worst);
+        ground_truth(s);
+        res_.summary = s;
     }
-    json s = {{"frames", R.size()},
-              {"duration_s", R.empty() ? 0.0 : R.back().t - R.front().t},
-              {"config", cc.file},
-              {"config_hash", cc.hash},
-              {"robot", o.closed_loop ? "simulated Nao, closed loop (adapters/robots SimulatedNao)" : "the session's joint log"},
-              {"time_in_mode_s", in_mode},
-              {"first_reduced_t", opt(first_reduced)},
-              {"first_stop_t", opt(first_stop)},
-              {"resumed_t", opt(resumed)},
-              {"by_cause", by_cause},
-              {"transitions", transitions},
-              {"faults", faults},
-              {"frames_with_problem", problems},
-              {"keypoints", keypoint_counts(counts)}};
-    if (!R.empty() && R[worst].decision.has_pair && R[worst].decision.pair.robot != SSM_NO_INDEX) {
+
+    json transition(const ReplayRecord& r, size_t k) const {
+        const ssm_decision& d = r.decision;
+        json tr = {{"t", r.t}, {"frame", k}, {"mode", ssm_mode_name(d.mode)}};
+        if (d.has_pair) {
+            tr["human"] = cc_.human.at(d.pair.human);
+            tr["robot"] = d.pair.robot == SSM_NO_INDEX ? json(nullptr) : json(cc_.robot.at(d.pair.robot));
+            if (d.pair.robot != SSM_NO_INDEX) tr["distance"] = d.distance_m, tr["threshold"] = d.threshold_m;
+        }
+        return tr;
+    }
+
+    json worst_margin(size_t worst) const {
+        const auto& R = res_.records;
+        if (R.empty() || !R[worst].decision.has_pair || R[worst].decision.pair.robot == SSM_NO_INDEX) return nullptr;
         const ssm_decision& d = R[worst].decision;
-        s["worst_margin"] = {{"margin", d.margin_m}, {"t", R[worst].t}, {"human", cc.human.at(d.pair.human)},
-                             {"robot", cc.robot.at(d.pair.robot)}, {"distance", d.distance_m}, {"threshold", d.threshold_m}};
-    } else {
-        s["worst_margin"] = nullptr;
+        return {{"margin", d.margin_m}, {"t", R[worst].t}, {"human", cc_.human.at(d.pair.human)},
+                {"robot", cc_.robot.at(d.pair.robot)}, {"distance", d.distance_m}, {"threshold", d.threshold_m}};
     }
+
+    // The same first times per cause, so that a one-frame dropout is not
+    // reported as "the robot stopped" for a measured approach.
+    json by_cause() const {
+        const auto& R = res_.records;
+        json out = json::object();
+        for (const char* cause : {"measured", "bounded_missing", "unbounded_person", "fault"}) {
+            std::optional<double> fr, fs, rs;
+            for (size_t k = 0; k < R.size(); ++k) {
+                const ssm_decision& d = R[k].decision;
+                if (R[k].cause == cause && d.mode == SSM_MODE_REDUCED && !fr) fr = R[k].t;
+                if (R[k].cause == cause && d.mode == SSM_MODE_STOP && !fs) fs = R[k].t;
+                if (d.mode == SSM_MODE_NORMAL && fs && !rs) rs = R[k].t;
+            }
+            size_t frames_stop = 0, frames_reduced = 0;
+            for (const auto& r : R) {
+                frames_stop += r.cause == cause && r.decision.mode == SSM_MODE_STOP;
+                frames_reduced += r.cause == cause && r.decision.mode == SSM_MODE_REDUCED;
+            }
+            out[cause] = {{"first_reduced_t", opt(fr)}, {"first_stop_t", opt(fs)}, {"resumed_t", opt(rs)},
+                          {"frames_stop", frames_stop}, {"frames_reduced", frames_reduced}};
+        }
+        return out;
+    }
+
     // Ground truth (spec/simulation.md): per pair, while the arm moves.
-    bool have_truth = false;
-    for (const auto& r : R) have_truth = have_truth || r.truth_distance.has_value();
-    if (have_truth && pair_sg) {
-        s["ground_truth"] = ground_truth_summary(truth_samples, lift_errors, sim::coco18_names(), {"end_effector", "wrist", "elbow"},
-                                                 kPerceptionToleranceM, between_checked);
-    } else if (have_truth) {
-        s["ground_truth"] = {{"verdict", "incomplete: the cell does not monitor every COCO-18 keypoint and the arm's three"},
-                             {"pass", false}};
+    void ground_truth(json& s) const {
+        bool have_truth = false;
+        for (const auto& r : res_.records) have_truth = have_truth || r.truth_distance.has_value();
+        if (have_truth && pair_sg_) {
+            s["ground_truth"] = ground_truth_summary(truth_samples_, lift_errors_, sim::coco18_names(), kArmKeypoints,
+                                                     kPerceptionToleranceM, between_checked_);
+        } else if (have_truth) {
+            s["ground_truth"] = {{"verdict", "incomplete: the cell does not monitor every COCO-18 keypoint and the arm's three"},
+                                 {"pass", false}};
+        }
     }
-    res.summary = s;
-    return res;
+
+    inline static const std::vector<std::string> kArmKeypoints = {"end_effector", "wrist", "elbow"};
+
+    const ReplaySource& src_;
+    const config::CellConfig& cc_;
+    const ReplayOptions& o_;
+    const std::vector<std::string>& arm_;
+    const std::vector<std::string>& names_;
+    const double min_conf_;
+    std::unique_ptr<ssm_monitor> mon_ = std::make_unique<ssm_monitor>();
+    ReplayResult res_;
+    std::vector<std::pair<int, int>> pidx_;
+    std::optional<PairThresholds> pair_sg_;
+    bool between_checked_ = false;
+    std::vector<TruthSample> truth_samples_;
+    std::vector<LiftErrors> lift_errors_;
+    robots::SimulatedNao nao_;
+    Frame scratch_;
+    int64_t last_now_ = 0;
+    ReplayFrameIn in_;
+    perception::LiftCounts counts_;  // every missing keypoint counted by reason (REQ-PER-010)
+};
+}  // namespace
+
+ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o) {
+    return Replayer(src, cc, o).run();
 }
 
 namespace {
-const int kLimbs[][2] = {{1, 2}, {1, 5}, {2, 3}, {3, 4}, {5, 6}, {6, 7}, {1, 8}, {8, 9}, {9, 10}, {1, 11}, {11, 12},
-                         {12, 13}, {1, 0}, {0, 14}, {14, 16}, {0, 15}, {15, 17}};
 
 void write_file(const fs::path& p, const std::string& text) {
     std::ofstream o(p);
@@ -444,10 +517,12 @@ cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const Rep
     if (img.empty()) return img;
     const ReplayRecord& rec = r.records[k];
     const double min_conf = cc.kernel->min_confidence;
+    // The skeleton of the session's pose model (the body model's default limbs).
+    const std::vector<perception::SkeletonLimb> limbs = perception::skeleton_limbs(src.session.model);
     for (const auto& p : in.keypoints.people) {
-        for (const auto& l : kLimbs) {
-            if (size_t(std::max(l[0], l[1])) >= p.kp.size()) continue;
-            const auto &a = p.kp[size_t(l[0])], &b = p.kp[size_t(l[1])];
+        for (const auto& l : limbs) {
+            if (std::max(l.a, l.b) >= p.kp.size()) continue;
+            const auto &a = p.kp[l.a], &b = p.kp[l.b];
             if (a.present && b.present && a.confidence >= min_conf && b.confidence >= min_conf)
                 cv::line(img, cv::Point2d(a.x, a.y), cv::Point2d(b.x, b.y), cv::Scalar(60, 220, 60), 2, cv::LINE_AA);
         }
@@ -542,4 +617,4 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
     out.commit();
 }
 
-}  // namespace ssm::cli
+}  // namespace ssm::pipeline

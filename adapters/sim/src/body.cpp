@@ -2,18 +2,15 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/sim/body.hpp"
 
+#include "ssm/model/body.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace ssm::sim {
 
-const std::vector<std::string>& coco18_names() {
-    static const std::vector<std::string> n = {"nose",   "neck",    "r_shoulder", "r_elbow", "r_wrist", "l_shoulder",
-                                               "l_elbow", "l_wrist", "r_hip",      "r_knee",  "r_ankle", "l_hip",
-                                               "l_knee",  "l_ankle", "r_eye",      "l_eye",   "r_ear",   "l_ear"};
-    return n;
-}
+const std::vector<std::string>& coco18_names() { return model::coco18_names(); }
 
 namespace {
 using V = Eigen::Vector3d;

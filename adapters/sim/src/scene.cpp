@@ -1,6 +1,7 @@
 // Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-006
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/sim/scene.hpp"
+#include "ssm/sim/splitmix.hpp"
 
 #include "ssm/output/atomic.hpp"
 
@@ -25,24 +26,8 @@ using V = Eigen::Vector3d;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-// Portable deterministic random numbers: splitmix64 and Box-Muller (the
-// standard library's distributions are not the same on every platform).
-struct Rng {
-    uint64_t s;
-    explicit Rng(uint64_t seed) : s(seed) {}
-    uint64_t next() {
-        uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }
-    double uniform(double a, double b) { return a + (b - a) * uniform(); }
-    double normal() {
-        const double u1 = std::max(uniform(), 1e-300), u2 = uniform();
-        return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
-    }
-};
+// Portable deterministic random numbers (ssm/sim/splitmix.hpp).
+using Rng = SplitMix64;
 
 double smooth(double x) {
     x = std::clamp(x, 0.0, 1.0);
@@ -84,8 +69,6 @@ Keyframe key(double t, double x, double y, double lean = 0, double crouch = 0, d
     return k;
 }
 }  // namespace
-
-std::vector<std::string> builtin_script_names() { return {"wrist", "head", "random:SEED"}; }
 
 Script builtin_script(const std::string& name) {
     Script s;
@@ -244,16 +227,12 @@ cv::Vec3d part_colour(const std::string& name) {
 }  // namespace
 
 namespace {
-uint64_t mix64(uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
+uint64_t mix64(uint64_t z) { return splitmix_mix(z); }
 // Per-pixel random numbers from (seed, frame, pixel, stream): a pixel's noise
 // does not depend on which other pixels were rendered.
 double pixel_uniform(uint64_t seed, size_t k, size_t i, uint64_t stream) {
     const uint64_t z = mix64(mix64(mix64(seed + 0x9E3779B97F4A7C15ull) ^ (k * 0xD1B54A32D192ED03ull)) ^ (i * 4 + stream));
-    return double(z >> 11) * (1.0 / 9007199254740992.0);
+    return splitmix_unit(z);
 }
 
 struct Obj {

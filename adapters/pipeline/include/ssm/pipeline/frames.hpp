@@ -8,7 +8,7 @@
 
 #include "ssm/config/cell_config.hpp"
 
-namespace ssm::cli {
+namespace ssm::pipeline {
 
 struct Frame {
     double t = 0;  // human capture time, s
@@ -58,4 +58,4 @@ std::string decision_line(const ssm_decision& d, const config::CellConfig& cc, s
 // Seconds to monotonic nanoseconds; false when not representable.
 bool seconds_to_ns(double s, int64_t& ns);
 
-}  // namespace ssm::cli
+}  // namespace ssm::pipeline

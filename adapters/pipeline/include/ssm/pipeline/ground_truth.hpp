@@ -12,7 +12,7 @@
 
 #include "ssm/sim/body.hpp"
 
-namespace ssm::cli {
+namespace ssm::pipeline {
 
 // S_g of the cell, indexed [human][robot] in the bodies' keypoint order
 // (COCO-18 human, the chain's robot keypoints).
@@ -59,4 +59,4 @@ nlohmann::json ground_truth_summary(const std::vector<TruthSample>& samples, con
                                     const std::vector<std::string>& human_names, const std::vector<std::string>& robot_names,
                                     double tolerance, bool between_frames_checked);
 
-}  // namespace ssm::cli
+}  // namespace ssm::pipeline

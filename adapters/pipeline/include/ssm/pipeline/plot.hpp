@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace ssm::cli {
+namespace ssm::pipeline {
 
 struct DistancePlot {
     std::string title;
@@ -20,4 +20,4 @@ struct DistancePlot {
 };
 std::string distance_svg(const DistancePlot& p);
 
-}  // namespace ssm::cli
+}  // namespace ssm::pipeline

@@ -13,11 +13,12 @@
 #include <opencv2/core.hpp>
 
 #include "ssm/config/cell_config.hpp"
+#include "ssm/pipeline/errors.hpp"
 #include "ssm/perception/session.hpp"
 #include "ssm/robots/joint_log.hpp"
 #include "ssm/sim/scene.hpp"
 
-namespace ssm::cli {
+namespace ssm::pipeline {
 
 // The perception tolerance of the ground-truth check (spec/simulation.md):
 // a lifted keypoint lies on the visible surface, up to the local body radius
@@ -90,4 +91,4 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
 nlohmann::json frame_json(double t, const std::vector<std::string>& names, const std::vector<perception::Person3D>& persons,
                           const std::vector<std::string>* joint_names, const std::vector<double>* q, double joints_t);
 
-}  // namespace ssm::cli
+}  // namespace ssm::pipeline

@@ -45,7 +45,6 @@ struct Script {
 // "wrist" (approach with the right wrist, retreat, an occluder passing),
 // "head" (the wrist to 0.30 m, then the head leaning in), or "random:SEED".
 Script builtin_script(const std::string& name);
-std::vector<std::string> builtin_script_names();
 Script random_script(uint64_t seed);
 HumanPose pose_at(const Script& s, double t);
 std::vector<Capsule> occluders_at(const Script& s, double t);

@@ -9,7 +9,7 @@
 
 #include "ssm/config/cell_config.hpp"
 
-namespace ssm::cli {
+namespace ssm::verify {
 
 struct CheckResult {
     std::string name;
@@ -36,4 +36,4 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
 std::string junit_xml(const std::vector<CheckResult>& results, const std::string& config = "",
                       const std::string& config_hash = "");
 
-}  // namespace ssm::cli
+}  // namespace ssm::verify
