@@ -155,13 +155,8 @@ bool parse_robot(const json& j, const config::CellConfig& cc, Frame& f, double t
     }
     f.robot->capture_ns = f.robot_ns;
     f.use_joints = rj.contains("joints");
-    if (f.use_joints) {
-        if (!parse_joints(rj, cc, f, problem)) return false;
-        f.robot->n_keypoints = uint32_t(cc.robot.size());
-        return true;
-    }
     f.robot->n_keypoints = uint32_t(cc.robot.size());
-    return parse_robot_keypoints(rj, cc, f, problem);
+    return f.use_joints ? parse_joints(rj, cc, f, problem) : parse_robot_keypoints(rj, cc, f, problem);
 }
 
 // Persons: keypoints by name, [x, y, z, confidence]; absent = missing.
