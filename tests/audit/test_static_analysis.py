@@ -3,7 +3,7 @@
 finding it covered fails the run, and a disposition that matches nothing is
 refused as stale; with the committed dispositions the run passes.
 Usage: test_static_analysis.py TOOL BUILD
-Verifies: REQ-EVD-004"""
+Verifies: REQ-EVD-004, REQ-KER-046 (the clang-tidy half: checks from the root .clang-tidy)"""
 import json
 import os
 import subprocess
