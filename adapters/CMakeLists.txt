@@ -8,6 +8,9 @@ set(SSM_ADAPTER_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow)
 function(ssm_adapter_warnings target)
   target_compile_options(${target} PRIVATE ${SSM_ADAPTER_WARNINGS})
 endfunction()
+# Position-independent adapters: libssm_cell.so links the configuration adapter
+# and what it uses (REQ-CLI-012).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(model)
 add_subdirectory(json)
@@ -19,6 +22,8 @@ add_subdirectory(perception)
 add_subdirectory(sim)
 add_subdirectory(pipeline)
 add_subdirectory(verify)
+add_subdirectory(cell)
+add_subdirectory(python)
 if(SSM_WITH_REALSENSE)
   add_subdirectory(realsense)
 endif()

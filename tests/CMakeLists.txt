@@ -145,6 +145,9 @@ if(SSM_BUILD_ADAPTERS)
   endif()
   target_link_libraries(test_cli PRIVATE ssm::adapter_perception)
   add_test(NAME test_install_ssm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install_ssm.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  # The cell loader (C, CMake and pkg-config consumers) and the Python package
+  # (pytest, tests/python) from one `cmake --install` of this build (REQ-CLI-012/013).
+  add_test(NAME test_install_python COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install_python.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   ssm_adapter_test(test_verify cli/test_verify.cpp)
   target_link_libraries(test_verify PRIVATE ssm_cli ssm::adapter_verify)
   add_test(NAME test_trace_checker

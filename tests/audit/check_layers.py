@@ -3,7 +3,8 @@
 Every adapter target and the command include only their own files and the
 public headers of the targets they link, directly or through others, as the
 CMake files declare them (ARCHITECTURE.md). "ssm/NAME/..." belongs to the target
-in adapters/NAME, "ssm/ssm.h" to the kernel; any other quoted include must name a
+in adapters/NAME, a flat "ssm/X.h" to the target whose include/ folder holds it ("ssm/ssm.h":
+the kernel, "ssm/cell.h": adapters/cell); any other quoted include must name a
 file of the including target's own folder. Before the check, planted includes in
 a copy of the tree must be refused (the check can fail).
 Usage: check_layers.py SOURCE_DIR"""
@@ -18,7 +19,8 @@ SOURCES = (".h", ".hpp", ".cpp", ".c")
 PLANTED = [("adapters/json/src/strict.cpp", '#include "ssm/config/cell_config.hpp"', "json does not link config"),
            ("adapters/robots/src/nao.cpp", '#include "cli.hpp"', "an adapter includes a file of the command"),
            ("adapters/output/src/atomic.cpp", '#include "ssm/ssm.h"', "output does not link the kernel"),
-           ("kernel/src/fk.cpp", '#include "ssm/robots/robots.hpp"', "the kernel links no adapter")]
+           ("kernel/src/fk.cpp", '#include "ssm/robots/robots.hpp"', "the kernel links no adapter"),
+           ("adapters/config/src/sha256.cpp", '#include "ssm/cell.h"', "config does not link the cell loader")]
 
 
 def cmake_text(path):
@@ -58,11 +60,12 @@ def closure(t, tg):
     return seen
 
 
-def owner_of_header(name, tg):
-    """The target whose public header `name` ("ssm/...") is."""
-    if name == "ssm/ssm.h":
-        return next((t for t, (d, _) in tg.items() if d == "kernel"), None)
+def owner_of_header(name, tg, root):
+    """The target whose public header `name` ("ssm/...") is: "ssm/NAME/..." of adapters/NAME,
+    a flat "ssm/X.h" of the target whose include/ folder holds it (ssm/ssm.h: the kernel)."""
     parts = name.split("/")
+    if len(parts) == 2 and parts[0] == "ssm":
+        return next((t for t, (d, _) in tg.items() if os.path.isfile(os.path.join(root, d, "include", name))), None)
     if len(parts) >= 3 and parts[0] == "ssm":
         folder = os.path.join("adapters", parts[1])
         return next((t for t, (d, _) in tg.items() if d == folder), None)
@@ -91,7 +94,7 @@ def check(root):
                         continue
                     name = m.group(1)
                     where = f"{os.path.relpath(path, root)}:{lineno}: #include \"{name}\""
-                    own = owner_of_header(name, tg)
+                    own = owner_of_header(name, tg, root)
                     if own is not None:
                         if own not in allowed:
                             bad.append(f"{where}: {t} does not link {own}")
