@@ -408,6 +408,24 @@ TEST(Fk, ChainValidationAcceptsItsExactLimits) {
     }
     full.n_joints = SSM_MAX_JOINTS;
     EXPECT_TRUE(valid(full));
+    // SSM_MAX_ROBOT_KEYPOINTS keypoints: the arm's, then copies of the last.
+    ssm_chain many = builtin_chain("nao_left_arm").chain;
+    for (uint32_t k = many.n_keypoints; k < SSM_MAX_ROBOT_KEYPOINTS; ++k) many.keypoints[k] = many.keypoints[0];
+    many.n_keypoints = SSM_MAX_ROBOT_KEYPOINTS;
+    EXPECT_TRUE(valid(many));
+    // A joint axis is a unit vector within 1e-9 of |axis|^2 = 1: 0.9e-9 off
+    // passes, 1.1e-9 off is refused (ssm.h SSM_REASON_NOT_UNIT, REQ-KER-050).
+    ssm_chain near_unit = builtin_chain("nao_left_arm").chain;
+    near_unit.joints[0].axis[0] = 0.0;
+    near_unit.joints[0].axis[1] = std::sqrt(1.0 + 0.9e-9);
+    near_unit.joints[0].axis[2] = 0.0;
+    EXPECT_TRUE(valid(near_unit));
+    near_unit.joints[0].axis[1] = std::sqrt(1.0 + 1.1e-9);
+    ssm_config_error axis_err;
+    ssm_config_error_init(&axis_err);
+    EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_chain_validate(&near_unit, &axis_err));
+    EXPECT_EQ(uint32_t(SSM_FIELD_JOINT_AXIS), axis_err.field);
+    EXPECT_EQ(uint32_t(SSM_REASON_NOT_UNIT), axis_err.reason);
     // A joint whose limits coincide (fixed in practice) is allowed.
     ssm_chain fixed = builtin_chain("nao_left_arm").chain;
     fixed.joints[1].lower = fixed.joints[1].upper;
