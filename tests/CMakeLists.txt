@@ -57,6 +57,9 @@ add_test(NAME audit_kernel_format
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_format.py ${PROJECT_SOURCE_DIR})
 add_test(NAME audit_layers
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_layers.py ${PROJECT_SOURCE_DIR})
+# No function over 60 lines but the listed ones, which may not grow (REQ-ARC-002).
+add_test(NAME audit_function_length
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_function_length.py ${PROJECT_SOURCE_DIR})
 add_test(NAME audit_trace
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/trace_check.py --root ${PROJECT_SOURCE_DIR}
           --out ${CMAKE_BINARY_DIR}/trace_matrix.md)

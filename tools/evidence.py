@@ -55,6 +55,7 @@ FILE_TESTS = {
     "tests/audit/check_includes.py": ["audit_kernel_includes"],
     "tests/audit/check_format.py": ["audit_kernel_format"],
     "tests/audit/check_layers.py": ["audit_layers"],
+    "tests/audit/check_function_length.py": ["audit_function_length"],
     "tests/audit/check_schema.py": ["audit_config_schema"],
     "tests/audit/check_stack.py": ["audit_kernel_stack"],
     "tests/audit/check_symbols.py": ["audit_kernel_symbols"],

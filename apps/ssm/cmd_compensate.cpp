@@ -54,6 +54,78 @@ const CommandSpec& compensate_spec() {
     return spec;
 }
 
+namespace {
+double round_up(double x) { return std::ceil(x * 1000.0 - 1e-9) / 1000.0; }  // mm, never down
+
+// --cell: the configuration and its URDF's collision geometry, reported on `err`.
+sim::RobotGeometry cell_geometry(const Args& a, const sim::Density& d, std::optional<config::CellConfig>& cc,
+                                 std::ostream& err) {
+    // A cell that cannot be read is a failure (exit 1), not a usage error.
+    try {
+        cc = load_locked(*a.get("cell"), a, err);
+    } catch (const config::ConfigError& e) {
+        throw std::runtime_error(std::string("--cell: ") + e.what());
+    }
+    if (!cc->urdf) throw UsageError("--cell: " + *a.get("cell") + ": robot is not a URDF (robot.urdf); use --robot for built-in chains");
+    err << "ssm compensate: reading the collision geometry of " << cc->urdf->file << " below " << cc->urdf->base_link << "\n";
+    sim::RobotGeometry geo;
+    try {
+        geo = sim::load_robot_geometry(cc->urdf->file, cc->urdf->base_link, d);
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(std::string("--cell: ") + e.what());
+    }
+    for (const auto& l : geo.links) {
+        err << "  " << l.link << ": " << l.samples.size() << " samples, delta " << l.delta << " m";
+        for (const auto& sh : l.shapes) err << "; " << sh;
+        err << "\n";
+    }
+    for (const auto& l : geo.static_links) err << "  " << l << ": fixed to the base, not assigned (static)\n";
+    for (const auto& w : geo.warnings) err << "  warning: " << w << "\n";
+    return geo;
+}
+
+// The configuration fragment: the coefficients where the cell file takes them,
+// and the record of how they were computed.
+nlohmann::json fragment(const sim::Coverage& c, const std::string& dname, uint64_t seed, bool human,
+                        const config::CellConfig* cc, const sim::RobotGeometry* geo) {
+    const std::vector<double> coef = c.coefficient();
+    nlohmann::json frag;
+    nlohmann::json rec = {{"method", "nearest-keypoint assignment of surface and volume samples (paper Section III-D)"},
+                          {"density", dname},
+                          {"delta_m", c.delta},
+                          {"poses", c.poses},
+                          {"samples", c.samples},
+                          {"seed", seed},
+                          {"sampled_max_m", nlohmann::json::object()}};
+    for (size_t k = 0; k < c.names.size(); ++k) rec["sampled_max_m"][c.names[k]] = c.sampled[k];
+    if (cc != nullptr) {
+        rec["urdf"] = cc->urdf->file;
+        rec["static_links"] = geo->static_links;
+        rec["warnings"] = geo->warnings;
+        nlohmann::json links = nlohmann::json::array();
+        for (const auto& l : geo->links) links.push_back({{"link", l.link}, {"samples", l.samples.size()}, {"delta_m", l.delta}, {"shapes", l.shapes}});
+        rec["links"] = links;
+        nlohmann::json kps = nlohmann::json::array();
+        for (size_t k = 0; k < c.names.size(); ++k) {
+            const auto& sp = cc->urdf->specs[k];
+            kps.push_back({{"name", sp.name}, {"link", sp.link}, {"offset", sp.offset_m}, {"r_s", cc->kernel->r_s_m[k]},
+                           {"r_compen", round_up(coef[k])}});
+        }
+        frag["robot"] = {{"urdf", {{"keypoints", kps}}}};
+    } else if (human) {
+        nlohmann::json off = nlohmann::json::object();
+        for (size_t k = 0; k < c.names.size(); ++k) off[c.names[k]] = {{"h_compen", round_up(coef[k])}};
+        frag["human"] = {{"offsets", off}};
+    } else {
+        nlohmann::json kps = nlohmann::json::array();
+        for (size_t k = 0; k < c.names.size(); ++k) kps.push_back({{"name", c.names[k]}, {"r_compen", round_up(coef[k])}});
+        frag["robot"] = {{"keypoints", kps}};
+    }
+    frag["compensation"] = rec;
+    return frag;
+}
+}  // namespace
+
 int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const Args a = parse_args(argc, argv, 2, compensate_spec());
     if (a.help) {
@@ -78,68 +150,14 @@ int cmd_compensate(int argc, char** argv, std::ostream& out, std::ostream& err) 
     std::optional<config::CellConfig> cc;
     std::optional<sim::RobotGeometry> geo;
     if (a.get("expect-hash") && !cell) throw UsageError("--expect-hash: only with --cell CONFIG");
-    if (cell) {
-        // A cell that cannot be read is a failure (exit 1), not a usage error.
-        try {
-            cc = load_locked(*a.get("cell"), a, err);
-        } catch (const config::ConfigError& e) {
-            throw std::runtime_error(std::string("--cell: ") + e.what());
-        }
-        if (!cc->urdf) throw UsageError("--cell: " + *a.get("cell") + ": robot is not a URDF (robot.urdf); use --robot for built-in chains");
-        err << "ssm compensate: reading the collision geometry of " << cc->urdf->file << " below " << cc->urdf->base_link << "\n";
-        try {
-            geo = sim::load_robot_geometry(cc->urdf->file, cc->urdf->base_link, d);
-        } catch (const std::runtime_error& e) {
-            throw std::runtime_error(std::string("--cell: ") + e.what());
-        }
-        for (const auto& l : geo->links) {
-            err << "  " << l.link << ": " << l.samples.size() << " samples, delta " << l.delta << " m";
-            for (const auto& sh : l.shapes) err << "; " << sh;
-            err << "\n";
-        }
-        for (const auto& l : geo->static_links) err << "  " << l << ": fixed to the base, not assigned (static)\n";
-        for (const auto& w : geo->warnings) err << "  warning: " << w << "\n";
-    }
+    if (cell) geo = cell_geometry(a, d, cc, err);
     err << "ssm compensate: " << (human ? "human body model" : cell ? "URDF robot of " + *a.get("cell") : "nao_left_arm") << ", "
         << poses << " poses, density " << dname << "\n";
     const sim::Coverage c = human ? sim::human_coverage(poses, d, seed)
                             : cell ? sim::urdf_coverage(*geo, cc->urdf->specs, poses, seed)
                                    : sim::nao_arm_coverage(poses, d, seed);
+    const nlohmann::json frag = fragment(c, dname, seed, human, cell ? &*cc : nullptr, cell ? &*geo : nullptr);
     const std::vector<double> coef = c.coefficient();
-    nlohmann::json frag, rec;
-    auto round_up = [](double x) { return std::ceil(x * 1000.0 - 1e-9) / 1000.0; };  // mm, never down
-    rec = {{"method", "nearest-keypoint assignment of surface and volume samples (paper Section III-D)"},
-           {"density", dname},
-           {"delta_m", c.delta},
-           {"poses", c.poses},
-           {"samples", c.samples},
-           {"seed", seed},
-           {"sampled_max_m", nlohmann::json::object()}};
-    for (size_t k = 0; k < c.names.size(); ++k) rec["sampled_max_m"][c.names[k]] = c.sampled[k];
-    if (cell) {
-        rec["urdf"] = cc->urdf->file;
-        rec["static_links"] = geo->static_links;
-        rec["warnings"] = geo->warnings;
-        nlohmann::json links = nlohmann::json::array();
-        for (const auto& l : geo->links) links.push_back({{"link", l.link}, {"samples", l.samples.size()}, {"delta_m", l.delta}, {"shapes", l.shapes}});
-        rec["links"] = links;
-        nlohmann::json kps = nlohmann::json::array();
-        for (size_t k = 0; k < c.names.size(); ++k) {
-            const auto& sp = cc->urdf->specs[k];
-            kps.push_back({{"name", sp.name}, {"link", sp.link}, {"offset", sp.offset_m}, {"r_s", cc->kernel->r_s_m[k]},
-                           {"r_compen", round_up(coef[k])}});
-        }
-        frag["robot"] = {{"urdf", {{"keypoints", kps}}}};
-    } else if (human) {
-        nlohmann::json off = nlohmann::json::object();
-        for (size_t k = 0; k < c.names.size(); ++k) off[c.names[k]] = {{"h_compen", round_up(coef[k])}};
-        frag["human"] = {{"offsets", off}};
-    } else {
-        nlohmann::json kps = nlohmann::json::array();
-        for (size_t k = 0; k < c.names.size(); ++k) kps.push_back({{"name", c.names[k]}, {"r_compen", round_up(coef[k])}});
-        frag["robot"] = {{"keypoints", kps}};
-    }
-    frag["compensation"] = rec;
     err << "ssm compensate: " << c.samples << " samples, covering radius delta = " << c.delta << " m\n";
     for (size_t k = 0; k < c.names.size(); ++k) {
         char line[160];

@@ -38,6 +38,85 @@ const CommandSpec& matrix_spec() {
     return spec;
 }
 
+namespace {
+using Mats = std::vector<std::pair<const char*, const std::vector<double>*>>;
+
+void print_json(const config::CellConfig& cc, const Mats& mats, std::ostream& out) {
+    const size_t nh = cc.human.size(), nr = cc.robot.size();
+    nlohmann::json j;
+    j["config_hash"] = cc.hash;
+    j["human"] = cc.human;
+    j["robot"] = cc.robot;
+    // Every file the decision depends on, as this command resolved it.
+    nlohmann::json inputs = nlohmann::json::array();
+    inputs.push_back({{"role", "config"}, {"path", cc.file}});
+    if (cc.urdf) {
+        inputs.push_back({{"role", "urdf"}, {"path", cc.urdf_path}});
+        for (const auto& f : sim::collision_mesh_files(cc.urdf_path)) inputs.push_back({{"role", "mesh"}, {"path", f}});
+    }
+    j["inputs"] = inputs;
+    for (const auto& [name, m] : mats) {
+        nlohmann::json rows = nlohmann::json::array();
+        for (size_t i = 0; i < nh; ++i) {
+            nlohmann::json row = nlohmann::json::array();
+            for (size_t k = 0; k < nr; ++k) row.push_back((*m)[i * nr + k]);
+            rows.push_back(row);
+        }
+        j[name] = rows;
+    }
+    out << j.dump() << "\n";
+}
+
+void print_csv(const config::CellConfig& cc, const Mats& mats, std::ostream& out) {
+    const size_t nh = cc.human.size(), nr = cc.robot.size();
+    out << "# config_hash=" << cc.hash << "\n";
+    out << "matrix,human";
+    for (const auto& rn : cc.robot) out << "," << rn;
+    out << "\n";
+    for (const auto& [name, m] : mats)
+        for (size_t i = 0; i < nh; ++i) {
+            out << name << "," << cc.human[i];
+            for (size_t k = 0; k < nr; ++k) out << "," << nlohmann::json((*m)[i * nr + k]).dump();
+            out << "\n";
+        }
+}
+
+// One matrix as an aligned text table or a markdown table.
+void print_table(const config::CellConfig& cc, const std::vector<double>& m, bool md, std::ostream& out) {
+    const size_t nh = cc.human.size(), nr = cc.robot.size();
+    char b[64];
+    if (md) {
+        out << "\n| human \\ robot |";
+        for (const auto& rn : cc.robot) out << " " << rn << " |";
+        out << "\n|---|";
+        for (size_t k = 0; k < nr; ++k) out << "---|";
+        out << "\n";
+    } else {
+        std::snprintf(b, sizeof b, "%-12s", "");
+        out << b;
+        for (const auto& rn : cc.robot) {
+            std::snprintf(b, sizeof b, " %12s", rn.c_str());
+            out << b;
+        }
+        out << "\n";
+    }
+    for (size_t i = 0; i < nh; ++i) {
+        if (md) {
+            out << "| " << cc.human[i] << " |";
+            for (size_t k = 0; k < nr; ++k) out << " " << fixed(m[i * nr + k], 3) << " |";
+        } else {
+            std::snprintf(b, sizeof b, "%-12s", cc.human[i].c_str());
+            out << b;
+            for (size_t k = 0; k < nr; ++k) {
+                std::snprintf(b, sizeof b, " %12.3f", m[i * nr + k]);
+                out << b;
+            }
+        }
+        out << "\n";
+    }
+}
+}  // namespace
+
 int cmd_matrix(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const Args a = parse_args(argc, argv, 2, matrix_spec());
     if (a.help) {
@@ -53,43 +132,13 @@ int cmd_matrix(int argc, char** argv, std::ostream& out, std::ostream& err) {
     std::vector<double> g(nh * nr), d(nh * nr), r(nh * nr);
     if (ssm_separation_matrices(cc.kernel.get(), g.data(), d.data(), r.data(), g.size(), nullptr) != SSM_OK)
         throw std::runtime_error("kernel refused a validated configuration");
-    const std::vector<std::pair<const char*, const std::vector<double>*>> mats = {{"S_g", &g}, {"S_d", &d}, {"S_d_red", &r}};
+    const Mats mats = {{"S_g", &g}, {"S_d", &d}, {"S_d_red", &r}};
     if (format == "json") {
-        nlohmann::json j;
-        j["config_hash"] = cc.hash;
-        j["human"] = cc.human;
-        j["robot"] = cc.robot;
-        // Every file the decision depends on, as this command resolved it.
-        nlohmann::json inputs = nlohmann::json::array();
-        inputs.push_back({{"role", "config"}, {"path", cc.file}});
-        if (cc.urdf) {
-            inputs.push_back({{"role", "urdf"}, {"path", cc.urdf_path}});
-            for (const auto& f : sim::collision_mesh_files(cc.urdf_path)) inputs.push_back({{"role", "mesh"}, {"path", f}});
-        }
-        j["inputs"] = inputs;
-        for (const auto& [name, m] : mats) {
-            nlohmann::json rows = nlohmann::json::array();
-            for (size_t i = 0; i < nh; ++i) {
-                nlohmann::json row = nlohmann::json::array();
-                for (size_t k = 0; k < nr; ++k) row.push_back((*m)[i * nr + k]);
-                rows.push_back(row);
-            }
-            j[name] = rows;
-        }
-        out << j.dump() << "\n";
+        print_json(cc, mats, out);
         return 0;
     }
     if (format == "csv") {
-        out << "# config_hash=" << cc.hash << "\n";
-        out << "matrix,human";
-        for (const auto& rn : cc.robot) out << "," << rn;
-        out << "\n";
-        for (const auto& [name, m] : mats)
-            for (size_t i = 0; i < nh; ++i) {
-                out << name << "," << cc.human[i];
-                for (size_t k = 0; k < nr; ++k) out << "," << nlohmann::json((*m)[i * nr + k]).dump();
-                out << "\n";
-            }
+        print_csv(cc, mats, out);
         return 0;
     }
     const bool md = format == "markdown";
@@ -97,37 +146,7 @@ int cmd_matrix(int argc, char** argv, std::ostream& out, std::ostream& err) {
         << (md ? "`\n" : "\n");
     for (const auto& [name, m] : mats) {
         out << "\n" << (md ? "### " : "") << name << " (m)\n";
-        if (md) {
-            out << "\n| human \\ robot |";
-            for (const auto& rn : cc.robot) out << " " << rn << " |";
-            out << "\n|---|";
-            for (size_t k = 0; k < nr; ++k) out << "---|";
-            out << "\n";
-        } else {
-            char b[64];
-            std::snprintf(b, sizeof b, "%-12s", "");
-            out << b;
-            for (const auto& rn : cc.robot) {
-                std::snprintf(b, sizeof b, " %12s", rn.c_str());
-                out << b;
-            }
-            out << "\n";
-        }
-        for (size_t i = 0; i < nh; ++i) {
-            char b[64];
-            if (md) {
-                out << "| " << cc.human[i] << " |";
-                for (size_t k = 0; k < nr; ++k) out << " " << fixed((*m)[i * nr + k], 3) << " |";
-            } else {
-                std::snprintf(b, sizeof b, "%-12s", cc.human[i].c_str());
-                out << b;
-                for (size_t k = 0; k < nr; ++k) {
-                    std::snprintf(b, sizeof b, " %12.3f", (*m)[i * nr + k]);
-                    out << b;
-                }
-            }
-            out << "\n";
-        }
+        print_table(cc, *m, md, out);
     }
     return 0;
 }

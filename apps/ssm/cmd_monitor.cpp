@@ -113,30 +113,36 @@ public:
                 if (spent >= deadline_ms) return kTimeout;
                 wait = int(std::min<int64_t>(deadline_ms - spent, 1 << 30));
             }
-            pollfd p{fd_, POLLIN, 0};
-            const int pr = ::poll(&p, 1, wait);
-            if (pr < 0) {
-                if (errno == EINTR) continue;
-                error = std::string("poll: ") + std::strerror(errno);
-                return kError;
-            }
-            if (pr == 0) return kTimeout;
-            char chunk[65536];
-            const ssize_t n = ::read(fd_, chunk, sizeof chunk);
-            if (n < 0) {
-                if (errno == EINTR || errno == EAGAIN) continue;
-                error = std::string("read error: ") + std::strerror(errno);
-                return kError;
-            }
-            if (n == 0) {
-                eof_ = true;
-                continue;
-            }
-            buf_.append(chunk, size_t(n));
+            const Fill r = fill(wait, error);
+            if (r == kFillError) return kError;
+            if (r == kFillTimeout) return kTimeout;
         }
     }
 
 private:
+    enum Fill { kFilled, kFillTimeout, kFillError };
+    // Waits up to `wait` ms (-1: no limit) for input and appends what arrives
+    // (kFilled also after a signal or at the end of input, which sets eof_).
+    Fill fill(int wait, std::string& error) {
+        pollfd p{fd_, POLLIN, 0};
+        const int pr = ::poll(&p, 1, wait);
+        if (pr < 0) {
+            if (errno == EINTR) return kFilled;
+            error = std::string("poll: ") + std::strerror(errno);
+            return kFillError;
+        }
+        if (pr == 0) return kFillTimeout;
+        char chunk[65536];
+        const ssize_t n = ::read(fd_, chunk, sizeof chunk);
+        if (n < 0) {
+            if (errno == EINTR || errno == EAGAIN) return kFilled;
+            error = std::string("read error: ") + std::strerror(errno);
+            return kFillError;
+        }
+        if (n == 0) eof_ = true;
+        else buf_.append(chunk, size_t(n));
+        return kFilled;
+    }
     int fd_;
     std::string buf_;
     size_t scanned_ = 0;
@@ -157,6 +163,87 @@ int open_frames(const std::string& path) {
     return fd;
 }
 
+// The deadline: by default the cell's smaller maximum data age; -1 = none.
+int64_t deadline_ms_of(const Args& a, const config::CellConfig& cc) {
+    int64_t deadline_ms = int64_t(std::llround(1000.0 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s)));
+    if (const auto d = a.get("deadline")) {
+        char* end = nullptr;
+        const double v = std::strtod(d->c_str(), &end);
+        if (end == d->c_str() || *end != '\0' || !(v >= 0.0 && v <= 3600000.0) || v != std::floor(v))
+            throw UsageError("--deadline: '" + *d + "' is not a whole number of milliseconds in [0, 3600000]");
+        deadline_ms = v == 0.0 ? -1 : int64_t(v);
+    }
+    return deadline_ms;
+}
+
+std::unique_ptr<ssm_monitor> make_monitor(const config::CellConfig& cc) {
+    auto mon = std::make_unique<ssm_monitor>();
+    ssm_config_error e;
+    ssm_config_error_init(&e);
+    if (ssm_monitor_init(mon.get(), cc.kernel.get(), &e) != SSM_OK)
+        throw std::runtime_error("kernel refused a validated configuration");
+    if (cc.chain && ssm_monitor_set_chain(mon.get(), cc.chain.get(), &e) != SSM_OK)
+        throw std::runtime_error(std::string("kernel refused the chain: ") + ssm_field_name(e.field));
+    return mon;
+}
+
+// What `ssm monitor` carries from one line to the next, and what each kind of
+// input event does to the kernel and the output.
+struct Stream {
+    const config::CellConfig& cc;
+    ssm_monitor& mon;
+    std::ostream& out;
+    std::ostream& err;
+    Frame f;
+    int64_t last_now = 0;
+    bool last_ok = false;
+    int64_t line_now = 0;  // the kernel time after the last line
+    long lineno = 0;
+    std::chrono::steady_clock::time_point last_line = std::chrono::steady_clock::now();
+
+    void emit(const LineResult& r, bool frame_fault) {
+        if (!r.problem.empty()) err << "ssm monitor: " << (frame_fault ? "line " + std::to_string(lineno) + ": " : "") << r.problem << "\n";
+        out << decision_line(r.decision, cc, r.t, r.problem, std::nullopt, frame_fault) << std::endl;  // flushed
+    }
+    // The operator's acknowledgement, outside the data stream: latched faults
+    // and the time history are cleared, the mode stays STOP until frames decide.
+    void release() {
+        if (ssm_monitor_reset(&mon) != SSM_OK) throw std::runtime_error("kernel refused the reset");
+        ssm_decision d;
+        std::memset(&d, 0, sizeof d);
+        d.struct_size = sizeof d;
+        d.mode = SSM_MODE_STOP;
+        d.raw_mode = SSM_MODE_STOP;
+        d.speed_fraction = 0.0;
+        last_ok = false;
+        last_now = line_now = 0;
+        err << "ssm monitor: latch released (SIGUSR1)\n";
+        out << decision_line(d, cc, std::nullopt, "latch released (SIGUSR1): STOP until the next frames decide",
+                             std::nullopt, false)
+            << std::endl;
+    }
+    // No frame: the deadline passed, or the input ended or failed.
+    void stale(const std::string& problem) {
+        const int64_t elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - last_line).count();
+        emit(step_stale(mon, cc, problem, f, last_ok, line_now, elapsed, last_now), false);
+    }
+    void line(LineSource::Kind k, const std::string& text) {
+        ++lineno;
+        last_line = std::chrono::steady_clock::now();
+        if (k == LineSource::kLine && text.size() > kMaxLine) k = LineSource::kTooLong;
+        if (k == LineSource::kTooLong) {
+            emit(step_bad(mon, cc, "line longer than " + std::to_string(kMaxLine) + " bytes", f, last_now), true);
+            last_ok = false;
+            line_now = last_now;
+            return;
+        }
+        const LineResult r = step_line(mon, cc, text, f, last_now);
+        last_ok = r.problem.empty();
+        line_now = last_now;
+        emit(r, true);
+    }
+};
+
 }  // namespace
 
 int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err) {
@@ -168,43 +255,20 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
     if (a.positional.empty() || a.positional.size() > 2)
         throw UsageError("expected CONFIG [FRAMES] (see --help)");
     const config::CellConfig cc = load_locked(a.positional[0], a, err);
-    // The deadline: by default the cell's smaller maximum data age.
-    int64_t deadline_ms = int64_t(std::llround(1000.0 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s)));
-    if (const auto d = a.get("deadline")) {
-        char* end = nullptr;
-        const double v = std::strtod(d->c_str(), &end);
-        if (end == d->c_str() || *end != '\0' || !(v >= 0.0 && v <= 3600000.0) || v != std::floor(v))
-            throw UsageError("--deadline: '" + *d + "' is not a whole number of milliseconds in [0, 3600000]");
-        deadline_ms = v == 0.0 ? -1 : int64_t(v);
-    }
+    const int64_t deadline_ms = deadline_ms_of(a, cc);
     // A descriptor (the real standard input or FRAMES) is read with the
     // deadline; a stream handed in by an embedding caller (tests) line by line.
     int fd = -1;
     if (a.positional.size() == 2 && a.positional[1] != "-") fd = open_frames(a.positional[1]);
     else if (&in == &std::cin) fd = 0;
-    auto mon = std::make_unique<ssm_monitor>();
-    ssm_config_error e;
-    ssm_config_error_init(&e);
-    if (ssm_monitor_init(mon.get(), cc.kernel.get(), &e) != SSM_OK)
-        throw std::runtime_error("kernel refused a validated configuration");
-    if (cc.chain && ssm_monitor_set_chain(mon.get(), cc.chain.get(), &e) != SSM_OK)
-        throw std::runtime_error(std::string("kernel refused the chain: ") + ssm_field_name(e.field));
-    Frame f;
-    int64_t last_now = 0;
-    bool last_ok = false;
-    int64_t line_now = 0;  // the kernel time after the last line
-    long lineno = 0;
-    auto emit = [&](const LineResult& r, bool frame_fault) {
-        if (!r.problem.empty()) err << "ssm monitor: " << (frame_fault ? "line " + std::to_string(lineno) + ": " : "") << r.problem << "\n";
-        out << decision_line(r.decision, cc, r.t, r.problem, std::nullopt, frame_fault) << std::endl;  // flushed
-    };
+    const std::unique_ptr<ssm_monitor> mon = make_monitor(cc);
+    Stream stream{cc, *mon, out, err, {}};
     LineSource source(fd);
     struct sigaction sa {};
     sa.sa_handler = on_release;  // no SA_RESTART: poll() returns EINTR and the loop sees the flag
     sigemptyset(&sa.sa_mask);
     if (fd >= 0) ::sigaction(SIGUSR1, &sa, nullptr);
     std::string line, error;
-    auto last_line = std::chrono::steady_clock::now();
     for (;;) {
         LineSource::Kind k;
         if (fd >= 0) {
@@ -213,53 +277,16 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
             k = std::getline(in, line) ? (line.size() > kMaxLine ? LineSource::kTooLong : LineSource::kLine) : LineSource::kEnd;
         }
         if (k == LineSource::kRelease) {
-            // The operator's acknowledgement, outside the data stream: latched faults
-            // and the time history are cleared, the mode stays STOP until frames decide.
-            if (ssm_monitor_reset(mon.get()) != SSM_OK) throw std::runtime_error("kernel refused the reset");
-            ssm_decision d;
-            std::memset(&d, 0, sizeof d);
-            d.struct_size = sizeof d;
-            d.mode = SSM_MODE_STOP;
-            d.raw_mode = SSM_MODE_STOP;
-            d.speed_fraction = 0.0;
-            last_ok = false;
-            last_now = line_now = 0;
-            err << "ssm monitor: latch released (SIGUSR1)\n";
-            out << decision_line(d, cc, std::nullopt, "latch released (SIGUSR1): STOP until the next frames decide",
-                                 std::nullopt, false)
-                << std::endl;
-            continue;
+            stream.release();
+        } else if (k == LineSource::kTimeout) {
+            stream.stale("no frame within the deadline (" + std::to_string(deadline_ms) + " ms)");
+        } else if (k == LineSource::kEnd || k == LineSource::kError) {
+            stream.stale(k == LineSource::kEnd ? "end of input" : error);
+            if (k == LineSource::kError) err << "ssm monitor: " << error << "\n";
+            return k == LineSource::kError ? 1 : 0;
+        } else {
+            stream.line(k, line);
         }
-        if (k == LineSource::kTimeout) {
-            const int64_t elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - last_line).count();
-            emit(step_stale(*mon, cc, "no frame within the deadline (" + std::to_string(deadline_ms) + " ms)", f, last_ok,
-                            line_now, elapsed, last_now),
-                 false);
-            continue;
-        }
-        if (k == LineSource::kEnd || k == LineSource::kError) {
-            const int64_t elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - last_line).count();
-            emit(step_stale(*mon, cc, k == LineSource::kEnd ? "end of input" : error, f, last_ok, line_now, elapsed, last_now),
-                 false);
-            if (k == LineSource::kError) {
-                err << "ssm monitor: " << error << "\n";
-                return 1;
-            }
-            return 0;
-        }
-        ++lineno;
-        last_line = std::chrono::steady_clock::now();
-        if (k == LineSource::kLine && line.size() > kMaxLine) k = LineSource::kTooLong;
-        if (k == LineSource::kTooLong) {
-            emit(step_bad(*mon, cc, "line longer than " + std::to_string(kMaxLine) + " bytes", f, last_now), true);
-            last_ok = false;
-            line_now = last_now;
-            continue;
-        }
-        const LineResult r = step_line(*mon, cc, line, f, last_now);
-        last_ok = r.problem.empty();
-        line_now = last_now;
-        emit(r, true);
     }
 }
 

@@ -49,6 +49,58 @@ const CommandSpec& replay_spec() {
     return spec;
 }
 
+namespace {
+// --pairs HUMAN:ROBOT,...
+std::vector<std::pair<std::string, std::string>> parse_pairs(const std::string& p) {
+    std::vector<std::pair<std::string, std::string>> pairs;
+    size_t start = 0;
+    while (start <= p.size()) {
+        const size_t end = std::min(p.find(',', start), p.size());
+        const std::string item = p.substr(start, end - start);
+        const size_t colon = item.find(':');
+        if (colon == std::string::npos || colon == 0 || colon + 1 == item.size())
+            throw UsageError("--pairs: '" + item + "' is not HUMAN:ROBOT");
+        pairs.push_back({item.substr(0, colon), item.substr(colon + 1)});
+        start = end + 1;
+    }
+    return pairs;
+}
+
+// Time in each mode, first transitions, keypoint counts and the worst margin.
+void print_summary(const nlohmann::json& s, std::ostream& out) {
+    auto t = [](const nlohmann::json& v) { return v.is_null() ? std::string("never") : std::to_string(v.get<double>()) + " s"; };
+    out << "  time NORMAL/REDUCED/STOP: " << s["time_in_mode_s"]["NORMAL"].get<double>() << " / "
+        << s["time_in_mode_s"]["REDUCED"].get<double>() << " / " << s["time_in_mode_s"]["STOP"].get<double>() << " s\n";
+    out << "  first REDUCED " << t(s["first_reduced_t"]) << ", first STOP " << t(s["first_stop_t"]) << ", resumed "
+        << t(s["resumed_t"]) << "\n";
+    const auto& kc = s["keypoints"];
+    out << "  keypoints: " << kc["lifted"].get<size_t>() << " lifted, " << kc["not_detected"].get<size_t>() << " not detected, "
+        << kc["outside_image"].get<size_t>() << " outside the image, " << kc["no_depth"].get<size_t>() << " without trustworthy depth, "
+        << kc["not_deprojected"].get<size_t>() << " not deprojectable, " << kc["skeleton_dropped"].get<size_t>()
+        << " dropped by the skeleton check\n";
+    if (!s["worst_margin"].is_null())
+        out << "  worst margin " << s["worst_margin"]["margin"].get<double>() << " m (" << s["worst_margin"]["human"].get<std::string>()
+            << " / " << s["worst_margin"]["robot"].get<std::string>() << " at " << s["worst_margin"]["t"].get<double>() << " s)\n";
+}
+
+// The ground-truth verdict line; returns the verdict.
+std::string print_ground_truth(const nlohmann::json& g, std::ostream& out) {
+    const std::string verdict = g["verdict"].get<std::string>();
+    out << "  ground truth: " << verdict;
+    if (g.contains("pass_at_zero_tolerance"))
+        out << " at tolerance " << g["tolerance_m"].get<double>() << " m (at tolerance 0: "
+            << (g["pass_at_zero_tolerance"].get<bool>() ? "no pair below its S_g" : "pairs below their S_g") << ")";
+    if (g.contains("worst_margin_to_s_g_m") && !g["worst_margin_to_s_g_m"].is_null())
+        out << "; worst margin to the pair's S_g while moving " << g["worst_margin_to_s_g_m"].get<double>() << " m (tolerance "
+            << g["tolerance_m"].get<double>() << " m; " << g["violation_count"].get<size_t>() << " instants below S_g - tolerance, "
+            << g["violations_at_zero_tolerance"].get<size_t>() << " below S_g); premise violated in "
+            << g["premise_frames_violated"].get<size_t>() << " of " << g["frames_bodies_within_max_s_g"].get<size_t>()
+            << " frames with the bodies within max S_g";
+    out << "\n";
+    return verdict;
+}
+}  // namespace
+
 int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const Args a = parse_args(argc, argv, 2, replay_spec());
     if (a.help) {
@@ -62,19 +114,7 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
     ReplayOptions o;
     o.closed_loop = !a.get("open-loop");
     o.force = a.get("force").has_value();
-    if (auto p = a.get("pairs")) {
-        o.pairs.clear();
-        size_t start = 0;
-        while (start <= p->size()) {
-            const size_t end = std::min(p->find(',', start), p->size());
-            const std::string item = p->substr(start, end - start);
-            const size_t colon = item.find(':');
-            if (colon == std::string::npos || colon == 0 || colon + 1 == item.size())
-                throw UsageError("--pairs: '" + item + "' is not HUMAN:ROBOT");
-            o.pairs.push_back({item.substr(0, colon), item.substr(colon + 1)});
-            start = end + 1;
-        }
-    }
+    if (auto p = a.get("pairs")) o.pairs = parse_pairs(*p);
     ReplaySource src;
     try {
         src = session_source(a.positional[0]);
@@ -91,36 +131,9 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const ReplayResult r = replay(src, cc, o);
     write_replay(*a.get("out"), src, cc, o, r);
     const auto& s = r.summary;
-    auto t = [](const nlohmann::json& v) { return v.is_null() ? std::string("never") : std::to_string(v.get<double>()) + " s"; };
     out << "replay: " << a.positional[0] << " -> " << *a.get("out") << "\n";
-    out << "  time NORMAL/REDUCED/STOP: " << s["time_in_mode_s"]["NORMAL"].get<double>() << " / "
-        << s["time_in_mode_s"]["REDUCED"].get<double>() << " / " << s["time_in_mode_s"]["STOP"].get<double>() << " s\n";
-    out << "  first REDUCED " << t(s["first_reduced_t"]) << ", first STOP " << t(s["first_stop_t"]) << ", resumed "
-        << t(s["resumed_t"]) << "\n";
-    const auto& kc = s["keypoints"];
-    out << "  keypoints: " << kc["lifted"].get<size_t>() << " lifted, " << kc["not_detected"].get<size_t>() << " not detected, "
-        << kc["outside_image"].get<size_t>() << " outside the image, " << kc["no_depth"].get<size_t>() << " without trustworthy depth, "
-        << kc["not_deprojected"].get<size_t>() << " not deprojectable, " << kc["skeleton_dropped"].get<size_t>()
-        << " dropped by the skeleton check\n";
-    if (!s["worst_margin"].is_null())
-        out << "  worst margin " << s["worst_margin"]["margin"].get<double>() << " m (" << s["worst_margin"]["human"].get<std::string>()
-            << " / " << s["worst_margin"]["robot"].get<std::string>() << " at " << s["worst_margin"]["t"].get<double>() << " s)\n";
-    if (s.contains("ground_truth")) {
-        const auto& g = s["ground_truth"];
-        const std::string verdict = g["verdict"].get<std::string>();
-        out << "  ground truth: " << verdict;
-        if (g.contains("pass_at_zero_tolerance"))
-            out << " at tolerance " << g["tolerance_m"].get<double>() << " m (at tolerance 0: "
-                << (g["pass_at_zero_tolerance"].get<bool>() ? "no pair below its S_g" : "pairs below their S_g") << ")";
-        if (g.contains("worst_margin_to_s_g_m") && !g["worst_margin_to_s_g_m"].is_null())
-            out << "; worst margin to the pair's S_g while moving " << g["worst_margin_to_s_g_m"].get<double>() << " m (tolerance "
-                << g["tolerance_m"].get<double>() << " m; " << g["violation_count"].get<size_t>() << " instants below S_g - tolerance, "
-                << g["violations_at_zero_tolerance"].get<size_t>() << " below S_g); premise violated in "
-                << g["premise_frames_violated"].get<size_t>() << " of " << g["frames_bodies_within_max_s_g"].get<size_t>()
-                << " frames with the bodies within max S_g";
-        out << "\n";
-        return verdict == "FAIL" ? 1 : 0;
-    }
+    print_summary(s, out);
+    if (s.contains("ground_truth")) return print_ground_truth(s["ground_truth"], out) == "FAIL" ? 1 : 0;
     return 0;
 }
 

@@ -122,47 +122,31 @@ std::string show(const json& v) {
     return s;
 }
 
-json parse(const std::string& text, const std::string& source, const Limits& lim, const char* whole) {
-    if (text.size() > lim.max_bytes)
-        throw InputError(source, "/", whole, "larger than " + std::to_string(lim.max_bytes) + " bytes");
-    // The path of keys and indices to the current value, for pointers.
-    struct Level {
-        bool object;
-        std::set<std::string> keys;
-        std::string key;
-        std::size_t index;
-    };
-    std::vector<Level> stack;
-    auto pointer = [&](std::size_t upto) {
-        std::string p;
-        for (std::size_t d = 0; d < upto && d < stack.size(); ++d) {
-            const Level& l = stack[d];
-            p += "/" + (l.object ? escape_pointer(l.key) : std::to_string(l.index));
-        }
-        return p.empty() ? std::string("/") : p;
-    };
-    auto value_done = [&]() {  // a value of the enclosing array ended
-        if (!stack.empty() && !stack.back().object) ++stack.back().index;
-    };
-    auto cb = [&](int /*depth*/, json::parse_event_t ev, json& parsed) -> bool {
+namespace {
+// The path of keys and indices to the value being parsed (for pointers), and
+// the refusals made while parsing: a duplicate key, nesting too deep.
+class KeyPath {
+public:
+    explicit KeyPath(int max_depth) : max_depth_(max_depth) {}
+    bool event(json::parse_event_t ev, json& parsed) {
         switch (ev) {
             case json::parse_event_t::object_start:
             case json::parse_event_t::array_start:
-                if (int(stack.size()) >= lim.max_depth)
-                    throw Stop{pointer(stack.size()), "(nesting)",
-                               "nested deeper than " + std::to_string(lim.max_depth) + " levels"};
-                stack.push_back(Level{ev == json::parse_event_t::object_start, {}, {}, 0});
+                if (int(stack_.size()) >= max_depth_)
+                    throw Stop{pointer(stack_.size()), "(nesting)",
+                               "nested deeper than " + std::to_string(max_depth_) + " levels"};
+                stack_.push_back(Level{ev == json::parse_event_t::object_start, {}, {}, 0});
                 break;
             case json::parse_event_t::object_end:
             case json::parse_event_t::array_end:
-                stack.pop_back();
+                stack_.pop_back();
                 value_done();
                 break;
             case json::parse_event_t::key: {
                 const std::string k = parsed.get<std::string>();
-                Level& l = stack.back();
+                Level& l = stack_.back();
                 l.key = k;
-                if (!l.keys.insert(k).second) throw Stop{pointer(stack.size()), show(json(k)), "duplicate key"};
+                if (!l.keys.insert(k).second) throw Stop{pointer(stack_.size()), show(json(k)), "duplicate key"};
                 break;
             }
             case json::parse_event_t::value:
@@ -170,7 +154,36 @@ json parse(const std::string& text, const std::string& source, const Limits& lim
                 break;
         }
         return true;
+    }
+
+private:
+    struct Level {
+        bool object;
+        std::set<std::string> keys;
+        std::string key;
+        std::size_t index;
     };
+    std::string pointer(std::size_t upto) const {
+        std::string p;
+        for (std::size_t d = 0; d < upto && d < stack_.size(); ++d) {
+            const Level& l = stack_[d];
+            p += "/" + (l.object ? escape_pointer(l.key) : std::to_string(l.index));
+        }
+        return p.empty() ? std::string("/") : p;
+    }
+    void value_done() {  // a value of the enclosing array ended
+        if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
+    }
+    int max_depth_;
+    std::vector<Level> stack_;
+};
+}  // namespace
+
+json parse(const std::string& text, const std::string& source, const Limits& lim, const char* whole) {
+    if (text.size() > lim.max_bytes)
+        throw InputError(source, "/", whole, "larger than " + std::to_string(lim.max_bytes) + " bytes");
+    KeyPath path(lim.max_depth);
+    auto cb = [&](int /*depth*/, json::parse_event_t ev, json& parsed) -> bool { return path.event(ev, parsed); };
     try {
         return json::parse(text, cb);
     } catch (const Stop& s) {

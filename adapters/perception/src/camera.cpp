@@ -82,6 +82,62 @@ std::optional<Eigen::Vector2d> project(const Intrinsics& in, const Eigen::Vector
     return Eigen::Vector2d(d.x() * in.fx + in.ppx, d.y() * in.fy + in.ppy);
 }
 
+namespace {
+// Brown-Conrady family: undistorts (x, y) in place by fixed-point iteration
+// from the distorted normalised point (xo, yo); false when it diverges or
+// does not reproduce the point.
+bool undistort_brown(const Intrinsics& in, double xo, double yo, double& x, double& y) {
+    const auto& k = in.coeffs;
+    bool converged = false;
+    for (int it = 0; it < 200; ++it) {
+        const double r2 = x * x + y * y;
+        const double icdist = 1.0 / (1 + ((k[4] * r2 + k[1]) * r2 + k[0]) * r2);
+        double dx, dy;
+        if (in.model == Distortion::BrownConrady) {
+            dx = 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x);
+            dy = 2 * k[3] * x * y + k[2] * (r2 + 2 * y * y);
+        } else {
+            const double xq = x / icdist, yq = y / icdist;
+            dx = 2 * k[2] * xq * yq + k[3] * (r2 + 2 * xq * xq);
+            dy = 2 * k[3] * xq * yq + k[2] * (r2 + 2 * yq * yq);
+        }
+        const double nx = (xo - dx) * icdist, ny = (yo - dy) * icdist;
+        const double change = std::fabs(nx - x) + std::fabs(ny - y);
+        x = nx;
+        y = ny;
+        if (!std::isfinite(x) || !std::isfinite(y)) return false;
+        if (change < 1e-16) {
+            converged = true;
+            break;
+        }
+    }
+    const Eigen::Vector2d back = distort(in, x, y);
+    if (!converged && (std::fabs(back.x() - xo) + std::fabs(back.y() - yo)) > 1e-12) return false;
+    return true;
+}
+
+// Kannala-Brandt 4: Newton on theta; false outside the forward hemisphere.
+bool undistort_kb4(const Intrinsics& in, double& x, double& y) {
+    const auto& k = in.coeffs;
+    const double rd = std::max(std::sqrt(x * x + y * y), kEps);
+    double th = rd;
+    for (int it = 0; it < 50; ++it) {  // Newton on theta (1 + k1 t^2 + ...) = rd
+        const double t2 = th * th;
+        const double f = th * (1 + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3])))) - rd;
+        const double df = 1 + t2 * (3 * k[0] + t2 * (5 * k[1] + t2 * (7 * k[2] + t2 * 9 * k[3])));
+        if (df == 0) return false;
+        const double step = f / df;
+        th -= step;
+        if (std::fabs(step) < 1e-16) break;
+    }
+    if (!(th >= 0 && th < M_PI / 2)) return false;
+    const double r = std::tan(th);
+    x *= r / rd;
+    y *= r / rd;
+    return true;
+}
+}  // namespace
+
 std::optional<Eigen::Vector3d> deproject(const Intrinsics& in, double u, double v, double z) {
     if (!(z > 0) || !std::isfinite(u) || !std::isfinite(v) || !std::isfinite(z)) return std::nullopt;
     const double xo = (u - in.ppx) / in.fx, yo = (v - in.ppy) / in.fy;
@@ -92,34 +148,9 @@ std::optional<Eigen::Vector3d> deproject(const Intrinsics& in, double u, double 
             break;
         case Distortion::ModifiedBrownConrady:
         case Distortion::InverseBrownConrady:
-        case Distortion::BrownConrady: {
-            bool converged = false;
-            for (int it = 0; it < 200; ++it) {
-                const double r2 = x * x + y * y;
-                const double icdist = 1.0 / (1 + ((k[4] * r2 + k[1]) * r2 + k[0]) * r2);
-                double dx, dy;
-                if (in.model == Distortion::BrownConrady) {
-                    dx = 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x);
-                    dy = 2 * k[3] * x * y + k[2] * (r2 + 2 * y * y);
-                } else {
-                    const double xq = x / icdist, yq = y / icdist;
-                    dx = 2 * k[2] * xq * yq + k[3] * (r2 + 2 * xq * xq);
-                    dy = 2 * k[3] * xq * yq + k[2] * (r2 + 2 * yq * yq);
-                }
-                const double nx = (xo - dx) * icdist, ny = (yo - dy) * icdist;
-                const double change = std::fabs(nx - x) + std::fabs(ny - y);
-                x = nx;
-                y = ny;
-                if (!std::isfinite(x) || !std::isfinite(y)) return std::nullopt;
-                if (change < 1e-16) {
-                    converged = true;
-                    break;
-                }
-            }
-            const Eigen::Vector2d back = distort(in, x, y);
-            if (!converged && (std::fabs(back.x() - xo) + std::fabs(back.y() - yo)) > 1e-12) return std::nullopt;
+        case Distortion::BrownConrady:
+            if (!undistort_brown(in, xo, yo, x, y)) return std::nullopt;
             break;
-        }
         case Distortion::FTheta: {
             const double rd = std::max(std::sqrt(x * x + y * y), kEps);
             if (!(k[0] * rd < M_PI / 2)) return std::nullopt;
@@ -128,24 +159,9 @@ std::optional<Eigen::Vector3d> deproject(const Intrinsics& in, double u, double 
             y *= r / rd;
             break;
         }
-        case Distortion::KannalaBrandt4: {
-            const double rd = std::max(std::sqrt(x * x + y * y), kEps);
-            double th = rd;
-            for (int it = 0; it < 50; ++it) {  // Newton on theta (1 + k1 t^2 + ...) = rd
-                const double t2 = th * th;
-                const double f = th * (1 + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3])))) - rd;
-                const double df = 1 + t2 * (3 * k[0] + t2 * (5 * k[1] + t2 * (7 * k[2] + t2 * 9 * k[3])));
-                if (df == 0) return std::nullopt;
-                const double step = f / df;
-                th -= step;
-                if (std::fabs(step) < 1e-16) break;
-            }
-            if (!(th >= 0 && th < M_PI / 2)) return std::nullopt;
-            const double r = std::tan(th);
-            x *= r / rd;
-            y *= r / rd;
+        case Distortion::KannalaBrandt4:
+            if (!undistort_kb4(in, x, y)) return std::nullopt;
             break;
-        }
     }
     return Eigen::Vector3d(z * x, z * y, z);
 }
@@ -299,94 +315,103 @@ Intrinsics load_opencv_filestorage_unchecked(const std::string& path) {
     return in;
 }
 
+namespace {
+// camera_calibration_parsers INI into `in`.
+void read_ros_ini(const std::string& text, const std::string& path, Intrinsics& in) {
+    // camera_calibration_parsers INI: [image] width/height, [name] camera matrix, distortion, ...
+    std::stringstream ss(text);
+    std::string line, key;
+    std::map<std::string, std::string> values;
+    while (std::getline(ss, line)) {
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+        if (line.empty() || line[0] == '#') continue;
+        if (line[0] == '[') continue;
+        if (std::isalpha(static_cast<unsigned char>(line[0]))) {
+            key = line;
+            values[key] = "";
+        } else if (!key.empty()) {
+            values[key] += " " + line;
+        }
+    }
+    auto need = [&](const char* k) {
+        if (!values.count(k)) throw CameraError(path + ": [" + std::string(k) + "]: missing");
+        return numbers_in(values[k]);
+    };
+    const auto w = need("width"), h = need("height");
+    if (w.size() != 1 || h.size() != 1) throw CameraError(path + ": width/height: must be one number each");
+    in.width = dimension(w[0], path, "width");
+    in.height = dimension(h[0], path, "height");
+    from_k(in, need("camera matrix"), path, "camera matrix");
+    from_d(in, need("distortion"), path, "distortion");
+}
+
+// ROS camera_info YAML into `in`.
+void read_ros_yaml(const std::string& text, const std::string& path, Intrinsics& in) {
+    // ROS camera_info YAML: image_width, image_height, camera_matrix: {rows, cols, data: [...]},
+    // distortion_model, distortion_coefficients: {data: [...]}.
+    // Top-level "key: value" lines, and "key:" blocks with a "data: [...]" list.
+    std::vector<std::string> lines;
+    {
+        std::stringstream ls(text);
+        std::string l;
+        while (std::getline(ls, l)) {
+            while (!l.empty() && (l.back() == '\r' || l.back() == ' ')) l.pop_back();
+            lines.push_back(l);
+        }
+    }
+    auto scalar = [&](const std::string& k) -> std::optional<std::string> {
+        for (const auto& l : lines)
+            if (l.rfind(k + ":", 0) == 0) {
+                std::string v = l.substr(k.size() + 1);
+                v.erase(0, std::min(v.find_first_not_of(" \t"), v.size()));
+                return v;
+            }
+        return std::nullopt;
+    };
+    auto data = [&](const std::string& k) {
+        for (size_t i = 0; i < lines.size(); ++i) {
+            if (lines[i].rfind(k + ":", 0) != 0) continue;
+            std::string joined;
+            for (size_t j = i + 1; j < lines.size() && (lines[j].empty() || lines[j][0] == ' '); ++j) joined += " " + lines[j];
+            const size_t d = joined.find("data:");
+            const size_t open = joined.find('[', d == std::string::npos ? 0 : d);
+            const size_t close = joined.find(']', open == std::string::npos ? 0 : open);
+            if (d == std::string::npos || open == std::string::npos || close == std::string::npos) break;
+            return numbers_in(joined.substr(open + 1, close - open - 1));
+        }
+        throw CameraError(path + ": " + k + "/data: missing");
+    };
+    const auto w = scalar("image_width"), h = scalar("image_height");
+    if (!w || !h) throw CameraError(path + ": image_width/image_height: missing");
+    try {
+        in.width = dimension(std::stod(*w), path, "image_width");
+        in.height = dimension(std::stod(*h), path, "image_height");
+    } catch (const CameraError&) {
+        throw;
+    } catch (const std::exception&) {
+        throw CameraError(path + ": image_width/image_height: not numbers");
+    }
+    from_k(in, data("camera_matrix"), path, "camera_matrix");
+    if (auto model = scalar("distortion_model")) {
+        std::string m = *model;
+        while (!m.empty() && (m.back() == ' ' || m.back() == '\r')) m.pop_back();
+        if (m != "plumb_bob" && m != "rational_polynomial" && m != "equidistant")
+            throw CameraError(path + ": distortion_model: '" + m + "': not supported (plumb_bob, equidistant)");
+        if (m == "rational_polynomial") throw CameraError(path + ": distortion_model: 'rational_polynomial': not supported (8 coefficients)");
+        in.model = m == "equidistant" ? Distortion::KannalaBrandt4 : Distortion::BrownConrady;
+    }
+    const Distortion keep = in.model;
+    from_d(in, data("distortion_coefficients"), path, "distortion_coefficients");
+    if (keep != Distortion::None) in.model = keep;
+}
+}  // namespace
+
 Intrinsics load_ros_camera_info(const std::string& path) {
     const std::string text = slurp(path);
     Intrinsics in;
     const bool ini = path.size() >= 4 && path.compare(path.size() - 4, 4, ".ini") == 0;
-    if (ini) {
-        // camera_calibration_parsers INI: [image] width/height, [name] camera matrix, distortion, ...
-        std::stringstream ss(text);
-        std::string line, key;
-        std::map<std::string, std::string> values;
-        while (std::getline(ss, line)) {
-            while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
-            if (line.empty() || line[0] == '#') continue;
-            if (line[0] == '[') continue;
-            if (std::isalpha(static_cast<unsigned char>(line[0]))) {
-                key = line;
-                values[key] = "";
-            } else if (!key.empty()) {
-                values[key] += " " + line;
-            }
-        }
-        auto need = [&](const char* k) {
-            if (!values.count(k)) throw CameraError(path + ": [" + std::string(k) + "]: missing");
-            return numbers_in(values[k]);
-        };
-        const auto w = need("width"), h = need("height");
-        if (w.size() != 1 || h.size() != 1) throw CameraError(path + ": width/height: must be one number each");
-        in.width = dimension(w[0], path, "width");
-        in.height = dimension(h[0], path, "height");
-        from_k(in, need("camera matrix"), path, "camera matrix");
-        from_d(in, need("distortion"), path, "distortion");
-    } else {
-        // ROS camera_info YAML: image_width, image_height, camera_matrix: {rows, cols, data: [...]},
-        // distortion_model, distortion_coefficients: {data: [...]}.
-        // Top-level "key: value" lines, and "key:" blocks with a "data: [...]" list.
-        std::vector<std::string> lines;
-        {
-            std::stringstream ls(text);
-            std::string l;
-            while (std::getline(ls, l)) {
-                while (!l.empty() && (l.back() == '\r' || l.back() == ' ')) l.pop_back();
-                lines.push_back(l);
-            }
-        }
-        auto scalar = [&](const std::string& k) -> std::optional<std::string> {
-            for (const auto& l : lines)
-                if (l.rfind(k + ":", 0) == 0) {
-                    std::string v = l.substr(k.size() + 1);
-                    v.erase(0, std::min(v.find_first_not_of(" \t"), v.size()));
-                    return v;
-                }
-            return std::nullopt;
-        };
-        auto data = [&](const std::string& k) {
-            for (size_t i = 0; i < lines.size(); ++i) {
-                if (lines[i].rfind(k + ":", 0) != 0) continue;
-                std::string joined;
-                for (size_t j = i + 1; j < lines.size() && (lines[j].empty() || lines[j][0] == ' '); ++j) joined += " " + lines[j];
-                const size_t d = joined.find("data:");
-                const size_t open = joined.find('[', d == std::string::npos ? 0 : d);
-                const size_t close = joined.find(']', open == std::string::npos ? 0 : open);
-                if (d == std::string::npos || open == std::string::npos || close == std::string::npos) break;
-                return numbers_in(joined.substr(open + 1, close - open - 1));
-            }
-            throw CameraError(path + ": " + k + "/data: missing");
-        };
-        const auto w = scalar("image_width"), h = scalar("image_height");
-        if (!w || !h) throw CameraError(path + ": image_width/image_height: missing");
-        try {
-            in.width = dimension(std::stod(*w), path, "image_width");
-            in.height = dimension(std::stod(*h), path, "image_height");
-        } catch (const CameraError&) {
-            throw;
-        } catch (const std::exception&) {
-            throw CameraError(path + ": image_width/image_height: not numbers");
-        }
-        from_k(in, data("camera_matrix"), path, "camera_matrix");
-        if (auto model = scalar("distortion_model")) {
-            std::string m = *model;
-            while (!m.empty() && (m.back() == ' ' || m.back() == '\r')) m.pop_back();
-            if (m != "plumb_bob" && m != "rational_polynomial" && m != "equidistant")
-                throw CameraError(path + ": distortion_model: '" + m + "': not supported (plumb_bob, equidistant)");
-            if (m == "rational_polynomial") throw CameraError(path + ": distortion_model: 'rational_polynomial': not supported (8 coefficients)");
-            in.model = m == "equidistant" ? Distortion::KannalaBrandt4 : Distortion::BrownConrady;
-        }
-        const Distortion keep = in.model;
-        from_d(in, data("distortion_coefficients"), path, "distortion_coefficients");
-        if (keep != Distortion::None) in.model = keep;
-    }
+    if (ini) read_ros_ini(text, path, in);
+    else read_ros_yaml(text, path, in);
     check(in, path);
     return in;
 }

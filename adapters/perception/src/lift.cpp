@@ -181,6 +181,34 @@ Fit fit_rigid(const std::vector<Eigen::Vector3d>& cam, const std::vector<Eigen::
     return f;
 }
 
+namespace {
+// CSV: a header line, then cx,cy,cz,rx,ry,rz per pair.
+void pairs_from_csv(const std::string& text, const std::string& path, std::vector<Eigen::Vector3d>& cam,
+                    std::vector<Eigen::Vector3d>& rob) {
+    std::stringstream in(text);
+    std::string line;
+    size_t lineno = 0;
+    while (std::getline(in, line)) {
+        ++lineno;
+        if (lineno == 1 || line.find_first_not_of(" \r") == std::string::npos) continue;  // header
+        std::stringstream ls(line);
+        std::string cell;
+        std::vector<double> v;
+        while (std::getline(ls, cell, ',')) {
+            try {
+                size_t used = 0;
+                v.push_back(std::stod(cell, &used));
+            } catch (...) {
+                throw CalibrationError(path + ":" + std::to_string(lineno) + ": '" + cell + "' is not a number");
+            }
+        }
+        if (v.size() != 6) throw CalibrationError(path + ":" + std::to_string(lineno) + ": needs 6 numbers cx,cy,cz,rx,ry,rz");
+        cam.emplace_back(v[0], v[1], v[2]);
+        rob.emplace_back(v[3], v[4], v[5]);
+    }
+}
+}  // namespace
+
 void load_pairs(const std::string& path, std::vector<Eigen::Vector3d>& cam, std::vector<Eigen::Vector3d>& rob) {
     std::string text;
     try {
@@ -191,27 +219,7 @@ void load_pairs(const std::string& path, std::vector<Eigen::Vector3d>& cam, std:
     cam.clear();
     rob.clear();
     if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
-        std::stringstream in(text);
-        std::string line;
-        size_t lineno = 0;
-        while (std::getline(in, line)) {
-            ++lineno;
-            if (lineno == 1 || line.find_first_not_of(" \r") == std::string::npos) continue;  // header
-            std::stringstream ls(line);
-            std::string cell;
-            std::vector<double> v;
-            while (std::getline(ls, cell, ',')) {
-                try {
-                    size_t used = 0;
-                    v.push_back(std::stod(cell, &used));
-                } catch (...) {
-                    throw CalibrationError(path + ":" + std::to_string(lineno) + ": '" + cell + "' is not a number");
-                }
-            }
-            if (v.size() != 6) throw CalibrationError(path + ":" + std::to_string(lineno) + ": needs 6 numbers cx,cy,cz,rx,ry,rz");
-            cam.emplace_back(v[0], v[1], v[2]);
-            rob.emplace_back(v[3], v[4], v[5]);
-        }
+        pairs_from_csv(text, path, cam, rob);
         return;
     }
     try {

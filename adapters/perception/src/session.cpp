@@ -16,6 +16,42 @@ namespace fs = std::filesystem;
 
 // The strict reader (REQ-INP-001, REQ-INP-002): every key of spec/session.md
 // and nothing else; a misspelt lift option is refused, never ignored.
+namespace {
+// "lift": the lifting parameters, each optional.
+void read_lift(ssm::json::Obj& o, const nlohmann::json& j, Session& s) {
+    if (o.has("lift")) {
+        ssm::json::Obj l = o.object("lift");
+        s.lift.window = int(l.integer_or("window", 0, 32, s.lift.window));
+        s.lift.min_valid = int(l.integer_or("min_valid", 1, 65 * 65, s.lift.min_valid));
+        s.lift.min_depth_m = l.number_or("min_depth", s.lift.min_depth_m);
+        s.lift.max_depth_m = l.number_or("max_depth", s.lift.max_depth_m);
+        s.lift.max_spread_m = l.number_or("max_spread", s.lift.max_spread_m);
+        s.lift.skeleton_slack_m = l.number_or("skeleton_slack", s.lift.skeleton_slack_m);
+        s.lift.skeleton_min_confidence = l.number_or("skeleton_min_confidence", s.lift.skeleton_min_confidence);
+        l.finish();
+        if (!(s.lift.min_depth_m < s.lift.max_depth_m))
+            o.fail("lift", ssm::json::show(j["lift"]), "min_depth must be below max_depth");
+    }
+}
+
+// "frames": time-ordered, with their files resolved against the session folder.
+void read_frames(ssm::json::Obj& o, const std::string& path, const std::string& dir, Session& s) {
+    auto rel = [&](const std::string& p) { return (fs::path(dir) / p).string(); };
+    const nlohmann::json& frames = o.array("frames");
+    if (frames.empty()) o.fail("frames", "[]", "no frames");
+    for (size_t k = 0; k < frames.size(); ++k) {
+        const std::string where = "/frames/" + std::to_string(k);
+        ssm::json::Obj f(path, frames[k], where);
+        SessionFrame sf{f.number("t"), rel(f.string("keypoints")), rel(f.string("depth")), ""};
+        if (f.has("color")) sf.color = rel(f.string("color"));
+        f.finish();
+        if (!s.frames.empty() && sf.t < s.frames.back().t)
+            f.fail("t", ssm::json::show(frames[k]["t"]), "time goes backwards");
+        s.frames.push_back(sf);
+    }
+}
+}  // namespace
+
 Session load_session(const std::string& dir) {
     const std::string path = (fs::path(dir) / "session.json").string();
     Session s;
@@ -46,19 +82,7 @@ Session load_session(const std::string& dir) {
             s.intrinsics.depth_scale = ds;
         }
         s.calibration = load_calibration(rel(o.string("calibration")));
-        if (o.has("lift")) {
-            ssm::json::Obj l = o.object("lift");
-            s.lift.window = int(l.integer_or("window", 0, 32, s.lift.window));
-            s.lift.min_valid = int(l.integer_or("min_valid", 1, 65 * 65, s.lift.min_valid));
-            s.lift.min_depth_m = l.number_or("min_depth", s.lift.min_depth_m);
-            s.lift.max_depth_m = l.number_or("max_depth", s.lift.max_depth_m);
-            s.lift.max_spread_m = l.number_or("max_spread", s.lift.max_spread_m);
-            s.lift.skeleton_slack_m = l.number_or("skeleton_slack", s.lift.skeleton_slack_m);
-            s.lift.skeleton_min_confidence = l.number_or("skeleton_min_confidence", s.lift.skeleton_min_confidence);
-            l.finish();
-            if (!(s.lift.min_depth_m < s.lift.max_depth_m))
-                o.fail("lift", ssm::json::show(j["lift"]), "min_depth must be below max_depth");
-        }
+        read_lift(o, j, s);
         if (o.has("joints")) s.joints = rel(o.string("joints"));
         if (o.has("ground_truth")) s.ground_truth = rel(o.string("ground_truth"));  // read by ssm replay
         if (o.has("capture")) {  // the record of ssm capture
@@ -69,18 +93,7 @@ Session load_session(const std::string& dir) {
             (void)c.integer("skipped_out_of_order", 0, INT64_MAX);
             c.finish();
         }
-        const nlohmann::json& frames = o.array("frames");
-        if (frames.empty()) o.fail("frames", "[]", "no frames");
-        for (size_t k = 0; k < frames.size(); ++k) {
-            const std::string where = "/frames/" + std::to_string(k);
-            ssm::json::Obj f(path, frames[k], where);
-            SessionFrame sf{f.number("t"), rel(f.string("keypoints")), rel(f.string("depth")), ""};
-            if (f.has("color")) sf.color = rel(f.string("color"));
-            f.finish();
-            if (!s.frames.empty() && sf.t < s.frames.back().t)
-                f.fail("t", ssm::json::show(frames[k]["t"]), "time goes backwards");
-            s.frames.push_back(sf);
-        }
+        read_frames(o, path, dir, s);
         o.finish();
     } catch (const ssm::json::InputError& e) {
         throw CameraError(e.what());

@@ -71,25 +71,37 @@ InstantTruth instant_truth(const sim::Body& human, const sim::Body& robot, const
     return out;
 }
 
-json ground_truth_summary(const std::vector<TruthSample>& samples, const std::vector<LiftErrors>& lift,
-                          const std::vector<std::string>& hn, const std::vector<std::string>& rn, double tolerance,
-                          bool between_frames_checked) {
-    size_t moving = 0, moving_frames = 0, relevant = 0, premise_frames = 0;
-    json violations = json::array();  // the first 50
-    size_t n_violations = 0, n_violations0 = 0;
-    std::optional<double> worst_margin, worst_t, min_body_moving;
+namespace {
+std::string name_of(int i, const std::vector<std::string>& n) {
+    return i >= 0 && size_t(i) < n.size() ? n[size_t(i)] : std::string("-");
+}
+
+// Lift errors per keypoint: how many were lifted, how many above the tolerance, the largest.
+json lift_errors_per_keypoint(const std::vector<LiftErrors>& lift, const std::vector<std::string>& hn, double tolerance) {
     std::map<std::string, size_t> over_per_kp, used_per_kp;
     std::map<std::string, double> max_err_per_kp;
-    const auto name_of = [&](int i, const std::vector<std::string>& n) { return i >= 0 && size_t(i) < n.size() ? n[size_t(i)] : std::string("-"); };
     for (const auto& f : lift)
         for (const auto& [k, e] : f.all) {
             ++used_per_kp[name_of(k, hn)];
             max_err_per_kp[name_of(k, hn)] = std::max(max_err_per_kp[name_of(k, hn)], e);
             if (e > tolerance) ++over_per_kp[name_of(k, hn)];
         }
-    json premise = json::array();
-    for (const TruthSample& s : samples) {
-        if (!s.moving) continue;
+    json per_kp = json::object();
+    for (const auto& [k, n] : used_per_kp)
+        per_kp[k] = {{"lifted", n}, {"over_tolerance", over_per_kp[k]}, {"max_error_m", max_err_per_kp[k]}};
+    return per_kp;
+}
+
+// The counts over the instants while the robot moves.
+struct Tally {
+    size_t moving = 0, moving_frames = 0, relevant = 0, premise_frames = 0;
+    json violations = json::array();  // the first 50
+    size_t n_violations = 0, n_violations0 = 0;
+    std::optional<double> worst_margin, worst_t, min_body_moving;
+    json premise = json::array();  // the first 20
+
+    void add(const TruthSample& s, const std::vector<LiftErrors>& lift, const std::vector<std::string>& hn,
+             const std::vector<std::string>& rn, double tolerance) {
         ++moving;
         if (s.at_frame) ++moving_frames;
         if (!min_body_moving || s.body_distance < *min_body_moving) min_body_moving = s.body_distance;
@@ -114,15 +126,23 @@ json ground_truth_summary(const std::vector<TruthSample>& samples, const std::ve
             }
         }
     }
-    std::string verdict;
-    if (moving == 0) verdict = "no verdict: the robot never moved";
-    else if (n_violations > 0) verdict = "FAIL";
-    else if (premise_frames > 0) verdict = "premise violated";
-    else if (!between_frames_checked) verdict = "incomplete: not checked between frames";
-    else verdict = "PASS";
-    json per_kp = json::object();
-    for (const auto& [k, n] : used_per_kp)
-        per_kp[k] = {{"lifted", n}, {"over_tolerance", over_per_kp[k]}, {"max_error_m", max_err_per_kp[k]}};
+    std::string verdict(bool between_frames_checked) const {
+        if (moving == 0) return "no verdict: the robot never moved";
+        if (n_violations > 0) return "FAIL";
+        if (premise_frames > 0) return "premise violated";
+        if (!between_frames_checked) return "incomplete: not checked between frames";
+        return "PASS";
+    }
+};
+}  // namespace
+
+json ground_truth_summary(const std::vector<TruthSample>& samples, const std::vector<LiftErrors>& lift,
+                          const std::vector<std::string>& hn, const std::vector<std::string>& rn, double tolerance,
+                          bool between_frames_checked) {
+    Tally c;
+    for (const TruthSample& s : samples)
+        if (s.moving) c.add(s, lift, hn, rn, tolerance);
+    const std::string verdict = c.verdict(between_frames_checked);
     return {{"verdict", verdict},
             {"pass", verdict == "PASS"},
             {"claim", "while the robot moves, every pair's true distance (body points assigned to their nearest keypoint) "
@@ -130,19 +150,19 @@ json ground_truth_summary(const std::vector<TruthSample>& samples, const std::ve
             {"tolerance_m", tolerance},
             {"assignment_grid_delta_m", truth_sampling_delta()},
             {"between_frames_checked", between_frames_checked},
-            {"instants_moving", moving},
-            {"frames_moving", moving_frames},
-            {"frames_bodies_within_max_s_g", relevant},
-            {"worst_margin_to_s_g_m", opt(worst_margin)},
-            {"t_worst_margin", opt(worst_t)},
-            {"min_true_distance_moving_m", opt(min_body_moving)},
-            {"violations", violations},
-            {"violation_count", n_violations},
-            {"violations_at_zero_tolerance", n_violations0},
-            {"pass_at_zero_tolerance", moving > 0 && n_violations0 == 0},
-            {"premise_frames_violated", premise_frames},
-            {"premise_violations", premise},
-            {"lift_errors_per_keypoint", per_kp}};
+            {"instants_moving", c.moving},
+            {"frames_moving", c.moving_frames},
+            {"frames_bodies_within_max_s_g", c.relevant},
+            {"worst_margin_to_s_g_m", opt(c.worst_margin)},
+            {"t_worst_margin", opt(c.worst_t)},
+            {"min_true_distance_moving_m", opt(c.min_body_moving)},
+            {"violations", c.violations},
+            {"violation_count", c.n_violations},
+            {"violations_at_zero_tolerance", c.n_violations0},
+            {"pass_at_zero_tolerance", c.moving > 0 && c.n_violations0 == 0},
+            {"premise_frames_violated", c.premise_frames},
+            {"premise_violations", c.premise},
+            {"lift_errors_per_keypoint", lift_errors_per_keypoint(lift, hn, tolerance)}};
 }
 
 }  // namespace ssm::pipeline

@@ -28,80 +28,89 @@ std::string esc(const std::string& s) {
 }
 }  // namespace
 
-std::string distance_svg(const DistancePlot& p) {
-    const double W = 800, H = 420, L = 70, R = 20, T = 40, B = 50;
-    const double t0 = p.t.empty() ? 0 : p.t.front(), t1 = p.t.empty() ? 1 : std::max(p.t.back(), t0 + 1e-6);
-    double ymax = std::max(p.s_d_red, p.s_d) * 1.6;
-    for (const auto& d : p.distance)
-        if (d) ymax = std::max(ymax, *d);
-    ymax = std::min(ymax, std::max(p.s_d_red * 6, 1.0));
-    ymax = std::ceil(ymax * 10) / 10;
-    auto X = [&](double t) { return L + (t - t0) / (t1 - t0) * (W - L - R); };
-    auto Y = [&](double d) { return T + (1 - std::clamp(d, 0.0, ymax) / ymax) * (H - T - B); };
-    std::ostringstream s;
-    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << " "
-      << H << "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"12\">\n";
-    s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    s << "<text x=\"" << L << "\" y=\"22\" font-size=\"15\">" << esc(p.title) << "</text>\n";
-    // Mode shading: each sample's mode holds until the next sample; runs of
-    // one mode are one rectangle.
+namespace {
+// The plot's frame: its size and margins, time and distance ranges, and the
+// maps from time and distance to SVG coordinates.
+struct Canvas {
+    const DistancePlot& p;
+    double W = 800, H = 420, L = 70, R = 20, T = 40, B = 50;
+    double t0, t1, ymax;
+    explicit Canvas(const DistancePlot& plot) : p(plot) {
+        t0 = p.t.empty() ? 0 : p.t.front();
+        t1 = p.t.empty() ? 1 : std::max(p.t.back(), t0 + 1e-6);
+        ymax = std::max(p.s_d_red, p.s_d) * 1.6;
+        for (const auto& d : p.distance)
+            if (d) ymax = std::max(ymax, *d);
+        ymax = std::min(ymax, std::max(p.s_d_red * 6, 1.0));
+        ymax = std::ceil(ymax * 10) / 10;
+    }
+    double X(double t) const { return L + (t - t0) / (t1 - t0) * (W - L - R); }
+    double Y(double d) const { return T + (1 - std::clamp(d, 0.0, ymax) / ymax) * (H - T - B); }
+};
+
+// Mode shading: each sample's mode holds until the next sample; runs of one
+// mode are one rectangle.
+void mode_shading(const Canvas& c, std::ostream& s) {
+    const DistancePlot& p = c.p;
     for (size_t k = 0; k < p.t.size();) {
         size_t e = k + 1;
         while (e < p.t.size() && p.mode[e] == p.mode[k]) ++e;
         if (p.mode[k] != SSM_MODE_NORMAL) {
-            const double a = p.t[k], b = e < p.t.size() ? p.t[e] : t1;
+            const double a = p.t[k], b = e < p.t.size() ? p.t[e] : c.t1;
             const bool stop = p.mode[k] == SSM_MODE_STOP;
-            s << "<rect class=\"" << (stop ? "stop" : "reduced") << "\" x=\"" << num(X(a)) << "\" y=\"" << T << "\" width=\""
-              << num(std::max(X(b) - X(a), 0.5)) << "\" height=\"" << (H - T - B) << "\" fill=\"" << (stop ? "#e03030" : "#ff9900")
-              << "\" fill-opacity=\"0.35\"/>\n";
+            s << "<rect class=\"" << (stop ? "stop" : "reduced") << "\" x=\"" << num(c.X(a)) << "\" y=\"" << c.T << "\" width=\""
+              << num(std::max(c.X(b) - c.X(a), 0.5)) << "\" height=\"" << (c.H - c.T - c.B) << "\" fill=\""
+              << (stop ? "#e03030" : "#ff9900") << "\" fill-opacity=\"0.35\"/>\n";
         }
         k = e;
     }
-    // Axes and grid.
+}
+
+// Axes, grid, tick labels and axis titles.
+void axes(const Canvas& c, std::ostream& s) {
+    const double W = c.W, H = c.H, L = c.L, R = c.R, T = c.T, B = c.B;
     s << "<g stroke=\"#999\" stroke-width=\"0.5\">\n";
     for (int k = 0; k <= 5; ++k) {
-        const double d = ymax * k / 5;
-        s << "<line x1=\"" << L << "\" x2=\"" << (W - R) << "\" y1=\"" << num(Y(d)) << "\" y2=\"" << num(Y(d)) << "\"/>\n";
+        const double d = c.ymax * k / 5;
+        s << "<line x1=\"" << L << "\" x2=\"" << (W - R) << "\" y1=\"" << num(c.Y(d)) << "\" y2=\"" << num(c.Y(d)) << "\"/>\n";
     }
     s << "</g>\n<g font-size=\"11\" text-anchor=\"end\">\n";
     for (int k = 0; k <= 5; ++k) {
         char b[32];
-        std::snprintf(b, sizeof b, "%.2f", ymax * k / 5);
-        s << "<text x=\"" << (L - 6) << "\" y=\"" << num(Y(ymax * k / 5) + 4) << "\">" << b << "</text>\n";
+        std::snprintf(b, sizeof b, "%.2f", c.ymax * k / 5);
+        s << "<text x=\"" << (L - 6) << "\" y=\"" << num(c.Y(c.ymax * k / 5) + 4) << "\">" << b << "</text>\n";
     }
     s << "</g>\n<g font-size=\"11\" text-anchor=\"middle\">\n";
-    const double step = (t1 - t0) > 30 ? 5 : (t1 - t0) > 10 ? 2 : 1;
-    for (double t = std::ceil(t0 / step) * step; t <= t1 + 1e-9; t += step)
-        s << "<text x=\"" << num(X(t)) << "\" y=\"" << (H - B + 16) << "\">" << num(t) << "</text>\n";
+    const double step = (c.t1 - c.t0) > 30 ? 5 : (c.t1 - c.t0) > 10 ? 2 : 1;
+    for (double t = std::ceil(c.t0 / step) * step; t <= c.t1 + 1e-9; t += step)
+        s << "<text x=\"" << num(c.X(t)) << "\" y=\"" << (H - B + 16) << "\">" << num(t) << "</text>\n";
     s << "</g>\n";
     s << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << (W - L - R) << "\" height=\"" << (H - T - B)
       << "\" fill=\"none\" stroke=\"black\"/>\n";
     s << "<text x=\"" << (L + (W - L - R) / 2) << "\" y=\"" << (H - 12) << "\" text-anchor=\"middle\">time (s)</text>\n";
     s << "<text transform=\"translate(18," << (T + (H - T - B) / 2) << ") rotate(-90)\" text-anchor=\"middle\">distance (m)</text>\n";
-    // Thresholds.
-    s << "<line class=\"s_d\" x1=\"" << L << "\" x2=\"" << (W - R) << "\" y1=\"" << num(Y(p.s_d)) << "\" y2=\"" << num(Y(p.s_d))
-      << "\" stroke=\"#c00000\" stroke-width=\"2\" stroke-dasharray=\"8 4\"/>\n";
-    s << "<line class=\"s_d_red\" x1=\"" << L << "\" x2=\"" << (W - R) << "\" y1=\"" << num(Y(p.s_d_red)) << "\" y2=\""
-      << num(Y(p.s_d_red)) << "\" stroke=\"#e07000\" stroke-width=\"2\" stroke-dasharray=\"8 4\"/>\n";
-    // Polylines with gaps.
-    auto path = [&](const std::vector<std::optional<double>>& v, const char* cls, const char* colour, const char* dash) {
-        std::string d;
-        bool open = false;
-        for (size_t k = 0; k < v.size() && k < p.t.size(); ++k) {
-            if (!v[k]) {
-                open = false;
-                continue;
-            }
-            d += (open ? " L" : " M") + num(X(p.t[k])) + " " + num(Y(*v[k]));
-            open = true;
+}
+
+// A polyline with gaps where a sample has no value.
+void polyline(const Canvas& c, const std::vector<std::optional<double>>& v, const char* cls, const char* colour,
+              const char* dash, std::ostream& s) {
+    std::string d;
+    bool open = false;
+    for (size_t k = 0; k < v.size() && k < c.p.t.size(); ++k) {
+        if (!v[k]) {
+            open = false;
+            continue;
         }
-        s << "<path class=\"" << cls << "\" d=\"" << d << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\""
-          << (dash[0] ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) << "/>\n";
-    };
-    if (p.truth) path(*p.truth, "truth", "#555555", "2 3");
-    path(p.distance, "distance", "#1040c0", "");
-    // Legend.
-    const double lx = W - R - 290, ly = T + 14;
+        d += (open ? " L" : " M") + num(c.X(c.p.t[k])) + " " + num(c.Y(*v[k]));
+        open = true;
+    }
+    s << "<path class=\"" << cls << "\" d=\"" << d << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\""
+      << (dash[0] ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) << "/>\n";
+}
+
+void legend(const Canvas& c, std::ostream& s) {
+    const DistancePlot& p = c.p;
+    const double lx = c.W - c.R - 290, ly = c.T + 14;
     s << "<rect x=\"" << (lx - 8) << "\" y=\"" << (ly - 14) << "\" width=\"294\" height=\"" << (p.truth ? 96 : 80)
       << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
     char b[96];
@@ -125,6 +134,26 @@ std::string distance_svg(const DistancePlot& p) {
           << "\" stroke=\"#555555\" stroke-width=\"2\" stroke-dasharray=\"2 3\"/><text x=\"" << (lx + 30) << "\" y=\""
           << (ly + 64) << "\">" << b << "</text>\n";
     }
+}
+}  // namespace
+
+std::string distance_svg(const DistancePlot& p) {
+    const Canvas c(p);
+    std::ostringstream s;
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << c.W << "\" height=\"" << c.H << "\" viewBox=\"0 0 " << c.W
+      << " " << c.H << "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"12\">\n";
+    s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    s << "<text x=\"" << c.L << "\" y=\"22\" font-size=\"15\">" << esc(p.title) << "</text>\n";
+    mode_shading(c, s);
+    axes(c, s);
+    // Thresholds.
+    s << "<line class=\"s_d\" x1=\"" << c.L << "\" x2=\"" << (c.W - c.R) << "\" y1=\"" << num(c.Y(p.s_d)) << "\" y2=\""
+      << num(c.Y(p.s_d)) << "\" stroke=\"#c00000\" stroke-width=\"2\" stroke-dasharray=\"8 4\"/>\n";
+    s << "<line class=\"s_d_red\" x1=\"" << c.L << "\" x2=\"" << (c.W - c.R) << "\" y1=\"" << num(c.Y(p.s_d_red)) << "\" y2=\""
+      << num(c.Y(p.s_d_red)) << "\" stroke=\"#e07000\" stroke-width=\"2\" stroke-dasharray=\"8 4\"/>\n";
+    if (p.truth) polyline(c, *p.truth, "truth", "#555555", "2 3", s);
+    polyline(c, p.distance, "distance", "#1040c0", "", s);
+    legend(c, s);
     s << "</svg>\n";
     return s.str();
 }

@@ -45,6 +45,54 @@ json frame_json(double t, const std::vector<std::string>& names, const std::vect
     return frame;
 }
 
+namespace {
+// A simulated session's ground truth: one JSON line per frame.
+std::vector<sim::Truth> read_ground_truth(const std::string& path, size_t frames) {
+    std::vector<sim::Truth> truth;
+    std::istringstream g(ssm::json::read_file(path, std::size_t(1) << 30));
+    std::string line;
+    size_t n = 0;
+    while (std::getline(g, line)) {
+        ++n;
+        const std::string where = path + ":" + std::to_string(n);
+        try {
+            truth.push_back(sim::truth_from_json(ssm::json::parse(line, where)));
+        } catch (const ssm::json::InputError&) {
+            throw;
+        } catch (const std::exception& e) {
+            throw std::runtime_error(where + ": " + e.what());
+        }
+    }
+    if (truth.size() != frames)
+        throw std::runtime_error(path + ": " + std::to_string(truth.size()) + " lines for " + std::to_string(frames) +
+                                 " frames");
+    return truth;
+}
+
+// The script's name from simulation.json, read strictly.
+std::string simulation_script(const std::string& dir) {
+    const std::string spath = (fs::path(dir) / "simulation.json").string();
+    const json sj = ssm::json::parse_file(spath);
+    ssm::json::Obj so(spath, sj, "");
+    (void)so.string("generator");
+    const std::string script = so.string("script");
+    (void)so.string_or("description", "");
+    if (!so.get("seed").is_number_integer()) so.fail("seed", ssm::json::show(sj["seed"]), "must be an integer");
+    (void)so.number("fps");
+    (void)so.integer("width", 1, 100000);
+    (void)so.integer("height", 1, 100000);
+    if (so.has("noise")) {
+        ssm::json::Obj no = so.object("noise");
+        for (const char* k : {"pixel_sigma", "dropout", "conf_min", "conf_max", "occluded_conf", "depth_sigma_at_1m",
+                              "depth_holes"})
+            (void)no.number(k);
+        no.finish();
+    }
+    so.finish();
+    return script;
+}
+}  // namespace
+
 ReplaySource session_source(const std::string& dir) {
     ReplaySource src;
     src.session = perception::load_session(dir);
@@ -53,43 +101,9 @@ ReplaySource session_source(const std::string& dir) {
     // Simulated sessions carry their ground truth (one JSON line per frame).
     std::vector<sim::Truth> truth;
     if (!src.session.ground_truth.empty()) {
-        const std::string path = src.session.ground_truth;
-        std::istringstream g(ssm::json::read_file(path, std::size_t(1) << 30));
-        std::string line;
-        size_t n = 0;
-        while (std::getline(g, line)) {
-            ++n;
-            const std::string where = path + ":" + std::to_string(n);
-            try {
-                truth.push_back(sim::truth_from_json(ssm::json::parse(line, where)));
-            } catch (const ssm::json::InputError&) {
-                throw;
-            } catch (const std::exception& e) {
-                throw std::runtime_error(where + ": " + e.what());
-            }
-        }
-        if (truth.size() != src.frames)
-            throw std::runtime_error(path + ": " + std::to_string(truth.size()) + " lines for " + std::to_string(src.frames) +
-                                     " frames");
-        // The script, for the ground truth between frames: simulation.json, read strictly.
-        const std::string spath = (fs::path(dir) / "simulation.json").string();
-        const json sj = ssm::json::parse_file(spath);
-        ssm::json::Obj so(spath, sj, "");
-        (void)so.string("generator");
-        const std::string script = so.string("script");
-        (void)so.string_or("description", "");
-        if (!so.get("seed").is_number_integer()) so.fail("seed", ssm::json::show(sj["seed"]), "must be an integer");
-        (void)so.number("fps");
-        (void)so.integer("width", 1, 100000);
-        (void)so.integer("height", 1, 100000);
-        if (so.has("noise")) {
-            ssm::json::Obj no = so.object("noise");
-            for (const char* k : {"pixel_sigma", "dropout", "conf_min", "conf_max", "occluded_conf", "depth_sigma_at_1m",
-                                  "depth_holes"})
-                (void)no.number(k);
-            no.finish();
-        }
-        so.finish();
+        truth = read_ground_truth(src.session.ground_truth, src.frames);
+        // The script, for the ground truth between frames.
+        const std::string script = simulation_script(dir);
         try {
             src.script = sim::builtin_script(script);
         } catch (const std::exception&) {

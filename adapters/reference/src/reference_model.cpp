@@ -46,36 +46,68 @@ std::vector<long double> skeleton_paths(const ssm_config& c, uint32_t from) {
     return dist;
 }
 
-Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r) {
-    Result res{SSM_MODE_NORMAL, false, false, 1e9L, 1e9L, false};
-    // Faults first: anything the kernel cannot vouch for.
-    if (h.n_persons > SSM_MAX_PERSONS || r.n_keypoints != c.n_robot) res.fault = true;
+namespace {
+// Anything the kernel cannot vouch for: counts, non-finite or out-of-range values, bad flags.
+bool has_fault(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r) {
+    bool fault = false;
+    if (h.n_persons > SSM_MAX_PERSONS || r.n_keypoints != c.n_robot) fault = true;
     const uint32_t np = h.n_persons > SSM_MAX_PERSONS ? SSM_MAX_PERSONS : h.n_persons;
     for (uint32_t p = 0; p < np; ++p)
         for (uint32_t i = 0; i < c.n_human; ++i) {
             const ssm_human_keypoint& k = h.persons[p].kp[i];
             if (!finite(k.p.x_m) || !finite(k.p.y_m) || !finite(k.p.z_m) || !finite(k.confidence)) {
-                res.fault = true;
+                fault = true;
                 continue;
             }
-            if (k.valid > 1) res.fault = true;
+            if (k.valid > 1) fault = true;
             if (k.valid == 1) {
                 if (std::fabs(k.p.x_m) > 100 || std::fabs(k.p.y_m) > 100 || std::fabs(k.p.z_m) > 100)
-                    res.fault = true;
-                if (k.confidence < 0 || k.confidence > 1) res.fault = true;
+                    fault = true;
+                if (k.confidence < 0 || k.confidence > 1) fault = true;
             }
         }
     for (uint32_t j = 0; j < c.n_robot; ++j) {
         const ssm_vec3& v = r.kp[j];
         if (!finite(v.x_m) || !finite(v.y_m) || !finite(v.z_m) || std::fabs(v.x_m) > 100 ||
             std::fabs(v.y_m) > 100 || std::fabs(v.z_m) > 100)
-            res.fault = true;
+            fault = true;
     }
+    return fault;
+}
+
+// Human type i (measured at `hp`, or bounded through the skeleton by L) against every robot keypoint.
+void compare_pairs(const ssm_config& c, const ssm_robot_input& r, uint32_t i, const ssm_vec3& hp, long double L,
+                   Result& res) {
+    const long double band = 2.0L * SSM_SQUARED_MARGIN_M2;
+    for (uint32_t j = 0; j < c.n_robot; ++j) {
+        const long double dx = (long double)hp.x_m - r.kp[j].x_m;
+        const long double dy = (long double)hp.y_m - r.kp[j].y_m;
+        const long double dz = (long double)hp.z_m - r.kp[j].z_m;
+        const long double d2 = dx * dx + dy * dy + dz * dz;
+        const long double d = std::sqrt(d2);
+        const long double td = s_d(c, i, j) + L, tr = s_d_red(c, i, j) + L;
+        if (std::fabs(d2 - td * td) <= band || std::fabs(d2 - tr * tr) <= band)
+            res.near_boundary = true;
+        uint32_t level = SSM_MODE_NORMAL;
+        if (d <= td) level = SSM_MODE_STOP;
+        else if (d <= tr) level = SSM_MODE_REDUCED;
+        if (level < res.mode) res.mode = level;
+        res.any_pair = true;
+        if (d - td < res.min_margin_stop) res.min_margin_stop = d - td;
+        if (d - tr < res.min_margin_red) res.min_margin_red = d - tr;
+    }
+}
+}  // namespace
+
+Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r) {
+    Result res{SSM_MODE_NORMAL, false, false, 1e9L, 1e9L, false};
+    // Faults first: anything the kernel cannot vouch for.
+    res.fault = has_fault(c, h, r);
+    const uint32_t np = h.n_persons > SSM_MAX_PERSONS ? SSM_MAX_PERSONS : h.n_persons;
     if (res.fault) {
         res.mode = SSM_MODE_STOP;
         return res;
     }
-    const long double band = 2.0L * SSM_SQUARED_MARGIN_M2;
     for (uint32_t p = 0; p < np; ++p) {
         const ssm_person& person = h.persons[p];
         auto is_present = [&](uint32_t i) {
@@ -100,24 +132,7 @@ Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_inp
                     continue;
                 }
             }
-            const ssm_vec3& hp = person.kp[src].p;
-            for (uint32_t j = 0; j < c.n_robot; ++j) {
-                const long double dx = (long double)hp.x_m - r.kp[j].x_m;
-                const long double dy = (long double)hp.y_m - r.kp[j].y_m;
-                const long double dz = (long double)hp.z_m - r.kp[j].z_m;
-                const long double d2 = dx * dx + dy * dy + dz * dz;
-                const long double d = std::sqrt(d2);
-                const long double td = s_d(c, i, j) + L, tr = s_d_red(c, i, j) + L;
-                if (std::fabs(d2 - td * td) <= band || std::fabs(d2 - tr * tr) <= band)
-                    res.near_boundary = true;
-                uint32_t level = SSM_MODE_NORMAL;
-                if (d <= td) level = SSM_MODE_STOP;
-                else if (d <= tr) level = SSM_MODE_REDUCED;
-                if (level < res.mode) res.mode = level;
-                res.any_pair = true;
-                if (d - td < res.min_margin_stop) res.min_margin_stop = d - td;
-                if (d - tr < res.min_margin_red) res.min_margin_red = d - tr;
-            }
+            compare_pairs(c, r, i, person.kp[src].p, L, res);
         }
     }
     return res;

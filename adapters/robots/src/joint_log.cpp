@@ -46,6 +46,78 @@ void check_time(const JointLog& log, double t, const std::string& where) {
 }
 }  // namespace
 
+namespace {
+// CSV: a header t,<joint>,... then one row per sample.
+void read_csv_log(std::istringstream& in, const std::string& path, JointLog& log) {
+    std::string line;
+    size_t lineno = 0;
+    if (!std::getline(in, line)) throw JointLogError(path + ":1: empty file (needs a header t,<joint>,...)");
+    ++lineno;
+    const auto head = split(line);
+    if (head.empty() || head[0] != "t") throw JointLogError(path + ":1: the first column must be t");
+    std::set<std::string> seen;
+    for (size_t k = 1; k < head.size(); ++k) {
+        if (head[k].empty() || !seen.insert(head[k]).second)
+            throw JointLogError(path + ":1: column " + std::to_string(k + 1) + ": empty or duplicate joint name");
+        log.joints.push_back(head[k]);
+    }
+    while (std::getline(in, line)) {
+        ++lineno;
+        if (line.find_first_not_of(" \r") == std::string::npos) continue;
+        const std::string where = path + ":" + std::to_string(lineno);
+        const auto cells = split(line);
+        if (cells.size() != head.size())
+            throw JointLogError(where + ": " + std::to_string(cells.size()) + " columns, header has " + std::to_string(head.size()));
+        const double t = parse_number(cells[0], where + ": t");
+        check_time(log, t, where);
+        std::vector<double> q;
+        for (size_t k = 1; k < cells.size(); ++k) q.push_back(parse_number(cells[k], where + ": " + head[k]));
+        log.t.push_back(t);
+        log.q.push_back(q);
+    }
+}
+
+// JSON lines: {"t": T, "joints": {...}}; the first line's order names the columns.
+void read_jsonl_log(std::istringstream& in, const std::string& path, JointLog& log) {
+    std::string line;
+    size_t lineno = 0;
+    while (std::getline(in, line)) {
+        ++lineno;
+        if (line.find_first_not_of(" \r") == std::string::npos) continue;
+        const std::string where = path + ":" + std::to_string(lineno);
+        nlohmann::ordered_json j;
+        try {
+            // The strict reader first (a duplicate joint is refused, never last-wins),
+            // then the same text in file order (the first line's order names the columns).
+            const nlohmann::json strict = ssm::json::parse(line, where, ssm::json::Limits{1u << 20, 8});
+            ssm::json::Obj o(where, strict, "");
+            (void)o.number("t");
+            ssm::json::Obj joints = o.object("joints");
+            for (auto it = strict["joints"].begin(); it != strict["joints"].end(); ++it) (void)joints.number(it.key());
+            joints.finish();
+            o.finish();
+            j = nlohmann::ordered_json::parse(line);
+        } catch (const ssm::json::InputError& e) {
+            throw JointLogError(e.what());
+        }
+        if (log.joints.empty())
+            for (auto it = j["joints"].begin(); it != j["joints"].end(); ++it) log.joints.push_back(it.key());
+        if (j["joints"].size() != log.joints.size())
+            throw JointLogError(where + ": " + std::to_string(j["joints"].size()) + " joints, the first line has " +
+                                std::to_string(log.joints.size()));
+        std::vector<double> q;
+        for (const auto& n : log.joints) {
+            if (!j["joints"].contains(n) || !j["joints"][n].is_number()) throw JointLogError(where + ": joint " + n + ": missing or not a number");
+            q.push_back(j["joints"][n].get<double>());
+        }
+        const double t = j["t"].get<double>();
+        check_time(log, t, where);
+        log.t.push_back(t);
+        log.q.push_back(q);
+    }
+}
+}  // namespace
+
 JointLog read_joint_log(const std::string& path) {
     // A regular file of bounded size (REQ-INP-003): never a FIFO or /dev/zero.
     std::istringstream in;
@@ -55,71 +127,9 @@ JointLog read_joint_log(const std::string& path) {
         throw JointLogError(e.what());
     }
     JointLog log;
-    std::string line;
-    size_t lineno = 0;
-    if (ends_with(path, ".csv")) {
-        if (!std::getline(in, line)) throw JointLogError(path + ":1: empty file (needs a header t,<joint>,...)");
-        ++lineno;
-        const auto head = split(line);
-        if (head.empty() || head[0] != "t") throw JointLogError(path + ":1: the first column must be t");
-        std::set<std::string> seen;
-        for (size_t k = 1; k < head.size(); ++k) {
-            if (head[k].empty() || !seen.insert(head[k]).second)
-                throw JointLogError(path + ":1: column " + std::to_string(k + 1) + ": empty or duplicate joint name");
-            log.joints.push_back(head[k]);
-        }
-        while (std::getline(in, line)) {
-            ++lineno;
-            if (line.find_first_not_of(" \r") == std::string::npos) continue;
-            const std::string where = path + ":" + std::to_string(lineno);
-            const auto cells = split(line);
-            if (cells.size() != head.size())
-                throw JointLogError(where + ": " + std::to_string(cells.size()) + " columns, header has " + std::to_string(head.size()));
-            const double t = parse_number(cells[0], where + ": t");
-            check_time(log, t, where);
-            std::vector<double> q;
-            for (size_t k = 1; k < cells.size(); ++k) q.push_back(parse_number(cells[k], where + ": " + head[k]));
-            log.t.push_back(t);
-            log.q.push_back(q);
-        }
-    } else if (ends_with(path, ".jsonl") || ends_with(path, ".ndjson")) {
-        while (std::getline(in, line)) {
-            ++lineno;
-            if (line.find_first_not_of(" \r") == std::string::npos) continue;
-            const std::string where = path + ":" + std::to_string(lineno);
-            nlohmann::ordered_json j;
-            try {
-                // The strict reader first (a duplicate joint is refused, never last-wins),
-                // then the same text in file order (the first line's order names the columns).
-                const nlohmann::json strict = ssm::json::parse(line, where, ssm::json::Limits{1u << 20, 8});
-                ssm::json::Obj o(where, strict, "");
-                (void)o.number("t");
-                ssm::json::Obj joints = o.object("joints");
-                for (auto it = strict["joints"].begin(); it != strict["joints"].end(); ++it) (void)joints.number(it.key());
-                joints.finish();
-                o.finish();
-                j = nlohmann::ordered_json::parse(line);
-            } catch (const ssm::json::InputError& e) {
-                throw JointLogError(e.what());
-            }
-            if (log.joints.empty())
-                for (auto it = j["joints"].begin(); it != j["joints"].end(); ++it) log.joints.push_back(it.key());
-            if (j["joints"].size() != log.joints.size())
-                throw JointLogError(where + ": " + std::to_string(j["joints"].size()) + " joints, the first line has " +
-                                    std::to_string(log.joints.size()));
-            std::vector<double> q;
-            for (const auto& n : log.joints) {
-                if (!j["joints"].contains(n) || !j["joints"][n].is_number()) throw JointLogError(where + ": joint " + n + ": missing or not a number");
-                q.push_back(j["joints"][n].get<double>());
-            }
-            const double t = j["t"].get<double>();
-            check_time(log, t, where);
-            log.t.push_back(t);
-            log.q.push_back(q);
-        }
-    } else {
-        throw JointLogError(path + ": unknown format (use .csv or .jsonl)");
-    }
+    if (ends_with(path, ".csv")) read_csv_log(in, path, log);
+    else if (ends_with(path, ".jsonl") || ends_with(path, ".ndjson")) read_jsonl_log(in, path, log);
+    else throw JointLogError(path + ": unknown format (use .csv or .jsonl)");
     if (log.t.empty()) throw JointLogError(path + ": no samples");
     return log;
 }

@@ -45,12 +45,12 @@ std::vector<double> UrdfChain::joint_values(const std::map<std::string, double>&
     return q;
 }
 
-UrdfChain chain_from_urdf(const std::string& path, const std::string& base_link, const std::vector<UrdfKeypoint>& kps) {
-    const urdf::ModelInterfaceSharedPtr model = load_urdf(path);
-    if (!model->getLink(base_link)) throw UrdfError(path + ": base link '" + base_link + "' not in the model");
-    if (kps.empty() || kps.size() > SSM_MAX_ROBOT_KEYPOINTS) throw UrdfError(path + ": need 1..64 keypoints");
+namespace {
 
-    // Links from each keypoint up to the base; the union is the tree to model.
+// The joints from the base down to each keypoint's link, one path per keypoint.
+std::vector<std::vector<urdf::JointConstSharedPtr>> keypoint_paths(const urdf::ModelInterfaceSharedPtr& model,
+                                                                   const std::string& path, const std::string& base_link,
+                                                                   const std::vector<UrdfKeypoint>& kps) {
     std::vector<std::vector<urdf::JointConstSharedPtr>> paths;
     for (const UrdfKeypoint& kp : kps) {
         urdf::LinkConstSharedPtr l = model->getLink(kp.link);
@@ -64,6 +64,73 @@ UrdfChain chain_from_urdf(const std::string& path, const std::string& base_link,
         std::reverse(up.begin(), up.end());
         paths.push_back(up);
     }
+    return paths;
+}
+
+// Appends moving joint `j` (origin relative to `a`'s frame) as kernel joint k.
+void add_joint(const std::string& path, const urdf::JointConstSharedPtr& j, const Anchor& a,
+               const Eigen::Isometry3d& origin, UrdfChain& out) {
+    if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::PRISMATIC)
+        throw UrdfError(path + ": joint '" + j->name + "': unsupported type (floating and planar joints cannot be monitored)");
+    if (out.chain.n_joints >= SSM_MAX_JOINTS)
+        throw UrdfError(path + ": more than " + std::to_string(SSM_MAX_JOINTS) + " moving joints on the keypoint paths");
+    const uint32_t k = out.chain.n_joints++;
+    ssm_joint& kj = out.chain.joints[k];
+    kj.parent = a.joint;
+    kj.type = j->type == urdf::Joint::PRISMATIC ? SSM_JOINT_PRISMATIC : SSM_JOINT_REVOLUTE;
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) kj.origin_rot[3 * r + c] = origin.linear()(r, c);
+        kj.origin_xyz_m[r] = origin.translation()(r);
+    }
+    Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
+    if (axis.norm() < 1e-12) throw UrdfError(path + ": joint '" + j->name + "': zero axis");
+    axis.normalize();
+    for (int r = 0; r < 3; ++r) kj.axis[r] = axis(r);
+    if (j->type == urdf::Joint::CONTINUOUS) {
+        kj.lower = -SSM_MAX_JOINT_ANGLE_RAD;
+        kj.upper = SSM_MAX_JOINT_ANGLE_RAD;
+    } else {
+        if (!j->limits) throw UrdfError(path + ": joint '" + j->name + "': no <limit>");
+        kj.lower = j->limits->lower;
+        kj.upper = j->limits->upper;
+    }
+    out.joint_names.push_back(j->name);
+    if (j->mimic) out.mimics.push_back({k, j->mimic->joint_name, j->mimic->multiplier, j->mimic->offset});
+}
+
+// The joints a caller gives: every non-mimic joint, and a mimic master off the paths.
+void set_input_joints(UrdfChain& out) {
+    for (const std::string& n : out.joint_names) {
+        const bool mimic = std::any_of(out.mimics.begin(), out.mimics.end(),
+                                       [&](const UrdfChain::Mimic& m) { return out.joint_names[m.joint] == n; });
+        if (!mimic) out.input_joints.push_back(n);
+    }
+    for (const auto& m : out.mimics)
+        if (std::find(out.input_joints.begin(), out.input_joints.end(), m.master) == out.input_joints.end())
+            out.input_joints.push_back(m.master);  // a master off the paths is still an input
+}
+
+void kernel_validates(const std::string& path, const UrdfChain& out) {
+    ssm_config_error e;
+    ssm_config_error_init(&e);
+    if (ssm_chain_validate(&out.chain, &e) != SSM_OK) {
+        const std::string which = e.index != SSM_NO_INDEX && e.index < out.joint_names.size() &&
+                                          e.field >= SSM_FIELD_JOINT_PARENT && e.field <= SSM_FIELD_JOINT_LIMITS
+                                      ? " (joint " + out.joint_names[e.index] + ")"
+                                      : "";
+        throw UrdfError(path + ": the kernel refuses the chain: " + ssm_field_name(e.field) + which + ": " +
+                        ssm_reason_text(e.reason));
+    }
+}
+
+}  // namespace
+
+UrdfChain chain_from_urdf(const std::string& path, const std::string& base_link, const std::vector<UrdfKeypoint>& kps) {
+    const urdf::ModelInterfaceSharedPtr model = load_urdf(path);
+    if (!model->getLink(base_link)) throw UrdfError(path + ": base link '" + base_link + "' not in the model");
+    if (kps.empty() || kps.size() > SSM_MAX_ROBOT_KEYPOINTS) throw UrdfError(path + ": need 1..64 keypoints");
+    // Links from each keypoint up to the base; the union is the tree to model.
+    const auto paths = keypoint_paths(model, path, base_link, kps);
     UrdfChain out{};
     std::memset(&out.chain, 0, sizeof out.chain);
     out.file = path;
@@ -81,33 +148,8 @@ UrdfChain chain_from_urdf(const std::string& path, const std::string& base_link,
                 anchor[j->child_link_name] = Anchor{a.joint, origin};
                 continue;
             }
-            if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::PRISMATIC)
-                throw UrdfError(path + ": joint '" + j->name + "': unsupported type (floating and planar joints cannot be monitored)");
-            if (out.chain.n_joints >= SSM_MAX_JOINTS)
-                throw UrdfError(path + ": more than " + std::to_string(SSM_MAX_JOINTS) + " moving joints on the keypoint paths");
-            const uint32_t k = out.chain.n_joints++;
-            ssm_joint& kj = out.chain.joints[k];
-            kj.parent = a.joint;
-            kj.type = j->type == urdf::Joint::PRISMATIC ? SSM_JOINT_PRISMATIC : SSM_JOINT_REVOLUTE;
-            for (int r = 0; r < 3; ++r) {
-                for (int c = 0; c < 3; ++c) kj.origin_rot[3 * r + c] = origin.linear()(r, c);
-                kj.origin_xyz_m[r] = origin.translation()(r);
-            }
-            Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
-            if (axis.norm() < 1e-12) throw UrdfError(path + ": joint '" + j->name + "': zero axis");
-            axis.normalize();
-            for (int r = 0; r < 3; ++r) kj.axis[r] = axis(r);
-            if (j->type == urdf::Joint::CONTINUOUS) {
-                kj.lower = -SSM_MAX_JOINT_ANGLE_RAD;
-                kj.upper = SSM_MAX_JOINT_ANGLE_RAD;
-            } else {
-                if (!j->limits) throw UrdfError(path + ": joint '" + j->name + "': no <limit>");
-                kj.lower = j->limits->lower;
-                kj.upper = j->limits->upper;
-            }
-            out.joint_names.push_back(j->name);
-            if (j->mimic) out.mimics.push_back({k, j->mimic->joint_name, j->mimic->multiplier, j->mimic->offset});
-            anchor[j->child_link_name] = Anchor{k, Eigen::Isometry3d::Identity()};
+            add_joint(path, j, a, origin, out);
+            anchor[j->child_link_name] = Anchor{out.chain.n_joints - 1, Eigen::Isometry3d::Identity()};
         }
     }
     for (size_t k = 0; k < kps.size(); ++k) {
@@ -118,25 +160,9 @@ UrdfChain chain_from_urdf(const std::string& path, const std::string& base_link,
         for (int r = 0; r < 3; ++r) ck.offset_m[r] = p(r);
         out.keypoint_names.push_back(kps[k].name);
     }
-    for (const std::string& n : out.joint_names) {
-        const bool mimic = std::any_of(out.mimics.begin(), out.mimics.end(),
-                                       [&](const UrdfChain::Mimic& m) { return out.joint_names[m.joint] == n; });
-        if (!mimic) out.input_joints.push_back(n);
-    }
-    for (const auto& m : out.mimics)
-        if (std::find(out.input_joints.begin(), out.input_joints.end(), m.master) == out.input_joints.end())
-            out.input_joints.push_back(m.master);  // a master off the paths is still an input
+    set_input_joints(out);
     if (out.chain.n_joints == 0) throw UrdfError(path + ": no moving joint between the base and the keypoints");
-    ssm_config_error e;
-    ssm_config_error_init(&e);
-    if (ssm_chain_validate(&out.chain, &e) != SSM_OK) {
-        const std::string which = e.index != SSM_NO_INDEX && e.index < out.joint_names.size() &&
-                                          e.field >= SSM_FIELD_JOINT_PARENT && e.field <= SSM_FIELD_JOINT_LIMITS
-                                      ? " (joint " + out.joint_names[e.index] + ")"
-                                      : "";
-        throw UrdfError(path + ": the kernel refuses the chain: " + ssm_field_name(e.field) + which + ": " +
-                        ssm_reason_text(e.reason));
-    }
+    kernel_validates(path, out);
     return out;
 }
 

@@ -327,6 +327,118 @@ SimFrame render_frame(const Script& s, const SimParams& p, const Camera& cam, si
     return out;
 }
 
+namespace {
+// One keypoint's projection and its draws from the frame's sequence.
+struct KpDraw {
+    std::optional<Eigen::Vector2d> px;
+    double z = 0, nu = 0, nv = 0, drop = 0, conf = 0, own_r = 0.02;
+};
+
+// Keypoints first (their noise comes from the frame's own sequence, in keypoint order).
+std::vector<KpDraw> keypoint_draws(const Body& body, const SimParams& p, const Camera& cam, Rng& rng) {
+    const Eigen::Matrix3d Rt = cam.pose.R.transpose();
+    const auto& kps = body.keypoints;
+    std::vector<KpDraw> kv(kps.size());
+    for (size_t i = 0; i < kps.size(); ++i) {
+        const V pc = Rt * (kps[i] - cam.pose.t);
+        kv[i].z = pc.z();
+        kv[i].px = pc.z() > 0.05 ? perception::project(cam.in, pc) : std::nullopt;
+        kv[i].nu = p.noise.pixel_sigma * rng.normal();
+        kv[i].nv = p.noise.pixel_sigma * rng.normal();
+        kv[i].drop = rng.uniform();
+        kv[i].conf = rng.uniform(p.noise.conf_min, p.noise.conf_max);
+        for (const Part& part : body.parts)
+            if (part.kp_a == int(i) || part.kp_b == int(i)) kv[i].own_r = std::max(kv[i].own_r, part.c.r);
+    }
+    return kv;
+}
+
+// The pixels a windows-only render needs, sorted: the true pixel of every
+// keypoint (occlusion test) and the window around the reported one.
+std::vector<size_t> window_pixels(const std::vector<KpDraw>& kv, int r, int W, int H) {
+    std::vector<size_t> list;
+    for (const KpDraw& q : kv) {
+        if (!q.px) continue;
+        const Eigen::Vector2d centres[2] = {*q.px, Eigen::Vector2d(q.px->x() + q.nu, q.px->y() + q.nv)};
+        for (int c = 0; c < 2; ++c) {
+            const int cu = int(std::lround(std::clamp(centres[c].x(), -1e6, 1e6)));
+            const int cv_ = int(std::lround(std::clamp(centres[c].y(), -1e6, 1e6)));
+            const int rr = c == 0 ? 0 : r;
+            for (int v = std::max(0, cv_ - rr); v <= std::min(H - 1, cv_ + rr); ++v)
+                for (int u = std::max(0, cu - rr); u <= std::min(W - 1, cu + rr); ++u) list.push_back(size_t(v) * W + u);
+        }
+    }
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    return list;
+}
+
+// Depth and occluder buffers: over the image (full render) or over the
+// window pixels (slot of pixel i found by binary search).
+struct Buffers {
+    bool windows_only;
+    std::vector<size_t> list;
+    std::vector<double> zbuf;
+    std::vector<uint8_t> by_occluder;
+    size_t slot(size_t i) const {
+        return windows_only ? size_t(std::lower_bound(list.begin(), list.end(), i) - list.begin()) : i;
+    }
+    template <class F>
+    void each(size_t n_pixels, F f) const {
+        if (windows_only)
+            for (size_t i : list) f(i);
+        else
+            for (size_t i = 0; i < n_pixels; ++i) f(i);
+    }
+};
+
+// Depth: noise growing with z^2, holes, quantised to the depth scale; 0 = no data.
+void write_depth(const Buffers& b, const SimParams& p, const Camera& cam, size_t k, perception::DepthImage& depth) {
+    const int W = cam.in.width, H = cam.in.height;
+    depth.width = W;
+    depth.height = H;
+    depth.raw.assign(size_t(W) * size_t(H), 0);
+    b.each(size_t(W) * size_t(H), [&](size_t i) {
+        const double z = b.zbuf[b.slot(i)];
+        if (!std::isfinite(z) || z > 10.0 || pixel_uniform(p.seed, k, i, 0) < p.noise.depth_holes) return;
+        const double u1 = std::max(pixel_uniform(p.seed, k, i, 1), 1e-300), u2 = pixel_uniform(p.seed, k, i, 2);
+        const double g = std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
+        const double raw = std::round((z + p.noise.depth_sigma_at_1m * z * z * g) / cam.in.depth_scale);
+        if (raw >= 1 && raw <= 65535) depth.raw[i] = uint16_t(raw);
+    });
+}
+
+// Keypoints as OpenPose would report them.
+perception::Person2D reported_person(const std::vector<KpDraw>& kv, const Buffers& b, const SimParams& p, int W,
+                                     int H) {
+    perception::Person2D person;
+    person.person_id = -1;
+    for (const KpDraw& q : kv) {
+        perception::Keypoint2D kp;
+        if (q.px && q.px->x() >= 0 && q.px->y() >= 0 && q.px->x() <= W - 1 && q.px->y() <= H - 1) {
+            const size_t at = size_t(std::lround(q.px->y())) * W + size_t(std::lround(q.px->x()));
+            // Hidden when the surface seen at the pixel lies in front of the
+            // keypoint by more than the thickness of its own body part. Behind
+            // another part of the same body, OpenPose still infers the joint
+            // (lower confidence); behind a foreign object it reports it with a
+            // confidence below any sensible min_confidence.
+            const bool hidden = b.zbuf[b.slot(at)] < q.z - q.own_r - 0.04;
+            if (q.drop >= p.noise.dropout) {
+                // Rounded as the JSON file holds them (1e-3 px, 1e-6), so that a
+                // session read back from files is bit-identical to this frame.
+                kp.x = std::round(std::clamp(q.px->x() + q.nu, 0.0, double(W - 1)) * 1000) / 1000;
+                kp.y = std::round(std::clamp(q.px->y() + q.nv, 0.0, double(H - 1)) * 1000) / 1000;
+                kp.confidence = std::round(1e6 * (!hidden ? q.conf : b.by_occluder[b.slot(at)] ? p.noise.occluded_conf
+                                                                                          : q.conf * p.noise.self_occluded_factor)) / 1e6;
+                kp.present = true;
+            }
+        }
+        person.kp.push_back(kp);
+    }
+    return person;
+}
+}  // namespace
+
 void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, size_t k, SimFrame& out) {
     out.t = double(k) / p.fps;
     out.keypoints = perception::Frame2D{};
@@ -341,113 +453,27 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
     for (const Part& part : out.truth.human.parts) objs.push_back({part.c, part_colour(part.name), false});
     for (const Capsule& c : occluders_at(s, t)) objs.push_back({c, cv::Vec3d(60, 90, 120), true});
     const Renderer R(s, cam, objs);
-    const Eigen::Matrix3d Rt = cam.pose.R.transpose();
-
-    // Keypoints first (their noise comes from the frame's own sequence).
-    struct Kp {
-        std::optional<Eigen::Vector2d> px;
-        double z = 0, nu = 0, nv = 0, drop = 0, conf = 0, own_r = 0.02;
-    };
-    const auto& kps = out.truth.human.keypoints;
-    std::vector<Kp> kv(kps.size());
-    for (size_t i = 0; i < kps.size(); ++i) {
-        const V pc = Rt * (kps[i] - cam.pose.t);
-        kv[i].z = pc.z();
-        kv[i].px = pc.z() > 0.05 ? perception::project(cam.in, pc) : std::nullopt;
-        kv[i].nu = p.noise.pixel_sigma * rng.normal();
-        kv[i].nv = p.noise.pixel_sigma * rng.normal();
-        kv[i].drop = rng.uniform();
-        kv[i].conf = rng.uniform(p.noise.conf_min, p.noise.conf_max);
-        for (const Part& part : out.truth.human.parts)
-            if (part.kp_a == int(i) || part.kp_b == int(i)) kv[i].own_r = std::max(kv[i].own_r, part.c.r);
-    }
+    const std::vector<KpDraw> kv = keypoint_draws(out.truth.human, p, cam, rng);
     // Which pixels to render: all, or (windows_only) those around every keypoint.
-    std::vector<size_t> list;
-    if (p.windows_only) {
-        const int r = p.window_radius;
-        for (const Kp& q : kv) {
-            if (!q.px) continue;
-            // The true pixel (occlusion test) and the window around the reported one.
-            const Eigen::Vector2d centres[2] = {*q.px, Eigen::Vector2d(q.px->x() + q.nu, q.px->y() + q.nv)};
-            for (int c = 0; c < 2; ++c) {
-                const int cu = int(std::lround(std::clamp(centres[c].x(), -1e6, 1e6)));
-                const int cv_ = int(std::lround(std::clamp(centres[c].y(), -1e6, 1e6)));
-                const int rr = c == 0 ? 0 : r;
-                for (int v = std::max(0, cv_ - rr); v <= std::min(H - 1, cv_ + rr); ++v)
-                    for (int u = std::max(0, cu - rr); u <= std::min(W - 1, cu + rr); ++u) list.push_back(size_t(v) * W + u);
-            }
-        }
-        std::sort(list.begin(), list.end());
-        list.erase(std::unique(list.begin(), list.end()), list.end());
-    }
-    // Full render: buffers over the image; windows only: over the list (slot
-    // of pixel i found by binary search).
-    const size_t slots = p.windows_only ? list.size() : size_t(W) * size_t(H);
-    std::vector<double> zbuf(slots, std::numeric_limits<double>::infinity());
-    std::vector<uint8_t> by_occluder(slots, 0);
-    auto slot = [&](size_t i) {
-        return p.windows_only ? size_t(std::lower_bound(list.begin(), list.end(), i) - list.begin()) : i;
-    };
+    Buffers b{p.windows_only, p.windows_only ? window_pixels(kv, p.window_radius, W, H) : std::vector<size_t>{}, {}, {}};
+    const size_t slots = p.windows_only ? b.list.size() : size_t(W) * size_t(H);
+    b.zbuf.assign(slots, std::numeric_limits<double>::infinity());
+    b.by_occluder.assign(slots, 0);
     cv::Mat colour;
     const bool draw = p.color && !p.windows_only;
     if (draw) colour = cv::Mat(H, W, CV_8UC3);
-    auto shade = [&](size_t i) {
+    b.each(size_t(W) * size_t(H), [&](size_t i) {
         const int u = int(i % size_t(W)), v = int(i / size_t(W));
         const PixelHit h = R.pixel(u, v);
-        zbuf[slot(i)] = h.z;
-        by_occluder[slot(i)] = h.occluder ? 1 : 0;
+        b.zbuf[b.slot(i)] = h.z;
+        b.by_occluder[b.slot(i)] = h.occluder ? 1 : 0;
         if (draw)
             colour.at<cv::Vec3b>(v, u) = cv::Vec3b(cv::saturate_cast<uchar>(h.colour[0]), cv::saturate_cast<uchar>(h.colour[1]),
                                                    cv::saturate_cast<uchar>(h.colour[2]));
-    };
-    if (p.windows_only)
-        for (size_t i : list) shade(i);
-    else
-        for (size_t i = 0; i < slots; ++i) shade(i);
-    // Depth: noise growing with z^2, holes, quantised to the depth scale; 0 = no data.
-    out.depth.width = W;
-    out.depth.height = H;
-    out.depth.raw.assign(size_t(W) * size_t(H), 0);
-    auto depth_of = [&](size_t i) {
-        const double z = zbuf[slot(i)];
-        if (!std::isfinite(z) || z > 10.0 || pixel_uniform(p.seed, k, i, 0) < p.noise.depth_holes) return;
-        const double u1 = std::max(pixel_uniform(p.seed, k, i, 1), 1e-300), u2 = pixel_uniform(p.seed, k, i, 2);
-        const double g = std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
-        const double raw = std::round((z + p.noise.depth_sigma_at_1m * z * z * g) / cam.in.depth_scale);
-        if (raw >= 1 && raw <= 65535) out.depth.raw[i] = uint16_t(raw);
-    };
-    if (p.windows_only)
-        for (size_t i : list) depth_of(i);
-    else
-        for (size_t i = 0; i < slots; ++i) depth_of(i);
-    // Keypoints as OpenPose would report them.
-    perception::Person2D person;
-    person.person_id = -1;
-    for (size_t i = 0; i < kps.size(); ++i) {
-        perception::Keypoint2D kp;
-        const Kp& q = kv[i];
-        if (q.px && q.px->x() >= 0 && q.px->y() >= 0 && q.px->x() <= W - 1 && q.px->y() <= H - 1) {
-            const size_t at = size_t(std::lround(q.px->y())) * W + size_t(std::lround(q.px->x()));
-            // Hidden when the surface seen at the pixel lies in front of the
-            // keypoint by more than the thickness of its own body part. Behind
-            // another part of the same body, OpenPose still infers the joint
-            // (lower confidence); behind a foreign object it reports it with a
-            // confidence below any sensible min_confidence.
-            const bool hidden = zbuf[slot(at)] < q.z - q.own_r - 0.04;
-            if (q.drop >= p.noise.dropout) {
-                // Rounded as the JSON file holds them (1e-3 px, 1e-6), so that a
-                // session read back from files is bit-identical to this frame.
-                kp.x = std::round(std::clamp(q.px->x() + q.nu, 0.0, double(W - 1)) * 1000) / 1000;
-                kp.y = std::round(std::clamp(q.px->y() + q.nv, 0.0, double(H - 1)) * 1000) / 1000;
-                kp.confidence = std::round(1e6 * (!hidden ? q.conf : by_occluder[slot(at)] ? p.noise.occluded_conf
-                                                                                      : q.conf * p.noise.self_occluded_factor)) / 1e6;
-                kp.present = true;
-            }
-        }
-        person.kp.push_back(kp);
-    }
+    });
+    write_depth(b, p, cam, k, out.depth);
     out.keypoints.version = 1.3;
-    out.keypoints.people.push_back(person);
+    out.keypoints.people.push_back(reported_person(kv, b, p, W, H));
     if (draw) out.color = colour;
 }
 
@@ -521,23 +547,19 @@ Truth truth_from_json(const nlohmann::json& j) {
     return t;
 }
 
-void write_session(const std::string& dir, const Script& s, const SimParams& p, bool overwrite,
-                   const std::function<void(size_t, size_t)>& progress) {
-    const fs::path target(dir);
-    ssm::output::AtomicDir out(dir, overwrite);  // REQ-OUT-002: whole or not at all, never over what it must not
-    const fs::path tmp = out.tmp();
-    fs::create_directories(tmp / "keypoints");
-    fs::create_directories(tmp / "depth");
-    if (p.color) fs::create_directories(tmp / "color");
-    const Camera cam = default_camera(p.width, p.height);
-    const size_t n = frame_count(s, p);
-    const auto q = open_loop_joints(s, p);
-    auto write_text = [](const fs::path& f, const std::string& text) {
-        std::ofstream o(f);
-        if (!o) throw std::runtime_error(f.string() + ": cannot write");
-        o << text;
-        if (!o) throw std::runtime_error(f.string() + ": write failed");
-    };
+namespace {
+void write_text(const fs::path& f, const std::string& text) {
+    std::ofstream o(f);
+    if (!o) throw std::runtime_error(f.string() + ": cannot write");
+    o << text;
+    if (!o) throw std::runtime_error(f.string() + ": write failed");
+}
+
+// Every frame's keypoints, depth (and colour) files and ground-truth line;
+// returns the session's frame list.
+nlohmann::json write_frames(const fs::path& tmp, const Script& s, const SimParams& p, const Camera& cam,
+                            const std::vector<std::vector<double>>& q, size_t n,
+                            const std::function<void(size_t, size_t)>& progress) {
     nlohmann::json frames = nlohmann::json::array();
     std::ofstream truth(tmp / "ground_truth.jsonl");
     if (!truth) throw std::runtime_error((tmp / "ground_truth.jsonl").string() + ": cannot write");
@@ -562,7 +584,12 @@ void write_session(const std::string& dir, const Script& s, const SimParams& p, 
         if (progress) progress(k + 1, n);
     }
     truth.close();
-    // Intrinsics (rs2_intrinsics fields), calibration, joint log, session and simulation record.
+    return frames;
+}
+
+// Intrinsics (rs2_intrinsics fields), calibration, joint log, session and simulation record.
+void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, const Camera& cam,
+                    const std::vector<std::vector<double>>& q, size_t n, const nlohmann::json& frames) {
     nlohmann::json in = {{"width", cam.in.width}, {"height", cam.in.height}, {"ppx", cam.in.ppx}, {"ppy", cam.in.ppy},
                          {"fx", cam.in.fx}, {"fy", cam.in.fy}, {"model", perception::distortion_name(cam.in.model)},
                          {"coeffs", {0, 0, 0, 0, 0}}, {"depth_scale", cam.in.depth_scale}};
@@ -597,6 +624,21 @@ void write_session(const std::string& dir, const Script& s, const SimParams& p, 
                             {"conf_max", p.noise.conf_max}, {"occluded_conf", p.noise.occluded_conf},
                             {"depth_sigma_at_1m", p.noise.depth_sigma_at_1m}, {"depth_holes", p.noise.depth_holes}}}};
     write_text(tmp / "simulation.json", sim.dump(1) + "\n");
+}
+}  // namespace
+
+void write_session(const std::string& dir, const Script& s, const SimParams& p, bool overwrite,
+                   const std::function<void(size_t, size_t)>& progress) {
+    ssm::output::AtomicDir out(dir, overwrite);  // REQ-OUT-002: whole or not at all, never over what it must not
+    const fs::path tmp = out.tmp();
+    fs::create_directories(tmp / "keypoints");
+    fs::create_directories(tmp / "depth");
+    if (p.color) fs::create_directories(tmp / "color");
+    const Camera cam = default_camera(p.width, p.height);
+    const size_t n = frame_count(s, p);
+    const auto q = open_loop_joints(s, p);
+    const nlohmann::json frames = write_frames(tmp, s, p, cam, q, n, progress);
+    write_metadata(tmp, s, p, cam, q, n, frames);
     out.commit();
 }
 

@@ -65,6 +65,143 @@ std::vector<std::string> collision_mesh_files(const std::string& path) {
     return files;
 }
 
+namespace {
+
+// The node of link `l` below `parent`, its joint's type, axis, mimic or input
+// slot and limits (an input joint is appended to g.joints); `moves` says
+// whether some joint between it and the base moves.
+RobotGeometry::Node tree_node(const std::string& path, const urdf::LinkConstSharedPtr& l, int parent, bool& moves,
+                              RobotGeometry& g) {
+    const urdf::JointConstSharedPtr j = l->parent_joint;
+    RobotGeometry::Node n;
+    n.link = l->name;
+    n.joint = j->name;
+    n.parent = parent;
+    n.origin = to_iso(j->parent_to_joint_origin_transform);
+    switch (j->type) {
+        case urdf::Joint::FIXED: n.type = 0; break;
+        case urdf::Joint::REVOLUTE:
+        case urdf::Joint::CONTINUOUS: n.type = 1; break;
+        case urdf::Joint::PRISMATIC: n.type = 2; break;
+        default:
+            throw robots::UrdfError(path + ": joint '" + j->name + "': unsupported type (floating and planar joints have no limits to sample)");
+    }
+    if (n.type == 0) return n;
+    V axis(j->axis.x, j->axis.y, j->axis.z);
+    if (axis.norm() < 1e-12) throw robots::UrdfError(path + ": joint '" + j->name + "': zero axis");
+    n.axis = axis.normalized();
+    moves = true;
+    if (j->mimic) {
+        n.mimic = j->mimic->joint_name;
+        n.multiplier = j->mimic->multiplier;
+        n.offset = j->mimic->offset;
+        return n;
+    }
+    n.input = int(g.joints.size());
+    g.joints.push_back(j->name);
+    if (j->type == urdf::Joint::CONTINUOUS) {
+        g.lower.push_back(-kPi);
+        g.upper.push_back(kPi);
+    } else {
+        if (!j->limits) throw robots::UrdfError(path + ": joint '" + j->name + "': no <limit>");
+        g.lower.push_back(j->limits->lower);
+        g.upper.push_back(j->limits->upper);
+    }
+    return n;
+}
+
+// Breadth-first over the tree below the base (parents first): g.nodes, and per
+// node its link and whether it moves.
+void walk_tree(const std::string& path, const urdf::LinkConstSharedPtr& root, RobotGeometry& g,
+               std::vector<urdf::LinkConstSharedPtr>& link_of, std::vector<bool>& moves) {
+    std::vector<std::pair<urdf::LinkConstSharedPtr, int>> queue;
+    for (const auto& c : root->child_links) queue.emplace_back(c, -1);
+    for (size_t qi = 0; qi < queue.size(); ++qi) {
+        const auto [l, parent] = queue[qi];
+        bool m = parent >= 0 && moves[size_t(parent)];
+        g.nodes.push_back(tree_node(path, l, parent, m, g));
+        moves.push_back(m);
+        link_of.push_back(l);
+        for (const auto& c : l->child_links) queue.emplace_back(c, int(g.nodes.size() - 1));
+    }
+}
+
+// Sample points of a collision mesh (scaled), with a warning for an open one.
+std::vector<V> mesh_samples(const std::string& path, const std::string& link, const urdf::Mesh& me, const Density& d,
+                            double& delta, std::string& what, std::vector<std::string>& warnings) {
+    const std::string file = robots::resolve_mesh(path, me.filename, link);
+    Mesh mesh;
+    try {
+        mesh = load_mesh(file);
+    } catch (const MeshError& e) {
+        throw MeshError(path + ": link '" + link + "': " + e.what());
+    }
+    for (V& x : mesh.v) x = x.cwiseProduct(V(me.scale.x, me.scale.y, me.scale.z));
+    const MeshCheck chk = check_mesh(mesh);
+    if (!chk.closed())
+        warnings.push_back(link + ": mesh " + file + " is not closed (" + std::to_string(chk.open_edges) + " open, " +
+                           std::to_string(chk.nonmanifold_edges) +
+                           " non-manifold edges): its inside is the winding-number solid");
+    std::vector<V> pts;
+    try {
+        pts = sample_mesh(mesh, d.mesh_surface, d.mesh_volume, delta);
+    } catch (const MeshError& e) {
+        throw MeshError(file + " (link '" + link + "'): " + e.what());
+    }
+    what = "mesh " + file + " (" + std::to_string(mesh.f.size()) + " triangles, " + (chk.closed() ? "closed" : "open") + ")";
+    return pts;
+}
+
+// Sample points of one collision shape in its own frame; `what` describes it.
+std::vector<V> shape_samples(const std::string& path, const std::string& link, const urdf::Geometry& geo,
+                             const Density& d, double& delta, std::string& what, std::vector<std::string>& warnings) {
+    switch (geo.type) {
+        case urdf::Geometry::SPHERE: {
+            const double r = static_cast<const urdf::Sphere&>(geo).radius;
+            what = "sphere r " + fmt(r);
+            return sample_capsule(Capsule{V::Zero(), V::Zero(), r}, d, delta);
+        }
+        case urdf::Geometry::BOX: {
+            const urdf::Vector3 s = static_cast<const urdf::Box&>(geo).dim;
+            what = "box " + fmt(s.x) + "x" + fmt(s.y) + "x" + fmt(s.z);
+            return sample_box(V::Zero(), V(s.x, s.y, s.z) / 2, d, delta);
+        }
+        case urdf::Geometry::CYLINDER: {
+            const auto& c = static_cast<const urdf::Cylinder&>(geo);
+            what = "cylinder r " + fmt(c.radius) + " length " + fmt(c.length);
+            return sample_cylinder(c.radius, c.length, d, delta);
+        }
+        case urdf::Geometry::MESH:
+            return mesh_samples(path, link, static_cast<const urdf::Mesh&>(geo), d, delta, what, warnings);
+        default:
+            throw robots::UrdfError(path + ": link '" + link + "': a collision shape of unknown type");
+    }
+}
+
+// The samples of every collision shape of a moving link, in the link frame.
+LinkGeometry link_geometry(const std::string& path, const urdf::LinkConstSharedPtr& l,
+                           const std::vector<urdf::CollisionSharedPtr>& cols, const Density& d,
+                           std::vector<std::string>& warnings) {
+    LinkGeometry lg;
+    lg.link = l->name;
+    for (const auto& col : cols) {
+        if (!col->geometry) throw robots::UrdfError(path + ": link '" + l->name + "': a <collision> without geometry");
+        const Eigen::Isometry3d T = to_iso(col->origin);
+        double delta = 0;
+        std::string what;
+        std::vector<V> pts = shape_samples(path, l->name, *col->geometry, d, delta, what, warnings);
+        if (pts.empty())
+            throw robots::UrdfError(path + ": link '" + l->name + "': its " + what + " gives no sample points");
+        for (V& x : pts) x = T * x;
+        lg.samples.insert(lg.samples.end(), pts.begin(), pts.end());
+        lg.delta = std::max(lg.delta, delta);
+        lg.shapes.push_back(what);
+    }
+    return lg;
+}
+
+}  // namespace
+
 RobotGeometry load_robot_geometry(const std::string& path, const std::string& base, const Density& d) {
     const urdf::ModelInterfaceSharedPtr model = robots::load_urdf(path);
     const urdf::LinkConstSharedPtr root = model->getLink(base);
@@ -72,55 +209,9 @@ RobotGeometry load_robot_geometry(const std::string& path, const std::string& ba
     RobotGeometry g;
     g.file = path;
     g.base = base;
-    // Breadth-first over the tree below the base (parents first).
-    std::vector<std::pair<urdf::LinkConstSharedPtr, int>> queue;
-    std::vector<bool> moves;  // per node: some joint between it and the base moves
-    for (const auto& c : root->child_links) queue.emplace_back(c, -1);
     std::vector<urdf::LinkConstSharedPtr> link_of;
-    for (size_t qi = 0; qi < queue.size(); ++qi) {
-        const auto [l, parent] = queue[qi];
-        const urdf::JointConstSharedPtr j = l->parent_joint;
-        RobotGeometry::Node n;
-        n.link = l->name;
-        n.joint = j->name;
-        n.parent = parent;
-        n.origin = to_iso(j->parent_to_joint_origin_transform);
-        bool m = parent >= 0 && moves[size_t(parent)];
-        switch (j->type) {
-            case urdf::Joint::FIXED: n.type = 0; break;
-            case urdf::Joint::REVOLUTE:
-            case urdf::Joint::CONTINUOUS: n.type = 1; break;
-            case urdf::Joint::PRISMATIC: n.type = 2; break;
-            default:
-                throw robots::UrdfError(path + ": joint '" + j->name + "': unsupported type (floating and planar joints have no limits to sample)");
-        }
-        if (n.type != 0) {
-            V axis(j->axis.x, j->axis.y, j->axis.z);
-            if (axis.norm() < 1e-12) throw robots::UrdfError(path + ": joint '" + j->name + "': zero axis");
-            n.axis = axis.normalized();
-            m = true;
-            if (j->mimic) {
-                n.mimic = j->mimic->joint_name;
-                n.multiplier = j->mimic->multiplier;
-                n.offset = j->mimic->offset;
-            } else {
-                n.input = int(g.joints.size());
-                g.joints.push_back(j->name);
-                if (j->type == urdf::Joint::CONTINUOUS) {
-                    g.lower.push_back(-kPi);
-                    g.upper.push_back(kPi);
-                } else {
-                    if (!j->limits) throw robots::UrdfError(path + ": joint '" + j->name + "': no <limit>");
-                    g.lower.push_back(j->limits->lower);
-                    g.upper.push_back(j->limits->upper);
-                }
-            }
-        }
-        g.nodes.push_back(n);
-        moves.push_back(m);
-        link_of.push_back(l);
-        for (const auto& c : l->child_links) queue.emplace_back(c, int(g.nodes.size() - 1));
-    }
+    std::vector<bool> moves;  // per node: some joint between it and the base moves
+    walk_tree(path, root, g, link_of, moves);
     // Collision geometry per link (the base itself is static).
     auto add_static = [&](const urdf::LinkConstSharedPtr& l) {
         if (!l->collision_array.empty() || l->collision) g.static_links.push_back(l->name);
@@ -143,66 +234,7 @@ RobotGeometry load_robot_geometry(const std::string& path, const std::string& ba
                                         "' and has visual geometry but no <collision>: its body cannot be covered");
             continue;
         }
-        LinkGeometry lg;
-        lg.link = l->name;
-        for (const auto& col : cols) {
-            if (!col->geometry) throw robots::UrdfError(path + ": link '" + l->name + "': a <collision> without geometry");
-            const Eigen::Isometry3d T = to_iso(col->origin);
-            std::vector<V> pts;
-            double delta = 0;
-            std::string what;
-            switch (col->geometry->type) {
-                case urdf::Geometry::SPHERE: {
-                    const double r = static_cast<const urdf::Sphere&>(*col->geometry).radius;
-                    pts = sample_capsule(Capsule{V::Zero(), V::Zero(), r}, d, delta);
-                    what = "sphere r " + fmt(r);
-                    break;
-                }
-                case urdf::Geometry::BOX: {
-                    const urdf::Vector3 s = static_cast<const urdf::Box&>(*col->geometry).dim;
-                    pts = sample_box(V::Zero(), V(s.x, s.y, s.z) / 2, d, delta);
-                    what = "box " + fmt(s.x) + "x" + fmt(s.y) + "x" + fmt(s.z);
-                    break;
-                }
-                case urdf::Geometry::CYLINDER: {
-                    const auto& c = static_cast<const urdf::Cylinder&>(*col->geometry);
-                    pts = sample_cylinder(c.radius, c.length, d, delta);
-                    what = "cylinder r " + fmt(c.radius) + " length " + fmt(c.length);
-                    break;
-                }
-                case urdf::Geometry::MESH: {
-                    const auto& me = static_cast<const urdf::Mesh&>(*col->geometry);
-                    const std::string file = robots::resolve_mesh(path, me.filename, l->name);
-                    Mesh mesh;
-                    try {
-                        mesh = load_mesh(file);
-                    } catch (const MeshError& e) {
-                        throw MeshError(path + ": link '" + l->name + "': " + e.what());
-                    }
-                    for (V& x : mesh.v) x = x.cwiseProduct(V(me.scale.x, me.scale.y, me.scale.z));
-                    const MeshCheck chk = check_mesh(mesh);
-                    if (!chk.closed())
-                        g.warnings.push_back(l->name + ": mesh " + file + " is not closed (" + std::to_string(chk.open_edges) +
-                                             " open, " + std::to_string(chk.nonmanifold_edges) +
-                                             " non-manifold edges): its inside is the winding-number solid");
-                    try {
-                        pts = sample_mesh(mesh, d.mesh_surface, d.mesh_volume, delta);
-                    } catch (const MeshError& e) {
-                        throw MeshError(file + " (link '" + l->name + "'): " + e.what());
-                    }
-                    what = "mesh " + file + " (" + std::to_string(mesh.f.size()) + " triangles, " + (chk.closed() ? "closed" : "open") + ")";
-                    break;
-                }
-                default:
-                    throw robots::UrdfError(path + ": link '" + l->name + "': a collision shape of unknown type");
-            }
-            if (pts.empty())
-                throw robots::UrdfError(path + ": link '" + l->name + "': its " + what + " gives no sample points");
-            for (V& x : pts) x = T * x;
-            lg.samples.insert(lg.samples.end(), pts.begin(), pts.end());
-            lg.delta = std::max(lg.delta, delta);
-            lg.shapes.push_back(what);
-        }
+        LinkGeometry lg = link_geometry(path, l, cols, d, g.warnings);
         g.delta = std::max(g.delta, lg.delta);
         g.samples += lg.samples.size();
         g.links.push_back(std::move(lg));

@@ -30,6 +30,30 @@ struct Scene {
     size_t valid = 0;
 };
 
+// Robot keypoints from the chain at random joint values within the limits
+// (or in a 1 m cube without a chain).
+void robot_keypoints(const config::CellConfig& cc, sim::SplitMix64& g, ssm_robot_input& r) {
+    if (cc.chain) {
+        std::vector<double> q(cc.chain->n_joints);
+        for (uint32_t k = 0; k < cc.chain->n_joints; ++k)
+            q[k] = cc.chain->joints[k].lower + g.uniform() * (cc.chain->joints[k].upper - cc.chain->joints[k].lower);
+        if (ssm_chain_forward(cc.chain.get(), q.data(), q.size(), r.kp, SSM_MAX_ROBOT_KEYPOINTS) != SSM_OK)
+            throw std::runtime_error("verify: the kernel refuses the configured chain");
+    } else {
+        for (uint32_t j = 0; j < cc.kernel->n_robot; ++j) r.kp[j] = {g.uniform() - 0.5, g.uniform() - 0.5, g.uniform() - 0.5};
+    }
+}
+
+// Beyond the largest reduced-speed threshold plus the longest skeleton path.
+double clear_distance(const ssm_config& c) {
+    double far = 0.0;
+    for (uint32_t i = 0; i < c.n_human; ++i)
+        for (uint32_t j = 0; j < c.n_robot; ++j) far = std::max(far, double(ref::s_d_red(c, i, j)));
+    double path = 0.0;
+    for (uint32_t k = 0; k < c.n_limbs; ++k) path += c.limbs[k].max_length_m;
+    return far + (path + 0.2);  // as far += path + 0.2
+}
+
 // Random persons: one or two keypoints of the scene near the threshold of a
 // random pair (where a wrong comparison shows), the others clear of every
 // threshold, a few missing or below the confidence threshold; robot keypoints
@@ -43,24 +67,11 @@ Scene make_scene(const config::CellConfig& cc, sim::SplitMix64& g) {
     s.r->struct_size = sizeof(ssm_robot_input);
     s.h->capture_ns = s.r->capture_ns = kNow;
     s.r->n_keypoints = c.n_robot;
-    if (cc.chain) {
-        std::vector<double> q(cc.chain->n_joints);
-        for (uint32_t k = 0; k < cc.chain->n_joints; ++k)
-            q[k] = cc.chain->joints[k].lower + g.uniform() * (cc.chain->joints[k].upper - cc.chain->joints[k].lower);
-        if (ssm_chain_forward(cc.chain.get(), q.data(), q.size(), s.r->kp, SSM_MAX_ROBOT_KEYPOINTS) != SSM_OK)
-            throw std::runtime_error("verify: the kernel refuses the configured chain");
-    } else {
-        for (uint32_t j = 0; j < c.n_robot; ++j) s.r->kp[j] = {g.uniform() - 0.5, g.uniform() - 0.5, g.uniform() - 0.5};
-    }
+    robot_keypoints(cc, g, *s.r);
     s.h->n_persons = uint32_t(1 + g.next() % 3);
     // Clear of everything: beyond the largest reduced-speed threshold (plus
     // the longest skeleton path, for keypoints that end up missing).
-    double far = 0.0;
-    for (uint32_t i = 0; i < c.n_human; ++i)
-        for (uint32_t j = 0; j < c.n_robot; ++j) far = std::max(far, double(ref::s_d_red(c, i, j)));
-    double path = 0.0;
-    for (uint32_t k = 0; k < c.n_limbs; ++k) path += c.limbs[k].max_length_m;
-    far += path + 0.2;
+    const double far = clear_distance(c);
     Eigen::Vector3d centre(0, 0, 0);
     for (uint32_t j = 0; j < c.n_robot; ++j) centre += Eigen::Vector3d(s.r->kp[j].x_m, s.r->kp[j].y_m, s.r->kp[j].z_m);
     centre /= double(c.n_robot);
