@@ -29,7 +29,6 @@ import argparse
 import base64
 import datetime
 import hashlib
-import html
 import json
 import os
 import re
@@ -376,12 +375,8 @@ def main():
         shutil.rmtree(work, ignore_errors=True)
 
 
-def collect(a, out, work):
-    index = {"format": "ssm-evidence/2", "mode": "quick" if a.quick else "full"}
-    failed = []
-    ssm = os.path.abspath(a.ssm)
-    build = os.path.abspath(a.build)
-
+def collect_inputs(a, ssm, work, index):
+    """Copies every input into the bundle; returns (exit code or None, the copy's configuration path)."""
     # 1. Inputs: every file the decision depends on, copied into the bundle;
     # everything below runs on the copy, by a path that does not depend on how
     # the user spelled theirs.
@@ -390,12 +385,12 @@ def collect(a, out, work):
     rc, mat, err = run([ssm, "matrix", a.config, "--format", "json"] + lock)
     if rc != 0:
         print(f"ssm evidence: {err.strip()}", file=sys.stderr)
-        return 2 if rc == 2 else 1
+        return (2 if rc == 2 else 1), None
     inputs, config = copy_inputs(json.loads(mat)["inputs"], os.path.join(work, "inputs"))
     rc, mat, err = run([ssm, "matrix", config, "--format", "json"], cwd=work)
     if rc != 0:
         print(f"ssm evidence: the bundle's copy of the inputs does not load: {err.strip()}", file=sys.stderr)
-        return 1
+        return 1, None
     matrices = json.loads(mat)
     matrices.pop("inputs", None)
     index["config"] = {"file": config, "sha256": matrices["config_hash"], "file_sha256": sha256_file(os.path.join(work, config))}
@@ -403,6 +398,10 @@ def collect(a, out, work):
     index["matrices"] = matrices
     rc, iso, err = run([ssm, "iso", config], cwd=work)
     index["iso15066"] = {"exit": rc, "audit": iso.strip().splitlines()}
+    return None, config
+
+
+def collect_verify(a, ssm, config, work, index, failed):
     progress("ssm verify (kernel vs reference, fail-safe, FK, ISO, compensation coverage)")
     rc, vout, verr = run([ssm, "verify", config, "--cases", "500" if a.quick else "5000", "--seed", "1",
                           "--junit", "verify.xml"], cwd=work)
@@ -419,10 +418,11 @@ def collect(a, out, work):
     if rc != 0 and not checks:
         failed.append("verify: did not run (" + verr.strip()[-200:] + ")")
 
-    # 2. Build identity.
-    index["identity"] = build_identity(ssm, build)
 
-    # 3. Tests, properties, fuzz corpora, proofs, audits.
+
+def collect_tests(a, build, work, index, failed):
+    """Runs the build's tests (all, or the quick set); returns their results and the proofs' JSON path."""
+    # Tests, properties, fuzz corpora, proofs, audits.
     tests = ctest_tests(build)
     names = sorted(tests) if not a.quick else [n for n in QUICK_TESTS if n in tests]
     proofs_json = os.path.join(work, ".proofs_run.json")
@@ -432,14 +432,22 @@ def collect(a, out, work):
     index["tests"] = results
     failed += [f"test: {n}" for n, r in results.items() if r["verdict"] == "FAIL"]
 
-    # 4. Requirements trace with verdicts.
+    return results, proofs_json
+
+
+def collect_trace(a, results, index, failed):
+    # Requirements trace with verdicts.
     progress("requirements trace")
     rows, problems, trc = trace(results, cache_options(a.build))
     index["trace"] = {"rows": rows, "problems": problems}
     failed += [f"requirement: {r['id']}" for r in rows if r["verdict"] == "FAIL"]
     failed += [f"trace: {p}" for p in problems]
 
-    # 5. Coverage of kernel/ (from the coverage build of scripts/test.sh, for this source state).
+    return rows
+
+
+def collect_coverage(a, index, failed):
+    # Coverage of kernel/ (from the coverage build of scripts/test.sh, for this source state).
     cov = os.path.join(a.coverage_build, "kernel_coverage.json")
     stale = results_state(a.coverage_build)
     if os.path.exists(cov) and stale is None:
@@ -454,7 +462,10 @@ def collect(a, out, work):
     if index["coverage"]["verdict"] == "FAIL":
         failed.append("coverage below 100 %")
 
-    # 6. Fuzzing campaigns (logs of scripts/test.sh, for this source state).
+
+
+def collect_fuzz(a, index, failed):
+    # Fuzzing campaigns (logs of scripts/test.sh, for this source state).
     fdir = a.fuzz_build
     logs = sorted(f[:-4] for f in (os.listdir(fdir) if os.path.isdir(fdir) else []) if f.startswith("fuzz_") and f.endswith(".log"))
     stale = results_state(fdir)
@@ -472,7 +483,10 @@ def collect(a, out, work):
         index["fuzz"] = {"verdict": "NOT RUN", "detail": stale if logs else
                          f"no fuzz logs in {rel(fdir)} (scripts/test.sh fuzzes each target)"}
 
-    # 7. Static analysis: kernel gated on dispositions, adapters counted.
+
+
+def collect_static(build, results, work, index, failed):
+    # Static analysis: kernel gated on dispositions, adapters counted.
     progress("static analysis (cppcheck, clang-tidy)")
     sa_json = os.path.join(work, ".static.json")
     rc, so, se = run([sys.executable, os.path.join(ROOT, "tools/static_analysis.py"), "--build", build, "--adapters",
@@ -491,7 +505,10 @@ def collect(a, out, work):
                              "detail": "the kernel builds with these and -Werror; audit_kernel_flags checks them"}
     index["static_analysis"] = sa
 
-    # 8. Allocation-free and stack usage.
+
+
+def collect_audits(build, results, index):
+    # Allocation-free and stack usage.
     stack = os.path.join(build, "stack_usage.txt")
     index["kernel_audits"] = {
         "allocation_free_symbols": results.get("audit_kernel_symbols", {}).get("verdict", "NOT RUN"),
@@ -501,7 +518,10 @@ def collect(a, out, work):
         results.get("audit_kernel_stack", {}).get("verdict") == "PASS" else [],
     }
 
-    # 9. Source state and the tools (versions at report time, labelled so;
+
+
+def collect_tools(index):
+    # Source state and the tools (versions at report time, labelled so;
     # the compilers that built the kernel are in identity).
     index["source"] = source_state.state()
     index["tools_at_report_time"] = {k: first_line(v) for k, v in {
@@ -509,7 +529,10 @@ def collect(a, out, work):
         "gappa": ["gappa", "--version"], "spin": ["spin", "-V"], "python3": [sys.executable, "--version"],
         "chromium": ["chromium", "--version"]}.items()}
 
-    # 10. Proofs: this bundle's run, and the committed counts apart.
+
+
+def collect_proofs(results, proofs_json, index):
+    # Proofs: this bundle's run, and the committed counts apart.
     committed = json.load(open(os.path.join(ROOT, "proofs/results.json")))
     if os.path.exists(proofs_json):
         pr = json.load(open(proofs_json))
@@ -522,7 +545,11 @@ def collect(a, out, work):
     mut = os.path.join(ROOT, "tools/mutation/results.json")
     index["mutation"] = json.load(open(mut)) if os.path.exists(mut) else {"verdict": "NOT RUN", "detail": "no mutation run"}
 
-    # 11. Scenario plots: the cell on a simulated wrist approach.
+
+
+def collect_scenario(a, ssm, config, work, index, failed):
+    """The cell on a simulated wrist approach; returns the replay folder."""
+    # Scenario plots: the cell on a simulated wrist approach.
     progress("scenario replay for the plots")
     fps = "5" if a.quick else "15"
     rc1, _, e1 = run([ssm, "simulate", "--script", "wrist", "--seed", "1", "--fps", fps, "--out", ".session"], cwd=work)
@@ -540,7 +567,11 @@ def collect(a, out, work):
     if rc2 != 0:
         failed.append("scenario replay: ground truth" if rc2 == 1 else "scenario replay")
 
-    index["failed"] = sorted(set(failed))
+    return rep
+
+
+def finish(out, work, index, rep, build, rows, results):
+    """Writes index.json, its digest, run.json and report.html, replaces the previous bundle whole, prints the headline."""
     index["headline"] = headline(index)
     blob = scrub(json.dumps(index, indent=1, sort_keys=True, ensure_ascii=False) + "\n", build)
     digest = hashlib.sha256(blob.encode()).hexdigest()
@@ -576,136 +607,56 @@ def collect(a, out, work):
     return {"PASS": 0, "FAIL": 1, "INCOMPLETE": 3}[hl["verdict"]]
 
 
-def badge(v):
-    """A verdict. NOT RUN is drawn as an outline, never like a result."""
-    if v in ("NOT RUN", "NO VERIFICATION", "SKIP", "NOT IN BUILD"):
-        return f'<span class="nr">{html.escape(str(v).lower())}</span>'
-    colour = {"PASS": "#1a7f37", "FAIL": "#cf222e", "PARTIAL": "#9a6700", "INCOMPLETE": "#9a6700"}.get(v, "#57606a")
-    return f'<span class="b" style="background:{colour}">{html.escape(str(v))}</span>'
 
 
-def table(head, rows):
-    e = html.escape
-    return ("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in head) + "</tr>" +
-            "".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows) + "</table>")
+def collect(a, out, work):
+    index = {"format": "ssm-evidence/2", "mode": "quick" if a.quick else "full"}
+    failed = []
+    ssm = os.path.abspath(a.ssm)
+    build = os.path.abspath(a.build)
+    # 1. Inputs: every file the decision depends on, copied into the bundle;
+    # everything below runs on the copy, by a path that does not depend on how
+    # the user spelled theirs.
+    rc, config = collect_inputs(a, ssm, work, index)
+    if rc is not None:
+        return rc
+    collect_verify(a, ssm, config, work, index, failed)
+    # 2. Build identity.
+    index["identity"] = build_identity(ssm, build)
+    # 3. Tests, properties, fuzz corpora, proofs, audits; 4. the requirements trace.
+    results, proofs_json = collect_tests(a, build, work, index, failed)
+    rows = collect_trace(a, results, index, failed)
+    # 5. Coverage; 6. fuzzing (both from scripts/test.sh's builds, for this source state).
+    collect_coverage(a, index, failed)
+    collect_fuzz(a, index, failed)
+    # 7. Static analysis; 8. allocation-free and stack usage; 9. source state and tools.
+    collect_static(build, results, work, index, failed)
+    collect_audits(build, results, index)
+    collect_tools(index)
+    # 10. Proofs; 11. the scenario plots.
+    collect_proofs(results, proofs_json, index)
+    rep = collect_scenario(a, ssm, config, work, index, failed)
+    index["failed"] = sorted(set(failed))
+    return finish(out, work, index, rep, build, rows, results)
 
 
 def write_html(work, ix, rep):
-    e = html.escape
-    hl = ix["headline"]
-    ident = ix["identity"]
-    h = ['<!doctype html><html><head><meta charset="utf-8"><title>ssm evidence</title><style>',
-         "body{font-family:DejaVu Sans,sans-serif;margin:24px;max-width:1200px;color:#1f2328}",
-         "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #d0d7de;padding:3px 6px;font-size:12px;vertical-align:top}",
-         "th{background:#f6f8fa}.b{color:white;padding:1px 6px;border-radius:3px;font-size:11px}",
-         ".nr{color:#57606a;border:1px dashed #8c959f;padding:0 5px;border-radius:3px;font-size:11px;font-style:italic}",
-         ".head{font-size:28px;padding:4px 14px}pre{background:#f6f8fa;padding:8px;font-size:11px;overflow:auto}",
-         "</style></head><body>",
-         f"<h1>ssm-kernel certification evidence</h1><p>Configuration <b>{e(ix['config']['file'])}</b>, canonical sha256 "
-         f"<code>{e(ix['config']['sha256'])}</code>; source commit <code>{e(ix['source']['commit'])}</code>"
-         f"{' (tree modified: ' + str(ix['source'].get('modified_files')) + ' files)' if ix['source'].get('dirty') else ''}; "
-         f"mode {e(ix['mode'])}.</p>"]
-    colour = {"PASS": "#1a7f37", "FAIL": "#cf222e"}.get(hl["verdict"], "#9a6700")
-    h.append(f'<h2>Verdict</h2><p><span class="b head" style="background:{colour}">{e(hl["verdict"])}</span></p>')
-    c = hl["counts"]
-    h.append(f"<p>{c['requirements'] - c['requirements_unverified']} of {c['requirements']} requirements verified by an artifact "
-             f"that ran in this bundle; {c['tests_run']} of {c['tests']} tests ran; {c['failed']} failures.</p>")
-    if hl["failed"]:
-        h.append("<p>Failed:</p><ul>" + "".join(f"<li>{e(f)}</li>" for f in hl["failed"]) + "</ul>")
-    if hl["not_run"]:
-        h.append("<p>Did not run (so this bundle cannot say PASS):</p><ul>" + "".join(f"<li>{e(n)}</li>" for n in hl["not_run"]) + "</ul>")
-    if hl.get("scope"):
-        h.append("<p>Scope: the verdict is for this build's configuration; these requirements are outside it "
-                 "and are not claimed:</p><ul>" + "".join(f"<li>{e(n)}</li>" for n in hl["scope"]) + "</ul>")
-    h.append("<h2>What was evaluated</h2>")
-    rows = [["ssm binary", e(ident["ssm"]["file"]), f"<code>{e(ident['ssm']['sha256'])}</code>"]]
-    if "kernel_library" in ident:
-        rows.append(["kernel library", e(ident["kernel_library"]["file"]), f"<code>{e(ident['kernel_library']['sha256'])}</code>"])
-    for i in ix["inputs"]:
-        rows.append([e(i["role"]), e(i["file"]), f"<code>{e(i['sha256'])}</code>"])
-    h.append(table(["what", "file", "sha256"], rows))
-    if "build" in ident:
-        b = ident["build"]
-        h.append(f"<p>Build type {e(b['build_type'])}; C++ compiler {e(b['cxx_compiler']['id'])} {e(b['cxx_compiler']['version'])}; "
-                 f"options {e(json.dumps(b['options'], sort_keys=True))}</p><p>Kernel compile flags (as the build recorded them):</p>"
-                 f"<pre>{e(b['kernel_compile_flags'])}</pre>")
-    if ident.get("incomplete"):
-        h.append("<p>" + badge("NOT RUN") + " " + e("; ".join(ident["incomplete"])) + "</p>")
-    m = ix["matrices"]
-    for key in ("S_g", "S_d", "S_d_red"):
-        h.append(f"<h3>{key} (m)</h3>" + table([""] + m["robot"], [[f"<b>{e(name)}</b>"] + [f"{v:.3f}" for v in m[key][i]]
-                                                                  for i, name in enumerate(m["human"])]))
-    h.append("<h2>ISO/TS 15066 term audit</h2><pre>" + e("\n".join(ix["iso15066"]["audit"])) + "</pre>")
-    h.append("<h2>ssm verify</h2>" + table(["check", "verdict", "cases", "seed", "message / counterexample"], [
-        [e(c["check"]), badge(c["verdict"]), c["cases"], c["seed"], f"{e(c['message'])}<br><i>{e(c.get('counterexample', ''))}</i>"]
-        for c in ix["verify"]["checks"]]))
-    h.append("<h2>Requirements trace</h2>" + table(["ID", "verdict", "statement", "implemented by", "verified by"], [
-        [e(r["id"]), badge(r["verdict"]), e(r["statement"]), "<br>".join(e(x) for x in r["implemented_by"]),
-         "<br>".join(f"{e(v['file'])} ({e(v['kind'])}) {badge(v['verdict'])}" for v in r["verified_by"])]
-        for r in ix["trace"]["rows"]]))
-    ran = {n: r for n, r in ix["tests"].items() if r["verdict"] != "NOT RUN"}
-    h.append(f"<h2>Tests</h2><p>{len(ran)} ran in this bundle.</p>" + table(["test", "verdict", "cases"], [
-        [e(n), badge(r["verdict"]), r.get("cases", "")] for n, r in sorted(ran.items())]))
-    notrun = sorted(n for n in ix["tests"] if n not in ran)
-    if notrun:
-        h.append(f"<p>{badge('NOT RUN')} {len(notrun)} tests of this build did not run: {e(', '.join(notrun))}</p>")
-    cov = ix["coverage"]
-    h.append("<h2>Coverage of kernel/</h2><p>" + badge(cov["verdict"]) + " " +
-             (f"lines {cov['lines'][0]}/{cov['lines'][1]} ({cov['lines'][2]} %), branches {cov['branches'][0]}/{cov['branches'][1]} "
-              f"({cov['branches'][2]} %)" if "lines" in cov else e(cov.get("detail", ""))) + "</p>")
-    fz = ix["fuzz"]
-    h.append("<h2>Fuzzing</h2><p>" + badge(fz["verdict"]) + " " + e(fz.get("detail", "")) + "</p>")
-    if "targets" in fz:
-        h.append(table(["target", "verdict", "executed inputs"], [[e(n), badge(t["verdict"]), t["executed_units"]]
-                                                                  for n, t in sorted(fz["targets"].items())]))
-    pr = ix["proofs"]
-    h.append("<h2>Proofs</h2><p>" + badge(pr["verdict"]) + " " + e(pr.get("detail", "")) + "</p>")
-    if "this_run" in pr:
-        h.append("<p>Run for this bundle:</p><pre>" + e(json.dumps(pr["this_run"], indent=1, sort_keys=True)) + "</pre>")
-        if pr["problems"]:
-            h.append("<pre>" + e("\n".join(pr["problems"])) + "</pre>")
-    h.append("<p>Committed counts (proofs/results.json; not a result of this bundle):</p><pre>" +
-             e(json.dumps(pr["committed_counts"], sort_keys=True)) + "</pre>")
-    mu = ix["mutation"]
-    h.append("<h2>Mutation testing of kernel/src</h2>")
-    if "score" in mu:
-        sample = f"a random sample of {mu['run']} of {mu['mutants_total']} mutants (seed {mu['seed']})" if mu.get("sample") else \
-            f"all {mu['mutants_total']} mutants"
-        h.append(f"<p>{badge(mu.get('verdict', 'NOT RUN'))} score {mu['score']:.1%} (target {mu.get('target', 0.95):.0%}) on {e(sample)}: "
-                 f"{mu['killed']} killed of {mu['compiled']} that compiled ({mu['not_compiling']} did not compile; "
-                 f"{mu['equivalent']} equivalent, listed with reasons, excluded); run on source commit "
-                 f"<code>{e(mu.get('source', {}).get('commit', ''))}</code> (not necessarily this bundle's).</p>")
-        h.append(table(["survivor", "file:line", "mutation"], [[str(k + 1), e(f"{s['file']}:{s['line']}"), e(s["mutation"])]
-                                                                for k, s in enumerate(mu.get("survivors", []))]))
-    else:
-        h.append("<p>" + badge("NOT RUN") + " " + e(mu.get("detail", "")) + "</p>")
-    sa = ix["static_analysis"]
-    h.append("<h2>Static analysis</h2><p>Kernel " + badge(sa["verdict"]) + "</p>")
-    if "kernel" in sa:
-        h.append(table(["file:line", "tool", "check", "message", "disposition"], [
-            [e(f"{f['file']}:{f['line']}"), e(f["tool"]), e(f["id"]), e(f["message"]),
-             e(f.get("disposition", "")) or badge("FAIL")] for f in sa["kernel"]["findings"]]))
-    if "adapters" in sa:
-        ad = sa["adapters"]
-        h.append(f"<p>Adapters and apps ({ad['files']} files, cppcheck, not gated): " +
-                 e(", ".join(f"{k} {v}" for k, v in ad["counts"].items()) or "no findings") + f"; {e(ad['clang_tidy'])}.</p>")
-    h.append("<p>Strict warning set " + badge(sa["strict_warnings"]["verdict"]) + ": <code>" + e(" ".join(sa["strict_warnings"]["flags"])) + "</code></p>")
-    ka = ix["kernel_audits"]
-    h.append("<h2>Allocation-free and stack usage</h2><p>symbols " + badge(ka["allocation_free_symbols"]) + " allocation trap " +
-             badge(ka["allocation_trap"]) + " stack " + badge(ka["stack_usage"]) + "</p><pre>" + e("\n".join(ka["stack_report"][:60])) + "</pre>")
-    h.append("<h2>Tools at report time</h2>" + table(["tool", "version"], [[e(k), e(v)] for k, v in sorted(ix["tools_at_report_time"].items())]))
-    h.append("<h2>Scenario</h2>")
+    """report.html from tools/templates/evidence.html.j2 (jinja2, autoescaped): the index's
+    values, the bundle's SVG plots inline and the overlay image embedded."""
+    import jinja2
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(os.path.join(os.path.dirname(os.path.abspath(__file__)), "templates")),
+                             autoescape=True, undefined=jinja2.StrictUndefined, keep_trailing_newline=True)
+    env.filters["tojson_sorted"] = lambda v, indent=None: json.dumps(v, indent=indent, sort_keys=True)
+    ran = sorted((n, r) for n, r in ix["tests"].items() if r["verdict"] != "NOT RUN")
+    notrun = sorted(n for n, r in ix["tests"].items() if r["verdict"] == "NOT RUN")
     sc = ix.get("scenario", {})
-    h.append("<pre>" + e(json.dumps(sc.get("summary", sc), indent=1, sort_keys=True)[:4000]) + "</pre>")
-    for p in sc.get("plots", []):
-        path = os.path.join(rep, p)
-        if os.path.exists(path):
-            h.append(f"<h3>{e(p)}</h3>" + svg_inline(path))
+    plots = [(p, svg_inline(os.path.join(rep, p))) for p in sc.get("plots", []) if os.path.exists(os.path.join(rep, p))]
     ov = os.path.join(rep, "overlay.png")
-    if os.path.exists(ov):
-        h.append('<h3>overlay</h3><img alt="overlay" src="data:image/png;base64,' + base64.b64encode(open(ov, "rb").read()).decode() + '">')
-    h.append("</body></html>\n")
-    open(os.path.join(work, "report.html"), "w", encoding="utf-8").write("\n".join(h))
+    overlay = base64.b64encode(open(ov, "rb").read()).decode() if os.path.exists(ov) else None
+    text = env.get_template("evidence.html.j2").render(
+        ix=ix, ran=ran, notrun=notrun, plots=plots, overlay=overlay,
+        scenario_summary=json.dumps(sc.get("summary", sc), indent=1, sort_keys=True)[:4000])
+    open(os.path.join(work, "report.html"), "w", encoding="utf-8").write(text)
 
 
 if __name__ == "__main__":
