@@ -385,60 +385,58 @@ def num(text):
     return -v if neg else v
 
 
-def check_static(root):
-    """Range hypotheses against the kernel's constants and the proofs'
-    expressions against the kernel's source, without running any prover."""
-    res = {"ranges_checked": 0, "expressions_checked": 0, "constants_checked": 0, "needles_checked": 0}
-    c = header_constants(root)
-    gdir = os.path.join(root, "proofs/gappa")
-    files = sorted(n for n in os.listdir(gdir) if n.endswith(".g"))
-    parsed = {}
-    for name in files:
-        if name not in RANGES:
-            problems.append(f"gappa {name}: no range table in check_proofs.py (every input range must be tied)")
+def check_ranges(name, defs, ranges, c, res):
+    """Each range hypothesis of one .g file: one per name, on an input (not a definition), equal to
+    (or containing) the kernel constant's range it models. Returns the names given a range."""
+    seen = {}
+    for subject, lo, hi in ranges:
+        if subject in seen:
+            problems.append(f"gappa {name}: `{subject}` has more than one range hypothesis "
+                            f"([{seen[subject][0]}, {seen[subject][1]}] and [{lo}, {hi}]): one name, one meaning")
             continue
-        defs, ranges, fixes, free = read_gappa(os.path.join(gdir, name))
-        parsed[name] = defs
-        seen = {}
-        for subject, lo, hi in ranges:
-            if subject in seen:
-                problems.append(f"gappa {name}: `{subject}` has more than one range hypothesis "
-                                f"([{seen[subject][0]}, {seen[subject][1]}] and [{lo}, {hi}]): one name, one meaning")
-                continue
-            seen[subject] = (lo, hi)
-            if subject in defs:
-                problems.append(f"gappa {name}: `{subject}` is both defined and given a range")
-            want = RANGES[name].get(subject)
-            if want is None:
-                problems.append(f"gappa {name}: range hypothesis on `{subject}` models no kernel constant")
-                continue
-            kind, fn = want
-            klo, khi = fn(c)
-            plo, phi = num(lo), num(hi)
-            res["ranges_checked"] += 1
-            ok = (plo == klo and phi == khi) if kind == "exact" else (plo <= klo and phi >= khi)
-            if not ok:
-                rel = "equal" if kind == "exact" else "contain"
-                problems.append(f"gappa {name}: `{subject} in [{lo}, {hi}]` does not {rel} the kernel's "
-                                f"[{klo!r}, {khi!r}]")
-        for subject in RANGES[name]:
-            if subject not in seen:
-                problems.append(f"gappa {name}: no range hypothesis for `{subject}`")
-        covered = set()
-        for subject in seen:
-            covered |= set(re.findall(r"[A-Za-z_]\w*", subject))
-        for v in free:
-            if v not in covered:
-                problems.append(f"gappa {name}: free variable `{v}` has no range hypothesis")
-        for v in sorted(set(fixes)):
-            if fixes.count(v) > 1:
-                problems.append(f"gappa {name}: `{v}` has more than one @FIX hypothesis")
-        for const, kname in CONSTANTS.items():
-            if const in defs:
-                res["constants_checked"] += 1
-                if num(defs[const]) != c[kname]:
-                    problems.append(f"gappa {name}: constant {const} = {defs[const]} != kernel {kname} = {c[kname]!r}")
-    sources = {}
+        seen[subject] = (lo, hi)
+        if subject in defs:
+            problems.append(f"gappa {name}: `{subject}` is both defined and given a range")
+        want = RANGES[name].get(subject)
+        if want is None:
+            problems.append(f"gappa {name}: range hypothesis on `{subject}` models no kernel constant")
+            continue
+        kind, fn = want
+        klo, khi = fn(c)
+        plo, phi = num(lo), num(hi)
+        res["ranges_checked"] += 1
+        ok = (plo == klo and phi == khi) if kind == "exact" else (plo <= klo and phi >= khi)
+        if not ok:
+            rel = "equal" if kind == "exact" else "contain"
+            problems.append(f"gappa {name}: `{subject} in [{lo}, {hi}]` does not {rel} the kernel's "
+                            f"[{klo!r}, {khi!r}]")
+    return seen
+
+
+def check_hypotheses(name, defs, seen, fixes, free, c, res):
+    """Every tied input has its range, every free variable is covered, one @FIX per name, and the
+    proof's constants equal the kernel's."""
+    for subject in RANGES[name]:
+        if subject not in seen:
+            problems.append(f"gappa {name}: no range hypothesis for `{subject}`")
+    covered = set()
+    for subject in seen:
+        covered |= set(re.findall(r"[A-Za-z_]\w*", subject))
+    for v in free:
+        if v not in covered:
+            problems.append(f"gappa {name}: free variable `{v}` has no range hypothesis")
+    for v in sorted(set(fixes)):
+        if fixes.count(v) > 1:
+            problems.append(f"gappa {name}: `{v}` has more than one @FIX hypothesis")
+    for const, kname in CONSTANTS.items():
+        if const in defs:
+            res["constants_checked"] += 1
+            if num(defs[const]) != c[kname]:
+                problems.append(f"gappa {name}: constant {const} = {defs[const]} != kernel {kname} = {c[kname]!r}")
+
+
+def check_ties(root, parsed, sources, res):
+    """The proofs' expressions against the kernel source's, after the name mapping."""
     for kfile, pattern, mapping, gfiles, gname, inl in TIES:
         src = sources.setdefault(kfile, open(os.path.join(root, kfile)).read())
         m = re.search(pattern, src)
@@ -469,6 +467,26 @@ def check_static(root):
             if gplain != kexpr:
                 problems.append(f"expression `{gname}`: proof {gfile} computes {show(gplain)}, "
                                 f"kernel {kfile} computes {show(kexpr)}")
+
+
+def check_static(root):
+    """Range hypotheses against the kernel's constants and the proofs'
+    expressions against the kernel's source, without running any prover."""
+    res = {"ranges_checked": 0, "expressions_checked": 0, "constants_checked": 0, "needles_checked": 0}
+    c = header_constants(root)
+    gdir = os.path.join(root, "proofs/gappa")
+    files = sorted(n for n in os.listdir(gdir) if n.endswith(".g"))
+    parsed = {}
+    for name in files:
+        if name not in RANGES:
+            problems.append(f"gappa {name}: no range table in check_proofs.py (every input range must be tied)")
+            continue
+        defs, ranges, fixes, free = read_gappa(os.path.join(gdir, name))
+        parsed[name] = defs
+        seen = check_ranges(name, defs, ranges, c, res)
+        check_hypotheses(name, defs, seen, fixes, free, c, res)
+    sources = {}
+    check_ties(root, parsed, sources, res)
     for kfile, needle in NEEDLES:
         src = sources.setdefault(kfile, open(os.path.join(root, kfile)).read())
         res["needles_checked"] += 1

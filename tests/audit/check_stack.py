@@ -27,50 +27,45 @@ def ci_file(obj):
     return None
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--max-frame", type=int, required=True)
-    ap.add_argument("--report")
-    ap.add_argument("objs", nargs="+")
-    a = ap.parse_args()
-    frames = {}
-    edges = {}
-    node_size = {}
-    node_name = {}
-    problems = []
-    for obj in a.objs:
-        su = su_file(obj)
-        if su is None:
-            problems.append(f"{obj}: no .su file (build with -fstack-usage)")
+def read_frames(obj, max_frame, frames, problems):
+    """The frame sizes of one object's .su file into `frames`; unbounded or too large ones are problems."""
+    su = su_file(obj)
+    if su is None:
+        problems.append(f"{obj}: no .su file (build with -fstack-usage)")
+        return
+    for line in open(su):
+        parts = line.rstrip("\n").split("\t")
+        if len(parts) != 3:
             continue
-        for line in open(su):
-            parts = line.rstrip("\n").split("\t")
-            if len(parts) != 3:
-                continue
-            where, size, kind = parts
-            func = where.split(":")[-1]
-            frames[func] = int(size)
-            if "dynamic" in kind and "bounded" not in kind:
-                problems.append(f"{where}: unbounded dynamic stack frame ({kind})")
-            if int(size) > a.max_frame:
-                problems.append(f"{where}: frame {size} bytes > {a.max_frame}")
-        ci = ci_file(obj)
-        if ci:
-            text = open(ci).read()
-            for m in re.finditer(r'node:\s*\{\s*title:\s*"([^"]+)"\s*label:\s*"([^"]*)"', text):
-                sz = re.search(r'(\d+) bytes \(', m.group(2))
-                if sz:
-                    node_size[m.group(1)] = int(sz.group(1))
-                    node_name[m.group(1)] = m.group(2).split("\\n")[0]
-            for m in re.finditer(r'edge:\s*\{\s*sourcename:\s*"([^"]+)"\s*targetname:\s*"([^"]+)"', text):
-                edges.setdefault(m.group(1), set()).add(m.group(2))
-    if not frames:
-        problems.append("no stack usage data")
-    # Map call-graph titles (mangled) to frame sizes through the .su names.
-    def size_of(title):
-        return node_size.get(title, 0)
+        where, size, kind = parts
+        func = where.split(":")[-1]
+        frames[func] = int(size)
+        if "dynamic" in kind and "bounded" not in kind:
+            problems.append(f"{where}: unbounded dynamic stack frame ({kind})")
+        if int(size) > max_frame:
+            problems.append(f"{where}: frame {size} bytes > {max_frame}")
 
+
+def read_call_graph(obj, node_size, node_name, edges):
+    """Nodes (frame size, name) and edges of one object's -fcallgraph-info file, when it has one."""
+    ci = ci_file(obj)
+    if not ci:
+        return
+    text = open(ci).read()
+    for m in re.finditer(r'node:\s*\{\s*title:\s*"([^"]+)"\s*label:\s*"([^"]*)"', text):
+        sz = re.search(r'(\d+) bytes \(', m.group(2))
+        if sz:
+            node_size[m.group(1)] = int(sz.group(1))
+            node_name[m.group(1)] = m.group(2).split("\\n")[0]
+    for m in re.finditer(r'edge:\s*\{\s*sourcename:\s*"([^"]+)"\s*targetname:\s*"([^"]+)"', text):
+        edges.setdefault(m.group(1), set()).add(m.group(2))
+
+
+def deepest_path(edges, node_size, node_name, problems):
+    """The deepest stack over the call graph from the C API's entry points: (bytes, [function names]);
+    recursion is a problem."""
     memo = {}
+
     def deepest(node, stack):
         if node in stack:
             problems.append("recursion: " + " -> ".join(list(stack) + [node]))
@@ -84,7 +79,7 @@ def main():
             if d > best[0]:
                 best = (d, path)
         stack.pop()
-        memo[node] = (size_of(node) + best[0], [node] + best[1])
+        memo[node] = (node_size.get(node, 0) + best[0], [node] + best[1])
         return memo[node]
 
     roots = [n for n in edges if n.startswith("ssm_")] or list(edges)
@@ -93,7 +88,22 @@ def main():
         d = deepest(r, [])
         if d[0] > worst[0]:
             worst = d
-    worst = (worst[0], [node_name.get(n, n).split("(")[0] for n in worst[1]])
+    return worst[0], [node_name.get(n, n).split("(")[0] for n in worst[1]]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--max-frame", type=int, required=True)
+    ap.add_argument("--report")
+    ap.add_argument("objs", nargs="+")
+    a = ap.parse_args()
+    frames, edges, node_size, node_name, problems = {}, {}, {}, {}, []
+    for obj in a.objs:
+        read_frames(obj, a.max_frame, frames, problems)
+        read_call_graph(obj, node_size, node_name, edges)
+    if not frames:
+        problems.append("no stack usage data")
+    worst = deepest_path(edges, node_size, node_name, problems)
     big = max(frames.items(), key=lambda kv: kv[1]) if frames else ("-", 0)
     lines = [f"largest frame: {big[0]} {big[1]} bytes",
              f"deepest path: {worst[0]} bytes: {' -> '.join(worst[1]) if worst[1] else '(no call graph)'}",

@@ -100,7 +100,7 @@ def sh(cmd, cwd, timeout=None):
         return 124, "timeout"
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sample", type=int, default=0, help="run N mutants drawn at random (0: all)")
     ap.add_argument("--seed", type=int, default=1)
@@ -115,96 +115,94 @@ def main():
         a.out = os.path.join(ROOT, "build/mutation/rerun.json" if a.rerun else "tools/mutation/results.json")
     if a.sample < 0:
         ap.error("--sample must be >= 0")
-    allm = [m for f in FILES for m in mutants_of(f)]
-    for k, m in enumerate(allm):
-        m["id"] = k
-    if a.list:
-        for m in allm:
-            print(f"{m['id']}: {m['file']}:{m['line']}: {m['mutation']}")
-        print(f"{len(allm)} mutants")
-        return 0
+    return ap, a
+
+
+def matches(e, m):
+    return e["file"] == m["file"] and e["code"] == m["code"] and e["col"] == m["col"] and e["old"] == m["old"] \
+        and e["new"] == m["new"]
+
+
+def load_equivalents(ap, allm):
+    """tools/mutation/equivalent.json; each entry must name exactly one mutant of today's source."""
     equiv = json.load(open(os.path.join(ROOT, "tools/mutation/equivalent.json")))["equivalent"]
-    for e in equiv:  # each entry names exactly one mutant of today's source
-        n = sum(1 for m in allm if e["file"] == m["file"] and e["code"] == m["code"] and e["col"] == m["col"]
-                and e["old"] == m["old"] and e["new"] == m["new"])
+    for e in equiv:
+        n = sum(1 for m in allm if matches(e, m))
         if n > 1:
             ap.error(f"equivalent.json: {e['file']}:{e['line']} {e['old']} -> {e['new']} names {n} mutants; add context")
         if n == 0:
             print(f"mutate: equivalent.json: {e['file']}:{e['line']} {e['old']} -> {e['new']} no longer matches the "
                   "source (the line changed): not applied, review it", flush=True)
+    return equiv
+
+
+def choose(ap, a, allm):
+    """All mutants, a seeded sample, or the survivors of an earlier results file."""
     chosen = allm if a.sample == 0 else sorted(random.Random(a.seed).sample(allm, min(a.sample, len(allm))), key=lambda m: m["id"])
     if a.rerun:
+        key = lambda m: (m["file"], m["line"], m["old"], m["new"], m["mutation"])
         try:
-            wanted = {(m["file"], m["line"], m["old"], m["new"], m["mutation"]) for m in json.load(open(a.rerun))["survivors"]}
+            wanted = {key(m) for m in json.load(open(a.rerun))["survivors"]}
         except (OSError, ValueError, KeyError, TypeError) as ex:
             ap.error(f"--rerun {a.rerun}: not a mutation results file ({ex})")
-        chosen = [m for m in allm if (m["file"], m["line"], m["old"], m["new"], m["mutation"]) in wanted]
+        chosen = [m for m in allm if key(m) in wanted]
         # A line with the same token twice gives two mutants with one description: both run.
-        gone = wanted - {(m["file"], m["line"], m["old"], m["new"], m["mutation"]) for m in chosen}
+        gone = wanted - {key(m) for m in chosen}
         if gone:
             print(f"mutate: {len(gone)} of the survivors in {a.rerun} no longer match the source", flush=True)
         os.makedirs(os.path.dirname(a.out), exist_ok=True)
-    # The source state of the copy that is mutated, taken before copying (the
-    # checkout may change while the run goes on).
-    state = source_state.state()
-    work = os.path.join(ROOT, "build/mutation")
-    src = os.path.join(work, "src")
-    build = os.path.join(work, "build")
+    return chosen
+
+
+def prepare(work, src, build, jobs):
+    """A copy of the tracked tree, configured and built as scripts/test.sh builds it (ASan and UBSan,
+    which also catch a loop bound mutated past an array), whose unmutated tests must pass.
+    Returns the build command, or None (the log printed)."""
     shutil.rmtree(src, ignore_errors=True)
     files = subprocess.run(["git", "-C", ROOT, "ls-files"], capture_output=True, text=True, check=True).stdout.split()
     for f in files:
         os.makedirs(os.path.dirname(os.path.join(src, f)) or src, exist_ok=True)
         if os.path.isfile(os.path.join(ROOT, f)):
             shutil.copy(os.path.join(ROOT, f), os.path.join(src, f))  # fresh mtimes: no stale object survives a rerun
-    print(f"mutate: {len(chosen)} of {len(allm)} mutants; configuring and building the kernel tests once", flush=True)
-    # The tests are built and run as scripts/test.sh builds and runs them
-    # (ASan and UBSan, which also catch a loop bound mutated past an array).
     rc, log = sh(["cmake", "-S", src, "-B", build] + BUILD_FLAGS, work)
     if rc != 0:
         print(log[-2000:])
-        return 2
-    build_cmd = ["cmake", "--build", build, "-j", str(a.jobs), "--target"] + TESTS
+        return None
+    build_cmd = ["cmake", "--build", build, "-j", str(jobs), "--target"] + TESTS
     rc, log = sh(build_cmd, work)
     if rc != 0:
         print(log[-2000:])
-        return 2
-    env_tests = [os.path.join(build, "tests", t) for t in TESTS]
-    rc, log = sh(["ctest", "--test-dir", build, "-R", "^(" + "|".join(TESTS) + ")$", "-j", str(a.jobs)], work, 900)
+        return None
+    rc, log = sh(["ctest", "--test-dir", build, "-R", "^(" + "|".join(TESTS) + ")$", "-j", str(jobs)], work, 900)
     if rc != 0:
         print("mutate: the unmutated kernel fails its tests:\n" + log[-2000:])
-        return 2
-    killed, survived, failed_build, equivalent = [], [], [], []
-    start = time.time()
-    for n, m in enumerate(chosen):
-        path = os.path.join(src, m["file"])
-        orig = open(path).read()
-        assert orig[m["pos"]:m["pos"] + len(m["old"])] == m["old"]
-        open(path, "w").write(orig[:m["pos"]] + m["new"] + orig[m["pos"] + len(m["old"]):])
-        try:
-            rc, log = sh(build_cmd, work, 600)
-            if rc != 0:
-                failed_build.append(m)
-                verdict = "does not compile"
-            else:
-                rc, log = sh(["ctest", "--test-dir", build, "-R", "^(" + "|".join(TESTS) + ")$", "-j", str(a.jobs),
-                              "--timeout", "120", "--stop-on-failure"], work, 900)
-                eq = next((e for e in equiv if e["file"] == m["file"] and e["code"] == m["code"] and e["col"] == m["col"]
-                           and e["old"] == m["old"] and e["new"] == m["new"]), None)
-                if rc != 0:
-                    killed.append(m)
-                    verdict = "killed"
-                elif eq:
-                    equivalent.append(dict(m, reason=eq["reason"]))
-                    verdict = "equivalent"
-                else:
-                    survived.append(m)
-                    verdict = "SURVIVED"
-        finally:
-            open(path, "w").write(orig)
-        el = time.time() - start
-        print(f"mutate: {n + 1}/{len(chosen)} {m['file']}:{m['line']} {m['old']} -> {m['new']}: {verdict} "
-              f"({el / (n + 1):.0f} s each)", flush=True)
-    sh(build_cmd, work, 600)
+        return None
+    return build_cmd
+
+
+def run_one(m, src, build, build_cmd, jobs, equiv):
+    """Applies one mutant, builds, runs the kernel tests, restores the file: 'killed', 'equivalent'
+    (a listed one that survives), 'SURVIVED' or 'does not compile'."""
+    path = os.path.join(src, m["file"])
+    orig = open(path).read()
+    assert orig[m["pos"]:m["pos"] + len(m["old"])] == m["old"]
+    open(path, "w").write(orig[:m["pos"]] + m["new"] + orig[m["pos"] + len(m["old"]):])
+    try:
+        rc, _ = sh(build_cmd, os.path.dirname(build), 600)
+        if rc != 0:
+            return "does not compile", None
+        rc, _ = sh(["ctest", "--test-dir", build, "-R", "^(" + "|".join(TESTS) + ")$", "-j", str(jobs),
+                    "--timeout", "120", "--stop-on-failure"], os.path.dirname(build), 900)
+        eq = next((e for e in equiv if matches(e, m)), None)
+        if rc != 0:
+            return "killed", None
+        return ("equivalent", eq["reason"]) if eq else ("SURVIVED", None)
+    finally:
+        open(path, "w").write(orig)
+
+
+def write_result(a, state, allm, chosen, outcome):
+    killed, survived, failed_build, equivalent = (outcome[k] for k in ("killed", "SURVIVED", "does not compile", "equivalent"))
     compiled = len(killed) + len(survived)
     score = len(killed) / compiled if compiled else 0.0
     result = {"tool": "tools/mutation/mutate.py", "source": state, "mutants_total": len(allm),
@@ -221,6 +219,40 @@ def main():
     os.replace(a.out + ".tmp", a.out)
     print(f"mutate: score {score:.1%} ({len(killed)} killed of {compiled} compiled; {len(survived)} survived, "
           f"{len(equivalent)} equivalent, {len(failed_build)} did not compile); {a.out}")
+    return score
+
+
+def main():
+    ap, a = parse_args()
+    allm = [m for f in FILES for m in mutants_of(f)]
+    for k, m in enumerate(allm):
+        m["id"] = k
+    if a.list:
+        for m in allm:
+            print(f"{m['id']}: {m['file']}:{m['line']}: {m['mutation']}")
+        print(f"{len(allm)} mutants")
+        return 0
+    equiv = load_equivalents(ap, allm)
+    chosen = choose(ap, a, allm)
+    # The source state of the copy that is mutated, taken before copying (the
+    # checkout may change while the run goes on).
+    state = source_state.state()
+    work = os.path.join(ROOT, "build/mutation")
+    src, build = os.path.join(work, "src"), os.path.join(work, "build")
+    print(f"mutate: {len(chosen)} of {len(allm)} mutants; configuring and building the kernel tests once", flush=True)
+    build_cmd = prepare(work, src, build, a.jobs)
+    if build_cmd is None:
+        return 2
+    outcome = {"killed": [], "SURVIVED": [], "does not compile": [], "equivalent": []}
+    start = time.time()
+    for n, m in enumerate(chosen):
+        verdict, reason = run_one(m, src, build, build_cmd, a.jobs, equiv)
+        outcome[verdict].append(dict(m, reason=reason) if verdict == "equivalent" else m)
+        el = time.time() - start
+        print(f"mutate: {n + 1}/{len(chosen)} {m['file']}:{m['line']} {m['old']} -> {m['new']}: {verdict} "
+              f"({el / (n + 1):.0f} s each)", flush=True)
+    sh(build_cmd, work, 600)
+    score = write_result(a, state, allm, chosen, outcome)
     return 0 if score >= 0.95 else 1
 
 
