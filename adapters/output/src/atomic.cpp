@@ -3,6 +3,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/output/atomic.hpp"
 
+#include <fstream>
 #include <fcntl.h>
 #include <stdio.h>
 #include <sys/stat.h>
@@ -136,6 +137,13 @@ void AtomicDir::commit() {
         done_ = true;
     }
     fsync_dir(target_.parent_path());
+}
+
+void write_in_dir(const std::filesystem::path& file, const std::string& text) {
+    std::ofstream o(file);
+    if (!o) throw std::runtime_error(file.string() + ": cannot write");
+    o << text;
+    if (!o) throw std::runtime_error(file.string() + ": write failed");
 }
 
 void check_written(std::ostream& out, const std::string& what) {

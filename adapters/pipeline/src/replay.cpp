@@ -517,12 +517,7 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
 
 namespace {
 
-void write_file(const fs::path& p, const std::string& text) {
-    std::ofstream o(p);
-    if (!o) throw std::runtime_error(p.string() + ": cannot write");
-    o << text;
-    if (!o) throw std::runtime_error(p.string() + ": write failed");
-}
+using ssm::output::write_in_dir;
 
 cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const ReplayResult& r, size_t k) {
     ReplayFrameIn in;
@@ -547,7 +542,7 @@ cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const Rep
     }
     // The arm: shoulder, elbow, wrist, end effector, projected into the image.
     const auto rk = sim::nao_left_arm_keypoints(rec.joints);
-    const std::vector<Eigen::Vector3d> arm = {Eigen::Vector3d(0.0, 0.098, 0.100), rk[2], rk[1], rk[0]};
+    const std::vector<Eigen::Vector3d> arm = {robots::nao_shoulder(true), rk[2], rk[1], rk[0]};
     std::vector<cv::Point2d> px;
     for (const auto& w : arm) {
         const Eigen::Vector3d pc = src.session.calibration.R.transpose() * (w - src.session.calibration.t);
@@ -577,7 +572,7 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
     const fs::path tmp = out.tmp();
     std::string lines;
     for (const auto& l : r.decision_lines) lines += l + "\n";
-    write_file(tmp / "decisions.jsonl", lines);
+    write_in_dir(tmp / "decisions.jsonl", lines);
     json summary = r.summary;
     json plots = json::array();
     std::string html = "<!doctype html><html><head><meta charset=\"utf-8\"><title>ssm replay</title></head><body "
@@ -600,7 +595,7 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
         }
         if (truth) p.truth = tv;
         const std::string name = "distance_" + o.pairs[i].first + "_" + o.pairs[i].second + ".svg";
-        write_file(tmp / name, distance_svg(p));
+        write_in_dir(tmp / name, distance_svg(p));
         plots.push_back(name);
         html += "<h2>" + o.pairs[i].first + " / " + o.pairs[i].second + "</h2><img src=\"" + name + "\" alt=\"" + name + "\">\n";
     }
@@ -626,8 +621,8 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
         }
     }
     html += "<h2>Summary</h2><pre>" + summary.dump(1) + "</pre>\n</body></html>\n";
-    write_file(tmp / "summary.json", summary.dump(1) + "\n");
-    write_file(tmp / "index.html", html);
+    write_in_dir(tmp / "summary.json", summary.dump(1) + "\n");
+    write_in_dir(tmp / "index.html", html);
     out.commit();
 }
 

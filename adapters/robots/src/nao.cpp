@@ -22,11 +22,14 @@ struct JointSpec {
     double lower, upper;   // rad
 };
 
+// ShoulderOffsetY and ShoulderOffsetZ (Aldebaran documentation).
+constexpr double kShoulderOffsetY = 0.098, kShoulderOffsetZ = 0.100;
+
 void add_arm(BuiltinChain& b, bool left, const std::string& prefix) {
     const double s = left ? 1.0 : -1.0;
     const char* side = left ? "L" : "R";
     const JointSpec js[5] = {
-        {"ShoulderPitch", 0.0, s * 0.098, 0.100, 0, 1, 0, -2.0857, 2.0857},
+        {"ShoulderPitch", 0.0, s * kShoulderOffsetY, kShoulderOffsetZ, 0, 1, 0, -2.0857, 2.0857},
         {"ShoulderRoll", 0.0, 0.0, 0.0, 0, 0, 1, left ? -0.3142 : -1.3265, left ? 1.3265 : 0.3142},
         {"ElbowYaw", 0.105, s * 0.015, 0.0, 1, 0, 0, -2.0857, 2.0857},
         {"ElbowRoll", 0.0, 0.0, 0.0, 0, 0, 1, left ? -1.5446 : 0.0349, left ? -0.0349 : 1.5446},
@@ -91,5 +94,9 @@ BuiltinChain builtin_chain(const std::string& name) {
 }
 
 std::vector<std::string> builtin_chain_names() { return {"nao_left_arm", "nao_right_arm", "nao_arms"}; }
+
+Eigen::Vector3d nao_shoulder(bool left) {
+    return Eigen::Vector3d(0.0, (left ? 1.0 : -1.0) * kShoulderOffsetY, kShoulderOffsetZ);
+}
 
 }  // namespace ssm::robots

@@ -3,6 +3,7 @@
 #include "ssm/sim/body.hpp"
 
 #include "ssm/model/body.hpp"
+#include "ssm/robots/robots.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -182,7 +183,7 @@ Body nao_left_arm_body(const std::vector<Eigen::Vector3d>& kp) { return nao_arm_
 Body nao_arm_body(const std::vector<Eigen::Vector3d>& kp, bool left) {
     Body b;
     b.keypoints = kp;
-    const V shoulder(0.0, left ? 0.098 : -0.098, 0.100);
+    const V shoulder = robots::nao_shoulder(left);
     const V ee = kp.at(0), wrist = kp.at(1), elbow = kp.at(2);
     V dir = ee - wrist;
     if (dir.norm() > 1e-9) dir.normalize();

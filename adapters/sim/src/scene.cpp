@@ -548,12 +548,7 @@ Truth truth_from_json(const nlohmann::json& j) {
 }
 
 namespace {
-void write_text(const fs::path& f, const std::string& text) {
-    std::ofstream o(f);
-    if (!o) throw std::runtime_error(f.string() + ": cannot write");
-    o << text;
-    if (!o) throw std::runtime_error(f.string() + ": write failed");
-}
+using ssm::output::write_in_dir;
 
 // Every frame's keypoints, depth (and colour) files and ground-truth line;
 // returns the session's frame list.
@@ -570,7 +565,7 @@ nlohmann::json write_frames(const fs::path& tmp, const Script& s, const SimParam
         char name[64];
         std::snprintf(name, sizeof name, "%06zu", k);
         const std::string kp = std::string("keypoints/") + name + "_keypoints.json", dp = std::string("depth/") + name + ".png";
-        write_text(tmp / kp, openpose_json(f.keypoints) + "\n");
+        write_in_dir(tmp / kp, openpose_json(f.keypoints) + "\n");
         cv::Mat depth(p.height, p.width, CV_16UC1, f.depth.raw.data());
         if (!cv::imwrite((tmp / dp).string(), depth)) throw std::runtime_error((tmp / dp).string() + ": cannot write PNG");
         nlohmann::json fr = {{"t", f.t}, {"keypoints", kp}, {"depth", dp}};
@@ -593,7 +588,7 @@ void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, co
     nlohmann::json in = {{"width", cam.in.width}, {"height", cam.in.height}, {"ppx", cam.in.ppx}, {"ppy", cam.in.ppy},
                          {"fx", cam.in.fx}, {"fy", cam.in.fy}, {"model", perception::distortion_name(cam.in.model)},
                          {"coeffs", {0, 0, 0, 0, 0}}, {"depth_scale", cam.in.depth_scale}};
-    write_text(tmp / "intrinsics.json", in.dump(1) + "\n");
+    write_in_dir(tmp / "intrinsics.json", in.dump(1) + "\n");
     perception::save_calibration((tmp / "calibration.json").string(), cam.pose, 0.0, 0.0, 0);
     robots::JointLog log;
     log.joints = robots::SimulatedNao::joint_names();
@@ -611,7 +606,7 @@ void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, co
                          {"depth_scale", cam.in.depth_scale},
                          {"lift", {{"window", 2}, {"min_valid", 5}, {"min_depth", 0.2}, {"max_depth", 6.0}, {"max_spread", 0.1}}},
                          {"frames", frames}};
-    write_text(tmp / "session.json", sj.dump(1) + "\n");
+    write_in_dir(tmp / "session.json", sj.dump(1) + "\n");
     nlohmann::json sim = {{"generator", "ssm simulate"},
                           {"script", s.name},
                           {"description", s.description},
@@ -623,7 +618,7 @@ void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, co
                            {{"pixel_sigma", p.noise.pixel_sigma}, {"dropout", p.noise.dropout}, {"conf_min", p.noise.conf_min},
                             {"conf_max", p.noise.conf_max}, {"occluded_conf", p.noise.occluded_conf},
                             {"depth_sigma_at_1m", p.noise.depth_sigma_at_1m}, {"depth_holes", p.noise.depth_holes}}}};
-    write_text(tmp / "simulation.json", sim.dump(1) + "\n");
+    write_in_dir(tmp / "simulation.json", sim.dump(1) + "\n");
 }
 }  // namespace
 

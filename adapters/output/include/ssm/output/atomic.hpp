@@ -60,6 +60,11 @@ private:
     bool done_ = false;
 };
 
+// One file inside an AtomicDir's temporary folder, written and checked (a
+// failed open or write throws naming the file); the folder's commit() is what
+// makes the whole result appear at once.
+void write_in_dir(const std::filesystem::path& file, const std::string& text);
+
 // Flushes a stream the command wrote its result to (standard output) and
 // throws when any write failed (a full disk, /dev/full, a closed pipe), so
 // that a truncated result never ends with exit status 0.

@@ -25,6 +25,11 @@ struct BuiltinChain {
 BuiltinChain builtin_chain(const std::string& name);
 std::vector<std::string> builtin_chain_names();
 
+// The Nao arm's shoulder (the ShoulderPitch joint) in the torso frame, m: the
+// origin of the built-in chains' first joint (ShoulderOffsetY/Z), for the arm
+// geometry of the simulator and the replay overlay.
+Eigen::Vector3d nao_shoulder(bool left);
+
 // Reference forward kinematics with Eigen (Isometry3d, AngleAxisd), written
 // independently of the kernel's: keypoint positions for joint values q.
 std::vector<Eigen::Vector3d> forward_eigen(const ssm_chain& chain, const std::vector<double>& q);
