@@ -529,3 +529,24 @@ TEST(Fk, JointFaultIsTheOnlyFault) {
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
     EXPECT_EQ(0u, d.has_pair);  // a faulted step names no pair
 }
+
+// A limit beyond the kernel's range is reported with its own value, whichever
+// of the two it is, when the other lies well inside (killer of a surviving
+// mutant, tools/mutation seed 7: the existing case had the other exactly at the limit).
+// Verifies: REQ-KER-050
+TEST(Fk, ChainValidationReportsTheLimitThatIsTooLarge) {
+    auto refused_value = [](double lower, double upper) {
+        ssm_chain c = builtin_chain("nao_left_arm").chain;
+        c.joints[1].lower = lower;
+        c.joints[1].upper = upper;
+        ssm_config_error e;
+        ssm_config_error_init(&e);
+        EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_chain_validate(&c, &e));
+        EXPECT_EQ(uint32_t(SSM_FIELD_JOINT_LIMITS), e.field);
+        EXPECT_EQ(uint32_t(SSM_REASON_TOO_LARGE), e.reason);
+        EXPECT_EQ(1u, e.index);
+        return e.value;
+    };
+    EXPECT_EQ(13.0, refused_value(0.0, 13.0));
+    EXPECT_EQ(-13.0, refused_value(-13.0, 0.0));
+}

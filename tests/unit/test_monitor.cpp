@@ -815,3 +815,80 @@ TEST(Monitor, OddTypeCountPadsWithTheLastTypeOnly) {
     h = person(0.2);  // the real last type close: STOP from its own lane
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), f.step(h).mode);
 }
+
+// Exact equality at the data path's own squared thresholds (every keypoint
+// present, the two-lane form): S_d = 1.0 exactly, stored squared as
+// 1 + 2^-30, reached by x = 1 + 2^-31. A distance whose square equals it is a
+// violation of S_d (STOP, not REDUCED); with S_d_red + hysteresis = 1.0 it
+// holds REDUCED (killers of surviving mutants, tools/mutation seed 7).
+// Verifies: REQ-KER-005, REQ-KER-013, REQ-KER-032
+TEST(Monitor, PresentPathSquaredEqualityAtStopAndReducedHysteresis) {
+    const double x = 1.0 + 0x1p-31;
+    ASSERT_EQ(1.0 + 0x1p-30, x * x);
+    ssm_config c = paper_config('A');
+    c.h_compen_m[kRWrist] = 0.25;
+    c.r_compen_m[kEndEffector] = 0.0;
+    c.s_p_m = 0.75;      // S_d = 1.0
+    c.s_p_red_m = 1.25;  // S_d_red = 1.5
+    Fixture f(c);
+    const ssm_decision stop = f.wrist_at(x);
+    EXPECT_EQ(0u, stop.flags & (SSM_FLAG_MISSING_BOUNDED | SSM_FLAG_MISSING_UNBOUNDED));  // the data path
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), stop.raw_mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), f.wrist_at(std::nextafter(x, 2.0) + 1e-6).raw_mode);
+    ssm_config h = c;
+    h.s_p_m = 0.25;          // S_d = 0.5
+    h.s_p_red_m = 0.5;       // S_d_red = 0.75
+    h.hysteresis_m = 0.25;   // S_d_red + hysteresis = 1.0
+    Fixture g(h);
+    ASSERT_EQ(uint32_t(SSM_MODE_REDUCED), g.wrist_at(0.9).mode);  // from the initial STOP: within 1.0
+    const ssm_decision held = g.wrist_at(x);
+    EXPECT_EQ(0u, held.flags & (SSM_FLAG_MISSING_BOUNDED | SSM_FLAG_MISSING_UNBOUNDED));
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), held.raw_mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), held.mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), g.wrist_at(std::nextafter(x, 2.0) + 1e-6).mode);
+}
+
+// Confidence 0 and 1 are inside [0, 1] (no INPUT fault); just above 1 is a
+// fault (killer of a surviving mutant, tools/mutation seed 7).
+// Verifies: REQ-KER-020
+TEST(Monitor, ConfidenceAtZeroAndOneIsValid) {
+    Fixture f(paper_config('A'));
+    ssm_human_input h = f.person_with_wrist_at(2.0);
+    for (uint32_t i = 0; i < SSM_MAX_HUMAN_TYPES; ++i) h.persons[0].kp[i].confidence = 1.0;
+    EXPECT_EQ(0u, f.step(h).faults);
+    h.persons[0].kp[kNose].confidence = 0.0;  // measured, confidence 0: missing, bounded, no fault
+    f.t += 50 * kMs;
+    h.capture_ns = f.t;
+    const ssm_decision d = f.step(h);
+    EXPECT_EQ(0u, d.faults);
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
+    h.persons[0].kp[kNose].confidence = std::nextafter(1.0, 2.0);
+    f.t += 50 * kMs;
+    h.capture_ns = f.t;
+    EXPECT_EQ(uint32_t(SSM_FAULT_INPUT), f.step(h).faults);
+    // The same on the detailed classification, which runs only when the fast
+    // gate fails (here: a coordinate beyond 100 m): confidences 0 and 1 add no
+    // INPUT fault to the RANGE fault.
+    Fixture g(paper_config('A'));
+    ssm_human_input r = g.person_with_wrist_at(2.0);
+    r.persons[0].kp[kLAnkle].p.x_m = 150.0;
+    r.persons[0].kp[kNose].confidence = 1.0;
+    r.persons[0].kp[kNeck].confidence = 0.0;
+    EXPECT_EQ(uint32_t(SSM_FAULT_RANGE), g.step(r).faults);
+}
+
+// Robot data out of order on its own (the human data and the clock move on).
+// Verifies: REQ-KER-021
+TEST(Monitor, OutOfOrderRobotDataAloneIsATimeFault) {
+    Fixture f(paper_config('A'));
+    ASSERT_EQ(0u, f.wrist_at(2.0).faults);
+    const int64_t last_robot = f.t;
+    f.t += 20 * kMs;
+    ssm_human_input h = f.person_with_wrist_at(2.0);
+    ssm_robot_input r = f.robot();
+    r.capture_ns = last_robot - 10 * kMs;  // 30 ms old: not stale, but before the last accepted robot data
+    ssm_decision d = blank_decision();
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_EQ(uint32_t(SSM_FAULT_TIME), d.faults);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+}
