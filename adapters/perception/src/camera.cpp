@@ -276,6 +276,26 @@ Intrinsics load_opencv_filestorage(const std::string& path) {
     }
 }
 
+namespace {
+// An OpenCV matrix node (`!!opencv-matrix`: integer rows and cols, a data list
+// of rows x cols numbers) of at most `max_elems` elements, checked before
+// OpenCV reads it: OpenCV would size the matrix from rows and cols as written
+// (a malformed rows once asked for 48 GB).
+void check_small_matrix(const cv::FileNode& n, int max_elems, const std::string& path, const char* what) {
+    if (!n.isMap()) throw CameraError(path + ": " + what + ": must be an opencv-matrix (rows, cols, dt, data)");
+    const cv::FileNode rows = n["rows"], cols = n["cols"], data = n["data"];
+    if (!rows.isInt() || !cols.isInt()) throw CameraError(path + ": " + what + ": rows and cols must be integers");
+    const int r = int(rows), c = int(cols);
+    if (r < 1 || c < 1 || r > max_elems || c > max_elems || r * c > max_elems)
+        throw CameraError(path + ": " + what + ": " + std::to_string(r) + "x" + std::to_string(c) + ": at most " +
+                          std::to_string(max_elems) + " elements");
+    if (!data.isSeq() || int(data.size()) != r * c)
+        throw CameraError(path + ": " + what + ": data must be a list of rows x cols = " + std::to_string(r * c) + " numbers");
+    for (const cv::FileNode& v : data)
+        if (!v.isReal() && !v.isInt()) throw CameraError(path + ": " + what + ": data must be numbers");
+}
+}  // namespace
+
 Intrinsics load_opencv_filestorage_unchecked(const std::string& path) {
     cv::FileStorage fs;
     const std::string text = slurp(path);  // regular file, bounded: OpenCV never opens a FIFO or /dev/zero
@@ -296,12 +316,14 @@ Intrinsics load_opencv_filestorage_unchecked(const std::string& path) {
     cv::Mat K, D;
     cv::FileNode kn = node({"camera_matrix", "Camera_Matrix", "K"});
     if (kn.empty()) throw CameraError(path + ": camera_matrix: missing");
+    check_small_matrix(kn, 9, path, "camera_matrix");
     kn >> K;
     if (K.rows * K.cols != 9) throw CameraError(path + ": camera_matrix: must be 3x3");
     K.convertTo(K, CV_64F);
     from_k(in, std::vector<double>(K.begin<double>(), K.end<double>()), path, "camera_matrix");
     cv::FileNode dn = node({"distortion_coefficients", "Distortion_Coefficients", "D"});
     if (!dn.empty()) {
+        check_small_matrix(dn, 14, path, "distortion_coefficients");
         dn >> D;
         D.convertTo(D, CV_64F);
         from_d(in, std::vector<double>(D.begin<double>(), D.end<double>()), path, "distortion_coefficients");
