@@ -102,8 +102,6 @@ _sig(_c, "ssm_cell_joint_input", C.c_int, C.c_void_p, _P(C.c_double), C.c_size_t
      C.c_char_p, C.c_size_t)
 
 _ERROR_SIZE = 4096
-_FAULT_BITS = 7
-_FLAG_BITS = 4
 
 
 _MIRRORS = (("ssm_config_init", Config), ("ssm_config_error_init", S.ConfigError),
@@ -237,8 +235,9 @@ class Decision:
         self.mode = _k.ssm_mode_name(raw.mode).decode()
         self.raw_mode = _k.ssm_mode_name(raw.raw_mode).decode()
         self.speed_fraction = raw.speed_fraction
-        self.faults = tuple(_k.ssm_fault_name(1 << b).decode() for b in range(_FAULT_BITS) if raw.faults >> b & 1)
-        self.flags = tuple(_k.ssm_flag_name(1 << b).decode() for b in range(_FLAG_BITS) if raw.flags >> b & 1)
+        # Every set bit is named by the library ("?" for one it does not know): none is dropped.
+        self.faults = tuple(_k.ssm_fault_name(1 << b).decode() for b in range(32) if raw.faults >> b & 1)
+        self.flags = tuple(_k.ssm_flag_name(1 << b).decode() for b in range(32) if raw.flags >> b & 1)
         self.pair = None
         if raw.has_pair:
             robot = None if raw.pair.robot == S.NO_INDEX else cell.robot_names[raw.pair.robot]
