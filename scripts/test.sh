@@ -59,7 +59,12 @@ if [ "$fuzz_seconds" -gt 0 ]; then
     # Scratch directory first: new inputs go there, never into the committed corpus.
     echo "-- $name"
     "$t" -max_total_time="$fuzz_seconds" -print_final_stats=1 "$scratch" "fuzz/corpus/$name" \
-      2>build/fuzz/$name.log || { tail -40 build/fuzz/$name.log; echo "fuzz: $name found a failure"; exit 1; }
+      2>build/fuzz/$name.log || {
+        # The report's head (the stack) and its tail (the input in Base64), so a
+        # CI log alone is enough to reproduce and locate the failure.
+        grep -m1 -A32 -E "ERROR: |invariant failed|Out of memory|deadly signal|timeout" build/fuzz/$name.log
+        echo "..."; tail -n 12 build/fuzz/$name.log
+        echo "fuzz: $name found a failure"; exit 1; }
     grep -E "stat::number_of_executed_units|Done " build/fuzz/$name.log | tail -2
   done
   echo "$fuzz_state" > build/fuzz/source_state.json

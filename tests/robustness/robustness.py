@@ -123,6 +123,11 @@ URDF_EDITS = {
     "mesh_unknown_format": (MESH, MESH.replace('cube.obj', 'cube.dae'), "mesh format '.dae' is not read", ["geometry"]),
     "visual_without_collision": (MESH, "", "link 'hand' moves with joint 'wrist' and has visual geometry but no <collision>",
                                  ["geometry", "coverage"]),
+    # Not UTF-8 text (spec/urdf.md rule 0): TinyXML read past the end at a cut sequence.
+    "nul_byte": ('<link name="tool"/>', '<link name="to\0ol"/>', "is a NUL", BOTH),
+    "utf8_cut": ('<link name="tool"/>', '<link name="tool\udceb"/>', "does not start a well-formed UTF-8 sequence", BOTH),
+    "utf8_surrogate": ('<link name="tool"/>', '<link name="tool\udced\udca0\udc80"/>',
+                       "does not start a well-formed UTF-8 sequence", BOTH),
     "nan_origin": ('<origin xyz="0.35 0 0"/>', '<origin xyz="nan 0 0"/>', "not a valid URDF (liburdfdom:", BOTH),
     "ball_joint": ('<joint name="wrist" type="revolute">', '<joint name="wrist" type="ball">', "not a valid URDF (liburdfdom:", BOTH),
     "floating_joint": ('<joint name="wrist" type="revolute">', '<joint name="wrist" type="floating">',
@@ -343,7 +348,7 @@ def place(path, op, text=None):
     elif op == "dev_urandom":
         os.symlink("/dev/urandom", path)
     else:
-        with open(path, "w") as f:
+        with open(path, "w", errors="surrogateescape") as f:  # a lone surrogate is a raw byte
             f.write(text)
 
 

@@ -28,6 +28,12 @@ struct Capture : console_bridge::OutputHandler {
     }
 };
 
+std::string hex(char c) {
+    static const char digits[] = "0123456789abcdef";
+    const auto u = static_cast<unsigned char>(c);
+    return {digits[u >> 4], digits[u & 15]};
+}
+
 std::string attr(const TiXmlElement* e, const char* name) {
     const char* v = e->Attribute(name);
     return v ? std::string(v) : std::string();
@@ -45,6 +51,35 @@ bool numbers(const std::string& text, std::size_t n, std::vector<double>& out) {
         out.push_back(v);
     }
     return out.size() == n;
+}
+
+// The offset of the first byte that is not part of well-formed UTF-8 (a NUL
+// byte included), or npos. TinyXML 2.6.2 steps over a multi-byte sequence by
+// its lead byte's length without looking for the end of the text, so a lead
+// byte near the end made it read past the buffer (found by fuzz_urdf).
+std::size_t bad_utf8(const std::string& text) {
+    const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+    const std::size_t n = text.size();
+    for (std::size_t i = 0; i < n;) {
+        const unsigned char c = s[i];
+        std::size_t len = 0;
+        unsigned min = 0;
+        if (c == 0) return i;
+        if (c < 0x80) len = 1;
+        else if (c >= 0xC2 && c <= 0xDF) len = 2, min = 0x80;
+        else if (c >= 0xE0 && c <= 0xEF) len = 3, min = 0x800;
+        else if (c >= 0xF0 && c <= 0xF4) len = 4, min = 0x10000;
+        else return i;
+        if (len > n - i) return i;
+        unsigned cp = len == 1 ? c : (c & (0x7Fu >> len));
+        for (std::size_t k = 1; k < len; ++k) {
+            if ((s[i + k] & 0xC0) != 0x80) return i;
+            cp = (cp << 6) | (s[i + k] & 0x3Fu);
+        }
+        if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return i;
+        i += len;
+    }
+    return std::string::npos;
 }
 
 struct Checker {
@@ -151,6 +186,9 @@ urdf::ModelInterfaceSharedPtr load_urdf(const std::string& path) {
         throw UrdfError(path + ": " + e.reason());  // a URDF is XML: no JSON pointer
     }
     const Checker chk{path};
+    if (const std::size_t at = bad_utf8(text); at != std::string::npos)
+        chk.fail("not UTF-8 text: byte " + std::to_string(at) + " (0x" + hex(text[at]) + ") " +
+                 (text[at] == 0 ? "is a NUL" : "does not start a well-formed UTF-8 sequence"));
     const std::map<std::string, int> collisions = chk.check(text);
     Capture cap;
     console_bridge::useOutputHandler(&cap);
