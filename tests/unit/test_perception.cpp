@@ -130,6 +130,20 @@ TEST(Camera, LoadersOnEveryCameraFixture) {
     std::ofstream(rs) << R"({"width":640,"height":480,"ppx":1,"ppy":1,"fx":1,"fy":1,"model":"fisheye9","coeffs":[0,0,0,0,0]})";
     EXPECT_NE(std::string::npos, msg([&] { load_intrinsics(rs); }).find("/model: unknown distortion model 'fisheye9'"));
     fs::remove(rs);
+    // OpenCV YAML outside the subset OpenCV writes is refused before OpenCV reads
+    // it: these three lines made OpenCV's parser end in std::terminate.
+    const std::string yml = (fs::temp_directory_path() / "ssm_cv.yml").string();
+    std::ofstream(yml) << "%YAML:1.\n o:5\n :";
+    EXPECT_NE(std::string::npos, msg([&] { load_intrinsics(yml); }).find("line 1: the first line must be %YAML:1.0"));
+    std::ofstream(yml) << "%YAML:1.0\n o:5\n :";
+    EXPECT_NE(std::string::npos, msg([&] { load_intrinsics(yml); }).find("line 2: expected `key: value`"));
+    std::ofstream(yml) << "%YAML:1.0\nK: !!opencv-matrix\n   rows: 3\n   data: [ 1, 2,\n   3, x ]\n";
+    EXPECT_NE(std::string::npos, msg([&] { load_intrinsics(yml); }).find("line 5: a matrix's data must be numbers"));
+    std::ofstream(yml) << "%YAML:1.0\nK: !!opencv-matrix\n   data: [ 1, 2,\n";
+    EXPECT_NE(std::string::npos, msg([&] { load_intrinsics(yml); }).find("not closed with ]"));
+    std::ofstream(yml) << "%YAML:1.0\nname:\n  nested: 1\n";
+    EXPECT_NE(std::string::npos, msg([&] { load_intrinsics(yml); }).find("line 2: a key without a scalar value"));
+    fs::remove(yml);
 }
 
 TEST(OpenPose, RealOutputShapes) {

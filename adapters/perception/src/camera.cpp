@@ -4,7 +4,9 @@
 
 #include "ssm/json/strict.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -296,9 +298,97 @@ void check_small_matrix(const cv::FileNode& n, int max_elems, const std::string&
 }
 }  // namespace
 
+namespace {
+// OpenCV's own parser is not robust against malformed text: a three-line
+// YAML file (`%YAML:1.` / ` o:5` / ` :`) made it throw std::length_error
+// through a path that ends in std::terminate (found by fuzz_perception), so
+// the text is checked against the subset OpenCV writes before OpenCV sees it
+// (spec/inputs.md): JSON must be strict JSON; YAML is "%YAML:1.0", then lines
+// that are blank, comments, `key: scalar` or `key: !!opencv-matrix` at the
+// left margin, and inside a matrix the indented rows / cols / dt / data, the
+// data a bracketed list of numbers over one or more lines.
+bool key_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+bool word_char(char c) { return key_char(c) || c == '.' || c == '+' || c == '-'; }
+bool number_char(char c) { return std::isdigit(static_cast<unsigned char>(c)) || std::strchr("+-.eE, ", c) != nullptr; }
+bool all_of(const std::string& t, bool (*ok)(char)) {
+    for (char c : t)
+        if (!ok(c)) return false;
+    return true;
+}
+std::string trim(const std::string& t) {
+    const size_t a = t.find_first_not_of(' '), b = t.find_last_not_of(' ');
+    return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+}
+// A scalar as OpenCV writes one: a word or number, or a quoted string.
+bool scalar(const std::string& v) {
+    if (v.size() >= 2 && v.front() == '"' && v.back() == '"') return v.find('"', 1) == v.size() - 1;
+    return !v.empty() && all_of(v, word_char);
+}
+// The numbers of a data list, up to an optional closing ].
+bool data_line(const std::string& v, bool& closed) {
+    const size_t b = v.find(']');
+    closed = b != std::string::npos;
+    return all_of(v.substr(0, b), number_char) && (!closed || trim(v.substr(b + 1)).empty());
+}
+
+void check_opencv_text(const std::string& text, const std::string& path) {
+    const size_t first = text.find_first_not_of(" \t\r\n");
+    if (first != std::string::npos && text[first] == '{') {
+        try {
+            (void)ssm::json::parse(text, path, ssm::json::Limits{}, "(file)");
+        } catch (const ssm::json::InputError& e) {
+            throw CameraError(std::string(e.what()));
+        }
+        return;
+    }
+    std::istringstream in(text);
+    std::string line;
+    int n = 0;
+    bool matrix = false, data = false;
+    auto bad = [&](const std::string& why) {
+        throw CameraError(path + ": line " + std::to_string(n) + ": " + why + " (OpenCV FileStorage YAML as OpenCV writes it)");
+    };
+    while (std::getline(in, line)) {
+        ++n;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (n == 1) {
+            if (trim(line) != "%YAML:1.0" && trim(line) != "%YAML 1.0") bad("the first line must be %YAML:1.0");
+            continue;
+        }
+        const size_t c = line.find_first_not_of(' ');
+        if (c == std::string::npos || line[c] == '#' || (!data && line == "---")) continue;
+        bool closed = false;
+        if (data) {
+            if (!data_line(line, closed)) bad("a matrix's data must be numbers separated by commas");
+            data = !closed;
+            continue;
+        }
+        const size_t colon = line.find(':');
+        const std::string key = colon == std::string::npos ? std::string() : line.substr(c, colon - c);
+        const std::string value = colon == std::string::npos ? std::string() : trim(line.substr(colon + 1));
+        if (key.empty() || !all_of(key, key_char) || (!value.empty() && line[colon + 1] != ' '))
+            bad("expected `key: value`");
+        if (c == 0) {
+            matrix = value == "!!opencv-matrix";
+            if (!matrix && !scalar(value)) bad("a key without a scalar value (nested maps and lists are not read)");
+        } else if (!matrix || (key != "rows" && key != "cols" && key != "dt" && key != "data")) {
+            bad("an indented line must be rows, cols, dt or data of an opencv-matrix");
+        } else if (key == "data") {
+            if (value.empty() || value[0] != '[' || !data_line(value.substr(1), closed))
+                bad("a matrix's data must be a [ list ] of numbers");
+            data = !closed;
+        } else if (!scalar(value)) {
+            bad("rows, cols and dt must be scalars");
+        }
+    }
+    if (data) bad("a matrix's data list is not closed with ]");
+}
+}  // namespace
+
 Intrinsics load_opencv_filestorage_unchecked(const std::string& path) {
     cv::FileStorage fs;
     const std::string text = slurp(path);  // regular file, bounded: OpenCV never opens a FIFO or /dev/zero
+    check_opencv_text(text, path);
     try {
         if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY))
             throw CameraError(path + ": cannot open as OpenCV FileStorage");
