@@ -1,6 +1,8 @@
 // Step time of the kernel beside a plain scalar loop with sqrt over the same
 // pairs, measured in the same run (report ratios, not absolute times).
-// Cases: the paper (18 x 3), 25 x 16, and 8 persons x 25 x 32 (6400 pairs).
+// Cases: the paper (18 x 3), 25 x 16, and 8 persons x 25 x 32 (6400 pairs);
+// BM_KernelStepIso is the same step under the iso15066 speed policy (21
+// levels, spec/iso15066.md): its extra binary search over the levels.
 // SPDX-License-Identifier: Apache-2.0
 #include <benchmark/benchmark.h>
 
@@ -19,7 +21,7 @@ struct Case {
     std::unique_ptr<ssm_human_input> h = std::make_unique<ssm_human_input>();
     std::unique_ptr<ssm_robot_input> r = std::make_unique<ssm_robot_input>();
     std::vector<double> sd, sr;
-    Case(unsigned persons, unsigned types, unsigned robots) {
+    Case(unsigned persons, unsigned types, unsigned robots, bool iso = false) {
         ssm_config_init(cfg.get());
         cfg->n_human = types;
         cfg->n_robot = robots;
@@ -32,6 +34,11 @@ struct Case {
         cfg->max_human_age_s = 10;
         cfg->max_robot_age_s = 10;
         cfg->restart = SSM_RESTART_AUTOMATIC;
+        if (iso) {
+            cfg->speed_policy = SSM_SPEED_ISO15066;
+            cfg->n_speed_levels = 21;
+            for (unsigned k = 0; k < 21; ++k) cfg->speed_s_p_m[k] = 0.05 + 0.01 * k;
+        }
         if (ssm_monitor_init(mon.get(), cfg.get(), nullptr) != SSM_OK) std::abort();
         std::memset(h.get(), 0, sizeof *h);
         std::memset(r.get(), 0, sizeof *r);
@@ -50,8 +57,8 @@ struct Case {
     }
 };
 
-void BM_KernelStep(benchmark::State& st) {
-    Case c(unsigned(st.range(0)), unsigned(st.range(1)), unsigned(st.range(2)));
+void kernel_step(benchmark::State& st, bool iso) {
+    Case c(unsigned(st.range(0)), unsigned(st.range(1)), unsigned(st.range(2)), iso);
     ssm_decision d;
     d.struct_size = sizeof d;
     int64_t t = 1000;
@@ -64,6 +71,8 @@ void BM_KernelStep(benchmark::State& st) {
     st.counters["pairs"] = double(st.range(0) * st.range(1) * st.range(2));
     if (d.mode != SSM_MODE_NORMAL) st.SkipWithError("scene not clear");
 }
+void BM_KernelStep(benchmark::State& st) { kernel_step(st, false); }
+void BM_KernelStepIso(benchmark::State& st) { kernel_step(st, true); }
 
 // Baseline: the obvious loop, sqrt per pair, min margin and mode, no checks.
 void BM_ScalarSqrtBaseline(benchmark::State& st) {
@@ -177,6 +186,7 @@ BENCHMARK(BM_ArmPositionsStep);
 
 #define SSM_CASES ->Args({1, 18, 3})->Args({1, 25, 16})->Args({8, 25, 32})
 BENCHMARK(BM_KernelStep) SSM_CASES;
+BENCHMARK(BM_KernelStepIso) SSM_CASES;
 BENCHMARK(BM_ScalarSqrtBaseline) SSM_CASES;
 
 }  // namespace

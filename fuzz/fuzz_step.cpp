@@ -2,8 +2,10 @@
 // Invariants: never NORMAL (nor REDUCED) on a non-finite input; speed matches
 // mode; a fault always gives STOP; the decision is never less severe than
 // the reference model's; the commanded mode is never less severe than the
-// step's own data (raw_mode).
-// Verifies: REQ-KER-020, REQ-KER-021, INV-02, INV-06, INV-07, INV-08, INV-10
+// step's own data (raw_mode). Under the iso15066 speed policy (REQ-KER-071):
+// the fraction is a level k/(n-1) (0 on a fault), the mode reads it, and the
+// reference model finds no pair inside the commanded level's thresholds.
+// Verifies: REQ-KER-020, REQ-KER-021, REQ-KER-071, INV-02, INV-06, INV-07, INV-08, INV-10
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
 #include <cstdio>
@@ -36,6 +38,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     c.n_limbs = 0;
     for (uint32_t i = 1; i < c.n_human; ++i)
         if (in.u8() & 1u) c.limbs[c.n_limbs++] = ssm_limb{in.below(i), i, in.sane(0.01, 1)};
+    const bool iso = (in.u8() & 3u) == 0u;
+    if (iso) {
+        c.speed_policy = SSM_SPEED_ISO15066;
+        c.n_speed_levels = 2 + in.below(SSM_MAX_SPEED_LEVELS - 1);
+        c.min_speed_fraction = (in.u8() & 1u) ? in.sane(0, 1) : 0.0;
+        double sp = in.sane(0, 0.3);
+        for (uint32_t k = 0; k < c.n_speed_levels; ++k) c.speed_s_p_m[k] = sp = sp + in.sane(0, 0.05);
+    }
     if (ssm_config_validate(&c, nullptr) != SSM_OK) return 0;
     static ssm_monitor mon;
     FUZZ_CHECK(ssm_monitor_init(&mon, &c, nullptr) == SSM_OK);
@@ -74,14 +84,32 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         d.struct_size = sizeof d;
         FUZZ_CHECK(ssm_monitor_step(&mon, &h, &r, now, &d) == SSM_OK);
         FUZZ_CHECK(d.mode < SSM_MODE_COUNT);
-        const double speed[] = {0.0, SSM_REDUCED_SPEED_FRACTION, 1.0};
-        FUZZ_CHECK(d.speed_fraction == speed[d.mode]);
+        if (iso) {
+            const double top = double(c.n_speed_levels - 1u);
+            const double level = d.speed_fraction * top;
+            const uint32_t k = uint32_t(std::lround(level));
+            FUZZ_CHECK(d.speed_fraction >= 0.0 && d.speed_fraction <= 1.0 && std::fabs(level - k) < 1e-9);
+            FUZZ_CHECK(d.speed_fraction == double(k) / top);
+            FUZZ_CHECK((d.mode == SSM_MODE_STOP) == (k == 0u));
+            FUZZ_CHECK((d.mode == SSM_MODE_NORMAL) == (k + 1u == c.n_speed_levels));
+            FUZZ_CHECK(k == 0u || d.speed_fraction >= c.min_speed_fraction);
+            if (d.faults == 0u) {
+                // Never above the reference's level (no pair inside level k's thresholds).
+                const ref::IsoLevel want = ref::decide_iso(c, h, r);
+                FUZZ_CHECK(k <= want.level || want.near_boundary);
+            }
+        } else {
+            const double speed[] = {0.0, SSM_REDUCED_SPEED_FRACTION, 1.0};
+            FUZZ_CHECK(d.speed_fraction == speed[d.mode]);
+        }
         FUZZ_CHECK(d.mode <= d.raw_mode);
         if (nonfinite) FUZZ_CHECK(d.mode == SSM_MODE_STOP && (d.faults & SSM_FAULT_NONFINITE));
         if (d.faults != 0u) FUZZ_CHECK(d.mode == SSM_MODE_STOP);
-        const ref::Result want = ref::decide(c, h, r);
-        FUZZ_CHECK(d.raw_mode <= want.mode || d.faults != 0u);
-        if (d.faults == 0u && !want.near_boundary) FUZZ_CHECK(d.raw_mode == want.mode);
+        if (!iso) {
+            const ref::Result want = ref::decide(c, h, r);
+            FUZZ_CHECK(d.raw_mode <= want.mode || d.faults != 0u);
+            if (d.faults == 0u && !want.near_boundary) FUZZ_CHECK(d.raw_mode == want.mode);
+        }
         if (in.u8() % 16 == 0) FUZZ_CHECK(ssm_monitor_reset(&mon) == SSM_OK);
     }
     return 0;

@@ -249,6 +249,16 @@ TIES = [
      [("td", "td"), ("hys", "hys")], THR, "th", ()),
     ("kernel/src/monitor.cpp", r"mon->s_d_red_hys2\[j\]\[i\] = inflate_sq\((tr \+ hys)\);",
      [("tr", "td"), ("hys", "hys")], THR, "th", ()),
+    # The iso15066 speed levels (REQ-KER-071): the same threshold with S_p
+    # replaced by the level's distance (sp in [0, SSM_MAX_OFFSET_M], as the
+    # kernel validates the table), widened by ext and the hysteresis.
+    ("kernel/src/internal.hpp", r"inline double sep_level\([^)]*\) \{\s*return ([^;]*);",
+     [("c.h_s_m[i]", "hs"), ("sp", "sp"), ("c.r_s_m[j]", "rs"), ("extra", "ex"),
+      ("c.h_compen_m[i]", "hc"), ("c.r_compen_m[j]", "rc")], THR, "sd", ("sg",)),
+    ("kernel/src/monitor.cpp", r"const double td = (sep_level\(c, i, j, m\.pair_extra_m\[j\]\[i\], sp\) \+ h\.ext\[i\]);",
+     [("sep_level(c, i, j, m.pair_extra_m[j][i], sp)", "sd"), ("h.ext[i]", "ext")], THR, "td", ()),
+    ("kernel/src/monitor.cpp", r"if \(d2 <= inflate_sq\((td \+ hys)\)\) \{",
+     [("td", "td"), ("hys", "hys")], THR, "th", ()),
     ("kernel/src/internal.hpp", r"inline double inflate_sq\(double t\) \{ return ([^;]*); \}",
      [("t", "th"), ("SSM_SQUARED_MARGIN_M2", "M")], THR, "T2", ()),
 ]
@@ -264,6 +274,9 @@ NEEDLES = [
     ("kernel/src/monitor.cpp", "mon->s_d_red2[j][i] = inflate_sq(tr);"),
     ("kernel/src/monitor.cpp", "const double hys = m.cfg.hysteresis_m;"),
     ("kernel/src/monitor.cpp", "const double hys = c.hysteresis_m;"),
+    ("kernel/src/monitor.cpp", "const double d2 = dist2(h, i, r.x[j], r.y[j], r.z[j]);"),
+    ("kernel/src/monitor.cpp", "if (d2 <= inflate_sq(td + hys)) {"),
+    ("kernel/src/monitor.cpp", "if (all_clear(m, r, human, m.cfg.speed_s_p_m[mid], hys)) {"),
 ]
 
 

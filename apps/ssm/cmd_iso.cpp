@@ -45,6 +45,26 @@ const CommandSpec& iso_spec() {
     return spec;
 }
 
+namespace {
+// The iso15066 policy's speed table (REQ-CFG-014): fraction and S_p per level.
+nlohmann::json levels_json(const ssm_config& k) {
+    nlohmann::json a = nlohmann::json::array();
+    for (uint32_t i = 0; i < k.n_speed_levels; ++i)
+        a.push_back({{"fraction", double(i) / double(k.n_speed_levels - 1)}, {"s_p", k.speed_s_p_m[i]}});
+    return a;
+}
+void print_levels(std::ostream& out, const ssm_config& k) {
+    char b[160];
+    std::snprintf(b, sizeof b, "Speed policy iso15066: %u levels, S_p per speed fraction (below %.2f: 0)\n",
+                  k.n_speed_levels, k.min_speed_fraction);
+    out << b;
+    for (uint32_t i = 0; i < k.n_speed_levels; ++i) {
+        std::snprintf(b, sizeof b, "  %.4f  S_p = %.4f m\n", double(i) / double(k.n_speed_levels - 1), k.speed_s_p_m[i]);
+        out << b;
+    }
+}
+}  // namespace
+
 int cmd_iso(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const Args a = parse_args(argc, argv, 2, iso_spec());
     if (a.help) {
@@ -65,6 +85,7 @@ int cmd_iso(int argc, char** argv, std::ostream& out, std::ostream& err) {
             j["slow_time"] = cc.iso->slow_time_s;
             j["transient"] = cc.iso->transient_m;
             j["s_p_red_rule"] = cc.iso->s_p_red_rule;
+            if (k.speed_policy == SSM_SPEED_ISO15066) j["speed_levels"] = levels_json(k);
         } else {
             j["source"] = "given";
         }
@@ -88,6 +109,7 @@ int cmd_iso(int argc, char** argv, std::ostream& out, std::ostream& err) {
     std::snprintf(b, sizeof b, "Kernel thresholds: S_p = %.4f m (stop), S_p_red = %.4f m (%s)\n", k.s_p_m,
                   k.s_p_red_m, cc.iso->s_p_red_rule.c_str());
     out << b;
+    if (k.speed_policy == SSM_SPEED_ISO15066) print_levels(out, k);
     return 0;
 }
 

@@ -18,6 +18,7 @@ double field_max(uint32_t field) {
         case SSM_FIELD_S_P:
         case SSM_FIELD_S_P_RED:
         case SSM_FIELD_PAIR_EXTRA:
+        case SSM_FIELD_SPEED_S_P:
             return SSM_MAX_OFFSET_M;
         case SSM_FIELD_HYSTERESIS:
             return SSM_MAX_HYSTERESIS_M;
@@ -27,6 +28,7 @@ double field_max(uint32_t field) {
         case SSM_FIELD_MAX_ROBOT_AGE:
             return SSM_MAX_AGE_S;
         case SSM_FIELD_MIN_CONFIDENCE:
+        case SSM_FIELD_MIN_SPEED_FRACTION:
             return 1.0;
         case SSM_FIELD_LIMB_LENGTH:
             return SSM_MAX_LIMB_M;
@@ -64,27 +66,10 @@ struct Check {
     }
 };
 
-}  // namespace
-
-// Implements: REQ-KER-001, REQ-KER-030, REQ-KER-033
-ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
-    if (cfg == nullptr) {
-        return SSM_ERR_NULL_ARGUMENT;
-    }
-    if (!reset_error(err)) {
-        return SSM_ERR_STRUCT_SIZE;
-    }
-    Check c{err, false};
-    if (cfg->struct_size != sizeof(ssm_config)) {
-        c.fail(SSM_FIELD_STRUCT_SIZE, SSM_NO_INDEX, SSM_REASON_MISMATCH,
-               static_cast<double>(cfg->struct_size));
-        return SSM_ERR_STRUCT_SIZE;
-    }
-    if (cfg->abi_version != SSM_ABI_VERSION) {
-        c.fail(SSM_FIELD_ABI_VERSION, SSM_NO_INDEX, SSM_REASON_MISMATCH,
-               static_cast<double>(cfg->abi_version));
-        return SSM_ERR_ABI_VERSION;
-    }
+// The sections of the configuration, each checked in the order of the
+// error report (REQ-KER-001: the first failure is the one reported).
+// n_human and n_robot within the capacities.
+void check_counts(const ssm_config* cfg, Check& c) {
     if (cfg->n_human == 0u) {
         c.fail(SSM_FIELD_N_HUMAN, SSM_NO_INDEX, SSM_REASON_ZERO_COUNT, 0.0);
     } else if (cfg->n_human > SSM_MAX_HUMAN_TYPES) {
@@ -97,9 +82,10 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
         c.fail(SSM_FIELD_N_ROBOT, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY,
                static_cast<double>(cfg->n_robot));
     }
-    if (c.failed) {
-        return SSM_ERR_INVALID_CONFIG;
-    }
+}
+
+// Offsets, thresholds, times and the confidence within their ranges (REQ-KER-030).
+void check_lengths(const ssm_config* cfg, Check& c) {
     for (uint32_t i = 0; i < cfg->n_human; ++i) {
         c.length(SSM_FIELD_H_S, i, cfg->h_s_m[i], false);
         c.length(SSM_FIELD_H_COMPEN, i, cfg->h_compen_m[i], false);
@@ -118,6 +104,10 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
     c.length(SSM_FIELD_MAX_HUMAN_AGE, SSM_NO_INDEX, cfg->max_human_age_s, true);
     c.length(SSM_FIELD_MAX_ROBOT_AGE, SSM_NO_INDEX, cfg->max_robot_age_s, true);
     c.length(SSM_FIELD_MIN_CONFIDENCE, SSM_NO_INDEX, cfg->min_confidence, false);
+}
+
+// Restart and missing-keypoint policies.
+void check_enums(const ssm_config* cfg, Check& c) {
     if (cfg->restart >= SSM_RESTART_COUNT) {
         c.fail(SSM_FIELD_RESTART, SSM_NO_INDEX, SSM_REASON_BAD_ENUM,
                static_cast<double>(cfg->restart));
@@ -126,6 +116,10 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
         c.fail(SSM_FIELD_MISSING_POLICY, SSM_NO_INDEX, SSM_REASON_BAD_ENUM,
                static_cast<double>(cfg->missing_policy));
     }
+}
+
+// Selectively modified pairs: known indices, a range, no pair twice.
+void check_pairs(const ssm_config* cfg, Check& c) {
     if (cfg->n_pair_offsets > SSM_MAX_PAIR_OFFSETS) {
         c.fail(SSM_FIELD_N_PAIR_OFFSETS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY,
                static_cast<double>(cfg->n_pair_offsets));
@@ -149,6 +143,10 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
             }
         }
     }
+}
+
+// Skeleton limbs: known, distinct types, a length, no limb twice.
+void check_limbs(const ssm_config* cfg, Check& c) {
     if (cfg->n_limbs > SSM_MAX_LIMBS) {
         c.fail(SSM_FIELD_N_LIMBS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY,
                static_cast<double>(cfg->n_limbs));
@@ -172,6 +170,77 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
             }
         }
     }
+}
+
+// The speed policy (REQ-KER-070): the paper's leaves the level fields 0; the
+// iso15066 one needs 2..SSM_MAX_SPEED_LEVELS levels whose S_p lie in
+// [0, SSM_MAX_OFFSET_M] (the range the comparison proof covers) and never
+// decrease, and a minimum useful fraction in [0, 1].
+void check_speed(const ssm_config* cfg, Check& c) {
+    if (cfg->speed_policy >= SSM_SPEED_POLICY_COUNT) {
+        c.fail(SSM_FIELD_SPEED_POLICY, SSM_NO_INDEX, SSM_REASON_BAD_ENUM,
+               static_cast<double>(cfg->speed_policy));
+        return;
+    }
+    if (cfg->speed_policy == SSM_SPEED_PAPER) {
+        if (cfg->n_speed_levels != 0u) {
+            c.fail(SSM_FIELD_N_SPEED_LEVELS, SSM_NO_INDEX, SSM_REASON_NOT_ZERO,
+                   static_cast<double>(cfg->n_speed_levels));
+        } else if (!(bits_of(cfg->min_speed_fraction) == 0u)) {
+            c.fail(SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, SSM_REASON_NOT_ZERO,
+                   cfg->min_speed_fraction);
+        }
+        return;
+    }
+    if (cfg->n_speed_levels < 2u) {
+        c.fail(SSM_FIELD_N_SPEED_LEVELS, SSM_NO_INDEX, SSM_REASON_TOO_FEW,
+               static_cast<double>(cfg->n_speed_levels));
+        return;
+    }
+    if (cfg->n_speed_levels > SSM_MAX_SPEED_LEVELS) {
+        c.fail(SSM_FIELD_N_SPEED_LEVELS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY,
+               static_cast<double>(cfg->n_speed_levels));
+        return;
+    }
+    c.length(SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, cfg->min_speed_fraction, false);
+    for (uint32_t k = 0; k < cfg->n_speed_levels; ++k) {
+        c.length(SSM_FIELD_SPEED_S_P, k, cfg->speed_s_p_m[k], false);
+        if (!c.failed && k > 0u && cfg->speed_s_p_m[k] < cfg->speed_s_p_m[k - 1u]) {
+            c.fail(SSM_FIELD_SPEED_S_P, k, SSM_REASON_DECREASING, cfg->speed_s_p_m[k]);
+        }
+    }
+}
+
+}  // namespace
+
+// Implements: REQ-KER-001, REQ-KER-030, REQ-KER-033, REQ-KER-070
+ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
+    if (cfg == nullptr) {
+        return SSM_ERR_NULL_ARGUMENT;
+    }
+    if (!reset_error(err)) {
+        return SSM_ERR_STRUCT_SIZE;
+    }
+    Check c{err, false};
+    if (cfg->struct_size != sizeof(ssm_config)) {
+        c.fail(SSM_FIELD_STRUCT_SIZE, SSM_NO_INDEX, SSM_REASON_MISMATCH,
+               static_cast<double>(cfg->struct_size));
+        return SSM_ERR_STRUCT_SIZE;
+    }
+    if (cfg->abi_version != SSM_ABI_VERSION) {
+        c.fail(SSM_FIELD_ABI_VERSION, SSM_NO_INDEX, SSM_REASON_MISMATCH,
+               static_cast<double>(cfg->abi_version));
+        return SSM_ERR_ABI_VERSION;
+    }
+    check_counts(cfg, c);
+    if (c.failed) {
+        return SSM_ERR_INVALID_CONFIG;
+    }
+    check_lengths(cfg, c);
+    check_enums(cfg, c);
+    check_pairs(cfg, c);
+    check_limbs(cfg, c);
+    check_speed(cfg, c);
     return c.failed ? SSM_ERR_INVALID_CONFIG : SSM_OK;
 }
 

@@ -67,6 +67,11 @@ inline double sep_d_red(const ssm_config& c, uint32_t i, uint32_t j, double extr
     return (c.h_compen_m[i] + (((c.h_s_m[i] + c.s_p_red_m) + c.r_s_m[j]) + extra)) +
            c.r_compen_m[j];
 }
+// The threshold of a pair at a protective separation distance sp (a speed
+// level's, REQ-KER-071), summed in the order of sep_d_red.
+inline double sep_level(const ssm_config& c, uint32_t i, uint32_t j, double extra, double sp) {
+    return (c.h_compen_m[i] + (((c.h_s_m[i] + sp) + c.r_s_m[j]) + extra)) + c.r_compen_m[j];
+}
 // Extra offset of a selectively modified pair (0 when none).
 double pair_extra(const ssm_config& c, uint32_t i, uint32_t j);
 

@@ -171,11 +171,12 @@ void eval_general(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, ui
     }
 }
 
-// Implements: REQ-KER-024
-void eval_person(const ssm_monitor& m, const RobotSoA& r, const ssm_person& person, uint32_t p,
-                 Eval& e) {
+// One person's rows (REQ-KER-024): each missing keypoint takes its nearest
+// present skeleton neighbour's position and the path length as ext, or is
+// unbounded (inactive: the person gives STOP). Returns true when every
+// keypoint is present.
+bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, HumanSoA& h, Eval& e) {
     const ssm_config& c = m.cfg;
-    HumanSoA h;
     bool all_present = true;
     for (uint32_t i = 0; i < c.n_human; ++i) {
         const ssm_human_keypoint& k = person.kp[i];
@@ -216,7 +217,15 @@ void eval_person(const ssm_monitor& m, const RobotSoA& r, const ssm_person& pers
         h.y[i] = person.kp[src].p.y_m;
         h.z[i] = person.kp[src].p.z_m;
     }
-    if (all_present) {
+    return all_present;
+}
+
+// Implements: REQ-KER-024
+void eval_person(const ssm_monitor& m, const RobotSoA& r, const ssm_person& person, uint32_t p,
+                 Eval& e) {
+    const ssm_config& c = m.cfg;
+    HumanSoA h;
+    if (build_human(m, person, p, h, e)) {
         // Pad the last lane group with copies of the last type (see eval_present).
         const uint32_t padded = (c.n_human + kLanes - 1u) / kLanes * kLanes;
         for (uint32_t i = c.n_human; i < padded; ++i) {
@@ -232,6 +241,88 @@ void eval_person(const ssm_monitor& m, const RobotSoA& r, const ssm_person& pers
     } else {
         eval_general(m, r, h, p, e);
     }
+}
+
+// The iso15066 policy (REQ-KER-071). True when every pair of every person
+// clears the thresholds at protective separation distance sp plus hys, by the
+// comparison proved in proofs/gappa/decision.g. Runs only when no keypoint is
+// unbounded (decide_iso gives level 0 then), so every row is active.
+bool all_clear(const ssm_monitor& m, const RobotSoA& r, const ssm_human_input& human, double sp,
+               double hys) {
+    const ssm_config& c = m.cfg;
+    for (uint32_t p = 0; p < human.n_persons; ++p) {
+        HumanSoA h;
+        Eval scratch;
+        scratch.flags = 0u;
+        (void)build_human(m, human.persons[p], p, h, scratch);
+        for (uint32_t j = 0; j < c.n_robot; ++j) {
+            for (uint32_t i = 0; i < c.n_human; ++i) {
+                const double d2 = dist2(h, i, r.x[j], r.y[j], r.z[j]);
+                const double td = sep_level(c, i, j, m.pair_extra_m[j][i], sp) + h.ext[i];
+                if (d2 <= inflate_sq(td + hys)) {
+                    return false;
+                }
+            }
+        }
+    }
+    return true;
+}
+
+// Implements: REQ-KER-071
+// The largest level in [0, top] whose distance every pair clears (level 0
+// needs nothing: the robot stands). Clearing is monotone in the level (the
+// table never decreases and rounding is monotone), so a bisection finds it.
+// The first probe is `hint` (the estimate from the smallest-margin pair) and
+// the second its neighbour, so an exact estimate costs two passes (one at the
+// top level); then plain bisection: at most 9 passes for 65 levels (bounded).
+uint32_t clear_level(const ssm_monitor& m, const RobotSoA& r, const ssm_human_input& human,
+                     uint32_t top, double hys, uint32_t hint) {
+    uint32_t lo = 0u, hi = top;  // lo clears; every level above hi fails
+    uint32_t probe = hint;
+    for (uint32_t pass = 0u; lo < hi; ++pass) {
+        uint32_t mid = lo + (hi - lo + 1u) / 2u;
+        if (pass < 2u && probe > lo) {
+            mid = probe;
+        }
+        if (all_clear(m, r, human, m.cfg.speed_s_p_m[mid], hys)) {
+            lo = mid;
+            probe = mid + 1u;
+        } else {
+            hi = mid - 1u;
+            probe = hi;
+        }
+    }
+    return lo;
+}
+
+// The estimate: the highest level whose distance is below the smallest-margin
+// pair's budget d - (S_d - S_p) (its distance less its offsets), less hys.
+// Only a starting point for clear_level, which decides by the proved
+// comparison; `top` when nobody is near.
+uint32_t level_hint(const ssm_monitor& m, const Tracker& t, uint32_t top, double hys) {
+    if (t.set == 0u) {
+        return top;
+    }
+    const double budget = (t.margin + m.cfg.s_p_m) - hys;
+    for (uint32_t k = top; k > 0u; --k) {
+        if (m.cfg.speed_s_p_m[k] < budget) {
+            return k;
+        }
+    }
+    return 0u;
+}
+
+// Level k commands the fraction k / (n_speed_levels - 1); below the minimum
+// useful fraction, 0.
+double level_fraction(const ssm_config& c, uint32_t k) {
+    return static_cast<double>(k) / static_cast<double>(c.n_speed_levels - 1u);
+}
+uint32_t useful(const ssm_config& c, uint32_t k) {
+    return level_fraction(c, k) < c.min_speed_fraction ? 0u : k;
+}
+uint32_t mode_of_level(const ssm_config& c, uint32_t k) {
+    return k == 0u ? SSM_MODE_STOP
+                   : (k + 1u == c.n_speed_levels ? SSM_MODE_NORMAL : SSM_MODE_REDUCED);
 }
 
 inline bool coord_ok(double v) { return abs_of(v) <= SSM_MAX_COORD_M; }
@@ -338,6 +429,34 @@ double speed_of(uint32_t mode) {
                                    : (mode == SSM_MODE_REDUCED ? SSM_REDUCED_SPEED_FRACTION : 0.0);
 }
 
+// Shortest skeleton paths (Floyd-Warshall, 32^3 bounded). -1 = unconnected.
+void skeleton_paths(ssm_monitor& m) {
+    for (uint32_t a = 0; a < SSM_MAX_HUMAN_TYPES; ++a) {
+        for (uint32_t b = 0; b < SSM_MAX_HUMAN_TYPES; ++b) {
+            m.path_m[a][b] = a == b ? 0.0 : -1.0;
+        }
+    }
+    for (uint32_t k = 0; k < m.cfg.n_limbs; ++k) {
+        const ssm_limb& l = m.cfg.limbs[k];
+        m.path_m[l.a][l.b] = l.max_length_m;
+        m.path_m[l.b][l.a] = l.max_length_m;
+    }
+    for (uint32_t k = 0; k < SSM_MAX_HUMAN_TYPES; ++k) {
+        for (uint32_t a = 0; a < SSM_MAX_HUMAN_TYPES; ++a) {
+            for (uint32_t b = 0; b < SSM_MAX_HUMAN_TYPES; ++b) {
+                const double ak = m.path_m[a][k], kb = m.path_m[k][b];
+                if (ak < 0.0 || kb < 0.0) {
+                    continue;
+                }
+                const double via = ak + kb;
+                if (m.path_m[a][b] < 0.0 || via < m.path_m[a][b]) {
+                    m.path_m[a][b] = via;
+                }
+            }
+        }
+    }
+}
+
 }  // namespace
 
 void write_stop(ssm_decision* out) {
@@ -415,33 +534,10 @@ ssm_status ssm_monitor_init(ssm_monitor* mon, const ssm_config* cfg, ssm_config_
             mon->s_d_red2[j][i] = inflate_sq(tr);
             mon->s_d_hys2[j][i] = inflate_sq(td + hys);
             mon->s_d_red_hys2[j][i] = inflate_sq(tr + hys);
+            mon->pair_extra_m[j][i] = j < c.n_robot ? pair_extra(c, ti, j) : 0.0;
         }
     }
-    // Shortest skeleton paths (Floyd-Warshall, 32^3 bounded). -1 = unconnected.
-    for (uint32_t a = 0; a < SSM_MAX_HUMAN_TYPES; ++a) {
-        for (uint32_t b = 0; b < SSM_MAX_HUMAN_TYPES; ++b) {
-            mon->path_m[a][b] = a == b ? 0.0 : -1.0;
-        }
-    }
-    for (uint32_t k = 0; k < c.n_limbs; ++k) {
-        const ssm_limb& l = c.limbs[k];
-        mon->path_m[l.a][l.b] = l.max_length_m;
-        mon->path_m[l.b][l.a] = l.max_length_m;
-    }
-    for (uint32_t k = 0; k < SSM_MAX_HUMAN_TYPES; ++k) {
-        for (uint32_t a = 0; a < SSM_MAX_HUMAN_TYPES; ++a) {
-            for (uint32_t b = 0; b < SSM_MAX_HUMAN_TYPES; ++b) {
-                const double ak = mon->path_m[a][k], kb = mon->path_m[k][b];
-                if (ak < 0.0 || kb < 0.0) {
-                    continue;
-                }
-                const double via = ak + kb;
-                if (mon->path_m[a][b] < 0.0 || via < mon->path_m[a][b]) {
-                    mon->path_m[a][b] = via;
-                }
-            }
-        }
-    }
+    skeleton_paths(*mon);
     mon->max_human_age_ns = seconds_to_ns(c.max_human_age_s);
     mon->max_robot_age_ns = seconds_to_ns(c.max_robot_age_s);
     mon->hold_ns = seconds_to_ns(c.hold_s);
@@ -466,6 +562,11 @@ ssm_status ssm_monitor_reset(ssm_monitor* mon) {
     mon->pending = 0u;
     mon->pending_mode = SSM_MODE_STOP;
     mon->pending_since_ns = 0;
+    mon->level = 0u;
+    mon->level_pending = 0u;
+    mon->level_pending_to = 0u;
+    mon->reserved = 0u;
+    mon->level_pending_since_ns = 0;
     mon->latched_faults = 0u;
     mon->have_last = 0u;
     mon->last_now_ns = mon->last_human_ns = mon->last_robot_ns = 0;
@@ -496,6 +597,79 @@ ssm_status ssm_monitor_step(ssm_monitor* mon, const ssm_human_input* human,
 namespace ssm {
 namespace detail {
 
+namespace {
+
+// The paper's policy: the mode machine on this step's modes (REQ-KER-011..013).
+void decide_paper(ssm_monitor& m, const Eval& e, bool fault, int64_t now_ns) {
+    ModeState s{m.mode, m.pending, m.pending_mode, m.pending_since_ns};
+    s = mode_transition(s, e.raw, e.relaxed, fault, now_ns, m.hold_ns);
+    m.mode = s.mode;
+    m.pending = s.pending;
+    m.pending_mode = s.pending_mode;
+    m.pending_since_ns = s.pending_since_ns;
+}
+
+// Implements: REQ-KER-071
+// The iso15066 policy: the same machine on speed levels. The
+// relaxed level (clear by the hysteresis too) matters only when the raw level
+// is above the commanded one, and never exceeds the raw level. Returns the
+// raw level.
+uint32_t decide_iso(ssm_monitor& m, const RobotSoA& r, const ssm_human_input& human, const Eval& e,
+                    bool fault, int64_t now_ns) {
+    const ssm_config& c = m.cfg;
+    uint32_t raw = 0u, relaxed = 0u;
+    if (!fault && (e.flags & SSM_FLAG_MISSING_UNBOUNDED) == 0u) {
+        const uint32_t top = c.n_speed_levels - 1u;
+        raw = useful(c, clear_level(m, r, human, top, 0.0, level_hint(m, e.best, top, 0.0)));
+        relaxed = raw;
+        if (raw > m.level && c.hysteresis_m > 0.0) {
+            const double hys = c.hysteresis_m;
+            relaxed =
+                useful(c, clear_level(m, r, human, raw, hys, level_hint(m, e.best, raw, hys)));
+        }
+    }
+    ModeState s{m.level, m.level_pending, m.level_pending_to, m.level_pending_since_ns};
+    s = mode_transition(s, raw, relaxed, fault, now_ns, m.hold_ns);
+    m.level = s.mode;
+    m.level_pending = s.pending;
+    m.level_pending_to = s.pending_mode;
+    m.level_pending_since_ns = s.pending_since_ns;
+    m.mode = mode_of_level(c, m.level);
+    m.pending = m.level_pending;
+    return raw;
+}
+
+// The deciding pair and its threshold: under the paper's policy S_d in STOP,
+// S_d_red otherwise; under iso15066 the threshold at the commanded level.
+void write_pair(const ssm_monitor& m, const Eval& e, ssm_decision& out) {
+    if ((e.flags & SSM_FLAG_MISSING_UNBOUNDED) != 0u) {  // implies raw and commanded STOP
+        out.has_pair = 1u;
+        out.pair.person = e.unbounded_person;
+        out.pair.human = e.unbounded_human;
+        out.pair.robot = SSM_NO_INDEX;
+        return;
+    }
+    const Tracker& t = e.best;
+    if (t.set == 0u) {
+        return;
+    }
+    double thr =
+        m.mode == SSM_MODE_STOP ? m.s_d_m[t.robot][t.human] : m.s_d_red_m[t.robot][t.human];
+    if (m.cfg.speed_policy == SSM_SPEED_ISO15066) {
+        thr = sep_level(m.cfg, t.human, t.robot, m.pair_extra_m[t.robot][t.human],
+                        m.cfg.speed_s_p_m[m.level]);
+    }
+    out.has_pair = 1u;
+    out.pair.person = t.person;
+    out.pair.human = t.human;
+    out.pair.robot = t.robot;
+    out.distance_m = t.distance;
+    out.threshold_m = thr;
+    out.margin_m = t.distance - thr;
+}
+
+}  // namespace
+
 // The step after the API checks; `extra_faults` carries faults found by the
 // caller (the joint checks of ssm_monitor_step_joints).
 void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_input& robot,
@@ -510,8 +684,8 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
     e.flags = 0u;
     e.unbounded_person = e.unbounded_human = SSM_NO_INDEX;
     e.best = Tracker{kFar, 0.0, SSM_NO_INDEX, SSM_NO_INDEX, SSM_NO_INDEX, 0u};
+    RobotSoA r;
     if (faults == 0u) {
-        RobotSoA r;
         for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
             r.x[j] = robot.kp[j].x_m;
             r.y[j] = robot.kp[j].y_m;
@@ -529,13 +703,13 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
         m.latched_faults |= faults;
     }
     const uint32_t fault_active = faults | m.latched_faults;
-
-    ModeState s{m.mode, m.pending, m.pending_mode, m.pending_since_ns};
-    s = mode_transition(s, e.raw, e.relaxed, fault_active != 0u, now_ns, m.hold_ns);
-    m.mode = s.mode;
-    m.pending = s.pending;
-    m.pending_mode = s.pending_mode;
-    m.pending_since_ns = s.pending_since_ns;
+    const bool iso = m.cfg.speed_policy == SSM_SPEED_ISO15066;
+    uint32_t raw_level = 0u;
+    if (iso) {
+        raw_level = decide_iso(m, r, human, e, fault_active != 0u, now_ns);
+    } else {
+        decide_paper(m, e, fault_active != 0u, now_ns);
+    }
 
     // Time history keeps the latest accepted values (monotone).
     if ((faults & SSM_FAULT_TIME) == 0u) {
@@ -546,31 +720,12 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
     }
 
     out.mode = m.mode;
-    out.raw_mode = e.raw;
+    out.raw_mode = iso ? mode_of_level(m.cfg, raw_level) : e.raw;
     out.faults = fault_active;
     out.flags = e.flags | (m.pending != 0u ? SSM_FLAG_HOLDING : 0u) |
                 (m.latched_faults != 0u ? SSM_FLAG_LATCHED : 0u);
-    out.speed_fraction = speed_of(m.mode);
-    if ((e.flags & SSM_FLAG_MISSING_UNBOUNDED) != 0u) {  // implies raw and commanded STOP
-        out.has_pair = 1u;
-        out.pair.person = e.unbounded_person;
-        out.pair.human = e.unbounded_human;
-        out.pair.robot = SSM_NO_INDEX;
-    } else {
-        const Tracker& t = e.best;
-        if (t.set != 0u) {
-            // Threshold of the commanded mode: S_d in STOP, S_d_red otherwise.
-            const double thr =
-                m.mode == SSM_MODE_STOP ? m.s_d_m[t.robot][t.human] : m.s_d_red_m[t.robot][t.human];
-            out.has_pair = 1u;
-            out.pair.person = t.person;
-            out.pair.human = t.human;
-            out.pair.robot = t.robot;
-            out.distance_m = t.distance;
-            out.threshold_m = thr;
-            out.margin_m = t.distance - thr;
-        }
-    }
+    out.speed_fraction = iso ? level_fraction(m.cfg, m.level) : speed_of(m.mode);
+    write_pair(m, e, out);
 }
 
 }  // namespace detail

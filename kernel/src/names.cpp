@@ -72,7 +72,11 @@ const char* ssm_field_name(uint32_t field) {
                                                        "joints.axis",
                                                        "joints.limits",
                                                        "chain.keypoints.joint",
-                                                       "chain.keypoints.offset_m"};
+                                                       "chain.keypoints.offset_m",
+                                                       "speed_policy",
+                                                       "n_speed_levels",
+                                                       "min_speed_fraction",
+                                                       "speed_s_p_m"};
     // clang-format on
     return field < SSM_FIELD_COUNT ? names[field] : "?";
 }
@@ -95,7 +99,10 @@ const char* ssm_reason_text(uint32_t reason) {
         "size or version mismatch",
         "must be an orthonormal right-handed rotation",
         "must be a unit vector",
-        "lower limit above upper limit"};
+        "lower limit above upper limit",
+        "must not be below the previous level's",
+        "must be 0 under the paper speed policy",
+        "count must be >= 2"};
     return reason < SSM_REASON_COUNT ? names[reason] : "?";
 }
 

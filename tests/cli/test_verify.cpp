@@ -103,6 +103,26 @@ TEST(Verify, CatchesAKernelThatIsLessSevere) {
     EXPECT_NE(std::string::npos, xml.find("<skipped message=\"S_p and S_p_red are given directly"));
 }
 
+// The iso15066 speed policy: the kernel's level against the reference's;
+// a kernel whose speed table is 2 cm too small is caught.
+// Verifies: REQ-CLI-006, REQ-KER-071
+TEST(Verify, IsoSpeedPolicyPassesAndALessSevereTableFails) {
+    const auto cc = ssm::config::load_cell_config((kRoot / "examples/paper/scenario_a_iso15066.json").string());
+    std::ostringstream progress;
+    const auto ok = run_verify(cc, 400, 7, kernel_decide, progress);
+    EXPECT_EQ("kernel-reference", ok[0].name);
+    EXPECT_EQ("PASS", ok[0].status) << ok[0].message;
+    const DecideFn shrunk = [](const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r) {
+        ssm_config bad = c;
+        for (uint32_t k = 0; k < c.n_speed_levels; ++k) bad.speed_s_p_m[k] = std::max(0.0, c.speed_s_p_m[k] - 0.02);
+        return kernel_decide(bad, h, r);
+    };
+    const auto r = run_verify(cc, 400, 7, shrunk, progress);
+    EXPECT_EQ("FAIL", r[0].status);
+    EXPECT_NE(std::string::npos, r[0].message.find("kernel speed level"));
+    EXPECT_NE(std::string::npos, r[0].message.find("LESS severe"));
+}
+
 // Verifies: REQ-CLI-006, REQ-CFG-022
 TEST(Verify, CommandLineAndIsoCheck) {
     const fs::path tmp = fs::temp_directory_path() / "ssm_verify_iso.json";

@@ -110,6 +110,28 @@ TEST(CellConfig, IsoSeparationFeedsTheKernel) {
     EXPECT_NEAR(1.50, cc.kernel->s_p_red_m, 1e-12);
 }
 
+// Verifies: REQ-CFG-014
+TEST(CellConfig, IsoSpeedPolicyFillsTheSpeedTable) {
+    const std::string t = R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18"},
+      "robot":{"keypoints":[{"name":"tool","r_compen":0.05}]},
+      "separation":{"iso15066":{"v_h":1.6,"v_r":1.0,"T_r":0.1,"sensing_latency":0.05,"deceleration":2.0,
+                                "Z_d":0.05,"Z_r":0.01},
+                    "speed_policy":"iso15066","speed_levels":5,"min_speed_fraction":0.2}})";
+    const CellConfig cc = parse_cell_config(t, "iso.json");
+    EXPECT_EQ(uint32_t(SSM_SPEED_ISO15066), cc.kernel->speed_policy);
+    EXPECT_EQ(5u, cc.kernel->n_speed_levels);
+    EXPECT_EQ(0.2, cc.kernel->min_speed_fraction);
+    EXPECT_NEAR(0.30 + 1e-9, cc.kernel->speed_s_p_m[0], 1e-12);
+    EXPECT_NEAR(0.8375 + 1e-9, cc.kernel->speed_s_p_m[2], 1e-12);
+    EXPECT_NEAR(1.50 + 1e-9, cc.kernel->speed_s_p_m[4], 1e-12);
+    // The default: the paper's policy, the level fields 0 (and the hash unchanged by omission).
+    const std::string paper = R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18"},
+      "robot":{"keypoints":[{"name":"tool","r_compen":0.05}]},"separation":{"s_p":0.2,"s_p_red":0.4}})";
+    const CellConfig pc = parse_cell_config(paper, "paper.json");
+    EXPECT_EQ(uint32_t(SSM_SPEED_PAPER), pc.kernel->speed_policy);
+    EXPECT_EQ(0u, pc.kernel->n_speed_levels);
+}
+
 // tests/data/bad_configs/: every file must fail with exactly its .expect message.
 TEST(CellConfig, BadConfigurationsGiveTheirErrors) {
     const fs::path dir = kRoot / "tests/data/bad_configs";

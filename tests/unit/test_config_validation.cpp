@@ -43,6 +43,32 @@ TEST(ConfigValidation, DefaultInitIsNotValidUntilKeypointsAreSet) {
     EXPECT_EQ(SSM_REASON_ZERO_COUNT, e.reason);
 }
 
+namespace {
+// A valid iso15066 speed table of three levels (REQ-KER-070).
+void iso(ssm_config& c) {
+    c.speed_policy = SSM_SPEED_ISO15066;
+    c.n_speed_levels = 3;
+    c.speed_s_p_m[0] = 0.1;
+    c.speed_s_p_m[1] = 0.2;
+    c.speed_s_p_m[2] = 0.2;  // equal levels are allowed
+}
+}  // namespace
+
+// Verifies: REQ-KER-070
+TEST(ConfigValidation, AnIsoSpeedTableIsAccepted) {
+    ssm_config c = paper_config('A');
+    iso(c);
+    c.min_speed_fraction = 1.0;
+    ssm_config_error e; ssm_config_error_init(&e);
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&c, &e)) << ssm_field_name(e.field) << " " << ssm_reason_text(e.reason);
+    c.n_speed_levels = SSM_MAX_SPEED_LEVELS;
+    for (unsigned k = 3; k < SSM_MAX_SPEED_LEVELS; ++k) c.speed_s_p_m[k] = 0.2 + 0.01 * k;
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&c, &e)) << ssm_field_name(e.field) << " " << e.index;
+    EXPECT_STREQ("speed_s_p_m", ssm_field_name(SSM_FIELD_SPEED_S_P));
+    EXPECT_STREQ("must not be below the previous level's", ssm_reason_text(SSM_REASON_DECREASING));
+}
+
+// Verifies: REQ-KER-070
 TEST(ConfigValidation, EveryBadFieldIsNamed) {
     const std::vector<Bad> cases = {
         {"struct size", [](ssm_config& c) { c.struct_size = 4; }, SSM_ERR_STRUCT_SIZE, SSM_FIELD_STRUCT_SIZE, SSM_NO_INDEX, SSM_REASON_MISMATCH},
@@ -81,6 +107,20 @@ TEST(ConfigValidation, EveryBadFieldIsNamed) {
         {"limb too long", [](ssm_config& c) { c.limbs[6].max_length_m = 3.5; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_LENGTH, 6, SSM_REASON_TOO_LARGE},
         {"limb duplicate reversed", [](ssm_config& c) { c.limbs[1] = {c.limbs[0].b, c.limbs[0].a, 0.3}; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_A, 1, SSM_REASON_DUPLICATE},
         {"limb duplicate same way", [](ssm_config& c) { c.limbs[1] = {c.limbs[0].a, c.limbs[0].b, 0.2}; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_LIMB_A, 1, SSM_REASON_DUPLICATE},
+        // The speed policy (REQ-KER-070).
+        {"speed policy enum", [](ssm_config& c) { c.speed_policy = 2; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_POLICY, SSM_NO_INDEX, SSM_REASON_BAD_ENUM},
+        {"paper with levels", [](ssm_config& c) { c.n_speed_levels = 3; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_SPEED_LEVELS, SSM_NO_INDEX, SSM_REASON_NOT_ZERO},
+        {"paper with a minimum fraction", [](ssm_config& c) { c.min_speed_fraction = 0.1; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, SSM_REASON_NOT_ZERO},
+        {"paper with a minimum fraction -0", [](ssm_config& c) { c.min_speed_fraction = -0.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, SSM_REASON_NOT_ZERO},
+        {"iso one level", [](ssm_config& c) { iso(c); c.n_speed_levels = 1; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_SPEED_LEVELS, SSM_NO_INDEX, SSM_REASON_TOO_FEW},
+        {"iso no level", [](ssm_config& c) { iso(c); c.n_speed_levels = 0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_SPEED_LEVELS, SSM_NO_INDEX, SSM_REASON_TOO_FEW},
+        {"iso levels over", [](ssm_config& c) { iso(c); c.n_speed_levels = 66; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_SPEED_LEVELS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY},
+        {"iso level decreasing", [](ssm_config& c) { iso(c); c.speed_s_p_m[2] = 0.15; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 2, SSM_REASON_DECREASING},
+        {"iso level nan", [](ssm_config& c) { iso(c); c.speed_s_p_m[1] = kNaN; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 1, SSM_REASON_NOT_FINITE},
+        {"iso level negative", [](ssm_config& c) { iso(c); c.speed_s_p_m[0] = -0.1; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 0, SSM_REASON_NEGATIVE},
+        {"iso level too large", [](ssm_config& c) { iso(c); c.speed_s_p_m[2] = 10.5; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 2, SSM_REASON_TOO_LARGE},
+        {"iso minimum fraction negative", [](ssm_config& c) { iso(c); c.min_speed_fraction = -0.1; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, SSM_REASON_NEGATIVE},
+        {"iso minimum fraction nan", [](ssm_config& c) { iso(c); c.min_speed_fraction = kNaN; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, SSM_REASON_NOT_FINITE},
     };
     for (const Bad& b : cases) {
         SCOPED_TRACE(b.name);
@@ -192,6 +232,8 @@ TEST(ConfigValidation, FieldMaxIsTheLimitValidationApplies) {
         {SSM_FIELD_MAX_ROBOT_AGE, [](ssm_config& c) { return &c.max_robot_age_s; }},
         {SSM_FIELD_MIN_CONFIDENCE, [](ssm_config& c) { return &c.min_confidence; }},
         {SSM_FIELD_LIMB_LENGTH, [](ssm_config& c) { return &c.limbs[0].max_length_m; }},
+        {SSM_FIELD_SPEED_S_P, [](ssm_config& c) { iso(c); return &c.speed_s_p_m[2]; }},
+        {SSM_FIELD_MIN_SPEED_FRACTION, [](ssm_config& c) { iso(c); return &c.min_speed_fraction; }},
     };
     uint32_t with_limit = 0;
     for (uint32_t f = 0; f < SSM_FIELD_COUNT; ++f) with_limit += ssm_field_max(f) > 0.0 ? 1u : 0u;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <vector>
 
 #include "ssm/config/iso15066.hpp"
 
@@ -111,4 +112,40 @@ TEST(Iso15066, ImpossibleParametersAreRefusedByName) {
             EXPECT_EQ(0u, std::string(ex.what()).rfind(k.name, 0)) << ex.what();
         }
     }
+}
+
+// The iso15066 speed policy's table: set 1 at k/4 of v_r, by hand:
+// S_p(s) = 1.6 (0.15 + s/2) + 0.15 s + s^2/4 + 0.06, plus the 1e-9 m margin.
+// Verifies: REQ-CFG-014
+TEST(Iso15066, SpeedTableOfSet1) {
+    IsoParams p;
+    p.v_h = 1.6; p.v_r = 1.0; p.T_r = 0.1; p.sensing_latency = 0.05; p.deceleration = 2.0;
+    p.Z_d = 0.05; p.Z_r = 0.01;
+    const std::vector<double> t = ssm::config::iso_speed_table(p, 5);
+    ASSERT_EQ(5u, t.size());
+    const double want[5] = {0.30, 0.3 + 0.2 + 0.0375 + 0.015625, 0.8375, 0.3 + 0.6 + 0.1125 + 0.140625, 1.50};
+    for (int k = 0; k < 5; ++k) {
+        EXPECT_NEAR(want[k] + 1e-9, t[k], kTol) << k;
+        EXPECT_GT(t[k], want[k]) << k;  // an upper bound
+    }
+    // The ends are the paper policy's S_p(0) and S_p(v_r).
+    EXPECT_NEAR(derive_iso15066(p).full.S_p + 1e-9, t[4], kTol);
+    EXPECT_THROW(ssm::config::iso_speed_table(p, 1), std::invalid_argument);
+}
+
+// Stopping data at reduced speed bound only the speeds up to it (ASM-10).
+// Verifies: REQ-CFG-014
+TEST(Iso15066, SpeedTableUsesReducedStoppingDataOnlyUpToThatSpeed) {
+    IsoParams p;
+    p.v_h = 2.0; p.v_r = 0.8; p.v_r_reduced = 0.3; p.T_r = 0.2;
+    p.T_s = 0.4; p.stopping_distance = 0.16; p.T_s_reduced = 0.15; p.stopping_distance_reduced = 0.0225;
+    const std::vector<double> t = ssm::config::iso_speed_table(p, 9);  // speeds 0, 0.1, ..., 0.8
+    // 0.2 m/s (k = 2) uses the reduced data: 2.0 (0.2 + 0.15) + 0.2 * 0.2 + 0.0225.
+    EXPECT_NEAR(0.7625 + 1e-9, t[2], kTol);
+    // k = 3 is 3/8 * 0.8 = 0.30000000000000004 m/s in binary64, above 0.3: the
+    // full-speed data (conservative): 2.0 (0.2 + 0.4) + 0.3 * 0.2 + 0.16.
+    EXPECT_NEAR(1.42 + 1e-9, t[3], kTol);
+    // 0.4 m/s (k = 4) the full-speed data: 2.0 (0.2 + 0.4) + 0.4 * 0.2 + 0.16.
+    EXPECT_NEAR(1.44 + 1e-9, t[4], kTol);
+    for (size_t k = 1; k < t.size(); ++k) EXPECT_GE(t[k], t[k - 1]) << k;
 }

@@ -892,3 +892,186 @@ TEST(Monitor, OutOfOrderRobotDataAloneIsATimeFault) {
     EXPECT_EQ(uint32_t(SSM_FAULT_TIME), d.faults);
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
 }
+
+// ---- The iso15066 speed policy (spec/iso15066.md)
+namespace {
+// Two human types joined by a 0.3 m limb, one robot keypoint at the origin;
+// every pair's offsets sum to 0.15 m, so level k's threshold is 0.15 + S_p[k]:
+// 0.35, 0.45, 0.55, 0.65, 0.75 for the fractions 0, 1/4, 1/2, 3/4, 1.
+ssm_config iso_config(double hysteresis = 0.0, double hold_s = 0.0, double min_fraction = 0.0) {
+    ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = 2;
+    c.n_robot = 1;
+    c.h_s_m[0] = c.h_s_m[1] = 0.1;
+    c.r_s_m[0] = 0.05;
+    c.s_p_m = 0.2;
+    c.s_p_red_m = 0.6;
+    c.hysteresis_m = hysteresis;
+    c.hold_s = hold_s;
+    c.restart = SSM_RESTART_AUTOMATIC;
+    c.n_limbs = 1;
+    c.limbs[0] = ssm_limb{0, 1, 0.3};
+    c.speed_policy = SSM_SPEED_ISO15066;
+    c.n_speed_levels = 5;
+    c.min_speed_fraction = min_fraction;
+    const double table[5] = {0.2, 0.3, 0.4, 0.5, 0.6};
+    for (unsigned k = 0; k < 5; ++k) c.speed_s_p_m[k] = table[k];
+    return c;
+}
+
+struct Iso {
+    std::unique_ptr<ssm_monitor> mon = std::make_unique<ssm_monitor>();
+    long long t = 1000 * kMs;
+    explicit Iso(const ssm_config& c) {
+        ssm_config_error e; ssm_config_error_init(&e);
+        EXPECT_EQ(SSM_OK, ssm_monitor_init(mon.get(), &c, &e)) << ssm_field_name(e.field);
+    }
+    // Type 0 at distance d along +x, type 1 (present unless `missing1`) 1 m further.
+    ssm_decision at(double d, bool missing1 = false, long long dt = 50 * kMs) {
+        t += dt;
+        ssm_human_input h = empty_human(t);
+        h.n_persons = 1;
+        h.persons[0].kp[0] = ssm_human_keypoint{{d, 0.0, 0.0}, 0.9, 1u, 0u};
+        h.persons[0].kp[1] = ssm_human_keypoint{{d + 1.0, 0.0, 0.0}, 0.9, missing1 ? 0u : 1u, 0u};
+        return step(h);
+    }
+    ssm_decision step(const ssm_human_input& h) {
+        ssm_robot_input r = robot_at(t, 1, 0, 0, 0);
+        ssm_decision out = blank_decision();
+        EXPECT_EQ(SSM_OK, ssm_monitor_step(mon.get(), &h, &r, t, &out));
+        return out;
+    }
+};
+}  // namespace
+
+// Verifies: REQ-KER-071
+TEST(SpeedPolicyIso, TheLargestLevelEveryPairClears) {
+    Iso f(iso_config());
+    struct Row { double d; double fraction; uint32_t mode; };
+    const Row rows[] = {{1.0, 1.0, SSM_MODE_NORMAL},   {0.76, 1.0, SSM_MODE_NORMAL},
+                        {0.75, 0.75, SSM_MODE_REDUCED}, {0.70, 0.75, SSM_MODE_REDUCED},
+                        {0.65, 0.5, SSM_MODE_REDUCED},  {0.50, 0.25, SSM_MODE_REDUCED},
+                        {0.45, 0.0, SSM_MODE_STOP},     {0.10, 0.0, SSM_MODE_STOP}};
+    for (const Row& r : rows) {
+        const ssm_decision d = f.at(r.d);
+        EXPECT_EQ(r.fraction, d.speed_fraction) << "at " << r.d;  // equality counts as a violation
+        EXPECT_EQ(r.mode, d.mode) << "at " << r.d;
+        EXPECT_EQ(r.mode, d.raw_mode) << "at " << r.d;
+        EXPECT_EQ(0u, d.faults);
+        ASSERT_EQ(1u, d.has_pair);
+        EXPECT_EQ(0u, d.pair.human);
+        // The threshold of the commanded level: 0.15 + S_p[k].
+        const double thr = 0.15 + (0.2 + 0.1 * (r.fraction * 4.0));
+        EXPECT_NEAR(thr, d.threshold_m, 1e-12) << "at " << r.d;
+        EXPECT_NEAR(r.d - thr, d.margin_m, 1e-12) << "at " << r.d;
+    }
+}
+
+// Verifies: REQ-KER-071
+TEST(SpeedPolicyIso, FallsMonotonicallyAndReachesZeroByTheFirstLevelsThreshold) {
+    Iso f(iso_config());
+    double last = 1.0;
+    for (int k = 0; k <= 1000; ++k) {
+        const double d = 1.2 - 0.0011 * k;  // approaching
+        const ssm_decision out = f.at(d);
+        EXPECT_LE(out.speed_fraction, last) << "at " << d;
+        last = out.speed_fraction;
+        // The reference: the largest fraction whose real threshold d exceeds.
+        double want = 0.0;
+        for (int l = 4; l >= 1; --l) {
+            if (d > 0.15 + 0.2 + 0.1 * l + 1e-9) { want = l / 4.0; break; }
+            if (d > 0.15 + 0.2 + 0.1 * l - 1e-9) { want = -1.0; break; }  // too near a boundary to say
+        }
+        if (want >= 0.0) EXPECT_EQ(want, out.speed_fraction) << "at " << d;
+        if (d <= 0.45) EXPECT_EQ(0.0, out.speed_fraction) << "at " << d;
+    }
+}
+
+// Verifies: REQ-KER-071
+TEST(SpeedPolicyIso, BelowTheMinimumUsefulFractionCommandsZero) {
+    Iso f(iso_config(0.0, 0.0, 0.6));
+    EXPECT_EQ(0.75, f.at(0.70).speed_fraction);
+    const ssm_decision d = f.at(0.60);  // level 2 (0.5) < 0.6
+    EXPECT_EQ(0.0, d.speed_fraction);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.raw_mode);
+}
+
+// Verifies: REQ-KER-071, REQ-KER-011, REQ-KER-012
+TEST(SpeedPolicyIso, ALevelUpNeedsTheHysteresisClearForTheHoldTime) {
+    Iso f(iso_config(0.05, 0.1));
+    EXPECT_EQ(0.0, f.at(0.50).speed_fraction);  // level 1 needs 0.45 + 0.05 clear from STOP
+    EXPECT_EQ(0.0, f.at(0.52).speed_fraction);  // clear: held
+    ssm_decision d = f.at(0.52, false, 200 * kMs);
+    EXPECT_EQ(0.25, d.speed_fraction);
+    d = f.at(0.58);  // raw level 2, but not clear by the hysteresis (0.60)
+    EXPECT_EQ(0.25, d.speed_fraction);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.raw_mode);
+    EXPECT_EQ(0u, d.flags & SSM_FLAG_HOLDING);
+    d = f.at(0.62);  // clear by the hysteresis: held
+    EXPECT_EQ(0.25, d.speed_fraction);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_HOLDING);
+    d = f.at(0.62, false, 100 * kMs);
+    EXPECT_EQ(0.5, d.speed_fraction);
+    EXPECT_EQ(0u, d.flags & SSM_FLAG_HOLDING);
+    d = f.at(0.40);  // down at once
+    EXPECT_EQ(0.0, d.speed_fraction);
+}
+
+// Verifies: REQ-KER-071
+TEST(SpeedPolicyIso, WithoutHysteresisALevelUpFollowsTheData) {
+    Iso f(iso_config());
+    EXPECT_EQ(0.0, f.at(0.30).speed_fraction);
+    EXPECT_EQ(1.0, f.at(0.90).speed_fraction);
+}
+
+// Verifies: REQ-KER-071, REQ-KER-024
+TEST(SpeedPolicyIso, MissingKeypointsFaultsAndNobody) {
+    Iso f(iso_config());
+    // Type 1 missing: bounded through the limb at type 0's position, 0.3 m wider.
+    ssm_decision d = f.at(0.90, true);  // 0.90 > 0.55 + 0.3, not > 0.65 + 0.3
+    EXPECT_EQ(0.5, d.speed_fraction);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+    d = f.at(0.98, true);
+    EXPECT_EQ(0.75, d.speed_fraction);
+    d = f.at(1.06, true);
+    EXPECT_EQ(1.0, d.speed_fraction);
+    // Both missing: unbounded, STOP with the keypoint named.
+    f.t += 50 * kMs;
+    ssm_human_input h = empty_human(f.t);
+    h.n_persons = 1;
+    d = f.step(h);
+    EXPECT_EQ(0.0, d.speed_fraction);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_UNBOUNDED);
+    EXPECT_EQ(SSM_NO_INDEX, d.pair.robot);
+    // Nobody: the top level, no pair.
+    f.t += 50 * kMs;
+    d = f.step(empty_human(f.t));
+    EXPECT_EQ(1.0, d.speed_fraction);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+    EXPECT_EQ(0u, d.has_pair);
+    // A fault: 0.
+    f.t += 50 * kMs;
+    ssm_human_input nan = empty_human(f.t);
+    place_person(nan, 0, 2, 2.0, 0.0, 0.0);
+    nan.persons[0].kp[0].p.x_m = kNaN;
+    d = f.step(nan);
+    EXPECT_EQ(0.0, d.speed_fraction);
+    EXPECT_NE(0u, d.faults & SSM_FAULT_NONFINITE);
+    // Reset: level 0 again.
+    EXPECT_EQ(1.0, f.at(2.0).speed_fraction);
+    ASSERT_EQ(SSM_OK, ssm_monitor_reset(f.mon.get()));
+    EXPECT_EQ(0u, f.mon->level);
+    EXPECT_EQ(0u, f.mon->level_pending);
+}
+
+// Verifies: REQ-KER-071
+TEST(SpeedPolicyIso, PairOffsetsEnterTheLevelThresholds) {
+    ssm_config c = iso_config();
+    c.n_pair_offsets = 1;
+    c.pair_offsets[0] = ssm_pair_offset{0, 0, 0.1};
+    Iso f(c);
+    EXPECT_EQ(0.5, f.at(0.70).speed_fraction);  // 0.70 > 0.55 + 0.1, not > 0.65 + 0.1
+    EXPECT_NEAR(0.65, f.at(0.70).threshold_m, 1e-12);
+}

@@ -523,7 +523,32 @@ private:
             prov_.set(SSM_FIELD_S_P, SSM_NO_INDEX, sep.at("s_p"), num_str(k().s_p_m));
             prov_.set(SSM_FIELD_S_P_RED, SSM_NO_INDEX, sep.at("s_p_red"), num_str(k().s_p_red_m));
         }
+        speed_policy(sep);
         sep.finish();
+    }
+
+    // The speed policy (REQ-CFG-014): "paper" (default) or "iso15066", whose
+    // table of S_p per speed level comes from the iso15066 terms.
+    void speed_policy(Obj& sep) {
+        const bool iso = sep.choice("speed_policy", {"paper", "iso15066"}, "paper") == "iso15066";
+        if (!iso) {
+            for (const char* key : {"speed_levels", "min_speed_fraction"})
+                if (sep.has(key)) sep.fail(key, show(sep.raw()[key]), "only with \"speed_policy\": \"iso15066\"");
+            return;
+        }
+        if (!cc_.iso_params)
+            sep.fail("speed_policy", "\"iso15066\"", "needs the iso15066 terms (the speed levels' S_p come from them)");
+        const auto n = unsigned(sep.integer_or("speed_levels", 2, SSM_MAX_SPEED_LEVELS, 21));
+        k().speed_policy = SSM_SPEED_ISO15066;
+        k().n_speed_levels = n;
+        k().min_speed_fraction = sep.number_or("min_speed_fraction", 0.0);
+        prov_.set(SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, sep.at("min_speed_fraction"), num_str(k().min_speed_fraction));
+        const std::vector<double> table = iso_speed_table(*cc_.iso_params, n);
+        for (unsigned i = 0; i < n; ++i) {
+            k().speed_s_p_m[i] = table[i];
+            prov_.set(SSM_FIELD_SPEED_S_P, i, sep.at("iso15066") + " (derived S_p at speed level " + std::to_string(i) + ")",
+                      num_str(table[i]));
+        }
     }
 
     void iso15066(Obj& sep) {

@@ -134,4 +134,19 @@ IsoResult derive_iso15066(const IsoParams& p) {
     return r;
 }
 
+// Implements: REQ-CFG-014
+std::vector<double> iso_speed_table(const IsoParams& p, unsigned n) {
+    (void)derive_iso15066(p);  // the same parameter checks
+    require(n >= 2, "speed_levels: must be at least 2");
+    const double v_red = p.v_r_reduced ? *p.v_r_reduced : 0.5 * p.v_r;
+    std::vector<double> table(n);
+    for (unsigned k = 0; k < n; ++k) {
+        const double s = double(k) / double(n - 1);  // the fraction the kernel commands at level k
+        const double v = s * p.v_r;
+        // Stopping data given at reduced speed bound every speed up to it (ASM-10).
+        table[k] = terms(p, v, v <= v_red).S_p + kIsoTableMargin;
+    }
+    return table;
+}
+
 }  // namespace ssm::config

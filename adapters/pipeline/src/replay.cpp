@@ -246,6 +246,30 @@ private:
             t.s_g.push_back(row);
         }
         if (ok) pair_sg_ = t;
+        if (ok && cc_.kernel->speed_policy == SSM_SPEED_ISO15066) level_thresholds(t);
+    }
+
+    // Under the iso15066 speed policy the robot may move closer than S_g at a
+    // lower speed: the truth while moving at speed fraction f is checked
+    // against S_g with S_p of the lowest level at or above f (REQ-KER-071).
+    void level_thresholds(const PairThresholds& t) {
+        const ssm_config& k = *cc_.kernel;
+        for (uint32_t l = 0; l < k.n_speed_levels; ++l) {
+            PairThresholds at = t;
+            at.max_s_g = 0.0;
+            for (auto& row : at.s_g)
+                for (double& v : row) {
+                    v += k.speed_s_p_m[l] - k.s_p_m;
+                    at.max_s_g = std::max(at.max_s_g, v);
+                }
+            level_sg_.push_back(at);
+        }
+    }
+    const PairThresholds& sg_at(double rate) const {
+        if (level_sg_.empty()) return *pair_sg_;
+        const double top = double(level_sg_.size() - 1);
+        const double l = std::min(top, std::ceil(rate * top - 1e-9));
+        return level_sg_[size_t(std::max(0.0, l))];
     }
 
     // One frame: joints, lifting, the kernel step, the robot, and what is measured.
@@ -362,7 +386,7 @@ private:
         ts.t = in_.t;
         ts.moving = rec.moving;
         ts.frame = k;
-        if (ts.moving) ts.truth = instant_truth(in_.truth->human, robot, *pair_sg_);  // only moving instants are checked
+        if (ts.moving) ts.truth = instant_truth(in_.truth->human, robot, sg_at(nao_.rate()));  // only moving instants are checked
         ts.body_distance = *rec.truth_distance;
         truth_samples_.push_back(ts);
         if (between_checked_ && k + 1 < src_.frames) truth_between(k);
@@ -381,7 +405,7 @@ private:
             const sim::Body rb = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(ahead.sense(b.t)));
             b.moving = ahead.rate() > 1e-12;
             const sim::Body hb = sim::human_body(src_.script->dims, sim::pose_at(*src_.script, b.t), src_.script->floor_z);
-            if (b.moving) b.truth = instant_truth(hb, rb, *pair_sg_);
+            if (b.moving) b.truth = instant_truth(hb, rb, sg_at(ahead.rate()));
             b.body_distance = sim::body_distance(hb, rb);
             truth_samples_.push_back(b);
         }
@@ -500,6 +524,7 @@ private:
     ReplayResult res_;
     std::vector<std::pair<int, int>> pidx_;
     std::optional<PairThresholds> pair_sg_;
+    std::vector<PairThresholds> level_sg_;  // per speed level (iso15066 policy)
     bool between_checked_ = false;
     std::vector<TruthSample> truth_samples_;
     std::vector<LiftErrors> lift_errors_;

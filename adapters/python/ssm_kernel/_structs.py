@@ -10,6 +10,7 @@ MAX_PERSONS = 8
 MAX_PAIR_OFFSETS = 64
 MAX_LIMBS = 64
 MAX_JOINTS = 16
+MAX_SPEED_LEVELS = 65
 NO_INDEX = 0xFFFFFFFF
 
 
@@ -33,6 +34,8 @@ class Config(C.Structure):
         ("restart", C.c_uint32), ("missing_policy", C.c_uint32),
         ("n_pair_offsets", C.c_uint32), ("n_limbs", C.c_uint32),
         ("pair_offsets", PairOffset * MAX_PAIR_OFFSETS), ("limbs", Limb * MAX_LIMBS),
+        ("speed_policy", C.c_uint32), ("n_speed_levels", C.c_uint32),
+        ("min_speed_fraction", C.c_double), ("speed_s_p_m", C.c_double * MAX_SPEED_LEVELS),
     ]
 
 

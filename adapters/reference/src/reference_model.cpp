@@ -138,4 +138,29 @@ Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_inp
     return res;
 }
 
+// Implements: REQ-KER-071 (reference)
+IsoLevel decide_iso(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r) {
+    IsoLevel out{0u, false, false};
+    const uint32_t top = c.n_speed_levels - 1u;
+    for (uint32_t k = top; k >= 1u; --k) {
+        ssm_config ck = c;
+        ck.speed_policy = SSM_SPEED_PAPER;
+        ck.n_speed_levels = 0u;
+        ck.min_speed_fraction = 0.0;
+        ck.s_p_m = ck.s_p_red_m = c.speed_s_p_m[k];
+        const Result at = decide(ck, h, r);
+        out.near_boundary = out.near_boundary || at.near_boundary;
+        if (at.fault) {
+            out.fault = true;
+            return out;
+        }
+        if (at.mode != SSM_MODE_STOP) {
+            out.level = k;
+            break;
+        }
+    }
+    if (double(out.level) / double(top) < c.min_speed_fraction) out.level = 0u;
+    return out;
+}
+
 }  // namespace ref

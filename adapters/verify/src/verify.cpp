@@ -142,12 +142,33 @@ Outcome kernel_decide(const ssm_config& c, const ssm_human_input& h, const ssm_r
     ssm_decision d;
     d.struct_size = sizeof d;
     if (ssm_monitor_step(mon.get(), &h, &r, kNow, &d) != SSM_OK) throw std::runtime_error("verify: kernel step failed");
-    return {d.raw_mode, d.faults};
+    return {d.raw_mode, d.faults, d.speed_fraction};
 }
 
 namespace {
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// One case of check 1: the kernel's data decision against the reference's.
+struct Compared {
+    bool less_severe, differs, fault_differs;
+    std::string text;
+};
+Compared compare_paper(const ssm_config& c, const Scene& s, const Outcome& got) {
+    const ref::Result want = ref::decide(c, *s.h, *s.r);
+    return {got.raw_mode > want.mode, got.raw_mode != want.mode && !want.near_boundary,
+            (got.faults != 0u) != want.fault,
+            std::string("kernel ") + ssm_mode_name(got.raw_mode) + ", reference " + ssm_mode_name(want.mode)};
+}
+// Under the iso15066 policy: the speed level (REQ-KER-071).
+Compared compare_iso(const ssm_config& c, const Scene& s, const Outcome& got) {
+    const ref::IsoLevel want = ref::decide_iso(c, *s.h, *s.r);
+    const double top = double(c.n_speed_levels - 1u);
+    const auto level = uint32_t(std::lround(got.speed_fraction * top));
+    return {level > want.level, level != want.level && !want.near_boundary, (got.faults != 0u) != want.fault,
+            "kernel speed level " + std::to_string(level) + ", reference " + std::to_string(want.level) + " of " +
+                std::to_string(c.n_speed_levels - 1u)};
+}
 
 // 1. The decision of this build against the independent reference model.
 CheckResult check_kernel_reference(const config::CellConfig& cc, size_t cases, uint64_t seed, const DecideFn& decide,
@@ -159,18 +180,14 @@ CheckResult check_kernel_reference(const config::CellConfig& cc, size_t cases, u
     size_t failures = 0, best_size = SIZE_MAX;
     for (size_t k = 0; k < cases; ++k) {
         const Scene s = make_scene(cc, g);
-        const ref::Result want = ref::decide(c, *s.h, *s.r);
         const Outcome got = decide(c, *s.h, *s.r);
-        const bool less_severe = got.raw_mode > want.mode;
-        const bool differs = got.raw_mode != want.mode && !want.near_boundary;
-        const bool fault_differs = (got.faults != 0u) != want.fault;
-        if (less_severe || differs || fault_differs) {
+        const Compared cmp = c.speed_policy == SSM_SPEED_ISO15066 ? compare_iso(c, s, got) : compare_paper(c, s, got);
+        if (cmp.less_severe || cmp.differs || cmp.fault_differs) {
             ++failures;
             if (s.valid < best_size) {
                 best_size = s.valid;
                 r.counterexample = frame_line(cc, s);
-                r.message = std::string("case ") + std::to_string(k) + ": kernel " + ssm_mode_name(got.raw_mode) +
-                            ", reference " + ssm_mode_name(want.mode) + (less_severe ? " (kernel LESS severe)" : "");
+                r.message = std::string("case ") + std::to_string(k) + ": " + cmp.text + (cmp.less_severe ? " (kernel LESS severe)" : "");
             }
         }
         report(progress, r.name, k, cases);

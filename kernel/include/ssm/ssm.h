@@ -47,7 +47,7 @@ extern "C" {
 #define SSM_VERSION_MINOR 1
 #define SSM_VERSION_PATCH 0
 /* Incremented whenever a public struct changes layout or meaning. */
-#define SSM_ABI_VERSION 1u
+#define SSM_ABI_VERSION 2u
 
 /* ------------------------------------------------------------- capacities */
 #define SSM_MAX_HUMAN_TYPES 32u      /* human keypoint types (COCO-18, BODY_25, custom) */
@@ -56,6 +56,7 @@ extern "C" {
 #define SSM_MAX_PAIR_OFFSETS 64u     /* selectively modified (human, robot) pairs */
 #define SSM_MAX_LIMBS 64u            /* skeleton limbs for the missing-keypoint bound */
 #define SSM_MAX_JOINTS 16u           /* joints of a robot kinematic tree (REQ-KER-050) */
+#define SSM_MAX_SPEED_LEVELS 65u     /* speed levels of the iso15066 policy (REQ-KER-070) */
 
 /* ------------------------------------------------ documented input ranges */
 /* REQ-KER-030: every offset, S_p and S_p_red lies in [0, SSM_MAX_OFFSET_M] and
@@ -119,6 +120,13 @@ typedef enum ssm_missing_policy {
     SSM_MISSING_COUNT = 2
 } ssm_missing_policy;
 
+/* Speed policy (REQ-KER-070). */
+typedef enum ssm_speed_policy {
+    SSM_SPEED_PAPER = 0,    /* STOP, SSM_REDUCED_SPEED_FRACTION or 1 from S_p and S_p_red (default) */
+    SSM_SPEED_ISO15066 = 1, /* the largest of n_speed_levels fractions k/(n-1) whose S_p every pair clears */
+    SSM_SPEED_POLICY_COUNT = 2
+} ssm_speed_policy;
+
 /* Fault flags (bit mask). All of these force STOP (REQ-KER-020). */
 #define SSM_FAULT_NONFINITE 0x0001u   /* NaN or infinity in the input */
 #define SSM_FAULT_RANGE 0x0002u       /* coordinate outside +-SSM_MAX_COORD_M */
@@ -171,6 +179,15 @@ typedef struct ssm_config {
     uint32_t n_limbs;
     ssm_pair_offset pair_offsets[SSM_MAX_PAIR_OFFSETS];
     ssm_limb limbs[SSM_MAX_LIMBS];
+    /* REQ-KER-070: the speed policy. With SSM_SPEED_PAPER the three fields
+     * below must be 0. With SSM_SPEED_ISO15066, speed_s_p_m[k] is an upper
+     * bound on the ISO/TS 15066 protective separation distance at the speed
+     * fraction k / (n_speed_levels - 1), non-decreasing in k, each in
+     * [0, SSM_MAX_OFFSET_M]; a level below min_speed_fraction commands 0. */
+    uint32_t speed_policy;   /* ssm_speed_policy */
+    uint32_t n_speed_levels; /* 2..SSM_MAX_SPEED_LEVELS with iso15066, else 0 */
+    double min_speed_fraction; /* [0, 1] */
+    double speed_s_p_m[SSM_MAX_SPEED_LEVELS];
 } ssm_config;
 
 /* Which configuration field a validation error names. */
@@ -212,6 +229,10 @@ typedef enum ssm_field {
     SSM_FIELD_JOINT_LIMITS,
     SSM_FIELD_CHAIN_KEYPOINT_JOINT,  /* index = keypoint */
     SSM_FIELD_CHAIN_KEYPOINT_OFFSET,
+    SSM_FIELD_SPEED_POLICY,
+    SSM_FIELD_N_SPEED_LEVELS,
+    SSM_FIELD_MIN_SPEED_FRACTION,
+    SSM_FIELD_SPEED_S_P,        /* index = speed level */
     SSM_FIELD_COUNT
 } ssm_field;
 
@@ -234,6 +255,9 @@ typedef enum ssm_reason {
     SSM_REASON_NOT_ROTATION,   /* not an orthonormal, right-handed rotation (1e-9) */
     SSM_REASON_NOT_UNIT,       /* axis not of unit length (1e-9) */
     SSM_REASON_BAD_LIMITS,     /* lower > upper */
+    SSM_REASON_DECREASING,     /* below the previous speed level's S_p */
+    SSM_REASON_NOT_ZERO,       /* must be 0 under the paper speed policy */
+    SSM_REASON_TOO_FEW,        /* count must be >= 2 */
     SSM_REASON_COUNT
 } ssm_reason;
 
@@ -290,7 +314,7 @@ typedef struct ssm_decision {
     uint32_t faults;       /* SSM_FAULT_* detected this step or latched */
     uint32_t flags;        /* SSM_FLAG_* */
     uint32_t has_pair;     /* 1 when `pair` is meaningful */
-    double speed_fraction; /* 0, SSM_REDUCED_SPEED_FRACTION or 1 */
+    double speed_fraction; /* paper: 0, SSM_REDUCED_SPEED_FRACTION or 1; iso15066: level / (n_speed_levels - 1) */
     ssm_pair_ref pair;     /* deciding pair */
     double distance_m;     /* its distance (a lower bound for a bounded keypoint) */
     double threshold_m;    /* its threshold: S_d in STOP, S_d_red otherwise */
@@ -361,6 +385,9 @@ typedef struct ssm_monitor {
     double s_d_red2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
     double s_d_hys2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
     double s_d_red_hys2[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
+    /* Each pair's extra offset (pair_offsets, 0 when none), for the speed
+     * levels' thresholds (REQ-KER-071). */
+    double pair_extra_m[SSM_MAX_ROBOT_KEYPOINTS][SSM_MAX_HUMAN_TYPES];
     /* Shortest skeleton path length between human types, or a negative value
      * where not connected. */
     double path_m[SSM_MAX_HUMAN_TYPES][SSM_MAX_HUMAN_TYPES];
@@ -377,6 +404,13 @@ typedef struct ssm_monitor {
     uint32_t pending_mode;   /* least-released mode seen during the pending period */
     uint32_t latched_faults;
     uint32_t has_chain;      /* 1 after ssm_monitor_set_chain */
+    /* iso15066 policy (REQ-KER-071): the commanded speed level and its
+     * pending release, as mode and pending_mode for the modes. */
+    uint32_t level;
+    uint32_t level_pending;
+    uint32_t level_pending_to;
+    uint32_t reserved;
+    int64_t level_pending_since_ns;
     ssm_chain chain;
 } ssm_monitor;
 

@@ -46,4 +46,13 @@ struct IsoResult {
 // (v_h <= 0, v_r <= 0, v_r_reduced outside (0, v_r], negative times, ...).
 IsoResult derive_iso15066(const IsoParams& p);
 
+// The iso15066 speed policy's table (spec/iso15066.md, REQ-CFG-014): for
+// k = 0..n-1, an upper bound on S_p at the speed k/(n-1) * v_r: the formula
+// in binary64 plus kIsoTableMargin for its rounding. Without a deceleration,
+// a speed above v_r_reduced uses the full-speed stopping data, one up to it
+// the reduced-speed data where given (else the full-speed data).
+// Checks the parameters as derive_iso15066 does (throws std::invalid_argument).
+constexpr double kIsoTableMargin = 1e-9;  // m
+std::vector<double> iso_speed_table(const IsoParams& p, unsigned n);
+
 }  // namespace ssm::config

@@ -28,4 +28,16 @@ std::vector<long double> skeleton_paths(const ssm_config& c, uint32_t from);
 
 Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r);
 
+// The iso15066 speed policy's level from the data alone (REQ-KER-071): the
+// largest level k >= 1 whose thresholds (S_d with S_p = speed_s_p_m[k], in
+// long double as decide) no pair is within, else 0; 0 too on a fault and
+// below the minimum useful fraction. near_boundary: some level looked at had
+// a pair within the kernel's margin band.
+struct IsoLevel {
+    uint32_t level;
+    bool fault;
+    bool near_boundary;
+};
+IsoLevel decide_iso(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r);
+
 }  // namespace ref

@@ -26,6 +26,7 @@ struct CheckResult {
 struct Outcome {
     uint32_t raw_mode;
     uint32_t faults;
+    double speed_fraction;  // the data's own under the iso15066 policy (no hysteresis, no hold)
 };
 using DecideFn = std::function<Outcome(const ssm_config&, const ssm_human_input&, const ssm_robot_input&)>;
 Outcome kernel_decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r);
