@@ -920,13 +920,9 @@ ssm_config iso_config(double hysteresis = 0.0, double hold_s = 0.0, double min_f
     return c;
 }
 
-struct Iso {
-    std::unique_ptr<ssm_monitor> mon = std::make_unique<ssm_monitor>();
-    long long t = 1000 * kMs;
-    explicit Iso(const ssm_config& c) {
-        ssm_config_error e; ssm_config_error_init(&e);
-        EXPECT_EQ(SSM_OK, ssm_monitor_init(mon.get(), &c, &e)) << ssm_field_name(e.field);
-    }
+// The monitor of Fixture, with one robot keypoint at the origin.
+struct Iso : Fixture {
+    using Fixture::Fixture;
     // Type 0 at distance d along +x, type 1 (present unless `missing1`) 1 m further.
     ssm_decision at(double d, bool missing1 = false, long long dt = 50 * kMs) {
         t += dt;
