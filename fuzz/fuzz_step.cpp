@@ -5,7 +5,10 @@
 // step's own data (raw_mode). Under the iso15066 speed policy (REQ-KER-071):
 // the fraction is a level k/(n-1) (0 on a fault), the mode reads it, and the
 // reference model finds no pair inside the commanded level's thresholds.
-// Verifies: REQ-KER-020, REQ-KER-021, REQ-KER-071, INV-02, INV-06, INV-07, INV-08, INV-10
+// With the reachability bound on (REQ-KER-072), a second monitor with twice
+// the reach speed is never less severe; the reference comparisons apply to
+// the steps that did not use the bound.
+// Verifies: REQ-KER-020, REQ-KER-021, REQ-KER-071, REQ-KER-072, INV-02, INV-06, INV-07, INV-08, INV-10
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
 #include <cstdio>
@@ -46,9 +49,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         double sp = in.sane(0, 0.3);
         for (uint32_t k = 0; k < c.n_speed_levels; ++k) c.speed_s_p_m[k] = sp = sp + in.sane(0, 0.05);
     }
+    const bool reach = (in.u8() & 1u) != 0u;
+    if (reach) {
+        c.reach_speed_m_s = in.sane(0.1, 1.5);
+        c.reach_gap_s = in.sane(0.01, 1);
+    }
     if (ssm_config_validate(&c, nullptr) != SSM_OK) return 0;
-    static ssm_monitor mon;
+    static ssm_monitor mon, faster;
     FUZZ_CHECK(ssm_monitor_init(&mon, &c, nullptr) == SSM_OK);
+    static ssm_config c2;
+    c2 = c;
+    c2.reach_speed_m_s = 2.0 * c.reach_speed_m_s;
+    FUZZ_CHECK(ssm_monitor_init(&faster, &c2, nullptr) == SSM_OK);
 
     static ssm_human_input h;
     static ssm_robot_input r;
@@ -71,7 +83,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                         !std::isfinite(r.kp[j].z_m);
         }
         const uint32_t np = h.n_persons < SSM_MAX_PERSONS ? h.n_persons : SSM_MAX_PERSONS;
-        for (uint32_t p = 0; p < np; ++p)
+        for (uint32_t p = 0; p < np; ++p) {
+            h.persons[p].id = in.below(4);  // 0 = untracked; a repeated id is an input fault
             for (uint32_t i = 0; i < c.n_human; ++i) {
                 ssm_human_keypoint& k = h.persons[p].kp[i];
                 k.p = {in.value(-2, 2), in.value(-2, 2), in.value(-2, 2)};
@@ -80,9 +93,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 nonfinite = nonfinite || !std::isfinite(k.p.x_m) || !std::isfinite(k.p.y_m) ||
                             !std::isfinite(k.p.z_m) || !std::isfinite(k.confidence);
             }
+        }
         ssm_decision d;
         d.struct_size = sizeof d;
         FUZZ_CHECK(ssm_monitor_step(&mon, &h, &r, now, &d) == SSM_OK);
+        ssm_decision d2;
+        d2.struct_size = sizeof d2;
+        FUZZ_CHECK(ssm_monitor_step(&faster, &h, &r, now, &d2) == SSM_OK);
+        FUZZ_CHECK(d2.raw_mode <= d.raw_mode && d2.faults == d.faults);
+        const bool reached = (d.flags & SSM_FLAG_MISSING_REACH) != 0u;
         FUZZ_CHECK(d.mode < SSM_MODE_COUNT);
         if (iso) {
             const double top = double(c.n_speed_levels - 1u);
@@ -93,7 +112,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             FUZZ_CHECK((d.mode == SSM_MODE_STOP) == (k == 0u));
             FUZZ_CHECK((d.mode == SSM_MODE_NORMAL) == (k + 1u == c.n_speed_levels));
             FUZZ_CHECK(k == 0u || d.speed_fraction >= c.min_speed_fraction);
-            if (d.faults == 0u) {
+            if (d.faults == 0u && !reached) {
                 // Never above the reference's level (no pair inside level k's thresholds).
                 const ref::IsoLevel want = ref::decide_iso(c, h, r);
                 FUZZ_CHECK(k <= want.level || want.near_boundary);
@@ -105,12 +124,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         FUZZ_CHECK(d.mode <= d.raw_mode);
         if (nonfinite) FUZZ_CHECK(d.mode == SSM_MODE_STOP && (d.faults & SSM_FAULT_NONFINITE));
         if (d.faults != 0u) FUZZ_CHECK(d.mode == SSM_MODE_STOP);
-        if (!iso) {
+        if (!iso && !reached) {
             const ref::Result want = ref::decide(c, h, r);
             FUZZ_CHECK(d.raw_mode <= want.mode || d.faults != 0u);
             if (d.faults == 0u && !want.near_boundary) FUZZ_CHECK(d.raw_mode == want.mode);
         }
-        if (in.u8() % 16 == 0) FUZZ_CHECK(ssm_monitor_reset(&mon) == SSM_OK);
+        if (in.u8() % 16 == 0) {
+            FUZZ_CHECK(ssm_monitor_reset(&mon) == SSM_OK);
+            FUZZ_CHECK(ssm_monitor_reset(&faster) == SSM_OK);
+        }
     }
     return 0;
 }

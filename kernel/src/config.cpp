@@ -26,7 +26,10 @@ double field_max(uint32_t field) {
             return SSM_MAX_HOLD_S;
         case SSM_FIELD_MAX_HUMAN_AGE:
         case SSM_FIELD_MAX_ROBOT_AGE:
+        case SSM_FIELD_REACH_GAP:
             return SSM_MAX_AGE_S;
+        case SSM_FIELD_REACH_SPEED:
+            return SSM_MAX_REACH_SPEED_M_S;
         case SSM_FIELD_MIN_CONFIDENCE:
         case SSM_FIELD_MIN_SPEED_FRACTION:
             return 1.0;
@@ -211,9 +214,25 @@ void check_speed(const ssm_config* cfg, Check& c) {
     }
 }
 
+// The reachability bound (REQ-KER-072): off (speed and gap 0), or a speed in
+// (0, SSM_MAX_REACH_SPEED_M_S] and a gap in (0, SSM_MAX_AGE_S].
+void check_reach(const ssm_config* cfg, Check& c) {
+    c.length(SSM_FIELD_REACH_SPEED, SSM_NO_INDEX, cfg->reach_speed_m_s, false);
+    if (c.failed) {
+        return;
+    }
+    if (!(cfg->reach_speed_m_s > 0.0)) {  // 0 or -0: off
+        if (bits_of(cfg->reach_gap_s) != 0u) {
+            c.fail(SSM_FIELD_REACH_GAP, SSM_NO_INDEX, SSM_REASON_NOT_ZERO, cfg->reach_gap_s);
+        }
+        return;
+    }
+    c.length(SSM_FIELD_REACH_GAP, SSM_NO_INDEX, cfg->reach_gap_s, true);
+}
+
 }  // namespace
 
-// Implements: REQ-KER-001, REQ-KER-030, REQ-KER-033, REQ-KER-070
+// Implements: REQ-KER-001, REQ-KER-030, REQ-KER-033, REQ-KER-070, REQ-KER-072
 ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
     if (cfg == nullptr) {
         return SSM_ERR_NULL_ARGUMENT;
@@ -241,6 +260,7 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
     check_pairs(cfg, c);
     check_limbs(cfg, c);
     check_speed(cfg, c);
+    check_reach(cfg, c);
     return c.failed ? SSM_ERR_INVALID_CONFIG : SSM_OK;
 }
 

@@ -171,12 +171,59 @@ void eval_general(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, ui
     }
 }
 
+// The nearest present skeleton neighbour of missing type i under the
+// skeleton policy (REQ-KER-024), its path length in len; SSM_NO_INDEX if none.
+uint32_t nearest_present(const ssm_monitor& m, const ssm_person& person, uint32_t i, double& len) {
+    const ssm_config& c = m.cfg;
+    uint32_t best = SSM_NO_INDEX;
+    if (c.missing_policy == SSM_MISSING_SKELETON) {
+        for (uint32_t n = 0; n < c.n_human; ++n) {
+            const double l = m.path_m[i][n];
+            if (n != i && l > 0.0 && present(person.kp[n], c.min_confidence) &&
+                (best == SSM_NO_INDEX || l < len)) {
+                best = n;
+                len = l;
+            }
+        }
+    }
+    return best;
+}
+
+// The track slot of a tracked person (REQ-KER-072), or SSM_NO_INDEX for an
+// untracked one (id 0) or an id the last accepted step did not have.
+uint32_t find_track(const ssm_monitor& m, uint32_t id) {
+    for (uint32_t s = 0; s < SSM_MAX_PERSONS; ++s) {
+        if (id != 0u && m.track_id[s] == id) {
+            return s;
+        }
+    }
+    return SSM_NO_INDEX;
+}
+
+// The reachability bound of keypoint type i of track `slot` at capture time
+// `now`: v_h (now - t_last) when it was seen within the gap, else -1 (none).
+// now >= t_last: the time check accepted this step's capture time, which is
+// never before an accepted one (REQ-KER-021).
+// Implements: REQ-KER-072
+double reach_of(const ssm_monitor& m, uint32_t slot, uint32_t i, int64_t now) {
+    if (slot == SSM_NO_INDEX || m.track_seen[slot][i] == 0u) {
+        return -1.0;
+    }
+    const uint64_t age = static_cast<uint64_t>(now) - static_cast<uint64_t>(m.track_t_ns[slot][i]);
+    if (age > static_cast<uint64_t>(m.reach_gap_ns)) {
+        return -1.0;
+    }
+    return m.cfg.reach_speed_m_s * (static_cast<double>(age) * 1e-9);
+}
+
 // One person's rows (REQ-KER-024): each missing keypoint takes its nearest
 // present skeleton neighbour's position and the path length as ext, or is
 // unbounded (inactive: the person gives STOP). Returns true when every
 // keypoint is present.
-bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, HumanSoA& h, Eval& e) {
+bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, int64_t capture_ns,
+                 HumanSoA& h, Eval& e) {
     const ssm_config& c = m.cfg;
+    const uint32_t slot = find_track(m, person.id);
     bool all_present = true;
     for (uint32_t i = 0; i < c.n_human; ++i) {
         const ssm_human_keypoint& k = person.kp[i];
@@ -186,17 +233,22 @@ bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, Hum
         if (!present(k, c.min_confidence)) {
             all_present = false;
             // Missing: nearest present neighbour along the limbs (REQ-KER-024).
-            uint32_t best = SSM_NO_INDEX;
             double best_len = 0.0;
-            if (c.missing_policy == SSM_MISSING_SKELETON) {
-                for (uint32_t n = 0; n < c.n_human; ++n) {
-                    const double len = m.path_m[i][n];
-                    if (n != i && len > 0.0 && present(person.kp[n], c.min_confidence) &&
-                        (best == SSM_NO_INDEX || len < best_len)) {
-                        best = n;
-                        best_len = len;
-                    }
-                }
+            const uint32_t best = nearest_present(m, person, i, best_len);
+            const double reach =
+                c.missing_policy == SSM_MISSING_SKELETON ? reach_of(m, slot, i, capture_ns) : -1.0;
+            if (reach >= 0.0) {
+                // Within the gap: where it was last seen, widened by the human's
+                // reach (REQ-KER-072), instead of the skeleton bound. Not the
+                // smaller of the two radii: that choice would switch to the
+                // skeleton as v_h grows, and a faster human could then relax a
+                // decision.
+                e.flags |= SSM_FLAG_MISSING_REACH;
+                h.ext[i] = reach;
+                h.x[i] = m.track_p[slot][i].x_m;
+                h.y[i] = m.track_p[slot][i].y_m;
+                h.z[i] = m.track_p[slot][i].z_m;
+                continue;
             }
             if (best == SSM_NO_INDEX) {
                 h.active[i] = 0u;
@@ -222,10 +274,10 @@ bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, Hum
 
 // Implements: REQ-KER-024
 void eval_person(const ssm_monitor& m, const RobotSoA& r, const ssm_person& person, uint32_t p,
-                 Eval& e) {
+                 int64_t capture_ns, Eval& e) {
     const ssm_config& c = m.cfg;
     HumanSoA h;
-    if (build_human(m, person, p, h, e)) {
+    if (build_human(m, person, p, capture_ns, h, e)) {
         // Pad the last lane group with copies of the last type (see eval_present).
         const uint32_t padded = (c.n_human + kLanes - 1u) / kLanes * kLanes;
         for (uint32_t i = c.n_human; i < padded; ++i) {
@@ -254,7 +306,7 @@ bool all_clear(const ssm_monitor& m, const RobotSoA& r, const ssm_human_input& h
         HumanSoA h;
         Eval scratch;
         scratch.flags = 0u;
-        (void)build_human(m, human.persons[p], p, h, scratch);
+        (void)build_human(m, human.persons[p], p, human.capture_ns, h, scratch);
         for (uint32_t j = 0; j < c.n_robot; ++j) {
             for (uint32_t i = 0; i < c.n_human; ++i) {
                 const double d2 = dist2(h, i, r.x[j], r.y[j], r.z[j]);
@@ -403,6 +455,65 @@ uint32_t check_inputs(const ssm_monitor& m, const ssm_human_input& h, const ssm_
     return f;
 }
 
+// Two persons of one step with the same tracking id: the tracks would mix
+// them, so the input is refused (REQ-KER-072).
+uint32_t check_ids(const ssm_human_input& h) {
+    const uint32_t np = h.n_persons <= SSM_MAX_PERSONS ? h.n_persons : SSM_MAX_PERSONS;
+    for (uint32_t p = 0; p < np; ++p) {
+        for (uint32_t q = 0; q < p; ++q) {
+            if (h.persons[p].id != 0u && h.persons[p].id == h.persons[q].id) {
+                return SSM_FAULT_INPUT;
+            }
+        }
+    }
+    return 0u;
+}
+
+// After an accepted step (REQ-KER-072): the tracks become this step's tracked
+// persons; a present keypoint is recorded where and when it was seen, a
+// missing one keeps its last sighting; tracks of absent ids are dropped.
+void update_tracks(ssm_monitor& m, const ssm_human_input& h) {
+    const ssm_config& c = m.cfg;
+    uint32_t keep[SSM_MAX_PERSONS];  // the old slot of each person, or SSM_NO_INDEX
+    for (uint32_t p = 0; p < SSM_MAX_PERSONS; ++p) {
+        keep[p] = p < h.n_persons ? find_track(m, h.persons[p].id) : SSM_NO_INDEX;
+    }
+    for (uint32_t s = 0; s < SSM_MAX_PERSONS; ++s) {
+        bool used = false;
+        for (uint32_t p = 0; p < h.n_persons; ++p) {
+            used = used || keep[p] == s;
+        }
+        if (!used) {
+            m.track_id[s] = 0u;
+        }
+    }
+    for (uint32_t p = 0; p < h.n_persons; ++p) {
+        const ssm_person& person = h.persons[p];
+        uint32_t s = keep[p];
+        // A new id takes the first free slot (there is one: at most
+        // SSM_MAX_PERSONS distinct ids, and the absent ones were freed).
+        for (uint32_t f = 0; f < SSM_MAX_PERSONS; ++f) {
+            if (s == SSM_NO_INDEX && person.id != 0u && m.track_id[f] == 0u) {
+                s = f;
+                m.track_id[s] = person.id;
+                for (uint32_t i = 0; i < c.n_human; ++i) {
+                    m.track_seen[s][i] = 0u;
+                }
+            }
+        }
+        if (s == SSM_NO_INDEX) {
+            continue;  // untracked
+        }
+        for (uint32_t i = 0; i < c.n_human; ++i) {
+            if (present(person.kp[i], c.min_confidence)) {
+                m.track_seen[s][i] = 1u;
+                m.track_t_ns[s][i] = h.capture_ns;
+                m.track_p[s][i] = person.kp[i].p;
+            }
+        }
+    }
+}
+
 // Time checks (REQ-KER-021): backwards clock, out-of-order or future data, age.
 uint32_t check_time(const ssm_monitor& m, int64_t hc, int64_t rc, int64_t now) {
     uint32_t f = 0u;
@@ -541,6 +652,7 @@ ssm_status ssm_monitor_init(ssm_monitor* mon, const ssm_config* cfg, ssm_config_
     mon->max_human_age_ns = seconds_to_ns(c.max_human_age_s);
     mon->max_robot_age_ns = seconds_to_ns(c.max_robot_age_s);
     mon->hold_ns = seconds_to_ns(c.hold_s);
+    mon->reach_gap_ns = seconds_to_ns(c.reach_gap_s);
     mon->latched_faults = 0u;
     mon->has_chain = 0u;
     mon->magic = kMonitorMagic;
@@ -567,6 +679,9 @@ ssm_status ssm_monitor_reset(ssm_monitor* mon) {
     mon->level_pending_to = 0u;
     mon->reserved = 0u;
     mon->level_pending_since_ns = 0;
+    for (uint32_t s = 0; s < SSM_MAX_PERSONS; ++s) {
+        mon->track_id[s] = 0u;
+    }
     mon->latched_faults = 0u;
     mon->have_last = 0u;
     mon->last_now_ns = mon->last_human_ns = mon->last_robot_ns = 0;
@@ -676,6 +791,7 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
                int64_t now_ns, uint32_t extra_faults, ssm_decision& out) {
     uint32_t faults = check_time(m, human.capture_ns, robot.capture_ns, now_ns);
     faults |= check_inputs(m, human, robot);
+    faults |= check_ids(human);
     faults |= extra_faults;
 
     Eval e;
@@ -692,7 +808,7 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
             r.z[j] = robot.kp[j].z_m;
         }
         for (uint32_t p = 0; p < human.n_persons; ++p) {
-            eval_person(m, r, human.persons[p], p, e);
+            eval_person(m, r, human.persons[p], p, human.capture_ns, e);
         }
     } else {
         e.raw = SSM_MODE_STOP;
@@ -709,6 +825,10 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
         raw_level = decide_iso(m, r, human, e, fault_active != 0u, now_ns);
     } else {
         decide_paper(m, e, fault_active != 0u, now_ns);
+    }
+
+    if (faults == 0u && m.reach_gap_ns > 0) {
+        update_tracks(m, human);
     }
 
     // Time history keeps the latest accepted values (monotone).

@@ -76,7 +76,9 @@ const char* ssm_field_name(uint32_t field) {
                                                        "speed_policy",
                                                        "n_speed_levels",
                                                        "min_speed_fraction",
-                                                       "speed_s_p_m"};
+                                                       "speed_s_p_m",
+                                                       "reach_speed_m_s",
+                                                       "reach_gap_s"};
     // clang-format on
     return field < SSM_FIELD_COUNT ? names[field] : "?";
 }
@@ -101,7 +103,7 @@ const char* ssm_reason_text(uint32_t reason) {
         "must be a unit vector",
         "lower limit above upper limit",
         "must not be below the previous level's",
-        "must be 0 under the paper speed policy",
+        "must be 0 (under the paper speed policy, or with the reachability bound off)",
         "count must be >= 2"};
     return reason < SSM_REASON_COUNT ? names[reason] : "?";
 }
@@ -137,6 +139,8 @@ const char* ssm_flag_name(uint32_t flag_bit) {
             return "HOLDING";
         case SSM_FLAG_LATCHED:
             return "LATCHED";
+        case SSM_FLAG_MISSING_REACH:
+            return "MISSING_REACH";
         default:
             return "?";
     }

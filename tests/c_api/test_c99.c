@@ -126,7 +126,8 @@ int main(void) {
     CHECK(strcmp(ssm_flag_name(SSM_FLAG_MISSING_UNBOUNDED), "MISSING_UNBOUNDED") == 0);
     CHECK(strcmp(ssm_flag_name(SSM_FLAG_HOLDING), "HOLDING") == 0);
     CHECK(strcmp(ssm_flag_name(SSM_FLAG_LATCHED), "LATCHED") == 0);
-    CHECK(strcmp(ssm_flag_name(0x0010u), "?") == 0);
+    CHECK(strcmp(ssm_flag_name(SSM_FLAG_MISSING_REACH), "MISSING_REACH") == 0);
+    CHECK(strcmp(ssm_flag_name(0x0020u), "?") == 0);
     CHECK(strcmp(ssm_flag_name(SSM_FLAG_HOLDING | SSM_FLAG_LATCHED), "?") == 0);
 
     if (failures == 0) {

@@ -132,6 +132,35 @@ TEST(CellConfig, IsoSpeedPolicyFillsTheSpeedTable) {
     EXPECT_EQ(0u, pc.kernel->n_speed_levels);
 }
 
+// Verifies: REQ-CFG-015
+TEST(CellConfig, ReachBoundWithTheDataAgeAsDefaultGap) {
+    const std::string base = R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18",REACH},
+      "robot":{"keypoints":[{"name":"tool","r_compen":0.05}]},"separation":{"s_p":0.2,"s_p_red":0.4},
+      "data":{"max_human_age":0.15,"max_robot_age":0.2}})";
+    auto with = [&](const std::string& reach) { return std::string(base).replace(base.find("REACH"), 5, reach); };
+    const CellConfig a = parse_cell_config(with(R"("reach":{"speed":1.6})"), "a.json");
+    EXPECT_EQ(1.6, a.kernel->reach_speed_m_s);
+    EXPECT_EQ(0.15, a.kernel->reach_gap_s);
+    const CellConfig b = parse_cell_config(with(R"("reach":{"speed":2.0,"gap":0.5})"), "b.json");
+    EXPECT_EQ(0.5, b.kernel->reach_gap_s);
+    const CellConfig off = parse_cell_config(with(R"("min_confidence":0.1)"), "off.json");
+    EXPECT_EQ(0.0, off.kernel->reach_speed_m_s);
+    EXPECT_EQ(0.0, off.kernel->reach_gap_s);
+    auto refusal = [&](const std::string& reach) {
+        try {
+            parse_cell_config(with(reach), "bad.json");
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_EQ("bad.json: /human/reach/speed: 4.0: must be <= 3.0", refusal(R"("reach":{"speed":4,"gap":0.2})"));
+    EXPECT_EQ("bad.json: /human/reach/gap: 0.0: must be > 0", refusal(R"("reach":{"speed":1.6,"gap":0})"));
+    EXPECT_EQ("bad.json: /human/reach/gap: 0.2: must be 0 (under the paper speed policy, or with the reachability bound off)",
+              refusal(R"("reach":{"speed":0,"gap":0.2})"));
+    EXPECT_NE(std::string::npos, refusal(R"("reach":{"speed":1.6,"window":1})").find("/human/reach/window"));
+}
+
 // tests/data/bad_configs/: every file must fail with exactly its .expect message.
 TEST(CellConfig, BadConfigurationsGiveTheirErrors) {
     const fs::path dir = kRoot / "tests/data/bad_configs";

@@ -68,7 +68,7 @@ TEST(ConfigValidation, AnIsoSpeedTableIsAccepted) {
     EXPECT_STREQ("must not be below the previous level's", ssm_reason_text(SSM_REASON_DECREASING));
 }
 
-// Verifies: REQ-KER-070
+// Verifies: REQ-KER-070, REQ-KER-072
 TEST(ConfigValidation, EveryBadFieldIsNamed) {
     const std::vector<Bad> cases = {
         {"struct size", [](ssm_config& c) { c.struct_size = 4; }, SSM_ERR_STRUCT_SIZE, SSM_FIELD_STRUCT_SIZE, SSM_NO_INDEX, SSM_REASON_MISMATCH},
@@ -120,6 +120,14 @@ TEST(ConfigValidation, EveryBadFieldIsNamed) {
         {"iso level negative", [](ssm_config& c) { iso(c); c.speed_s_p_m[0] = -0.1; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 0, SSM_REASON_NEGATIVE},
         {"iso level too large", [](ssm_config& c) { iso(c); c.speed_s_p_m[2] = 10.5; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 2, SSM_REASON_TOO_LARGE},
         {"iso minimum fraction negative", [](ssm_config& c) { iso(c); c.min_speed_fraction = -0.1; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, SSM_REASON_NEGATIVE},
+        // The reachability bound (REQ-KER-072).
+        {"reach speed negative", [](ssm_config& c) { c.reach_speed_m_s = -1.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_REACH_SPEED, SSM_NO_INDEX, SSM_REASON_NEGATIVE},
+        {"reach speed too large", [](ssm_config& c) { c.reach_speed_m_s = 3.5; c.reach_gap_s = 0.2; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_REACH_SPEED, SSM_NO_INDEX, SSM_REASON_TOO_LARGE},
+        {"reach speed nan", [](ssm_config& c) { c.reach_speed_m_s = kNaN; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_REACH_SPEED, SSM_NO_INDEX, SSM_REASON_NOT_FINITE},
+        {"reach speed -0 is off", [](ssm_config& c) { c.reach_speed_m_s = -0.0; c.reach_gap_s = 0.2; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_REACH_GAP, SSM_NO_INDEX, SSM_REASON_NOT_ZERO},
+        {"reach gap without speed", [](ssm_config& c) { c.reach_gap_s = 0.2; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_REACH_GAP, SSM_NO_INDEX, SSM_REASON_NOT_ZERO},
+        {"reach speed without gap", [](ssm_config& c) { c.reach_speed_m_s = 1.6; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_REACH_GAP, SSM_NO_INDEX, SSM_REASON_NOT_POSITIVE},
+        {"reach gap too long", [](ssm_config& c) { c.reach_speed_m_s = 1.6; c.reach_gap_s = 11.0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_REACH_GAP, SSM_NO_INDEX, SSM_REASON_TOO_LARGE},
         {"iso minimum fraction nan", [](ssm_config& c) { iso(c); c.min_speed_fraction = kNaN; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, SSM_REASON_NOT_FINITE},
     };
     for (const Bad& b : cases) {
@@ -234,6 +242,8 @@ TEST(ConfigValidation, FieldMaxIsTheLimitValidationApplies) {
         {SSM_FIELD_LIMB_LENGTH, [](ssm_config& c) { return &c.limbs[0].max_length_m; }},
         {SSM_FIELD_SPEED_S_P, [](ssm_config& c) { iso(c); return &c.speed_s_p_m[2]; }},
         {SSM_FIELD_MIN_SPEED_FRACTION, [](ssm_config& c) { iso(c); return &c.min_speed_fraction; }},
+        {SSM_FIELD_REACH_SPEED, [](ssm_config& c) { c.reach_gap_s = 0.2; return &c.reach_speed_m_s; }},
+        {SSM_FIELD_REACH_GAP, [](ssm_config& c) { c.reach_speed_m_s = 1.6; return &c.reach_gap_s; }},
     };
     uint32_t with_limit = 0;
     for (uint32_t f = 0; f < SSM_FIELD_COUNT; ++f) with_limit += ssm_field_max(f) > 0.0 ? 1u : 0u;

@@ -1071,3 +1071,157 @@ TEST(SpeedPolicyIso, PairOffsetsEnterTheLevelThresholds) {
     EXPECT_EQ(0.5, f.at(0.70).speed_fraction);  // 0.70 > 0.55 + 0.1, not > 0.65 + 0.1
     EXPECT_NEAR(0.65, f.at(0.70).threshold_m, 1e-12);
 }
+
+// ---- The reachability bound for missing keypoints of tracked persons
+namespace {
+// Two types joined by a 0.3 m limb, one robot keypoint at the origin; S_d =
+// 0.35 m, S_d_red = 0.55 m for both types. Reach: 1.6 m/s within 0.2 s.
+ssm_config reach_config(double speed = 1.6, double gap = 0.2) {
+    ssm_config c = iso_config();
+    c.speed_policy = SSM_SPEED_PAPER;
+    c.n_speed_levels = 0;
+    c.s_p_red_m = 0.4;
+    c.reach_speed_m_s = speed;
+    c.reach_gap_s = gap;
+    return c;
+}
+struct Reach : Iso {
+    using Iso::Iso;
+    // Type 0 at x0 (missing when x0 < 0), type 1 at x1; person id `id`.
+    ssm_decision at2(double x0, double x1, uint32_t id, long long dt = 50 * kMs) {
+        t += dt;
+        ssm_human_input h = empty_human(t);
+        h.n_persons = 1;
+        h.persons[0].id = id;
+        h.persons[0].kp[0] = ssm_human_keypoint{{x0 < 0 ? 9.0 : x0, 0.0, 0.0}, 0.9, x0 < 0 ? 0u : 1u, 0u};
+        h.persons[0].kp[1] = ssm_human_keypoint{{x1, 0.0, 0.0}, 0.9, 1u, 0u};
+        return step(h);
+    }
+};
+}  // namespace
+
+// Verifies: REQ-KER-072
+TEST(ReachBound, ATrackedDropoutIsBoundedWhereItWasLastSeen) {
+    for (uint32_t id : {0u, 7u}) {
+        Reach f(reach_config());
+        EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), f.at2(1.0, 0.7, id).mode);
+        // Type 0 drops out: the skeleton puts it at type 1 (0.7) widened by 0.3:
+        // 0.4 <= 0.55, REDUCED; tracked, it is within 1.6 * 0.05 = 0.08 of 1.0.
+        const ssm_decision d = f.at2(-1.0, 0.7, id);
+        if (id == 0u) {
+            EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.raw_mode);
+            EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+            EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_REACH);
+        } else {
+            EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode);
+            EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_REACH);
+            EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+            EXPECT_STREQ("MISSING_REACH", ssm_flag_name(SSM_FLAG_MISSING_REACH));
+        }
+    }
+}
+
+// Verifies: REQ-KER-072
+TEST(ReachBound, GrowsWithTheAgeAndEndsAtTheGap) {
+    Reach f(reach_config());
+    f.at2(1.0, 0.7, 7);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), f.at2(-1.0, 0.7, 7).raw_mode);  // 0.08
+    // 0.15 s after the sighting: 0.24, 1.0 - 0.24 = 0.76 > 0.55 still.
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), f.at2(-1.0, 0.7, 7, 100 * kMs).raw_mode);
+    // 0.25 s: past the gap, only the skeleton bound: REDUCED.
+    const ssm_decision d = f.at2(-1.0, 0.7, 7, 100 * kMs);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.raw_mode);
+    EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_REACH);
+    // Seen again: a fresh sighting.
+    f.at2(1.0, 0.7, 7);
+    EXPECT_NE(0u, f.at2(-1.0, 0.7, 7).flags & SSM_FLAG_MISSING_REACH);
+}
+
+// A larger human speed never relaxes a decision (REQ-KER-072).
+// Verifies: REQ-KER-072
+TEST(ReachBound, AFasterHumanIsNeverLessSevere) {
+    Reach slow(reach_config(1.0)), fast(reach_config(3.0));
+    for (Reach* f : {&slow, &fast}) f->at2(0.8, 2.0, 3);
+    for (long long dt : {50, 50, 50}) {
+        const ssm_decision a = slow.at2(-1.0, 2.0, 3, dt * kMs), b = fast.at2(-1.0, 2.0, 3, dt * kMs);
+        EXPECT_LE(b.raw_mode, a.raw_mode);
+    }
+    // At 0.15 s: 3.0 m/s reaches 0.45: 0.8 - 0.45 = 0.35 <= S_d: STOP; 1.0 m/s: 0.65, NORMAL.
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), fast.at2(-1.0, 2.0, 3, 0).raw_mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), slow.at2(-1.0, 2.0, 3, 0).raw_mode);
+}
+
+// Verifies: REQ-KER-072
+TEST(ReachBound, WithinTheGapItReplacesTheSkeletonBound) {
+    // 1.6 m/s * 0.19 s = 0.304 m, wider than the skeleton's 0.3 m: still the
+    // reach bound within the gap (monotone in v_h), 1.0 - 0.304 > 0.55.
+    Reach f(reach_config(1.6, 0.2));
+    f.at2(1.0, 0.5, 5);
+    ssm_decision d = f.at2(-1.0, 0.5, 5, 190 * kMs);
+    EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_REACH);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.raw_mode);  // type 1 itself at 0.5 <= 0.55
+    // Without limbs a tracked dropout is bounded; an untracked one stops.
+    ssm_config c = reach_config();
+    c.n_limbs = 0;
+    Reach g(c);
+    g.at2(1.0, 0.9, 5);
+    d = g.at2(-1.0, 0.9, 5);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode);
+    EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_UNBOUNDED);
+    d = g.at2(-1.0, 0.9, 0);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.raw_mode);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_UNBOUNDED);
+    // The missing-keypoint policy STOP ignores both bounds.
+    c = reach_config();
+    c.missing_policy = SSM_MISSING_STOP;
+    Reach s(c);
+    s.at2(1.0, 0.9, 5);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), s.at2(-1.0, 0.9, 5).raw_mode);
+}
+
+// Verifies: REQ-KER-072, REQ-KER-023
+TEST(ReachBound, TracksFollowIdsAndResetDropsThem) {
+    Reach f(reach_config());
+    // Two tracked persons, then the first leaves and a new id arrives.
+    auto two = [&](uint32_t a, uint32_t b, bool drop_b0) {
+        f.t += 50 * kMs;
+        ssm_human_input h = empty_human(f.t);
+        h.n_persons = 2;
+        for (uint32_t p = 0; p < 2; ++p) {
+            h.persons[p].id = p == 0 ? a : b;
+            h.persons[p].kp[0] = ssm_human_keypoint{{1.0 + p, 0.0, 0.0}, 0.9, 1u, 0u};
+            h.persons[p].kp[1] = ssm_human_keypoint{{0.7 + p, 0.0, 0.0}, 0.9, 1u, 0u};
+        }
+        if (drop_b0) h.persons[1].kp[0].valid = 0u;
+        return f.step(h);
+    };
+    EXPECT_EQ(0u, two(1, 2, false).faults);
+    EXPECT_NE(0u, two(1, 2, true).flags & SSM_FLAG_MISSING_REACH);  // id 2 in slot 1
+    EXPECT_EQ(0u, two(3, 2, false).faults);                          // id 1 leaves, 3 takes its slot
+    EXPECT_NE(0u, two(3, 2, true).flags & SSM_FLAG_MISSING_REACH);
+    EXPECT_EQ(0u, two(4, 5, true).flags & SSM_FLAG_MISSING_REACH);  // both new: no track yet
+    EXPECT_EQ(0u, two(4, 5, true).flags & SSM_FLAG_MISSING_REACH);  // 5's track has never seen its type 0
+    // The same id twice in one step: an input fault.
+    const ssm_decision d = two(6, 6, false);
+    EXPECT_NE(0u, d.faults & SSM_FAULT_INPUT);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    // Reset: the tracks are gone.
+    Reach g(reach_config());
+    g.at2(1.0, 0.7, 7);
+    ASSERT_EQ(SSM_OK, ssm_monitor_reset(g.mon.get()));
+    EXPECT_EQ(0u, g.at2(-1.0, 0.7, 7).flags & SSM_FLAG_MISSING_REACH);
+}
+
+// Verifies: REQ-KER-072, REQ-KER-071
+TEST(ReachBound, AlsoUnderTheIsoSpeedPolicy) {
+    ssm_config c = iso_config();
+    c.reach_speed_m_s = 1.6;
+    c.reach_gap_s = 0.2;
+    Reach f(c);
+    EXPECT_EQ(1.0, f.at2(1.0, 1.2, 9).speed_fraction);
+    // Tracked: within 0.08 of 1.0: 0.92 > 0.75: full speed; untracked: the
+    // skeleton's 1.2 - 0.3 = 0.9 > 0.75 as well, so move the neighbour nearer.
+    EXPECT_EQ(1.0, f.at2(-1.0, 1.2, 9).speed_fraction);
+    EXPECT_EQ(0.5, f.at2(-1.0, 0.9, 0).speed_fraction);  // 0.9 - 0.3 = 0.6: level 2 (0.55)
+}

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <fstream>
 #include <map>
 #include <set>
@@ -117,6 +118,7 @@ public:
     }
 
 private:
+    std::optional<double> reach_gap_;
     struct Setting {
         double v;
         size_t specificity;
@@ -137,7 +139,24 @@ private:
         prov_.set(SSM_FIELD_MIN_CONFIDENCE, SSM_NO_INDEX, human.at("min_confidence"), num_str(k().min_confidence));
         k().missing_policy = human.choice("missing", {"skeleton", "stop"}, "skeleton") == "stop" ? SSM_MISSING_STOP
                                                                                                 : SSM_MISSING_SKELETON;
+        if (human.has("reach")) reach(human);
         human.finish();
+    }
+
+    // Implements: REQ-CFG-015
+    // The reachability bound: {"speed": v_h, "gap": s}; the gap
+    // defaults to the maximum human data age (set in resume_and_data).
+    void reach(Obj& human) {
+        Obj r = human.object("reach");
+        k().reach_speed_m_s = r.number("speed");
+        prov_.set(SSM_FIELD_REACH_SPEED, SSM_NO_INDEX, r.at("speed"), num_str(k().reach_speed_m_s));
+        if (r.has("gap")) {
+            reach_gap_ = r.number("gap");
+            prov_.set(SSM_FIELD_REACH_GAP, SSM_NO_INDEX, r.at("gap"), num_str(*reach_gap_));
+        } else {
+            prov_.set(SSM_FIELD_REACH_GAP, SSM_NO_INDEX, r.at("gap") + " (default: /data/max_human_age)", "(absent)");
+        }
+        r.finish();
     }
 
     void keypoint_set(Obj& human) {
@@ -609,6 +628,8 @@ private:
             prov_.set(SSM_FIELD_MAX_ROBOT_AGE, SSM_NO_INDEX, d.at("max_robot_age"), num_str(k().max_robot_age_s));
             d.finish();
         }
+        if (k().reach_speed_m_s > 0.0) k().reach_gap_s = reach_gap_.value_or(k().max_human_age_s);
+        else if (reach_gap_) k().reach_gap_s = *reach_gap_;  // refused by the kernel: a gap without a speed
     }
 
     // ---- the kernel validates; its verdict is mapped back to the JSON (REQ-CFG-004).

@@ -178,6 +178,15 @@ bool parse_persons(const json& j, const config::CellConfig& cc, Frame& f, std::s
             return false;
         }
         if (!only_keys(ps[p], {"keypoints", "id"}, problem, where)) return false;
+        // Implements: REQ-CFG-015. The tracker's person id: an integer in [0, 2^32 - 1], 0 = untracked.
+        if (ps[p].contains("id")) {
+            const json& id = ps[p]["id"];
+            if (!id.is_number_unsigned() || id.get<uint64_t>() > 0xFFFFFFFFull) {
+                problem = where + "/id: " + ssm::json::show(id) + ": must be an integer in [0, 4294967295]";
+                return false;
+            }
+            f.human->persons[p].id = uint32_t(id.get<uint64_t>());
+        }
         for (auto it = ps[p]["keypoints"].begin(); it != ps[p]["keypoints"].end(); ++it) {
             const int i = cc.human_index(it.key());
             if (i < 0) {

@@ -336,8 +336,11 @@ private:
         if (d.flags & SSM_FLAG_MISSING_UNBOUNDED) return "unbounded_person";
         if (d.has_pair && d.pair.person < persons.size()) {
             const auto it = std::find(names_.begin(), names_.end(), cc_.human.at(d.pair.human));
+            // A missing keypoint: the reachability bound's when the step used
+            // only that bound, else the skeleton's (REQ-KER-072).
             if (it != names_.end() && !counts_as_present(persons[d.pair.person], size_t(it - names_.begin())))
-                return "bounded_missing";
+                return (d.flags & SSM_FLAG_MISSING_REACH) && !(d.flags & SSM_FLAG_MISSING_BOUNDED) ? "reach_missing"
+                                                                                                 : "bounded_missing";
         }
         return "measured";
     }
@@ -480,7 +483,9 @@ private:
     json by_cause() const {
         const auto& R = res_.records;
         json out = json::object();
-        for (const char* cause : {"measured", "bounded_missing", "unbounded_person", "fault"}) {
+        std::vector<const char*> causes = {"measured", "bounded_missing", "unbounded_person", "fault"};
+        if (cc_.kernel->reach_speed_m_s > 0.0) causes.insert(causes.begin() + 2, "reach_missing");  // REQ-KER-072
+        for (const char* cause : causes) {
             std::optional<double> fr, fs, rs;
             for (size_t k = 0; k < R.size(); ++k) {
                 const ssm_decision& d = R[k].decision;

@@ -36,6 +36,7 @@ class Config(C.Structure):
         ("pair_offsets", PairOffset * MAX_PAIR_OFFSETS), ("limbs", Limb * MAX_LIMBS),
         ("speed_policy", C.c_uint32), ("n_speed_levels", C.c_uint32),
         ("min_speed_fraction", C.c_double), ("speed_s_p_m", C.c_double * MAX_SPEED_LEVELS),
+        ("reach_speed_m_s", C.c_double), ("reach_gap_s", C.c_double),
     ]
 
 
@@ -53,7 +54,7 @@ class HumanKeypoint(C.Structure):
 
 
 class Person(C.Structure):
-    _fields_ = [("kp", HumanKeypoint * MAX_HUMAN_TYPES)]
+    _fields_ = [("kp", HumanKeypoint * MAX_HUMAN_TYPES), ("id", C.c_uint32), ("reserved", C.c_uint32)]
 
 
 class HumanInput(C.Structure):

@@ -81,6 +81,9 @@ extern "C" {
 #define SSM_MAX_AGE_S 10.0
 #define SSM_MAX_HOLD_S 60.0
 #define SSM_MAX_HYSTERESIS_M 1.0
+/* REQ-KER-072: the reachability bound's human speed, at most this (m/s); with
+ * a gap of at most SSM_MAX_AGE_S its widening stays within 30 m. */
+#define SSM_MAX_REACH_SPEED_M_S 3.0
 #define SSM_REDUCED_SPEED_FRACTION 0.5
 
 #define SSM_NO_INDEX 0xFFFFFFFFu
@@ -142,7 +145,8 @@ typedef enum ssm_speed_policy {
 #define SSM_FLAG_MISSING_UNBOUNDED 0x0002u /* a missing keypoint could not be bounded: STOP */
 #define SSM_FLAG_HOLDING 0x0004u           /* clear, waiting for the hold time to resume */
 #define SSM_FLAG_LATCHED 0x0008u           /* a latched fault holds STOP (manual restart) */
-#define SSM_FLAG_COUNT 4u                  /* the flags are bits 0 .. SSM_FLAG_COUNT - 1 */
+#define SSM_FLAG_MISSING_REACH 0x0010u     /* a missing keypoint was bounded by where it was last seen (REQ-KER-072) */
+#define SSM_FLAG_COUNT 5u                  /* the flags are bits 0 .. SSM_FLAG_COUNT - 1 */
 
 /* ---------------------------------------------------------- configuration */
 typedef struct ssm_pair_offset {
@@ -188,6 +192,13 @@ typedef struct ssm_config {
     uint32_t n_speed_levels; /* 2..SSM_MAX_SPEED_LEVELS with iso15066, else 0 */
     double min_speed_fraction; /* [0, 1] */
     double speed_s_p_m[SSM_MAX_SPEED_LEVELS];
+    /* REQ-KER-072: the reachability bound for a missing keypoint of a tracked
+     * person, last seen at p at capture time t: it lies within
+     * reach_speed_m_s * (now - t) of p, for now - t <= reach_gap_s. Speed 0
+     * turns the bound off (the gap must then be 0 too); else speed in
+     * (0, SSM_MAX_REACH_SPEED_M_S] and gap in (0, SSM_MAX_AGE_S]. */
+    double reach_speed_m_s;
+    double reach_gap_s;
 } ssm_config;
 
 /* Which configuration field a validation error names. */
@@ -233,6 +244,8 @@ typedef enum ssm_field {
     SSM_FIELD_N_SPEED_LEVELS,
     SSM_FIELD_MIN_SPEED_FRACTION,
     SSM_FIELD_SPEED_S_P,        /* index = speed level */
+    SSM_FIELD_REACH_SPEED,
+    SSM_FIELD_REACH_GAP,
     SSM_FIELD_COUNT
 } ssm_field;
 
@@ -256,7 +269,7 @@ typedef enum ssm_reason {
     SSM_REASON_NOT_UNIT,       /* axis not of unit length (1e-9) */
     SSM_REASON_BAD_LIMITS,     /* lower > upper */
     SSM_REASON_DECREASING,     /* below the previous speed level's S_p */
-    SSM_REASON_NOT_ZERO,       /* must be 0 under the paper speed policy */
+    SSM_REASON_NOT_ZERO,       /* must be 0 (paper speed policy, reachability bound off) */
     SSM_REASON_TOO_FEW,        /* count must be >= 2 */
     SSM_REASON_COUNT
 } ssm_reason;
@@ -283,6 +296,8 @@ typedef struct ssm_human_keypoint {
 
 typedef struct ssm_person {
     ssm_human_keypoint kp[SSM_MAX_HUMAN_TYPES]; /* indexed by human type */
+    uint32_t id;        /* the tracker's id of this person across steps; 0 = untracked (REQ-KER-072) */
+    uint32_t reserved;  /* set to 0 */
 } ssm_person;
 
 typedef struct ssm_human_input {
@@ -411,6 +426,14 @@ typedef struct ssm_monitor {
     uint32_t level_pending_to;
     uint32_t reserved;
     int64_t level_pending_since_ns;
+    /* The reachability bound's tracks (REQ-KER-072): for each tracked person
+     * of the last accepted step (id, 0 = free slot), where and when each
+     * keypoint type was last seen present. */
+    int64_t reach_gap_ns;
+    uint32_t track_id[SSM_MAX_PERSONS];
+    uint32_t track_seen[SSM_MAX_PERSONS][SSM_MAX_HUMAN_TYPES]; /* 1 = seen */
+    int64_t track_t_ns[SSM_MAX_PERSONS][SSM_MAX_HUMAN_TYPES];
+    ssm_vec3 track_p[SSM_MAX_PERSONS][SSM_MAX_HUMAN_TYPES];
     ssm_chain chain;
 } ssm_monitor;
 
