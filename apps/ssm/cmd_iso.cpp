@@ -36,6 +36,8 @@ const CommandSpec& iso_spec() {
         "term by term, at full robot speed (gives S_p_red, the reduced-speed threshold)\n"
         "and at reduced speed (gives S_p, the stop threshold); see spec/iso15066.md.\n"
         "A configuration that gives s_p and s_p_red directly is reported as such.\n"
+        "Under \"speed_policy\": \"iso15066\" it also lists the speed levels: each\n"
+        "level's fraction of full speed and its S_p (REQ-CFG-014).\n"
         "",
         {
         {"format", "F",
