@@ -45,6 +45,10 @@ TEST(StrictJson, DuplicateKeysAreRefusedAtEveryDepthWithTheirPointer) {
     EXPECT_EQ("in.json: /x/1/0/k: \"k\": duplicate key", parse_error(R"({"x":[[1],[{"k":1,"k":2}]]})"));
     // A pointer escapes / and ~.
     EXPECT_EQ("in.json: /a~1b~0: \"a/b~\": duplicate key", parse_error(R"({"a/b~":1,"a/b~":2})"));
+    // A control character of a key is shown as \xNN in the pointer, so the message
+    // stays one line (found by fuzz_strict_json: a key holding \n, then a duplicate).
+    EXPECT_EQ("in.json: /x\\x0ay\\x1f\\x7f/a: \"a\": duplicate key",
+              parse_error("{\"x\\ny\\u001f\x7f\":{\"a\":1,\"a\":2}}"));
     // The same key in sibling objects is no duplicate.
     EXPECT_NO_THROW((void)ssm::json::parse(R"({"p":[{"a":1},{"a":2}],"q":{"a":3}})", "in.json"));
 }

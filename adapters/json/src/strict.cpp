@@ -106,12 +106,25 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
     return out;
 }
 
+// RFC 6901 escapes (~0, ~1), and a control character of the key shown as \xNN:
+// a pointer is only ever displayed, and a key's line break or escape sequence
+// must not reach a terminal or split a message into two lines (REQ-INP-001).
 std::string escape_pointer(const std::string& key) {
+    static const char* hex = "0123456789abcdef";
     std::string out;
-    for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
+    for (char ch : key) {
+        const unsigned char c = static_cast<unsigned char>(ch);
+        if (c == '~') {
+            out += "~0";
+        } else if (c == '/') {
+            out += "~1";
+        } else if (c < 0x20 || c == 0x7F) {
+            out += "\\x";
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        } else {
+            out += ch;
+        }
     }
     return out;
 }
