@@ -6,8 +6,10 @@
 // the fraction is a level k/(n-1) (0 on a fault), the mode reads it, and the
 // reference model finds no pair inside the commanded level's thresholds.
 // With the reachability bound on (REQ-KER-072), a second monitor with twice
-// the reach speed is never less severe; the reference comparisons apply to
-// the steps that did not use the bound.
+// the reach speed is never less severe, and the reference model keeps its own
+// tracks (of the accepted steps) for the comparisons; under manual restart
+// after a fault it cannot tell which steps were accepted, and the comparisons
+// skip the steps that used the bound.
 // Verifies: REQ-KER-020, REQ-KER-021, REQ-KER-071, REQ-KER-072, INV-02, INV-06, INV-07, INV-08, INV-10
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
@@ -65,6 +67,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static ssm_human_input h;
     static ssm_robot_input r;
     int64_t now = 1000000000;
+    ref::Tracks tracks;
+    bool tracks_known = true;
     const uint32_t steps = 1 + in.below(6);
     for (uint32_t s = 0; s < steps && !in.empty(); ++s) {
         std::memset(&h, 0, sizeof h);
@@ -101,7 +105,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         d2.struct_size = sizeof d2;
         FUZZ_CHECK(ssm_monitor_step(&faster, &h, &r, now, &d2) == SSM_OK);
         FUZZ_CHECK(d2.raw_mode <= d.raw_mode && d2.faults == d.faults);
-        const bool reached = (d.flags & SSM_FLAG_MISSING_REACH) != 0u;
+        const bool reach_unknown = (d.flags & SSM_FLAG_MISSING_REACH) != 0u && !tracks_known;
         FUZZ_CHECK(d.mode < SSM_MODE_COUNT);
         if (iso) {
             const double top = double(c.n_speed_levels - 1u);
@@ -112,9 +116,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             FUZZ_CHECK((d.mode == SSM_MODE_STOP) == (k == 0u));
             FUZZ_CHECK((d.mode == SSM_MODE_NORMAL) == (k + 1u == c.n_speed_levels));
             FUZZ_CHECK(k == 0u || d.speed_fraction >= c.min_speed_fraction);
-            if (d.faults == 0u && !reached) {
+            if (d.faults == 0u && !reach_unknown) {
                 // Never above the reference's level (no pair inside level k's thresholds).
-                const ref::IsoLevel want = ref::decide_iso(c, h, r);
+                const ref::IsoLevel want = ref::decide_iso(c, h, r, &tracks);
                 FUZZ_CHECK(k <= want.level || want.near_boundary);
             }
         } else {
@@ -124,14 +128,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         FUZZ_CHECK(d.mode <= d.raw_mode);
         if (nonfinite) FUZZ_CHECK(d.mode == SSM_MODE_STOP && (d.faults & SSM_FAULT_NONFINITE));
         if (d.faults != 0u) FUZZ_CHECK(d.mode == SSM_MODE_STOP);
-        if (!iso && !reached) {
-            const ref::Result want = ref::decide(c, h, r);
+        if (!iso && !reach_unknown) {
+            const ref::Result want = ref::decide(c, h, r, &tracks);
             FUZZ_CHECK(d.raw_mode <= want.mode || d.faults != 0u);
             if (d.faults == 0u && !want.near_boundary) FUZZ_CHECK(d.raw_mode == want.mode);
+        }
+        if (c.restart == SSM_RESTART_MANUAL && d.faults != 0u) {
+            tracks_known = false;  // a latched fault hides whether this step was accepted
+        } else if (d.faults == 0u) {
+            tracks.accept(c, h);
         }
         if (in.u8() % 16 == 0) {
             FUZZ_CHECK(ssm_monitor_reset(&mon) == SSM_OK);
             FUZZ_CHECK(ssm_monitor_reset(&faster) == SSM_OK);
+            tracks.list.clear();
+            tracks_known = true;
         }
     }
     return 0;

@@ -20,7 +20,7 @@
 
 Fails on any failure, and when the proved/total counts differ from
 proofs/results.json (--update rewrites it). Verifies: INV-02, INV-03, INV-04,
-INV-09, INV-10, INV-11, INV-12, REQ-KER-032, REQ-KER-024
+INV-09, INV-10, INV-11, INV-12, INV-13, REQ-KER-032, REQ-KER-024, REQ-KER-072
 Implements: REQ-PRF-001 (the static refusals)
 Usage: check_proofs.py [--update] [--work DIR]"""
 import argparse
@@ -36,7 +36,8 @@ from fractions import Fraction
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ALLOWED_AXIOMS = {"ClassicalDedekindReals.sig_not_dec", "ClassicalDedekindReals.sig_forall_dec",
                   "FunctionalExtensionality.functional_extensionality_dep"}
-MAIN_THEOREMS = ["separation_guaranteed", "skeleton_bound_sound", "mode_monotone", "equality_is_violation"]
+MAIN_THEOREMS = ["separation_guaranteed", "skeleton_bound_sound", "reach_bound_sound", "two_bounds_sound",
+                 "mode_monotone", "equality_is_violation"]
 problems = []
 
 
@@ -209,6 +210,10 @@ RANGES = {
     "squared_distance.g": {v: COORD for v in ("hx", "hy", "hz", "rx", "ry", "rz")},
     "squared_threshold.g": dict({v: OFFSET for v in ("hs", "sp", "rs", "ex", "hc", "rc")},
                                 ext=PATH, hys=HYS, **{"L - ext": ("contains", path_rounding)}),
+    # The reachability bound's widening: the reach speed as validated, the age
+    # in nanoseconds up to the largest gap (reach_of returns before a larger one).
+    "reach_extent.g": {"v": ("exact", lambda c: (0.0, c["SSM_MAX_REACH_SPEED_M_S"])),
+                       "a": ("exact", lambda c: (0.0, c["SSM_MAX_AGE_S"] * 1e9))},
 }
 # Named constants of the proofs and the kernel constant each one is.
 CONSTANTS = {"M": "SSM_SQUARED_MARGIN_M2"}
@@ -216,15 +221,15 @@ CONSTANTS = {"M": "SSM_SQUARED_MARGIN_M2"}
 # Expression ties: (kernel file, regex whose group 1 is the kernel's C
 # expression, {C text: Gappa name}, Gappa files, Gappa name, Gappa names
 # inlined into it before comparing).
-XY = [("h.x[i]", "hx"), ("h.y[i]", "hy"), ("h.z[i]", "hz"), ("rx", "rx"), ("ry", "ry"), ("rz", "rz")]
+XY = [("hx", "hx"), ("hy", "hy"), ("hz", "hz"), ("rx", "rx"), ("ry", "ry"), ("rz", "rz")]
 XYV = [("load2(h.x + i)", "hx"), ("load2(h.y + i)", "hy"), ("load2(h.z + i)", "hz"), ("rx", "rx"),
        ("ry", "ry"), ("rz", "rz")]
 DIST = ("decision.g", "squared_distance.g")
 THR = ("decision.g", "squared_threshold.g")
 TIES = [
-    ("kernel/src/monitor.cpp", r"const double dx = (h\.x\[i\] - rx);", XY, DIST, "dx", ()),
-    ("kernel/src/monitor.cpp", r"const double dy = (h\.y\[i\] - ry);", XY, DIST, "dy", ()),
-    ("kernel/src/monitor.cpp", r"const double dz = (h\.z\[i\] - rz);", XY, DIST, "dz", ()),
+    ("kernel/src/monitor.cpp", r"const double dx = (hx - rx);", XY, DIST, "dx", ()),
+    ("kernel/src/monitor.cpp", r"const double dy = (hy - ry);", XY, DIST, "dy", ()),
+    ("kernel/src/monitor.cpp", r"const double dz = (hz - rz);", XY, DIST, "dz", ()),
     ("kernel/src/monitor.cpp", r"return (dx \* dx \+ dy \* dy \+ dz \* dz);", [], DIST, "d2", ()),
     ("kernel/src/monitor.cpp", r"const v2d dx = (load2\(h\.x \+ i\) - rx);", XYV, DIST, "dx", ()),
     ("kernel/src/monitor.cpp", r"const v2d dy = (load2\(h\.y \+ i\) - ry);", XYV, DIST, "dy", ()),
@@ -241,10 +246,27 @@ TIES = [
      [("m.s_d_m[j][i]", "sd"), ("h.ext[i]", "ext")], THR, "td", ()),
     ("kernel/src/monitor.cpp", r"const double tr = (m\.s_d_red_m\[j\]\[i\] \+ h\.ext\[i\]);",
      [("m.s_d_red_m[j][i]", "sd"), ("h.ext[i]", "ext")], THR, "td", ()),
-    ("kernel/src/monitor.cpp", r"stop_h = stop_h \|\| \(d2 <= inflate_sq\((td \+ hys)\)\);",
+    ("kernel/src/monitor.cpp", r"bool sh = d2 <= inflate_sq\((td \+ hys)\);",
      [("td", "td"), ("hys", "hys")], THR, "th", ()),
-    ("kernel/src/monitor.cpp", r"red_h = red_h \|\| \(d2 <= inflate_sq\((tr \+ hys)\)\);",
+    ("kernel/src/monitor.cpp", r"bool rh = d2 <= inflate_sq\((tr \+ hys)\);",
      [("tr", "td"), ("hys", "hys")], THR, "th", ()),
+    # The reachability bound beside the skeleton's (REQ-KER-072): the same
+    # thresholds widened by its ext (aext, within 2^-41 of the real widening:
+    # reach_extent.g), with and without the hysteresis.
+    ("kernel/src/monitor.cpp", r"const double ta = (m\.s_d_m\[j\]\[i\] \+ h\.aext\[i\]);",
+     [("m.s_d_m[j][i]", "sd"), ("h.aext[i]", "ext")], THR, "td", ()),
+    ("kernel/src/monitor.cpp", r"const double tra = (m\.s_d_red_m\[j\]\[i\] \+ h\.aext\[i\]);",
+     [("m.s_d_red_m[j][i]", "sd"), ("h.aext[i]", "ext")], THR, "td", ()),
+    ("kernel/src/monitor.cpp", r"sh = sh && a2 <= inflate_sq\((ta \+ hys)\);",
+     [("ta", "td"), ("hys", "hys")], THR, "th", ()),
+    ("kernel/src/monitor.cpp", r"rh = rh && a2 <= inflate_sq\((tra \+ hys)\);",
+     [("tra", "td"), ("hys", "hys")], THR, "th", ()),
+    ("kernel/src/monitor.cpp", r"const double ta = (sep_level\(c, i, j, m\.pair_extra_m\[j\]\[i\], sp\) \+ h\.aext\[i\]);",
+     [("sep_level(c, i, j, m.pair_extra_m[j][i], sp)", "sd"), ("h.aext[i]", "ext")], THR, "td", ()),
+    ("kernel/src/monitor.cpp", r"in = in && a2 <= inflate_sq\((ta \+ hys)\);",
+     [("ta", "td"), ("hys", "hys")], THR, "th", ()),
+    ("kernel/src/monitor.cpp", r"return (m\.cfg\.reach_speed_m_s \* \(static_cast<double>\(age\) \* 1e-9\));",
+     [("m.cfg.reach_speed_m_s", "v"), ("static_cast<double>(age)", "a"), ("1e-9", "k")], ("reach_extent.g",), "e", ()),
     ("kernel/src/monitor.cpp", r"mon->s_d_hys2\[j\]\[i\] = inflate_sq\((td \+ hys)\);",
      [("td", "td"), ("hys", "hys")], THR, "th", ()),
     ("kernel/src/monitor.cpp", r"mon->s_d_red_hys2\[j\]\[i\] = inflate_sq\((tr \+ hys)\);",
@@ -257,15 +279,23 @@ TIES = [
       ("c.h_compen_m[i]", "hc"), ("c.r_compen_m[j]", "rc")], THR, "sd", ("sg",)),
     ("kernel/src/monitor.cpp", r"const double td = (sep_level\(c, i, j, m\.pair_extra_m\[j\]\[i\], sp\) \+ h\.ext\[i\]);",
      [("sep_level(c, i, j, m.pair_extra_m[j][i], sp)", "sd"), ("h.ext[i]", "ext")], THR, "td", ()),
-    ("kernel/src/monitor.cpp", r"if \(d2 <= inflate_sq\((td \+ hys)\)\) \{",
+    ("kernel/src/monitor.cpp", r"bool in = d2 <= inflate_sq\((td \+ hys)\);",
      [("td", "td"), ("hys", "hys")], THR, "th", ()),
     ("kernel/src/internal.hpp", r"inline double inflate_sq\(double t\) \{ return ([^;]*); \}",
      [("t", "th"), ("SSM_SQUARED_MARGIN_M2", "M")], THR, "T2", ()),
 ]
 # Comparisons and data flow the proofs assume, verbatim.
 NEEDLES = [
-    ("kernel/src/monitor.cpp", "stop = stop || (d2 <= inflate_sq(td));"),
-    ("kernel/src/monitor.cpp", "red = red || (d2 <= inflate_sq(tr));"),
+    ("kernel/src/monitor.cpp", "bool s = d2 <= inflate_sq(td);"),
+    ("kernel/src/monitor.cpp", "bool rd = d2 <= inflate_sq(tr);"),
+    ("kernel/src/monitor.cpp", "s = s && a2 <= inflate_sq(ta);"),
+    ("kernel/src/monitor.cpp", "rd = rd && a2 <= inflate_sq(tra);"),
+    ("kernel/src/monitor.cpp", "stop = stop || s;"),
+    ("kernel/src/monitor.cpp", "red = red || rd;"),
+    ("kernel/src/monitor.cpp", "const double a2 = dist2_alt(h, i, rx, ry, rz);"),
+    ("kernel/src/monitor.cpp", "const double a2 = dist2_alt(h, i, r.x[j], r.y[j], r.z[j]);"),
+    ("kernel/src/monitor.cpp", "return dist2_of(h.x[i], h.y[i], h.z[i], rx, ry, rz);"),
+    ("kernel/src/monitor.cpp", "return dist2_of(h.ax[i], h.ay[i], h.az[i], rx, ry, rz);"),
     ("kernel/src/monitor.cpp", "stop |= d2 <= load2(td2 + i);"),
     ("kernel/src/monitor.cpp", "red |= d2 <= load2(tr2 + i);"),
     ("kernel/src/monitor.cpp", "stop_h |= d2 <= load2(tdh2 + i);"),
@@ -275,7 +305,7 @@ NEEDLES = [
     ("kernel/src/monitor.cpp", "const double hys = m.cfg.hysteresis_m;"),
     ("kernel/src/monitor.cpp", "const double hys = c.hysteresis_m;"),
     ("kernel/src/monitor.cpp", "const double d2 = dist2(h, i, r.x[j], r.y[j], r.z[j]);"),
-    ("kernel/src/monitor.cpp", "if (d2 <= inflate_sq(td + hys)) {"),
+    ("kernel/src/monitor.cpp", "if (in) {"),
     ("kernel/src/monitor.cpp", "if (all_clear(m, r, human, m.cfg.speed_s_p_m[mid], hys)) {"),
 ]
 
@@ -534,7 +564,7 @@ STATIC_MUTANTS = [
     ("kernel sums in another order", "kernel/src/internal.hpp", "return ((c.h_s_m[i] + c.s_p_m) + c.r_s_m[j]) + extra;",
      "return (c.h_s_m[i] + (c.s_p_m + c.r_s_m[j])) + extra;", "computes"),
     ("kernel adds hysteresis to S_d_red instead of td", "kernel/src/monitor.cpp",
-     "stop_h = stop_h || (d2 <= inflate_sq(td + hys));", "stop_h = stop_h || (d2 <= inflate_sq(tr + hys));",
+     "bool sh = d2 <= inflate_sq(td + hys);", "bool sh = d2 <= inflate_sq(tr + hys);",
      "no longer computes"),
     ("proof leaves an operation unrounded", "proofs/gappa/squared_threshold.g", "td = rnd(sd + ext);", "td = sd + ext;",
      "unrounded"),

@@ -22,6 +22,7 @@ struct Tracker {
     double distance;  // d - ext: a lower bound for a bounded keypoint
     uint32_t person, human, robot;
     uint32_t set;
+    uint32_t reach;  // 1: the distance is the reachability bound's (REQ-KER-072)
 };
 
 struct Eval {
@@ -39,28 +40,44 @@ struct RobotSoA {
 };
 
 // One person's rows: the position used for each human type (its own, or its
-// nearest present skeleton neighbour's) and the path length added (ext).
+// nearest present skeleton neighbour's) and the path length added (ext). A
+// missing keypoint of a tracked person may have a second bound (alt): where
+// it was last seen, widened by its reach (REQ-KER-072). Both bound the same
+// true position, so a pair is violated only when it violates both.
 struct HumanSoA {
     double x[SSM_MAX_HUMAN_TYPES];
     double y[SSM_MAX_HUMAN_TYPES];
     double z[SSM_MAX_HUMAN_TYPES];
     double ext[SSM_MAX_HUMAN_TYPES];
     uint32_t active[SSM_MAX_HUMAN_TYPES];  // 0: unbounded, excluded (person gives STOP)
+    uint32_t alt[SSM_MAX_HUMAN_TYPES];     // 1: the reach bound below applies too
+    double ax[SSM_MAX_HUMAN_TYPES];
+    double ay[SSM_MAX_HUMAN_TYPES];
+    double az[SSM_MAX_HUMAN_TYPES];
+    double aext[SSM_MAX_HUMAN_TYPES];
 };
 
 inline bool present(const ssm_human_keypoint& k, double min_conf) {
     return k.valid == 1u && k.confidence >= min_conf;
 }
 
-inline double dist2(const HumanSoA& h, uint32_t i, double rx, double ry, double rz) {
-    const double dx = h.x[i] - rx;
-    const double dy = h.y[i] - ry;
-    const double dz = h.z[i] - rz;
+inline double dist2_of(double hx, double hy, double hz, double rx, double ry, double rz) {
+    const double dx = hx - rx;
+    const double dy = hy - ry;
+    const double dz = hz - rz;
     return dx * dx + dy * dy + dz * dz;  // left to right, no contraction (REQ-KER-032)
+}
+inline double dist2(const HumanSoA& h, uint32_t i, double rx, double ry, double rz) {
+    return dist2_of(h.x[i], h.y[i], h.z[i], rx, ry, rz);
+}
+inline double dist2_alt(const HumanSoA& h, uint32_t i, double rx, double ry, double rz) {
+    return dist2_of(h.ax[i], h.ay[i], h.az[i], rx, ry, rz);
 }
 
 // Exact pass over one robot keypoint's column with square roots; runs only
 // when some pair of the column may beat the current smallest margin.
+// With a second bound the pair's distance is the larger of the two lower
+// bounds (both hold), so both must be able to beat it.
 void track_column(const ssm_monitor& m, const HumanSoA& h, double rx, double ry, double rz,
                   uint32_t p, uint32_t j, Tracker& t) {
     for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
@@ -72,7 +89,20 @@ void track_column(const ssm_monitor& m, const HumanSoA& h, double rx, double ry,
         if (!(d2 < b * b)) {  // cannot beat the current smallest margin
             continue;
         }
-        const double d = __builtin_sqrt(d2) - h.ext[i];
+        double d = __builtin_sqrt(d2) - h.ext[i];
+        uint32_t reach = 0u;
+        if (h.alt[i] != 0u) {
+            const double a2 = dist2_alt(h, i, rx, ry, rz);
+            const double ab = (m.s_d_m[j][i] + h.aext[i]) + t.margin;
+            if (!(a2 < ab * ab)) {
+                continue;
+            }
+            const double da = __builtin_sqrt(a2) - h.aext[i];
+            if (da >= d) {
+                d = da;
+                reach = 1u;
+            }
+        }
         const double margin = d - m.s_d_m[j][i];
         if (margin < t.margin) {
             t.margin = margin;
@@ -81,6 +111,7 @@ void track_column(const ssm_monitor& m, const HumanSoA& h, double rx, double ry,
             t.human = i;
             t.robot = j;
             t.set = 1u;
+            t.reach = reach;
         }
     }
 }
@@ -160,10 +191,23 @@ void eval_general(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, ui
             const double d2 = dist2(h, i, rx, ry, rz);
             const double td = m.s_d_m[j][i] + h.ext[i];
             const double tr = m.s_d_red_m[j][i] + h.ext[i];
-            stop = stop || (d2 <= inflate_sq(td));
-            red = red || (d2 <= inflate_sq(tr));
-            stop_h = stop_h || (d2 <= inflate_sq(td + hys));
-            red_h = red_h || (d2 <= inflate_sq(tr + hys));
+            bool s = d2 <= inflate_sq(td);
+            bool rd = d2 <= inflate_sq(tr);
+            bool sh = d2 <= inflate_sq(td + hys);
+            bool rh = d2 <= inflate_sq(tr + hys);
+            if (h.alt[i] != 0u) {  // violated only when both bounds are (REQ-KER-072)
+                const double a2 = dist2_alt(h, i, rx, ry, rz);
+                const double ta = m.s_d_m[j][i] + h.aext[i];
+                const double tra = m.s_d_red_m[j][i] + h.aext[i];
+                s = s && a2 <= inflate_sq(ta);
+                rd = rd && a2 <= inflate_sq(tra);
+                sh = sh && a2 <= inflate_sq(ta + hys);
+                rh = rh && a2 <= inflate_sq(tra + hys);
+            }
+            stop = stop || s;
+            red = red || rd;
+            stop_h = stop_h || sh;
+            red_h = red_h || rh;
         }
         e.raw = mode_min(e.raw, level_of(stop, red));
         e.relaxed = mode_min(e.relaxed, level_of(stop_h, red_h));
@@ -228,6 +272,7 @@ bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, int
     for (uint32_t i = 0; i < c.n_human; ++i) {
         const ssm_human_keypoint& k = person.kp[i];
         h.active[i] = 1u;
+        h.alt[i] = 0u;
         h.ext[i] = 0.0;
         uint32_t src = i;
         if (!present(k, c.min_confidence)) {
@@ -238,17 +283,23 @@ bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, int
             const double reach =
                 c.missing_policy == SSM_MISSING_SKELETON ? reach_of(m, slot, i, capture_ns) : -1.0;
             if (reach >= 0.0) {
-                // Within the gap: where it was last seen, widened by the human's
-                // reach (REQ-KER-072), instead of the skeleton bound. Not the
-                // smaller of the two radii: that choice would switch to the
-                // skeleton as v_h grows, and a faster human could then relax a
-                // decision.
+                // Seen within the gap: where it was last seen, widened by the
+                // human's reach (REQ-KER-072), as a second bound beside the
+                // skeleton's; alone (as both rows) when there is no skeleton
+                // bound. A larger v_h only widens it, so it never relaxes.
                 e.flags |= SSM_FLAG_MISSING_REACH;
-                h.ext[i] = reach;
-                h.x[i] = m.track_p[slot][i].x_m;
-                h.y[i] = m.track_p[slot][i].y_m;
-                h.z[i] = m.track_p[slot][i].z_m;
-                continue;
+                h.alt[i] = 1u;
+                h.aext[i] = reach;
+                h.ax[i] = m.track_p[slot][i].x_m;
+                h.ay[i] = m.track_p[slot][i].y_m;
+                h.az[i] = m.track_p[slot][i].z_m;
+                if (best == SSM_NO_INDEX) {
+                    h.ext[i] = reach;
+                    h.x[i] = h.ax[i];
+                    h.y[i] = h.ay[i];
+                    h.z[i] = h.az[i];
+                    continue;
+                }
             }
             if (best == SSM_NO_INDEX) {
                 h.active[i] = 0u;
@@ -311,7 +362,13 @@ bool all_clear(const ssm_monitor& m, const RobotSoA& r, const ssm_human_input& h
             for (uint32_t i = 0; i < c.n_human; ++i) {
                 const double d2 = dist2(h, i, r.x[j], r.y[j], r.z[j]);
                 const double td = sep_level(c, i, j, m.pair_extra_m[j][i], sp) + h.ext[i];
-                if (d2 <= inflate_sq(td + hys)) {
+                bool in = d2 <= inflate_sq(td + hys);
+                if (h.alt[i] != 0u) {  // clear when either bound clears (REQ-KER-072)
+                    const double a2 = dist2_alt(h, i, r.x[j], r.y[j], r.z[j]);
+                    const double ta = sep_level(c, i, j, m.pair_extra_m[j][i], sp) + h.aext[i];
+                    in = in && a2 <= inflate_sq(ta + hys);
+                }
+                if (in) {
                     return false;
                 }
             }
@@ -775,6 +832,7 @@ void write_pair(const ssm_monitor& m, const Eval& e, ssm_decision& out) {
                         m.cfg.speed_s_p_m[m.level]);
     }
     out.has_pair = 1u;
+    out.flags |= t.reach != 0u ? SSM_FLAG_PAIR_REACH : 0u;
     out.pair.person = t.person;
     out.pair.human = t.human;
     out.pair.robot = t.robot;
@@ -799,7 +857,7 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
     e.relaxed = SSM_MODE_NORMAL;
     e.flags = 0u;
     e.unbounded_person = e.unbounded_human = SSM_NO_INDEX;
-    e.best = Tracker{kFar, 0.0, SSM_NO_INDEX, SSM_NO_INDEX, SSM_NO_INDEX, 0u};
+    e.best = Tracker{kFar, 0.0, SSM_NO_INDEX, SSM_NO_INDEX, SSM_NO_INDEX, 0u, 0u};
     RobotSoA r;
     if (faults == 0u) {
         for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {

@@ -141,6 +141,8 @@ const char* ssm_flag_name(uint32_t flag_bit) {
             return "LATCHED";
         case SSM_FLAG_MISSING_REACH:
             return "MISSING_REACH";
+        case SSM_FLAG_PAIR_REACH:
+            return "PAIR_REACH";
         default:
             return "?";
     }

@@ -1,7 +1,8 @@
 (* Geometry of keypoint separation monitoring, over R^3 with the Euclidean
    norm (Coq standard library reals, nothing admitted).
    Proves: INV-11 (the paper's Section III-D claim), INV-12 (the skeleton
-   bound for missing keypoints), INV-03 and INV-04 (monotonicity of the
+   bound for missing keypoints), INV-13 (the reachability bound, alone and
+   beside the skeleton bound), INV-03 and INV-04 (monotonicity of the
    decision). See proofs/README.md for the mapping to code and assumptions.
    SPDX-License-Identifier: Apache-2.0 *)
 Require Import Reals Lra Psatz List.
@@ -90,6 +91,47 @@ Proof.
   rewrite (dist_sym x b) in T2.
   lra.
 Qed.
+
+(* INV-13, the reachability bound (REQ-KER-072): a keypoint whose trajectory
+   x moves no faster than v (the human-speed assumption, ASM-11) and that was
+   seen at time t0 is, at time t >= t0, within v (t - t0) of where it was
+   seen; if that place is farther from kr than S_d + v (t - t0), every body
+   point b of the keypoint keeps more than S_g from every body point br of kr. *)
+Theorem reach_bound_sound :
+  forall (x : R -> V3) (v t0 t : R) (kr b br : V3) (hc rc sg : R),
+    (forall s u, dist (x s) (x u) <= v * Rabs (s - u)) ->
+    t0 <= t ->
+    dist b (x t) <= hc -> dist br kr <= rc ->
+    hc + sg + rc + v * (t - t0) < dist (x t0) kr ->
+    sg < dist b br.
+Proof.
+  intros x v t0 t kr b br hc rc sg Hv Ht Hb Hr Hk.
+  assert (Hx : dist (x t) (x t0) <= v * (t - t0)).
+  { rewrite <- (Rabs_right (t - t0)) by lra. apply Hv. }
+  exact (skeleton_bound_sound (x t) (x t0) kr b br (v * (t - t0)) hc rc sg Hx Hb Hr Hk).
+Qed.
+
+(* INV-13, both bounds: when the keypoint lies within L1 of p1 (the skeleton
+   bound) and within L2 of p2 (the reach bound), a pair that clears either
+   bound keeps its separation; so the kernel may count a pair as violated
+   only when it violates both (the larger of the two lower bounds). *)
+Theorem two_bounds_sound :
+  forall (x p1 p2 kr b br : V3) (L1 L2 hc rc sg : R),
+    dist x p1 <= L1 -> dist x p2 <= L2 ->
+    dist b x <= hc -> dist br kr <= rc ->
+    (hc + sg + rc + L1 < dist p1 kr \/ hc + sg + rc + L2 < dist p2 kr) ->
+    sg < dist b br.
+Proof.
+  intros x p1 p2 kr b br L1 L2 hc rc sg H1 H2 Hb Hr [Hk | Hk].
+  - exact (skeleton_bound_sound x p1 kr b br L1 hc rc sg H1 Hb Hr Hk).
+  - exact (skeleton_bound_sound x p2 kr b br L2 hc rc sg H2 Hb Hr Hk).
+Qed.
+
+(* A faster human never relaxes the reach bound's verdict: the widened
+   threshold grows with v, so a pair violated at v is violated at v' >= v. *)
+Lemma reach_threshold_mono : forall (sd v v' age d : R),
+  0 <= age -> v <= v' -> d <= sd + v * age -> d <= sd + v' * age.
+Proof. intros; nra. Qed.
 
 (* The decision of one pair: 0 = STOP, 1 = REDUCED, 2 = NORMAL. *)
 Definition level (d td tr : R) : nat :=

@@ -127,7 +127,8 @@ int main(void) {
     CHECK(strcmp(ssm_flag_name(SSM_FLAG_HOLDING), "HOLDING") == 0);
     CHECK(strcmp(ssm_flag_name(SSM_FLAG_LATCHED), "LATCHED") == 0);
     CHECK(strcmp(ssm_flag_name(SSM_FLAG_MISSING_REACH), "MISSING_REACH") == 0);
-    CHECK(strcmp(ssm_flag_name(0x0020u), "?") == 0);
+    CHECK(strcmp(ssm_flag_name(SSM_FLAG_PAIR_REACH), "PAIR_REACH") == 0);
+    CHECK(strcmp(ssm_flag_name(0x0040u), "?") == 0);
     CHECK(strcmp(ssm_flag_name(SSM_FLAG_HOLDING | SSM_FLAG_LATCHED), "?") == 0);
 
     if (failures == 0) {

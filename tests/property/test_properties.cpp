@@ -274,6 +274,94 @@ RC_GTEST_PROP(Invariants, SpeedFractionMatchesMode, ()) {
     RC_ASSERT(d.speed_fraction == want[d.mode]);
 }
 
+// ---- The iso15066 policy and the reachability bound against the reference ----
+namespace {
+// An iso15066 table over the generated configuration: 2..9 levels, S_p never
+// decreasing; sometimes a minimum useful fraction.
+void make_iso(ssm_config& c) {
+    c.speed_policy = SSM_SPEED_ISO15066;
+    c.n_speed_levels = uint32_t(*rc::gen::inRange(2, 10));
+    double sp = offset_gen();
+    for (uint32_t k = 0; k < c.n_speed_levels; ++k) {
+        c.speed_s_p_m[k] = sp;
+        sp += *rc::gen::inRange(0, 4) == 0 ? 0.0 : offset_gen() / 2;
+    }
+    c.min_speed_fraction = *rc::gen::inRange(0, 3) == 0 ? 0.3 : 0.0;
+}
+
+// Levels commanded by a fresh monitor (hysteresis 0, hold 0): the data's level.
+uint32_t level_of(const ssm_config& c, const ssm_decision& d) {
+    return uint32_t(std::lround(d.speed_fraction * double(c.n_speed_levels - 1u)));
+}
+}  // namespace
+
+// Verifies: REQ-KER-070, REQ-KER-071
+RC_GTEST_PROP(Invariants, IsoLevelEqualsReferenceAndNeverExceedsIt, ()) {
+    ssm_config c = gen_config();
+    make_iso(c);
+    RC_ASSERT(ssm_config_validate(&c, nullptr) == SSM_OK);
+    const Scene s = gen_scene(c);
+    const ref::IsoLevel want = ref::decide_iso(c, s.h, s.r);
+    const ssm_decision got = decide_once(c, s);
+    const uint32_t k = level_of(c, got);
+    RC_ASSERT(k <= want.level || want.near_boundary);  // never faster than real arithmetic allows
+    if (!want.near_boundary) RC_ASSERT(k == want.level);
+    RC_ASSERT((got.faults != 0u) == want.fault);
+}
+
+// A sequence of steps of tracked and untracked persons whose keypoints drop
+// out, under both policies: the kernel's data-alone decision equals the
+// reference's with its tracks (and is never less severe).
+// Verifies: REQ-KER-072, REQ-KER-024, REQ-KER-071
+RC_GTEST_PROP(Invariants, ReachBoundEqualsReferenceOverSteps, ()) {
+    ssm_config c = gen_config();
+    c.missing_policy = SSM_MISSING_SKELETON;
+    c.reach_speed_m_s = *rc::gen::inRange(1, 31) / 10.0;
+    c.reach_gap_s = *rc::gen::element(0.17, 0.37, 0.77);  // never a multiple of the 50 ms steps
+    const bool iso = *rc::gen::arbitrary<bool>();
+    if (iso) make_iso(c);
+    RC_ASSERT(ssm_config_validate(&c, nullptr) == SSM_OK);
+    Run run(c);
+    ref::Tracks tracks;
+    int64_t t = kT0;
+    const int steps = *rc::gen::inRange(2, 8);
+    // The persons move a little between steps (so where a keypoint was last
+    // seen matters), keypoints drop out and come back, ids sometimes change.
+    Scene s = gen_scene(c, 1);
+    for (uint32_t p = 0; p < s.h.n_persons; ++p) s.h.persons[p].id = uint32_t(*rc::gen::inRange(0, 4));
+    for (int n = 0; n < steps; ++n) {
+        t += 50'000'000LL * *rc::gen::inRange(1, 5);
+        s.h.capture_ns = s.r.capture_ns = t;
+        for (uint32_t p = 0; p < s.h.n_persons; ++p) {
+            if (*rc::gen::inRange(0, 8) == 0) s.h.persons[p].id = uint32_t(*rc::gen::inRange(0, 4));  // repeats: a fault
+            for (uint32_t i = 0; i < c.n_human; ++i) {
+                ssm_human_keypoint& k = s.h.persons[p].kp[i];
+                k.p.x_m += *rc::gen::inRange(-50, 51) / 1000.0;
+                k.p.y_m += *rc::gen::inRange(-50, 51) / 1000.0;
+                k.valid = *rc::gen::inRange(0, 3) == 0 ? 0u : 1u;
+            }
+        }
+        const ssm_decision got = run.step(s, t);
+        if (iso) {
+            const ref::IsoLevel want = ref::decide_iso(c, s.h, s.r, &tracks);
+            const uint32_t k = uint32_t(got.raw_mode == SSM_MODE_STOP ? 0u : level_of(c, got));
+            RC_ASSERT((got.faults != 0u) == want.fault);
+            RC_ASSERT(k <= want.level || want.near_boundary);
+            if (!want.near_boundary) RC_ASSERT(k == want.level);
+        } else {
+            const ref::Result want = ref::decide(c, s.h, s.r, &tracks);
+            RC_ASSERT((got.faults != 0u) == want.fault);
+            RC_ASSERT(got.raw_mode <= want.mode);
+            if (!want.near_boundary) RC_ASSERT(got.raw_mode == want.mode);
+            if (got.has_pair && got.pair.robot != SSM_NO_INDEX && !want.fault && !want.near_boundary) {
+                const long double m = got.raw_mode == SSM_MODE_STOP ? want.min_margin_stop : want.min_margin_red;
+                RC_ASSERT(std::fabs((long double)got.margin_m - m) < 1e-9L);
+            }
+        }
+        if (got.faults == 0u) tracks.accept(c, s.h);
+    }
+}
+
 // ---- Model-based test of the resume rules (REQ-KER-011/012/022/023) ----
 // The reference keeps the whole history and decides from it.
 namespace {

@@ -237,6 +237,49 @@ TEST(Scenarios, AWristApproachSlowsThenStopsTheRobotAndItResumes) {
     EXPECT_EQ(0u, a.r.summary["ground_truth"]["violation_count"].get<size_t>()) << a.r.summary["ground_truth"].dump();
 }
 
+// Scenario A with the reachability bound (examples/paper/scenario_a_reach.json):
+// the tracker gives the operator an id, and the frames where a keypoint
+// missing for a moment was bounded through the skeleton and stopped the
+// robot no longer stop it; the ground-truth check still passes.
+// Verifies: REQ-KER-072, REQ-PER-011
+TEST(Scenarios, AWithTheReachBoundDropoutsNoLongerStopTheRobot) {
+    const ScenarioRun plain = scenario("wrist", "scenario_a.json");
+    const ScenarioRun reach = scenario("wrist", "scenario_a_reach.json");
+    auto stops_by = [](const ScenarioRun& run, const std::string& cause) {
+        size_t n = 0;
+        for (const auto& rec : run.r.records) n += rec.decision.raw_mode == SSM_MODE_STOP && rec.cause == cause;
+        return n;
+    };
+    // A STOP of one or two frames between frames that are not STOP: a dropout, not an approach.
+    auto short_stops = [](const ScenarioRun& run) {
+        const auto& R = run.r.records;
+        size_t n = 0;
+        for (size_t k = 1; k + 2 < R.size(); ++k) {
+            const auto stop = [&](size_t i) { return R[i].decision.raw_mode == SSM_MODE_STOP; };
+            if (!stop(k - 1) && stop(k) && (!stop(k + 1) || !stop(k + 2)) && R[k].cause != "measured") ++n;
+        }
+        return n;
+    };
+    std::printf("[ scenario A ] short STOPs (1-2 frames) from missing keypoints: %zu, with the reach bound %zu\n",
+                short_stops(plain), short_stops(reach));
+    const size_t skeleton_before = stops_by(plain, "bounded_missing"), skeleton_after = stops_by(reach, "bounded_missing");
+    std::printf("[ scenario A ] STOP frames from a missing keypoint's skeleton bound: %zu, with the reach bound %zu "
+                "(by the reach bound: %zu); measured: %zu, %zu\n",
+                skeleton_before, skeleton_after, stops_by(reach, "reach_missing"), stops_by(plain, "measured"),
+                stops_by(reach, "measured"));
+    EXPECT_GT(short_stops(plain), 0u);   // the three one-frame STOPs of scenario A ...
+    EXPECT_EQ(0u, short_stops(reach));    // ... are gone with the tracked person's reach bound
+    EXPECT_GT(skeleton_before, 0u);
+    EXPECT_LT(skeleton_after + stops_by(reach, "reach_missing"), skeleton_before);
+    size_t reached = 0;
+    for (const auto& rec : reach.r.records) reached += (rec.decision.flags & SSM_FLAG_MISSING_REACH) != 0u;
+    EXPECT_GT(reached, 0u);  // the tracker's ids reached the kernel
+    EXPECT_TRUE(reach.r.summary["by_cause"].contains("reach_missing"));
+    EXPECT_FALSE(plain.r.summary["by_cause"].contains("reach_missing"));
+    EXPECT_EQ("PASS", reach.r.summary["ground_truth"]["verdict"].get<std::string>()) << reach.r.summary["ground_truth"].dump();
+    EXPECT_EQ(0u, reach.r.summary["ground_truth"]["violation_count"].get<size_t>());
+}
+
 // Verifies: REQ-SIM-006
 TEST(Scenarios, BTheHeadTriggersAtALargerDistanceThanTheWrist) {
     const ScenarioRun b = scenario("head", "scenario_b.json");

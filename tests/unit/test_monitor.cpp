@@ -979,8 +979,12 @@ TEST(SpeedPolicyIso, FallsMonotonicallyAndReachesZeroByTheFirstLevelsThreshold) 
             if (d > 0.15 + 0.2 + 0.1 * l + 1e-9) { want = l / 4.0; break; }
             if (d > 0.15 + 0.2 + 0.1 * l - 1e-9) { want = -1.0; break; }  // too near a boundary to say
         }
-        if (want >= 0.0) EXPECT_EQ(want, out.speed_fraction) << "at " << d;
-        if (d <= 0.45) EXPECT_EQ(0.0, out.speed_fraction) << "at " << d;
+        if (want >= 0.0) {
+            EXPECT_EQ(want, out.speed_fraction) << "at " << d;
+        }
+        if (d <= 0.45) {
+            EXPECT_EQ(0.0, out.speed_fraction) << "at " << d;
+        }
     }
 }
 
@@ -1113,10 +1117,13 @@ TEST(ReachBound, ATrackedDropoutIsBoundedWhereItWasLastSeen) {
             EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
             EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_REACH);
         } else {
+            // Both bounds hold; the pair takes the tighter (reach: 0.92 > 0.4).
             EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode);
             EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_REACH);
-            EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+            EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+            EXPECT_EQ(0u, d.flags & SSM_FLAG_PAIR_REACH);  // type 1 (0.7, measured) decides
             EXPECT_STREQ("MISSING_REACH", ssm_flag_name(SSM_FLAG_MISSING_REACH));
+            EXPECT_STREQ("PAIR_REACH", ssm_flag_name(SSM_FLAG_PAIR_REACH));
         }
     }
 }
@@ -1140,7 +1147,9 @@ TEST(ReachBound, GrowsWithTheAgeAndEndsAtTheGap) {
 // A larger human speed never relaxes a decision (REQ-KER-072).
 // Verifies: REQ-KER-072
 TEST(ReachBound, AFasterHumanIsNeverLessSevere) {
-    Reach slow(reach_config(1.0)), fast(reach_config(3.0));
+    ssm_config cs = reach_config(1.0), cf = reach_config(3.0);
+    cs.n_limbs = cf.n_limbs = 0;  // the reach bound alone
+    Reach slow(cs), fast(cf);
     for (Reach* f : {&slow, &fast}) f->at2(0.8, 2.0, 3);
     for (long long dt : {50, 50, 50}) {
         const ssm_decision a = slow.at2(-1.0, 2.0, 3, dt * kMs), b = fast.at2(-1.0, 2.0, 3, dt * kMs);
@@ -1152,24 +1161,46 @@ TEST(ReachBound, AFasterHumanIsNeverLessSevere) {
 }
 
 // Verifies: REQ-KER-072
-TEST(ReachBound, WithinTheGapItReplacesTheSkeletonBound) {
-    // 1.6 m/s * 0.19 s = 0.304 m, wider than the skeleton's 0.3 m: still the
-    // reach bound within the gap (monotone in v_h), 1.0 - 0.304 > 0.55.
-    Reach f(reach_config(1.6, 0.2));
-    f.at2(1.0, 0.5, 5);
-    ssm_decision d = f.at2(-1.0, 0.5, 5, 190 * kMs);
-    EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+TEST(ReachBound, EachPairTakesTheTighterOfBothBounds) {
+    // The skeleton bound is tighter: 3.0 m/s * 0.19 s = 0.57 around 1.0 gives
+    // 0.43 (REDUCED alone); type 1 at 2.0 less 0.3 gives 1.7: NORMAL.
+    Reach f(reach_config(3.0, 0.2));
+    f.at2(1.0, 2.0, 5);
+    ssm_decision d = f.at2(-1.0, 2.0, 5, 190 * kMs);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
     EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_REACH);
-    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.raw_mode);  // type 1 itself at 0.5 <= 0.55
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode);
+    EXPECT_EQ(0u, d.pair.human);  // type 0 decides (1.7 - 0.35 < 2.0 - 0.35), by the skeleton
+    EXPECT_NEAR(1.7, d.distance_m, 1e-12);
+    EXPECT_EQ(0u, d.flags & SSM_FLAG_PAIR_REACH);
+    // The reach bound is tighter: 1.6 * 0.05 = 0.08 around 1.0 gives 0.92,
+    // the skeleton 1.2 - 0.3 = 0.9; type 0 decides through the reach bound.
+    Reach g(reach_config());
+    g.at2(1.0, 1.2, 5);
+    d = g.at2(-1.0, 1.2, 5);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode);
+    EXPECT_EQ(0u, d.pair.human);
+    EXPECT_NEAR(0.92, d.distance_m, 1e-12);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_PAIR_REACH);
+    // A pair is violated only when it violates both: last seen at 0.4, the
+    // reach bound alone gives 0.4 - 0.08 = 0.32 <= S_d (STOP), the skeleton
+    // 0.9 - 0.3 = 0.6 > S_d_red: NORMAL.
+    Reach b(reach_config());
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), b.at2(0.4, 0.9, 5).raw_mode);
+    d = b.at2(-1.0, 0.9, 5);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_REACH);
+    EXPECT_NEAR(0.6, d.distance_m, 1e-12);
     // Without limbs a tracked dropout is bounded; an untracked one stops.
     ssm_config c = reach_config();
     c.n_limbs = 0;
-    Reach g(c);
-    g.at2(1.0, 0.9, 5);
-    d = g.at2(-1.0, 0.9, 5);
+    Reach n(c);
+    n.at2(1.0, 0.9, 5);
+    d = n.at2(-1.0, 0.9, 5);
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode);
     EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_UNBOUNDED);
-    d = g.at2(-1.0, 0.9, 0);
+    EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+    d = n.at2(-1.0, 0.9, 0);
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.raw_mode);
     EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_UNBOUNDED);
     // The missing-keypoint policy STOP ignores both bounds.
@@ -1223,5 +1254,9 @@ TEST(ReachBound, AlsoUnderTheIsoSpeedPolicy) {
     // Tracked: within 0.08 of 1.0: 0.92 > 0.75: full speed; untracked: the
     // skeleton's 1.2 - 0.3 = 0.9 > 0.75 as well, so move the neighbour nearer.
     EXPECT_EQ(1.0, f.at2(-1.0, 1.2, 9).speed_fraction);
+    // With the neighbour at 0.9 the skeleton alone (0.6) clears level 2 only;
+    // the reach bound (0.92) clears the top level, and either suffices.
+    EXPECT_EQ(1.0, f.at2(1.0, 0.9, 9).speed_fraction);
+    EXPECT_EQ(1.0, f.at2(-1.0, 0.9, 9).speed_fraction);
     EXPECT_EQ(0.5, f.at2(-1.0, 0.9, 0).speed_fraction);  // 0.9 - 0.3 = 0.6: level 2 (0.55)
 }

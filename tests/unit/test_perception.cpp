@@ -1,7 +1,7 @@
 // Perception adapters: camera model (six distortion models), intrinsics
 // loaders, OpenPose and COCO-17 readers on real fixtures, depth lifting,
 // camera-to-robot calibration.
-// Verifies: REQ-PER-001, REQ-PER-002, REQ-PER-003, REQ-PER-004, REQ-PER-009, REQ-PER-010
+// Verifies: REQ-PER-001, REQ-PER-002, REQ-PER-003, REQ-PER-004, REQ-PER-009, REQ-PER-010, REQ-PER-011
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
@@ -15,6 +15,7 @@
 #include "ssm/perception/lift.hpp"
 #include "ssm/perception/openpose.hpp"
 #include "ssm/perception/session.hpp"
+#include "ssm/perception/tracking.hpp"
 #include "ssm/config/keypoint_sets.hpp"
 #include "ssm/model/body.hpp"
 
@@ -516,4 +517,44 @@ TEST(Skeleton, LimbsAreTheConfigurationsDefaultLimbs) {
         EXPECT_NE("neck", l.a);
         EXPECT_NE("neck", l.b);
     }
+}
+
+// ---- Person tracking (REQ-PER-011)
+namespace {
+ssm::perception::Person3D person_at(double x, double y, int present = 3) {
+    ssm::perception::Person3D p;
+    p.kp.resize(4);
+    for (int i = 0; i < present; ++i) {
+        p.kp[size_t(i)].present = true;
+        p.kp[size_t(i)].p = Eigen::Vector3d(x + 0.1 * i, y, 1.0);
+    }
+    return p;
+}
+}  // namespace
+
+// Verifies: REQ-PER-011
+TEST(Tracking, IdsFollowPersonsAcrossFrames) {
+    ssm::perception::PersonTracker tr;
+    EXPECT_EQ((std::vector<uint32_t>{1, 2}), tr.assign(0.0, {person_at(0, 0), person_at(2, 0)}));
+    // Listed in the other order and moved a little: the ids follow the persons.
+    EXPECT_EQ((std::vector<uint32_t>{2, 1}), tr.assign(0.1, {person_at(2.1, 0), person_at(0.1, 0)}));
+    // A person with no present keypoint is untracked; a third person is new.
+    EXPECT_EQ((std::vector<uint32_t>{1, 0, 3}), tr.assign(0.2, {person_at(0.2, 0), person_at(5, 5, 0), person_at(4, 4)}));
+    // Beyond the gate (0.5 m + 2 m/s * 0.1 s): a new id, never a reused one.
+    EXPECT_EQ((std::vector<uint32_t>{4}), tr.assign(0.3, {person_at(1.0, 0)}));
+    // Within the gate grown by the time since the track was seen (0.5 + 2 * 0.3).
+    EXPECT_EQ((std::vector<uint32_t>{2}), tr.assign(0.4, {person_at(3.0, 0)}));
+}
+
+// Verifies: REQ-PER-011
+TEST(Tracking, NearestPairsFirstAndTracksExpire) {
+    ssm::perception::TrackerParams p;
+    p.max_gap_s = 0.5;
+    ssm::perception::PersonTracker tr(p);
+    EXPECT_EQ((std::vector<uint32_t>{1, 2}), tr.assign(0.0, {person_at(0, 0), person_at(0.6, 0)}));
+    // Both persons within both gates: the nearest pair (the second person and
+    // track 2, 0.05 m) is taken first, though track 2 is the first person's nearest too.
+    EXPECT_EQ((std::vector<uint32_t>{1, 2}), tr.assign(0.05, {person_at(0.4, 0), person_at(0.55, 0)}));
+    // Unseen for longer than the gap: the track is gone.
+    EXPECT_EQ((std::vector<uint32_t>{3}), tr.assign(0.7, {person_at(0.2, 0)}));
 }

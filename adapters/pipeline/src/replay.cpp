@@ -20,6 +20,7 @@
 #include "ssm/pipeline/frames.hpp"
 #include "ssm/pipeline/ground_truth.hpp"
 #include "ssm/pipeline/plot.hpp"
+#include "ssm/perception/tracking.hpp"
 #include "ssm/robots/joint_log.hpp"
 #include "ssm/robots/robots.hpp"
 #include "ssm/robots/sim_nao.hpp"
@@ -29,13 +30,17 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 json frame_json(double t, const std::vector<std::string>& names, const std::vector<perception::Person3D>& persons,
-                const std::vector<std::string>* joint_names, const std::vector<double>* q, double joints_t) {
+                const std::vector<std::string>* joint_names, const std::vector<double>* q, double joints_t,
+                const std::vector<uint32_t>* ids) {
     json frame = {{"t", t}, {"persons", json::array()}};
-    for (const auto& p : persons) {
+    for (size_t n = 0; n < persons.size(); ++n) {
+        const auto& p = persons[n];
         json kp = json::object();
         for (size_t i = 0; i < p.kp.size() && i < names.size(); ++i)
             if (p.kp[i].present) kp[names[i]] = {p.kp[i].p.x(), p.kp[i].p.y(), p.kp[i].p.z(), p.kp[i].confidence};
-        frame["persons"].push_back({{"keypoints", kp}});
+        json person = {{"keypoints", kp}};
+        if (ids && n < ids->size() && (*ids)[n] != 0u) person["id"] = (*ids)[n];
+        frame["persons"].push_back(person);
     }
     if (joint_names && q) {
         json jv = json::object();
@@ -182,6 +187,12 @@ public:
     ReplayResult run() {
         check_request();
         start_kernel();
+        if (cc_.kernel->reach_speed_m_s > 0.0) {  // REQ-PER-011: the tracker's gap is the bound's
+            perception::TrackerParams tp;
+            tp.speed_m_s = cc_.kernel->reach_speed_m_s;
+            tp.max_gap_s = cc_.kernel->reach_gap_s;
+            tracker_.emplace(tp);
+        }
         thresholds();
         between_checked_ = o_.closed_loop && src_.script.has_value();
         for (size_t k = 0; k < src_.frames; ++k) {
@@ -280,8 +291,13 @@ private:
         const std::optional<double> joints_t = joints(rec);
         const auto persons = perception::lift_frame(src_.session, in_.keypoints, in_.depth);
         counts_.add(persons);
+        // Person ids only for a cell with the reachability bound (REQ-KER-072):
+        // other cells' frames stay as they were.
+        std::vector<uint32_t> ids;
+        if (tracker_) ids = tracker_->assign(in_.t, persons);
         const std::string line = frame_json(in_.t, names_, persons, joints_t ? &arm_ : nullptr,
-                                            joints_t ? &rec.joints : nullptr, joints_t.value_or(0))
+                                            joints_t ? &rec.joints : nullptr, joints_t.value_or(0),
+                                            tracker_ ? &ids : nullptr)
                                      .dump();
         const LineResult lr = step_line(*mon_, cc_, line, scratch_, last_now_);
         rec.decision = lr.decision;
@@ -336,11 +352,10 @@ private:
         if (d.flags & SSM_FLAG_MISSING_UNBOUNDED) return "unbounded_person";
         if (d.has_pair && d.pair.person < persons.size()) {
             const auto it = std::find(names_.begin(), names_.end(), cc_.human.at(d.pair.human));
-            // A missing keypoint: the reachability bound's when the step used
-            // only that bound, else the skeleton's (REQ-KER-072).
+            // A missing keypoint: the reachability bound's when the deciding
+            // pair's distance is that bound's, else the skeleton's (REQ-KER-072).
             if (it != names_.end() && !counts_as_present(persons[d.pair.person], size_t(it - names_.begin())))
-                return (d.flags & SSM_FLAG_MISSING_REACH) && !(d.flags & SSM_FLAG_MISSING_BOUNDED) ? "reach_missing"
-                                                                                                 : "bounded_missing";
+                return (d.flags & SSM_FLAG_PAIR_REACH) ? "reach_missing" : "bounded_missing";
         }
         return "measured";
     }
@@ -538,6 +553,8 @@ private:
     int64_t last_now_ = 0;
     ReplayFrameIn in_;
     perception::LiftCounts counts_;  // every missing keypoint counted by reason (REQ-PER-010)
+    // Tracks persons when the cell bounds missing keypoints by their reach.
+    std::optional<perception::PersonTracker> tracker_;
 };
 }  // namespace
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/reference/reference_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ref {
@@ -72,34 +73,98 @@ bool has_fault(const ssm_config& c, const ssm_human_input& h, const ssm_robot_in
             std::fabs(v.y_m) > 100 || std::fabs(v.z_m) > 100)
             fault = true;
     }
+    for (uint32_t p = 0; p < np; ++p)  // one tracked id, two persons
+        for (uint32_t q = p + 1; q < np; ++q)
+            if (h.persons[p].id != 0 && h.persons[p].id == h.persons[q].id) fault = true;
     return fault;
 }
 
-// Human type i (measured at `hp`, or bounded through the skeleton by L) against every robot keypoint.
-void compare_pairs(const ssm_config& c, const ssm_robot_input& r, uint32_t i, const ssm_vec3& hp, long double L,
-                   Result& res) {
+// One bound of a human keypoint: a position and the radius around it.
+struct Bound {
+    ssm_vec3 at;
+    long double radius;
+};
+
+// The pair's level and margins for one bound.
+struct PairEval {
+    uint32_t level;
+    long double margin_stop, margin_red;
+    bool near;
+};
+PairEval eval_pair(const ssm_config& c, const ssm_vec3& rk, uint32_t i, uint32_t j, const Bound& b) {
     const long double band = 2.0L * SSM_SQUARED_MARGIN_M2;
+    const long double dx = (long double)b.at.x_m - rk.x_m;
+    const long double dy = (long double)b.at.y_m - rk.y_m;
+    const long double dz = (long double)b.at.z_m - rk.z_m;
+    const long double d2 = dx * dx + dy * dy + dz * dz;
+    const long double d = std::sqrt(d2);
+    const long double td = s_d(c, i, j) + b.radius, tr = s_d_red(c, i, j) + b.radius;
+    PairEval e{SSM_MODE_NORMAL, d - td, d - tr, std::fabs(d2 - td * td) <= band || std::fabs(d2 - tr * tr) <= band};
+    if (d <= td) e.level = SSM_MODE_STOP;
+    else if (d <= tr) e.level = SSM_MODE_REDUCED;
+    return e;
+}
+
+// Human type i, within each of its bounds (measured: one of radius 0), against
+// every robot keypoint: every bound holds, so each pair takes the least severe
+// level and the largest margins over them.
+void compare_pairs(const ssm_config& c, const ssm_robot_input& r, uint32_t i, const std::vector<Bound>& bounds,
+                   Result& res) {
     for (uint32_t j = 0; j < c.n_robot; ++j) {
-        const long double dx = (long double)hp.x_m - r.kp[j].x_m;
-        const long double dy = (long double)hp.y_m - r.kp[j].y_m;
-        const long double dz = (long double)hp.z_m - r.kp[j].z_m;
-        const long double d2 = dx * dx + dy * dy + dz * dz;
-        const long double d = std::sqrt(d2);
-        const long double td = s_d(c, i, j) + L, tr = s_d_red(c, i, j) + L;
-        if (std::fabs(d2 - td * td) <= band || std::fabs(d2 - tr * tr) <= band)
-            res.near_boundary = true;
-        uint32_t level = SSM_MODE_NORMAL;
-        if (d <= td) level = SSM_MODE_STOP;
-        else if (d <= tr) level = SSM_MODE_REDUCED;
-        if (level < res.mode) res.mode = level;
+        PairEval best{SSM_MODE_STOP, -1e9L, -1e9L, false};
+        for (const Bound& b : bounds) {
+            const PairEval e = eval_pair(c, r.kp[j], i, j, b);
+            best.level = std::max(best.level, e.level);
+            best.margin_stop = std::max(best.margin_stop, e.margin_stop);
+            best.margin_red = std::max(best.margin_red, e.margin_red);
+            best.near = best.near || e.near;
+        }
+        res.near_boundary = res.near_boundary || best.near;
+        res.mode = std::min(res.mode, best.level);
         res.any_pair = true;
-        if (d - td < res.min_margin_stop) res.min_margin_stop = d - td;
-        if (d - tr < res.min_margin_red) res.min_margin_red = d - tr;
+        res.min_margin_stop = std::min(res.min_margin_stop, best.margin_stop);
+        res.min_margin_red = std::min(res.min_margin_red, best.margin_red);
     }
+}
+
+// The reach bound of type i of the person with `id` at capture time now, if any.
+bool reach_bound(const ssm_config& c, const Tracks* tracks, uint32_t id, uint32_t i, int64_t now, Bound& out) {
+    const Track* t = tracks != nullptr && c.reach_speed_m_s > 0 ? tracks->find(id) : nullptr;
+    if (t == nullptr || !t->seen[i]) return false;
+    // Times in whole nanoseconds, the gap as the configuration's seconds times 1e9, truncated.
+    const int64_t age_ns = now - t->t_ns[i];
+    if (age_ns > int64_t(c.reach_gap_s * 1e9)) return false;
+    out = Bound{t->p[i], (long double)c.reach_speed_m_s * ((long double)age_ns / 1e9L)};
+    return true;
 }
 }  // namespace
 
-Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r) {
+const Track* Tracks::find(uint32_t id) const {
+    for (const Track& t : list)
+        if (id != 0 && t.id == id) return &t;
+    return nullptr;
+}
+
+void Tracks::accept(const ssm_config& c, const ssm_human_input& h) {
+    std::vector<Track> next;
+    for (uint32_t p = 0; p < h.n_persons && p < SSM_MAX_PERSONS; ++p) {
+        const ssm_person& person = h.persons[p];
+        if (person.id == 0) continue;
+        const Track* old = find(person.id);
+        Track t = old != nullptr ? *old : Track{person.id, std::vector<bool>(c.n_human, false),
+                                               std::vector<ssm_vec3>(c.n_human), std::vector<int64_t>(c.n_human, 0)};
+        for (uint32_t i = 0; i < c.n_human; ++i)
+            if (person.kp[i].valid == 1 && person.kp[i].confidence >= c.min_confidence) {
+                t.seen[i] = true;
+                t.p[i] = person.kp[i].p;
+                t.t_ns[i] = h.capture_ns;
+            }
+        next.push_back(t);
+    }
+    list = next;
+}
+
+Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r, const Tracks* tracks) {
     Result res{SSM_MODE_NORMAL, false, false, 1e9L, 1e9L, false};
     // Faults first: anything the kernel cannot vouch for.
     res.fault = has_fault(c, h, r);
@@ -114,32 +179,37 @@ Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_inp
             return person.kp[i].valid == 1 && person.kp[i].confidence >= c.min_confidence;
         };
         for (uint32_t i = 0; i < c.n_human; ++i) {
-            uint32_t src = i;
-            long double L = 0;
-            if (!is_present(i)) {
-                bool found = false;
-                if (c.missing_policy == SSM_MISSING_SKELETON) {
-                    const auto paths = skeleton_paths(c, i);
-                    for (uint32_t n = 0; n < c.n_human; ++n)
-                        if (n != i && paths[n] > 0 && is_present(n) && (!found || paths[n] < L)) {
-                            found = true;
-                            src = n;
-                            L = paths[n];
-                        }
-                }
-                if (!found) {
-                    res.mode = SSM_MODE_STOP;
-                    continue;
-                }
+            std::vector<Bound> bounds;
+            if (is_present(i)) {
+                bounds.push_back(Bound{person.kp[i].p, 0});
+            } else if (c.missing_policy == SSM_MISSING_SKELETON) {
+                const auto paths = skeleton_paths(c, i);
+                int src = -1;
+                for (uint32_t n = 0; n < c.n_human; ++n)
+                    if (n != i && paths[n] > 0 && is_present(n) && (src < 0 || paths[n] < paths[uint32_t(src)]))
+                        src = int(n);
+                // Neighbours whose paths tie (within rounding) are each a sound
+                // bound and the kernel may take any: take them all, and say so.
+                for (uint32_t n = 0; src >= 0 && n < c.n_human; ++n)
+                    if (n != i && paths[n] > 0 && is_present(n) && paths[n] - paths[uint32_t(src)] <= 1e-9L) {
+                        if (int(n) != src) res.near_boundary = true;
+                        bounds.push_back(Bound{person.kp[n].p, paths[n]});
+                    }
+                Bound reach{};
+                if (reach_bound(c, tracks, person.id, i, h.capture_ns, reach)) bounds.push_back(reach);
             }
-            compare_pairs(c, r, i, person.kp[src].p, L, res);
+            if (bounds.empty()) {
+                res.mode = SSM_MODE_STOP;
+                continue;
+            }
+            compare_pairs(c, r, i, bounds, res);
         }
     }
     return res;
 }
 
 // Implements: REQ-KER-071 (reference)
-IsoLevel decide_iso(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r) {
+IsoLevel decide_iso(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r, const Tracks* tracks) {
     IsoLevel out{0u, false, false};
     const uint32_t top = c.n_speed_levels - 1u;
     for (uint32_t k = top; k >= 1u; --k) {
@@ -148,7 +218,7 @@ IsoLevel decide_iso(const ssm_config& c, const ssm_human_input& h, const ssm_rob
         ck.n_speed_levels = 0u;
         ck.min_speed_fraction = 0.0;
         ck.s_p_m = ck.s_p_red_m = c.speed_s_p_m[k];
-        const Result at = decide(ck, h, r);
+        const Result at = decide(ck, h, r, tracks);
         out.near_boundary = out.near_boundary || at.near_boundary;
         if (at.fault) {
             out.fault = true;

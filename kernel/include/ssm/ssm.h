@@ -146,7 +146,8 @@ typedef enum ssm_speed_policy {
 #define SSM_FLAG_HOLDING 0x0004u           /* clear, waiting for the hold time to resume */
 #define SSM_FLAG_LATCHED 0x0008u           /* a latched fault holds STOP (manual restart) */
 #define SSM_FLAG_MISSING_REACH 0x0010u     /* a missing keypoint was bounded by where it was last seen (REQ-KER-072) */
-#define SSM_FLAG_COUNT 5u                  /* the flags are bits 0 .. SSM_FLAG_COUNT - 1 */
+#define SSM_FLAG_PAIR_REACH 0x0020u        /* the deciding pair's distance is that reachability bound's */
+#define SSM_FLAG_COUNT 6u                  /* the flags are bits 0 .. SSM_FLAG_COUNT - 1 */
 
 /* ---------------------------------------------------------- configuration */
 typedef struct ssm_pair_offset {

@@ -87,8 +87,10 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
 void write_replay(const std::string& dir, const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o,
                   const ReplayResult& r);
 
-// A frame line for `ssm monitor` from lifted persons and joint values.
+// A frame line for `ssm monitor` from lifted persons and joint values; with
+// `ids`, each person's tracker id ("id", left out when 0 = untracked).
 nlohmann::json frame_json(double t, const std::vector<std::string>& names, const std::vector<perception::Person3D>& persons,
-                          const std::vector<std::string>* joint_names, const std::vector<double>* q, double joints_t);
+                          const std::vector<std::string>* joint_names, const std::vector<double>* q, double joints_t,
+                          const std::vector<uint32_t>* ids = nullptr);
 
 }  // namespace ssm::pipeline

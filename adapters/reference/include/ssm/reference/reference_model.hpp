@@ -26,7 +26,26 @@ long double s_d_red(const ssm_config& c, uint32_t i, uint32_t j);
 // Shortest path lengths over the limbs from type `from` (negative = unreachable).
 std::vector<long double> skeleton_paths(const ssm_config& c, uint32_t from);
 
-Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r);
+// Where and when the steps so far saw each keypoint type of each tracked
+// person (REQ-KER-072), kept as the specification states it: the tracks of
+// the last accepted step; a person absent from it loses its track.
+struct Track {
+    uint32_t id = 0;
+    std::vector<bool> seen;
+    std::vector<ssm_vec3> p;
+    std::vector<int64_t> t_ns;
+};
+struct Tracks {
+    std::vector<Track> list;
+    const Track* find(uint32_t id) const;
+    void accept(const ssm_config& c, const ssm_human_input& h);  // after an accepted step
+};
+
+// With `tracks` and the bound on (reach_speed_m_s > 0), a missing keypoint
+// seen within the gap is bounded by where it was seen, widened by the reach,
+// beside the skeleton bound: each pair takes the less severe of the two.
+Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r,
+              const Tracks* tracks = nullptr);
 
 // The iso15066 speed policy's level from the data alone (REQ-KER-071): the
 // largest level k >= 1 whose thresholds (S_d with S_p = speed_s_p_m[k], in
@@ -38,6 +57,7 @@ struct IsoLevel {
     bool fault;
     bool near_boundary;
 };
-IsoLevel decide_iso(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r);
+IsoLevel decide_iso(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r,
+                    const Tracks* tracks = nullptr);
 
 }  // namespace ref
