@@ -132,6 +132,40 @@ TEST(CellConfig, IsoSpeedPolicyFillsTheSpeedTable) {
     EXPECT_EQ(0u, pc.kernel->n_speed_levels);
 }
 
+// Verifies: REQ-CFG-016
+TEST(CellConfig, ManufacturersStoppingTableAndItsRefusals) {
+    const std::string base = R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18"},
+      "robot":{"keypoints":[{"name":"tool","r_compen":0.05}]},
+      "separation":{"iso15066":{"v_h":2.0,"v_r":1.0,"T_r":0.1,TABLE},
+                    "speed_policy":"iso15066","speed_levels":5}})";
+    auto with = [&](const std::string& t) { return std::string(base).replace(base.find("TABLE"), 5, t); };
+    const CellConfig cc = parse_cell_config(with(R"("stopping_table":[{"speed":0.25,"T_s":0.1,"distance":0.0125},
+        {"speed":0.5,"T_s":0.2,"distance":0.05},{"speed":1.0,"T_s":0.45,"distance":0.22}])"), "t.json");
+    EXPECT_NEAR(0.4125 + 1e-9, cc.kernel->speed_s_p_m[0], 1e-12);  // S_p(0): the first sample
+    EXPECT_NEAR(1.395 + 1e-9, cc.kernel->speed_s_p_m[3], 1e-12);   // 0.75 m/s: the 1.0 m/s sample
+    EXPECT_NEAR(1.42, cc.kernel->s_p_red_m, 1e-12);
+    auto refusal = [&](const std::string& t) {
+        try {
+            (void)parse_cell_config(with(t), "t.json");
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_EQ("t.json: /separation/iso15066/stopping_table/1: {\"T_s\":0.1,\"distance\":0.22,\"speed\":1.0}: "
+              "T_s decreases with speed (a table that does not bound the speeds between its samples)",
+              refusal(R"("stopping_table":[{"speed":0.5,"T_s":0.2,"distance":0.05},{"speed":1.0,"T_s":0.1,"distance":0.22}])"));
+    EXPECT_EQ("t.json: /separation/iso15066/stopping_table: [{\"T_s\":0.2,\"distance\":0.05,\"speed\":0.5}]: "
+              "the last sample's speed is below v_r (the table must cover full speed)",
+              refusal(R"("stopping_table":[{"speed":0.5,"T_s":0.2,"distance":0.05}])"));
+    EXPECT_EQ("t.json: /separation/iso15066/stopping_table/0/time: 0.2: unknown key",
+              refusal(R"("stopping_table":[{"speed":1.0,"time":0.2,"T_s":0.2,"distance":0.05}])"));
+    EXPECT_EQ("t.json: /separation/iso15066/stopping_table: []: needs at least one sample",
+              refusal(R"("stopping_table":[])"));
+    EXPECT_NE(std::string::npos, refusal(R"("deceleration":1.0,"stopping_table":[{"speed":1.0,"T_s":0.2,"distance":0.05}])")
+                                     .find("give either a stopping table, or a deceleration"));
+}
+
 // Verifies: REQ-CFG-015
 TEST(CellConfig, ReachBoundWithTheDataAgeAsDefaultGap) {
     const std::string base = R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18",REACH},

@@ -1,5 +1,5 @@
 // Golden tests of the ISO/TS 15066 arithmetic, hand-computed in spec/iso15066.md.
-// Verifies: REQ-CFG-010, REQ-CFG-011, REQ-CFG-012
+// Verifies: REQ-CFG-010, REQ-CFG-011, REQ-CFG-012, REQ-CFG-016
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
@@ -148,4 +148,51 @@ TEST(Iso15066, SpeedTableUsesReducedStoppingDataOnlyUpToThatSpeed) {
     // 0.4 m/s (k = 4) the full-speed data: 2.0 (0.2 + 0.4) + 0.4 * 0.2 + 0.16.
     EXPECT_NEAR(1.44 + 1e-9, t[4], kTol);
     for (size_t k = 1; k < t.size(); ++k) EXPECT_GE(t[k], t[k - 1]) << k;
+}
+
+// The manufacturer's stopping data as a table (ISO 10218-1 Annex B style):
+// each speed takes the first sample at or above it, by hand:
+// S_p(v) = 2.0 (0.1 + T_s) + 0.1 v + S_s.
+// Verifies: REQ-CFG-016
+TEST(Iso15066, StoppingTableBoundsEachSpeedByTheNextSample) {
+    IsoParams p;
+    p.v_h = 2.0; p.v_r = 1.0; p.T_r = 0.1;
+    p.stopping_table = {{0.25, 0.1, 0.0125}, {0.5, 0.2, 0.05}, {1.0, 0.45, 0.22}};
+    const std::vector<double> t = ssm::config::iso_speed_table(p, 5);  // 0, 0.25, 0.5, 0.75, 1.0 m/s
+    const double want[5] = {0.4125, 0.4375, 0.7, 1.395, 1.42};
+    for (int k = 0; k < 5; ++k) EXPECT_NEAR(want[k] + 1e-9, t[k], kTol) << k;
+    const auto r = derive_iso15066(p);
+    EXPECT_NEAR(1.42, r.full.S_p, kTol);
+    EXPECT_NEAR(0.7, r.reduced.S_p, kTol);  // v_r_reduced defaults to 0.5 v_r
+    EXPECT_NE(std::string::npos, r.full.stop_rule.find("stopping table")) << r.full.stop_rule;
+}
+
+// Verifies: REQ-CFG-016
+TEST(Iso15066, StoppingTablesThatDoNotBoundTheirSpeedsAreRefused) {
+    auto base = [] {
+        IsoParams p;
+        p.v_r = 1.0; p.T_r = 0.1;
+        p.stopping_table = {{0.5, 0.2, 0.05}, {1.0, 0.45, 0.22}};
+        return p;
+    };
+    struct Case { const char* why; IsoParams p; };
+    IsoParams a = base(); a.stopping_table[1].T_s = 0.1;         // T_s decreases
+    IsoParams b = base(); b.stopping_table[1].distance = 0.01;   // distance decreases
+    IsoParams c = base(); c.stopping_table[1].speed = 0.5;       // speeds must increase
+    IsoParams d = base(); d.v_r = 1.2;                           // does not cover full speed
+    IsoParams e = base(); e.deceleration = 2.0;                  // two kinds of stopping data
+    IsoParams f = base(); f.stopping_table[0].distance = -0.01;  // negative
+    IsoParams g = base(); g.stopping_table[0].speed = 0.0;       // a sample at speed 0
+    for (const Case& k : {Case{"sample 1: T_s decreases", a}, Case{"sample 1: distance decreases", b},
+                          Case{"sample 1: speeds must increase", c}, Case{"below v_r", d}, Case{"either", e},
+                          Case{"sample 0: distance must be", f}, Case{"sample 0: speed must be > 0", g}}) {
+        try {
+            (void)derive_iso15066(k.p);
+            ADD_FAILURE() << k.why << " accepted";
+        } catch (const std::invalid_argument& ex) {
+            const std::string m = ex.what();
+            EXPECT_EQ(0u, m.rfind("stopping_table: ", 0)) << m;
+            EXPECT_NE(std::string::npos, m.find(k.why)) << m;
+        }
+    }
 }

@@ -570,6 +570,19 @@ private:
         }
     }
 
+    // The manufacturer's stopping data: [{"speed": m/s, "T_s": s, "distance": m}, ...]
+    // (REQ-CFG-016); its order and monotonicity are checked by derive_iso15066.
+    void stopping_table(Obj& iso, IsoParams& p) {
+        const json& t = iso.array("stopping_table");
+        if (t.empty()) iso.fail("stopping_table", "[]", "needs at least one sample");
+        if (t.size() > 64) iso.fail("stopping_table", show(t), "more than 64 samples");
+        for (size_t k = 0; k < t.size(); ++k) {
+            Obj s(file_, t[k], iso.at("stopping_table") + "/" + std::to_string(k));
+            p.stopping_table.push_back(StopSample{s.number("speed"), s.number("T_s"), s.number("distance")});
+            s.finish();
+        }
+    }
+
     void iso15066(Obj& sep) {
         Obj iso = sep.object("iso15066");
         IsoParams p;
@@ -583,6 +596,7 @@ private:
         p.stopping_distance = iso.opt_number("stopping_distance");
         p.T_s_reduced = iso.opt_number("T_s_reduced");
         p.stopping_distance_reduced = iso.opt_number("stopping_distance_reduced");
+        if (iso.has("stopping_table")) stopping_table(iso, p);
         p.C = iso.number_or("C", 0.0);
         p.Z_d = iso.number_or("Z_d", 0.0);
         p.Z_r = iso.number_or("Z_r", 0.0);
@@ -592,9 +606,17 @@ private:
         } catch (const std::invalid_argument& e) {
             const std::string msg = e.what();
             const std::string param = msg.substr(0, msg.find(':'));
-            const std::string why = msg.substr(msg.find(':') + 2);
-            const std::string value = iso.raw().contains(param) ? show(iso.raw()[param]) : "(absent)";
-            throw ConfigError(file_, iso.at(param), value, why);
+            std::string why = msg.substr(msg.find(':') + 2);
+            std::string ptr = iso.at(param);
+            std::string value = iso.raw().contains(param) ? show(iso.raw()[param]) : "(absent)";
+            // "stopping_table: sample K: ..." names the sample.
+            if (param == "stopping_table" && why.rfind("sample ", 0) == 0) {
+                const size_t k = std::stoul(why.substr(7));
+                ptr += "/" + std::to_string(k);
+                value = show(iso.raw()[param][k]);
+                why = why.substr(why.find(':') + 2);
+            }
+            throw ConfigError(file_, ptr, value, why);
         }
         cc_.iso_params = p;
         k().s_p_m = cc_.iso->s_p_m;

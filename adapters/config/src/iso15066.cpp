@@ -1,4 +1,4 @@
-// Implements: REQ-CFG-010, REQ-CFG-011, REQ-CFG-012
+// Implements: REQ-CFG-010, REQ-CFG-011, REQ-CFG-012, REQ-CFG-016
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/config/iso15066.hpp"
 
@@ -22,7 +22,40 @@ struct Stop {
     std::string rule;
 };
 
+// The first sample of the manufacturer's table at or above speed v (the
+// table covers v_r, checked; stopping time and distance never decrease with
+// speed, checked, so the sample bounds every speed up to its own: ASM-10).
+Stop from_table(const IsoParams& p, double v) {
+    for (const StopSample& s : p.stopping_table) {
+        if (s.speed >= v) {
+            std::ostringstream rule;
+            rule << "manufacturer's stopping table: the sample at " << s.speed << " m/s (the first at or above "
+                 << v << " m/s)";
+            return {s.T_s, s.distance, rule.str()};
+        }
+    }
+    throw std::invalid_argument("stopping_table: no sample at or above " + std::to_string(v) + " m/s");
+}
+
+void check_table(const IsoParams& p) {
+    const auto& t = p.stopping_table;
+    require(!p.deceleration && !p.T_s && !p.stopping_distance && !p.T_s_reduced && !p.stopping_distance_reduced,
+            "stopping_table: give either a stopping table, or a deceleration, or stopping time and distance");
+    for (size_t k = 0; k < t.size(); ++k) {
+        const std::string at = "stopping_table: sample " + std::to_string(k) + ": ";
+        require(std::isfinite(t[k].speed) && t[k].speed > 0.0, at + "speed must be > 0");
+        require(std::isfinite(t[k].T_s) && t[k].T_s >= 0.0, at + "T_s must be finite and >= 0");
+        require(std::isfinite(t[k].distance) && t[k].distance >= 0.0, at + "distance must be finite and >= 0");
+        if (k == 0) continue;
+        require(t[k].speed > t[k - 1].speed, at + "speeds must increase");
+        require(t[k].T_s >= t[k - 1].T_s, at + "T_s decreases with speed (a table that does not bound the speeds between its samples)");
+        require(t[k].distance >= t[k - 1].distance, at + "distance decreases with speed (a table that does not bound the speeds between its samples)");
+    }
+    require(t.back().speed >= p.v_r, "stopping_table: the last sample's speed is below v_r (the table must cover full speed)");
+}
+
 Stop stopping(const IsoParams& p, double v, bool reduced) {
+    if (!p.stopping_table.empty()) return from_table(p, v);
     if (p.deceleration) {
         const double a = *p.deceleration;
         return {v / a, v * v / (2.0 * a), "constant deceleration: T_s = v/a, S_s = v^2/(2a)"};
@@ -96,7 +129,9 @@ IsoResult derive_iso15066(const IsoParams& p) {
     require(std::isfinite(p.C) && p.C >= 0.0, "C: must be finite and >= 0");
     require(std::isfinite(p.Z_d) && p.Z_d >= 0.0, "Z_d: must be finite and >= 0");
     require(std::isfinite(p.Z_r) && p.Z_r >= 0.0, "Z_r: must be finite and >= 0");
-    if (p.deceleration) {
+    if (!p.stopping_table.empty()) {
+        check_table(p);
+    } else if (p.deceleration) {
         require(std::isfinite(*p.deceleration) && *p.deceleration > 0.0, "deceleration: must be > 0");
         require(!p.T_s && !p.stopping_distance && !p.T_s_reduced && !p.stopping_distance_reduced,
                 "deceleration: give either a deceleration or stopping time and distance, not both");
@@ -115,8 +150,9 @@ IsoResult derive_iso15066(const IsoParams& p) {
         a = *p.deceleration;
     } else {
         // Constant-deceleration estimates from the full-speed stop; take the smaller.
-        const double a_t = *p.T_s > 0.0 ? p.v_r / *p.T_s : INFINITY;
-        const double a_d = *p.stopping_distance > 0.0 ? p.v_r * p.v_r / (2.0 * *p.stopping_distance) : INFINITY;
+        const double T_s = r.full.T_s, S_s = r.full.S_s;
+        const double a_t = T_s > 0.0 ? p.v_r / T_s : INFINITY;
+        const double a_d = S_s > 0.0 ? p.v_r * p.v_r / (2.0 * S_s) : INFINITY;
         a = std::min(a_t, a_d);
     }
     const double brake = std::isfinite(a) && a > 0.0 ? (p.v_r - v_red) / a : 0.0;

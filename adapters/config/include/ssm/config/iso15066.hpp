@@ -8,6 +8,14 @@
 
 namespace ssm::config {
 
+// One sample of the manufacturer's stopping data (ISO 10218-1 Annex B gives
+// stopping time and distance at several speeds, e.g. 33 %, 66 %, 100 %).
+struct StopSample {
+    double speed;     // robot speed, m/s (> 0)
+    double T_s;       // stopping time from that speed, s
+    double distance;  // stopping distance from that speed, m
+};
+
 struct IsoParams {
     std::optional<double> v_h;            // human approach speed, m/s (> 0); default ISO 13855
     double v_r = 0.0;                     // robot speed towards the human at full speed, m/s
@@ -19,6 +27,10 @@ struct IsoParams {
     std::optional<double> stopping_distance;          // at full speed, m
     std::optional<double> T_s_reduced;                // at reduced speed, s
     std::optional<double> stopping_distance_reduced;  // at reduced speed, m
+    // The manufacturer's stopping data instead of the above: speeds strictly
+    // increasing, the last at least v_r; time and distance never decreasing
+    // with speed. A speed v uses the first sample at or above v (ASM-10).
+    std::vector<StopSample> stopping_table;
     double C = 0.0;                       // intrusion distance (ISO 13855), m
     double Z_d = 0.0;                     // human position uncertainty of the sensing, m
     double Z_r = 0.0;                     // robot position uncertainty, m
@@ -48,9 +60,10 @@ IsoResult derive_iso15066(const IsoParams& p);
 
 // The iso15066 speed policy's table (spec/iso15066.md, REQ-CFG-014): for
 // k = 0..n-1, an upper bound on S_p at the speed k/(n-1) * v_r: the formula
-// in binary64 plus kIsoTableMargin for its rounding. Without a deceleration,
-// a speed above v_r_reduced uses the full-speed stopping data, one up to it
-// the reduced-speed data where given (else the full-speed data).
+// in binary64 plus kIsoTableMargin for its rounding. With a stopping table,
+// each speed its first sample at or above it; otherwise, without a
+// deceleration, a speed above v_r_reduced uses the full-speed stopping data,
+// one up to it the reduced-speed data where given (else the full-speed data).
 // Checks the parameters as derive_iso15066 does (throws std::invalid_argument).
 constexpr double kIsoTableMargin = 1e-9;  // m
 std::vector<double> iso_speed_table(const IsoParams& p, unsigned n);
