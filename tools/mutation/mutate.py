@@ -3,7 +3,7 @@
 and run against the kernel's own tests. Run on demand, not in the default test
 run (one mutant costs a rebuild of one kernel file and the test links).
 
-  mutate.py [--sample N] [--seed S] [--jobs J] [--list] [--out FILE]
+  mutate.py [--sample N] [--seed S] [--since REV] [--jobs J] [--list] [--out FILE]
 
 Operators: relational (< <= > >= == !=, each to its neighbours), logical
 (&& ||), arithmetic (+ - * /, binary only), boolean literals, and the integer
@@ -109,10 +109,15 @@ def parse_args():
     ap.add_argument("--rerun", metavar="RESULTS",
                     help="run only the survivors listed in RESULTS (matched by file, line and tokens); "
                          "a partial run, so INCOMPLETE; writes build/mutation/rerun.json unless --out")
+    ap.add_argument("--since", metavar="REV",
+                    help="run only the mutants on lines added or changed since the commit REV (the new code; "
+                         "with --sample, a sample of those); a partial run, so INCOMPLETE; writes "
+                         "build/mutation/since.json unless --out")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     if a.out is None:
-        a.out = os.path.join(ROOT, "build/mutation/rerun.json" if a.rerun else "tools/mutation/results.json")
+        a.out = os.path.join(ROOT, "build/mutation/rerun.json" if a.rerun else
+                             "build/mutation/since.json" if a.since else "tools/mutation/results.json")
     if a.sample < 0:
         ap.error("--sample must be >= 0")
     return ap, a
@@ -136,9 +141,30 @@ def load_equivalents(ap, allm):
     return equiv
 
 
+def changed_lines(ap, rev):
+    """{file: set of line numbers} of the kernel files' lines added or changed since rev (working tree)."""
+    r = subprocess.run(["git", "-C", ROOT, "diff", "-U0", rev, "--"] + FILES, capture_output=True, text=True)
+    if r.returncode != 0:
+        ap.error(f"--since {rev}: {r.stderr.strip()}")
+    out, cur = {}, None
+    for line in r.stdout.splitlines():
+        if line.startswith("+++ "):
+            cur = line[6:] if line.startswith("+++ b/") else None
+        m = re.match(r"@@ -\S+ \+(\d+)(?:,(\d+))? @@", line)
+        if m and cur:
+            start, n = int(m.group(1)), int(m.group(2) or "1")
+            out.setdefault(cur, set()).update(range(start, start + n))
+    return out
+
+
 def choose(ap, a, allm):
-    """All mutants, a seeded sample, or the survivors of an earlier results file."""
-    chosen = allm if a.sample == 0 else sorted(random.Random(a.seed).sample(allm, min(a.sample, len(allm))), key=lambda m: m["id"])
+    """All mutants, a seeded sample, those of the new code, or the survivors of an earlier results file."""
+    pool = allm
+    if a.since:
+        lines = changed_lines(ap, a.since)
+        pool = [m for m in allm if m["line"] in lines.get(m["file"], ())]
+        print(f"mutate: {len(pool)} mutants on the lines changed since {a.since}", flush=True)
+    chosen = pool if a.sample == 0 else sorted(random.Random(a.seed).sample(pool, min(a.sample, len(pool))), key=lambda m: m["id"])
     if a.rerun:
         key = lambda m: (m["file"], m["line"], m["old"], m["new"], m["mutation"])
         try:
@@ -206,7 +232,8 @@ def write_result(a, state, allm, chosen, outcome):
     compiled = len(killed) + len(survived)
     score = len(killed) / compiled if compiled else 0.0
     result = {"tool": "tools/mutation/mutate.py", "source": state, "mutants_total": len(allm),
-              "sample": a.sample, "seed": a.seed, "rerun_of": a.rerun, "run": len(chosen), "not_compiling": len(failed_build),
+              "sample": a.sample, "seed": a.seed, "rerun_of": a.rerun, "since": a.since, "run": len(chosen),
+              "not_compiling": len(failed_build),
               "compiled": compiled, "killed": len(killed), "equivalent": len(equivalent), "score": score,
               # A sample never passes: the target is on every mutant.
               "verdict": ("PASS" if score >= 0.95 else "FAIL") if len(chosen) == len(allm) else "INCOMPLETE", "target": 0.95,
