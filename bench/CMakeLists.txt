@@ -1,6 +1,10 @@
 find_package(benchmark REQUIRED)
+# The bare reference loop of issue #18, for x86-64-v3 and for the baseline ISA.
+add_library(ssm_bench_bare STATIC bare_loop_v3.cpp bare_loop_base.cpp)
+target_compile_options(ssm_bench_bare PRIVATE -O3 -ffp-contract=off -Wno-psabi)
+set_source_files_properties(bare_loop_v3.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64-v3")
 add_executable(bench_step bench_step.cpp)
-target_link_libraries(bench_step PRIVATE ssm::kernel benchmark::benchmark)
+target_link_libraries(bench_step PRIVATE ssm::kernel ssm_bench_bare benchmark::benchmark)
 if(SSM_BUILD_ADAPTERS)
   add_executable(bench_lift bench_lift.cpp)
   target_link_libraries(bench_lift PRIVATE ssm::adapter_perception benchmark::benchmark)

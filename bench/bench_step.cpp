@@ -3,6 +3,10 @@
 // Cases: the paper (18 x 3), 25 x 16, and 8 persons x 25 x 32 (6400 pairs);
 // BM_KernelStepIso is the same step under the iso15066 speed policy (21
 // levels, spec/iso15066.md): its extra binary search over the levels.
+// BM_BareLoopV3 / BM_BareLoopBase: the reference of issue #18, the mode alone
+// from squared thresholds (bare_loop.hpp), for x86-64-v3 and for the baseline
+// ISA. tools/bench_ratios.py runs this binary and prints every kernel case as
+// a ratio to the references measured in the same run.
 // SPDX-License-Identifier: Apache-2.0
 #include <benchmark/benchmark.h>
 
@@ -11,6 +15,7 @@
 #include <memory>
 #include <random>
 
+#include "bare_loop.hpp"
 #include "ssm/ssm.h"
 
 namespace {
@@ -100,6 +105,54 @@ void BM_ScalarSqrtBaseline(benchmark::State& st) {
     st.counters["pairs"] = double(st.range(0) * st.range(1) * st.range(2));
 }
 
+// The bare loop over the same scene (structure of arrays, lanes past the last
+// type repeat it, as the kernel pads).
+bare::Data bare_data(const Case& c, unsigned np, unsigned nt, unsigned nr) {
+    bare::Data d;
+    d.persons = np;
+    d.types = nt;
+    d.robots = nr;
+    d.padded = (nt + 3u) / 4u * 4u;  // a multiple of both lane counts
+    for (unsigned p = 0; p < np; ++p)
+        for (unsigned i = 0; i < d.padded; ++i) {
+            const ssm_vec3& hp = c.h->persons[p].kp[i < nt ? i : nt - 1].p;
+            d.hx.push_back(hp.x_m);
+            d.hy.push_back(hp.y_m);
+            d.hz.push_back(hp.z_m);
+        }
+    for (unsigned j = 0; j < nr; ++j) {
+        d.rx.push_back(c.r->kp[j].x_m);
+        d.ry.push_back(c.r->kp[j].y_m);
+        d.rz.push_back(c.r->kp[j].z_m);
+        for (unsigned i = 0; i < d.padded; ++i) {
+            const unsigned t = i < nt ? i : nt - 1;
+            d.td2.push_back(c.sd[t * nr + j] * c.sd[t * nr + j]);
+            d.tr2.push_back(c.sr[t * nr + j] * c.sr[t * nr + j]);
+        }
+    }
+    return d;
+}
+void bare_loop(benchmark::State& st, int (*mode)(const bare::Data&)) {
+    Case c(unsigned(st.range(0)), unsigned(st.range(1)), unsigned(st.range(2)));
+    const bare::Data d = bare_data(c, unsigned(st.range(0)), unsigned(st.range(1)), unsigned(st.range(2)));
+    int m = 0;
+    for (auto _ : st) {
+        benchmark::DoNotOptimize(&d);
+        m = mode(d);
+        benchmark::DoNotOptimize(m);
+    }
+    st.counters["pairs"] = double(st.range(0) * st.range(1) * st.range(2));
+    if (m != 2) st.SkipWithError("scene not clear");
+}
+void BM_BareLoopV3(benchmark::State& st) {
+    if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
+        st.SkipWithError("this CPU has no x86-64-v3 (AVX2)");
+        return;
+    }
+    bare_loop(st, bare::mode_v3);
+}
+void BM_BareLoopBase(benchmark::State& st) { bare_loop(st, bare::mode_base); }
+
 // Issue 8: forward kinematics of a 7-joint arm with 8 keypoints inside the
 // kernel plus the decision against 25 human keypoints, per step; beside it
 // the same step with the 8 keypoint positions given (FK cost = the difference).
@@ -188,6 +241,8 @@ BENCHMARK(BM_ArmPositionsStep);
 BENCHMARK(BM_KernelStep) SSM_CASES;
 BENCHMARK(BM_KernelStepIso) SSM_CASES;
 BENCHMARK(BM_ScalarSqrtBaseline) SSM_CASES;
+BENCHMARK(BM_BareLoopV3) SSM_CASES;
+BENCHMARK(BM_BareLoopBase) SSM_CASES;
 
 }  // namespace
 

@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+"""Runs bench_step and prints every kernel case as a ratio to the references
+measured in the same run (issue #18): the bare mode loop for x86-64-v3 and for
+the baseline ISA (bench/bare_loop.hpp), and the scalar loop with a square root
+per pair. Medians over --repetitions runs; the spread (min..max) beside.
+
+  bench_ratios.py BENCH_STEP [--repetitions N] [--json OUT]
+
+The targets of issue #18 are printed with "met" or "NOT met" as measured; this
+tool never fails on them (a benchmark is evidence, not a gate)."""
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+from collections import defaultdict
+
+CASES = ["1/18/3", "1/25/16", "8/25/32"]
+NAMES = {"kernel": "BM_KernelStep", "iso": "BM_KernelStepIso", "scalar": "BM_ScalarSqrtBaseline",
+         "bare_v3": "BM_BareLoopV3", "bare_base": "BM_BareLoopBase"}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("bench")
+    ap.add_argument("--repetitions", type=int, default=3)
+    ap.add_argument("--json", default=None)
+    a = ap.parse_args()
+    filt = "|".join(NAMES.values())
+    r = subprocess.run([a.bench, f"--benchmark_filter=^({filt})/", f"--benchmark_repetitions={a.repetitions}",
+                        "--benchmark_format=json"], capture_output=True, text=True)
+    if r.returncode != 0:
+        print(r.stderr[-2000:], file=sys.stderr)
+        return 2
+    data = json.loads(r.stdout)
+    times = defaultdict(list)
+    for b in data["benchmarks"]:
+        if b.get("run_type") != "iteration":
+            continue
+        if b.get("error_occurred"):
+            print(f"bench_ratios: {b['name']}: {b.get('error_message')}", file=sys.stderr)
+            return 2
+        name, case = b["run_name"].split("/", 1)
+        times[(name, case)].append(b["real_time"] if b["time_unit"] == "ns" else b["real_time"] * 1000)
+    med = {k: statistics.median(v) for k, v in times.items()}
+    spread = {k: (min(v), max(v)) for k, v in times.items()}
+    rows = []
+    print(f"{'case (persons/types/robots)':<28}{'kernel ns':>12}{'bare v3':>10}{'kernel/v3':>11}{'kernel-v3':>11}"
+          f"{'bare base':>11}{'scalar':>10}{'scalar/kernel':>15}{'iso/kernel':>12}")
+    for case in CASES:
+        g = {k: med[(n, case)] for k, n in NAMES.items()}
+        row = dict(case=case, **{k + "_ns": v for k, v in g.items()},
+                   kernel_spread_ns=spread[(NAMES["kernel"], case)],
+                   kernel_over_bare_v3=g["kernel"] / g["bare_v3"], kernel_minus_bare_v3_ns=g["kernel"] - g["bare_v3"],
+                   scalar_over_kernel=g["scalar"] / g["kernel"], iso_over_kernel=g["iso"] / g["kernel"])
+        rows.append(row)
+        print(f"{case:<28}{g['kernel']:>12.1f}{g['bare_v3']:>10.1f}{row['kernel_over_bare_v3']:>10.2f}x"
+              f"{row['kernel_minus_bare_v3_ns']:>10.1f} {g['bare_base']:>10.1f}{g['scalar']:>10.1f}"
+              f"{row['scalar_over_kernel']:>14.2f}x{row['iso_over_kernel']:>11.2f}x")
+    by = {r["case"]: r for r in rows}
+    targets = [
+        ("6400 pairs: kernel <= 1.2x the bare x86-64-v3 loop", by["8/25/32"]["kernel_over_bare_v3"] <= 1.2,
+         f"{by['8/25/32']['kernel_over_bare_v3']:.2f}x"),
+        ("paper cell: kernel <= bare x86-64-v3 loop + 25 ns", by["1/18/3"]["kernel_minus_bare_v3_ns"] <= 25.0,
+         f"+{by['1/18/3']['kernel_minus_bare_v3_ns']:.1f} ns"),
+    ] + [(f"{c}: kernel >= 2x faster than the scalar sqrt loop", by[c]["scalar_over_kernel"] >= 2.0,
+          f"{by[c]['scalar_over_kernel']:.2f}x") for c in CASES]
+    print()
+    for what, ok, val in targets:
+        print(f"  {'met    ' if ok else 'NOT met'}  {what}: {val}")
+    if a.json:
+        with open(a.json + ".tmp", "w") as f:
+            json.dump({"rows": rows, "targets": [dict(target=t, met=ok, value=v) for t, ok, v in targets],
+                       "context": data.get("context", {})}, f, indent=1)
+        import os
+        os.replace(a.json + ".tmp", a.json)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
