@@ -181,6 +181,98 @@ void sin_cos(double x, double& s, double& c) {
     }
 }
 
+namespace {
+
+// The counts and the base transform (REQ-KER-051); false after recording the
+// first failure in err.
+bool shape_ok(const ssm_chain& c, ssm_config_error* err) {
+    if (c.n_joints == 0u || c.n_joints > SSM_MAX_JOINTS) {
+        fail(err, SSM_FIELD_CHAIN_N_JOINTS, SSM_NO_INDEX,
+             c.n_joints == 0u ? SSM_REASON_ZERO_COUNT : SSM_REASON_OVER_CAPACITY,
+             static_cast<double>(c.n_joints));
+        return false;
+    }
+    if (c.n_keypoints == 0u || c.n_keypoints > SSM_MAX_ROBOT_KEYPOINTS) {
+        fail(err, SSM_FIELD_CHAIN_N_KEYPOINTS, SSM_NO_INDEX,
+             c.n_keypoints == 0u ? SSM_REASON_ZERO_COUNT : SSM_REASON_OVER_CAPACITY,
+             static_cast<double>(c.n_keypoints));
+        return false;
+    }
+    if (!is_rotation(c.base_rot)) {
+        fail(err, SSM_FIELD_CHAIN_BASE, SSM_NO_INDEX, SSM_REASON_NOT_ROTATION, 0.0);
+        return false;
+    }
+    if (!translation_ok(c.base_xyz_m)) {
+        fail(err, SSM_FIELD_CHAIN_BASE, SSM_NO_INDEX, SSM_REASON_TOO_LARGE, 0.0);
+        return false;
+    }
+    return true;
+}
+
+// Joint k's limits: finite, ordered, within the type's range.
+bool limits_ok(const ssm_joint& j, uint32_t k, ssm_config_error* err) {
+    const double lim =
+        j.type == SSM_JOINT_REVOLUTE ? SSM_MAX_JOINT_ANGLE_RAD : SSM_MAX_JOINT_TRAVEL_M;
+    if (!is_finite(j.lower) || !is_finite(j.upper)) {
+        fail(err, SSM_FIELD_JOINT_LIMITS, k, SSM_REASON_NOT_FINITE, 0.0);
+        return false;
+    }
+    if (j.lower > j.upper) {
+        fail(err, SSM_FIELD_JOINT_LIMITS, k, SSM_REASON_BAD_LIMITS, j.lower);
+        return false;
+    }
+    if (abs_of(j.lower) > lim || abs_of(j.upper) > lim) {
+        fail(err, SSM_FIELD_JOINT_LIMITS, k, SSM_REASON_TOO_LARGE,
+             abs_of(j.lower) > lim ? j.lower : j.upper);
+        return false;
+    }
+    return true;
+}
+
+// Joint k: an earlier parent, a known type, a rigid origin, a unit axis, limits.
+bool joint_ok(const ssm_joint& j, uint32_t k, ssm_config_error* err) {
+    if (j.parent != SSM_NO_INDEX && j.parent >= k) {
+        fail(err, SSM_FIELD_JOINT_PARENT, k, SSM_REASON_UNKNOWN_INDEX,
+             static_cast<double>(j.parent));
+        return false;
+    }
+    if (j.type >= SSM_JOINT_TYPE_COUNT) {
+        fail(err, SSM_FIELD_JOINT_TYPE, k, SSM_REASON_BAD_ENUM, static_cast<double>(j.type));
+        return false;
+    }
+    if (!is_rotation(j.origin_rot)) {
+        fail(err, SSM_FIELD_JOINT_ORIGIN, k, SSM_REASON_NOT_ROTATION, 0.0);
+        return false;
+    }
+    if (!translation_ok(j.origin_xyz_m)) {
+        fail(err, SSM_FIELD_JOINT_ORIGIN, k, SSM_REASON_TOO_LARGE, 0.0);
+        return false;
+    }
+    const double n2 = j.axis[0] * j.axis[0] + j.axis[1] * j.axis[1] + j.axis[2] * j.axis[2];
+    if (!finite_all(j.axis, 3u) || abs_of(n2 - 1.0) > 1e-9) {
+        fail(err, SSM_FIELD_JOINT_AXIS, k, SSM_REASON_NOT_UNIT, n2);
+        return false;
+    }
+    return limits_ok(j, k, err);
+}
+
+// Keypoint k: a known joint (or the base), an offset in range.
+bool keypoint_ok(const ssm_chain& c, uint32_t k, ssm_config_error* err) {
+    const ssm_chain_keypoint& kp = c.keypoints[k];
+    if (kp.joint != SSM_NO_INDEX && kp.joint >= c.n_joints) {
+        fail(err, SSM_FIELD_CHAIN_KEYPOINT_JOINT, k, SSM_REASON_UNKNOWN_INDEX,
+             static_cast<double>(kp.joint));
+        return false;
+    }
+    if (!translation_ok(kp.offset_m)) {
+        fail(err, SSM_FIELD_CHAIN_KEYPOINT_OFFSET, k, SSM_REASON_TOO_LARGE, 0.0);
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
 ssm_status validate_chain(const ssm_chain* c, ssm_config_error* err) {
     if (c == nullptr) {
         return SSM_ERR_NULL_ARGUMENT;
@@ -193,75 +285,16 @@ ssm_status validate_chain(const ssm_chain* c, ssm_config_error* err) {
              static_cast<double>(c->struct_size));
         return SSM_ERR_STRUCT_SIZE;
     }
-    if (c->n_joints == 0u || c->n_joints > SSM_MAX_JOINTS) {
-        fail(err, SSM_FIELD_CHAIN_N_JOINTS, SSM_NO_INDEX,
-             c->n_joints == 0u ? SSM_REASON_ZERO_COUNT : SSM_REASON_OVER_CAPACITY,
-             static_cast<double>(c->n_joints));
-        return SSM_ERR_INVALID_CONFIG;
-    }
-    if (c->n_keypoints == 0u || c->n_keypoints > SSM_MAX_ROBOT_KEYPOINTS) {
-        fail(err, SSM_FIELD_CHAIN_N_KEYPOINTS, SSM_NO_INDEX,
-             c->n_keypoints == 0u ? SSM_REASON_ZERO_COUNT : SSM_REASON_OVER_CAPACITY,
-             static_cast<double>(c->n_keypoints));
-        return SSM_ERR_INVALID_CONFIG;
-    }
-    if (!is_rotation(c->base_rot)) {
-        fail(err, SSM_FIELD_CHAIN_BASE, SSM_NO_INDEX, SSM_REASON_NOT_ROTATION, 0.0);
-        return SSM_ERR_INVALID_CONFIG;
-    }
-    if (!translation_ok(c->base_xyz_m)) {
-        fail(err, SSM_FIELD_CHAIN_BASE, SSM_NO_INDEX, SSM_REASON_TOO_LARGE, 0.0);
+    if (!shape_ok(*c, err)) {
         return SSM_ERR_INVALID_CONFIG;
     }
     for (uint32_t k = 0; k < c->n_joints; ++k) {
-        const ssm_joint& j = c->joints[k];
-        if (j.parent != SSM_NO_INDEX && j.parent >= k) {
-            fail(err, SSM_FIELD_JOINT_PARENT, k, SSM_REASON_UNKNOWN_INDEX,
-                 static_cast<double>(j.parent));
-            return SSM_ERR_INVALID_CONFIG;
-        }
-        if (j.type >= SSM_JOINT_TYPE_COUNT) {
-            fail(err, SSM_FIELD_JOINT_TYPE, k, SSM_REASON_BAD_ENUM, static_cast<double>(j.type));
-            return SSM_ERR_INVALID_CONFIG;
-        }
-        if (!is_rotation(j.origin_rot)) {
-            fail(err, SSM_FIELD_JOINT_ORIGIN, k, SSM_REASON_NOT_ROTATION, 0.0);
-            return SSM_ERR_INVALID_CONFIG;
-        }
-        if (!translation_ok(j.origin_xyz_m)) {
-            fail(err, SSM_FIELD_JOINT_ORIGIN, k, SSM_REASON_TOO_LARGE, 0.0);
-            return SSM_ERR_INVALID_CONFIG;
-        }
-        const double n2 = j.axis[0] * j.axis[0] + j.axis[1] * j.axis[1] + j.axis[2] * j.axis[2];
-        if (!finite_all(j.axis, 3u) || abs_of(n2 - 1.0) > 1e-9) {
-            fail(err, SSM_FIELD_JOINT_AXIS, k, SSM_REASON_NOT_UNIT, n2);
-            return SSM_ERR_INVALID_CONFIG;
-        }
-        const double lim =
-            j.type == SSM_JOINT_REVOLUTE ? SSM_MAX_JOINT_ANGLE_RAD : SSM_MAX_JOINT_TRAVEL_M;
-        if (!is_finite(j.lower) || !is_finite(j.upper)) {
-            fail(err, SSM_FIELD_JOINT_LIMITS, k, SSM_REASON_NOT_FINITE, 0.0);
-            return SSM_ERR_INVALID_CONFIG;
-        }
-        if (j.lower > j.upper) {
-            fail(err, SSM_FIELD_JOINT_LIMITS, k, SSM_REASON_BAD_LIMITS, j.lower);
-            return SSM_ERR_INVALID_CONFIG;
-        }
-        if (abs_of(j.lower) > lim || abs_of(j.upper) > lim) {
-            fail(err, SSM_FIELD_JOINT_LIMITS, k, SSM_REASON_TOO_LARGE,
-                 abs_of(j.lower) > lim ? j.lower : j.upper);
+        if (!joint_ok(c->joints[k], k, err)) {
             return SSM_ERR_INVALID_CONFIG;
         }
     }
     for (uint32_t k = 0; k < c->n_keypoints; ++k) {
-        const ssm_chain_keypoint& kp = c->keypoints[k];
-        if (kp.joint != SSM_NO_INDEX && kp.joint >= c->n_joints) {
-            fail(err, SSM_FIELD_CHAIN_KEYPOINT_JOINT, k, SSM_REASON_UNKNOWN_INDEX,
-                 static_cast<double>(kp.joint));
-            return SSM_ERR_INVALID_CONFIG;
-        }
-        if (!translation_ok(kp.offset_m)) {
-            fail(err, SSM_FIELD_CHAIN_KEYPOINT_OFFSET, k, SSM_REASON_TOO_LARGE, 0.0);
+        if (!keypoint_ok(*c, k, err)) {
             return SSM_ERR_INVALID_CONFIG;
         }
     }
