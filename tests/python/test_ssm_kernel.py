@@ -3,7 +3,7 @@
 Run by tests/install/test_install_python.sh in a clean interpreter whose only
 addition to sys.path is the installed package's folder; SSM_BIN is the
 installed `ssm`, SSM_PREFIX the installation prefix, SSM_SOURCE the source tree.
-Verifies: REQ-CLI-012, REQ-CLI-013
+Verifies: REQ-CLI-012, REQ-CLI-013, REQ-KER-072
 SPDX-License-Identifier: Apache-2.0
 """
 import ctypes
@@ -22,6 +22,7 @@ SRC = pathlib.Path(os.environ.get("SSM_SOURCE", pathlib.Path(__file__).resolve()
 SSM = os.environ["SSM_BIN"]
 PREFIX = os.environ["SSM_PREFIX"]
 SCENARIO_A = SRC / "examples/paper/scenario_a.json"
+SCENARIO_A_REACH = SRC / "examples/paper/scenario_a_reach.json"
 APPROACH_A = SRC / "examples/paper/approach_a.jsonl"
 PANDA = SRC / "examples/urdf/panda_cell.json"
 
@@ -184,6 +185,32 @@ def test_bad_values_reach_the_kernel_and_stop():
         mon.step_joints(far, q[:4], human_ns=4, joints_ns=4, now_ns=4)
     with pytest.raises(ValueError, match="robot.chain|expected"):
         mon.step(far, np.zeros((len(cell.robot_names), 2)), human_ns=4, robot_ns=4, now_ns=4)
+
+
+def test_person_ids_reach_the_kernel_for_the_reachability_bound():
+    cell = ssm_kernel.load_cell(SCENARIO_A_REACH)
+    nh = len(cell.human_names)
+    wrist = cell.human_names.index("r_wrist")
+    q = [0.5, 0.1, -1.2, -1.0, 0.0]
+    pos = np.full((1, nh, 3), 2.0)
+    pos[0, :, 0] += np.arange(nh) * 0.01
+    dropped = np.ones((1, nh), dtype=np.uint32)
+    dropped[0, wrist] = 0
+    for ids, reach in ((None, False), ([7], True)):
+        mon = ssm_kernel.Monitor(cell)
+        mon.step_joints(pos, q, human_ns=0, joints_ns=0, now_ns=0, ids=ids)
+        d = mon.step_joints(pos, q, human_ns=50_000_000, joints_ns=50_000_000, now_ns=50_000_000, valid=dropped,
+                            ids=ids)
+        assert ("MISSING_REACH" in d.flags) == reach, d
+        assert "MISSING_BOUNDED" in d.flags
+    mon = ssm_kernel.Monitor(cell)
+    d = mon.step_joints(np.concatenate([pos, pos + 1.0]), q, human_ns=0, joints_ns=0, now_ns=0, ids=[3, 3])
+    assert d.mode == "STOP" and "INPUT" in d.faults  # one id for two persons
+    for bad in ([-1], [2 ** 32], [1.5], [True]):
+        with pytest.raises(ValueError, match=r"ids\[0\]"):
+            mon.step_joints(pos, q, human_ns=1, joints_ns=1, now_ns=1, ids=bad)
+    with pytest.raises(ValueError, match="1 ids for 2 persons"):
+        mon.step_joints(np.concatenate([pos, pos]), q, human_ns=1, joints_ns=1, now_ns=1, ids=[1])
 
 
 def test_the_layout_check_refuses_a_wrong_mirror():

@@ -251,7 +251,7 @@ class Decision:
             self.mode, self.speed_fraction, self.faults, self.flags, self.pair, self.margin_m)
 
 
-def _human_input(cell, persons, confidence, valid, capture_ns):
+def _human_input(cell, persons, confidence, valid, capture_ns, ids=None):
     import numpy as np
     nh = len(cell.human_names)
     pos = np.asarray(persons, dtype=np.float64)
@@ -268,11 +268,19 @@ def _human_input(cell, persons, confidence, valid, capture_ns):
     for name, a in (("confidence", conf), ("valid", val)):
         if a.shape != (p, nh):
             raise ValueError("%s: shape %s, expected (%d, %d)" % (name, a.shape, p, nh))
+    # The tracker's person ids (0 = untracked) for the reachability bound (REQ-KER-072).
+    pid = [0] * p if ids is None else list(ids)
+    if len(pid) != p:
+        raise ValueError("ids: %d ids for %d persons" % (len(pid), p))
+    for i, v in enumerate(pid):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 0 <= int(v) <= 0xFFFFFFFF:
+            raise ValueError("ids[%d]: %r is not an integer in [0, 4294967295]" % (i, v))
     h = HumanInput()
     _k.ssm_human_input_init(C.byref(h))
     h.n_persons = p
     h.capture_ns = int(capture_ns)
     for i in range(p):
+        h.persons[i].id = int(pid[i])
         for t in range(nh):
             kp = h.persons[i].kp[t]
             kp.p.x_m, kp.p.y_m, kp.p.z_m = pos[i, t]
@@ -311,11 +319,12 @@ class Monitor:
             raise KernelError("%s: %s" % (call, _status_name(status)))
         return Decision(out, self.cell)
 
-    def step(self, persons, robot, *, human_ns, robot_ns, now_ns, confidence=None, valid=None):
+    def step(self, persons, robot, *, human_ns, robot_ns, now_ns, confidence=None, valid=None, ids=None):
         """One step with robot keypoint positions: persons (P, n_human, 3), robot (n_robot, 3), metres in
-        the robot frame; confidence and valid (P, n_human) default to 1 and measured."""
+        the robot frame; confidence and valid (P, n_human) default to 1 and measured; ids (P) the
+        tracker's person ids, default 0 (untracked: no reachability bound)."""
         import numpy as np
-        h = _human_input(self.cell, persons, confidence, valid, human_ns)
+        h = _human_input(self.cell, persons, confidence, valid, human_ns, ids)
         rob = np.asarray(robot, dtype=np.float64)
         nr = len(self.cell.robot_names)
         if rob.shape != (nr, 3):
@@ -332,10 +341,10 @@ class Monitor:
         status = _k.ssm_monitor_step(self._mon, C.byref(h), C.byref(r), int(now_ns), C.byref(out))
         return self._finish("ssm_monitor_step", status, out)
 
-    def step_joints(self, persons, q, *, human_ns, joints_ns, now_ns, confidence=None, valid=None):
+    def step_joints(self, persons, q, *, human_ns, joints_ns, now_ns, confidence=None, valid=None, ids=None):
         """One step with joint values (the cell's input_joint_names order); the kernel computes the robot
         keypoints by its forward kinematics."""
-        h = _human_input(self.cell, persons, confidence, valid, human_ns)
+        h = _human_input(self.cell, persons, confidence, valid, human_ns, ids)
         j = self.cell.joint_input(q, joints_ns)
         out = RawDecision()
         _k.ssm_decision_init(C.byref(out))
