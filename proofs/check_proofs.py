@@ -265,7 +265,7 @@ TIES = [
      [("sep_level(c, i, j, m.pair_extra_m[j][i], sp)", "sd"), ("h.aext[i]", "ext")], THR, "td", ()),
     ("kernel/src/monitor.cpp", r"in = in && a2 <= inflate_sq\((ta \+ hys)\);",
      [("ta", "td"), ("hys", "hys")], THR, "th", ()),
-    ("kernel/src/monitor.cpp", r"return (m\.cfg\.reach_speed_m_s \* \(static_cast<double>\(age\) \* 1e-9\));",
+    ("kernel/src/monitor.cpp", r"ext = (m\.cfg\.reach_speed_m_s \* \(static_cast<double>\(age\) \* 1e-9\));",
      [("m.cfg.reach_speed_m_s", "v"), ("static_cast<double>(age)", "a"), ("1e-9", "k")], ("reach_extent.g",), "e", ()),
     ("kernel/src/monitor.cpp", r"mon->s_d_hys2\[j\]\[i\] = inflate_sq\((td \+ hys)\);",
      [("td", "td"), ("hys", "hys")], THR, "th", ()),

@@ -22,7 +22,7 @@ struct Tracker {
     double distance;  // d - ext: a lower bound for a bounded keypoint
     uint32_t person, human, robot;
     uint32_t set;
-    uint32_t reach;  // 1: the distance is the reachability bound's (REQ-KER-072)
+    bool reach;  // the distance is the reachability bound's (REQ-KER-072)
 };
 
 struct Eval {
@@ -90,7 +90,7 @@ void track_column(const ssm_monitor& m, const HumanSoA& h, double rx, double ry,
             continue;
         }
         double d = __builtin_sqrt(d2) - h.ext[i];
-        uint32_t reach = 0u;
+        bool reach = false;
         if (h.alt[i] != 0u) {
             const double a2 = dist2_alt(h, i, rx, ry, rz);
             const double ab = (m.s_d_m[j][i] + h.aext[i]) + t.margin;
@@ -98,9 +98,9 @@ void track_column(const ssm_monitor& m, const HumanSoA& h, double rx, double ry,
                 continue;
             }
             const double da = __builtin_sqrt(a2) - h.aext[i];
-            if (da >= d) {
+            if (da >= d) {  // a tie names the reach bound
                 d = da;
-                reach = 1u;
+                reach = true;
             }
         }
         const double margin = d - m.s_d_m[j][i];
@@ -245,19 +245,20 @@ uint32_t find_track(const ssm_monitor& m, uint32_t id) {
 }
 
 // The reachability bound of keypoint type i of track `slot` at capture time
-// `now`: v_h (now - t_last) when it was seen within the gap, else -1 (none).
-// now >= t_last: the time check accepted this step's capture time, which is
-// never before an accepted one (REQ-KER-021).
+// `now`: true with its widening v_h (now - t_last) in `ext` when it was seen
+// within the gap. now >= t_last: the time check accepted this step's capture
+// time, which is never before an accepted one (REQ-KER-021).
 // Implements: REQ-KER-072
-double reach_of(const ssm_monitor& m, uint32_t slot, uint32_t i, int64_t now) {
+bool reach_of(const ssm_monitor& m, uint32_t slot, uint32_t i, int64_t now, double& ext) {
     if (slot == SSM_NO_INDEX || m.track_seen[slot][i] == 0u) {
-        return -1.0;
+        return false;
     }
     const uint64_t age = static_cast<uint64_t>(now) - static_cast<uint64_t>(m.track_t_ns[slot][i]);
     if (age > static_cast<uint64_t>(m.reach_gap_ns)) {
-        return -1.0;
+        return false;
     }
-    return m.cfg.reach_speed_m_s * (static_cast<double>(age) * 1e-9);
+    ext = m.cfg.reach_speed_m_s * (static_cast<double>(age) * 1e-9);
+    return true;
 }
 
 // One person's rows (REQ-KER-024): each missing keypoint takes its nearest
@@ -280,9 +281,9 @@ bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, int
             // Missing: nearest present neighbour along the limbs (REQ-KER-024).
             double best_len = 0.0;
             const uint32_t best = nearest_present(m, person, i, best_len);
-            const double reach =
-                c.missing_policy == SSM_MISSING_SKELETON ? reach_of(m, slot, i, capture_ns) : -1.0;
-            if (reach >= 0.0) {
+            double reach = 0.0;
+            if (c.missing_policy == SSM_MISSING_SKELETON &&
+                reach_of(m, slot, i, capture_ns, reach)) {
                 // Seen within the gap: where it was last seen, widened by the
                 // human's reach (REQ-KER-072), as a second bound beside the
                 // skeleton's; alone (as both rows) when there is no skeleton
@@ -832,7 +833,7 @@ void write_pair(const ssm_monitor& m, const Eval& e, ssm_decision& out) {
                         m.cfg.speed_s_p_m[m.level]);
     }
     out.has_pair = 1u;
-    out.flags |= t.reach != 0u ? SSM_FLAG_PAIR_REACH : 0u;
+    out.flags |= t.reach ? SSM_FLAG_PAIR_REACH : 0u;
     out.pair.person = t.person;
     out.pair.human = t.human;
     out.pair.robot = t.robot;
@@ -857,7 +858,7 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
     e.relaxed = SSM_MODE_NORMAL;
     e.flags = 0u;
     e.unbounded_person = e.unbounded_human = SSM_NO_INDEX;
-    e.best = Tracker{kFar, 0.0, SSM_NO_INDEX, SSM_NO_INDEX, SSM_NO_INDEX, 0u, 0u};
+    e.best = Tracker{kFar, 0.0, SSM_NO_INDEX, SSM_NO_INDEX, SSM_NO_INDEX, 0u, false};
     RobotSoA r;
     if (faults == 0u) {
         for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {

@@ -1260,3 +1260,130 @@ TEST(ReachBound, AlsoUnderTheIsoSpeedPolicy) {
     EXPECT_EQ(1.0, f.at2(-1.0, 0.9, 9).speed_fraction);
     EXPECT_EQ(0.5, f.at2(-1.0, 0.9, 0).speed_fraction);  // 0.9 - 0.3 = 0.6: level 2 (0.55)
 }
+
+// ---- Exact equality at the thresholds of the general path and of the reach
+// bound (REQ-KER-005, REQ-KER-032): with the threshold exactly 1.0 the stored
+// squared threshold is 1 + 2^-30, and x = 1 + 2^-31 has fl(x * x) = 1 + 2^-30.
+namespace {
+constexpr double kX = 1.0 + 0x1p-31;
+// Two types joined by a 3 m limb, one robot keypoint on the x axis, every
+// offset 0, so S_d = s_p and S_d_red = s_p_red exactly; reach 1 m/s, gap 0.3 s.
+ssm_config exact_config(double s_p, double s_p_red, double hys) {
+    ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = 2;
+    c.n_robot = 1;
+    c.s_p_m = s_p;
+    c.s_p_red_m = s_p_red;
+    c.hysteresis_m = hys;
+    c.restart = SSM_RESTART_AUTOMATIC;
+    c.n_limbs = 1;
+    c.limbs[0] = ssm_limb{0, 1, 3.0};
+    c.reach_speed_m_s = 1.0;
+    c.reach_gap_s = 0.3;
+    return c;
+}
+struct Exact : Fixture {
+    using Fixture::Fixture;
+    // Type 0 at x0 (missing when x0 < 0), type 1 at 2.0, the robot keypoint at rx; id 1.
+    ssm_decision at(double x0, double rx, long long dt) {
+        t += dt;
+        ssm_human_input h = empty_human(t);
+        h.n_persons = 1;
+        h.persons[0].id = 1;
+        h.persons[0].kp[0] = ssm_human_keypoint{{x0 < 0 ? 9.0 : x0, 0.0, 0.0}, 0.9, x0 < 0 ? 0u : 1u, 0u};
+        h.persons[0].kp[1] = ssm_human_keypoint{{2.0, 0.0, 0.0}, 0.9, 1u, 0u};
+        ssm_robot_input r = robot_at(t, 1, rx, 0, 0);
+        ssm_decision out = blank_decision();
+        EXPECT_EQ(SSM_OK, ssm_monitor_step(mon.get(), &h, &r, t, &out));
+        return out;
+    }
+};
+}  // namespace
+
+// Verifies: REQ-KER-005, REQ-KER-024, REQ-KER-032
+TEST(Monitor, GeneralPathSquaredEqualityAtStopAndReduced) {
+    ASSERT_EQ(1.0 + 0x1p-30, kX * kX);
+    for (const bool at_stop : {true, false}) {
+        ssm_config c = paper_config('A');
+        c.h_compen_m[kRWrist] = 0.25;
+        c.r_compen_m[kEndEffector] = 0.0;
+        c.s_p_m = at_stop ? 0.75 : 0.25;      // S_d = 1.0, or 0.5
+        c.s_p_red_m = at_stop ? 1.25 : 0.75;  // S_d_red = 1.5, or 1.0
+        Fixture f(c);
+        f.t += 50 * kMs;
+        ssm_human_input h = f.person_with_wrist_at(kX);
+        h.persons[0].kp[kNose].valid = 0;  // missing, bounded far away: the general path
+        const ssm_decision d = f.step(h);
+        EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+        EXPECT_EQ(uint32_t(at_stop ? SSM_MODE_STOP : SSM_MODE_REDUCED), d.raw_mode) << at_stop;
+    }
+}
+
+// The reach bound's own thresholds: seen at x = 1 + 2^-31, missing 0.25 s later
+// (widening exactly 0.25 m), so its threshold S_d + 0.25 (or S_d_red + 0.25)
+// is exactly 1.0; the skeleton bound (type 1 at 2.0 less 3 m) is violated
+// everywhere, so the pair's verdict is the reach bound's.
+// Verifies: REQ-KER-072, REQ-KER-005, REQ-KER-032
+TEST(ReachBound, EqualityAtItsThresholdsIsAViolation) {
+    ASSERT_EQ(0.25, 1.0 * (250000000.0 * 1e-9));  // the kernel's widening, exact here
+    Exact a(exact_config(0.75, 1.25, 0.0));       // S_d + 0.25 = 1.0
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), a.at(kX, 0.0, 50 * kMs).raw_mode);
+    ssm_decision d = a.at(-1.0, 0.0, 250 * kMs);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.raw_mode);
+    Exact b(exact_config(0.5, 0.75, 0.0));  // S_d_red + 0.25 = 1.0
+    b.at(kX, 0.0, 50 * kMs);
+    d = b.at(-1.0, 0.0, 250 * kMs);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), d.raw_mode);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_PAIR_REACH);  // x - 0.25 > 2.0 - 3.0: the reach bound decides
+    EXPECT_NEAR(kX - 0.25, d.distance_m, 1e-15);
+    // Just beyond: NORMAL.
+    Exact n(exact_config(0.5, 0.75, 0.0));
+    n.at(kX, 0.0, 50 * kMs);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), n.at(-1.0, -1e-6, 250 * kMs).raw_mode);
+}
+
+// The same under hysteresis: S_d_red + 0.25 + hysteresis = 1.0 holds REDUCED,
+// S_d + 0.25 + hysteresis = 1.0 holds STOP; just beyond, neither holds.
+// Verifies: REQ-KER-072, REQ-KER-013, REQ-KER-032
+TEST(ReachBound, EqualityAtItsHysteresisThresholdsHolds) {
+    for (const double beyond : {0.0, -1e-6}) {
+        Exact r(exact_config(0.25, 0.5, 0.25));
+        ASSERT_EQ(uint32_t(SSM_MODE_REDUCED), r.at(0.6, 0.0, 50 * kMs).mode);  // within 0.5 + 0.25
+        ASSERT_EQ(uint32_t(SSM_MODE_REDUCED), r.at(kX, kX - 0.6, 50 * kMs).mode);  // seen at x, 0.6 away
+        const ssm_decision d = r.at(-1.0, beyond, 250 * kMs);
+        EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode);
+        EXPECT_EQ(uint32_t(beyond == 0.0 ? SSM_MODE_REDUCED : SSM_MODE_NORMAL), d.mode) << beyond;
+        Exact s(exact_config(0.5, 0.6, 0.25));
+        ASSERT_EQ(uint32_t(SSM_MODE_STOP), s.at(kX, kX - 0.55, 50 * kMs).mode);  // held: within 0.5 + 0.25
+        const ssm_decision e = s.at(-1.0, beyond, 250 * kMs);
+        EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), e.raw_mode);
+        EXPECT_EQ(uint32_t(beyond == 0.0 ? SSM_MODE_STOP : SSM_MODE_REDUCED), e.mode) << beyond;
+    }
+}
+
+// Without a skeleton bound the reach bound alone decides, and the decision
+// names it (the two rows tie; a tie names the reach bound).
+// Verifies: REQ-KER-072
+TEST(ReachBound, AloneItNamesItself) {
+    ssm_config c = reach_config();
+    c.n_limbs = 0;
+    Reach f(c);
+    f.at2(1.0, 2.0, 5);
+    const ssm_decision d = f.at2(-1.0, 2.0, 5);
+    EXPECT_EQ(0u, d.pair.human);
+    EXPECT_NEAR(0.92, d.distance_m, 1e-12);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_PAIR_REACH);
+    EXPECT_EQ(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+}
+
+// The gap is inclusive, in whole nanoseconds: 0.25 s is 250000000 ns exactly.
+// Verifies: REQ-KER-072
+TEST(ReachBound, TheGapEndsExactlyAtItsLength) {
+    for (const long long extra : {0LL, 1LL}) {
+        Reach f(reach_config(1.6, 0.25));
+        f.at2(1.0, 0.7, 7);
+        const ssm_decision d = f.at2(-1.0, 0.7, 7, 250 * kMs + extra);
+        EXPECT_EQ(extra == 0 ? SSM_FLAG_MISSING_REACH : 0u, d.flags & SSM_FLAG_MISSING_REACH) << extra;
+    }
+}
