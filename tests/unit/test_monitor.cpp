@@ -1387,3 +1387,48 @@ TEST(ReachBound, TheGapEndsExactlyAtItsLength) {
         EXPECT_EQ(extra == 0 ? SSM_FLAG_MISSING_REACH : 0u, d.flags & SSM_FLAG_MISSING_REACH) << extra;
     }
 }
+
+// Only the persons the step counts keep their tracks: a person slot past
+// n_persons that still holds an earlier id is not a person (REQ-KER-072).
+// Verifies: REQ-KER-072
+TEST(ReachBound, APersonPastTheCountLosesItsTrack) {
+    Reach f(reach_config());
+    auto two = [&](uint32_t n, bool drop) {
+        f.t += 50 * kMs;
+        ssm_human_input h = empty_human(f.t);
+        for (uint32_t p = 0; p < 2; ++p) {
+            h.persons[p].id = p + 1;
+            h.persons[p].kp[0] = ssm_human_keypoint{{1.0 + p, 0.0, 0.0}, 0.9, 1u, 0u};
+            h.persons[p].kp[1] = ssm_human_keypoint{{0.7 + p, 0.0, 0.0}, 0.9, 1u, 0u};
+        }
+        if (drop) h.persons[1].kp[0].valid = 0u;
+        h.n_persons = n;  // the second slot keeps id 2's data when n is 1
+        return f.step(h);
+    };
+    two(2, false);
+    two(1, false);                                                  // id 2 is absent: its track goes
+    EXPECT_EQ(0u, two(2, true).flags & SSM_FLAG_MISSING_REACH);     // a fresh track: type 0 never seen
+    two(2, false);
+    EXPECT_NE(0u, two(2, true).flags & SSM_FLAG_MISSING_REACH);     // the step before saw it
+}
+
+// Every one of the SSM_MAX_PERSONS slots can hold a track: seven tracked
+// persons, then an eighth new id takes the last free slot.
+// Verifies: REQ-KER-072
+TEST(ReachBound, AllSlotsHoldTracks) {
+    Reach f(reach_config());
+    auto step = [&](uint32_t n, int drop) {
+        f.t += 50 * kMs;
+        ssm_human_input h = empty_human(f.t);
+        h.n_persons = n;
+        for (uint32_t p = 0; p < n; ++p) {
+            h.persons[p].id = p + 1;
+            h.persons[p].kp[0] = ssm_human_keypoint{{1.0 + p, 1.0, 0.0}, 0.9, p == uint32_t(drop) ? 0u : 1u, 0u};
+            h.persons[p].kp[1] = ssm_human_keypoint{{1.0 + p, 2.0, 0.0}, 0.9, 1u, 0u};
+        }
+        return f.step(h);
+    };
+    step(SSM_MAX_PERSONS - 1, -1);
+    step(SSM_MAX_PERSONS, -1);  // the eighth id is new
+    EXPECT_NE(0u, step(SSM_MAX_PERSONS, int(SSM_MAX_PERSONS) - 1).flags & SSM_FLAG_MISSING_REACH);
+}
