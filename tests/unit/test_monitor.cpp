@@ -1432,3 +1432,19 @@ TEST(ReachBound, AllSlotsHoldTracks) {
     step(SSM_MAX_PERSONS, -1);  // the eighth id is new
     EXPECT_NE(0u, step(SSM_MAX_PERSONS, int(SSM_MAX_PERSONS) - 1).flags & SSM_FLAG_MISSING_REACH);
 }
+
+// Reset forgets every track, whatever id comes next (id 1 included), and
+// the shortest gap (1 ns) still keeps tracks.
+// Verifies: REQ-KER-072, REQ-KER-023
+TEST(ReachBound, ResetForgetsEveryIdAndTheShortestGapWorks) {
+    Reach g(reach_config());
+    g.at2(1.0, 0.7, 1);
+    ASSERT_EQ(SSM_OK, ssm_monitor_reset(g.mon.get()));
+    EXPECT_EQ(0u, g.at2(-1.0, 0.7, 1).flags & SSM_FLAG_MISSING_REACH);
+    ASSERT_EQ(1.0, 1e-9 * 1e9);  // the gap in whole nanoseconds: 1
+    Reach s(reach_config(1.6, 1e-9));
+    s.at2(1.0, 0.7, 3);
+    EXPECT_NE(0u, s.at2(-1.0, 0.7, 3, 1).flags & SSM_FLAG_MISSING_REACH);  // 1 ns later
+    s.at2(1.0, 0.7, 3);
+    EXPECT_EQ(0u, s.at2(-1.0, 0.7, 3, 2).flags & SSM_FLAG_MISSING_REACH);  // 2 ns later
+}
