@@ -116,6 +116,7 @@ TEST(ConfigValidation, EveryBadFieldIsNamed) {
         {"iso no level", [](ssm_config& c) { iso(c); c.n_speed_levels = 0; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_SPEED_LEVELS, SSM_NO_INDEX, SSM_REASON_TOO_FEW},
         {"iso levels over", [](ssm_config& c) { iso(c); c.n_speed_levels = 66; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_N_SPEED_LEVELS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY},
         {"iso level decreasing", [](ssm_config& c) { iso(c); c.speed_s_p_m[2] = 0.15; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 2, SSM_REASON_DECREASING},
+        {"iso level 1 below level 0", [](ssm_config& c) { iso(c); c.speed_s_p_m[1] = 0.05; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 1, SSM_REASON_DECREASING},
         {"iso level nan", [](ssm_config& c) { iso(c); c.speed_s_p_m[1] = kNaN; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 1, SSM_REASON_NOT_FINITE},
         {"iso level negative", [](ssm_config& c) { iso(c); c.speed_s_p_m[0] = -0.1; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 0, SSM_REASON_NEGATIVE},
         {"iso level too large", [](ssm_config& c) { iso(c); c.speed_s_p_m[2] = 10.5; }, SSM_ERR_INVALID_CONFIG, SSM_FIELD_SPEED_S_P, 2, SSM_REASON_TOO_LARGE},

@@ -107,7 +107,7 @@ def parse_args():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--list", action="store_true", help="list the mutants and stop")
     ap.add_argument("--rerun", metavar="RESULTS",
-                    help="run only the survivors listed in RESULTS (matched by file, line and tokens); "
+                    help="run only the survivors listed in RESULTS (matched by file, tokens and the line's code); "
                          "a partial run, so INCOMPLETE; writes build/mutation/rerun.json unless --out")
     ap.add_argument("--since", metavar="REV",
                     help="run only the mutants on lines added or changed since the commit REV (the new code; "
@@ -166,7 +166,9 @@ def choose(ap, a, allm):
         print(f"mutate: {len(pool)} mutants on the lines changed since {a.since}", flush=True)
     chosen = pool if a.sample == 0 else sorted(random.Random(a.seed).sample(pool, min(a.sample, len(pool))), key=lambda m: m["id"])
     if a.rerun:
-        key = lambda m: (m["file"], m["line"], m["old"], m["new"], m["mutation"])
+        # Matched by file, tokens and the code of the line, not its number: tests
+        # added since move no kernel line, but kernel edits elsewhere in the file do.
+        key = lambda m: (m["file"], m["old"], m["new"], m["mutation"])
         try:
             wanted = {key(m) for m in json.load(open(a.rerun))["survivors"]}
         except (OSError, ValueError, KeyError, TypeError) as ex:
