@@ -555,6 +555,11 @@ TEST(Tracking, NearestPairsFirstAndTracksExpire) {
     // Both persons within both gates: the nearest pair (the second person and
     // track 2, 0.05 m) is taken first, though track 2 is the first person's nearest too.
     EXPECT_EQ((std::vector<uint32_t>{1, 2}), tr.assign(0.05, {person_at(0.4, 0), person_at(0.55, 0)}));
+    // The pairs are taken nearest first, not in the order the persons come:
+    // the first person is within the gate of track 1 (0.5 m) but nearer track 2.
+    ssm::perception::PersonTracker order(p);
+    EXPECT_EQ((std::vector<uint32_t>{1, 2}), order.assign(0.0, {person_at(0, 0), person_at(0.6, 0)}));
+    EXPECT_EQ((std::vector<uint32_t>{2, 1}), order.assign(0.05, {person_at(0.5, 0), person_at(0.05, 0)}));
     // Unseen for longer than the gap: the track is gone.
     EXPECT_EQ((std::vector<uint32_t>{3}), tr.assign(0.7, {person_at(0.2, 0)}));
 }
