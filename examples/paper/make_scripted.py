@@ -12,52 +12,27 @@ frame files (robot frame, metres, 10 Hz), deterministic:
 The Nao's left arm moves back and forth in front of the chest (shoulder roll
 +-0.25 rad at 0.5 Hz); frames carry its joint values, and the kernel computes
 the arm keypoints by forward kinematics. The person is placed relative to the
-end effector computed here by the same chain (shared/reference/domain.md
-section 5). Usage: make_scripted.py OUTDIR"""
+end effector that the kernel's own chain computes (ssm_chain_forward through
+the Python package ssm_kernel, on scenario_a.json's chain), so the arm's
+geometry and the keypoint names have one home (adapters/robots, adapters/model).
+Needs the installed package: PYTHONPATH=PREFIX/lib/python3/dist-packages.
+Usage: make_scripted.py OUTDIR"""
 import json
 import math
 import os
 import sys
 
-NAMES = ["nose", "neck", "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist", "r_hip",
-         "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear"]
+import ssm_kernel
 
-
-def rot(axis, q):
-    c, s = math.cos(q), math.sin(q)
-    if axis == "x":
-        return [[1, 0, 0], [0, c, -s], [0, s, c]]
-    if axis == "y":
-        return [[c, 0, s], [0, 1, 0], [-s, 0, c]]
-    return [[c, -s, 0], [s, c, 0], [0, 0, 1]]
-
-
-def mul(a, b):
-    return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
-
-
-def apply(r, v):
-    return [sum(r[i][k] * v[k] for k in range(3)) for i in range(3)]
-
-
-def nao_left_arm_ee(q):
-    """End effector of Tr(0,98,100) Ry Rz Tr(105,15,0) Rx Rz Tr(55.95,0,0) Rx Tr(57.75,0,-12.31) (m)."""
-    p, r, ey, er, wy = q
-    R = mul(rot("y", p), rot("z", r))
-    t = [0.0, 0.098, 0.100]
-    t = [t[i] + apply(R, [0.105, 0.015, 0.0])[i] for i in range(3)]
-    R = mul(R, mul(rot("x", ey), rot("z", er)))
-    t = [t[i] + apply(R, [0.05595, 0.0, 0.0])[i] for i in range(3)]
-    R = mul(R, rot("x", wy))
-    return [t[i] + apply(R, [0.05775, 0.0, -0.01231])[i] for i in range(3)]
-
-
-JOINTS = ["LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw"]
+CELL = ssm_kernel.load_cell(os.path.join(os.path.dirname(os.path.abspath(__file__)), "scenario_a.json"))
+NAMES = CELL.human_names
+JOINTS = CELL.input_joint_names
+END_EFFECTOR = CELL.robot_names.index("end_effector")
 
 
 def robot(t):
     q = [0.5, 0.1 + 0.25 * math.sin(math.pi * t), -1.2, -1.0, 0.0]  # hand swings in front of the chest
-    return {n: round(v, 9) for n, v in zip(JOINTS, q)}, nao_left_arm_ee(q)
+    return {n: round(v, 9) for n, v in zip(JOINTS, q)}, [float(v) for v in CELL.keypoints(q)[END_EFFECTOR]]
 
 
 def body(nose_d, wrist_d, ee):

@@ -120,6 +120,29 @@ def test_a_scenario_steps_as_ssm_monitor_steps_it():
     assert modes == {"STOP", "REDUCED", "NORMAL"}  # the scenario exercises every mode
 
 
+def test_keypoints_are_the_kernels_forward_kinematics():
+    cell = ssm_kernel.load_cell(SCENARIO_A)
+    kp = cell.keypoints([0.0, 0.0, 0.0, 0.0, 0.0])
+    assert kp.shape == (3, 3)
+    # Zero pose of the Nao left arm (domain.md section 5): shoulder at (0, 0.098, 0.100), then
+    # 105 + 55.95 + 57.75 mm along x, 15 mm along y, -12.31 mm along z to the end effector.
+    ee = kp[cell.robot_names.index("end_effector")]
+    assert np.allclose(ee, [0.105 + 0.05595 + 0.05775, 0.098 + 0.015, 0.100 - 0.01231], atol=1e-12)
+    with pytest.raises(ValueError, match="4 joint values given"):
+        cell.keypoints([0.0] * 4)
+
+
+def test_the_scripted_approaches_regenerate_byte_for_byte(tmp_path):
+    """examples/paper/make_scripted.py places the person by the kernel's chain (one home for the
+    Nao geometry); the committed frame files are what it writes today."""
+    import sys
+    r = subprocess.run([sys.executable, "-s", str(SRC / "examples/paper/make_scripted.py"), str(tmp_path)],
+                       capture_output=True, text=True, env=dict(os.environ))
+    assert r.returncode == 0, r.stderr
+    for name in ("approach_a.jsonl", "approach_b.jsonl", "approach_c.jsonl"):
+        assert (tmp_path / name).read_bytes() == (SRC / "examples/paper" / name).read_bytes(), name
+
+
 def test_a_urdf_cell_with_a_mimic_joint_steps_as_ssm_monitor(tmp_path):
     cell = ssm_kernel.load_cell(PANDA)
     assert cell.has_chain

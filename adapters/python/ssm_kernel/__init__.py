@@ -86,6 +86,7 @@ _sig(_k, "ssm_monitor_init", C.c_int, C.c_void_p, _P(Config), _P(S.ConfigError))
 _sig(_k, "ssm_monitor_reset", C.c_int, C.c_void_p)
 _sig(_k, "ssm_monitor_step", C.c_int, C.c_void_p, _P(HumanInput), _P(RobotInput), C.c_int64, _P(RawDecision))
 _sig(_k, "ssm_monitor_set_chain", C.c_int, C.c_void_p, _P(Chain), _P(S.ConfigError))
+_sig(_k, "ssm_chain_forward", C.c_int, _P(Chain), _P(C.c_double), C.c_size_t, _P(S.Vec3), C.c_size_t)
 _sig(_k, "ssm_monitor_step_joints", C.c_int, C.c_void_p, _P(HumanInput), _P(JointInput), C.c_int64,
      _P(RawDecision))
 
@@ -217,6 +218,19 @@ class Cell:
         if status != 0:
             raise ValueError(err.value.decode(errors="replace"))
         return out
+
+    def keypoints(self, q):
+        """The robot keypoints (robot_names order, metres, chain base applied) for joint values in
+        input_joint_names order, by the kernel's forward kinematics (ssm_chain_forward) as a numpy
+        array [keypoint][x, y, z]. Joint limits are not checked here; a step checks them."""
+        import numpy as np
+        joints = self.joint_input(q, 0)
+        n = len(self.robot_names)
+        out = (S.Vec3 * n)()
+        status = _k.ssm_chain_forward(self._chain_ptr(), joints.q, joints.n_joints, out, n)
+        if status != 0:
+            raise KernelError("ssm_chain_forward: %s" % _status_name(status))
+        return np.array([[v.x_m, v.y_m, v.z_m] for v in out], dtype=np.float64)
 
 
 def load_cell(path):
