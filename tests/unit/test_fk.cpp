@@ -79,24 +79,26 @@ TEST(Fk, KernelSinCosIsAccurate) {
 }
 
 TEST(Fk, ChainValidationNamesTheBadField) {
-    struct Case { const char* name; void (*mutate)(ssm_chain&); ssm_field field; uint32_t index; ssm_reason reason; };
+    // value: the error record's value (0 when it is not numeric, ssm.h); kAny: not checked.
+    constexpr double kAny = -12345.0;
+    struct Case { const char* name; void (*mutate)(ssm_chain&); ssm_field field; uint32_t index; ssm_reason reason; double value; };
     const Case cases[] = {
-        {"forward parent", [](ssm_chain& c) { c.joints[1].parent = 3; }, SSM_FIELD_JOINT_PARENT, 1, SSM_REASON_UNKNOWN_INDEX},
-        {"self parent", [](ssm_chain& c) { c.joints[2].parent = 2; }, SSM_FIELD_JOINT_PARENT, 2, SSM_REASON_UNKNOWN_INDEX},
-        {"type", [](ssm_chain& c) { c.joints[0].type = 5; }, SSM_FIELD_JOINT_TYPE, 0, SSM_REASON_BAD_ENUM},
-        {"axis", [](ssm_chain& c) { c.joints[3].axis[0] = 0.5; }, SSM_FIELD_JOINT_AXIS, 3, SSM_REASON_NOT_UNIT},
-        {"axis nan", [](ssm_chain& c) { c.joints[3].axis[2] = NAN; }, SSM_FIELD_JOINT_AXIS, 3, SSM_REASON_NOT_UNIT},
-        {"rotation", [](ssm_chain& c) { c.joints[4].origin_rot[0] = 2.0; }, SSM_FIELD_JOINT_ORIGIN, 4, SSM_REASON_NOT_ROTATION},
-        {"reflection", [](ssm_chain& c) { c.joints[4].origin_rot[8] = -1.0; }, SSM_FIELD_JOINT_ORIGIN, 4, SSM_REASON_NOT_ROTATION},
-        {"origin far", [](ssm_chain& c) { c.joints[2].origin_xyz_m[0] = 11.0; }, SSM_FIELD_JOINT_ORIGIN, 2, SSM_REASON_TOO_LARGE},
-        {"limits reversed", [](ssm_chain& c) { c.joints[1].lower = 2.0; }, SSM_FIELD_JOINT_LIMITS, 1, SSM_REASON_BAD_LIMITS},
-        {"limits too wide", [](ssm_chain& c) { c.joints[1].upper = 13.0; }, SSM_FIELD_JOINT_LIMITS, 1, SSM_REASON_TOO_LARGE},
-        {"limits infinite", [](ssm_chain& c) { c.joints[1].upper = INFINITY; }, SSM_FIELD_JOINT_LIMITS, 1, SSM_REASON_NOT_FINITE},
-        {"keypoint joint", [](ssm_chain& c) { c.keypoints[1].joint = 5; }, SSM_FIELD_CHAIN_KEYPOINT_JOINT, 1, SSM_REASON_UNKNOWN_INDEX},
-        {"keypoint offset", [](ssm_chain& c) { c.keypoints[0].offset_m[1] = NAN; }, SSM_FIELD_CHAIN_KEYPOINT_OFFSET, 0, SSM_REASON_TOO_LARGE},
-        {"no joints", [](ssm_chain& c) { c.n_joints = 0; }, SSM_FIELD_CHAIN_N_JOINTS, SSM_NO_INDEX, SSM_REASON_ZERO_COUNT},
-        {"too many joints", [](ssm_chain& c) { c.n_joints = 17; }, SSM_FIELD_CHAIN_N_JOINTS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY},
-        {"base", [](ssm_chain& c) { c.base_rot[1] = 0.3; }, SSM_FIELD_CHAIN_BASE, SSM_NO_INDEX, SSM_REASON_NOT_ROTATION},
+        {"forward parent", [](ssm_chain& c) { c.joints[1].parent = 3; }, SSM_FIELD_JOINT_PARENT, 1, SSM_REASON_UNKNOWN_INDEX, 3.0},
+        {"self parent", [](ssm_chain& c) { c.joints[2].parent = 2; }, SSM_FIELD_JOINT_PARENT, 2, SSM_REASON_UNKNOWN_INDEX, 2.0},
+        {"type", [](ssm_chain& c) { c.joints[0].type = 5; }, SSM_FIELD_JOINT_TYPE, 0, SSM_REASON_BAD_ENUM, 5.0},
+        {"axis", [](ssm_chain& c) { c.joints[3].axis[0] = 0.5; }, SSM_FIELD_JOINT_AXIS, 3, SSM_REASON_NOT_UNIT, kAny},
+        {"axis nan", [](ssm_chain& c) { c.joints[3].axis[2] = NAN; }, SSM_FIELD_JOINT_AXIS, 3, SSM_REASON_NOT_UNIT, kAny},
+        {"rotation", [](ssm_chain& c) { c.joints[4].origin_rot[0] = 2.0; }, SSM_FIELD_JOINT_ORIGIN, 4, SSM_REASON_NOT_ROTATION, 0.0},
+        {"reflection", [](ssm_chain& c) { c.joints[4].origin_rot[8] = -1.0; }, SSM_FIELD_JOINT_ORIGIN, 4, SSM_REASON_NOT_ROTATION, 0.0},
+        {"origin far", [](ssm_chain& c) { c.joints[2].origin_xyz_m[0] = 11.0; }, SSM_FIELD_JOINT_ORIGIN, 2, SSM_REASON_TOO_LARGE, 0.0},
+        {"limits reversed", [](ssm_chain& c) { c.joints[1].lower = 2.0; }, SSM_FIELD_JOINT_LIMITS, 1, SSM_REASON_BAD_LIMITS, kAny},
+        {"limits too wide", [](ssm_chain& c) { c.joints[1].upper = 13.0; }, SSM_FIELD_JOINT_LIMITS, 1, SSM_REASON_TOO_LARGE, kAny},
+        {"limits infinite", [](ssm_chain& c) { c.joints[1].upper = INFINITY; }, SSM_FIELD_JOINT_LIMITS, 1, SSM_REASON_NOT_FINITE, kAny},
+        {"keypoint joint", [](ssm_chain& c) { c.keypoints[1].joint = 5; }, SSM_FIELD_CHAIN_KEYPOINT_JOINT, 1, SSM_REASON_UNKNOWN_INDEX, 5.0},
+        {"keypoint offset", [](ssm_chain& c) { c.keypoints[0].offset_m[1] = NAN; }, SSM_FIELD_CHAIN_KEYPOINT_OFFSET, 0, SSM_REASON_TOO_LARGE, 0.0},
+        {"no joints", [](ssm_chain& c) { c.n_joints = 0; }, SSM_FIELD_CHAIN_N_JOINTS, SSM_NO_INDEX, SSM_REASON_ZERO_COUNT, kAny},
+        {"too many joints", [](ssm_chain& c) { c.n_joints = 17; }, SSM_FIELD_CHAIN_N_JOINTS, SSM_NO_INDEX, SSM_REASON_OVER_CAPACITY, kAny},
+        {"base", [](ssm_chain& c) { c.base_rot[1] = 0.3; }, SSM_FIELD_CHAIN_BASE, SSM_NO_INDEX, SSM_REASON_NOT_ROTATION, 0.0},
     };
     for (const Case& k : cases) {
         SCOPED_TRACE(k.name);
@@ -109,6 +111,9 @@ TEST(Fk, ChainValidationNamesTheBadField) {
         EXPECT_EQ(k.index, e.index);
         EXPECT_EQ(uint32_t(k.reason), e.reason) << ssm_reason_text(e.reason);
         EXPECT_STRNE("?", ssm_field_name(e.field));
+        if (k.value != kAny) {
+            EXPECT_EQ(k.value, e.value);
+        }
     }
 }
 
