@@ -5,6 +5,8 @@
 # lists in target_link_libraries; tests/audit/check_layers.py holds them to it)
 # Implements: REQ-ARC-002 (every function of the adapters is at most 60 lines
 # long, split into named steps; tests/audit/check_function_length.py)
+# Implements: REQ-ARC-003 (the adapters' C++ is formatted by adapters/.clang-format,
+# which inherits the root's style with 120 columns; tests/audit/check_format.py)
 # One warning set for every adapter target and the command (ARCHITECTURE.md).
 set(SSM_ADAPTER_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow)
 function(ssm_adapter_warnings target)

@@ -53,7 +53,7 @@ add_test(NAME audit_kernel_stack
   COMMAND_EXPAND_LISTS)
 add_test(NAME audit_kernel_includes
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_includes.py ${PROJECT_SOURCE_DIR}/kernel)
-add_test(NAME audit_kernel_format
+add_test(NAME audit_format
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_format.py ${PROJECT_SOURCE_DIR})
 add_test(NAME audit_layers
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/audit/check_layers.py ${PROJECT_SOURCE_DIR})

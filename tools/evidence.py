@@ -52,7 +52,7 @@ FILE_TESTS = {
     "tests/c_api/test_c99.c": ["test_c_api"],
     "tests/audit/check_flags.py": ["audit_kernel_flags"],
     "tests/audit/check_includes.py": ["audit_kernel_includes"],
-    "tests/audit/check_format.py": ["audit_kernel_format"],
+    "tests/audit/check_format.py": ["audit_format"],
     "tests/audit/check_layers.py": ["audit_layers"],
     "tests/audit/check_function_length.py": ["audit_function_length"],
     "tests/audit/check_schema.py": ["audit_config_schema"],

@@ -17,8 +17,8 @@ Args parse_args(int argc, char** argv, int first, const CommandSpec& spec) {
         const std::string s = argv[i];
         if (options_end || s == "-" || s.empty() || s[0] != '-') {
             if (s == "-" && int(a.positional.size()) != spec.dash_positional)
-                throw UsageError("'-' (standard input) is not accepted as argument " + std::to_string(a.positional.size() + 1) +
-                                 " (see --help)");
+                throw UsageError("'-' (standard input) is not accepted as argument " +
+                                 std::to_string(a.positional.size() + 1) + " (see --help)");
             a.positional.push_back(s);
             continue;
         }
@@ -30,7 +30,8 @@ Args parse_args(int argc, char** argv, int first, const CommandSpec& spec) {
             a.help = true;
             continue;
         }
-        if (s.rfind("--", 0) != 0) throw UsageError("unknown option " + s + " (options are --name; see --help)");
+        if (s.rfind("--", 0) != 0)
+            throw UsageError("unknown option " + s + " (options are --name; see --help)");
         std::string key = s.substr(2), val;
         const auto eq = key.find('=');
         const bool has_eq = eq != std::string::npos;
@@ -38,44 +39,55 @@ Args parse_args(int argc, char** argv, int first, const CommandSpec& spec) {
             val = key.substr(eq + 1);
             key = key.substr(0, eq);
         }
-        const auto o = std::find_if(spec.options.begin(), spec.options.end(), [&](const Option& x) { return x.name == key; });
-        if (o == spec.options.end()) throw UsageError("unknown option --" + key + " (see --help)");
-        if (a.options.count(key)) throw UsageError("option --" + key + " given twice");
+        const auto o =
+            std::find_if(spec.options.begin(), spec.options.end(), [&](const Option& x) { return x.name == key; });
+        if (o == spec.options.end())
+            throw UsageError("unknown option --" + key + " (see --help)");
+        if (a.options.count(key))
+            throw UsageError("option --" + key + " given twice");
         if (o->metavar.empty()) {
-            if (has_eq) throw UsageError("option --" + key + " takes no value");
+            if (has_eq)
+                throw UsageError("option --" + key + " takes no value");
             a.options[key] = "1";
             continue;
         }
         if (!has_eq) {
-            if (i + 1 >= argc) throw UsageError("option --" + key + " needs a value");
+            if (i + 1 >= argc)
+                throw UsageError("option --" + key + " needs a value");
             val = argv[++i];
         }
-        if (val == "-" && !o->dash) throw UsageError("option --" + key + ": '-' (standard input or output) is not accepted here");
+        if (val == "-" && !o->dash)
+            throw UsageError("option --" + key + ": '-' (standard input or output) is not accepted here");
         a.options[key] = val;
     }
     return a;
 }
 
 std::vector<const CommandSpec*> command_specs() {
-    return {&matrix_spec(), &iso_spec(), &calibrate_spec(), &lift_spec(), &monitor_spec(), &verify_spec(), &replay_spec(), &simulate_spec(), &compensate_spec(), &evidence_spec(), &capture_spec()};
+    return {&matrix_spec(), &iso_spec(),      &calibrate_spec(),  &lift_spec(),     &monitor_spec(), &verify_spec(),
+            &replay_spec(), &simulate_spec(), &compensate_spec(), &evidence_spec(), &capture_spec()};
 }
 
 std::string help_text(const CommandSpec& spec) {
     std::string h = "usage: ssm " + spec.name + (spec.synopsis.empty() ? "" : " " + spec.synopsis) +
                     (spec.options.empty() ? "" : " [options]") + "\n\n" + spec.description;
-    if (!h.empty() && h.back() != '\n') h += "\n";
+    if (!h.empty() && h.back() != '\n')
+        h += "\n";
     std::vector<std::pair<std::string, std::string>> rows;
     for (const Option& o : spec.options)
-        rows.emplace_back("--" + o.name + (o.metavar.empty() ? "" : " " + o.metavar), o.help + (o.dash ? " ('-': standard output)" : ""));
+        rows.emplace_back("--" + o.name + (o.metavar.empty() ? "" : " " + o.metavar),
+                          o.help + (o.dash ? " ('-': standard output)" : ""));
     rows.emplace_back("-h, --help", "this text");
     size_t w = 0;
-    for (const auto& r : rows) w = std::max(w, r.first.size());
+    for (const auto& r : rows)
+        w = std::max(w, r.first.size());
     h += "\nOptions:\n";
     for (const auto& [left, right] : rows) {
         std::string pad(w + 2 - left.size(), ' ');
         // Continuation lines of a multi-line help text line up under its first line.
         std::string text;
-        for (char c : right) text += c == '\n' ? "\n" + std::string(w + 4, ' ') : std::string(1, c);
+        for (char c : right)
+            text += c == '\n' ? "\n" + std::string(w + 4, ' ') : std::string(1, c);
         h += "  " + left + pad + text + "\n";
     }
     h += "\nOptions are given once each; \"--\" ends them.\n";
@@ -88,7 +100,8 @@ config::CellConfig load_locked(const std::string& path, const Args& a, std::ostr
     log << "config: " << path << " sha256:" << cc.hash << "\n";
     if (auto want = a.get("expect-hash")) {
         std::string w = *want;
-        if (w.rfind("sha256:", 0) == 0) w = w.substr(7);
+        if (w.rfind("sha256:", 0) == 0)
+            w = w.substr(7);
         if (w != cc.hash) {
             throw UsageError("configuration lock: " + path + " has sha256:" + cc.hash + ", expected sha256:" + w +
                              "; refusing to run");
@@ -123,12 +136,14 @@ const char* kUsage =
 
 long whole_option(const Args& a, const std::string& key, long def, long lo, long hi) {
     const auto v = a.get(key);
-    if (!v) return def;
+    if (!v)
+        return def;
     char* end = nullptr;
     errno = 0;
     const long x = std::strtol(v->c_str(), &end, 10);
     if (v->empty() || *end != '\0' || errno != 0 || x < lo || x > hi)
-        throw UsageError("--" + key + ": '" + *v + "' must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
+        throw UsageError("--" + key + ": '" + *v + "' must be a whole number in " + std::to_string(lo) + ".." +
+                         std::to_string(hi));
     return x;
 }
 
@@ -166,17 +181,28 @@ int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream
 }
 
 int dispatch(const std::string& cmd, int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err) {
-    if (cmd == "matrix") return cmd_matrix(argc, argv, out, err);
-    if (cmd == "monitor") return cmd_monitor(argc, argv, in, out, err);
-    if (cmd == "iso") return cmd_iso(argc, argv, out, err);
-    if (cmd == "calibrate") return cmd_calibrate(argc, argv, out, err);
-    if (cmd == "lift") return cmd_lift(argc, argv, out, err);
-    if (cmd == "verify") return cmd_verify(argc, argv, out, err);
-    if (cmd == "simulate") return cmd_simulate(argc, argv, out, err);
-    if (cmd == "replay") return cmd_replay(argc, argv, out, err);
-    if (cmd == "compensate") return cmd_compensate(argc, argv, out, err);
-    if (cmd == "evidence") return cmd_evidence(argc, argv, out, err);
-    if (cmd == "capture") return cmd_capture(argc, argv, out, err);
+    if (cmd == "matrix")
+        return cmd_matrix(argc, argv, out, err);
+    if (cmd == "monitor")
+        return cmd_monitor(argc, argv, in, out, err);
+    if (cmd == "iso")
+        return cmd_iso(argc, argv, out, err);
+    if (cmd == "calibrate")
+        return cmd_calibrate(argc, argv, out, err);
+    if (cmd == "lift")
+        return cmd_lift(argc, argv, out, err);
+    if (cmd == "verify")
+        return cmd_verify(argc, argv, out, err);
+    if (cmd == "simulate")
+        return cmd_simulate(argc, argv, out, err);
+    if (cmd == "replay")
+        return cmd_replay(argc, argv, out, err);
+    if (cmd == "compensate")
+        return cmd_compensate(argc, argv, out, err);
+    if (cmd == "evidence")
+        return cmd_evidence(argc, argv, out, err);
+    if (cmd == "capture")
+        return cmd_capture(argc, argv, out, err);
     err << "ssm: unknown command '" << cmd << "'\n" << kUsage;
     return 2;
 }

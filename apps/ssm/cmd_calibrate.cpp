@@ -11,7 +11,8 @@ namespace ssm::cli {
 
 const CommandSpec& calibrate_spec() {
     static const CommandSpec spec{
-        "calibrate", "PAIRS",
+        "calibrate",
+        "PAIRS",
         "Fits the camera-to-robot transform (robot = R camera + t) from point pairs: the\n"
         "same points (a marker on the end effector at N >= 3 non-collinear poses, 10+ in\n"
         "practice) measured in the camera and computed by forward kinematics. Rigid\n"
@@ -19,10 +20,9 @@ const CommandSpec& calibrate_spec() {
         "or CSV with a header and the columns cx,cy,cz,rx,ry,rz (m).\n"
         "Prints R, t, the RMS and the largest residual.\n"
         "",
-        {
-        {"out", "FILE",
-        "write the calibration file ({\"rotation\": [9, row-major],\n"
-        "\"translation_m\": [3]}) read by the perception adapter"}}};
+        {{"out", "FILE",
+          "write the calibration file ({\"rotation\": [9, row-major],\n"
+          "\"translation_m\": [3]}) read by the perception adapter"}}};
     return spec;
 }
 
@@ -32,7 +32,8 @@ int cmd_calibrate(int argc, char** argv, std::ostream& out, std::ostream& err) {
         out << help_text(calibrate_spec());
         return 0;
     }
-    if (a.positional.size() != 1) throw UsageError("expected exactly one PAIRS argument (see --help)");
+    if (a.positional.size() != 1)
+        throw UsageError("expected exactly one PAIRS argument (see --help)");
     std::vector<Eigen::Vector3d> cam, rob;
     perception::Fit f;
     try {
@@ -45,7 +46,8 @@ int cmd_calibrate(int argc, char** argv, std::ostream& out, std::ostream& err) {
     char b[200];
     out << "pairs: " << cam.size() << "\nR =\n";
     for (int r = 0; r < 3; ++r) {
-        std::snprintf(b, sizeof b, "  %12.9f %12.9f %12.9f\n", f.transform.R(r, 0), f.transform.R(r, 1), f.transform.R(r, 2));
+        std::snprintf(b, sizeof b, "  %12.9f %12.9f %12.9f\n", f.transform.R(r, 0), f.transform.R(r, 1),
+                      f.transform.R(r, 2));
         out << b;
     }
     std::snprintf(b, sizeof b, "t = %.6f %.6f %.6f m\nrms residual %.6f m, max residual %.6f m\n", f.transform.t(0),

@@ -14,8 +14,8 @@ namespace ssm::cli {
 namespace {
 std::string build_note() {
 #ifdef SSM_HAVE_REALSENSE
-    return "with librealsense " + std::to_string(RS2_API_MAJOR_VERSION) + "." + std::to_string(RS2_API_MINOR_VERSION) + "." +
-           std::to_string(RS2_API_PATCH_VERSION) + ".\n";
+    return "with librealsense " + std::to_string(RS2_API_MAJOR_VERSION) + "." + std::to_string(RS2_API_MINOR_VERSION) +
+           "." + std::to_string(RS2_API_PATCH_VERSION) + ".\n";
 #else
     return "without librealsense.\n";
 #endif
@@ -24,45 +24,32 @@ std::string build_note() {
 
 const CommandSpec& capture_spec() {
     static const CommandSpec spec{
-        "capture", "--out SESSION --calibration FILE (--frames N | --seconds S)",
-std::string(
-        "Live RealSense capture (librealsense2) into the recorded-session layout of\n"
-        "spec/session.md: depth aligned to colour (rs2::align), 16-bit depth and colour\n"
-        "PNGs, the colour stream's intrinsics with the device's depth scale, the\n"
-        "calibration (copied), and session.json. Then run OpenPose on the colour frames,\n"
-        "  openpose --image_dir SESSION/color --write_json SESSION/keypoints\n"
-        "and `ssm lift SESSION` or `ssm replay SESSION`. Written as SESSION.partial and\n"
-        "renamed at the end: an interrupted or failed capture leaves nothing at SESSION.\n"
-        "Frames whose timestamp does not increase are dropped and counted.\n"
-        "\n"
-        "Only in builds configured with -DSSM_WITH_REALSENSE=ON (the SDK is not a Debian\n"
-        "package; scripts/build_librealsense.sh builds it). This build: " +
-        build_note()),
-        {
-        {"out", "SESSION",
-        "output session folder"},
-        {"calibration", "FILE",
-        "camera-to-robot calibration (ssm calibrate --out)"},
-        {"frames", "N",
-        "frames to record"},
-        {"seconds", "S",
-        "seconds to record"},
-        {"serial", "SERIAL",
-        "the device with this serial number (default: the first)"},
-        {"bag", "FILE",
-        "play a .bag recording instead of a device"},
-        {"width", "W",
-        "stream width (default 640)"},
-        {"height", "H",
-        "stream height (default 480)"},
-        {"fps", "F",
-        "frame rate (default 30)"},
-        {"pose-model", "M",
-        "COCO18, BODY25 or BODY25B (written into session.json)"},
-        {"no-color", "",
-        "no colour images"},
-        {"force", "",
-        "replace an existing SESSION"}}};
+        "capture",
+        "--out SESSION --calibration FILE (--frames N | --seconds S)",
+        std::string("Live RealSense capture (librealsense2) into the recorded-session layout of\n"
+                    "spec/session.md: depth aligned to colour (rs2::align), 16-bit depth and colour\n"
+                    "PNGs, the colour stream's intrinsics with the device's depth scale, the\n"
+                    "calibration (copied), and session.json. Then run OpenPose on the colour frames,\n"
+                    "  openpose --image_dir SESSION/color --write_json SESSION/keypoints\n"
+                    "and `ssm lift SESSION` or `ssm replay SESSION`. Written as SESSION.partial and\n"
+                    "renamed at the end: an interrupted or failed capture leaves nothing at SESSION.\n"
+                    "Frames whose timestamp does not increase are dropped and counted.\n"
+                    "\n"
+                    "Only in builds configured with -DSSM_WITH_REALSENSE=ON (the SDK is not a Debian\n"
+                    "package; scripts/build_librealsense.sh builds it). This build: " +
+                    build_note()),
+        {{"out", "SESSION", "output session folder"},
+         {"calibration", "FILE", "camera-to-robot calibration (ssm calibrate --out)"},
+         {"frames", "N", "frames to record"},
+         {"seconds", "S", "seconds to record"},
+         {"serial", "SERIAL", "the device with this serial number (default: the first)"},
+         {"bag", "FILE", "play a .bag recording instead of a device"},
+         {"width", "W", "stream width (default 640)"},
+         {"height", "H", "stream height (default 480)"},
+         {"fps", "F", "frame rate (default 30)"},
+         {"pose-model", "M", "COCO18, BODY25 or BODY25B (written into session.json)"},
+         {"no-color", "", "no colour images"},
+         {"force", "", "replace an existing SESSION"}}};
     return spec;
 }
 
@@ -74,14 +61,20 @@ int cmd_capture(int argc, char** argv, std::ostream& out, std::ostream& err) {
     }
 #ifndef SSM_HAVE_REALSENSE
     (void)err;
-    throw UsageError("this build has no RealSense support: configure with -DSSM_WITH_REALSENSE=ON after "
-                     "scripts/build_librealsense.sh (README.md, \"Live capture\")");
+    throw UsageError(
+        "this build has no RealSense support: configure with -DSSM_WITH_REALSENSE=ON after "
+        "scripts/build_librealsense.sh (README.md, \"Live capture\")");
 #else
-    if (!a.positional.empty()) throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");
-    if (!a.get("out")) throw UsageError("--out SESSION is required");
-    if (!a.get("calibration")) throw UsageError("--calibration FILE is required (ssm calibrate --out writes one)");
-    if (a.get("frames").has_value() == a.get("seconds").has_value()) throw UsageError("give exactly one of --frames N and --seconds S");
-    if (a.get("serial") && a.get("bag")) throw UsageError("give --serial or --bag, not both");
+    if (!a.positional.empty())
+        throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");
+    if (!a.get("out"))
+        throw UsageError("--out SESSION is required");
+    if (!a.get("calibration"))
+        throw UsageError("--calibration FILE is required (ssm calibrate --out writes one)");
+    if (a.get("frames").has_value() == a.get("seconds").has_value())
+        throw UsageError("give exactly one of --frames N and --seconds S");
+    if (a.get("serial") && a.get("bag"))
+        throw UsageError("give --serial or --bag, not both");
     realsense::CaptureOptions o;
     o.out = *a.get("out");
     o.calibration = *a.get("calibration");
@@ -95,17 +88,20 @@ int cmd_capture(int argc, char** argv, std::ostream& out, std::ostream& err) {
         if (s->empty() || *end != '\0' || !(o.seconds > 0) || o.seconds > 1e6)
             throw UsageError("--seconds: '" + *s + "' must be a positive number of seconds");
     }
-    const int w = int(whole_option(a, "width", 640, 1, 10000)), h = int(whole_option(a, "height", 480, 1, 10000)), fps = int(whole_option(a, "fps", 30, 1, 1000));
-    err << "ssm capture: " << (a.get("bag") ? "recording " + *a.get("bag") : "device " + a.get("serial").value_or("(first)")) << " -> "
+    const int w = int(whole_option(a, "width", 640, 1, 10000)), h = int(whole_option(a, "height", 480, 1, 10000)),
+              fps = int(whole_option(a, "fps", 30, 1, 1000));
+    err << "ssm capture: "
+        << (a.get("bag") ? "recording " + *a.get("bag") : "device " + a.get("serial").value_or("(first)")) << " -> "
         << o.out << "\n";
     try {
         const realsense::CaptureSummary s = realsense::capture_pipeline(
             a.get("serial").value_or(""), a.get("bag").value_or(""), w, h, fps, o, [&](size_t n) {
-                if (n % 30 == 0) err << "  " << n << " frames\n";
+                if (n % 30 == 0)
+                    err << "  " << n << " frames\n";
             });
-        err << "ssm capture: " << s.frames << " frames (" << s.width << "x" << s.height << ", " << s.duration_s << " s, depth scale "
-            << s.depth_scale << " m); skipped " << s.skipped_incomplete << " incomplete, " << s.skipped_out_of_order
-            << " out of order\n";
+        err << "ssm capture: " << s.frames << " frames (" << s.width << "x" << s.height << ", " << s.duration_s
+            << " s, depth scale " << s.depth_scale << " m); skipped " << s.skipped_incomplete << " incomplete, "
+            << s.skipped_out_of_order << " out of order\n";
         out << o.out << "\n";
     } catch (const realsense::CaptureError& e) {
         err << "ssm capture: " << e.what() << "\n";

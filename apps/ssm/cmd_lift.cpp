@@ -15,22 +15,20 @@ namespace ssm::cli {
 using namespace ssm::pipeline;
 
 const CommandSpec& lift_spec() {
-    static const CommandSpec spec{
-        "lift", "SESSION",
-        "Lifts a recorded session (spec/session.md) to 3D: every OpenPose keypoint with\n"
-        "trustworthy depth (window median of the aligned 16-bit depth) is deprojected\n"
-        "with the intrinsics and moved to the robot frame with the calibration; the others\n"
-        "are left out (missing, for the kernel to bound) and counted by reason on standard\n"
-        "error (not detected, outside the image, without trustworthy depth, not\n"
-        "deprojectable, dropped by the skeleton check; detections outside the image are\n"
-        "named, the first ten). Writes one `ssm monitor` frame\n"
-        "line per frame, with the latest joint sample of the session's joint log at or\n"
-        "before the frame time as robot.joints (no joint log: no robot part, which\n"
-        "`ssm monitor` refuses). Names are those of the session's pose model.\n"
-        "",
-        {
-        {"out", "FILE",
-        "write the frame lines there (default: standard output)", true}}};
+    static const CommandSpec spec{"lift",
+                                  "SESSION",
+                                  "Lifts a recorded session (spec/session.md) to 3D: every OpenPose keypoint with\n"
+                                  "trustworthy depth (window median of the aligned 16-bit depth) is deprojected\n"
+                                  "with the intrinsics and moved to the robot frame with the calibration; the others\n"
+                                  "are left out (missing, for the kernel to bound) and counted by reason on standard\n"
+                                  "error (not detected, outside the image, without trustworthy depth, not\n"
+                                  "deprojectable, dropped by the skeleton check; detections outside the image are\n"
+                                  "named, the first ten). Writes one `ssm monitor` frame\n"
+                                  "line per frame, with the latest joint sample of the session's joint log at or\n"
+                                  "before the frame time as robot.joints (no joint log: no robot part, which\n"
+                                  "`ssm monitor` refuses). Names are those of the session's pose model.\n"
+                                  "",
+                                  {{"out", "FILE", "write the frame lines there (default: standard output)", true}}};
     return spec;
 }
 
@@ -40,14 +38,17 @@ int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
         out << help_text(lift_spec());
         return 0;
     }
-    if (a.positional.size() != 1) throw UsageError("expected exactly one SESSION argument (see --help)");
+    if (a.positional.size() != 1)
+        throw UsageError("expected exactly one SESSION argument (see --help)");
     const perception::Session s = perception::load_session(a.positional[0]);
     std::optional<robots::JointLog> joints;
-    if (!s.joints.empty()) joints = robots::read_joint_log(s.joints);
+    if (!s.joints.empty())
+        joints = robots::read_joint_log(s.joints);
     const auto& names = perception::pose_model_names(s.model);
     // --out: written whole or not at all; standard output: checked at the end.
     std::unique_ptr<output::AtomicFile> file;
-    if (auto o = a.get("out"); o && *o != "-") file = std::make_unique<output::AtomicFile>(*o);
+    if (auto o = a.get("out"); o && *o != "-")
+        file = std::make_unique<output::AtomicFile>(*o);
     perception::LiftCounts counts;
     size_t shown = 0;
     for (size_t k = 0; k < s.frames.size(); ++k) {
@@ -60,22 +61,30 @@ int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
         for (size_t p = 0; p < persons.size(); ++p)
             for (size_t i = 0; i < persons[p].kp.size(); ++i) {
                 const perception::Keypoint3D& kp = persons[p].kp[i];
-                if (kp.why != perception::Missing::outside_image || shown++ >= 10) continue;
+                if (kp.why != perception::Missing::outside_image || shown++ >= 10)
+                    continue;
                 char b[96];
-                std::snprintf(b, sizeof b, "(%.1f, %.1f) is outside the %dx%d image", kp.u, kp.v, depth.width, depth.height);
-                err << "ssm lift: " << sf.keypoints << ": person " << p << ": " << names[i] << " at " << b << " (missing)\n";
+                std::snprintf(b, sizeof b, "(%.1f, %.1f) is outside the %dx%d image", kp.u, kp.v, depth.width,
+                              depth.height);
+                err << "ssm lift: " << sf.keypoints << ": person " << p << ": " << names[i] << " at " << b
+                    << " (missing)\n";
             }
         std::optional<size_t> sample;
         if (joints)
-            for (size_t n = 0; n < joints->t.size() && joints->t[n] <= sf.t + 1e-9; ++n) sample = n;
-        const nlohmann::json frame = frame_json(sf.t, names, persons, sample ? &joints->joints : nullptr,
-                                                sample ? &joints->q[*sample] : nullptr, sample ? joints->t[*sample] : 0.0);
-        if (file) file->write(frame.dump() + "\n");
-        else out << frame.dump() << "\n";
+            for (size_t n = 0; n < joints->t.size() && joints->t[n] <= sf.t + 1e-9; ++n)
+                sample = n;
+        const nlohmann::json frame =
+            frame_json(sf.t, names, persons, sample ? &joints->joints : nullptr, sample ? &joints->q[*sample] : nullptr,
+                       sample ? joints->t[*sample] : 0.0);
+        if (file)
+            file->write(frame.dump() + "\n");
+        else
+            out << frame.dump() << "\n";
         if ((k + 1) % 50 == 0 || k + 1 == s.frames.size())
             err << "ssm lift: " << (k + 1) << "/" << s.frames.size() << " frames\n";
     }
-    if (file) file->commit();
+    if (file)
+        file->commit();
     err << "ssm lift: keypoints: " << counts.text() << "\n";
     return 0;
 }

@@ -20,7 +20,8 @@ std::string fixed(double v, int digits) {
 
 const CommandSpec& matrix_spec() {
     static const CommandSpec spec{
-        "matrix", "CONFIG",
+        "matrix",
+        "CONFIG",
         "Prints the separation matrices of a cell configuration, rows human keypoints,\n"
         "columns robot keypoints, in metres:\n"
         "  S_g     = h_s + S_p + r_s (+ pair extra)       guaranteed minimal separation\n"
@@ -30,11 +31,8 @@ const CommandSpec& matrix_spec() {
         "\"inputs\" lists every file the decision depends on (the configuration, a URDF and its\n"
         "collision meshes) as resolved by this command.\n"
         "",
-        {
-        {"format", "F",
-        "table (default), json, csv or markdown"},
-        {"expect-hash", "HASH",
-        "refuse to run unless the configuration's sha256 is HASH"}}};
+        {{"format", "F", "table (default), json, csv or markdown"},
+         {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}}};
     return spec;
 }
 
@@ -52,14 +50,16 @@ void print_json(const config::CellConfig& cc, const Mats& mats, std::ostream& ou
     inputs.push_back({{"role", "config"}, {"path", cc.file}});
     if (cc.urdf) {
         inputs.push_back({{"role", "urdf"}, {"path", cc.urdf_path}});
-        for (const auto& f : sim::collision_mesh_files(cc.urdf_path)) inputs.push_back({{"role", "mesh"}, {"path", f}});
+        for (const auto& f : sim::collision_mesh_files(cc.urdf_path))
+            inputs.push_back({{"role", "mesh"}, {"path", f}});
     }
     j["inputs"] = inputs;
     for (const auto& [name, m] : mats) {
         nlohmann::json rows = nlohmann::json::array();
         for (size_t i = 0; i < nh; ++i) {
             nlohmann::json row = nlohmann::json::array();
-            for (size_t k = 0; k < nr; ++k) row.push_back((*m)[i * nr + k]);
+            for (size_t k = 0; k < nr; ++k)
+                row.push_back((*m)[i * nr + k]);
             rows.push_back(row);
         }
         j[name] = rows;
@@ -71,12 +71,14 @@ void print_csv(const config::CellConfig& cc, const Mats& mats, std::ostream& out
     const size_t nh = cc.human.size(), nr = cc.robot.size();
     out << "# config_hash=" << cc.hash << "\n";
     out << "matrix,human";
-    for (const auto& rn : cc.robot) out << "," << rn;
+    for (const auto& rn : cc.robot)
+        out << "," << rn;
     out << "\n";
     for (const auto& [name, m] : mats)
         for (size_t i = 0; i < nh; ++i) {
             out << name << "," << cc.human[i];
-            for (size_t k = 0; k < nr; ++k) out << "," << nlohmann::json((*m)[i * nr + k]).dump();
+            for (size_t k = 0; k < nr; ++k)
+                out << "," << nlohmann::json((*m)[i * nr + k]).dump();
             out << "\n";
         }
 }
@@ -87,9 +89,11 @@ void print_table(const config::CellConfig& cc, const std::vector<double>& m, boo
     char b[64];
     if (md) {
         out << "\n| human \\ robot |";
-        for (const auto& rn : cc.robot) out << " " << rn << " |";
+        for (const auto& rn : cc.robot)
+            out << " " << rn << " |";
         out << "\n|---|";
-        for (size_t k = 0; k < nr; ++k) out << "---|";
+        for (size_t k = 0; k < nr; ++k)
+            out << "---|";
         out << "\n";
     } else {
         std::snprintf(b, sizeof b, "%-12s", "");
@@ -103,7 +107,8 @@ void print_table(const config::CellConfig& cc, const std::vector<double>& m, boo
     for (size_t i = 0; i < nh; ++i) {
         if (md) {
             out << "| " << cc.human[i] << " |";
-            for (size_t k = 0; k < nr; ++k) out << " " << fixed(m[i * nr + k], 3) << " |";
+            for (size_t k = 0; k < nr; ++k)
+                out << " " << fixed(m[i * nr + k], 3) << " |";
         } else {
             std::snprintf(b, sizeof b, "%-12s", cc.human[i].c_str());
             out << b;
@@ -123,7 +128,8 @@ int cmd_matrix(int argc, char** argv, std::ostream& out, std::ostream& err) {
         out << help_text(matrix_spec());
         return 0;
     }
-    if (a.positional.size() != 1) throw UsageError("expected exactly one CONFIG argument (see --help)");
+    if (a.positional.size() != 1)
+        throw UsageError("expected exactly one CONFIG argument (see --help)");
     const std::string format = a.get("format").value_or("table");
     if (format != "table" && format != "json" && format != "csv" && format != "markdown")
         throw UsageError("--format: '" + format + "': must be table, json, csv or markdown");

@@ -22,7 +22,8 @@ using namespace ssm::pipeline;
 
 const CommandSpec& monitor_spec() {
     static const CommandSpec spec{
-        "monitor", "CONFIG [FRAMES]",
+        "monitor",
+        "CONFIG [FRAMES]",
         "Runs the kernel on a stream of frames, one JSON object a line, from FRAMES or\n"
         "standard input (FRAMES - or absent), and writes one decision line per frame line.\n"
         "Frame: {\"t\": s, \"now\": s (optional, default max(t, robot.t)),\n"
@@ -45,13 +46,12 @@ const CommandSpec& monitor_spec() {
         "send SIGUSR1 (kill -USR1 PID); the release is written as a STOP decision line\n"
         "with the problem \"latch released (SIGUSR1)...\" and the next frames decide.\n"
         "",
-        {
-        {"deadline", "MS",
-        "longest wait for a line before a STOP (default: the cell's smaller maximum\n"
-        "data age; 0: none)"},
-        {"expect-hash", "HASH",
-        "refuse to run unless the configuration's sha256 is HASH"}},
-        "0 success, 1 failure, 2 usage error", 1};
+        {{"deadline", "MS",
+          "longest wait for a line before a STOP (default: the cell's smaller maximum\n"
+          "data age; 0: none)"},
+         {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
+        "0 success, 1 failure, 2 usage error",
+        1};
     return spec;
 }
 
@@ -101,7 +101,8 @@ public:
                 }
             }
             if (eof_) {
-                if (buf_.empty() || skipping_) return kEnd;
+                if (buf_.empty() || skipping_)
+                    return kEnd;
                 line.swap(buf_);
                 buf_.clear();
                 scanned_ = 0;
@@ -109,13 +110,18 @@ public:
             }
             int wait = -1;
             if (deadline_ms >= 0) {
-                const auto spent = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0).count();
-                if (spent >= deadline_ms) return kTimeout;
+                const auto spent =
+                    std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0)
+                        .count();
+                if (spent >= deadline_ms)
+                    return kTimeout;
                 wait = int(std::min<int64_t>(deadline_ms - spent, 1 << 30));
             }
             const Fill r = fill(wait, error);
-            if (r == kFillError) return kError;
-            if (r == kFillTimeout) return kTimeout;
+            if (r == kFillError)
+                return kError;
+            if (r == kFillTimeout)
+                return kTimeout;
         }
     }
 
@@ -127,20 +133,25 @@ private:
         pollfd p{fd_, POLLIN, 0};
         const int pr = ::poll(&p, 1, wait);
         if (pr < 0) {
-            if (errno == EINTR) return kFilled;
+            if (errno == EINTR)
+                return kFilled;
             error = std::string("poll: ") + std::strerror(errno);
             return kFillError;
         }
-        if (pr == 0) return kFillTimeout;
+        if (pr == 0)
+            return kFillTimeout;
         char chunk[65536];
         const ssize_t n = ::read(fd_, chunk, sizeof chunk);
         if (n < 0) {
-            if (errno == EINTR || errno == EAGAIN) return kFilled;
+            if (errno == EINTR || errno == EAGAIN)
+                return kFilled;
             error = std::string("read error: ") + std::strerror(errno);
             return kFillError;
         }
-        if (n == 0) eof_ = true;
-        else buf_.append(chunk, size_t(n));
+        if (n == 0)
+            eof_ = true;
+        else
+            buf_.append(chunk, size_t(n));
         return kFilled;
     }
     int fd_;
@@ -153,7 +164,8 @@ private:
 // directory or socket is refused naming it.
 int open_frames(const std::string& path) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw UsageError(path + ": cannot open frames file (" + std::strerror(errno) + ")");
+    if (fd < 0)
+        throw UsageError(path + ": cannot open frames file (" + std::strerror(errno) + ")");
     struct stat st {};
     if (::fstat(fd, &st) != 0 || !(S_ISREG(st.st_mode) || S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode))) {
         ::close(fd);
@@ -165,7 +177,8 @@ int open_frames(const std::string& path) {
 
 // The deadline: by default the cell's smaller maximum data age; -1 = none.
 int64_t deadline_ms_of(const Args& a, const config::CellConfig& cc) {
-    int64_t deadline_ms = int64_t(std::llround(1000.0 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s)));
+    int64_t deadline_ms =
+        int64_t(std::llround(1000.0 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s)));
     if (const auto d = a.get("deadline")) {
         char* end = nullptr;
         const double v = std::strtod(d->c_str(), &end);
@@ -202,13 +215,15 @@ struct Stream {
     std::chrono::steady_clock::time_point last_line = std::chrono::steady_clock::now();
 
     void emit(const LineResult& r, bool frame_fault) {
-        if (!r.problem.empty()) err << "ssm monitor: " << (frame_fault ? "line " + std::to_string(lineno) + ": " : "") << r.problem << "\n";
+        if (!r.problem.empty())
+            err << "ssm monitor: " << (frame_fault ? "line " + std::to_string(lineno) + ": " : "") << r.problem << "\n";
         out << decision_line(r.decision, cc, r.t, r.problem, std::nullopt, frame_fault) << std::endl;  // flushed
     }
     // The operator's acknowledgement, outside the data stream: latched faults
     // and the time history are cleared, the mode stays STOP until frames decide.
     void release() {
-        if (ssm_monitor_reset(&mon) != SSM_OK) throw std::runtime_error("kernel refused the reset");
+        if (ssm_monitor_reset(&mon) != SSM_OK)
+            throw std::runtime_error("kernel refused the reset");
         ssm_decision d;
         std::memset(&d, 0, sizeof d);
         d.struct_size = sizeof d;
@@ -224,13 +239,15 @@ struct Stream {
     }
     // No frame: the deadline passed, or the input ended or failed.
     void stale(const std::string& problem) {
-        const int64_t elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - last_line).count();
+        const int64_t elapsed =
+            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - last_line).count();
         emit(step_stale(mon, cc, problem, f, last_ok, line_now, elapsed, last_now), false);
     }
     void line(LineSource::Kind k, const std::string& text) {
         ++lineno;
         last_line = std::chrono::steady_clock::now();
-        if (k == LineSource::kLine && text.size() > kMaxLine) k = LineSource::kTooLong;
+        if (k == LineSource::kLine && text.size() > kMaxLine)
+            k = LineSource::kTooLong;
         if (k == LineSource::kTooLong) {
             emit(step_bad(mon, cc, "line longer than " + std::to_string(kMaxLine) + " bytes", f, last_now), true);
             last_ok = false;
@@ -259,22 +276,26 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
     // A descriptor (the real standard input or FRAMES) is read with the
     // deadline; a stream handed in by an embedding caller (tests) line by line.
     int fd = -1;
-    if (a.positional.size() == 2 && a.positional[1] != "-") fd = open_frames(a.positional[1]);
-    else if (&in == &std::cin) fd = 0;
+    if (a.positional.size() == 2 && a.positional[1] != "-")
+        fd = open_frames(a.positional[1]);
+    else if (&in == &std::cin)
+        fd = 0;
     const std::unique_ptr<ssm_monitor> mon = make_monitor(cc);
     Stream stream{cc, *mon, out, err, {}};
     LineSource source(fd);
     struct sigaction sa {};
     sa.sa_handler = on_release;  // no SA_RESTART: poll() returns EINTR and the loop sees the flag
     sigemptyset(&sa.sa_mask);
-    if (fd >= 0) ::sigaction(SIGUSR1, &sa, nullptr);
+    if (fd >= 0)
+        ::sigaction(SIGUSR1, &sa, nullptr);
     std::string line, error;
     for (;;) {
         LineSource::Kind k;
         if (fd >= 0) {
             k = source.next(line, deadline_ms, error);
         } else {
-            k = std::getline(in, line) ? (line.size() > kMaxLine ? LineSource::kTooLong : LineSource::kLine) : LineSource::kEnd;
+            k = std::getline(in, line) ? (line.size() > kMaxLine ? LineSource::kTooLong : LineSource::kLine)
+                                       : LineSource::kEnd;
         }
         if (k == LineSource::kRelease) {
             stream.release();
@@ -282,7 +303,8 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
             stream.stale("no frame within the deadline (" + std::to_string(deadline_ms) + " ms)");
         } else if (k == LineSource::kEnd || k == LineSource::kError) {
             stream.stale(k == LineSource::kEnd ? "end of input" : error);
-            if (k == LineSource::kError) err << "ssm monitor: " << error << "\n";
+            if (k == LineSource::kError)
+                err << "ssm monitor: " << error << "\n";
             return k == LineSource::kError ? 1 : 0;
         } else {
             stream.line(k, line);

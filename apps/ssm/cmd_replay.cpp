@@ -13,7 +13,8 @@ using namespace ssm::pipeline;
 
 const CommandSpec& replay_spec() {
     static const CommandSpec spec{
-        "replay", "SESSION --config CONFIG --out DIR",
+        "replay",
+        "SESSION --config CONFIG --out DIR",
         "Runs a recorded or simulated session (spec/session.md) through the whole pipeline,\n"
         "frame by frame: OpenPose keypoints and aligned depth to 3D, camera to robot frame,\n"
         "joint values to the kernel's forward kinematics, the kernel step, and the decision\n"
@@ -32,19 +33,12 @@ const CommandSpec& replay_spec() {
         "An existing DIR that is not empty is replaced only with --force, and never when it\n"
         "is or holds the session, the configuration or the current directory.\n"
         "",
-        {
-        {"config", "CONFIG",
-        "the cell configuration"},
-        {"out", "DIR",
-        "output folder"},
-        {"open-loop", "",
-        "replay the session's joint log instead of the simulated Nao"},
-        {"force", "",
-        "replace an existing non-empty DIR"},
-        {"pairs", "H:R,H:R",
-        "keypoint pairs to plot (default r_wrist:end_effector,nose:end_effector)"},
-        {"expect-hash", "HASH",
-        "refuse to run unless the configuration's sha256 is HASH"}},
+        {{"config", "CONFIG", "the cell configuration"},
+         {"out", "DIR", "output folder"},
+         {"open-loop", "", "replay the session's joint log instead of the simulated Nao"},
+         {"force", "", "replace an existing non-empty DIR"},
+         {"pairs", "H:R,H:R", "keypoint pairs to plot (default r_wrist:end_effector,nose:end_effector)"},
+         {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
         "0 success, 1 failure (the ground-truth check failed), 2 usage error"};
     return spec;
 }
@@ -68,19 +62,22 @@ std::vector<std::pair<std::string, std::string>> parse_pairs(const std::string& 
 
 // Time in each mode, first transitions, keypoint counts and the worst margin.
 void print_summary(const nlohmann::json& s, std::ostream& out) {
-    auto t = [](const nlohmann::json& v) { return v.is_null() ? std::string("never") : std::to_string(v.get<double>()) + " s"; };
+    auto t = [](const nlohmann::json& v) {
+        return v.is_null() ? std::string("never") : std::to_string(v.get<double>()) + " s";
+    };
     out << "  time NORMAL/REDUCED/STOP: " << s["time_in_mode_s"]["NORMAL"].get<double>() << " / "
         << s["time_in_mode_s"]["REDUCED"].get<double>() << " / " << s["time_in_mode_s"]["STOP"].get<double>() << " s\n";
     out << "  first REDUCED " << t(s["first_reduced_t"]) << ", first STOP " << t(s["first_stop_t"]) << ", resumed "
         << t(s["resumed_t"]) << "\n";
     const auto& kc = s["keypoints"];
-    out << "  keypoints: " << kc["lifted"].get<size_t>() << " lifted, " << kc["not_detected"].get<size_t>() << " not detected, "
-        << kc["outside_image"].get<size_t>() << " outside the image, " << kc["no_depth"].get<size_t>() << " without trustworthy depth, "
-        << kc["not_deprojected"].get<size_t>() << " not deprojectable, " << kc["skeleton_dropped"].get<size_t>()
-        << " dropped by the skeleton check\n";
+    out << "  keypoints: " << kc["lifted"].get<size_t>() << " lifted, " << kc["not_detected"].get<size_t>()
+        << " not detected, " << kc["outside_image"].get<size_t>() << " outside the image, "
+        << kc["no_depth"].get<size_t>() << " without trustworthy depth, " << kc["not_deprojected"].get<size_t>()
+        << " not deprojectable, " << kc["skeleton_dropped"].get<size_t>() << " dropped by the skeleton check\n";
     if (!s["worst_margin"].is_null())
-        out << "  worst margin " << s["worst_margin"]["margin"].get<double>() << " m (" << s["worst_margin"]["human"].get<std::string>()
-            << " / " << s["worst_margin"]["robot"].get<std::string>() << " at " << s["worst_margin"]["t"].get<double>() << " s)\n";
+        out << "  worst margin " << s["worst_margin"]["margin"].get<double>() << " m ("
+            << s["worst_margin"]["human"].get<std::string>() << " / " << s["worst_margin"]["robot"].get<std::string>()
+            << " at " << s["worst_margin"]["t"].get<double>() << " s)\n";
 }
 
 // The ground-truth verdict line; returns the verdict.
@@ -91,11 +88,11 @@ std::string print_ground_truth(const nlohmann::json& g, std::ostream& out) {
         out << " at tolerance " << g["tolerance_m"].get<double>() << " m (at tolerance 0: "
             << (g["pass_at_zero_tolerance"].get<bool>() ? "no pair below its S_g" : "pairs below their S_g") << ")";
     if (g.contains("worst_margin_to_s_g_m") && !g["worst_margin_to_s_g_m"].is_null())
-        out << "; worst margin to the pair's S_g while moving " << g["worst_margin_to_s_g_m"].get<double>() << " m (tolerance "
-            << g["tolerance_m"].get<double>() << " m; " << g["violation_count"].get<size_t>() << " instants below S_g - tolerance, "
-            << g["violations_at_zero_tolerance"].get<size_t>() << " below S_g); premise violated in "
-            << g["premise_frames_violated"].get<size_t>() << " of " << g["frames_bodies_within_max_s_g"].get<size_t>()
-            << " frames with the bodies within max S_g";
+        out << "; worst margin to the pair's S_g while moving " << g["worst_margin_to_s_g_m"].get<double>()
+            << " m (tolerance " << g["tolerance_m"].get<double>() << " m; " << g["violation_count"].get<size_t>()
+            << " instants below S_g - tolerance, " << g["violations_at_zero_tolerance"].get<size_t>()
+            << " below S_g); premise violated in " << g["premise_frames_violated"].get<size_t>() << " of "
+            << g["frames_bodies_within_max_s_g"].get<size_t>() << " frames with the bodies within max S_g";
     out << "\n";
     return verdict;
 }
@@ -107,33 +104,40 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
         out << help_text(replay_spec());
         return 0;
     }
-    if (a.positional.size() != 1) throw UsageError("expected exactly one SESSION argument (see --help)");
-    if (!a.get("config")) throw UsageError("--config CONFIG is required");
-    if (!a.get("out")) throw UsageError("--out DIR is required");
+    if (a.positional.size() != 1)
+        throw UsageError("expected exactly one SESSION argument (see --help)");
+    if (!a.get("config"))
+        throw UsageError("--config CONFIG is required");
+    if (!a.get("out"))
+        throw UsageError("--out DIR is required");
     const config::CellConfig cc = load_locked(*a.get("config"), a, err);
     ReplayOptions o;
     o.closed_loop = !a.get("open-loop");
     o.force = a.get("force").has_value();
-    if (auto p = a.get("pairs")) o.pairs = parse_pairs(*p);
+    if (auto p = a.get("pairs"))
+        o.pairs = parse_pairs(*p);
     ReplaySource src;
     try {
         src = session_source(a.positional[0]);
     } catch (const std::runtime_error& e) {
         // A SESSION that names nothing is a usage error; a bad session is a failure (exit 1).
-        if (!std::filesystem::exists(a.positional[0])) throw UsageError(e.what());
+        if (!std::filesystem::exists(a.positional[0]))
+            throw UsageError(e.what());
         throw;
     }
-    err << "ssm replay: " << src.frames << " frames, " << (o.closed_loop ? "closed loop (simulated Nao)" : "open loop (joint log)")
-        << "\n";
+    err << "ssm replay: " << src.frames << " frames, "
+        << (o.closed_loop ? "closed loop (simulated Nao)" : "open loop (joint log)") << "\n";
     o.progress = [&](size_t k, size_t n) {
-        if (k % 60 == 0 || k == n) err << "ssm replay: " << k << "/" << n << " frames\n";
+        if (k % 60 == 0 || k == n)
+            err << "ssm replay: " << k << "/" << n << " frames\n";
     };
     const ReplayResult r = replay(src, cc, o);
     write_replay(*a.get("out"), src, cc, o, r);
     const auto& s = r.summary;
     out << "replay: " << a.positional[0] << " -> " << *a.get("out") << "\n";
     print_summary(s, out);
-    if (s.contains("ground_truth")) return print_ground_truth(s["ground_truth"], out) == "FAIL" ? 1 : 0;
+    if (s.contains("ground_truth"))
+        return print_ground_truth(s["ground_truth"], out) == "FAIL" ? 1 : 0;
     return 0;
 }
 

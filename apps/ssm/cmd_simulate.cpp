@@ -11,7 +11,8 @@ namespace {
 
 double number(const Args& a, const char* k, double def) {
     const auto v = a.get(k);
-    if (!v) return def;
+    if (!v)
+        return def;
     size_t used = 0;
     double x = 0;
     try {
@@ -19,14 +20,16 @@ double number(const Args& a, const char* k, double def) {
     } catch (const std::exception&) {
         used = 0;
     }
-    if (used != v->size()) throw UsageError(std::string("--") + k + ": '" + *v + "' is not a number");
+    if (used != v->size())
+        throw UsageError(std::string("--") + k + ": '" + *v + "' is not a number");
     return x;
 }
 }  // namespace
 
 const CommandSpec& simulate_spec() {
     static const CommandSpec spec{
-        "simulate", "--script NAME --out DIR",
+        "simulate",
+        "--script NAME --out DIR",
         "Writes a synthetic RGB-D session in the recorded-session layout (spec/session.md):\n"
         "a capsule human (COCO-18 keypoints, spec/simulation.md) follows a scripted path in\n"
         "front of a seated Nao whose left arm swings back and forth (full speed, open loop);\n"
@@ -35,28 +38,18 @@ const CommandSpec& simulate_spec() {
         "ground_truth.jsonl (true keypoints, body capsules, true smallest body distance).\n"
         "Deterministic for a seed. The folder is built beside DIR and renamed into place.\n"
         "",
-        {
-        {"script", "NAME",
-        "wrist (scenario A: the wrist approaches), head (scenarios B, C:\n"
-        "the wrist to 0.3 m, then the head), random:SEED"},
-        {"out", "DIR",
-        "output folder"},
-        {"seed", "S",
-        "noise seed (default 1)"},
-        {"fps", "F",
-        "frame rate (default 15)"},
-        {"width", "W",
-        "image width (default 640)"},
-        {"height", "H",
-        "image height (default 480)"},
-        {"pixel-noise", "PX",
-        "keypoint noise sigma in pixels (default 1.5)"},
-        {"dropout", "P",
-        "probability that a keypoint is not detected (default 0.01)"},
-        {"no-color", "",
-        "no colour images"},
-        {"force", "",
-        "replace an existing DIR"}}};
+        {{"script", "NAME",
+          "wrist (scenario A: the wrist approaches), head (scenarios B, C:\n"
+          "the wrist to 0.3 m, then the head), random:SEED"},
+         {"out", "DIR", "output folder"},
+         {"seed", "S", "noise seed (default 1)"},
+         {"fps", "F", "frame rate (default 15)"},
+         {"width", "W", "image width (default 640)"},
+         {"height", "H", "image height (default 480)"},
+         {"pixel-noise", "PX", "keypoint noise sigma in pixels (default 1.5)"},
+         {"dropout", "P", "probability that a keypoint is not detected (default 0.01)"},
+         {"no-color", "", "no colour images"},
+         {"force", "", "replace an existing DIR"}}};
     return spec;
 }
 
@@ -66,9 +59,12 @@ int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err) {
         out << help_text(simulate_spec());
         return 0;
     }
-    if (!a.positional.empty()) throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");
-    if (!a.get("script")) throw UsageError("--script is required (wrist, head, random:SEED)");
-    if (!a.get("out")) throw UsageError("--out DIR is required");
+    if (!a.positional.empty())
+        throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");
+    if (!a.get("script"))
+        throw UsageError("--script is required (wrist, head, random:SEED)");
+    if (!a.get("out"))
+        throw UsageError("--out DIR is required");
     sim::Script s;
     try {
         s = sim::builtin_script(*a.get("script"));
@@ -77,25 +73,30 @@ int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err) {
     }
     sim::SimParams p;
     const double seed = number(a, "seed", 1);
-    if (!(seed >= 0 && seed < 1.8e19 && seed == double(uint64_t(seed)))) throw UsageError("--seed: must be a whole number >= 0");
+    if (!(seed >= 0 && seed < 1.8e19 && seed == double(uint64_t(seed))))
+        throw UsageError("--seed: must be a whole number >= 0");
     p.seed = uint64_t(seed);
     p.fps = number(a, "fps", p.fps);
-    if (!(p.fps > 0 && p.fps <= 120)) throw UsageError("--fps: " + std::to_string(p.fps) + ": must be in (0, 120]");
+    if (!(p.fps > 0 && p.fps <= 120))
+        throw UsageError("--fps: " + std::to_string(p.fps) + ": must be in (0, 120]");
     const double w = number(a, "width", p.width), h = number(a, "height", p.height);
     if (!(w >= 32 && w <= 4096 && h >= 32 && h <= 4096 && w == int(w) && h == int(h)))
         throw UsageError("--width/--height: whole numbers in [32, 4096]");
     p.width = int(w);
     p.height = int(h);
     p.noise.pixel_sigma = number(a, "pixel-noise", p.noise.pixel_sigma);
-    if (!(p.noise.pixel_sigma >= 0 && p.noise.pixel_sigma <= 50)) throw UsageError("--pixel-noise: must be in [0, 50] px");
+    if (!(p.noise.pixel_sigma >= 0 && p.noise.pixel_sigma <= 50))
+        throw UsageError("--pixel-noise: must be in [0, 50] px");
     p.noise.dropout = number(a, "dropout", p.noise.dropout);
-    if (!(p.noise.dropout >= 0 && p.noise.dropout <= 1)) throw UsageError("--dropout: must be in [0, 1]");
+    if (!(p.noise.dropout >= 0 && p.noise.dropout <= 1))
+        throw UsageError("--dropout: must be in [0, 1]");
     p.color = !a.get("no-color");
     const std::string dir = *a.get("out");
     err << "ssm simulate: script " << s.name << " (" << s.description << "), " << sim::frame_count(s, p) << " frames\n";
     try {
         sim::write_session(dir, s, p, a.get("force").has_value(), [&](size_t k, size_t n) {
-            if (k % 60 == 0 || k == n) err << "ssm simulate: " << k << "/" << n << " frames\n";
+            if (k % 60 == 0 || k == n)
+                err << "ssm simulate: " << k << "/" << n << " frames\n";
         });
     } catch (const std::runtime_error& e) {
         throw UsageError(e.what());

@@ -14,7 +14,8 @@ using namespace ssm::verify;
 
 const CommandSpec& verify_spec() {
     static const CommandSpec spec{
-        "verify", "CONFIG",
+        "verify",
+        "CONFIG",
         "Checks that this build keeps the guarantees on this cell, for integrators' CI:\n"
         "  kernel-reference     the kernel's decision on N random scenes of the cell (persons\n"
         "                       placed near the thresholds, robot poses from the chain) against\n"
@@ -31,15 +32,10 @@ const CommandSpec& verify_spec() {
         "Each check prints its result, case count and seed; a failure prints the smallest\n"
         "counterexample as an `ssm monitor` frame line.\n"
         "",
-        {
-        {"cases", "N",
-        "random scenes per check, 1..10000000 (default 2000)"},
-        {"seed", "S",
-        "seed, 0..2147483647 (default 1)"},
-        {"junit", "FILE",
-        "also write the results as JUnit XML"},
-        {"expect-hash", "HASH",
-        "refuse to run unless the configuration's sha256 is HASH"}},
+        {{"cases", "N", "random scenes per check, 1..10000000 (default 2000)"},
+         {"seed", "S", "seed, 0..2147483647 (default 1)"},
+         {"junit", "FILE", "also write the results as JUnit XML"},
+         {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
         "0 every check passed, 1 a check failed, 2 usage error"};
     return spec;
 }
@@ -50,7 +46,8 @@ int cmd_verify(int argc, char** argv, std::ostream& out, std::ostream& err) {
         out << help_text(verify_spec());
         return 0;
     }
-    if (a.positional.size() != 1) throw UsageError("expected exactly one CONFIG argument (see --help)");
+    if (a.positional.size() != 1)
+        throw UsageError("expected exactly one CONFIG argument (see --help)");
     // Ranges checked: "-1" is no huge number of cases (std::stoull wraps it).
     const size_t cases = size_t(whole_option(a, "cases", 2000, 1, 10000000));
     const uint64_t seed = uint64_t(whole_option(a, "seed", 1, 0, 2147483647));
@@ -62,14 +59,16 @@ int cmd_verify(int argc, char** argv, std::ostream& out, std::ostream& err) {
         std::snprintf(b, sizeof b, "%-22s %-4s cases %-6zu seed %-6llu ", r.name.c_str(), r.status.c_str(), r.cases,
                       static_cast<unsigned long long>(r.seed));
         out << b << r.message << "\n";
-        if (!r.counterexample.empty()) out << "  counterexample: " << r.counterexample << "\n";
+        if (!r.counterexample.empty())
+            out << "  counterexample: " << r.counterexample << "\n";
         failed += r.status == "FAIL";
     }
     if (auto j = a.get("junit")) {
         output::write_file(*j, junit_xml(results, cc.file, cc.hash));
     }
     out << "ssm verify: configuration " << cc.file << " sha256:" << cc.hash << "\n";
-    out << (failed ? "ssm verify: FAILED (" + std::to_string(failed) + " checks)\n" : std::string("ssm verify: passed (skipped checks are listed above)\n"));
+    out << (failed ? "ssm verify: FAILED (" + std::to_string(failed) + " checks)\n"
+                   : std::string("ssm verify: passed (skipped checks are listed above)\n"));
     return failed ? 1 : 0;
 }
 

@@ -20,7 +20,8 @@ struct ssm_cell {
 namespace {
 
 void put(char* err, size_t size, const std::string& text) {
-    if (err == nullptr || size == 0) return;
+    if (err == nullptr || size == 0)
+        return;
     const size_t n = text.size() < size - 1 ? text.size() : size - 1;
     std::memcpy(err, text.data(), n);
     err[n] = '\0';
@@ -70,9 +71,13 @@ const char* ssm_cell_hash(const ssm_cell* cell) { return cell ? cell->cc.hash.c_
 const char* ssm_cell_name(const ssm_cell* cell) { return cell ? cell->cc.name.c_str() : nullptr; }
 
 uint32_t ssm_cell_human_count(const ssm_cell* cell) { return cell ? uint32_t(cell->cc.human.size()) : 0; }
-const char* ssm_cell_human_name(const ssm_cell* cell, uint32_t i) { return cell ? name_at(cell->cc.human, i) : nullptr; }
+const char* ssm_cell_human_name(const ssm_cell* cell, uint32_t i) {
+    return cell ? name_at(cell->cc.human, i) : nullptr;
+}
 uint32_t ssm_cell_robot_count(const ssm_cell* cell) { return cell ? uint32_t(cell->cc.robot.size()) : 0; }
-const char* ssm_cell_robot_name(const ssm_cell* cell, uint32_t i) { return cell ? name_at(cell->cc.robot, i) : nullptr; }
+const char* ssm_cell_robot_name(const ssm_cell* cell, uint32_t i) {
+    return cell ? name_at(cell->cc.robot, i) : nullptr;
+}
 uint32_t ssm_cell_input_joint_count(const ssm_cell* cell) { return cell ? uint32_t(cell->inputs.size()) : 0; }
 const char* ssm_cell_input_joint_name(const ssm_cell* cell, uint32_t i) {
     return cell ? name_at(cell->inputs, i) : nullptr;
@@ -90,21 +95,24 @@ ssm_cell_status ssm_cell_joint_input(const ssm_cell* cell, const double* q, size
         return SSM_CELL_NO_CHAIN;
     }
     if (n_q != cell->inputs.size()) {
-        put(err, err_size, cell->cc.file + ": " + std::to_string(n_q) + " joint values given, the chain " +
-                               cell->cc.chain_name + " takes " + std::to_string(cell->inputs.size()));
+        put(err, err_size,
+            cell->cc.file + ": " + std::to_string(n_q) + " joint values given, the chain " + cell->cc.chain_name +
+                " takes " + std::to_string(cell->inputs.size()));
         return SSM_CELL_BAD_ARGUMENT;
     }
     try {
         std::vector<double> kernel_q(q, q + n_q);
         if (cell->cc.urdf) {
             std::map<std::string, double> named;
-            for (size_t k = 0; k < n_q; ++k) named[cell->inputs[k]] = q[k];
+            for (size_t k = 0; k < n_q; ++k)
+                named[cell->inputs[k]] = q[k];
             kernel_q = cell->cc.urdf->joint_values(named);
         }
         ssm_joint_input_init(out);
         out->n_joints = uint32_t(kernel_q.size());
         out->capture_ns = capture_ns;
-        for (size_t k = 0; k < kernel_q.size() && k < SSM_MAX_JOINTS; ++k) out->q[k] = kernel_q[k];
+        for (size_t k = 0; k < kernel_q.size() && k < SSM_MAX_JOINTS; ++k)
+            out->q[k] = kernel_q[k];
         return SSM_CELL_OK;
     } catch (const std::bad_alloc&) {
         put(err, err_size, cell->cc.file + ": out of memory");

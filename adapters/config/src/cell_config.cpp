@@ -19,7 +19,6 @@ namespace ssm::config {
 
 using nlohmann::json;
 
-
 int CellConfig::human_index(const std::string& n) const {
     auto it = std::find(human.begin(), human.end(), n);
     return it == human.end() ? -1 : int(it - human.begin());
@@ -47,7 +46,8 @@ public:
 
 // Where each kernel value came from, to name it when the kernel refuses it.
 struct Provenance {
-    std::map<std::pair<uint32_t, uint32_t>, std::pair<std::string, std::string>> at;  // (field,index) -> (pointer, value)
+    std::map<std::pair<uint32_t, uint32_t>, std::pair<std::string, std::string>>
+        at;  // (field,index) -> (pointer, value)
     void set(uint32_t field, uint32_t index, const std::string& ptr, const std::string& value) {
         at[{field, index}] = {ptr, value};
     }
@@ -104,9 +104,11 @@ public:
     }
     CellConfig run() {
         const std::string format = top_.string("format");
-        if (format != "ssm-cell/1") top_.fail("format", show(json(format)), "must be \"ssm-cell/1\"");
+        if (format != "ssm-cell/1")
+            top_.fail("format", show(json(format)), "must be \"ssm-cell/1\"");
         cc_.name = top_.has("name") ? top_.string("name") : std::string();
-        if (top_.has("description")) (void)top_.string("description");
+        if (top_.has("description"))
+            (void)top_.string("description");
         human_section();
         robot_section();
         pairs_section();
@@ -138,8 +140,9 @@ private:
         k().min_confidence = human.number_or("min_confidence", 0.1);
         prov_.set(SSM_FIELD_MIN_CONFIDENCE, SSM_NO_INDEX, human.at("min_confidence"), num_str(k().min_confidence));
         k().missing_policy = human.choice("missing", {"skeleton", "stop"}, "skeleton") == "stop" ? SSM_MISSING_STOP
-                                                                                                : SSM_MISSING_SKELETON;
-        if (human.has("reach")) reach(human);
+                                                                                                 : SSM_MISSING_SKELETON;
+        if (human.has("reach"))
+            reach(human);
         human.finish();
     }
 
@@ -191,29 +194,37 @@ private:
     // Built-in groups of the set, "all", and the file's own groups.
     void groups(Obj& human) {
         for (const auto& [g, members] : set_.groups) {
-            for (const auto& m : members) groups_[g].push_back(human_idx(m));
+            for (const auto& m : members)
+                groups_[g].push_back(human_idx(m));
         }
         std::vector<int> all(set_.names.size());
-        for (size_t i = 0; i < all.size(); ++i) all[i] = int(i);
+        for (size_t i = 0; i < all.size(); ++i)
+            all[i] = int(i);
         groups_["all"] = all;
-        if (!human.has("groups")) return;
+        if (!human.has("groups"))
+            return;
         Obj ug = human.object("groups");
         for (auto it = ug.raw().begin(); it != ug.raw().end(); ++it) {
             const std::string g = it.key();
             ug.mark(g);
             const std::string gp = ug.at(g);
-            if (human_idx(g) >= 0) throw ConfigError(file_, gp, show(json(g)), "group name is a keypoint name");
-            if (groups_.count(g)) throw ConfigError(file_, gp, show(json(g)), "group name is already defined (built-in)");
+            if (human_idx(g) >= 0)
+                throw ConfigError(file_, gp, show(json(g)), "group name is a keypoint name");
+            if (groups_.count(g))
+                throw ConfigError(file_, gp, show(json(g)), "group name is already defined (built-in)");
             if (!it.value().is_array() || it.value().empty())
                 throw ConfigError(file_, gp, show(it.value()), "must be a non-empty list of keypoint names");
             std::set<int> seen;
             for (size_t i = 0; i < it.value().size(); ++i) {
                 const json& m = it.value()[i];
                 const std::string mp = gp + "/" + std::to_string(i);
-                if (!m.is_string()) throw ConfigError(file_, mp, show(m), "must be a keypoint name");
+                if (!m.is_string())
+                    throw ConfigError(file_, mp, show(m), "must be a keypoint name");
                 const int idx = human_idx(m.get<std::string>());
-                if (idx < 0) throw ConfigError(file_, mp, show(m), "unknown keypoint name");
-                if (!seen.insert(idx).second) throw ConfigError(file_, mp, show(m), "duplicate member");
+                if (idx < 0)
+                    throw ConfigError(file_, mp, show(m), "unknown keypoint name");
+                if (!seen.insert(idx).second)
+                    throw ConfigError(file_, mp, show(m), "duplicate member");
                 groups_[g].push_back(idx);
             }
         }
@@ -225,14 +236,17 @@ private:
         std::vector<std::optional<Setting>> hs(k().n_human), hc(k().n_human);
         if (human.has("offsets")) {
             Obj off = human.object("offsets");
-            for (auto it = off.raw().begin(); it != off.raw().end(); ++it) offset_entry(off, it.key(), hs, hc);
+            for (auto it = off.raw().begin(); it != off.raw().end(); ++it)
+                offset_entry(off, it.key(), hs, hc);
             off.finish();
         }
         for (uint32_t i = 0; i < k().n_human; ++i) {
             k().h_s_m[i] = hs[i] ? hs[i]->v : 0.0;
             k().h_compen_m[i] = hc[i] ? hc[i]->v : 0.0;
-            if (hs[i]) prov_.set(SSM_FIELD_H_S, i, hs[i]->ptr, num_str(hs[i]->v));
-            if (hc[i]) prov_.set(SSM_FIELD_H_COMPEN, i, hc[i]->ptr, num_str(hc[i]->v));
+            if (hs[i])
+                prov_.set(SSM_FIELD_H_S, i, hs[i]->ptr, num_str(hs[i]->v));
+            if (hc[i])
+                prov_.set(SSM_FIELD_H_COMPEN, i, hc[i]->ptr, num_str(hc[i]->v));
         }
     }
 
@@ -252,7 +266,8 @@ private:
         }
         Obj entry = off.object(key);
         for (const char* field : {"h_s", "h_compen"}) {
-            if (!entry.has(field)) continue;
+            if (!entry.has(field))
+                continue;
             const double v = entry.number(field);
             auto& slot = std::string(field) == "h_s" ? hs : hc;
             for (int m : members) {
@@ -260,9 +275,9 @@ private:
                 if (!cur || spec < cur->specificity) {
                     cur = Setting{v, spec, entry.at(field)};
                 } else if (spec == cur->specificity && cur->v != v) {
-                    throw ConfigError(file_, entry.at(field), num_str(v),
-                                      "conflicts with " + cur->ptr + " for keypoint " + cc_.human[size_t(m)] +
-                                          " (same specificity)");
+                    throw ConfigError(
+                        file_, entry.at(field), num_str(v),
+                        "conflicts with " + cur->ptr + " for keypoint " + cc_.human[size_t(m)] + " (same specificity)");
                 }
             }
         }
@@ -278,7 +293,8 @@ private:
             if (l.is_string()) {
                 const std::string s = l.get<std::string>();
                 if (s == "default") {
-                    if (custom) human.fail("limbs", show(l), "a custom keypoint set has no default limbs");
+                    if (custom)
+                        human.fail("limbs", show(l), "a custom keypoint set has no default limbs");
                     limbs = set_.default_limbs;
                     limb_ptr.assign(limbs.size(), human.at("limbs"));
                 } else if (s != "none") {
@@ -288,8 +304,10 @@ private:
                 for (size_t i = 0; i < l.size(); ++i) {
                     Obj e(file_, l[i], human.at("limbs") + "/" + std::to_string(i));
                     LimbSpec s{e.string("a"), e.string("b"), e.number("max_length")};
-                    if (human_idx(s.a) < 0) e.fail("a", show(json(s.a)), "unknown keypoint name");
-                    if (human_idx(s.b) < 0) e.fail("b", show(json(s.b)), "unknown keypoint name");
+                    if (human_idx(s.a) < 0)
+                        e.fail("a", show(json(s.a)), "unknown keypoint name");
+                    if (human_idx(s.b) < 0)
+                        e.fail("b", show(json(s.b)), "unknown keypoint name");
                     e.finish();
                     limbs.push_back(s);
                     limb_ptr.push_back(e.ptr());
@@ -301,7 +319,8 @@ private:
             limbs = set_.default_limbs;
             limb_ptr.assign(limbs.size(), human.at("limbs") + " (default)");
         }
-        if (limbs.size() > SSM_MAX_LIMBS) human.fail("limbs", std::to_string(limbs.size()) + " limbs", "too many limbs");
+        if (limbs.size() > SSM_MAX_LIMBS)
+            human.fail("limbs", std::to_string(limbs.size()) + " limbs", "too many limbs");
         k().n_limbs = uint32_t(limbs.size());
         for (size_t i = 0; i < limbs.size(); ++i) {
             k().limbs[i] =
@@ -317,7 +336,8 @@ private:
     void robot_section() {
         Obj robot = top_.object("robot");
         if (robot.has("urdf")) {
-            if (robot.has("chain")) robot.fail("urdf", "{...}", "give either chain or urdf, not both");
+            if (robot.has("chain"))
+                robot.fail("urdf", "{...}", "give either chain or urdf, not both");
             robot_urdf(robot);
         } else if (robot.has("chain")) {
             robot_chain(robot);
@@ -345,10 +365,12 @@ private:
                 const json& o = e.get("offset");
                 if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() || !o[2].is_number())
                     e.fail("offset", show(o), "must be [x, y, z] (m)");
-                for (int a = 0; a < 3; ++a) s.offset_m[size_t(a)] = o[size_t(a)].get<double>();
+                for (int a = 0; a < 3; ++a)
+                    s.offset_m[size_t(a)] = o[size_t(a)].get<double>();
             }
             for (const auto& prev : specs)
-                if (prev.name == s.name) e.fail("name", show(json(s.name)), "duplicate robot keypoint name");
+                if (prev.name == s.name)
+                    e.fail("name", show(json(s.name)), "duplicate robot keypoint name");
             offs.emplace_back(e.number_or("r_s", 0.0), e.number_or("r_compen", 0.0));
             e.finish();
             specs.push_back(s);
@@ -403,10 +425,12 @@ private:
             b = robots::builtin_chain(cname);
         } catch (const std::invalid_argument&) {
             std::string list;
-            for (const auto& n : robots::builtin_chain_names()) list += (list.empty() ? "" : ", ") + n;
+            for (const auto& n : robots::builtin_chain_names())
+                list += (list.empty() ? "" : ", ") + n;
             robot.fail("chain", show(json(cname)), "unknown chain (" + list + ")");
         }
-        if (robot.has("base")) chain_base(robot, b.chain);
+        if (robot.has("base"))
+            chain_base(robot, b.chain);
         cc_.chain = std::make_shared<ssm_chain>(b.chain);
         cc_.chain_name = cname;
         cc_.joint_names = b.joint_names;
@@ -418,7 +442,8 @@ private:
             prov_.set(SSM_FIELD_R_COMPEN, uint32_t(j), robot.at("chain") + " (built-in r_compen)",
                       num_str(b.r_compen_m[j]));
         }
-        if (robot.has("keypoints")) chain_overrides(robot, cname);
+        if (robot.has("keypoints"))
+            chain_overrides(robot, cname);
     }
 
     // The chain's base pose in the robot frame: xyz and roll-pitch-yaw.
@@ -426,20 +451,23 @@ private:
         Obj base = robot.object("base");
         double xyz[3] = {0, 0, 0}, rpy[3] = {0, 0, 0};
         for (const char* key : {"xyz", "rpy"}) {
-            if (!base.has(key)) continue;
+            if (!base.has(key))
+                continue;
             const json& v = base.get(key);
             double* dst = std::string(key) == "xyz" ? xyz : rpy;
             if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
                 base.fail(key, show(v), "must be [x, y, z] numbers");
-            for (int i = 0; i < 3; ++i) dst[i] = v[size_t(i)].get<double>();
+            for (int i = 0; i < 3; ++i)
+                dst[i] = v[size_t(i)].get<double>();
         }
         base.finish();
-        const Eigen::Matrix3d R = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
-                                   Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-                                   Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
-                                      .toRotationMatrix();
+        const Eigen::Matrix3d R =
+            (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+             Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+                .toRotationMatrix();
         for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) chain.base_rot[3 * i + j] = R(i, j);
+            for (int j = 0; j < 3; ++j)
+                chain.base_rot[3 * i + j] = R(i, j);
             chain.base_xyz_m[i] = xyz[i];
         }
         ssm_config_error ce;
@@ -451,14 +479,17 @@ private:
     // Overrides of a built-in chain's r_s / r_compen by keypoint name.
     void chain_overrides(Obj& robot, const std::string& cname) {
         const json& kps = robot.get("keypoints");
-        if (!kps.is_array()) robot.fail("keypoints", show(kps), "must be a list of robot keypoints");
+        if (!kps.is_array())
+            robot.fail("keypoints", show(kps), "must be a list of robot keypoints");
         std::set<std::string> seen;
         for (size_t q = 0; q < kps.size(); ++q) {
             Obj e(file_, kps[q], robot.at("keypoints") + "/" + std::to_string(q));
             const std::string n = e.string("name");
             const int j = cc_.robot_index(n);
-            if (j < 0) e.fail("name", show(json(n)), "not a keypoint of chain " + cname);
-            if (!seen.insert(n).second) e.fail("name", show(json(n)), "duplicate robot keypoint name");
+            if (j < 0)
+                e.fail("name", show(json(n)), "not a keypoint of chain " + cname);
+            if (!seen.insert(n).second)
+                e.fail("name", show(json(n)), "duplicate robot keypoint name");
             if (e.has("r_s")) {
                 k().r_s_m[j] = e.number("r_s");
                 prov_.set(SSM_FIELD_R_S, uint32_t(j), e.at("r_s"), num_str(k().r_s_m[j]));
@@ -481,8 +512,10 @@ private:
         for (size_t j = 0; j < kps.size(); ++j) {
             Obj e(file_, kps[j], robot.at("keypoints") + "/" + std::to_string(j));
             const std::string n = e.string("name");
-            if (n.empty()) e.fail("name", "\"\"", "must be a non-empty string");
-            if (cc_.robot_index(n) >= 0) e.fail("name", show(json(n)), "duplicate robot keypoint name");
+            if (n.empty())
+                e.fail("name", "\"\"", "must be a non-empty string");
+            if (cc_.robot_index(n) >= 0)
+                e.fail("name", show(json(n)), "duplicate robot keypoint name");
             cc_.robot.push_back(n);
             const uint32_t uj = uint32_t(j);
             k().r_s_m[j] = e.number_or("r_s", 0.0);
@@ -496,9 +529,11 @@ private:
 
     // ---- selectively modified pairs (a group expands to its members)
     void pairs_section() {
-        if (!top_.has("pairs")) return;
+        if (!top_.has("pairs"))
+            return;
         const json& pairs = top_.get("pairs");
-        if (!pairs.is_array()) top_.fail("pairs", show(pairs), "must be a list");
+        if (!pairs.is_array())
+            top_.fail("pairs", show(pairs), "must be a list");
         std::map<std::pair<int, int>, std::string> seen;
         for (size_t q = 0; q < pairs.size(); ++q) {
             Obj e(file_, pairs[q], "/pairs/" + std::to_string(q));
@@ -511,7 +546,8 @@ private:
             else
                 e.fail("human", show(json(hn)), "unknown keypoint or group name");
             const int rj = cc_.robot_index(rn);
-            if (rj < 0) e.fail("robot", show(json(rn)), "unknown robot keypoint name");
+            if (rj < 0)
+                e.fail("robot", show(json(rn)), "unknown robot keypoint name");
             const double extra = e.number("extra");
             e.finish();
             for (int h : hm) {
@@ -552,7 +588,8 @@ private:
         const bool iso = sep.choice("speed_policy", {"paper", "iso15066"}, "paper") == "iso15066";
         if (!iso) {
             for (const char* key : {"speed_levels", "min_speed_fraction"})
-                if (sep.has(key)) sep.fail(key, show(sep.raw()[key]), "only with \"speed_policy\": \"iso15066\"");
+                if (sep.has(key))
+                    sep.fail(key, show(sep.raw()[key]), "only with \"speed_policy\": \"iso15066\"");
             return;
         }
         if (!cc_.iso_params)
@@ -561,11 +598,13 @@ private:
         k().speed_policy = SSM_SPEED_ISO15066;
         k().n_speed_levels = n;
         k().min_speed_fraction = sep.number_or("min_speed_fraction", 0.0);
-        prov_.set(SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, sep.at("min_speed_fraction"), num_str(k().min_speed_fraction));
+        prov_.set(SSM_FIELD_MIN_SPEED_FRACTION, SSM_NO_INDEX, sep.at("min_speed_fraction"),
+                  num_str(k().min_speed_fraction));
         const std::vector<double> table = iso_speed_table(*cc_.iso_params, n);
         for (unsigned i = 0; i < n; ++i) {
             k().speed_s_p_m[i] = table[i];
-            prov_.set(SSM_FIELD_SPEED_S_P, i, sep.at("iso15066") + " (derived S_p at speed level " + std::to_string(i) + ")",
+            prov_.set(SSM_FIELD_SPEED_S_P, i,
+                      sep.at("iso15066") + " (derived S_p at speed level " + std::to_string(i) + ")",
                       num_str(table[i]));
         }
     }
@@ -574,8 +613,10 @@ private:
     // (REQ-CFG-016); its order and monotonicity are checked by derive_iso15066.
     void stopping_table(Obj& iso, IsoParams& p) {
         const json& t = iso.array("stopping_table");
-        if (t.empty()) iso.fail("stopping_table", "[]", "needs at least one sample");
-        if (t.size() > 64) iso.fail("stopping_table", show(t), "more than 64 samples");
+        if (t.empty())
+            iso.fail("stopping_table", "[]", "needs at least one sample");
+        if (t.size() > 64)
+            iso.fail("stopping_table", show(t), "more than 64 samples");
         for (size_t k = 0; k < t.size(); ++k) {
             Obj s(file_, t[k], iso.at("stopping_table") + "/" + std::to_string(k));
             p.stopping_table.push_back(StopSample{s.number("speed"), s.number("T_s"), s.number("distance")});
@@ -596,7 +637,8 @@ private:
         p.stopping_distance = iso.opt_number("stopping_distance");
         p.T_s_reduced = iso.opt_number("T_s_reduced");
         p.stopping_distance_reduced = iso.opt_number("stopping_distance_reduced");
-        if (iso.has("stopping_table")) stopping_table(iso, p);
+        if (iso.has("stopping_table"))
+            stopping_table(iso, p);
         p.C = iso.number_or("C", 0.0);
         p.Z_d = iso.number_or("Z_d", 0.0);
         p.Z_r = iso.number_or("Z_r", 0.0);
@@ -650,28 +692,37 @@ private:
             prov_.set(SSM_FIELD_MAX_ROBOT_AGE, SSM_NO_INDEX, d.at("max_robot_age"), num_str(k().max_robot_age_s));
             d.finish();
         }
-        if (k().reach_speed_m_s > 0.0) k().reach_gap_s = reach_gap_.value_or(k().max_human_age_s);
-        else if (reach_gap_) k().reach_gap_s = *reach_gap_;  // refused by the kernel: a gap without a speed
+        if (k().reach_speed_m_s > 0.0)
+            k().reach_gap_s = reach_gap_.value_or(k().max_human_age_s);
+        else if (reach_gap_)
+            k().reach_gap_s = *reach_gap_;  // refused by the kernel: a gap without a speed
     }
 
     // ---- the kernel validates; its verdict is mapped back to the JSON (REQ-CFG-004).
     void validate() {
         ssm_config_error err;
         ssm_config_error_init(&err);
-        if (ssm_config_validate(&k(), &err) == SSM_OK) return;
+        if (ssm_config_validate(&k(), &err) == SSM_OK)
+            return;
         auto it = prov_.at.find({err.field, err.index});
-        if (it == prov_.at.end()) it = prov_.at.find({err.field, SSM_NO_INDEX});
+        if (it == prov_.at.end())
+            it = prov_.at.find({err.field, SSM_NO_INDEX});
         std::string ptr = it != prov_.at.end() ? it->second.first : std::string("/");
         std::string value = it != prov_.at.end() ? it->second.second : num_str(err.value);
         std::string why = ssm_reason_text(err.reason);
-        if (err.reason == SSM_REASON_TOO_LARGE) why = "must be <= " + num_str(ssm_field_max(err.field));
-        if (err.reason == SSM_REASON_DUPLICATE && err.field == SSM_FIELD_LIMB_A) why = "duplicate limb";
-        if (err.reason == SSM_REASON_BELOW_S_P) why = "must be >= s_p (" + num_str(k().s_p_m) + ")";
+        if (err.reason == SSM_REASON_TOO_LARGE)
+            why = "must be <= " + num_str(ssm_field_max(err.field));
+        if (err.reason == SSM_REASON_DUPLICATE && err.field == SSM_FIELD_LIMB_A)
+            why = "duplicate limb";
+        if (err.reason == SSM_REASON_BELOW_S_P)
+            why = "must be >= s_p (" + num_str(k().s_p_m) + ")";
         if (err.field == SSM_FIELD_H_S || err.field == SSM_FIELD_H_COMPEN) {
             // Set through a group: say which keypoint the value reached.
             const std::string own = "/offsets/" + escape_pointer(cc_.human[err.index]) + "/";
-            if (it == prov_.at.end()) ptr = "/human/offsets";
-            if (ptr.find(own) == std::string::npos) why += " (keypoint " + cc_.human[err.index] + ")";
+            if (it == prov_.at.end())
+                ptr = "/human/offsets";
+            if (ptr.find(own) == std::string::npos)
+                why += " (keypoint " + cc_.human[err.index] + ")";
         }
         throw ConfigError(file_, ptr, value, why);
     }

@@ -11,10 +11,12 @@ namespace ssm::config {
 namespace {
 
 void require(bool ok, const std::string& what) {
-    if (!ok) throw std::invalid_argument(what);
+    if (!ok)
+        throw std::invalid_argument(what);
 }
 void non_negative(const std::optional<double>& v, const char* name) {
-    if (v) require(std::isfinite(*v) && *v >= 0.0, std::string(name) + ": must be finite and >= 0");
+    if (v)
+        require(std::isfinite(*v) && *v >= 0.0, std::string(name) + ": must be finite and >= 0");
 }
 
 struct Stop {
@@ -29,8 +31,8 @@ Stop from_table(const IsoParams& p, double v) {
     for (const StopSample& s : p.stopping_table) {
         if (s.speed >= v) {
             std::ostringstream rule;
-            rule << "manufacturer's stopping table: the sample at " << s.speed << " m/s (the first at or above "
-                 << v << " m/s)";
+            rule << "manufacturer's stopping table: the sample at " << s.speed << " m/s (the first at or above " << v
+                 << " m/s)";
             return {s.T_s, s.distance, rule.str()};
         }
     }
@@ -46,16 +48,21 @@ void check_table(const IsoParams& p) {
         require(std::isfinite(t[k].speed) && t[k].speed > 0.0, at + "speed must be > 0");
         require(std::isfinite(t[k].T_s) && t[k].T_s >= 0.0, at + "T_s must be finite and >= 0");
         require(std::isfinite(t[k].distance) && t[k].distance >= 0.0, at + "distance must be finite and >= 0");
-        if (k == 0) continue;
+        if (k == 0)
+            continue;
         require(t[k].speed > t[k - 1].speed, at + "speeds must increase");
-        require(t[k].T_s >= t[k - 1].T_s, at + "T_s decreases with speed (a table that does not bound the speeds between its samples)");
-        require(t[k].distance >= t[k - 1].distance, at + "distance decreases with speed (a table that does not bound the speeds between its samples)");
+        require(t[k].T_s >= t[k - 1].T_s,
+                at + "T_s decreases with speed (a table that does not bound the speeds between its samples)");
+        require(t[k].distance >= t[k - 1].distance,
+                at + "distance decreases with speed (a table that does not bound the speeds between its samples)");
     }
-    require(t.back().speed >= p.v_r, "stopping_table: the last sample's speed is below v_r (the table must cover full speed)");
+    require(t.back().speed >= p.v_r,
+            "stopping_table: the last sample's speed is below v_r (the table must cover full speed)");
 }
 
 Stop stopping(const IsoParams& p, double v, bool reduced) {
-    if (!p.stopping_table.empty()) return from_table(p, v);
+    if (!p.stopping_table.empty())
+        return from_table(p, v);
     if (p.deceleration) {
         const double a = *p.deceleration;
         return {v / a, v * v / (2.0 * a), "constant deceleration: T_s = v/a, S_s = v^2/(2a)"};
@@ -64,8 +71,7 @@ Stop stopping(const IsoParams& p, double v, bool reduced) {
         return {*p.T_s_reduced, *p.stopping_distance_reduced, "given at reduced speed"};
     }
     if (reduced) {
-        return {*p.T_s, *p.stopping_distance,
-                "full-speed stopping data used at reduced speed (conservative)"};
+        return {*p.T_s, *p.stopping_distance, "full-speed stopping data used at reduced speed (conservative)"};
     }
     return {*p.T_s, *p.stopping_distance, "given at full speed"};
 }
@@ -82,9 +88,7 @@ IsoTerms terms(const IsoParams& p, double v_r, bool reduced) {
     t.C = p.C;
     t.Z_d = p.Z_d;
     t.Z_r = p.Z_r;
-    auto total = [&](double v_h) {
-        return v_h * (t.T_r + t.T_s) + t.S_r + t.S_s + t.C + t.Z_d + t.Z_r;
-    };
+    auto total = [&](double v_h) { return v_h * (t.T_r + t.T_s) + t.S_r + t.S_s + t.C + t.Z_d + t.Z_r; };
     if (p.v_h) {
         t.v_h = *p.v_h;
         t.v_h_rule = "given";
@@ -116,12 +120,12 @@ IsoTerms terms(const IsoParams& p, double v_r, bool reduced) {
 
 IsoResult derive_iso15066(const IsoParams& p) {
     require(std::isfinite(p.v_r) && p.v_r > 0.0, "v_r: must be > 0");
-    if (p.v_h) require(std::isfinite(*p.v_h) && *p.v_h > 0.0, "v_h: must be > 0 (a human speed of 0 is never safe)");
+    if (p.v_h)
+        require(std::isfinite(*p.v_h) && *p.v_h > 0.0, "v_h: must be > 0 (a human speed of 0 is never safe)");
     const double v_red = p.v_r_reduced ? *p.v_r_reduced : 0.5 * p.v_r;
     require(std::isfinite(v_red) && v_red > 0.0 && v_red <= p.v_r, "v_r_reduced: must be in (0, v_r]");
     require(std::isfinite(p.T_r) && p.T_r >= 0.0, "T_r: must be finite and >= 0");
-    require(std::isfinite(p.sensing_latency) && p.sensing_latency >= 0.0,
-            "sensing_latency: must be finite and >= 0");
+    require(std::isfinite(p.sensing_latency) && p.sensing_latency >= 0.0, "sensing_latency: must be finite and >= 0");
     non_negative(p.T_s, "T_s");
     non_negative(p.stopping_distance, "stopping_distance");
     non_negative(p.T_s_reduced, "T_s_reduced");

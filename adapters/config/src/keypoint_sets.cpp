@@ -11,7 +11,8 @@ namespace ssm::config {
 namespace {
 std::vector<LimbSpec> limbs_of(const std::vector<std::string>& names) {
     std::vector<LimbSpec> out;
-    for (const model::Limb& l : model::default_limbs(names)) out.push_back({l.a, l.b, l.max_length_m});
+    for (const model::Limb& l : model::default_limbs(names))
+        out.push_back({l.a, l.b, l.max_length_m});
     return out;
 }
 }  // namespace

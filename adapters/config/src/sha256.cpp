@@ -26,8 +26,10 @@ std::string sha256_hex(const std::string& data) {
     std::string msg = data;
     const uint64_t bits = uint64_t(data.size()) * 8u;
     msg.push_back(char(0x80));
-    while (msg.size() % 64 != 56) msg.push_back('\0');
-    for (int k = 7; k >= 0; --k) msg.push_back(char((bits >> (8 * k)) & 0xff));
+    while (msg.size() % 64 != 56)
+        msg.push_back('\0');
+    for (int k = 7; k >= 0; --k)
+        msg.push_back(char((bits >> (8 * k)) & 0xff));
     for (size_t off = 0; off < msg.size(); off += 64) {
         std::array<uint32_t, 64> w{};
         for (int t = 0; t < 16; ++t) {
@@ -47,9 +49,23 @@ std::string sha256_hex(const std::string& data) {
             const uint32_t S0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
             const uint32_t maj = (a & b) ^ (a & c) ^ (b & c);
             const uint32_t t2 = S0 + maj;
-            hh = g; g = f; f = e; e = d + t1; d = c; c = b; b = a; a = t1 + t2;
+            hh = g;
+            g = f;
+            f = e;
+            e = d + t1;
+            d = c;
+            c = b;
+            b = a;
+            a = t1 + t2;
         }
-        h[0] += a; h[1] += b; h[2] += c; h[3] += d; h[4] += e; h[5] += f; h[6] += g; h[7] += hh;
+        h[0] += a;
+        h[1] += b;
+        h[2] += c;
+        h[3] += d;
+        h[4] += e;
+        h[5] += f;
+        h[6] += g;
+        h[7] += hh;
     }
     std::string out;
     char buf[9];

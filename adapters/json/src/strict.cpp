@@ -29,18 +29,24 @@ namespace {
 }
 
 const char* kind_of(mode_t m) {
-    if (S_ISDIR(m)) return "a directory";
-    if (S_ISFIFO(m)) return "a FIFO";
-    if (S_ISCHR(m)) return "a character device";
-    if (S_ISBLK(m)) return "a block device";
-    if (S_ISSOCK(m)) return "a socket";
+    if (S_ISDIR(m))
+        return "a directory";
+    if (S_ISFIFO(m))
+        return "a FIFO";
+    if (S_ISCHR(m))
+        return "a character device";
+    if (S_ISBLK(m))
+        return "a block device";
+    if (S_ISSOCK(m))
+        return "a socket";
     return "not a regular file";
 }
 
 struct Fd {
     int fd;
     ~Fd() {
-        if (fd >= 0) ::close(fd);
+        if (fd >= 0)
+            ::close(fd);
     }
 };
 
@@ -49,7 +55,8 @@ struct Fd {
 // ASCII, so a message is always valid UTF-8 text.
 std::string without_prefix(const std::string& what) {
     const auto at = what.find("] ");
-    const std::string m = what.compare(0, 16, "[json.exception.") == 0 && at != std::string::npos ? what.substr(at + 2) : what;
+    const std::string m =
+        what.compare(0, 16, "[json.exception.") == 0 && at != std::string::npos ? what.substr(at + 2) : what;
     std::string out;
     for (unsigned char c : m) {
         if (c >= 0x20 && c < 0x7F) {
@@ -75,10 +82,13 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
     // O_NONBLOCK: opening a FIFO without a writer must not block; the type is
     // checked on the descriptor (no race between a stat and the open).
     Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
-    if (f.fd < 0) file_error(path, std::string("cannot open file (") + std::strerror(errno) + ")");
+    if (f.fd < 0)
+        file_error(path, std::string("cannot open file (") + std::strerror(errno) + ")");
     struct stat st {};
-    if (::fstat(f.fd, &st) != 0) file_error(path, std::string("cannot stat file (") + std::strerror(errno) + ")");
-    if (!S_ISREG(st.st_mode)) file_error(path, std::string("is ") + kind_of(st.st_mode) + ", not a regular file");
+    if (::fstat(f.fd, &st) != 0)
+        file_error(path, std::string("cannot stat file (") + std::strerror(errno) + ")");
+    if (!S_ISREG(st.st_mode))
+        file_error(path, std::string("is ") + kind_of(st.st_mode) + ", not a regular file");
     if (st.st_size < 0 || static_cast<unsigned long long>(st.st_size) > max_bytes)
         file_error(path, "larger than " + std::to_string(max_bytes) + " bytes (" + std::to_string(st.st_size) + ")");
     std::string out;
@@ -90,12 +100,15 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
         const std::size_t room = have < out.size() ? out.size() - have : sizeof extra;
         const ssize_t n = ::read(f.fd, dst, room);
         if (n < 0) {
-            if (errno == EINTR) continue;
+            if (errno == EINTR)
+                continue;
             file_error(path, std::string("read error (") + std::strerror(errno) + ")");
         }
-        if (n == 0) break;
+        if (n == 0)
+            break;
         if (dst == extra) {  // the file grew while being read
-            if (out.size() + std::size_t(n) > max_bytes) file_error(path, "larger than " + std::to_string(max_bytes) + " bytes");
+            if (out.size() + std::size_t(n) > max_bytes)
+                file_error(path, "larger than " + std::to_string(max_bytes) + " bytes");
             out.append(extra, std::size_t(n));
             have = out.size();
         } else {
@@ -131,7 +144,8 @@ std::string escape_pointer(const std::string& key) {
 
 std::string show(const json& v) {
     std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
-    if (s.size() > 60) s = s.substr(0, 57) + "...";
+    if (s.size() > 60)
+        s = s.substr(0, 57) + "...";
     return s;
 }
 
@@ -159,7 +173,8 @@ public:
                 const std::string k = parsed.get<std::string>();
                 Level& l = stack_.back();
                 l.key = k;
-                if (!l.keys.insert(k).second) throw Stop{pointer(stack_.size()), show(json(k)), "duplicate key"};
+                if (!l.keys.insert(k).second)
+                    throw Stop{pointer(stack_.size()), show(json(k)), "duplicate key"};
                 break;
             }
             case json::parse_event_t::value:
@@ -185,7 +200,8 @@ private:
         return p.empty() ? std::string("/") : p;
     }
     void value_done() {  // a value of the enclosing array ended
-        if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
+        if (!stack_.empty() && !stack_.back().object)
+            ++stack_.back().index;
     }
     int max_depth_;
     std::vector<Level> stack_;
@@ -215,11 +231,13 @@ json parse_file(const std::string& path, const Limits& lim) {
 }
 
 Obj::Obj(const std::string& file, const json& j, std::string ptr) : file_(file), j_(j), ptr_(std::move(ptr)) {
-    if (!j_.is_object()) fail_here(show(j_), "must be an object");
+    if (!j_.is_object())
+        fail_here(show(j_), "must be an object");
 }
 
 const json& Obj::get(const std::string& key) {
-    if (!has(key)) fail(key, "(absent)", "required key missing");
+    if (!has(key))
+        fail(key, "(absent)", "required key missing");
     used_.insert(key);
     return j_.at(key);
 }
@@ -230,26 +248,32 @@ std::optional<double> Obj::opt_number(const std::string& key) {
     return has(key) ? std::optional<double>(number(key)) : std::nullopt;
 }
 
-int64_t Obj::integer(const std::string& key, int64_t lo, int64_t hi) { return integer_at(file_, at(key), get(key), lo, hi); }
+int64_t Obj::integer(const std::string& key, int64_t lo, int64_t hi) {
+    return integer_at(file_, at(key), get(key), lo, hi);
+}
 
 bool Obj::boolean(const std::string& key) {
     const json& v = get(key);
-    if (!v.is_boolean()) fail(key, show(v), "must be true or false");
+    if (!v.is_boolean())
+        fail(key, show(v), "must be true or false");
     return v.get<bool>();
 }
 
 std::string Obj::string(const std::string& key) {
     const json& v = get(key);
-    if (!v.is_string()) fail(key, show(v), "must be a string");
+    if (!v.is_string())
+        fail(key, show(v), "must be a string");
     return v.get<std::string>();
 }
 
 std::string Obj::choice(const std::string& key, const std::vector<std::string>& options, const std::string& def) {
-    if (!has(key)) return def;
+    if (!has(key))
+        return def;
     const std::string s = string(key);
     if (std::find(options.begin(), options.end(), s) == options.end()) {
         std::string list;
-        for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
+        for (const auto& o : options)
+            list += (list.empty() ? "" : ", ") + o;
         fail(key, show(json(s)), "must be one of " + list);
     }
     return s;
@@ -257,13 +281,15 @@ std::string Obj::choice(const std::string& key, const std::vector<std::string>& 
 
 const json& Obj::array(const std::string& key) {
     const json& v = get(key);
-    if (!v.is_array()) fail(key, show(v), "must be an array");
+    if (!v.is_array())
+        fail(key, show(v), "must be an array");
     return v;
 }
 
 void Obj::finish() const {
     for (auto it = j_.begin(); it != j_.end(); ++it) {
-        if (!used_.count(it.key())) fail(it.key(), show(it.value()), "unknown key");
+        if (!used_.count(it.key()))
+            fail(it.key(), show(it.value()), "unknown key");
     }
 }
 
@@ -271,27 +297,33 @@ void Obj::fail(const std::string& key, const std::string& value, const std::stri
     throw InputError(file_, at(key), value, why);
 }
 
-void Obj::fail_here(const std::string& value, const std::string& why) const { throw InputError(file_, ptr_, value, why); }
+void Obj::fail_here(const std::string& value, const std::string& why) const {
+    throw InputError(file_, ptr_, value, why);
+}
 
 int64_t integer_at(const std::string& file, const std::string& ptr, const json& v, int64_t lo, int64_t hi) {
     int64_t n = 0;
     if (v.is_number_integer()) {
         if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(INT64_MAX))
-            throw InputError(file, ptr, show(v), "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+            throw InputError(file, ptr, show(v),
+                             "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
         n = v.get<int64_t>();
     } else {
-        throw InputError(file, ptr, show(v), v.is_number() ? "must be an integer (no fraction or exponent)"
-                                                          : "must be an integer");
+        throw InputError(file, ptr, show(v),
+                         v.is_number() ? "must be an integer (no fraction or exponent)" : "must be an integer");
     }
     if (n < lo || n > hi)
-        throw InputError(file, ptr, show(v), "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        throw InputError(file, ptr, show(v),
+                         "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return n;
 }
 
 double number_at(const std::string& file, const std::string& ptr, const json& v) {
-    if (!v.is_number()) throw InputError(file, ptr, show(v), "must be a number");
+    if (!v.is_number())
+        throw InputError(file, ptr, show(v), "must be a number");
     const double d = v.get<double>();
-    if (!std::isfinite(d)) throw InputError(file, ptr, show(v), "must be finite");
+    if (!std::isfinite(d))
+        throw InputError(file, ptr, show(v), "must be finite");
     return d;
 }
 

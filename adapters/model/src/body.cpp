@@ -7,29 +7,30 @@
 namespace ssm::model {
 
 const std::vector<std::string>& coco18_names() {
-    static const std::vector<std::string> n = {
-        "nose", "neck", "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist", "r_hip",
-        "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear"};
+    static const std::vector<std::string> n = {"nose",    "neck",    "r_shoulder", "r_elbow", "r_wrist", "l_shoulder",
+                                               "l_elbow", "l_wrist", "r_hip",      "r_knee",  "r_ankle", "l_hip",
+                                               "l_knee",  "l_ankle", "r_eye",      "l_eye",   "r_ear",   "l_ear"};
     return n;
 }
 const std::vector<std::string>& body25_names() {
     static const std::vector<std::string> n = {
-        "nose", "neck", "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist", "mid_hip",
-        "r_hip", "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear",
-        "l_big_toe", "l_small_toe", "l_heel", "r_big_toe", "r_small_toe", "r_heel"};
+        "nose",  "neck",      "r_shoulder",  "r_elbow", "r_wrist",   "l_shoulder",  "l_elbow", "l_wrist", "mid_hip",
+        "r_hip", "r_knee",    "r_ankle",     "l_hip",   "l_knee",    "l_ankle",     "r_eye",   "l_eye",   "r_ear",
+        "l_ear", "l_big_toe", "l_small_toe", "l_heel",  "r_big_toe", "r_small_toe", "r_heel"};
     return n;
 }
 const std::vector<std::string>& body25b_names() {
-    static const std::vector<std::string> n = {
-        "nose", "l_eye", "r_eye", "l_ear", "r_ear", "l_shoulder", "r_shoulder", "l_elbow", "r_elbow", "l_wrist",
-        "r_wrist", "l_hip", "r_hip", "l_knee", "r_knee", "l_ankle", "r_ankle", "neck", "head_top",
-        "l_big_toe", "l_small_toe", "l_heel", "r_big_toe", "r_small_toe", "r_heel"};
+    static const std::vector<std::string> n = {"nose",        "l_eye",      "r_eye",     "l_ear",       "r_ear",
+                                               "l_shoulder",  "r_shoulder", "l_elbow",   "r_elbow",     "l_wrist",
+                                               "r_wrist",     "l_hip",      "r_hip",     "l_knee",      "r_knee",
+                                               "l_ankle",     "r_ankle",    "neck",      "head_top",    "l_big_toe",
+                                               "l_small_toe", "l_heel",     "r_big_toe", "r_small_toe", "r_heel"};
     return n;
 }
 const std::vector<std::string>& coco17_names() {
-    static const std::vector<std::string> n = {
-        "nose", "l_eye", "r_eye", "l_ear", "r_ear", "l_shoulder", "r_shoulder", "l_elbow", "r_elbow",
-        "l_wrist", "r_wrist", "l_hip", "r_hip", "l_knee", "r_knee", "l_ankle", "r_ankle"};
+    static const std::vector<std::string> n = {"nose",       "l_eye",   "r_eye",   "l_ear",   "r_ear",   "l_shoulder",
+                                               "r_shoulder", "l_elbow", "r_elbow", "l_wrist", "r_wrist", "l_hip",
+                                               "r_hip",      "l_knee",  "r_knee",  "l_ankle", "r_ankle"};
     return n;
 }
 
@@ -42,6 +43,7 @@ bool has(const std::vector<std::string>& names, const std::string& n) {
 std::vector<Limb> default_limbs(const std::vector<std::string>& names) {
     // The one table (m). BODY_25 joins the hips through mid_hip (limbs 1-8,
     // 8-9, 8-12) and adds the feet.
+    // clang-format off
     static const std::vector<Limb> kTable = {
         {"neck", "r_shoulder", 0.30}, {"neck", "l_shoulder", 0.30}, {"r_shoulder", "r_elbow", 0.40},
         {"r_elbow", "r_wrist", 0.35}, {"l_shoulder", "l_elbow", 0.40}, {"l_elbow", "l_wrist", 0.35},
@@ -51,12 +53,16 @@ std::vector<Limb> default_limbs(const std::vector<std::string>& names) {
         {"neck", "mid_hip", 0.70},    {"mid_hip", "r_hip", 0.20},      {"mid_hip", "l_hip", 0.20},
         {"l_ankle", "l_big_toe", 0.30}, {"l_big_toe", "l_small_toe", 0.10}, {"l_ankle", "l_heel", 0.15},
         {"r_ankle", "r_big_toe", 0.30}, {"r_big_toe", "r_small_toe", 0.10}, {"r_ankle", "r_heel", 0.15}};
+    // clang-format on
     std::vector<Limb> out;
     for (const Limb& l : kTable)
-        if (has(names, l.a) && has(names, l.b)) out.push_back(l);
+        if (has(names, l.a) && has(names, l.b))
+            out.push_back(l);
     if (!has(names, "mid_hip")) {
-        if (has(names, "neck") && has(names, "r_hip")) out.push_back({"neck", "r_hip", 0.70});
-        if (has(names, "neck") && has(names, "l_hip")) out.push_back({"neck", "l_hip", 0.70});
+        if (has(names, "neck") && has(names, "r_hip"))
+            out.push_back({"neck", "r_hip", 0.70});
+        if (has(names, "neck") && has(names, "l_hip"))
+            out.push_back({"neck", "l_hip", 0.70});
     }
     return out;
 }
@@ -80,8 +86,10 @@ std::map<std::string, std::vector<std::string>> body_groups(const std::vector<st
     for (const auto& [g, members] : kGroups) {
         std::vector<std::string> in;
         for (const std::string& m : members)
-            if (has(names, m)) in.push_back(m);
-        if (!in.empty()) out[g] = in;
+            if (has(names, m))
+                in.push_back(m);
+        if (!in.empty())
+            out[g] = in;
     }
     return out;
 }

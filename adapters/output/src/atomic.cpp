@@ -26,7 +26,8 @@ std::string sys(const std::string& what) { return what + " (" + std::strerror(er
 std::string unique_suffix() {
     static std::atomic<unsigned> counter{0};
     const auto ns = std::chrono::steady_clock::now().time_since_epoch().count();
-    return ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + std::to_string(ns % 1000000007);
+    return ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
+           std::to_string(ns % 1000000007);
 }
 
 void fsync_dir(const fs::path& dir) {
@@ -44,8 +45,10 @@ bool within(const fs::path& inner, const fs::path& outer) {
     const fs::path b = fs::weakly_canonical(fs::absolute(outer), ec);
     auto ia = a.begin();
     for (auto ib = b.begin(); ib != b.end(); ++ib, ++ia) {
-        if (ib->empty()) continue;  // a trailing separator
-        if (ia == a.end() || *ia != *ib) return false;
+        if (ib->empty())
+            continue;  // a trailing separator
+        if (ia == a.end() || *ia != *ib)
+            return false;
     }
     return true;
 }
@@ -53,17 +56,21 @@ bool within(const fs::path& inner, const fs::path& outer) {
 }  // namespace
 
 AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
-    if (target_.empty() || target_ == "-") throw OutputError("'" + target_ + "': not a file name to write");
+    if (target_.empty() || target_ == "-")
+        throw OutputError("'" + target_ + "': not a file name to write");
     std::error_code ec;
-    if (fs::is_directory(target_, ec)) throw OutputError(target_ + ": is a directory");
+    if (fs::is_directory(target_, ec))
+        throw OutputError(target_ + ": is a directory");
     tmp_ = target_ + unique_suffix();
     fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw OutputError(sys(target_ + ": cannot create " + tmp_));
+    if (fd_ < 0)
+        throw OutputError(sys(target_ + ": cannot create " + tmp_));
 }
 
 AtomicFile::~AtomicFile() {
     if (!done_) {
-        if (fd_ >= 0) ::close(fd_);
+        if (fd_ >= 0)
+            ::close(fd_);
         ::unlink(tmp_.c_str());
     }
 }
@@ -73,7 +80,8 @@ void AtomicFile::write(const std::string& data) {
     while (off < data.size()) {
         const ssize_t n = ::write(fd_, data.data() + off, data.size() - off);
         if (n < 0) {
-            if (errno == EINTR) continue;
+            if (errno == EINTR)
+                continue;
             throw OutputError(sys(target_ + ": write failed"));
         }
         off += size_t(n);
@@ -81,11 +89,14 @@ void AtomicFile::write(const std::string& data) {
 }
 
 void AtomicFile::commit() {
-    if (::fsync(fd_) != 0) throw OutputError(sys(target_ + ": fsync failed"));
+    if (::fsync(fd_) != 0)
+        throw OutputError(sys(target_ + ": fsync failed"));
     const int fd = fd_;
     fd_ = -1;
-    if (::close(fd) != 0) throw OutputError(sys(target_ + ": close failed"));
-    if (::rename(tmp_.c_str(), target_.c_str()) != 0) throw OutputError(sys(target_ + ": cannot rename " + tmp_ + " into place"));
+    if (::close(fd) != 0)
+        throw OutputError(sys(target_ + ": close failed"));
+    if (::rename(tmp_.c_str(), target_.c_str()) != 0)
+        throw OutputError(sys(target_ + ": cannot rename " + tmp_ + " into place"));
     done_ = true;
     fsync_dir(fs::path(target_).parent_path());
 }
@@ -96,8 +107,10 @@ void write_file(const std::string& target, const std::string& data) {
     f.commit();
 }
 
-AtomicDir::AtomicDir(std::string target, bool force, const std::vector<std::string>& inputs) : target_(std::move(target)) {
-    if (target_.empty() || target_ == "-") throw OutputError("'" + target_.string() + "': not a folder name to write");
+AtomicDir::AtomicDir(std::string target, bool force, const std::vector<std::string>& inputs)
+    : target_(std::move(target)) {
+    if (target_.empty() || target_ == "-")
+        throw OutputError("'" + target_.string() + "': not a folder name to write");
     std::error_code ec;
     const fs::path cwd = fs::current_path(ec);
     if (within(cwd, target_))
@@ -113,7 +126,8 @@ AtomicDir::AtomicDir(std::string target, bool force, const std::vector<std::stri
             throw OutputError(target_.string() + ": exists and is not a folder; not replaced");
     }
     tmp_ = fs::path(target_.string() + unique_suffix());
-    if (!fs::create_directories(tmp_, ec) || ec) throw OutputError(target_.string() + ": cannot create " + tmp_.string() + " (" + ec.message() + ")");
+    if (!fs::create_directories(tmp_, ec) || ec)
+        throw OutputError(target_.string() + ": cannot create " + tmp_.string() + " (" + ec.message() + ")");
 }
 
 AtomicDir::~AtomicDir() {
@@ -141,14 +155,17 @@ void AtomicDir::commit() {
 
 void write_in_dir(const std::filesystem::path& file, const std::string& text) {
     std::ofstream o(file);
-    if (!o) throw std::runtime_error(file.string() + ": cannot write");
+    if (!o)
+        throw std::runtime_error(file.string() + ": cannot write");
     o << text;
-    if (!o) throw std::runtime_error(file.string() + ": write failed");
+    if (!o)
+        throw std::runtime_error(file.string() + ": write failed");
 }
 
 void check_written(std::ostream& out, const std::string& what) {
     out.flush();
-    if (!out) throw OutputError(what + ": write failed (disk full, or the reader went away)");
+    if (!out)
+        throw OutputError(what + ": write failed (disk full, or the reader went away)");
 }
 
 }  // namespace ssm::output

@@ -26,8 +26,12 @@ std::string png_kind(const std::string& bytes) {
         bytes.compare(12, 4, "IHDR") != 0)
         return "";
     const int depth = static_cast<unsigned char>(bytes[24]), colour = static_cast<unsigned char>(bytes[25]);
-    const char* what = colour == 0 ? "grey" : colour == 2 ? "RGB" : colour == 3 ? "palette" : colour == 4 ? "grey+alpha"
-                     : colour == 6 ? "RGBA" : "unknown colour type";
+    const char* what = colour == 0   ? "grey"
+                       : colour == 2 ? "RGB"
+                       : colour == 3 ? "palette"
+                       : colour == 4 ? "grey+alpha"
+                       : colour == 6 ? "RGBA"
+                                     : "unknown colour type";
     return std::to_string(depth) + "-bit " + what;
 }
 }  // namespace
@@ -42,14 +46,17 @@ DepthImage load_depth_png(const std::string& path) {
         throw CameraError(e.what());
     }
     const std::string kind = png_kind(bytes);
-    if (kind.empty()) throw CameraError(path + ": not a PNG image");
+    if (kind.empty())
+        throw CameraError(path + ": not a PNG image");
     if (kind != "16-bit grey")
         throw CameraError(path + ": " + (kind[0] == '8' ? "an " : "a ") + kind +
                           " PNG, not a 16-bit single-channel depth image (a colourised or 8-bit "
                           "depth image is not metric)");
     const cv::Mat m = cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, bytes.data()), cv::IMREAD_UNCHANGED);
-    if (m.empty()) throw CameraError(path + ": cannot decode the PNG");
-    if (m.type() != CV_16UC1) throw CameraError(path + ": not a 16-bit single-channel depth image");
+    if (m.empty())
+        throw CameraError(path + ": cannot decode the PNG");
+    if (m.type() != CV_16UC1)
+        throw CameraError(path + ": not a 16-bit single-channel depth image");
     DepthImage d;
     d.width = m.cols;
     d.height = m.rows;
@@ -58,13 +65,15 @@ DepthImage load_depth_png(const std::string& path) {
 }
 
 bool in_image(const DepthImage& d, double u, double v) {
-    if (!std::isfinite(u) || !std::isfinite(v) || std::fabs(u) > 1e9 || std::fabs(v) > 1e9) return false;
+    if (!std::isfinite(u) || !std::isfinite(v) || std::fabs(u) > 1e9 || std::fabs(v) > 1e9)
+        return false;
     const long cu = std::lround(u), cv_ = std::lround(v);
     return cu >= 0 && cv_ >= 0 && cu < d.width && cv_ < d.height;
 }
 
 std::optional<double> keypoint_depth(const DepthImage& d, double scale, double u, double v, const LiftParams& p) {
-    if (!in_image(d, u, v)) return std::nullopt;
+    if (!in_image(d, u, v))
+        return std::nullopt;
     const int cu = int(std::lround(u)), cv_ = int(std::lround(v));
     double buf[(2 * 32 + 1) * (2 * 32 + 1)];
     const int w = std::clamp(p.window, 0, 32);
@@ -73,9 +82,11 @@ std::optional<double> keypoint_depth(const DepthImage& d, double scale, double u
         for (int x = std::max(0, cu - w); x <= std::min(d.width - 1, cu + w); ++x) {
             const uint16_t r = d.at(x, y);
             const double z = r * scale;
-            if (r != 0 && z >= p.min_depth_m && z <= p.max_depth_m) buf[n++] = z;
+            if (r != 0 && z >= p.min_depth_m && z <= p.max_depth_m)
+                buf[n++] = z;
         }
-    if (n < p.min_valid || n == 0) return std::nullopt;
+    if (n < p.min_valid || n == 0)
+        return std::nullopt;
     // The surface under the keypoint: the valid pixels within max_spread of
     // the centre pixel, when there are at least min_valid of them. Else (the
     // centre is a hole, a glint or just off the silhouette) the nearest
@@ -90,17 +101,21 @@ std::optional<double> keypoint_depth(const DepthImage& d, double scale, double u
     if (rc != 0 && zc >= p.min_depth_m && zc <= p.max_depth_m) {
         lo = int(std::lower_bound(buf, buf + n, zc - p.max_spread_m) - buf);
         hi = int(std::upper_bound(buf, buf + n, zc + p.max_spread_m) - buf);
-        if (hi - lo < p.min_valid) lo = hi = -1;
+        if (hi - lo < p.min_valid)
+            lo = hi = -1;
     }
     for (int i = 0, j = 0; lo < 0 && i + p.min_valid <= n; ++i) {
-        if (j < i) j = i;
-        while (j < n && buf[j] - buf[i] <= p.max_spread_m) ++j;
+        if (j < i)
+            j = i;
+        while (j < n && buf[j] - buf[i] <= p.max_spread_m)
+            ++j;
         if (j - i >= p.min_valid) {
             lo = i;
             hi = j;
         }
     }
-    if (lo < 0) return std::nullopt;
+    if (lo < 0)
+        return std::nullopt;
     const double z = buf[lo + (hi - lo) / 2];
     return z > 0 ? std::optional<double>(z) : std::nullopt;
 }
@@ -113,11 +128,15 @@ CameraToRobot load_calibration(const std::string& path) {
         const nlohmann::json j = ssm::json::parse_file(path);
         ssm::json::Obj o(path, j, "");
         const nlohmann::json& r = o.array("rotation");
-        if (r.size() != 9) o.fail("rotation", ssm::json::show(r), "must be 9 numbers (row-major 3x3)");
+        if (r.size() != 9)
+            o.fail("rotation", ssm::json::show(r), "must be 9 numbers (row-major 3x3)");
         const nlohmann::json& t = o.array("translation_m");
-        if (t.size() != 3) o.fail("translation_m", ssm::json::show(t), "must be 3 numbers");
-        for (int k = 0; k < 9; ++k) c.R(k / 3, k % 3) = ssm::json::number_at(path, "/rotation/" + std::to_string(k), r[k]);
-        for (int k = 0; k < 3; ++k) c.t(k) = ssm::json::number_at(path, "/translation_m/" + std::to_string(k), t[k]);
+        if (t.size() != 3)
+            o.fail("translation_m", ssm::json::show(t), "must be 3 numbers");
+        for (int k = 0; k < 9; ++k)
+            c.R(k / 3, k % 3) = ssm::json::number_at(path, "/rotation/" + std::to_string(k), r[k]);
+        for (int k = 0; k < 3; ++k)
+            c.t(k) = ssm::json::number_at(path, "/translation_m/" + std::to_string(k), t[k]);
         if (o.has("fit")) {  // the fit record of ssm calibrate: informative, but read strictly too
             ssm::json::Obj fit = o.object("fit");
             (void)fit.integer("pairs", 0, INT64_MAX);
@@ -130,7 +149,8 @@ CameraToRobot load_calibration(const std::string& path) {
     } catch (const ssm::json::InputError& e) {
         throw CalibrationError(e.what());
     }
-    if ((c.R * c.R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || std::fabs(c.R.determinant() - 1.0) > 1e-6)
+    if ((c.R * c.R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+        std::fabs(c.R.determinant() - 1.0) > 1e-6)
         throw CalibrationError(path + ": /rotation: not an orthonormal right-handed rotation");
     return c;
 }
@@ -138,18 +158,24 @@ CameraToRobot load_calibration(const std::string& path) {
 void save_calibration(const std::string& path, const CameraToRobot& c, double rms, double mx, size_t pairs) {
     nlohmann::json j;
     j["rotation"] = nlohmann::json::array();
-    for (int k = 0; k < 9; ++k) j["rotation"].push_back(c.R(k / 3, k % 3));
+    for (int k = 0; k < 9; ++k)
+        j["rotation"].push_back(c.R(k / 3, k % 3));
     j["translation_m"] = {c.t(0), c.t(1), c.t(2)};
     j["fit"] = {{"pairs", pairs}, {"rms_m", rms}, {"max_m", mx}, {"method", "rigid Kabsch/Umeyama (no scale)"}};
     ssm::output::write_file(path, j.dump(1) + "\n");  // whole or not at all (REQ-OUT-001)
 }
 
 Fit fit_rigid(const std::vector<Eigen::Vector3d>& cam, const std::vector<Eigen::Vector3d>& rob) {
-    if (cam.size() != rob.size()) throw CalibrationError("calibration: " + std::to_string(cam.size()) + " camera points but " + std::to_string(rob.size()) + " robot points");
-    if (cam.size() < 3) throw CalibrationError("calibration: " + std::to_string(cam.size()) + " point pairs: at least 3 non-collinear pairs are needed");
+    if (cam.size() != rob.size())
+        throw CalibrationError("calibration: " + std::to_string(cam.size()) + " camera points but " +
+                               std::to_string(rob.size()) + " robot points");
+    if (cam.size() < 3)
+        throw CalibrationError("calibration: " + std::to_string(cam.size()) +
+                               " point pairs: at least 3 non-collinear pairs are needed");
     Eigen::Matrix3Xd src(3, cam.size()), dst(3, rob.size());
     for (size_t k = 0; k < cam.size(); ++k) {
-        if (!cam[k].allFinite() || !rob[k].allFinite()) throw CalibrationError("calibration: pair " + std::to_string(k) + ": not finite");
+        if (!cam[k].allFinite() || !rob[k].allFinite())
+            throw CalibrationError("calibration: pair " + std::to_string(k) + ": not finite");
         src.col(Eigen::Index(k)) = cam[k];
         dst.col(Eigen::Index(k)) = rob[k];
     }
@@ -166,7 +192,8 @@ Fit fit_rigid(const std::vector<Eigen::Vector3d>& cam, const std::vector<Eigen::
         throw CalibrationError("calibration: the camera points are (nearly) collinear: no unique rotation");
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(b * a.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
     Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-    if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
+    if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0)
+        D(2, 2) = -1;
     const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
     Fit f;
     f.transform.R = R;
@@ -190,7 +217,8 @@ void pairs_from_csv(const std::string& text, const std::string& path, std::vecto
     size_t lineno = 0;
     while (std::getline(in, line)) {
         ++lineno;
-        if (lineno == 1 || line.find_first_not_of(" \r") == std::string::npos) continue;  // header
+        if (lineno == 1 || line.find_first_not_of(" \r") == std::string::npos)
+            continue;  // header
         std::stringstream ls(line);
         std::string cell;
         std::vector<double> v;
@@ -202,7 +230,8 @@ void pairs_from_csv(const std::string& text, const std::string& path, std::vecto
                 throw CalibrationError(path + ":" + std::to_string(lineno) + ": '" + cell + "' is not a number");
             }
         }
-        if (v.size() != 6) throw CalibrationError(path + ":" + std::to_string(lineno) + ": needs 6 numbers cx,cy,cz,rx,ry,rz");
+        if (v.size() != 6)
+            throw CalibrationError(path + ":" + std::to_string(lineno) + ": needs 6 numbers cx,cy,cz,rx,ry,rz");
         cam.emplace_back(v[0], v[1], v[2]);
         rob.emplace_back(v[3], v[4], v[5]);
     }
@@ -232,7 +261,8 @@ void load_pairs(const std::string& path, std::vector<Eigen::Vector3d>& cam, std:
             top.finish();
             base = "/pairs";
         }
-        if (!list->is_array()) throw CalibrationError(path + ": must be a list of {\"camera\": [x,y,z], \"robot\": [x,y,z]}");
+        if (!list->is_array())
+            throw CalibrationError(path + ": must be a list of {\"camera\": [x,y,z], \"robot\": [x,y,z]}");
         for (size_t k = 0; k < list->size(); ++k) {
             const std::string at = base + "/" + std::to_string(k);
             ssm::json::Obj e(path, (*list)[k], at);
@@ -240,7 +270,8 @@ void load_pairs(const std::string& path, std::vector<Eigen::Vector3d>& cam, std:
             int n = 0;
             for (const char* side : {"camera", "robot"}) {
                 const nlohmann::json& a = e.array(side);
-                if (a.size() != 3) e.fail(side, ssm::json::show(a), "must be [x, y, z] (m)");
+                if (a.size() != 3)
+                    e.fail(side, ssm::json::show(a), "must be [x, y, z] (m)");
                 for (int c = 0; c < 3; ++c)
                     v[n](c) = ssm::json::number_at(path, at + "/" + side + "/" + std::to_string(c), a[size_t(c)]);
                 ++n;

@@ -38,12 +38,14 @@ void read_lift(ssm::json::Obj& o, const nlohmann::json& j, Session& s) {
 void read_frames(ssm::json::Obj& o, const std::string& path, const std::string& dir, Session& s) {
     auto rel = [&](const std::string& p) { return (fs::path(dir) / p).string(); };
     const nlohmann::json& frames = o.array("frames");
-    if (frames.empty()) o.fail("frames", "[]", "no frames");
+    if (frames.empty())
+        o.fail("frames", "[]", "no frames");
     for (size_t k = 0; k < frames.size(); ++k) {
         const std::string where = "/frames/" + std::to_string(k);
         ssm::json::Obj f(path, frames[k], where);
         SessionFrame sf{f.number("t"), rel(f.string("keypoints")), rel(f.string("depth")), ""};
-        if (f.has("color")) sf.color = rel(f.string("color"));
+        if (f.has("color"))
+            sf.color = rel(f.string("color"));
         f.finish();
         if (!s.frames.empty() && sf.t < s.frames.back().t)
             f.fail("t", ssm::json::show(frames[k]["t"]), "time goes backwards");
@@ -62,11 +64,13 @@ Session load_session(const std::string& dir) {
         try {
             j = ssm::json::parse_file(path);
         } catch (const ssm::json::InputError& e) {
-            if (!fs::exists(path)) throw CameraError(std::string(e.what()) + " (a session is a folder with session.json)");
+            if (!fs::exists(path))
+                throw CameraError(std::string(e.what()) + " (a session is a folder with session.json)");
             throw;
         }
         ssm::json::Obj o(path, j, "");
-        if (o.string("format") != "ssm-session/1") o.fail("format", ssm::json::show(j["format"]), "must be \"ssm-session/1\"");
+        if (o.string("format") != "ssm-session/1")
+            o.fail("format", ssm::json::show(j["format"]), "must be \"ssm-session/1\"");
         const std::string model = o.string("pose_model");
         try {
             s.model = pose_model_from_name(model);
@@ -78,14 +82,17 @@ Session load_session(const std::string& dir) {
         s.intrinsics = load_intrinsics(rel(o.string("intrinsics")));
         if (o.has("depth_scale")) {
             const double ds = o.number("depth_scale");
-            if (!(ds > 0)) o.fail("depth_scale", ssm::json::show(j["depth_scale"]), "must be a number > 0");
+            if (!(ds > 0))
+                o.fail("depth_scale", ssm::json::show(j["depth_scale"]), "must be a number > 0");
             s.intrinsics.depth_scale = ds;
         }
         s.calibration = load_calibration(rel(o.string("calibration")));
         read_lift(o, j, s);
-        if (o.has("joints")) s.joints = rel(o.string("joints"));
-        if (o.has("ground_truth")) s.ground_truth = rel(o.string("ground_truth"));  // read by ssm replay
-        if (o.has("capture")) {  // the record of ssm capture
+        if (o.has("joints"))
+            s.joints = rel(o.string("joints"));
+        if (o.has("ground_truth"))
+            s.ground_truth = rel(o.string("ground_truth"));  // read by ssm replay
+        if (o.has("capture")) {                              // the record of ssm capture
             ssm::json::Obj c = o.object("capture");
             (void)c.string("generator");
             (void)c.string("librealsense");
@@ -106,7 +113,8 @@ std::vector<SkeletonLimb> skeleton_limbs(PoseModel model) {
     const auto& names = pose_model_names(model);
     auto idx = [&](const std::string& n) { return size_t(std::find(names.begin(), names.end(), n) - names.begin()); };
     std::vector<SkeletonLimb> out;
-    for (const model::Limb& l : model::default_limbs(names)) out.push_back({idx(l.a), idx(l.b), l.max_length_m});
+    for (const model::Limb& l : model::default_limbs(names))
+        out.push_back({idx(l.a), idx(l.b), l.max_length_m});
     return out;
 }
 
@@ -115,29 +123,38 @@ namespace {
 void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf) {
     const size_t n = p.kp.size();
     std::vector<size_t> comp(n);
-    for (size_t i = 0; i < n; ++i) comp[i] = i;
+    for (size_t i = 0; i < n; ++i)
+        comp[i] = i;
     auto root = [&](size_t i) {
-        while (comp[i] != i) i = comp[i] = comp[comp[i]];
+        while (comp[i] != i)
+            i = comp[i] = comp[comp[i]];
         return i;
     };
     for (const SkeletonLimb& l : limbs) {
-        if (l.a >= n || l.b >= n || !p.kp[l.a].present || !p.kp[l.b].present) continue;
-        if ((p.kp[l.a].p - p.kp[l.b].p).norm() <= l.max_m + slack) comp[root(l.a)] = root(l.b);
+        if (l.a >= n || l.b >= n || !p.kp[l.a].present || !p.kp[l.b].present)
+            continue;
+        if ((p.kp[l.a].p - p.kp[l.b].p).norm() <= l.max_m + slack)
+            comp[root(l.a)] = root(l.b);
     }
     std::vector<size_t> size(n, 0);
     for (size_t i = 0; i < n; ++i)
-        if (p.kp[i].present && p.kp[i].confidence >= min_conf) ++size[root(i)];
+        if (p.kp[i].present && p.kp[i].confidence >= min_conf)
+            ++size[root(i)];
     size_t best = n;
     for (size_t i = 0; i < n; ++i)
-        if (p.kp[i].present && (best == n || size[root(i)] > size[best])) best = root(i);
+        if (p.kp[i].present && (best == n || size[root(i)] > size[best]))
+            best = root(i);
     // Another set is dropped when a limb joins it to the kept set and disagrees
     // (merely disconnected sets, e.g. behind a missing keypoint, stay).
     std::vector<char> drop(n, 0);
     for (const SkeletonLimb& l : limbs) {
-        if (l.a >= n || l.b >= n || !p.kp[l.a].present || !p.kp[l.b].present) continue;
+        if (l.a >= n || l.b >= n || !p.kp[l.a].present || !p.kp[l.b].present)
+            continue;
         const size_t ra = root(l.a), rb = root(l.b);
-        if (ra == best && rb != best) drop[rb] = 1;
-        if (rb == best && ra != best) drop[ra] = 1;
+        if (ra == best && rb != best)
+            drop[rb] = 1;
+        if (rb == best && ra != best)
+            drop[ra] = 1;
     }
     for (size_t i = 0; i < n; ++i)
         if (p.kp[i].present && drop[root(i)]) {
@@ -149,32 +166,41 @@ void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double 
 
 const char* missing_name(Missing m) {
     switch (m) {
-        case Missing::none: return "lifted";
-        case Missing::not_detected: return "not detected";
-        case Missing::outside_image: return "outside the image";
-        case Missing::no_depth: return "without trustworthy depth";
-        case Missing::not_deprojected: return "not deprojectable";
-        case Missing::skeleton: return "dropped by the skeleton check";
+        case Missing::none:
+            return "lifted";
+        case Missing::not_detected:
+            return "not detected";
+        case Missing::outside_image:
+            return "outside the image";
+        case Missing::no_depth:
+            return "without trustworthy depth";
+        case Missing::not_deprojected:
+            return "not deprojectable";
+        case Missing::skeleton:
+            return "dropped by the skeleton check";
     }
     return "?";
 }
 
 void LiftCounts::add(const std::vector<Person3D>& persons) {
     for (const Person3D& p : persons)
-        for (const Keypoint3D& k : p.kp) ++by[static_cast<int>(k.present ? Missing::none : k.why)];
+        for (const Keypoint3D& k : p.kp)
+            ++by[static_cast<int>(k.present ? Missing::none : k.why)];
 }
 
 std::string LiftCounts::text() const {
     std::string t;
-    for (int m = 0; m < 6; ++m) t += (m ? ", " : "") + std::to_string(by[m]) + " " + missing_name(static_cast<Missing>(m));
+    for (int m = 0; m < 6; ++m)
+        t += (m ? ", " : "") + std::to_string(by[m]) + " " + missing_name(static_cast<Missing>(m));
     return t;
 }
 
 std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth) {
     if (depth.width != s.intrinsics.width || depth.height != s.intrinsics.height)
-        throw CameraError(f2d.file + ": depth image " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
-                          " does not match the intrinsics " + std::to_string(s.intrinsics.width) + "x" +
-                          std::to_string(s.intrinsics.height) + " (depth must be aligned to colour)");
+        throw CameraError(f2d.file + ": depth image " + std::to_string(depth.width) + "x" +
+                          std::to_string(depth.height) + " does not match the intrinsics " +
+                          std::to_string(s.intrinsics.width) + "x" + std::to_string(s.intrinsics.height) +
+                          " (depth must be aligned to colour)");
     std::vector<Person3D> out;
     const std::vector<SkeletonLimb> limbs = skeleton_limbs(s.model);
     for (const Person2D& p : f2d.people) {
@@ -187,9 +213,12 @@ std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const Dep
             if (k.present) {
                 const auto z = keypoint_depth(depth, s.intrinsics.depth_scale, k.x, k.y, s.lift);
                 const auto pc = z ? deproject(s.intrinsics, k.x, k.y, *z) : std::nullopt;
-                if (!in_image(depth, k.x, k.y)) r.why = Missing::outside_image;
-                else if (!z) r.why = Missing::no_depth;
-                else if (!pc) r.why = Missing::not_deprojected;
+                if (!in_image(depth, k.x, k.y))
+                    r.why = Missing::outside_image;
+                else if (!z)
+                    r.why = Missing::no_depth;
+                else if (!pc)
+                    r.why = Missing::not_deprojected;
                 else {
                     r.p = s.calibration.apply(*pc);
                     r.confidence = k.confidence;
@@ -199,7 +228,8 @@ std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const Dep
             }
             q.kp.push_back(r);
         }
-        if (s.lift.skeleton_slack_m >= 0) skeleton_check(q, limbs, s.lift.skeleton_slack_m, s.lift.skeleton_min_confidence);
+        if (s.lift.skeleton_slack_m >= 0)
+            skeleton_check(q, limbs, s.lift.skeleton_slack_m, s.lift.skeleton_min_confidence);
         out.push_back(q);
     }
     return out;

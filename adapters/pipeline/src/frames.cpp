@@ -15,7 +15,8 @@ namespace ssm::pipeline {
 using nlohmann::json;
 
 bool seconds_to_ns(double s, int64_t& ns) {
-    if (!std::isfinite(s) || std::fabs(s) > 9.0e9) return false;
+    if (!std::isfinite(s) || std::fabs(s) > 9.0e9)
+        return false;
     ns = static_cast<int64_t>(std::llround(s * 1e9));
     return true;
 }
@@ -24,16 +25,19 @@ namespace {
 const ssm::json::Limits kFrameLimits{1u << 20, 16};  // a frame line: at most 1 MiB, 16 levels
 
 bool number(const json& j, double& v) {
-    if (!j.is_number()) return false;
+    if (!j.is_number())
+        return false;
     v = j.get<double>();
     return true;
 }
 bool only_keys(const json& o, std::initializer_list<const char*> keys, std::string& problem, const std::string& where) {
     for (auto it = o.begin(); it != o.end(); ++it) {
         bool ok = false;
-        for (const char* k : keys) ok = ok || it.key() == k;
+        for (const char* k : keys)
+            ok = ok || it.key() == k;
         if (!ok) {
-            problem = where + "/" + ssm::json::escape_pointer(it.key()) + ": " + ssm::json::show(it.value()) + ": unknown key";
+            problem = where + "/" + ssm::json::escape_pointer(it.key()) + ": " + ssm::json::show(it.value()) +
+                      ": unknown key";
             return false;
         }
     }
@@ -91,7 +95,8 @@ bool parse_joints(const json& rj, const config::CellConfig& cc, Frame& f, std::s
             named[n] = v;
         }
         const std::vector<double> q = cc.urdf->joint_values(named);
-        for (size_t k = 0; k < q.size(); ++k) f.joints->q[k] = q[k];
+        for (size_t k = 0; k < q.size(); ++k)
+            f.joints->q[k] = q[k];
         return true;
     }
     for (size_t k = 0; k < cc.joint_names.size(); ++k) {
@@ -130,7 +135,8 @@ bool parse_robot_keypoints(const json& rj, const config::CellConfig& cc, Frame& 
         }
         const json& p = rj["keypoints"][cc.robot[k]];
         double v[3];
-        if (!numbers(p, 3, v, where, "[x, y, z] (m)", problem)) return false;
+        if (!numbers(p, 3, v, where, "[x, y, z] (m)", problem))
+            return false;
         f.robot->kp[k] = ssm_vec3{v[0], v[1], v[2]};
     }
     return true;
@@ -143,7 +149,8 @@ bool parse_robot(const json& j, const config::CellConfig& cc, Frame& f, double t
         return false;
     }
     const json& rj = j["robot"];
-    if (!only_keys(rj, {"t", "keypoints", "joints"}, problem, "/robot")) return false;
+    if (!only_keys(rj, {"t", "keypoints", "joints"}, problem, "/robot"))
+        return false;
     rt = tv;
     if (rj.contains("t") && !number(rj["t"], rt)) {
         problem = "/robot/t: not a number";
@@ -177,7 +184,8 @@ bool parse_persons(const json& j, const config::CellConfig& cc, Frame& f, std::s
             problem = where + "/keypoints: missing or not an object";
             return false;
         }
-        if (!only_keys(ps[p], {"keypoints", "id"}, problem, where)) return false;
+        if (!only_keys(ps[p], {"keypoints", "id"}, problem, where))
+            return false;
         // Implements: REQ-CFG-015. The tracker's person id: an integer in [0, 2^32 - 1], 0 = untracked.
         if (ps[p].contains("id")) {
             const json& id = ps[p]["id"];
@@ -228,7 +236,8 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
         return false;
     }
     t = tv;
-    if (!only_keys(j, {"t", "now", "persons", "robot", "frame"}, problem, "")) return false;
+    if (!only_keys(j, {"t", "now", "persons", "robot", "frame"}, problem, ""))
+        return false;
     f.t = tv;
     if (!seconds_to_ns(tv, f.human_ns)) {
         problem = "/t: time out of range";
@@ -240,7 +249,8 @@ bool parse_frame(const std::string& line, const config::CellConfig& cc, Frame& f
     f.robot->struct_size = sizeof(ssm_robot_input);
     f.human->capture_ns = f.human_ns;
     double rt = tv;
-    if (!parse_robot(j, cc, f, tv, rt, problem) || !parse_persons(j, cc, f, problem)) return false;
+    if (!parse_robot(j, cc, f, tv, rt, problem) || !parse_persons(j, cc, f, problem))
+        return false;
     double now = std::max(tv, rt);
     if (j.contains("now") && !number(j["now"], now)) {
         problem = "/now: not a number";
@@ -265,13 +275,15 @@ LineResult fresh_result(const std::string& problem = "") {
 void step_frame(ssm_monitor& mon, Frame& f, ssm_decision& d) {
     const ssm_status st = f.use_joints ? ssm_monitor_step_joints(&mon, f.human.get(), f.joints.get(), f.now_ns, &d)
                                        : ssm_monitor_step(&mon, f.human.get(), f.robot.get(), f.now_ns, &d);
-    if (st != SSM_OK) throw std::runtime_error(std::string("kernel step failed: ") + ssm_status_name(st));
+    if (st != SSM_OK)
+        throw std::runtime_error(std::string("kernel step failed: ") + ssm_status_name(st));
 }
 }  // namespace
 
 LineResult step_line(ssm_monitor& mon, const config::CellConfig& cc, const std::string& line, Frame& f,
                      int64_t& last_now_ns) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) return step_bad(mon, cc, "blank line: no frame", f, last_now_ns);
+    if (line.find_first_not_of(" \t\r") == std::string::npos)
+        return step_bad(mon, cc, "blank line: no frame", f, last_now_ns);
     LineResult r = fresh_result();
     if (!parse_frame(line, cc, f, r.problem, r.t)) {
         const std::optional<double> t = r.t;
@@ -300,9 +312,10 @@ LineResult step_bad(ssm_monitor& mon, const config::CellConfig& cc, const std::s
     return r;
 }
 
-LineResult step_stale(ssm_monitor& mon, const config::CellConfig& cc, const std::string& problem, Frame& f, bool last_ok,
-                      int64_t line_now_ns, int64_t elapsed_ns, int64_t& last_now_ns) {
-    if (!last_ok) return step_bad(mon, cc, problem, f, last_now_ns);
+LineResult step_stale(ssm_monitor& mon, const config::CellConfig& cc, const std::string& problem, Frame& f,
+                      bool last_ok, int64_t line_now_ns, int64_t elapsed_ns, int64_t& last_now_ns) {
+    if (!last_ok)
+        return step_bad(mon, cc, problem, f, last_now_ns);
     LineResult r = fresh_result(problem);
     // Past both maximum ages: the kernel finds the data stale (age > max).
     const double max_age_s = std::max(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s);
@@ -317,7 +330,8 @@ LineResult step_stale(ssm_monitor& mon, const config::CellConfig& cc, const std:
 std::string decision_line(const ssm_decision& d, const config::CellConfig& cc, std::optional<double> t,
                           const std::string& problem, std::optional<long> frame_index, bool frame_fault) {
     json o = json::object();
-    if (frame_index) o["frame"] = *frame_index;
+    if (frame_index)
+        o["frame"] = *frame_index;
     o["t"] = t ? json(*t) : json(nullptr);
     o["mode"] = ssm_mode_name(d.mode);
     o["speed"] = d.speed_fraction;
@@ -335,14 +349,18 @@ std::string decision_line(const ssm_decision& d, const config::CellConfig& cc, s
     }
     json faults = json::array();
     for (uint32_t b = 0; b < SSM_FAULT_COUNT; ++b)
-        if (d.faults & (1u << b)) faults.push_back(ssm_fault_name(1u << b));
-    if (!problem.empty() && frame_fault) faults.push_back("FRAME");
+        if (d.faults & (1u << b))
+            faults.push_back(ssm_fault_name(1u << b));
+    if (!problem.empty() && frame_fault)
+        faults.push_back("FRAME");
     o["faults"] = faults;
     json flags = json::array();
     for (uint32_t b = 0; b < SSM_FLAG_COUNT; ++b)
-        if (d.flags & (1u << b)) flags.push_back(ssm_flag_name(1u << b));
+        if (d.flags & (1u << b))
+            flags.push_back(ssm_flag_name(1u << b));
     o["flags"] = flags;
-    if (!problem.empty()) o["problem"] = problem;
+    if (!problem.empty())
+        o["problem"] = problem;
     o["config_hash"] = cc.hash;
     // A problem text may quote raw input bytes (cut UTF-8): replace, never throw.
     return o.dump(-1, ' ', false, json::error_handler_t::replace);

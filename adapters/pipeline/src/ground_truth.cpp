@@ -29,12 +29,15 @@ std::vector<int> assignable(const sim::Part& part, const sim::Body& b) {
     std::vector<double> d(b.keypoints.size());
     for (const V& x : xs) {
         double best = std::numeric_limits<double>::infinity();
-        for (size_t k = 0; k < b.keypoints.size(); ++k) best = std::min(best, d[k] = (x - b.keypoints[k]).norm());
-        for (size_t k = 0; k < b.keypoints.size(); ++k) in[k] = in[k] || d[k] <= best + 2 * delta;
+        for (size_t k = 0; k < b.keypoints.size(); ++k)
+            best = std::min(best, d[k] = (x - b.keypoints[k]).norm());
+        for (size_t k = 0; k < b.keypoints.size(); ++k)
+            in[k] = in[k] || d[k] <= best + 2 * delta;
     }
     std::vector<int> out;
     for (size_t k = 0; k < in.size(); ++k)
-        if (in[k]) out.push_back(int(k));
+        if (in[k])
+            out.push_back(int(k));
     return out;
 }
 json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
@@ -57,15 +60,19 @@ InstantTruth instant_truth(const sim::Body& human, const sim::Body& robot, const
         for (size_t b = 0; b < robot.parts.size(); ++b) {
             const double d = sim::capsule_distance(human.parts[a].c, robot.parts[b].c);  // exact
             out.near = out.near || d < t.max_s_g;
-            if (d - t.max_s_g >= out.margin) continue;  // cannot give a smaller margin
-            if (hk[a].empty()) hk[a] = assignable(human.parts[a], human);
-            if (rk[b].empty()) rk[b] = assignable(robot.parts[b], robot);
+            if (d - t.max_s_g >= out.margin)
+                continue;  // cannot give a smaller margin
+            if (hk[a].empty())
+                hk[a] = assignable(human.parts[a], human);
+            if (rk[b].empty())
+                rk[b] = assignable(robot.parts[b], robot);
             // Conservative: the part pair is charged the largest S_g of any
             // keypoints its points may be assigned to.
             for (int i : hk[a])
                 for (int j : rk[b]) {
                     const double m = d - t.s_g[size_t(i)][size_t(j)];
-                    if (m < out.margin) out.margin = m, out.human = i, out.robot = j, out.distance = d;
+                    if (m < out.margin)
+                        out.margin = m, out.human = i, out.robot = j, out.distance = d;
                 }
         }
     return out;
@@ -77,14 +84,16 @@ std::string name_of(int i, const std::vector<std::string>& n) {
 }
 
 // Lift errors per keypoint: how many were lifted, how many above the tolerance, the largest.
-json lift_errors_per_keypoint(const std::vector<LiftErrors>& lift, const std::vector<std::string>& hn, double tolerance) {
+json lift_errors_per_keypoint(const std::vector<LiftErrors>& lift, const std::vector<std::string>& hn,
+                              double tolerance) {
     std::map<std::string, size_t> over_per_kp, used_per_kp;
     std::map<std::string, double> max_err_per_kp;
     for (const auto& f : lift)
         for (const auto& [k, e] : f.all) {
             ++used_per_kp[name_of(k, hn)];
             max_err_per_kp[name_of(k, hn)] = std::max(max_err_per_kp[name_of(k, hn)], e);
-            if (e > tolerance) ++over_per_kp[name_of(k, hn)];
+            if (e > tolerance)
+                ++over_per_kp[name_of(k, hn)];
         }
     json per_kp = json::object();
     for (const auto& [k, n] : used_per_kp)
@@ -103,17 +112,26 @@ struct Tally {
     void add(const TruthSample& s, const std::vector<LiftErrors>& lift, const std::vector<std::string>& hn,
              const std::vector<std::string>& rn, double tolerance) {
         ++moving;
-        if (s.at_frame) ++moving_frames;
-        if (!min_body_moving || s.body_distance < *min_body_moving) min_body_moving = s.body_distance;
-        if (!worst_margin || s.truth.margin < *worst_margin) worst_margin = s.truth.margin, worst_t = s.t;
-        const json v = {{"t", s.t}, {"frame", s.frame}, {"between_frames", !s.at_frame}, {"human", name_of(s.truth.human, hn)},
-                        {"robot", name_of(s.truth.robot, rn)}, {"true_distance_lower_bound", s.truth.distance},
+        if (s.at_frame)
+            ++moving_frames;
+        if (!min_body_moving || s.body_distance < *min_body_moving)
+            min_body_moving = s.body_distance;
+        if (!worst_margin || s.truth.margin < *worst_margin)
+            worst_margin = s.truth.margin, worst_t = s.t;
+        const json v = {{"t", s.t},
+                        {"frame", s.frame},
+                        {"between_frames", !s.at_frame},
+                        {"human", name_of(s.truth.human, hn)},
+                        {"robot", name_of(s.truth.robot, rn)},
+                        {"true_distance_lower_bound", s.truth.distance},
                         {"margin_to_s_g", s.truth.margin}};
         if (s.truth.margin < -tolerance) {
             ++n_violations;
-            if (violations.size() < 50) violations.push_back(v);
+            if (violations.size() < 50)
+                violations.push_back(v);
         }
-        if (s.truth.margin < 0) ++n_violations0;
+        if (s.truth.margin < 0)
+            ++n_violations0;
         // The premise matters only where a pair could be below its S_g: the
         // bodies closer than max S_g (elsewhere no pair can violate).
         if (s.at_frame && s.truth.near) {
@@ -121,16 +139,22 @@ struct Tally {
             if (s.frame < lift.size() && !lift[s.frame].over.empty()) {
                 ++premise_frames;
                 json kps = json::array();
-                for (const auto& [k, e] : lift[s.frame].over) kps.push_back({{"keypoint", name_of(k, hn)}, {"error_m", e}});
-                if (premise.size() < 20) premise.push_back({{"t", s.t}, {"frame", s.frame}, {"keypoints", kps}});
+                for (const auto& [k, e] : lift[s.frame].over)
+                    kps.push_back({{"keypoint", name_of(k, hn)}, {"error_m", e}});
+                if (premise.size() < 20)
+                    premise.push_back({{"t", s.t}, {"frame", s.frame}, {"keypoints", kps}});
             }
         }
     }
     std::string verdict(bool between_frames_checked) const {
-        if (moving == 0) return "no verdict: the robot never moved";
-        if (n_violations > 0) return "FAIL";
-        if (premise_frames > 0) return "premise violated";
-        if (!between_frames_checked) return "incomplete: not checked between frames";
+        if (moving == 0)
+            return "no verdict: the robot never moved";
+        if (n_violations > 0)
+            return "FAIL";
+        if (premise_frames > 0)
+            return "premise violated";
+        if (!between_frames_checked)
+            return "incomplete: not checked between frames";
         return "PASS";
     }
 };
@@ -141,12 +165,14 @@ json ground_truth_summary(const std::vector<TruthSample>& samples, const std::ve
                           bool between_frames_checked) {
     Tally c;
     for (const TruthSample& s : samples)
-        if (s.moving) c.add(s, lift, hn, rn, tolerance);
+        if (s.moving)
+            c.add(s, lift, hn, rn, tolerance);
     const std::string verdict = c.verdict(between_frames_checked);
     return {{"verdict", verdict},
             {"pass", verdict == "PASS"},
-            {"claim", "while the robot moves, every pair's true distance (body points assigned to their nearest keypoint) "
-                      ">= its S_g - tolerance, given lift errors <= tolerance"},
+            {"claim",
+             "while the robot moves, every pair's true distance (body points assigned to their nearest keypoint) "
+             ">= its S_g - tolerance, given lift errors <= tolerance"},
             {"tolerance_m", tolerance},
             {"assignment_grid_delta_m", truth_sampling_delta()},
             {"between_frames_checked", between_frames_checked},

@@ -37,14 +37,17 @@ json frame_json(double t, const std::vector<std::string>& names, const std::vect
         const auto& p = persons[n];
         json kp = json::object();
         for (size_t i = 0; i < p.kp.size() && i < names.size(); ++i)
-            if (p.kp[i].present) kp[names[i]] = {p.kp[i].p.x(), p.kp[i].p.y(), p.kp[i].p.z(), p.kp[i].confidence};
+            if (p.kp[i].present)
+                kp[names[i]] = {p.kp[i].p.x(), p.kp[i].p.y(), p.kp[i].p.z(), p.kp[i].confidence};
         json person = {{"keypoints", kp}};
-        if (ids && n < ids->size() && (*ids)[n] != 0u) person["id"] = (*ids)[n];
+        if (ids && n < ids->size() && (*ids)[n] != 0u)
+            person["id"] = (*ids)[n];
         frame["persons"].push_back(person);
     }
     if (joint_names && q) {
         json jv = json::object();
-        for (size_t n = 0; n < joint_names->size() && n < q->size(); ++n) jv[(*joint_names)[n]] = (*q)[n];
+        for (size_t n = 0; n < joint_names->size() && n < q->size(); ++n)
+            jv[(*joint_names)[n]] = (*q)[n];
         frame["robot"] = {{"t", joints_t}, {"joints", jv}};
     }
     return frame;
@@ -82,14 +85,15 @@ std::string simulation_script(const std::string& dir) {
     (void)so.string("generator");
     const std::string script = so.string("script");
     (void)so.string_or("description", "");
-    if (!so.get("seed").is_number_integer()) so.fail("seed", ssm::json::show(sj["seed"]), "must be an integer");
+    if (!so.get("seed").is_number_integer())
+        so.fail("seed", ssm::json::show(sj["seed"]), "must be an integer");
     (void)so.number("fps");
     (void)so.integer("width", 1, 100000);
     (void)so.integer("height", 1, 100000);
     if (so.has("noise")) {
         ssm::json::Obj no = so.object("noise");
-        for (const char* k : {"pixel_sigma", "dropout", "conf_min", "conf_max", "occluded_conf", "depth_sigma_at_1m",
-                              "depth_holes"})
+        for (const char* k :
+             {"pixel_sigma", "dropout", "conf_min", "conf_max", "occluded_conf", "depth_sigma_at_1m", "depth_holes"})
             (void)no.number(k);
         no.finish();
     }
@@ -102,7 +106,8 @@ ReplaySource session_source(const std::string& dir) {
     ReplaySource src;
     src.session = perception::load_session(dir);
     src.frames = src.session.frames.size();
-    if (!src.session.joints.empty()) src.joints = robots::read_joint_log(src.session.joints);
+    if (!src.session.joints.empty())
+        src.joints = robots::read_joint_log(src.session.joints);
     // Simulated sessions carry their ground truth (one JSON line per frame).
     std::vector<sim::Truth> truth;
     if (!src.session.ground_truth.empty()) {
@@ -115,7 +120,8 @@ ReplaySource session_source(const std::string& dir) {
             src.script.reset();  // an unknown script: checked at frame times only (reported, never PASS)
         }
     }
-    for (const auto& f : src.session.frames) src.times.push_back(f.t);
+    for (const auto& f : src.session.frames)
+        src.times.push_back(f.t);
     const perception::Session s = src.session;
     src.frame = [s, truth](size_t k, ReplayFrameIn& f) {
         const perception::SessionFrame& sf = s.frames.at(k);
@@ -125,7 +131,8 @@ ReplaySource session_source(const std::string& dir) {
         f.color_path = sf.color;
         f.color.release();
         f.truth.reset();
-        if (!truth.empty()) f.truth = truth[k];
+        if (!truth.empty())
+            f.truth = truth[k];
     };
     return src;
 }
@@ -137,7 +144,8 @@ ReplaySource simulated_source(const sim::Script& script, const sim::SimParams& p
     src.session.intrinsics = cam.in;
     src.session.calibration = cam.pose;
     src.frames = sim::frame_count(script, p);
-    for (size_t k = 0; k < src.frames; ++k) src.times.push_back(double(k) / p.fps);
+    for (size_t k = 0; k < src.frames; ++k)
+        src.times.push_back(double(k) / p.fps);
     src.script = script;
     auto buf = std::make_shared<sim::SimFrame>();  // reused: no fresh image per frame
     src.frame = [script, p, cam, buf](size_t k, ReplayFrameIn& f) {
@@ -155,7 +163,8 @@ ReplaySource simulated_source(const sim::Script& script, const sim::SimParams& p
 }
 
 namespace {
-std::vector<double> chain_q(const config::CellConfig& cc, const std::vector<std::string>& names, const std::vector<double>& q) {
+std::vector<double> chain_q(const config::CellConfig& cc, const std::vector<std::string>& names,
+                            const std::vector<double>& q) {
     std::vector<double> out;
     for (const std::string& n : cc.joint_names) {
         const auto it = std::find(names.begin(), names.end(), n);
@@ -181,8 +190,12 @@ json keypoint_counts(const perception::LiftCounts& c) {
 class Replayer {
 public:
     Replayer(const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o)
-        : src_(src), cc_(cc), o_(o), arm_(robots::SimulatedNao::joint_names()),
-          names_(perception::pose_model_names(src.session.model)), min_conf_(cc.kernel->min_confidence) {}
+        : src_(src),
+          cc_(cc),
+          o_(o),
+          arm_(robots::SimulatedNao::joint_names()),
+          names_(perception::pose_model_names(src.session.model)),
+          min_conf_(cc.kernel->min_confidence) {}
 
     ReplayResult run() {
         check_request();
@@ -197,7 +210,8 @@ public:
         between_checked_ = o_.closed_loop && src_.script.has_value();
         for (size_t k = 0; k < src_.frames; ++k) {
             step(k);
-            if (o_.progress) o_.progress(k + 1, src_.frames);
+            if (o_.progress)
+                o_.progress(k + 1, src_.frames);
         }
         summarize();
         return std::move(res_);
@@ -206,12 +220,15 @@ public:
 private:
     void check_request() const {
         if (!cc_.chain || cc_.urdf)
-            throw RequestError(cc_.file + ": replay drives the Nao left arm: the configuration needs robot.chain nao_left_arm");
+            throw RequestError(cc_.file +
+                               ": replay drives the Nao left arm: the configuration needs robot.chain nao_left_arm");
         for (const std::string& n : cc_.joint_names)
             if (std::find(arm_.begin(), arm_.end(), n) == arm_.end())
-                throw RequestError(cc_.file + ": /robot/chain: joint '" + n + "' is not a joint of the session's robot (" +
-                                   arm_.front() + ", ...): use nao_left_arm");
-        if (!o_.closed_loop && !src_.joints) throw RequestError("the session has no joint log: replay it in closed loop");
+                throw RequestError(cc_.file + ": /robot/chain: joint '" + n +
+                                   "' is not a joint of the session's robot (" + arm_.front() +
+                                   ", ...): use nao_left_arm");
+        if (!o_.closed_loop && !src_.joints)
+            throw RequestError("the session has no joint log: replay it in closed loop");
     }
 
     void start_kernel() {
@@ -219,7 +236,8 @@ private:
         ssm_config_error_init(&e);
         if (ssm_monitor_init(mon_.get(), cc_.kernel.get(), &e) != SSM_OK)
             throw std::runtime_error("kernel refused a validated configuration");
-        if (ssm_monitor_set_chain(mon_.get(), cc_.chain.get(), &e) != SSM_OK) throw std::runtime_error("kernel refused the chain");
+        if (ssm_monitor_set_chain(mon_.get(), cc_.chain.get(), &e) != SSM_OK)
+            throw std::runtime_error("kernel refused the chain");
     }
 
     // The thresholds of the requested pairs, and S_g in the bodies' keypoint
@@ -235,8 +253,10 @@ private:
         res_.s_g_min = *std::min_element(sg.begin(), sg.end());
         for (const auto& [h, r] : o_.pairs) {
             const int hi = cc_.human_index(h), ri = cc_.robot_index(r);
-            if (hi < 0) throw RequestError("--pair " + h + ":" + r + ": '" + h + "' is not a human keypoint of " + cc_.file);
-            if (ri < 0) throw RequestError("--pair " + h + ":" + r + ": '" + r + "' is not a robot keypoint of " + cc_.file);
+            if (hi < 0)
+                throw RequestError("--pair " + h + ":" + r + ": '" + h + "' is not a human keypoint of " + cc_.file);
+            if (ri < 0)
+                throw RequestError("--pair " + h + ":" + r + ": '" + r + "' is not a robot keypoint of " + cc_.file);
             pidx_.push_back({hi, ri});
             res_.s_g.push_back(sg[size_t(hi) * nr + size_t(ri)]);
             res_.s_d.push_back(sd[size_t(hi) * nr + size_t(ri)]);
@@ -256,8 +276,10 @@ private:
             }
             t.s_g.push_back(row);
         }
-        if (ok) pair_sg_ = t;
-        if (ok && cc_.kernel->speed_policy == SSM_SPEED_ISO15066) level_thresholds(t);
+        if (ok)
+            pair_sg_ = t;
+        if (ok && cc_.kernel->speed_policy == SSM_SPEED_ISO15066)
+            level_thresholds(t);
     }
 
     // Under the iso15066 speed policy the robot may move closer than S_g at a
@@ -277,7 +299,8 @@ private:
         }
     }
     const PairThresholds& sg_at(double rate) const {
-        if (level_sg_.empty()) return *pair_sg_;
+        if (level_sg_.empty())
+            return *pair_sg_;
         const double top = double(level_sg_.size() - 1);
         const double l = std::min(top, std::ceil(rate * top - 1e-9));
         return level_sg_[size_t(std::max(0.0, l))];
@@ -294,11 +317,12 @@ private:
         // Person ids only for a cell with the reachability bound (REQ-KER-072):
         // other cells' frames stay as they were.
         std::vector<uint32_t> ids;
-        if (tracker_) ids = tracker_->assign(in_.t, persons);
-        const std::string line = frame_json(in_.t, names_, persons, joints_t ? &arm_ : nullptr,
-                                            joints_t ? &rec.joints : nullptr, joints_t.value_or(0),
-                                            tracker_ ? &ids : nullptr)
-                                     .dump();
+        if (tracker_)
+            ids = tracker_->assign(in_.t, persons);
+        const std::string line =
+            frame_json(in_.t, names_, persons, joints_t ? &arm_ : nullptr, joints_t ? &rec.joints : nullptr,
+                       joints_t.value_or(0), tracker_ ? &ids : nullptr)
+                .dump();
         const LineResult lr = step_line(*mon_, cc_, line, scratch_, last_now_);
         rec.decision = lr.decision;
         rec.problem = lr.problem;
@@ -333,7 +357,8 @@ private:
             rec.joints.clear();
             for (const std::string& jn : arm_) {
                 const auto it = std::find(log.joints.begin(), log.joints.end(), jn);
-                if (it == log.joints.end()) throw RequestError(src_.session.joints + ": no column for joint " + jn);
+                if (it == log.joints.end())
+                    throw RequestError(src_.session.joints + ": no column for joint " + jn);
                 rec.joints.push_back(log.q[n][size_t(it - log.joints.begin())]);
             }
             joints_t = log.t[n];
@@ -347,9 +372,12 @@ private:
 
     // Why the robot is not at full speed (the summary reports first times per cause).
     std::string cause(const ssm_decision& d, const std::vector<perception::Person3D>& persons) const {
-        if (d.mode == SSM_MODE_NORMAL) return "";
-        if (d.faults != 0) return "fault";
-        if (d.flags & SSM_FLAG_MISSING_UNBOUNDED) return "unbounded_person";
+        if (d.mode == SSM_MODE_NORMAL)
+            return "";
+        if (d.faults != 0)
+            return "fault";
+        if (d.flags & SSM_FLAG_MISSING_UNBOUNDED)
+            return "unbounded_person";
         if (d.has_pair && d.pair.person < persons.size()) {
             const auto it = std::find(names_.begin(), names_.end(), cc_.human.at(d.pair.human));
             // A missing keypoint: the reachability bound's when the deciding
@@ -363,7 +391,8 @@ private:
     // Pair distances from the perceived keypoints and the arm's keypoints.
     void pair_distances(ReplayRecord& rec, const std::vector<perception::Person3D>& persons, bool have_joints) const {
         std::vector<Eigen::Vector3d> rk;
-        if (have_joints) rk = robots::forward_eigen(*cc_.chain, chain_q(cc_, arm_, rec.joints));
+        if (have_joints)
+            rk = robots::forward_eigen(*cc_.chain, chain_q(cc_, arm_, rec.joints));
         for (const auto& [hi, ri] : pidx_) {
             std::optional<double> best;
             const auto it = std::find(names_.begin(), names_.end(), cc_.human[size_t(hi)]);
@@ -389,25 +418,31 @@ private:
             double worst = 0;
             bool any = false;
             for (size_t i = 0; i < persons[0].kp.size(); ++i) {
-                if (!counts_as_present(persons[0], i)) continue;
+                if (!counts_as_present(persons[0], i))
+                    continue;
                 const double err = (persons[0].kp[i].p - in_.truth->human.keypoints[i]).norm();
                 worst = std::max(worst, err);
                 any = true;
                 le.all.push_back({int(i), err});
-                if (err > kPerceptionToleranceM) le.over.push_back({int(i), err});
+                if (err > kPerceptionToleranceM)
+                    le.over.push_back({int(i), err});
             }
-            if (any) rec.lift_error = worst;
+            if (any)
+                rec.lift_error = worst;
         }
         lift_errors_.push_back(le);
-        if (!pair_sg_) return;
+        if (!pair_sg_)
+            return;
         TruthSample ts;
         ts.t = in_.t;
         ts.moving = rec.moving;
         ts.frame = k;
-        if (ts.moving) ts.truth = instant_truth(in_.truth->human, robot, sg_at(nao_.rate()));  // only moving instants are checked
+        if (ts.moving)
+            ts.truth = instant_truth(in_.truth->human, robot, sg_at(nao_.rate()));  // only moving instants are checked
         ts.body_distance = *rec.truth_distance;
         truth_samples_.push_back(ts);
-        if (between_checked_ && k + 1 < src_.frames) truth_between(k);
+        if (between_checked_ && k + 1 < src_.frames)
+            truth_between(k);
     }
 
     // Between this frame and the next: the script's person and a copy of the
@@ -422,8 +457,10 @@ private:
             b.frame = k;
             const sim::Body rb = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(ahead.sense(b.t)));
             b.moving = ahead.rate() > 1e-12;
-            const sim::Body hb = sim::human_body(src_.script->dims, sim::pose_at(*src_.script, b.t), src_.script->floor_z);
-            if (b.moving) b.truth = instant_truth(hb, rb, sg_at(ahead.rate()));
+            const sim::Body hb =
+                sim::human_body(src_.script->dims, sim::pose_at(*src_.script, b.t), src_.script->floor_z);
+            if (b.moving)
+                b.truth = instant_truth(hb, rb, sg_at(ahead.rate()));
             b.body_distance = sim::body_distance(hb, rb);
             truth_samples_.push_back(b);
         }
@@ -443,23 +480,30 @@ private:
             const ssm_decision& d = R[k].decision;
             const double dt = k + 1 < R.size() ? R[k + 1].t - R[k].t : dt_last;
             in_mode[ssm_mode_name(d.mode)] += dt;
-            if (d.mode == SSM_MODE_REDUCED && !first_reduced) first_reduced = R[k].t;
-            if (d.mode == SSM_MODE_STOP && !first_stop) first_stop = R[k].t;
-            if (d.mode == SSM_MODE_NORMAL && first_stop && !resumed) resumed = R[k].t;
-            if (!R[k].problem.empty()) ++problems;
+            if (d.mode == SSM_MODE_REDUCED && !first_reduced)
+                first_reduced = R[k].t;
+            if (d.mode == SSM_MODE_STOP && !first_stop)
+                first_stop = R[k].t;
+            if (d.mode == SSM_MODE_NORMAL && first_stop && !resumed)
+                resumed = R[k].t;
+            if (!R[k].problem.empty())
+                ++problems;
             for (uint32_t b = 0; b < SSM_FAULT_COUNT; ++b)
-                if (d.faults & (1u << b)) faults[ssm_fault_name(1u << b)] = faults.value(ssm_fault_name(1u << b), 0) + 1;
+                if (d.faults & (1u << b))
+                    faults[ssm_fault_name(1u << b)] = faults.value(ssm_fault_name(1u << b), 0) + 1;
             if (d.has_pair && d.pair.robot != SSM_NO_INDEX &&
                 (!R[worst].decision.has_pair || R[worst].decision.pair.robot == SSM_NO_INDEX ||
                  d.margin_m < R[worst].decision.margin_m))
                 worst = k;
-            if (k == 0 || d.mode != R[k - 1].decision.mode) transitions.push_back(transition(R[k], k));
+            if (k == 0 || d.mode != R[k - 1].decision.mode)
+                transitions.push_back(transition(R[k], k));
         }
         json s = {{"frames", R.size()},
                   {"duration_s", R.empty() ? 0.0 : R.back().t - R.front().t},
                   {"config", cc_.file},
                   {"config_hash", cc_.hash},
-                  {"robot", o_.closed_loop ? "simulated Nao, closed loop (adapters/robots SimulatedNao)" : "the session's joint log"},
+                  {"robot", o_.closed_loop ? "simulated Nao, closed loop (adapters/robots SimulatedNao)"
+                                           : "the session's joint log"},
                   {"time_in_mode_s", in_mode},
                   {"first_reduced_t", opt(first_reduced)},
                   {"first_stop_t", opt(first_stop)},
@@ -480,17 +524,23 @@ private:
         if (d.has_pair) {
             tr["human"] = cc_.human.at(d.pair.human);
             tr["robot"] = d.pair.robot == SSM_NO_INDEX ? json(nullptr) : json(cc_.robot.at(d.pair.robot));
-            if (d.pair.robot != SSM_NO_INDEX) tr["distance"] = d.distance_m, tr["threshold"] = d.threshold_m;
+            if (d.pair.robot != SSM_NO_INDEX)
+                tr["distance"] = d.distance_m, tr["threshold"] = d.threshold_m;
         }
         return tr;
     }
 
     json worst_margin(size_t worst) const {
         const auto& R = res_.records;
-        if (R.empty() || !R[worst].decision.has_pair || R[worst].decision.pair.robot == SSM_NO_INDEX) return nullptr;
+        if (R.empty() || !R[worst].decision.has_pair || R[worst].decision.pair.robot == SSM_NO_INDEX)
+            return nullptr;
         const ssm_decision& d = R[worst].decision;
-        return {{"margin", d.margin_m}, {"t", R[worst].t}, {"human", cc_.human.at(d.pair.human)},
-                {"robot", cc_.robot.at(d.pair.robot)}, {"distance", d.distance_m}, {"threshold", d.threshold_m}};
+        return {{"margin", d.margin_m},
+                {"t", R[worst].t},
+                {"human", cc_.human.at(d.pair.human)},
+                {"robot", cc_.robot.at(d.pair.robot)},
+                {"distance", d.distance_m},
+                {"threshold", d.threshold_m}};
     }
 
     // The same first times per cause, so that a one-frame dropout is not
@@ -499,22 +549,29 @@ private:
         const auto& R = res_.records;
         json out = json::object();
         std::vector<const char*> causes = {"measured", "bounded_missing", "unbounded_person", "fault"};
-        if (cc_.kernel->reach_speed_m_s > 0.0) causes.insert(causes.begin() + 2, "reach_missing");  // REQ-KER-072
+        if (cc_.kernel->reach_speed_m_s > 0.0)
+            causes.insert(causes.begin() + 2, "reach_missing");  // REQ-KER-072
         for (const char* cause : causes) {
             std::optional<double> fr, fs, rs;
             for (size_t k = 0; k < R.size(); ++k) {
                 const ssm_decision& d = R[k].decision;
-                if (R[k].cause == cause && d.mode == SSM_MODE_REDUCED && !fr) fr = R[k].t;
-                if (R[k].cause == cause && d.mode == SSM_MODE_STOP && !fs) fs = R[k].t;
-                if (d.mode == SSM_MODE_NORMAL && fs && !rs) rs = R[k].t;
+                if (R[k].cause == cause && d.mode == SSM_MODE_REDUCED && !fr)
+                    fr = R[k].t;
+                if (R[k].cause == cause && d.mode == SSM_MODE_STOP && !fs)
+                    fs = R[k].t;
+                if (d.mode == SSM_MODE_NORMAL && fs && !rs)
+                    rs = R[k].t;
             }
             size_t frames_stop = 0, frames_reduced = 0;
             for (const auto& r : R) {
                 frames_stop += r.cause == cause && r.decision.mode == SSM_MODE_STOP;
                 frames_reduced += r.cause == cause && r.decision.mode == SSM_MODE_REDUCED;
             }
-            out[cause] = {{"first_reduced_t", opt(fr)}, {"first_stop_t", opt(fs)}, {"resumed_t", opt(rs)},
-                          {"frames_stop", frames_stop}, {"frames_reduced", frames_reduced}};
+            out[cause] = {{"first_reduced_t", opt(fr)},
+                          {"first_stop_t", opt(fs)},
+                          {"resumed_t", opt(rs)},
+                          {"frames_stop", frames_stop},
+                          {"frames_reduced", frames_reduced}};
         }
         return out;
     }
@@ -522,13 +579,15 @@ private:
     // Ground truth (spec/simulation.md): per pair, while the arm moves.
     void ground_truth(json& s) const {
         bool have_truth = false;
-        for (const auto& r : res_.records) have_truth = have_truth || r.truth_distance.has_value();
+        for (const auto& r : res_.records)
+            have_truth = have_truth || r.truth_distance.has_value();
         if (have_truth && pair_sg_) {
             s["ground_truth"] = ground_truth_summary(truth_samples_, lift_errors_, sim::coco18_names(), kArmKeypoints,
                                                      kPerceptionToleranceM, between_checked_);
         } else if (have_truth) {
-            s["ground_truth"] = {{"verdict", "incomplete: the cell does not monitor every COCO-18 keypoint and the arm's three"},
-                                 {"pass", false}};
+            s["ground_truth"] = {
+                {"verdict", "incomplete: the cell does not monitor every COCO-18 keypoint and the arm's three"},
+                {"pass", false}};
         }
     }
 
@@ -569,23 +628,27 @@ using ssm::output::write_in_dir;
 cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const ReplayResult& r, size_t k) {
     ReplayFrameIn in;
     src.frame(k, in);
-    cv::Mat img = in.color.empty() && !in.color_path.empty() ? cv::imread(in.color_path, cv::IMREAD_COLOR) : in.color.clone();
-    if (img.empty()) return img;
+    cv::Mat img =
+        in.color.empty() && !in.color_path.empty() ? cv::imread(in.color_path, cv::IMREAD_COLOR) : in.color.clone();
+    if (img.empty())
+        return img;
     const ReplayRecord& rec = r.records[k];
     const double min_conf = cc.kernel->min_confidence;
     // The skeleton of the session's pose model (the body model's default limbs).
     const std::vector<perception::SkeletonLimb> limbs = perception::skeleton_limbs(src.session.model);
     for (const auto& p : in.keypoints.people) {
         for (const auto& l : limbs) {
-            if (std::max(l.a, l.b) >= p.kp.size()) continue;
+            if (std::max(l.a, l.b) >= p.kp.size())
+                continue;
             const auto &a = p.kp[l.a], &b = p.kp[l.b];
             if (a.present && b.present && a.confidence >= min_conf && b.confidence >= min_conf)
                 cv::line(img, cv::Point2d(a.x, a.y), cv::Point2d(b.x, b.y), cv::Scalar(60, 220, 60), 2, cv::LINE_AA);
         }
         for (const auto& a : p.kp)
             if (a.present)
-                cv::circle(img, cv::Point2d(a.x, a.y), 4, a.confidence >= min_conf ? cv::Scalar(0, 255, 255) : cv::Scalar(128, 128, 128),
-                           -1, cv::LINE_AA);
+                cv::circle(img, cv::Point2d(a.x, a.y), 4,
+                           a.confidence >= min_conf ? cv::Scalar(0, 255, 255) : cv::Scalar(128, 128, 128), -1,
+                           cv::LINE_AA);
     }
     // The arm: shoulder, elbow, wrist, end effector, projected into the image.
     const auto rk = sim::nao_left_arm_keypoints(rec.joints);
@@ -593,18 +656,23 @@ cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const Rep
     std::vector<cv::Point2d> px;
     for (const auto& w : arm) {
         const Eigen::Vector3d pc = src.session.calibration.R.transpose() * (w - src.session.calibration.t);
-        if (auto q = perception::project(src.session.intrinsics, pc)) px.emplace_back(q->x(), q->y());
+        if (auto q = perception::project(src.session.intrinsics, pc))
+            px.emplace_back(q->x(), q->y());
     }
-    for (size_t i = 1; i < px.size(); ++i) cv::line(img, px[i - 1], px[i], cv::Scalar(255, 80, 255), 3, cv::LINE_AA);
-    for (const auto& q : px) cv::circle(img, q, 5, cv::Scalar(255, 0, 255), -1, cv::LINE_AA);
+    for (size_t i = 1; i < px.size(); ++i)
+        cv::line(img, px[i - 1], px[i], cv::Scalar(255, 80, 255), 3, cv::LINE_AA);
+    for (const auto& q : px)
+        cv::circle(img, q, 5, cv::Scalar(255, 0, 255), -1, cv::LINE_AA);
     const ssm_decision& d = rec.decision;
-    const cv::Scalar c = d.mode == SSM_MODE_STOP ? cv::Scalar(40, 40, 230) : d.mode == SSM_MODE_REDUCED ? cv::Scalar(0, 150, 255)
-                                                                                                    : cv::Scalar(60, 170, 60);
+    const cv::Scalar c = d.mode == SSM_MODE_STOP      ? cv::Scalar(40, 40, 230)
+                         : d.mode == SSM_MODE_REDUCED ? cv::Scalar(0, 150, 255)
+                                                      : cv::Scalar(60, 170, 60);
     cv::rectangle(img, cv::Rect(0, 0, img.cols, 34), c, -1);
     char text[200];
     if (d.has_pair && d.pair.robot != SSM_NO_INDEX)
         std::snprintf(text, sizeof text, "t=%.2fs %s  %s-%s d=%.2fm thr=%.2fm", rec.t, ssm_mode_name(d.mode),
-                      cc.human.at(d.pair.human).c_str(), cc.robot.at(d.pair.robot).c_str(), d.distance_m, d.threshold_m);
+                      cc.human.at(d.pair.human).c_str(), cc.robot.at(d.pair.robot).c_str(), d.distance_m,
+                      d.threshold_m);
     else
         std::snprintf(text, sizeof text, "t=%.2fs %s", rec.t, ssm_mode_name(d.mode));
     cv::putText(img, text, cv::Point(8, 23), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
@@ -612,19 +680,12 @@ cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const Rep
 }
 }  // namespace
 
-void write_replay(const std::string& dir, const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o,
-                  const ReplayResult& r) {
-    // Never over the session it reads or the configuration (REQ-OUT-002).
-    output::AtomicDir out(dir, o.force, {src.session.dir, cc.file});
-    const fs::path tmp = out.tmp();
-    std::string lines;
-    for (const auto& l : r.decision_lines) lines += l + "\n";
-    write_in_dir(tmp / "decisions.jsonl", lines);
-    json summary = r.summary;
+namespace {
+
+// The distance plot of every requested pair, written into tmp; their names, and HTML for them.
+json write_distance_plots(const fs::path& tmp, const config::CellConfig& cc, const ReplayOptions& o,
+                          const ReplayResult& r, std::string& html) {
     json plots = json::array();
-    std::string html = "<!doctype html><html><head><meta charset=\"utf-8\"><title>ssm replay</title></head><body "
-                       "style=\"font-family:sans-serif\">\n<h1>ssm replay</h1>\n<p>configuration " + cc.file + " (sha256:" + cc.hash +
-                       ")</p>\n";
     for (size_t i = 0; i < o.pairs.size(); ++i) {
         DistancePlot p;
         p.title = o.pairs[i].first + " - " + o.pairs[i].second + " (" + cc.name + ")";
@@ -640,31 +701,61 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
             tv.push_back(rec.truth_distance);
             truth = truth || rec.truth_distance.has_value();
         }
-        if (truth) p.truth = tv;
+        if (truth)
+            p.truth = tv;
         const std::string name = "distance_" + o.pairs[i].first + "_" + o.pairs[i].second + ".svg";
         write_in_dir(tmp / name, distance_svg(p));
         plots.push_back(name);
-        html += "<h2>" + o.pairs[i].first + " / " + o.pairs[i].second + "</h2><img src=\"" + name + "\" alt=\"" + name + "\">\n";
+        html += "<h2>" + o.pairs[i].first + " / " + o.pairs[i].second + "</h2><img src=\"" + name + "\" alt=\"" + name +
+                "\">\n";
     }
-    summary["plots"] = plots;
-    // The overlay: the frame of the closest true approach, else of the smallest margin.
+    return plots;
+}
+
+// The overlay's frame: the closest true approach, else the smallest margin (records not empty).
+size_t overlay_frame(const ReplayResult& r) {
     size_t pick = 0;
     bool found = false;
     for (size_t k = 0; k < r.records.size(); ++k) {
         const auto& a = r.records[k];
         if (a.truth_distance) {
-            if (!found || *a.truth_distance < *r.records[pick].truth_distance) pick = k, found = true;
+            if (!found || *a.truth_distance < *r.records[pick].truth_distance)
+                pick = k, found = true;
         }
     }
     if (!found)
         for (size_t k = 0; k < r.records.size(); ++k)
-            if (r.records[k].decision.margin_m < r.records[pick].decision.margin_m) pick = k;
+            if (r.records[k].decision.margin_m < r.records[pick].decision.margin_m)
+                pick = k;
+    return pick;
+}
+
+}  // namespace
+
+void write_replay(const std::string& dir, const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o,
+                  const ReplayResult& r) {
+    // Never over the session it reads or the configuration (REQ-OUT-002).
+    output::AtomicDir out(dir, o.force, {src.session.dir, cc.file});
+    const fs::path tmp = out.tmp();
+    std::string lines;
+    for (const auto& l : r.decision_lines)
+        lines += l + "\n";
+    write_in_dir(tmp / "decisions.jsonl", lines);
+    json summary = r.summary;
+    std::string html =
+        "<!doctype html><html><head><meta charset=\"utf-8\"><title>ssm replay</title></head><body "
+        "style=\"font-family:sans-serif\">\n<h1>ssm replay</h1>\n<p>configuration " +
+        cc.file + " (sha256:" + cc.hash + ")</p>\n";
+    summary["plots"] = write_distance_plots(tmp, cc, o, r, html);
     if (!r.records.empty()) {
+        const size_t pick = overlay_frame(r);
         const cv::Mat img = overlay(src, cc, r, pick);
         if (!img.empty()) {
-            if (!cv::imwrite((tmp / "overlay.png").string(), img)) throw std::runtime_error((tmp / "overlay.png").string() + ": cannot write");
+            if (!cv::imwrite((tmp / "overlay.png").string(), img))
+                throw std::runtime_error((tmp / "overlay.png").string() + ": cannot write");
             summary["overlay"] = {{"file", "overlay.png"}, {"frame", pick}, {"t", r.records[pick].t}};
-            html += "<h2>Frame " + std::to_string(pick) + " (closest approach)</h2><img src=\"overlay.png\" alt=\"overlay\">\n";
+            html += "<h2>Frame " + std::to_string(pick) +
+                    " (closest approach)</h2><img src=\"overlay.png\" alt=\"overlay\">\n";
         }
     }
     html += "<h2>Summary</h2><pre>" + summary.dump(1) + "</pre>\n</body></html>\n";

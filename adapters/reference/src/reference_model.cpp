@@ -9,19 +9,18 @@ namespace {
 long double extra(const ssm_config& c, uint32_t i, uint32_t j) {
     long double e = 0;
     for (uint32_t k = 0; k < c.n_pair_offsets; ++k)
-        if (c.pair_offsets[k].human == i && c.pair_offsets[k].robot == j) e += c.pair_offsets[k].extra_m;
+        if (c.pair_offsets[k].human == i && c.pair_offsets[k].robot == j)
+            e += c.pair_offsets[k].extra_m;
     return e;
 }
 bool finite(double v) { return std::isfinite(v); }
 }  // namespace
 
 long double s_d(const ssm_config& c, uint32_t i, uint32_t j) {
-    return (long double)c.h_compen_m[i] + c.h_s_m[i] + c.s_p_m + c.r_s_m[j] + c.r_compen_m[j] +
-           extra(c, i, j);
+    return (long double)c.h_compen_m[i] + c.h_s_m[i] + c.s_p_m + c.r_s_m[j] + c.r_compen_m[j] + extra(c, i, j);
 }
 long double s_d_red(const ssm_config& c, uint32_t i, uint32_t j) {
-    return (long double)c.h_compen_m[i] + c.h_s_m[i] + c.s_p_red_m + c.r_s_m[j] + c.r_compen_m[j] +
-           extra(c, i, j);
+    return (long double)c.h_compen_m[i] + c.h_s_m[i] + c.s_p_red_m + c.r_s_m[j] + c.r_compen_m[j] + extra(c, i, j);
 }
 
 std::vector<long double> skeleton_paths(const ssm_config& c, uint32_t from) {
@@ -31,17 +30,23 @@ std::vector<long double> skeleton_paths(const ssm_config& c, uint32_t from) {
     for (;;) {
         int u = -1;
         for (uint32_t v = 0; v < c.n_human; ++v)
-            if (!done[v] && dist[v] >= 0 && (u < 0 || dist[v] < dist[u])) u = int(v);
-        if (u < 0) break;
+            if (!done[v] && dist[v] >= 0 && (u < 0 || dist[v] < dist[u]))
+                u = int(v);
+        if (u < 0)
+            break;
         done[u] = true;
         for (uint32_t k = 0; k < c.n_limbs; ++k) {
             const ssm_limb& l = c.limbs[k];
             int w = -1;
-            if (l.a == uint32_t(u)) w = int(l.b);
-            if (l.b == uint32_t(u)) w = int(l.a);
-            if (w < 0) continue;
+            if (l.a == uint32_t(u))
+                w = int(l.b);
+            if (l.b == uint32_t(u))
+                w = int(l.a);
+            if (w < 0)
+                continue;
             const long double nd = dist[u] + (long double)l.max_length_m;
-            if (dist[w] < 0 || nd < dist[w]) dist[w] = nd;
+            if (dist[w] < 0 || nd < dist[w])
+                dist[w] = nd;
         }
     }
     return dist;
@@ -51,7 +56,8 @@ namespace {
 // Anything the kernel cannot vouch for: counts, non-finite or out-of-range values, bad flags.
 bool has_fault(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r) {
     bool fault = false;
-    if (h.n_persons > SSM_MAX_PERSONS || r.n_keypoints != c.n_robot) fault = true;
+    if (h.n_persons > SSM_MAX_PERSONS || r.n_keypoints != c.n_robot)
+        fault = true;
     const uint32_t np = h.n_persons > SSM_MAX_PERSONS ? SSM_MAX_PERSONS : h.n_persons;
     for (uint32_t p = 0; p < np; ++p)
         for (uint32_t i = 0; i < c.n_human; ++i) {
@@ -60,22 +66,25 @@ bool has_fault(const ssm_config& c, const ssm_human_input& h, const ssm_robot_in
                 fault = true;
                 continue;
             }
-            if (k.valid > 1) fault = true;
+            if (k.valid > 1)
+                fault = true;
             if (k.valid == 1) {
                 if (std::fabs(k.p.x_m) > 100 || std::fabs(k.p.y_m) > 100 || std::fabs(k.p.z_m) > 100)
                     fault = true;
-                if (k.confidence < 0 || k.confidence > 1) fault = true;
+                if (k.confidence < 0 || k.confidence > 1)
+                    fault = true;
             }
         }
     for (uint32_t j = 0; j < c.n_robot; ++j) {
         const ssm_vec3& v = r.kp[j];
-        if (!finite(v.x_m) || !finite(v.y_m) || !finite(v.z_m) || std::fabs(v.x_m) > 100 ||
-            std::fabs(v.y_m) > 100 || std::fabs(v.z_m) > 100)
+        if (!finite(v.x_m) || !finite(v.y_m) || !finite(v.z_m) || std::fabs(v.x_m) > 100 || std::fabs(v.y_m) > 100 ||
+            std::fabs(v.z_m) > 100)
             fault = true;
     }
     for (uint32_t p = 0; p < np; ++p)  // one tracked id, two persons
         for (uint32_t q = p + 1; q < np; ++q)
-            if (h.persons[p].id != 0 && h.persons[p].id == h.persons[q].id) fault = true;
+            if (h.persons[p].id != 0 && h.persons[p].id == h.persons[q].id)
+                fault = true;
     return fault;
 }
 
@@ -100,8 +109,10 @@ PairEval eval_pair(const ssm_config& c, const ssm_vec3& rk, uint32_t i, uint32_t
     const long double d = std::sqrt(d2);
     const long double td = s_d(c, i, j) + b.radius, tr = s_d_red(c, i, j) + b.radius;
     PairEval e{SSM_MODE_NORMAL, d - td, d - tr, std::fabs(d2 - td * td) <= band || std::fabs(d2 - tr * tr) <= band};
-    if (d <= td) e.level = SSM_MODE_STOP;
-    else if (d <= tr) e.level = SSM_MODE_REDUCED;
+    if (d <= td)
+        e.level = SSM_MODE_STOP;
+    else if (d <= tr)
+        e.level = SSM_MODE_REDUCED;
     return e;
 }
 
@@ -130,10 +141,12 @@ void compare_pairs(const ssm_config& c, const ssm_robot_input& r, uint32_t i, co
 // The reach bound of type i of the person with `id` at capture time now, if any.
 bool reach_bound(const ssm_config& c, const Tracks* tracks, uint32_t id, uint32_t i, int64_t now, Bound& out) {
     const Track* t = tracks != nullptr && c.reach_speed_m_s > 0 ? tracks->find(id) : nullptr;
-    if (t == nullptr || !t->seen[i]) return false;
+    if (t == nullptr || !t->seen[i])
+        return false;
     // Times in whole nanoseconds, the gap as the configuration's seconds times 1e9, truncated.
     const int64_t age_ns = now - t->t_ns[i];
-    if (age_ns > int64_t(c.reach_gap_s * 1e9)) return false;
+    if (age_ns > int64_t(c.reach_gap_s * 1e9))
+        return false;
     out = Bound{t->p[i], (long double)c.reach_speed_m_s * ((long double)age_ns / 1e9L)};
     return true;
 }
@@ -141,7 +154,8 @@ bool reach_bound(const ssm_config& c, const Tracks* tracks, uint32_t id, uint32_
 
 const Track* Tracks::find(uint32_t id) const {
     for (const Track& t : list)
-        if (id != 0 && t.id == id) return &t;
+        if (id != 0 && t.id == id)
+            return &t;
     return nullptr;
 }
 
@@ -149,10 +163,12 @@ void Tracks::accept(const ssm_config& c, const ssm_human_input& h) {
     std::vector<Track> next;
     for (uint32_t p = 0; p < h.n_persons && p < SSM_MAX_PERSONS; ++p) {
         const ssm_person& person = h.persons[p];
-        if (person.id == 0) continue;
+        if (person.id == 0)
+            continue;
         const Track* old = find(person.id);
-        Track t = old != nullptr ? *old : Track{person.id, std::vector<bool>(c.n_human, false),
-                                               std::vector<ssm_vec3>(c.n_human), std::vector<int64_t>(c.n_human, 0)};
+        Track t = old != nullptr ? *old
+                                 : Track{person.id, std::vector<bool>(c.n_human, false),
+                                         std::vector<ssm_vec3>(c.n_human), std::vector<int64_t>(c.n_human, 0)};
         for (uint32_t i = 0; i < c.n_human; ++i)
             if (person.kp[i].valid == 1 && person.kp[i].confidence >= c.min_confidence) {
                 t.seen[i] = true;
@@ -192,11 +208,13 @@ Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_inp
                 // bound and the kernel may take any: take them all, and say so.
                 for (uint32_t n = 0; src >= 0 && n < c.n_human; ++n)
                     if (n != i && paths[n] > 0 && is_present(n) && paths[n] - paths[uint32_t(src)] <= 1e-9L) {
-                        if (int(n) != src) res.near_boundary = true;
+                        if (int(n) != src)
+                            res.near_boundary = true;
                         bounds.push_back(Bound{person.kp[n].p, paths[n]});
                     }
                 Bound reach{};
-                if (reach_bound(c, tracks, person.id, i, h.capture_ns, reach)) bounds.push_back(reach);
+                if (reach_bound(c, tracks, person.id, i, h.capture_ns, reach))
+                    bounds.push_back(reach);
             }
             if (bounds.empty()) {
                 res.mode = SSM_MODE_STOP;
@@ -229,7 +247,8 @@ IsoLevel decide_iso(const ssm_config& c, const ssm_human_input& h, const ssm_rob
             break;
         }
     }
-    if (double(out.level) / double(top) < c.min_speed_fraction) out.level = 0u;
+    if (double(out.level) / double(top) < c.min_speed_fraction)
+        out.level = 0u;
     return out;
 }
 

@@ -19,7 +19,8 @@ Eigen::Isometry3d iso(const double r[9], const double t[3]) {
 }  // namespace
 
 std::vector<Eigen::Vector3d> forward_eigen(const ssm_chain& c, const std::vector<double>& q) {
-    if (q.size() != c.n_joints) throw std::invalid_argument("forward_eigen: wrong number of joint values");
+    if (q.size() != c.n_joints)
+        throw std::invalid_argument("forward_eigen: wrong number of joint values");
     const Eigen::Isometry3d base = iso(c.base_rot, c.base_xyz_m);
     std::vector<Eigen::Isometry3d> frames(c.n_joints);
     for (uint32_t k = 0; k < c.n_joints; ++k) {
@@ -27,8 +28,10 @@ std::vector<Eigen::Vector3d> forward_eigen(const ssm_chain& c, const std::vector
         const Eigen::Isometry3d& parent = j.parent == SSM_NO_INDEX ? base : frames.at(j.parent);
         const Eigen::Vector3d axis(j.axis[0], j.axis[1], j.axis[2]);
         Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-        if (j.type == SSM_JOINT_REVOLUTE) motion.linear() = Eigen::AngleAxisd(q[k], axis).toRotationMatrix();
-        else motion.translation() = q[k] * axis;
+        if (j.type == SSM_JOINT_REVOLUTE)
+            motion.linear() = Eigen::AngleAxisd(q[k], axis).toRotationMatrix();
+        else
+            motion.translation() = q[k] * axis;
         frames[k] = parent * iso(j.origin_rot, j.origin_xyz_m) * motion;
     }
     std::vector<Eigen::Vector3d> out;

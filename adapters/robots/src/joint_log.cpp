@@ -25,7 +25,8 @@ double parse_number(const std::string& cell, const std::string& where) {
     } catch (const std::exception&) {
         throw JointLogError(where + ": '" + cell + "' is not a number");
     }
-    if (used != cell.size() || !std::isfinite(v)) throw JointLogError(where + ": '" + cell + "' is not a finite number");
+    if (used != cell.size() || !std::isfinite(v))
+        throw JointLogError(where + ": '" + cell + "' is not a finite number");
     return v;
 }
 std::vector<std::string> split(const std::string& line) {
@@ -33,11 +34,14 @@ std::vector<std::string> split(const std::string& line) {
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) {
-        while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
-        while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
+        while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' '))
+            cell.pop_back();
+        while (!cell.empty() && cell.front() == ' ')
+            cell.erase(cell.begin());
         out.push_back(cell);
     }
-    if (!line.empty() && line.back() == ',') out.push_back("");
+    if (!line.empty() && line.back() == ',')
+        out.push_back("");
     return out;
 }
 void check_time(const JointLog& log, double t, const std::string& where) {
@@ -51,10 +55,12 @@ namespace {
 void read_csv_log(std::istringstream& in, const std::string& path, JointLog& log) {
     std::string line;
     size_t lineno = 0;
-    if (!std::getline(in, line)) throw JointLogError(path + ":1: empty file (needs a header t,<joint>,...)");
+    if (!std::getline(in, line))
+        throw JointLogError(path + ":1: empty file (needs a header t,<joint>,...)");
     ++lineno;
     const auto head = split(line);
-    if (head.empty() || head[0] != "t") throw JointLogError(path + ":1: the first column must be t");
+    if (head.empty() || head[0] != "t")
+        throw JointLogError(path + ":1: the first column must be t");
     std::set<std::string> seen;
     for (size_t k = 1; k < head.size(); ++k) {
         if (head[k].empty() || !seen.insert(head[k]).second)
@@ -63,15 +69,18 @@ void read_csv_log(std::istringstream& in, const std::string& path, JointLog& log
     }
     while (std::getline(in, line)) {
         ++lineno;
-        if (line.find_first_not_of(" \r") == std::string::npos) continue;
+        if (line.find_first_not_of(" \r") == std::string::npos)
+            continue;
         const std::string where = path + ":" + std::to_string(lineno);
         const auto cells = split(line);
         if (cells.size() != head.size())
-            throw JointLogError(where + ": " + std::to_string(cells.size()) + " columns, header has " + std::to_string(head.size()));
+            throw JointLogError(where + ": " + std::to_string(cells.size()) + " columns, header has " +
+                                std::to_string(head.size()));
         const double t = parse_number(cells[0], where + ": t");
         check_time(log, t, where);
         std::vector<double> q;
-        for (size_t k = 1; k < cells.size(); ++k) q.push_back(parse_number(cells[k], where + ": " + head[k]));
+        for (size_t k = 1; k < cells.size(); ++k)
+            q.push_back(parse_number(cells[k], where + ": " + head[k]));
         log.t.push_back(t);
         log.q.push_back(q);
     }
@@ -83,7 +92,8 @@ void read_jsonl_log(std::istringstream& in, const std::string& path, JointLog& l
     size_t lineno = 0;
     while (std::getline(in, line)) {
         ++lineno;
-        if (line.find_first_not_of(" \r") == std::string::npos) continue;
+        if (line.find_first_not_of(" \r") == std::string::npos)
+            continue;
         const std::string where = path + ":" + std::to_string(lineno);
         nlohmann::ordered_json j;
         try {
@@ -93,7 +103,8 @@ void read_jsonl_log(std::istringstream& in, const std::string& path, JointLog& l
             ssm::json::Obj o(where, strict, "");
             (void)o.number("t");
             ssm::json::Obj joints = o.object("joints");
-            for (auto it = strict["joints"].begin(); it != strict["joints"].end(); ++it) (void)joints.number(it.key());
+            for (auto it = strict["joints"].begin(); it != strict["joints"].end(); ++it)
+                (void)joints.number(it.key());
             joints.finish();
             o.finish();
             j = nlohmann::ordered_json::parse(line);
@@ -101,13 +112,15 @@ void read_jsonl_log(std::istringstream& in, const std::string& path, JointLog& l
             throw JointLogError(e.what());
         }
         if (log.joints.empty())
-            for (auto it = j["joints"].begin(); it != j["joints"].end(); ++it) log.joints.push_back(it.key());
+            for (auto it = j["joints"].begin(); it != j["joints"].end(); ++it)
+                log.joints.push_back(it.key());
         if (j["joints"].size() != log.joints.size())
             throw JointLogError(where + ": " + std::to_string(j["joints"].size()) + " joints, the first line has " +
                                 std::to_string(log.joints.size()));
         std::vector<double> q;
         for (const auto& n : log.joints) {
-            if (!j["joints"].contains(n) || !j["joints"][n].is_number()) throw JointLogError(where + ": joint " + n + ": missing or not a number");
+            if (!j["joints"].contains(n) || !j["joints"][n].is_number())
+                throw JointLogError(where + ": joint " + n + ": missing or not a number");
             q.push_back(j["joints"][n].get<double>());
         }
         const double t = j["t"].get<double>();
@@ -127,16 +140,21 @@ JointLog read_joint_log(const std::string& path) {
         throw JointLogError(e.what());
     }
     JointLog log;
-    if (ends_with(path, ".csv")) read_csv_log(in, path, log);
-    else if (ends_with(path, ".jsonl") || ends_with(path, ".ndjson")) read_jsonl_log(in, path, log);
-    else throw JointLogError(path + ": unknown format (use .csv or .jsonl)");
-    if (log.t.empty()) throw JointLogError(path + ": no samples");
+    if (ends_with(path, ".csv"))
+        read_csv_log(in, path, log);
+    else if (ends_with(path, ".jsonl") || ends_with(path, ".ndjson"))
+        read_jsonl_log(in, path, log);
+    else
+        throw JointLogError(path + ": unknown format (use .csv or .jsonl)");
+    if (log.t.empty())
+        throw JointLogError(path + ": no samples");
     return log;
 }
 
 std::string joint_line(const JointLog& log, size_t k) {
     nlohmann::ordered_json j = {{"t", log.t.at(k)}, {"joints", nlohmann::ordered_json::object()}};
-    for (size_t n = 0; n < log.joints.size(); ++n) j["joints"][log.joints[n]] = log.q.at(k).at(n);
+    for (size_t n = 0; n < log.joints.size(); ++n)
+        j["joints"][log.joints[n]] = log.q.at(k).at(n);
     return j.dump();
 }
 
@@ -144,7 +162,8 @@ void write_joint_log(const std::string& path, const JointLog& log) {
     std::ostringstream out;
     if (ends_with(path, ".csv")) {
         out << "t";
-        for (const auto& n : log.joints) out << "," << n;
+        for (const auto& n : log.joints)
+            out << "," << n;
         out << "\n";
         char b[64];
         for (size_t k = 0; k < log.t.size(); ++k) {
@@ -157,7 +176,8 @@ void write_joint_log(const std::string& path, const JointLog& log) {
             out << "\n";
         }
     } else {
-        for (size_t k = 0; k < log.t.size(); ++k) out << joint_line(log, k) << "\n";
+        for (size_t k = 0; k < log.t.size(); ++k)
+            out << joint_line(log, k) << "\n";
     }
     ssm::output::write_file(path, out.str());  // whole or not at all (REQ-OUT-001)
 }

@@ -12,14 +12,15 @@ namespace ssm::robots {
 namespace {
 
 void identity(double r[9]) {
-    for (int k = 0; k < 9; ++k) r[k] = (k % 4 == 0) ? 1.0 : 0.0;
+    for (int k = 0; k < 9; ++k)
+        r[k] = (k % 4 == 0) ? 1.0 : 0.0;
 }
 
 struct JointSpec {
     const char* name;
-    double ox, oy, oz;     // origin translation (m)
-    double ax, ay, az;     // axis
-    double lower, upper;   // rad
+    double ox, oy, oz;    // origin translation (m)
+    double ax, ay, az;    // axis
+    double lower, upper;  // rad
 };
 
 // ShoulderOffsetY and ShoulderOffsetZ (Aldebaran documentation).
@@ -54,7 +55,12 @@ void add_arm(BuiltinChain& b, bool left, const std::string& prefix) {
     }
     // Keypoints: end effector (after the wrist yaw, offset HandOffsetX/Z),
     // wrist (origin of the wrist yaw joint), elbow (origin of the elbow yaw joint).
-    struct Kp { const char* name; uint32_t joint; double x, y, z; double r_compen; };
+    struct Kp {
+        const char* name;
+        uint32_t joint;
+        double x, y, z;
+        double r_compen;
+    };
     const Kp kps[3] = {{"end_effector", first + 4, 0.05775, 0.0, -0.01231, 0.06},
                        {"wrist", first + 4, 0.0, 0.0, 0.0, 0.05},
                        {"elbow", first + 2, 0.0, 0.0, 0.0, 0.06}};

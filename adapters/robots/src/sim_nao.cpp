@@ -12,9 +12,7 @@ constexpr double kTwoPi = 6.283185307179586;
 // The reference motion: shoulder roll swings by +-0.25 rad around 0.1 with the
 // arm raised (pitch 0.5) and the elbow bent, the hand in front of the chest;
 // within every joint limit of the left arm.
-std::vector<double> reference(double phase) {
-    return {0.5, 0.1 + 0.25 * std::sin(kTwoPi * phase), -1.2, -1.0, 0.0};
-}
+std::vector<double> reference(double phase) { return {0.5, 0.1 + 0.25 * std::sin(kTwoPi * phase), -1.2, -1.0, 0.0}; }
 }  // namespace
 
 SimulatedNao::SimulatedNao(SimNaoParams p) : p_(p) {
@@ -23,7 +21,8 @@ SimulatedNao::SimulatedNao(SimNaoParams p) : p_(p) {
 }
 
 const std::vector<std::string>& SimulatedNao::joint_names() {
-    static const std::vector<std::string> n = {"LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw"};
+    static const std::vector<std::string> n = {"LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll",
+                                               "LWristYaw"};
     return n;
 }
 
@@ -32,12 +31,14 @@ double SimulatedNao::max_joint_per_phase() { return 0.25 * kTwoPi; }
 double SimulatedNao::stopping_phase(double v) const { return v * p_.reaction_s + v * v / (2.0 * p_.phase_accel); }
 
 void SimulatedNao::command(double t, double fraction) {
-    if (!(fraction >= 0.0 && fraction <= 1.0)) fraction = 0.0;  // anything odd halts the arm
+    if (!(fraction >= 0.0 && fraction <= 1.0))
+        fraction = 0.0;  // anything odd halts the arm
     pending_.push_back({t + p_.reaction_s, fraction});
 }
 
 std::vector<double> SimulatedNao::sense(double t) {
-    if (t < t_) throw std::invalid_argument("SimulatedNao::sense: time goes backwards");
+    if (t < t_)
+        throw std::invalid_argument("SimulatedNao::sense: time goes backwards");
     while (t_ < t) {
         const double h = std::min(p_.step_s, t - t_);
         while (!pending_.empty() && pending_.front().t <= t_) {
@@ -45,8 +46,10 @@ std::vector<double> SimulatedNao::sense(double t) {
             pending_.erase(pending_.begin());
         }
         const double dv = p_.phase_accel * h;
-        if (rate_ < target_) rate_ = std::min(target_, rate_ + dv);
-        else rate_ = std::max(target_, rate_ - dv);
+        if (rate_ < target_)
+            rate_ = std::min(target_, rate_ + dv);
+        else
+            rate_ = std::max(target_, rate_ - dv);
         phase_ += rate_ * h;
         t_ += h;
     }

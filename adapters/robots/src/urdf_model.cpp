@@ -24,7 +24,8 @@ constexpr std::size_t kMaxUrdfBytes = 16u << 20;
 struct Capture : console_bridge::OutputHandler {
     std::string first_error;
     void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-        if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+        if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty())
+            first_error = text;
     }
 };
 
@@ -47,7 +48,8 @@ bool numbers(const std::string& text, std::size_t n, std::vector<double>& out) {
     while (in >> tok) {
         char* end = nullptr;
         const double v = std::strtod(tok.c_str(), &end);
-        if (end != tok.c_str() + tok.size() || !std::isfinite(v)) return false;
+        if (end != tok.c_str() + tok.size() || !std::isfinite(v))
+            return false;
         out.push_back(v);
     }
     return out.size() == n;
@@ -64,19 +66,28 @@ std::size_t bad_utf8(const std::string& text) {
         const unsigned char c = s[i];
         std::size_t len = 0;
         unsigned min = 0;
-        if (c == 0) return i;
-        if (c < 0x80) len = 1;
-        else if (c >= 0xC2 && c <= 0xDF) len = 2, min = 0x80;
-        else if (c >= 0xE0 && c <= 0xEF) len = 3, min = 0x800;
-        else if (c >= 0xF0 && c <= 0xF4) len = 4, min = 0x10000;
-        else return i;
-        if (len > n - i) return i;
+        if (c == 0)
+            return i;
+        if (c < 0x80)
+            len = 1;
+        else if (c >= 0xC2 && c <= 0xDF)
+            len = 2, min = 0x80;
+        else if (c >= 0xE0 && c <= 0xEF)
+            len = 3, min = 0x800;
+        else if (c >= 0xF0 && c <= 0xF4)
+            len = 4, min = 0x10000;
+        else
+            return i;
+        if (len > n - i)
+            return i;
         unsigned cp = len == 1 ? c : (c & (0x7Fu >> len));
         for (std::size_t k = 1; k < len; ++k) {
-            if ((s[i + k] & 0xC0) != 0x80) return i;
+            if ((s[i + k] & 0xC0) != 0x80)
+                return i;
             cp = (cp << 6) | (s[i + k] & 0x3Fu);
         }
-        if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return i;
+        if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
+            return i;
         i += len;
     }
     return std::string::npos;
@@ -89,32 +100,118 @@ struct Checker {
     // A size attribute: `n` positive finite numbers.
     void positive(const TiXmlElement* g, const char* name, std::size_t n, const std::string& where) const {
         const char* v = g->Attribute(name);
-        if (!v) fail(where + ": <" + std::string(g->Value()) + "> without '" + name + "'");
+        if (!v)
+            fail(where + ": <" + std::string(g->Value()) + "> without '" + name + "'");
         std::vector<double> x;
-        if (!numbers(v, n, x)) fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + v + "' is not " + std::to_string(n) + " finite number" + (n > 1 ? "s" : ""));
+        if (!numbers(v, n, x))
+            fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + v + "' is not " + std::to_string(n) +
+                 " finite number" + (n > 1 ? "s" : ""));
         for (double d : x)
-            if (!(d > 0)) fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + v + "' must be positive");
+            if (!(d > 0))
+                fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + v + "' must be positive");
     }
 
     void collision(const TiXmlElement* c, const std::string& link, int k) const {
         const std::string where = "link '" + link + "': collision " + std::to_string(k + 1);
         const TiXmlElement* geo = c->FirstChildElement("geometry");
-        if (!geo) fail(where + ": no <geometry>");
-        if (geo->NextSiblingElement("geometry")) fail(where + ": more than one <geometry>");
+        if (!geo)
+            fail(where + ": no <geometry>");
+        if (geo->NextSiblingElement("geometry"))
+            fail(where + ": more than one <geometry>");
         const TiXmlElement* g = geo->FirstChildElement();
-        if (!g) fail(where + ": empty <geometry>");
-        if (g->NextSiblingElement()) fail(where + ": <geometry> with more than one shape");
+        if (!g)
+            fail(where + ": empty <geometry>");
+        if (g->NextSiblingElement())
+            fail(where + ": <geometry> with more than one shape");
         const std::string type = g->Value();
-        if (type == "sphere") positive(g, "radius", 1, where);
-        else if (type == "box") positive(g, "size", 3, where);
+        if (type == "sphere")
+            positive(g, "radius", 1, where);
+        else if (type == "box")
+            positive(g, "size", 3, where);
         else if (type == "cylinder") {
             positive(g, "radius", 1, where);
             positive(g, "length", 1, where);
         } else if (type == "mesh") {
-            if (attr(g, "filename").empty()) fail(where + ": <mesh> without a filename");
-            if (g->Attribute("scale")) positive(g, "scale", 3, where);
+            if (attr(g, "filename").empty())
+                fail(where + ": <mesh> without a filename");
+            if (g->Attribute("scale"))
+                positive(g, "scale", 3, where);
         } else
             fail(where + ": geometry <" + type + "> is not a URDF shape (sphere, box, cylinder, mesh)");
+    }
+
+    // Per link, the number of <collision> elements; every link named once.
+    std::map<std::string, int> links(const TiXmlElement* robot) const {
+        std::map<std::string, int> collisions;
+        for (const TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
+            const std::string name = attr(l, "name");
+            if (name.empty())
+                fail("a <link> without a name");
+            if (collisions.count(name))
+                fail("link '" + name + "' declared twice");
+            int k = 0;
+            for (const TiXmlElement* c = l->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision"))
+                collision(c, name, k++);
+            collisions[name] = k;
+        }
+        return collisions;
+    }
+
+    struct Tree {
+        std::map<std::string, std::string> parent_of, joint_of;  // child link -> parent link, joint
+        std::set<std::string> joints;
+        std::vector<std::pair<std::string, std::string>> mimics;  // joint, master
+    };
+
+    // Every joint named once, between two declared links, each link with one parent.
+    Tree joints(const TiXmlElement* robot, const std::map<std::string, int>& collisions) const {
+        Tree t;
+        for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+            const std::string name = attr(j, "name");
+            if (name.empty())
+                fail("a <joint> without a name");
+            if (!t.joints.insert(name).second)
+                fail("joint '" + name + "' declared twice");
+            const TiXmlElement* p = j->FirstChildElement("parent");
+            const TiXmlElement* c = j->FirstChildElement("child");
+            if (!p || !c || attr(p, "link").empty() || attr(c, "link").empty())
+                fail("joint '" + name + "': needs <parent link=...> and <child link=...>");
+            const std::string parent = attr(p, "link"), child = attr(c, "link");
+            for (const std::string& l : {parent, child})
+                if (!collisions.count(l))
+                    fail("joint '" + name + "': link '" + l + "' is not declared");
+            if (parent == child)
+                fail("joint '" + name + "': link '" + child + "' is its own parent");
+            if (t.parent_of.count(child))
+                fail("link '" + child + "' has two parents: joint '" + t.joint_of[child] + "' (from '" +
+                     t.parent_of[child] + "') and joint '" + name + "' (from '" + parent + "')");
+            t.parent_of[child] = parent;
+            t.joint_of[child] = name;
+            if (const TiXmlElement* m = j->FirstChildElement("mimic"))
+                t.mimics.emplace_back(name, attr(m, "joint"));
+        }
+        return t;
+    }
+
+    // Each mimic names another joint that exists; no cycle of joints.
+    void mimics_and_cycles(const Tree& t) const {
+        for (const auto& [joint, master] : t.mimics) {
+            if (master.empty())
+                fail("joint '" + joint + "': <mimic> without a joint");
+            if (master == joint)
+                fail("joint '" + joint + "': mimics itself");
+            if (!t.joints.count(master))
+                fail("joint '" + joint + "': mimics joint '" + master + "', which does not exist");
+        }
+        // With one parent per link, a cycle is a walk upwards that never ends.
+        for (const auto& start : t.parent_of) {
+            std::string l = start.first;
+            for (std::size_t steps = 0; t.parent_of.count(l); ++steps) {
+                if (steps > t.parent_of.size())
+                    fail("the joints form a cycle through link '" + start.first + "'");
+                l = t.parent_of.at(l);
+            }
+        }
     }
 
     // Returns, per link, the number of <collision> elements in the XML.
@@ -124,53 +221,12 @@ struct Checker {
         if (doc.Error())
             fail("not XML: line " + std::to_string(doc.ErrorRow()) + ": " + doc.ErrorDesc());
         const TiXmlElement* robot = doc.RootElement();
-        if (!robot || std::string(robot->Value()) != "robot") fail("the root element is not <robot>");
-        if (robot->NextSiblingElement()) fail("more than one top-level element (a URDF has one <robot>)");
-        std::map<std::string, int> collisions;
-        for (const TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
-            const std::string name = attr(l, "name");
-            if (name.empty()) fail("a <link> without a name");
-            if (collisions.count(name)) fail("link '" + name + "' declared twice");
-            int k = 0;
-            for (const TiXmlElement* c = l->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision"))
-                collision(c, name, k++);
-            collisions[name] = k;
-        }
-        std::map<std::string, std::string> parent_of, joint_of;  // child link -> parent link, joint
-        std::set<std::string> joints;
-        std::vector<std::pair<std::string, std::string>> mimics;  // joint, master
-        for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
-            const std::string name = attr(j, "name");
-            if (name.empty()) fail("a <joint> without a name");
-            if (!joints.insert(name).second) fail("joint '" + name + "' declared twice");
-            const TiXmlElement* p = j->FirstChildElement("parent");
-            const TiXmlElement* c = j->FirstChildElement("child");
-            if (!p || !c || attr(p, "link").empty() || attr(c, "link").empty())
-                fail("joint '" + name + "': needs <parent link=...> and <child link=...>");
-            const std::string parent = attr(p, "link"), child = attr(c, "link");
-            for (const std::string& l : {parent, child})
-                if (!collisions.count(l)) fail("joint '" + name + "': link '" + l + "' is not declared");
-            if (parent == child) fail("joint '" + name + "': link '" + child + "' is its own parent");
-            if (parent_of.count(child))
-                fail("link '" + child + "' has two parents: joint '" + joint_of[child] + "' (from '" + parent_of[child] +
-                     "') and joint '" + name + "' (from '" + parent + "')");
-            parent_of[child] = parent;
-            joint_of[child] = name;
-            if (const TiXmlElement* m = j->FirstChildElement("mimic")) mimics.emplace_back(name, attr(m, "joint"));
-        }
-        for (const auto& [joint, master] : mimics) {
-            if (master.empty()) fail("joint '" + joint + "': <mimic> without a joint");
-            if (master == joint) fail("joint '" + joint + "': mimics itself");
-            if (!joints.count(master)) fail("joint '" + joint + "': mimics joint '" + master + "', which does not exist");
-        }
-        // With one parent per link, a cycle is a walk upwards that never ends.
-        for (const auto& start : parent_of) {
-            std::string l = start.first;
-            for (std::size_t steps = 0; parent_of.count(l); ++steps) {
-                if (steps > parent_of.size()) fail("the joints form a cycle through link '" + start.first + "'");
-                l = parent_of.at(l);
-            }
-        }
+        if (!robot || std::string(robot->Value()) != "robot")
+            fail("the root element is not <robot>");
+        if (robot->NextSiblingElement())
+            fail("more than one top-level element (a URDF has one <robot>)");
+        std::map<std::string, int> collisions = links(robot);
+        mimics_and_cycles(joints(robot, collisions));
         return collisions;
     }
 };
@@ -194,18 +250,23 @@ urdf::ModelInterfaceSharedPtr load_urdf(const std::string& path) {
     console_bridge::useOutputHandler(&cap);
     const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
     console_bridge::restorePreviousOutputHandler();
-    if (!model) chk.fail("not a valid URDF (liburdfdom: " + (cap.first_error.empty() ? std::string("no reason given") : cap.first_error) + ")");
+    if (!model)
+        chk.fail("not a valid URDF (liburdfdom: " +
+                 (cap.first_error.empty() ? std::string("no reason given") : cap.first_error) + ")");
     std::vector<urdf::LinkSharedPtr> links;
     model->getLinks(links);
     if (links.size() != collisions.size())
-        chk.fail("liburdfdom read " + std::to_string(links.size()) + " of the " + std::to_string(collisions.size()) + " links");
+        chk.fail("liburdfdom read " + std::to_string(links.size()) + " of the " + std::to_string(collisions.size()) +
+                 " links");
     for (const auto& l : links) {
         const auto it = collisions.find(l->name);
         const int have = int(l->collision_array.size());
-        if (it == collisions.end()) chk.fail("liburdfdom invented link '" + l->name + "'");
+        if (it == collisions.end())
+            chk.fail("liburdfdom invented link '" + l->name + "'");
         if (have != it->second)
-            chk.fail("link '" + l->name + "': liburdfdom kept " + std::to_string(have) + " of its " + std::to_string(it->second) +
-                     " <collision> elements (" + (cap.first_error.empty() ? std::string("no reason given") : cap.first_error) + ")");
+            chk.fail("link '" + l->name + "': liburdfdom kept " + std::to_string(have) + " of its " +
+                     std::to_string(it->second) + " <collision> elements (" +
+                     (cap.first_error.empty() ? std::string("no reason given") : cap.first_error) + ")");
     }
     return model;
 }

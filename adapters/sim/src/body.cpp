@@ -29,7 +29,8 @@ std::pair<V, V> two_link(const V& root, const V& target, double l1, double l2, c
     u /= dist;
     const double D = std::clamp(dist, std::abs(l1 - l2) + 1e-6, l1 + l2 - 1e-6);
     V w = bend - u * bend.dot(u);
-    if (w.norm() < 1e-9) w = u.unitOrthogonal();
+    if (w.norm() < 1e-9)
+        w = u.unitOrthogonal();
     w.normalize();
     const double ca = std::clamp((l1 * l1 + D * D - l2 * l2) / (2 * l1 * D), -1.0, 1.0);
     const V mid = root + l1 * (ca * u + std::sqrt(1 - ca * ca) * w);
@@ -46,7 +47,8 @@ struct Frame {
     double cl, sl;
     // The point of the upright trunk at (forward, left, up) from the pelvis, leaned.
     V trunk(double fwd, double side, double height_above_pelvis) const {
-        return V(pelvis + l * side + f * (fwd * cl + height_above_pelvis * sl) + up * (height_above_pelvis * cl - fwd * sl));
+        return V(pelvis + l * side + f * (fwd * cl + height_above_pelvis * sl) +
+                 up * (height_above_pelvis * cl - fwd * sl));
     }
 };
 
@@ -161,7 +163,7 @@ std::vector<Part> capsules(const HumanDims& d, const Skeleton& k) {
 Body human_body(const HumanDims& d, const HumanPose& p, double floor_z) {
     Frame fr;
     fr.f = V(std::cos(p.yaw), std::sin(p.yaw), 0.0);  // forward
-    fr.l = V(-fr.f.y(), fr.f.x(), 0.0);                // left
+    fr.l = V(-fr.f.y(), fr.f.x(), 0.0);               // left
     const V ground(p.x, p.y, floor_z);
     const double hip_h = d.hip_height * d.stature - std::clamp(p.crouch, 0.0, 0.4);
     fr.pelvis = ground + fr.up * hip_h;
@@ -186,7 +188,8 @@ Body nao_arm_body(const std::vector<Eigen::Vector3d>& kp, bool left) {
     const V shoulder = robots::nao_shoulder(left);
     const V ee = kp.at(0), wrist = kp.at(1), elbow = kp.at(2);
     V dir = ee - wrist;
-    if (dir.norm() > 1e-9) dir.normalize();
+    if (dir.norm() > 1e-9)
+        dir.normalize();
     b.parts.push_back({Capsule{shoulder, elbow, 0.035}, -1, 2, "upper_arm"});
     b.parts.push_back({Capsule{elbow, wrist, 0.03}, 2, 1, "forearm"});
     b.parts.push_back({Capsule{wrist, ee + 0.02 * dir, 0.03}, 1, 0, "hand"});
@@ -195,12 +198,14 @@ Body nao_arm_body(const std::vector<Eigen::Vector3d>& kp, bool left) {
 
 bool nao_chain_body(const std::string& chain, const std::vector<Eigen::Vector3d>& kp, Body& out) {
     if (chain == "nao_left_arm" || chain == "nao_right_arm") {
-        if (kp.size() != 3) return false;
+        if (kp.size() != 3)
+            return false;
         out = nao_arm_body(kp, chain == "nao_left_arm");
         return true;
     }
     if (chain == "nao_arms") {  // l_ then r_ keypoints, three each
-        if (kp.size() != 6) return false;
+        if (kp.size() != 6)
+            return false;
         const Body l = nao_arm_body({kp[0], kp[1], kp[2]}, true), r = nao_arm_body({kp[3], kp[4], kp[5]}, false);
         out.keypoints = kp;
         out.parts = l.parts;
@@ -217,7 +222,8 @@ bool nao_chain_body(const std::string& chain, const std::vector<Eigen::Vector3d>
 double body_distance(const Body& a, const Body& b) {
     double best = std::numeric_limits<double>::infinity();
     for (const Part& x : a.parts)
-        for (const Part& y : b.parts) best = std::min(best, capsule_distance(x.c, y.c));
+        for (const Part& y : b.parts)
+            best = std::min(best, capsule_distance(x.c, y.c));
     return best;
 }
 

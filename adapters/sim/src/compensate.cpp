@@ -21,14 +21,18 @@ double uni(uint64_t& s) { return splitmix_uniform(s); }
 
 Density density_named(const std::string& n) {
     Density d;
-    if (n == "coarse") return Density{3, 6, 1, 2, 3, 0.02, 0.04};
-    if (n == "default") return d;
-    if (n == "fine") return Density{24, 48, 6, 12, 24, 0.004, 0.008};
+    if (n == "coarse")
+        return Density{3, 6, 1, 2, 3, 0.02, 0.04};
+    if (n == "default")
+        return d;
+    if (n == "fine")
+        return Density{24, 48, 6, 12, 24, 0.004, 0.008};
     throw std::invalid_argument("unknown density '" + n + "' (coarse, default, fine)");
 }
 
 std::vector<V> sample_capsule(const Capsule& c, const Density& d, double& delta) {
-    if (d.axial < 1 || d.around < 3 || d.radial < 1 || d.polar < 1) throw std::invalid_argument("density too small");
+    if (d.axial < 1 || d.around < 3 || d.radial < 1 || d.polar < 1)
+        throw std::invalid_argument("density too small");
     std::vector<V> out;
     V axis = c.b - c.a;
     const double L = axis.norm();
@@ -57,7 +61,8 @@ std::vector<V> sample_capsule(const Capsule& c, const Density& d, double& delta)
                 const int n_th = p == 0 ? 1 : d.around;
                 for (int j = 0; j < n_th; ++j) {
                     const double th = 2 * kPi * j / d.around;
-                    out.push_back(o + rho * (std::cos(ph) * out_dir + std::sin(ph) * (std::cos(th) * u + std::sin(th) * w)));
+                    out.push_back(
+                        o + rho * (std::cos(ph) * out_dir + std::sin(ph) * (std::cos(th) * u + std::sin(th) * w)));
                 }
             }
     }
@@ -73,7 +78,8 @@ std::vector<V> sample_capsule(const Capsule& c, const Density& d, double& delta)
 }
 
 std::vector<V> sample_cylinder(double r, double length, const Density& d, double& delta) {
-    if (d.axial < 1 || d.around < 3 || d.radial < 1) throw std::invalid_argument("density too small");
+    if (d.axial < 1 || d.around < 3 || d.radial < 1)
+        throw std::invalid_argument("density too small");
     std::vector<V> out;
     for (int i = 0; i <= d.axial; ++i) {
         const V o(0, 0, length * (double(i) / d.axial - 0.5));
@@ -90,20 +96,23 @@ std::vector<V> sample_cylinder(double r, double length, const Density& d, double
 }
 
 std::vector<V> sample_box(const V& centre, const V& half, const Density& d, double& delta) {
-    if (d.box < 1) throw std::invalid_argument("density too small");
+    if (d.box < 1)
+        throw std::invalid_argument("density too small");
     std::vector<V> out;
     const int n = d.box;
     for (int i = 0; i <= n; ++i)
         for (int j = 0; j <= n; ++j)
             for (int k = 0; k <= n; ++k)
-                out.push_back(centre + V(half.x() * (2.0 * i / n - 1), half.y() * (2.0 * j / n - 1), half.z() * (2.0 * k / n - 1)));
+                out.push_back(centre + V(half.x() * (2.0 * i / n - 1), half.y() * (2.0 * j / n - 1),
+                                         half.z() * (2.0 * k / n - 1)));
     delta = 0.5 * (2.0 * half / n).norm();  // half the diagonal of a grid cell
     return out;
 }
 
 std::vector<double> Coverage::coefficient() const {
     std::vector<double> c = sampled;
-    for (double& x : c) x += delta;
+    for (double& x : c)
+        x += delta;
     return c;
 }
 
@@ -118,10 +127,12 @@ void accumulate(const std::vector<V>& points, const std::vector<V>& kps, double 
         double bd = std::numeric_limits<double>::infinity();
         for (size_t k = 0; k < kps.size(); ++k) {
             const double dk = (p - kps[k]).squaredNorm();
-            if (dk < bd) bd = dk, best = k;
+            if (dk < bd)
+                bd = dk, best = k;
         }
         const double dist = std::sqrt(bd);
-        if (dist > c.sampled[best]) c.sampled[best] = dist, c.worst_t[best] = label;
+        if (dist > c.sampled[best])
+            c.sampled[best] = dist, c.worst_t[best] = label;
     }
     c.samples += points.size();
 }
@@ -140,7 +151,8 @@ void accumulate_body(const Body& b, const Density& d, double label, Coverage& c)
 }
 
 Coverage human_coverage(int poses, const Density& d, uint64_t seed) {
-    if (poses < 1) throw std::invalid_argument("poses must be >= 1");
+    if (poses < 1)
+        throw std::invalid_argument("poses must be >= 1");
     Coverage c;
     c.names = coco18_names();
     uint64_t s = seed * 0x2545F4914F6CDD1Dull + 3;
@@ -156,7 +168,8 @@ Coverage human_coverage(int poses, const Density& d, uint64_t seed) {
 }
 
 Coverage nao_arm_coverage(int poses, const Density& d, uint64_t seed) {
-    if (poses < 1) throw std::invalid_argument("poses must be >= 1");
+    if (poses < 1)
+        throw std::invalid_argument("poses must be >= 1");
     Coverage c;
     const robots::BuiltinChain chain = robots::builtin_chain("nao_left_arm");
     c.names = chain.keypoint_names;
@@ -168,7 +181,8 @@ Coverage nao_arm_coverage(int poses, const Density& d, uint64_t seed) {
             q.push_back(k == 0 ? 0.0 : jt.lower + (jt.upper - jt.lower) * uni(s));
         }
         if (k == 0)
-            for (uint32_t j = 0; j < chain.chain.n_joints; ++j) q[j] = std::clamp(0.0, chain.chain.joints[j].lower, chain.chain.joints[j].upper);
+            for (uint32_t j = 0; j < chain.chain.n_joints; ++j)
+                q[j] = std::clamp(0.0, chain.chain.joints[j].lower, chain.chain.joints[j].upper);
         accumulate_body(nao_left_arm_body(nao_left_arm_keypoints(q)), d, double(k), c);
     }
     return c;
@@ -176,7 +190,8 @@ Coverage nao_arm_coverage(int poses, const Density& d, uint64_t seed) {
 
 double coverage_excess(const V& p, const std::vector<V>& kps, const std::vector<double>& coef) {
     double best = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < kps.size() && k < coef.size(); ++k) best = std::min(best, (p - kps[k]).norm() - coef[k]);
+    for (size_t k = 0; k < kps.size() && k < coef.size(); ++k)
+        best = std::min(best, (p - kps[k]).norm() - coef[k]);
     return best;
 }
 

@@ -43,7 +43,9 @@ Mesh parse_binary_stl(const std::string& path, const std::string& b, uint32_t n)
             float xyz[3];
             std::memcpy(xyz, p + 12 * k, 12);
             const V x(xyz[0], xyz[1], xyz[2]);
-            if (!finite(x)) throw MeshError(path + ": facet " + std::to_string(t) + ": vertex " + std::to_string(k) + " is not finite");
+            if (!finite(x))
+                throw MeshError(path + ": facet " + std::to_string(t) + ": vertex " + std::to_string(k) +
+                                " is not finite");
             m.v.push_back(x);
         }
         m.f.push_back({3 * t, 3 * t + 1, 3 * t + 2});
@@ -61,8 +63,10 @@ Mesh parse_ascii_stl(const std::string& path, const std::string& b) {
         ++ln;
         std::istringstream ls(line);
         std::string w;
-        if (!(ls >> w)) continue;
-        if (w == "solid") solid = true;
+        if (!(ls >> w))
+            continue;
+        if (w == "solid")
+            solid = true;
         else if (w == "vertex") {
             V x;
             if (!(ls >> x.x() >> x.y() >> x.z()) || !finite(x))
@@ -80,7 +84,8 @@ Mesh parse_ascii_stl(const std::string& path, const std::string& b) {
             throw MeshError(path + ": line " + std::to_string(ln) + ": unexpected '" + w + "' in an ASCII STL");
         }
     }
-    if (!solid) throw MeshError(path + ": an ASCII STL without 'solid'");
+    if (!solid)
+        throw MeshError(path + ": an ASCII STL without 'solid'");
     return m;
 }
 
@@ -92,7 +97,8 @@ Mesh load_stl(const std::string& path) {
         uint32_t n;
         std::memcpy(&n, b.data() + 80, 4);
         if (b.size() == 84 + 50 * uint64_t(n)) {
-            if (n == 0) throw MeshError(path + ": binary STL with no facets");
+            if (n == 0)
+                throw MeshError(path + ": binary STL with no facets");
             return parse_binary_stl(path, b, n);
         }
     }
@@ -101,13 +107,16 @@ Mesh load_stl(const std::string& path) {
         std::string w;
         if (!(first >> w) || w != "solid") {
             uint32_t n = 0;
-            if (b.size() >= 84) std::memcpy(&n, b.data() + 80, 4);
-            throw MeshError(path + ": neither a binary STL (" + std::to_string(b.size()) + " bytes, but a count of " + std::to_string(n) +
-                            " facets needs " + std::to_string(84 + 50 * uint64_t(n)) + ") nor an ASCII STL (it does not begin with 'solid')");
+            if (b.size() >= 84)
+                std::memcpy(&n, b.data() + 80, 4);
+            throw MeshError(path + ": neither a binary STL (" + std::to_string(b.size()) + " bytes, but a count of " +
+                            std::to_string(n) + " facets needs " + std::to_string(84 + 50 * uint64_t(n)) +
+                            ") nor an ASCII STL (it does not begin with 'solid')");
         }
     }
     Mesh m = parse_ascii_stl(path, b);
-    if (m.f.empty()) throw MeshError(path + ": ASCII STL with no facets");
+    if (m.f.empty())
+        throw MeshError(path + ": ASCII STL with no facets");
     return m;
 }
 
@@ -122,7 +131,8 @@ Mesh load_obj(const std::string& path) {
         ++ln;
         std::istringstream ls(line);
         std::string w;
-        if (!(ls >> w) || w[0] == '#') continue;
+        if (!(ls >> w) || w[0] == '#')
+            continue;
         if (w == "v") {
             V x;
             if (!(ls >> x.x() >> x.y() >> x.z()) || !finite(x))
@@ -136,33 +146,42 @@ Mesh load_obj(const std::string& path) {
                 char* end = nullptr;
                 const long i = std::strtol(head.c_str(), &end, 10);
                 if (head.empty() || *end != '\0' || i == 0)
-                    throw MeshError(path + ": line " + std::to_string(ln) + ": face index '" + tok + "' is not a vertex number");
+                    throw MeshError(path + ": line " + std::to_string(ln) + ": face index '" + tok +
+                                    "' is not a vertex number");
                 const long abs_i = i > 0 ? i - 1 : long(m.v.size()) + i;  // negative: relative to the vertices so far
-                if (abs_i < 0) throw MeshError(path + ": line " + std::to_string(ln) + ": face index '" + tok + "' before the first vertex");
+                if (abs_i < 0)
+                    throw MeshError(path + ": line " + std::to_string(ln) + ": face index '" + tok +
+                                    "' before the first vertex");
                 idx.push_back(abs_i);
             }
-            if (idx.size() < 3) throw MeshError(path + ": line " + std::to_string(ln) + ": a face needs at least three vertices");
+            if (idx.size() < 3)
+                throw MeshError(path + ": line " + std::to_string(ln) + ": a face needs at least three vertices");
             faces.emplace_back(ln, idx);
         }
     }
     for (const auto& [fl, idx] : faces) {
         for (long i : idx)
             if (size_t(i) >= m.v.size())
-                throw MeshError(path + ": line " + std::to_string(fl) + ": face index " + std::to_string(i + 1) + " beyond the " +
-                                std::to_string(m.v.size()) + " vertices");
-        for (size_t k = 1; k + 1 < idx.size(); ++k) m.f.push_back({uint32_t(idx[0]), uint32_t(idx[k]), uint32_t(idx[k + 1])});
+                throw MeshError(path + ": line " + std::to_string(fl) + ": face index " + std::to_string(i + 1) +
+                                " beyond the " + std::to_string(m.v.size()) + " vertices");
+        for (size_t k = 1; k + 1 < idx.size(); ++k)
+            m.f.push_back({uint32_t(idx[0]), uint32_t(idx[k]), uint32_t(idx[k + 1])});
     }
-    if (m.f.empty()) throw MeshError(path + ": no faces");
+    if (m.f.empty())
+        throw MeshError(path + ": no faces");
     return m;
 }
 
 Mesh load_mesh(const std::string& path) {
     std::string ext;
     const size_t dot = path.find_last_of('.');
-    if (dot != std::string::npos) ext = path.substr(dot + 1);
+    if (dot != std::string::npos)
+        ext = path.substr(dot + 1);
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext == "stl") return load_stl(path);
-    if (ext == "obj") return load_obj(path);
+    if (ext == "stl")
+        return load_stl(path);
+    if (ext == "obj")
+        return load_obj(path);
     throw MeshError(path + ": mesh format '." + ext + "' is not read (STL and OBJ are; convert DAE or others to STL)");
 }
 
@@ -184,11 +203,14 @@ MeshCheck check_mesh(const Mesh& m) {
             ++c.degenerate;
             continue;
         }
-        for (auto e : {std::minmax(a, b), std::minmax(b, d), std::minmax(d, a)}) ++edges[e];
+        for (auto e : {std::minmax(a, b), std::minmax(b, d), std::minmax(d, a)})
+            ++edges[e];
     }
     for (const auto& [e, n] : edges) {
-        if (n == 1) ++c.open_edges;
-        if (n > 2) ++c.nonmanifold_edges;
+        if (n == 1)
+            ++c.open_edges;
+        if (n > 2)
+            ++c.nonmanifold_edges;
     }
     return c;
 }
@@ -209,14 +231,18 @@ double winding_number(const Mesh& m, const V& p) {
 bool inside(const Mesh& m, const V& p) { return std::abs(winding_number(m, p)) >= 0.5; }
 
 std::vector<V> sample_mesh(const Mesh& m, double hs, double hv, double& delta) {
-    if (m.f.empty()) throw MeshError("sample_mesh: empty mesh");
-    if (!(hs > 0) || !(hv > 0)) throw MeshError("sample_mesh: spacings must be positive");
+    if (m.f.empty())
+        throw MeshError("sample_mesh: empty mesh");
+    if (!(hs > 0) || !(hv > 0))
+        throw MeshError("sample_mesh: spacings must be positive");
     // Refuse what would not fit in memory (a mesh in millimetres read as
     // metres, or a stray far vertex), naming the extent.
     V lo = m.v[0], hi = m.v[0];
-    for (const V& x : m.v) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+    for (const V& x : m.v)
+        lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
     double surface = 0, grid = 1;
-    for (int k = 0; k < 3; ++k) grid *= std::ceil((hi[k] - lo[k]) / hv) + 1;
+    for (int k = 0; k < 3; ++k)
+        grid *= std::ceil((hi[k] - lo[k]) / hv) + 1;
     for (const auto& f : m.f) {
         const V &a = m.v[f[0]], &b = m.v[f[1]], &c = m.v[f[2]];
         const double n = std::ceil(std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}) / hs) + 1;
@@ -224,8 +250,10 @@ std::vector<V> sample_mesh(const Mesh& m, double hs, double hv, double& delta) {
     }
     if (!(grid <= 2e7) || !(surface <= 5e7)) {
         char b[256];
-        std::snprintf(b, sizeof b, "sample_mesh: the mesh spans %.4g x %.4g x %.4g m (%.3g grid points, %.3g surface samples); "
-                                   "is it in millimetres without a scale?", hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], grid, surface);
+        std::snprintf(b, sizeof b,
+                      "sample_mesh: the mesh spans %.4g x %.4g x %.4g m (%.3g grid points, %.3g surface samples); "
+                      "is it in millimetres without a scale?",
+                      hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], grid, surface);
         throw MeshError(b);
     }
     std::vector<V> out;
@@ -237,7 +265,8 @@ std::vector<V> sample_mesh(const Mesh& m, double hs, double hv, double& delta) {
         const double L = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
         const int n = std::max(1, int(std::ceil(L / hs)));
         for (int i = 0; i <= n; ++i)
-            for (int j = 0; j <= n - i; ++j) out.push_back(a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n));
+            for (int j = 0; j <= n - i; ++j)
+                out.push_back(a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n));
     }
     // Volume: grid over the bounding box with spacing <= hv, inside points.
     int n[3];
@@ -250,7 +279,8 @@ std::vector<V> sample_mesh(const Mesh& m, double hs, double hv, double& delta) {
         for (int j = 0; j <= n[1]; ++j)
             for (int k = 0; k <= n[2]; ++k) {
                 const V x = lo + V(step[0] * i, step[1] * j, step[2] * k);
-                if (inside(m, x)) out.push_back(x);
+                if (inside(m, x))
+                    out.push_back(x);
             }
     // A solid point x: the grid point g nearest it is within hv sqrt(3) / 2;
     // if g is outside, the segment x-g crosses the surface at a point within
@@ -262,7 +292,8 @@ std::vector<V> sample_mesh(const Mesh& m, double hs, double hv, double& delta) {
 Mesh box_mesh(const V& s) {
     Mesh m;
     const V h = s / 2;
-    for (int i = 0; i < 8; ++i) m.v.push_back(V((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(), (i & 4) ? h.z() : -h.z()));
+    for (int i = 0; i < 8; ++i)
+        m.v.push_back(V((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(), (i & 4) ? h.z() : -h.z()));
     // Outward faces (two triangles each).
     const uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
     for (const auto& r : q) {

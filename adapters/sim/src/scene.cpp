@@ -74,12 +74,18 @@ Script builtin_script(const std::string& name) {
     Script s;
     s.name = name;
     if (name == "wrist") {
-        s.description = "walks in, reaches the right wrist to ~0.15 m of the Nao's hand, holds, retracts, walks away; "
-                        "a pillar passes between camera and person during the retreat";
+        s.description =
+            "walks in, reaches the right wrist to ~0.15 m of the Nao's hand, holds, retracts, walks away; "
+            "a pillar passes between camera and person during the retreat";
         const V tgt = kHand + V(0.14, 0.0, 0.03);
-        s.keys = {key(0, 2.3, -0.10),  key(5, 0.80, -0.10),  key(6, 0.80, -0.10),
-                  key(9, 0.80, -0.10, 0.30, 0, 1, tgt), key(11, 0.80, -0.10, 0.30, 0, 1, tgt),
-                  key(13, 0.80, -0.10), key(18, 2.3, -0.10), key(20, 2.3, -0.10)};
+        s.keys = {key(0, 2.3, -0.10),
+                  key(5, 0.80, -0.10),
+                  key(6, 0.80, -0.10),
+                  key(9, 0.80, -0.10, 0.30, 0, 1, tgt),
+                  key(11, 0.80, -0.10, 0.30, 0, 1, tgt),
+                  key(13, 0.80, -0.10),
+                  key(18, 2.3, -0.10),
+                  key(20, 2.3, -0.10)};
         Occluder o;
         o.t0 = 14.0;
         o.t1 = 17.0;
@@ -88,24 +94,35 @@ Script builtin_script(const std::string& name) {
         s.occluders = {o};
         s.duration = 20;
     } else if (name == "head") {
-        s.description = "walks in, reaches the right wrist to ~0.3 m of the Nao's hand and back, then leans the head "
-                        "in to ~0.25 m, straightens up and walks away";
+        s.description =
+            "walks in, reaches the right wrist to ~0.3 m of the Nao's hand and back, then leans the head "
+            "in to ~0.25 m, straightens up and walks away";
         const V tgt = kHand + V(0.36, 0.0, 0.04);
-        s.keys = {key(0, 2.3, -0.10),  key(5, 0.85, -0.10),  key(6, 0.85, -0.10),
-                  key(8, 0.85, -0.10, 0, 0, 1, tgt), key(10, 0.85, -0.10, 0, 0, 1, tgt), key(12, 0.85, -0.10),
-                  key(13, 0.85, -0.10), key(16, 0.85, -0.10, 0.80, 0.15), key(18, 0.85, -0.10, 0.80, 0.15),
-                  key(20, 0.85, -0.10), key(25, 2.3, -0.10), key(26, 2.3, -0.10)};
+        s.keys = {key(0, 2.3, -0.10),
+                  key(5, 0.85, -0.10),
+                  key(6, 0.85, -0.10),
+                  key(8, 0.85, -0.10, 0, 0, 1, tgt),
+                  key(10, 0.85, -0.10, 0, 0, 1, tgt),
+                  key(12, 0.85, -0.10),
+                  key(13, 0.85, -0.10),
+                  key(16, 0.85, -0.10, 0.80, 0.15),
+                  key(18, 0.85, -0.10, 0.80, 0.15),
+                  key(20, 0.85, -0.10),
+                  key(25, 2.3, -0.10),
+                  key(26, 2.3, -0.10)};
         s.duration = 26;
     } else if (name.rfind("random:", 0) == 0) {
         const std::string n = name.substr(7);
         char* end = nullptr;
         const unsigned long long seed = std::strtoull(n.c_str(), &end, 10);
-        if (n.empty() || *end != '\0') throw std::invalid_argument("script '" + name + "': SEED must be a number");
+        if (n.empty() || *end != '\0')
+            throw std::invalid_argument("script '" + name + "': SEED must be a number");
         return random_script(seed);
     } else {
         throw std::invalid_argument("unknown script '" + name + "' (wrist, head, random:SEED)");
     }
-    for (Keyframe& k : s.keys) k.pose.yaw = kPi;
+    for (Keyframe& k : s.keys)
+        k.pose.yaw = kPi;
     return s;
 }
 
@@ -131,8 +148,8 @@ Script random_script(uint64_t seed) {
     const V tgt2 = kHand + V(r.uniform(0.0, 0.35), r.uniform(-0.15, 0.15), r.uniform(-0.05, 0.15));
     const double lean = action == 2 ? r.uniform(0.3, 1.0) : r.uniform(0.0, 0.35);
     const double crouch = action == 2 ? r.uniform(0.0, 0.2) : 0.0;
-    Keyframe act = key(0, x1, y, lean, crouch, action == 0 || action == 3 ? 1 : 0, tgt, action == 1 || action == 3 ? 1 : 0,
-                       action == 3 ? tgt2 : tgt);
+    Keyframe act = key(0, x1, y, lean, crouch, action == 0 || action == 3 ? 1 : 0, tgt,
+                       action == 1 || action == 3 ? 1 : 0, action == 3 ? tgt2 : tgt);
     t += r.uniform(0.3, 1.0);
     push(key(0, x1, y));
     t += r.uniform(0.5, 2.0);
@@ -157,11 +174,14 @@ Script random_script(uint64_t seed) {
 }
 
 HumanPose pose_at(const Script& s, double t) {
-    if (s.keys.empty()) throw std::invalid_argument("script '" + s.name + "' has no keyframes");
-    if (t <= s.keys.front().t) return s.keys.front().pose;
+    if (s.keys.empty())
+        throw std::invalid_argument("script '" + s.name + "' has no keyframes");
+    if (t <= s.keys.front().t)
+        return s.keys.front().pose;
     for (size_t k = 1; k < s.keys.size(); ++k) {
         const Keyframe &a = s.keys[k - 1], &b = s.keys[k];
-        if (t <= b.t) return blend(a.pose, b.pose, smooth((t - a.t) / std::max(b.t - a.t, 1e-9)));
+        if (t <= b.t)
+            return blend(a.pose, b.pose, smooth((t - a.t) / std::max(b.t - a.t, 1e-9)));
     }
     return s.keys.back().pose;
 }
@@ -169,7 +189,8 @@ HumanPose pose_at(const Script& s, double t) {
 std::vector<Capsule> occluders_at(const Script& s, double t) {
     std::vector<Capsule> out;
     for (const Occluder& o : s.occluders) {
-        if (t < o.t0 || t > o.t1) continue;
+        if (t < o.t0 || t > o.t1)
+            continue;
         const double w = (t - o.t0) / std::max(o.t1 - o.t0, 1e-9);
         out.push_back(Capsule{o.from.a + w * (o.to.a - o.from.a), o.from.b + w * (o.to.b - o.from.b), o.from.r});
     }
@@ -198,7 +219,8 @@ Camera default_camera(int width, int height) {
 }
 
 size_t frame_count(const Script& s, const SimParams& p) {
-    if (!(p.fps > 0 && p.fps <= 120)) throw std::invalid_argument("fps must be in (0, 120]");
+    if (!(p.fps > 0 && p.fps <= 120))
+        throw std::invalid_argument("fps must be in (0, 120]");
     return size_t(std::floor(s.duration * p.fps + 1e-9)) + 1;
 }
 
@@ -212,16 +234,19 @@ std::vector<std::vector<double>> open_loop_joints(const Script& s, const SimPara
     nao.command(0.0, 1.0);
     std::vector<std::vector<double>> q;
     const size_t n = frame_count(s, p);
-    for (size_t k = 0; k < n; ++k) q.push_back(nao.sense(double(k) / p.fps));
+    for (size_t k = 0; k < n; ++k)
+        q.push_back(nao.sense(double(k) / p.fps));
     return q;
 }
 
 namespace {
 cv::Vec3d part_colour(const std::string& name) {
-    if (name == "head" || name == "neck" || name.find("hand") != std::string::npos) return {120, 150, 215};  // skin
+    if (name == "head" || name == "neck" || name.find("hand") != std::string::npos)
+        return {120, 150, 215};  // skin
     if (name.find("thigh") != std::string::npos || name.find("shank") != std::string::npos || name == "pelvis")
-        return {90, 60, 50};                                                                                    // trousers
-    if (name.find("foot") != std::string::npos) return {40, 40, 40};
+        return {90, 60, 50};  // trousers
+    if (name.find("foot") != std::string::npos)
+        return {40, 40, 40};
     return {170, 110, 50};  // shirt
 }
 }  // namespace
@@ -231,7 +256,8 @@ uint64_t mix64(uint64_t z) { return splitmix_mix(z); }
 // Per-pixel random numbers from (seed, frame, pixel, stream): a pixel's noise
 // does not depend on which other pixels were rendered.
 double pixel_uniform(uint64_t seed, size_t k, size_t i, uint64_t stream) {
-    const uint64_t z = mix64(mix64(mix64(seed + 0x9E3779B97F4A7C15ull) ^ (k * 0xD1B54A32D192ED03ull)) ^ (i * 4 + stream));
+    const uint64_t z =
+        mix64(mix64(mix64(seed + 0x9E3779B97F4A7C15ull) ^ (k * 0xD1B54A32D192ED03ull)) ^ (i * 4 + stream));
     return splitmix_unit(z);
 }
 
@@ -258,9 +284,11 @@ public:
             // The pixels a capsule can cover: its axis-aligned box, projected (conservative).
             int u0 = W, u1 = -1, v0 = H, v1 = -1;
             bool behind = false;
-            const V lo = ob.c.a.cwiseMin(ob.c.b) - V::Constant(ob.c.r), hi = ob.c.a.cwiseMax(ob.c.b) + V::Constant(ob.c.r);
+            const V lo = ob.c.a.cwiseMin(ob.c.b) - V::Constant(ob.c.r),
+                    hi = ob.c.a.cwiseMax(ob.c.b) + V::Constant(ob.c.r);
             for (int corner = 0; corner < 8; ++corner) {
-                const V w((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(), (corner & 4) ? hi.z() : lo.z());
+                const V w((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(),
+                          (corner & 4) ? hi.z() : lo.z());
                 const V pc = Rt_ * (w - cam.pose.t);
                 if (pc.z() < 0.05) {
                     behind = true;
@@ -272,7 +300,8 @@ public:
                 v0 = std::min(v0, int(std::floor(v)) - 1);
                 v1 = std::max(v1, int(std::ceil(v)) + 1);
             }
-            if (behind) u0 = 0, u1 = W - 1, v0 = 0, v1 = H - 1;
+            if (behind)
+                u0 = 0, u1 = W - 1, v0 = 0, v1 = H - 1;
             boxes_.push_back({std::max(u0, 0), std::min(u1, W - 1), std::max(v0, 0), std::min(v1, H - 1)});
         }
     }
@@ -284,23 +313,28 @@ public:
         // Background: the floor and two walls.
         if (d.z() < 0) {
             const double sz = (s_.floor_z - o.z()) / d.z();
-            if (sz > 0 && sz < h.z) h.z = sz, h.colour = cv::Vec3d(150, 150, 150);
+            if (sz > 0 && sz < h.z)
+                h.z = sz, h.colour = cv::Vec3d(150, 150, 150);
         }
         if (d.x() > 0) {
             const double sx = (3.2 - o.x()) / d.x();
-            if (sx > 0 && sx < h.z) h.z = sx, h.colour = cv::Vec3d(170, 200, 215);
+            if (sx > 0 && sx < h.z)
+                h.z = sx, h.colour = cv::Vec3d(170, 200, 215);
         }
         if (d.y() > 0) {
             const double sy = (1.6 - o.y()) / d.y();
-            if (sy > 0 && sy < h.z) h.z = sy, h.colour = cv::Vec3d(175, 205, 220);
+            if (sy > 0 && sy < h.z)
+                h.z = sy, h.colour = cv::Vec3d(175, 205, 220);
         }
         const double n = dc.norm();
         const V dn = d / n;
         for (size_t i = 0; i < objs_.size(); ++i) {
             const Box& b = boxes_[i];
-            if (u < b.u0 || u > b.u1 || v < b.v0 || v > b.v1) continue;
+            if (u < b.u0 || u > b.u1 || v < b.v0 || v > b.v1)
+                continue;
             const auto hit = ray_capsule(o, dn, objs_[i].c);
-            if (!hit || hit->s / n >= h.z) continue;
+            if (!hit || hit->s / n >= h.z)
+                continue;
             h.z = hit->s / n;
             h.occluder = objs_[i].occluder;
             const V normal = ((o + hit->s * dn) - hit->axis_point).normalized();
@@ -348,7 +382,8 @@ std::vector<KpDraw> keypoint_draws(const Body& body, const SimParams& p, const C
         kv[i].drop = rng.uniform();
         kv[i].conf = rng.uniform(p.noise.conf_min, p.noise.conf_max);
         for (const Part& part : body.parts)
-            if (part.kp_a == int(i) || part.kp_b == int(i)) kv[i].own_r = std::max(kv[i].own_r, part.c.r);
+            if (part.kp_a == int(i) || part.kp_b == int(i))
+                kv[i].own_r = std::max(kv[i].own_r, part.c.r);
     }
     return kv;
 }
@@ -358,14 +393,16 @@ std::vector<KpDraw> keypoint_draws(const Body& body, const SimParams& p, const C
 std::vector<size_t> window_pixels(const std::vector<KpDraw>& kv, int r, int W, int H) {
     std::vector<size_t> list;
     for (const KpDraw& q : kv) {
-        if (!q.px) continue;
+        if (!q.px)
+            continue;
         const Eigen::Vector2d centres[2] = {*q.px, Eigen::Vector2d(q.px->x() + q.nu, q.px->y() + q.nv)};
         for (int c = 0; c < 2; ++c) {
             const int cu = int(std::lround(std::clamp(centres[c].x(), -1e6, 1e6)));
             const int cv_ = int(std::lround(std::clamp(centres[c].y(), -1e6, 1e6)));
             const int rr = c == 0 ? 0 : r;
             for (int v = std::max(0, cv_ - rr); v <= std::min(H - 1, cv_ + rr); ++v)
-                for (int u = std::max(0, cu - rr); u <= std::min(W - 1, cu + rr); ++u) list.push_back(size_t(v) * W + u);
+                for (int u = std::max(0, cu - rr); u <= std::min(W - 1, cu + rr); ++u)
+                    list.push_back(size_t(v) * W + u);
         }
     }
     std::sort(list.begin(), list.end());
@@ -386,9 +423,11 @@ struct Buffers {
     template <class F>
     void each(size_t n_pixels, F f) const {
         if (windows_only)
-            for (size_t i : list) f(i);
+            for (size_t i : list)
+                f(i);
         else
-            for (size_t i = 0; i < n_pixels; ++i) f(i);
+            for (size_t i = 0; i < n_pixels; ++i)
+                f(i);
     }
 };
 
@@ -400,11 +439,13 @@ void write_depth(const Buffers& b, const SimParams& p, const Camera& cam, size_t
     depth.raw.assign(size_t(W) * size_t(H), 0);
     b.each(size_t(W) * size_t(H), [&](size_t i) {
         const double z = b.zbuf[b.slot(i)];
-        if (!std::isfinite(z) || z > 10.0 || pixel_uniform(p.seed, k, i, 0) < p.noise.depth_holes) return;
+        if (!std::isfinite(z) || z > 10.0 || pixel_uniform(p.seed, k, i, 0) < p.noise.depth_holes)
+            return;
         const double u1 = std::max(pixel_uniform(p.seed, k, i, 1), 1e-300), u2 = pixel_uniform(p.seed, k, i, 2);
         const double g = std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
         const double raw = std::round((z + p.noise.depth_sigma_at_1m * z * z * g) / cam.in.depth_scale);
-        if (raw >= 1 && raw <= 65535) depth.raw[i] = uint16_t(raw);
+        if (raw >= 1 && raw <= 65535)
+            depth.raw[i] = uint16_t(raw);
     });
 }
 
@@ -428,8 +469,11 @@ perception::Person2D reported_person(const std::vector<KpDraw>& kv, const Buffer
                 // session read back from files is bit-identical to this frame.
                 kp.x = std::round(std::clamp(q.px->x() + q.nu, 0.0, double(W - 1)) * 1000) / 1000;
                 kp.y = std::round(std::clamp(q.px->y() + q.nv, 0.0, double(H - 1)) * 1000) / 1000;
-                kp.confidence = std::round(1e6 * (!hidden ? q.conf : b.by_occluder[b.slot(at)] ? p.noise.occluded_conf
-                                                                                          : q.conf * p.noise.self_occluded_factor)) / 1e6;
+                kp.confidence =
+                    std::round(1e6 * (!hidden                     ? q.conf
+                                      : b.by_occluder[b.slot(at)] ? p.noise.occluded_conf
+                                                                  : q.conf * p.noise.self_occluded_factor)) /
+                    1e6;
                 kp.present = true;
             }
         }
@@ -450,31 +494,37 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
     out.truth.t = t;
     out.truth.human = human_body(s.dims, pose_at(s, t), s.floor_z);
     std::vector<Obj> objs;
-    for (const Part& part : out.truth.human.parts) objs.push_back({part.c, part_colour(part.name), false});
-    for (const Capsule& c : occluders_at(s, t)) objs.push_back({c, cv::Vec3d(60, 90, 120), true});
+    for (const Part& part : out.truth.human.parts)
+        objs.push_back({part.c, part_colour(part.name), false});
+    for (const Capsule& c : occluders_at(s, t))
+        objs.push_back({c, cv::Vec3d(60, 90, 120), true});
     const Renderer R(s, cam, objs);
     const std::vector<KpDraw> kv = keypoint_draws(out.truth.human, p, cam, rng);
     // Which pixels to render: all, or (windows_only) those around every keypoint.
-    Buffers b{p.windows_only, p.windows_only ? window_pixels(kv, p.window_radius, W, H) : std::vector<size_t>{}, {}, {}};
+    Buffers b{
+        p.windows_only, p.windows_only ? window_pixels(kv, p.window_radius, W, H) : std::vector<size_t>{}, {}, {}};
     const size_t slots = p.windows_only ? b.list.size() : size_t(W) * size_t(H);
     b.zbuf.assign(slots, std::numeric_limits<double>::infinity());
     b.by_occluder.assign(slots, 0);
     cv::Mat colour;
     const bool draw = p.color && !p.windows_only;
-    if (draw) colour = cv::Mat(H, W, CV_8UC3);
+    if (draw)
+        colour = cv::Mat(H, W, CV_8UC3);
     b.each(size_t(W) * size_t(H), [&](size_t i) {
         const int u = int(i % size_t(W)), v = int(i / size_t(W));
         const PixelHit h = R.pixel(u, v);
         b.zbuf[b.slot(i)] = h.z;
         b.by_occluder[b.slot(i)] = h.occluder ? 1 : 0;
         if (draw)
-            colour.at<cv::Vec3b>(v, u) = cv::Vec3b(cv::saturate_cast<uchar>(h.colour[0]), cv::saturate_cast<uchar>(h.colour[1]),
-                                                   cv::saturate_cast<uchar>(h.colour[2]));
+            colour.at<cv::Vec3b>(v, u) =
+                cv::Vec3b(cv::saturate_cast<uchar>(h.colour[0]), cv::saturate_cast<uchar>(h.colour[1]),
+                          cv::saturate_cast<uchar>(h.colour[2]));
     });
     write_depth(b, p, cam, k, out.depth);
     out.keypoints.version = 1.3;
     out.keypoints.people.push_back(reported_person(kv, b, p, W, H));
-    if (draw) out.color = colour;
+    if (draw)
+        out.color = colour;
 }
 
 std::string openpose_json(const perception::Frame2D& f) {
@@ -495,42 +545,59 @@ std::string openpose_json(const perception::Frame2D& f) {
             }
         }
         nlohmann::json e = nlohmann::json::array();
-        j["people"].push_back({{"person_id", {p.person_id}}, {"pose_keypoints_2d", kp}, {"face_keypoints_2d", e},
-                               {"hand_left_keypoints_2d", e}, {"hand_right_keypoints_2d", e}, {"pose_keypoints_3d", e},
-                               {"face_keypoints_3d", e}, {"hand_left_keypoints_3d", e}, {"hand_right_keypoints_3d", e}});
+        j["people"].push_back({{"person_id", {p.person_id}},
+                               {"pose_keypoints_2d", kp},
+                               {"face_keypoints_2d", e},
+                               {"hand_left_keypoints_2d", e},
+                               {"hand_right_keypoints_2d", e},
+                               {"pose_keypoints_3d", e},
+                               {"face_keypoints_3d", e},
+                               {"hand_left_keypoints_3d", e},
+                               {"hand_right_keypoints_3d", e}});
     }
     return j.dump();
 }
 
 nlohmann::json truth_json(const Truth& t, size_t frame) {
     nlohmann::json kp = nlohmann::json::array(), parts = nlohmann::json::array();
-    for (const V& v : t.human.keypoints) kp.push_back({v.x(), v.y(), v.z()});
+    for (const V& v : t.human.keypoints)
+        kp.push_back({v.x(), v.y(), v.z()});
     for (const Part& p : t.human.parts)
-        parts.push_back({{"name", p.name}, {"a", {p.c.a.x(), p.c.a.y(), p.c.a.z()}}, {"b", {p.c.b.x(), p.c.b.y(), p.c.b.z()}},
-                         {"r", p.c.r}, {"kp", {p.kp_a, p.kp_b}}});
-    return {{"frame", frame}, {"t", t.t}, {"keypoints", kp}, {"parts", parts}, {"joints", t.joints},
-            {"min_distance_m", t.min_distance_m}};
+        parts.push_back({{"name", p.name},
+                         {"a", {p.c.a.x(), p.c.a.y(), p.c.a.z()}},
+                         {"b", {p.c.b.x(), p.c.b.y(), p.c.b.z()}},
+                         {"r", p.c.r},
+                         {"kp", {p.kp_a, p.kp_b}}});
+    return {{"frame", frame}, {"t", t.t},           {"keypoints", kp},
+            {"parts", parts}, {"joints", t.joints}, {"min_distance_m", t.min_distance_m}};
 }
 
 Truth truth_from_json(const nlohmann::json& j) {
     auto need = [&](const char* k) -> const nlohmann::json& {
-        if (!j.is_object() || !j.contains(k)) throw std::runtime_error(std::string("/") + k + ": missing");
+        if (!j.is_object() || !j.contains(k))
+            throw std::runtime_error(std::string("/") + k + ": missing");
         return j[k];
     };
     auto vec = [](const nlohmann::json& a, const std::string& where) {
-        if (!a.is_array() || a.size() != 3) throw std::runtime_error(where + ": must be [x, y, z]");
+        if (!a.is_array() || a.size() != 3)
+            throw std::runtime_error(where + ": must be [x, y, z]");
         for (const auto& x : a)
-            if (!x.is_number()) throw std::runtime_error(where + ": must be [x, y, z]");
+            if (!x.is_number())
+                throw std::runtime_error(where + ": must be [x, y, z]");
         return V(a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
     };
     Truth t;
-    if (!need("t").is_number()) throw std::runtime_error("/t: not a number");
+    if (!need("t").is_number())
+        throw std::runtime_error("/t: not a number");
     t.t = j["t"].get<double>();
     const auto& kp = need("keypoints");
-    if (!kp.is_array()) throw std::runtime_error("/keypoints: not a list");
-    for (size_t i = 0; i < kp.size(); ++i) t.human.keypoints.push_back(vec(kp[i], "/keypoints/" + std::to_string(i)));
+    if (!kp.is_array())
+        throw std::runtime_error("/keypoints: not a list");
+    for (size_t i = 0; i < kp.size(); ++i)
+        t.human.keypoints.push_back(vec(kp[i], "/keypoints/" + std::to_string(i)));
     const auto& parts = need("parts");
-    if (!parts.is_array()) throw std::runtime_error("/parts: not a list");
+    if (!parts.is_array())
+        throw std::runtime_error("/parts: not a list");
     for (size_t i = 0; i < parts.size(); ++i) {
         const std::string w = "/parts/" + std::to_string(i);
         const auto& p = parts[i];
@@ -538,12 +605,15 @@ Truth truth_from_json(const nlohmann::json& j) {
             throw std::runtime_error(w + ": needs a, b, r");
         Part part;
         part.c = Capsule{vec(p["a"], w + "/a"), vec(p["b"], w + "/b"), p["r"].get<double>()};
-        if (p.contains("name") && p["name"].is_string()) part.name = p["name"].get<std::string>();
+        if (p.contains("name") && p["name"].is_string())
+            part.name = p["name"].get<std::string>();
         t.human.parts.push_back(part);
     }
     if (j.contains("joints") && j["joints"].is_array())
-        for (const auto& q : j["joints"]) t.joints.push_back(q.get<double>());
-    if (j.contains("min_distance_m") && j["min_distance_m"].is_number()) t.min_distance_m = j["min_distance_m"].get<double>();
+        for (const auto& q : j["joints"])
+            t.joints.push_back(q.get<double>());
+    if (j.contains("min_distance_m") && j["min_distance_m"].is_number())
+        t.min_distance_m = j["min_distance_m"].get<double>();
     return t;
 }
 
@@ -557,26 +627,31 @@ nlohmann::json write_frames(const fs::path& tmp, const Script& s, const SimParam
                             const std::function<void(size_t, size_t)>& progress) {
     nlohmann::json frames = nlohmann::json::array();
     std::ofstream truth(tmp / "ground_truth.jsonl");
-    if (!truth) throw std::runtime_error((tmp / "ground_truth.jsonl").string() + ": cannot write");
+    if (!truth)
+        throw std::runtime_error((tmp / "ground_truth.jsonl").string() + ": cannot write");
     for (size_t k = 0; k < n; ++k) {
         SimFrame f = render_frame(s, p, cam, k);
         f.truth.joints = q[k];
         f.truth.min_distance_m = body_distance(f.truth.human, nao_left_arm_body(nao_left_arm_keypoints(q[k])));
         char name[64];
         std::snprintf(name, sizeof name, "%06zu", k);
-        const std::string kp = std::string("keypoints/") + name + "_keypoints.json", dp = std::string("depth/") + name + ".png";
+        const std::string kp = std::string("keypoints/") + name + "_keypoints.json",
+                          dp = std::string("depth/") + name + ".png";
         write_in_dir(tmp / kp, openpose_json(f.keypoints) + "\n");
         cv::Mat depth(p.height, p.width, CV_16UC1, f.depth.raw.data());
-        if (!cv::imwrite((tmp / dp).string(), depth)) throw std::runtime_error((tmp / dp).string() + ": cannot write PNG");
+        if (!cv::imwrite((tmp / dp).string(), depth))
+            throw std::runtime_error((tmp / dp).string() + ": cannot write PNG");
         nlohmann::json fr = {{"t", f.t}, {"keypoints", kp}, {"depth", dp}};
         if (p.color) {
             const std::string cp = std::string("color/") + name + ".png";
-            if (!cv::imwrite((tmp / cp).string(), f.color)) throw std::runtime_error((tmp / cp).string() + ": cannot write PNG");
+            if (!cv::imwrite((tmp / cp).string(), f.color))
+                throw std::runtime_error((tmp / cp).string() + ": cannot write PNG");
             fr["color"] = cp;
         }
         frames.push_back(fr);
         truth << truth_json(f.truth, k).dump() << "\n";
-        if (progress) progress(k + 1, n);
+        if (progress)
+            progress(k + 1, n);
     }
     truth.close();
     return frames;
@@ -585,9 +660,15 @@ nlohmann::json write_frames(const fs::path& tmp, const Script& s, const SimParam
 // Intrinsics (rs2_intrinsics fields), calibration, joint log, session and simulation record.
 void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, const Camera& cam,
                     const std::vector<std::vector<double>>& q, size_t n, const nlohmann::json& frames) {
-    nlohmann::json in = {{"width", cam.in.width}, {"height", cam.in.height}, {"ppx", cam.in.ppx}, {"ppy", cam.in.ppy},
-                         {"fx", cam.in.fx}, {"fy", cam.in.fy}, {"model", perception::distortion_name(cam.in.model)},
-                         {"coeffs", {0, 0, 0, 0, 0}}, {"depth_scale", cam.in.depth_scale}};
+    nlohmann::json in = {{"width", cam.in.width},
+                         {"height", cam.in.height},
+                         {"ppx", cam.in.ppx},
+                         {"ppy", cam.in.ppy},
+                         {"fx", cam.in.fx},
+                         {"fy", cam.in.fy},
+                         {"model", perception::distortion_name(cam.in.model)},
+                         {"coeffs", {0, 0, 0, 0, 0}},
+                         {"depth_scale", cam.in.depth_scale}};
     write_in_dir(tmp / "intrinsics.json", in.dump(1) + "\n");
     perception::save_calibration((tmp / "calibration.json").string(), cam.pose, 0.0, 0.0, 0);
     robots::JointLog log;
@@ -597,15 +678,16 @@ void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, co
         log.q.push_back(q[k]);
     }
     robots::write_joint_log((tmp / "joints.csv").string(), log);
-    nlohmann::json sj = {{"format", "ssm-session/1"},
-                         {"pose_model", "COCO18"},
-                         {"intrinsics", "intrinsics.json"},
-                         {"calibration", "calibration.json"},
-                         {"joints", "joints.csv"},
-                         {"ground_truth", "ground_truth.jsonl"},
-                         {"depth_scale", cam.in.depth_scale},
-                         {"lift", {{"window", 2}, {"min_valid", 5}, {"min_depth", 0.2}, {"max_depth", 6.0}, {"max_spread", 0.1}}},
-                         {"frames", frames}};
+    nlohmann::json sj = {
+        {"format", "ssm-session/1"},
+        {"pose_model", "COCO18"},
+        {"intrinsics", "intrinsics.json"},
+        {"calibration", "calibration.json"},
+        {"joints", "joints.csv"},
+        {"ground_truth", "ground_truth.jsonl"},
+        {"depth_scale", cam.in.depth_scale},
+        {"lift", {{"window", 2}, {"min_valid", 5}, {"min_depth", 0.2}, {"max_depth", 6.0}, {"max_spread", 0.1}}},
+        {"frames", frames}};
     write_in_dir(tmp / "session.json", sj.dump(1) + "\n");
     nlohmann::json sim = {{"generator", "ssm simulate"},
                           {"script", s.name},
@@ -615,9 +697,13 @@ void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, co
                           {"width", p.width},
                           {"height", p.height},
                           {"noise",
-                           {{"pixel_sigma", p.noise.pixel_sigma}, {"dropout", p.noise.dropout}, {"conf_min", p.noise.conf_min},
-                            {"conf_max", p.noise.conf_max}, {"occluded_conf", p.noise.occluded_conf},
-                            {"depth_sigma_at_1m", p.noise.depth_sigma_at_1m}, {"depth_holes", p.noise.depth_holes}}}};
+                           {{"pixel_sigma", p.noise.pixel_sigma},
+                            {"dropout", p.noise.dropout},
+                            {"conf_min", p.noise.conf_min},
+                            {"conf_max", p.noise.conf_max},
+                            {"occluded_conf", p.noise.occluded_conf},
+                            {"depth_sigma_at_1m", p.noise.depth_sigma_at_1m},
+                            {"depth_holes", p.noise.depth_holes}}}};
     write_in_dir(tmp / "simulation.json", sim.dump(1) + "\n");
 }
 }  // namespace
@@ -628,7 +714,8 @@ void write_session(const std::string& dir, const Script& s, const SimParams& p, 
     const fs::path tmp = out.tmp();
     fs::create_directories(tmp / "keypoints");
     fs::create_directories(tmp / "depth");
-    if (p.color) fs::create_directories(tmp / "color");
+    if (p.color)
+        fs::create_directories(tmp / "color");
     const Camera cam = default_camera(p.width, p.height);
     const size_t n = frame_count(s, p);
     const auto q = open_loop_joints(s, p);

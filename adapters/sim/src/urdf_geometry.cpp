@@ -17,7 +17,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Isometry3d to_iso(const urdf::Pose& p) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+    T.linear() =
+        Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
     T.translation() = V(p.position.x, p.position.y, p.position.z);
     return T;
 }
@@ -33,10 +34,12 @@ double uni(uint64_t& s) { return splitmix_uniform(s); }
 }  // namespace
 
 std::map<std::string, Eigen::Isometry3d> RobotGeometry::link_poses(const std::vector<double>& q) const {
-    if (q.size() != joints.size()) throw std::invalid_argument("link_poses: " + std::to_string(q.size()) + " values for " +
-                                                               std::to_string(joints.size()) + " joints");
+    if (q.size() != joints.size())
+        throw std::invalid_argument("link_poses: " + std::to_string(q.size()) + " values for " +
+                                    std::to_string(joints.size()) + " joints");
     std::map<std::string, double> value;
-    for (size_t k = 0; k < joints.size(); ++k) value[joints[k]] = q[k];
+    for (size_t k = 0; k < joints.size(); ++k)
+        value[joints[k]] = q[k];
     std::vector<Eigen::Isometry3d> T(nodes.size());
     std::map<std::string, Eigen::Isometry3d> out;
     for (size_t k = 0; k < nodes.size(); ++k) {
@@ -45,13 +48,16 @@ std::map<std::string, Eigen::Isometry3d> RobotGeometry::link_poses(const std::ve
         Eigen::Isometry3d m = parent * n.origin;
         if (n.type != 0) {
             double v = 0;
-            if (n.input >= 0) v = q[size_t(n.input)];
+            if (n.input >= 0)
+                v = q[size_t(n.input)];
             else if (!n.mimic.empty()) {
                 auto it = value.find(n.mimic);
                 v = n.multiplier * (it == value.end() ? 0.0 : it->second) + n.offset;
             }
-            if (n.type == 1) m.rotate(Eigen::AngleAxisd(v, n.axis));
-            else m.translate(v * n.axis);
+            if (n.type == 1)
+                m.rotate(Eigen::AngleAxisd(v, n.axis));
+            else
+                m.translate(v * n.axis);
         }
         T[k] = m;
         out[n.link] = m;
@@ -61,7 +67,8 @@ std::map<std::string, Eigen::Isometry3d> RobotGeometry::link_poses(const std::ve
 
 std::vector<std::string> collision_mesh_files(const std::string& path) {
     std::vector<std::string> files;
-    for (const auto& m : robots::collision_meshes(path)) files.push_back(m.path);
+    for (const auto& m : robots::collision_meshes(path))
+        files.push_back(m.path);
     return files;
 }
 
@@ -79,16 +86,25 @@ RobotGeometry::Node tree_node(const std::string& path, const urdf::LinkConstShar
     n.parent = parent;
     n.origin = to_iso(j->parent_to_joint_origin_transform);
     switch (j->type) {
-        case urdf::Joint::FIXED: n.type = 0; break;
+        case urdf::Joint::FIXED:
+            n.type = 0;
+            break;
         case urdf::Joint::REVOLUTE:
-        case urdf::Joint::CONTINUOUS: n.type = 1; break;
-        case urdf::Joint::PRISMATIC: n.type = 2; break;
+        case urdf::Joint::CONTINUOUS:
+            n.type = 1;
+            break;
+        case urdf::Joint::PRISMATIC:
+            n.type = 2;
+            break;
         default:
-            throw robots::UrdfError(path + ": joint '" + j->name + "': unsupported type (floating and planar joints have no limits to sample)");
+            throw robots::UrdfError(path + ": joint '" + j->name +
+                                    "': unsupported type (floating and planar joints have no limits to sample)");
     }
-    if (n.type == 0) return n;
+    if (n.type == 0)
+        return n;
     V axis(j->axis.x, j->axis.y, j->axis.z);
-    if (axis.norm() < 1e-12) throw robots::UrdfError(path + ": joint '" + j->name + "': zero axis");
+    if (axis.norm() < 1e-12)
+        throw robots::UrdfError(path + ": joint '" + j->name + "': zero axis");
     n.axis = axis.normalized();
     moves = true;
     if (j->mimic) {
@@ -103,7 +119,8 @@ RobotGeometry::Node tree_node(const std::string& path, const urdf::LinkConstShar
         g.lower.push_back(-kPi);
         g.upper.push_back(kPi);
     } else {
-        if (!j->limits) throw robots::UrdfError(path + ": joint '" + j->name + "': no <limit>");
+        if (!j->limits)
+            throw robots::UrdfError(path + ": joint '" + j->name + "': no <limit>");
         g.lower.push_back(j->limits->lower);
         g.upper.push_back(j->limits->upper);
     }
@@ -115,14 +132,16 @@ RobotGeometry::Node tree_node(const std::string& path, const urdf::LinkConstShar
 void walk_tree(const std::string& path, const urdf::LinkConstSharedPtr& root, RobotGeometry& g,
                std::vector<urdf::LinkConstSharedPtr>& link_of, std::vector<bool>& moves) {
     std::vector<std::pair<urdf::LinkConstSharedPtr, int>> queue;
-    for (const auto& c : root->child_links) queue.emplace_back(c, -1);
+    for (const auto& c : root->child_links)
+        queue.emplace_back(c, -1);
     for (size_t qi = 0; qi < queue.size(); ++qi) {
         const auto [l, parent] = queue[qi];
         bool m = parent >= 0 && moves[size_t(parent)];
         g.nodes.push_back(tree_node(path, l, parent, m, g));
         moves.push_back(m);
         link_of.push_back(l);
-        for (const auto& c : l->child_links) queue.emplace_back(c, int(g.nodes.size() - 1));
+        for (const auto& c : l->child_links)
+            queue.emplace_back(c, int(g.nodes.size() - 1));
     }
 }
 
@@ -136,7 +155,8 @@ std::vector<V> mesh_samples(const std::string& path, const std::string& link, co
     } catch (const MeshError& e) {
         throw MeshError(path + ": link '" + link + "': " + e.what());
     }
-    for (V& x : mesh.v) x = x.cwiseProduct(V(me.scale.x, me.scale.y, me.scale.z));
+    for (V& x : mesh.v)
+        x = x.cwiseProduct(V(me.scale.x, me.scale.y, me.scale.z));
     const MeshCheck chk = check_mesh(mesh);
     if (!chk.closed())
         warnings.push_back(link + ": mesh " + file + " is not closed (" + std::to_string(chk.open_edges) + " open, " +
@@ -148,7 +168,8 @@ std::vector<V> mesh_samples(const std::string& path, const std::string& link, co
     } catch (const MeshError& e) {
         throw MeshError(file + " (link '" + link + "'): " + e.what());
     }
-    what = "mesh " + file + " (" + std::to_string(mesh.f.size()) + " triangles, " + (chk.closed() ? "closed" : "open") + ")";
+    what = "mesh " + file + " (" + std::to_string(mesh.f.size()) + " triangles, " + (chk.closed() ? "closed" : "open") +
+           ")";
     return pts;
 }
 
@@ -185,14 +206,16 @@ LinkGeometry link_geometry(const std::string& path, const urdf::LinkConstSharedP
     LinkGeometry lg;
     lg.link = l->name;
     for (const auto& col : cols) {
-        if (!col->geometry) throw robots::UrdfError(path + ": link '" + l->name + "': a <collision> without geometry");
+        if (!col->geometry)
+            throw robots::UrdfError(path + ": link '" + l->name + "': a <collision> without geometry");
         const Eigen::Isometry3d T = to_iso(col->origin);
         double delta = 0;
         std::string what;
         std::vector<V> pts = shape_samples(path, l->name, *col->geometry, d, delta, what, warnings);
         if (pts.empty())
             throw robots::UrdfError(path + ": link '" + l->name + "': its " + what + " gives no sample points");
-        for (V& x : pts) x = T * x;
+        for (V& x : pts)
+            x = T * x;
         lg.samples.insert(lg.samples.end(), pts.begin(), pts.end());
         lg.delta = std::max(lg.delta, delta);
         lg.shapes.push_back(what);
@@ -205,7 +228,8 @@ LinkGeometry link_geometry(const std::string& path, const urdf::LinkConstSharedP
 RobotGeometry load_robot_geometry(const std::string& path, const std::string& base, const Density& d) {
     const urdf::ModelInterfaceSharedPtr model = robots::load_urdf(path);
     const urdf::LinkConstSharedPtr root = model->getLink(base);
-    if (!root) throw robots::UrdfError(path + ": base link '" + base + "' not in the model");
+    if (!root)
+        throw robots::UrdfError(path + ": base link '" + base + "' not in the model");
     RobotGeometry g;
     g.file = path;
     g.base = base;
@@ -214,15 +238,18 @@ RobotGeometry load_robot_geometry(const std::string& path, const std::string& ba
     walk_tree(path, root, g, link_of, moves);
     // Collision geometry per link (the base itself is static).
     auto add_static = [&](const urdf::LinkConstSharedPtr& l) {
-        if (!l->collision_array.empty() || l->collision) g.static_links.push_back(l->name);
+        if (!l->collision_array.empty() || l->collision)
+            g.static_links.push_back(l->name);
     };
     add_static(root);
     for (size_t k = 0; k < g.nodes.size(); ++k) {
         const urdf::LinkConstSharedPtr& l = link_of[k];
         std::vector<urdf::CollisionSharedPtr> cols = l->collision_array;
-        if (cols.empty() && l->collision) cols.push_back(l->collision);
+        if (cols.empty() && l->collision)
+            cols.push_back(l->collision);
         if (!moves[k]) {
-            if (!cols.empty()) add_static(l);
+            if (!cols.empty())
+                add_static(l);
             continue;
         }
         // A moving link with a body (visual geometry) must have collision
@@ -239,15 +266,18 @@ RobotGeometry load_robot_geometry(const std::string& path, const std::string& ba
         g.samples += lg.samples.size();
         g.links.push_back(std::move(lg));
     }
-    if (g.links.empty()) throw robots::UrdfError(path + ": no moving link below '" + base + "' has collision geometry");
+    if (g.links.empty())
+        throw robots::UrdfError(path + ": no moving link below '" + base + "' has collision geometry");
     return g;
 }
 
-std::vector<V> keypoint_positions(const std::map<std::string, Eigen::Isometry3d>& poses, const std::vector<robots::UrdfKeypoint>& kps) {
+std::vector<V> keypoint_positions(const std::map<std::string, Eigen::Isometry3d>& poses,
+                                  const std::vector<robots::UrdfKeypoint>& kps) {
     std::vector<V> out;
     for (const auto& k : kps) {
         auto it = poses.find(k.link);
-        if (it == poses.end()) throw robots::UrdfError("keypoint " + k.name + ": link '" + k.link + "' is not below the base");
+        if (it == poses.end())
+            throw robots::UrdfError("keypoint " + k.name + ": link '" + k.link + "' is not below the base");
         out.push_back(it->second * V(k.offset_m[0], k.offset_m[1], k.offset_m[2]));
     }
     return out;
@@ -261,9 +291,11 @@ std::vector<double> draw_joints(const RobotGeometry& g, uint64_t& s, bool zero) 
 }
 
 Coverage urdf_coverage(const RobotGeometry& g, const std::vector<robots::UrdfKeypoint>& kps, int poses, uint64_t seed) {
-    if (poses < 1) throw std::invalid_argument("poses must be >= 1");
+    if (poses < 1)
+        throw std::invalid_argument("poses must be >= 1");
     Coverage c;
-    for (const auto& k : kps) c.names.push_back(k.name);
+    for (const auto& k : kps)
+        c.names.push_back(k.name);
     uint64_t s = seed * 0x2545F4914F6CDD1Dull + 7;
     for (int p = 0; p < poses; ++p) {
         const auto T = g.link_poses(draw_joints(g, s, p == 0));
@@ -272,7 +304,8 @@ Coverage urdf_coverage(const RobotGeometry& g, const std::vector<robots::UrdfKey
             // Distances in the link frame: move the keypoints there.
             const Eigen::Isometry3d inv = T.at(lg.link).inverse();
             std::vector<V> local;
-            for (const V& x : world) local.push_back(inv * x);
+            for (const V& x : world)
+                local.push_back(inv * x);
             accumulate(lg.samples, local, lg.delta, double(p), c);
         }
         ++c.poses;

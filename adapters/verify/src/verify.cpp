@@ -40,7 +40,8 @@ void robot_keypoints(const config::CellConfig& cc, sim::SplitMix64& g, ssm_robot
         if (ssm_chain_forward(cc.chain.get(), q.data(), q.size(), r.kp, SSM_MAX_ROBOT_KEYPOINTS) != SSM_OK)
             throw std::runtime_error("verify: the kernel refuses the configured chain");
     } else {
-        for (uint32_t j = 0; j < cc.kernel->n_robot; ++j) r.kp[j] = {g.uniform() - 0.5, g.uniform() - 0.5, g.uniform() - 0.5};
+        for (uint32_t j = 0; j < cc.kernel->n_robot; ++j)
+            r.kp[j] = {g.uniform() - 0.5, g.uniform() - 0.5, g.uniform() - 0.5};
     }
 }
 
@@ -48,9 +49,11 @@ void robot_keypoints(const config::CellConfig& cc, sim::SplitMix64& g, ssm_robot
 double clear_distance(const ssm_config& c) {
     double far = 0.0;
     for (uint32_t i = 0; i < c.n_human; ++i)
-        for (uint32_t j = 0; j < c.n_robot; ++j) far = std::max(far, double(ref::s_d_red(c, i, j)));
+        for (uint32_t j = 0; j < c.n_robot; ++j)
+            far = std::max(far, double(ref::s_d_red(c, i, j)));
     double path = 0.0;
-    for (uint32_t k = 0; k < c.n_limbs; ++k) path += c.limbs[k].max_length_m;
+    for (uint32_t k = 0; k < c.n_limbs; ++k)
+        path += c.limbs[k].max_length_m;
     return far + (path + 0.2);  // as far += path + 0.2
 }
 
@@ -73,7 +76,8 @@ Scene make_scene(const config::CellConfig& cc, sim::SplitMix64& g) {
     // the longest skeleton path, for keypoints that end up missing).
     const double far = clear_distance(c);
     Eigen::Vector3d centre(0, 0, 0);
-    for (uint32_t j = 0; j < c.n_robot; ++j) centre += Eigen::Vector3d(s.r->kp[j].x_m, s.r->kp[j].y_m, s.r->kp[j].z_m);
+    for (uint32_t j = 0; j < c.n_robot; ++j)
+        centre += Eigen::Vector3d(s.r->kp[j].x_m, s.r->kp[j].y_m, s.r->kp[j].z_m);
     centre /= double(c.n_robot);
     double reach = 0.0;
     for (uint32_t j = 0; j < c.n_robot; ++j)
@@ -92,12 +96,14 @@ Scene make_scene(const config::CellConfig& cc, sim::SplitMix64& g) {
             k.p = {at.x(), at.y(), at.z()};
             k.valid = g.uniform() < 0.97 ? 1u : 0u;
             k.confidence = c.min_confidence + (1.0 - c.min_confidence) * g.uniform();
-            if (g.uniform() < 0.02) k.confidence = c.min_confidence * g.uniform();  // below the threshold: missing
+            if (g.uniform() < 0.02)
+                k.confidence = c.min_confidence * g.uniform();  // below the threshold: missing
             s.valid += k.valid;
         }
     const int near = 1 + int(g.next() % 2);
     for (int q = 0; q < near; ++q) {
-        const uint32_t p = uint32_t(g.next() % s.h->n_persons), i = uint32_t(g.next() % c.n_human), j = uint32_t(g.next() % c.n_robot);
+        const uint32_t p = uint32_t(g.next() % s.h->n_persons), i = uint32_t(g.next() % c.n_human),
+                       j = uint32_t(g.next() % c.n_robot);
         const bool red = (g.next() & 1u) != 0u;
         const double thr = double(red ? ref::s_d_red(c, i, j) : ref::s_d(c, i, j));
         const double d = std::max(0.0, thr + 0.03 * g.normal());
@@ -117,18 +123,21 @@ std::string frame_line(const config::CellConfig& cc, const Scene& s) {
         nlohmann::json kp = nlohmann::json::object();
         for (uint32_t i = 0; i < cc.kernel->n_human; ++i) {
             const ssm_human_keypoint& k = s.h->persons[p].kp[i];
-            if (k.valid) kp[cc.human[i]] = {k.p.x_m, k.p.y_m, k.p.z_m, k.confidence};
+            if (k.valid)
+                kp[cc.human[i]] = {k.p.x_m, k.p.y_m, k.p.z_m, k.confidence};
         }
         f["persons"].push_back({{"keypoints", kp}});
     }
     nlohmann::json r = nlohmann::json::object();
-    for (uint32_t j = 0; j < cc.kernel->n_robot; ++j) r[cc.robot[j]] = {s.r->kp[j].x_m, s.r->kp[j].y_m, s.r->kp[j].z_m};
+    for (uint32_t j = 0; j < cc.kernel->n_robot; ++j)
+        r[cc.robot[j]] = {s.r->kp[j].x_m, s.r->kp[j].y_m, s.r->kp[j].z_m};
     f["robot"] = {{"keypoints", r}};
     return f.dump();
 }
 
 void report(std::ostream& progress, const std::string& name, size_t k, size_t n) {
-    if (n >= 10 && (k + 1) % (n / 10) == 0) progress << "ssm verify: " << name << " " << (k + 1) << "/" << n << "\n";
+    if (n >= 10 && (k + 1) % (n / 10) == 0)
+        progress << "ssm verify: " << name << " " << (k + 1) << "/" << n << "\n";
 }
 
 }  // namespace
@@ -138,10 +147,12 @@ Outcome kernel_decide(const ssm_config& c, const ssm_human_input& h, const ssm_r
     ssm_config fresh = c;
     fresh.hysteresis_m = 0.0;  // the data mode does not depend on the resume policy
     fresh.hold_s = 0.0;
-    if (ssm_monitor_init(mon.get(), &fresh, nullptr) != SSM_OK) throw std::runtime_error("verify: kernel refused the configuration");
+    if (ssm_monitor_init(mon.get(), &fresh, nullptr) != SSM_OK)
+        throw std::runtime_error("verify: kernel refused the configuration");
     ssm_decision d;
     d.struct_size = sizeof d;
-    if (ssm_monitor_step(mon.get(), &h, &r, kNow, &d) != SSM_OK) throw std::runtime_error("verify: kernel step failed");
+    if (ssm_monitor_step(mon.get(), &h, &r, kNow, &d) != SSM_OK)
+        throw std::runtime_error("verify: kernel step failed");
     return {d.raw_mode, d.faults, d.speed_fraction};
 }
 
@@ -187,7 +198,8 @@ CheckResult check_kernel_reference(const config::CellConfig& cc, size_t cases, u
             if (s.valid < best_size) {
                 best_size = s.valid;
                 r.counterexample = frame_line(cc, s);
-                r.message = std::string("case ") + std::to_string(k) + ": " + cmp.text + (cmp.less_severe ? " (kernel LESS severe)" : "");
+                r.message = std::string("case ") + std::to_string(k) + ": " + cmp.text +
+                            (cmp.less_severe ? " (kernel LESS severe)" : "");
             }
         }
         report(progress, r.name, k, cases);
@@ -214,11 +226,18 @@ CheckResult check_fail_safe(const config::CellConfig& cc, size_t cases, uint64_t
         ssm_human_keypoint& hk = s.h->persons[g.next() % s.h->n_persons].kp[g.next() % c.n_human];
         ssm_vec3& rk = s.r->kp[g.next() % c.n_robot];
         if (g.next() & 1u) {
-            slots[0] = &hk.p.x_m; slots[1] = &hk.p.y_m; slots[2] = &hk.p.z_m; slots[3] = &hk.confidence;
+            slots[0] = &hk.p.x_m;
+            slots[1] = &hk.p.y_m;
+            slots[2] = &hk.p.z_m;
+            slots[3] = &hk.confidence;
         } else {
-            slots[0] = &rk.x_m; slots[1] = &rk.y_m; slots[2] = &rk.z_m; slots[3] = &rk.x_m;
+            slots[0] = &rk.x_m;
+            slots[1] = &rk.y_m;
+            slots[2] = &rk.z_m;
+            slots[3] = &rk.x_m;
         }
-        *slots[g.next() % 4] = (g.next() & 1u) ? std::numeric_limits<double>::quiet_NaN() : -std::numeric_limits<double>::infinity();
+        *slots[g.next() % 4] =
+            (g.next() & 1u) ? std::numeric_limits<double>::quiet_NaN() : -std::numeric_limits<double>::infinity();
         const Outcome got = decide(c, *s.h, *s.r);
         if (got.raw_mode != SSM_MODE_STOP || (got.faults & SSM_FAULT_NONFINITE) == 0u) {
             ++failures;
@@ -226,7 +245,8 @@ CheckResult check_fail_safe(const config::CellConfig& cc, size_t cases, uint64_t
         }
         report(progress, r.name, k, cases);
     }
-    if (failures) r.status = "FAIL";
+    if (failures)
+        r.status = "FAIL";
     r.seconds = since(t0);
     return r;
 }
@@ -242,7 +262,8 @@ std::vector<double> random_joints(const ssm_chain& chain, sim::SplitMix64& g) {
 // 3. The kernel's forward kinematics against the Eigen reference.
 CheckResult check_fk(const config::CellConfig& cc, size_t cases, uint64_t seed) {
     CheckResult r{"kernel-fk", "SKIP", 0, seed + 2, "no kinematic chain in the configuration", "", 0};
-    if (!cc.chain) return r;
+    if (!cc.chain)
+        return r;
     const auto t0 = Clock::now();
     r.status = "PASS";
     r.cases = cases;
@@ -260,7 +281,8 @@ CheckResult check_fk(const config::CellConfig& cc, size_t cases, uint64_t seed) 
         for (size_t j = 0; j < got.size(); ++j)
             worst = std::max(worst, (Eigen::Vector3d(got[j].x_m, got[j].y_m, got[j].z_m) - want[j]).norm());
     }
-    if (worst > 1e-9) r.status = "FAIL";
+    if (worst > 1e-9)
+        r.status = "FAIL";
     char b[96];
     std::snprintf(b, sizeof b, "largest difference %.2e m (tolerance 1e-9 m)", worst);
     r.message = b;
@@ -272,12 +294,14 @@ CheckResult check_fk(const config::CellConfig& cc, size_t cases, uint64_t seed) 
 CheckResult check_iso(const config::CellConfig& cc) {
     const ssm_config& c = *cc.kernel;
     CheckResult r{"iso15066-thresholds", "SKIP", 0, 0, "S_p and S_p_red are given directly", "", 0};
-    if (!cc.iso_params) return r;
+    if (!cc.iso_params)
+        return r;
     const config::IsoResult again = config::derive_iso15066(*cc.iso_params);
     r.cases = 1;
     r.status = again.s_p_m == c.s_p_m && again.s_p_red_m == c.s_p_red_m ? "PASS" : "FAIL";
-    r.message = "S_p " + std::to_string(c.s_p_m) + " m, S_p_red " + std::to_string(c.s_p_red_m) + " m; from the parameters " +
-                std::to_string(again.s_p_m) + " m, " + std::to_string(again.s_p_red_m) + " m";
+    r.message = "S_p " + std::to_string(c.s_p_m) + " m, S_p_red " + std::to_string(c.s_p_red_m) +
+                " m; from the parameters " + std::to_string(again.s_p_m) + " m, " + std::to_string(again.s_p_red_m) +
+                " m";
     return r;
 }
 
@@ -300,7 +324,11 @@ std::string joint_text(const std::vector<std::string>& names, const std::vector<
 class CoverageCheck {
 public:
     CoverageCheck(const config::CellConfig& cc, size_t cases, uint64_t seed, std::ostream& progress)
-        : cc_(cc), c_(*cc.kernel), seed_(seed), progress_(progress), g_(seed + 3),
+        : cc_(cc),
+          c_(*cc.kernel),
+          seed_(seed),
+          progress_(progress),
+          g_(seed + 3),
           poses_(std::max<size_t>(1, std::min<size_t>(cases, 300))) {}
 
     CheckResult run() {
@@ -328,16 +356,19 @@ private:
                   const std::vector<std::string>& kp_names, const std::function<std::string()>& what,
                   const std::string& where) {
         const double e = sim::coverage_excess(x, kps, coef);
-        if (e <= worst_) return;
+        if (e <= worst_)
+            return;
         worst_ = e;
         size_t near = 0;
         for (size_t k = 1; k < kps.size(); ++k)
-            if ((x - kps[k]).norm() < (x - kps[near]).norm()) near = k;
+            if ((x - kps[k]).norm() < (x - kps[near]).norm())
+                near = k;
         char t[400];
         std::snprintf(t, sizeof t,
                       "point (%.4f, %.4f, %.4f) m %s is %.4f m from its nearest keypoint %s, whose coefficient is "
                       "%.4f m; no keypoint covers it (short by %.4f m)",
-                      x.x(), x.y(), x.z(), where.c_str(), (x - kps[near]).norm(), kp_names[near].c_str(), coef[near], e);
+                      x.x(), x.y(), x.z(), where.c_str(), (x - kps[near]).norm(), kp_names[near].c_str(), coef[near],
+                      e);
         worst_text_ = what() + ": " + t;
     }
 
@@ -356,7 +387,8 @@ private:
                 }
             }
             for (const Eigen::Vector3d& x : pts)
-                consider(x, b.keypoints, coef, kp_names, [&] { return what; }, "on " + part.name);
+                consider(
+                    x, b.keypoints, coef, kp_names, [&] { return what; }, "on " + part.name);
         }
     }
 
@@ -367,14 +399,17 @@ private:
             return;
         }
         std::vector<double> coef;
-        for (const std::string& n : sim::coco18_names()) coef.push_back(c_.h_compen_m[cc_.human_index(n)]);
+        for (const std::string& n : sim::coco18_names())
+            coef.push_back(c_.h_compen_m[cc_.human_index(n)]);
         for (size_t k = 0; k < poses_; ++k) {
             const uint64_t sd = g_.next() % 1000000;
             const sim::Script sc = sim::random_script(sd);
             const double t = g_.uniform() * sc.duration;
             char what[96];
-            std::snprintf(what, sizeof what, "human body model at pose random:%llu t=%.3f s", (unsigned long long)sd, t);
-            check_body(sim::human_body(sim::HumanDims{}, sim::pose_at(sc, t), sc.floor_z), coef, what, sim::coco18_names());
+            std::snprintf(what, sizeof what, "human body model at pose random:%llu t=%.3f s", (unsigned long long)sd,
+                          t);
+            check_body(sim::human_body(sim::HumanDims{}, sim::pose_at(sc, t), sc.floor_z), coef, what,
+                       sim::coco18_names());
             report(progress_, "compensation-coverage (human)", k, poses_);
         }
         checked_.push_back("human body model (" + std::to_string(poses_) + " poses)");
@@ -413,7 +448,8 @@ private:
             for (const sim::LinkGeometry& lg : geo.links) {
                 const Eigen::Isometry3d& L = T.at(lg.link);
                 const std::string where = "(base frame) of link " + lg.link;
-                for (const Eigen::Vector3d& x0 : lg.samples) consider(L * x0, kp, coef, cc_.robot, at_q, where);
+                for (const Eigen::Vector3d& x0 : lg.samples)
+                    consider(L * x0, kp, coef, cc_.robot, at_q, where);
             }
             report(progress_, "compensation-coverage (robot)", k, poses_);
         }
@@ -421,7 +457,8 @@ private:
                            std::to_string(poses_) + " joint configurations)");
         if (!geo.static_links.empty()) {
             std::string sl;
-            for (const auto& l : geo.static_links) sl += (sl.empty() ? "" : ", ") + l;
+            for (const auto& l : geo.static_links)
+                sl += (sl.empty() ? "" : ", ") + l;
             skipped_.push_back("static links " + sl + " (fixed to the base)");
         }
     }
@@ -436,14 +473,19 @@ private:
             r.status = worst_ > 1e-9 ? "FAIL" : "PASS";
             r.cases = poses_ * checked_.size();
             std::string m;
-            for (const auto& x : checked_) m += (m.empty() ? "" : "; ") + x;
+            for (const auto& x : checked_)
+                m += (m.empty() ? "" : "; ") + x;
             char b[96];
-            std::snprintf(b, sizeof b, "; worst point %.4f m %s its cover", std::abs(worst_), worst_ > 0 ? "outside" : "inside");
+            std::snprintf(b, sizeof b, "; worst point %.4f m %s its cover", std::abs(worst_),
+                          worst_ > 0 ? "outside" : "inside");
             r.message = "checked " + m + b;
-            for (const auto& x : skipped_) r.message += "; not checked: " + x;
-            if (worst_ > 1e-9) r.counterexample = worst_text_;
+            for (const auto& x : skipped_)
+                r.message += "; not checked: " + x;
+            if (worst_ > 1e-9)
+                r.counterexample = worst_text_;
         } else {
-            for (const auto& x : skipped_) r.message += (r.message.empty() ? "" : "; ") + x;
+            for (const auto& x : skipped_)
+                r.message += (r.message.empty() ? "" : "; ") + x;
         }
         return r;
     }
@@ -464,19 +506,26 @@ private:
 
 std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, uint64_t seed, const DecideFn& decide,
                                     std::ostream& progress) {
-    return {check_kernel_reference(cc, cases, seed, decide, progress), check_fail_safe(cc, cases, seed, decide, progress),
-            check_fk(cc, cases, seed), check_iso(cc), CoverageCheck(cc, cases, seed, progress).run()};
+    return {check_kernel_reference(cc, cases, seed, decide, progress),
+            check_fail_safe(cc, cases, seed, decide, progress), check_fk(cc, cases, seed), check_iso(cc),
+            CoverageCheck(cc, cases, seed, progress).run()};
 }
 
-std::string junit_xml(const std::vector<CheckResult>& results, const std::string& config, const std::string& config_hash) {
+std::string junit_xml(const std::vector<CheckResult>& results, const std::string& config,
+                      const std::string& config_hash) {
     auto esc = [](const std::string& s) {
         std::string o;
         for (char ch : s) {
-            if (ch == '<') o += "&lt;";
-            else if (ch == '>') o += "&gt;";
-            else if (ch == '&') o += "&amp;";
-            else if (ch == '"') o += "&quot;";
-            else o += ch;
+            if (ch == '<')
+                o += "&lt;";
+            else if (ch == '>')
+                o += "&gt;";
+            else if (ch == '&')
+                o += "&amp;";
+            else if (ch == '"')
+                o += "&quot;";
+            else
+                o += ch;
         }
         return o;
     };
@@ -489,12 +538,12 @@ std::string junit_xml(const std::vector<CheckResult>& results, const std::string
     x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"ssm verify\" tests=\"" << results.size()
       << "\" failures=\"" << fail << "\" skipped=\"" << skip << "\">\n";
     if (!config_hash.empty())
-        x << "  <properties><property name=\"config\" value=\"" << esc(config) << "\"/><property name=\"config_hash\" value=\""
-          << esc(config_hash) << "\"/></properties>\n";
+        x << "  <properties><property name=\"config\" value=\"" << esc(config)
+          << "\"/><property name=\"config_hash\" value=\"" << esc(config_hash) << "\"/></properties>\n";
     for (const auto& r : results) {
         x << "  <testcase classname=\"ssm.verify\" name=\"" << esc(r.name) << "\" time=\"" << r.seconds << "\">\n";
-        x << "    <properties><property name=\"cases\" value=\"" << r.cases << "\"/><property name=\"seed\" value=\"" << r.seed
-          << "\"/></properties>\n";
+        x << "    <properties><property name=\"cases\" value=\"" << r.cases << "\"/><property name=\"seed\" value=\""
+          << r.seed << "\"/></properties>\n";
         if (r.status == "FAIL")
             x << "    <failure message=\"" << esc(r.message) << "\">" << esc(r.counterexample) << "</failure>\n";
         else if (r.status == "SKIP")

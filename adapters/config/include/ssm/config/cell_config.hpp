@@ -25,22 +25,22 @@ public:
 };
 
 struct CellConfig {
-    std::string file;                  // as given
+    std::string file;  // as given
     std::string name;
-    std::string keypoint_set;          // "COCO18", "BODY25" or "custom"
-    std::vector<std::string> human;    // human type names, kernel index order
-    std::vector<std::string> robot;    // robot keypoint names, kernel index order
+    std::string keypoint_set;            // "COCO18", "BODY25" or "custom"
+    std::vector<std::string> human;      // human type names, kernel index order
+    std::vector<std::string> robot;      // robot keypoint names, kernel index order
     std::shared_ptr<ssm_config> kernel;  // validated by ssm_config_validate
-    std::shared_ptr<ssm_chain> chain;  // when the robot keypoints come from joint values (validated)
+    std::shared_ptr<ssm_chain> chain;    // when the robot keypoints come from joint values (validated)
     std::string chain_name;
-    std::vector<std::string> joint_names;  // chain order
+    std::vector<std::string> joint_names;     // chain order
     std::shared_ptr<robots::UrdfChain> urdf;  // when the chain comes from a URDF (mimic joints filled by the adapter)
     std::string urdf_path;                    // that URDF, resolved against the configuration's folder
     std::optional<IsoParams> iso_params;
-    std::optional<IsoResult> iso;      // when S_p came from ISO/TS 15066 terms
-    std::string canonical;             // canonical JSON text (sorted keys, numbers as doubles)
-    std::string hash;                  // SHA-256 of `canonical`, then "\n" + `referenced` when not empty
-    std::string referenced;            // "file URI sha256:H" / "mesh URI sha256:H" lines of the referenced files
+    std::optional<IsoResult> iso;  // when S_p came from ISO/TS 15066 terms
+    std::string canonical;         // canonical JSON text (sorted keys, numbers as doubles)
+    std::string hash;              // SHA-256 of `canonical`, then "\n" + `referenced` when not empty
+    std::string referenced;        // "file URI sha256:H" / "mesh URI sha256:H" lines of the referenced files
 
     int human_index(const std::string& n) const;  // -1 when unknown
     int robot_index(const std::string& n) const;

@@ -17,13 +17,13 @@ struct StopSample {
 };
 
 struct IsoParams {
-    std::optional<double> v_h;            // human approach speed, m/s (> 0); default ISO 13855
-    double v_r = 0.0;                     // robot speed towards the human at full speed, m/s
-    std::optional<double> v_r_reduced;    // at reduced speed; default 0.5 * v_r
-    double T_r = 0.0;                     // reaction time of the robot system, s
-    double sensing_latency = 0.0;         // exposure + pose estimation + transport, s (added to T_r)
-    std::optional<double> deceleration;   // constant braking deceleration, m/s^2
-    std::optional<double> T_s;            // stopping time at full speed, s
+    std::optional<double> v_h;                        // human approach speed, m/s (> 0); default ISO 13855
+    double v_r = 0.0;                                 // robot speed towards the human at full speed, m/s
+    std::optional<double> v_r_reduced;                // at reduced speed; default 0.5 * v_r
+    double T_r = 0.0;                                 // reaction time of the robot system, s
+    double sensing_latency = 0.0;                     // exposure + pose estimation + transport, s (added to T_r)
+    std::optional<double> deceleration;               // constant braking deceleration, m/s^2
+    std::optional<double> T_s;                        // stopping time at full speed, s
     std::optional<double> stopping_distance;          // at full speed, m
     std::optional<double> T_s_reduced;                // at reduced speed, s
     std::optional<double> stopping_distance_reduced;  // at reduced speed, m
@@ -31,9 +31,9 @@ struct IsoParams {
     // increasing, the last at least v_r; time and distance never decreasing
     // with speed. A speed v uses the first sample at or above v (ASM-10).
     std::vector<StopSample> stopping_table;
-    double C = 0.0;                       // intrusion distance (ISO 13855), m
-    double Z_d = 0.0;                     // human position uncertainty of the sensing, m
-    double Z_r = 0.0;                     // robot position uncertainty, m
+    double C = 0.0;    // intrusion distance (ISO 13855), m
+    double Z_d = 0.0;  // human position uncertainty of the sensing, m
+    double Z_r = 0.0;  // robot position uncertainty, m
 };
 
 struct IsoTerms {
@@ -45,12 +45,12 @@ struct IsoTerms {
 };
 
 struct IsoResult {
-    IsoTerms full;     // at full speed: S_p(v_r)
-    IsoTerms reduced;  // at reduced speed: S_p(v_r_reduced)
-    double slow_time_s = 0;      // time for the robot to slow from v_r to v_r_reduced
-    double transient_m = 0;      // v_h * slow_time_s
-    double s_p_m = 0;            // kernel stop threshold = reduced.S_p
-    double s_p_red_m = 0;        // kernel reduced-speed threshold
+    IsoTerms full;           // at full speed: S_p(v_r)
+    IsoTerms reduced;        // at reduced speed: S_p(v_r_reduced)
+    double slow_time_s = 0;  // time for the robot to slow from v_r to v_r_reduced
+    double transient_m = 0;  // v_h * slow_time_s
+    double s_p_m = 0;        // kernel stop threshold = reduced.S_p
+    double s_p_red_m = 0;    // kernel reduced-speed threshold
     std::string s_p_red_rule;
 };
 

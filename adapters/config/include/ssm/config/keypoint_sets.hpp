@@ -14,10 +14,10 @@ struct LimbSpec {
 };
 
 struct KeypointSet {
-    std::string name;                                      // "COCO18", "BODY25" or "custom"
-    std::vector<std::string> names;                        // in the estimator's order
+    std::string name;                                        // "COCO18", "BODY25" or "custom"
+    std::vector<std::string> names;                          // in the estimator's order
     std::map<std::string, std::vector<std::string>> groups;  // built-in groups
-    std::vector<LimbSpec> default_limbs;                   // empty for custom sets
+    std::vector<LimbSpec> default_limbs;                     // empty for custom sets
 };
 
 // Returns false when `name` is not a built-in set.

@@ -44,9 +44,11 @@ std::optional<Eigen::Vector2d> project(const Intrinsics& in, const Eigen::Vector
 std::optional<Eigen::Vector3d> deproject(const Intrinsics& in, double u, double v, double z);
 
 // Loaders; errors name the file and the field.
-Intrinsics load_rs2_json(const std::string& path);       // {"width", "height", "ppx", "ppy", "fx", "fy", "model", "coeffs", "depth_scale"}
-Intrinsics load_opencv_filestorage(const std::string& path);  // camera_matrix / distortion_coefficients (any case), image_width/height
-Intrinsics load_ros_camera_info(const std::string& path);     // .yaml or .ini (camera_calibration_parsers)
-Intrinsics load_intrinsics(const std::string& path);          // by content and extension
+Intrinsics load_rs2_json(
+    const std::string& path);  // {"width", "height", "ppx", "ppy", "fx", "fy", "model", "coeffs", "depth_scale"}
+Intrinsics load_opencv_filestorage(
+    const std::string& path);  // camera_matrix / distortion_coefficients (any case), image_width/height
+Intrinsics load_ros_camera_info(const std::string& path);  // .yaml or .ini (camera_calibration_parsers)
+Intrinsics load_intrinsics(const std::string& path);       // by content and extension
 
 }  // namespace ssm::perception

@@ -16,10 +16,10 @@
 namespace ssm::perception {
 
 struct SessionFrame {
-    double t = 0;             // capture time, s
-    std::string keypoints;    // OpenPose JSON (paths absolute after loading)
-    std::string depth;        // 16-bit PNG aligned to colour
-    std::string color;        // optional
+    double t = 0;           // capture time, s
+    std::string keypoints;  // OpenPose JSON (paths absolute after loading)
+    std::string depth;      // 16-bit PNG aligned to colour
+    std::string color;      // optional
 };
 
 struct Session {
@@ -29,7 +29,7 @@ struct Session {
     CameraToRobot calibration;
     LiftParams lift;
     std::vector<SessionFrame> frames;
-    std::string joints;       // optional joint log (CSV or JSON lines)
+    std::string joints;        // optional joint log (CSV or JSON lines)
     std::string ground_truth;  // simulated sessions: the ground-truth JSON lines (empty: none)
 };
 
@@ -70,8 +70,8 @@ Session load_session(const std::string& dir);  // throws CameraError/PoseError n
 // limbs is kept, the others become missing (a keypoint lifted onto an
 // occluder in front, or onto the background behind, does not survive).
 struct SkeletonLimb {
-    size_t a, b;     // indices in pose_model_names(model)
-    double max_m;    // keypoint-to-keypoint bound (the cell configuration's defaults)
+    size_t a, b;   // indices in pose_model_names(model)
+    double max_m;  // keypoint-to-keypoint bound (the cell configuration's defaults)
 };
 std::vector<SkeletonLimb> skeleton_limbs(PoseModel model);
 std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth);

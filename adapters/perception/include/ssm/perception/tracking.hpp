@@ -16,9 +16,9 @@
 namespace ssm::perception {
 
 struct TrackerParams {
-    double gate_m = 0.5;       // a person may be matched to a track whose centre is this near...
-    double speed_m_s = 2.0;    // ...plus this speed times the time since the track was last seen
-    double max_gap_s = 1.0;    // a track unseen for longer is dropped
+    double gate_m = 0.5;     // a person may be matched to a track whose centre is this near...
+    double speed_m_s = 2.0;  // ...plus this speed times the time since the track was last seen
+    double max_gap_s = 1.0;  // a track unseen for longer is dropped
 };
 
 // Greedy nearest-centre association: the centre of a person is the mean of

@@ -56,7 +56,8 @@ struct LiftErrors {
 
 // The verdict and the figures of spec/simulation.md.
 nlohmann::json ground_truth_summary(const std::vector<TruthSample>& samples, const std::vector<LiftErrors>& lift,
-                                    const std::vector<std::string>& human_names, const std::vector<std::string>& robot_names,
-                                    double tolerance, bool between_frames_checked);
+                                    const std::vector<std::string>& human_names,
+                                    const std::vector<std::string>& robot_names, double tolerance,
+                                    bool between_frames_checked);
 
 }  // namespace ssm::pipeline

@@ -39,9 +39,9 @@ struct ReplaySource {
     perception::Session session;  // intrinsics, calibration, lift parameters, pose model
     size_t frames = 0;
     std::function<void(size_t, ReplayFrameIn&)> frame;  // fills frame k (reusing its buffers)
-    std::optional<robots::JointLog> joints;  // the recorded arm motion, when the session has one
-    std::vector<double> times;               // frame times (s)
-    std::optional<sim::Script> script;       // simulated sessions: the script (ground truth between frames)
+    std::optional<robots::JointLog> joints;             // the recorded arm motion, when the session has one
+    std::vector<double> times;                          // frame times (s)
+    std::optional<sim::Script> script;                  // simulated sessions: the script (ground truth between frames)
 };
 // A recorded (or simulated) session folder.
 ReplaySource session_source(const std::string& dir);
@@ -65,11 +65,12 @@ struct ReplayRecord {
     std::string problem;
     std::vector<double> joints;
     std::vector<std::optional<double>> pair_distance;  // per ReplayOptions::pairs
-    bool moving = false;                                // the arm's phase rate > 0 at t
-    std::optional<double> truth_distance;               // true human-to-arm surface distance at t
-    std::optional<double> lift_error;                   // largest |lifted - true| of a keypoint the kernel used
-    std::string cause;  // why the robot was not at full speed: fault, unbounded_person, bounded_missing, measured ("" NORMAL)
-    perception::Frame2D keypoints;                      // for the overlay
+    bool moving = false;                               // the arm's phase rate > 0 at t
+    std::optional<double> truth_distance;              // true human-to-arm surface distance at t
+    std::optional<double> lift_error;                  // largest |lifted - true| of a keypoint the kernel used
+    std::string
+        cause;  // why the robot was not at full speed: fault, unbounded_person, bounded_missing, measured ("" NORMAL)
+    perception::Frame2D keypoints;  // for the overlay
 };
 struct ReplayResult {
     std::vector<ReplayRecord> records;
@@ -89,8 +90,8 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
 
 // A frame line for `ssm monitor` from lifted persons and joint values; with
 // `ids`, each person's tracker id ("id", left out when 0 = untracked).
-nlohmann::json frame_json(double t, const std::vector<std::string>& names, const std::vector<perception::Person3D>& persons,
-                          const std::vector<std::string>* joint_names, const std::vector<double>* q, double joints_t,
-                          const std::vector<uint32_t>* ids = nullptr);
+nlohmann::json frame_json(double t, const std::vector<std::string>& names,
+                          const std::vector<perception::Person3D>& persons, const std::vector<std::string>* joint_names,
+                          const std::vector<double>* q, double joints_t, const std::vector<uint32_t>* ids = nullptr);
 
 }  // namespace ssm::pipeline

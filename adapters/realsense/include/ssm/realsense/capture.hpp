@@ -20,20 +20,20 @@ struct CaptureError : std::runtime_error {
 };
 
 struct CaptureOptions {
-    std::string out;                 // the session folder (written as OUT.partial, renamed at the end)
-    std::string calibration;         // camera-to-robot file (ssm calibrate --out), copied in; required
+    std::string out;                    // the session folder (written as OUT.partial, renamed at the end)
+    std::string calibration;            // camera-to-robot file (ssm calibrate --out), copied in; required
     std::string pose_model = "COCO18";  // what OpenPose will be run with (COCO18, BODY25, BODY25B)
-    size_t frames = 0;               // stop after this many framesets (0: by seconds)
-    double seconds = 0;              // stop after this much stream time (0: by frames)
+    size_t frames = 0;                  // stop after this many framesets (0: by seconds)
+    double seconds = 0;                 // stop after this much stream time (0: by frames)
     bool overwrite = false;
-    bool color = true;               // write the colour PNGs (OpenPose needs them)
+    bool color = true;  // write the colour PNGs (OpenPose needs them)
 };
 
 struct CaptureSummary {
-    size_t frames = 0;         // written
-    size_t skipped_incomplete = 0;   // framesets without depth or colour after alignment
+    size_t frames = 0;                // written
+    size_t skipped_incomplete = 0;    // framesets without depth or colour after alignment
     size_t skipped_out_of_order = 0;  // timestamp not after the previous one (dropped: t must increase)
-    double duration_s = 0;     // last t
+    double duration_s = 0;            // last t
     float depth_scale = 0;
     int width = 0, height = 0;
 };

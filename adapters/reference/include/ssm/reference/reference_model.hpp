@@ -11,9 +11,9 @@
 namespace ref {
 
 struct Result {
-    uint32_t mode;         // ssm_mode from the data alone (no hysteresis)
-    bool fault;            // the kernel must report a fault
-    bool near_boundary;    // some pair lies within the kernel's margin band
+    uint32_t mode;                // ssm_mode from the data alone (no hysteresis)
+    bool fault;                   // the kernel must report a fault
+    bool near_boundary;           // some pair lies within the kernel's margin band
     long double min_margin_stop;  // min over pairs of d - S_d (lower bound form)
     long double min_margin_red;
     bool any_pair;
@@ -44,8 +44,7 @@ struct Tracks {
 // With `tracks` and the bound on (reach_speed_m_s > 0), a missing keypoint
 // seen within the gap is bounded by where it was seen, widened by the reach,
 // beside the skeleton bound: each pair takes the less severe of the two.
-Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r,
-              const Tracks* tracks = nullptr);
+Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r, const Tracks* tracks = nullptr);
 
 // The iso15066 speed policy's level from the data alone (REQ-KER-071): the
 // largest level k >= 1 whose thresholds (S_d with S_p = speed_s_p_m[k], in

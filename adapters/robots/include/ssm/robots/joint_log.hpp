@@ -15,9 +15,9 @@ struct JointLogError : std::runtime_error {
 };
 
 struct JointLog {
-    std::vector<std::string> joints;            // column order
-    std::vector<double> t;                      // s, non-decreasing
-    std::vector<std::vector<double>> q;         // q[sample][joint]
+    std::vector<std::string> joints;     // column order
+    std::vector<double> t;               // s, non-decreasing
+    std::vector<std::vector<double>> q;  // q[sample][joint]
 };
 
 // By extension: .csv or .jsonl/.ndjson. Errors: "FILE:LINE: what".

@@ -15,7 +15,7 @@ struct BuiltinChain {
     ssm_chain chain;                       // validated by the kernel
     std::vector<std::string> joint_names;  // NAOqi names, chain order
     std::vector<std::string> keypoint_names;
-    std::vector<double> r_compen_m;        // the paper's values (Table I, robot)
+    std::vector<double> r_compen_m;  // the paper's values (Table I, robot)
 };
 
 // "nao_left_arm", "nao_right_arm" (keypoints end_effector, wrist, elbow) and

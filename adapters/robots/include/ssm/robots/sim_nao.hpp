@@ -11,10 +11,10 @@
 namespace ssm::robots {
 
 struct SimNaoParams {
-    double period_s = 4.0;            // one back-and-forth cycle at full speed
-    double reaction_s = 0.05;         // command to motor: the arm keeps its rate meanwhile
-    double phase_accel = 8.0;         // |d(rate)/dt| limit, rate in 1/s of phase (full speed = 1/period)
-    double step_s = 0.001;            // integration step
+    double period_s = 4.0;     // one back-and-forth cycle at full speed
+    double reaction_s = 0.05;  // command to motor: the arm keeps its rate meanwhile
+    double phase_accel = 8.0;  // |d(rate)/dt| limit, rate in 1/s of phase (full speed = 1/period)
+    double step_s = 0.001;     // integration step
 };
 
 class SimulatedNao {
@@ -36,7 +36,10 @@ public:
     double phase() const { return phase_; }
 
 private:
-    struct Pending { double t; double fraction; };
+    struct Pending {
+        double t;
+        double fraction;
+    };
     SimNaoParams p_;
     double t_ = 0.0, phase_ = 0.0, rate_ = 0.0, target_ = 0.0;
     std::vector<Pending> pending_;

@@ -16,8 +16,8 @@ struct UrdfError : std::runtime_error {
 };
 
 struct UrdfKeypoint {
-    std::string name;                 // robot keypoint name in the cell
-    std::string link;                 // URDF link it moves with
+    std::string name;                  // robot keypoint name in the cell
+    std::string link;                  // URDF link it moves with
     std::array<double, 3> offset_m{};  // in that link's frame
 };
 

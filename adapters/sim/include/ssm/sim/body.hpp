@@ -19,8 +19,25 @@ namespace ssm::sim {
 
 // COCO-18 order (the cell configuration's COCO18 set).
 enum Coco : int {
-    kNose, kNeck, kRShoulder, kRElbow, kRWrist, kLShoulder, kLElbow, kLWrist, kRHip, kRKnee, kRAnkle,
-    kLHip, kLKnee, kLAnkle, kREye, kLEye, kREar, kLEar, kCocoCount
+    kNose,
+    kNeck,
+    kRShoulder,
+    kRElbow,
+    kRWrist,
+    kLShoulder,
+    kLElbow,
+    kLWrist,
+    kRHip,
+    kRKnee,
+    kRAnkle,
+    kLHip,
+    kLKnee,
+    kLAnkle,
+    kREye,
+    kLEye,
+    kREar,
+    kLEar,
+    kCocoCount
 };
 const std::vector<std::string>& coco18_names();
 
@@ -34,17 +51,17 @@ struct HumanDims {
     // Radii (m), estimates: head 0.095 (breadth ~0.155, length ~0.195), neck 0.055,
     // trunk two capsules of 0.11, upper arm 0.045, forearm 0.037, hand 0.035,
     // thigh 0.075, shank 0.05, foot 0.035.
-    double r_head = 0.095, r_neck = 0.055, r_trunk = 0.11, r_upper_arm = 0.045, r_forearm = 0.037,
-           r_hand = 0.035, r_thigh = 0.075, r_shank = 0.05, r_foot = 0.035;
+    double r_head = 0.095, r_neck = 0.055, r_trunk = 0.11, r_upper_arm = 0.045, r_forearm = 0.037, r_hand = 0.035,
+           r_thigh = 0.075, r_shank = 0.05, r_foot = 0.035;
 };
 
 // A pose: where the person stands and what they do. World frame = robot frame
 // (x forward from the robot, y left, z up), floor at `floor_z`.
 struct HumanPose {
-    double x = 1.5, y = 0.0;    // point on the floor below the pelvis
-    double yaw = 3.14159265358979;  // facing direction (pi: facing the robot at the origin along -x)
-    double lean = 0;            // forward bend of the trunk at the hips, rad
-    double crouch = 0;          // pelvis lowered by this (knees bend), m
+    double x = 1.5, y = 0.0;          // point on the floor below the pelvis
+    double yaw = 3.14159265358979;    // facing direction (pi: facing the robot at the origin along -x)
+    double lean = 0;                  // forward bend of the trunk at the hips, rad
+    double crouch = 0;                // pelvis lowered by this (knees bend), m
     double reach_r = 0, reach_l = 0;  // 0 = arm hanging, 1 = wrist at the reach target
     Eigen::Vector3d target_r = Eigen::Vector3d::Zero(), target_l = Eigen::Vector3d::Zero();  // world
 };

@@ -17,11 +17,11 @@
 namespace ssm::sim {
 
 struct Density {
-    int axial = 12;   // intervals along a capsule's axis
-    int around = 32;  // samples around it
-    int radial = 4;   // layers from the axis to the surface
-    int polar = 8;    // polar intervals of a hemispherical end
-    int box = 16;     // intervals per box edge
+    int axial = 12;               // intervals along a capsule's axis
+    int around = 32;              // samples around it
+    int radial = 4;               // layers from the axis to the surface
+    int polar = 8;                // polar intervals of a hemispherical end
+    int box = 16;                 // intervals per box edge
     double mesh_surface = 0.008;  // m, longest edge of the subdivided mesh triangles
     double mesh_volume = 0.016;   // m, spacing of the grid inside a mesh
 };
@@ -39,9 +39,9 @@ std::vector<Eigen::Vector3d> sample_box(const Eigen::Vector3d& centre, const Eig
 
 struct Coverage {
     std::vector<std::string> names;
-    std::vector<double> sampled;   // largest distance to an assigned sample, over poses
-    std::vector<double> worst_t;   // where it happened (pose label)
-    double delta = 0;              // largest covering radius of any sampling used
+    std::vector<double> sampled;  // largest distance to an assigned sample, over poses
+    std::vector<double> worst_t;  // where it happened (pose label)
+    double delta = 0;             // largest covering radius of any sampling used
     size_t samples = 0, poses = 0;
     std::vector<double> coefficient() const;  // sampled + delta
 };
@@ -62,6 +62,7 @@ Coverage nao_arm_coverage(int poses, const Density& d, uint64_t seed);
 
 // Smallest value of (distance to keypoint k - coefficient k) over k, for a
 // point: <= 0 when some keypoint's coefficient covers it.
-double coverage_excess(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& keypoints, const std::vector<double>& coef);
+double coverage_excess(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& keypoints,
+                       const std::vector<double>& coef);
 
 }  // namespace ssm::sim

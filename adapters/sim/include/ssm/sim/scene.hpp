@@ -59,13 +59,13 @@ struct Camera {
 Camera default_camera(int width = 640, int height = 480);
 
 struct NoiseParams {
-    double pixel_sigma = 1.5;      // px, Gaussian, per keypoint coordinate
-    double dropout = 0.01;         // probability that a keypoint is not detected (0,0,0)
+    double pixel_sigma = 1.5;                 // px, Gaussian, per keypoint coordinate
+    double dropout = 0.01;                    // probability that a keypoint is not detected (0,0,0)
     double conf_min = 0.55, conf_max = 0.95;  // confidence of a detected keypoint, uniform
-    double occluded_conf = 0.05;   // a keypoint behind a foreign object: reported at its pixel with this confidence
+    double occluded_conf = 0.05;  // a keypoint behind a foreign object: reported at its pixel with this confidence
     double self_occluded_factor = 0.7;  // behind the person's own body: confidence times this
-    double depth_sigma_at_1m = 0.001;  // m, grows with z^2
-    double depth_holes = 0.01;     // probability that a pixel has no depth
+    double depth_sigma_at_1m = 0.001;   // m, grows with z^2
+    double depth_holes = 0.01;          // probability that a pixel has no depth
 };
 
 struct SimParams {
@@ -85,16 +85,16 @@ struct SimParams {
 
 struct Truth {
     double t = 0;
-    Body human;                    // true keypoints and capsules
-    std::vector<double> joints;    // the arm's recorded joint values (open loop, full speed)
-    double min_distance_m = 0;     // smallest human-to-arm surface distance at those joint values
+    Body human;                  // true keypoints and capsules
+    std::vector<double> joints;  // the arm's recorded joint values (open loop, full speed)
+    double min_distance_m = 0;   // smallest human-to-arm surface distance at those joint values
 };
 
 struct SimFrame {
     double t = 0;
-    perception::Frame2D keypoints;     // what OpenPose would have written
-    perception::DepthImage depth;      // aligned 16-bit depth
-    cv::Mat color;                     // BGR, empty when not rendered
+    perception::Frame2D keypoints;  // what OpenPose would have written
+    perception::DepthImage depth;   // aligned 16-bit depth
+    cv::Mat color;                  // BGR, empty when not rendered
     Truth truth;
 };
 

@@ -29,9 +29,9 @@ struct RobotGeometry {
     // collision geometry; links fixed to the base are static and listed apart
     // (spec/compensation.md says why they are left out).
     std::vector<LinkGeometry> links;
-    std::vector<std::string> static_links;       // with collision geometry, fixed to the base
-    std::vector<std::string> warnings;           // open meshes and the like
-    double delta = 0;                            // largest covering radius of any link
+    std::vector<std::string> static_links;  // with collision geometry, fixed to the base
+    std::vector<std::string> warnings;      // open meshes and the like
+    double delta = 0;                       // largest covering radius of any link
     size_t samples = 0;
     // Joints whose values are drawn (moving, not mimic), with their limits
     // (continuous joints: -pi..pi).
