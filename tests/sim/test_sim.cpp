@@ -9,8 +9,10 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 #include <random>
 
+#include "ssm/pipeline/errors.hpp"
 #include "ssm/pipeline/ground_truth.hpp"
 #include "ssm/pipeline/replay.hpp"
 #include "ssm/config/cell_config.hpp"
@@ -316,6 +318,54 @@ TEST(Scenarios, CBothThresholdsMoveOutByTenCentimetres) {
     EXPECT_TRUE(wrist_stop);
     // And the robot slows earlier: the first REDUCED or STOP comes no later than in B.
     EXPECT_LE(c.r.summary["first_reduced_t"].get<double>(), b.r.summary["first_reduced_t"].get<double>());
+}
+
+// The paper's upper-body cell (examples/paper/scenario_a_upper_body.json, a
+// custom list of 12 COCO-18 names) replays a COCO-18 session by name: before,
+// every frame was refused for its hip, knee and ankle keypoints and the robot
+// never left STOP. Now it slows, stops and resumes as in scenario A, and every
+// decision names an upper-body keypoint; the whole-body ground truth is
+// reported incomplete, never PASS. A cell keypoint the session lacks refuses
+// the replay, naming it.
+// Verifies: REQ-PER-012, REQ-CFG-003
+TEST(Scenarios, TheUpperBodyCellReplaysACoco18SessionByName) {
+    const ScenarioRun u = scenario("wrist", "scenario_a_upper_body.json");
+    ASSERT_EQ(12u, u.cc.human.size());
+    EXPECT_EQ(11u, u.cc.kernel->n_limbs);  // the body model's limbs among the 12 names (default)
+    std::set<uint32_t> modes;
+    for (const auto& rec : u.r.records) {
+        modes.insert(rec.decision.mode);
+        EXPECT_TRUE(rec.problem.empty()) << rec.t << ": " << rec.problem;
+        if (rec.decision.has_pair) {
+            const std::string h = human_of(u, rec.decision);
+            EXPECT_TRUE(h.find("hip") == std::string::npos && h.find("knee") == std::string::npos &&
+                        h.find("ankle") == std::string::npos)
+                << h;
+        }
+    }
+    EXPECT_EQ((std::set<uint32_t>{SSM_MODE_STOP, SSM_MODE_REDUCED, SSM_MODE_NORMAL}), modes);
+    EXPECT_EQ(SSM_MODE_NORMAL, u.r.records.back().decision.mode);
+    // The ground truth covers the whole body through every COCO-18 keypoint's S_g: with the
+    // legs unmonitored it cannot pass, and it says so instead of passing on the arms alone.
+    const auto& g = u.r.summary["ground_truth"];
+    EXPECT_EQ(0u, g["verdict"].get<std::string>().rfind("incomplete: the cell does not monitor every COCO-18", 0))
+        << g.dump();
+    EXPECT_FALSE(g["pass"].get<bool>());
+
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(src("examples/paper/scenario_a_upper_body.json")));
+    j["human"]["keypoints"].push_back("mid_hip");  // BODY_25's, not COCO-18's
+    const fs::path bad = fs::temp_directory_path() / ("ssm_upper_body_mid_hip_" + std::to_string(::getpid()) + ".json");
+    std::ofstream(bad) << j.dump();
+    const config::CellConfig cc = config::load_cell_config(bad.string());
+    fs::remove(bad);
+    pipeline::ReplayOptions o;
+    try {
+        pipeline::replay(pipeline::simulated_source(sim::builtin_script("wrist"), fast()), cc, o);
+        ADD_FAILURE() << "a cell keypoint the session lacks was replayed";
+    } catch (const pipeline::RequestError& e) {
+        EXPECT_NE(std::string::npos, std::string(e.what()).find("'mid_hip' is not a keypoint of the session's pose model COCO18"))
+            << e.what();
+    }
 }
 
 // The check can fail: fault injection in the replay harness (never in the

@@ -99,6 +99,34 @@ TEST(CellConfig, MoreSpecificOffsetWins) {
     EXPECT_EQ(uint32_t(SSM_RESTART_MANUAL), k.restart);
 }
 
+// BODY_25B is built in: its 25 names, the head group with the top of the head,
+// and the body model's 24 default limbs. A custom list gets the body model's
+// limbs among its names for "default", and none when absent.
+// Verifies: REQ-CFG-003, REQ-PER-012
+TEST(CellConfig, Body25BIsBuiltInAndACustomSubsetTakesTheModelsLimbs) {
+    const std::string t = R"({"format":"ssm-cell/1",
+      "human":{"keypoints":"BODY25B","offsets":{"head":{"h_s":0.2},"feet":{"h_compen":0.05}}},
+      "robot":{"keypoints":[{"name":"tool"}]},"separation":{"s_p":0.1,"s_p_red":0.3}})";
+    const CellConfig cc = parse_cell_config(t, "b.json");
+    EXPECT_EQ("BODY25B", cc.keypoint_set);
+    EXPECT_EQ(25u, cc.kernel->n_human);
+    EXPECT_EQ("head_top", cc.human[18]);
+    EXPECT_DOUBLE_EQ(0.2, cc.kernel->h_s_m[cc.human_index("head_top")]);
+    EXPECT_DOUBLE_EQ(0.05, cc.kernel->h_compen_m[cc.human_index("r_heel")]);
+    EXPECT_EQ(24u, cc.kernel->n_limbs);
+    const std::string sub = R"({"format":"ssm-cell/1","human":{"keypoints":["neck","r_shoulder","r_elbow","r_wrist"],
+      "limbs":"default"},"robot":{"keypoints":[{"name":"tool"}]},"separation":{"s_p":0.1,"s_p_red":0.3}})";
+    const CellConfig s = parse_cell_config(sub, "s.json");
+    EXPECT_EQ("custom", s.keypoint_set);
+    ASSERT_EQ(3u, s.kernel->n_limbs);  // neck-r_shoulder 0.30, r_shoulder-r_elbow 0.40, r_elbow-r_wrist 0.35
+    EXPECT_DOUBLE_EQ(0.30, s.kernel->limbs[0].max_length_m);
+    EXPECT_DOUBLE_EQ(0.40, s.kernel->limbs[1].max_length_m);
+    EXPECT_DOUBLE_EQ(0.35, s.kernel->limbs[2].max_length_m);
+    const std::string absent = R"({"format":"ssm-cell/1","human":{"keypoints":["neck","r_shoulder","r_elbow","r_wrist"]},
+      "robot":{"keypoints":[{"name":"tool"}]},"separation":{"s_p":0.1,"s_p_red":0.3}})";
+    EXPECT_EQ(0u, parse_cell_config(absent, "a.json").kernel->n_limbs);
+}
+
 TEST(CellConfig, IsoSeparationFeedsTheKernel) {
     const std::string t = R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18"},
       "robot":{"keypoints":[{"name":"tool","r_compen":0.05}]},

@@ -489,12 +489,13 @@ TEST(Depth, OnlySixteenBitGreyPngIsDepth) {
 }
 
 // The skeleton check's limbs are the configuration's default limbs, bound for
-// bound (one table, ASM-04), for both built-in sets; the other pose models get
+// bound (one table, ASM-04), for the three built-in sets; the other pose models get
 // every limb of that table their keypoints carry.
 // Verifies: REQ-PER-006
 TEST(Skeleton, LimbsAreTheConfigurationsDefaultLimbs) {
     const std::pair<const char*, ssm::perception::PoseModel> sets[] = {{"COCO18", ssm::perception::PoseModel::Coco18},
-                                                                       {"BODY25", ssm::perception::PoseModel::Body25}};
+                                                                       {"BODY25", ssm::perception::PoseModel::Body25},
+                                                                       {"BODY25B", ssm::perception::PoseModel::Body25B}};
     for (const auto& [name, model] : sets) {
         ssm::config::KeypointSet ks;
         ASSERT_TRUE(ssm::config::builtin_keypoint_set(name, ks));
@@ -512,6 +513,8 @@ TEST(Skeleton, LimbsAreTheConfigurationsDefaultLimbs) {
     EXPECT_EQ(17u, ssm::model::default_limbs(ssm::model::coco18_names()).size());
     // BODY_25: 24 (mid_hip joins the hips; the feet).
     EXPECT_EQ(24u, ssm::model::default_limbs(ssm::model::body25_names()).size());
+    // BODY_25B: 24 (no mid_hip: the neck to each hip; the feet; the neck to the top of the head).
+    EXPECT_EQ(24u, ssm::model::default_limbs(ssm::model::body25b_names()).size());
     // COCO-17 has no neck: only the limbs among its keypoints.
     for (const auto& l : ssm::model::default_limbs(ssm::model::coco17_names())) {
         EXPECT_NE("neck", l.a);

@@ -166,10 +166,10 @@ private:
         const json& kp = human.get("keypoints");
         if (kp.is_string()) {
             if (!builtin_keypoint_set(kp.get<std::string>(), set_)) {
-                human.fail("keypoints", show(kp), "unknown keypoint set (COCO18, BODY25, or a list of names)");
+                human.fail("keypoints", show(kp), "unknown keypoint set (COCO18, BODY25, BODY25B, or a list of names)");
             }
         } else if (kp.is_array()) {
-            set_.name = "custom";
+            std::vector<std::string> names;
             std::set<std::string> seen;
             for (size_t i = 0; i < kp.size(); ++i) {
                 const std::string p = human.at("keypoints") + "/" + std::to_string(i);
@@ -177,8 +177,9 @@ private:
                     throw ConfigError(file_, p, show(kp[i]), "must be a non-empty string");
                 if (!seen.insert(kp[i].get<std::string>()).second)
                     throw ConfigError(file_, p, show(kp[i]), "duplicate keypoint name");
-                set_.names.push_back(kp[i].get<std::string>());
+                names.push_back(kp[i].get<std::string>());
             }
+            set_ = custom_keypoint_set(names);
         } else {
             human.fail("keypoints", show(kp), "must be a keypoint set name or a list of names");
         }
@@ -293,8 +294,9 @@ private:
             if (l.is_string()) {
                 const std::string s = l.get<std::string>();
                 if (s == "default") {
-                    if (custom)
-                        human.fail("limbs", show(l), "a custom keypoint set has no default limbs");
+                    if (custom && set_.default_limbs.empty())
+                        human.fail("limbs", show(l),
+                                   "no limb of the body model joins two keypoints of this custom set (give the limbs)");
                     limbs = set_.default_limbs;
                     limb_ptr.assign(limbs.size(), human.at("limbs"));
                 } else if (s != "none") {

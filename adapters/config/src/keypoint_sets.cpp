@@ -1,4 +1,4 @@
-// The built-in keypoint sets COCO18 and BODY25 of a cell: names, groups and
+// The built-in keypoint sets COCO18, BODY25 and BODY25B of a cell: names, groups and
 // default limbs from the one body model (adapters/model, ssm/model/body.hpp),
 // the same table the perception skeleton check uses (ASM-04); a cell may
 // override the limbs.
@@ -18,14 +18,20 @@ std::vector<LimbSpec> limbs_of(const std::vector<std::string>& names) {
 }  // namespace
 
 bool builtin_keypoint_set(const std::string& name, KeypointSet& out) {
-    if (name == "COCO18" || name == "BODY25") {
-        const auto& names = name == "COCO18" ? model::coco18_names() : model::body25_names();
-        out = KeypointSet{name, names, model::body_groups(names), limbs_of(names)};
-        return true;
-    }
-    return false;
+    const std::vector<std::string>* names = name == "COCO18"    ? &model::coco18_names()
+                                            : name == "BODY25"  ? &model::body25_names()
+                                            : name == "BODY25B" ? &model::body25b_names()
+                                                                : nullptr;
+    if (names == nullptr)
+        return false;
+    out = KeypointSet{name, *names, model::body_groups(*names), limbs_of(*names)};
+    return true;
 }
 
-std::vector<std::string> builtin_keypoint_set_names() { return {"COCO18", "BODY25"}; }
+KeypointSet custom_keypoint_set(const std::vector<std::string>& names) {
+    return KeypointSet{"custom", names, {}, limbs_of(names)};
+}
+
+std::vector<std::string> builtin_keypoint_set_names() { return {"COCO18", "BODY25", "BODY25B"}; }
 
 }  // namespace ssm::config

@@ -42,7 +42,8 @@ bool has(const std::vector<std::string>& names, const std::string& n) {
 
 std::vector<Limb> default_limbs(const std::vector<std::string>& names) {
     // The one table (m). BODY_25 joins the hips through mid_hip (limbs 1-8,
-    // 8-9, 8-12) and adds the feet.
+    // 8-9, 8-12) and adds the feet; BODY_25B (no mid_hip) joins the top of
+    // the head to the neck (0.35 m: above an adult's neck-to-crown length).
     // clang-format off
     static const std::vector<Limb> kTable = {
         {"neck", "r_shoulder", 0.30}, {"neck", "l_shoulder", 0.30}, {"r_shoulder", "r_elbow", 0.40},
@@ -52,7 +53,8 @@ std::vector<Limb> default_limbs(const std::vector<std::string>& names) {
         {"r_eye", "r_ear", 0.15},     {"nose", "l_eye", 0.08},         {"l_eye", "l_ear", 0.15},
         {"neck", "mid_hip", 0.70},    {"mid_hip", "r_hip", 0.20},      {"mid_hip", "l_hip", 0.20},
         {"l_ankle", "l_big_toe", 0.30}, {"l_big_toe", "l_small_toe", 0.10}, {"l_ankle", "l_heel", 0.15},
-        {"r_ankle", "r_big_toe", 0.30}, {"r_big_toe", "r_small_toe", 0.10}, {"r_ankle", "r_heel", 0.15}};
+        {"r_ankle", "r_big_toe", 0.30}, {"r_big_toe", "r_small_toe", 0.10}, {"r_ankle", "r_heel", 0.15},
+        {"neck", "head_top", 0.35}};
     // clang-format on
     std::vector<Limb> out;
     for (const Limb& l : kTable)
@@ -69,7 +71,7 @@ std::vector<Limb> default_limbs(const std::vector<std::string>& names) {
 
 std::map<std::string, std::vector<std::string>> body_groups(const std::vector<std::string>& names) {
     static const std::vector<std::pair<std::string, std::vector<std::string>>> kGroups = {
-        {"head", {"nose", "neck", "r_eye", "l_eye", "r_ear", "l_ear"}},  // the paper's "head"
+        {"head", {"nose", "neck", "r_eye", "l_eye", "r_ear", "l_ear", "head_top"}},  // the paper's "head"
         {"eyes", {"r_eye", "l_eye"}},
         {"ears", {"r_ear", "l_ear"}},
         {"shoulders", {"r_shoulder", "l_shoulder"}},

@@ -112,6 +112,20 @@ PoseModel pose_model_from_name(const std::string& n) {
     throw PoseError("unknown pose model '" + n + "' (BODY25, COCO18, BODY25B, COCO17)");
 }
 
+const char* pose_model_name(PoseModel m) {
+    switch (m) {
+        case PoseModel::Coco18:
+            return "COCO18";
+        case PoseModel::Body25B:
+            return "BODY25B";
+        case PoseModel::Coco17:
+            return "COCO17";
+        case PoseModel::Body25:
+            break;
+    }
+    return "BODY25";
+}
+
 const std::vector<std::string>& pose_model_names(PoseModel m) {
     switch (m) {
         case PoseModel::Body25:

@@ -37,7 +37,7 @@ json frame_json(double t, const std::vector<std::string>& names, const std::vect
         const auto& p = persons[n];
         json kp = json::object();
         for (size_t i = 0; i < p.kp.size() && i < names.size(); ++i)
-            if (p.kp[i].present)
+            if (p.kp[i].present && !names[i].empty())
                 kp[names[i]] = {p.kp[i].p.x(), p.kp[i].p.y(), p.kp[i].p.z(), p.kp[i].confidence};
         json person = {{"keypoints", kp}};
         if (ids && n < ids->size() && (*ids)[n] != 0u)
@@ -195,6 +195,7 @@ public:
           o_(o),
           arm_(robots::SimulatedNao::joint_names()),
           names_(perception::pose_model_names(src.session.model)),
+          kernel_names_(monitored(names_, cc.human)),
           min_conf_(cc.kernel->min_confidence) {}
 
     ReplayResult run() {
@@ -229,6 +230,22 @@ private:
                                    ", ...): use nao_left_arm");
         if (!o_.closed_loop && !src_.joints)
             throw RequestError("the session has no joint log: replay it in closed loop");
+        // Implements: REQ-PER-012 (a cell on a subset of the session's keypoints replays by name)
+        for (const std::string& n : cc_.human)
+            if (std::find(names_.begin(), names_.end(), n) == names_.end())
+                throw RequestError(cc_.file + ": /human/keypoints: '" + n +
+                                   "' is not a keypoint of the session's pose model " +
+                                   perception::pose_model_name(src_.session.model));
+    }
+
+    // The session's keypoint names, "" for those the cell does not monitor: the
+    // skeleton check uses every keypoint, the kernel gets the cell's (REQ-PER-012).
+    static std::vector<std::string> monitored(const std::vector<std::string>& names,
+                                              const std::vector<std::string>& cell) {
+        std::vector<std::string> out;
+        for (const std::string& n : names)
+            out.push_back(std::find(cell.begin(), cell.end(), n) != cell.end() ? n : std::string());
+        return out;
     }
 
     void start_kernel() {
@@ -320,7 +337,7 @@ private:
         if (tracker_)
             ids = tracker_->assign(in_.t, persons);
         const std::string line =
-            frame_json(in_.t, names_, persons, joints_t ? &arm_ : nullptr, joints_t ? &rec.joints : nullptr,
+            frame_json(in_.t, kernel_names_, persons, joints_t ? &arm_ : nullptr, joints_t ? &rec.joints : nullptr,
                        joints_t.value_or(0), tracker_ ? &ids : nullptr)
                 .dump();
         const LineResult lr = step_line(*mon_, cc_, line, scratch_, last_now_);
@@ -598,6 +615,7 @@ private:
     const ReplayOptions& o_;
     const std::vector<std::string>& arm_;
     const std::vector<std::string>& names_;
+    const std::vector<std::string> kernel_names_;
     const double min_conf_;
     std::unique_ptr<ssm_monitor> mon_ = std::make_unique<ssm_monitor>();
     ReplayResult res_;

@@ -27,7 +27,7 @@ public:
 struct CellConfig {
     std::string file;  // as given
     std::string name;
-    std::string keypoint_set;            // "COCO18", "BODY25" or "custom"
+    std::string keypoint_set;            // "COCO18", "BODY25", "BODY25B" or "custom"
     std::vector<std::string> human;      // human type names, kernel index order
     std::vector<std::string> robot;      // robot keypoint names, kernel index order
     std::shared_ptr<ssm_config> kernel;  // validated by ssm_config_validate

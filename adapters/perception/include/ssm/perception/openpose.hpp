@@ -16,6 +16,7 @@ struct PoseError : std::runtime_error {
 
 enum class PoseModel { Body25, Coco18, Body25B, Coco17 };
 PoseModel pose_model_from_name(const std::string& n);  // BODY25, COCO18, BODY25B, COCO17
+const char* pose_model_name(PoseModel m);              // the inverse
 
 // Keypoint names of a model in its order, in the names of the cell
 // configuration's keypoint sets (COCO18 / BODY25): nose, neck, r_shoulder, ...
