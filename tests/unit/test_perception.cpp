@@ -378,6 +378,74 @@ TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
     EXPECT_TRUE(gap[0].kp[4].present);
 }
 
+// Two sets in conflict (the right arm where it is, the neck, nose and left
+// shoulder lifted 1 m behind onto the background): with equal weight neither
+// survives (before, the set holding the lowest keypoint index was kept); with
+// lower confidences the background set goes; with more confident keypoints a
+// set wins whatever the confidences. A chain heavy - light - lighter drops both
+// lighter sets. Verifies: REQ-PER-006
+TEST(Session, SkeletonCheckWeighsSetsAndKeepsNeitherOfATie) {
+    const auto limbs = skeleton_limbs(PoseModel::Coco18);
+    // COCO-18: 1 neck, 0 nose, 5 l_shoulder; 2 r_shoulder, 3 r_elbow, 4 r_wrist.
+    auto person = [](double conf_back, double conf_arm) {
+        Person3D p;
+        p.kp.resize(18);
+        const std::pair<size_t, Eigen::Vector3d> at[] = {
+            {1, {2.0, 0.0, 0.5}}, {0, {2.0, 0.0, 0.75}}, {5, {2.0, 0.18, 0.5}},         // lifted 1 m behind
+            {2, {1.0, -0.18, 0.5}}, {3, {1.0, -0.2, 0.2}}, {4, {1.0, -0.2, -0.1}}};     // where they are
+        for (const auto& [i, x] : at) {
+            p.kp[i].p = x;
+            p.kp[i].present = true;
+            p.kp[i].why = Missing::none;
+            p.kp[i].confidence = i == 2 || i == 3 || i == 4 ? conf_arm : conf_back;
+        }
+        return p;
+    };
+    auto present = [](const Person3D& p, std::initializer_list<size_t> idx) {
+        std::string s;
+        for (size_t i : idx) s += p.kp[i].present ? '1' : '0';
+        return s;
+    };
+    Person3D tie = person(0.9, 0.9);
+    skeleton_check(tie, limbs, 0.15, 0.1);
+    EXPECT_EQ("000000", present(tie, {1, 0, 5, 2, 3, 4}));  // which one is right cannot be told
+    EXPECT_EQ(Missing::skeleton, tie.kp[1].why);
+    EXPECT_EQ(Missing::skeleton, tie.kp[4].why);
+    Person3D arm = person(0.5, 0.9);
+    skeleton_check(arm, limbs, 0.15, 0.1);
+    EXPECT_EQ("000111", present(arm, {1, 0, 5, 2, 3, 4}));
+    Person3D back = person(0.9, 0.5);
+    skeleton_check(back, limbs, 0.15, 0.1);
+    EXPECT_EQ("111000", present(back, {1, 0, 5, 2, 3, 4}));
+    // Below min_confidence a keypoint does not count: the arm's three at 0.05 weigh nothing.
+    Person3D faint = person(0.2, 0.05);
+    skeleton_check(faint, limbs, 0.15, 0.1);
+    EXPECT_EQ("111000", present(faint, {1, 0, 5, 2, 3, 4}));
+    // Four confident keypoints beat three more confident ones: the count comes first.
+    Person3D four = person(0.3, 0.99);
+    four.kp[14].p = {2.0, -0.03, 0.78};  // r_eye beside the nose, behind too
+    four.kp[14].present = true;
+    four.kp[14].confidence = 0.3;
+    skeleton_check(four, limbs, 0.15, 0.1);
+    EXPECT_EQ("1111000", present(four, {1, 0, 5, 14, 2, 3, 4}));
+    // A chain: the torso set (neck, both shoulders, nose), the right elbow 1 m off, the
+    // right wrist where it is but 1 m from the elbow: the elbow goes (lighter than the torso)
+    // and so does the wrist (lighter than the elbow), though neither conflicts with the torso.
+    Person3D chain;
+    chain.kp.resize(18);
+    const std::pair<size_t, Eigen::Vector3d> c[] = {{1, {1.0, 0.0, 0.5}},  {0, {1.0, 0.0, 0.75}},
+                                                    {5, {1.0, 0.18, 0.5}}, {2, {1.0, -0.18, 0.5}},
+                                                    {3, {2.0, -0.2, 0.2}}, {4, {1.0, -0.2, -0.1}}};
+    for (const auto& [i, x] : c) {
+        chain.kp[i].p = x;
+        chain.kp[i].present = true;
+        chain.kp[i].why = Missing::none;
+        chain.kp[i].confidence = i == 4 ? 0.5 : 0.9;
+    }
+    skeleton_check(chain, limbs, 0.15, 0.1);
+    EXPECT_EQ("111100", present(chain, {1, 0, 5, 2, 3, 4}));
+}
+
 // Every keypoint that does not reach the kernel says why, and is counted
 // (a detection outside the image is not silently dropped).
 // Verifies: REQ-PER-010
@@ -436,7 +504,9 @@ TEST(Session, EveryMissingKeypointIsCountedWithItsReason) {
         for (int x = 390; x < 410; ++x) d.raw[size_t(y * 640 + x)] = 4000;
     g.people.push_back(q);
     const auto dropped = lift_frame(s, g, d);
-    EXPECT_EQ(1, int(dropped[0].kp[1].why == Missing::skeleton) + int(dropped[0].kp[2].why == Missing::skeleton));
+    // Equally heavy (one keypoint of 0.9 each): neither can be trusted, both go.
+    EXPECT_EQ(Missing::skeleton, dropped[0].kp[1].why);
+    EXPECT_EQ(Missing::skeleton, dropped[0].kp[2].why);
 }
 
 // Only a 16-bit single-channel PNG is depth; OpenCV would turn the others into

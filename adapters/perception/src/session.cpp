@@ -119,50 +119,61 @@ std::vector<SkeletonLimb> skeleton_limbs(PoseModel model) {
 }
 
 namespace {
-// Keeps the largest set of keypoints connected by agreeing limbs.
-void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf) {
-    const size_t n = p.kp.size();
-    std::vector<size_t> comp(n);
-    for (size_t i = 0; i < n; ++i)
-        comp[i] = i;
-    auto root = [&](size_t i) {
+// Union-find of the keypoints joined by agreeing limbs.
+struct LimbSets {
+    std::vector<size_t> comp;
+    explicit LimbSets(size_t n) : comp(n) {
+        for (size_t i = 0; i < n; ++i)
+            comp[i] = i;
+    }
+    size_t root(size_t i) {
         while (comp[i] != i)
             i = comp[i] = comp[comp[i]];
         return i;
-    };
-    for (const SkeletonLimb& l : limbs) {
-        if (l.a >= n || l.b >= n || !p.kp[l.a].present || !p.kp[l.b].present)
-            continue;
-        if ((p.kp[l.a].p - p.kp[l.b].p).norm() <= l.max_m + slack)
-            comp[root(l.a)] = root(l.b);
     }
-    std::vector<size_t> size(n, 0);
+};
+
+bool joins(const Person3D& p, const SkeletonLimb& l) {
+    return l.a < p.kp.size() && l.b < p.kp.size() && p.kp[l.a].present && p.kp[l.b].present;
+}
+}  // namespace
+
+// Implements: REQ-PER-006
+void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf) {
+    const size_t n = p.kp.size();
+    LimbSets sets(n);
+    for (const SkeletonLimb& l : limbs)
+        if (joins(p, l) && (p.kp[l.a].p - p.kp[l.b].p).norm() <= l.max_m + slack)
+            sets.comp[sets.root(l.a)] = sets.root(l.b);
+    // Weight of each set: (confident keypoints, their summed confidence).
+    std::vector<std::pair<size_t, double>> weight(n, {0, 0.0});
     for (size_t i = 0; i < n; ++i)
-        if (p.kp[i].present && p.kp[i].confidence >= min_conf)
-            ++size[root(i)];
-    size_t best = n;
-    for (size_t i = 0; i < n; ++i)
-        if (p.kp[i].present && (best == n || size[root(i)] > size[best]))
-            best = root(i);
-    // Another set is dropped when a limb joins it to the kept set and disagrees
-    // (merely disconnected sets, e.g. behind a missing keypoint, stay).
+        if (p.kp[i].present && p.kp[i].confidence >= min_conf) {
+            auto& w = weight[sets.root(i)];
+            ++w.first;
+            w.second += p.kp[i].confidence;
+        }
+    // A limb that joins two sets disagrees (else they would be one set): the
+    // lighter set goes, and of two equally heavy sets both go. A set merely
+    // disconnected from the others (e.g. behind a missing keypoint) stays.
     std::vector<char> drop(n, 0);
     for (const SkeletonLimb& l : limbs) {
-        if (l.a >= n || l.b >= n || !p.kp[l.a].present || !p.kp[l.b].present)
+        if (!joins(p, l))
             continue;
-        const size_t ra = root(l.a), rb = root(l.b);
-        if (ra == best && rb != best)
-            drop[rb] = 1;
-        if (rb == best && ra != best)
+        const size_t ra = sets.root(l.a), rb = sets.root(l.b);
+        if (ra == rb)
+            continue;
+        if (weight[ra] <= weight[rb])
             drop[ra] = 1;
+        if (weight[rb] <= weight[ra])
+            drop[rb] = 1;
     }
     for (size_t i = 0; i < n; ++i)
-        if (p.kp[i].present && drop[root(i)]) {
+        if (p.kp[i].present && drop[sets.root(i)]) {
             p.kp[i].present = false;
             p.kp[i].why = Missing::skeleton;
         }
 }
-}  // namespace
 
 const char* missing_name(Missing m) {
     switch (m) {

@@ -63,17 +63,23 @@ struct LiftCounts {
 };
 
 Session load_session(const std::string& dir);  // throws CameraError/PoseError naming file and field
-// Lifts one frame: OpenPose pixels + depth -> camera -> robot frame. Then the
-// skeleton check: two lifted keypoints joined by a limb agree when they are no
-// farther apart than the limb's bound (skeleton_limbs) plus skeleton_slack_m;
-// of each person only the largest set of keypoints connected by agreeing
-// limbs is kept, the others become missing (a keypoint lifted onto an
-// occluder in front, or onto the background behind, does not survive).
+// Lifts one frame: OpenPose pixels + depth -> camera -> robot frame, then the
+// skeleton check of each person (skeleton_check).
 struct SkeletonLimb {
     size_t a, b;   // indices in pose_model_names(model)
     double max_m;  // keypoint-to-keypoint bound (the cell configuration's defaults)
 };
 std::vector<SkeletonLimb> skeleton_limbs(PoseModel model);
+// The skeleton check (REQ-PER-006): two lifted keypoints joined by a limb agree
+// when they are no farther apart than the limb's bound plus `slack`. Sets of
+// keypoints connected by agreeing limbs are weighed by their keypoints of
+// confidence >= min_conf: first their number, then their summed confidence. A
+// set that a disagreeing limb joins to a set at least as heavy becomes missing
+// (Missing::skeleton): the lighter of two sets in conflict goes, and of two
+// equally heavy ones both go, so a keypoint lifted onto an occluder or the
+// background never survives by index order. A set merely disconnected from the
+// others stays.
+void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf);
 std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth);
 
 }  // namespace ssm::perception
