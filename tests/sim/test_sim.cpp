@@ -243,7 +243,7 @@ TEST(Scenarios, AWristApproachSlowsThenStopsTheRobotAndItResumes) {
 // the tracker gives the operator an id, and the frames where a keypoint
 // missing for a moment was bounded through the skeleton and stopped the
 // robot no longer stop it; the ground-truth check still passes.
-// Verifies: REQ-KER-072, REQ-PER-011
+// Verifies: REQ-KER-072, REQ-PER-011, REQ-SIM-007
 TEST(Scenarios, AWithTheReachBoundDropoutsNoLongerStopTheRobot) {
     const ScenarioRun plain = scenario("wrist", "scenario_a.json");
     const ScenarioRun reach = scenario("wrist", "scenario_a_reach.json");
@@ -269,6 +269,15 @@ TEST(Scenarios, AWithTheReachBoundDropoutsNoLongerStopTheRobot) {
                 "(by the reach bound: %zu); measured: %zu, %zu\n",
                 skeleton_before, skeleton_after, stops_by(reach, "reach_missing"), stops_by(plain, "measured"),
                 stops_by(reach, "measured"));
+    std::printf("[ scenario A ] availability: spurious %s s, with the reach bound %s s; missed %.2f s, %.2f s\n",
+                plain.r.summary["availability"]["spurious_by_cause_s"].dump().c_str(),
+                reach.r.summary["availability"]["spurious_by_cause_s"].dump().c_str(),
+                plain.r.summary["availability"]["missed_s"].get<double>(),
+                reach.r.summary["availability"]["missed_s"].get<double>());
+    // Fewer slowdowns that the true geometry did not need (REQ-SIM-007), none missed.
+    EXPECT_LT(reach.r.summary["availability"]["spurious_s"].get<double>(),
+              plain.r.summary["availability"]["spurious_s"].get<double>());
+    EXPECT_EQ(0.0, reach.r.summary["availability"]["missed_s"].get<double>());
     EXPECT_GT(short_stops(plain), 0u);   // the three one-frame STOPs of scenario A ...
     EXPECT_EQ(0u, short_stops(reach));    // ... are gone with the tracked person's reach bound
     EXPECT_GT(skeleton_before, 0u);
@@ -370,7 +379,7 @@ TEST(Scenarios, TheUpperBodyCellReplaysACoco18SessionByName) {
 
 // The check can fail: fault injection in the replay harness (never in the
 // kernel) and a cell whose compensation does not cover the body model.
-// Verifies: REQ-SIM-005
+// Verifies: REQ-SIM-005, REQ-SIM-007
 TEST(GroundTruthCheck, FailsWhenTheRobotIgnoresTheKernel) {
     const config::CellConfig cc = config::load_cell_config(src("examples/sim/computed_cell.json"));
     pipeline::ReplayOptions o;
@@ -382,9 +391,20 @@ TEST(GroundTruthCheck, FailsWhenTheRobotIgnoresTheKernel) {
     EXPECT_EQ("FAIL", g["verdict"].get<std::string>()) << g.dump();
     EXPECT_GT(g["violation_count"].get<size_t>(), 0u);
     EXPECT_FALSE(g["pass_at_zero_tolerance"].get<bool>());
+    // Availability (REQ-SIM-007): the kernel's replay misses no full-speed time (the forced
+    // robot ignores decisions that are still right, so it misses none either; see the
+    // uncompensated cell below for missed time).
+    const auto& av = ok.summary["availability"];
+    std::printf("[ availability ] computed cell, wrist: slowed %.2f s, spurious %.2f s %s, missed %.2f s of %.2f s "
+                "at full speed\n",
+                av["slowed_s"].get<double>(), av["spurious_s"].get<double>(), av["spurious_by_cause_s"].dump().c_str(),
+                av["missed_s"].get<double>(), av["full_speed_moving_s"].get<double>());
+    EXPECT_EQ(0.0, av["missed_s"].get<double>());
+    EXPECT_LE(av["spurious_s"].get<double>(), av["slowed_s"].get<double>());
+    EXPECT_GT(av["slowed_s"].get<double>(), 0.0);
 }
 
-// Verifies: REQ-SIM-005
+// Verifies: REQ-SIM-005, REQ-SIM-007
 TEST(GroundTruthCheck, FailsWhenTheCompensationDoesNotCoverTheBody) {
     nlohmann::json j = nlohmann::json::parse(std::ifstream(src("examples/sim/computed_cell.json")));
     std::function<void(nlohmann::json&)> zero = [&](nlohmann::json& o) {
@@ -402,6 +422,18 @@ TEST(GroundTruthCheck, FailsWhenTheCompensationDoesNotCoverTheBody) {
     // The head leaning in: pairs fall below their S_g by more than the tolerance.
     const pipeline::ReplayResult r = pipeline::replay(pipeline::simulated_source(sim::builtin_script("head"), fast()), cc, {});
     EXPECT_EQ("FAIL", r.summary["ground_truth"]["verdict"].get<std::string>()) << r.summary["ground_truth"].dump();
+    // Without compensation and without the reduced band (S_p_red = S_p) the kernel commands
+    // full speed where a pair is below its S_g: availability counts that time as missed
+    // (REQ-SIM-007); the same cell with its band slows down instead and misses none.
+    EXPECT_EQ(0.0, r.summary["availability"]["missed_s"].get<double>());
+    j["separation"] = {{"s_p", cc.kernel->s_p_m}, {"s_p_red", cc.kernel->s_p_m}};
+    const config::CellConfig nb = config::parse_cell_config(j.dump(), "computed_cell_without_compensation_or_band.json");
+    const pipeline::ReplayResult m = pipeline::replay(pipeline::simulated_source(sim::builtin_script("head"), fast()), nb, {});
+    std::printf("[ availability ] uncompensated cell without the reduced band, head: missed %.2f s of %.2f s at full "
+                "speed\n",
+                m.summary["availability"]["missed_s"].get<double>(),
+                m.summary["availability"]["full_speed_moving_s"].get<double>());
+    EXPECT_GT(m.summary["availability"]["missed_s"].get<double>(), 0.0);
     // The wrist approach stays within the tolerance, but not within S_g itself:
     // never PASS, and the zero-tolerance count says why.
     const pipeline::ReplayResult w = pipeline::replay(pipeline::simulated_source(sim::builtin_script("wrist"), fast()), cc, {});

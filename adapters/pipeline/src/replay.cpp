@@ -293,8 +293,10 @@ private:
             }
             t.s_g.push_back(row);
         }
-        if (ok)
+        if (ok) {
             pair_sg_ = t;
+            full_speed_sg_ = full_speed_thresholds(t);
+        }
         if (ok && cc_.kernel->speed_policy == SSM_SPEED_ISO15066)
             level_thresholds(t);
     }
@@ -315,6 +317,22 @@ private:
             level_sg_.push_back(at);
         }
     }
+    // What a pair's true distance must clear for full speed to be warranted: S_g with
+    // S_p_red (paper policy: below S_d_red the kernel slows), or with the top level's S_p
+    // (iso15066 policy).
+    PairThresholds full_speed_thresholds(PairThresholds t) const {
+        const ssm_config& k = *cc_.kernel;
+        const double add = k.speed_policy == SSM_SPEED_ISO15066 ? k.speed_s_p_m[k.n_speed_levels - 1] - k.s_p_m
+                                                                : k.s_p_red_m - k.s_p_m;
+        t.max_s_g = 0.0;
+        for (auto& row : t.s_g)
+            for (double& v : row) {
+                v += add;
+                t.max_s_g = std::max(t.max_s_g, v);
+            }
+        return t;
+    }
+
     const PairThresholds& sg_at(double rate) const {
         if (level_sg_.empty())
             return *pair_sg_;
@@ -458,8 +476,20 @@ private:
             ts.truth = instant_truth(in_.truth->human, robot, sg_at(nao_.rate()));  // only moving instants are checked
         ts.body_distance = *rec.truth_distance;
         truth_samples_.push_back(ts);
+        availability(rec, robot, ts);
         if (between_checked_ && k + 1 < src_.frames)
             truth_between(k);
+    }
+
+    // Implements: REQ-SIM-007
+    // Spurious: not at full speed though every pair cleared its full-speed threshold by
+    // more than the tolerance (the conservative assignment makes this an undercount).
+    // Missed: at full speed while moving and some pair below its S_g.
+    void availability(ReplayRecord& rec, const sim::Body& robot, const TruthSample& ts) const {
+        if (rec.decision.mode != SSM_MODE_NORMAL)
+            rec.spurious = instant_truth(in_.truth->human, robot, *full_speed_sg_).margin > kPerceptionToleranceM;
+        else if (ts.moving)
+            rec.missed = ts.truth.margin < 0.0;
     }
 
     // Between this frame and the next: the script's person and a copy of the
@@ -532,7 +562,41 @@ private:
                   {"keypoints", keypoint_counts(counts_)}};
         s["worst_margin"] = worst_margin(worst);
         ground_truth(s);
+        if (full_speed_sg_)
+            s["availability"] = availability_summary();
         res_.summary = s;
+    }
+
+    // Seconds of spurious slowdown per cause and of missed full speed (spec/simulation.md).
+    json availability_summary() const {
+        const auto& R = res_.records;
+        const double dt_last = R.size() > 1 ? R[R.size() - 1].t - R[R.size() - 2].t : 0;
+        json spurious = json::object();
+        double slowed = 0, spurious_total = 0, missed = 0, normal_moving = 0;
+        for (size_t k = 0; k < R.size(); ++k) {
+            const double dt = k + 1 < R.size() ? R[k + 1].t - R[k].t : dt_last;
+            if (R[k].spurious) {
+                slowed += dt;
+                if (*R[k].spurious) {
+                    spurious[R[k].cause] = spurious.value(R[k].cause, 0.0) + dt;
+                    spurious_total += dt;
+                }
+            }
+            if (R[k].missed) {
+                normal_moving += dt;
+                missed += *R[k].missed ? dt : 0.0;
+            }
+        }
+        return {{"claim",
+                 "spurious: below full speed while every pair's true distance exceeded its full-speed threshold "
+                 "(S_g with S_p_red, or with the top level's S_p) by more than the tolerance; missed: at full speed "
+                 "while moving with some pair below its S_g"},
+                {"tolerance_m", kPerceptionToleranceM},
+                {"slowed_s", slowed},
+                {"spurious_s", spurious_total},
+                {"spurious_by_cause_s", spurious},
+                {"full_speed_moving_s", normal_moving},
+                {"missed_s", missed}};
     }
 
     json transition(const ReplayRecord& r, size_t k) const {
@@ -621,7 +685,8 @@ private:
     ReplayResult res_;
     std::vector<std::pair<int, int>> pidx_;
     std::optional<PairThresholds> pair_sg_;
-    std::vector<PairThresholds> level_sg_;  // per speed level (iso15066 policy)
+    std::optional<PairThresholds> full_speed_sg_;  // availability (spurious slowdowns)
+    std::vector<PairThresholds> level_sg_;         // per speed level (iso15066 policy)
     bool between_checked_ = false;
     std::vector<TruthSample> truth_samples_;
     std::vector<LiftErrors> lift_errors_;

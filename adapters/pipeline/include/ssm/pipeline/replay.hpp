@@ -68,6 +68,10 @@ struct ReplayRecord {
     bool moving = false;                               // the arm's phase rate > 0 at t
     std::optional<double> truth_distance;              // true human-to-arm surface distance at t
     std::optional<double> lift_error;                  // largest |lifted - true| of a keypoint the kernel used
+    // Availability (simulated sessions, a cell the ground truth covers): below full speed
+    // although every pair's true distance cleared its threshold for full speed plus the
+    // tolerance (spurious); at full speed while some pair was below its S_g (missed).
+    std::optional<bool> spurious, missed;
     std::string
         cause;  // why the robot was not at full speed: fault, unbounded_person, bounded_missing, measured ("" NORMAL)
     perception::Frame2D keypoints;  // for the overlay
