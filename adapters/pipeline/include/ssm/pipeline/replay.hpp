@@ -93,7 +93,9 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
                   const ReplayResult& r);
 
 // A frame line for `ssm monitor` from lifted persons and joint values; with
-// `ids`, each person's tracker id ("id", left out when 0 = untracked).
+// `ids`, each person's tracker id ("id", left out when 0 = untracked). A
+// keypoint whose name in `names` is empty is left out (one the cell does not
+// monitor, REQ-PER-012).
 nlohmann::json frame_json(double t, const std::vector<std::string>& names,
                           const std::vector<perception::Person3D>& persons, const std::vector<std::string>* joint_names,
                           const std::vector<double>* q, double joints_t, const std::vector<uint32_t>* ids = nullptr);
