@@ -542,8 +542,24 @@ def collect_proofs(results, proofs_json, index):
     else:
         why = results.get("proofs", {}).get("detail", "the proofs test is not in this build")
         index["proofs"] = {"verdict": "NOT RUN", "detail": why, "committed_counts": committed}
-    mut = os.path.join(ROOT, "tools/mutation/results.json")
-    index["mutation"] = json.load(open(mut)) if os.path.exists(mut) else {"verdict": "NOT RUN", "detail": "no mutation run"}
+    index["mutation"] = mutation_result(os.path.join(ROOT, "tools/mutation/results.json"), ROOT)
+
+
+def mutation_result(path, root):
+    """The committed mutation run, marked STALE (its own verdict kept as verdict_of_run) when the
+    kernel files it mutated are not those of this tree: a score says nothing about code it never saw."""
+    if not os.path.exists(path):
+        return {"verdict": "NOT RUN", "detail": "no mutation run"}
+    mut = json.load(open(path))
+    sys.path.insert(0, os.path.join(ROOT, "tools/mutation"))
+    import mutate  # noqa: E402
+    now = mutate.sources_sha256(root)
+    if mut.get("files_sha256") != now:
+        mut["verdict_of_run"] = mut.get("verdict")
+        mut["verdict"] = "STALE"
+        mut["detail"] = ("the run mutated other kernel sources than this tree's (SHA-256 "
+                         f"{mut.get('files_sha256') or 'not recorded'}, this tree {now}): rerun tools/mutation/mutate.py")
+    return mut
 
 
 

@@ -2,13 +2,14 @@
 """The evidence verdict never overstates (REQ-EVD-003): on a synthetic index in
 which everything ran and passed the headline is PASS (so PASS is reachable),
 and each missing piece alone turns it into INCOMPLETE, each failure into FAIL.
+A mutation result of other kernel sources is STALE.
 Also: a URDF cell's bundle copies the URDF and every collision mesh, and the
 copy loads with the same configuration hash.
 And every file that verifies a requirement maps to a ctest entry this build
 registers (a verifying file under a name the map does not know would be NOT
 RUN for ever), unless all its requirements are outside this build's scope.
 Usage: test_headline.py SSM BUILD
-Verifies: REQ-EVD-003"""
+Verifies: REQ-EVD-003, REQ-EVD-005 (a mutation result of other kernel sources is STALE)"""
 import copy
 import json
 import os
@@ -132,7 +133,28 @@ try:
     print(f"UR5 cell: {len(rows)} input files copied, the copy loads with the same hash")
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
+
+# A mutation result counts only for the kernel it mutated: one recorded for
+# other kernel sources (or recording none) is STALE, its own verdict kept apart.
+sys.path.insert(0, os.path.join(ROOT, "tools/mutation"))
+import mutate  # noqa: E402
+tmp = tempfile.mkdtemp(prefix="ssm_mutation_")
+try:
+    res = os.path.join(tmp, "results.json")
+    for name, sha, want in (("today's kernel", mutate.sources_sha256(ROOT), "PASS"), ("another kernel", "0" * 64, "STALE"),
+                            ("no hash recorded", None, "STALE")):
+        rec = {"verdict": "PASS", "score": 1.0}
+        if sha is not None:
+            rec["files_sha256"] = sha
+        json.dump(rec, open(res, "w"))
+        got = evidence.mutation_result(res, ROOT)
+        if got["verdict"] != want or (want == "STALE" and got.get("verdict_of_run") != "PASS"):
+            failures.append(f"mutation result of {name}: {got.get('verdict')} (want {want})")
+    if evidence.mutation_result(os.path.join(tmp, "none.json"), ROOT)["verdict"] != "NOT RUN":
+        failures.append("no mutation result is not NOT RUN")
+finally:
+    shutil.rmtree(tmp, ignore_errors=True)
 for f in failures:
     print("FAIL:", f)
-print(f"{14 + 1 - len(failures)} passed, {len(failures)} failed")
+print(f"{14 + 2 - len(failures)} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)

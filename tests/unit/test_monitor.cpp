@@ -1076,6 +1076,28 @@ TEST(SpeedPolicyIso, PairOffsetsEnterTheLevelThresholds) {
     EXPECT_NEAR(0.65, f.at(0.70).threshold_m, 1e-12);
 }
 
+// Verifies: REQ-KER-071
+// The level search when its first two probes miss. A table flat from level 5
+// (S_p 0.5 m, threshold 0.65 m) and the person 0.3 nm beyond 0.65 m: the
+// smallest-margin estimate says every level clears (0.3 nm > 0), the proved
+// comparison (d^2 > threshold^2 + 2^-30 m^2, about 0.7 nm here) says none
+// above 4 does. The search must still find level 4 by bisection, which this
+// distance is the only way to reach in a test.
+TEST(SpeedPolicyIso, TheLevelSearchFindsTheLevelWhenTheEstimateIsFarOff) {
+    ssm_config c = iso_config();
+    c.n_speed_levels = 17;
+    const double low[5] = {0.2, 0.25, 0.3, 0.35, 0.4};
+    for (unsigned k = 0; k < 17; ++k) c.speed_s_p_m[k] = k < 5 ? low[k] : 0.5;
+    Iso f(c);
+    const ssm_decision in_band = f.at(0.65 + 3e-10);
+    EXPECT_EQ(4.0 / 16.0, in_band.speed_fraction);
+    EXPECT_EQ(SSM_MODE_REDUCED, in_band.mode);
+    EXPECT_NEAR(0.55, in_band.threshold_m, 1e-12);
+    // Beyond the band every level clears; below 0.55 m level 3 is the last.
+    EXPECT_EQ(1.0, f.at(0.65 + 2e-9).speed_fraction);
+    EXPECT_EQ(3.0 / 16.0, f.at(0.52).speed_fraction);
+}
+
 // ---- The reachability bound for missing keypoints of tracked persons
 namespace {
 // Two types joined by a 0.3 m limb, one robot keypoint at the origin; S_d =

@@ -11,12 +11,18 @@ and floating-point constants 0, 1, 2 (to a neighbour). A mutant that does not
 compile is not counted; a mutant is killed when a kernel test fails or times
 out. Mutants listed in tools/mutation/equivalent.json (file, code of the line, column, tokens,
 reason) are reported apart and left out of the score. Writes the score and every
-surviving mutant to tools/mutation/results.json (the evidence bundle shows it).
-The work happens in a copy of the tree under build/mutation, so the checkout
-is never modified.
+surviving mutant to tools/mutation/results.json (the evidence bundle shows it),
+with the SHA-256 of the mutated files, so that a report can tell a result of
+today's kernel from one of an older kernel.
+The work happens in copies of the tree under build/mutation (one per job, each
+built with Ninja), so the checkout is never modified. For each mutant the tests
+are built and run one at a time, the one most likely to fail first, and the
+first failure ends the mutant (killed); a survivor ran them all.
 Implements: REQ-EVD-005
 """
 import argparse
+import concurrent.futures
+import hashlib
 import json
 import os
 import random
@@ -34,6 +40,12 @@ FILES = ["kernel/src/monitor.cpp", "kernel/src/config.cpp", "kernel/src/fk.cpp",
          "kernel/src/names.cpp"]
 TESTS = ["test_paper_tables", "test_config_validation", "test_monitor", "test_properties", "test_c_api", "test_alloc_trap",
          "test_fk"]
+# The order a mutant's tests run in: the file's own test first, then the
+# fastest (test_properties, about 1.3 s, last). Only the speed depends on it.
+ORDER = ["test_monitor", "test_c_api", "test_paper_tables", "test_config_validation", "test_alloc_trap", "test_fk",
+         "test_properties"]
+FIRST = {"kernel/src/config.cpp": "test_config_validation", "kernel/src/fk.cpp": "test_fk"}
+assert sorted(ORDER) == sorted(TESTS)
 SWAPS = {"<": ["<=", ">"], "<=": ["<", ">="], ">": [">=", "<"], ">=": [">", "<="], "==": ["!="], "!=": ["=="],
          "&&": ["||"], "||": ["&&"], "+": ["-"], "-": ["+"], "*": ["/"], "/": ["*"], "true": ["false"], "false": ["true"]}
 CONSTS = {"0u": ["1u"], "1u": ["0u", "2u"], "2u": ["1u", "3u"], "0.0": ["1.0"], "1.0": ["0.0", "2.0"], "0": ["1"], "1": ["0", "2"]}
@@ -87,7 +99,7 @@ def mutants_of(rel_path):
     return out
 
 
-BUILD_FLAGS = ["-DCMAKE_BUILD_TYPE=RelWithDebInfo", "-DSSM_SANITIZE=ON", "-DSSM_BUILD_BENCH=OFF"]
+BUILD_FLAGS = ["-G", "Ninja", "-DCMAKE_BUILD_TYPE=RelWithDebInfo", "-DSSM_SANITIZE=ON", "-DSSM_BUILD_BENCH=OFF"]
 TEST_ENV = {"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=1", "UBSAN_OPTIONS": "print_stacktrace=1:halt_on_error=1"}
 
 
@@ -104,7 +116,8 @@ def parse_args():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sample", type=int, default=0, help="run N mutants drawn at random (0: all)")
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2,
+                    help="mutants built and tested at once, each in its own copy of the tree")
     ap.add_argument("--list", action="store_true", help="list the mutants and stop")
     ap.add_argument("--rerun", metavar="RESULTS",
                     help="run only the survivors listed in RESULTS (matched by file, tokens and the line's code); "
@@ -185,8 +198,9 @@ def choose(ap, a, allm):
 def prepare(work, src, build, jobs):
     """A copy of the tracked tree, configured and built as scripts/test.sh builds it (ASan and UBSan,
     which also catch a loop bound mutated past an array), whose unmutated tests must pass.
-    Returns the build command, or None (the log printed)."""
+    Returns True, or False (the log printed)."""
     shutil.rmtree(src, ignore_errors=True)
+    shutil.rmtree(build, ignore_errors=True)
     files = subprocess.run(["git", "-C", ROOT, "ls-files"], capture_output=True, text=True, check=True).stdout.split()
     for f in files:
         os.makedirs(os.path.dirname(os.path.join(src, f)) or src, exist_ok=True)
@@ -195,38 +209,46 @@ def prepare(work, src, build, jobs):
     rc, log = sh(["cmake", "-S", src, "-B", build] + BUILD_FLAGS, work)
     if rc != 0:
         print(log[-2000:])
-        return None
-    build_cmd = ["cmake", "--build", build, "-j", str(jobs), "--target"] + TESTS
-    rc, log = sh(build_cmd, work)
+        return False
+    rc, log = sh(["cmake", "--build", build, "-j", str(jobs), "--target"] + TESTS, work)
     if rc != 0:
         print(log[-2000:])
-        return None
+        return False
     rc, log = sh(["ctest", "--test-dir", build, "-R", "^(" + "|".join(TESTS) + ")$", "-j", str(jobs)], work, 900)
     if rc != 0:
         print("mutate: the unmutated kernel fails its tests:\n" + log[-2000:])
-        return None
-    return build_cmd
+        return False
+    return True
 
 
-def run_one(m, src, build, build_cmd, jobs, equiv):
-    """Applies one mutant, builds, runs the kernel tests, restores the file: 'killed', 'equivalent'
-    (a listed one that survives), 'SURVIVED' or 'does not compile'."""
+def run_one(m, src, build, equiv):
+    """Applies one mutant, builds and runs the kernel tests one by one until one fails, restores
+    the file: 'killed', 'equivalent' (a listed one that survives), 'SURVIVED' or 'does not compile'."""
     path = os.path.join(src, m["file"])
     orig = open(path).read()
     assert orig[m["pos"]:m["pos"] + len(m["old"])] == m["old"]
     open(path, "w").write(orig[:m["pos"]] + m["new"] + orig[m["pos"] + len(m["old"]):])
+    first = FIRST.get(m["file"], ORDER[0])
     try:
-        rc, _ = sh(build_cmd, os.path.dirname(build), 600)
-        if rc != 0:
-            return "does not compile", None
-        rc, _ = sh(["ctest", "--test-dir", build, "-R", "^(" + "|".join(TESTS) + ")$", "-j", str(jobs),
-                    "--timeout", "120", "--stop-on-failure"], os.path.dirname(build), 900)
+        for test in [first] + [t for t in ORDER if t != first]:
+            rc, _ = sh(["cmake", "--build", build, "-j", "1", "--target", test], os.path.dirname(build), 600)
+            if rc != 0:  # the kernel, or a white-box test including a mutated internal.hpp
+                return "does not compile", None
+            rc, _ = sh(["ctest", "--test-dir", build, "-R", f"^{test}$", "--timeout", "120"], os.path.dirname(build), 900)
+            if rc != 0:
+                return "killed", None
         eq = next((e for e in equiv if matches(e, m)), None)
-        if rc != 0:
-            return "killed", None
         return ("equivalent", eq["reason"]) if eq else ("SURVIVED", None)
     finally:
         open(path, "w").write(orig)
+
+
+def sources_sha256(root):
+    """SHA-256 over the mutated files (name and content, in FILES order)."""
+    h = hashlib.sha256()
+    for f in FILES:
+        h.update(f.encode() + b"\0" + open(os.path.join(root, f), "rb").read() + b"\0")
+    return h.hexdigest()
 
 
 def write_result(a, state, allm, chosen, outcome):
@@ -241,7 +263,8 @@ def write_result(a, state, allm, chosen, outcome):
               "verdict": ("PASS" if score >= 0.95 else "FAIL") if len(chosen) == len(allm) else "INCOMPLETE", "target": 0.95,
               "survivors": [{k: m[k] for k in ("file", "line", "old", "new", "mutation")} for m in survived],
               "equivalent_mutants": [{k: m[k] for k in ("file", "line", "mutation", "reason")} for m in equivalent],
-              "tests": TESTS, "build": BUILD_FLAGS}
+              "tests": TESTS, "build": BUILD_FLAGS, "files": FILES, "files_sha256": a.files_sha256,
+              "jobs": a.jobs, "wall_s": round(a.wall_s)}
     with open(a.out + ".tmp", "w") as f:
         json.dump(result, f, indent=1, sort_keys=True)
         f.write("\n")
@@ -266,21 +289,40 @@ def main():
     # The source state of the copy that is mutated, taken before copying (the
     # checkout may change while the run goes on).
     state = source_state.state()
+    a.files_sha256 = sources_sha256(ROOT)
     work = os.path.join(ROOT, "build/mutation")
-    src, build = os.path.join(work, "src"), os.path.join(work, "build")
-    print(f"mutate: {len(chosen)} of {len(allm)} mutants; configuring and building the kernel tests once", flush=True)
-    build_cmd = prepare(work, src, build, a.jobs)
-    if build_cmd is None:
+    jobs = max(1, min(a.jobs, len(chosen)))
+    dirs = [(os.path.join(work, f"src{w}"), os.path.join(work, f"build{w}")) for w in range(jobs)]
+    print(f"mutate: {len(chosen)} of {len(allm)} mutants in {jobs} copies of the tree; configuring and building "
+          "the kernel tests once in each", flush=True)
+    os.makedirs(work, exist_ok=True)
+    with concurrent.futures.ThreadPoolExecutor(jobs) as ex:
+        if not all(ex.map(lambda d: prepare(work, d[0], d[1], max(1, a.jobs // jobs)), dirs)):
+            return 2
+    if sources_sha256(dirs[0][0]) != a.files_sha256:
+        print("mutate: the kernel sources changed while they were copied; run again", flush=True)
         return 2
-    outcome = {"killed": [], "SURVIVED": [], "does not compile": [], "equivalent": []}
+    # Contiguous shares keep a worker's successive mutants in one file (one object rebuilt each).
+    share = [chosen[w * len(chosen) // jobs:(w + 1) * len(chosen) // jobs] for w in range(jobs)]
+    verdicts = {}
     start = time.time()
-    for n, m in enumerate(chosen):
-        verdict, reason = run_one(m, src, build, build_cmd, a.jobs, equiv)
+
+    def work_on(w):
+        src, build = dirs[w]
+        for m in share[w]:
+            verdict, reason = run_one(m, src, build, equiv)
+            verdicts[m["id"]] = (verdict, reason)
+            n, el = len(verdicts), time.time() - start
+            print(f"mutate: {n}/{len(chosen)} {m['file']}:{m['line']} {m['old']} -> {m['new']}: {verdict} "
+                  f"({el / n:.1f} s each, {el / n * (len(chosen) - n) / 60:.0f} min to go)", flush=True)
+
+    with concurrent.futures.ThreadPoolExecutor(jobs) as ex:
+        list(ex.map(work_on, range(jobs)))  # re-raises a worker's error
+    a.wall_s = time.time() - start
+    outcome = {"killed": [], "SURVIVED": [], "does not compile": [], "equivalent": []}
+    for m in chosen:
+        verdict, reason = verdicts[m["id"]]
         outcome[verdict].append(dict(m, reason=reason) if verdict == "equivalent" else m)
-        el = time.time() - start
-        print(f"mutate: {n + 1}/{len(chosen)} {m['file']}:{m['line']} {m['old']} -> {m['new']}: {verdict} "
-              f"({el / (n + 1):.0f} s each)", flush=True)
-    sh(build_cmd, work, 600)
     score = write_result(a, state, allm, chosen, outcome)
     return 0 if score >= 0.95 else 1
 
