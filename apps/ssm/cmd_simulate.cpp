@@ -1,5 +1,5 @@
 // `ssm simulate --script NAME --out DIR [options]`
-// Implements: REQ-SIM-001, REQ-SIM-002
+// Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-008, REQ-SIM-009
 // SPDX-License-Identifier: Apache-2.0
 #include <iostream>
 
@@ -42,35 +42,28 @@ const CommandSpec& simulate_spec() {
           "wrist (scenario A: the wrist approaches), head (scenarios B, C:\n"
           "the wrist to 0.3 m, then the head), random:SEED"},
          {"out", "DIR", "output folder"},
+         {"camera", "NAME",
+          "d435 (default: a D435-like camera in front of the person) or sr300\n"
+          "(the paper's SR300: its distortion, 1/8 mm depth unit, depth only in\n"
+          "0.2..1.5 m, beside the workspace; 640 x 480)"},
          {"seed", "S", "noise seed (default 1)"},
          {"fps", "F", "frame rate (default 15)"},
          {"width", "W", "image width (default 640)"},
          {"height", "H", "image height (default 480)"},
          {"pixel-noise", "PX", "keypoint noise sigma in pixels (default 1.5)"},
          {"dropout", "P", "probability that a keypoint is not detected (default 0.01)"},
+         {"errors", "SPEC",
+          "harder camera and OpenPose errors (spec/simulation.md): realistic, or\n"
+          "comma-separated swap=P, ghost=P, jitter=PX, jitter-s=S, edge=P, shadow=PX,\n"
+          "dark=P, reported-visibility (default: none)"},
          {"no-color", "", "no colour images"},
          {"force", "", "replace an existing DIR"}}};
     return spec;
 }
 
-int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, simulate_spec());
-    if (a.help) {
-        out << help_text(simulate_spec());
-        return 0;
-    }
-    if (!a.positional.empty())
-        throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");
-    if (!a.get("script"))
-        throw UsageError("--script is required (wrist, head, random:SEED)");
-    if (!a.get("out"))
-        throw UsageError("--out DIR is required");
-    sim::Script s;
-    try {
-        s = sim::builtin_script(*a.get("script"));
-    } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--script: ") + e.what());
-    }
+namespace {
+// The simulation parameters of the command line, each checked (the error names the option).
+sim::SimParams sim_params(const Args& a) {
     sim::SimParams p;
     const double seed = number(a, "seed", 1);
     if (!(seed >= 0 && seed < 1.8e19 && seed == double(uint64_t(seed))))
@@ -90,6 +83,42 @@ int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err) {
     p.noise.dropout = number(a, "dropout", p.noise.dropout);
     if (!(p.noise.dropout >= 0 && p.noise.dropout <= 1))
         throw UsageError("--dropout: must be in [0, 1]");
+    if (const auto spec = a.get("errors")) {
+        try {
+            p.noise.errors = sim::parse_errors(*spec);
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(std::string("--errors: ") + e.what());
+        }
+    }
+    p.camera = a.get("camera").value_or("d435");
+    try {
+        (void)sim::camera_for(p);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--camera: ") + e.what());
+    }
+    return p;
+}
+}  // namespace
+
+int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err) {
+    const Args a = parse_args(argc, argv, 2, simulate_spec());
+    if (a.help) {
+        out << help_text(simulate_spec());
+        return 0;
+    }
+    if (!a.positional.empty())
+        throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");
+    if (!a.get("script"))
+        throw UsageError("--script is required (wrist, head, random:SEED)");
+    if (!a.get("out"))
+        throw UsageError("--out DIR is required");
+    sim::Script s;
+    try {
+        s = sim::builtin_script(*a.get("script"));
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--script: ") + e.what());
+    }
+    sim::SimParams p = sim_params(a);
     p.color = !a.get("no-color");
     const std::string dir = *a.get("out");
     err << "ssm simulate: script " << s.name << " (" << s.description << "), " << sim::frame_count(s, p) << " frames\n";

@@ -120,6 +120,13 @@ TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     EXPECT_NE(std::string::npos, script.err.find("--script: unknown script 'cartwheel' (wrist, head, random:SEED)")) << script.err;
     const Result fps = run({"simulate", "--script", "wrist", "--out", "/tmp/x", "--fps", "0"});
     EXPECT_NE(std::string::npos, fps.err.find("--fps: ")) << fps.err;
+    const Result errs = run({"simulate", "--script", "wrist", "--out", "/tmp/x", "--errors", "swap=0.1,ghost=3"});
+    EXPECT_EQ(2, errs.rc);
+    EXPECT_NE(std::string::npos, errs.err.find("--errors: ghost='3': must be a probability per frame in [0, 1]")) << errs.err;
+    const Result cam = run({"simulate", "--script", "wrist", "--out", "/tmp/x", "--camera", "sr300", "--width", "320"});
+    EXPECT_EQ(2, cam.rc);
+    EXPECT_NE(std::string::npos, cam.err.find("--camera: the sr300 camera is 640 x 480 (its calibration), not 320 x 480"))
+        << cam.err;
     const Result noconf = run({"replay", "/tmp/nosession", "--out", "/tmp/x"});
     EXPECT_EQ(2, noconf.rc);
     EXPECT_NE(std::string::npos, noconf.err.find("--config CONFIG is required")) << noconf.err;

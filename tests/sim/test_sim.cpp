@@ -166,6 +166,336 @@ TEST(Simulate, WindowedRenderIsBitIdenticalWhereTheLifterLooks) {
     EXPECT_NE(c.depth.raw, sim::render_frame(s, other, cam, 120).depth.raw);
 }
 
+// ---- Error models (REQ-SIM-008)
+namespace {
+// A clean full render (no base depth noise or holes) to compare depth effects against.
+sim::SimParams clean() {
+    sim::SimParams p;
+    p.color = true;
+    p.noise.depth_holes = 0;
+    p.noise.depth_sigma_at_1m = 0;
+    return p;
+}
+const std::vector<std::string>& names18() {
+    static const std::vector<std::string> n = {"nose",    "neck",    "r_shoulder", "r_elbow", "r_wrist", "l_shoulder",
+                                               "l_elbow", "l_wrist", "r_hip",      "r_knee",  "r_ankle", "l_hip",
+                                               "l_knee",  "l_ankle", "r_eye",      "l_eye",   "r_ear",   "l_ear"};
+    return n;
+}
+bool same(const perception::Keypoint2D& a, const perception::Keypoint2D& b) {
+    return a.present == b.present && a.x == b.x && a.y == b.y && a.confidence == b.confidence;
+}
+}  // namespace
+
+// Verifies: REQ-SIM-008
+TEST(ErrorModels, ASwapTradesTheLeftAndRightKeypointsOfTheArmsOrTheLegs) {
+    const sim::Script s = sim::builtin_script("wrist");
+    const sim::Camera cam = sim::default_camera();
+    sim::SimParams base = fast(), sw = fast();
+    sw.noise.errors.swap = 1.0;
+    std::set<std::string> groups;
+    for (size_t k = 0; k < 40; ++k) {
+        const auto a = sim::render_frame(s, base, cam, k).keypoints.people, b = sim::render_frame(s, sw, cam, k).keypoints.people;
+        ASSERT_EQ(1u, a.size());
+        ASSERT_EQ(1u, b.size());
+        std::string swapped;
+        for (size_t i = 0; i < 18; ++i) {
+            const std::string& n = names18()[i];
+            if (same(a[0].kp[i], b[0].kp[i]))
+                continue;
+            ASSERT_TRUE(n.rfind("r_", 0) == 0 || n.rfind("l_", 0) == 0) << n;
+            const std::string other = (n[0] == 'r' ? "l_" : "r_") + n.substr(2);
+            const size_t j = size_t(std::find(names18().begin(), names18().end(), other) - names18().begin());
+            EXPECT_TRUE(same(a[0].kp[i], b[0].kp[j])) << "frame " << k << ": " << n;
+            swapped += n.substr(2) + " ";
+        }
+        // One group per frame (a pair whose two keypoints are both missing shows no change).
+        const bool arm = swapped.find("shoulder") != std::string::npos || swapped.find("elbow") != std::string::npos ||
+                         swapped.find("wrist") != std::string::npos;
+        const bool leg = swapped.find("hip") != std::string::npos || swapped.find("knee") != std::string::npos ||
+                         swapped.find("ankle") != std::string::npos;
+        EXPECT_FALSE(arm && leg) << "frame " << k << ": " << swapped;
+        groups.insert(swapped);
+    }
+    // Both groups occur whole (the eyes and ears never trade places).
+    EXPECT_TRUE(groups.count("shoulder elbow wrist shoulder elbow wrist ")) << groups.size();
+    EXPECT_TRUE(groups.count("hip knee ankle hip knee ankle ")) << groups.size();
+}
+
+// Verifies: REQ-SIM-008
+TEST(ErrorModels, AGhostIsASecondPartialPersonAndTheRealOneIsUnchanged) {
+    const sim::Script s = sim::builtin_script("wrist");
+    const sim::Camera cam = sim::default_camera();
+    sim::SimParams base = fast(), gp = fast();
+    gp.noise.errors.ghost = 1.0;
+    std::set<size_t> sizes;
+    for (size_t k = 0; k < 30; ++k) {
+        const auto a = sim::render_frame(s, base, cam, k).keypoints.people, b = sim::render_frame(s, gp, cam, k).keypoints.people;
+        ASSERT_EQ(2u, b.size());
+        for (size_t i = 0; i < 18; ++i) EXPECT_TRUE(same(a[0].kp[i], b[0].kp[i]));
+        size_t n = 0;
+        for (const auto& kp : b[1].kp) {
+            if (!kp.present) continue;
+            ++n;
+            EXPECT_GE(kp.confidence, 0.15);
+            EXPECT_LE(kp.confidence, 0.6);
+            EXPECT_TRUE(kp.x >= 0 && kp.x <= 639 && kp.y >= 0 && kp.y <= 479);
+        }
+        EXPECT_GE(n, 1u);
+        EXPECT_LE(n, 8u);
+        sizes.insert(n);
+    }
+    EXPECT_GE(sizes.size(), 3u);  // the count varies
+    gp.noise.errors.ghost = 0.3;
+    size_t with = 0;
+    for (size_t k = 0; k < 200; ++k) with += sim::render_frame(s, gp, cam, k).keypoints.people.size() - 1;
+    EXPECT_GT(with, 35u);
+    EXPECT_LT(with, 85u);
+}
+
+// Verifies: REQ-SIM-008
+TEST(ErrorModels, JitterIsCorrelatedInTime) {
+    const sim::Script s = sim::builtin_script("wrist");
+    const sim::Camera cam = sim::default_camera();
+    sim::SimParams base = fast(), jp = fast();
+    base.noise.pixel_sigma = jp.noise.pixel_sigma = 0;
+    jp.noise.errors.jitter_px = 3.0;
+    jp.noise.errors.jitter_s = 0.5;
+    std::vector<double> d;  // the neck's horizontal jitter, frame by frame at 15 fps
+    for (size_t k = 0; k < 150; ++k) {
+        const auto a = sim::render_frame(s, base, cam, k).keypoints.people[0].kp[1];
+        const auto b = sim::render_frame(s, jp, cam, k).keypoints.people[0].kp[1];
+        if (a.present && b.present) d.push_back(b.x - a.x);
+    }
+    ASSERT_GT(d.size(), 120u);
+    double m = 0, v = 0, c = 0;
+    for (double x : d) m += x / double(d.size());
+    for (size_t i = 0; i < d.size(); ++i) {
+        v += (d[i] - m) * (d[i] - m);
+        if (i > 0) c += (d[i] - m) * (d[i - 1] - m);
+    }
+    const double sd = std::sqrt(v / double(d.size())), r1 = c / v;
+    EXPECT_GT(r1, 0.8) << "lag-1 autocorrelation";  // white noise: about 0
+    EXPECT_GT(sd, 1.0);
+    EXPECT_LT(sd, 5.0);
+}
+
+// Verifies: REQ-SIM-008
+TEST(ErrorModels, DepthEdgeEffectsActOnlyWhereTheyShould) {
+    const sim::Script s = sim::builtin_script("wrist");
+    const sim::Camera cam = sim::default_camera();
+    const sim::SimParams base = clean();
+    const sim::SimFrame a = sim::render_frame(s, base, cam, 120);
+    const int W = a.depth.width, H = a.depth.height;
+    auto z = [&](int u, int v) { return a.depth.at(u, v) * cam.in.depth_scale; };
+    // Flying pixels: every changed pixel has a 4-neighbour across a depth edge, and lies between the two surfaces.
+    sim::SimParams ep = base;
+    ep.noise.errors.edge = 1.0;
+    const sim::SimFrame e = sim::render_frame(s, ep, cam, 120);
+    size_t changed = 0;
+    for (int v = 1; v < H - 1; ++v)
+        for (int u = 1; u < W - 1; ++u) {
+            if (e.depth.at(u, v) == a.depth.at(u, v)) continue;
+            ++changed;
+            const double here = z(u, v), now = e.depth.at(u, v) * cam.in.depth_scale;
+            bool explained = false;
+            for (const auto& [du, dv] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+                const double n = z(u + du, v + dv);
+                if (std::abs(n - here) > 0.098 && now >= std::min(n, here) - 0.002 && now <= std::max(n, here) + 0.002)
+                    explained = true;
+            }
+            EXPECT_TRUE(explained) << u << "," << v;
+        }
+    EXPECT_GT(changed, 200u);
+    // IR shadow: every lost pixel has a surface > 0.1 m nearer within 4 px to its right.
+    sim::SimParams sp = base;
+    sp.noise.errors.shadow_px = 4;
+    const sim::SimFrame sh = sim::render_frame(s, sp, cam, 120);
+    size_t lost = 0;
+    for (int v = 0; v < H; ++v)
+        for (int u = 0; u < W; ++u) {
+            if (sh.depth.at(u, v) == a.depth.at(u, v)) continue;
+            ++lost;
+            EXPECT_EQ(0, sh.depth.at(u, v));
+            bool nearer = false;
+            for (int d = 1; d <= 4 && u + d < W; ++d) nearer = nearer || z(u + d, v) < z(u, v) - 0.098;
+            EXPECT_TRUE(nearer) << u << "," << v;
+        }
+    EXPECT_GT(lost, 100u);
+    // Dark surfaces: only pixels of luminance below 60 lose their depth.
+    sim::SimParams dp = base;
+    dp.noise.errors.dark_holes = 1.0;
+    const sim::SimFrame dk = sim::render_frame(s, dp, cam, 120);
+    size_t dark = 0;
+    for (int v = 0; v < H; ++v)
+        for (int u = 0; u < W; ++u) {
+            const cv::Vec3b c = a.color.at<cv::Vec3b>(v, u);
+            const double lum = 0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2];
+            if (dk.depth.at(u, v) != a.depth.at(u, v)) {
+                ++dark;
+                EXPECT_EQ(0, dk.depth.at(u, v));
+                EXPECT_LT(lum, 60.01) << u << "," << v;  // the image's channels are rounded: +-0.5
+            } else if (a.depth.at(u, v) != 0) {
+                EXPECT_GE(lum, 58.99) << u << "," << v;  // dark = 1: every dark pixel loses it
+            }
+        }
+    EXPECT_GT(dark, 50u);
+}
+
+// Verifies: REQ-SIM-008
+TEST(ErrorModels, VisibilityAtTheReportedPixelChangesConfidencesNotPositions) {
+    const sim::Script s = sim::builtin_script("wrist");
+    const sim::Camera cam = sim::default_camera();
+    sim::SimParams base = fast(), rv = fast();
+    base.noise.pixel_sigma = rv.noise.pixel_sigma = 6.0;
+    rv.noise.errors.visibility_at_reported = true;
+    size_t differ = 0;
+    for (size_t k = 0; k < 300; k += 2) {
+        const auto a = sim::render_frame(s, base, cam, k).keypoints.people[0];
+        const auto b = sim::render_frame(s, rv, cam, k).keypoints.people[0];
+        for (size_t i = 0; i < 18; ++i) {
+            EXPECT_EQ(a.kp[i].present, b.kp[i].present);
+            EXPECT_EQ(a.kp[i].x, b.kp[i].x);
+            EXPECT_EQ(a.kp[i].y, b.kp[i].y);
+            differ += a.kp[i].confidence != b.kp[i].confidence;
+        }
+    }
+    EXPECT_GT(differ, 10u);
+}
+
+// Verifies: REQ-SIM-008
+TEST(ErrorModels, AWindowedRenderStaysBitIdenticalAndBadSpecsAreRefused) {
+    const sim::Script s = sim::builtin_script("wrist");
+    const sim::Camera cam = sim::default_camera();
+    sim::SimParams full;
+    full.color = false;
+    full.noise.errors = sim::realistic_errors();
+    full.noise.errors.ghost = 0.3;  // some ghosts in 30 frames
+    sim::SimParams win = fast();
+    win.noise.errors = full.noise.errors;
+    size_t people = 0;
+    for (size_t k = 0; k < 30; ++k) {
+        const sim::SimFrame a = sim::render_frame(s, full, cam, k), b = sim::render_frame(s, win, cam, k);
+        ASSERT_EQ(a.keypoints.people.size(), b.keypoints.people.size());
+        people += a.keypoints.people.size();
+        for (size_t p = 0; p < a.keypoints.people.size(); ++p)
+            for (size_t i = 0; i < a.keypoints.people[p].kp.size(); ++i) {
+                const auto &x = a.keypoints.people[p].kp[i], &y = b.keypoints.people[p].kp[i];
+                ASSERT_TRUE(same(x, y)) << "frame " << k << " person " << p << " keypoint " << i;
+                if (!x.present) continue;
+                const int cu = int(std::lround(x.x)), cv = int(std::lround(x.y));
+                for (int dv = -2; dv <= 2; ++dv)
+                    for (int du = -2; du <= 2; ++du) {
+                        const int u = std::clamp(cu + du, 0, a.depth.width - 1), v = std::clamp(cv + dv, 0, a.depth.height - 1);
+                        ASSERT_EQ(a.depth.at(u, v), b.depth.at(u, v)) << "frame " << k << " pixel " << u << "," << v;
+                    }
+            }
+    }
+    EXPECT_GT(people, 30u);  // a ghost in some frame
+    const sim::ErrorModels e = sim::parse_errors("swap=0.1,shadow=3,reported-visibility,jitter-s=1");
+    EXPECT_EQ(0.1, e.swap);
+    EXPECT_EQ(3, e.shadow_px);
+    EXPECT_EQ(1.0, e.jitter_s);
+    EXPECT_TRUE(e.visibility_at_reported);
+    EXPECT_EQ(0.0, e.ghost);
+    for (const auto& [bad, says] : std::vector<std::pair<std::string, std::string>>{
+             {"swap=2", "swap='2': must be a probability per frame in [0, 1]"},
+             {"shadow=2.5", "shadow='2.5': must be whole pixels in [0, 20]"},
+             {"jitter=x", "jitter='x': must be pixels in [0, 50]"},
+             {"jitter-s=0", "jitter-s='0': must be seconds in [0.05, 10]"},
+             {"edge", "edge='': must be"},
+             {"blur=1", "'blur=1': unknown error model"},
+             {"swap=0.1,", "'': unknown error model"}}) {
+        try {
+            (void)sim::parse_errors(bad);
+            ADD_FAILURE() << bad << " accepted";
+        } catch (const std::invalid_argument& ex) {
+            EXPECT_NE(std::string::npos, std::string(ex.what()).find(says)) << ex.what();
+        }
+    }
+}
+
+// ---- The SR300 camera (REQ-SIM-009)
+// Verifies: REQ-SIM-009
+TEST(Sr300, DepthOnlyInItsRangeInItsUnitAndTheLensModelRoundTrips) {
+    const sim::Script s = sim::builtin_script("wrist");
+    sim::SimParams p;
+    p.camera = "sr300";
+    p.color = false;
+    const sim::Camera cam = sim::camera_for(p);
+    EXPECT_EQ(perception::Distortion::InverseBrownConrady, cam.in.model);
+    EXPECT_EQ(0.000125, cam.in.depth_scale);
+    const sim::SimFrame f = sim::render_frame(s, p, cam, 150);  // t = 10 s: reaching, at the table
+    size_t valid = 0;
+    for (uint16_t raw : f.depth.raw) {
+        if (raw == 0) continue;
+        ++valid;
+        const double z = raw * cam.in.depth_scale;
+        EXPECT_GE(z, 0.2 - 0.01);
+        EXPECT_LE(z, 1.5 + 0.01);
+    }
+    EXPECT_GT(valid, 20000u);
+    EXPECT_LT(valid, f.depth.raw.size() * 9 / 10);  // the room beyond 1.5 m has none
+    // The lens: every in-image keypoint's pixel deprojects back onto its ray (the renderer and the lifter agree).
+    size_t in_image = 0;
+    const Eigen::Matrix3d Rt = cam.pose.R.transpose();
+    for (const Vector3d& k : f.truth.human.keypoints) {
+        const Vector3d pc = Rt * (k - cam.pose.t);
+        const auto px = perception::project(cam.in, pc);
+        if (!px || px->x() < 0 || px->y() < 0 || px->x() > 639 || px->y() > 479) continue;
+        ++in_image;
+        const auto back = perception::deproject(cam.in, px->x(), px->y(), pc.z());
+        ASSERT_TRUE(back);
+        EXPECT_LT((*back - pc).norm(), 1e-9);
+    }
+    EXPECT_GE(in_image, 8u);
+    sim::SimParams small = p;
+    small.width = 320;
+    small.height = 240;
+    EXPECT_THROW((void)sim::camera_for(small), std::invalid_argument);
+    sim::SimParams bad = p;
+    bad.camera = "kinect";
+    EXPECT_THROW((void)sim::camera_for(bad), std::invalid_argument);
+}
+
+// Verifies: REQ-SIM-009
+TEST(Sr300, TheUpperBodyLiftsWithinTheToleranceAtTheTable) {
+    // The distortion is in the rendered image and in the session's intrinsics:
+    // lifted through them, the upper body at the table is where it truly is.
+    const config::CellConfig cc = config::load_cell_config(src("examples/sim/computed_cell.json"));
+    sim::SimParams p = fast();
+    p.camera = "sr300";
+    const pipeline::ReplayResult r = pipeline::replay(pipeline::simulated_source(sim::builtin_script("wrist"), p), cc, {});
+    const auto& per = r.summary["ground_truth"]["lift_errors_per_keypoint"];
+    size_t lifted = 0, over = 0;
+    for (const char* n : {"nose", "neck", "r_shoulder", "l_shoulder", "r_elbow", "r_wrist"}) {
+        ASSERT_TRUE(per.contains(n)) << n;
+        lifted += per[n]["lifted"].get<size_t>();
+        over += per[n]["over_tolerance"].get<size_t>();
+    }
+    std::printf("sr300, scenario A's script: upper-body keypoints lifted %zu, over the tolerance %zu\n", lifted, over);
+    EXPECT_GT(lifted, 600u);
+    EXPECT_LT(over * 20, lifted);  // under 5 %
+    // A windowed render stays bit-identical where the lifter reads, through the lens model.
+    sim::SimParams full = p;
+    full.windows_only = false;
+    const sim::Camera cam = sim::camera_for(p);
+    for (size_t k : {60u, 150u}) {
+        const sim::SimFrame a = sim::render_frame(sim::builtin_script("wrist"), full, cam, k);
+        const sim::SimFrame b = sim::render_frame(sim::builtin_script("wrist"), p, cam, k);
+        for (size_t i = 0; i < a.keypoints.people[0].kp.size(); ++i) {
+            const auto& x = a.keypoints.people[0].kp[i];
+            ASSERT_TRUE(same(x, b.keypoints.people[0].kp[i]));
+            if (!x.present) continue;
+            for (int dv = -2; dv <= 2; ++dv)
+                for (int du = -2; du <= 2; ++du) {
+                    const int u = std::clamp(int(std::lround(x.x)) + du, 0, 639), v = std::clamp(int(std::lround(x.y)) + dv, 0, 479);
+                    ASSERT_EQ(a.depth.at(u, v), b.depth.at(u, v));
+                }
+        }
+    }
+}
+
 // Verifies: REQ-SIM-002, REQ-SIM-003
 TEST(Replay, ASimulatedSessionOnDiskReplaysExactlyLikeTheFrameInMemory) {
     const std::string dir = (fs::temp_directory_path() / "ssm_sim_roundtrip").string();

@@ -83,21 +83,25 @@ std::string name_of(int i, const std::vector<std::string>& n) {
     return i >= 0 && size_t(i) < n.size() ? n[size_t(i)] : std::string("-");
 }
 
-// Lift errors per keypoint: how many were lifted, how many above the tolerance, the largest.
+// Lift errors per keypoint: how many were lifted, how many above the tolerance,
+// the median, the 95th percentile (nearest rank) and the largest.
 json lift_errors_per_keypoint(const std::vector<LiftErrors>& lift, const std::vector<std::string>& hn,
                               double tolerance) {
-    std::map<std::string, size_t> over_per_kp, used_per_kp;
-    std::map<std::string, double> max_err_per_kp;
+    std::map<std::string, std::vector<double>> errors;
     for (const auto& f : lift)
-        for (const auto& [k, e] : f.all) {
-            ++used_per_kp[name_of(k, hn)];
-            max_err_per_kp[name_of(k, hn)] = std::max(max_err_per_kp[name_of(k, hn)], e);
-            if (e > tolerance)
-                ++over_per_kp[name_of(k, hn)];
-        }
+        for (const auto& [k, e] : f.all)
+            errors[name_of(k, hn)].push_back(e);
     json per_kp = json::object();
-    for (const auto& [k, n] : used_per_kp)
-        per_kp[k] = {{"lifted", n}, {"over_tolerance", over_per_kp[k]}, {"max_error_m", max_err_per_kp[k]}};
+    for (auto& [k, v] : errors) {
+        std::sort(v.begin(), v.end());
+        const auto rank = [&v](double q) { return v[size_t(std::ceil(q * double(v.size()))) - 1]; };
+        const size_t over = size_t(v.end() - std::upper_bound(v.begin(), v.end(), tolerance));
+        per_kp[k] = {{"lifted", v.size()},
+                     {"over_tolerance", over},
+                     {"p50_error_m", rank(0.5)},
+                     {"p95_error_m", rank(0.95)},
+                     {"max_error_m", v.back()}};
+    }
     return per_kp;
 }
 

@@ -90,12 +90,21 @@ std::string simulation_script(const std::string& dir) {
     (void)so.number("fps");
     (void)so.integer("width", 1, 100000);
     (void)so.integer("height", 1, 100000);
+    (void)so.string_or("camera", "d435");  // REQ-SIM-009, written only when not the default
     if (so.has("noise")) {
         ssm::json::Obj no = so.object("noise");
         for (const char* k :
              {"pixel_sigma", "dropout", "conf_min", "conf_max", "occluded_conf", "depth_sigma_at_1m", "depth_holes"})
             (void)no.number(k);
         no.finish();
+    }
+    if (so.has("errors")) {  // REQ-SIM-008, written only when a model is on
+        ssm::json::Obj eo = so.object("errors");
+        for (const char* k : {"swap", "ghost", "jitter_px", "jitter_s", "edge", "dark_holes"})
+            (void)eo.number(k);
+        (void)eo.integer("shadow_px", 0, 20);
+        (void)eo.boolean("visibility_at_reported");
+        eo.finish();
     }
     so.finish();
     return script;
@@ -139,9 +148,10 @@ ReplaySource session_source(const std::string& dir) {
 
 ReplaySource simulated_source(const sim::Script& script, const sim::SimParams& p) {
     ReplaySource src;
-    const sim::Camera cam = sim::default_camera(p.width, p.height);
+    const sim::Camera cam = sim::camera_for(p);
     src.session.model = perception::PoseModel::Coco18;
     src.session.intrinsics = cam.in;
+    src.session.lift.max_depth_m = std::min(src.session.lift.max_depth_m, cam.max_range_m);  // as write_session
     src.session.calibration = cam.pose;
     src.frames = sim::frame_count(script, p);
     for (size_t k = 0; k < src.frames; ++k)

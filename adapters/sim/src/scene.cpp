@@ -1,4 +1,4 @@
-// Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-006
+// Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-006, REQ-SIM-008, REQ-SIM-009
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/sim/scene.hpp"
 #include "ssm/sim/splitmix.hpp"
@@ -218,6 +218,128 @@ Camera default_camera(int width, int height) {
     return c;
 }
 
+Camera sr300_camera() {
+    Camera c;
+    c.profile = "sr300";
+    c.in.width = 640;
+    c.in.height = 480;
+    // The SR300 depth stream's 640 x 480 intrinsics (spec/simulation.md; the
+    // colour image is aligned to them, as the paper's "colour aligned to depth").
+    c.in.fx = c.in.fy = 475.900726318359375;
+    c.in.ppx = 310.743988037109375;
+    c.in.ppy = 245.1811676025390625;
+    c.in.model = perception::Distortion::InverseBrownConrady;
+    c.in.coeffs = {0.14655706286430358887, 0.078352205455303192139, 0.0026113723870366811752, 0.0029218809213489294052,
+                   0.066788062453269958496};
+    c.in.depth_scale = 0.000125;
+    c.min_range_m = 0.2;
+    c.max_range_m = 1.5;
+    const V eye(-0.3, 0.3, 0.4), at(1.0, -0.1, 0.3);
+    const V z = (at - eye).normalized();
+    const V x = z.cross(V::UnitZ()).normalized();
+    const V y = z.cross(x);
+    c.pose.R.col(0) = x;
+    c.pose.R.col(1) = y;
+    c.pose.R.col(2) = z;
+    c.pose.t = eye;
+    return c;
+}
+
+Camera camera_for(const SimParams& p) {
+    if (p.camera == "d435")
+        return default_camera(p.width, p.height);
+    if (p.camera == "sr300") {
+        if (p.width != 640 || p.height != 480)
+            throw std::invalid_argument("the sr300 camera is 640 x 480 (its calibration), not " +
+                                        std::to_string(p.width) + " x " + std::to_string(p.height));
+        return sr300_camera();
+    }
+    throw std::invalid_argument("unknown camera '" + p.camera + "' (d435, sr300)");
+}
+
+ErrorModels realistic_errors() {
+    ErrorModels e;
+    e.swap = 0.02;
+    e.ghost = 0.03;
+    e.jitter_px = 2.0;
+    e.jitter_s = 0.4;
+    e.edge = 0.5;
+    e.shadow_px = 4;
+    e.dark_holes = 0.3;
+    e.visibility_at_reported = true;
+    return e;
+}
+
+namespace {
+struct ErrorField {
+    const char* name;
+    double lo, hi;
+    bool whole;
+    const char* what;
+};
+// The value of one NAME=VALUE item, checked against its field's range.
+double error_value(const ErrorField& f, const std::string& value) {
+    size_t used = 0;
+    double x = std::numeric_limits<double>::quiet_NaN();
+    try {
+        x = std::stod(value, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (value.empty() || used != value.size() || !(x >= f.lo && x <= f.hi) || (f.whole && x != std::floor(x))) {
+        char range[96];
+        std::snprintf(range, sizeof range, "must be %s in [%g, %g]", f.what, f.lo, f.hi);
+        throw std::invalid_argument(std::string(f.name) + "='" + value + "': " + range);
+    }
+    return x;
+}
+}  // namespace
+
+ErrorModels parse_errors(const std::string& text) {
+    if (text == "realistic")
+        return realistic_errors();
+    ErrorModels e;
+    size_t start = 0;
+    while (start <= text.size()) {
+        const size_t end = std::min(text.find(',', start), text.size());
+        const std::string item = text.substr(start, end - start);
+        start = end + 1;
+        if (item == "reported-visibility") {
+            e.visibility_at_reported = true;
+            continue;
+        }
+        const size_t eq = item.find('=');
+        const std::string name = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
+        static const ErrorField fields[] = {{"swap", 0, 1, false, "a probability per frame"},
+                                            {"ghost", 0, 1, false, "a probability per frame"},
+                                            {"jitter", 0, 50, false, "pixels"},
+                                            {"jitter-s", 0.05, 10, false, "seconds"},
+                                            {"edge", 0, 1, false, "a probability per edge pixel"},
+                                            {"shadow", 0, 20, true, "whole pixels"},
+                                            {"dark", 0, 1, false, "a probability per dark pixel"}};
+        const ErrorField* f = nullptr;
+        for (const ErrorField& c : fields)
+            if (name == c.name)
+                f = &c;
+        if (!f)
+            throw std::invalid_argument("'" + item +
+                                        "': unknown error model (realistic, or swap=, ghost=, jitter=, jitter-s=, "
+                                        "edge=, shadow=, dark=, reported-visibility, comma-separated)");
+        const double x = error_value(*f, value);
+        const std::string n = f->name;
+        if (n == "shadow")
+            e.shadow_px = int(x);
+        else
+            (n == "swap"       ? e.swap
+             : n == "ghost"    ? e.ghost
+             : n == "jitter"   ? e.jitter_px
+             : n == "jitter-s" ? e.jitter_s
+             : n == "edge"     ? e.edge
+                               : e.dark_holes) = x;
+    }
+    return e;
+}
+
 size_t frame_count(const Script& s, const SimParams& p) {
     if (!(p.fps > 0 && p.fps <= 120))
         throw std::invalid_argument("fps must be in (0, 120]");
@@ -261,6 +383,16 @@ double pixel_uniform(uint64_t seed, size_t k, size_t i, uint64_t stream) {
     return splitmix_unit(z);
 }
 
+// The error models' own streams (REQ-SIM-008): salted, so the draws above are
+// the same whether or not a model is on.
+constexpr uint64_t kErrSalt = 0xE5A7C0FFEE1234ABull;
+double err_uniform(const SimParams& p, size_t k, size_t i, uint64_t stream) {
+    return pixel_uniform(p.seed ^ kErrSalt, k, i, stream);
+}
+Rng frame_stream(const SimParams& p, size_t k, uint64_t model) {
+    return Rng(mix64(mix64((p.seed ^ kErrSalt) + model * 0x9E3779B97F4A7C15ull) ^ (k * 0xD1B54A32D192ED03ull)));
+}
+
 struct Obj {
     Capsule c;
     cv::Vec3d colour;
@@ -279,6 +411,8 @@ class Renderer {
 public:
     Renderer(const Script& s, const Camera& cam, std::vector<Obj> objs) : s_(s), cam_(cam), objs_(std::move(objs)) {
         Rt_ = cam.pose.R.transpose();
+        for (double c : cam.in.coeffs)
+            distorted_ = distorted_ || c != 0.0;
         const int W = cam.in.width, H = cam.in.height;
         for (const Obj& ob : objs_) {
             // The pixels a capsule can cover: its axis-aligned box, projected (conservative).
@@ -308,7 +442,14 @@ public:
     PixelHit pixel(int u, int v) const {
         PixelHit h;
         const V o = cam_.pose.t;
-        const V dc((u - cam_.in.ppx) / cam_.in.fx, (v - cam_.in.ppy) / cam_.in.fy, 1.0);
+        // The pixel's ray: through the inverse of the lens model when it has one (the SR300).
+        V dc((u - cam_.in.ppx) / cam_.in.fx, (v - cam_.in.ppy) / cam_.in.fy, 1.0);
+        if (distorted_) {
+            const auto q = perception::deproject(cam_.in, u, v, 1.0);
+            if (!q)
+                return h;
+            dc = *q;
+        }
         const V d = cam_.pose.R * dc;  // not normalised: the ray parameter is the camera z
         // Background: the floor and two walls.
         if (d.z() < 0) {
@@ -352,6 +493,7 @@ private:
     std::vector<Obj> objs_;
     std::vector<Box> boxes_;
     Eigen::Matrix3d Rt_;
+    bool distorted_ = false;
 };
 }  // namespace
 
@@ -388,23 +530,71 @@ std::vector<KpDraw> keypoint_draws(const Body& body, const SimParams& p, const C
     return kv;
 }
 
+// Temporally correlated jitter (REQ-SIM-008): smooth noise in time, one
+// standard normal knot every jitter_s seconds per keypoint coordinate, blended
+// with smoothstep; a function of the frame time only, so frames stay independent.
+void add_jitter(std::vector<KpDraw>& kv, const SimParams& p, double t) {
+    const ErrorModels& e = p.noise.errors;
+    if (!(e.jitter_px > 0))
+        return;
+    const double x = t / e.jitter_s, f = smooth(x - std::floor(x));
+    const uint64_t n = uint64_t(std::floor(x));
+    auto knot = [&](size_t i, uint64_t c, uint64_t m) {
+        Rng g(mix64(mix64((p.seed ^ kErrSalt) + (i * 2 + c) * 0xBF58476D1CE4E5B9ull) ^ (m * 0x94D049BB133111EBull)));
+        return g.normal();
+    };
+    for (size_t i = 0; i < kv.size(); ++i) {
+        kv[i].nu += e.jitter_px * (knot(i, 0, n) * (1 - f) + knot(i, 0, n + 1) * f);
+        kv[i].nv += e.jitter_px * (knot(i, 1, n) * (1 - f) + knot(i, 1, n + 1) * f);
+    }
+}
+
+// A ghost detection (REQ-SIM-008): 3 to 8 keypoints of random types scattered
+// (25 px) about a random point of the image, confidence 0.15 to 0.6.
+struct Ghost {
+    std::vector<std::pair<size_t, Eigen::Vector2d>> kps;
+    std::vector<double> conf;
+};
+std::optional<Ghost> ghost_draw(const SimParams& p, size_t k, size_t n_types, int W, int H) {
+    Rng g = frame_stream(p, k, 2);
+    if (!(g.uniform() < p.noise.errors.ghost))
+        return std::nullopt;
+    Ghost gh;
+    const Eigen::Vector2d centre(g.uniform(0.05, 0.95) * (W - 1), g.uniform(0.05, 0.95) * (H - 1));
+    const size_t n = 3 + size_t(g.uniform() * 6);
+    for (size_t j = 0; j < n; ++j) {
+        const size_t type = std::min(n_types - 1, size_t(g.uniform() * double(n_types)));
+        const double du = 25 * g.normal(), dv = 25 * g.normal();
+        const Eigen::Vector2d px(std::clamp(centre.x() + du, 0.0, double(W - 1)),
+                                 std::clamp(centre.y() + dv, 0.0, double(H - 1)));
+        gh.kps.emplace_back(type, px);
+        gh.conf.push_back(g.uniform(0.15, 0.6));
+    }
+    return gh;
+}
+
 // The pixels a windows-only render needs, sorted: the true pixel of every
-// keypoint (occlusion test) and the window around the reported one.
-std::vector<size_t> window_pixels(const std::vector<KpDraw>& kv, int r, int W, int H) {
+// keypoint (occlusion test) and the window around the reported one (and a
+// ghost's), widened by `ring` when depth edge effects need the neighbours.
+std::vector<size_t> window_pixels(const std::vector<KpDraw>& kv, const std::optional<Ghost>& ghost, int r, int ring,
+                                  int W, int H) {
     std::vector<size_t> list;
+    auto add = [&](const Eigen::Vector2d& c, int rr) {
+        const int cu = int(std::lround(std::clamp(c.x(), -1e6, 1e6)));
+        const int cv_ = int(std::lround(std::clamp(c.y(), -1e6, 1e6)));
+        for (int v = std::max(0, cv_ - rr); v <= std::min(H - 1, cv_ + rr); ++v)
+            for (int u = std::max(0, cu - rr); u <= std::min(W - 1, cu + rr); ++u)
+                list.push_back(size_t(v) * W + u);
+    };
     for (const KpDraw& q : kv) {
         if (!q.px)
             continue;
-        const Eigen::Vector2d centres[2] = {*q.px, Eigen::Vector2d(q.px->x() + q.nu, q.px->y() + q.nv)};
-        for (int c = 0; c < 2; ++c) {
-            const int cu = int(std::lround(std::clamp(centres[c].x(), -1e6, 1e6)));
-            const int cv_ = int(std::lround(std::clamp(centres[c].y(), -1e6, 1e6)));
-            const int rr = c == 0 ? 0 : r;
-            for (int v = std::max(0, cv_ - rr); v <= std::min(H - 1, cv_ + rr); ++v)
-                for (int u = std::max(0, cu - rr); u <= std::min(W - 1, cu + rr); ++u)
-                    list.push_back(size_t(v) * W + u);
-        }
+        add(*q.px, ring);
+        add(Eigen::Vector2d(q.px->x() + q.nu, q.px->y() + q.nv), r + ring);
     }
+    if (ghost)
+        for (const auto& gk : ghost->kps)
+            add(gk.second, r + ring);
     std::sort(list.begin(), list.end());
     list.erase(std::unique(list.begin(), list.end()), list.end());
     return list;
@@ -417,8 +607,18 @@ struct Buffers {
     std::vector<size_t> list;
     std::vector<double> zbuf;
     std::vector<uint8_t> by_occluder;
+    std::vector<uint8_t> lum;  // luminance of the shaded colour (dark-surface holes only)
     size_t slot(size_t i) const {
         return windows_only ? size_t(std::lower_bound(list.begin(), list.end(), i) - list.begin()) : i;
+    }
+    // Camera z at (u, v); NaN outside the image or not rendered.
+    double z_at(int u, int v, int W, int H) const {
+        if (u < 0 || v < 0 || u >= W || v >= H)
+            return std::numeric_limits<double>::quiet_NaN();
+        const size_t i = size_t(v) * size_t(W) + size_t(u), at = slot(i);
+        if (windows_only && (at >= list.size() || list[at] != i))
+            return std::numeric_limits<double>::quiet_NaN();
+        return zbuf[at];
     }
     template <class F>
     void each(size_t n_pixels, F f) const {
@@ -431,15 +631,43 @@ struct Buffers {
     }
 };
 
+// The depth edge effects of REQ-SIM-008 at pixel i of camera z `z`: false when
+// the pixel has no depth (IR shadow, dark surface); else z, mixed with its
+// neighbour's across a depth edge (a flying pixel).
+bool edge_effects(const Buffers& b, const SimParams& p, size_t k, size_t i, int W, int H, double& z) {
+    const ErrorModels& e = p.noise.errors;
+    const int u = int(i % size_t(W)), v = int(i / size_t(W));
+    if (e.dark_holes > 0 && b.lum[b.slot(i)] < 60 && err_uniform(p, k, i, 2) < e.dark_holes)
+        return false;
+    for (int d = 1; d <= e.shadow_px; ++d)
+        if (b.z_at(u + d, v, W, H) < z - 0.1)  // NaN compares false
+            return false;
+    if (e.edge > 0) {
+        double far = z;
+        for (const auto& [du, dv] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+            const double zn = b.z_at(u + du, v + dv, W, H);
+            if (std::isfinite(zn) && std::abs(zn - z) > std::abs(far - z))
+                far = zn;
+        }
+        if (std::abs(far - z) > 0.1 && err_uniform(p, k, i, 0) < e.edge)
+            z += (far - z) * err_uniform(p, k, i, 1);
+    }
+    return true;
+}
+
 // Depth: noise growing with z^2, holes, quantised to the depth scale; 0 = no data.
 void write_depth(const Buffers& b, const SimParams& p, const Camera& cam, size_t k, perception::DepthImage& depth) {
     const int W = cam.in.width, H = cam.in.height;
     depth.width = W;
     depth.height = H;
     depth.raw.assign(size_t(W) * size_t(H), 0);
+    const bool edges = p.noise.errors.edge > 0 || p.noise.errors.shadow_px > 0 || p.noise.errors.dark_holes > 0;
     b.each(size_t(W) * size_t(H), [&](size_t i) {
-        const double z = b.zbuf[b.slot(i)];
-        if (!std::isfinite(z) || z > 10.0 || pixel_uniform(p.seed, k, i, 0) < p.noise.depth_holes)
+        double z = b.zbuf[b.slot(i)];
+        if (!std::isfinite(z) || z > cam.max_range_m || z < cam.min_range_m ||
+            pixel_uniform(p.seed, k, i, 0) < p.noise.depth_holes)
+            return;
+        if (edges && !edge_effects(b, p, k, i, W, H, z))
             return;
         const double u1 = std::max(pixel_uniform(p.seed, k, i, 1), 1e-300), u2 = pixel_uniform(p.seed, k, i, 2);
         const double g = std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
@@ -447,6 +675,37 @@ void write_depth(const Buffers& b, const SimParams& p, const Camera& cam, size_t
         if (raw >= 1 && raw <= 65535)
             depth.raw[i] = uint16_t(raw);
     });
+}
+
+// A left/right swap (REQ-SIM-008): with probability `swap` per frame, the
+// arms' (or, as often, the legs') left and right keypoints trade places.
+void swap_sides(perception::Person2D& person, const SimParams& p, size_t k) {
+    Rng g = frame_stream(p, k, 1);
+    if (!(g.uniform() < p.noise.errors.swap))
+        return;
+    const auto& names = coco18_names();
+    static const char* const kArm[] = {"shoulder", "elbow", "wrist"};
+    static const char* const kLeg[] = {"hip", "knee", "ankle"};
+    const bool arms = g.uniform() < 0.5;
+    for (const char* part : arms ? kArm : kLeg) {
+        const auto r = std::find(names.begin(), names.end(), std::string("r_") + part);
+        const auto l = std::find(names.begin(), names.end(), std::string("l_") + part);
+        std::swap(person.kp.at(size_t(r - names.begin())), person.kp.at(size_t(l - names.begin())));
+    }
+}
+
+perception::Person2D ghost_person(const Ghost& g, size_t n_types) {
+    perception::Person2D person;
+    person.person_id = -1;
+    person.kp.resize(n_types);
+    for (size_t j = 0; j < g.kps.size(); ++j) {
+        perception::Keypoint2D& kp = person.kp[g.kps[j].first];
+        kp.x = std::round(g.kps[j].second.x() * 1000) / 1000;
+        kp.y = std::round(g.kps[j].second.y() * 1000) / 1000;
+        kp.confidence = std::round(1e6 * g.conf[j]) / 1e6;
+        kp.present = true;
+    }
+    return person;
 }
 
 // Keypoints as OpenPose would report them.
@@ -457,7 +716,12 @@ perception::Person2D reported_person(const std::vector<KpDraw>& kv, const Buffer
     for (const KpDraw& q : kv) {
         perception::Keypoint2D kp;
         if (q.px && q.px->x() >= 0 && q.px->y() >= 0 && q.px->x() <= W - 1 && q.px->y() <= H - 1) {
-            const size_t at = size_t(std::lround(q.px->y())) * W + size_t(std::lround(q.px->x()));
+            // Occlusion is judged at the true pixel, or (REQ-SIM-008) at the reported one.
+            const Eigen::Vector2d seen = p.noise.errors.visibility_at_reported
+                                             ? Eigen::Vector2d(std::clamp(q.px->x() + q.nu, 0.0, double(W - 1)),
+                                                               std::clamp(q.px->y() + q.nv, 0.0, double(H - 1)))
+                                             : *q.px;
+            const size_t at = size_t(std::lround(seen.y())) * W + size_t(std::lround(seen.x()));
             // Hidden when the surface seen at the pixel lies in front of the
             // keypoint by more than the thickness of its own body part. Behind
             // another part of the same body, OpenPose still infers the joint
@@ -499,13 +763,23 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
     for (const Capsule& c : occluders_at(s, t))
         objs.push_back({c, cv::Vec3d(60, 90, 120), true});
     const Renderer R(s, cam, objs);
-    const std::vector<KpDraw> kv = keypoint_draws(out.truth.human, p, cam, rng);
-    // Which pixels to render: all, or (windows_only) those around every keypoint.
-    Buffers b{
-        p.windows_only, p.windows_only ? window_pixels(kv, p.window_radius, W, H) : std::vector<size_t>{}, {}, {}};
+    std::vector<KpDraw> kv = keypoint_draws(out.truth.human, p, cam, rng);
+    add_jitter(kv, p, t);
+    const std::optional<Ghost> ghost = ghost_draw(p, k, kv.size(), W, H);
+    // Which pixels to render: all, or (windows_only) those around every keypoint
+    // and, for the depth edge effects, the neighbours they look at.
+    const ErrorModels& e = p.noise.errors;
+    const int ring = std::max(e.edge > 0 ? 1 : 0, e.shadow_px);
+    Buffers b{p.windows_only,
+              p.windows_only ? window_pixels(kv, ghost, p.window_radius, ring, W, H) : std::vector<size_t>{},
+              {},
+              {},
+              {}};
     const size_t slots = p.windows_only ? b.list.size() : size_t(W) * size_t(H);
     b.zbuf.assign(slots, std::numeric_limits<double>::infinity());
     b.by_occluder.assign(slots, 0);
+    if (e.dark_holes > 0)
+        b.lum.assign(slots, 0);
     cv::Mat colour;
     const bool draw = p.color && !p.windows_only;
     if (draw)
@@ -515,6 +789,9 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
         const PixelHit h = R.pixel(u, v);
         b.zbuf[b.slot(i)] = h.z;
         b.by_occluder[b.slot(i)] = h.occluder ? 1 : 0;
+        if (!b.lum.empty())
+            b.lum[b.slot(i)] =
+                cv::saturate_cast<uchar>(0.114 * h.colour[0] + 0.587 * h.colour[1] + 0.299 * h.colour[2]);
         if (draw)
             colour.at<cv::Vec3b>(v, u) =
                 cv::Vec3b(cv::saturate_cast<uchar>(h.colour[0]), cv::saturate_cast<uchar>(h.colour[1]),
@@ -523,6 +800,9 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
     write_depth(b, p, cam, k, out.depth);
     out.keypoints.version = 1.3;
     out.keypoints.people.push_back(reported_person(kv, b, p, W, H));
+    swap_sides(out.keypoints.people.back(), p, k);
+    if (ghost)
+        out.keypoints.people.push_back(ghost_person(*ghost, kv.size()));
     if (draw)
         out.color = colour;
 }
@@ -657,38 +937,9 @@ nlohmann::json write_frames(const fs::path& tmp, const Script& s, const SimParam
     return frames;
 }
 
-// Intrinsics (rs2_intrinsics fields), calibration, joint log, session and simulation record.
-void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, const Camera& cam,
-                    const std::vector<std::vector<double>>& q, size_t n, const nlohmann::json& frames) {
-    nlohmann::json in = {{"width", cam.in.width},
-                         {"height", cam.in.height},
-                         {"ppx", cam.in.ppx},
-                         {"ppy", cam.in.ppy},
-                         {"fx", cam.in.fx},
-                         {"fy", cam.in.fy},
-                         {"model", perception::distortion_name(cam.in.model)},
-                         {"coeffs", {0, 0, 0, 0, 0}},
-                         {"depth_scale", cam.in.depth_scale}};
-    write_in_dir(tmp / "intrinsics.json", in.dump(1) + "\n");
-    perception::save_calibration((tmp / "calibration.json").string(), cam.pose, 0.0, 0.0, 0);
-    robots::JointLog log;
-    log.joints = robots::SimulatedNao::joint_names();
-    for (size_t k = 0; k < n; ++k) {
-        log.t.push_back(double(k) / p.fps);
-        log.q.push_back(q[k]);
-    }
-    robots::write_joint_log((tmp / "joints.csv").string(), log);
-    nlohmann::json sj = {
-        {"format", "ssm-session/1"},
-        {"pose_model", "COCO18"},
-        {"intrinsics", "intrinsics.json"},
-        {"calibration", "calibration.json"},
-        {"joints", "joints.csv"},
-        {"ground_truth", "ground_truth.jsonl"},
-        {"depth_scale", cam.in.depth_scale},
-        {"lift", {{"window", 2}, {"min_valid", 5}, {"min_depth", 0.2}, {"max_depth", 6.0}, {"max_spread", 0.1}}},
-        {"frames", frames}};
-    write_in_dir(tmp / "session.json", sj.dump(1) + "\n");
+// simulation.json: the script, seed, size and noise (and the camera and error
+// models when not the defaults).
+void write_simulation_record(const fs::path& tmp, const Script& s, const SimParams& p) {
     nlohmann::json sim = {{"generator", "ssm simulate"},
                           {"script", s.name},
                           {"description", s.description},
@@ -704,7 +955,60 @@ void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, co
                             {"occluded_conf", p.noise.occluded_conf},
                             {"depth_sigma_at_1m", p.noise.depth_sigma_at_1m},
                             {"depth_holes", p.noise.depth_holes}}}};
+    if (p.camera != "d435")  // recorded only when not the default: sessions of the default are unchanged
+        sim["camera"] = p.camera;
+    const ErrorModels& e = p.noise.errors;
+    if (e.any())  // recorded only when switched on: sessions without them are unchanged
+        sim["errors"] = {{"swap", e.swap},
+                         {"ghost", e.ghost},
+                         {"jitter_px", e.jitter_px},
+                         {"jitter_s", e.jitter_s},
+                         {"edge", e.edge},
+                         {"shadow_px", e.shadow_px},
+                         {"dark_holes", e.dark_holes},
+                         {"visibility_at_reported", e.visibility_at_reported}};
     write_in_dir(tmp / "simulation.json", sim.dump(1) + "\n");
+}
+
+// Intrinsics (rs2_intrinsics fields), calibration, joint log, session and simulation record.
+void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, const Camera& cam,
+                    const std::vector<std::vector<double>>& q, size_t n, const nlohmann::json& frames) {
+    nlohmann::json in = {{"width", cam.in.width},
+                         {"height", cam.in.height},
+                         {"ppx", cam.in.ppx},
+                         {"ppy", cam.in.ppy},
+                         {"fx", cam.in.fx},
+                         {"fy", cam.in.fy},
+                         {"model", perception::distortion_name(cam.in.model)},
+                         {"coeffs", {0, 0, 0, 0, 0}},  // written as they are below when not all 0
+                         {"depth_scale", cam.in.depth_scale}};
+    if (std::any_of(cam.in.coeffs.begin(), cam.in.coeffs.end(), [](double c) { return c != 0.0; }))
+        in["coeffs"] = cam.in.coeffs;
+    write_in_dir(tmp / "intrinsics.json", in.dump(1) + "\n");
+    perception::save_calibration((tmp / "calibration.json").string(), cam.pose, 0.0, 0.0, 0);
+    robots::JointLog log;
+    log.joints = robots::SimulatedNao::joint_names();
+    for (size_t k = 0; k < n; ++k) {
+        log.t.push_back(double(k) / p.fps);
+        log.q.push_back(q[k]);
+    }
+    robots::write_joint_log((tmp / "joints.csv").string(), log);
+    nlohmann::json sj = {{"format", "ssm-session/1"},
+                         {"pose_model", "COCO18"},
+                         {"intrinsics", "intrinsics.json"},
+                         {"calibration", "calibration.json"},
+                         {"joints", "joints.csv"},
+                         {"ground_truth", "ground_truth.jsonl"},
+                         {"depth_scale", cam.in.depth_scale},
+                         {"lift",
+                          {{"window", 2},
+                           {"min_valid", 5},
+                           {"min_depth", 0.2},
+                           {"max_depth", std::min(6.0, cam.max_range_m)},
+                           {"max_spread", 0.1}}},
+                         {"frames", frames}};
+    write_in_dir(tmp / "session.json", sj.dump(1) + "\n");
+    write_simulation_record(tmp, s, p);
 }
 }  // namespace
 
@@ -716,7 +1020,7 @@ void write_session(const std::string& dir, const Script& s, const SimParams& p, 
     fs::create_directories(tmp / "depth");
     if (p.color)
         fs::create_directories(tmp / "color");
-    const Camera cam = default_camera(p.width, p.height);
+    const Camera cam = camera_for(p);
     const size_t n = frame_count(s, p);
     const auto q = open_loop_joints(s, p);
     const nlohmann::json frames = write_frames(tmp, s, p, cam, q, n, progress);

@@ -52,11 +52,44 @@ std::vector<Capsule> occluders_at(const Script& s, double t);
 struct Camera {
     perception::Intrinsics in;
     perception::CameraToRobot pose;  // camera -> robot frame
+    std::string profile = "d435";
+    double min_range_m = 0.0, max_range_m = 10.0;  // no depth outside (camera z)
 };
 // A D435-like colour camera (69 deg horizontal field) at `width` x `height`,
 // placed at (-1.0, -1.3, 0.7) m in the robot frame (behind and beside the Nao)
 // looking at (1.2, 0, -0.25): it sees the person from the front.
 Camera default_camera(int width = 640, int height = 480);
+// The paper's SR300 (REQ-SIM-009): 640 x 480, its inverse Brown-Conrady
+// intrinsics (spec/simulation.md), depth unit 1/8 mm, depth only within
+// 0.2..1.5 m; over the Nao's shoulder at (-0.3, 0.3, 0.4) looking at
+// (1.0, -0.1, 0.3): the robot between camera and person, the person's upper
+// body at the table about 1.2 m away (in range), farther away out of range.
+Camera sr300_camera();
+
+// Harder errors of a real RGB-D camera and of OpenPose (spec/simulation.md,
+// "Error models", REQ-SIM-008). Each is off by default and has its own seeded
+// stream, so switching one on changes nothing the others draw; with all off a
+// frame is the same as without them, bit for bit.
+struct ErrorModels {
+    double swap = 0;  // per frame: probability that the left and right keypoints of the arms or of the legs are swapped
+    double ghost = 0;       // per frame: probability of a ghost detection (a partial person on the background)
+    double jitter_px = 0;   // px: temporally correlated keypoint jitter, its sigma at the knots
+    double jitter_s = 0.5;  // s: the jitter's correlation time (knot spacing of its smooth noise)
+    double edge = 0;        // probability that a pixel at a depth edge (> 0.1 m step) is a mixed ("flying") pixel
+    int shadow_px = 0;      // px: IR shadow, no depth on the background up to this far left of a nearer surface
+    double dark_holes = 0;  // probability that a dark pixel (luminance < 60 of 255) has no depth
+    bool visibility_at_reported = false;  // occlusion judged at the reported (noisy) pixel, not the true one
+    bool any() const {
+        return swap > 0 || ghost > 0 || jitter_px > 0 || edge > 0 || shadow_px > 0 || dark_holes > 0 ||
+               visibility_at_reported;
+    }
+};
+// The set `ssm simulate --errors realistic` switches on (spec/simulation.md).
+ErrorModels realistic_errors();
+// Parses `--errors` text: "realistic" or comma-separated NAME=VALUE (swap, ghost,
+// jitter, jitter-s, edge, shadow, dark) and the flag reported-visibility; throws
+// std::invalid_argument naming the bad item and its allowed range.
+ErrorModels parse_errors(const std::string& text);
 
 struct NoiseParams {
     double pixel_sigma = 1.5;                 // px, Gaussian, per keypoint coordinate
@@ -66,9 +99,11 @@ struct NoiseParams {
     double self_occluded_factor = 0.7;  // behind the person's own body: confidence times this
     double depth_sigma_at_1m = 0.001;   // m, grows with z^2
     double depth_holes = 0.01;          // probability that a pixel has no depth
+    ErrorModels errors;                 // off unless switched on
 };
 
 struct SimParams {
+    std::string camera = "d435";  // or "sr300" (640 x 480 only)
     double fps = 15;
     uint64_t seed = 1;
     NoiseParams noise;
@@ -97,6 +132,10 @@ struct SimFrame {
     cv::Mat color;                  // BGR, empty when not rendered
     Truth truth;
 };
+
+// The camera of p.camera at p's size; throws std::invalid_argument for an
+// unknown profile or an SR300 at another size than 640 x 480.
+Camera camera_for(const SimParams& p);
 
 // Renders frame k of a script (t = k / fps). Deterministic in (script, params, k).
 SimFrame render_frame(const Script& s, const SimParams& p, const Camera& cam, size_t k);
