@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The mutant generator of tools/mutation/mutate.py: every operator class is
+"""The mutant generator of tools/mutation/mutate.py: it mutates every file of
+kernel/src, every operator class is
 generated, nothing is mutated inside comments, strings, preprocessor lines or
 cast brackets, and each mutant's old token is at its recorded position.
 Usage: test_mutation_list.py ROOT
@@ -14,6 +15,11 @@ sys.path.insert(0, os.path.join(root, "tools/mutation"))
 import mutate  # noqa: E402
 
 failures = []
+# Every kernel source is mutated (and hashed for the evidence's staleness check):
+# a new kernel file the tool does not know would be code no score speaks for.
+ksrc = sorted("kernel/src/" + f for f in os.listdir(os.path.join(root, "kernel/src")) if f.endswith((".cpp", ".hpp", ".h")))
+if ksrc != sorted(mutate.FILES):
+    failures.append(f"mutate.FILES {sorted(mutate.FILES)} is not the kernel's sources {ksrc}")
 allm = [m for f in mutate.FILES for m in mutate.mutants_of(f)]
 kinds = {m["old"] for m in allm}
 for want in ("<", "<=", ">", ">=", "==", "!=", "&&", "||", "+", "-", "*", "0u", "1u", "true", "false"):

@@ -487,6 +487,20 @@ TEST(Fk, ChainValidationChecksEveryElementAndReportsTheOffendingValue) {
     for (int k = 0; k < 9; ++k) row0.base_rot[k] = k % 4 == 0 ? 1.0 : 0.0;
     row0.base_rot[0] = std::sqrt(1.0 + 1.5e-9);
     EXPECT_EQ(0.0, refuse(row0, SSM_FIELD_CHAIN_BASE, SSM_REASON_NOT_ROTATION).value);
+    // "Within 1e-9" is inclusive: a rotation whose rows' dot product is exactly
+    // the double 1e-9 (identity with r[1] = 1e-9: row 0 . row 1 = 1e-9 * 1, and
+    // the determinant and squared lengths round to 1) is accepted; the next
+    // double above is refused.
+    ssm_chain edge = builtin_chain("nao_left_arm").chain;
+    for (int k = 0; k < 9; ++k) edge.base_rot[k] = k % 4 == 0 ? 1.0 : 0.0;
+    edge.base_rot[1] = 1e-9;
+    {
+        ssm_config_error e0;
+        ssm_config_error_init(&e0);
+        EXPECT_EQ(SSM_OK, ssm_chain_validate(&edge, &e0)) << ssm_field_name(e0.field);
+    }
+    edge.base_rot[1] = std::nextafter(1e-9, 1.0);
+    refuse(edge, SSM_FIELD_CHAIN_BASE, SSM_REASON_NOT_ROTATION);
     // The base translation: each element up to SSM_MAX_OFFSET_M inclusive; beyond,
     // refused with no value (a vector field).
     ssm_chain base = builtin_chain("nao_left_arm").chain;

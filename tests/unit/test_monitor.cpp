@@ -669,6 +669,53 @@ TEST(Monitor, GeneralPathHysteresisHoldsReduced) {
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), at(0.47).mode);
 }
 
+// And STOP: on the general path a STOP holds while d is within S_d + hysteresis
+// (released by the hysteresis-widened S_d, not a narrowed one).
+// Verifies: REQ-KER-013, REQ-KER-024
+TEST(Monitor, GeneralPathHysteresisHoldsStop) {
+    ssm_config c = paper_config('A');  // S_d = 0.26, S_d_red = 0.41 for wrist / end effector
+    c.hysteresis_m = 0.05;
+    Fixture f(c);
+    auto at = [&](double d) {
+        f.t += 50 * kMs;
+        ssm_human_input h = f.person_with_wrist_at(d);
+        h.persons[0].kp[kNose].valid = 0;  // the general path
+        return f.step(h);
+    };
+    ASSERT_EQ(uint32_t(SSM_MODE_STOP), at(0.2).mode);
+    const ssm_decision held = at(0.29);  // beyond 0.26, within 0.26 + 0.05
+    EXPECT_TRUE(held.flags & SSM_FLAG_MISSING_BOUNDED);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), held.raw_mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), held.mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), at(0.32).mode);
+}
+
+// The equality at S_d + hysteresis on the general path: a distance whose
+// square is exactly that threshold's inflated square holds STOP.
+// Verifies: REQ-KER-013, REQ-KER-024, REQ-KER-032
+TEST(Monitor, GeneralPathStopHysteresisEquality) {
+    const double x = 1.0 + 0x1p-31;
+    ASSERT_EQ(1.0 + 0x1p-30, x * x);
+    ssm_config c = paper_config('A');
+    c.h_compen_m[kRWrist] = 0.25;
+    c.r_compen_m[kEndEffector] = 0.0;
+    c.s_p_m = 0.5;          // S_d = 0.75
+    c.s_p_red_m = 0.6;      // S_d_red = 0.85
+    c.hysteresis_m = 0.25;  // S_d + hysteresis = 1.0
+    Fixture f(c);
+    auto at = [&](double d) {
+        f.t += 50 * kMs;
+        ssm_human_input h = f.person_with_wrist_at(d);
+        h.persons[0].kp[kNose].valid = 0;  // the general path
+        return f.step(h);
+    };
+    ASSERT_EQ(uint32_t(SSM_MODE_STOP), at(0.5).mode);
+    const ssm_decision held = at(x);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), held.raw_mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), held.mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), at(std::nextafter(x, 2.0) + 1e-6).mode);  // within S_d_red + hysteresis
+}
+
 // The same equality at S_d_red + hysteresis on the general path: a distance
 // whose square is exactly that threshold's inflated square holds REDUCED.
 // Verifies: REQ-KER-013, REQ-KER-024, REQ-KER-032
@@ -693,6 +740,36 @@ TEST(Monitor, GeneralPathReducedHysteresisEquality) {
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), held.raw_mode);
     EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), held.mode);
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), at(std::nextafter(x, 2.0) + 1e-6).mode);
+}
+
+// At full capacity (SSM_MAX_HUMAN_TYPES types, a chain of limbs through all
+// of them) a missing keypoint is bounded through its neighbour; the search
+// for the neighbour reads only the configured types (under UBSan a read past
+// the last type is an out-of-bounds index, not a silent neighbour).
+// Verifies: REQ-KER-024
+TEST(Monitor, AMissingKeypointAtFullCapacityIsBoundedThroughTheSkeleton) {
+    ssm_config c = paper_config('A');
+    c.n_human = SSM_MAX_HUMAN_TYPES;
+    for (uint32_t i = 0; i < SSM_MAX_HUMAN_TYPES; ++i) {
+        c.h_s_m[i] = 0.1;
+        c.h_compen_m[i] = 0.0;
+    }
+    c.n_limbs = SSM_MAX_HUMAN_TYPES - 1;
+    for (uint32_t k = 0; k + 1 < SSM_MAX_HUMAN_TYPES; ++k) c.limbs[k] = ssm_limb{k, k + 1, 0.1};
+    c.n_pair_offsets = 0;
+    Fixture f(c);
+    f.t += 50 * kMs;
+    ssm_human_input h = empty_human(f.t);
+    h.n_persons = 1;
+    for (uint32_t i = 0; i < SSM_MAX_HUMAN_TYPES; ++i)
+        h.persons[0].kp[i] = ssm_human_keypoint{{2.0 + 0.01 * i, 0.0, 0.0}, 0.9, 1u, 0u};
+    h.persons[0].kp[SSM_MAX_HUMAN_TYPES - 1].valid = 0;  // the last type: bounded at type 30, 0.1 m
+    h.persons[0].kp[0].valid = 0;                        // and the first: at type 1
+    const ssm_decision d = f.step(h);
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
+    EXPECT_FALSE(d.flags & SSM_FLAG_MISSING_UNBOUNDED);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);  // 2 m from the end effector
+    EXPECT_EQ(0u, d.faults);
 }
 
 // Of two present neighbours at the same summed limb length, the missing
@@ -814,6 +891,24 @@ TEST(Monitor, OddTypeCountPadsWithTheLastTypeOnly) {
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode) << "a padding lane used a threshold or coordinate of no type";
     h = person(0.2);  // the real last type close: STOP from its own lane
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), f.step(h).mode);
+}
+
+// The general path reads only the configured robot keypoints: with the stack
+// below zeroed, a robot slot past n_robot would be a keypoint at the origin
+// (its threshold 0 + ext), and a person whose wrist is at the origin while
+// every real robot keypoint is 5 m away would stop the robot.
+// Verifies: REQ-KER-024
+TEST(Monitor, GeneralPathReadsOnlyTheConfiguredRobotKeypoints) {
+    Fixture f(paper_config('A'));
+    f.t += 50 * kMs;
+    ssm_human_input h = f.person_with_wrist_at(0.0);
+    h.persons[0].kp[kNose].valid = 0;  // missing, bounded through the skeleton: the general path
+    ssm_robot_input r = robot_at(f.t, kRobotCount, 5.0, 5.0, 5.0);
+    ssm_decision d = blank_decision();
+    ssm_test::fill_stack(0x00);
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode) << "a robot slot past n_robot was evaluated";
 }
 
 // Exact equality at the data path's own squared thresholds (every keypoint
@@ -1098,6 +1193,26 @@ TEST(SpeedPolicyIso, TheLevelSearchFindsTheLevelWhenTheEstimateIsFarOff) {
     EXPECT_EQ(3.0 / 16.0, f.at(0.52).speed_fraction);
 }
 
+// Verifies: REQ-KER-071, REQ-KER-032
+// Exact equality in the level search's comparison: level 3's threshold is 1.0
+// exactly (h_s 0.25 + S_p 0.75, r_s 0), stored squared as 1 + 2^-30 and reached
+// by x = 1 + 2^-31: a violation (as everywhere: equality violates), so level 2.
+TEST(SpeedPolicyIso, ALevelsThresholdReachedExactlyIsViolated) {
+    const double x = 1.0 + 0x1p-31;
+    ASSERT_EQ(1.0 + 0x1p-30, x * x);
+    ssm_config c = iso_config();
+    c.h_s_m[0] = c.h_s_m[1] = 0.25;
+    c.r_s_m[0] = 0.0;
+    c.s_p_m = 0.25;
+    c.s_p_red_m = 0.75;
+    c.n_speed_levels = 4;
+    const double table[4] = {0.25, 0.5, 0.625, 0.75};  // thresholds 0.5, 0.75, 0.875, 1.0
+    for (unsigned k = 0; k < 4; ++k) c.speed_s_p_m[k] = table[k];
+    Iso f(c);
+    EXPECT_EQ(2.0 / 3.0, f.at(x).speed_fraction);
+    EXPECT_EQ(1.0, f.at(std::nextafter(x, 2.0) + 1e-6).speed_fraction);
+}
+
 // ---- The reachability bound for missing keypoints of tracked persons
 namespace {
 // Two types joined by a 0.3 m limb, one robot keypoint at the origin; S_d =
@@ -1125,6 +1240,49 @@ struct Reach : Iso {
     }
 };
 }  // namespace
+
+// The level search with both bounds of a tracked dropout (REQ-KER-072 under
+// REQ-KER-071): a level fails for the pair only when both bounds violate it,
+// each widened by its own extension and, in the relaxed search, the hysteresis.
+// Type 0 last seen at 0.7 m, missing 50 ms later: reach bound 0.7 - 0.08 =
+// 0.62 m; skeleton bound through type 1 at 0.9 m: 0.9 - 0.3 = 0.6 m.
+// Thresholds 0.35, 0.45, 0.55, 0.65, 0.75.
+// Verifies: REQ-KER-071, REQ-KER-072
+TEST(ReachBound, TheLevelSearchNeedsBothBoundsWidenedByTheirExtensions) {
+    auto person = [](long long t, double x0, double x1) {
+        ssm_human_input h = empty_human(t);
+        h.n_persons = 1;
+        h.persons[0].id = 7;
+        h.persons[0].kp[0] = ssm_human_keypoint{{x0 < 0 ? 9.0 : x0, 0.0, 0.0}, 0.9, x0 < 0 ? 0u : 1u, 0u};
+        h.persons[0].kp[1] = ssm_human_keypoint{{x1, 0.0, 0.0}, 0.9, 1u, 0u};
+        return h;
+    };
+    auto with_reach = [](ssm_config c) {
+        c.reach_speed_m_s = 1.6;
+        c.reach_gap_s = 0.2;
+        return c;
+    };
+    {
+        Iso f(with_reach(iso_config()));
+        f.t += 50 * kMs;
+        EXPECT_EQ(0.75, f.step(person(f.t, 0.7, 0.9)).speed_fraction);  // 0.7 clears 0.65, not 0.75
+        f.t += 50 * kMs;
+        const ssm_decision d = f.step(person(f.t, -1.0, 0.9));
+        EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_REACH);
+        EXPECT_EQ(0.5, d.speed_fraction);  // both bounds within 0.65: level 3 fails
+    }
+    {
+        // Hysteresis 0.1 from level 0: the raw level is 2; the relaxed search
+        // fails level 2 (both bounds within 0.55 + 0.1) and clears level 1.
+        Iso f(with_reach(iso_config(0.1)));
+        f.t += 50 * kMs;
+        EXPECT_EQ(0.0, f.step(person(f.t, 0.7, 0.3)).speed_fraction);  // type 1 at 0.3: level 0
+        f.t += 50 * kMs;
+        const ssm_decision d = f.step(person(f.t, -1.0, 0.9));
+        EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_REACH);
+        EXPECT_EQ(0.25, d.speed_fraction);
+    }
+}
 
 // Verifies: REQ-KER-072
 TEST(ReachBound, ATrackedDropoutIsBoundedWhereItWasLastSeen) {
