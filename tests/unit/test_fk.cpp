@@ -205,6 +205,8 @@ TEST(Fk, JointFaultsGiveStop) {
     q = kPose;
     q[4] = 1.8238;  // exactly at the limit is allowed
     EXPECT_EQ(0u, rig.step(q, far).faults);
+    q[4] = -1.8238;  // and at the lower one
+    EXPECT_EQ(0u, rig.step(q, far).faults);
     // Without a chain: refused with a STOP decision.
     auto bare = std::make_unique<ssm_monitor>();
     ssm_config c;

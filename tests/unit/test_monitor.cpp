@@ -238,6 +238,20 @@ TEST(Monitor, ManualRestartLatchesUntilReset) {
     EXPECT_EQ(0u, d.faults);
 }
 
+// A reset forgets the time history: the clock may start anywhere again, also
+// before 0 (an int64 clock of any epoch), with no time fault.
+// Verifies: REQ-KER-021, REQ-KER-023
+TEST(Monitor, ResetForgetsTheTimeHistory) {
+    Fixture f(paper_config('A'));
+    f.t = -1000 * kMs;
+    EXPECT_EQ(0u, f.wrist_at(2.0).faults);  // a fresh monitor: any time
+    ASSERT_EQ(SSM_OK, ssm_monitor_reset(f.mon.get()));
+    f.t = -3000 * kMs;  // earlier than before the reset
+    const ssm_decision d = f.wrist_at(2.0);
+    EXPECT_EQ(0u, d.faults);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+}
+
 // Verifies: REQ-KER-011, REQ-KER-012, INV-08, INV-09
 TEST(Monitor, HysteresisAndHoldDelayResumeButNotStop) {
     ssm_config c = paper_config('A');
@@ -745,8 +759,9 @@ TEST(Monitor, GeneralPathReducedHysteresisEquality) {
 // At full capacity (SSM_MAX_HUMAN_TYPES types, a chain of limbs through all
 // of them) a missing keypoint is bounded through its neighbour; the search
 // for the neighbour reads only the configured types (under UBSan a read past
-// the last type is an out-of-bounds index, not a silent neighbour).
-// Verifies: REQ-KER-024
+// the last type is an out-of-bounds index, not a silent neighbour), and a
+// tracked person's track rows are written for the configured types only.
+// Verifies: REQ-KER-024, REQ-KER-072
 TEST(Monitor, AMissingKeypointAtFullCapacityIsBoundedThroughTheSkeleton) {
     ssm_config c = paper_config('A');
     c.n_human = SSM_MAX_HUMAN_TYPES;
@@ -757,6 +772,8 @@ TEST(Monitor, AMissingKeypointAtFullCapacityIsBoundedThroughTheSkeleton) {
     c.n_limbs = SSM_MAX_HUMAN_TYPES - 1;
     for (uint32_t k = 0; k + 1 < SSM_MAX_HUMAN_TYPES; ++k) c.limbs[k] = ssm_limb{k, k + 1, 0.1};
     c.n_pair_offsets = 0;
+    c.reach_speed_m_s = 1.6;  // tracking on (the reach bound's gap > 0)
+    c.reach_gap_s = 0.2;
     Fixture f(c);
     f.t += 50 * kMs;
     ssm_human_input h = empty_human(f.t);
@@ -765,6 +782,8 @@ TEST(Monitor, AMissingKeypointAtFullCapacityIsBoundedThroughTheSkeleton) {
         h.persons[0].kp[i] = ssm_human_keypoint{{2.0 + 0.01 * i, 0.0, 0.0}, 0.9, 1u, 0u};
     h.persons[0].kp[SSM_MAX_HUMAN_TYPES - 1].valid = 0;  // the last type: bounded at type 30, 0.1 m
     h.persons[0].kp[0].valid = 0;                        // and the first: at type 1
+    h.persons[0].id = 3;  // tracked: its track's rows are every type's too
+    h.persons[1].kp[0] = ssm_human_keypoint{{2.0, 0.0, 0.0}, 0.9, 1u, 0u};  // past n_persons (the bytes after type 31)
     const ssm_decision d = f.step(h);
     EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
     EXPECT_FALSE(d.flags & SSM_FLAG_MISSING_UNBOUNDED);
@@ -796,6 +815,46 @@ TEST(Monitor, MissingKeypointTieTakesTheLowerNeighbour) {
     Fixture g(c);
     g.t += 50 * kMs;
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), g.step(h).mode);
+}
+
+// The input checks' fast gate and their detailed pass at their edges (killers
+// of surviving mutants, tools/mutation full run):
+// - every robot coordinate NaN (or beyond the range) and nobody seen: the fast
+//   gate must still send the step to the detailed pass (fault, STOP);
+// - a coordinate exactly at SSM_MAX_COORD_M is in range, also in the detailed pass
+//   (sent there by an invalid slot's out-of-range coordinate, which it accepts);
+// - robot slots past n_robot and person slots past n_persons are not inputs:
+//   a NaN there, or a stale person repeating a real one's id, is no fault.
+// Verifies: REQ-KER-020, REQ-KER-031, REQ-KER-072
+TEST(Monitor, InputChecksAtTheirEdges) {
+    Fixture f(paper_config('A'));
+    auto step = [&](const ssm_human_input& h, const ssm_robot_input& r) {
+        ssm_decision d = blank_decision();
+        EXPECT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+        return d;
+    };
+    for (double bad : {std::numeric_limits<double>::quiet_NaN(), 200.0}) {
+        f.t += kMs;
+        ssm_robot_input r = f.robot();
+        for (unsigned j = 0; j < kRobotCount; ++j) r.kp[j] = ssm_vec3{bad, bad, bad};
+        const ssm_decision d = step(empty_human(f.t), r);
+        EXPECT_EQ(uint32_t(std::isnan(bad) ? SSM_FAULT_NONFINITE : SSM_FAULT_RANGE), d.faults) << bad;
+        EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    }
+    f.t += kMs;
+    ssm_human_input h = empty_human(f.t);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    h.persons[0].kp[3].p = ssm_vec3{SSM_MAX_COORD_M, -SSM_MAX_COORD_M, SSM_MAX_COORD_M};
+    h.persons[0].kp[5].valid = 0;
+    h.persons[0].kp[5].p.x_m = 500.0;  // sends the step to the detailed pass, which accepts it
+    ssm_robot_input r = f.robot();
+    r.kp[kRobotElbow] = ssm_vec3{-SSM_MAX_COORD_M, SSM_MAX_COORD_M, 3.0};
+    r.kp[kRobotCount] = ssm_vec3{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};  // past n_robot
+    h.persons[1] = h.persons[0];  // past n_persons, with person 0's id
+    h.persons[0].id = h.persons[1].id = 5u;
+    const ssm_decision d = step(h, r);
+    EXPECT_EQ(0u, d.faults);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
 }
 
 // The time history keeps the latest accepted values: a step with a time
@@ -1093,6 +1152,15 @@ TEST(SpeedPolicyIso, BelowTheMinimumUsefulFractionCommandsZero) {
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.raw_mode);
 }
 
+// The minimum useful fraction is inclusive: a level whose fraction equals it is
+// commanded (0 only below it).
+// Verifies: REQ-KER-071
+TEST(SpeedPolicyIso, ALevelAtTheMinimumUsefulFractionIsCommanded) {
+    Iso f(iso_config(0.0, 0.0, 0.25));
+    EXPECT_EQ(0.25, f.at(0.50).speed_fraction);  // level 1 (0.25) clears 0.45, not 0.55
+    EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), f.at(0.50).mode);
+}
+
 // Verifies: REQ-KER-071, REQ-KER-011, REQ-KER-012
 TEST(SpeedPolicyIso, ALevelUpNeedsTheHysteresisClearForTheHoldTime) {
     Iso f(iso_config(0.05, 0.1));
@@ -1282,6 +1350,27 @@ TEST(ReachBound, TheLevelSearchNeedsBothBoundsWidenedByTheirExtensions) {
         EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_REACH);
         EXPECT_EQ(0.25, d.speed_fraction);
     }
+}
+
+// With the bound off (gap 0) no track is kept: a keypoint missing in a step
+// whose capture time equals the one it was seen in (age 0, within a gap of 0)
+// still has only its skeleton bound.
+// Verifies: REQ-KER-072
+TEST(ReachBound, OffKeepsNoTracks) {
+    Reach f(reach_config(0.0, 0.0));
+    f.t += 50 * kMs;
+    ssm_human_input h = empty_human(f.t);
+    h.n_persons = 1;
+    h.persons[0].id = 7;
+    h.persons[0].kp[0] = ssm_human_keypoint{{0.7, 0.0, 0.0}, 0.9, 1u, 0u};
+    h.persons[0].kp[1] = ssm_human_keypoint{{0.9, 0.0, 0.0}, 0.9, 1u, 0u};
+    EXPECT_EQ(0u, f.step(h).faults);
+    f.t += 10 * kMs;  // a later step, the same camera frame
+    h.persons[0].kp[0].valid = 0;
+    const ssm_decision d = f.step(h);
+    EXPECT_EQ(0u, d.faults);
+    EXPECT_TRUE(d.flags & SSM_FLAG_MISSING_BOUNDED);
+    EXPECT_FALSE(d.flags & SSM_FLAG_MISSING_REACH);
 }
 
 // Verifies: REQ-KER-072
