@@ -28,17 +28,18 @@ for v in "${variants[@]}"; do
   echo "== $name: simulating wrist and head (seed 1)"
   for script in wrist head; do
     "$ssm" simulate --script "$script" --seed 1 --camera "$cam" ${err:+--errors "$err"} --no-color \
-      --out "$work/$name/session_$script" 2> "$work/$name.sim_$script.log"
+      --out "$work/$name/session_$script" > /dev/null 2> "$work/$name.sim_$script.log"
   done
-  for s in a b c; do
+  # a_upper_body: the paper's own cell on the upper body only (REQ-PER-012), on scenario A's session
+  for s in a b c a_upper_body; do
     session=$work/$name/session_head
-    [ "$s" = a ] && session=$work/$name/session_wrist
+    [ "${s:0:1}" = a ] && session=$work/$name/session_wrist
     if ! "$ssm" replay "$session" --config "examples/paper/scenario_$s.json" --out "$work/$name/scenario_$s" \
       > "$work/$name.replay_$s.out" 2> "$work/$name.replay_$s.log"; then
       # exit 1 is a ground-truth FAIL: reported in the table, never hidden
       [ -f "$work/$name/scenario_$s/summary.json" ] || { cat "$work/$name.replay_$s.log"; exit 2; }
     fi
-    echo "   scenario ${s^^}: $(tail -n 1 "$work/$name.replay_$s.out")"
+    echo "   scenario $s: $(tail -n 1 "$work/$name.replay_$s.out")"
   done
   rm -rf "$work/$name/session_wrist" "$work/$name/session_head"
 done
@@ -53,7 +54,7 @@ print("|---|---|---|---|---|---|---|")
 for v in variants:
     cam, err = v.split(":")
     name = cam + ("_" + err if err else "")
-    for s in "abc":
+    for s in ("a", "b", "c", "a_upper_body"):
         j = json.load(open(f"{work}/{name}/scenario_{s}/summary.json"))
         a, g = j.get("availability", {}), j.get("ground_truth", {})
         per = g.get("lift_errors_per_keypoint", {})
@@ -66,8 +67,12 @@ for v in variants:
             # The class's figures: the largest of its keypoints' medians and 95th percentiles.
             cells.append("%.3f / %.3f / %.2f" % (max(r["p50_error_m"] for r in rows), max(r["p95_error_m"] for r in rows),
                                                  max(r["max_error_m"] for r in rows)))
+        # Subset cells have no availability (the check needs every keypoint): the time below full speed instead.
+        t = j.get("time_in_mode_s", {})
+        slowed = a.get("slowed_s", t.get("REDUCED", 0) + t.get("STOP", 0))
         f = lambda k: "%.2f" % a[k] if k in a else "-"
-        print(f"| {name} | {s.upper()} | {f('slowed_s')} | {f('spurious_s')} | {f('missed_s')} | {g.get('verdict', '-')} | "
+        print(f"| {name} | {s.upper().replace('_', ' ')} | {slowed:.2f} | {f('spurious_s')} | {f('missed_s')} | "
+              f"{g.get('verdict', '-')[:40]} | "
               + "; ".join(cells) + " |")
 PY
 for v in "${variants[@]}"; do
@@ -79,4 +84,4 @@ mv "$work/table.md" "$out/table.md"
 echo
 cat "$out/table.md"
 echo
-echo "Replays: $out/{d435,d435_realistic,sr300,sr300_realistic}/scenario_{a,b,c}/; the table: $out/table.md"
+echo "Replays: $out/{d435,d435_realistic,sr300,sr300_realistic}/scenario_{a,b,c,a_upper_body}/; the table: $out/table.md"
