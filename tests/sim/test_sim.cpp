@@ -459,6 +459,46 @@ TEST(Sr300, DepthOnlyInItsRangeInItsUnitAndTheLensModelRoundTrips) {
 }
 
 // Verifies: REQ-SIM-009
+TEST(Sr300, NoBodyPartIsCulledThroughTheLens) {
+    // Every pixel's depth is no farther than the nearest body capsule on its
+    // ray (cast here without any culling): the renderer's per-capsule pixel
+    // boxes stay conservative through the lens model, also at the periphery.
+    const sim::Script s = sim::builtin_script("wrist");
+    sim::SimParams p = fast();
+    p.windows_only = false;
+    p.camera = "sr300";
+    p.noise.depth_holes = 0;
+    p.noise.depth_sigma_at_1m = 0;
+    const sim::Camera centred = sim::camera_for(p);
+    size_t checked = 0;
+    // As placed, and turned 25 degrees either way so that the person at the
+    // table is near the image's left and right edges, where the lens bends most.
+    for (const double yaw : {0.0, 0.44, -0.44})
+    for (size_t k : {120u, 150u}) {
+        sim::Camera cam = centred;
+        cam.pose.R = centred.pose.R * Eigen::AngleAxisd(yaw, Vector3d::UnitY()).toRotationMatrix();
+        const sim::SimFrame f = sim::render_frame(s, p, cam, k);
+        for (int v = 0; v < 480; v += 2)
+            for (int u = 0; u < 640; u += 2) {
+                const auto q = perception::deproject(cam.in, u, v, 1.0);
+                ASSERT_TRUE(q);
+                const Vector3d d = cam.pose.R * *q;
+                double zc = 1e9;
+                for (const auto& part : f.truth.human.parts) {
+                    const auto hit = sim::ray_capsule(cam.pose.t, d.normalized(), part.c);
+                    if (hit) zc = std::min(zc, hit->s / d.norm());
+                }
+                if (!(zc >= centred.min_range_m && zc <= centred.max_range_m - 0.01)) continue;
+                ++checked;
+                const uint16_t raw = f.depth.at(u, v);
+                ASSERT_NE(0, raw) << "frame " << k << " pixel " << u << "," << v << ": a body at " << zc << " m, no depth";
+                EXPECT_LE(raw * cam.in.depth_scale, zc + 0.001) << "frame " << k << " pixel " << u << "," << v;
+            }
+    }
+    EXPECT_GT(checked, 5000u);
+}
+
+// Verifies: REQ-SIM-009
 TEST(Sr300, TheUpperBodyLiftsWithinTheToleranceAtTheTable) {
     // The distortion is in the rendered image and in the session's intrinsics:
     // lifted through them, the upper body at the table is where it truly is.

@@ -435,8 +435,13 @@ public:
                 v1 = std::max(v1, int(std::ceil(v)) + 1);
             }
             if (behind)
-                u0 = 0, u1 = W - 1, v0 = 0, v1 = H - 1;
-            boxes_.push_back({std::max(u0, 0), std::min(u1, W - 1), std::max(v0, 0), std::min(v1, H - 1)});
+                u0 = std::numeric_limits<int>::min(), u1 = std::numeric_limits<int>::max(), v0 = u0, v1 = u1;
+            // Through a lens the box is in ideal pinhole pixels (a pixel is tested by its ray's), which
+            // may lie outside the image: not clipped then.
+            if (distorted_)
+                boxes_.push_back({u0, u1, v0, v1});
+            else
+                boxes_.push_back({std::max(u0, 0), std::min(u1, W - 1), std::max(v0, 0), std::min(v1, H - 1)});
         }
     }
     PixelHit pixel(int u, int v) const {
@@ -469,9 +474,13 @@ public:
         }
         const double n = dc.norm();
         const V dn = d / n;
+        // The pixel's place in the boxes: itself, or through a lens its ray's ideal pinhole pixel
+        // (the boxes are pinhole projections of each capsule's bounding box, conservative for the ray).
+        const double bu = distorted_ ? cam_.in.fx * dc.x() + cam_.in.ppx : u;
+        const double bv = distorted_ ? cam_.in.fy * dc.y() + cam_.in.ppy : v;
         for (size_t i = 0; i < objs_.size(); ++i) {
             const Box& b = boxes_[i];
-            if (u < b.u0 || u > b.u1 || v < b.v0 || v > b.v1)
+            if (bu < b.u0 || bu > b.u1 || bv < b.v0 || bv > b.v1)
                 continue;
             const auto hit = ray_capsule(o, dn, objs_[i].c);
             if (!hit || hit->s / n >= h.z)
