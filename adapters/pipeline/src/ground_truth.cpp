@@ -92,7 +92,9 @@ json lift_errors_per_keypoint(const std::vector<LiftErrors>& lift, const std::ve
         for (const auto& [k, e] : f.all)
             errors[name_of(k, hn)].push_back(e);
     json per_kp = json::object();
-    for (auto& [k, v] : errors) {
+    for (auto& entry : errors) {
+        const std::string& k = entry.first;
+        std::vector<double>& v = entry.second;  // a named reference: C++17 lambdas cannot capture a structured binding
         std::sort(v.begin(), v.end());
         const auto rank = [&v](double q) { return v[size_t(std::ceil(q * double(v.size()))) - 1]; };
         const size_t over = size_t(v.end() - std::upper_bound(v.begin(), v.end(), tolerance));
