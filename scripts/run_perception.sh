@@ -49,6 +49,10 @@ work, variants = sys.argv[1], sys.argv[2:]
 classes = {"head": ["nose", "neck", "r_eye", "l_eye", "r_ear", "l_ear"],
            "arms": ["r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist"],
            "legs": ["r_hip", "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle"]}
+def verdict(v):
+    return "incomplete (a subset cell)" if v.startswith("incomplete: the cell does not monitor") else v
+
+
 print("| session | scenario | slowed s | spurious s | missed s | ground truth | lift error p50 / p95 / max m (head; arms; legs) |")
 print("|---|---|---|---|---|---|---|")
 for v in variants:
@@ -57,9 +61,10 @@ for v in variants:
     for s in ("a", "b", "c", "a_upper_body"):
         j = json.load(open(f"{work}/{name}/scenario_{s}/summary.json"))
         a, g = j.get("availability", {}), j.get("ground_truth", {})
-        per = g.get("lift_errors_per_keypoint", {})
-        cells = []
-        for c, names in classes.items():
+        per = g.get("lift_errors_per_keypoint")
+        cells = [] if per is not None else ["not reported (no ground-truth check for this cell)"]
+        per = per or {}
+        for c, names in (classes.items() if cells == [] else ()):
             rows = [per[n] for n in names if n in per]
             if not rows:
                 cells.append("none lifted")
@@ -72,7 +77,7 @@ for v in variants:
         slowed = a.get("slowed_s", t.get("REDUCED", 0) + t.get("STOP", 0))
         f = lambda k: "%.2f" % a[k] if k in a else "-"
         print(f"| {name} | {s.upper().replace('_', ' ')} | {slowed:.2f} | {f('spurious_s')} | {f('missed_s')} | "
-              f"{g.get('verdict', '-')[:40]} | "
+              f"{verdict(g.get('verdict', '-'))} | "
               + "; ".join(cells) + " |")
 PY
 for v in "${variants[@]}"; do
