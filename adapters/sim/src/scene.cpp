@@ -197,6 +197,21 @@ std::vector<Capsule> occluders_at(const Script& s, double t) {
     return out;
 }
 
+namespace {
+// A camera at `eye` looking at `at`, its image x horizontal (camera z forward, y down).
+perception::CameraToRobot looking_at(const V& eye, const V& at) {
+    perception::CameraToRobot pose;
+    const V z = (at - eye).normalized();
+    const V x = z.cross(V::UnitZ()).normalized();
+    const V y = z.cross(x);
+    pose.R.col(0) = x;
+    pose.R.col(1) = y;
+    pose.R.col(2) = z;
+    pose.t = eye;
+    return pose;
+}
+}  // namespace
+
 Camera default_camera(int width, int height) {
     Camera c;
     c.in.width = width;
@@ -207,14 +222,7 @@ Camera default_camera(int width, int height) {
     c.in.ppy = (height - 1) / 2.0;
     c.in.model = perception::Distortion::InverseBrownConrady;  // RealSense colour streams, all coefficients 0
     c.in.depth_scale = 0.001;
-    const V eye(-1.0, -1.3, 0.7), at(1.2, 0.0, -0.25);
-    const V z = (at - eye).normalized();
-    const V x = z.cross(V::UnitZ()).normalized();
-    const V y = z.cross(x);
-    c.pose.R.col(0) = x;
-    c.pose.R.col(1) = y;
-    c.pose.R.col(2) = z;
-    c.pose.t = eye;
+    c.pose = looking_at(V(-1.0, -1.3, 0.7), V(1.2, 0.0, -0.25));
     return c;
 }
 
@@ -234,14 +242,7 @@ Camera sr300_camera() {
     c.in.depth_scale = 0.000125;
     c.min_range_m = 0.2;
     c.max_range_m = 1.5;
-    const V eye(-0.3, 0.3, 0.4), at(1.0, -0.1, 0.3);
-    const V z = (at - eye).normalized();
-    const V x = z.cross(V::UnitZ()).normalized();
-    const V y = z.cross(x);
-    c.pose.R.col(0) = x;
-    c.pose.R.col(1) = y;
-    c.pose.R.col(2) = z;
-    c.pose.t = eye;
+    c.pose = looking_at(V(-0.3, 0.3, 0.4), V(1.0, -0.1, 0.3));
     return c;
 }
 
