@@ -14,7 +14,9 @@
           kernel's range (kernel/include/ssm/ssm.h; derived bounds must contain
           what the kernel guarantees); every free variable has one; every
           expression the proofs model is parsed from the kernel's source and
-          compared operation by operation (order, rounding) with the proof's.
+          compared operation by operation (order, rounding) with the proof's;
+          the same for the speed table's formula in the configuration adapter
+          (iso15066.cpp) against its ranges (iso15066.hpp).
   margin  decision.g with a smaller margin must not be provable.
   --self-test plants a mutant for each static refusal and requires it.
 
@@ -37,7 +39,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ALLOWED_AXIOMS = {"ClassicalDedekindReals.sig_not_dec", "ClassicalDedekindReals.sig_forall_dec",
                   "FunctionalExtensionality.functional_extensionality_dep"}
 MAIN_THEOREMS = ["separation_guaranteed", "skeleton_bound_sound", "reach_bound_sound", "two_bounds_sound",
-                 "mode_monotone", "equality_is_violation"]
+                 "mode_monotone", "equality_is_violation", "table_entry_sound", "table_entry_sound_iso13855"]
 problems = []
 
 
@@ -173,10 +175,18 @@ def check_spin(work):
     return res
 
 
+ISO_HEADER = "adapters/config/include/ssm/config/iso15066.hpp"
+
+
 def header_constants(root):
+    """The kernel's #define constants (ssm.h) and the speed table's
+    constexpr ranges (the adapter's iso15066.hpp)."""
     h = open(os.path.join(root, "kernel/include/ssm/ssm.h")).read()
     c = {}
     for m in re.finditer(r"#define\s+(SSM_\w+)\s+([0-9.eE+\-]+)u?\b", h):
+        c[m.group(1)] = float(m.group(2))
+    a = open(os.path.join(root, ISO_HEADER)).read()
+    for m in re.finditer(r"constexpr double (kIso\w+) = ([0-9.eE+\-]+);", a):
         c[m.group(1)] = float(m.group(2))
     return c
 
@@ -203,6 +213,21 @@ def path_rounding(c):
     return (-float(e), float(e))
 
 
+def iso_largest(c):
+    """The largest formula value over the table's ranges: v_h (2 T + v/a) +
+    v T' + max(v^2/(2a), D) + 3 D with every term at its bound (all terms are
+    non-negative and grow with each input)."""
+    v, t, d, a = c["kIsoMaxSpeed"], c["kIsoMaxTime"], c["kIsoMaxDistance"], c["kIsoMinDeceleration"]
+    top = v * (2 * t + max(v / a, t)) + v * 2 * t + max(v * v / (2 * a), d) + 3 * d
+    return (0.0, top)
+
+
+ISO_SPEED = ("exact", lambda c: (0.0, c["kIsoMaxSpeed"]))
+ISO_TIME = ("exact", lambda c: (0.0, c["kIsoMaxTime"]))
+ISO_DIST = ("exact", lambda c: (0.0, c["kIsoMaxDistance"]))
+ISO_COMMON = dict(s=("exact", lambda c: (0.0, 1.0)), vr=ISO_SPEED, vh=ISO_SPEED, tr0=ISO_TIME, lat=ISO_TIME,
+                  c=ISO_DIST, zd=ISO_DIST, zr=ISO_DIST)
+
 RANGES = {
     "decision.g": dict({v: COORD for v in ("hx", "hy", "hz", "rx", "ry", "rz")},
                        **{v: OFFSET for v in ("hs", "sp", "rs", "ex", "hc", "rc")},
@@ -214,9 +239,15 @@ RANGES = {
     # in nanoseconds up to the largest gap (reach_of returns before a larger one).
     "reach_extent.g": {"v": ("exact", lambda c: (0.0, c["SSM_MAX_REACH_SPEED_M_S"])),
                        "a": ("exact", lambda c: (0.0, c["SSM_MAX_AGE_S"] * 1e9))},
+    # The iso15066 speed table (adapter, REQ-CFG-014): the ranges
+    # derive_iso15066 enforces (iso15066.hpp); s = k/(n-1) is in [0, 1].
+    "iso_table_decel.g": dict(ISO_COMMON, a=("exact", lambda c: (c["kIsoMinDeceleration"],
+                                                                  c["kIsoMaxDeceleration"]))),
+    "iso_table_given.g": dict(ISO_COMMON, ts=ISO_TIME, ss=ISO_DIST),
+    "iso_table_margin.g": {"y": ("contains", iso_largest)},
 }
 # Named constants of the proofs and the kernel constant each one is.
-CONSTANTS = {"M": "SSM_SQUARED_MARGIN_M2"}
+CONSTANTS = {"M": "SSM_SQUARED_MARGIN_M2", "m": "kIsoTableMargin"}
 
 # Expression ties: (kernel file, regex whose group 1 is the kernel's C
 # expression, {C text: Gappa name}, Gappa files, Gappa name, Gappa names
@@ -226,6 +257,9 @@ XYV = [("load2(h.x + i)", "hx"), ("load2(h.y + i)", "hy"), ("load2(h.z + i)", "h
        ("ry", "ry"), ("rz", "rz")]
 DIST = ("decision.g", "squared_distance.g")
 THR = ("decision.g", "squared_threshold.g")
+ISO_SRC = "adapters/config/src/iso15066.cpp"
+ISO_G = ("iso_table_decel.g", "iso_table_given.g")
+ISO_FORMULA = [("v_h", "vh"), ("t.T_r", "Tr"), ("t.S_r", "Sr"), ("t.C", "c"), ("t.Z_d", "zd"), ("t.Z_r", "zr")]
 TIES = [
     ("kernel/src/monitor.cpp", r"const double dx = (hx - rx);", XY, DIST, "dx", ()),
     ("kernel/src/monitor.cpp", r"const double dy = (hy - ry);", XY, DIST, "dy", ()),
@@ -283,6 +317,20 @@ TIES = [
      [("td", "td"), ("hys", "hys")], THR, "th", ()),
     ("kernel/src/internal.hpp", r"inline double inflate_sq\(double t\) \{ return ([^;]*); \}",
      [("t", "th"), ("SSM_SQUARED_MARGIN_M2", "M")], THR, "T2", ()),
+    # The iso15066 speed table (adapter, REQ-CFG-014): the formula, its terms,
+    # the commanded speed and the margin, as the table proofs model them.
+    (ISO_SRC, r"const double v = (s \* p\.v_r);", [("p.v_r", "vr")], ISO_G, "v", ()),
+    (ISO_SRC, r"t\.T_r = (p\.T_r \+ p\.sensing_latency);", [("p.T_r", "tr0"), ("p.sensing_latency", "lat")],
+     ISO_G, "Tr", ()),
+    (ISO_SRC, r"t\.S_r = (v_r \* t\.T_r);", [("v_r", "v"), ("t.T_r", "Tr")], ISO_G, "Sr", ()),
+    (ISO_SRC, r"return \{(v / a), ", [], ("iso_table_decel.g",), "Ts", ()),
+    (ISO_SRC, r"return \{v / a, (v \* v / \(2\.0 \* a\)), ", [("2.0", "2")], ("iso_table_decel.g",), "Ss", ()),
+    (ISO_SRC, r"double sp_formula\([^)]*\) \{\s*return ([^;]*);", ISO_FORMULA + [("t.T_s", "Ts"), ("t.S_s", "Ss")],
+     ("iso_table_decel.g",), "Sp", ()),
+    (ISO_SRC, r"double sp_formula\([^)]*\) \{\s*return ([^;]*);", ISO_FORMULA + [("t.T_s", "ts"), ("t.S_s", "ss")],
+     ("iso_table_given.g",), "Sp", ()),
+    (ISO_SRC, r"table\[k\] = (sp \+ kIsoTableMargin);", [("sp", "y"), ("kIsoTableMargin", "m")],
+     ("iso_table_margin.g",), "e", ()),
 ]
 # Comparisons and data flow the proofs assume, verbatim.
 NEEDLES = [
@@ -307,12 +355,22 @@ NEEDLES = [
     ("kernel/src/monitor.cpp", "const double d2 = dist2(h, i, r.x[j], r.y[j], r.z[j]);"),
     ("kernel/src/monitor.cpp", "if (in) {"),
     ("kernel/src/monitor.cpp", "if (all_clear(m, r, human, m.cfg.speed_s_p_m[mid], hys)) {"),
+    # The table: the data chosen by a speed at least the real one, the human
+    # speeds within the proofs' vh range, the ISO 13855 choice as IsoTable.v's.
+    (ISO_SRC, "return from_table(p, v_sel);"),
+    (ISO_SRC, "const double sp = terms(p, v, v_sel, v_sel <= v_red).S_p;"),
+    (ISO_SRC, "const double s2 = total(2.0);"),
+    (ISO_SRC, "const double s16 = total(1.6);"),
+    (ISO_SRC, "if (s2 <= 0.5) {"),
+    (ISO_SRC, "if (s16 >= 0.5) {"),
+    (ISO_SRC, "t.S_p = 0.5;"),
+    (ISO_SRC, "at_most(p.v_h.value_or(0.0), kIsoMaxSpeed, \"v_h\", \"m/s\");"),
 ]
 
 
 def tokens(text):
     out = []
-    for m in re.finditer(r"\s*([A-Za-z_][A-Za-z_0-9]*|0x[0-9a-fA-Fp\-.]+|[0-9.]+(?:[eE][+-]?[0-9]+)?|[-+*(),])", text):
+    for m in re.finditer(r"\s*([A-Za-z_][A-Za-z_0-9]*|0x[0-9a-fA-Fp\-.]+|[0-9.]+(?:[eE][+-]?[0-9]+)?|[-+*/(),])", text):
         out.append(m.group(1))
     if "".join(out) != re.sub(r"\s+", "", text):
         raise ValueError(f"cannot tokenise `{text}`")
@@ -320,7 +378,7 @@ def tokens(text):
 
 
 def parse(text):
-    """+ - * with C precedence, left-associative; rnd(e) kept as ('rnd', e)."""
+    """+ - * / with C precedence, left-associative; rnd(e) kept as ('rnd', e)."""
     toks = tokens(text)
     pos = [0]
 
@@ -351,9 +409,9 @@ def parse(text):
 
     def term():
         e = atom()
-        while peek() == "*":
-            take()
-            e = ("*", e, atom())
+        while peek() in ("*", "/"):
+            op = take()
+            e = (op, e, atom())
         return e
 
     def expr():
@@ -474,7 +532,7 @@ def check_hypotheses(name, defs, seen, fixes, free, c, res):
     for const, kname in CONSTANTS.items():
         if const in defs:
             res["constants_checked"] += 1
-            if num(defs[const]) != c[kname]:
+            if num(re.sub(r"^rnd\((.*)\)$", r"\1", defs[const])) != c[kname]:
                 problems.append(f"gappa {name}: constant {const} = {defs[const]} != kernel {kname} = {c[kname]!r}")
 
 
@@ -572,6 +630,15 @@ STATIC_MUTANTS = [
      "constant M"),
     ("vector loop drops the z term", "kernel/src/monitor.cpp", "const v2d d2 = dx * dx + dy * dy + dz * dz;",
      "const v2d d2 = dx * dx + dy * dy;", "no longer computes"),
+    ("speed table sums in another order", "adapters/config/src/iso15066.cpp",
+     "return v_h * (t.T_r + t.T_s) + t.S_r + t.S_s + t.C + t.Z_d + t.Z_r;",
+     "return v_h * (t.T_r + t.T_s) + (t.S_r + t.S_s) + t.C + t.Z_d + t.Z_r;", "expression `Sp`"),
+    ("speed table chooses stopping data by the rounded speed", "adapters/config/src/iso15066.cpp",
+     "return from_table(p, v_sel);", "return from_table(p, v);", "no longer computes"),
+    ("speed table range wider than its proof", "adapters/config/include/ssm/config/iso15066.hpp",
+     "kIsoMaxSpeed = 10.0;", "kIsoMaxSpeed = 20.0;", "does not equal"),
+    ("speed table margin differs from the proof's", "adapters/config/include/ssm/config/iso15066.hpp",
+     "kIsoTableMargin = 1e-9;", "kIsoTableMargin = 1e-10;", "constant m"),
 ]
 
 
@@ -586,7 +653,8 @@ def self_test():
         failures.append(f"unmutated tree refused: {problems}")
     for name, rel, old, new, word in STATIC_MUTANTS:
         tmp = tempfile.mkdtemp(prefix="ssm_proof_mutant_")
-        for sub in ("proofs/gappa", "kernel/src", "kernel/include/ssm"):
+        for sub in ("proofs/gappa", "kernel/src", "kernel/include/ssm", "adapters/config/src",
+                    "adapters/config/include/ssm/config"):
             shutil.copytree(os.path.join(ROOT, sub), os.path.join(tmp, sub))
         path = os.path.join(tmp, rel)
         text = open(path).read()

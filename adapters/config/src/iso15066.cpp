@@ -3,6 +3,7 @@
 #include "ssm/config/iso15066.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -29,7 +30,7 @@ struct Stop {
 // speed, checked, so the sample bounds every speed up to its own: ASM-10).
 Stop from_table(const IsoParams& p, double v) {
     for (const StopSample& s : p.stopping_table) {
-        if (s.speed >= v) {
+        if (s.speed >= v) {  // v is at least the real speed (speed_bound)
             std::ostringstream rule;
             rule << "manufacturer's stopping table: the sample at " << s.speed << " m/s (the first at or above " << v
                  << " m/s)";
@@ -60,9 +61,11 @@ void check_table(const IsoParams& p) {
             "stopping_table: the last sample's speed is below v_r (the table must cover full speed)");
 }
 
-Stop stopping(const IsoParams& p, double v, bool reduced) {
+// v: the speed in binary64 (the formula's); v_sel: at least the real speed,
+// for choosing the stopping data (speed_bound).
+Stop stopping(const IsoParams& p, double v, double v_sel, bool reduced) {
     if (!p.stopping_table.empty())
-        return from_table(p, v);
+        return from_table(p, v_sel);
     if (p.deceleration) {
         const double a = *p.deceleration;
         return {v / a, v * v / (2.0 * a), "constant deceleration: T_s = v/a, S_s = v^2/(2a)"};
@@ -76,11 +79,15 @@ Stop stopping(const IsoParams& p, double v, bool reduced) {
     return {*p.T_s, *p.stopping_distance, "given at full speed"};
 }
 
-IsoTerms terms(const IsoParams& p, double v_r, bool reduced) {
+// S_p in binary64, left to right, as proofs/gappa/iso_table_decel.g and
+// iso_table_given.g model it (tied by proofs/check_proofs.py).
+double sp_formula(const IsoTerms& t, double v_h) { return v_h * (t.T_r + t.T_s) + t.S_r + t.S_s + t.C + t.Z_d + t.Z_r; }
+
+IsoTerms terms(const IsoParams& p, double v_r, double v_sel, bool reduced) {
     IsoTerms t;
     t.v_r = v_r;
     t.T_r = p.T_r + p.sensing_latency;
-    const Stop s = stopping(p, v_r, reduced);
+    const Stop s = stopping(p, v_r, v_sel, reduced);
     t.T_s = s.T_s;
     t.S_s = s.S_s;
     t.stop_rule = s.rule;
@@ -88,7 +95,7 @@ IsoTerms terms(const IsoParams& p, double v_r, bool reduced) {
     t.C = p.C;
     t.Z_d = p.Z_d;
     t.Z_r = p.Z_r;
-    auto total = [&](double v_h) { return v_h * (t.T_r + t.T_s) + t.S_r + t.S_s + t.C + t.Z_d + t.Z_r; };
+    auto total = [&](double v_h) { return sp_formula(t, v_h); };
     if (p.v_h) {
         t.v_h = *p.v_h;
         t.v_h_rule = "given";
@@ -114,6 +121,50 @@ IsoTerms terms(const IsoParams& p, double v_r, bool reduced) {
     }
     t.S_h = t.S_p - (t.S_r + t.S_s + t.C + t.Z_d + t.Z_r);
     return t;
+}
+
+// At least the real product s * v_r: v = fl(s * v_r), or the next binary64
+// number above it when the rounding went down (the fma's residual is exact
+// unless v is subnormal, where the next number is taken as well).
+double speed_bound(double s, double v_r, double v) {
+    const double residual = std::fma(s, v_r, -v);
+    const bool tiny = v != 0.0 && std::fabs(v) < DBL_MIN;
+    return residual > 0.0 || tiny ? std::nextafter(v, INFINITY) : v;
+}
+
+// The ranges of the table's rounding proof (proofs/gappa/iso_table_*.g).
+void at_most(double v, double max, const char* name, const char* unit) {
+    if (v > max) {
+        std::ostringstream m;
+        m << name << ": must be at most " << max << " " << unit
+          << " (the range the speed table's rounding is proved for)";
+        throw std::invalid_argument(m.str());
+    }
+}
+void check_ranges(const IsoParams& p) {
+    at_most(p.v_r, kIsoMaxSpeed, "v_r", "m/s");
+    at_most(p.v_h.value_or(0.0), kIsoMaxSpeed, "v_h", "m/s");
+    at_most(p.T_r, kIsoMaxTime, "T_r", "s");
+    at_most(p.sensing_latency, kIsoMaxTime, "sensing_latency", "s");
+    at_most(p.T_s.value_or(0.0), kIsoMaxTime, "T_s", "s");
+    at_most(p.T_s_reduced.value_or(0.0), kIsoMaxTime, "T_s_reduced", "s");
+    at_most(p.stopping_distance.value_or(0.0), kIsoMaxDistance, "stopping_distance", "m");
+    at_most(p.stopping_distance_reduced.value_or(0.0), kIsoMaxDistance, "stopping_distance_reduced", "m");
+    at_most(p.C, kIsoMaxDistance, "C", "m");
+    at_most(p.Z_d, kIsoMaxDistance, "Z_d", "m");
+    at_most(p.Z_r, kIsoMaxDistance, "Z_r", "m");
+    at_most(p.deceleration.value_or(kIsoMinDeceleration), kIsoMaxDeceleration, "deceleration", "m/s^2");
+    if (p.deceleration && *p.deceleration < kIsoMinDeceleration) {
+        std::ostringstream m;
+        m << "deceleration: must be at least " << kIsoMinDeceleration << " m/s^2"
+          << " (the range the speed table's rounding is proved for)";
+        throw std::invalid_argument(m.str());
+    }
+    for (size_t k = 0; k < p.stopping_table.size(); ++k) {
+        const std::string at = "stopping_table: sample " + std::to_string(k) + ": ";
+        at_most(p.stopping_table[k].T_s, kIsoMaxTime, (at + "T_s").c_str(), "s");
+        at_most(p.stopping_table[k].distance, kIsoMaxDistance, (at + "distance").c_str(), "m");
+    }
 }
 
 }  // namespace
@@ -145,9 +196,10 @@ IsoResult derive_iso15066(const IsoParams& p) {
         require(p.T_s_reduced.has_value() == p.stopping_distance_reduced.has_value(),
                 "T_s_reduced: give both T_s_reduced and stopping_distance_reduced, or neither");
     }
+    check_ranges(p);
     IsoResult r;
-    r.full = terms(p, p.v_r, false);
-    r.reduced = terms(p, v_red, true);
+    r.full = terms(p, p.v_r, p.v_r, false);
+    r.reduced = terms(p, v_red, v_red, true);
     // Slowing from v_r to v_red takes the reaction time plus the braking time.
     double a = 0.0;
     if (p.deceleration) {
@@ -183,8 +235,11 @@ std::vector<double> iso_speed_table(const IsoParams& p, unsigned n) {
     for (unsigned k = 0; k < n; ++k) {
         const double s = double(k) / double(n - 1);  // the fraction the kernel commands at level k
         const double v = s * p.v_r;
-        // Stopping data given at reduced speed bound every speed up to it (ASM-10).
-        table[k] = terms(p, v, v <= v_red).S_p + kIsoTableMargin;
+        // Stopping data bound every speed up to their own (ASM-10); chosen by
+        // v_sel, at least the real speed s * v_r.
+        const double v_sel = speed_bound(s, p.v_r, v);
+        const double sp = terms(p, v, v_sel, v_sel <= v_red).S_p;
+        table[k] = sp + kIsoTableMargin;
     }
     return table;
 }

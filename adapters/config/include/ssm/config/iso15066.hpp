@@ -66,6 +66,13 @@ IsoResult derive_iso15066(const IsoParams& p);
 // one up to it the reduced-speed data where given (else the full-speed data).
 // Checks the parameters as derive_iso15066 does (throws std::invalid_argument).
 constexpr double kIsoTableMargin = 1e-9;  // m
+// The ranges the table's rounding is proved for (proofs/gappa/iso_table_*.g,
+// tied by proofs/check_proofs.py); derive_iso15066 refuses values outside.
+constexpr double kIsoMaxSpeed = 10.0;           // v_r, v_h, m/s
+constexpr double kIsoMaxTime = 10.0;            // T_r, sensing_latency, T_s (also reduced, table), s
+constexpr double kIsoMaxDistance = 10.0;        // stopping distances (also table), C, Z_d, Z_r, m
+constexpr double kIsoMinDeceleration = 0.01;    // m/s^2
+constexpr double kIsoMaxDeceleration = 1000.0;  // m/s^2
 std::vector<double> iso_speed_table(const IsoParams& p, unsigned n);
 
 }  // namespace ssm::config
