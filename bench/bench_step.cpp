@@ -1,6 +1,8 @@
 // Step time of the kernel beside a plain scalar loop with sqrt over the same
 // pairs, measured in the same run (report ratios, not absolute times).
-// Cases: the paper (18 x 3), 25 x 16, and 8 persons x 25 x 32 (6400 pairs);
+// Cases: the paper (18 x 3), 25 x 16, 8 persons x 25 x 32 (6400 pairs), and
+// every capacity (8 x 32 x 64, 16384 pairs, all present); BM_WorstCaseStep(Iso):
+// the capacities with keypoints missing, hysteresis and FK (below);
 // BM_KernelStepIso is the same step under the iso15066 speed policy (21
 // levels, spec/iso15066.md): its extra binary search over the levels.
 // BM_BareLoopV3 / BM_BareLoopBase: the reference of issue #18, the mode alone
@@ -51,9 +53,12 @@ struct Case {
         r->struct_size = sizeof *r;
         h->n_persons = persons;
         r->n_keypoints = robots;
+        // Clear of the robot; the capacity case (16384 pairs) 1 m farther, as
+        // so many draws come nearer (the smaller cases keep their old scenes).
+        const double out = size_t{persons} * types * robots > 6400u ? 3.5 : 2.5;
         for (unsigned p = 0; p < persons; ++p)
             for (unsigned i = 0; i < types; ++i)
-                h->persons[p].kp[i] = {{pos(g) + 2.5, pos(g), pos(g)}, 0.9, 1, 0};  // clear of the robot
+                h->persons[p].kp[i] = {{pos(g) + out, pos(g), pos(g)}, 0.9, 1, 0};
         for (unsigned j = 0; j < robots; ++j) r->kp[j] = {pos(g) * 0.3, pos(g) * 0.3, pos(g) * 0.3};
         sd.resize(size_t{types} * robots);
         sr.resize(sd.size());
@@ -237,7 +242,99 @@ void BM_ArmPositionsStep(benchmark::State& st) {
 BENCHMARK(BM_ArmJointsStep);
 BENCHMARK(BM_ArmPositionsStep);
 
-#define SSM_CASES ->Args({1, 18, 3})->Args({1, 25, 16})->Args({8, 25, 32})
+// Issue #18's worst case: every capacity full (8 persons x 32 human types x
+// 64 robot keypoints = 16384 pairs), the robot's keypoints through the kernel's
+// FK (a 16-joint chain, 4 keypoints per joint), every other keypoint of every
+// person missing (bounded through a 31-limb chain skeleton; under iso15066 also
+// by the reachability bound: ids 1..8, all seen in a first step), and the mode
+// held below NORMAL (hold 60 s, hysteresis 0.1 m), so every hysteresis pass
+// runs: the paper policy's relaxed thresholds, iso15066's second level search
+// (65 levels). The scene stays clear, so nothing short-circuits.
+struct WorstCase {
+    std::unique_ptr<ssm_monitor> mon = std::make_unique<ssm_monitor>();
+    std::unique_ptr<ssm_human_input> h = std::make_unique<ssm_human_input>();
+    std::unique_ptr<ssm_joint_input> q = std::make_unique<ssm_joint_input>();
+    explicit WorstCase(bool iso) {
+        auto c = std::make_unique<ssm_config>();
+        ssm_config_init(c.get());
+        c->n_human = SSM_MAX_HUMAN_TYPES;
+        c->n_robot = SSM_MAX_ROBOT_KEYPOINTS;
+        for (unsigned i = 0; i < c->n_human; ++i) c->h_compen_m[i] = 0.1;
+        for (unsigned j = 0; j < c->n_robot; ++j) c->r_compen_m[j] = 0.05;
+        c->s_p_m = 0.1; c->s_p_red_m = 0.3; c->max_human_age_s = 10; c->max_robot_age_s = 10;
+        c->restart = SSM_RESTART_AUTOMATIC;
+        c->hysteresis_m = 0.1;
+        c->hold_s = SSM_MAX_HOLD_S;
+        c->n_limbs = c->n_human - 1u;
+        for (unsigned l = 0; l < c->n_limbs; ++l) c->limbs[l] = {l, l + 1u, 0.3};
+        if (iso) {
+            c->speed_policy = SSM_SPEED_ISO15066;
+            c->n_speed_levels = SSM_MAX_SPEED_LEVELS;
+            for (unsigned k = 0; k < SSM_MAX_SPEED_LEVELS; ++k) c->speed_s_p_m[k] = 0.1 + 0.005 * k;
+            c->reach_speed_m_s = 2.0;
+            c->reach_gap_s = 10.0;
+        }
+        if (ssm_monitor_init(mon.get(), c.get(), nullptr) != SSM_OK) std::abort();
+        ssm_chain ch;
+        ssm_chain_init(&ch);
+        ch.base_rot[0] = ch.base_rot[4] = ch.base_rot[8] = 1.0;
+        ch.n_joints = SSM_MAX_JOINTS;
+        for (unsigned k = 0; k < SSM_MAX_JOINTS; ++k) {
+            ssm_joint& j = ch.joints[k];
+            j.parent = k == 0 ? SSM_NO_INDEX : k - 1;
+            j.type = SSM_JOINT_REVOLUTE;
+            j.origin_rot[0] = j.origin_rot[4] = j.origin_rot[8] = 1.0;
+            j.origin_xyz_m[2] = 0.05;
+            j.axis[k % 2 == 0 ? 2 : 1] = 1.0;
+            j.lower = -2.9; j.upper = 2.9;
+        }
+        ch.n_keypoints = SSM_MAX_ROBOT_KEYPOINTS;
+        for (unsigned k = 0; k < SSM_MAX_ROBOT_KEYPOINTS; ++k) {
+            ch.keypoints[k].joint = k / 4u;
+            ch.keypoints[k].offset_m[0] = 0.01 * (k % 4u);
+        }
+        if (ssm_monitor_set_chain(mon.get(), &ch, nullptr) != SSM_OK) std::abort();
+        ssm_joint_input_init(q.get());
+        q->n_joints = SSM_MAX_JOINTS;
+        for (unsigned k = 0; k < SSM_MAX_JOINTS; ++k) q->q[k] = 0.1 * double(k % 3) - 0.1;
+        ssm_human_input_init(h.get());
+        h->n_persons = SSM_MAX_PERSONS;
+        for (unsigned p = 0; p < SSM_MAX_PERSONS; ++p) {
+            h->persons[p].id = p + 1u;
+            for (unsigned i = 0; i < SSM_MAX_HUMAN_TYPES; ++i)
+                h->persons[p].kp[i] = {{3.0 + 0.3 * p, -1.0 + 0.06 * i, 0.5 + 0.01 * i}, 0.9, 1, 0};
+        }
+        ssm_decision d;
+        ssm_decision_init(&d);
+        h->capture_ns = q->capture_ns = 1000;  // every keypoint seen once (the reach bound's tracks)
+        if (ssm_monitor_step_joints(mon.get(), h.get(), q.get(), 1000, &d) != SSM_OK) std::abort();
+        for (unsigned p = 0; p < SSM_MAX_PERSONS; ++p)
+            for (unsigned i = 1; i < SSM_MAX_HUMAN_TYPES; i += 2) h->persons[p].kp[i].valid = 0;
+    }
+};
+
+void worst_case(benchmark::State& st, bool iso) {
+    WorstCase c(iso);
+    ssm_decision d;
+    ssm_decision_init(&d);
+    int64_t t = 2000;
+    for (auto _ : st) {
+        c.h->capture_ns = c.q->capture_ns = t;
+        if (ssm_monitor_step_joints(c.mon.get(), c.h.get(), c.q.get(), t, &d) != SSM_OK) std::abort();
+        benchmark::DoNotOptimize(d);
+        t += 1000;
+    }
+    st.counters["pairs"] = double(SSM_MAX_PERSONS * SSM_MAX_HUMAN_TYPES * SSM_MAX_ROBOT_KEYPOINTS);
+    // Held below NORMAL by the hold time, with a clear scene and no fault: the worst path ran.
+    const bool held = (d.flags & SSM_FLAG_HOLDING) != 0u && d.mode != SSM_MODE_NORMAL;
+    if (d.faults != 0u || d.raw_mode != SSM_MODE_NORMAL || !held) st.SkipWithError("not the worst case's path");
+}
+void BM_WorstCaseStep(benchmark::State& st) { worst_case(st, false); }
+void BM_WorstCaseStepIso(benchmark::State& st) { worst_case(st, true); }
+BENCHMARK(BM_WorstCaseStep);
+BENCHMARK(BM_WorstCaseStepIso);
+
+#define SSM_CASES ->Args({1, 18, 3})->Args({1, 25, 16})->Args({8, 25, 32})->Args({8, 32, 64})
 BENCHMARK(BM_KernelStep) SSM_CASES;
 BENCHMARK(BM_KernelStepIso) SSM_CASES;
 BENCHMARK(BM_ScalarSqrtBaseline) SSM_CASES;

@@ -15,7 +15,11 @@ import subprocess
 import sys
 from collections import defaultdict
 
-CASES = ["1/18/3", "1/25/16", "8/25/32"]
+CASES = ["1/18/3", "1/25/16", "8/25/32", "8/32/64"]
+# Issue #18's worst case (bench_step.cpp WorstCase): the capacities (16384
+# pairs) with every other keypoint missing, hysteresis and hold active, the
+# robot through the kernel's FK; reported as ratios to the 8/32/64 references.
+WORST = {"worst": "BM_WorstCaseStep", "worst_iso": "BM_WorstCaseStepIso"}
 NAMES = {"kernel": "BM_KernelStep", "iso": "BM_KernelStepIso", "scalar": "BM_ScalarSqrtBaseline",
          "bare_v3": "BM_BareLoopV3", "bare_base": "BM_BareLoopBase"}
 
@@ -27,7 +31,8 @@ def main():
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
     filt = "|".join(NAMES.values())
-    r = subprocess.run([a.bench, f"--benchmark_filter=^({filt})/", f"--benchmark_repetitions={a.repetitions}",
+    worst = "|".join(WORST.values())
+    r = subprocess.run([a.bench, f"--benchmark_filter=^(({filt})/|({worst})$)", f"--benchmark_repetitions={a.repetitions}",
                         "--benchmark_format=json"], capture_output=True, text=True)
     if r.returncode != 0:
         print(r.stderr[-2000:], file=sys.stderr)
@@ -40,7 +45,7 @@ def main():
         if b.get("error_occurred"):
             print(f"bench_ratios: {b['name']}: {b.get('error_message')}", file=sys.stderr)
             return 2
-        name, case = b["run_name"].split("/", 1)
+        name, case = b["run_name"].split("/", 1) if "/" in b["run_name"] else (b["run_name"], "")
         times[(name, case)].append(b["real_time"] if b["time_unit"] == "ns" else b["real_time"] * 1000)
     med = {k: statistics.median(v) for k, v in times.items()}
     spread = {k: (min(v), max(v)) for k, v in times.items()}
@@ -58,6 +63,19 @@ def main():
               f"{row['kernel_minus_bare_v3_ns']:>10.1f} {g['bare_base']:>10.1f}{g['scalar']:>10.1f}"
               f"{row['scalar_over_kernel']:>14.2f}x{row['iso_over_kernel']:>11.2f}x")
     by = {r["case"]: r for r in rows}
+    ref = {k: med[(n, "8/32/64")] for k, n in NAMES.items()}
+    worst_rows = []
+    print()
+    print(f"{'worst case (16384 pairs)':<28}{'ns':>12}{'x bare v3':>11}{'x bare base':>13}{'x scalar':>10}"
+          f"{'x kernel 8/32/64 present':>26}")
+    for k, n in WORST.items():
+        w = med[(n, "")]
+        row = dict(case=k, ns=w, spread_ns=spread[(n, "")], over_bare_v3=w / ref["bare_v3"],
+                   over_bare_base=w / ref["bare_base"], over_scalar=w / ref["scalar"],
+                   over_kernel_present=w / ref["kernel" if k == "worst" else "iso"])
+        worst_rows.append(row)
+        print(f"{n:<28}{w:>12.0f}{row['over_bare_v3']:>10.1f}x{row['over_bare_base']:>12.1f}x"
+              f"{row['over_scalar']:>9.2f}x{row['over_kernel_present']:>25.2f}x")
     targets = [
         ("6400 pairs: kernel <= 1.2x the bare x86-64-v3 loop", by["8/25/32"]["kernel_over_bare_v3"] <= 1.2,
          f"{by['8/25/32']['kernel_over_bare_v3']:.2f}x"),
@@ -70,7 +88,7 @@ def main():
         print(f"  {'met    ' if ok else 'NOT met'}  {what}: {val}")
     if a.json:
         with open(a.json + ".tmp", "w") as f:
-            json.dump({"rows": rows, "targets": [dict(target=t, met=ok, value=v) for t, ok, v in targets],
+            json.dump({"rows": rows, "worst_case": worst_rows, "targets": [dict(target=t, met=ok, value=v) for t, ok, v in targets],
                        "context": data.get("context", {})}, f, indent=1)
         import os
         os.replace(a.json + ".tmp", a.json)
