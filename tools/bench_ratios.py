@@ -24,6 +24,24 @@ NAMES = {"kernel": "BM_KernelStep", "iso": "BM_KernelStepIso", "scalar": "BM_Sca
          "bare_v3": "BM_BareLoopV3", "bare_base": "BM_BareLoopBase"}
 
 
+def worst_table(med, spread):
+    """The worst-case rows, as ratios to the all-present 8/32/64 references."""
+    ref = {k: med[(n, "8/32/64")] for k, n in NAMES.items()}
+    worst_rows = []
+    print()
+    print(f"{'worst case (16384 pairs)':<28}{'ns':>12}{'x bare v3':>11}{'x bare base':>13}{'x scalar':>10}"
+          f"{'x kernel 8/32/64 present':>26}")
+    for k, n in WORST.items():
+        w = med[(n, "")]
+        row = dict(case=k, ns=w, spread_ns=spread[(n, "")], over_bare_v3=w / ref["bare_v3"],
+                   over_bare_base=w / ref["bare_base"], over_scalar=w / ref["scalar"],
+                   over_kernel_present=w / ref["kernel" if k == "worst" else "iso"])
+        worst_rows.append(row)
+        print(f"{n:<28}{w:>12.0f}{row['over_bare_v3']:>10.1f}x{row['over_bare_base']:>12.1f}x"
+              f"{row['over_scalar']:>9.2f}x{row['over_kernel_present']:>25.2f}x")
+    return worst_rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("bench")
@@ -63,19 +81,7 @@ def main():
               f"{row['kernel_minus_bare_v3_ns']:>10.1f} {g['bare_base']:>10.1f}{g['scalar']:>10.1f}"
               f"{row['scalar_over_kernel']:>14.2f}x{row['iso_over_kernel']:>11.2f}x")
     by = {r["case"]: r for r in rows}
-    ref = {k: med[(n, "8/32/64")] for k, n in NAMES.items()}
-    worst_rows = []
-    print()
-    print(f"{'worst case (16384 pairs)':<28}{'ns':>12}{'x bare v3':>11}{'x bare base':>13}{'x scalar':>10}"
-          f"{'x kernel 8/32/64 present':>26}")
-    for k, n in WORST.items():
-        w = med[(n, "")]
-        row = dict(case=k, ns=w, spread_ns=spread[(n, "")], over_bare_v3=w / ref["bare_v3"],
-                   over_bare_base=w / ref["bare_base"], over_scalar=w / ref["scalar"],
-                   over_kernel_present=w / ref["kernel" if k == "worst" else "iso"])
-        worst_rows.append(row)
-        print(f"{n:<28}{w:>12.0f}{row['over_bare_v3']:>10.1f}x{row['over_bare_base']:>12.1f}x"
-              f"{row['over_scalar']:>9.2f}x{row['over_kernel_present']:>25.2f}x")
+    worst_rows = worst_table(med, spread)
     targets = [
         ("6400 pairs: kernel <= 1.2x the bare x86-64-v3 loop", by["8/25/32"]["kernel_over_bare_v3"] <= 1.2,
          f"{by['8/25/32']['kernel_over_bare_v3']:.2f}x"),
