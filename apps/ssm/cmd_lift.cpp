@@ -50,12 +50,13 @@ int cmd_lift(int argc, char** argv, std::ostream& out, std::ostream& err) {
     if (auto o = a.get("out"); o && *o != "-")
         file = std::make_unique<output::AtomicFile>(*o);
     perception::LiftCounts counts;
+    perception::SkeletonHistory history;  // the skeleton check's previous frame, as in ssm replay
     size_t shown = 0;
     for (size_t k = 0; k < s.frames.size(); ++k) {
         const perception::SessionFrame& sf = s.frames[k];
         const perception::Frame2D f2d = perception::read_openpose(sf.keypoints, s.model);
         const perception::DepthImage depth = perception::load_depth_png(sf.depth);
-        const auto persons = perception::lift_frame(s, f2d, depth);
+        const auto persons = perception::lift_frame(s, f2d, depth, &history, sf.t);
         counts.add(persons);
         // A detection outside the image is named (the first ten) and counted (REQ-PER-010).
         for (size_t p = 0; p < persons.size(); ++p)

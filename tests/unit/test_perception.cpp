@@ -446,6 +446,113 @@ TEST(Session, SkeletonCheckWeighsSetsAndKeepsNeitherOfATie) {
     EXPECT_EQ("111100", present(chain, {1, 0, 5, 2, 3, 4}));
 }
 
+// Agreement with the previous frame weighs after the count and before the
+// confidences: of two sets of three, the one whose keypoints were where the
+// previous frame had them survives though the other is more confident; a
+// previous frame that saw neither (or nothing) decides nothing; the count
+// still comes first. Verifies: REQ-PER-006
+TEST(Session, SkeletonCheckPrefersTheSetThatAgreesWithThePreviousFrame) {
+    const auto limbs = skeleton_limbs(PoseModel::Coco18);
+    // As above: neck, nose, l_shoulder lifted 1 m behind; the right arm where it is.
+    const std::pair<size_t, Eigen::Vector3d> at[] = {{1, {2.0, 0.0, 0.5}},  {0, {2.0, 0.0, 0.75}},
+                                                     {5, {2.0, 0.18, 0.5}}, {2, {1.0, -0.18, 0.5}},
+                                                     {3, {1.0, -0.2, 0.2}}, {4, {1.0, -0.2, -0.1}}};
+    auto person = [&](double conf_back, double conf_arm) {
+        Person3D p;
+        p.kp.resize(18);
+        for (const auto& [i, x] : at) {
+            p.kp[i].p = x;
+            p.kp[i].present = true;
+            p.kp[i].why = Missing::none;
+            p.kp[i].confidence = i == 2 || i == 3 || i == 4 ? conf_arm : conf_back;
+        }
+        return p;
+    };
+    auto present = [](const Person3D& p) {
+        std::string s;
+        for (size_t i : {1, 0, 5, 2, 3, 4})
+            s += p.kp[i].present ? '1' : '0';
+        return s;
+    };
+    // The previous frame: the arm 2 cm from here, the torso 1 m in front (where it really is).
+    Person3D prev = person(0.9, 0.9);
+    for (size_t i : {1, 0, 5})
+        prev.kp[i].p.x() = 1.0;
+    for (size_t i : {2, 3, 4})
+        prev.kp[i].p.y() += 0.02;
+    Person3D p = person(0.95, 0.6);  // the background set more confident
+    skeleton_check(p, limbs, 0.15, 0.1, &prev, 0.15);
+    EXPECT_EQ("000111", present(p));  // the arm agrees, the background set does not
+    EXPECT_EQ(Missing::skeleton, p.kp[1].why);
+    Person3D alone = person(0.95, 0.6);
+    skeleton_check(alone, limbs, 0.15, 0.1);  // no previous frame: confidence decides
+    EXPECT_EQ("111000", present(alone));
+    Person3D far = person(0.95, 0.6);
+    skeleton_check(far, limbs, 0.15, 0.1, &prev, 0.01);  // moved more than allowed: no agreement
+    EXPECT_EQ("111000", present(far));
+    Person3D blind = person(0.95, 0.6);
+    Person3D none;
+    none.kp.resize(18);  // the previous frame lifted nothing
+    skeleton_check(blind, limbs, 0.15, 0.1, &none, 0.15);
+    EXPECT_EQ("111000", present(blind));
+    Person3D four = person(0.95, 0.6);  // a fourth background keypoint: the count wins
+    four.kp[14].p = {2.0, -0.03, 0.78};
+    four.kp[14].present = true;
+    four.kp[14].confidence = 0.3;
+    skeleton_check(four, limbs, 0.15, 0.1, &prev, 0.15);
+    EXPECT_EQ("111000", present(four));
+}
+
+// lift_frame with the skeleton check's memory: in the second frame the neck,
+// nose and left shoulder's pixels see the wall 1 m behind (and are more
+// confident than the right arm); the arm agrees with the first frame, so it
+// survives and the wall set goes. Without the memory, or past its gap, the
+// confidences decide. Verifies: REQ-PER-006
+TEST(Session, LiftFrameRemembersThePreviousFrameForTheSkeletonCheck) {
+    const Session s = pinhole_session();
+    const size_t idx[] = {1, 0, 5, 2, 3, 4};  // neck, nose, l_shoulder; r_shoulder, r_elbow, r_wrist
+    const Eigen::Vector2d xy[] = {{0, -0.5}, {0, -0.65}, {0.18, -0.5}, {-0.18, -0.5}, {-0.2, -0.2}, {-0.2, 0.05}};
+    auto frame = [&](bool wall, Frame2D& f, DepthImage& d) {
+        d.width = 640;
+        d.height = 480;
+        d.raw.assign(size_t(640 * 480), 4000);
+        Person2D p;
+        p.kp.resize(18);
+        for (int n = 0; n < 6; ++n) {
+            Keypoint2D& k = p.kp[idx[n]];
+            k.x = 320 + 500 * xy[n].x() / 2.0;
+            k.y = 240 + 500 * xy[n].y() / 2.0;
+            k.present = true;
+            k.confidence = n < 3 ? 0.95 : 0.6;
+            const uint16_t z = wall && n < 3 ? 3000 : 2000;
+            for (int dy = -3; dy <= 3; ++dy)
+                for (int dx = -3; dx <= 3; ++dx)
+                    d.raw[size_t((int(std::lround(k.y)) + dy) * 640 + int(std::lround(k.x)) + dx)] = z;
+        }
+        f.people = {p};
+    };
+    auto present = [&](const std::vector<Person3D>& v) {
+        std::string r;
+        for (size_t i : idx) r += v.at(0).kp[i].present ? '1' : '0';
+        return r;
+    };
+    Frame2D f1, f2;
+    DepthImage d1, d2;
+    frame(false, f1, d1);
+    frame(true, f2, d2);
+    SkeletonHistory h;
+    EXPECT_EQ("111111", present(lift_frame(s, f1, d1, &h, 0.0)));
+    EXPECT_TRUE(h.have);
+    EXPECT_EQ("000111", present(lift_frame(s, f2, d2, &h, 1.0 / 15)));  // the arm agrees
+    EXPECT_EQ("111000", present(lift_frame(s, f2, d2)));                  // no memory: confidence
+    SkeletonHistory old;
+    (void)lift_frame(s, f1, d1, &old, 0.0);
+    EXPECT_EQ("111000", present(lift_frame(s, f2, d2, &old, 0.6)));  // past max_gap_s (0.5 s)
+    SkeletonHistory back;
+    (void)lift_frame(s, f1, d1, &back, 1.0);
+    EXPECT_EQ("111000", present(lift_frame(s, f2, d2, &back, 0.9)));  // out of order: not used
+}
+
 // Every keypoint that does not reach the kernel says why, and is counted
 // (a detection outside the image is not silently dropped).
 // Verifies: REQ-PER-010

@@ -3,6 +3,9 @@
 #include "ssm/perception/session.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <optional>
+#include <tuple>
 #include <filesystem>
 #include <fstream>
 #include <cstdint>
@@ -138,20 +141,32 @@ bool joins(const Person3D& p, const SkeletonLimb& l) {
 }
 }  // namespace
 
+namespace {
+// 1 when keypoint i is confident and agrees with the previous frame.
+size_t agreeing(const Person3D& p, const Person3D* previous, double max_move, size_t i, double min_conf) {
+    if (previous == nullptr || i >= previous->kp.size() || !previous->kp[i].present)
+        return 0;
+    return p.kp[i].confidence >= min_conf && (p.kp[i].p - previous->kp[i].p).norm() <= max_move ? 1 : 0;
+}
+}  // namespace
+
 // Implements: REQ-PER-006
-void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf) {
+void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf,
+                    const Person3D* previous, double max_move_m) {
     const size_t n = p.kp.size();
     LimbSets sets(n);
     for (const SkeletonLimb& l : limbs)
         if (joins(p, l) && (p.kp[l.a].p - p.kp[l.b].p).norm() <= l.max_m + slack)
             sets.comp[sets.root(l.a)] = sets.root(l.b);
-    // Weight of each set: (confident keypoints, their summed confidence).
-    std::vector<std::pair<size_t, double>> weight(n, {0, 0.0});
+    // Weight of each set: (confident keypoints, of them agreeing with the
+    // previous frame, their summed confidence).
+    std::vector<std::tuple<size_t, size_t, double>> weight(n, {0, 0, 0.0});
     for (size_t i = 0; i < n; ++i)
         if (p.kp[i].present && p.kp[i].confidence >= min_conf) {
             auto& w = weight[sets.root(i)];
-            ++w.first;
-            w.second += p.kp[i].confidence;
+            ++std::get<0>(w);
+            std::get<1>(w) += agreeing(p, previous, max_move_m, i, min_conf);
+            std::get<2>(w) += p.kp[i].confidence;
         }
     // A limb that joins two sets disagrees (else they would be one set): the
     // lighter set goes, and of two equally heavy sets both go. A set merely
@@ -206,42 +221,99 @@ std::string LiftCounts::text() const {
     return t;
 }
 
-std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth) {
+namespace {
+// One person's keypoints lifted, before the skeleton check; each missing one
+// records why (REQ-PER-010).
+Person3D lift_person(const Session& s, const Person2D& p, const DepthImage& depth) {
+    Person3D q;
+    for (const Keypoint2D& k : p.kp) {
+        Keypoint3D r;
+        r.u = k.x;
+        r.v = k.y;
+        if (k.present) {
+            const auto z = keypoint_depth(depth, s.intrinsics.depth_scale, k.x, k.y, s.lift);
+            const auto pc = z ? deproject(s.intrinsics, k.x, k.y, *z) : std::nullopt;
+            if (!in_image(depth, k.x, k.y))
+                r.why = Missing::outside_image;
+            else if (!z)
+                r.why = Missing::no_depth;
+            else if (!pc)
+                r.why = Missing::not_deprojected;
+            else {
+                r.p = s.calibration.apply(*pc);
+                r.confidence = k.confidence;
+                r.present = true;
+                r.why = Missing::none;
+            }
+        }
+        q.kp.push_back(r);
+    }
+    return q;
+}
+
+std::optional<Eigen::Vector3d> centre(const Person3D& p) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    size_t n = 0;
+    for (const Keypoint3D& k : p.kp)
+        if (k.present)
+            c += k.p, ++n;
+    if (n == 0)
+        return std::nullopt;
+    return Eigen::Vector3d(c / double(n));
+}
+
+// For each person, the index of its previous person (SIZE_MAX: none): pairs
+// within the gate in order of centre distance (ties by index), each at most once.
+std::vector<size_t> match_previous(const std::vector<Person3D>& now, const SkeletonHistory& h, double dt) {
+    std::vector<size_t> match(now.size(), SIZE_MAX);
+    std::vector<std::tuple<double, size_t, size_t>> pairs;
+    for (size_t a = 0; a < now.size(); ++a)
+        for (size_t b = 0; b < h.persons.size(); ++b) {
+            const auto ca = centre(now[a]), cb = centre(h.persons[b]);
+            if (!ca || !cb)
+                continue;
+            const double d = (*ca - *cb).norm();
+            if (d <= h.gate_m + h.speed_m_s * dt)
+                pairs.emplace_back(d, a, b);
+        }
+    std::sort(pairs.begin(), pairs.end());
+    std::vector<char> used(h.persons.size(), 0);
+    for (const auto& [d, a, b] : pairs) {
+        (void)d;
+        if (match[a] == SIZE_MAX && !used[b])
+            match[a] = b, used[b] = 1;
+    }
+    return match;
+}
+}  // namespace
+
+std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth,
+                                 SkeletonHistory* history, double t) {
     if (depth.width != s.intrinsics.width || depth.height != s.intrinsics.height)
         throw CameraError(f2d.file + ": depth image " + std::to_string(depth.width) + "x" +
                           std::to_string(depth.height) + " does not match the intrinsics " +
                           std::to_string(s.intrinsics.width) + "x" + std::to_string(s.intrinsics.height) +
                           " (depth must be aligned to colour)");
     std::vector<Person3D> out;
+    for (const Person2D& p : f2d.people)
+        out.push_back(lift_person(s, p, depth));
+    if (s.lift.skeleton_slack_m < 0)
+        return out;
     const std::vector<SkeletonLimb> limbs = skeleton_limbs(s.model);
-    for (const Person2D& p : f2d.people) {
-        Person3D q;
-        for (const Keypoint2D& k : p.kp) {
-            // Missing keypoints are bounded by the kernel; each records why (REQ-PER-010).
-            Keypoint3D r;
-            r.u = k.x;
-            r.v = k.y;
-            if (k.present) {
-                const auto z = keypoint_depth(depth, s.intrinsics.depth_scale, k.x, k.y, s.lift);
-                const auto pc = z ? deproject(s.intrinsics, k.x, k.y, *z) : std::nullopt;
-                if (!in_image(depth, k.x, k.y))
-                    r.why = Missing::outside_image;
-                else if (!z)
-                    r.why = Missing::no_depth;
-                else if (!pc)
-                    r.why = Missing::not_deprojected;
-                else {
-                    r.p = s.calibration.apply(*pc);
-                    r.confidence = k.confidence;
-                    r.present = true;
-                    r.why = Missing::none;
-                }
-            }
-            q.kp.push_back(r);
-        }
-        if (s.lift.skeleton_slack_m >= 0)
-            skeleton_check(q, limbs, s.lift.skeleton_slack_m, s.lift.skeleton_min_confidence);
-        out.push_back(q);
+    const bool remember =
+        history != nullptr && history->have && t >= history->t && t - history->t <= history->max_gap_s;
+    const double dt = remember ? t - history->t : 0.0;
+    const std::vector<size_t> match =
+        remember ? match_previous(out, *history, dt) : std::vector<size_t>(out.size(), SIZE_MAX);
+    for (size_t a = 0; a < out.size(); ++a) {
+        const Person3D* prev = match[a] == SIZE_MAX ? nullptr : &history->persons[match[a]];
+        skeleton_check(out[a], limbs, s.lift.skeleton_slack_m, s.lift.skeleton_min_confidence, prev,
+                       history ? history->speed_m_s * dt + s.lift.skeleton_slack_m : 0.0);
+    }
+    if (history != nullptr) {
+        history->have = true;
+        history->t = t;
+        history->persons = out;
     }
     return out;
 }

@@ -357,7 +357,7 @@ private:
         ReplayRecord rec;
         rec.t = in_.t;
         const std::optional<double> joints_t = joints(rec);
-        const auto persons = perception::lift_frame(src_.session, in_.keypoints, in_.depth);
+        const auto persons = perception::lift_frame(src_.session, in_.keypoints, in_.depth, &skeleton_, in_.t);
         counts_.add(persons);
         // Person ids only for a cell with the reachability bound (REQ-KER-072):
         // other cells' frames stay as they were.
@@ -707,6 +707,7 @@ private:
     perception::LiftCounts counts_;  // every missing keypoint counted by reason (REQ-PER-010)
     // Tracks persons when the cell bounds missing keypoints by their reach.
     std::optional<perception::PersonTracker> tracker_;
+    perception::SkeletonHistory skeleton_;  // the skeleton check's previous frame (REQ-PER-006)
 };
 }  // namespace
 

@@ -73,13 +73,34 @@ std::vector<SkeletonLimb> skeleton_limbs(PoseModel model);
 // The skeleton check (REQ-PER-006): two lifted keypoints joined by a limb agree
 // when they are no farther apart than the limb's bound plus `slack`. Sets of
 // keypoints connected by agreeing limbs are weighed by their keypoints of
-// confidence >= min_conf: first their number, then their summed confidence. A
-// set that a disagreeing limb joins to a set at least as heavy becomes missing
-// (Missing::skeleton): the lighter of two sets in conflict goes, and of two
-// equally heavy ones both go, so a keypoint lifted onto an occluder or the
-// background never survives by index order. A set merely disconnected from the
-// others stays.
-void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf);
-std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth);
+// confidence >= min_conf: first their number, then how many of them agree with
+// the previous frame (the same type of the matched previous person lifted
+// within max_move_m; none without a previous person), then their summed
+// confidence. A set that a disagreeing limb joins to a set at least as heavy
+// becomes missing (Missing::skeleton): the lighter of two sets in conflict
+// goes, and of two equally heavy ones both go, so a keypoint lifted onto an
+// occluder or the background never survives by index order. A set merely
+// disconnected from the others stays.
+void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf,
+                    const Person3D* previous = nullptr, double max_move_m = 0.0);
+
+// The skeleton check's memory of the previous frame (REQ-PER-006): its persons
+// after the check and its time. A person of the new frame is matched to the
+// previous person whose centre (mean of the lifted keypoints) is nearest,
+// within gate_m + speed_m_s * dt, greedily in order of distance, each at most
+// once; a keypoint agrees when it is within speed_m_s * dt + slack of the same
+// type of its match. A memory older than max_gap_s is not used.
+struct SkeletonHistory {
+    double speed_m_s = 2.0;  // ISO 13855's human speed
+    double gate_m = 0.5;
+    double max_gap_s = 0.5;
+    bool have = false;
+    double t = 0.0;
+    std::vector<Person3D> persons;
+};
+// history: NULL lifts the frame alone; else the previous frame's memory (t is
+// this frame's time, s), updated with this frame.
+std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth,
+                                 SkeletonHistory* history = nullptr, double t = 0.0);
 
 }  // namespace ssm::perception
