@@ -3,12 +3,11 @@
 #include "ssm/perception/session.hpp"
 
 #include <algorithm>
-#include <cstdint>
-#include <optional>
-#include <tuple>
 #include <filesystem>
 #include <fstream>
 #include <cstdint>
+#include <optional>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "ssm/json/strict.hpp"
@@ -139,9 +138,7 @@ struct LimbSets {
 bool joins(const Person3D& p, const SkeletonLimb& l) {
     return l.a < p.kp.size() && l.b < p.kp.size() && p.kp[l.a].present && p.kp[l.b].present;
 }
-}  // namespace
 
-namespace {
 // 1 when keypoint i is confident and agrees with the previous frame.
 size_t agreeing(const Person3D& p, const Person3D* previous, double max_move, size_t i, double min_conf) {
     if (previous == nullptr || i >= previous->kp.size() || !previous->kp[i].present)
