@@ -17,13 +17,8 @@ constexpr double kTol = 1e-12;
 
 TEST(Iso15066, Set1GivenHumanSpeedConstantDeceleration) {
     IsoParams p;
-    p.v_h = 1.6;
-    p.v_r = 1.0;
-    p.T_r = 0.1;
-    p.sensing_latency = 0.05;
-    p.deceleration = 2.0;
-    p.Z_d = 0.05;
-    p.Z_r = 0.01;
+    p.v_h = 1.6; p.v_r = 1.0; p.T_r = 0.1; p.sensing_latency = 0.05; p.deceleration = 2.0;
+    p.Z_d = 0.05; p.Z_r = 0.01;
     const auto r = derive_iso15066(p);
     EXPECT_NEAR(0.15, r.full.T_r, kTol);
     EXPECT_NEAR(0.5, r.full.T_s, kTol);
@@ -44,11 +39,7 @@ TEST(Iso15066, Set1GivenHumanSpeedConstantDeceleration) {
 
 TEST(Iso15066, Set2IsoDefaultTwoMetresPerSecondAndTransient) {
     IsoParams p;
-    p.v_r = 0.25;
-    p.T_r = 0.05;
-    p.sensing_latency = 0.05;
-    p.deceleration = 2.5;
-    p.Z_d = 0.02;
+    p.v_r = 0.25; p.T_r = 0.05; p.sensing_latency = 0.05; p.deceleration = 2.5; p.Z_d = 0.02;
     const auto r = derive_iso15066(p);
     EXPECT_EQ(2.0, r.full.v_h);
     EXPECT_NEAR(0.4575, r.full.S_p, kTol);
@@ -61,15 +52,8 @@ TEST(Iso15066, Set2IsoDefaultTwoMetresPerSecondAndTransient) {
 
 TEST(Iso15066, Set3IsoDefaultOnePointSixGivenStoppingData) {
     IsoParams p;
-    p.v_r = 1.5;
-    p.v_r_reduced = 0.75;
-    p.T_r = 0.1;
-    p.sensing_latency = 0.1;
-    p.T_s = 0.3;
-    p.stopping_distance = 0.2;
-    p.C = 0.1;
-    p.Z_d = 0.05;
-    p.Z_r = 0.02;
+    p.v_r = 1.5; p.v_r_reduced = 0.75; p.T_r = 0.1; p.sensing_latency = 0.1; p.T_s = 0.3;
+    p.stopping_distance = 0.2; p.C = 0.1; p.Z_d = 0.05; p.Z_r = 0.02;
     const auto r = derive_iso15066(p);
     EXPECT_EQ(1.6, r.full.v_h);
     EXPECT_NEAR(0.8, r.full.S_h, kTol);
@@ -83,9 +67,7 @@ TEST(Iso15066, Set3IsoDefaultOnePointSixGivenStoppingData) {
 
 TEST(Iso15066, Set4FloorOfHalfAMetre) {
     IsoParams p;
-    p.v_r = 0.2;
-    p.T_r = 0.15;
-    p.deceleration = 2.0;
+    p.v_r = 0.2; p.T_r = 0.15; p.deceleration = 2.0;
     const auto r = derive_iso15066(p);
     EXPECT_EQ(1.6, r.full.v_h);
     EXPECT_NEAR(0.5, r.full.S_p, kTol);
@@ -99,17 +81,9 @@ TEST(Iso15066, Set4FloorOfHalfAMetre) {
 
 TEST(Iso15066, Set5StoppingDataAtBothSpeeds) {
     IsoParams p;
-    p.v_h = 2.0;
-    p.v_r = 0.8;
-    p.v_r_reduced = 0.3;
-    p.T_r = 0.08;
-    p.sensing_latency = 0.12;
-    p.T_s = 0.4;
-    p.stopping_distance = 0.16;
-    p.T_s_reduced = 0.15;
-    p.stopping_distance_reduced = 0.0225;
-    p.Z_d = 0.03;
-    p.Z_r = 0.01;
+    p.v_h = 2.0; p.v_r = 0.8; p.v_r_reduced = 0.3; p.T_r = 0.08; p.sensing_latency = 0.12;
+    p.T_s = 0.4; p.stopping_distance = 0.16; p.T_s_reduced = 0.15; p.stopping_distance_reduced = 0.0225;
+    p.Z_d = 0.03; p.Z_r = 0.01;
     const auto r = derive_iso15066(p);
     EXPECT_NEAR(1.56, r.full.S_p, kTol);
     EXPECT_NEAR(0.8225, r.reduced.S_p, kTol);
@@ -119,36 +93,18 @@ TEST(Iso15066, Set5StoppingDataAtBothSpeeds) {
 }
 
 TEST(Iso15066, ImpossibleParametersAreRefusedByName) {
-    auto base = [] {
-        IsoParams p;
-        p.v_r = 1.0;
-        p.T_r = 0.1;
-        p.deceleration = 2.0;
-        return p;
-    };
-    struct Case {
-        const char* name;
-        IsoParams p;
-    };
-    IsoParams a = base();
-    a.v_h = 0.0;
-    IsoParams b = base();
-    b.v_r = 0.0;
-    IsoParams c = base();
-    c.v_r_reduced = 1.5;
-    IsoParams d = base();
-    d.T_s = 0.3;  // both deceleration and stopping time
-    IsoParams e = base();
-    e.deceleration.reset();  // neither
-    IsoParams f = base();
-    f.T_r = -0.1;
-    IsoParams g = base();
-    g.Z_d = -0.01;
-    IsoParams h = base();
-    h.deceleration = 0.0;
-    for (const Case& k :
-         {Case{"v_h", a}, Case{"v_r", b}, Case{"v_r_reduced", c}, Case{"deceleration", d},
-          Case{"T_s", e}, Case{"T_r", f}, Case{"Z_d", g}, Case{"deceleration", h}}) {
+    auto base = [] { IsoParams p; p.v_r = 1.0; p.T_r = 0.1; p.deceleration = 2.0; return p; };
+    struct Case { const char* name; IsoParams p; };
+    IsoParams a = base(); a.v_h = 0.0;
+    IsoParams b = base(); b.v_r = 0.0;
+    IsoParams c = base(); c.v_r_reduced = 1.5;
+    IsoParams d = base(); d.T_s = 0.3;  // both deceleration and stopping time
+    IsoParams e = base(); e.deceleration.reset();  // neither
+    IsoParams f = base(); f.T_r = -0.1;
+    IsoParams g = base(); g.Z_d = -0.01;
+    IsoParams h = base(); h.deceleration = 0.0;
+    for (const Case& k : {Case{"v_h", a}, Case{"v_r", b}, Case{"v_r_reduced", c}, Case{"deceleration", d},
+                          Case{"T_s", e}, Case{"T_r", f}, Case{"Z_d", g}, Case{"deceleration", h}}) {
         try {
             derive_iso15066(k.p);
             ADD_FAILURE() << k.name << " accepted";
@@ -163,17 +119,11 @@ TEST(Iso15066, ImpossibleParametersAreRefusedByName) {
 // Verifies: REQ-CFG-014
 TEST(Iso15066, SpeedTableOfSet1) {
     IsoParams p;
-    p.v_h = 1.6;
-    p.v_r = 1.0;
-    p.T_r = 0.1;
-    p.sensing_latency = 0.05;
-    p.deceleration = 2.0;
-    p.Z_d = 0.05;
-    p.Z_r = 0.01;
+    p.v_h = 1.6; p.v_r = 1.0; p.T_r = 0.1; p.sensing_latency = 0.05; p.deceleration = 2.0;
+    p.Z_d = 0.05; p.Z_r = 0.01;
     const std::vector<double> t = ssm::config::iso_speed_table(p, 5);
     ASSERT_EQ(5u, t.size());
-    const double want[5] = {0.30, 0.3 + 0.2 + 0.0375 + 0.015625, 0.8375,
-                            0.3 + 0.6 + 0.1125 + 0.140625, 1.50};
+    const double want[5] = {0.30, 0.3 + 0.2 + 0.0375 + 0.015625, 0.8375, 0.3 + 0.6 + 0.1125 + 0.140625, 1.50};
     for (int k = 0; k < 5; ++k) {
         EXPECT_NEAR(want[k] + 1e-9, t[k], kTol) << k;
         EXPECT_GT(t[k], want[k]) << k;  // an upper bound
@@ -187,14 +137,8 @@ TEST(Iso15066, SpeedTableOfSet1) {
 // Verifies: REQ-CFG-014
 TEST(Iso15066, SpeedTableUsesReducedStoppingDataOnlyUpToThatSpeed) {
     IsoParams p;
-    p.v_h = 2.0;
-    p.v_r = 0.8;
-    p.v_r_reduced = 0.3;
-    p.T_r = 0.2;
-    p.T_s = 0.4;
-    p.stopping_distance = 0.16;
-    p.T_s_reduced = 0.15;
-    p.stopping_distance_reduced = 0.0225;
+    p.v_h = 2.0; p.v_r = 0.8; p.v_r_reduced = 0.3; p.T_r = 0.2;
+    p.T_s = 0.4; p.stopping_distance = 0.16; p.T_s_reduced = 0.15; p.stopping_distance_reduced = 0.0225;
     const std::vector<double> t = ssm::config::iso_speed_table(p, 9);  // speeds 0, 0.1, ..., 0.8
     // 0.2 m/s (k = 2) uses the reduced data: 2.0 (0.2 + 0.15) + 0.2 * 0.2 + 0.0225.
     EXPECT_NEAR(0.7625 + 1e-9, t[2], kTol);
@@ -203,8 +147,7 @@ TEST(Iso15066, SpeedTableUsesReducedStoppingDataOnlyUpToThatSpeed) {
     EXPECT_NEAR(1.42 + 1e-9, t[3], kTol);
     // 0.4 m/s (k = 4) the full-speed data: 2.0 (0.2 + 0.4) + 0.4 * 0.2 + 0.16.
     EXPECT_NEAR(1.44 + 1e-9, t[4], kTol);
-    for (size_t k = 1; k < t.size(); ++k)
-        EXPECT_GE(t[k], t[k - 1]) << k;
+    for (size_t k = 1; k < t.size(); ++k) EXPECT_GE(t[k], t[k - 1]) << k;
 }
 
 // The manufacturer's stopping data as a table (ISO 10218-1 Annex B style):
@@ -213,15 +156,11 @@ TEST(Iso15066, SpeedTableUsesReducedStoppingDataOnlyUpToThatSpeed) {
 // Verifies: REQ-CFG-016
 TEST(Iso15066, StoppingTableBoundsEachSpeedByTheNextSample) {
     IsoParams p;
-    p.v_h = 2.0;
-    p.v_r = 1.0;
-    p.T_r = 0.1;
+    p.v_h = 2.0; p.v_r = 1.0; p.T_r = 0.1;
     p.stopping_table = {{0.25, 0.1, 0.0125}, {0.5, 0.2, 0.05}, {1.0, 0.45, 0.22}};
-    const std::vector<double> t =
-        ssm::config::iso_speed_table(p, 5);  // 0, 0.25, 0.5, 0.75, 1.0 m/s
+    const std::vector<double> t = ssm::config::iso_speed_table(p, 5);  // 0, 0.25, 0.5, 0.75, 1.0 m/s
     const double want[5] = {0.4125, 0.4375, 0.7, 1.395, 1.42};
-    for (int k = 0; k < 5; ++k)
-        EXPECT_NEAR(want[k] + 1e-9, t[k], kTol) << k;
+    for (int k = 0; k < 5; ++k) EXPECT_NEAR(want[k] + 1e-9, t[k], kTol) << k;
     const auto r = derive_iso15066(p);
     EXPECT_NEAR(1.42, r.full.S_p, kTol);
     EXPECT_NEAR(0.7, r.reduced.S_p, kTol);  // v_r_reduced defaults to 0.5 v_r
@@ -232,33 +171,21 @@ TEST(Iso15066, StoppingTableBoundsEachSpeedByTheNextSample) {
 TEST(Iso15066, StoppingTablesThatDoNotBoundTheirSpeedsAreRefused) {
     auto base = [] {
         IsoParams p;
-        p.v_r = 1.0;
-        p.T_r = 0.1;
+        p.v_r = 1.0; p.T_r = 0.1;
         p.stopping_table = {{0.5, 0.2, 0.05}, {1.0, 0.45, 0.22}};
         return p;
     };
-    struct Case {
-        const char* why;
-        IsoParams p;
-    };
-    IsoParams a = base();
-    a.stopping_table[1].T_s = 0.1;  // T_s decreases
-    IsoParams b = base();
-    b.stopping_table[1].distance = 0.01;  // distance decreases
-    IsoParams c = base();
-    c.stopping_table[1].speed = 0.5;  // speeds must increase
-    IsoParams d = base();
-    d.v_r = 1.2;  // does not cover full speed
-    IsoParams e = base();
-    e.deceleration = 2.0;  // two kinds of stopping data
-    IsoParams f = base();
-    f.stopping_table[0].distance = -0.01;  // negative
-    IsoParams g = base();
-    g.stopping_table[0].speed = 0.0;  // a sample at speed 0
-    for (const Case& k :
-         {Case{"sample 1: T_s decreases", a}, Case{"sample 1: distance decreases", b},
-          Case{"sample 1: speeds must increase", c}, Case{"below v_r", d}, Case{"either", e},
-          Case{"sample 0: distance must be", f}, Case{"sample 0: speed must be > 0", g}}) {
+    struct Case { const char* why; IsoParams p; };
+    IsoParams a = base(); a.stopping_table[1].T_s = 0.1;         // T_s decreases
+    IsoParams b = base(); b.stopping_table[1].distance = 0.01;   // distance decreases
+    IsoParams c = base(); c.stopping_table[1].speed = 0.5;       // speeds must increase
+    IsoParams d = base(); d.v_r = 1.2;                           // does not cover full speed
+    IsoParams e = base(); e.deceleration = 2.0;                  // two kinds of stopping data
+    IsoParams f = base(); f.stopping_table[0].distance = -0.01;  // negative
+    IsoParams g = base(); g.stopping_table[0].speed = 0.0;       // a sample at speed 0
+    for (const Case& k : {Case{"sample 1: T_s decreases", a}, Case{"sample 1: distance decreases", b},
+                          Case{"sample 1: speeds must increase", c}, Case{"below v_r", d}, Case{"either", e},
+                          Case{"sample 0: distance must be", f}, Case{"sample 0: speed must be > 0", g}}) {
         try {
             (void)derive_iso15066(k.p);
             ADD_FAILURE() << k.why << " accepted";
