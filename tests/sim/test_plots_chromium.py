@@ -4,7 +4,10 @@
 Simulates a short wrist approach, replays it with the paper's scenario A,
 renders every distance plot and the replay page with headless Chromium, and
 checks the screenshots: not blank, the S_d and S_d_red lines drawn, orange
-(reduced speed) and red (stopped) shading present, the distance curve drawn.
+(reduced speed) and red (stopped) shading present, the distance curve drawn;
+the bands say who decided: solid in the deciding pair's plot (r_wrist), pale
+in the other pair's (nose), hatched where a missing keypoint decided; the
+strip of frames where the pair's keypoint was missing is drawn.
 Usage: test_plots_chromium.py SSM CONFIG
 Verifies: REQ-SIM-004
 """
@@ -55,19 +58,25 @@ def main():
         failures = []
         for svg in summary["plots"]:
             text = open(os.path.join(out, svg)).read()
-            for cls in ('class="s_d"', 'class="s_d_red"', 'class="distance"', 'class="reduced"', 'class="stop"'):
+            # The wrist decided scenario A's slowdowns: its bands are solid, the nose's pale.
+            mine = "r_wrist" in svg
+            band = "" if mine else " other"
+            for cls in ('class="s_d"', 'class="s_d_red"', 'class="distance"', f'class="reduced{band}"',
+                        f'class="stop{band}"', 'class="stop missing"', 'class="gap"'):
                 if cls not in text:
                     failures.append(f"{svg}: no {cls} element")
-            img = shot("file://" + os.path.join(out, svg), os.path.join(tmp, svg + ".png"), (800, 420))
+            img = shot("file://" + os.path.join(out, svg), os.path.join(tmp, svg + ".png"), (1080, 420))
             total = img.width * img.height
             ink = count(img, lambda p: p != (255, 255, 255))
+            reduced, stop = ((255, 225, 179), (245, 178, 178)) if mine else ((255, 243, 224), (251, 230, 230))
             stats = {
                 "non-white": ink,
                 "S_d line (#c00000)": count(img, lambda p: near(p, (192, 0, 0), 40)),
                 "S_d_red line (#e07000)": count(img, lambda p: near(p, (224, 112, 0), 40)),
                 "distance curve (#1040c0)": count(img, lambda p: near(p, (16, 64, 192), 40)),
-                "reduced shading": count(img, lambda p: near(p, (255, 225, 179), 12)),
-                "stop shading": count(img, lambda p: near(p, (245, 178, 178), 14)),
+                "reduced shading": count(img, lambda p: near(p, reduced, 5 if not mine else 12)),
+                "stop shading": count(img, lambda p: near(p, stop, 5 if not mine else 14)),
+                "missing-keypoint strip (#404040)": count(img, lambda p: near(p, (64, 64, 64), 10)),
             }
             print(f"{svg}: {img.width}x{img.height}, " + ", ".join(f"{k} {v}" for k, v in stats.items()))
             if ink < 0.05 * total:

@@ -776,6 +776,18 @@ cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const Rep
 
 namespace {
 
+// Who decided a frame's mode, for the plot of pair (hi, ri): a fault, a
+// missing keypoint, this pair or another (REQ-SIM-004).
+int band_why(const ReplayRecord& rec, int hi, int ri) {
+    if (rec.cause == "fault")
+        return DistancePlot::kFault;
+    if (rec.cause == "unbounded_person" || rec.cause == "bounded_missing" || rec.cause == "reach_missing")
+        return DistancePlot::kMissing;
+    const ssm_decision& d = rec.decision;
+    const bool mine = d.has_pair && int(d.pair.human) == hi && int(d.pair.robot) == ri;
+    return mine ? DistancePlot::kThisPair : DistancePlot::kOtherPair;
+}
+
 // The distance plot of every requested pair, written into tmp; their names, and HTML for them.
 json write_distance_plots(const fs::path& tmp, const config::CellConfig& cc, const ReplayOptions& o,
                           const ReplayResult& r, std::string& html) {
@@ -788,10 +800,12 @@ json write_distance_plots(const fs::path& tmp, const config::CellConfig& cc, con
         p.s_g = r.s_g_min;
         bool truth = false;
         std::vector<std::optional<double>> tv;
+        const int hi = cc.human_index(o.pairs[i].first), ri = cc.robot_index(o.pairs[i].second);
         for (const auto& rec : r.records) {
             p.t.push_back(rec.t);
             p.distance.push_back(rec.pair_distance[i]);
             p.mode.push_back(int(rec.decision.mode));
+            p.why.push_back(band_why(rec, hi, ri));
             tv.push_back(rec.truth_distance);
             truth = truth || rec.truth_distance.has_value();
         }
