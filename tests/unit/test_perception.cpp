@@ -378,6 +378,32 @@ TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
     EXPECT_TRUE(gap[0].kp[4].present);
 }
 
+namespace {
+// Two sets in conflict (COCO-18: 1 neck, 0 nose, 5 l_shoulder lifted 1 m behind
+// onto the background; 2 r_shoulder, 3 r_elbow, 4 r_wrist where they are), with
+// the confidences of each set.
+Person3D conflicting_sets(double conf_back, double conf_arm) {
+    Person3D p;
+    p.kp.resize(18);
+    const std::pair<size_t, Eigen::Vector3d> at[] = {
+        {1, {2.0, 0.0, 0.5}}, {0, {2.0, 0.0, 0.75}}, {5, {2.0, 0.18, 0.5}},         // lifted 1 m behind
+        {2, {1.0, -0.18, 0.5}}, {3, {1.0, -0.2, 0.2}}, {4, {1.0, -0.2, -0.1}}};     // where they are
+    for (const auto& [i, x] : at) {
+        p.kp[i].p = x;
+        p.kp[i].present = true;
+        p.kp[i].why = Missing::none;
+        p.kp[i].confidence = i == 2 || i == 3 || i == 4 ? conf_arm : conf_back;
+    }
+    return p;
+}
+// '1' for each listed keypoint present, '0' for each missing.
+std::string present_of(const Person3D& p, std::initializer_list<size_t> idx) {
+    std::string s;
+    for (size_t i : idx) s += p.kp[i].present ? '1' : '0';
+    return s;
+}
+}  // namespace
+
 // Two sets in conflict (the right arm where it is, the neck, nose and left
 // shoulder lifted 1 m behind onto the background): with equal weight neither
 // survives (before, the set holding the lowest keypoint index was kept); with
@@ -387,25 +413,8 @@ TEST(Session, SkeletonCheckDropsKeypointsLiftedOntoTheWrongSurface) {
 TEST(Session, SkeletonCheckWeighsSetsAndKeepsNeitherOfATie) {
     const auto limbs = skeleton_limbs(PoseModel::Coco18);
     // COCO-18: 1 neck, 0 nose, 5 l_shoulder; 2 r_shoulder, 3 r_elbow, 4 r_wrist.
-    auto person = [](double conf_back, double conf_arm) {
-        Person3D p;
-        p.kp.resize(18);
-        const std::pair<size_t, Eigen::Vector3d> at[] = {
-            {1, {2.0, 0.0, 0.5}}, {0, {2.0, 0.0, 0.75}}, {5, {2.0, 0.18, 0.5}},         // lifted 1 m behind
-            {2, {1.0, -0.18, 0.5}}, {3, {1.0, -0.2, 0.2}}, {4, {1.0, -0.2, -0.1}}};     // where they are
-        for (const auto& [i, x] : at) {
-            p.kp[i].p = x;
-            p.kp[i].present = true;
-            p.kp[i].why = Missing::none;
-            p.kp[i].confidence = i == 2 || i == 3 || i == 4 ? conf_arm : conf_back;
-        }
-        return p;
-    };
-    auto present = [](const Person3D& p, std::initializer_list<size_t> idx) {
-        std::string s;
-        for (size_t i : idx) s += p.kp[i].present ? '1' : '0';
-        return s;
-    };
+    const auto person = conflicting_sets;
+    const auto present = present_of;
     Person3D tie = person(0.9, 0.9);
     skeleton_check(tie, limbs, 0.15, 0.1);
     EXPECT_EQ("000000", present(tie, {1, 0, 5, 2, 3, 4}));  // which one is right cannot be told
@@ -453,27 +462,8 @@ TEST(Session, SkeletonCheckWeighsSetsAndKeepsNeitherOfATie) {
 // still comes first. Verifies: REQ-PER-006
 TEST(Session, SkeletonCheckPrefersTheSetThatAgreesWithThePreviousFrame) {
     const auto limbs = skeleton_limbs(PoseModel::Coco18);
-    // As above: neck, nose, l_shoulder lifted 1 m behind; the right arm where it is.
-    const std::pair<size_t, Eigen::Vector3d> at[] = {{1, {2.0, 0.0, 0.5}},  {0, {2.0, 0.0, 0.75}},
-                                                     {5, {2.0, 0.18, 0.5}}, {2, {1.0, -0.18, 0.5}},
-                                                     {3, {1.0, -0.2, 0.2}}, {4, {1.0, -0.2, -0.1}}};
-    auto person = [&](double conf_back, double conf_arm) {
-        Person3D p;
-        p.kp.resize(18);
-        for (const auto& [i, x] : at) {
-            p.kp[i].p = x;
-            p.kp[i].present = true;
-            p.kp[i].why = Missing::none;
-            p.kp[i].confidence = i == 2 || i == 3 || i == 4 ? conf_arm : conf_back;
-        }
-        return p;
-    };
-    auto present = [](const Person3D& p) {
-        std::string s;
-        for (size_t i : {1, 0, 5, 2, 3, 4})
-            s += p.kp[i].present ? '1' : '0';
-        return s;
-    };
+    const auto person = conflicting_sets;  // as above
+    auto present = [](const Person3D& p) { return present_of(p, {1, 0, 5, 2, 3, 4}); };
     // The previous frame: the arm 2 cm from here, the torso 1 m in front (where it really is).
     Person3D prev = person(0.9, 0.9);
     for (size_t i : {1, 0, 5})
