@@ -10,7 +10,9 @@
 // tracks (of the accepted steps) for the comparisons; under manual restart
 // after a fault it cannot tell which steps were accepted, and the comparisons
 // skip the steps that used the bound.
-// Verifies: REQ-KER-020, REQ-KER-021, REQ-KER-071, REQ-KER-072, INV-02, INV-06, INV-07, INV-08, INV-10
+// With the robot's speed toward the person (REQ-KER-073) the reference model
+// takes each present keypoint's directed column with phi computed exactly.
+// Verifies: REQ-KER-020, REQ-KER-021, REQ-KER-071, REQ-KER-072, REQ-KER-073, INV-02, INV-06, INV-07, INV-08, INV-10
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
 #include <cstdio>
@@ -50,6 +52,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         c.min_speed_fraction = (in.u8() & 1u) ? in.sane(0, 1) : 0.0;
         double sp = in.sane(0, 0.3);
         for (uint32_t k = 0; k < c.n_speed_levels; ++k) c.speed_s_p_m[k] = sp = sp + in.sane(0, 0.05);
+        if (in.u8() & 1u) {  // the robot's speed toward the person (REQ-KER-073)
+            c.directed_speed = 1;
+            c.speed_v_r_m_s = in.sane(0.01, 2);
+            double frac = 0.0;
+            for (uint32_t q = 0; q < SSM_SPEED_DIRECTIONS; ++q) {
+                frac += in.sane(0, 1.0 / SSM_SPEED_DIRECTIONS);
+                for (uint32_t k = 0; k < c.n_speed_levels; ++k) c.speed_s_p_dir_m[q][k] = frac * c.speed_s_p_m[k];
+            }
+        }
     }
     const bool reach = (in.u8() & 1u) != 0u;
     if (reach) {
@@ -81,10 +92,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         h.n_persons = in.below(SSM_MAX_PERSONS + 2);
         r.n_keypoints = (in.u8() % 32 == 0) ? in.below(9) : c.n_robot;
         bool nonfinite = false;
+        r.has_velocity = (in.u8() % 16 == 0) ? in.below(3) : (in.u8() & 1u);
         for (uint32_t j = 0; j < c.n_robot; ++j) {
             r.kp[j] = {in.value(-1, 1), in.value(-1, 1), in.value(-1, 1)};
             nonfinite = nonfinite || !std::isfinite(r.kp[j].x_m) || !std::isfinite(r.kp[j].y_m) ||
                         !std::isfinite(r.kp[j].z_m);
+            if (r.has_velocity == 1u) {
+                r.v[j] = {in.value(-1, 1), in.value(-1, 1), in.value(-1, 1)};
+                nonfinite = nonfinite || !std::isfinite(r.v[j].x_m) || !std::isfinite(r.v[j].y_m) ||
+                            !std::isfinite(r.v[j].z_m);
+            }
         }
         const uint32_t np = h.n_persons < SSM_MAX_PERSONS ? h.n_persons : SSM_MAX_PERSONS;
         for (uint32_t p = 0; p < np; ++p) {

@@ -36,10 +36,12 @@ import tempfile
 from fractions import Fraction
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# Flocq (proofs/coq/Directed.v) adds excluded middle, as its rounding model uses it.
 ALLOWED_AXIOMS = {"ClassicalDedekindReals.sig_not_dec", "ClassicalDedekindReals.sig_forall_dec",
-                  "FunctionalExtensionality.functional_extensionality_dep"}
+                  "FunctionalExtensionality.functional_extensionality_dep", "Classical_Prop.classic"}
 MAIN_THEOREMS = ["separation_guaranteed", "skeleton_bound_sound", "reach_bound_sound", "two_bounds_sound",
-                 "mode_monotone", "equality_is_violation", "table_entry_sound", "table_entry_sound_iso13855"]
+                 "mode_monotone", "equality_is_violation", "table_entry_sound", "table_entry_sound_iso13855",
+                 "direction_sound", "velocity_check_sound", "fallback_sound"]
 problems = []
 
 
@@ -225,7 +227,7 @@ def iso_largest(c):
 ISO_SPEED = ("exact", lambda c: (0.0, c["kIsoMaxSpeed"]))
 ISO_TIME = ("exact", lambda c: (0.0, c["kIsoMaxTime"]))
 ISO_DIST = ("exact", lambda c: (0.0, c["kIsoMaxDistance"]))
-ISO_COMMON = dict(s=("exact", lambda c: (0.0, 1.0)), vr=ISO_SPEED, vh=ISO_SPEED, tr0=ISO_TIME, lat=ISO_TIME,
+ISO_COMMON = dict(s=("exact", lambda c: (0.0, 1.0)), phi=("exact", lambda c: (0.0, 1.0)), vr=ISO_SPEED, vh=ISO_SPEED, tr0=ISO_TIME, lat=ISO_TIME,
                   c=ISO_DIST, zd=ISO_DIST, zr=ISO_DIST)
 
 RANGES = {
@@ -322,7 +324,8 @@ TIES = [
     (ISO_SRC, r"const double v = (s \* p\.v_r);", [("p.v_r", "vr")], ISO_G, "v", ()),
     (ISO_SRC, r"t\.T_r = (p\.T_r \+ p\.sensing_latency);", [("p.T_r", "tr0"), ("p.sensing_latency", "lat")],
      ISO_G, "Tr", ()),
-    (ISO_SRC, r"t\.S_r = (v_r \* t\.T_r);", [("v_r", "v"), ("t.T_r", "Tr")], ISO_G, "Sr", ()),
+    (ISO_SRC, r"t\.S_r = (\(phi \* v_r\) \* t\.T_r);", [("phi", "phi"), ("v_r", "v"), ("t.T_r", "Tr")], ISO_G, "Sr",
+     ("vd",)),
     (ISO_SRC, r"return \{(v / a), ", [], ("iso_table_decel.g",), "Ts", ()),
     (ISO_SRC, r"return \{v / a, (v \* v / \(2\.0 \* a\)), ", [("2.0", "2")], ("iso_table_decel.g",), "Ss", ()),
     (ISO_SRC, r"double sp_formula\([^)]*\) \{\s*return ([^;]*);", ISO_FORMULA + [("t.T_s", "Ts"), ("t.S_s", "Ss")],
@@ -332,6 +335,10 @@ TIES = [
     (ISO_SRC, r"table\[k\] = (sp \+ kIsoTableMargin);", [("sp", "y"), ("kIsoTableMargin", "m")],
      ("iso_table_margin.g",), "e", ()),
 ]
+# The kernel constants whose values proofs/coq/Directed.v writes as numbers
+# (its ranges are tied as text by NEEDLES).
+COQ_CONSTANTS = [("SSM_MIN_ROBOT_SPEED_M_S", 1.0 / 1024), ("SSM_MAX_ROBOT_SPEED_M_S", 10.0),
+                 ("SSM_MAX_VELOCITY_M_S", 100.0), ("SSM_MAX_COORD_M", 100.0)]
 # Comparisons and data flow the proofs assume, verbatim.
 NEEDLES = [
     ("kernel/src/monitor.cpp", "bool s = d2 <= inflate_sq(td);"),
@@ -354,11 +361,35 @@ NEEDLES = [
     ("kernel/src/monitor.cpp", "const double hys = c.hysteresis_m;"),
     ("kernel/src/monitor.cpp", "const double d2 = dist2(h, i, r.x[j], r.y[j], r.z[j]);"),
     ("kernel/src/monitor.cpp", "if (in) {"),
-    ("kernel/src/monitor.cpp", "if (all_clear(m, r, human, m.cfg.speed_s_p_m[mid], hys)) {"),
+    ("kernel/src/monitor.cpp", "if (all_clear(m, r, human, mid, hys)) {"),
+    ("kernel/src/monitor.cpp", "const double sp = level_sp(m, r, h, i, j, k);"),
+    # The robot's speed toward the person (REQ-KER-073): the expressions
+    # proofs/coq/Directed.v models (direction_sound, velocity_check_sound),
+    # verbatim: binary64, left to right, no contraction.
+    ("kernel/src/monitor.cpp", "const double dx = hx - r.x[j];"),
+    ("kernel/src/monitor.cpp", "const double dy = hy - r.y[j];"),
+    ("kernel/src/monitor.cpp", "const double dz = hz - r.z[j];"),
+    ("kernel/src/monitor.cpp", "const double d2 = dx * dx + dy * dy + dz * dz;"),
+    ("kernel/src/monitor.cpp", "if (!(d2 >= 0x1p-40)) {"),
+    ("kernel/src/monitor.cpp", "const double a = r.vx[j] * dx + r.vy[j] * dy + r.vz[j] * dz;"),
+    ("kernel/src/monitor.cpp", "const double l = __builtin_sqrt(d2);"),
+    ("kernel/src/monitor.cpp", "if (a <= m.dir_w[q] * l) {"),
+    ("kernel/src/monitor.cpp", "const double phi_k = static_cast<double>(q) * 0.125 - 0x1p-20;"),
+    ("kernel/src/monitor.cpp", "mon->dir_w[q] = c.speed_v_r_m_s * phi_k;"),
+    ("kernel/src/monitor.cpp", "mon->dir_v2 = (vr * vr) * (1.0 - 0x1p-20);"),
+    ("kernel/src/monitor.cpp", "const double v2 = vx * vx + vy * vy + vz * vz;"),
+    ("kernel/src/monitor.cpp", "if (m.cfg.directed_speed == 1u && !(v2 <= m.dir_v2)) {"),
+    ("kernel/src/monitor.cpp", "if (r.has_v == 0u || h.own[i] == 0u) {"),
+    ("kernel/src/config.cpp", "if (!c.failed && cfg->speed_v_r_m_s < SSM_MIN_ROBOT_SPEED_M_S) {"),
+    # The ranges Directed.v assumes, as Coq text, against ssm.h's constants.
+    ("proofs/coq/Directed.v", "/ 1024 <= vr <= 10 -> 0 <= phi <= 1 ->"),
+    ("proofs/coq/Directed.v", "Rabs vx <= 100 -> Rabs vy <= 100 -> Rabs vz <= 100 ->"),
+    ("proofs/coq/Directed.v", "Rabs hx <= 100 -> Rabs hy <= 100 -> Rabs hz <= 100 ->"),
     # The table: the data chosen by a speed at least the real one, the human
     # speeds within the proofs' vh range, the ISO 13855 choice as IsoTable.v's.
     (ISO_SRC, "return from_table(p, v_sel);"),
-    (ISO_SRC, "const double sp = terms(p, v, v_sel, v_sel <= v_red).S_p;"),
+    (ISO_SRC, "const double sp = terms(p, v, v_sel, v_sel <= v_red, phi).S_p;"),
+    (ISO_SRC, "require(phi >= 0.0 && phi <= 1.0, \"directed speed: phi must be in [0, 1]\");"),
     (ISO_SRC, "const double s2 = total(2.0);"),
     (ISO_SRC, "const double s16 = total(1.6);"),
     (ISO_SRC, "if (s2 <= 0.5) {"),
@@ -593,6 +624,10 @@ def check_static(root):
         res["needles_checked"] += 1
         if needle not in src:
             problems.append(f"kernel no longer computes as the proof models: missing `{needle}` in {kfile}")
+    for name, value in COQ_CONSTANTS:
+        res["constants_checked"] += 1
+        if c.get(name) != value:
+            problems.append(f"proofs/coq/Directed.v assumes {name} = {value}, ssm.h has {c.get(name)}")
     return res
 
 
@@ -639,6 +674,11 @@ STATIC_MUTANTS = [
      "kIsoMaxSpeed = 10.0;", "kIsoMaxSpeed = 20.0;", "does not equal"),
     ("speed table margin differs from the proof's", "adapters/config/include/ssm/config/iso15066.hpp",
      "kIsoTableMargin = 1e-9;", "kIsoTableMargin = 1e-10;", "constant m"),
+    ("directed column test without its slack", "kernel/src/monitor.cpp",
+     "const double phi_k = static_cast<double>(q) * 0.125 - 0x1p-20;",
+     "const double phi_k = static_cast<double>(q) * 0.125;", "no longer computes"),
+    ("directed speed range wider than its proof", "kernel/include/ssm/ssm.h",
+     "#define SSM_MAX_ROBOT_SPEED_M_S 10.0", "#define SSM_MAX_ROBOT_SPEED_M_S 20.0", "Directed.v assumes"),
 ]
 
 
@@ -653,7 +693,7 @@ def self_test():
         failures.append(f"unmutated tree refused: {problems}")
     for name, rel, old, new, word in STATIC_MUTANTS:
         tmp = tempfile.mkdtemp(prefix="ssm_proof_mutant_")
-        for sub in ("proofs/gappa", "kernel/src", "kernel/include/ssm", "adapters/config/src",
+        for sub in ("proofs/gappa", "proofs/coq", "kernel/src", "kernel/include/ssm", "adapters/config/src",
                     "adapters/config/include/ssm/config"):
             shutil.copytree(os.path.join(ROOT, sub), os.path.join(tmp, sub))
         path = os.path.join(tmp, rel)

@@ -19,6 +19,7 @@ double field_max(uint32_t field) {
         case SSM_FIELD_S_P_RED:
         case SSM_FIELD_PAIR_EXTRA:
         case SSM_FIELD_SPEED_S_P:
+        case SSM_FIELD_SPEED_S_P_DIR:
             return SSM_MAX_OFFSET_M;
         case SSM_FIELD_HYSTERESIS:
             return SSM_MAX_HYSTERESIS_M;
@@ -33,6 +34,8 @@ double field_max(uint32_t field) {
         case SSM_FIELD_MIN_CONFIDENCE:
         case SSM_FIELD_MIN_SPEED_FRACTION:
             return 1.0;
+        case SSM_FIELD_SPEED_V_R:
+            return SSM_MAX_ROBOT_SPEED_M_S;
         case SSM_FIELD_LIMB_LENGTH:
             return SSM_MAX_LIMB_M;
         default:
@@ -230,9 +233,65 @@ void check_reach(const ssm_config* cfg, Check& c) {
     c.length(SSM_FIELD_REACH_GAP, SSM_NO_INDEX, cfg->reach_gap_s, true);
 }
 
+// Directed speed off: every directed field must be 0 (REQ-KER-073).
+void check_directed_off(const ssm_config* cfg, Check& c) {
+    if (bits_of(cfg->speed_v_r_m_s) != 0u) {
+        c.fail(SSM_FIELD_SPEED_V_R, SSM_NO_INDEX, SSM_REASON_NOT_ZERO, cfg->speed_v_r_m_s);
+    }
+    for (uint32_t q = 0; q < SSM_SPEED_DIRECTIONS; ++q) {
+        for (uint32_t k = 0; k < SSM_MAX_SPEED_LEVELS; ++k) {
+            if (bits_of(cfg->speed_s_p_dir_m[q][k]) != 0u) {
+                c.fail(SSM_FIELD_SPEED_S_P_DIR, q * SSM_MAX_SPEED_LEVELS + k, SSM_REASON_NOT_ZERO,
+                       cfg->speed_s_p_dir_m[q][k]);
+            }
+        }
+    }
+}
+
+// The robot's speed toward the person (REQ-KER-073): only with iso15066; v_r
+// in [SSM_MIN_ROBOT_SPEED_M_S, SSM_MAX_ROBOT_SPEED_M_S] (the range of
+// proofs/coq/Directed.v); each column's entries in [0, SSM_MAX_OFFSET_M],
+// never decreasing with the level, and at most the entry of the next faster
+// column (column 8 is the undirected table).
+void check_directed(const ssm_config* cfg, Check& c) {
+    if (cfg->directed_speed > 1u) {
+        c.fail(SSM_FIELD_DIRECTED_SPEED, SSM_NO_INDEX, SSM_REASON_BAD_ENUM,
+               static_cast<double>(cfg->directed_speed));
+        return;
+    }
+    if (cfg->directed_speed == 0u) {
+        check_directed_off(cfg, c);
+        return;
+    }
+    if (cfg->speed_policy != SSM_SPEED_ISO15066) {
+        c.fail(SSM_FIELD_DIRECTED_SPEED, SSM_NO_INDEX, SSM_REASON_NOT_ZERO, 1.0);
+        return;
+    }
+    c.length(SSM_FIELD_SPEED_V_R, SSM_NO_INDEX, cfg->speed_v_r_m_s, true);
+    if (!c.failed && cfg->speed_v_r_m_s < SSM_MIN_ROBOT_SPEED_M_S) {
+        c.fail(SSM_FIELD_SPEED_V_R, SSM_NO_INDEX, SSM_REASON_TOO_SMALL, cfg->speed_v_r_m_s);
+    }
+    // Runs only after check_speed passed: 2 <= n_speed_levels <= SSM_MAX_SPEED_LEVELS.
+    for (uint32_t q = 0; q < SSM_SPEED_DIRECTIONS; ++q) {
+        for (uint32_t k = 0; k < cfg->n_speed_levels; ++k) {
+            const uint32_t idx = q * SSM_MAX_SPEED_LEVELS + k;
+            const double v = cfg->speed_s_p_dir_m[q][k];
+            const double faster = q + 1u < SSM_SPEED_DIRECTIONS ? cfg->speed_s_p_dir_m[q + 1u][k]
+                                                                : cfg->speed_s_p_m[k];
+            c.length(SSM_FIELD_SPEED_S_P_DIR, idx, v, false);
+            if (!c.failed && k > 0u && v < cfg->speed_s_p_dir_m[q][k - 1u]) {
+                c.fail(SSM_FIELD_SPEED_S_P_DIR, idx, SSM_REASON_DECREASING, v);
+            }
+            if (!c.failed && v > faster) {
+                c.fail(SSM_FIELD_SPEED_S_P_DIR, idx, SSM_REASON_ABOVE_FASTER, v);
+            }
+        }
+    }
+}
+
 }  // namespace
 
-// Implements: REQ-KER-001, REQ-KER-030, REQ-KER-033, REQ-KER-070, REQ-KER-072
+// Implements: REQ-KER-001, REQ-KER-030, REQ-KER-033, REQ-KER-070, REQ-KER-072, REQ-KER-073
 ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
     if (cfg == nullptr) {
         return SSM_ERR_NULL_ARGUMENT;
@@ -261,6 +320,9 @@ ssm_status validate(const ssm_config* cfg, ssm_config_error* err) {
     check_limbs(cfg, c);
     check_speed(cfg, c);
     check_reach(cfg, c);
+    if (!c.failed) {
+        check_directed(cfg, c);
+    }
     return c.failed ? SSM_ERR_INVALID_CONFIG : SSM_OK;
 }
 
@@ -282,7 +344,7 @@ void ssm_config_init(ssm_config* cfg) {
     if (cfg == nullptr) {
         return;
     }
-    *cfg = ssm_config{};
+    __builtin_memset(cfg, 0, sizeof(ssm_config));  // no temporary: the struct is large
     cfg->struct_size = sizeof(ssm_config);
     cfg->abi_version = SSM_ABI_VERSION;
     cfg->max_human_age_s = 0.2;

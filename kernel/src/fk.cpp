@@ -386,6 +386,8 @@ ssm_status ssm_monitor_step_joints(ssm_monitor* mon, const ssm_human_input* huma
     r.struct_size = sizeof(ssm_robot_input);
     r.n_keypoints = c.n_keypoints;
     r.capture_ns = joints->capture_ns;
+    r.has_velocity = 0u;  // no velocities: the worst case v_r (REQ-KER-073)
+    r.reserved = 0u;
     for (uint32_t k = 0; k < SSM_MAX_ROBOT_KEYPOINTS; ++k) {
         r.kp[k] = ssm_vec3{0.0, 0.0, 0.0};
     }

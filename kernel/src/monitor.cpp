@@ -37,6 +37,12 @@ struct RobotSoA {
     double x[SSM_MAX_ROBOT_KEYPOINTS];
     double y[SSM_MAX_ROBOT_KEYPOINTS];
     double z[SSM_MAX_ROBOT_KEYPOINTS];
+    // REQ-KER-073: velocities at full commanded speed, when has_v is 1
+    // (given, checked, and used by a directed-speed cell).
+    uint32_t has_v;
+    double vx[SSM_MAX_ROBOT_KEYPOINTS];
+    double vy[SSM_MAX_ROBOT_KEYPOINTS];
+    double vz[SSM_MAX_ROBOT_KEYPOINTS];
 };
 
 // One person's rows: the position used for each human type (its own, or its
@@ -51,6 +57,7 @@ struct HumanSoA {
     double ext[SSM_MAX_HUMAN_TYPES];
     uint32_t active[SSM_MAX_HUMAN_TYPES];  // 0: unbounded, excluded (person gives STOP)
     uint32_t alt[SSM_MAX_HUMAN_TYPES];     // 1: the reach bound below applies too
+    uint32_t own[SSM_MAX_HUMAN_TYPES];     // 1: the keypoint itself is present (REQ-KER-073)
     double ax[SSM_MAX_HUMAN_TYPES];
     double ay[SSM_MAX_HUMAN_TYPES];
     double az[SSM_MAX_HUMAN_TYPES];
@@ -275,8 +282,10 @@ bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, int
         h.active[i] = 1u;
         h.alt[i] = 0u;
         h.ext[i] = 0.0;
+        h.own[i] = 1u;
         uint32_t src = i;
         if (!present(k, c.min_confidence)) {
+            h.own[i] = 0u;
             all_present = false;
             // Missing: nearest present neighbour along the limbs (REQ-KER-024).
             double best_len = 0.0;
@@ -347,11 +356,50 @@ void eval_person(const ssm_monitor& m, const RobotSoA& r, const ssm_person& pers
     }
 }
 
+// Implements: REQ-KER-073
+// The column of the directed speed table for a present human keypoint at
+// (hx, hy, hz) and robot keypoint j: the first q whose test holds, which
+// proves the robot's speed toward the keypoint at most (q/8) v_r
+// (proofs/coq/Directed.v direction_sound, for the expressions exactly as
+// written here); SSM_SPEED_DIRECTIONS (the undirected table) otherwise, and
+// when the two are closer than 2^-20 m.
+uint32_t direction_of(const ssm_monitor& m, const RobotSoA& r, uint32_t j, double hx, double hy,
+                      double hz) {
+    const double dx = hx - r.x[j];
+    const double dy = hy - r.y[j];
+    const double dz = hz - r.z[j];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    if (!(d2 >= 0x1p-40)) {
+        return SSM_SPEED_DIRECTIONS;
+    }
+    const double a = r.vx[j] * dx + r.vy[j] * dy + r.vz[j] * dz;
+    const double l = __builtin_sqrt(d2);
+    for (uint32_t q = 0; q < SSM_SPEED_DIRECTIONS; ++q) {
+        if (a <= m.dir_w[q] * l) {
+            return q;
+        }
+    }
+    return SSM_SPEED_DIRECTIONS;
+}
+
+// The protective separation distance of level k for the pair (i, j): the
+// directed column when the robot's velocities are used and the keypoint is
+// present; the undirected table otherwise (a bounded keypoint's direction
+// is unknown).
+double level_sp(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, uint32_t i, uint32_t j,
+                uint32_t k) {
+    if (r.has_v == 0u || h.own[i] == 0u) {
+        return m.cfg.speed_s_p_m[k];
+    }
+    const uint32_t q = direction_of(m, r, j, h.x[i], h.y[i], h.z[i]);
+    return q < SSM_SPEED_DIRECTIONS ? m.cfg.speed_s_p_dir_m[q][k] : m.cfg.speed_s_p_m[k];
+}
+
 // The iso15066 policy (REQ-KER-071). True when every pair of every person
-// clears the thresholds at protective separation distance sp plus hys, by the
-// comparison proved in proofs/gappa/decision.g. Runs only when no keypoint is
-// unbounded (decide_iso gives level 0 then), so every row is active.
-bool all_clear(const ssm_monitor& m, const RobotSoA& r, const ssm_human_input& human, double sp,
+// clears the thresholds of level k plus hys, by the comparison proved in
+// proofs/gappa/decision.g. Runs only when no keypoint is unbounded
+// (decide_iso gives level 0 then), so every row is active.
+bool all_clear(const ssm_monitor& m, const RobotSoA& r, const ssm_human_input& human, uint32_t k,
                double hys) {
     const ssm_config& c = m.cfg;
     for (uint32_t p = 0; p < human.n_persons; ++p) {
@@ -362,6 +410,7 @@ bool all_clear(const ssm_monitor& m, const RobotSoA& r, const ssm_human_input& h
         for (uint32_t j = 0; j < c.n_robot; ++j) {
             for (uint32_t i = 0; i < c.n_human; ++i) {
                 const double d2 = dist2(h, i, r.x[j], r.y[j], r.z[j]);
+                const double sp = level_sp(m, r, h, i, j, k);
                 const double td = sep_level(c, i, j, m.pair_extra_m[j][i], sp) + h.ext[i];
                 bool in = d2 <= inflate_sq(td + hys);
                 if (h.alt[i] != 0u) {  // clear when either bound clears (REQ-KER-072)
@@ -394,7 +443,7 @@ uint32_t clear_level(const ssm_monitor& m, const RobotSoA& r, const ssm_human_in
         if (pass < 2u && probe > lo) {
             mid = probe;
         }
-        if (all_clear(m, r, human, m.cfg.speed_s_p_m[mid], hys)) {
+        if (all_clear(m, r, human, mid, hys)) {
             lo = mid;
             probe = mid + 1u;
         } else {
@@ -509,6 +558,38 @@ uint32_t check_inputs(const ssm_monitor& m, const ssm_human_input& h, const ssm_
     }
     if (bad != 0) {
         f |= classify_inputs(m, h, r, np);
+    }
+    return f;
+}
+
+// Implements: REQ-KER-073
+// Robot keypoint velocities, when given: finite, each component within
+// SSM_MAX_VELOCITY_M_S, and for a directed-speed cell no faster than its v_r:
+// fl(|v|^2) <= dir_v2 proves |v| <= v_r (proofs/coq/Directed.v
+// velocity_check_sound, for the expression exactly as written here).
+uint32_t check_velocity(const ssm_monitor& m, const ssm_robot_input& r) {
+    if (r.has_velocity == 0u) {
+        return 0u;
+    }
+    if (r.has_velocity != 1u) {
+        return SSM_FAULT_INPUT;
+    }
+    uint32_t f = 0u;
+    for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
+        const double vx = r.v[j].x_m;
+        const double vy = r.v[j].y_m;
+        const double vz = r.v[j].z_m;
+        if (!is_finite(vx) || !is_finite(vy) || !is_finite(vz)) {
+            f |= SSM_FAULT_NONFINITE;
+        } else if (!(abs_of(vx) <= SSM_MAX_VELOCITY_M_S) || !(abs_of(vy) <= SSM_MAX_VELOCITY_M_S) ||
+                   !(abs_of(vz) <= SSM_MAX_VELOCITY_M_S)) {
+            f |= SSM_FAULT_RANGE;
+        } else {
+            const double v2 = vx * vx + vy * vy + vz * vz;
+            if (m.cfg.directed_speed == 1u && !(v2 <= m.dir_v2)) {
+                f |= SSM_FAULT_RANGE;
+            }
+        }
     }
     return f;
 }
@@ -711,6 +792,14 @@ ssm_status ssm_monitor_init(ssm_monitor* mon, const ssm_config* cfg, ssm_config_
     mon->max_robot_age_ns = seconds_to_ns(c.max_robot_age_s);
     mon->hold_ns = seconds_to_ns(c.hold_s);
     mon->reach_gap_ns = seconds_to_ns(c.reach_gap_s);
+    // REQ-KER-073 (proofs/coq/Directed.v): q/8 - 2^-20 is exact in binary64
+    // (20 significant bits), so dir_w[q] = fl(v_r (q/8 - 2^-20)).
+    for (uint32_t q = 0; q < SSM_SPEED_DIRECTIONS; ++q) {
+        const double phi_k = static_cast<double>(q) * 0.125 - 0x1p-20;
+        mon->dir_w[q] = c.speed_v_r_m_s * phi_k;
+    }
+    const double vr = c.speed_v_r_m_s;
+    mon->dir_v2 = (vr * vr) * (1.0 - 0x1p-20);
     mon->latched_faults = 0u;
     mon->has_chain = 0u;
     mon->magic = kMonitorMagic;
@@ -842,6 +931,22 @@ void write_pair(const ssm_monitor& m, const Eval& e, ssm_decision& out) {
     out.margin_m = t.distance - thr;
 }
 
+// The robot's keypoints, and their velocities when a directed-speed cell
+// gets them (REQ-KER-073), as the passes read them.
+void load_robot(const ssm_monitor& m, const ssm_robot_input& robot, RobotSoA& r) {
+    for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
+        r.x[j] = robot.kp[j].x_m;
+        r.y[j] = robot.kp[j].y_m;
+        r.z[j] = robot.kp[j].z_m;
+    }
+    r.has_v = robot.has_velocity == 1u && m.cfg.directed_speed == 1u ? 1u : 0u;
+    for (uint32_t j = 0; r.has_v != 0u && j < m.cfg.n_robot; ++j) {
+        r.vx[j] = robot.v[j].x_m;
+        r.vy[j] = robot.v[j].y_m;
+        r.vz[j] = robot.v[j].z_m;
+    }
+}
+
 }  // namespace
 
 // The step after the API checks; `extra_faults` carries faults found by the
@@ -851,6 +956,7 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
     uint32_t faults = check_time(m, human.capture_ns, robot.capture_ns, now_ns);
     faults |= check_inputs(m, human, robot);
     faults |= check_ids(human);
+    faults |= check_velocity(m, robot);
     faults |= extra_faults;
 
     Eval e;
@@ -860,12 +966,9 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
     e.unbounded_person = e.unbounded_human = SSM_NO_INDEX;
     e.best = Tracker{kFar, 0.0, SSM_NO_INDEX, SSM_NO_INDEX, SSM_NO_INDEX, 0u, false};
     RobotSoA r;
+    r.has_v = 0u;
     if (faults == 0u) {
-        for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
-            r.x[j] = robot.kp[j].x_m;
-            r.y[j] = robot.kp[j].y_m;
-            r.z[j] = robot.kp[j].z_m;
-        }
+        load_robot(m, robot, r);
         for (uint32_t p = 0; p < human.n_persons; ++p) {
             eval_person(m, r, human.persons[p], p, human.capture_ns, e);
         }

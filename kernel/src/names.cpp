@@ -78,7 +78,10 @@ const char* ssm_field_name(uint32_t field) {
                                                        "min_speed_fraction",
                                                        "speed_s_p_m",
                                                        "reach_speed_m_s",
-                                                       "reach_gap_s"};
+                                                       "reach_gap_s",
+                                                       "directed_speed",
+                                                       "speed_v_r_m_s",
+                                                       "speed_s_p_dir_m"};
     // clang-format on
     return field < SSM_FIELD_COUNT ? names[field] : "?";
 }
@@ -104,7 +107,9 @@ const char* ssm_reason_text(uint32_t reason) {
         "lower limit above upper limit",
         "must not be below the previous level's",
         "must be 0 (under the paper speed policy, or with the reachability bound off)",
-        "count must be >= 2"};
+        "count must be >= 2",
+        "below the documented minimum",
+        "must not be above the entry for a faster speed toward the person"};
     return reason < SSM_REASON_COUNT ? names[reason] : "?";
 }
 

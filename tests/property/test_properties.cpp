@@ -309,6 +309,74 @@ RC_GTEST_PROP(Invariants, IsoLevelEqualsReferenceAndNeverExceedsIt, ()) {
     RC_ASSERT((got.faults != 0u) == want.fault);
 }
 
+namespace {
+// One person whose keypoint i alone is near: between the thresholds of
+// directed columns q-1 and q at level k from robot keypoint j, in a random
+// direction u, with robot keypoint j moving at phi = (q - 1/2)/8 toward it
+// (so column q decides); every other keypoint is 50 m away.
+void focus_directed(const ssm_config& c, Scene& s) {
+    s.h.n_persons = 1;
+    for (uint32_t t = 0; t < c.n_human; ++t) s.h.persons[0].kp[t] = {{50.0, 50.0, 50.0 + t}, 1.0, 1u, 0u};
+    const uint32_t i = uint32_t(*rc::gen::inRange(0, int(c.n_human)));
+    const uint32_t j = uint32_t(*rc::gen::inRange(0, int(c.n_robot)));
+    const uint32_t k = uint32_t(*rc::gen::inRange(1, int(c.n_speed_levels)));
+    const uint32_t q = uint32_t(*rc::gen::inRange(1, int(SSM_SPEED_DIRECTIONS)));
+    double u[3] = {*rc::gen::inRange(-10, 11) / 10.0, *rc::gen::inRange(-10, 11) / 10.0, 1.0};
+    const double un = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    for (double& x : u) x /= un;
+    double w[3] = {u[1], -u[0], 0.0};  // perpendicular to u (u[2] != 0)
+    const double wn = std::sqrt(w[0] * w[0] + w[1] * w[1]);
+    if (wn > 0) { w[0] /= wn; w[1] /= wn; } else { w[0] = 1.0; }
+    const double base = double(ref::s_d(c, i, j)) - c.s_p_m;
+    const double t = base + (c.speed_s_p_dir_m[q - 1][k] + c.speed_s_p_dir_m[q][k]) / 2;
+    const ssm_vec3 r = s.r.kp[j];
+    s.h.persons[0].kp[i].p = {r.x_m + t * u[0], r.y_m + t * u[1], r.z_m + t * u[2]};
+    const double phi = (q - 0.5) / 8.0, along = 0.99 * c.speed_v_r_m_s, cs = phi / 0.99;
+    const double sn = std::sqrt(1.0 - cs * cs);
+    s.r.v[j] = {along * (cs * u[0] + sn * w[0]), along * (cs * u[1] + sn * w[1]), along * (cs * u[2] + sn * w[2])};
+}
+}  // namespace
+
+// The robot's speed toward the person (REQ-KER-073): with velocities (below
+// v_r, some straight at or away from a keypoint) the kernel's level equals the
+// reference's, whose column is the exact ceil(8 phi), except where phi lies
+// on a column boundary; it never exceeds it, and never falls below the level
+// without velocities (a directed column never exceeds the undirected table).
+// Verifies: REQ-KER-073, REQ-KER-071
+RC_GTEST_PROP(Invariants, DirectedLevelEqualsReferenceAndNeverExceedsIt, ()) {
+    ssm_config c = gen_config();
+    make_iso(c);
+    c.directed_speed = 1;
+    c.speed_v_r_m_s = *rc::gen::inRange(1, 21) / 10.0;
+    double frac = 0.0;
+    for (uint32_t q = 0; q < SSM_SPEED_DIRECTIONS; ++q) {
+        frac += *rc::gen::inRange(0, 126) / 1000.0;
+        for (uint32_t k = 0; k < c.n_speed_levels; ++k) c.speed_s_p_dir_m[q][k] = frac * c.speed_s_p_m[k];
+    }
+    RC_ASSERT(ssm_config_validate(&c, nullptr) == SSM_OK);
+    Scene s = gen_scene(c);
+    s.r.has_velocity = 1;
+    for (uint32_t j = 0; j < c.n_robot; ++j) {
+        const double vr = c.speed_v_r_m_s * *rc::gen::inRange(0, 100) / 100.0;
+        s.r.v[j] = {vr * *rc::gen::inRange(-10, 11) / 10.0, 0.0, 0.0};
+        if (s.h.n_persons > 0 && *rc::gen::inRange(0, 3) == 0) {  // straight at or away from one keypoint
+            const ssm_vec3& h = s.h.persons[0].kp[uint32_t(*rc::gen::inRange(0, int(c.n_human)))].p;
+            const double dx = h.x_m - s.r.kp[j].x_m, dy = h.y_m - s.r.kp[j].y_m, dz = h.z_m - s.r.kp[j].z_m;
+            const double n = std::sqrt(dx * dx + dy * dy + dz * dz);
+            const double sign = *rc::gen::arbitrary<bool>() ? 1.0 : -1.0;
+            if (n > 1e-3) s.r.v[j] = {sign * vr * dx / n, sign * vr * dy / n, sign * vr * dz / n};
+        }
+    }
+    if (*rc::gen::arbitrary<bool>()) focus_directed(c, s);
+    const ref::IsoLevel want = ref::decide_iso(c, s.h, s.r);
+    const uint32_t k = level_of(c, decide_once(c, s));
+    RC_ASSERT(k <= want.level || want.near_boundary);
+    if (!want.near_boundary) RC_ASSERT(k == want.level);
+    Scene none = s;
+    none.r.has_velocity = 0;
+    RC_ASSERT(k >= level_of(c, decide_once(c, none)));
+}
+
 // A sequence of steps of tracked and untracked persons whose keypoints drop
 // out, under both policies: the kernel's data-alone decision equals the
 // reference's with its tracks (and is never less severe).

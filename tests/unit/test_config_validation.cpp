@@ -52,7 +52,62 @@ void iso(ssm_config& c) {
     c.speed_s_p_m[1] = 0.2;
     c.speed_s_p_m[2] = 0.2;  // equal levels are allowed
 }
+// iso() with the robot's speed toward the person (REQ-KER-073): column q at
+// (q + 1) / 9 of the undirected table.
+void directed(ssm_config& c) {
+    iso(c);
+    c.directed_speed = 1;
+    c.speed_v_r_m_s = 1.0;
+    for (uint32_t q = 0; q < SSM_SPEED_DIRECTIONS; ++q)
+        for (uint32_t k = 0; k < 3; ++k) c.speed_s_p_dir_m[q][k] = c.speed_s_p_m[k] * (q + 1) / 9.0;
+}
 }  // namespace
+
+// Verifies: REQ-KER-073
+TEST(ConfigValidation, DirectedSpeedFieldsAreChecked) {
+    auto refused = [](void (*edit)(ssm_config&), uint32_t field, uint32_t index, uint32_t reason) {
+        ssm_config c = paper_config('A');
+        directed(c);
+        edit(c);
+        ssm_config_error e;
+        ssm_config_error_init(&e);
+        EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_config_validate(&c, &e)) << ssm_field_name(field);
+        EXPECT_EQ(field, e.field) << ssm_field_name(e.field);
+        EXPECT_EQ(index, e.index) << ssm_field_name(field);
+        EXPECT_EQ(reason, e.reason) << ssm_reason_text(e.reason);
+    };
+    ssm_config ok = paper_config('A');
+    directed(ok);
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&ok, nullptr));
+    const uint32_t L = SSM_MAX_SPEED_LEVELS;
+    refused([](ssm_config& c) { c.directed_speed = 2; }, SSM_FIELD_DIRECTED_SPEED, SSM_NO_INDEX, SSM_REASON_BAD_ENUM);
+    refused([](ssm_config& c) { c.speed_policy = SSM_SPEED_PAPER; c.n_speed_levels = 0; }, SSM_FIELD_DIRECTED_SPEED,
+            SSM_NO_INDEX, SSM_REASON_NOT_ZERO);
+    refused([](ssm_config& c) { c.directed_speed = 0; }, SSM_FIELD_SPEED_V_R, SSM_NO_INDEX, SSM_REASON_NOT_ZERO);
+    refused([](ssm_config& c) { c.directed_speed = 0; c.speed_v_r_m_s = 0.0; }, SSM_FIELD_SPEED_S_P_DIR, 0u,
+            SSM_REASON_NOT_ZERO);
+    refused([](ssm_config& c) { c.speed_v_r_m_s = 0.0; }, SSM_FIELD_SPEED_V_R, SSM_NO_INDEX, SSM_REASON_NOT_POSITIVE);
+    refused([](ssm_config& c) { c.speed_v_r_m_s = std::nextafter(SSM_MIN_ROBOT_SPEED_M_S, 0.0); }, SSM_FIELD_SPEED_V_R,
+            SSM_NO_INDEX, SSM_REASON_TOO_SMALL);
+    refused([](ssm_config& c) { c.speed_v_r_m_s = std::nan(""); }, SSM_FIELD_SPEED_V_R, SSM_NO_INDEX,
+            SSM_REASON_NOT_FINITE);
+    refused([](ssm_config& c) { c.speed_s_p_dir_m[0][2] = 0.0; }, SSM_FIELD_SPEED_S_P_DIR, 2u,
+            SSM_REASON_DECREASING);
+    refused([](ssm_config& c) { c.speed_s_p_dir_m[3][1] = c.speed_s_p_dir_m[4][1] + 1e-12; }, SSM_FIELD_SPEED_S_P_DIR,
+            3 * L + 1, SSM_REASON_ABOVE_FASTER);
+    refused([](ssm_config& c) { c.speed_s_p_dir_m[7][2] = c.speed_s_p_m[2] + 1e-12; }, SSM_FIELD_SPEED_S_P_DIR,
+            7 * L + 2, SSM_REASON_ABOVE_FASTER);
+    refused([](ssm_config& c) { c.speed_s_p_dir_m[0][0] = -0.0 - 1e-300; }, SSM_FIELD_SPEED_S_P_DIR, 0u,
+            SSM_REASON_NEGATIVE);
+    // The limits themselves pass.
+    ssm_config lim = ok;
+    lim.speed_v_r_m_s = SSM_MIN_ROBOT_SPEED_M_S;
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&lim, nullptr));
+    lim.speed_v_r_m_s = SSM_MAX_ROBOT_SPEED_M_S;
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&lim, nullptr));
+    lim.speed_s_p_dir_m[7][2] = lim.speed_s_p_m[2];
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&lim, nullptr));
+}
 
 // Verifies: REQ-KER-070
 TEST(ConfigValidation, AnIsoSpeedTableIsAccepted) {
@@ -247,6 +302,8 @@ TEST(ConfigValidation, FieldMaxIsTheLimitValidationApplies) {
         {SSM_FIELD_MIN_SPEED_FRACTION, [](ssm_config& c) { iso(c); return &c.min_speed_fraction; }},
         {SSM_FIELD_REACH_SPEED, [](ssm_config& c) { c.reach_gap_s = 0.2; return &c.reach_speed_m_s; }},
         {SSM_FIELD_REACH_GAP, [](ssm_config& c) { c.reach_speed_m_s = 1.6; return &c.reach_gap_s; }},
+        {SSM_FIELD_SPEED_V_R, [](ssm_config& c) { directed(c); return &c.speed_v_r_m_s; }},
+        {SSM_FIELD_SPEED_S_P_DIR, [](ssm_config& c) { directed(c); c.speed_s_p_m[2] = 10.0; return &c.speed_s_p_dir_m[7][2]; }},
     };
     uint32_t with_limit = 0;
     for (uint32_t f = 0; f < SSM_FIELD_COUNT; ++f) with_limit += ssm_field_max(f) > 0.0 ? 1u : 0u;

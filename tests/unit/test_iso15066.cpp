@@ -133,6 +133,30 @@ TEST(Iso15066, SpeedTableOfSet1) {
     EXPECT_THROW(ssm::config::iso_speed_table(p, 1), std::invalid_argument);
 }
 
+// The directed columns (REQ-KER-073): set 1 with the robot's speed term at
+// phi of each level's speed: S_p(s, phi) = 1.6 (0.15 + s/2) + 0.15 phi s +
+// s^2/4 + 0.06; phi = 1 is the undirected table bit for bit.
+// Verifies: REQ-CFG-017
+TEST(Iso15066, DirectedColumnsOfSet1) {
+    IsoParams p;
+    p.v_h = 1.6; p.v_r = 1.0; p.T_r = 0.1; p.sensing_latency = 0.05; p.deceleration = 2.0;
+    p.Z_d = 0.05; p.Z_r = 0.01;
+    const std::vector<double> undirected = ssm::config::iso_speed_table(p, 5);
+    EXPECT_EQ(undirected, ssm::config::iso_speed_table(p, 5, 1.0));
+    for (double phi : {0.0, 0.375, 0.875}) {
+        const std::vector<double> t = ssm::config::iso_speed_table(p, 5, phi);
+        for (int k = 0; k < 5; ++k) {
+            const double s = k / 4.0;
+            const double want = 1.6 * (0.15 + s / 2) + 0.15 * phi * s + s * s / 4 + 0.06;
+            EXPECT_NEAR(want + 1e-9, t[k], kTol) << phi << " " << k;
+            EXPECT_GT(t[k], want) << phi << " " << k;
+            EXPECT_LE(t[k], undirected[k]);
+        }
+    }
+    EXPECT_THROW(ssm::config::iso_speed_table(p, 5, 1.5), std::invalid_argument);
+    EXPECT_THROW(ssm::config::iso_speed_table(p, 5, -0.1), std::invalid_argument);
+}
+
 // Stopping data at reduced speed bound only the speeds up to it (ASM-10).
 // Verifies: REQ-CFG-014
 TEST(Iso15066, SpeedTableUsesReducedStoppingDataOnlyUpToThatSpeed) {

@@ -1281,6 +1281,142 @@ TEST(SpeedPolicyIso, ALevelsThresholdReachedExactlyIsViolated) {
     EXPECT_EQ(1.0, f.at(std::nextafter(x, 2.0) + 1e-6).speed_fraction);
 }
 
+// ---- The robot's speed toward the person (REQ-KER-073)
+
+namespace {
+// iso_config() with directed columns: column q (phi = q/8) at level k is
+// S_p[k] - 0.2 (1 - q/8) k/4, so level k's threshold for a present keypoint
+// with the robot moving straight away (q = 0) is 0.35 + 0.05 k; v_r = 1 m/s.
+ssm_config directed_config() {
+    ssm_config c = iso_config();
+    c.directed_speed = 1;
+    c.speed_v_r_m_s = 1.0;
+    for (unsigned q = 0; q < SSM_SPEED_DIRECTIONS; ++q)
+        for (unsigned k = 0; k < 5; ++k)
+            c.speed_s_p_dir_m[q][k] = c.speed_s_p_m[k] - 0.2 * (1.0 - q / 8.0) * (k / 4.0);
+    return c;
+}
+
+// Iso with the robot keypoint's velocity given (has = 1) or not (has = 0).
+struct Directed : Iso {
+    using Iso::Iso;
+    ssm_vec3 v{0.0, 0.0, 0.0};
+    uint32_t has = 1u;
+    ssm_decision step(const ssm_human_input& h) {
+        ssm_robot_input r = robot_at(t, 1, 0, 0, 0);
+        r.has_velocity = has;
+        r.v[0] = v;
+        ssm_decision out = blank_decision();
+        EXPECT_EQ(SSM_OK, ssm_monitor_step(mon.get(), &h, &r, t, &out));
+        return out;
+    }
+    ssm_decision at(double d, bool missing0 = false) {
+        t += 50 * kMs;
+        ssm_human_input h = empty_human(t);
+        h.n_persons = 1;
+        h.persons[0].kp[0] = ssm_human_keypoint{{d, 0.0, 0.0}, 0.9, missing0 ? 0u : 1u, 0u};
+        h.persons[0].kp[1] = ssm_human_keypoint{{d + 1.0, 0.0, 0.0}, 0.9, 1u, 0u};
+        return step(h);
+    }
+};
+}  // namespace
+
+// Verifies: REQ-KER-073
+TEST(DirectedSpeed, MovingAwayUsesTheSlowColumnMovingTowardTheUndirectedTable) {
+    Directed f(directed_config());
+    f.v = {-0.999, 0.0, 0.0};  // straight away from the person: phi = 0
+    EXPECT_EQ(1.0, f.at(0.6).speed_fraction);   // column 0: 0.55 < 0.6
+    EXPECT_EQ(0.5, f.at(0.46).speed_fraction);  // column 0 at level 2: 0.45
+    f.v = {0.999, 0.0, 0.0};  // straight at the person: the undirected table
+    EXPECT_EQ(0.5, f.at(0.6).speed_fraction);
+    f.v = {0.0, 0.999, 0.0};  // across: phi = 0, column 0
+    EXPECT_EQ(1.0, f.at(0.6).speed_fraction);
+    f.has = 0u;  // no velocities: the undirected table
+    EXPECT_EQ(0.5, f.at(0.6).speed_fraction);
+}
+
+// The column is the first whose test holds: at phi exactly 1/2 the test of
+// column 4 fails by its 2^-20 slack and column 5 is used; just below, column 4.
+// Verifies: REQ-KER-073
+TEST(DirectedSpeed, TheColumnBoundaryKeepsItsSlack) {
+    Directed f(directed_config());
+    f.v = {0.5, 0.0, 0.0};
+    EXPECT_EQ(0.75, f.at(0.66).speed_fraction);  // column 5: level 4 needs 0.675
+    f.v = {0.5 - 1e-6, 0.0, 0.0};
+    EXPECT_EQ(1.0, f.at(0.66).speed_fraction);  // column 4: level 4 needs 0.65
+    f.v = {0.875, 0.0, 0.0};                     // phi = 7/8 exactly: no column fits
+    EXPECT_EQ(0.5, f.at(0.6).speed_fraction);    // the undirected table
+    f.v = {0.875 - 1e-6, 0.0, 0.0};              // column 7: level 3 needs 0.63125
+    EXPECT_EQ(0.5, f.at(0.6).speed_fraction);
+    EXPECT_EQ(0.75, f.at(0.64).speed_fraction);  // the undirected table would give 0.5 (0.65)
+}
+
+// Verifies: REQ-KER-073
+TEST(DirectedSpeed, ABoundedKeypointUsesTheUndirectedTable) {
+    Directed f(directed_config());
+    f.v = {-0.999, 0.0, 0.0};
+    // Type 0 missing: bounded by type 1 (1 m further) less the 0.3 m limb,
+    // here 1.3 - 0.3 = 1.0 against the undirected thresholds 0.35 .. 0.75.
+    const ssm_decision d = f.at(0.3, true);
+    EXPECT_NE(0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+    EXPECT_EQ(1.0, d.speed_fraction);
+    // Bound 0.75 - 0.3 = 0.45: the undirected level 1 (0.45) is violated; with
+    // column 0 (0.40) it would clear level 1. Type 1 at 0.75 clears column 0.
+    const ssm_decision n = f.at(-0.25, true);
+    EXPECT_EQ(0.0, n.speed_fraction);
+    f.v = {0.0, 0.0, 0.0};
+    f.has = 0u;
+    EXPECT_EQ(0.0, f.at(-0.25, true).speed_fraction);
+}
+
+// Verifies: REQ-KER-073, REQ-KER-020
+TEST(DirectedSpeed, BadVelocitiesAreFaults) {
+    struct Row { ssm_vec3 v; uint32_t has; uint32_t fault; };
+    const Row rows[] = {{{1.0, 0.0, 0.0}, 1u, SSM_FAULT_RANGE},  // |v| = v_r: not provably below it
+                        {{0.6, 0.6, 0.6}, 1u, SSM_FAULT_RANGE},  // |v| = 1.04
+                        {{kNaN, 0.0, 0.0}, 1u, SSM_FAULT_NONFINITE},
+                        {{0.0, kNaN, 0.0}, 1u, SSM_FAULT_NONFINITE},
+                        {{-150.0, 0.0, 0.0}, 1u, SSM_FAULT_RANGE},
+                        {{0.0, 0.0, 100.5}, 1u, SSM_FAULT_RANGE},
+                        {{0.0, 0.0, std::numeric_limits<double>::infinity()}, 1u, SSM_FAULT_NONFINITE},
+                        {{0.0, 150.0, 0.0}, 1u, SSM_FAULT_RANGE},
+                        {{0.0, 0.0, 0.0}, 2u, SSM_FAULT_INPUT}};
+    for (const Row& r : rows) {
+        Directed f(directed_config());
+        f.v = r.v;
+        f.has = r.has;
+        const ssm_decision d = f.at(5.0);
+        EXPECT_EQ(r.fault, d.faults) << r.v.x_m << " " << r.v.y_m << " " << r.v.z_m << " has " << r.has;
+        EXPECT_EQ(0.0, d.speed_fraction);
+    }
+    Directed ok(directed_config());
+    ok.v = {0.999, 0.0, 0.0};
+    EXPECT_EQ(0u, ok.at(5.0).faults);
+}
+
+// Closer than 2^-20 m the direction is not used (the proof's lower bound on
+// the distance); the pair is inside every level's threshold anyway.
+// Verifies: REQ-KER-073
+TEST(DirectedSpeed, CoincidentKeypointsUseTheUndirectedTable) {
+    Directed f(directed_config());
+    f.v = {-0.999, 0.0, 0.0};
+    const ssm_decision d = f.at(1e-7);
+    EXPECT_EQ(0u, d.faults);
+    EXPECT_EQ(0.0, d.speed_fraction);
+}
+
+// A cell without directed speed ignores velocities (checked for finiteness
+// and range only): its decisions are those without them.
+// Verifies: REQ-KER-073
+TEST(DirectedSpeed, UndirectedCellsIgnoreVelocities) {
+    Directed f(iso_config());
+    f.v = {-5.0, 0.0, 0.0};
+    EXPECT_EQ(0.5, f.at(0.6).speed_fraction);
+    EXPECT_EQ(0u, f.at(0.6).faults);
+    f.v = {0.0, 150.0, 0.0};
+    EXPECT_EQ(uint32_t(SSM_FAULT_RANGE), f.at(0.6).faults);
+}
+
 // ---- The reachability bound for missing keypoints of tracked persons
 namespace {
 // Two types joined by a 0.3 m limb, one robot keypoint at the origin; S_d =

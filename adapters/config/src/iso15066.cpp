@@ -83,7 +83,9 @@ Stop stopping(const IsoParams& p, double v, double v_sel, bool reduced) {
 // iso_table_given.g model it (tied by proofs/check_proofs.py).
 double sp_formula(const IsoTerms& t, double v_h) { return v_h * (t.T_r + t.T_s) + t.S_r + t.S_s + t.C + t.Z_d + t.Z_r; }
 
-IsoTerms terms(const IsoParams& p, double v_r, double v_sel, bool reduced) {
+// phi: the robot's speed toward the person over v_r, in S_r only (1, or q/8
+// for a directed column, REQ-KER-073); phi * v_r is exact for phi = 1.
+IsoTerms terms(const IsoParams& p, double v_r, double v_sel, bool reduced, double phi = 1.0) {
     IsoTerms t;
     t.v_r = v_r;
     t.T_r = p.T_r + p.sensing_latency;
@@ -91,7 +93,7 @@ IsoTerms terms(const IsoParams& p, double v_r, double v_sel, bool reduced) {
     t.T_s = s.T_s;
     t.S_s = s.S_s;
     t.stop_rule = s.rule;
-    t.S_r = v_r * t.T_r;
+    t.S_r = (phi * v_r) * t.T_r;
     t.C = p.C;
     t.Z_d = p.Z_d;
     t.Z_r = p.Z_r;
@@ -226,10 +228,11 @@ IsoResult derive_iso15066(const IsoParams& p) {
     return r;
 }
 
-// Implements: REQ-CFG-014
-std::vector<double> iso_speed_table(const IsoParams& p, unsigned n) {
+// Implements: REQ-CFG-014, REQ-CFG-017
+std::vector<double> iso_speed_table(const IsoParams& p, unsigned n, double phi) {
     (void)derive_iso15066(p);  // the same parameter checks
     require(n >= 2, "speed_levels: must be at least 2");
+    require(phi >= 0.0 && phi <= 1.0, "directed speed: phi must be in [0, 1]");
     const double v_red = p.v_r_reduced ? *p.v_r_reduced : 0.5 * p.v_r;
     std::vector<double> table(n);
     for (unsigned k = 0; k < n; ++k) {
@@ -238,7 +241,7 @@ std::vector<double> iso_speed_table(const IsoParams& p, unsigned n) {
         // Stopping data bound every speed up to their own (ASM-10); chosen by
         // v_sel, at least the real speed s * v_r.
         const double v_sel = speed_bound(s, p.v_r, v);
-        const double sp = terms(p, v, v_sel, v_sel <= v_red).S_p;
+        const double sp = terms(p, v, v_sel, v_sel <= v_red, phi).S_p;
         table[k] = sp + kIsoTableMargin;
     }
     return table;

@@ -11,6 +11,7 @@ MAX_PAIR_OFFSETS = 64
 MAX_LIMBS = 64
 MAX_JOINTS = 16
 MAX_SPEED_LEVELS = 65
+SPEED_DIRECTIONS = 8
 NO_INDEX = 0xFFFFFFFF
 
 
@@ -37,6 +38,8 @@ class Config(C.Structure):
         ("speed_policy", C.c_uint32), ("n_speed_levels", C.c_uint32),
         ("min_speed_fraction", C.c_double), ("speed_s_p_m", C.c_double * MAX_SPEED_LEVELS),
         ("reach_speed_m_s", C.c_double), ("reach_gap_s", C.c_double),
+        ("directed_speed", C.c_uint32), ("reserved_dir", C.c_uint32), ("speed_v_r_m_s", C.c_double),
+        ("speed_s_p_dir_m", (C.c_double * MAX_SPEED_LEVELS) * SPEED_DIRECTIONS),
     ]
 
 
@@ -64,7 +67,8 @@ class HumanInput(C.Structure):
 
 class RobotInput(C.Structure):
     _fields_ = [("struct_size", C.c_uint32), ("n_keypoints", C.c_uint32), ("capture_ns", C.c_int64),
-                ("kp", Vec3 * MAX_ROBOT_KEYPOINTS)]
+                ("kp", Vec3 * MAX_ROBOT_KEYPOINTS), ("has_velocity", C.c_uint32), ("reserved", C.c_uint32),
+                ("v", Vec3 * MAX_ROBOT_KEYPOINTS)]
 
 
 class PairRef(C.Structure):

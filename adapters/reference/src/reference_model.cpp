@@ -81,6 +81,21 @@ bool has_fault(const ssm_config& c, const ssm_human_input& h, const ssm_robot_in
             std::fabs(v.z_m) > 100)
             fault = true;
     }
+    // Robot velocities (REQ-KER-073): a bad flag, a non-finite or too large
+    // component, or (directed cells) a speed above v_r.
+    if (r.has_velocity > 1)
+        fault = true;
+    for (uint32_t j = 0; r.has_velocity == 1 && j < c.n_robot; ++j) {
+        const ssm_vec3& v = r.v[j];
+        if (!finite(v.x_m) || !finite(v.y_m) || !finite(v.z_m) || std::fabs(v.x_m) > 100 || std::fabs(v.y_m) > 100 ||
+            std::fabs(v.z_m) > 100) {
+            fault = true;
+            continue;
+        }
+        const long double v2 = (long double)v.x_m * v.x_m + (long double)v.y_m * v.y_m + (long double)v.z_m * v.z_m;
+        if (c.directed_speed == 1 && v2 > (long double)c.speed_v_r_m_s * c.speed_v_r_m_s)
+            fault = true;
+    }
     for (uint32_t p = 0; p < np; ++p)  // one tracked id, two persons
         for (uint32_t q = p + 1; q < np; ++q)
             if (h.persons[p].id != 0 && h.persons[p].id == h.persons[q].id)
@@ -92,6 +107,7 @@ bool has_fault(const ssm_config& c, const ssm_human_input& h, const ssm_robot_in
 struct Bound {
     ssm_vec3 at;
     long double radius;
+    bool measured;  // the keypoint itself, present
 };
 
 // The pair's level and margins for one bound.
@@ -100,14 +116,17 @@ struct PairEval {
     long double margin_stop, margin_red;
     bool near;
 };
-PairEval eval_pair(const ssm_config& c, const ssm_vec3& rk, uint32_t i, uint32_t j, const Bound& b) {
+// sp >= 0: the pair's S_p replaces c.s_p_m and c.s_p_red_m (a directed column).
+PairEval eval_pair(const ssm_config& c, const ssm_vec3& rk, uint32_t i, uint32_t j, const Bound& b, long double sp) {
     const long double band = 2.0L * SSM_SQUARED_MARGIN_M2;
     const long double dx = (long double)b.at.x_m - rk.x_m;
     const long double dy = (long double)b.at.y_m - rk.y_m;
     const long double dz = (long double)b.at.z_m - rk.z_m;
     const long double d2 = dx * dx + dy * dy + dz * dz;
     const long double d = std::sqrt(d2);
-    const long double td = s_d(c, i, j) + b.radius, tr = s_d_red(c, i, j) + b.radius;
+    long double td = s_d(c, i, j) + b.radius, tr = s_d_red(c, i, j) + b.radius;
+    if (sp >= 0)
+        td = tr = s_d(c, i, j) - c.s_p_m + sp + b.radius;
     PairEval e{SSM_MODE_NORMAL, d - td, d - tr, std::fabs(d2 - td * td) <= band || std::fabs(d2 - tr * tr) <= band};
     if (d <= td)
         e.level = SSM_MODE_STOP;
@@ -119,12 +138,36 @@ PairEval eval_pair(const ssm_config& c, const ssm_vec3& rk, uint32_t i, uint32_t
 // Human type i, within each of its bounds (measured: one of radius 0), against
 // every robot keypoint: every bound holds, so each pair takes the least severe
 // level and the largest margins over them.
+// The directed column's S_p at level k for a measured keypoint b and robot
+// keypoint j (REQ-KER-073): the smallest q with phi <= q/8, phi the robot's
+// speed toward b over v_r, exactly (long double); -1 (the undirected table)
+// without velocities or with phi above 7/8. near: phi within 1e-6 of a
+// column boundary, where the kernel's slack may take the next column.
+long double directed_sp(const ssm_config& c, const ssm_robot_input& r, uint32_t j, const Bound& b, int level,
+                        bool& near) {
+    if (level < 0 || !b.measured || r.has_velocity != 1 || c.directed_speed != 1)
+        return -1;
+    const long double dx = (long double)b.at.x_m - r.kp[j].x_m, dy = (long double)b.at.y_m - r.kp[j].y_m,
+                      dz = (long double)b.at.z_m - r.kp[j].z_m;
+    const long double n = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const long double a = dx * r.v[j].x_m + dy * r.v[j].y_m + dz * r.v[j].z_m;
+    if (!(n > 0))
+        return -1;
+    const long double phi8 = 8 * std::max(0.0L, a) / (n * c.speed_v_r_m_s);
+    near = near || std::fabs(phi8 - std::round(phi8)) < 1e-5L;
+    for (uint32_t q = 0; q < SSM_SPEED_DIRECTIONS; ++q)
+        if (phi8 <= q)
+            return c.speed_s_p_dir_m[q][level];
+    return -1;
+}
+
 void compare_pairs(const ssm_config& c, const ssm_robot_input& r, uint32_t i, const std::vector<Bound>& bounds,
-                   Result& res) {
+                   Result& res, int level) {
     for (uint32_t j = 0; j < c.n_robot; ++j) {
         PairEval best{SSM_MODE_STOP, -1e9L, -1e9L, false};
         for (const Bound& b : bounds) {
-            const PairEval e = eval_pair(c, r.kp[j], i, j, b);
+            const long double sp = directed_sp(c, r, j, b, level, res.near_boundary);
+            const PairEval e = eval_pair(c, r.kp[j], i, j, b, sp);
             best.level = std::max(best.level, e.level);
             best.margin_stop = std::max(best.margin_stop, e.margin_stop);
             best.margin_red = std::max(best.margin_red, e.margin_red);
@@ -147,7 +190,7 @@ bool reach_bound(const ssm_config& c, const Tracks* tracks, uint32_t id, uint32_
     const int64_t age_ns = now - t->t_ns[i];
     if (age_ns > int64_t(c.reach_gap_s * 1e9))
         return false;
-    out = Bound{t->p[i], (long double)c.reach_speed_m_s * ((long double)age_ns / 1e9L)};
+    out = Bound{t->p[i], (long double)c.reach_speed_m_s * ((long double)age_ns / 1e9L), false};
     return true;
 }
 }  // namespace
@@ -180,7 +223,8 @@ void Tracks::accept(const ssm_config& c, const ssm_human_input& h) {
     list = next;
 }
 
-Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r, const Tracks* tracks) {
+Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r, const Tracks* tracks,
+              int directed_level) {
     Result res{SSM_MODE_NORMAL, false, false, 1e9L, 1e9L, false};
     // Faults first: anything the kernel cannot vouch for.
     res.fault = has_fault(c, h, r);
@@ -197,7 +241,7 @@ Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_inp
         for (uint32_t i = 0; i < c.n_human; ++i) {
             std::vector<Bound> bounds;
             if (is_present(i)) {
-                bounds.push_back(Bound{person.kp[i].p, 0});
+                bounds.push_back(Bound{person.kp[i].p, 0, true});
             } else if (c.missing_policy == SSM_MISSING_SKELETON) {
                 const auto paths = skeleton_paths(c, i);
                 int src = -1;
@@ -210,7 +254,7 @@ Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_inp
                     if (n != i && paths[n] > 0 && is_present(n) && paths[n] - paths[uint32_t(src)] <= 1e-9L) {
                         if (int(n) != src)
                             res.near_boundary = true;
-                        bounds.push_back(Bound{person.kp[n].p, paths[n]});
+                        bounds.push_back(Bound{person.kp[n].p, paths[n], false});
                     }
                 Bound reach{};
                 if (reach_bound(c, tracks, person.id, i, h.capture_ns, reach))
@@ -220,7 +264,7 @@ Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_inp
                 res.mode = SSM_MODE_STOP;
                 continue;
             }
-            compare_pairs(c, r, i, bounds, res);
+            compare_pairs(c, r, i, bounds, res, directed_level);
         }
     }
     return res;
@@ -236,7 +280,7 @@ IsoLevel decide_iso(const ssm_config& c, const ssm_human_input& h, const ssm_rob
         ck.n_speed_levels = 0u;
         ck.min_speed_fraction = 0.0;
         ck.s_p_m = ck.s_p_red_m = c.speed_s_p_m[k];
-        const Result at = decide(ck, h, r, tracks);
+        const Result at = decide(ck, h, r, tracks, int(k));
         out.near_boundary = out.near_boundary || at.near_boundary;
         if (at.fault) {
             out.fault = true;

@@ -47,7 +47,7 @@ extern "C" {
 #define SSM_VERSION_MINOR 1
 #define SSM_VERSION_PATCH 0
 /* Incremented whenever a public struct changes layout or meaning. */
-#define SSM_ABI_VERSION 2u
+#define SSM_ABI_VERSION 3u
 
 /* ------------------------------------------------------------- capacities */
 #define SSM_MAX_HUMAN_TYPES 32u      /* human keypoint types (COCO-18, BODY_25, custom) */
@@ -57,6 +57,7 @@ extern "C" {
 #define SSM_MAX_LIMBS 64u            /* skeleton limbs for the missing-keypoint bound */
 #define SSM_MAX_JOINTS 16u           /* joints of a robot kinematic tree (REQ-KER-050) */
 #define SSM_MAX_SPEED_LEVELS 65u     /* speed levels of the iso15066 policy (REQ-KER-070) */
+#define SSM_SPEED_DIRECTIONS 8u      /* directed columns q = 0..7, phi = q/8 (REQ-KER-073) */
 
 /* ------------------------------------------------ documented input ranges */
 /* REQ-KER-030: every offset, S_p and S_p_red lies in [0, SSM_MAX_OFFSET_M] and
@@ -84,6 +85,12 @@ extern "C" {
 /* REQ-KER-072: the reachability bound's human speed, at most this (m/s); with
  * a gap of at most SSM_MAX_AGE_S its widening stays within 30 m. */
 #define SSM_MAX_REACH_SPEED_M_S 3.0
+/* REQ-KER-073: the directed speed table's robot speed v_r lies in
+ * [SSM_MIN_ROBOT_SPEED_M_S, SSM_MAX_ROBOT_SPEED_M_S] (2^-10 .. 10 m/s); each
+ * component of a robot keypoint velocity within +-SSM_MAX_VELOCITY_M_S. */
+#define SSM_MIN_ROBOT_SPEED_M_S 0.0009765625
+#define SSM_MAX_ROBOT_SPEED_M_S 10.0
+#define SSM_MAX_VELOCITY_M_S 100.0
 #define SSM_REDUCED_SPEED_FRACTION 0.5
 
 #define SSM_NO_INDEX 0xFFFFFFFFu
@@ -132,7 +139,7 @@ typedef enum ssm_speed_policy {
 
 /* Fault flags (bit mask). All of these force STOP (REQ-KER-020). */
 #define SSM_FAULT_NONFINITE 0x0001u   /* NaN or infinity in the input */
-#define SSM_FAULT_RANGE 0x0002u       /* coordinate outside +-SSM_MAX_COORD_M */
+#define SSM_FAULT_RANGE 0x0002u       /* coordinate outside +-SSM_MAX_COORD_M, or a robot velocity too fast (REQ-KER-073) */
 #define SSM_FAULT_STALE_HUMAN 0x0004u /* human data older than max_human_age_s */
 #define SSM_FAULT_STALE_ROBOT 0x0008u /* robot data older than max_robot_age_s */
 #define SSM_FAULT_TIME 0x0010u        /* time backwards, out of order, or from the future */
@@ -200,6 +207,19 @@ typedef struct ssm_config {
      * (0, SSM_MAX_REACH_SPEED_M_S] and gap in (0, SSM_MAX_AGE_S]. */
     double reach_speed_m_s;
     double reach_gap_s;
+    /* REQ-KER-073: the robot's speed toward the person (iso15066 only). With
+     * directed_speed 1 and robot velocities in the input, a pair whose human
+     * keypoint is present uses column q of speed_s_p_dir_m when the robot
+     * keypoint's speed toward it is provably at most (q/8) speed_v_r_m_s:
+     * speed_s_p_dir_m[q][k] bounds S_p at level k with the robot's speed
+     * term S_r at that directed speed. Each entry in [0, SSM_MAX_OFFSET_M],
+     * non-decreasing in k and in q, and at most speed_s_p_m[k] (q = 8).
+     * speed_v_r_m_s is the table's v_r, in [SSM_MIN_ROBOT_SPEED_M_S,
+     * SSM_MAX_ROBOT_SPEED_M_S]. With directed_speed 0 these fields are 0. */
+    uint32_t directed_speed; /* 0 or 1 */
+    uint32_t reserved_dir;   /* set to 0 */
+    double speed_v_r_m_s;
+    double speed_s_p_dir_m[SSM_SPEED_DIRECTIONS][SSM_MAX_SPEED_LEVELS];
 } ssm_config;
 
 /* Which configuration field a validation error names. */
@@ -247,6 +267,9 @@ typedef enum ssm_field {
     SSM_FIELD_SPEED_S_P,        /* index = speed level */
     SSM_FIELD_REACH_SPEED,
     SSM_FIELD_REACH_GAP,
+    SSM_FIELD_DIRECTED_SPEED,
+    SSM_FIELD_SPEED_V_R,
+    SSM_FIELD_SPEED_S_P_DIR,    /* index = q * SSM_MAX_SPEED_LEVELS + level */
     SSM_FIELD_COUNT
 } ssm_field;
 
@@ -272,6 +295,8 @@ typedef enum ssm_reason {
     SSM_REASON_DECREASING,     /* below the previous speed level's S_p */
     SSM_REASON_NOT_ZERO,       /* must be 0 (paper speed policy, reachability bound off) */
     SSM_REASON_TOO_FEW,        /* count must be >= 2 */
+    SSM_REASON_TOO_SMALL,      /* below the documented minimum */
+    SSM_REASON_ABOVE_FASTER,   /* above the entry for a faster speed toward the person */
     SSM_REASON_COUNT
 } ssm_reason;
 
@@ -313,6 +338,14 @@ typedef struct ssm_robot_input {
     uint32_t n_keypoints; /* must equal the configuration's n_robot */
     int64_t capture_ns;   /* capture time of the robot data */
     ssm_vec3 kp[SSM_MAX_ROBOT_KEYPOINTS];
+    /* REQ-KER-073: 1 when v holds each keypoint's velocity (m/s, robot
+     * frame) at full commanded speed: at speed fraction s the keypoint moves
+     * at s v. 0: no velocities (the worst case v_r is used); other values
+     * are a fault. A velocity faster than the cell's speed_v_r_m_s, or a
+     * component beyond SSM_MAX_VELOCITY_M_S, is a range fault. */
+    uint32_t has_velocity;
+    uint32_t reserved;    /* set to 0 */
+    ssm_vec3 v[SSM_MAX_ROBOT_KEYPOINTS];
 } ssm_robot_input;
 
 /* ----------------------------------------------------------------- output */
@@ -436,6 +469,10 @@ typedef struct ssm_monitor {
     int64_t track_t_ns[SSM_MAX_PERSONS][SSM_MAX_HUMAN_TYPES];
     ssm_vec3 track_p[SSM_MAX_PERSONS][SSM_MAX_HUMAN_TYPES];
     ssm_chain chain;
+    /* REQ-KER-073 (proofs/coq/Directed.v): column q's test constant
+     * fl(v_r (q/8 - 2^-20)) and the velocity limit fl(fl(v_r^2)(1 - 2^-20)). */
+    double dir_w[SSM_SPEED_DIRECTIONS];
+    double dir_v2;
 } ssm_monitor;
 
 /* --------------------------------------------------------------- functions */

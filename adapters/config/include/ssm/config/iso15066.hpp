@@ -73,6 +73,9 @@ constexpr double kIsoMaxTime = 10.0;            // T_r, sensing_latency, T_s (al
 constexpr double kIsoMaxDistance = 10.0;        // stopping distances (also table), C, Z_d, Z_r, m
 constexpr double kIsoMinDeceleration = 0.01;    // m/s^2
 constexpr double kIsoMaxDeceleration = 1000.0;  // m/s^2
-std::vector<double> iso_speed_table(const IsoParams& p, unsigned n);
+// phi in [0, 1]: the robot's speed toward the person over v_r in the S_r
+// term only (REQ-KER-073, REQ-CFG-017): 1 is the undirected table, q/8 the
+// kernel's directed column q; the stopping terms stay at the full speed.
+std::vector<double> iso_speed_table(const IsoParams& p, unsigned n, double phi = 1.0);
 
 }  // namespace ssm::config

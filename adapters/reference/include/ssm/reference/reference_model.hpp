@@ -44,7 +44,11 @@ struct Tracks {
 // With `tracks` and the bound on (reach_speed_m_s > 0), a missing keypoint
 // seen within the gap is bounded by where it was seen, widened by the reach,
 // beside the skeleton bound: each pair takes the less severe of the two.
-Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r, const Tracks* tracks = nullptr);
+// directed_level >= 0 (decide_iso): present keypoints take the directed
+// column of that speed level when the robot's velocities are given
+// (REQ-KER-073), with phi computed exactly.
+Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r, const Tracks* tracks = nullptr,
+              int directed_level = -1);
 
 // The iso15066 speed policy's level from the data alone (REQ-KER-071): the
 // largest level k >= 1 whose thresholds (S_d with S_p = speed_s_p_m[k], in
