@@ -160,6 +160,26 @@ TEST(CellConfig, IsoSpeedPolicyFillsTheSpeedTable) {
     EXPECT_EQ(0u, pc.kernel->n_speed_levels);
 }
 
+// Verifies: REQ-CFG-017, REQ-KER-073
+TEST(CellConfig, DirectedSpeedFillsTheDirectedColumns) {
+    const std::string t = R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18"},
+      "robot":{"keypoints":[{"name":"tool","r_compen":0.05}]},
+      "separation":{"iso15066":{"v_h":1.6,"v_r":1.0,"T_r":0.1,"sensing_latency":0.05,"deceleration":2.0,
+                                "Z_d":0.05,"Z_r":0.01},
+                    "speed_policy":"iso15066","speed_levels":5,"directed_speed":true}})";
+    const CellConfig cc = parse_cell_config(t, "iso.json");
+    const ssm_config& k = *cc.kernel;
+    EXPECT_EQ(1u, k.directed_speed);
+    EXPECT_EQ(1.0, k.speed_v_r_m_s);
+    // Column q at level 4 (s = 1): 1.6 * 0.65 + 0.15 q/8 + 0.25 + 0.06.
+    for (unsigned q = 0; q < SSM_SPEED_DIRECTIONS; ++q)
+        EXPECT_NEAR(1.35 + 0.15 * q / 8.0 + 1e-9, k.speed_s_p_dir_m[q][4], 1e-12) << q;
+    EXPECT_EQ(SSM_OK, ssm_config_validate(&k, nullptr));
+    // Without the key: no directed columns.
+    const std::string off = std::string(t).replace(t.find(R"(,"directed_speed":true)"), 22, "");
+    EXPECT_EQ(0u, parse_cell_config(off, "off.json").kernel->directed_speed);
+}
+
 // Verifies: REQ-CFG-016
 TEST(CellConfig, ManufacturersStoppingTableAndItsRefusals) {
     const std::string base = R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18"},

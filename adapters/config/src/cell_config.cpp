@@ -589,7 +589,7 @@ private:
     void speed_policy(Obj& sep) {
         const bool iso = sep.choice("speed_policy", {"paper", "iso15066"}, "paper") == "iso15066";
         if (!iso) {
-            for (const char* key : {"speed_levels", "min_speed_fraction"})
+            for (const char* key : {"speed_levels", "min_speed_fraction", "directed_speed"})
                 if (sep.has(key))
                     sep.fail(key, show(sep.raw()[key]), "only with \"speed_policy\": \"iso15066\"");
             return;
@@ -608,6 +608,26 @@ private:
             prov_.set(SSM_FIELD_SPEED_S_P, i,
                       sep.at("iso15066") + " (derived S_p at speed level " + std::to_string(i) + ")",
                       num_str(table[i]));
+        }
+        if (sep.boolean_or("directed_speed", false))
+            directed_speed(sep, n);
+    }
+
+    // The robot's speed toward the person (REQ-CFG-017, REQ-KER-073): column q
+    // of the table with S_r at (q/8) of the speed; the kernel's v_r is the
+    // table's.
+    void directed_speed(Obj& sep, unsigned n) {
+        k().directed_speed = 1;
+        k().speed_v_r_m_s = cc_.iso_params->v_r;
+        for (unsigned q = 0; q < SSM_SPEED_DIRECTIONS; ++q) {
+            const std::vector<double> col = iso_speed_table(*cc_.iso_params, n, q / 8.0);
+            for (unsigned i = 0; i < n; ++i) {
+                k().speed_s_p_dir_m[q][i] = col[i];
+                prov_.set(SSM_FIELD_SPEED_S_P_DIR, q * SSM_MAX_SPEED_LEVELS + i,
+                          sep.at("directed_speed") + " (derived S_p at speed level " + std::to_string(i) +
+                              ", speed toward the person " + std::to_string(q) + "/8 of v_r)",
+                          num_str(col[i]));
+            }
         }
     }
 
