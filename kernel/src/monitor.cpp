@@ -903,7 +903,8 @@ uint32_t decide_iso(ssm_monitor& m, const RobotSoA& r, const ssm_human_input& hu
 
 // The deciding pair and its threshold: under the paper's policy S_d in STOP,
 // S_d_red otherwise; under iso15066 the threshold at the commanded level.
-void write_pair(const ssm_monitor& m, const Eval& e, ssm_decision& out) {
+void write_pair(const ssm_monitor& m, const Eval& e, const RobotSoA& r,
+                const ssm_human_input& human, ssm_decision& out) {
     if ((e.flags & SSM_FLAG_MISSING_UNBOUNDED) != 0u) {  // implies raw and commanded STOP
         out.has_pair = 1u;
         out.pair.person = e.unbounded_person;
@@ -918,8 +919,14 @@ void write_pair(const ssm_monitor& m, const Eval& e, ssm_decision& out) {
     double thr =
         m.mode == SSM_MODE_STOP ? m.s_d_m[t.robot][t.human] : m.s_d_red_m[t.robot][t.human];
     if (m.cfg.speed_policy == SSM_SPEED_ISO15066) {
-        thr = sep_level(m.cfg, t.human, t.robot, m.pair_extra_m[t.robot][t.human],
-                        m.cfg.speed_s_p_m[m.level]);
+        // The pair's own column when its keypoint is present (REQ-KER-073).
+        double sp = m.cfg.speed_s_p_m[m.level];
+        const ssm_human_keypoint& k = human.persons[t.person].kp[t.human];
+        if (r.has_v != 0u && present(k, m.cfg.min_confidence)) {
+            const uint32_t q = direction_of(m, r, t.robot, k.p.x_m, k.p.y_m, k.p.z_m);
+            sp = q < SSM_SPEED_DIRECTIONS ? m.cfg.speed_s_p_dir_m[q][m.level] : sp;
+        }
+        thr = sep_level(m.cfg, t.human, t.robot, m.pair_extra_m[t.robot][t.human], sp);
     }
     out.has_pair = 1u;
     out.flags |= t.reach ? SSM_FLAG_PAIR_REACH : 0u;
@@ -1007,7 +1014,7 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
     out.flags = e.flags | (m.pending != 0u ? SSM_FLAG_HOLDING : 0u) |
                 (m.latched_faults != 0u ? SSM_FLAG_LATCHED : 0u);
     out.speed_fraction = iso ? level_fraction(m.cfg, m.level) : speed_of(m.mode);
-    write_pair(m, e, out);
+    write_pair(m, e, r, human, out);
 }
 
 }  // namespace detail

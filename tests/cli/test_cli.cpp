@@ -427,6 +427,50 @@ TEST(Cli, MonitorJointFramesUseTheKernelForwardKinematics) {
     EXPECT_NE(std::string::npos, d[3]["problem"].get<std::string>().find("unknown joint"));
 }
 
+// Robot keypoint velocities in frames reach the kernel (a directed cell runs
+// faster while the tool moves away, as without velocities while it moves at
+// the person); bad velocities are bad frames or range faults.
+// Verifies: REQ-CFG-018, REQ-CFG-017, REQ-KER-073
+TEST(Cli, MonitorFrameVelocitiesReachTheDirectedCell) {
+    const fs::path cell = fs::temp_directory_path() / "ssm_test_directed.json";
+    std::ofstream(cell) << R"({"format":"ssm-cell/1","human":{"keypoints":"COCO18"},
+      "robot":{"keypoints":[{"name":"tool","r_compen":0.05}]},
+      "separation":{"iso15066":{"v_h":1.6,"v_r":1.0,"T_r":0.3,"deceleration":2.0},
+                    "speed_policy":"iso15066","speed_levels":11,"directed_speed":true},
+      "resume":{"hysteresis":0.0,"hold":0.0,"restart":"automatic"}})";
+    auto frame = [](double t, const json& velocities) {
+        json kp = json::object();
+        int i = 0;
+        for (const char* n : {"nose", "neck", "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist",
+                              "r_hip", "r_knee", "r_ankle", "l_hip", "l_knee", "l_ankle", "r_eye", "l_eye", "r_ear", "l_ear"})
+            kp[n] = {1.5, 0.0, 0.01 * i++, 0.9};
+        json robot = {{"keypoints", {{"tool", {0.0, 0.0, 0.0}}}}};
+        if (!velocities.is_null()) robot["velocities"] = velocities;
+        return json({{"t", t}, {"persons", json::array({{{"keypoints", kp}}})}, {"robot", robot}}).dump() + "\n";
+    };
+    const std::string in = frame(1.0, nullptr) + frame(1.1, {{"tool", {-0.99, 0.0, 0.0}}}) +
+                           frame(1.2, {{"tool", {0.99, 0.0, 0.0}}}) + frame(1.3, {{"tool", {1.0, 0.0, 0.0}}}) +
+                           frame(1.4, {{"tool", 1}}) + frame(1.5, {{"elbow", {0.0, 0.0, 0.0}}}) +
+                           frame(1.6, json::object());
+    const Result r = run({"monitor", cell.string()}, in);
+    ASSERT_EQ(0, r.rc) << r.err;
+    const auto d = lines(r.out);
+    ASSERT_EQ(7u, d.size());
+    const double none = d[0]["speed"].get<double>();
+    EXPECT_GT(none, 0.0);
+    EXPECT_GT(d[1]["speed"].get<double>(), none);  // moving away
+    EXPECT_EQ(none, d[2]["speed"].get<double>());  // moving at the person: the undirected table
+    EXPECT_EQ("RANGE", d[3]["faults"][0]);         // |v| = v_r is not provably below it
+    for (size_t k : {4u, 5u, 6u}) {
+        EXPECT_EQ("STOP", d[k]["mode"]) << k;
+        EXPECT_EQ("FRAME", d[k]["faults"].back()) << k;
+    }
+    EXPECT_NE(std::string::npos, d[4]["problem"].get<std::string>().find("/robot/velocities/tool"));
+    EXPECT_NE(std::string::npos, d[5]["problem"].get<std::string>().find("unknown robot keypoint"));
+    EXPECT_NE(std::string::npos, d[6]["problem"].get<std::string>().find("missing"));
+    fs::remove(cell);
+}
+
 // Verifies: REQ-PER-004
 TEST(Cli, CalibrateFromPairs) {
     const fs::path dir = fs::temp_directory_path();

@@ -1325,14 +1325,19 @@ struct Directed : Iso {
 TEST(DirectedSpeed, MovingAwayUsesTheSlowColumnMovingTowardTheUndirectedTable) {
     Directed f(directed_config());
     f.v = {-0.999, 0.0, 0.0};  // straight away from the person: phi = 0
-    EXPECT_EQ(1.0, f.at(0.6).speed_fraction);   // column 0: 0.55 < 0.6
+    const ssm_decision away = f.at(0.6);
+    EXPECT_EQ(1.0, away.speed_fraction);       // column 0: 0.55 < 0.6
+    EXPECT_NEAR(0.55, away.threshold_m, 1e-12);  // the pair's own column at the commanded level
+    EXPECT_NEAR(0.05, away.margin_m, 1e-12);
     EXPECT_EQ(0.5, f.at(0.46).speed_fraction);  // column 0 at level 2: 0.45
     f.v = {0.999, 0.0, 0.0};  // straight at the person: the undirected table
     EXPECT_EQ(0.5, f.at(0.6).speed_fraction);
     f.v = {0.0, 0.999, 0.0};  // across: phi = 0, column 0
     EXPECT_EQ(1.0, f.at(0.6).speed_fraction);
     f.has = 0u;  // no velocities: the undirected table
-    EXPECT_EQ(0.5, f.at(0.6).speed_fraction);
+    const ssm_decision none = f.at(0.6);
+    EXPECT_EQ(0.5, none.speed_fraction);
+    EXPECT_NEAR(0.55, none.threshold_m, 1e-12);  // S_p[2] = 0.4
 }
 
 // The column is the first whose test holds: at phi exactly 1/2 the test of

@@ -142,6 +142,42 @@ bool parse_robot_keypoints(const json& rj, const config::CellConfig& cc, Frame& 
     return true;
 }
 
+// Implements: REQ-CFG-018. Optional velocities of every robot keypoint at
+// full commanded speed, [vx, vy, vz] m/s in the robot frame (REQ-KER-073):
+// with them the kernel may use the robot's speed toward each person.
+bool parse_robot_velocities(const json& rj, const config::CellConfig& cc, Frame& f, std::string& problem) {
+    if (!rj.contains("velocities"))
+        return true;
+    if (rj.contains("joints")) {
+        problem = "/robot/velocities: only with keypoints (the kernel does not differentiate its FK)";
+        return false;
+    }
+    const json& vj = rj["velocities"];
+    if (!vj.is_object()) {
+        problem = "/robot/velocities: must be an object of [vx, vy, vz] (m/s) by robot keypoint";
+        return false;
+    }
+    for (auto it = vj.begin(); it != vj.end(); ++it) {
+        if (cc.robot_index(it.key()) < 0) {
+            problem = "/robot/velocities/" + it.key() + ": unknown robot keypoint";
+            return false;
+        }
+    }
+    for (size_t k = 0; k < cc.robot.size(); ++k) {
+        const std::string where = "/robot/velocities/" + cc.robot[k];
+        if (!vj.contains(cc.robot[k])) {
+            problem = where + ": missing (every robot keypoint's velocity is required)";
+            return false;
+        }
+        double v[3];
+        if (!numbers(vj[cc.robot[k]], 3, v, where, "[vx, vy, vz] (m/s)", problem))
+            return false;
+        f.robot->v[k] = ssm_vec3{v[0], v[1], v[2]};
+    }
+    f.robot->has_velocity = 1u;
+    return true;
+}
+
 // The robot: its capture time, then joint values or keypoints.
 bool parse_robot(const json& j, const config::CellConfig& cc, Frame& f, double tv, double& rt, std::string& problem) {
     if (!j.contains("robot") || !j["robot"].is_object()) {
@@ -149,7 +185,7 @@ bool parse_robot(const json& j, const config::CellConfig& cc, Frame& f, double t
         return false;
     }
     const json& rj = j["robot"];
-    if (!only_keys(rj, {"t", "keypoints", "joints"}, problem, "/robot"))
+    if (!only_keys(rj, {"t", "keypoints", "joints", "velocities"}, problem, "/robot"))
         return false;
     rt = tv;
     if (rj.contains("t") && !number(rj["t"], rt)) {
@@ -163,6 +199,8 @@ bool parse_robot(const json& j, const config::CellConfig& cc, Frame& f, double t
     f.robot->capture_ns = f.robot_ns;
     f.use_joints = rj.contains("joints");
     f.robot->n_keypoints = uint32_t(cc.robot.size());
+    if (!parse_robot_velocities(rj, cc, f, problem))
+        return false;
     return f.use_joints ? parse_joints(rj, cc, f, problem) : parse_robot_keypoints(rj, cc, f, problem);
 }
 
