@@ -4,7 +4,9 @@
 // every capacity (8 x 32 x 64, 16384 pairs, all present); BM_WorstCaseStep(Iso):
 // the capacities with keypoints missing, hysteresis and FK (below);
 // BM_KernelStepIso is the same step under the iso15066 speed policy (21
-// levels, spec/iso15066.md): its extra binary search over the levels.
+// levels, spec/iso15066.md): its extra binary search over the levels;
+// BM_KernelStepIsoDirected adds robot keypoint velocities and the directed
+// columns (REQ-KER-073): a column test per present pair and pass.
 // BM_BareLoopV3 / BM_BareLoopBase: the reference of issue #18, the mode alone
 // from squared thresholds (bare_loop.hpp), for x86-64-v3 and for the baseline
 // ISA. tools/bench_ratios.py runs this binary and prints every kernel case as
@@ -28,7 +30,7 @@ struct Case {
     std::unique_ptr<ssm_human_input> h = std::make_unique<ssm_human_input>();
     std::unique_ptr<ssm_robot_input> r = std::make_unique<ssm_robot_input>();
     std::vector<double> sd, sr;
-    Case(unsigned persons, unsigned types, unsigned robots, bool iso = false) {
+    Case(unsigned persons, unsigned types, unsigned robots, bool iso = false, bool directed = false) {
         ssm_config_init(cfg.get());
         cfg->n_human = types;
         cfg->n_robot = robots;
@@ -46,6 +48,12 @@ struct Case {
             cfg->n_speed_levels = 21;
             for (unsigned k = 0; k < 21; ++k) cfg->speed_s_p_m[k] = 0.05 + 0.01 * k;
         }
+        if (directed) {
+            cfg->directed_speed = 1;
+            cfg->speed_v_r_m_s = 1.0;
+            for (unsigned q = 0; q < SSM_SPEED_DIRECTIONS; ++q)
+                for (unsigned k = 0; k < 21; ++k) cfg->speed_s_p_dir_m[q][k] = cfg->speed_s_p_m[k] * (q + 1) / 9.0;
+        }
         if (ssm_monitor_init(mon.get(), cfg.get(), nullptr) != SSM_OK) std::abort();
         std::memset(h.get(), 0, sizeof *h);
         std::memset(r.get(), 0, sizeof *r);
@@ -60,6 +68,13 @@ struct Case {
             for (unsigned i = 0; i < types; ++i)
                 h->persons[p].kp[i] = {{pos(g) + out, pos(g), pos(g)}, 0.9, 1, 0};
         for (unsigned j = 0; j < robots; ++j) r->kp[j] = {pos(g) * 0.3, pos(g) * 0.3, pos(g) * 0.3};
+        if (directed) {  // half of v_r in random directions
+            r->has_velocity = 1;
+            for (unsigned j = 0; j < robots; ++j) {
+                const double x = pos(g), y = pos(g), z = pos(g), n = std::sqrt(x * x + y * y + z * z) + 1e-9;
+                r->v[j] = {0.5 * x / n, 0.5 * y / n, 0.5 * z / n};
+            }
+        }
         sd.resize(size_t{types} * robots);
         sr.resize(sd.size());
         if (ssm_separation_matrices(cfg.get(), nullptr, sd.data(), sr.data(), sd.size(), nullptr) != SSM_OK)
@@ -67,8 +82,8 @@ struct Case {
     }
 };
 
-void kernel_step(benchmark::State& st, bool iso) {
-    Case c(unsigned(st.range(0)), unsigned(st.range(1)), unsigned(st.range(2)), iso);
+void kernel_step(benchmark::State& st, bool iso, bool directed = false) {
+    Case c(unsigned(st.range(0)), unsigned(st.range(1)), unsigned(st.range(2)), iso, directed);
     ssm_decision d;
     d.struct_size = sizeof d;
     int64_t t = 1000;
@@ -83,6 +98,7 @@ void kernel_step(benchmark::State& st, bool iso) {
 }
 void BM_KernelStep(benchmark::State& st) { kernel_step(st, false); }
 void BM_KernelStepIso(benchmark::State& st) { kernel_step(st, true); }
+void BM_KernelStepIsoDirected(benchmark::State& st) { kernel_step(st, true, true); }
 
 // Baseline: the obvious loop, sqrt per pair, min margin and mode, no checks.
 void BM_ScalarSqrtBaseline(benchmark::State& st) {
@@ -337,6 +353,7 @@ BENCHMARK(BM_WorstCaseStepIso);
 #define SSM_CASES ->Args({1, 18, 3})->Args({1, 25, 16})->Args({8, 25, 32})->Args({8, 32, 64})
 BENCHMARK(BM_KernelStep) SSM_CASES;
 BENCHMARK(BM_KernelStepIso) SSM_CASES;
+BENCHMARK(BM_KernelStepIsoDirected) SSM_CASES;
 BENCHMARK(BM_ScalarSqrtBaseline) SSM_CASES;
 BENCHMARK(BM_BareLoopV3) SSM_CASES;
 BENCHMARK(BM_BareLoopBase) SSM_CASES;

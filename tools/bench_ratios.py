@@ -20,7 +20,8 @@ CASES = ["1/18/3", "1/25/16", "8/25/32", "8/32/64"]
 # pairs) with every other keypoint missing, hysteresis and hold active, the
 # robot through the kernel's FK; reported as ratios to the 8/32/64 references.
 WORST = {"worst": "BM_WorstCaseStep", "worst_iso": "BM_WorstCaseStepIso"}
-NAMES = {"kernel": "BM_KernelStep", "iso": "BM_KernelStepIso", "scalar": "BM_ScalarSqrtBaseline",
+NAMES = {"kernel": "BM_KernelStep", "iso": "BM_KernelStepIso", "directed": "BM_KernelStepIsoDirected",
+         "scalar": "BM_ScalarSqrtBaseline",
          "bare_v3": "BM_BareLoopV3", "bare_base": "BM_BareLoopBase"}
 
 
@@ -69,17 +70,18 @@ def main():
     spread = {k: (min(v), max(v)) for k, v in times.items()}
     rows = []
     print(f"{'case (persons/types/robots)':<28}{'kernel ns':>12}{'bare v3':>10}{'kernel/v3':>11}{'kernel-v3':>11}"
-          f"{'bare base':>11}{'scalar':>10}{'scalar/kernel':>15}{'iso/kernel':>12}")
+          f"{'bare base':>11}{'scalar':>10}{'scalar/kernel':>15}{'iso/kernel':>12}{'directed/iso':>14}")
     for case in CASES:
         g = {k: med[(n, case)] for k, n in NAMES.items()}
         row = dict(case=case, **{k + "_ns": v for k, v in g.items()},
                    kernel_spread_ns=spread[(NAMES["kernel"], case)],
                    kernel_over_bare_v3=g["kernel"] / g["bare_v3"], kernel_minus_bare_v3_ns=g["kernel"] - g["bare_v3"],
-                   scalar_over_kernel=g["scalar"] / g["kernel"], iso_over_kernel=g["iso"] / g["kernel"])
+                   scalar_over_kernel=g["scalar"] / g["kernel"], iso_over_kernel=g["iso"] / g["kernel"],
+                   directed_over_iso=g["directed"] / g["iso"])
         rows.append(row)
         print(f"{case:<28}{g['kernel']:>12.1f}{g['bare_v3']:>10.1f}{row['kernel_over_bare_v3']:>10.2f}x"
               f"{row['kernel_minus_bare_v3_ns']:>10.1f} {g['bare_base']:>10.1f}{g['scalar']:>10.1f}"
-              f"{row['scalar_over_kernel']:>14.2f}x{row['iso_over_kernel']:>11.2f}x")
+              f"{row['scalar_over_kernel']:>14.2f}x{row['iso_over_kernel']:>11.2f}x{row['directed_over_iso']:>13.2f}x")
     by = {r["case"]: r for r in rows}
     worst_rows = worst_table(med, spread)
     targets = [

@@ -86,6 +86,21 @@ TEST(ConfigValidation, DirectedSpeedFieldsAreChecked) {
     refused([](ssm_config& c) { c.directed_speed = 0; }, SSM_FIELD_SPEED_V_R, SSM_NO_INDEX, SSM_REASON_NOT_ZERO);
     refused([](ssm_config& c) { c.directed_speed = 0; c.speed_v_r_m_s = 0.0; }, SSM_FIELD_SPEED_S_P_DIR, 0u,
             SSM_REASON_NOT_ZERO);
+    refused([](ssm_config& c) {
+        c.directed_speed = 0; c.speed_v_r_m_s = 0.0;
+        for (auto& col : c.speed_s_p_dir_m) for (double& x : col) x = 0.0;
+        c.speed_s_p_dir_m[3][2] = 0.5;
+    }, SSM_FIELD_SPEED_S_P_DIR, 3 * L + 2, SSM_REASON_NOT_ZERO);
+    {
+        ssm_config c = paper_config('A');
+        directed(c);
+        c.speed_policy = SSM_SPEED_PAPER;
+        c.n_speed_levels = 0;
+        ssm_config_error e;
+        ssm_config_error_init(&e);
+        EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_config_validate(&c, &e));
+        EXPECT_EQ(1.0, e.value);  // the directed_speed value
+    }
     refused([](ssm_config& c) { c.speed_v_r_m_s = 0.0; }, SSM_FIELD_SPEED_V_R, SSM_NO_INDEX, SSM_REASON_NOT_POSITIVE);
     refused([](ssm_config& c) { c.speed_v_r_m_s = std::nextafter(SSM_MIN_ROBOT_SPEED_M_S, 0.0); }, SSM_FIELD_SPEED_V_R,
             SSM_NO_INDEX, SSM_REASON_TOO_SMALL);
@@ -97,6 +112,9 @@ TEST(ConfigValidation, DirectedSpeedFieldsAreChecked) {
             3 * L + 1, SSM_REASON_ABOVE_FASTER);
     refused([](ssm_config& c) { c.speed_s_p_dir_m[7][2] = c.speed_s_p_m[2] + 1e-12; }, SSM_FIELD_SPEED_S_P_DIR,
             7 * L + 2, SSM_REASON_ABOVE_FASTER);
+    refused([](ssm_config& c) { c.speed_s_p_dir_m[6][1] = c.speed_s_p_dir_m[7][1] + 1e-12; }, SSM_FIELD_SPEED_S_P_DIR,
+            6 * L + 1, SSM_REASON_ABOVE_FASTER);
+    refused([](ssm_config& c) { c.speed_s_p_dir_m[0][1] = 0.0; }, SSM_FIELD_SPEED_S_P_DIR, 1u, SSM_REASON_DECREASING);
     refused([](ssm_config& c) { c.speed_s_p_dir_m[0][0] = -0.0 - 1e-300; }, SSM_FIELD_SPEED_S_P_DIR, 0u,
             SSM_REASON_NEGATIVE);
     // The limits themselves pass.

@@ -1332,8 +1332,10 @@ TEST(DirectedSpeed, MovingAwayUsesTheSlowColumnMovingTowardTheUndirectedTable) {
     EXPECT_EQ(0.5, f.at(0.46).speed_fraction);  // column 0 at level 2: 0.45
     f.v = {0.999, 0.0, 0.0};  // straight at the person: the undirected table
     EXPECT_EQ(0.5, f.at(0.6).speed_fraction);
-    f.v = {0.0, 0.999, 0.0};  // across: phi = 0, column 0
-    EXPECT_EQ(1.0, f.at(0.6).speed_fraction);
+    f.v = {0.0, 0.999, 0.0};  // across: phi = 0, not provably below it: column 1
+    const ssm_decision across = f.at(0.6);
+    EXPECT_EQ(1.0, across.speed_fraction);
+    EXPECT_NEAR(0.575, across.threshold_m, 1e-12);  // column 1 at level 4
     f.has = 0u;  // no velocities: the undirected table
     const ssm_decision none = f.at(0.6);
     EXPECT_EQ(0.5, none.speed_fraction);
@@ -1410,6 +1412,106 @@ TEST(DirectedSpeed, CoincidentKeypointsUseTheUndirectedTable) {
     EXPECT_EQ(0.0, d.speed_fraction);
 }
 
+// The comparisons at their exact edges: the column test at equality (a
+// speed exactly at column 7's constant takes column 7), the distance guard
+// at exactly 2^-20 m, and the velocity check at fl(|v|^2) equal to its limit.
+// Verifies: REQ-KER-073
+TEST(DirectedSpeed, TheTestsHoldAtTheirExactEdges) {
+    {
+        Directed f(directed_config());
+        f.v = {0.875 - 0x1p-20, 0.0, 0.0};  // a = fl(w_7 l) exactly at d = 0.625 (l = 0.625)
+        const ssm_decision d = f.at(0.625);
+        EXPECT_EQ(0.5, d.speed_fraction);
+        EXPECT_NEAR(0.15 + (0.4 - 0.2 * (1.0 / 8.0) * 0.5), d.threshold_m, 1e-12);  // column 7, not the table
+    }
+    {
+        ssm_config c = directed_config();
+        for (unsigned q = 0; q < SSM_SPEED_DIRECTIONS; ++q) c.speed_s_p_dir_m[q][0] = 0.1;  // level 0 differs
+        Directed f(c);
+        f.v = {-0.999, 0.0, 0.0};
+        EXPECT_NEAR(0.25, f.at(0x1p-20).threshold_m, 1e-12);   // d2 = 2^-40 exactly: directed
+        EXPECT_NEAR(0.35, f.at(0x1p-21).threshold_m, 1e-12);   // closer: the undirected table
+    }
+    {
+        ssm_config c = directed_config();
+        c.speed_v_r_m_s = 0.7500003576281244;  // fl(fl(v_r^2) (1 - 2^-20)) = 0.5625 exactly
+        Directed f(c);
+        f.v = {0.75, 0.0, 0.0};  // fl(|v|^2) = 0.5625
+        EXPECT_EQ(0u, f.at(5.0).faults);
+        f.v = {std::nextafter(0.75, 1.0), 0.0, 0.0};
+        EXPECT_EQ(uint32_t(SSM_FAULT_RANGE), f.at(5.0).faults);
+    }
+}
+
+// Velocity slots past n_robot are not read; every robot keypoint's column
+// at full capacity.
+// Verifies: REQ-KER-073
+TEST(DirectedSpeed, OnlyTheConfiguredKeypointsVelocitiesAreRead) {
+    Directed f(directed_config());
+    ssm_human_input h = empty_human(f.t += 50 * kMs);
+    h.n_persons = 1;
+    h.persons[0].kp[0] = ssm_human_keypoint{{0.6, 0.0, 0.0}, 0.9, 1u, 0u};
+    h.persons[0].kp[1] = ssm_human_keypoint{{1.6, 0.0, 0.0}, 0.9, 1u, 0u};
+    ssm_robot_input r = robot_at(f.t, 1, 0, 0, 0);
+    r.has_velocity = 1u;
+    r.v[0] = {-0.999, 0.0, 0.0};
+    r.v[1] = {kNaN, 1e9, 0.0};  // past n_robot
+    ssm_decision out = blank_decision();
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &out));
+    EXPECT_EQ(0u, out.faults);
+    EXPECT_EQ(1.0, out.speed_fraction);
+}
+
+// Verifies: REQ-KER-073
+TEST(DirectedSpeed, EveryRobotKeypointAtCapacityTakesItsOwnColumn) {
+    ssm_config c = directed_config();
+    c.n_robot = SSM_MAX_ROBOT_KEYPOINTS;
+    for (uint32_t j = 0; j < c.n_robot; ++j) c.r_s_m[j] = 0.05;
+    Directed f(c);
+    ssm_human_input h = empty_human(f.t += 50 * kMs);
+    h.n_persons = 1;
+    h.persons[0].kp[0] = ssm_human_keypoint{{0.6, 0.0, 0.0}, 0.9, 1u, 0u};
+    h.persons[0].kp[1] = ssm_human_keypoint{{1.6, 0.0, 0.0}, 0.9, 1u, 0u};
+    ssm_robot_input r = robot_at(f.t, SSM_MAX_ROBOT_KEYPOINTS, 0, 0, 0);
+    r.has_velocity = 1u;
+    for (uint32_t j = 0; j < c.n_robot; ++j) {
+        r.kp[j] = {0.0, 0.0, 0.0};
+        r.v[j] = {-0.999, 0.0, 0.0};
+    }
+    ssm_decision out = blank_decision();
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &out));
+    EXPECT_EQ(1.0, out.speed_fraction);
+    r.v[SSM_MAX_ROBOT_KEYPOINTS - 1] = {0.999, 0.0, 0.0};  // the last one moves at the person
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t += 50 * kMs, &out));
+    EXPECT_EQ(0.5, out.speed_fraction);
+}
+
+// The column of a direction off the axes: the distance sums all three
+// components. The keypoint at d = (0.36, 0.48, 0.64), |d|^2 = 0.7696; the
+// robot moving along d at 0.999 v_r: the undirected table; moving along
+// (0.36, 0.48, 0) / |d| (speed 0.684 m/s): phi = 0.36 / 0.7696 = 0.468,
+// column 4, whose level 4 threshold is 0.65 (0.675 for column 5).
+// Verifies: REQ-KER-073
+TEST(DirectedSpeed, ADiagonalDirectionUsesTheFullDistance) {
+    Directed f(directed_config());
+    auto at_diag = [&](const ssm_vec3& v) {
+        f.v = v;
+        f.t += 50 * kMs;
+        ssm_human_input h = empty_human(f.t);
+        h.n_persons = 1;
+        h.persons[0].kp[0] = ssm_human_keypoint{{0.36, 0.48, 0.64}, 0.9, 1u, 0u};
+        h.persons[0].kp[1] = ssm_human_keypoint{{3.0, 3.0, 3.0}, 0.9, 1u, 0u};
+        return f.step(h);
+    };
+    const double n = std::sqrt(0.7696);
+    const ssm_decision at = at_diag({0.999 * 0.36 / n, 0.999 * 0.48 / n, 0.999 * 0.64 / n});
+    EXPECT_EQ(1.0, at.speed_fraction);  // 0.877 > 0.75
+    EXPECT_NEAR(0.75, at.threshold_m, 1e-12);
+    const ssm_decision xy = at_diag({0.36 / n, 0.48 / n, 0.0});
+    EXPECT_EQ(1.0, xy.speed_fraction);
+    EXPECT_NEAR(0.65, xy.threshold_m, 1e-12);
+}
+
 // A cell without directed speed ignores velocities (checked for finiteness
 // and range only): its decisions are those without them.
 // Verifies: REQ-KER-073
@@ -1420,6 +1522,10 @@ TEST(DirectedSpeed, UndirectedCellsIgnoreVelocities) {
     EXPECT_EQ(0u, f.at(0.6).faults);
     f.v = {0.0, 150.0, 0.0};
     EXPECT_EQ(uint32_t(SSM_FAULT_RANGE), f.at(0.6).faults);
+    for (const ssm_vec3& v : {ssm_vec3{100.0, 0.0, 0.0}, ssm_vec3{0.0, -100.0, 0.0}, ssm_vec3{0.0, 0.0, 100.0}}) {
+        f.v = v;  // each component's limit itself passes
+        EXPECT_EQ(0u, f.at(0.6).faults) << v.x_m << " " << v.y_m << " " << v.z_m;
+    }
 }
 
 // ---- The reachability bound for missing keypoints of tracked persons
