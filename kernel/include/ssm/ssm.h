@@ -341,8 +341,11 @@ typedef struct ssm_robot_input {
     /* REQ-KER-073: 1 when v holds each keypoint's velocity (m/s, robot
      * frame) at full commanded speed: at speed fraction s the keypoint moves
      * at s v. 0: no velocities (the worst case v_r is used); other values
-     * are a fault. A velocity faster than the cell's speed_v_r_m_s, or a
-     * component beyond SSM_MAX_VELOCITY_M_S, is a range fault. */
+     * are an input fault. A non-finite component is a NONFINITE fault; a
+     * component beyond SSM_MAX_VELOCITY_M_S, or (directed-speed cells) a
+     * velocity not provably below speed_v_r_m_s (fl(|v|^2) above
+     * fl(fl(v_r^2)(1 - 2^-20)), i.e. within about 2^-21 of v_r or faster),
+     * a RANGE fault. */
     uint32_t has_velocity;
     uint32_t reserved;    /* set to 0 */
     ssm_vec3 v[SSM_MAX_ROBOT_KEYPOINTS];
