@@ -1405,11 +1405,14 @@ TEST(DirectedSpeed, BadVelocitiesAreFaults) {
 // the distance); the pair is inside every level's threshold anyway.
 // Verifies: REQ-KER-073
 TEST(DirectedSpeed, CoincidentKeypointsUseTheUndirectedTable) {
-    Directed f(directed_config());
+    ssm_config c = directed_config();
+    for (unsigned q = 0; q < SSM_SPEED_DIRECTIONS; ++q) c.speed_s_p_dir_m[q][0] = 0.1;  // level 0 differs
+    Directed f(c);
     f.v = {-0.999, 0.0, 0.0};
     const ssm_decision d = f.at(1e-7);
     EXPECT_EQ(0u, d.faults);
     EXPECT_EQ(0.0, d.speed_fraction);
+    EXPECT_NEAR(0.35, d.threshold_m, 1e-12);  // the undirected level 0, not column 0's 0.25
 }
 
 // The comparisons at their exact edges: the column test at equality (a
