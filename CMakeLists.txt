@@ -18,6 +18,11 @@ option(SSM_BUILD_ADAPTERS "Build the adapters and the ssm command" ON)
 option(SSM_SANITIZE "Build everything (except the kernel audit objects) with ASan+UBSan" OFF)
 option(SSM_COVERAGE "Instrument the kernel and the tests for gcov" OFF)
 option(SSM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# Implements: REQ-KER-074
+set(SSM_KERNEL_ARCH "" CACHE STRING "Instruction set of the kernel: empty (the compiler's baseline, default) or x86-64-v3")
+if(NOT SSM_KERNEL_ARCH STREQUAL "" AND NOT SSM_KERNEL_ARCH STREQUAL "x86-64-v3")
+  message(FATAL_ERROR "SSM_KERNEL_ARCH=${SSM_KERNEL_ARCH}: only x86-64-v3 (or empty, the baseline) is built and tested")
+endif()
 option(SSM_WITH_REALSENSE "Live capture through librealsense2 (not a Debian package: scripts/build_librealsense.sh)" OFF)
 
 if(SSM_FUZZ)
@@ -62,7 +67,7 @@ file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/build_info.json CONTENT "{
  \"build_type\": \"${CMAKE_BUILD_TYPE}\",
  \"cxx_compiler\": {\"id\": \"${CMAKE_CXX_COMPILER_ID}\", \"version\": \"${CMAKE_CXX_COMPILER_VERSION}\", \"path\": \"${CMAKE_CXX_COMPILER}\"},
  \"c_compiler\": {\"id\": \"${CMAKE_C_COMPILER_ID}\", \"version\": \"${CMAKE_C_COMPILER_VERSION}\"},
- \"options\": {\"SSM_SANITIZE\": \"${SSM_SANITIZE}\", \"SSM_COVERAGE\": \"${SSM_COVERAGE}\", \"SSM_FUZZ\": \"${SSM_FUZZ}\", \"SSM_BUILD_TESTS\": \"${SSM_BUILD_TESTS}\"},
+ \"options\": {\"SSM_SANITIZE\": \"${SSM_SANITIZE}\", \"SSM_COVERAGE\": \"${SSM_COVERAGE}\", \"SSM_FUZZ\": \"${SSM_FUZZ}\", \"SSM_BUILD_TESTS\": \"${SSM_BUILD_TESTS}\", \"SSM_KERNEL_ARCH\": \"${SSM_KERNEL_ARCH}\"},
  \"kernel_compile_flags\": \"$<JOIN:$<TARGET_PROPERTY:ssm_kernel,COMPILE_OPTIONS>, > ${_ssm_kernel_flags}\",
  \"kernel_compile_definitions\": \"$<JOIN:$<TARGET_PROPERTY:ssm_kernel,COMPILE_DEFINITIONS>, >\",
  \"kernel_library\": \"$<TARGET_FILE:ssm_kernel>\"

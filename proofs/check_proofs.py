@@ -255,7 +255,7 @@ CONSTANTS = {"M": "SSM_SQUARED_MARGIN_M2", "m": "kIsoTableMargin"}
 # expression, {C text: Gappa name}, Gappa files, Gappa name, Gappa names
 # inlined into it before comparing).
 XY = [("hx", "hx"), ("hy", "hy"), ("hz", "hz"), ("rx", "rx"), ("ry", "ry"), ("rz", "rz")]
-XYV = [("load2(h.x + i)", "hx"), ("load2(h.y + i)", "hy"), ("load2(h.z + i)", "hz"), ("rx", "rx"),
+XYV = [("loadv(h.x + i)", "hx"), ("loadv(h.y + i)", "hy"), ("loadv(h.z + i)", "hz"), ("rx", "rx"),
        ("ry", "ry"), ("rz", "rz")]
 DIST = ("decision.g", "squared_distance.g")
 THR = ("decision.g", "squared_threshold.g")
@@ -267,10 +267,12 @@ TIES = [
     ("kernel/src/monitor.cpp", r"const double dy = (hy - ry);", XY, DIST, "dy", ()),
     ("kernel/src/monitor.cpp", r"const double dz = (hz - rz);", XY, DIST, "dz", ()),
     ("kernel/src/monitor.cpp", r"return (dx \* dx \+ dy \* dy \+ dz \* dz);", [], DIST, "d2", ()),
-    ("kernel/src/monitor.cpp", r"const v2d dx = (load2\(h\.x \+ i\) - rx);", XYV, DIST, "dx", ()),
-    ("kernel/src/monitor.cpp", r"const v2d dy = (load2\(h\.y \+ i\) - ry);", XYV, DIST, "dy", ()),
-    ("kernel/src/monitor.cpp", r"const v2d dz = (load2\(h\.z \+ i\) - rz);", XYV, DIST, "dz", ()),
-    ("kernel/src/monitor.cpp", r"const v2d d2 = (dx \* dx \+ dy \* dy \+ dz \* dz);", [], DIST, "d2", ()),
+    # Every vector distance of the kernel, whatever it is now (a second pass
+    # that computed its own would be tied too).
+    ("kernel/src/monitor.cpp", r"const vd dx = ([^;]*);", XYV, DIST, "dx", ()),
+    ("kernel/src/monitor.cpp", r"const vd dy = ([^;]*);", XYV, DIST, "dy", ()),
+    ("kernel/src/monitor.cpp", r"const vd dz = ([^;]*);", XYV, DIST, "dz", ()),
+    ("kernel/src/monitor.cpp", r"const vd d2 = ([^;]*);", [], DIST, "d2", ()),
     ("kernel/src/internal.hpp", r"inline double sep_g\([^)]*\) \{\s*return ([^;]*);",
      [("c.h_s_m[i]", "hs"), ("c.s_p_m", "sp"), ("c.r_s_m[j]", "rs"), ("extra", "ex")], THR, "sg", ()),
     ("kernel/src/internal.hpp", r"inline double sep_d\([^)]*\) \{\s*return ([^;]*);",
@@ -351,10 +353,10 @@ NEEDLES = [
     ("kernel/src/monitor.cpp", "const double a2 = dist2_alt(h, i, r.x[j], r.y[j], r.z[j]);"),
     ("kernel/src/monitor.cpp", "return dist2_of(h.x[i], h.y[i], h.z[i], rx, ry, rz);"),
     ("kernel/src/monitor.cpp", "return dist2_of(h.ax[i], h.ay[i], h.az[i], rx, ry, rz);"),
-    ("kernel/src/monitor.cpp", "stop |= d2 <= load2(td2 + i);"),
-    ("kernel/src/monitor.cpp", "red |= d2 <= load2(tr2 + i);"),
-    ("kernel/src/monitor.cpp", "stop_h |= d2 <= load2(tdh2 + i);"),
-    ("kernel/src/monitor.cpp", "red_h |= d2 <= load2(trh2 + i);"),
+    ("kernel/src/monitor.cpp", "stop |= d2 <= loadv(td2 + i);"),
+    ("kernel/src/monitor.cpp", "red |= d2 <= loadv(tr2 + i);"),
+    ("kernel/src/monitor.cpp", "stop_h |= d2 <= loadv(tdh2 + i);"),
+    ("kernel/src/monitor.cpp", "red_h |= d2 <= loadv(trh2 + i);"),
     ("kernel/src/monitor.cpp", "mon->s_d2[j][i] = inflate_sq(td);"),
     ("kernel/src/monitor.cpp", "mon->s_d_red2[j][i] = inflate_sq(tr);"),
     ("kernel/src/monitor.cpp", "const double hys = m.cfg.hysteresis_m;"),
@@ -568,37 +570,43 @@ def check_hypotheses(name, defs, seen, fixes, free, c, res):
 
 
 def check_ties(root, parsed, sources, res):
-    """The proofs' expressions against the kernel source's, after the name mapping."""
+    """The proofs' expressions against the kernel source's, after the name
+    mapping: every place the pattern matches (the same expression written in
+    two passes is tied twice)."""
     for kfile, pattern, mapping, gfiles, gname, inl in TIES:
         src = sources.setdefault(kfile, open(os.path.join(root, kfile)).read())
-        m = re.search(pattern, src)
-        if not m:
+        found = list(re.finditer(pattern, src))
+        if not found:
             problems.append(f"kernel no longer computes as the proof models: no match for /{pattern}/ in {kfile}")
+        for m in found:
+            tie_one(m.group(1), kfile, mapping, gfiles, gname, inl, parsed, res)
+
+
+def tie_one(ctext, kfile, mapping, gfiles, gname, inl, parsed, res):
+    """One kernel expression against its definition in each Gappa file."""
+    for k, v in sorted(mapping, key=lambda kv: -len(kv[0])):
+        ctext = ctext.replace(k, "\x00" + v + "\x00")
+    ctext = ctext.replace("\x00", " ")
+    try:
+        kexpr = parse(ctext)
+    except ValueError as e:
+        problems.append(f"{kfile}: cannot read the kernel expression for `{gname}`: {e}")
+        return
+    for gfile in gfiles:
+        defs = parsed.get(gfile)
+        if defs is None or gname not in defs:
+            problems.append(f"gappa {gfile}: no definition of `{gname}` (tied to {kfile})")
             continue
-        ctext = m.group(1)
-        for k, v in sorted(mapping, key=lambda kv: -len(kv[0])):
-            ctext = ctext.replace(k, "\x00" + v + "\x00")
-        ctext = ctext.replace("\x00", " ")
+        res["expressions_checked"] += 1
         try:
-            kexpr = parse(ctext)
+            gexpr = inline(parse(defs[gname]), {k: parse(v) for k, v in defs.items()}, inl)
         except ValueError as e:
-            problems.append(f"{kfile}: cannot read the kernel expression for `{gname}`: {e}")
+            problems.append(f"gappa {gfile}: cannot read `{gname}`: {e}")
             continue
-        for gfile in gfiles:
-            defs = parsed.get(gfile)
-            if defs is None or gname not in defs:
-                problems.append(f"gappa {gfile}: no definition of `{gname}` (tied to {kfile})")
-                continue
-            res["expressions_checked"] += 1
-            try:
-                gexpr = inline(parse(defs[gname]), {k: parse(v) for k, v in defs.items()}, inl)
-            except ValueError as e:
-                problems.append(f"gappa {gfile}: cannot read `{gname}`: {e}")
-                continue
-            gplain = strip_rnd(gexpr, gname, f"gappa {gfile}")
-            if gplain != kexpr:
-                problems.append(f"expression `{gname}`: proof {gfile} computes {show(gplain)}, "
-                                f"kernel {kfile} computes {show(kexpr)}")
+        gplain = strip_rnd(gexpr, gname, f"gappa {gfile}")
+        if gplain != kexpr:
+            problems.append(f"expression `{gname}`: proof {gfile} computes {show(gplain)}, "
+                            f"kernel {kfile} computes {show(kexpr)}")
 
 
 def check_static(root):
@@ -663,8 +671,8 @@ STATIC_MUTANTS = [
      "unrounded"),
     ("proof margin differs from the kernel", "proofs/gappa/squared_threshold.g", "M = 0x1p-30;", "M = 0x1p-29;",
      "constant M"),
-    ("vector loop drops the z term", "kernel/src/monitor.cpp", "const v2d d2 = dx * dx + dy * dy + dz * dz;",
-     "const v2d d2 = dx * dx + dy * dy;", "no longer computes"),
+    ("vector loop drops the z term", "kernel/src/monitor.cpp", "const vd d2 = dx * dx + dy * dy + dz * dz;",
+     "const vd d2 = dx * dx + dy * dy;", "computes"),
     ("speed table sums in another order", "adapters/config/src/iso15066.cpp",
      "return v_h * (t.T_r + t.T_s) + t.S_r + t.S_s + t.C + t.Z_d + t.Z_r;",
      "return v_h * (t.T_r + t.T_s) + (t.S_r + t.S_s) + t.C + t.Z_d + t.Z_r;", "expression `Sp`"),

@@ -16,8 +16,19 @@ step() { echo; echo "== $* ($(( $(date +%s) - start )) s)"; }
 step "set-up"
 scripts/setup.sh all
 
-step "configure and build (gcc, ASan+UBSan)"
-cmake -S . -B build/test -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSSM_SANITIZE=ON -DSSM_BUILD_BENCH=ON >/dev/null
+# REQ-KER-074: this build's kernel is the x86-64-v3 one (4 lanes) when this
+# CPU runs x86-64-v3 code; the coverage build below is the baseline (2
+# lanes), so the kernel's tests run for both ISAs.
+kernel_arch=x86-64-v3
+for f in avx2 fma bmi2 movbe; do
+  grep -qw "$f" /proc/cpuinfo || kernel_arch=""
+done
+step "configure and build (gcc, ASan+UBSan, kernel ISA ${kernel_arch:-baseline})"
+if [ -z "$kernel_arch" ]; then
+  echo "NOTE: this CPU cannot run x86-64-v3 code: the x86-64-v3 kernel is NOT tested in this run"
+fi
+cmake -S . -B build/test -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSSM_SANITIZE=ON -DSSM_BUILD_BENCH=ON \
+  -DSSM_KERNEL_ARCH="$kernel_arch" >/dev/null
 cmake --build build/test -j"$jobs"
 
 step "ctest"
@@ -31,7 +42,7 @@ step "coverage of kernel/ (gcov build, gate: 100% lines and branches)"
 # ASan run above has them): only those are built and run here.
 kernel_tests="test_paper_tables test_config_validation test_monitor test_properties test_c_api test_alloc_trap test_fk"
 kernel_fuzz="fuzz_step fuzz_config fuzz_fk"
-cmake -S . -B build/coverage -DCMAKE_BUILD_TYPE=Debug -DSSM_COVERAGE=ON -DSSM_BUILD_BENCH=OFF >/dev/null
+cmake -S . -B build/coverage -DCMAKE_BUILD_TYPE=Debug -DSSM_COVERAGE=ON -DSSM_BUILD_BENCH=OFF -DSSM_KERNEL_ARCH= >/dev/null
 rm -f build/coverage/source_state.json build/coverage/kernel_coverage.json
 coverage_state=$(python3 tools/source_state.py)
 cmake --build build/coverage -j"$jobs" --target $kernel_tests $(for f in $kernel_fuzz; do echo "${f}_replay"; done)

@@ -19,6 +19,9 @@ endfunction()
 
 ssm_gtest(test_paper_tables unit/test_paper_tables.cpp)
 ssm_gtest(test_config_validation unit/test_config_validation.cpp)
+# REQ-KER-074: the ISA the kernel was configured for, so the test checks
+# that the kernel names it (the test itself is compiled for the baseline).
+target_compile_definitions(test_config_validation PRIVATE SSM_TEST_KERNEL_ARCH="${SSM_KERNEL_ARCH}")
 ssm_gtest(test_monitor unit/test_monitor.cpp)
 target_link_libraries(test_monitor PRIVATE ssm::kernel_internal)
 

@@ -246,6 +246,9 @@ def build_identity(ssm, build):
     and the build type, compilers and kernel flags as the build recorded them
     (build_info.json, compile_commands.json), not as the tools on PATH say."""
     ident = {"ssm": {"file": os.path.basename(ssm), "sha256": sha256_file(ssm)}}
+    # The kernel's own account of its version, ABI and ISA (REQ-KER-074).
+    ver = subprocess.run([ssm, "--version"], capture_output=True, text=True)
+    ident["ssm"]["version"] = ver.stdout.strip() if ver.returncode == 0 else ""
     info_path = os.path.join(build, "build_info.json")
     missing = []
     if os.path.isfile(info_path):

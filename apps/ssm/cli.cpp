@@ -161,7 +161,8 @@ int run(int argc, char** argv, std::istream& in, std::ostream& out, std::ostream
             return 0;
         }
         if (cmd == "version" || cmd == "--version") {
-            out << "ssm " << ssm_version_string() << " (kernel ABI " << ssm_abi_version() << ")\n";
+            out << "ssm " << ssm_version_string() << " (kernel ABI " << ssm_abi_version() << ", " << ssm_kernel_isa()
+                << ")\n";
             return 0;
         }
         const int rc = dispatch(cmd, argc, argv, in, out, err);

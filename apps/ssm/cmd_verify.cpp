@@ -67,6 +67,8 @@ int cmd_verify(int argc, char** argv, std::ostream& out, std::ostream& err) {
         output::write_file(*j, junit_xml(results, cc.file, cc.hash));
     }
     out << "ssm verify: configuration " << cc.file << " sha256:" << cc.hash << "\n";
+    out << "ssm verify: kernel " << ssm_version_string() << " (ABI " << ssm_abi_version() << ", " << ssm_kernel_isa()
+        << ")\n";
     out << (failed ? "ssm verify: FAILED (" + std::to_string(failed) + " checks)\n"
                    : std::string("ssm verify: passed (skipped checks are listed above)\n"));
     return failed ? 1 : 0;

@@ -19,6 +19,30 @@ namespace detail {
 
 constexpr uint32_t kMonitorMagic = 0x53534D31u;  // "SSM1"
 
+// The instruction set the kernel is compiled for (REQ-KER-074): the
+// compiler's baseline, or x86-64-v3 with SSM_KERNEL_ARCH; named from the
+// compiler's own macros, so the name is what the code was built for. The
+// distance passes use vectors of kLanes doubles: 4 (one AVX register) when
+// AVX is available, 2 (one SSE2 register, or plain pairs) otherwise. The
+// arithmetic is lane-wise IEEE binary64 without contraction, so every ISA
+// gives the same bits.
+#if defined(__x86_64__) && defined(__AVX2__) && defined(__FMA__) && defined(__BMI2__)
+#define SSM_KERNEL_ISA_NAME "x86-64-v3"
+#elif defined(__x86_64__)
+#define SSM_KERNEL_ISA_NAME "x86-64"
+#elif defined(__aarch64__)
+#define SSM_KERNEL_ISA_NAME "aarch64"
+#else
+#define SSM_KERNEL_ISA_NAME "generic"
+#endif
+#if defined(__AVX__)
+constexpr uint32_t kLanes = 4u;
+#define SSM_KERNEL_LANES_TEXT "4"
+#else
+constexpr uint32_t kLanes = 2u;
+#define SSM_KERNEL_LANES_TEXT "2"
+#endif
+
 // Bit-level classification: immune to -ffinite-math-only (REQ-KER-020).
 inline uint64_t bits_of(double v) {
     uint64_t b = 0;

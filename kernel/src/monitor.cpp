@@ -81,17 +81,33 @@ inline double dist2_alt(const HumanSoA& h, uint32_t i, double rx, double ry, dou
     return dist2_of(h.ax[i], h.ay[i], h.az[i], rx, ry, rz);
 }
 
-// Exact pass over one robot keypoint's column with square roots; runs only
-// when some pair of the column may beat the current smallest margin.
-// With a second bound the pair's distance is the larger of the two lower
-// bounds (both hold), so both must be able to beat it.
-void track_column(const ssm_monitor& m, const HumanSoA& h, double rx, double ry, double rz,
-                  uint32_t p, uint32_t j, Tracker& t) {
+// A pair's margin against the smallest so far: strictly smaller replaces it,
+// so of bit-identical margins the first in pass order stays (REQ-KER-008).
+inline void consider(Tracker& t, double margin, double d, uint32_t p, uint32_t i, uint32_t j,
+                     bool reach) {
+    if (margin < t.margin) {
+        t.margin = margin;
+        t.distance = d;
+        t.person = p;
+        t.human = i;
+        t.robot = j;
+        t.set = 1u;
+        t.reach = reach;
+    }
+}
+
+// Exact pass over one robot keypoint's column with square roots, on the
+// column's squared distances d2c (as dist2()); runs only when some pair of
+// the column may beat the current smallest margin. With a second bound the
+// pair's distance is the larger of the two lower bounds (both hold), so both
+// must be able to beat it.
+void track_column(const ssm_monitor& m, const HumanSoA& h, const double* d2c, double rx, double ry,
+                  double rz, uint32_t p, uint32_t j, Tracker& t) {
     for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
         if (h.active[i] == 0u) {
             continue;
         }
-        const double d2 = dist2(h, i, rx, ry, rz);
+        const double d2 = d2c[i];
         const double b = (m.s_d_m[j][i] + h.ext[i]) + t.margin;
         if (!(d2 < b * b)) {  // cannot beat the current smallest margin
             continue;
@@ -110,76 +126,133 @@ void track_column(const ssm_monitor& m, const HumanSoA& h, double rx, double ry,
                 reach = true;
             }
         }
-        const double margin = d - m.s_d_m[j][i];
-        if (margin < t.margin) {
-            t.margin = margin;
-            t.distance = d;
-            t.person = p;
-            t.human = i;
-            t.robot = j;
-            t.set = 1u;
-            t.reach = reach;
+        consider(t, d - m.s_d_m[j][i], d, p, i, j, reach);
+    }
+}
+
+// Vectors of kLanes doubles (internal.hpp, REQ-KER-074) and the matching
+// comparison masks (GCC/Clang vector extensions, no header). Lane-wise IEEE
+// arithmetic, identical to the scalar expressions (no contraction:
+// -ffp-contract=off), so the lane count changes no result.
+typedef double vd __attribute__((vector_size(8 * kLanes)));
+typedef int64_t vl __attribute__((vector_size(8 * kLanes)));
+inline vd loadv(const double* p) {
+    vd v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
+// True when some lane of a comparison mask is set (one movemask on x86).
+inline bool anyv(vl m) {
+#if defined(__AVX__)
+    return __builtin_ia32_movmskpd256(reinterpret_cast<vd>(m)) != 0;
+#elif defined(__SSE2__)
+    return __builtin_ia32_movmskpd(reinterpret_cast<vd>(m)) != 0;
+#else
+    int64_t a = 0;
+    for (uint32_t k = 0; k < kLanes; ++k) {
+        a |= m[k];
+    }
+    return a != 0;
+#endif
+}
+// Lane-wise square root: correctly rounded (IEEE), as __builtin_sqrt.
+inline vd sqrtv(vd v) {
+#if defined(__AVX__)
+    return __builtin_ia32_sqrtpd256(v);
+#elif defined(__SSE2__)
+    return __builtin_ia32_sqrtpd(v);
+#else
+    vd r = v;
+    for (uint32_t k = 0; k < kLanes; ++k) {
+        r[k] = __builtin_sqrt(v[k]);
+    }
+    return r;
+#endif
+}
+static_assert(SSM_MAX_HUMAN_TYPES % kLanes == 0u, "human capacity must be a multiple of the lanes");
+
+// track_column for a person with every keypoint present (ext 0, no second
+// bound), on the mode pass's squared distances d2c, a lane group at a time:
+// the group's square roots and margins are computed lane-wise (the same
+// IEEE operations as track_column's, so the same bits) when some lane passes
+// the filter with the margin at the group's start; then each lane, in
+// order, passes track_column's own filter with the margin as it is by then
+// (never larger, so no lane it admits was left out) before it is
+// considered. The result is track_column's.
+void track_present(const ssm_monitor& m, const double* d2c, uint32_t nh, uint32_t p, uint32_t j,
+                   Tracker& t) {
+    const double* td = m.s_d_m[j];
+    for (uint32_t i = 0; i < nh; i += kLanes) {
+        const vd q2 = loadv(d2c + i);  // the mode pass's squared distances
+        const vd s = loadv(td + i);
+        const vd b = s + t.margin;
+        if (!anyv(q2 < b * b)) {
+            continue;
+        }
+        const vd d = sqrtv(q2);
+        const vd margin = d - s;
+        for (uint32_t k = 0; k < kLanes && i + k < m.cfg.n_human; ++k) {
+            const double bk = td[i + k] + t.margin;
+            if (q2[k] < bk * bk) {
+                consider(t, margin[k], d[k], p, i + k, j, false);
+            }
         }
     }
 }
 
-// Two lanes of doubles and the matching comparison masks (GCC/Clang vector
-// extensions, no header; one SSE2 register on baseline x86-64). Lane-wise
-// IEEE arithmetic, identical to the scalar expressions (no contraction).
-typedef double v2d __attribute__((vector_size(16)));
-typedef int64_t v2l __attribute__((vector_size(16)));
-inline v2d load2(const double* p) {
-    v2d v;
-    __builtin_memcpy(&v, p, sizeof v);
-    return v;
-}
-inline bool any2(v2l m) { return (m[0] | m[1]) != 0; }
-constexpr uint32_t kLanes = 2u;
-static_assert(SSM_MAX_HUMAN_TYPES % kLanes == 0u, "human capacity must be a multiple of the lanes");
-
 // Every pair of one person: REQ-KER-004..006. Fast form for a person with
-// every keypoint present: precomputed squared thresholds, two lanes. Lanes
+// every keypoint present: precomputed squared thresholds, kLanes lanes. Lanes
 // past n_human repeat the last type (init pads the tables the same way), so
-// they change nothing. The hysteresis level is computed only when it can
-// matter (kRelaxed): the caller passes false when the mode is NORMAL or the
-// hysteresis margin is 0 (then relaxed equals raw).
+// they change nothing. The modes are OR-reduced over the whole person. The
+// hysteresis level is computed only when it can matter (kRelaxed): the
+// caller passes false when the mode is NORMAL or the hysteresis margin is 0
+// (then relaxed equals raw).
+//
+// The exact pass (track_present) runs for a column only when its nearest
+// keypoint is nearer than B = fl(S_max + mb) (S_max: the column's largest
+// S_d, s_d_max_m; mb: the smallest margin so far), squared: fl(B * B). This
+// skips no column where the exact pass would change the tracker. Its
+// filters admit a pair when d2 < fl(b * b), b = fl(S_d + t) with t <= mb
+// (the margin only decreases), so b <= B by monotone rounding; if b >= 0
+// then fl(b * b) <= fl(B * B) and the nearest keypoint passes; if b < 0
+// then S_d + t < 0 and the pair's margin fl(sqrt(d2) - S_d) >= -S_d > t, so
+// it changes nothing. (Lanes past n_human repeat the last type, so the
+// nearest keypoint is a real one.)
 template <bool kRelaxed>
 void eval_present(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, uint32_t p, Eval& e) {
     const uint32_t nh = (m.cfg.n_human + kLanes - 1u) / kLanes * kLanes;
+    vl stop = {}, red = stop, stop_h = stop, red_h = stop;
+    double d2c[SSM_MAX_HUMAN_TYPES];  // the column's squared distances, for track_present
     for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
         const double rx = r.x[j], ry = r.y[j], rz = r.z[j];
-        const double* td = m.s_d_m[j];
         const double* td2 = m.s_d2[j];
         const double* tr2 = m.s_d_red2[j];
         const double* tdh2 = m.s_d_hys2[j];
         const double* trh2 = m.s_d_red_hys2[j];
-        const double mb = e.best.margin;
-        v2l stop = {0, 0}, red = stop, stop_h = stop, red_h = stop, cand = stop;
+        vd lo = vd{} + kFar;  // above every squared distance in range
         for (uint32_t i = 0; i < nh; i += kLanes) {
-            const v2d dx = load2(h.x + i) - rx;
-            const v2d dy = load2(h.y + i) - ry;
-            const v2d dz = load2(h.z + i) - rz;
-            const v2d d2 = dx * dx + dy * dy + dz * dz;  // as dist2()
+            const vd dx = loadv(h.x + i) - rx;
+            const vd dy = loadv(h.y + i) - ry;
+            const vd dz = loadv(h.z + i) - rz;
+            const vd d2 = dx * dx + dy * dy + dz * dz;  // as dist2()
+            __builtin_memcpy(d2c + i, &d2, sizeof d2);
             // Equality counts as a violation (REQ-KER-005).
-            stop |= d2 <= load2(td2 + i);
-            red |= d2 <= load2(tr2 + i);
+            stop |= d2 <= loadv(td2 + i);
+            red |= d2 <= loadv(tr2 + i);
             if (kRelaxed) {
-                stop_h |= d2 <= load2(tdh2 + i);
-                red_h |= d2 <= load2(trh2 + i);
+                stop_h |= d2 <= loadv(tdh2 + i);
+                red_h |= d2 <= loadv(trh2 + i);
             }
-            // d - S_d < mb implies d2 < (S_d + mb)^2. The converse fails only
-            // when S_d + mb < 0; such a spurious candidate merely costs the
-            // exact pass below, which decides with square roots.
-            const v2d b = load2(td + i) + mb;
-            cand |= d2 < b * b;
+            lo = d2 < lo ? d2 : lo;
         }
-        const uint32_t raw = level_of(any2(stop), any2(red));
-        e.raw = mode_min(e.raw, raw);
-        e.relaxed = mode_min(e.relaxed, kRelaxed ? level_of(any2(stop_h), any2(red_h)) : raw);
-        if (any2(cand)) {
-            track_column(m, h, rx, ry, rz, p, j, e.best);
+        const double bound = m.s_d_max_m[j] + e.best.margin;
+        if (anyv(lo < bound * bound)) {
+            track_present(m, d2c, nh, p, j, e.best);
         }
     }
+    const uint32_t raw = level_of(anyv(stop), anyv(red));
+    e.raw = mode_min(e.raw, raw);
+    e.relaxed = mode_min(e.relaxed, kRelaxed ? level_of(anyv(stop_h), anyv(red_h)) : raw);
 }
 
 // General form: bounded missing keypoints (ext > 0) and unbounded ones
@@ -191,11 +264,13 @@ void eval_general(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, ui
     for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
         const double rx = r.x[j], ry = r.y[j], rz = r.z[j];
         bool stop = false, red = false, stop_h = false, red_h = false;
+        double d2c[SSM_MAX_HUMAN_TYPES];
         for (uint32_t i = 0; i < nh; ++i) {
             if (h.active[i] == 0u) {
                 continue;
             }
             const double d2 = dist2(h, i, rx, ry, rz);
+            d2c[i] = d2;
             const double td = m.s_d_m[j][i] + h.ext[i];
             const double tr = m.s_d_red_m[j][i] + h.ext[i];
             bool s = d2 <= inflate_sq(td);
@@ -218,7 +293,7 @@ void eval_general(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, ui
         }
         e.raw = mode_min(e.raw, level_of(stop, red));
         e.relaxed = mode_min(e.relaxed, level_of(stop_h, red_h));
-        track_column(m, h, rx, ry, rz, p, j, e.best);
+        track_column(m, h, d2c, rx, ry, rz, p, j, e.best);
     }
 }
 
@@ -270,13 +345,11 @@ bool reach_of(const ssm_monitor& m, uint32_t slot, uint32_t i, int64_t now, doub
 
 // One person's rows (REQ-KER-024): each missing keypoint takes its nearest
 // present skeleton neighbour's position and the path length as ext, or is
-// unbounded (inactive: the person gives STOP). Returns true when every
-// keypoint is present.
-bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, int64_t capture_ns,
+// unbounded (inactive: the person gives STOP).
+void build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, int64_t capture_ns,
                  HumanSoA& h, Eval& e) {
     const ssm_config& c = m.cfg;
     const uint32_t slot = find_track(m, person.id);
-    bool all_present = true;
     for (uint32_t i = 0; i < c.n_human; ++i) {
         const ssm_human_keypoint& k = person.kp[i];
         h.active[i] = 1u;
@@ -286,7 +359,6 @@ bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, int
         uint32_t src = i;
         if (!present(k, c.min_confidence)) {
             h.own[i] = 0u;
-            all_present = false;
             // Missing: nearest present neighbour along the limbs (REQ-KER-024).
             double best_len = 0.0;
             const uint32_t best = nearest_present(m, person, i, best_len);
@@ -330,7 +402,6 @@ bool build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, int
         h.y[i] = person.kp[src].p.y_m;
         h.z[i] = person.kp[src].p.z_m;
     }
-    return all_present;
 }
 
 // Implements: REQ-KER-024
@@ -338,20 +409,26 @@ void eval_person(const ssm_monitor& m, const RobotSoA& r, const ssm_person& pers
                  int64_t capture_ns, Eval& e) {
     const ssm_config& c = m.cfg;
     HumanSoA h;
-    if (build_human(m, person, p, capture_ns, h, e)) {
-        // Pad the last lane group with copies of the last type (see eval_present).
-        const uint32_t padded = (c.n_human + kLanes - 1u) / kLanes * kLanes;
-        for (uint32_t i = c.n_human; i < padded; ++i) {
-            h.x[i] = h.x[c.n_human - 1u];
-            h.y[i] = h.y[c.n_human - 1u];
-            h.z[i] = h.z[c.n_human - 1u];
-        }
+    // The positions only (the fast form reads nothing else), the last lane
+    // group padded with copies of the last type (see eval_present); the
+    // general form below rebuilds every row when a keypoint is missing.
+    const uint32_t padded = (c.n_human + kLanes - 1u) / kLanes * kLanes;
+    bool all_present = true;
+    for (uint32_t i = 0; i < padded; ++i) {
+        const ssm_human_keypoint& k = person.kp[i < c.n_human ? i : c.n_human - 1u];
+        all_present = all_present && present(k, c.min_confidence);
+        h.x[i] = k.p.x_m;
+        h.y[i] = k.p.y_m;
+        h.z[i] = k.p.z_m;
+    }
+    if (all_present) {
         if (m.mode != SSM_MODE_NORMAL && c.hysteresis_m > 0.0) {
             eval_present<true>(m, r, h, p, e);
         } else {
             eval_present<false>(m, r, h, p, e);
         }
     } else {
+        build_human(m, person, p, capture_ns, h, e);
         eval_general(m, r, h, p, e);
     }
 }
@@ -406,7 +483,7 @@ bool all_clear(const ssm_monitor& m, const RobotSoA& r, const ssm_human_input& h
         HumanSoA h;
         Eval scratch;
         scratch.flags = 0u;
-        (void)build_human(m, human.persons[p], p, human.capture_ns, h, scratch);
+        build_human(m, human.persons[p], p, human.capture_ns, h, scratch);
         for (uint32_t j = 0; j < c.n_robot; ++j) {
             for (uint32_t i = 0; i < c.n_human; ++i) {
                 const double d2 = dist2(h, i, r.x[j], r.y[j], r.z[j]);
@@ -489,7 +566,15 @@ inline bool coord_ok(double v) { return abs_of(v) <= SSM_MAX_COORD_M; }
 // Fast gate on bit patterns, immune to floating-point flags: for |v|, the
 // unsigned order of the magnitude bits is the numeric order, and NaN and
 // infinity lie above every finite value. True when v is finite and |v| <= lim.
-inline uint64_t mag_bits(double v) { return bits_of(v) & 0x7FFFFFFFFFFFFFFFull; }
+constexpr int64_t kMagBits = 0x7FFFFFFFFFFFFFFF;
+inline uint64_t mag_bits(double v) { return bits_of(v) & static_cast<uint64_t>(kMagBits); }
+#if defined(__AVX2__)
+// x, y, z and confidence of one keypoint, in memory order.
+typedef int64_t v4q __attribute__((vector_size(32)));
+static_assert(offsetof(ssm_human_keypoint, confidence) == 3u * sizeof(double) &&
+                  sizeof(v4q) == 4u * sizeof(double),
+              "the gate reads x, y, z and confidence as one vector");
+#endif
 inline int64_t over(double v, uint64_t lim_bits) {
     return static_cast<int64_t>(mag_bits(v) > lim_bits);
 }
@@ -529,6 +614,49 @@ uint32_t classify_inputs(const ssm_monitor& m, const ssm_human_input& h, const s
     return f;
 }
 
+// The fast gate over the persons' keypoints (REQ-KER-020): nonzero when some
+// coordinate may be out of range or non-finite, some confidence may lie
+// outside [0, 1], or some valid flag is above 1. Conservative: also flags
+// out-of-range coordinates of invalid slots, which the detailed pass then
+// accepts.
+int64_t gate_human(const ssm_monitor& m, const ssm_human_input& h, uint32_t np, uint64_t lim) {
+#if defined(__AVX2__)
+    // x, y, z and confidence of a keypoint as four bit patterns at once: the
+    // magnitudes (sign cleared, so signed order is numeric order and NaN and
+    // infinity lie above every finite value) against 100 m, 100 m, 100 m
+    // and 1, and the confidence's sign (a negative confidence, -0 included):
+    // the same keypoints as the scalar form below flags.
+    const v4q mag = {kMagBits, kMagBits, kMagBits, kMagBits};
+    const int64_t slim = static_cast<int64_t>(lim);
+    const v4q top = {slim, slim, slim, static_cast<int64_t>(bits_of(1.0))};
+    const v4q sign = {0, 0, 0, INT64_MIN};
+    v4q badv = {};
+    uint32_t bad_valid = 0u;
+    for (uint32_t p = 0; p < np; ++p) {
+        for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
+            const ssm_human_keypoint& k = h.persons[p].kp[i];
+            v4q w;
+            __builtin_memcpy(&w, &k, sizeof w);
+            badv |= ((w & mag) > top) | (w & sign);
+            bad_valid |= static_cast<uint32_t>(k.valid > 1u);
+        }
+    }
+    return static_cast<int64_t>(bad_valid) | badv[0] | badv[1] | badv[2] | badv[3];
+#else
+    const uint64_t one = bits_of(1.0);
+    int64_t bad = 0;
+    for (uint32_t p = 0; p < np; ++p) {
+        for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
+            const ssm_human_keypoint& k = h.persons[p].kp[i];
+            bad |= over(k.p.x_m, lim) | over(k.p.y_m, lim) | over(k.p.z_m, lim) |
+                   static_cast<int64_t>(bits_of(k.confidence) > one) |
+                   static_cast<int64_t>(k.valid > 1u);
+        }
+    }
+    return bad;
+#endif
+}
+
 // Input checks: returns SSM_FAULT_* bits.
 // Implements: REQ-KER-020, REQ-KER-031
 uint32_t check_inputs(const ssm_monitor& m, const ssm_human_input& h, const ssm_robot_input& r) {
@@ -541,18 +669,7 @@ uint32_t check_inputs(const ssm_monitor& m, const ssm_human_input& h, const ssm_
         f |= SSM_FAULT_INPUT;
     }
     const uint64_t lim = bits_of(SSM_MAX_COORD_M);
-    const uint64_t one = bits_of(1.0);
-    int64_t bad = 0;
-    for (uint32_t p = 0; p < np; ++p) {
-        for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
-            const ssm_human_keypoint& k = h.persons[p].kp[i];
-            // Conservative: also flags out-of-range coordinates of invalid
-            // slots, which the detailed pass then accepts.
-            bad |= over(k.p.x_m, lim) | over(k.p.y_m, lim) | over(k.p.z_m, lim) |
-                   static_cast<int64_t>(bits_of(k.confidence) > one) |
-                   static_cast<int64_t>(k.valid > 1u);
-        }
-    }
+    int64_t bad = gate_human(m, h, np, lim);
     for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
         bad |= over(r.kp[j].x_m, lim) | over(r.kp[j].y_m, lim) | over(r.kp[j].z_m, lim);
     }
@@ -786,6 +903,13 @@ ssm_status ssm_monitor_init(ssm_monitor* mon, const ssm_config* cfg, ssm_config_
             mon->s_d_red_hys2[j][i] = inflate_sq(tr + hys);
             mon->pair_extra_m[j][i] = j < c.n_robot ? pair_extra(c, ti, j) : 0.0;
         }
+    }
+    for (uint32_t j = 0; j < SSM_MAX_ROBOT_KEYPOINTS; ++j) {
+        double mx = mon->s_d_m[j][0];
+        for (uint32_t i = 1; i < SSM_MAX_HUMAN_TYPES; ++i) {
+            mx = mon->s_d_m[j][i] > mx ? mon->s_d_m[j][i] : mx;
+        }
+        mon->s_d_max_m[j] = mx;
     }
     skeleton_paths(*mon);
     mon->max_human_age_ns = seconds_to_ns(c.max_human_age_s);

@@ -11,6 +11,8 @@ uint32_t ssm_abi_version(void) { return SSM_ABI_VERSION; }
 const char* ssm_version_string(void) {
     return SSM_STR(SSM_VERSION_MAJOR) "." SSM_STR(SSM_VERSION_MINOR) "." SSM_STR(SSM_VERSION_PATCH);
 }
+// Implements: REQ-KER-074
+const char* ssm_kernel_isa(void) { return SSM_KERNEL_ISA_NAME ", " SSM_KERNEL_LANES_TEXT " lanes"; }
 uint32_t ssm_max_human_types(void) { return SSM_MAX_HUMAN_TYPES; }
 uint32_t ssm_max_robot_keypoints(void) { return SSM_MAX_ROBOT_KEYPOINTS; }
 uint32_t ssm_max_persons(void) { return SSM_MAX_PERSONS; }

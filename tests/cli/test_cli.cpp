@@ -103,6 +103,7 @@ TEST(Cli, MatrixOtherFormats) {
     EXPECT_NE(std::string::npos, bad.err.find("--format: 'xml'"));
 }
 
+// Verifies: REQ-KER-074
 TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift", "verify", "simulate", "replay", "compensate", "capture", "evidence"}) {
         const Result r = run({c, "--help"});
@@ -110,7 +111,10 @@ TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
         EXPECT_EQ(0u, r.out.rfind(std::string("usage: ssm ") + c, 0)) << r.out;
     }
     EXPECT_EQ(0, run({"--help"}).rc);
-    EXPECT_EQ(0, run({"version"}).rc);
+    const Result version = run({"version"});
+    EXPECT_EQ(0, version.rc);
+    // REQ-KER-074: the version line names the kernel's ISA.
+    EXPECT_NE(std::string::npos, version.out.find(std::string(", ") + ssm_kernel_isa() + ")")) << version.out;
     EXPECT_EQ(2, run({"frobnicate"}).rc);
     EXPECT_EQ(2, run({"matrix"}).rc);
     EXPECT_EQ(2, run({"matrix", scenario('a'), "--bogus"}).rc);

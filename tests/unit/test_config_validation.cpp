@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <string>
@@ -365,6 +366,18 @@ TEST(ConfigValidation, NamesAreTotal) {
     EXPECT_STREQ("?", ssm_fault_name(0x8000u));
     EXPECT_EQ(SSM_ABI_VERSION, ssm_abi_version());
     EXPECT_STREQ("0.1.0", ssm_version_string());
+}
+
+// The kernel names the ISA it was configured for (SSM_KERNEL_ARCH) and its
+// lane count; the baseline on x86-64 uses two lanes, x86-64-v3 four.
+// Verifies: REQ-KER-074
+TEST(Names, KernelNamesTheIsaItWasBuiltFor) {
+#if defined(__x86_64__)
+    const std::string want = std::string(SSM_TEST_KERNEL_ARCH).empty() ? "x86-64, 2 lanes" : "x86-64-v3, 4 lanes";
+    EXPECT_EQ(want, ssm_kernel_isa());
+#else
+    EXPECT_NE(nullptr, std::strstr(ssm_kernel_isa(), " lanes"));
+#endif
     EXPECT_EQ(SSM_MAX_HUMAN_TYPES, ssm_max_human_types());
     EXPECT_EQ(SSM_MAX_ROBOT_KEYPOINTS, ssm_max_robot_keypoints());
     EXPECT_EQ(SSM_MAX_PERSONS, ssm_max_persons());

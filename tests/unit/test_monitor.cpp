@@ -411,6 +411,44 @@ TEST(ModeTransition, TableOfCases) {
     EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), s.mode);  // least released mode of the period
 }
 
+// The fast gate at every boundary of every field it reads (x, y, z,
+// confidence, valid), in a later type of a later person: both ISA forms of
+// the gate (REQ-KER-074) must pass each bad value to the detailed checks.
+// Verifies: REQ-KER-020, REQ-KER-074
+TEST(Monitor, FastGateAtEveryFieldBoundary) {
+    Fixture f(paper_config('A'));
+    const double inf = std::numeric_limits<double>::infinity();
+    const double above = std::nextafter(100.0, inf);
+    struct Case {
+        int field;  // 0..2 coordinate, 3 confidence, 4 valid
+        double value;
+        uint32_t faults;
+    };
+    const Case cases[] = {{0, above, SSM_FAULT_RANGE},   {1, -above, SSM_FAULT_RANGE},
+                          {2, above, SSM_FAULT_RANGE},   {0, 100.0, 0u},
+                          {1, -100.0, 0u},               {2, -inf, SSM_FAULT_NONFINITE},
+                          {0, -kNaN, SSM_FAULT_NONFINITE}, {3, std::nextafter(1.0, 2.0), SSM_FAULT_INPUT},
+                          {3, 1.0, 0u},                  {3, 0.0, 0u},
+                          {3, -0.0, 0u},                 {3, -std::numeric_limits<double>::denorm_min(), SSM_FAULT_INPUT},
+                          {3, -kNaN, SSM_FAULT_NONFINITE}, {3, inf, SSM_FAULT_NONFINITE},
+                          {4, 2.0, SSM_FAULT_INPUT}};
+    for (const Case& c : cases) {
+        ssm_human_input h = empty_human(f.t += kMs);
+        place_person(h, 0, kCocoCount, 3, 3, 3);
+        place_person(h, 1, kCocoCount, 3, -3, 3);
+        ssm_human_keypoint& k = h.persons[1].kp[kCocoCount - 1];
+        k.confidence = 0.5;
+        if (c.field < 3) {
+            (c.field == 0 ? k.p.x_m : c.field == 1 ? k.p.y_m : k.p.z_m) = c.value;
+        } else if (c.field == 3) {
+            k.confidence = c.value;
+        } else {
+            k.valid = uint32_t(c.value);
+        }
+        EXPECT_EQ(c.faults, f.step(h).faults) << "field " << c.field << " value " << c.value;
+    }
+}
+
 // Every operand of the input checks and of the API checks, one at a time.
 // Verifies: REQ-KER-020, REQ-KER-026, REQ-KER-010, REQ-KER-024
 TEST(Monitor, EachInputCheckOnItsOwn) {

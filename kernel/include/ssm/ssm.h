@@ -47,7 +47,7 @@ extern "C" {
 #define SSM_VERSION_MINOR 1
 #define SSM_VERSION_PATCH 0
 /* Incremented whenever a public struct changes layout or meaning. */
-#define SSM_ABI_VERSION 3u
+#define SSM_ABI_VERSION 4u
 
 /* ------------------------------------------------------------- capacities */
 #define SSM_MAX_HUMAN_TYPES 32u      /* human keypoint types (COCO-18, BODY_25, custom) */
@@ -476,6 +476,10 @@ typedef struct ssm_monitor {
      * fl(v_r (q/8 - 2^-20)) and the velocity limit fl(fl(v_r^2)(1 - 2^-20)). */
     double dir_w[SSM_SPEED_DIRECTIONS];
     double dir_v2;
+    /* The largest S_d of each robot keypoint's row (s_d_m[j][*]): the exact
+     * smallest-margin pass skips a row whose nearest keypoint is beyond it
+     * plus the smallest margin so far (REQ-KER-008). */
+    double s_d_max_m[SSM_MAX_ROBOT_KEYPOINTS];
 } ssm_monitor;
 
 /* --------------------------------------------------------------- functions */
@@ -483,6 +487,11 @@ typedef struct ssm_monitor {
 /* Version and capacities, also available as macros. */
 SSM_API uint32_t ssm_abi_version(void);
 SSM_API const char *ssm_version_string(void);
+/* The instruction set this kernel was compiled for and its vector width:
+ * "x86-64, 2 lanes" by default, "x86-64-v3, 4 lanes" when built with
+ * SSM_KERNEL_ARCH=x86-64-v3. Every ISA gives bit-identical results
+ * (REQ-KER-074). */
+SSM_API const char *ssm_kernel_isa(void);
 SSM_API uint32_t ssm_max_human_types(void);
 SSM_API uint32_t ssm_max_robot_keypoints(void);
 SSM_API uint32_t ssm_max_persons(void);
