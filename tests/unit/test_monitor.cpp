@@ -411,6 +411,36 @@ TEST(ModeTransition, TableOfCases) {
     EXPECT_EQ(uint32_t(SSM_MODE_REDUCED), s.mode);  // least released mode of the period
 }
 
+// Slots past n_human are never read, also where the lane padding of the
+// all-present path stands (3 types: padded to 4 with two lanes or four):
+// valid keypoints at the robot in slots 3 and 4 change nothing.
+// Verifies: REQ-KER-004, REQ-KER-074
+TEST(Monitor, SlotsPastTheConfiguredTypesAreNeverRead) {
+    ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = 3;
+    c.n_robot = 1;
+    c.s_p_m = 0.5;
+    c.s_p_red_m = 0.75;
+    c.restart = SSM_RESTART_AUTOMATIC;
+    Fixture f(c);
+    for (int extra = 0; extra < 2; ++extra) {
+        ssm_human_input h = empty_human(f.t += 10 * kMs);
+        place_person(h, 0, 3, 3.0, 0.0, 0.0);
+        if (extra == 1) {
+            for (unsigned i = 3; i < 5; ++i) h.persons[0].kp[i] = {{0.0, 0.0, 0.0}, 0.9, 1, 0};
+        }
+        ssm_robot_input r = robot_at(f.t, 1, 0, 0, 0);
+        ssm_decision d = blank_decision();
+        ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+        EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.raw_mode) << "extra slots " << extra;
+        EXPECT_EQ(0u, d.faults);
+        EXPECT_EQ(0u, d.flags & (SSM_FLAG_MISSING_BOUNDED | SSM_FLAG_MISSING_UNBOUNDED));
+        EXPECT_LT(d.pair.human, 3u);
+        EXPECT_NEAR(3.0, d.distance_m, 0.03);
+    }
+}
+
 // The fast gate at every boundary of every field it reads (x, y, z,
 // confidence, valid), in a later type of a later person: both ISA forms of
 // the gate (REQ-KER-074) must pass each bad value to the detailed checks.
@@ -447,6 +477,12 @@ TEST(Monitor, FastGateAtEveryFieldBoundary) {
         }
         EXPECT_EQ(c.faults, f.step(h).faults) << "field " << c.field << " value " << c.value;
     }
+    // Every field the gate reads bad at once (nothing in range to trip a
+    // gate that compares the wrong way round).
+    ssm_human_input h = empty_human(f.t += kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    for (unsigned i = 0; i < kCocoCount; ++i) h.persons[0].kp[i] = {{kNaN, -inf, inf}, kNaN, 1, 0};
+    EXPECT_EQ(uint32_t(SSM_FAULT_NONFINITE), f.step(h).faults);
 }
 
 // Every operand of the input checks and of the API checks, one at a time.

@@ -4,6 +4,11 @@ and run against the kernel's own tests. Run on demand, not in the default test
 run (one mutant costs a rebuild of one kernel file and the test links).
 
   mutate.py [--sample N] [--seed S] [--since REV] [--jobs J] [--list] [--out FILE]
+            [--kernel-arch x86-64-v3]
+
+--kernel-arch builds the copies with -DSSM_KERNEL_ARCH (REQ-KER-074): the
+kernel's x86-64-v3-only code (its AVX branches) is compiled, and so mutated
+for real, only then; the default (baseline) build compiles the SSE2 branches.
 
 Operators: relational (< <= > >= == !=, each to its neighbours), logical
 (&& ||), arithmetic (+ - * /, binary only), boolean literals, and the integer
@@ -127,7 +132,10 @@ def parse_args():
                          "with --sample, a sample of those); a partial run, so INCOMPLETE; writes "
                          "build/mutation/since.json unless --out")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--kernel-arch", default="", choices=["", "x86-64-v3"],
+                    help="build the copies with -DSSM_KERNEL_ARCH=ARCH (default: the baseline ISA)")
     a = ap.parse_args()
+    BUILD_FLAGS.append(f"-DSSM_KERNEL_ARCH={a.kernel_arch}")
     if a.out is None:
         a.out = os.path.join(ROOT, "build/mutation/rerun.json" if a.rerun else
                              "build/mutation/since.json" if a.since else "tools/mutation/results.json")
