@@ -20,7 +20,7 @@ scripts/setup.sh all
 # CPU runs x86-64-v3 code; the coverage build below is the baseline (2
 # lanes), so the kernel's tests run for both ISAs.
 kernel_arch=x86-64-v3
-for f in avx2 fma bmi2 movbe; do
+for f in avx avx2 fma bmi2 movbe f16c xsave; do
   grep -qw "$f" /proc/cpuinfo || kernel_arch=""
 done
 step "configure and build (gcc, ASan+UBSan, kernel ISA ${kernel_arch:-baseline})"

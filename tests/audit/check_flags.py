@@ -19,7 +19,7 @@ REQUIRED = ["-std=c++17", "-fno-exceptions", "-fno-rtti", "-ffp-contract=off", "
             "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-Wconversion", "-Wshadow",
             "-Wdouble-promotion", "-Wold-style-cast"]
 ALLOWED_MARCH = ["-march=x86-64-v3"]
-FMA = re.compile(r"\bv?fn?m(add|sub)[0-9]*[ps][sd]\b")
+FMA = re.compile(r"\bv?fn?m(add|sub)(add|sub)?[0-9]*[ps][sd]\b")
 FORBIDDEN = ["-ffast-math", "-Ofast", "-ffinite-math-only", "-funsafe-math-optimizations",
              "-fassociative-math", "-freciprocal-math", "-ffp-contract=fast"]
 
