@@ -1,5 +1,5 @@
 // `ssm replay SESSION --config CONFIG --out DIR`
-// Implements: REQ-SIM-003, REQ-SIM-004, REQ-SIM-005
+// Implements: REQ-SIM-003, REQ-SIM-004, REQ-SIM-005, REQ-PER-013
 // SPDX-License-Identifier: Apache-2.0
 #include <iostream>
 
@@ -20,6 +20,9 @@ const CommandSpec& replay_spec() {
         "joint values to the kernel's forward kinematics, the kernel step, and the decision\n"
         "to the command sink: the simulated Nao closes the loop (it slows and stops as\n"
         "commanded), or with --open-loop the session's joint log is replayed as recorded.\n"
+        "The robot in the picture (at the session's logged joint values) is masked out of\n"
+        "the depth: no human keypoint takes its depth from a robot pixel (--no-robot-mask:\n"
+        "off; spec/session.md).\n"
         "Writes into DIR (built beside it, renamed into place):\n"
         "  decisions.jsonl   the `ssm monitor` decision lines, with the frame index\n"
         "  summary.json      time in each mode, first REDUCED / STOP / resume times, the\n"
@@ -39,6 +42,7 @@ const CommandSpec& replay_spec() {
         {{"config", "CONFIG", "the cell configuration"},
          {"out", "DIR", "output folder"},
          {"open-loop", "", "replay the session's joint log instead of the simulated Nao"},
+         {"no-robot-mask", "", "lift without masking the robot out of the depth (to measure what the mask does)"},
          {"force", "", "replace an existing non-empty DIR"},
          {"pairs", "H:R,H:R", "keypoint pairs to plot (default r_wrist:end_effector,nose:end_effector)"},
          {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
@@ -76,7 +80,8 @@ void print_summary(const nlohmann::json& s, std::ostream& out) {
     out << "  keypoints: " << kc["lifted"].get<size_t>() << " lifted, " << kc["not_detected"].get<size_t>()
         << " not detected, " << kc["outside_image"].get<size_t>() << " outside the image, "
         << kc["no_depth"].get<size_t>() << " without trustworthy depth, " << kc["not_deprojected"].get<size_t>()
-        << " not deprojectable, " << kc["skeleton_dropped"].get<size_t>() << " dropped by the skeleton check\n";
+        << " not deprojectable, " << kc["skeleton_dropped"].get<size_t>() << " dropped by the skeleton check, "
+        << kc["on_robot"].get<size_t>() << " on the robot\n";
     if (!s["worst_margin"].is_null())
         out << "  worst margin " << s["worst_margin"]["margin"].get<double>() << " m ("
             << s["worst_margin"]["human"].get<std::string>() << " / " << s["worst_margin"]["robot"].get<std::string>()
@@ -117,6 +122,7 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
     ReplayOptions o;
     o.closed_loop = !a.get("open-loop");
     o.force = a.get("force").has_value();
+    o.robot_mask = !a.get("no-robot-mask");
     if (auto p = a.get("pairs"))
         o.pairs = parse_pairs(*p);
     ReplaySource src;

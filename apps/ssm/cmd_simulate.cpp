@@ -1,5 +1,5 @@
 // `ssm simulate --script NAME --out DIR [options]`
-// Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-008, REQ-SIM-009
+// Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-008, REQ-SIM-009, REQ-SIM-010
 // SPDX-License-Identifier: Apache-2.0
 #include <iostream>
 
@@ -33,8 +33,9 @@ const CommandSpec& simulate_spec() {
         "Writes a synthetic RGB-D session in the recorded-session layout (spec/session.md):\n"
         "a capsule human (COCO-18 keypoints, spec/simulation.md) follows a scripted path in\n"
         "front of a seated Nao whose left arm swings back and forth (full speed, open loop);\n"
-        "rendered aligned 16-bit depth and colour, OpenPose 1.3 JSON with pixel noise,\n"
-        "confidences, dropouts and occlusion, the joint log, intrinsics, calibration and\n"
+        "rendered aligned 16-bit depth and colour with the arm in the picture (--no-robot:\n"
+        "without it), OpenPose 1.3 JSON with pixel noise, confidences, dropouts and\n"
+        "occlusion (the arm occludes her too), the joint log, intrinsics, calibration and\n"
         "ground_truth.jsonl (true keypoints, body capsules, true smallest body distance).\n"
         "Deterministic for a seed. The folder is built beside DIR and renamed into place.\n"
         "",
@@ -57,6 +58,7 @@ const CommandSpec& simulate_spec() {
           "comma-separated swap=P, ghost=P, jitter=PX, jitter-s=S, edge=P, shadow=PX,\n"
           "dark=P, reported-visibility (default: none)"},
          {"no-color", "", "no colour images"},
+         {"no-robot", "", "leave the Nao arm out of the picture"},
          {"force", "", "replace an existing DIR"}}};
     return spec;
 }
@@ -120,6 +122,7 @@ int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err) {
     }
     sim::SimParams p = sim_params(a);
     p.color = !a.get("no-color");
+    p.render_robot = !a.get("no-robot");
     const std::string dir = *a.get("out");
     err << "ssm simulate: script " << s.name << " (" << s.description << "), " << sim::frame_count(s, p) << " frames\n";
     try {

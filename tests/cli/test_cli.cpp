@@ -505,7 +505,7 @@ TEST(Cli, LiftThenMonitorEndToEnd) {
     const Result lift = run({"lift", syn.dir, "--out", frames});
     ASSERT_EQ(0, lift.rc) << lift.err;
     EXPECT_NE(std::string::npos, lift.err.find("keypoints: 16 lifted, 1 not detected, 0 outside the image, 1 without trustworthy depth, "
-                                               "0 not deprojectable, 0 dropped by the skeleton check"))
+                                               "0 not deprojectable, 0 dropped by the skeleton check, 0 on the robot"))
         << lift.err;
     std::ifstream in(frames);
     std::string line;

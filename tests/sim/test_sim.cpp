@@ -416,6 +416,99 @@ TEST(ErrorModels, AWindowedRenderStaysBitIdenticalAndBadSpecsAreRefused) {
 }
 
 // ---- The SR300 camera (REQ-SIM-009)
+// Verifies: REQ-SIM-010
+TEST(Simulate, TheRobotIsInThePictureAtTheJointValuesGiven) {
+    const sim::Script s = sim::builtin_script("wrist");
+    sim::SimParams p;
+    p.noise.depth_holes = 0;
+    p.noise.depth_sigma_at_1m = 0;
+    const sim::Camera cam = sim::camera_for(p);
+    const size_t k = 100;
+    const std::vector<double> q = sim::open_loop_joints(s, p)[k];
+    const sim::SimFrame with = sim::render_frame(s, p, cam, k, &q), without = sim::render_frame(s, p, cam, k);
+    sim::SimParams off = p;
+    off.render_robot = false;
+    EXPECT_EQ(without.depth.raw, sim::render_frame(s, off, cam, k, &q).depth.raw);  // switched off: not rendered
+    // Every part of the arm is seen where it is: at the pixel of its middle, the
+    // depth is the arm's surface on that pixel's ray, nearer than without it.
+    const sim::Body arm = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(q));
+    const Eigen::Matrix3d Rt = cam.pose.R.transpose();
+    size_t seen = 0;
+    for (const sim::Part& part : arm.parts) {
+        const auto px = perception::project(cam.in, Rt * (0.5 * (part.c.a + part.c.b) - cam.pose.t));
+        ASSERT_TRUE(px);
+        const int u = int(std::lround(px->x())), v = int(std::lround(px->y()));
+        ASSERT_TRUE(u >= 0 && v >= 0 && u < cam.in.width && v < cam.in.height) << part.name;
+        const Vector3d d = cam.pose.R * Vector3d((u - cam.in.ppx) / cam.in.fx, (v - cam.in.ppy) / cam.in.fy, 1.0);
+        double zc = 1e9;
+        for (const sim::Part& a : arm.parts) {
+            const auto hit = sim::ray_capsule(cam.pose.t, d.normalized(), a.c);
+            if (hit) zc = std::min(zc, hit->s / d.norm());
+        }
+        ASSERT_LT(zc, 1e9) << part.name;
+        EXPECT_NEAR(zc, with.depth.at(u, v) * cam.in.depth_scale, 0.001) << part.name;
+        EXPECT_GT(without.depth.at(u, v) * cam.in.depth_scale, zc + 0.05) << part.name;
+        const cv::Vec3b c = with.color.at<cv::Vec3b>(v, u), c0 = without.color.at<cv::Vec3b>(v, u);
+        EXPECT_NE(c0, c) << part.name;
+        EXPECT_LE(std::abs(int(c[0]) - int(c[2])), 10) << part.name;  // the grey-white shell
+        ++seen;
+    }
+    EXPECT_EQ(3u, seen);
+}
+
+namespace {
+// A camera behind the Nao looking past its swinging hand at the person, so
+// that the arm covers parts of her in the picture.
+sim::Camera through_the_arm(const sim::SimParams& p) {
+    sim::Camera cam = sim::camera_for(p);
+    cam.pose = sim::looking_at(Vector3d(-0.35, 0.1, 0.12), Vector3d(1.0, 0.0, 0.0));
+    return cam;
+}
+}  // namespace
+
+// Verifies: REQ-PER-013, REQ-SIM-010
+TEST(RobotMask, KeypointsBehindTheArmAreNeverLiftedOntoIt) {
+    // OpenPose often infers a joint hidden behind an occluder with a fair
+    // confidence: reported here at 0.8. Lifted without the mask, such a
+    // keypoint takes the arm's depth; with the mask it is missing (on_robot).
+    const sim::Script s = sim::builtin_script("wrist");
+    sim::SimParams p = fast();
+    p.noise.occluded_conf = 0.8;
+    const sim::Camera cam = through_the_arm(p);
+    perception::Session ses;
+    ses.intrinsics = cam.in;
+    ses.calibration = cam.pose;
+    const auto q = sim::open_loop_joints(s, p);
+    size_t onto_arm = 0, onto_arm_masked = 0, on_robot = 0, lifted_masked = 0;
+    for (size_t k = 30; k < q.size(); k += 3) {
+        const sim::SimFrame f = sim::render_frame(s, p, cam, k, &q[k]);
+        const sim::Body arm = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(q[k]));
+        std::vector<perception::RobotCapsule> mask;
+        for (const sim::Part& part : arm.parts) mask.push_back({part.c.a, part.c.b, part.c.r});
+        const auto plain = perception::lift_frame(ses, f.keypoints, f.depth);
+        const auto masked = perception::lift_frame(ses, f.keypoints, f.depth, nullptr, f.t, &mask);
+        // A keypoint lifted onto the arm: within 0.02 m of its surface and off its true joint by more than the tolerance.
+        auto on_arm = [&](const perception::Keypoint3D& kp, size_t i) {
+            double d = 1e9;
+            for (const sim::Part& part : arm.parts) d = std::min(d, sim::point_segment_distance(kp.p, part.c.a, part.c.b) - part.c.r);
+            return kp.present && d < 0.02 && (kp.p - f.truth.human.keypoints[i]).norm() > 0.15;
+        };
+        ASSERT_EQ(1u, plain.size());
+        for (size_t i = 0; i < plain[0].kp.size(); ++i) {
+            onto_arm += on_arm(plain[0].kp[i], i);
+            onto_arm_masked += on_arm(masked[0].kp[i], i);
+            on_robot += masked[0].kp[i].why == perception::Missing::on_robot;
+            lifted_masked += masked[0].kp[i].present;
+        }
+    }
+    std::printf("through the arm: %zu keypoints lifted onto the arm without the mask, %zu with it (%zu on_robot, %zu lifted)\n",
+                onto_arm, onto_arm_masked, on_robot, lifted_masked);
+    EXPECT_GE(onto_arm, 10u);  // 13 here; the skeleton check drops most of the others
+    EXPECT_EQ(0u, onto_arm_masked);
+    EXPECT_GE(on_robot, onto_arm);
+    EXPECT_GT(lifted_masked, 500u);
+}
+
 // Verifies: REQ-SIM-009
 TEST(Sr300, DepthOnlyInItsRangeInItsUnitAndTheLensModelRoundTrips) {
     const sim::Script s = sim::builtin_script("wrist");
@@ -551,7 +644,8 @@ TEST(Replay, ASimulatedSessionOnDiskReplaysExactlyLikeTheFrameInMemory) {
     EXPECT_THROW(sim::write_session(dir, s, p, false, {}), std::runtime_error);  // never overwritten silently
     const config::CellConfig cc = config::load_cell_config(src("examples/paper/scenario_a.json"));
     const pipeline::ReplayResult disk = pipeline::replay(pipeline::session_source(dir), cc, {});
-    const pipeline::ReplayResult mem = pipeline::replay(pipeline::simulated_source(s, p), cc, {});
+    // The robot in the picture as recorded (open loop), as write_session renders it.
+    const pipeline::ReplayResult mem = pipeline::replay(pipeline::simulated_source(s, p, true), cc, {});
     ASSERT_EQ(disk.decision_lines.size(), mem.decision_lines.size());
     for (size_t k = 0; k < disk.decision_lines.size(); ++k) EXPECT_EQ(disk.decision_lines[k], mem.decision_lines[k]) << k;
     EXPECT_EQ(disk.summary.dump(), mem.summary.dump());

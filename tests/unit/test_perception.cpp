@@ -1,7 +1,7 @@
 // Perception adapters: camera model (six distortion models), intrinsics
 // loaders, OpenPose and COCO-17 readers on real fixtures, depth lifting,
 // camera-to-robot calibration.
-// Verifies: REQ-PER-001, REQ-PER-002, REQ-PER-003, REQ-PER-004, REQ-PER-009, REQ-PER-010, REQ-PER-011
+// Verifies: REQ-PER-001, REQ-PER-002, REQ-PER-003, REQ-PER-004, REQ-PER-009, REQ-PER-010, REQ-PER-011, REQ-PER-013
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
@@ -585,7 +585,7 @@ TEST(Session, EveryMissingKeypointIsCountedWithItsReason) {
     EXPECT_EQ(2u, c[Missing::no_depth]);
     EXPECT_EQ(2u * 11u, c[Missing::not_detected]);
     EXPECT_EQ("4 lifted, 22 not detected, 8 outside the image, 2 without trustworthy depth, 0 not deprojectable, "
-              "0 dropped by the skeleton check", c.text());
+              "0 dropped by the skeleton check, 0 on the robot", c.text());
     // The skeleton check's drops say so too.
     s.lift.skeleton_slack_m = 0.15;
     Frame2D g;
@@ -732,4 +732,73 @@ TEST(Tracking, NearestPairsFirstAndTracksExpire) {
     EXPECT_EQ((std::vector<uint32_t>{2, 1}), order.assign(0.05, {person_at(0.5, 0), person_at(0.05, 0)}));
     // Unseen for longer than the gap: the track is gone.
     EXPECT_EQ((std::vector<uint32_t>{3}), tr.assign(0.7, {person_at(0.2, 0)}));
+}
+
+// The robot mask (REQ-PER-013) on a synthetic scene in the camera frame (the
+// calibration is the identity): a wall at 2 m, a person's torso at 1.5 m in
+// columns 10..29, and in front of both a vertical robot arm of radius 0.03 m
+// whose surface faces the camera at 1.0 m (columns 33..37, x = 0.02..0.10 m).
+// Verifies: REQ-PER-013
+TEST(RobotMask, NoHumanKeypointTakesItsDepthFromTheRobot) {
+    Intrinsics in;
+    in.width = 64; in.height = 48;
+    in.fx = in.fy = 50;
+    in.ppx = 32; in.ppy = 24;
+    DepthImage d{64, 48, std::vector<uint16_t>(64 * 48, 2000)};
+    for (int v = 0; v < 48; ++v) {
+        for (int u = 10; u <= 29; ++u) d.raw[size_t(v) * 64 + size_t(u)] = 1500;
+        for (int u = 33; u <= 37; ++u) d.raw[size_t(v) * 64 + size_t(u)] = 1000;
+    }
+    const std::vector<RobotCapsule> arm = {{Eigen::Vector3d(0.06, -1, 1.03), Eigen::Vector3d(0.06, 1, 1.03), 0.03}};
+    const CameraToRobot identity;
+    const RobotPixels mask(in, identity, 0.001, arm, 0.03);
+    LiftParams p;
+    // The arm's own pixels are the robot's; the person's and the wall's are not.
+    EXPECT_TRUE(mask.at(35, 24, 1000));
+    EXPECT_TRUE(mask.at(33, 24, 1000));
+    EXPECT_FALSE(mask.at(20, 24, 1500));
+    EXPECT_FALSE(mask.at(35, 24, 0));  // no depth: never a robot pixel
+    // A person in front of the arm (0.9 m, 0.13 m from its axis) keeps her pixel.
+    EXPECT_FALSE(mask.at(35, 24, 900));
+    // Only within the margin: a point 0.045 m from the axis (0.015 m outside the
+    // radius) is the robot's with a margin of 0.03 m, not with none.
+    EXPECT_TRUE(mask.at(35, 24, 985));
+    EXPECT_FALSE(RobotPixels(in, identity, 0.001, arm, 0.0).at(35, 24, 985));
+
+    // A keypoint on the arm: without the mask it takes the arm's depth (1.0 m
+    // in front of a person at 1.5 m), with it it has none, and says why.
+    bool on_robot = false;
+    ASSERT_TRUE(keypoint_depth(d, 0.001, 35, 24, p));
+    EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 35, 24, p), 1e-12);
+    EXPECT_FALSE(keypoint_depth(d, 0.001, 35, 24, p, &mask, &on_robot));
+    EXPECT_TRUE(on_robot);
+    // A keypoint on the torso whose window reaches no robot pixel: the same with the mask.
+    on_robot = false;
+    EXPECT_EQ(keypoint_depth(d, 0.001, 20, 24, p), keypoint_depth(d, 0.001, 20, 24, p, &mask, &on_robot));
+    EXPECT_FALSE(on_robot);
+    // A hole at the keypoint beside the arm: without the mask the nearest surface
+    // of its window is the arm; with it, which surface is the person's cannot be
+    // told, so it has no depth.
+    d.raw[size_t(24) * 64 + 32] = 0;
+    ASSERT_TRUE(keypoint_depth(d, 0.001, 32, 24, p));
+    EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 32, 24, p), 1e-12);
+    EXPECT_FALSE(keypoint_depth(d, 0.001, 32, 24, p, &mask, &on_robot));
+    EXPECT_TRUE(on_robot);
+    // A finger beside the arm (two pixels at 1.2 m, too few for a surface of its
+    // own): without the mask the nearest surface is the arm's; the mask must not
+    // fall back to the next one, the wall behind the person, 0.8 m too far.
+    d.raw[size_t(24) * 64 + 32] = 1200;
+    d.raw[size_t(23) * 64 + 32] = 1200;
+    ASSERT_TRUE(keypoint_depth(d, 0.001, 32, 24, p));
+    EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 32, 24, p), 1e-12);
+    on_robot = false;
+    EXPECT_FALSE(keypoint_depth(d, 0.001, 32, 24, p, &mask, &on_robot));
+    EXPECT_TRUE(on_robot);
+    // The wall beside the arm (centre valid, two robot columns in its window)
+    // is lifted from the wall's pixels only.
+    on_robot = false;
+    const auto wall = keypoint_depth(d, 0.001, 39, 24, p, &mask, &on_robot);
+    ASSERT_TRUE(wall);
+    EXPECT_NEAR(2.0, *wall, 1e-12);
+    EXPECT_FALSE(on_robot);
 }

@@ -1,4 +1,4 @@
-// Implements: REQ-PER-003, REQ-PER-004, REQ-PER-009, REQ-INP-001, REQ-INP-002, REQ-INP-003
+// Implements: REQ-PER-003, REQ-PER-004, REQ-PER-009, REQ-PER-013, REQ-INP-001, REQ-INP-002, REQ-INP-003
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/perception/lift.hpp"
 
@@ -71,22 +71,93 @@ bool in_image(const DepthImage& d, double u, double v) {
     return cu >= 0 && cv_ >= 0 && cu < d.width && cv_ < d.height;
 }
 
+// Implements: REQ-PER-013
+RobotPixels::RobotPixels(const Intrinsics& in, const CameraToRobot& pose, double depth_scale,
+                         const std::vector<RobotCapsule>& robot, double margin_m)
+    : in_(in), pose_(pose), scale_(depth_scale), robot_(robot) {
+    for (RobotCapsule& c : robot_)
+        c.r += margin_m;
+}
+
+bool RobotPixels::at(int u, int v, uint16_t raw) const {
+    if (raw == 0)
+        return false;
+    const auto pc = deproject(in_, u, v, raw * scale_);
+    if (!pc)
+        return false;
+    const Eigen::Vector3d q = pose_.apply(*pc);
+    for (const RobotCapsule& c : robot_) {
+        const Eigen::Vector3d ab = c.b - c.a;
+        const double len2 = ab.squaredNorm();
+        const double s = len2 > 0 ? std::clamp((q - c.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+        if ((q - (c.a + s * ab)).squaredNorm() <= c.r * c.r)
+            return true;
+    }
+    return false;
+}
+
 std::optional<double> keypoint_depth(const DepthImage& d, double scale, double u, double v, const LiftParams& p) {
-    if (!in_image(d, u, v))
-        return std::nullopt;
-    const int cu = int(std::lround(u)), cv_ = int(std::lround(v));
-    double buf[(2 * 32 + 1) * (2 * 32 + 1)];
-    const int w = std::clamp(p.window, 0, 32);
+    return keypoint_depth(d, scale, u, v, p, nullptr, nullptr);
+}
+
+namespace {
+// The valid depths of a keypoint's window (m) into buf, leaving out robot
+// pixels; whether it held one, and whether its centre pixel is one.
+struct Window {
     int n = 0;
+    bool robot_seen = false, centre_robot = false;
+};
+Window window_depths(const DepthImage& d, double scale, int cu, int cv_, const LiftParams& p, const RobotPixels* robot,
+                     double* buf) {
+    Window wd;
+    const int w = std::clamp(p.window, 0, 32);
     for (int y = std::max(0, cv_ - w); y <= std::min(d.height - 1, cv_ + w); ++y)
         for (int x = std::max(0, cu - w); x <= std::min(d.width - 1, cu + w); ++x) {
             const uint16_t r = d.at(x, y);
             const double z = r * scale;
+            if (robot != nullptr && robot->at(x, y, r)) {  // the robot's: never a human keypoint's depth
+                wd.robot_seen = true;
+                wd.centre_robot = wd.centre_robot || (x == cu && y == cv_);
+                continue;
+            }
             if (r != 0 && z >= p.min_depth_m && z <= p.max_depth_m)
-                buf[n++] = z;
+                buf[wd.n++] = z;
         }
-    if (n < p.min_valid || n == 0)
+    return wd;
+}
+// The nearest surface of the sorted depths: the first run of at least
+// min_valid agreeing within max_spread, from the camera outwards.
+void nearest_surface(const double* buf, int n, const LiftParams& p, int& lo, int& hi) {
+    for (int i = 0, j = 0; lo < 0 && i + p.min_valid <= n; ++i) {
+        if (j < i)
+            j = i;
+        while (j < n && buf[j] - buf[i] <= p.max_spread_m)
+            ++j;
+        if (j - i >= p.min_valid) {
+            lo = i;
+            hi = j;
+        }
+    }
+}
+}  // namespace
+
+std::optional<double> keypoint_depth(const DepthImage& d, double scale, double u, double v, const LiftParams& p,
+                                     const RobotPixels* robot, bool* on_robot) {
+    if (!in_image(d, u, v))
         return std::nullopt;
+    const int cu = int(std::lround(u)), cv_ = int(std::lround(v));
+    double buf[(2 * 32 + 1) * (2 * 32 + 1)];
+    const Window wd = window_depths(d, scale, cu, cv_, p, robot, buf);
+    const int n = wd.n;
+    auto robot_there = [&]() -> std::optional<double> {
+        if (on_robot != nullptr)
+            *on_robot = true;
+        return std::nullopt;
+    };
+    if (wd.centre_robot)
+        return robot_there();
+    if (n < p.min_valid || n == 0)
+        return wd.robot_seen ? robot_there() : std::nullopt;
     // The surface under the keypoint: the valid pixels within max_spread of
     // the centre pixel, when there are at least min_valid of them. Else (the
     // centre is a hole, a glint or just off the silhouette) the nearest
@@ -104,16 +175,11 @@ std::optional<double> keypoint_depth(const DepthImage& d, double scale, double u
         if (hi - lo < p.min_valid)
             lo = hi = -1;
     }
-    for (int i = 0, j = 0; lo < 0 && i + p.min_valid <= n; ++i) {
-        if (j < i)
-            j = i;
-        while (j < n && buf[j] - buf[i] <= p.max_spread_m)
-            ++j;
-        if (j - i >= p.min_valid) {
-            lo = i;
-            hi = j;
-        }
-    }
+    // Beside the robot only the centre's own surface is taken: the nearest
+    // other surface could be the one behind the person.
+    if (lo < 0 && wd.robot_seen)
+        return robot_there();
+    nearest_surface(buf, n, p, lo, hi);
     if (lo < 0)
         return std::nullopt;
     const double z = buf[lo + (hi - lo) / 2];

@@ -30,6 +30,9 @@ void read_lift(ssm::json::Obj& o, const nlohmann::json& j, Session& s) {
         s.lift.max_spread_m = l.number_or("max_spread", s.lift.max_spread_m);
         s.lift.skeleton_slack_m = l.number_or("skeleton_slack", s.lift.skeleton_slack_m);
         s.lift.skeleton_min_confidence = l.number_or("skeleton_min_confidence", s.lift.skeleton_min_confidence);
+        s.lift.robot_margin_m = l.number_or("robot_margin", s.lift.robot_margin_m);
+        if (!(s.lift.robot_margin_m >= 0.0 && s.lift.robot_margin_m <= 0.5))
+            l.fail("robot_margin", ssm::json::show(l.get("robot_margin")), "must be in [0, 0.5] m");
         l.finish();
         if (!(s.lift.min_depth_m < s.lift.max_depth_m))
             o.fail("lift", ssm::json::show(j["lift"]), "min_depth must be below max_depth");
@@ -201,6 +204,8 @@ const char* missing_name(Missing m) {
             return "not deprojectable";
         case Missing::skeleton:
             return "dropped by the skeleton check";
+        case Missing::on_robot:
+            return "on the robot";
     }
     return "?";
 }
@@ -213,7 +218,7 @@ void LiftCounts::add(const std::vector<Person3D>& persons) {
 
 std::string LiftCounts::text() const {
     std::string t;
-    for (int m = 0; m < 6; ++m)
+    for (int m = 0; m < 7; ++m)
         t += (m ? ", " : "") + std::to_string(by[m]) + " " + missing_name(static_cast<Missing>(m));
     return t;
 }
@@ -221,17 +226,20 @@ std::string LiftCounts::text() const {
 namespace {
 // One person's keypoints lifted, before the skeleton check; each missing one
 // records why (REQ-PER-010).
-Person3D lift_person(const Session& s, const Person2D& p, const DepthImage& depth) {
+Person3D lift_person(const Session& s, const Person2D& p, const DepthImage& depth, const RobotPixels* robot) {
     Person3D q;
     for (const Keypoint2D& k : p.kp) {
         Keypoint3D r;
         r.u = k.x;
         r.v = k.y;
         if (k.present) {
-            const auto z = keypoint_depth(depth, s.intrinsics.depth_scale, k.x, k.y, s.lift);
+            bool on_robot = false;
+            const auto z = keypoint_depth(depth, s.intrinsics.depth_scale, k.x, k.y, s.lift, robot, &on_robot);
             const auto pc = z ? deproject(s.intrinsics, k.x, k.y, *z) : std::nullopt;
             if (!in_image(depth, k.x, k.y))
                 r.why = Missing::outside_image;
+            else if (on_robot)
+                r.why = Missing::on_robot;
             else if (!z)
                 r.why = Missing::no_depth;
             else if (!pc)
@@ -285,15 +293,18 @@ std::vector<size_t> match_previous(const std::vector<Person3D>& now, const Skele
 }  // namespace
 
 std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth,
-                                 SkeletonHistory* history, double t) {
+                                 SkeletonHistory* history, double t, const std::vector<RobotCapsule>* robot) {
     if (depth.width != s.intrinsics.width || depth.height != s.intrinsics.height)
         throw CameraError(f2d.file + ": depth image " + std::to_string(depth.width) + "x" +
                           std::to_string(depth.height) + " does not match the intrinsics " +
                           std::to_string(s.intrinsics.width) + "x" + std::to_string(s.intrinsics.height) +
                           " (depth must be aligned to colour)");
+    std::optional<RobotPixels> mask;
+    if (robot != nullptr)
+        mask.emplace(s.intrinsics, s.calibration, s.intrinsics.depth_scale, *robot, s.lift.robot_margin_m);
     std::vector<Person3D> out;
     for (const Person2D& p : f2d.people)
-        out.push_back(lift_person(s, p, depth));
+        out.push_back(lift_person(s, p, depth, mask ? &*mask : nullptr));
     if (s.lift.skeleton_slack_m < 0)
         return out;
     const std::vector<SkeletonLimb> limbs = skeleton_limbs(s.model);

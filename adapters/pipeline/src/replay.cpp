@@ -1,4 +1,4 @@
-// Implements: REQ-SIM-003, REQ-SIM-004, REQ-SIM-005
+// Implements: REQ-SIM-003, REQ-SIM-004, REQ-SIM-005, REQ-PER-013
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/pipeline/replay.hpp"
 
@@ -90,7 +90,8 @@ std::string simulation_script(const std::string& dir) {
     (void)so.number("fps");
     (void)so.integer("width", 1, 100000);
     (void)so.integer("height", 1, 100000);
-    (void)so.string_or("camera", "d435");  // REQ-SIM-009, written only when not the default
+    (void)so.string_or("camera", "d435");          // REQ-SIM-009, written only when not the default
+    (void)so.boolean_or("robot_rendered", false);  // REQ-SIM-010 (sessions written before it have no robot)
     if (so.has("noise")) {
         ssm::json::Obj no = so.object("noise");
         for (const char* k :
@@ -109,6 +110,27 @@ std::string simulation_script(const std::string& dir) {
     so.finish();
     return script;
 }
+const char* const kLoggedPose = "the session's joint log (the robot in the picture)";
+
+// The Nao arm's joint values of the log's sample at or before t (the
+// simulated Nao's joint order); empty before the first sample. Throws
+// RequestError for a log without one of the arm's joints.
+std::vector<double> logged_arm_joints(const robots::JointLog& log, double t, const std::string& file) {
+    std::vector<double> q;
+    size_t n = 0;
+    while (n < log.t.size() && log.t[n] <= t + 1e-9)
+        ++n;
+    if (n == 0)
+        return q;
+    for (const std::string& jn : robots::SimulatedNao::joint_names()) {
+        const auto it = std::find(log.joints.begin(), log.joints.end(), jn);
+        if (it == log.joints.end())
+            throw RequestError(file + ": no column for joint " + jn);
+        q.push_back(log.q[n - 1][size_t(it - log.joints.begin())]);
+    }
+    return q;
+}
+
 }  // namespace
 
 ReplaySource session_source(const std::string& dir) {
@@ -131,10 +153,13 @@ ReplaySource session_source(const std::string& dir) {
     }
     for (const auto& f : src.session.frames)
         src.times.push_back(f.t);
+    src.pictured = src.joints ? kLoggedPose : "none: the session has no joint log";
     const perception::Session s = src.session;
-    src.frame = [s, truth](size_t k, ReplayFrameIn& f) {
+    const std::optional<robots::JointLog> log = src.joints;
+    src.frame = [s, truth, log](size_t k, ReplayFrameIn& f) {
         const perception::SessionFrame& sf = s.frames.at(k);
         f.t = sf.t;
+        f.pictured_q = log ? logged_arm_joints(*log, sf.t, s.joints) : std::vector<double>{};
         f.keypoints = perception::read_openpose(sf.keypoints, s.model);
         f.depth = perception::load_depth_png(sf.depth);
         f.color_path = sf.color;
@@ -146,7 +171,7 @@ ReplaySource session_source(const std::string& dir) {
     return src;
 }
 
-ReplaySource simulated_source(const sim::Script& script, const sim::SimParams& p) {
+ReplaySource simulated_source(const sim::Script& script, const sim::SimParams& p, bool robot_as_recorded) {
     ReplaySource src;
     const sim::Camera cam = sim::camera_for(p);
     src.session.model = perception::PoseModel::Coco18;
@@ -158,8 +183,16 @@ ReplaySource simulated_source(const sim::Script& script, const sim::SimParams& p
         src.times.push_back(double(k) / p.fps);
     src.script = script;
     auto buf = std::make_shared<sim::SimFrame>();  // reused: no fresh image per frame
-    src.frame = [script, p, cam, buf](size_t k, ReplayFrameIn& f) {
-        sim::render_frame_into(script, p, cam, k, *buf);
+    // The robot in the picture (REQ-SIM-010): the closed-loop robot at this frame, or the recording's.
+    const auto recorded = std::make_shared<const std::vector<std::vector<double>>>(
+        robot_as_recorded ? sim::open_loop_joints(script, p) : std::vector<std::vector<double>>{});
+    src.pictured = !p.render_robot     ? "none: the robot is not rendered"
+                   : robot_as_recorded ? kLoggedPose
+                                       : "the simulated Nao's (closed loop; the robot in the picture)";
+    src.frame = [script, p, cam, buf, recorded](size_t k, ReplayFrameIn& f) {
+        const std::vector<double>& q = recorded->empty() ? f.robot_q : recorded->at(k);
+        sim::render_frame_into(script, p, cam, k, *buf, q.empty() ? nullptr : &q);
+        f.pictured_q = p.render_robot ? q : std::vector<double>{};
         f.t = buf->t;
         f.keypoints = buf->keypoints;
         f.depth.width = buf->depth.width;
@@ -193,7 +226,8 @@ json keypoint_counts(const perception::LiftCounts& c) {
             {"outside_image", c[Missing::outside_image]},
             {"no_depth", c[Missing::no_depth]},
             {"not_deprojected", c[Missing::not_deprojected]},
-            {"skeleton_dropped", c[Missing::skeleton]}};
+            {"skeleton_dropped", c[Missing::skeleton]},
+            {"on_robot", c[Missing::on_robot]}};
 }
 // One replay: the step loop (perception -> kernel -> simulated Nao), then the
 // summary and the ground truth. Adapter code.
@@ -353,11 +387,14 @@ private:
 
     // One frame: joints, lifting, the kernel step, the robot, and what is measured.
     void step(size_t k) {
+        in_.robot_q = o_.closed_loop ? nao_.sense(src_.times.at(k)) : std::vector<double>{};
         src_.frame(k, in_);
         ReplayRecord rec;
         rec.t = in_.t;
         const std::optional<double> joints_t = joints(rec);
-        const auto persons = perception::lift_frame(src_.session, in_.keypoints, in_.depth, &skeleton_, in_.t);
+        const std::vector<perception::RobotCapsule> robot = pictured_robot();
+        const auto persons = perception::lift_frame(src_.session, in_.keypoints, in_.depth, &skeleton_, in_.t,
+                                                    robot.empty() ? nullptr : &robot);
         counts_.add(persons);
         // Person ids only for a cell with the reachability bound (REQ-KER-072):
         // other cells' frames stay as they were.
@@ -387,6 +424,19 @@ private:
         rec.keypoints = in_.keypoints;
         res_.decision_lines.push_back(decision_line(lr.decision, cc_, lr.t, lr.problem, long(k)));
         res_.records.push_back(std::move(rec));
+    }
+
+    // The robot mask's geometry (REQ-PER-013): the Nao arm's capsules at the
+    // joint values of the robot in the picture; none when they are not known
+    // or the mask is off.
+    std::vector<perception::RobotCapsule> pictured_robot() {
+        std::vector<perception::RobotCapsule> out;
+        if (!o_.robot_mask || in_.pictured_q.empty())
+            return out;
+        ++masked_frames_;
+        for (const sim::Part& part : sim::nao_left_arm_body(sim::nao_left_arm_keypoints(in_.pictured_q)).parts)
+            out.push_back({part.c.a, part.c.b, part.c.r});
+        return out;
     }
 
     // The joint values of this frame: the simulated Nao's (closed loop) or the
@@ -569,7 +619,12 @@ private:
                   {"transitions", transitions},
                   {"faults", faults},
                   {"frames_with_problem", problems},
-                  {"keypoints", keypoint_counts(counts_)}};
+                  {"keypoints", keypoint_counts(counts_)},
+                  {"robot_mask",
+                   {{"on", o_.robot_mask},
+                    {"margin_m", src_.session.lift.robot_margin_m},
+                    {"frames_masked", masked_frames_},
+                    {"pose", src_.pictured}}}};
         s["worst_margin"] = worst_margin(worst);
         ground_truth(s);
         if (full_speed_sg_)
@@ -705,6 +760,7 @@ private:
     int64_t last_now_ = 0;
     ReplayFrameIn in_;
     perception::LiftCounts counts_;  // every missing keypoint counted by reason (REQ-PER-010)
+    size_t masked_frames_ = 0;       // frames lifted with the robot mask (REQ-PER-013)
     // Tracks persons when the cell bounds missing keypoints by their reach.
     std::optional<perception::PersonTracker> tracker_;
     perception::SkeletonHistory skeleton_;  // the skeleton check's previous frame (REQ-PER-006)

@@ -1,4 +1,4 @@
-// Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-006, REQ-SIM-008, REQ-SIM-009
+// Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-006, REQ-SIM-008, REQ-SIM-009, REQ-SIM-010
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/sim/scene.hpp"
 #include "ssm/sim/splitmix.hpp"
@@ -197,8 +197,6 @@ std::vector<Capsule> occluders_at(const Script& s, double t) {
     return out;
 }
 
-namespace {
-// A camera at `eye` looking at `at`, its image x horizontal (camera z forward, y down).
 perception::CameraToRobot looking_at(const V& eye, const V& at) {
     perception::CameraToRobot pose;
     const V z = (at - eye).normalized();
@@ -210,7 +208,6 @@ perception::CameraToRobot looking_at(const V& eye, const V& at) {
     pose.t = eye;
     return pose;
 }
-}  // namespace
 
 Camera default_camera(int width, int height) {
     Camera c;
@@ -507,9 +504,10 @@ private:
 };
 }  // namespace
 
-SimFrame render_frame(const Script& s, const SimParams& p, const Camera& cam, size_t k) {
+SimFrame render_frame(const Script& s, const SimParams& p, const Camera& cam, size_t k,
+                      const std::vector<double>* robot_q) {
     SimFrame out;
-    render_frame_into(s, p, cam, k, out);
+    render_frame_into(s, p, cam, k, out, robot_q);
     return out;
 }
 
@@ -757,7 +755,25 @@ perception::Person2D reported_person(const std::vector<KpDraw>& kv, const Buffer
 }
 }  // namespace
 
-void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, size_t k, SimFrame& out) {
+namespace {
+// What the camera sees besides the room: the person, the occluders passing and
+// (REQ-SIM-010) the Nao's grey-white arm, in front of or behind the person.
+std::vector<Obj> scene_objects(const Script& s, const SimParams& p, const Body& human, double t,
+                               const std::vector<double>* robot_q) {
+    std::vector<Obj> objs;
+    for (const Part& part : human.parts)
+        objs.push_back({part.c, part_colour(part.name), false});
+    for (const Capsule& c : occluders_at(s, t))
+        objs.push_back({c, cv::Vec3d(60, 90, 120), true});
+    if (p.render_robot && robot_q != nullptr)
+        for (const Part& part : nao_left_arm_body(nao_left_arm_keypoints(*robot_q)).parts)
+            objs.push_back({part.c, cv::Vec3d(205, 205, 210), true});
+    return objs;
+}
+}  // namespace
+
+void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, size_t k, SimFrame& out,
+                       const std::vector<double>* robot_q) {
     out.t = double(k) / p.fps;
     out.keypoints = perception::Frame2D{};
     out.color.release();
@@ -767,12 +783,7 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
     Rng rng(p.seed * 0x9E3779B97F4A7C15ull + k * 0xD1B54A32D192ED03ull + 1);
     out.truth.t = t;
     out.truth.human = human_body(s.dims, pose_at(s, t), s.floor_z);
-    std::vector<Obj> objs;
-    for (const Part& part : out.truth.human.parts)
-        objs.push_back({part.c, part_colour(part.name), false});
-    for (const Capsule& c : occluders_at(s, t))
-        objs.push_back({c, cv::Vec3d(60, 90, 120), true});
-    const Renderer R(s, cam, objs);
+    const Renderer R(s, cam, scene_objects(s, p, out.truth.human, t, robot_q));
     std::vector<KpDraw> kv = keypoint_draws(out.truth.human, p, cam, rng);
     add_jitter(kv, p, t);
     const std::optional<Ghost> ghost = ghost_draw(p, k, kv.size(), W, H);
@@ -920,7 +931,7 @@ nlohmann::json write_frames(const fs::path& tmp, const Script& s, const SimParam
     if (!truth)
         throw std::runtime_error((tmp / "ground_truth.jsonl").string() + ": cannot write");
     for (size_t k = 0; k < n; ++k) {
-        SimFrame f = render_frame(s, p, cam, k);
+        SimFrame f = render_frame(s, p, cam, k, &q[k]);
         f.truth.joints = q[k];
         f.truth.min_distance_m = body_distance(f.truth.human, nao_left_arm_body(nao_left_arm_keypoints(q[k])));
         char name[64];
@@ -967,6 +978,7 @@ void write_simulation_record(const fs::path& tmp, const Script& s, const SimPara
                             {"depth_holes", p.noise.depth_holes}}}};
     if (p.camera != "d435")  // recorded only when not the default: sessions of the default are unchanged
         sim["camera"] = p.camera;
+    sim["robot_rendered"] = p.render_robot;  // REQ-SIM-010
     const ErrorModels& e = p.noise.errors;
     if (e.any())  // recorded only when switched on: sessions without them are unchanged
         sim["errors"] = {{"swap", e.swap},

@@ -33,6 +33,9 @@ struct LiftParams {
     // skeleton neighbour than the limb bound plus this are dropped; < 0: off.
     double skeleton_slack_m = 0.15;
     double skeleton_min_confidence = 0.1;  // only keypoints this confident decide which set is kept
+    // The robot mask (REQ-PER-013): a depth pixel within this of the robot's
+    // geometry is the robot's, never a human keypoint's.
+    double robot_margin_m = 0.03;
 };
 
 // The depth of a keypoint: the median of one surface of the window (valid:
@@ -50,7 +53,39 @@ struct CameraToRobot {
     Eigen::Vector3d t = Eigen::Vector3d::Zero();
     Eigen::Vector3d apply(const Eigen::Vector3d& p) const { return R * p + t; }
 };
-CameraToRobot load_calibration(const std::string& path);  // {"rotation": [9, row-major], "translation_m": [3]}
+CameraToRobot load_calibration(const std::string& path);
+
+// The robot in the picture (REQ-PER-013): its geometry as capsules (the points
+// within r of the segment a-b) in the robot frame, at the pose it had when the
+// frame was captured (forward kinematics of the joint values recorded then).
+struct RobotCapsule {
+    Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+    double r = 0;
+};
+// Which depth pixels show the robot: a pixel whose point (deprojected at its
+// depth, in the robot frame) lies within r + margin of a capsule's axis. A
+// person in front of the robot is farther than the margin from it and keeps
+// her pixels; a pixel without depth is never a robot pixel.
+class RobotPixels {
+public:
+    RobotPixels(const Intrinsics& in, const CameraToRobot& pose, double depth_scale,
+                const std::vector<RobotCapsule>& robot, double margin_m);
+    bool at(int u, int v, uint16_t raw) const;
+
+private:
+    const Intrinsics& in_;
+    const CameraToRobot& pose_;
+    double scale_;
+    std::vector<RobotCapsule> robot_;  // radii widened by the margin
+};
+// keypoint_depth with the robot mask: robot pixels are left out of the window,
+// and the keypoint has no depth (*on_robot set) when its centre pixel is a
+// robot pixel, or when some pixel of its window is the robot's and the centre
+// pixel's own surface does not decide (the nearest other surface beside the
+// robot could be the one behind the person).
+std::optional<double> keypoint_depth(const DepthImage& d, double depth_scale, double u, double v, const LiftParams& p,
+                                     const RobotPixels* robot,
+                                     bool* on_robot);  // {"rotation": [9, row-major], "translation_m": [3]}
 void save_calibration(const std::string& path, const CameraToRobot& c, double rms_m, double max_m, size_t pairs);
 
 struct CalibrationError : std::runtime_error {

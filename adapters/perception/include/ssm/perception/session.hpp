@@ -42,6 +42,7 @@ enum class Missing : unsigned char {
     no_depth,         // no trustworthy depth around the pixel
     not_deprojected,  // the intrinsics could not deproject the pixel
     skeleton,         // lifted, then dropped by the skeleton check
+    on_robot,         // its pixel shows the robot (the robot mask, REQ-PER-013)
 };
 const char* missing_name(Missing m);
 struct Keypoint3D {
@@ -56,7 +57,7 @@ struct Person3D {
 };
 // Keypoints by outcome, over any number of lifted frames.
 struct LiftCounts {
-    std::size_t by[6] = {0, 0, 0, 0, 0, 0};  // indexed by Missing
+    std::size_t by[7] = {0, 0, 0, 0, 0, 0, 0};  // indexed by Missing
     void add(const std::vector<Person3D>& persons);
     std::size_t operator[](Missing m) const { return by[static_cast<int>(m)]; }
     std::string text() const;  // "N lifted, N not detected, N outside the image, ..."
@@ -99,8 +100,11 @@ struct SkeletonHistory {
     std::vector<Person3D> persons;
 };
 // history: NULL lifts the frame alone; else the previous frame's memory (t is
-// this frame's time, s), updated with this frame.
+// this frame's time, s), updated with this frame. robot: NULL lifts without a
+// robot mask; else the robot's geometry at its pose when the frame was
+// captured, masked with the session's lift.robot_margin (REQ-PER-013).
 std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth,
-                                 SkeletonHistory* history = nullptr, double t = 0.0);
+                                 SkeletonHistory* history = nullptr, double t = 0.0,
+                                 const std::vector<RobotCapsule>* robot = nullptr);
 
 }  // namespace ssm::perception

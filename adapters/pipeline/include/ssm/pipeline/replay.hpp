@@ -34,6 +34,11 @@ struct ReplayFrameIn {
     std::optional<sim::Truth> truth;
     std::string color_path;  // or
     cv::Mat color;
+    // In: the robot's joint values at the frame time, when known before the
+    // frame is made (closed loop: the simulated Nao's). Out: those of the
+    // robot in the picture (REQ-PER-013): a session's joint log at or before
+    // the frame time, a simulated source's robot_q; empty when not known.
+    std::vector<double> robot_q, pictured_q;
 };
 struct ReplaySource {
     perception::Session session;  // intrinsics, calibration, lift parameters, pose model
@@ -42,11 +47,14 @@ struct ReplaySource {
     std::optional<robots::JointLog> joints;             // the recorded arm motion, when the session has one
     std::vector<double> times;                          // frame times (s)
     std::optional<sim::Script> script;                  // simulated sessions: the script (ground truth between frames)
+    std::string pictured;  // whose joint values pose the robot in the picture (summary robot_mask.pose)
 };
 // A recorded (or simulated) session folder.
 ReplaySource session_source(const std::string& dir);
 // A script rendered on the fly (no files): what the random-approach tests use.
-ReplaySource simulated_source(const sim::Script& s, const sim::SimParams& p);
+// The robot in the picture is the closed-loop robot of the replay, or with
+// robot_as_recorded the open-loop one, as write_session records it.
+ReplaySource simulated_source(const sim::Script& s, const sim::SimParams& p, bool robot_as_recorded = false);
 
 struct ReplayOptions {
     bool closed_loop = true;  // the simulated Nao follows the decisions; else the session's joint log
@@ -56,7 +64,8 @@ struct ReplayOptions {
     // option): the robot is commanded full speed whatever the kernel decided,
     // so the ground-truth check must fail.
     bool test_force_normal = false;
-    bool force = false;  // replace an existing non-empty DIR (never the session or the configuration)
+    bool force = false;      // replace an existing non-empty DIR (never the session or the configuration)
+    bool robot_mask = true;  // REQ-PER-013: mask the robot in the picture out of the depth (--no-robot-mask: off)
 };
 
 struct ReplayRecord {

@@ -55,6 +55,9 @@ struct Camera {
     std::string profile = "d435";
     double min_range_m = 0.0, max_range_m = 10.0;  // no depth outside (camera z)
 };
+// The pose of a camera at `eye` looking at `at` (robot frame), its image x
+// horizontal: camera z forward, y down.
+perception::CameraToRobot looking_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& at);
 // A D435-like colour camera (69 deg horizontal field) at `width` x `height`,
 // placed at (-1.0, -1.3, 0.7) m in the robot frame (behind and beside the Nao)
 // looking at (1.2, 0, -0.25): it sees the person from the front.
@@ -116,6 +119,11 @@ struct SimParams {
     // 0, no colour. For fast in-memory tests.
     bool windows_only = false;
     int window_radius = 2;
+    // Render the robot (REQ-SIM-010): the Nao left arm's capsules at the joint
+    // values given to render_frame, into depth and colour; a foreign occluder
+    // to the person's keypoints. write_session renders it at the recorded
+    // (open-loop) joint values of each frame.
+    bool render_robot = true;
 };
 
 struct Truth {
@@ -137,10 +145,14 @@ struct SimFrame {
 // unknown profile or an SR300 at another size than 640 x 480.
 Camera camera_for(const SimParams& p);
 
-// Renders frame k of a script (t = k / fps). Deterministic in (script, params, k).
-SimFrame render_frame(const Script& s, const SimParams& p, const Camera& cam, size_t k);
+// Renders frame k of a script (t = k / fps). Deterministic in (script, params, k,
+// robot_q). With p.render_robot and robot_q, the Nao left arm at those joint
+// values is in the picture (REQ-SIM-010); without robot_q it is not.
+SimFrame render_frame(const Script& s, const SimParams& p, const Camera& cam, size_t k,
+                      const std::vector<double>* robot_q = nullptr);
 // The same into `out`, reusing its buffers.
-void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, size_t k, SimFrame& out);
+void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, size_t k, SimFrame& out,
+                       const std::vector<double>* robot_q = nullptr);
 size_t frame_count(const Script& s, const SimParams& p);
 
 // The arm's joint values at time t of the open-loop recording (the simulated
