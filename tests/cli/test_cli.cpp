@@ -497,7 +497,7 @@ TEST(Cli, CalibrateFromPairs) {
 
 #include "../support/make_session.hpp"
 
-// Verifies: REQ-PER-005, REQ-PER-010, REQ-CLI-005
+// Verifies: REQ-PER-005, REQ-PER-010, REQ-PER-013, REQ-CLI-005
 TEST(Cli, LiftThenMonitorEndToEnd) {
     const auto syn = ssm_test::make_session((fs::temp_directory_path() / "ssm_session_cli").string(),
                                             (kRoot / "tests/data/joints/nao_left_arm.csv").string());
@@ -520,6 +520,16 @@ TEST(Cli, LiftThenMonitorEndToEnd) {
     ASSERT_EQ(1u, d.size());
     EXPECT_TRUE(d[0]["faults"].empty()) << d[0].dump();
     EXPECT_NE(d[0]["flags"].end(), std::find(d[0]["flags"].begin(), d[0]["flags"].end(), "MISSING_BOUNDED"));
+    // --robot-mask masks the arm at the logged joint values (REQ-PER-013): this
+    // session's points are away from it, so the same frame line; without a joint
+    // log the robot's pose is not known, which is refused.
+    const Result masked = run({"lift", syn.dir, "--robot-mask"});
+    ASSERT_EQ(0, masked.rc) << masked.err;
+    EXPECT_EQ(line, masked.out.substr(0, masked.out.find('\n')));
+    const auto nolog = ssm_test::make_session((fs::temp_directory_path() / "ssm_session_cli_nolog").string());
+    const Result refused = run({"lift", nolog.dir, "--robot-mask"});
+    EXPECT_EQ(2, refused.rc);
+    EXPECT_NE(std::string::npos, refused.err.find("--robot-mask: " + nolog.dir + " has no joint log")) << refused.err;
     // A detection outside the image is named and counted, not dropped silently (REQ-PER-010).
     const std::string kpf = syn.dir + "/keypoints/000000_keypoints.json";
     json op = json::parse(std::ifstream(kpf));
@@ -593,4 +603,35 @@ TEST(Cli, NumericOptionsAreRangeChecked) {
     const Result dl = run({"monitor", scenario('a'), "--deadline", "1.5"});
     EXPECT_EQ(2, dl.rc);
     EXPECT_NE(std::string::npos, dl.err.find("--deadline: '1.5' is not a whole number of milliseconds")) << dl.err;
+}
+
+// ssm simulate puts the Nao arm in the picture and says so in simulation.json;
+// --no-robot leaves it out (REQ-SIM-010).
+// Verifies: REQ-SIM-010
+TEST(Cli, SimulateRendersTheArmUnlessToldNotTo) {
+    const fs::path base = fs::temp_directory_path() / "ssm_cli_sim_robot";
+    fs::remove_all(base);
+    const std::string with = (base / "with").string(), without = (base / "without").string();
+    for (const auto& [dir, flag] : {std::pair<std::string, bool>{with, false}, {without, true}}) {
+        std::vector<std::string> args = {"simulate", "--script", "wrist", "--fps", "1", "--width", "160", "--height", "120",
+                                         "--no-color", "--out", dir};
+        if (flag) args.push_back("--no-robot");
+        const Result r = run(args);
+        ASSERT_EQ(0, r.rc) << r.err;
+    }
+    EXPECT_TRUE(json::parse(std::ifstream(with + "/simulation.json"))["robot_rendered"].get<bool>());
+    EXPECT_FALSE(json::parse(std::ifstream(without + "/simulation.json"))["robot_rendered"].get<bool>());
+    auto bytes = [](const std::string& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    size_t differ = 0, frames = 0;
+    for (; fs::exists(with + "/depth/" + std::string(6 - std::to_string(frames).size(), '0') + std::to_string(frames) + ".png");
+         ++frames) {
+        const std::string name = std::string(6 - std::to_string(frames).size(), '0') + std::to_string(frames) + ".png";
+        differ += bytes(with + "/depth/" + name) != bytes(without + "/depth/" + name);
+    }
+    EXPECT_EQ(21u, frames);
+    EXPECT_GE(differ, 18u);  // the arm is seen in 20 of the 21 frames here (at t = 14 s not a pixel of it)
+    fs::remove_all(base);
 }

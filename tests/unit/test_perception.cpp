@@ -802,3 +802,30 @@ TEST(RobotMask, NoHumanKeypointTakesItsDepthFromTheRobot) {
     EXPECT_NEAR(2.0, *wall, 1e-12);
     EXPECT_FALSE(on_robot);
 }
+
+// lift.robot_margin is read strictly (REQ-INP-001): in range, or refused naming it.
+// Verifies: REQ-PER-013
+TEST(RobotMask, TheMarginIsReadAndABadOneRefusedByName) {
+    const auto syn = ssm_test::make_session((fs::temp_directory_path() / "ssm_session_margin").string());
+    EXPECT_EQ(0.03, load_session(syn.dir).lift.robot_margin_m);
+    const std::string path = syn.dir + "/session.json";
+    std::ifstream in(path);
+    const nlohmann::json base = nlohmann::json::parse(in);
+    for (const auto& [value, ok] : std::vector<std::pair<nlohmann::json, bool>>{
+             {0.0, true}, {0.1, true}, {0.5, true}, {-0.01, false}, {0.6, false}, {"0.03", false}, {nullptr, false}}) {
+        nlohmann::json j = base;
+        j["lift"]["robot_margin"] = value;
+        std::ofstream(path) << j.dump(1);
+        SCOPED_TRACE(value.dump());
+        if (ok) {
+            EXPECT_EQ(value.get<double>(), load_session(syn.dir).lift.robot_margin_m);
+            continue;
+        }
+        try {
+            (void)load_session(syn.dir);
+            ADD_FAILURE() << "accepted";
+        } catch (const std::exception& e) {
+            EXPECT_NE(std::string::npos, std::string(e.what()).find("/lift/robot_margin")) << e.what();
+        }
+    }
+}

@@ -131,7 +131,19 @@ std::vector<double> logged_arm_joints(const robots::JointLog& log, double t, con
     return q;
 }
 
+// The Nao arm's capsules at joint values q (the simulated Nao's order).
+std::vector<perception::RobotCapsule> nao_arm_capsules(const std::vector<double>& q) {
+    std::vector<perception::RobotCapsule> out;
+    for (const sim::Part& part : sim::nao_left_arm_body(sim::nao_left_arm_keypoints(q)).parts)
+        out.push_back({part.c.a, part.c.b, part.c.r});
+    return out;
+}
 }  // namespace
+
+std::vector<perception::RobotCapsule> nao_arm_mask(const robots::JointLog& log, double t, const std::string& file) {
+    const std::vector<double> q = logged_arm_joints(log, t, file);
+    return q.empty() ? std::vector<perception::RobotCapsule>{} : nao_arm_capsules(q);
+}
 
 ReplaySource session_source(const std::string& dir) {
     ReplaySource src;
@@ -434,9 +446,7 @@ private:
         if (!o_.robot_mask || in_.pictured_q.empty())
             return out;
         ++masked_frames_;
-        for (const sim::Part& part : sim::nao_left_arm_body(sim::nao_left_arm_keypoints(in_.pictured_q)).parts)
-            out.push_back({part.c.a, part.c.b, part.c.r});
-        return out;
+        return nao_arm_capsules(in_.pictured_q);
     }
 
     // The joint values of this frame: the simulated Nao's (closed loop) or the

@@ -101,6 +101,12 @@ ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const
 void write_replay(const std::string& dir, const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o,
                   const ReplayResult& r);
 
+// The robot mask's geometry of a Nao-arm session (REQ-PER-013): the left arm's
+// capsules (spec/simulation.md) at the joint log's sample at or before t;
+// empty before the first sample. Throws RequestError for a log without one of
+// the arm's joints (`file` names the log).
+std::vector<perception::RobotCapsule> nao_arm_mask(const robots::JointLog& log, double t, const std::string& file);
+
 // A frame line for `ssm monitor` from lifted persons and joint values; with
 // `ids`, each person's tracker id ("id", left out when 0 = untracked). A
 // keypoint whose name in `names` is empty is left out (one the cell does not
