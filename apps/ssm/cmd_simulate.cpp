@@ -56,7 +56,8 @@ const CommandSpec& simulate_spec() {
          {"errors", "SPEC",
           "harder camera and OpenPose errors (spec/simulation.md): realistic, or\n"
           "comma-separated swap=P, ghost=P, jitter=PX, jitter-s=S, edge=P, shadow=PX,\n"
-          "dark=P, reported-visibility (default: none)"},
+          "dark=P, robot-person=P (the arm reported as a person), reported-visibility\n"
+          "(default: none)"},
          {"no-color", "", "no colour images"},
          {"no-robot", "", "leave the Nao arm out of the picture"},
          {"force", "", "replace an existing DIR"}}};

@@ -253,6 +253,66 @@ TEST(ErrorModels, AGhostIsASecondPartialPersonAndTheRealOneIsUnchanged) {
     EXPECT_LT(with, 85u);
 }
 
+// The robot detected as a person (REQ-SIM-008, REQ-SIM-010): a second
+// detection of right shoulder, elbow and wrist on the arm's joints; with the
+// robot mask none of them is lifted, and a cell stops for a person it cannot
+// bound rather than running past her.
+// Verifies: REQ-SIM-008, REQ-SIM-010, REQ-PER-013
+TEST(ErrorModels, TheRobotDetectedAsAPersonLiesOnTheArmAndIsMasked) {
+    const sim::Script s = sim::builtin_script("wrist");
+    sim::SimParams base = fast(), rp = fast();
+    rp.noise.errors.robot_person = 1.0;
+    const sim::Camera cam = sim::camera_for(rp);
+    const auto q = sim::open_loop_joints(s, rp);
+    perception::Session ses;
+    ses.intrinsics = cam.in;
+    ses.calibration = cam.pose;
+    const Eigen::Matrix3d Rt = cam.pose.R.transpose();
+    size_t detections = 0, on_robot = 0, lifted = 0, seen = 0, frames = 0;
+    for (size_t k = 0; k < q.size(); k += 10, ++frames) {
+        const sim::SimFrame a = sim::render_frame(s, base, cam, k, &q[k]), b = sim::render_frame(s, rp, cam, k, &q[k]);
+        ASSERT_EQ(1u, a.keypoints.people.size());
+        if (b.keypoints.people.size() == 1) continue;  // the arm hidden (the occluder passing in front of it)
+        ASSERT_EQ(2u, b.keypoints.people.size()) << k;
+        ++seen;
+        for (size_t i = 0; i < 18; ++i) EXPECT_TRUE(same(a.keypoints.people[0].kp[i], b.keypoints.people[0].kp[i]));
+        const auto arm = sim::nao_left_arm_keypoints(q[k]);
+        const Vector3d at[] = {robots::nao_shoulder(true), arm[2], arm[1]};
+        const auto& ghost = b.keypoints.people[1];
+        for (size_t i = 0; i < 18; ++i) {
+            if (!ghost.kp[i].present) continue;
+            ASSERT_TRUE(i >= 2 && i <= 4) << i;  // r_shoulder, r_elbow, r_wrist
+            const auto px = perception::project(cam.in, Rt * (at[i - 2] - cam.pose.t));
+            ASSERT_TRUE(px);
+            EXPECT_LT((*px - Eigen::Vector2d(ghost.kp[i].x, ghost.kp[i].y)).norm(), 10.0);
+            EXPECT_GE(ghost.kp[i].confidence, 0.15);
+            EXPECT_LE(ghost.kp[i].confidence, 0.6);
+            ++detections;
+        }
+        std::vector<perception::RobotCapsule> mask;
+        for (const sim::Part& part : sim::nao_left_arm_body(arm).parts) mask.push_back({part.c.a, part.c.b, part.c.r});
+        const auto persons = perception::lift_frame(ses, b.keypoints, b.depth, nullptr, b.t, &mask);
+        for (const auto& kp : persons[1].kp) {
+            on_robot += kp.why == perception::Missing::on_robot;
+            lifted += kp.present;
+        }
+    }
+    std::printf("the robot as a person: in %zu of %zu frames, %zu detections, %zu on the robot, %zu lifted\n", seen, frames,
+                detections, on_robot, lifted);
+    EXPECT_GE(seen + 3, frames);
+    EXPECT_GE(detections, 40u);
+    EXPECT_EQ(0u, lifted);  // the shoulder's point sits inside the upper arm's capsule, so it is masked too
+    EXPECT_GE(on_robot * 10, detections * 9);  // the rest: no depth around the pixel
+    // What the kernel does with it: a person with no keypoint it can bound stops the robot.
+    const config::CellConfig cc = config::load_cell_config(src("examples/paper/scenario_a.json"));
+    rp.fps = 5;
+    const pipeline::ReplayResult r = pipeline::replay(pipeline::simulated_source(s, rp), cc, {});
+    EXPECT_EQ(0.0, r.summary["time_in_mode_s"]["NORMAL"].get<double>());
+    EXPECT_GT(r.summary["by_cause"]["unbounded_person"]["frames_stop"].get<size_t>(), 0u);
+    EXPECT_THROW((void)sim::parse_errors("robot-person=1.5"), std::invalid_argument);
+    EXPECT_EQ(0.25, sim::parse_errors("robot-person=0.25").robot_person);
+}
+
 // Verifies: REQ-SIM-008
 TEST(ErrorModels, JitterIsCorrelatedInTime) {
     const sim::Script s = sim::builtin_script("wrist");

@@ -105,6 +105,7 @@ std::string simulation_script(const std::string& dir) {
             (void)eo.number(k);
         (void)eo.integer("shadow_px", 0, 20);
         (void)eo.boolean("visibility_at_reported");
+        (void)eo.number_or("robot_person", 0.0);  // written only when on
         eo.finish();
     }
     so.finish();

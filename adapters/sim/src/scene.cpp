@@ -314,7 +314,8 @@ ErrorModels parse_errors(const std::string& text) {
                                             {"jitter-s", 0.05, 10, false, "seconds"},
                                             {"edge", 0, 1, false, "a probability per edge pixel"},
                                             {"shadow", 0, 20, true, "whole pixels"},
-                                            {"dark", 0, 1, false, "a probability per dark pixel"}};
+                                            {"dark", 0, 1, false, "a probability per dark pixel"},
+                                            {"robot-person", 0, 1, false, "a probability per frame"}};
         const ErrorField* f = nullptr;
         for (const ErrorField& c : fields)
             if (name == c.name)
@@ -322,7 +323,7 @@ ErrorModels parse_errors(const std::string& text) {
         if (!f)
             throw std::invalid_argument("'" + item +
                                         "': unknown error model (realistic, or swap=, ghost=, jitter=, jitter-s=, "
-                                        "edge=, shadow=, dark=, reported-visibility, comma-separated)");
+                                        "edge=, shadow=, dark=, robot-person=, reported-visibility, comma-separated)");
         const double x = error_value(*f, value);
         const std::string n = f->name;
         if (n == "shadow")
@@ -333,7 +334,8 @@ ErrorModels parse_errors(const std::string& text) {
              : n == "jitter"   ? e.jitter_px
              : n == "jitter-s" ? e.jitter_s
              : n == "edge"     ? e.edge
-                               : e.dark_holes) = x;
+             : n == "dark"     ? e.dark_holes
+                               : e.robot_person) = x;
     }
     return e;
 }
@@ -562,6 +564,7 @@ void add_jitter(std::vector<KpDraw>& kv, const SimParams& p, double t) {
 struct Ghost {
     std::vector<std::pair<size_t, Eigen::Vector2d>> kps;
     std::vector<double> conf;
+    std::vector<double> z;  // the robot as a person: camera z of each arm joint (hidden ones are left out)
 };
 std::optional<Ghost> ghost_draw(const SimParams& p, size_t k, size_t n_types, int W, int H) {
     Rng g = frame_stream(p, k, 2);
@@ -581,11 +584,37 @@ std::optional<Ghost> ghost_draw(const SimParams& p, size_t k, size_t n_types, in
     return gh;
 }
 
+// The robot detected as a person (REQ-SIM-008, REQ-SIM-010): with probability
+// robot_person per frame, the rendered arm's shoulder, elbow and wrist reported
+// as a right shoulder, elbow and wrist (2 px noise, confidence 0.15 to 0.6);
+// a joint hidden behind something nearer is not reported (visible_robot_person),
+// and none is when fewer than two are left.
+std::optional<Ghost> robot_person_draw(const SimParams& p, size_t k, const std::vector<double>* robot_q,
+                                       const Camera& cam, int W, int H) {
+    Rng g = frame_stream(p, k, 3);
+    if (!(g.uniform() < p.noise.errors.robot_person) || robot_q == nullptr || !p.render_robot)
+        return std::nullopt;
+    const std::vector<V> kp = nao_left_arm_keypoints(*robot_q);
+    const std::pair<size_t, V> joints[] = {{2, robots::nao_shoulder(true)}, {3, kp[2]}, {4, kp[1]}};  // COCO-18 r_*
+    Ghost gh;
+    for (const auto& [type, w] : joints) {
+        const V pc = cam.pose.R.transpose() * (w - cam.pose.t);
+        const auto px = perception::project(cam.in, pc);
+        const double du = 2 * g.normal(), dv = 2 * g.normal(), conf = g.uniform(0.15, 0.6);
+        if (!px || px->x() + du < 0 || px->y() + dv < 0 || px->x() + du > W - 1 || px->y() + dv > H - 1)
+            continue;
+        gh.kps.emplace_back(type, Eigen::Vector2d(px->x() + du, px->y() + dv));
+        gh.conf.push_back(conf);
+        gh.z.push_back(pc.z());
+    }
+    return gh.kps.size() >= 2 ? std::optional<Ghost>(gh) : std::nullopt;
+}
+
 // The pixels a windows-only render needs, sorted: the true pixel of every
 // keypoint (occlusion test) and the window around the reported one (and a
 // ghost's), widened by `ring` when depth edge effects need the neighbours.
-std::vector<size_t> window_pixels(const std::vector<KpDraw>& kv, const std::optional<Ghost>& ghost, int r, int ring,
-                                  int W, int H) {
+std::vector<size_t> window_pixels(const std::vector<KpDraw>& kv, const std::optional<Ghost>& ghost,
+                                  const std::optional<Ghost>& robot_ghost, int r, int ring, int W, int H) {
     std::vector<size_t> list;
     auto add = [&](const Eigen::Vector2d& c, int rr) {
         const int cu = int(std::lround(std::clamp(c.x(), -1e6, 1e6)));
@@ -600,9 +629,10 @@ std::vector<size_t> window_pixels(const std::vector<KpDraw>& kv, const std::opti
         add(*q.px, ring);
         add(Eigen::Vector2d(q.px->x() + q.nu, q.px->y() + q.nv), r + ring);
     }
-    if (ghost)
-        for (const auto& gk : ghost->kps)
-            add(gk.second, r + ring);
+    for (const std::optional<Ghost>* gp : {&ghost, &robot_ghost})
+        if (*gp)
+            for (const auto& gk : (*gp)->kps)
+                add(gk.second, r + ring);
     std::sort(list.begin(), list.end());
     list.erase(std::unique(list.begin(), list.end()), list.end());
     return list;
@@ -716,6 +746,24 @@ perception::Person2D ghost_person(const Ghost& g, size_t n_types) {
     return person;
 }
 
+// The robot as a person, only what of the arm is seen: a joint whose pixel shows a
+// surface more than the arm's radius + 0.04 m nearer than it is hidden.
+std::optional<Ghost> visible_robot_person(const std::optional<Ghost>& g, const Buffers& b, int W) {
+    if (!g)
+        return std::nullopt;
+    Ghost seen;
+    for (size_t j = 0; j < g->kps.size(); ++j) {
+        const Eigen::Vector2d& px = g->kps[j].second;
+        const size_t at = size_t(std::lround(px.y())) * size_t(W) + size_t(std::lround(px.x()));
+        if (b.zbuf[b.slot(at)] < g->z[j] - 0.035 - 0.04)
+            continue;
+        seen.kps.push_back(g->kps[j]);
+        seen.conf.push_back(g->conf[j]);
+        seen.z.push_back(g->z[j]);
+    }
+    return seen.kps.size() >= 2 ? std::optional<Ghost>(seen) : std::nullopt;
+}
+
 // Keypoints as OpenPose would report them.
 perception::Person2D reported_person(const std::vector<KpDraw>& kv, const Buffers& b, const SimParams& p, int W,
                                      int H) {
@@ -787,15 +835,17 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
     std::vector<KpDraw> kv = keypoint_draws(out.truth.human, p, cam, rng);
     add_jitter(kv, p, t);
     const std::optional<Ghost> ghost = ghost_draw(p, k, kv.size(), W, H);
+    const std::optional<Ghost> robot_ghost = robot_person_draw(p, k, robot_q, cam, W, H);
     // Which pixels to render: all, or (windows_only) those around every keypoint
     // and, for the depth edge effects, the neighbours they look at.
     const ErrorModels& e = p.noise.errors;
     const int ring = std::max(e.edge > 0 ? 1 : 0, e.shadow_px);
-    Buffers b{p.windows_only,
-              p.windows_only ? window_pixels(kv, ghost, p.window_radius, ring, W, H) : std::vector<size_t>{},
-              {},
-              {},
-              {}};
+    Buffers b{
+        p.windows_only,
+        p.windows_only ? window_pixels(kv, ghost, robot_ghost, p.window_radius, ring, W, H) : std::vector<size_t>{},
+        {},
+        {},
+        {}};
     const size_t slots = p.windows_only ? b.list.size() : size_t(W) * size_t(H);
     b.zbuf.assign(slots, std::numeric_limits<double>::infinity());
     b.by_occluder.assign(slots, 0);
@@ -824,6 +874,8 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
     swap_sides(out.keypoints.people.back(), p, k);
     if (ghost)
         out.keypoints.people.push_back(ghost_person(*ghost, kv.size()));
+    if (const std::optional<Ghost> rg = visible_robot_person(robot_ghost, b, W))
+        out.keypoints.people.push_back(ghost_person(*rg, kv.size()));
     if (draw)
         out.color = colour;
 }
@@ -989,6 +1041,8 @@ void write_simulation_record(const fs::path& tmp, const Script& s, const SimPara
                          {"shadow_px", e.shadow_px},
                          {"dark_holes", e.dark_holes},
                          {"visibility_at_reported", e.visibility_at_reported}};
+    if (e.robot_person > 0)  // recorded only when on: sessions of the other models are unchanged
+        sim["errors"]["robot_person"] = e.robot_person;
     write_in_dir(tmp / "simulation.json", sim.dump(1) + "\n");
 }
 

@@ -82,15 +82,16 @@ struct ErrorModels {
     int shadow_px = 0;      // px: IR shadow, no depth on the background up to this far left of a nearer surface
     double dark_holes = 0;  // probability that a dark pixel (luminance < 60 of 255) has no depth
     bool visibility_at_reported = false;  // occlusion judged at the reported (noisy) pixel, not the true one
+    double robot_person = 0;  // per frame: probability that OpenPose reports the rendered arm as a person's arm
     bool any() const {
         return swap > 0 || ghost > 0 || jitter_px > 0 || edge > 0 || shadow_px > 0 || dark_holes > 0 ||
-               visibility_at_reported;
+               visibility_at_reported || robot_person > 0;
     }
 };
 // The set `ssm simulate --errors realistic` switches on (spec/simulation.md).
 ErrorModels realistic_errors();
 // Parses `--errors` text: "realistic" or comma-separated NAME=VALUE (swap, ghost,
-// jitter, jitter-s, edge, shadow, dark) and the flag reported-visibility; throws
+// jitter, jitter-s, edge, shadow, dark, robot-person) and the flag reported-visibility; throws
 // std::invalid_argument naming the bad item and its allowed range.
 ErrorModels parse_errors(const std::string& text);
 
