@@ -124,6 +124,9 @@ int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err) {
     sim::SimParams p = sim_params(a);
     p.color = !a.get("no-color");
     p.render_robot = !a.get("no-robot");
+    if (!p.render_robot && p.noise.errors.robot_person > 0)  // it would draw nothing, silently
+        throw UsageError("--errors robot-person=" + std::to_string(p.noise.errors.robot_person) +
+                         ": the robot detected as a person needs the robot in the picture (not with --no-robot)");
     const std::string dir = *a.get("out");
     err << "ssm simulate: script " << s.name << " (" << s.description << "), " << sim::frame_count(s, p) << " frames\n";
     try {

@@ -633,5 +633,11 @@ TEST(Cli, SimulateRendersTheArmUnlessToldNotTo) {
     }
     EXPECT_EQ(21u, frames);
     EXPECT_GE(differ, 18u);  // the arm is seen in 20 of the 21 frames here (at t = 14 s not a pixel of it)
+    // The robot reported as a person needs the robot in the picture.
+    const Result rp = run({"simulate", "--script", "wrist", "--fps", "1", "--errors", "robot-person=0.5", "--no-robot",
+                           "--out", (base / "rp").string()});
+    EXPECT_EQ(2, rp.rc);
+    EXPECT_NE(std::string::npos, rp.err.find("needs the robot in the picture (not with --no-robot)")) << rp.err;
+    EXPECT_FALSE(fs::exists(base / "rp"));
     fs::remove_all(base);
 }

@@ -751,7 +751,7 @@ TEST(RobotMask, NoHumanKeypointTakesItsDepthFromTheRobot) {
     }
     const std::vector<RobotCapsule> arm = {{Eigen::Vector3d(0.06, -1, 1.03), Eigen::Vector3d(0.06, 1, 1.03), 0.03}};
     const CameraToRobot identity;
-    const RobotPixels mask(in, identity, 0.001, arm, 0.03);
+    const RobotPixels mask(in, identity, arm, 0.03);
     LiftParams p;
     // The arm's own pixels are the robot's; the person's and the wall's are not.
     EXPECT_TRUE(mask.at(35, 24, 1000));
@@ -763,7 +763,7 @@ TEST(RobotMask, NoHumanKeypointTakesItsDepthFromTheRobot) {
     // Only within the margin: a point 0.045 m from the axis (0.015 m outside the
     // radius) is the robot's with a margin of 0.03 m, not with none.
     EXPECT_TRUE(mask.at(35, 24, 985));
-    EXPECT_FALSE(RobotPixels(in, identity, 0.001, arm, 0.0).at(35, 24, 985));
+    EXPECT_FALSE(RobotPixels(in, identity, arm, 0.0).at(35, 24, 985));
 
     // A keypoint on the arm: without the mask it takes the arm's depth (1.0 m
     // in front of a person at 1.5 m), with it it has none, and says why.

@@ -72,9 +72,9 @@ bool in_image(const DepthImage& d, double u, double v) {
 }
 
 // Implements: REQ-PER-013
-RobotPixels::RobotPixels(const Intrinsics& in, const CameraToRobot& pose, double depth_scale,
-                         const std::vector<RobotCapsule>& robot, double margin_m)
-    : in_(in), pose_(pose), scale_(depth_scale), robot_(robot) {
+RobotPixels::RobotPixels(const Intrinsics& in, const CameraToRobot& pose, const std::vector<RobotCapsule>& robot,
+                         double margin_m)
+    : in_(in), pose_(pose), robot_(robot) {
     for (RobotCapsule& c : robot_)
         c.r += margin_m;
 }
@@ -82,7 +82,7 @@ RobotPixels::RobotPixels(const Intrinsics& in, const CameraToRobot& pose, double
 bool RobotPixels::at(int u, int v, uint16_t raw) const {
     if (raw == 0)
         return false;
-    const auto pc = deproject(in_, u, v, raw * scale_);
+    const auto pc = deproject(in_, u, v, raw * in_.depth_scale);
     if (!pc)
         return false;
     const Eigen::Vector3d q = pose_.apply(*pc);

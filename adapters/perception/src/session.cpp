@@ -301,7 +301,7 @@ std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const Dep
                           " (depth must be aligned to colour)");
     std::optional<RobotPixels> mask;
     if (robot != nullptr)
-        mask.emplace(s.intrinsics, s.calibration, s.intrinsics.depth_scale, *robot, s.lift.robot_margin_m);
+        mask.emplace(s.intrinsics, s.calibration, *robot, s.lift.robot_margin_m);
     std::vector<Person3D> out;
     for (const Person2D& p : f2d.people)
         out.push_back(lift_person(s, p, depth, mask ? &*mask : nullptr));

@@ -113,23 +113,31 @@ std::string simulation_script(const std::string& dir) {
 }
 const char* const kLoggedPose = "the session's joint log (the robot in the picture)";
 
-// The Nao arm's joint values of the log's sample at or before t (the
-// simulated Nao's joint order); empty before the first sample. Throws
-// RequestError for a log without one of the arm's joints.
-std::vector<double> logged_arm_joints(const robots::JointLog& log, double t, const std::string& file) {
-    std::vector<double> q;
+// The log's last sample at or before t; none before the first.
+std::optional<size_t> log_sample(const robots::JointLog& log, double t) {
     size_t n = 0;
     while (n < log.t.size() && log.t[n] <= t + 1e-9)
         ++n;
-    if (n == 0)
-        return q;
+    return n == 0 ? std::nullopt : std::optional<size_t>(n - 1);
+}
+
+// The Nao arm's joint values of sample n (the simulated Nao's joint order).
+// Throws RequestError for a log without one of the arm's joints.
+std::vector<double> arm_joints(const robots::JointLog& log, size_t n, const std::string& file) {
+    std::vector<double> q;
     for (const std::string& jn : robots::SimulatedNao::joint_names()) {
         const auto it = std::find(log.joints.begin(), log.joints.end(), jn);
         if (it == log.joints.end())
             throw RequestError(file + ": no column for joint " + jn);
-        q.push_back(log.q[n - 1][size_t(it - log.joints.begin())]);
+        q.push_back(log.q[n][size_t(it - log.joints.begin())]);
     }
     return q;
+}
+
+// The arm's joint values of the sample at or before t; empty before the first.
+std::vector<double> logged_arm_joints(const robots::JointLog& log, double t, const std::string& file) {
+    const std::optional<size_t> n = log_sample(log, t);
+    return n ? arm_joints(log, *n, file) : std::vector<double>{};
 }
 
 // The Nao arm's capsules at joint values q (the simulated Nao's order).
@@ -454,22 +462,15 @@ private:
     // log's sample at or before it (open loop); their time, if any.
     std::optional<double> joints(ReplayRecord& rec) {
         if (o_.closed_loop) {
-            rec.joints = nao_.sense(in_.t);
+            rec.joints = in_.robot_q;  // sensed at the frame time before the frame was made (step)
             return in_.t;
         }
-        std::optional<double> joints_t;
         const robots::JointLog& log = *src_.joints;
-        for (size_t n = 0; n < log.t.size() && log.t[n] <= in_.t + 1e-9; ++n) {
-            rec.joints.clear();
-            for (const std::string& jn : arm_) {
-                const auto it = std::find(log.joints.begin(), log.joints.end(), jn);
-                if (it == log.joints.end())
-                    throw RequestError(src_.session.joints + ": no column for joint " + jn);
-                rec.joints.push_back(log.q[n][size_t(it - log.joints.begin())]);
-            }
-            joints_t = log.t[n];
-        }
-        return joints_t;
+        const std::optional<size_t> n = log_sample(log, in_.t);
+        if (!n)
+            return std::nullopt;
+        rec.joints = arm_joints(log, *n, src_.session.joints);
+        return log.t[*n];
     }
 
     bool counts_as_present(const perception::Person3D& p, size_t i) const {

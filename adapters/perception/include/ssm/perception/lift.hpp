@@ -53,7 +53,7 @@ struct CameraToRobot {
     Eigen::Vector3d t = Eigen::Vector3d::Zero();
     Eigen::Vector3d apply(const Eigen::Vector3d& p) const { return R * p + t; }
 };
-CameraToRobot load_calibration(const std::string& path);
+CameraToRobot load_calibration(const std::string& path);  // {"rotation": [9, row-major], "translation_m": [3]}
 
 // The robot in the picture (REQ-PER-013): its geometry as capsules (the points
 // within r of the segment a-b) in the robot frame, at the pose it had when the
@@ -68,14 +68,14 @@ struct RobotCapsule {
 // her pixels; a pixel without depth is never a robot pixel.
 class RobotPixels {
 public:
-    RobotPixels(const Intrinsics& in, const CameraToRobot& pose, double depth_scale,
-                const std::vector<RobotCapsule>& robot, double margin_m);
+    // Raw depth is in units of in.depth_scale.
+    RobotPixels(const Intrinsics& in, const CameraToRobot& pose, const std::vector<RobotCapsule>& robot,
+                double margin_m);
     bool at(int u, int v, uint16_t raw) const;
 
 private:
-    const Intrinsics& in_;
-    const CameraToRobot& pose_;
-    double scale_;
+    Intrinsics in_;
+    CameraToRobot pose_;
     std::vector<RobotCapsule> robot_;  // radii widened by the margin
 };
 // keypoint_depth with the robot mask: robot pixels are left out of the window,
@@ -84,8 +84,7 @@ private:
 // pixel's own surface does not decide (the nearest other surface beside the
 // robot could be the one behind the person).
 std::optional<double> keypoint_depth(const DepthImage& d, double depth_scale, double u, double v, const LiftParams& p,
-                                     const RobotPixels* robot,
-                                     bool* on_robot);  // {"rotation": [9, row-major], "translation_m": [3]}
+                                     const RobotPixels* robot, bool* on_robot);
 void save_calibration(const std::string& path, const CameraToRobot& c, double rms_m, double max_m, size_t pairs);
 
 struct CalibrationError : std::runtime_error {
