@@ -18,8 +18,9 @@ const CommandSpec& replay_spec() {
         "Runs a recorded or simulated session (spec/session.md) through the whole pipeline,\n"
         "frame by frame: OpenPose keypoints and aligned depth to 3D, camera to robot frame,\n"
         "joint values to the kernel's forward kinematics, the kernel step, and the decision\n"
-        "to the command sink: the simulated Nao closes the loop (it slows and stops as\n"
-        "commanded), or with --open-loop the session's joint log is replayed as recorded.\n"
+        "to the command sink: the cell's simulated robot (the Nao arm, or a URDF arm\n"
+        "sweeping about its zero pose) closes the loop (it slows and stops as commanded),\n"
+        "or with --open-loop the session's joint log is replayed as recorded.\n"
         "The robot in the picture (at the session's logged joint values) is masked out of\n"
         "the depth: no human keypoint takes its depth from a robot pixel (--no-robot-mask:\n"
         "off; spec/session.md).\n"
@@ -41,10 +42,12 @@ const CommandSpec& replay_spec() {
         "",
         {{"config", "CONFIG", "the cell configuration"},
          {"out", "DIR", "output folder"},
-         {"open-loop", "", "replay the session's joint log instead of the simulated Nao"},
+         {"open-loop", "", "replay the session's joint log instead of the simulated robot"},
          {"no-robot-mask", "", "lift without masking the robot out of the depth (to measure what the mask does)"},
          {"force", "", "replace an existing non-empty DIR"},
-         {"pairs", "H:R,H:R", "keypoint pairs to plot (default r_wrist:end_effector,nose:end_effector)"},
+         {"pairs", "H:R,H:R",
+          "keypoint pairs to plot (default r_wrist:R,nose:R with R end_effector,\n"
+          "or the cell's last robot keypoint when it has none of that name)"},
          {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
         "0 success, 1 failure (the ground-truth check failed), 2 usage error"};
     return spec;
@@ -123,8 +126,12 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
     o.closed_loop = !a.get("open-loop");
     o.force = a.get("force").has_value();
     o.robot_mask = !a.get("no-robot-mask");
-    if (auto p = a.get("pairs"))
+    if (auto p = a.get("pairs")) {
         o.pairs = parse_pairs(*p);
+    } else if (cc.robot_index("end_effector") < 0 && !cc.robot.empty()) {
+        for (auto& pr : o.pairs)
+            pr.second = cc.robot.back();
+    }
     ReplaySource src;
     try {
         src = session_source(a.positional[0]);
@@ -135,7 +142,7 @@ int cmd_replay(int argc, char** argv, std::ostream& out, std::ostream& err) {
         throw;
     }
     err << "ssm replay: " << src.frames << " frames, "
-        << (o.closed_loop ? "closed loop (simulated Nao)" : "open loop (joint log)") << "\n";
+        << (o.closed_loop ? "closed loop (the cell's simulated robot)" : "open loop (joint log)") << "\n";
     o.progress = [&](size_t k, size_t n) {
         if (k % 60 == 0 || k == n)
             err << "ssm replay: " << k << "/" << n << " frames\n";

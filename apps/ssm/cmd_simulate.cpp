@@ -1,9 +1,10 @@
 // `ssm simulate --script NAME --out DIR [options]`
-// Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-008, REQ-SIM-009, REQ-SIM-010
+// Implements: REQ-SIM-001, REQ-SIM-002, REQ-SIM-008, REQ-SIM-009, REQ-SIM-010, REQ-SIM-011
 // SPDX-License-Identifier: Apache-2.0
 #include <iostream>
 
 #include "cli.hpp"
+#include "ssm/pipeline/replay.hpp"
 #include "ssm/sim/scene.hpp"
 
 namespace ssm::cli {
@@ -32,16 +33,22 @@ const CommandSpec& simulate_spec() {
         "--script NAME --out DIR",
         "Writes a synthetic RGB-D session in the recorded-session layout (spec/session.md):\n"
         "a capsule human (COCO-18 keypoints, spec/simulation.md) follows a scripted path in\n"
-        "front of a seated Nao whose left arm swings back and forth (full speed, open loop);\n"
-        "rendered aligned 16-bit depth and colour with the arm in the picture (--no-robot:\n"
-        "without it), OpenPose 1.3 JSON with pixel noise, confidences, dropouts and\n"
-        "occlusion (the arm occludes her too), the joint log, intrinsics, calibration and\n"
-        "ground_truth.jsonl (true keypoints, body capsules, true smallest body distance).\n"
+        "front of a seated Nao whose left arm swings back and forth (full speed, open loop),\n"
+        "or of the URDF arm of --cell CELL sweeping about its zero pose; rendered aligned\n"
+        "16-bit depth and colour with the robot in the picture (--no-robot: without it),\n"
+        "OpenPose 1.3 JSON with pixel noise, confidences, dropouts and occlusion (the robot\n"
+        "occludes her too), the joint log, intrinsics, calibration and ground_truth.jsonl\n"
+        "(true keypoints, body capsules, true smallest body distance).\n"
         "Deterministic for a seed. The folder is built beside DIR and renamed into place.\n"
         "",
         {{"script", "NAME",
           "wrist (scenario A: the wrist approaches), head (scenarios B, C:\n"
-          "the wrist to 0.3 m, then the head), random:SEED"},
+          "the wrist to 0.3 m, then the head), workbench (an industrial arm's\n"
+          "bench: she walks up and reaches in; use with --cell), random:SEED"},
+         {"cell", "CELL",
+          "the robot of this cell configuration (robot.urdf: its arm, each moving\n"
+          "link's collision geometry as one enclosing capsule; robot.chain\n"
+          "nao_left_arm: the Nao, the default)"},
          {"out", "DIR", "output folder"},
          {"camera", "NAME",
           "d435 (default: a D435-like camera in front of the person) or sr300\n"
@@ -59,7 +66,7 @@ const CommandSpec& simulate_spec() {
           "dark=P, robot-person=P (the arm reported as a person), reported-visibility\n"
           "(default: none)"},
          {"no-color", "", "no colour images"},
-         {"no-robot", "", "leave the Nao arm out of the picture"},
+         {"no-robot", "", "leave the robot out of the picture"},
          {"force", "", "replace an existing DIR"}}};
     return spec;
 }
@@ -112,7 +119,7 @@ int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err) {
     if (!a.positional.empty())
         throw UsageError("unexpected argument '" + a.positional[0] + "' (see --help)");
     if (!a.get("script"))
-        throw UsageError("--script is required (wrist, head, random:SEED)");
+        throw UsageError("--script is required (wrist, head, workbench, random:SEED)");
     if (!a.get("out"))
         throw UsageError("--out DIR is required");
     sim::Script s;
@@ -124,11 +131,23 @@ int cmd_simulate(int argc, char** argv, std::ostream& out, std::ostream& err) {
     sim::SimParams p = sim_params(a);
     p.color = !a.get("no-color");
     p.render_robot = !a.get("no-robot");
+    if (const auto cell = a.get("cell")) {
+        try {
+            p.robot = pipeline::cell_robot(config::load_cell_config(*cell));
+        } catch (const std::runtime_error& e) {
+            throw UsageError(std::string("--cell: ") + e.what());
+        }
+    }
+    if (!sim::robot_of(p).nao && p.noise.errors.robot_person > 0)  // it knows only the Nao's joints
+        throw UsageError("--errors robot-person=" + std::to_string(p.noise.errors.robot_person) +
+                         ": the robot detected as a person is modelled for the Nao arm only, not for " +
+                         sim::robot_of(p).name);
     if (!p.render_robot && p.noise.errors.robot_person > 0)  // it would draw nothing, silently
         throw UsageError("--errors robot-person=" + std::to_string(p.noise.errors.robot_person) +
                          ": the robot detected as a person needs the robot in the picture (not with --no-robot)");
     const std::string dir = *a.get("out");
-    err << "ssm simulate: script " << s.name << " (" << s.description << "), " << sim::frame_count(s, p) << " frames\n";
+    err << "ssm simulate: script " << s.name << " (" << s.description << "), " << sim::robot_of(p).name << ", "
+        << sim::frame_count(s, p) << " frames\n";
     try {
         sim::write_session(dir, s, p, a.get("force").has_value(), [&](size_t k, size_t n) {
             if (k % 60 == 0 || k == n)

@@ -121,7 +121,7 @@ TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     // Errors that name the bad option and value.
     const Result script = run({"simulate", "--script", "cartwheel", "--out", "/tmp/x"});
     EXPECT_EQ(2, script.rc);
-    EXPECT_NE(std::string::npos, script.err.find("--script: unknown script 'cartwheel' (wrist, head, random:SEED)")) << script.err;
+    EXPECT_NE(std::string::npos, script.err.find("--script: unknown script 'cartwheel' (wrist, head, workbench, random:SEED)")) << script.err;
     const Result fps = run({"simulate", "--script", "wrist", "--out", "/tmp/x", "--fps", "0"});
     EXPECT_NE(std::string::npos, fps.err.find("--fps: ")) << fps.err;
     const Result errs = run({"simulate", "--script", "wrist", "--out", "/tmp/x", "--errors", "swap=0.1,ghost=3"});
@@ -638,6 +638,46 @@ TEST(Cli, SimulateRendersTheArmUnlessToldNotTo) {
                            "--out", (base / "rp").string()});
     EXPECT_EQ(2, rp.rc);
     EXPECT_NE(std::string::npos, rp.err.find("needs the robot in the picture (not with --no-robot)")) << rp.err;
+    EXPECT_FALSE(fs::exists(base / "rp"));
+    fs::remove_all(base);
+}
+
+// The industrial scenario from the command line: the UR5 cell's arm simulated
+// and replayed in closed loop like the Nao, the default plot pairs on its last
+// keypoint; the robot-as-person model and a cell without joints are refused.
+// Verifies: REQ-SIM-011
+TEST(Cli, SimulateAndReplayTheUr5Workbench) {
+    const fs::path base = fs::temp_directory_path() / "ssm_cli_sim_ur5";
+    fs::remove_all(base);
+    const std::string cell = (kRoot / "examples/urdf/ur5_cell.json").string(), session = (base / "s").string(),
+                      out = (base / "r").string();
+    const Result sr = run({"simulate", "--script", "workbench", "--cell", cell, "--fps", "3", "--width", "320",
+                           "--height", "240", "--no-color", "--out", session});
+    ASSERT_EQ(0, sr.rc) << sr.err;
+    EXPECT_NE(std::string::npos, sr.err.find("URDF arm")) << sr.err;
+    const json sj = json::parse(std::ifstream(session + "/simulation.json"));
+    EXPECT_NE(std::string::npos, sj["robot"].get<std::string>().find("ur5.urdf"));
+    std::ifstream joints(session + "/joints.csv");
+    std::string header;
+    std::getline(joints, header);
+    EXPECT_EQ(0u, header.find("t,shoulder_pan_joint,shoulder_lift_joint,elbow_joint,")) << header;
+    const Result rr = run({"replay", session, "--config", cell, "--out", out});
+    ASSERT_EQ(0, rr.rc) << rr.err << rr.out;
+    EXPECT_NE(std::string::npos, rr.out.find("ground truth: PASS")) << rr.out;
+    EXPECT_TRUE(fs::exists(out + "/distance_r_wrist_tool.svg"));
+    EXPECT_TRUE(fs::exists(out + "/distance_nose_tool.svg"));
+    const json sm = json::parse(std::ifstream(out + "/summary.json"));
+    EXPECT_GT(sm["time_in_mode_s"]["STOP"].get<double>(), 3.0);
+    EXPECT_GT(sm["time_in_mode_s"]["NORMAL"].get<double>(), 1.0);
+    // The Nao's scenario cell does not fit this session's joint log.
+    const Result nao = run({"replay", session, "--config", (kRoot / "examples/paper/scenario_a.json").string(), "--out",
+                            (base / "nao").string()});
+    EXPECT_NE(0, nao.rc);
+    EXPECT_NE(std::string::npos, nao.err.find("no column for joint LShoulderPitch")) << nao.err;
+    const Result rp = run({"simulate", "--script", "workbench", "--cell", cell, "--errors", "robot-person=0.5", "--out",
+                           (base / "rp").string()});
+    EXPECT_EQ(2, rp.rc);
+    EXPECT_NE(std::string::npos, rp.err.find("modelled for the Nao arm only")) << rp.err;
     EXPECT_FALSE(fs::exists(base / "rp"));
     fs::remove_all(base);
 }

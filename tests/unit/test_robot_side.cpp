@@ -79,7 +79,7 @@ TEST(SimNao, StopsWithinTheModelledDistanceAndHolds) {
     EXPECT_LE(moved, sim.stopping_phase(rate0) + 1e-3 * rate0);  // one integration step of slack
     for (size_t k = 0; k < q.size(); ++k)
         EXPECT_LE(std::fabs(q[k] - q0[k]),
-                  SimulatedNao::max_joint_per_phase() * (sim.stopping_phase(rate0) + 1e-3 * rate0) + 1e-12);
+                  sim.max_joint_per_phase() * (sim.stopping_phase(rate0) + 1e-3 * rate0) + 1e-12);
     // Held: the sensed angles do not change while stopped.
     EXPECT_EQ(q, sim.sense(5.0));
     // Reduced speed: half the phase rate.

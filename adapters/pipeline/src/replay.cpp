@@ -1,4 +1,4 @@
-// Implements: REQ-SIM-003, REQ-SIM-004, REQ-SIM-005, REQ-PER-013
+// Implements: REQ-SIM-003, REQ-SIM-004, REQ-SIM-005, REQ-PER-013, REQ-SIM-011
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/pipeline/replay.hpp"
 
@@ -108,6 +108,7 @@ std::string simulation_script(const std::string& dir) {
         (void)eo.number_or("robot_person", 0.0);  // written only when on
         eo.finish();
     }
+    (void)so.string_or("robot", "");  // REQ-SIM-011, written only when not the Nao left arm
     so.finish();
     return script;
 }
@@ -121,11 +122,12 @@ std::optional<size_t> log_sample(const robots::JointLog& log, double t) {
     return n == 0 ? std::nullopt : std::optional<size_t>(n - 1);
 }
 
-// The Nao arm's joint values of sample n (the simulated Nao's joint order).
-// Throws RequestError for a log without one of the arm's joints.
-std::vector<double> arm_joints(const robots::JointLog& log, size_t n, const std::string& file) {
+// The values of joints `names` in sample n (the Nao arm's by default).
+// Throws RequestError for a log without one of them.
+std::vector<double> arm_joints(const robots::JointLog& log, size_t n, const std::string& file,
+                               const std::vector<std::string>& names = robots::SimulatedArm::joint_names()) {
     std::vector<double> q;
-    for (const std::string& jn : robots::SimulatedNao::joint_names()) {
+    for (const std::string& jn : names) {
         const auto it = std::find(log.joints.begin(), log.joints.end(), jn);
         if (it == log.joints.end())
             throw RequestError(file + ": no column for joint " + jn);
@@ -134,16 +136,17 @@ std::vector<double> arm_joints(const robots::JointLog& log, size_t n, const std:
     return q;
 }
 
-// The arm's joint values of the sample at or before t; empty before the first.
-std::vector<double> logged_arm_joints(const robots::JointLog& log, double t, const std::string& file) {
+// The values of joints `names` of the sample at or before t; empty before the first.
+std::vector<double> logged_arm_joints(const robots::JointLog& log, double t, const std::string& file,
+                                      const std::vector<std::string>& names = robots::SimulatedArm::joint_names()) {
     const std::optional<size_t> n = log_sample(log, t);
-    return n ? arm_joints(log, *n, file) : std::vector<double>{};
+    return n ? arm_joints(log, *n, file, names) : std::vector<double>{};
 }
 
-// The Nao arm's capsules at joint values q (the simulated Nao's order).
-std::vector<perception::RobotCapsule> nao_arm_capsules(const std::vector<double>& q) {
+// A robot's capsules at joint values q (its motion's joint order).
+std::vector<perception::RobotCapsule> robot_capsules(const sim::SimRobot& robot, const std::vector<double>& q) {
     std::vector<perception::RobotCapsule> out;
-    for (const sim::Part& part : sim::nao_left_arm_body(sim::nao_left_arm_keypoints(q)).parts)
+    for (const sim::Part& part : robot.body(q).parts)
         out.push_back({part.c.a, part.c.b, part.c.r});
     return out;
 }
@@ -151,7 +154,22 @@ std::vector<perception::RobotCapsule> nao_arm_capsules(const std::vector<double>
 
 std::vector<perception::RobotCapsule> nao_arm_mask(const robots::JointLog& log, double t, const std::string& file) {
     const std::vector<double> q = logged_arm_joints(log, t, file);
-    return q.empty() ? std::vector<perception::RobotCapsule>{} : nao_arm_capsules(q);
+    return q.empty() ? std::vector<perception::RobotCapsule>{} : robot_capsules(*sim::nao_robot(), q);
+}
+
+std::shared_ptr<const sim::SimRobot> cell_robot(const config::CellConfig& cc) {
+    if (cc.urdf) {
+        try {
+            return sim::urdf_robot(cc.urdf_path, cc.urdf->base_link, cc.urdf->specs, robots::SimNaoParams{}.period_s);
+        } catch (const std::exception& e) {
+            throw RequestError(cc.file + ": /robot/urdf: " + e.what());
+        }
+    }
+    if (cc.chain && cc.chain_name == "nao_left_arm")
+        return sim::nao_robot();
+    throw RequestError(cc.file +
+                       ": the simulator and the replay drive a robot from joint values: the configuration needs "
+                       "robot.chain nao_left_arm or robot.urdf");
 }
 
 ReplaySource session_source(const std::string& dir) {
@@ -176,11 +194,10 @@ ReplaySource session_source(const std::string& dir) {
         src.times.push_back(f.t);
     src.pictured = src.joints ? kLoggedPose : "none: the session has no joint log";
     const perception::Session s = src.session;
-    const std::optional<robots::JointLog> log = src.joints;
-    src.frame = [s, truth, log](size_t k, ReplayFrameIn& f) {
+    src.frame = [s, truth](size_t k, ReplayFrameIn& f) {
         const perception::SessionFrame& sf = s.frames.at(k);
         f.t = sf.t;
-        f.pictured_q = log ? logged_arm_joints(*log, sf.t, s.joints) : std::vector<double>{};
+        f.pictured_q.clear();  // the replay poses it from the log with its robot's joints
         f.keypoints = perception::read_openpose(sf.keypoints, s.model);
         f.depth = perception::load_depth_png(sf.depth);
         f.color_path = sf.color;
@@ -209,7 +226,8 @@ ReplaySource simulated_source(const sim::Script& script, const sim::SimParams& p
         robot_as_recorded ? sim::open_loop_joints(script, p) : std::vector<std::vector<double>>{});
     src.pictured = !p.render_robot     ? "none: the robot is not rendered"
                    : robot_as_recorded ? kLoggedPose
-                                       : "the simulated Nao's (closed loop; the robot in the picture)";
+                                       : "the simulated robot's (closed loop; the robot in the picture)";
+    src.robot = p.robot ? p.robot : sim::nao_robot();
     src.frame = [script, p, cam, buf, recorded](size_t k, ReplayFrameIn& f) {
         const std::vector<double>& q = recorded->empty() ? f.robot_q : recorded->at(k);
         sim::render_frame_into(script, p, cam, k, *buf, q.empty() ? nullptr : &q);
@@ -229,6 +247,12 @@ ReplaySource simulated_source(const sim::Script& script, const sim::SimParams& p
 namespace {
 std::vector<double> chain_q(const config::CellConfig& cc, const std::vector<std::string>& names,
                             const std::vector<double>& q) {
+    if (cc.urdf) {  // its mimic joints follow their masters
+        std::map<std::string, double> named;
+        for (size_t n = 0; n < names.size() && n < q.size(); ++n)
+            named[names[n]] = q[n];
+        return cc.urdf->joint_values(named);
+    }
     std::vector<double> out;
     for (const std::string& n : cc.joint_names) {
         const auto it = std::find(names.begin(), names.end(), n);
@@ -258,10 +282,14 @@ public:
         : src_(src),
           cc_(cc),
           o_(o),
-          arm_(robots::SimulatedNao::joint_names()),
+          robot_(cell_robot(cc)),
+          arm_(robot_->motion.joints),
+          body_names_(robot_->keypoints),
+          inputs_(cc.urdf ? cc.urdf->input_joints : cc.joint_names),
           names_(perception::pose_model_names(src.session.model)),
           kernel_names_(monitored(names_, cc.human)),
-          min_conf_(cc.kernel->min_confidence) {}
+          min_conf_(cc.kernel->min_confidence),
+          nao_(robots::SimNaoParams{}, robot_->motion) {}
 
     ReplayResult run() {
         check_request();
@@ -280,19 +308,21 @@ public:
                 o_.progress(k + 1, src_.frames);
         }
         summarize();
+        res_.robot = robot_;
         return std::move(res_);
     }
 
 private:
-    void check_request() const {
-        if (!cc_.chain || cc_.urdf)
-            throw RequestError(cc_.file +
-                               ": replay drives the Nao left arm: the configuration needs robot.chain nao_left_arm");
-        for (const std::string& n : cc_.joint_names)
-            if (std::find(arm_.begin(), arm_.end(), n) == arm_.end())
-                throw RequestError(cc_.file + ": /robot/chain: joint '" + n +
-                                   "' is not a joint of the session's robot (" + arm_.front() +
-                                   ", ...): use nao_left_arm");
+    void check_request() {
+        for (const std::string& n : inputs_) {  // the frames name the cell's input joints
+            const auto it = std::find(arm_.begin(), arm_.end(), n);
+            if (it == arm_.end())
+                throw RequestError(cc_.file + ": joint '" + n + "' is not a joint of the simulated " + robot_->name);
+            input_slot_.push_back(size_t(it - arm_.begin()));
+        }
+        if (src_.robot && src_.robot->motion.joints != arm_)
+            throw RequestError(cc_.file + ": the cell's robot (" + robot_->name + ", joint " + arm_.front() +
+                               ", ...) is not the one the simulated source renders (" + src_.robot->name + ")");
         if (!o_.closed_loop && !src_.joints)
             throw RequestError("the session has no joint log: replay it in closed loop");
         // Implements: REQ-PER-012 (a cell on a subset of the session's keypoints replays by name)
@@ -305,6 +335,14 @@ private:
 
     // The session's keypoint names, "" for those the cell does not monitor: the
     // skeleton check uses every keypoint, the kernel gets the cell's (REQ-PER-012).
+    // The cell's input joint values from the robot's (motion order).
+    std::vector<double> cell_inputs(const std::vector<double>& q) const {
+        std::vector<double> out;
+        for (size_t s : input_slot_)
+            out.push_back(s < q.size() ? q[s] : 0.0);
+        return out;
+    }
+
     static std::vector<std::string> monitored(const std::vector<std::string>& names,
                                               const std::vector<std::string>& cell) {
         std::vector<std::string> out;
@@ -323,8 +361,8 @@ private:
     }
 
     // The thresholds of the requested pairs, and S_g in the bodies' keypoint
-    // order (COCO-18 human, the Nao arm's end_effector, wrist, elbow) when the
-    // cell monitors all of them.
+    // order (COCO-18 human; the robot body's, for the Nao arm end_effector,
+    // wrist, elbow) when the cell monitors all of them.
     void thresholds() {
         const size_t nh = cc_.human.size(), nr = cc_.robot.size();
         std::vector<double> sg(nh * nr), sd(nh * nr), sdr(nh * nr);
@@ -350,7 +388,7 @@ private:
             const int hi = cc_.human_index(hn);
             ok = ok && hi >= 0;
             std::vector<double> row;
-            for (const std::string& rn : kArmKeypoints) {
+            for (const std::string& rn : body_names_) {
                 const int ri = cc_.robot_index(rn);
                 ok = ok && ri >= 0;
                 row.push_back(ok ? sg[size_t(hi) * nr + size_t(ri)] : 0.0);
@@ -422,10 +460,10 @@ private:
         std::vector<uint32_t> ids;
         if (tracker_)
             ids = tracker_->assign(in_.t, persons);
-        const std::string line =
-            frame_json(in_.t, kernel_names_, persons, joints_t ? &arm_ : nullptr, joints_t ? &rec.joints : nullptr,
-                       joints_t.value_or(0), tracker_ ? &ids : nullptr)
-                .dump();
+        const std::vector<double> qin = cell_inputs(rec.joints);
+        const std::string line = frame_json(in_.t, kernel_names_, persons, joints_t ? &inputs_ : nullptr,
+                                            joints_t ? &qin : nullptr, joints_t.value_or(0), tracker_ ? &ids : nullptr)
+                                     .dump();
         const LineResult lr = step_line(*mon_, cc_, line, scratch_, last_now_);
         rec.decision = lr.decision;
         rec.problem = lr.problem;
@@ -447,15 +485,18 @@ private:
         res_.records.push_back(std::move(rec));
     }
 
-    // The robot mask's geometry (REQ-PER-013): the Nao arm's capsules at the
-    // joint values of the robot in the picture; none when they are not known
-    // or the mask is off.
+    // The robot mask's geometry (REQ-PER-013): the robot's capsules at the
+    // joint values of the robot in the picture (a recorded session's: its
+    // joint log's sample at or before the frame); none when they are not
+    // known or the mask is off.
     std::vector<perception::RobotCapsule> pictured_robot() {
+        if (!src_.robot && src_.joints)
+            in_.pictured_q = logged_arm_joints(*src_.joints, in_.t, src_.session.joints, arm_);
         std::vector<perception::RobotCapsule> out;
         if (!o_.robot_mask || in_.pictured_q.empty())
             return out;
         ++masked_frames_;
-        return nao_arm_capsules(in_.pictured_q);
+        return robot_capsules(*robot_, in_.pictured_q);
     }
 
     // The joint values of this frame: the simulated Nao's (closed loop) or the
@@ -469,7 +510,7 @@ private:
         const std::optional<size_t> n = log_sample(log, in_.t);
         if (!n)
             return std::nullopt;
-        rec.joints = arm_joints(log, *n, src_.session.joints);
+        rec.joints = arm_joints(log, *n, src_.session.joints, arm_);
         return log.t[*n];
     }
 
@@ -518,7 +559,7 @@ private:
     // Ground truth of a simulated frame: body distance, lift errors per
     // keypoint, the per-pair truth while the arm moves, and between frames.
     void truth(size_t k, ReplayRecord& rec, const std::vector<perception::Person3D>& persons) {
-        const sim::Body robot = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(rec.joints));
+        const sim::Body robot = robot_->body(rec.joints);
         rec.truth_distance = sim::body_distance(in_.truth->human, robot);
         LiftErrors le;
         if (!persons.empty() && persons[0].kp.size() == in_.truth->human.keypoints.size()) {
@@ -567,14 +608,14 @@ private:
     // Between this frame and the next: the script's person and a copy of the
     // simulated Nao under the commands given so far, at 4x the frame rate.
     void truth_between(size_t k) {
-        robots::SimulatedNao ahead = nao_;
+        robots::SimulatedArm ahead = nao_;
         const double dt = src_.times[k + 1] - in_.t;
         for (int m = 1; m < 4; ++m) {
             TruthSample b;
             b.t = in_.t + dt * m / 4.0;
             b.at_frame = false;
             b.frame = k;
-            const sim::Body rb = sim::nao_left_arm_body(sim::nao_left_arm_keypoints(ahead.sense(b.t)));
+            const sim::Body rb = robot_->body(ahead.sense(b.t));
             b.moving = ahead.rate() > 1e-12;
             const sim::Body hb =
                 sim::human_body(src_.script->dims, sim::pose_at(*src_.script, b.t), src_.script->floor_z);
@@ -617,26 +658,27 @@ private:
             if (k == 0 || d.mode != R[k - 1].decision.mode)
                 transitions.push_back(transition(R[k], k));
         }
-        json s = {{"frames", R.size()},
-                  {"duration_s", R.empty() ? 0.0 : R.back().t - R.front().t},
-                  {"config", cc_.file},
-                  {"config_hash", cc_.hash},
-                  {"robot", o_.closed_loop ? "simulated Nao, closed loop (adapters/robots SimulatedNao)"
-                                           : "the session's joint log"},
-                  {"time_in_mode_s", in_mode},
-                  {"first_reduced_t", opt(first_reduced)},
-                  {"first_stop_t", opt(first_stop)},
-                  {"resumed_t", opt(resumed)},
-                  {"by_cause", by_cause()},
-                  {"transitions", transitions},
-                  {"faults", faults},
-                  {"frames_with_problem", problems},
-                  {"keypoints", keypoint_counts(counts_)},
-                  {"robot_mask",
-                   {{"on", o_.robot_mask},
-                    {"margin_m", src_.session.lift.robot_margin_m},
-                    {"frames_masked", masked_frames_},
-                    {"pose", src_.pictured}}}};
+        json s = {
+            {"frames", R.size()},
+            {"duration_s", R.empty() ? 0.0 : R.back().t - R.front().t},
+            {"config", cc_.file},
+            {"config_hash", cc_.hash},
+            {"robot", o_.closed_loop ? "simulated " + robot_->name + ", closed loop (adapters/robots SimulatedArm)"
+                                     : "the session's joint log (" + robot_->name + ")"},
+            {"time_in_mode_s", in_mode},
+            {"first_reduced_t", opt(first_reduced)},
+            {"first_stop_t", opt(first_stop)},
+            {"resumed_t", opt(resumed)},
+            {"by_cause", by_cause()},
+            {"transitions", transitions},
+            {"faults", faults},
+            {"frames_with_problem", problems},
+            {"keypoints", keypoint_counts(counts_)},
+            {"robot_mask",
+             {{"on", o_.robot_mask},
+              {"margin_m", src_.session.lift.robot_margin_m},
+              {"frames_masked", masked_frames_},
+              {"pose", src_.pictured}}}};
         s["worst_margin"] = worst_margin(worst);
         ground_truth(s);
         if (full_speed_sg_)
@@ -740,21 +782,24 @@ private:
         for (const auto& r : res_.records)
             have_truth = have_truth || r.truth_distance.has_value();
         if (have_truth && pair_sg_) {
-            s["ground_truth"] = ground_truth_summary(truth_samples_, lift_errors_, sim::coco18_names(), kArmKeypoints,
+            s["ground_truth"] = ground_truth_summary(truth_samples_, lift_errors_, sim::coco18_names(), body_names_,
                                                      kPerceptionToleranceM, between_checked_);
         } else if (have_truth) {
             s["ground_truth"] = {
-                {"verdict", "incomplete: the cell does not monitor every COCO-18 keypoint and the arm's three"},
+                {"verdict",
+                 "incomplete: the cell does not monitor every COCO-18 keypoint and every robot body keypoint"},
                 {"pass", false}};
         }
     }
 
-    inline static const std::vector<std::string> kArmKeypoints = {"end_effector", "wrist", "elbow"};
-
     const ReplaySource& src_;
     const config::CellConfig& cc_;
     const ReplayOptions& o_;
-    const std::vector<std::string>& arm_;
+    const std::shared_ptr<const sim::SimRobot> robot_;  // the cell's (REQ-SIM-011)
+    const std::vector<std::string>& arm_;               // its joints
+    const std::vector<std::string>& body_names_;        // its body's keypoints (the ground truth's)
+    const std::vector<std::string> inputs_;             // the joints the cell's frames name
+    std::vector<size_t> input_slot_;                    // their places in arm_
     const std::vector<std::string>& names_;
     const std::vector<std::string> kernel_names_;
     const double min_conf_;
@@ -767,7 +812,7 @@ private:
     bool between_checked_ = false;
     std::vector<TruthSample> truth_samples_;
     std::vector<LiftErrors> lift_errors_;
-    robots::SimulatedNao nao_;
+    robots::SimulatedArm nao_;  // the cell's robot closing the loop
     Frame scratch_;
     int64_t last_now_ = 0;
     ReplayFrameIn in_;
@@ -812,19 +857,21 @@ cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const Rep
                            a.confidence >= min_conf ? cv::Scalar(0, 255, 255) : cv::Scalar(128, 128, 128), -1,
                            cv::LINE_AA);
     }
-    // The arm: shoulder, elbow, wrist, end effector, projected into the image.
-    const auto rk = sim::nao_left_arm_keypoints(rec.joints);
-    const std::vector<Eigen::Vector3d> arm = {robots::nao_shoulder(true), rk[2], rk[1], rk[0]};
-    std::vector<cv::Point2d> px;
-    for (const auto& w : arm) {
+    // The robot: the axes of its capsules and its keypoints, projected into the image.
+    const sim::Body rb = r.robot->body(rec.joints);
+    const auto pixel = [&src](const Eigen::Vector3d& w) {
         const Eigen::Vector3d pc = src.session.calibration.R.transpose() * (w - src.session.calibration.t);
-        if (auto q = perception::project(src.session.intrinsics, pc))
-            px.emplace_back(q->x(), q->y());
+        const auto q = perception::project(src.session.intrinsics, pc);
+        return q ? std::optional<cv::Point2d>(cv::Point2d(q->x(), q->y())) : std::nullopt;
+    };
+    for (const sim::Part& part : rb.parts) {
+        const auto a = pixel(part.c.a), b = pixel(part.c.b);
+        if (a && b)
+            cv::line(img, *a, *b, cv::Scalar(255, 80, 255), 3, cv::LINE_AA);
     }
-    for (size_t i = 1; i < px.size(); ++i)
-        cv::line(img, px[i - 1], px[i], cv::Scalar(255, 80, 255), 3, cv::LINE_AA);
-    for (const auto& q : px)
-        cv::circle(img, q, 5, cv::Scalar(255, 0, 255), -1, cv::LINE_AA);
+    for (const Eigen::Vector3d& w : rb.keypoints)
+        if (const auto q = pixel(w))
+            cv::circle(img, *q, 5, cv::Scalar(255, 0, 255), -1, cv::LINE_AA);
     const ssm_decision& d = rec.decision;
     const cv::Scalar c = d.mode == SSM_MODE_STOP      ? cv::Scalar(40, 40, 230)
                          : d.mode == SSM_MODE_REDUCED ? cv::Scalar(0, 150, 255)

@@ -1,10 +1,11 @@
-// Implements: REQ-ROB-005
+// Implements: REQ-ROB-005, REQ-SIM-011
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/robots/sim_nao.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace ssm::robots {
 namespace {
@@ -15,30 +16,32 @@ constexpr double kTwoPi = 6.283185307179586;
 std::vector<double> reference(double phase) { return {0.5, 0.1 + 0.25 * std::sin(kTwoPi * phase), -1.2, -1.0, 0.0}; }
 }  // namespace
 
-SimulatedNao::SimulatedNao(SimNaoParams p) : p_(p) {
+ArmMotion nao_motion() { return {SimulatedArm::joint_names(), reference, 0.25 * kTwoPi}; }
+
+SimulatedArm::SimulatedArm(SimNaoParams p, ArmMotion m) : p_(p), m_(std::move(m)) {
     if (!(p_.period_s > 0) || !(p_.reaction_s >= 0) || !(p_.phase_accel > 0) || !(p_.step_s > 0))
-        throw std::invalid_argument("SimulatedNao: period, deceleration and step must be > 0, reaction >= 0");
+        throw std::invalid_argument("SimulatedArm: period, deceleration and step must be > 0, reaction >= 0");
+    if (!m_.at || m_.joints.empty())
+        throw std::invalid_argument("SimulatedArm: the motion has no joints");
 }
 
-const std::vector<std::string>& SimulatedNao::joint_names() {
+const std::vector<std::string>& SimulatedArm::joint_names() {
     static const std::vector<std::string> n = {"LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll",
                                                "LWristYaw"};
     return n;
 }
 
-double SimulatedNao::max_joint_per_phase() { return 0.25 * kTwoPi; }
+double SimulatedArm::stopping_phase(double v) const { return v * p_.reaction_s + v * v / (2.0 * p_.phase_accel); }
 
-double SimulatedNao::stopping_phase(double v) const { return v * p_.reaction_s + v * v / (2.0 * p_.phase_accel); }
-
-void SimulatedNao::command(double t, double fraction) {
+void SimulatedArm::command(double t, double fraction) {
     if (!(fraction >= 0.0 && fraction <= 1.0))
         fraction = 0.0;  // anything odd halts the arm
     pending_.push_back({t + p_.reaction_s, fraction});
 }
 
-std::vector<double> SimulatedNao::sense(double t) {
+std::vector<double> SimulatedArm::sense(double t) {
     if (t < t_)
-        throw std::invalid_argument("SimulatedNao::sense: time goes backwards");
+        throw std::invalid_argument("SimulatedArm::sense: time goes backwards");
     while (t_ < t) {
         const double h = std::min(p_.step_s, t - t_);
         while (!pending_.empty() && pending_.front().t <= t_) {
@@ -53,7 +56,7 @@ std::vector<double> SimulatedNao::sense(double t) {
         phase_ += rate_ * h;
         t_ += h;
     }
-    return reference(phase_);
+    return m_.at(phase_);
 }
 
 }  // namespace ssm::robots

@@ -68,6 +68,25 @@ Keyframe key(double t, double x, double y, double lean = 0, double crouch = 0, d
     k.pose.target_l = tl;
     return k;
 }
+
+// REQ-SIM-011: an industrial arm on a 0.8 m bench, its base at z = 0.
+void workbench(Script& s) {
+    s.description =
+        "walks up to the workbench in front of the arm (1.5 m from its base), reaches the right hand "
+        "into the shared workspace to 1.05 m from the base for 3 s, steps back and walks away";
+    s.floor_z = -0.8;
+    const V tgt(1.05, -0.15, 0.20);
+    s.keys = {key(0, 3.6, -0.10),
+              key(5, 1.5, -0.10),
+              key(7, 1.5, -0.10),
+              key(9, 1.5, -0.10, 0.25, 0, 1, tgt),
+              key(12, 1.5, -0.10, 0.25, 0, 1, tgt),
+              key(14, 1.5, -0.10),
+              key(15, 1.5, -0.10),
+              key(20, 3.6, -0.10),
+              key(22, 3.6, -0.10)};
+    s.duration = 22;
+}
 }  // namespace
 
 Script builtin_script(const std::string& name) {
@@ -111,6 +130,8 @@ Script builtin_script(const std::string& name) {
                   key(25, 2.3, -0.10),
                   key(26, 2.3, -0.10)};
         s.duration = 26;
+    } else if (name == "workbench") {
+        workbench(s);
     } else if (name.rfind("random:", 0) == 0) {
         const std::string n = name.substr(7);
         char* end = nullptr;
@@ -119,7 +140,7 @@ Script builtin_script(const std::string& name) {
             throw std::invalid_argument("script '" + name + "': SEED must be a number");
         return random_script(seed);
     } else {
-        throw std::invalid_argument("unknown script '" + name + "' (wrist, head, random:SEED)");
+        throw std::invalid_argument("unknown script '" + name + "' (wrist, head, workbench, random:SEED)");
     }
     for (Keyframe& k : s.keys)
         k.pose.yaw = kPi;
@@ -351,8 +372,10 @@ std::vector<Eigen::Vector3d> nao_left_arm_keypoints(const std::vector<double>& q
     return robots::forward_eigen(chain.chain, q);
 }
 
+const SimRobot& robot_of(const SimParams& p) { return p.robot ? *p.robot : *nao_robot(); }
+
 std::vector<std::vector<double>> open_loop_joints(const Script& s, const SimParams& p) {
-    robots::SimulatedNao nao;
+    robots::SimulatedArm nao(robots::SimNaoParams{}, robot_of(p).motion);
     nao.command(0.0, 1.0);
     std::vector<std::vector<double>> q;
     const size_t n = frame_count(s, p);
@@ -592,7 +615,7 @@ std::optional<Ghost> ghost_draw(const SimParams& p, size_t k, size_t n_types, in
 std::optional<Ghost> robot_person_draw(const SimParams& p, size_t k, const std::vector<double>* robot_q,
                                        const Camera& cam, int W, int H) {
     Rng g = frame_stream(p, k, 3);
-    if (!(g.uniform() < p.noise.errors.robot_person) || robot_q == nullptr || !p.render_robot)
+    if (!(g.uniform() < p.noise.errors.robot_person) || robot_q == nullptr || !p.render_robot || !robot_of(p).nao)
         return std::nullopt;
     const std::vector<V> kp = nao_left_arm_keypoints(*robot_q);
     const std::pair<size_t, V> joints[] = {{2, robots::nao_shoulder(true)}, {3, kp[2]}, {4, kp[1]}};  // COCO-18 r_*
@@ -805,7 +828,7 @@ perception::Person2D reported_person(const std::vector<KpDraw>& kv, const Buffer
 
 namespace {
 // What the camera sees besides the room: the person, the occluders passing and
-// (REQ-SIM-010) the Nao's grey-white arm, in front of or behind the person.
+// (REQ-SIM-010) the robot's grey-white shell, in front of or behind the person.
 std::vector<Obj> scene_objects(const Script& s, const SimParams& p, const Body& human, double t,
                                const std::vector<double>* robot_q) {
     std::vector<Obj> objs;
@@ -814,7 +837,7 @@ std::vector<Obj> scene_objects(const Script& s, const SimParams& p, const Body& 
     for (const Capsule& c : occluders_at(s, t))
         objs.push_back({c, cv::Vec3d(60, 90, 120), true});
     if (p.render_robot && robot_q != nullptr)
-        for (const Part& part : nao_left_arm_body(nao_left_arm_keypoints(*robot_q)).parts)
+        for (const Part& part : robot_of(p).body(*robot_q).parts)
             objs.push_back({part.c, cv::Vec3d(205, 205, 210), true});
     return objs;
 }
@@ -985,7 +1008,7 @@ nlohmann::json write_frames(const fs::path& tmp, const Script& s, const SimParam
     for (size_t k = 0; k < n; ++k) {
         SimFrame f = render_frame(s, p, cam, k, &q[k]);
         f.truth.joints = q[k];
-        f.truth.min_distance_m = body_distance(f.truth.human, nao_left_arm_body(nao_left_arm_keypoints(q[k])));
+        f.truth.min_distance_m = body_distance(f.truth.human, robot_of(p).body(q[k]));
         char name[64];
         std::snprintf(name, sizeof name, "%06zu", k);
         const std::string kp = std::string("keypoints/") + name + "_keypoints.json",
@@ -1031,6 +1054,8 @@ void write_simulation_record(const fs::path& tmp, const Script& s, const SimPara
     if (p.camera != "d435")  // recorded only when not the default: sessions of the default are unchanged
         sim["camera"] = p.camera;
     sim["robot_rendered"] = p.render_robot;  // REQ-SIM-010
+    if (!robot_of(p).nao)                    // REQ-SIM-011: recorded only when not the Nao arm
+        sim["robot"] = robot_of(p).name;
     const ErrorModels& e = p.noise.errors;
     if (e.any())  // recorded only when switched on: sessions without them are unchanged
         sim["errors"] = {{"swap", e.swap},
@@ -1063,7 +1088,7 @@ void write_metadata(const fs::path& tmp, const Script& s, const SimParams& p, co
     write_in_dir(tmp / "intrinsics.json", in.dump(1) + "\n");
     perception::save_calibration((tmp / "calibration.json").string(), cam.pose, 0.0, 0.0, 0);
     robots::JointLog log;
-    log.joints = robots::SimulatedNao::joint_names();
+    log.joints = robot_of(p).motion.joints;
     for (size_t k = 0; k < n; ++k) {
         log.t.push_back(double(k) / p.fps);
         log.q.push_back(q[k]);

@@ -115,6 +115,7 @@ RobotGeometry::Node tree_node(const std::string& path, const urdf::LinkConstShar
     }
     n.input = int(g.joints.size());
     g.joints.push_back(j->name);
+    g.velocity.push_back(j->limits && j->limits->velocity > 0 ? j->limits->velocity : 0.0);
     if (j->type == urdf::Joint::CONTINUOUS) {
         g.lower.push_back(-kPi);
         g.upper.push_back(kPi);

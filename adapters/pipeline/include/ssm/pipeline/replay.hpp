@@ -48,6 +48,10 @@ struct ReplaySource {
     std::vector<double> times;                          // frame times (s)
     std::optional<sim::Script> script;                  // simulated sessions: the script (ground truth between frames)
     std::string pictured;  // whose joint values pose the robot in the picture (summary robot_mask.pose)
+    // The robot a simulated source renders (its SimParams' robot); null for a
+    // session read from disk, whose robot in the picture is posed by the joint
+    // log with the replayed cell's robot's joints.
+    std::shared_ptr<const sim::SimRobot> robot;
 };
 // A recorded (or simulated) session folder.
 ReplaySource session_source(const std::string& dir);
@@ -56,8 +60,14 @@ ReplaySource session_source(const std::string& dir);
 // robot_as_recorded the open-loop one, as write_session records it.
 ReplaySource simulated_source(const sim::Script& s, const sim::SimParams& p, bool robot_as_recorded = false);
 
+// The robot of a cell as the simulator and the replay drive it (REQ-SIM-011):
+// the Nao left arm for robot.chain nao_left_arm, the URDF arm (sim::urdf_robot,
+// one cycle per 4 s at full speed) for robot.urdf; throws RequestError for a
+// cell whose robot keypoints do not come from joint values.
+std::shared_ptr<const sim::SimRobot> cell_robot(const config::CellConfig& cc);
+
 struct ReplayOptions {
-    bool closed_loop = true;  // the simulated Nao follows the decisions; else the session's joint log
+    bool closed_loop = true;  // the simulated arm follows the decisions; else the session's joint log
     std::vector<std::pair<std::string, std::string>> pairs = {{"r_wrist", "end_effector"}, {"nose", "end_effector"}};
     std::function<void(size_t, size_t)> progress;
     // Fault injection for the tests only (never in the kernel, no command-line
@@ -91,6 +101,7 @@ struct ReplayResult {
     nlohmann::json summary;
     std::vector<double> s_d, s_d_red, s_g;  // per pair of ReplayOptions::pairs
     double s_g_min = 0;
+    std::shared_ptr<const sim::SimRobot> robot;  // the cell's (for the overlay)
 };
 
 ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o);

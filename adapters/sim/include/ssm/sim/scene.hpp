@@ -21,6 +21,7 @@
 #include "ssm/perception/lift.hpp"
 #include "ssm/perception/openpose.hpp"
 #include "ssm/sim/body.hpp"
+#include "ssm/sim/robot.hpp"
 
 namespace ssm::sim {
 
@@ -43,7 +44,9 @@ struct Script {
     std::vector<Occluder> occluders;
 };
 // "wrist" (approach with the right wrist, retreat, an occluder passing),
-// "head" (the wrist to 0.30 m, then the head leaning in), or "random:SEED".
+// "head" (the wrist to 0.30 m, then the head leaning in), "workbench" (an
+// industrial arm's bench, REQ-SIM-011: she walks up and reaches in), or
+// "random:SEED".
 Script builtin_script(const std::string& name);
 Script random_script(uint64_t seed);
 HumanPose pose_at(const Script& s, double t);
@@ -120,18 +123,23 @@ struct SimParams {
     // 0, no colour. For fast in-memory tests.
     bool windows_only = false;
     int window_radius = 2;
-    // Render the robot (REQ-SIM-010): the Nao left arm's capsules at the joint
-    // values given to render_frame, into depth and colour; a foreign occluder
-    // to the person's keypoints. write_session renders it at the recorded
-    // (open-loop) joint values of each frame.
+    // Render the robot (REQ-SIM-010): its capsules at the joint values given
+    // to render_frame, into depth and colour; a foreign occluder to the
+    // person's keypoints. write_session renders it at the recorded (open-loop)
+    // joint values of each frame.
     bool render_robot = true;
+    // The robot (REQ-SIM-011): null for the Nao left arm, else any SimRobot
+    // (a URDF arm of a cell); its motion is the joint log's.
+    std::shared_ptr<const SimRobot> robot;
 };
+// p.robot, or the Nao left arm.
+const SimRobot& robot_of(const SimParams& p);
 
 struct Truth {
     double t = 0;
     Body human;                  // true keypoints and capsules
-    std::vector<double> joints;  // the arm's recorded joint values (open loop, full speed)
-    double min_distance_m = 0;   // smallest human-to-arm surface distance at those joint values
+    std::vector<double> joints;  // the robot's recorded joint values (open loop, full speed)
+    double min_distance_m = 0;   // smallest human-to-robot surface distance at those joint values
 };
 
 struct SimFrame {
@@ -147,8 +155,8 @@ struct SimFrame {
 Camera camera_for(const SimParams& p);
 
 // Renders frame k of a script (t = k / fps). Deterministic in (script, params, k,
-// robot_q). With p.render_robot and robot_q, the Nao left arm at those joint
-// values is in the picture (REQ-SIM-010); without robot_q it is not.
+// robot_q). With p.render_robot and robot_q, the robot (robot_of(p)) at those
+// joint values is in the picture (REQ-SIM-010); without robot_q it is not.
 SimFrame render_frame(const Script& s, const SimParams& p, const Camera& cam, size_t k,
                       const std::vector<double>* robot_q = nullptr);
 // The same into `out`, reusing its buffers.
@@ -156,8 +164,8 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
                        const std::vector<double>* robot_q = nullptr);
 size_t frame_count(const Script& s, const SimParams& p);
 
-// The arm's joint values at time t of the open-loop recording (the simulated
-// Nao at full speed from t = 0) for every frame time.
+// The robot's joint values at time t of the open-loop recording (the simulated
+// arm of robot_of(p) at full speed from t = 0) for every frame time.
 std::vector<std::vector<double>> open_loop_joints(const Script& s, const SimParams& p);
 // Keypoints end_effector, wrist, elbow of the Nao left arm at joint values q.
 std::vector<Eigen::Vector3d> nao_left_arm_keypoints(const std::vector<double>& q);

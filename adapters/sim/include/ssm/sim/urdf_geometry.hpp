@@ -37,6 +37,7 @@ struct RobotGeometry {
     // (continuous joints: -pi..pi).
     std::vector<std::string> joints;
     std::vector<double> lower, upper;
+    std::vector<double> velocity;  // rad/s (m/s) from <limit velocity>, 0 when the URDF gives none
 
     // Pose of every link below the base (base frame) for the drawn joints'
     // values (same order as `joints`); mimic joints follow their masters.
