@@ -114,7 +114,8 @@ if(SSM_BUILD_ADAPTERS)
   target_compile_options(test_sim PRIVATE -Wall -Wextra)
   target_compile_definitions(test_sim PRIVATE SSM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME test_sim COMMAND test_sim --gtest_brief=1 --gtest_filter=-GroundTruth.*)
-  add_test(NAME test_sim_ground_truth COMMAND test_sim --gtest_filter=GroundTruth.*)
+  add_test(NAME test_sim_ground_truth COMMAND test_sim --gtest_filter=GroundTruth.TwoHundred*)
+  add_test(NAME test_sim_ground_truth_errors COMMAND test_sim --gtest_filter=GroundTruth.FiftyApproaches*)
   add_executable(test_sim_robots sim/test_sim_robots.cpp)
   target_link_libraries(test_sim_robots PRIVATE ssm::kernel ssm::adapter_pipeline GTest::gtest GTest::gtest_main)
   target_compile_options(test_sim_robots PRIVATE -Wall -Wextra)
@@ -184,3 +185,16 @@ if(SSM_GAPPA AND SSM_COQC AND SSM_SPIN)
 else()
   message(WARNING "gappa, coqc or spin missing: the proofs test is not registered (scripts/setup.sh proofs)")
 endif()
+
+# The longest tests start first under ctest -j (a clean checkout has no cost
+# data from earlier runs, so ctest would otherwise start them in file order and
+# one could run alone at the end): seconds measured under the sanitizers.
+foreach(t_cost test_sim_ground_truth:215 test_evidence:173 test_robustness:160 test_sim_ground_truth_errors:95
+        test_sim:87 proofs:71 test_plots_chromium:55)
+  string(REPLACE ":" ";" t_cost "${t_cost}")
+  list(GET t_cost 0 t_name)
+  list(GET t_cost 1 t_seconds)
+  if(TEST ${t_name})
+    set_tests_properties(${t_name} PROPERTIES COST ${t_seconds})
+  endif()
+endforeach()

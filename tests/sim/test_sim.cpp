@@ -1002,6 +1002,71 @@ TEST(GroundTruthCheck, NoMotionNoVerdictAndThePremiseCounts) {
     EXPECT_EQ(1u, g["lift_errors_per_keypoint"]["r_wrist"]["over_tolerance"].get<size_t>());
 }
 
+namespace {
+// The ground-truth campaign over random approaches: every frame and 4x between
+// frames while the arm moves, on the computed cell.
+struct Campaign {
+    std::map<std::string, size_t> verdicts;
+    double worst = 1e9, worst_seed = -1, worst_t = 0;
+    size_t instants = 0, moving_frames = 0, frames = 0, failures = 0, below_sg = 0, premise = 0,
+           relevant = 0;
+    size_t lifted = 0, over = 0;
+};
+Campaign ground_truth_campaign(uint64_t first, uint64_t last, const sim::ErrorModels& errors) {
+    const config::CellConfig cc = config::load_cell_config(src("examples/sim/computed_cell.json"));
+    Campaign c;
+    for (uint64_t seed = first; seed <= last; ++seed) {
+        const sim::Script s = sim::random_script(seed);
+        sim::SimParams p = fast();
+        p.seed = seed;
+        p.noise.errors = errors;
+        const pipeline::ReplayResult r = pipeline::replay(pipeline::simulated_source(s, p), cc, {});
+        const auto& g = r.summary["ground_truth"];
+        ++c.verdicts[g["verdict"].get<std::string>()];
+        c.frames += r.records.size();
+        c.moving_frames += g["frames_moving"].get<size_t>();
+        c.instants += g["instants_moving"].get<size_t>();
+        c.below_sg += g["violations_at_zero_tolerance"].get<size_t>();
+        c.premise += g["premise_frames_violated"].get<size_t>();
+        c.relevant += g["frames_bodies_within_max_s_g"].get<size_t>();
+        for (const auto& [k, v] : g["lift_errors_per_keypoint"].items()) {
+            c.lifted += v["lifted"].get<size_t>();
+            c.over += v["over_tolerance"].get<size_t>();
+        }
+        if (!g["worst_margin_to_s_g_m"].is_null() &&
+            g["worst_margin_to_s_g_m"].get<double>() < c.worst) {
+            c.worst = g["worst_margin_to_s_g_m"].get<double>();
+            c.worst_seed = double(seed);
+            c.worst_t = g["t_worst_margin"].get<double>();
+        }
+        EXPECT_TRUE(g["between_frames_checked"].get<bool>());
+        for (const auto& v : g["violations"]) {
+            ++c.failures;
+            ADD_FAILURE() << "seed " << seed << ": t = " << v["t"] << " s, " << v["human"] << "/"
+                          << v["robot"] << " true distance >= " << v["true_distance_lower_bound"]
+                          << " m, margin to S_g " << v["margin_to_s_g"] << " m";
+        }
+    }
+    return c;
+}
+void print_campaign(const char* what, const Campaign& c) {
+    std::string vs;
+    for (const auto& [k, n] : c.verdicts)
+        vs += (vs.empty() ? "" : ", ") + k + " " + std::to_string(n);
+    std::printf(
+        "ground truth, %s: %zu frames (%zu with the arm moving, %zu instants checked at 4x the "
+        "frame "
+        "rate); verdicts: %s; instants below S_g - %.2f m: %zu; below S_g: %zu; worst margin to a "
+        "pair's S_g "
+        "%.4f m (seed %.0f, t = %.2f s); premise violated in %zu of %zu moving frames with the "
+        "bodies within max "
+        "S_g; lifted keypoints over the tolerance %zu/%zu\n",
+        what, c.frames, c.moving_frames, c.instants, vs.c_str(), pipeline::kPerceptionToleranceM,
+        c.failures, c.below_sg, c.worst, c.worst_seed, c.worst_t, c.premise, c.relevant, c.over,
+        c.lifted);
+}
+}  // namespace
+
 // Verifies: REQ-SIM-005
 TEST(GroundTruth, TwoHundredRandomApproachesKeepEveryPairAboveItsSgMinusTheTolerance) {
     // Whenever the simulated arm moves (at the frames and at 4x the frame rate
@@ -1009,51 +1074,25 @@ TEST(GroundTruth, TwoHundredRandomApproachesKeepEveryPairAboveItsSgMinusTheToler
     // minus the perception tolerance, on a cell whose compensation was
     // computed from the same geometry and whose S_p comes from the ISO/TS
     // 15066 terms of the simulated system.
-    const config::CellConfig cc = config::load_cell_config(src("examples/sim/computed_cell.json"));
-    std::map<std::string, size_t> verdicts;
-    double worst = 1e9, worst_seed = -1, worst_t = 0;
-    size_t instants = 0, moving_frames = 0, frames = 0, failures = 0, below_sg = 0, premise = 0, relevant = 0;
-    size_t lifted = 0, over = 0;
-    for (uint64_t seed = 1; seed <= 200; ++seed) {
-        const sim::Script s = sim::random_script(seed);
-        sim::SimParams p = fast();
-        p.seed = seed;
-        const pipeline::ReplayResult r = pipeline::replay(pipeline::simulated_source(s, p), cc, {});
-        const auto& g = r.summary["ground_truth"];
-        ++verdicts[g["verdict"].get<std::string>()];
-        frames += r.records.size();
-        moving_frames += g["frames_moving"].get<size_t>();
-        instants += g["instants_moving"].get<size_t>();
-        below_sg += g["violations_at_zero_tolerance"].get<size_t>();
-        premise += g["premise_frames_violated"].get<size_t>();
-        relevant += g["frames_bodies_within_max_s_g"].get<size_t>();
-        for (const auto& [k, v] : g["lift_errors_per_keypoint"].items()) {
-            lifted += v["lifted"].get<size_t>();
-            over += v["over_tolerance"].get<size_t>();
-        }
-        if (!g["worst_margin_to_s_g_m"].is_null() && g["worst_margin_to_s_g_m"].get<double>() < worst) {
-            worst = g["worst_margin_to_s_g_m"].get<double>();
-            worst_seed = double(seed);
-            worst_t = g["t_worst_margin"].get<double>();
-        }
-        EXPECT_TRUE(g["between_frames_checked"].get<bool>());
-        for (const auto& v : g["violations"]) {
-            ++failures;
-            ADD_FAILURE() << "seed " << seed << ": t = " << v["t"] << " s, " << v["human"] << "/" << v["robot"]
-                          << " true distance >= " << v["true_distance_lower_bound"] << " m, margin to S_g "
-                          << v["margin_to_s_g"] << " m";
-        }
-    }
-    std::string vs;
-    for (const auto& [k, n] : verdicts) vs += (vs.empty() ? "" : ", ") + k + " " + std::to_string(n);
-    std::printf("ground truth: 200 approaches, %zu frames (%zu with the arm moving, %zu instants checked at 4x the frame "
-                "rate); verdicts: %s; instants below S_g - %.2f m: %zu; below S_g: %zu; worst margin to a pair's S_g "
-                "%.4f m (seed %.0f, t = %.2f s); premise violated in %zu of %zu moving frames with the bodies within max "
-                "S_g; lifted keypoints over the tolerance %zu/%zu\n",
-                frames, moving_frames, instants, vs.c_str(), pipeline::kPerceptionToleranceM, failures, below_sg, worst, worst_seed,
-                worst_t, premise, relevant, over, lifted);
-    EXPECT_EQ(0u, failures);
-    EXPECT_EQ(0u, verdicts["FAIL"]);
-    EXPECT_GT(verdicts["PASS"], 100u);           // the check passes for most approaches, not only "premise violated"
-    EXPECT_GT(moving_frames, frames / 4);        // the arm does move: the check is not vacuous
+    const Campaign c = ground_truth_campaign(1, 200, {});
+    print_campaign("200 approaches", c);
+    EXPECT_EQ(0u, c.failures);
+    EXPECT_EQ(0u, c.verdicts.count("FAIL"));
+    EXPECT_GT(c.verdicts.at("PASS"),
+              100u);  // the check passes for most approaches, not only "premise violated"
+    EXPECT_GT(c.moving_frames, c.frames / 4);  // the arm does move: the check is not vacuous
+}
+
+// The same check with the realistic error models of a camera and of OpenPose
+// (REQ-SIM-008: swaps, ghosts, correlated jitter, flying pixels, IR shadow,
+// dark holes, visibility at the reported pixel) over 50 other approaches (the
+// error models render more pixels: 100 took 3 minutes under the sanitizers).
+// Verifies: REQ-SIM-005, REQ-SIM-008
+TEST(GroundTruth, FiftyApproachesUnderTheRealisticErrorModelsKeepEveryPairAboveItsSgMinusTheTolerance) {
+    const Campaign c = ground_truth_campaign(201, 250, sim::realistic_errors());
+    print_campaign("50 approaches, realistic errors", c);
+    EXPECT_EQ(0u, c.failures);
+    EXPECT_EQ(0u, c.verdicts.count("FAIL"));
+    EXPECT_GT(c.verdicts.count("PASS") ? c.verdicts.at("PASS") : 0u, 25u);
+    EXPECT_GT(c.moving_frames, c.frames / 4);
 }
