@@ -543,6 +543,50 @@ TEST(Session, LiftFrameRemembersThePreviousFrameForTheSkeletonCheck) {
     EXPECT_EQ("111000", present(lift_frame(s, f2, d2, &back, 0.9)));  // out of order: not used
 }
 
+// Per-person limb lengths: a child's forearm (0.15 m) seen for 20 frames;
+// then the wrist lifted 0.47 m from the elbow (within the configured 0.35 m +
+// 0.15 m slack, beyond the child's own 0.15 + 0.15 m + slack) is dropped.
+// With only 5 frames seen (fewer than min_samples), or without the memory,
+// the configured bound decides and the wrist is kept. Verifies: REQ-PER-006
+TEST(Session, TheSkeletonCheckLearnsEachPersonsOwnLimbLengths) {
+    const Session s = pinhole_session();
+    const size_t idx[] = {1, 2, 3, 4};  // neck, r_shoulder, r_elbow, r_wrist
+    auto frame = [&](double wrist_y, Frame2D& f, DepthImage& d) {
+        const Eigen::Vector2d xy[] = {{0, -0.5}, {-0.18, -0.5}, {-0.18, -0.28}, {-0.18, wrist_y}};
+        d.width = 640;
+        d.height = 480;
+        d.raw.assign(size_t(640 * 480), 4000);
+        Person2D p;
+        p.kp.resize(18);
+        for (int n = 0; n < 4; ++n) {
+            Keypoint2D& k = p.kp[idx[n]];
+            k.x = 320 + 500 * xy[n].x() / 2.0;
+            k.y = 240 + 500 * xy[n].y() / 2.0;
+            k.present = true;
+            k.confidence = 0.9;
+            for (int dy = -3; dy <= 3; ++dy)
+                for (int dx = -3; dx <= 3; ++dx)
+                    d.raw[size_t((int(std::lround(k.y)) + dy) * 640 + int(std::lround(k.x)) + dx)] = 2000;
+        }
+        f.people = {p};
+    };
+    Frame2D good, bad;
+    DepthImage dg, db;
+    frame(-0.13, good, dg);
+    frame(0.19, bad, db);
+    auto wrist_after = [&](int frames, SkeletonHistory* h) {
+        for (int k = 0; k < frames; ++k)
+            EXPECT_TRUE(lift_frame(s, good, dg, h, k / 15.0).at(0).kp[4].present);
+        return lift_frame(s, bad, db, h, frames / 15.0).at(0).kp[4].present;
+    };
+    SkeletonHistory h;
+    EXPECT_FALSE(wrist_after(20, &h));
+    ASSERT_EQ(1u, h.lengths.size());
+    SkeletonHistory few;
+    EXPECT_TRUE(wrist_after(5, &few));  // fewer than min_samples lengths
+    EXPECT_TRUE(lift_frame(s, bad, db).at(0).kp[4].present);  // no memory: the configured bound
+}
+
 // Every keypoint that does not reach the kernel says why, and is counted
 // (a detection outside the image is not silently dropped).
 // Verifies: REQ-PER-010

@@ -152,12 +152,15 @@ size_t agreeing(const Person3D& p, const Person3D* previous, double max_move, si
 
 // Implements: REQ-PER-006
 void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf,
-                    const Person3D* previous, double max_move_m) {
+                    const Person3D* previous, double max_move_m, const std::vector<double>* limb_max) {
     const size_t n = p.kp.size();
     LimbSets sets(n);
-    for (const SkeletonLimb& l : limbs)
-        if (joins(p, l) && (p.kp[l.a].p - p.kp[l.b].p).norm() <= l.max_m + slack)
+    for (size_t k = 0; k < limbs.size(); ++k) {
+        const SkeletonLimb& l = limbs[k];
+        const double bound = limb_max && k < limb_max->size() ? std::min(l.max_m, (*limb_max)[k]) : l.max_m;
+        if (joins(p, l) && (p.kp[l.a].p - p.kp[l.b].p).norm() <= bound + slack)
             sets.comp[sets.root(l.a)] = sets.root(l.b);
+    }
     // Weight of each set: (confident keypoints, of them agreeing with the
     // previous frame, their summed confidence).
     std::vector<std::tuple<size_t, size_t, double>> weight(n, {0, 0, 0.0});
@@ -290,6 +293,42 @@ std::vector<size_t> match_previous(const std::vector<Person3D>& now, const Skele
     }
     return match;
 }
+
+// A person's own limb bounds from its remembered lengths (REQ-PER-006): the
+// median plus the tolerance where a limb has enough samples, else the
+// configured bound.
+std::vector<double> own_bounds(const std::vector<SkeletonLimb>& limbs, const SkeletonHistory& h,
+                               const std::vector<std::vector<double>>& lengths) {
+    std::vector<double> out;
+    for (size_t k = 0; k < limbs.size(); ++k) {
+        double b = limbs[k].max_m;
+        if (k < lengths.size() && lengths[k].size() >= h.min_samples) {
+            std::vector<double> v = lengths[k];
+            std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+            b = std::min(b, v[v.size() / 2] + h.length_tolerance_m);
+        }
+        out.push_back(b);
+    }
+    return out;
+}
+
+// The lengths remembered after this frame: the matched person's, plus every
+// limb of `p` whose two ends were kept and confident, the last max_samples.
+std::vector<std::vector<double>> remembered_lengths(const Person3D& p, const std::vector<SkeletonLimb>& limbs,
+                                                    const SkeletonHistory& h,
+                                                    const std::vector<std::vector<double>>* before, double min_conf) {
+    std::vector<std::vector<double>> out = before ? *before : std::vector<std::vector<double>>{};
+    out.resize(limbs.size());
+    for (size_t k = 0; k < limbs.size(); ++k) {
+        const SkeletonLimb& l = limbs[k];
+        if (!joins(p, l) || p.kp[l.a].confidence < min_conf || p.kp[l.b].confidence < min_conf)
+            continue;
+        out[k].push_back((p.kp[l.a].p - p.kp[l.b].p).norm());
+        if (out[k].size() > h.max_samples)
+            out[k].erase(out[k].begin());
+    }
+    return out;
+}
 }  // namespace
 
 std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const DepthImage& depth,
@@ -313,15 +352,22 @@ std::vector<Person3D> lift_frame(const Session& s, const Frame2D& f2d, const Dep
     const double dt = remember ? t - history->t : 0.0;
     const std::vector<size_t> match =
         remember ? match_previous(out, *history, dt) : std::vector<size_t>(out.size(), SIZE_MAX);
+    std::vector<std::vector<std::vector<double>>> lengths;
     for (size_t a = 0; a < out.size(); ++a) {
+        const bool matched = match[a] != SIZE_MAX && match[a] < history->lengths.size();
         const Person3D* prev = match[a] == SIZE_MAX ? nullptr : &history->persons[match[a]];
+        const std::vector<std::vector<double>>* before = matched ? &history->lengths[match[a]] : nullptr;
+        const std::vector<double> own = before ? own_bounds(limbs, *history, *before) : std::vector<double>{};
         skeleton_check(out[a], limbs, s.lift.skeleton_slack_m, s.lift.skeleton_min_confidence, prev,
-                       history ? history->speed_m_s * dt + s.lift.skeleton_slack_m : 0.0);
+                       history ? history->speed_m_s * dt + s.lift.skeleton_slack_m : 0.0, before ? &own : nullptr);
+        if (history != nullptr)
+            lengths.push_back(remembered_lengths(out[a], limbs, *history, before, s.lift.skeleton_min_confidence));
     }
     if (history != nullptr) {
         history->have = true;
         history->t = t;
         history->persons = out;
+        history->lengths = std::move(lengths);
     }
     return out;
 }

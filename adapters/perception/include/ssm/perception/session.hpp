@@ -81,9 +81,11 @@ std::vector<SkeletonLimb> skeleton_limbs(PoseModel model);
 // becomes missing (Missing::skeleton): the lighter of two sets in conflict
 // goes, and of two equally heavy ones both go, so a keypoint lifted onto an
 // occluder or the background never survives by index order. A set merely
-// disconnected from the others stays.
+// disconnected from the others stays. limb_max: per limb, a bound to use in
+// place of its max_m (the person's own estimate, never above max_m); NULL: max_m.
 void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double slack, double min_conf,
-                    const Person3D* previous = nullptr, double max_move_m = 0.0);
+                    const Person3D* previous = nullptr, double max_move_m = 0.0,
+                    const std::vector<double>* limb_max = nullptr);
 
 // The skeleton check's memory of the previous frame (REQ-PER-006): its persons
 // after the check and its time. A person of the new frame is matched to the
@@ -91,13 +93,22 @@ void skeleton_check(Person3D& p, const std::vector<SkeletonLimb>& limbs, double 
 // within gate_m + speed_m_s * dt, greedily in order of distance, each at most
 // once; a keypoint agrees when it is within speed_m_s * dt + slack of the same
 // type of its match. A memory older than max_gap_s is not used.
+// Per person it also remembers the lengths of its limbs (both ends kept by the
+// check and at least skeleton_min_confidence; the last max_samples of each):
+// once a limb has min_samples, the person's bound for it is the median plus
+// length_tolerance_m (the perception tolerance: two keypoints each within it
+// of their joints lie at most twice it farther apart, the bound plus the
+// slack), never more than the configured bound.
 struct SkeletonHistory {
     double speed_m_s = 2.0;  // ISO 13855's human speed
     double gate_m = 0.5;
     double max_gap_s = 0.5;
+    size_t min_samples = 15, max_samples = 64;
+    double length_tolerance_m = 0.15;
     bool have = false;
     double t = 0.0;
     std::vector<Person3D> persons;
+    std::vector<std::vector<std::vector<double>>> lengths;  // per person, per limb: its recent lengths (m)
 };
 // history: NULL lifts the frame alone; else the previous frame's memory (t is
 // this frame's time, s), updated with this frame. robot: NULL lifts without a
