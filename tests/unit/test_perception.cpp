@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <unistd.h>
 
@@ -493,6 +494,36 @@ TEST(Session, SkeletonCheckPrefersTheSetThatAgreesWithThePreviousFrame) {
     EXPECT_EQ("111000", present(four));
 }
 
+namespace {
+// One COCO-18 person at z = 2 m of pinhole_session(): keypoints idx[n] at the
+// metric image-plane positions xy[n] (500 px/m at 2 m), each painted as a 7x7
+// patch at depth z(n) mm on a 4 m background, with confidence conf(n).
+struct Paint {
+    std::vector<size_t> idx;
+    std::vector<Eigen::Vector2d> xy;
+    std::function<double(int)> conf;
+    std::function<uint16_t(int)> z;
+};
+void paint_person(const Paint& pt, Frame2D& f, DepthImage& d) {
+    d.width = 640;
+    d.height = 480;
+    d.raw.assign(size_t(640 * 480), 4000);
+    Person2D p;
+    p.kp.resize(18);
+    for (int n = 0; n < int(pt.idx.size()); ++n) {
+        Keypoint2D& k = p.kp[pt.idx[size_t(n)]];
+        k.x = 320 + 500 * pt.xy[size_t(n)].x() / 2.0;
+        k.y = 240 + 500 * pt.xy[size_t(n)].y() / 2.0;
+        k.present = true;
+        k.confidence = pt.conf(n);
+        for (int dy = -3; dy <= 3; ++dy)
+            for (int dx = -3; dx <= 3; ++dx)
+                d.raw[size_t((int(std::lround(k.y)) + dy) * 640 + int(std::lround(k.x)) + dx)] = pt.z(n);
+    }
+    f.people = {p};
+}
+}  // namespace
+
 // lift_frame with the skeleton check's memory: in the second frame the neck,
 // nose and left shoulder's pixels see the wall 1 m behind (and are more
 // confident than the right arm); the arm agrees with the first frame, so it
@@ -503,23 +534,11 @@ TEST(Session, LiftFrameRemembersThePreviousFrameForTheSkeletonCheck) {
     const size_t idx[] = {1, 0, 5, 2, 3, 4};  // neck, nose, l_shoulder; r_shoulder, r_elbow, r_wrist
     const Eigen::Vector2d xy[] = {{0, -0.5}, {0, -0.65}, {0.18, -0.5}, {-0.18, -0.5}, {-0.2, -0.2}, {-0.2, 0.05}};
     auto frame = [&](bool wall, Frame2D& f, DepthImage& d) {
-        d.width = 640;
-        d.height = 480;
-        d.raw.assign(size_t(640 * 480), 4000);
-        Person2D p;
-        p.kp.resize(18);
-        for (int n = 0; n < 6; ++n) {
-            Keypoint2D& k = p.kp[idx[n]];
-            k.x = 320 + 500 * xy[n].x() / 2.0;
-            k.y = 240 + 500 * xy[n].y() / 2.0;
-            k.present = true;
-            k.confidence = n < 3 ? 0.95 : 0.6;
-            const uint16_t z = wall && n < 3 ? 3000 : 2000;
-            for (int dy = -3; dy <= 3; ++dy)
-                for (int dx = -3; dx <= 3; ++dx)
-                    d.raw[size_t((int(std::lround(k.y)) + dy) * 640 + int(std::lround(k.x)) + dx)] = z;
-        }
-        f.people = {p};
+        paint_person({{std::begin(idx), std::end(idx)},
+                      {std::begin(xy), std::end(xy)},
+                      [](int n) { return n < 3 ? 0.95 : 0.6; },
+                      [wall](int n) { return uint16_t(wall && n < 3 ? 3000 : 2000); }},
+                     f, d);
     };
     auto present = [&](const std::vector<Person3D>& v) {
         std::string r;
@@ -552,23 +571,11 @@ TEST(Session, TheSkeletonCheckLearnsEachPersonsOwnLimbLengths) {
     const Session s = pinhole_session();
     const size_t idx[] = {1, 2, 3, 4};  // neck, r_shoulder, r_elbow, r_wrist
     auto frame = [&](double wrist_y, Frame2D& f, DepthImage& d) {
-        const Eigen::Vector2d xy[] = {{0, -0.5}, {-0.18, -0.5}, {-0.18, -0.28}, {-0.18, wrist_y}};
-        d.width = 640;
-        d.height = 480;
-        d.raw.assign(size_t(640 * 480), 4000);
-        Person2D p;
-        p.kp.resize(18);
-        for (int n = 0; n < 4; ++n) {
-            Keypoint2D& k = p.kp[idx[n]];
-            k.x = 320 + 500 * xy[n].x() / 2.0;
-            k.y = 240 + 500 * xy[n].y() / 2.0;
-            k.present = true;
-            k.confidence = 0.9;
-            for (int dy = -3; dy <= 3; ++dy)
-                for (int dx = -3; dx <= 3; ++dx)
-                    d.raw[size_t((int(std::lround(k.y)) + dy) * 640 + int(std::lround(k.x)) + dx)] = 2000;
-        }
-        f.people = {p};
+        paint_person({{std::begin(idx), std::end(idx)},
+                      {{0, -0.5}, {-0.18, -0.5}, {-0.18, -0.28}, {-0.18, wrist_y}},
+                      [](int) { return 0.9; },
+                      [](int) { return uint16_t(2000); }},
+                     f, d);
     };
     Frame2D good, bad;
     DepthImage dg, db;
