@@ -274,7 +274,7 @@ json keypoint_counts(const perception::LiftCounts& c) {
             {"skeleton_dropped", c[Missing::skeleton]},
             {"on_robot", c[Missing::on_robot]}};
 }
-// One replay: the step loop (perception -> kernel -> simulated Nao), then the
+// One replay: the step loop (perception -> kernel -> simulated robot), then the
 // summary and the ground truth. Adapter code.
 class Replayer {
 public:
@@ -333,8 +333,6 @@ private:
                                    perception::pose_model_name(src_.session.model));
     }
 
-    // The session's keypoint names, "" for those the cell does not monitor: the
-    // skeleton check uses every keypoint, the kernel gets the cell's (REQ-PER-012).
     // The cell's input joint values from the robot's (motion order).
     std::vector<double> cell_inputs(const std::vector<double>& q) const {
         std::vector<double> out;
@@ -343,6 +341,8 @@ private:
         return out;
     }
 
+    // The session's keypoint names, "" for those the cell does not monitor: the
+    // skeleton check uses every keypoint, the kernel gets the cell's (REQ-PER-012).
     static std::vector<std::string> monitored(const std::vector<std::string>& names,
                                               const std::vector<std::string>& cell) {
         std::vector<std::string> out;
@@ -499,7 +499,7 @@ private:
         return robot_capsules(*robot_, in_.pictured_q);
     }
 
-    // The joint values of this frame: the simulated Nao's (closed loop) or the
+    // The joint values of this frame: the simulated robot's (closed loop) or the
     // log's sample at or before it (open loop); their time, if any.
     std::optional<double> joints(ReplayRecord& rec) {
         if (o_.closed_loop) {
@@ -606,7 +606,7 @@ private:
     }
 
     // Between this frame and the next: the script's person and a copy of the
-    // simulated Nao under the commands given so far, at 4x the frame rate.
+    // simulated robot under the commands given so far, at 4x the frame rate.
     void truth_between(size_t k) {
         robots::SimulatedArm ahead = nao_;
         const double dt = src_.times[k + 1] - in_.t;

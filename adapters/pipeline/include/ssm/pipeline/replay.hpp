@@ -1,7 +1,7 @@
 // `ssm replay`: a session through the whole pipeline, frame by frame
 // (OpenPose keypoints + aligned depth -> 3D -> robot frame; joints -> kernel
-// FK; kernel step; the simulated Nao closing the loop), with the ground truth
-// of simulated sessions checked against S_g. Adapter code.
+// FK; kernel step; the cell's simulated robot closing the loop), with the
+// ground truth of simulated sessions checked against S_g. Adapter code.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 #include <functional>
@@ -35,7 +35,7 @@ struct ReplayFrameIn {
     std::string color_path;  // or
     cv::Mat color;
     // In: the robot's joint values at the frame time, when known before the
-    // frame is made (closed loop: the simulated Nao's). Out: those of the
+    // frame is made (closed loop: the simulated robot's). Out: those of the
     // robot in the picture (REQ-PER-013): a session's joint log at or before
     // the frame time, a simulated source's robot_q; empty when not known.
     std::vector<double> robot_q, pictured_q;
