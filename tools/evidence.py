@@ -567,17 +567,25 @@ def mutation_result(path, root):
 
 
 def collect_scenario(a, ssm, config, work, index, failed):
-    """The cell on a simulated wrist approach; returns the replay folder."""
-    # Scenario plots: the cell on a simulated wrist approach.
+    """The cell on a simulated approach (the Nao's wrist approach, or for a URDF
+    cell its own arm at the workbench, REQ-SIM-011); returns the replay folder."""
     progress("scenario replay for the plots")
     fps = "5" if a.quick else "15"
-    rc1, _, e1 = run([ssm, "simulate", "--script", "wrist", "--seed", "1", "--fps", fps, "--out", ".session"], cwd=work)
+    try:
+        urdf = "urdf" in json.load(open(config)).get("robot", {})
+    except (OSError, ValueError, AttributeError):
+        urdf = False  # ssm simulate and ssm replay report what is wrong with it
+    script = "workbench" if urdf else "wrist"
+    cmd = [ssm, "simulate", "--script", script, "--seed", "1", "--fps", fps, "--out", ".session"]
+    if urdf:
+        cmd += ["--cell", os.path.abspath(config)]
+    rc1, _, e1 = run(cmd, cwd=work)
     rc2, rout, e2 = run([ssm, "replay", ".session", "--config", config, "--out", "replay"], cwd=work) if rc1 == 0 else (1, "", e1)
     shutil.rmtree(os.path.join(work, ".session"), ignore_errors=True)
     rep = os.path.join(work, "replay")
     if os.path.exists(os.path.join(rep, "summary.json")):
         s = json.load(open(os.path.join(rep, "summary.json")))
-        index["scenario"] = {"script": "wrist", "fps": int(fps), "seed": 1, "exit": rc2, "plots": s.get("plots", []),
+        index["scenario"] = {"script": script, "fps": int(fps), "seed": 1, "exit": rc2, "plots": s.get("plots", []),
                              "summary": {k: s[k] for k in ("frames", "time_in_mode_s", "first_reduced_t", "first_stop_t",
                                                            "resumed_t", "worst_margin", "faults", "ground_truth") if k in s}}
     else:
