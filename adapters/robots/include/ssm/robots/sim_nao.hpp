@@ -41,7 +41,6 @@ public:
     std::vector<double> sense(double t);
     // The Nao left arm's joints (nao_motion's).
     static const std::vector<std::string>& joint_names();
-    const std::vector<std::string>& joints() const { return m_.joints; }
     // The joint motion per unit of phase is bounded by this (rad): the
     // largest |dq/dphase| of the reference motion.
     double max_joint_per_phase() const { return m_.max_joint_per_phase; }
