@@ -1,10 +1,11 @@
 # Fuzz targets. With SSM_FUZZ (clang): libFuzzer binaries with ASan+UBSan.
 # Otherwise: the same targets linked with replay_main.cpp, and each committed
 # corpus replayed as a regression test in the normal test run.
-set(SSM_FUZZ_TARGETS fuzz_step fuzz_config fuzz_fk)
+set(SSM_FUZZ_TARGETS fuzz_step fuzz_config fuzz_fk fuzz_channel)
 set(SSM_FUZZ_EXTRA_fuzz_step ${PROJECT_SOURCE_DIR}/adapters/reference/src/reference_model.cpp)
 set(SSM_FUZZ_EXTRA_fuzz_config "")
 set(SSM_FUZZ_EXTRA_fuzz_fk "")
+set(SSM_FUZZ_EXTRA_fuzz_channel "")
 if(SSM_BUILD_ADAPTERS)
   list(APPEND SSM_FUZZ_TARGETS fuzz_loader fuzz_frames fuzz_perception fuzz_mesh fuzz_strict_json fuzz_session fuzz_urdf)
   set(SSM_FUZZ_LIBS_fuzz_strict_json ssm::adapter_json)

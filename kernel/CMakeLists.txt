@@ -1,6 +1,6 @@
 # The certified boundary. C++17, no heap, no exceptions, no RTTI, freestanding
 # headers only. See spec/CAVEATS.md.
-set(SSM_KERNEL_SOURCES src/config.cpp src/monitor.cpp src/names.cpp src/fk.cpp)
+set(SSM_KERNEL_SOURCES src/config.cpp src/monitor.cpp src/names.cpp src/fk.cpp src/channel.cpp)
 
 # Implements: REQ-KER-046 (kernel/src formatted by the root .clang-format and
 # clean under the root .clang-tidy; tests/audit/check_format.py, tools/static_analysis.py)

@@ -6,8 +6,10 @@
   coq     proofs/coq/*.v: coqc must accept each file; every Lemma/Theorem ends
           in Qed; no Admitted/admit/Axiom; Print Assumptions of the main
           theorems shows only the standard library's real-number axioms.
-  spin    spec/model/mode.pml: every ltl property verified by pan -a with
-          "errors: 0" and no trail file (spin and pan exit 0 on violations).
+  spin    spec/model/mode.pml and spec/model/channel.pml: every ltl property
+          verified by pan -a with "errors: 0" and no trail file (spin and pan
+          exit 0 on violations); every `witness_` property must be violated
+          (the states the properties speak of are reachable).
   mutants each mutant of the model or of the margin must break at least one
           property (the checks can fail).
   static  every Gappa range hypothesis appears once per name and equals the
@@ -121,12 +123,14 @@ def spin_properties(model_text):
     return re.findall(r"^\s*ltl\s+(\w+)", model_text, flags=re.M)
 
 
-def spin_check(model_text, work, tag):
-    """Returns {property: verified?}; None if the model does not compile."""
+def spin_check(model_text, work, tag, stop_unless=None):
+    """Returns {property: verified?}; None if the model does not compile.
+    With stop_unless (a function of property and result), stops at the
+    first property for which it is false (a mutant needs one)."""
     d = os.path.join(work, "spin_" + tag)
     os.makedirs(d, exist_ok=True)
-    open(os.path.join(d, "mode.pml"), "w").write(model_text)
-    r = run(["spin", "-a", "mode.pml"], cwd=d)
+    open(os.path.join(d, "model.pml"), "w").write(model_text)
+    r = run(["spin", "-a", "model.pml"], cwd=d)
     if r.returncode != 0 or not os.path.exists(os.path.join(d, "pan.c")):
         return None
     r = run(["gcc", "-O2", "-o", "pan", "pan.c"], cwd=d)
@@ -140,40 +144,66 @@ def spin_check(model_text, work, tag):
         r = run(["./pan", "-a", "-N", p], cwd=d)
         trail = any(f.endswith(".trail") for f in os.listdir(d))
         out[p] = "errors: 0" in r.stdout and not trail
+        if stop_unless is not None and not stop_unless(p, out[p]):
+            break
     return out
 
 
-MUTANTS = [
+MODE_MUTANTS = [
     ("hold ignored", "          :: held >= HOLD -> mode = pending_mode; pending = 0", "          :: held >= 0 -> mode = pending_mode; pending = 0"),
     ("escalation delayed", "     :: raw < mode -> mode = raw; pending = 0", "     :: raw < mode -> pending = 0"),
     ("faults not forcing STOP", "  :: fault_active -> mode = SSM_MODE_STOP; pending = 0", "  :: fault_active && 0 -> mode = SSM_MODE_STOP; pending = 0"),
     ("latch cleared by a clear step", "       fault_active = fault || stale || latched_faults;", "       latched_faults = 0; fault_active = fault || stale;"),
 ]
+CHANNEL_MUTANTS = [
+    ("repeat accepted", ":: have_seq && m_seq == last_seq -> result = SSM_CHAN_REPEATED", ":: have_seq && m_seq == last_seq -> result = SSM_CHAN_OK"),
+    ("loss not reported", ":: have_seq && m_seq != last_seq + 1 -> result = SSM_CHAN_LOST", ":: have_seq && m_seq != last_seq + 1 && 0 -> result = SSM_CHAN_LOST"),
+    ("no delay check", "(m_send > now || now - m_send > MAXDELAY)", "(m_send > now)"),
+    ("timeout ignored", "    :: pending || timed_out || !have_valid -> mode = STOP; holding = 0", "    :: pending || !have_valid -> mode = STOP; holding = 0"),
+    ("no hold after a fault", "            :: now - clear_since >= HOLD -> mode = RUN; holding = 0", "            :: now - clear_since >= 0 -> mode = RUN; holding = 0"),
+    ("older message accepted", "(m_seq < last_seq || m_send < last_send) -> result = SSM_CHAN_REORDERED", "(m_seq < last_seq || m_send < last_send) -> result = SSM_CHAN_OK"),
+]
+MODELS = [("spec/model/mode.pml", MODE_MUTANTS), ("spec/model/channel.pml", CHANNEL_MUTANTS)]
+
+
+def model_holds(got, witnesses):
+    """Every property verified and every witness violated."""
+    return all(ok != (p in witnesses) for p, ok in got.items())
 
 
 def check_spin(work):
-    path = os.path.join(ROOT, "spec/model/mode.pml")
-    text = open(path).read()
-    props = spin_properties(text)
-    res = {"proved": 0, "total": len(props), "mutants_killed": 0, "mutants": len(MUTANTS)}
-    got = spin_check(text, work, "model")
-    if got is None:
-        problems.append("spin: mode.pml does not compile")
-        return res
-    for p, ok in got.items():
-        if ok:
-            res["proved"] += 1
-        else:
-            problems.append(f"spin: property {p} violated")
-    for k, (name, old, new) in enumerate(MUTANTS):
-        if old not in text:
-            problems.append(f"spin mutant '{name}': pattern not found in mode.pml")
+    res = {"proved": 0, "total": 0, "witnesses": 0, "mutants_killed": 0, "mutants": 0}
+    for rel, mutants in MODELS:
+        name = os.path.basename(rel)
+        text = open(os.path.join(ROOT, rel)).read()
+        props = spin_properties(text)
+        witnesses = {p for p in props if p.startswith("witness_")}
+        res["total"] += len(props) - len(witnesses)
+        res["mutants"] += len(mutants)
+        got = spin_check(text, work, name)
+        if got is None:
+            problems.append(f"spin: {name} does not compile")
             continue
-        m = spin_check(text.replace(old, new), work, f"mutant{k}")
-        if m is not None and not all(m.values()):
-            res["mutants_killed"] += 1
-        else:
-            problems.append(f"spin mutant '{name}' survived: the properties do not catch it")
+        for p, ok in got.items():
+            if p in witnesses:
+                if ok:
+                    problems.append(f"spin: {name} witness {p} holds: what it witnesses is unreachable")
+                else:
+                    res["witnesses"] += 1
+            elif ok:
+                res["proved"] += 1
+            else:
+                problems.append(f"spin: {name} property {p} violated")
+        for k, (what, old, new) in enumerate(mutants):
+            if old not in text:
+                problems.append(f"spin mutant '{what}': pattern not found in {name}")
+                continue
+            m = spin_check(text.replace(old, new), work, f"{name}_mutant{k}",
+                           stop_unless=lambda p, ok: ok != (p in witnesses))
+            if m is not None and not model_holds(m, witnesses):
+                res["mutants_killed"] += 1
+            else:
+                problems.append(f"spin mutant '{what}' survived: the properties of {name} do not catch it")
     return res
 
 

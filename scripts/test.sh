@@ -40,8 +40,8 @@ step "coverage of kernel/ (gcov build, gate: 100% lines and branches)"
 # The kernel's own tests and its fuzz corpora (they reach every line and
 # branch; the adapter, CLI and simulation tests are slow unoptimised and the
 # ASan run above has them): only those are built and run here.
-kernel_tests="test_paper_tables test_config_validation test_monitor test_properties test_c_api test_alloc_trap test_fk"
-kernel_fuzz="fuzz_step fuzz_config fuzz_fk"
+kernel_tests="test_paper_tables test_config_validation test_monitor test_properties test_c_api test_alloc_trap test_fk test_channel"
+kernel_fuzz="fuzz_step fuzz_config fuzz_fk fuzz_channel"
 cmake -S . -B build/coverage -DCMAKE_BUILD_TYPE=Debug -DSSM_COVERAGE=ON -DSSM_BUILD_BENCH=OFF -DSSM_KERNEL_ARCH= >/dev/null
 rm -f build/coverage/source_state.json build/coverage/kernel_coverage.json
 coverage_state=$(python3 tools/source_state.py)

@@ -23,9 +23,10 @@ ssm_gtest(test_config_validation unit/test_config_validation.cpp)
 # that the kernel names it (the test itself is compiled for the baseline).
 target_compile_definitions(test_config_validation PRIVATE SSM_TEST_KERNEL_ARCH="${SSM_KERNEL_ARCH}")
 ssm_gtest(test_monitor unit/test_monitor.cpp)
+ssm_gtest(test_channel unit/test_channel.cpp)
 target_link_libraries(test_monitor PRIVATE ssm::kernel_internal)
 
-add_executable(test_properties property/test_properties.cpp property/test_mode_model.cpp)
+add_executable(test_properties property/test_properties.cpp property/test_mode_model.cpp property/test_channel_model.cpp)
 target_link_libraries(test_properties PRIVATE ssm::kernel ssm::kernel_internal ssm::adapter_reference rapidcheck rapidcheck_gtest GTest::gtest GTest::gtest_main)
 if(SSM_COVERAGE)
   target_compile_options(test_properties PRIVATE --coverage)

@@ -44,11 +44,12 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 QUICK_TESTS = ["test_paper_tables", "test_config_validation", "test_monitor", "test_properties", "test_c_api",
                "test_alloc_trap", "audit_kernel_symbols", "audit_kernel_stack", "audit_kernel_includes",
                "audit_kernel_flags", "audit_trace", "audit_config_schema", "test_iso15066", "test_cell_config",
-               "test_fk"]
+               "test_fk", "test_channel"]
 # Which ctest entries run a verifying file (others: the file's stem).
 FILE_TESTS = {
     "tests/property/test_properties.cpp": ["test_properties"],
     "tests/property/test_mode_model.cpp": ["test_properties"],
+    "tests/property/test_channel_model.cpp": ["test_properties"],
     "tests/c_api/test_c99.c": ["test_c_api"],
     "tests/audit/check_flags.py": ["audit_kernel_flags"],
     "tests/audit/check_includes.py": ["audit_kernel_includes"],
@@ -70,6 +71,7 @@ FILE_TESTS = {
     "tests/cli/test_outputs.py": ["test_outputs"],
     "tests/audit/test_static_analysis.py": ["test_static_analysis_gate", "audit_kernel_static_analysis"],
     "spec/model/mode.pml": ["proofs"],
+    "spec/model/channel.pml": ["proofs"],
 }
 done_steps = []
 

@@ -38,6 +38,11 @@ double field_max(uint32_t field) {
             return SSM_MAX_ROBOT_SPEED_M_S;
         case SSM_FIELD_LIMB_LENGTH:
             return SSM_MAX_LIMB_M;
+        case SSM_FIELD_CHANNEL_MAX_DELAY:
+        case SSM_FIELD_CHANNEL_TIMEOUT:
+            return SSM_CHANNEL_MAX_DELAY_S * 1e9;  // the channel's times are in ns
+        case SSM_FIELD_CHANNEL_HOLD:
+            return SSM_MAX_HOLD_S * 1e9;
         default:
             return -1.0;
     }

@@ -370,13 +370,25 @@ ssm_status ssm_monitor_step_joints(ssm_monitor* mon, const ssm_human_input* huma
     if (mon->has_chain != 1u) {
         return SSM_ERR_NO_CHAIN;
     }
-    const ssm_chain& c = mon->chain;
-    uint32_t faults = 0u;
-    if (joints->n_joints != c.n_joints) {
+    step_joints_impl(*mon, *human, *joints, now_ns, 0u, *out);
+    return SSM_OK;
+}
+
+}  // extern "C"
+
+namespace ssm {
+namespace detail {
+
+// Implements: REQ-KER-052
+void step_joints_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_joint_input& joints,
+                      int64_t now_ns, uint32_t extra_faults, ssm_decision& out) {
+    const ssm_chain& c = m.chain;
+    uint32_t faults = extra_faults;
+    if (joints.n_joints != c.n_joints) {
         faults |= SSM_FAULT_JOINT;
     }
     for (uint32_t k = 0; k < c.n_joints; ++k) {
-        const double q = joints->q[k];
+        const double q = joints.q[k];
         // NaN fails both comparisons: `!(q >= lower)` catches it.
         if (!is_finite(q) || !(q >= c.joints[k].lower) || !(q <= c.joints[k].upper)) {
             faults |= SSM_FAULT_JOINT;
@@ -385,17 +397,17 @@ ssm_status ssm_monitor_step_joints(ssm_monitor* mon, const ssm_human_input* huma
     ssm_robot_input r;
     r.struct_size = sizeof(ssm_robot_input);
     r.n_keypoints = c.n_keypoints;
-    r.capture_ns = joints->capture_ns;
+    r.capture_ns = joints.capture_ns;
     r.has_velocity = 0u;  // no velocities: the worst case v_r (REQ-KER-073)
     r.reserved = 0u;
     for (uint32_t k = 0; k < SSM_MAX_ROBOT_KEYPOINTS; ++k) {
         r.kp[k] = ssm_vec3{0.0, 0.0, 0.0};
     }
     if (faults == 0u) {
-        forward(c, joints->q, r.kp);  // REQ-KER-052: keypoints inside the boundary
+        forward(c, joints.q, r.kp);  // REQ-KER-052: keypoints inside the boundary
     }
-    step_impl(*mon, *human, r, now_ns, faults, *out);
-    return SSM_OK;
+    step_impl(m, human, r, now_ns, faults, out);
 }
 
-}  // extern "C"
+}  // namespace detail
+}  // namespace ssm

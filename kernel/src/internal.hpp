@@ -120,6 +120,11 @@ ModeState mode_transition(ModeState s, uint32_t raw, uint32_t relaxed, bool faul
 void step_impl(ssm_monitor& m, const ssm_human_input& h, const ssm_robot_input& r, int64_t now_ns,
                uint32_t extra_faults, ssm_decision& out);
 
+// A joint step after the API checks (fk.cpp): the joint checks, forward
+// kinematics, then step_impl; extra_faults as there (the channel's, REQ-CHN-007).
+void step_joints_impl(ssm_monitor& m, const ssm_human_input& h, const ssm_joint_input& j,
+                      int64_t now_ns, uint32_t extra_faults, ssm_decision& out);
+
 // A STOP decision without a pair into out (ssm_decision_init) when out is a
 // decision of this ABI; a step refused at the API writes it first (REQ-KER-010).
 void write_stop(ssm_decision* out);

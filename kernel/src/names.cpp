@@ -26,7 +26,9 @@ const char* ssm_status_name(uint32_t status) {
                                                         "INVALID_CONFIG",
                                                         "NOT_INITIALIZED",
                                                         "BUFFER_TOO_SMALL",
-                                                        "NO_CHAIN"};
+                                                        "NO_CHAIN",
+                                                        "WRONG_KIND",
+                                                        "BAD_INPUT"};
     // clang-format on
     return status < SSM_STATUS_COUNT ? names[status] : "?";
 }
@@ -83,7 +85,15 @@ const char* ssm_field_name(uint32_t field) {
                                                        "reach_gap_s",
                                                        "directed_speed",
                                                        "speed_v_r_m_s",
-                                                       "speed_s_p_dir_m"};
+                                                       "speed_s_p_dir_m",
+                                                       "channel.struct_size",
+                                                       "channel.kind",
+                                                       "channel.source_id",
+                                                       "channel.dest_id",
+                                                       "channel.n_items",
+                                                       "channel.max_delay_ns",
+                                                       "channel.timeout_ns",
+                                                       "channel.hold_ns"};
     // clang-format on
     return field < SSM_FIELD_COUNT ? names[field] : "?";
 }
@@ -131,6 +141,8 @@ const char* ssm_fault_name(uint32_t fault_bit) {
             return "INPUT";
         case SSM_FAULT_JOINT:
             return "JOINT";
+        case SSM_FAULT_CHANNEL:
+            return "CHANNEL";
         default:
             return "?";
     }
@@ -153,6 +165,20 @@ const char* ssm_flag_name(uint32_t flag_bit) {
         default:
             return "?";
     }
+}
+
+// Implements: REQ-CHN-005
+const char* ssm_chan_fault_name(uint32_t fault) {
+    static const char* const names[SSM_CHAN_FAULT_COUNT] = {
+        "OK",         "CORRUPT",  "WRONG_LENGTH", "WRONG_SOURCE", "WRONG_DESTINATION",
+        "WRONG_KIND", "REPEATED", "REORDERED",    "LOST",         "STALE",
+        "TIMEOUT"};
+    return fault < SSM_CHAN_FAULT_COUNT ? names[fault] : "?";
+}
+
+const char* ssm_msg_kind_name(uint32_t kind) {
+    static const char* const names[SSM_MSG_KIND_COUNT] = {"?", "HUMAN", "JOINTS", "DECISION"};
+    return kind < SSM_MSG_KIND_COUNT ? names[kind] : "?";
 }
 
 // Implements: REQ-KER-060

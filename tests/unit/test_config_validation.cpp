@@ -325,7 +325,9 @@ TEST(ConfigValidation, FieldMaxIsTheLimitValidationApplies) {
         {SSM_FIELD_SPEED_S_P_DIR, [](ssm_config& c) { directed(c); c.speed_s_p_m[2] = 10.0; return &c.speed_s_p_dir_m[7][2]; }},
     };
     uint32_t with_limit = 0;
-    for (uint32_t f = 0; f < SSM_FIELD_COUNT; ++f) with_limit += ssm_field_max(f) > 0.0 ? 1u : 0u;
+    // The channel endpoint's fields (from SSM_FIELD_CHANNEL_STRUCT_SIZE on) are
+    // not in ssm_config: tests/unit/test_channel.cpp checks their limits.
+    for (uint32_t f = 0; f < SSM_FIELD_CHANNEL_STRUCT_SIZE; ++f) with_limit += ssm_field_max(f) > 0.0 ? 1u : 0u;
     EXPECT_EQ(sizeof cases / sizeof cases[0], with_limit) << "a field with a limit is not tested here";
     for (const Case& k : cases) {
         ssm_config c;

@@ -42,14 +42,15 @@ sys.path.insert(0, os.path.join(ROOT, "tools"))
 import source_state  # noqa: E402
 
 FILES = ["kernel/src/monitor.cpp", "kernel/src/config.cpp", "kernel/src/fk.cpp", "kernel/src/internal.hpp",
-         "kernel/src/names.cpp"]
+         "kernel/src/names.cpp", "kernel/src/channel.cpp"]
 TESTS = ["test_paper_tables", "test_config_validation", "test_monitor", "test_properties", "test_c_api", "test_alloc_trap",
-         "test_fk"]
+         "test_fk", "test_channel"]
 # The order a mutant's tests run in: the file's own test first, then the
 # fastest (test_properties, about 1.3 s, last). Only the speed depends on it.
 ORDER = ["test_monitor", "test_c_api", "test_paper_tables", "test_config_validation", "test_alloc_trap", "test_fk",
-         "test_properties"]
-FIRST = {"kernel/src/config.cpp": "test_config_validation", "kernel/src/fk.cpp": "test_fk"}
+         "test_channel", "test_properties"]
+FIRST = {"kernel/src/config.cpp": "test_config_validation", "kernel/src/fk.cpp": "test_fk",
+         "kernel/src/channel.cpp": "test_channel"}
 assert sorted(ORDER) == sorted(TESTS)
 SWAPS = {"<": ["<=", ">"], "<=": ["<", ">="], ">": [">=", "<"], ">=": [">", "<="], "==": ["!="], "!=": ["=="],
          "&&": ["||"], "||": ["&&"], "+": ["-"], "-": ["+"], "*": ["/"], "/": ["*"], "true": ["false"], "false": ["true"]}

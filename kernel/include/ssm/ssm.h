@@ -47,7 +47,7 @@ extern "C" {
 #define SSM_VERSION_MINOR 1
 #define SSM_VERSION_PATCH 0
 /* Incremented whenever a public struct changes layout or meaning. */
-#define SSM_ABI_VERSION 4u
+#define SSM_ABI_VERSION 5u
 
 /* ------------------------------------------------------------- capacities */
 #define SSM_MAX_HUMAN_TYPES 32u      /* human keypoint types (COCO-18, BODY_25, custom) */
@@ -105,7 +105,9 @@ typedef enum ssm_status {
     SSM_ERR_NOT_INITIALIZED = 5, /* monitor was never (successfully) initialized */
     SSM_ERR_BUFFER_TOO_SMALL = 6,
     SSM_ERR_NO_CHAIN = 7,        /* a joint step on a monitor without a kinematic chain */
-    SSM_STATUS_COUNT = 8
+    SSM_ERR_WRONG_KIND = 8,      /* a channel endpoint used for another message kind (REQ-CHN-004) */
+    SSM_ERR_BAD_INPUT = 9,       /* a payload that no message can carry (REQ-CHN-003) */
+    SSM_STATUS_COUNT = 10
 } ssm_status;
 
 /* Modes. Zero means safe: a zeroed decision reads STOP (REQ-KER-010). */
@@ -145,7 +147,8 @@ typedef enum ssm_speed_policy {
 #define SSM_FAULT_TIME 0x0010u        /* time backwards, out of order, or from the future */
 #define SSM_FAULT_INPUT 0x0020u       /* bad count, confidence outside [0,1], bad valid flag */
 #define SSM_FAULT_JOINT 0x0040u       /* joint value non-finite, outside its limits, or wrong count */
-#define SSM_FAULT_COUNT 7u
+#define SSM_FAULT_CHANNEL 0x0080u     /* a safety channel check failed or timed out (REQ-CHN-006) */
+#define SSM_FAULT_COUNT 8u
 
 /* Decision flags (bit mask), informational; they do not latch. */
 #define SSM_FLAG_MISSING_BOUNDED 0x0001u   /* a missing keypoint was bounded via the skeleton */
@@ -270,6 +273,14 @@ typedef enum ssm_field {
     SSM_FIELD_DIRECTED_SPEED,
     SSM_FIELD_SPEED_V_R,
     SSM_FIELD_SPEED_S_P_DIR,    /* index = q * SSM_MAX_SPEED_LEVELS + level */
+    SSM_FIELD_CHANNEL_STRUCT_SIZE, /* ssm_channel_config (REQ-CHN-004) */
+    SSM_FIELD_CHANNEL_KIND,
+    SSM_FIELD_CHANNEL_SOURCE,
+    SSM_FIELD_CHANNEL_DESTINATION,
+    SSM_FIELD_CHANNEL_N_ITEMS,
+    SSM_FIELD_CHANNEL_MAX_DELAY,
+    SSM_FIELD_CHANNEL_TIMEOUT,
+    SSM_FIELD_CHANNEL_HOLD,
     SSM_FIELD_COUNT
 } ssm_field;
 
@@ -589,6 +600,176 @@ SSM_API SSM_NODISCARD ssm_status ssm_monitor_set_chain(ssm_monitor *mon, const s
 SSM_API SSM_NODISCARD ssm_status ssm_monitor_step_joints(ssm_monitor *mon, const ssm_human_input *human,
                                                          const ssm_joint_input *joints, int64_t now_ns,
                                                          ssm_decision *out);
+
+/* ---------------------------------------------------------- safety channel */
+/* REQ-CHN-001..012 (spec/channel.md). A black channel in the manner of
+ * IEC 61784-3: every message carries what its receiver needs to detect
+ * corruption, loss, repetition, wrong order, delay and wrong origin, and the
+ * receiving check is this code, inside the certified boundary. A message is
+ * one datagram, all integers little-endian, doubles as their IEEE binary64
+ * bits:
+ *
+ *   offset  0  u32 magic SSM_MSG_MAGIC      offset 24  i64 capture_ns
+ *           4  u16 version SSM_MSG_VERSION         32  i64 send_ns
+ *           6  u16 kind (ssm_msg_kind)             40  u32 payload_bytes
+ *           8  u32 source id                       44  u32 reserved (0)
+ *          12  u32 destination id                  48  payload
+ *          16  u64 sequence number        48 + payload u32 CRC-32C of all before it
+ *
+ * Payloads: HUMAN  u32 n_persons, u32 n_types, then per person u32 id,
+ *                  u32 0, and per type x, y, z, confidence (f64), u32 valid, u32 0;
+ *           JOINTS u32 n_joints, u32 0, then q[n_joints] (f64);
+ *           DECISION u32 mode, raw_mode, faults, flags, has_pair, 0, f64 speed_fraction,
+ *                  u32 pair.person, pair.human, pair.robot, 0, f64 distance_m,
+ *                  threshold_m, margin_m.
+ * Timestamps are of one monotonic clock shared by sender and receiver (one
+ * host; spec/assumptions.md ASM-13). */
+#define SSM_MSG_MAGIC 0x434D5353u /* the bytes "SSMC" */
+#define SSM_MSG_VERSION 1u
+#define SSM_MSG_HEADER_BYTES 48u
+#define SSM_MSG_CRC_BYTES 4u
+#define SSM_MSG_HUMAN_KEYPOINT_BYTES 40u
+#define SSM_MSG_DECISION_BYTES 72u
+/* The largest message: a HUMAN one with SSM_MAX_PERSONS persons of
+ * SSM_MAX_HUMAN_TYPES types, 48 + 8 + 8 (8 + 32 * 40) + 4 bytes. */
+#define SSM_MSG_MAX_BYTES 10364u
+#define SSM_CHANNEL_MAX_DELAY_S 10.0 /* upper bound of max_delay_ns and timeout_ns */
+
+typedef enum ssm_msg_kind {
+    SSM_MSG_HUMAN = 1,    /* perception -> monitor: ssm_human_input */
+    SSM_MSG_JOINTS = 2,   /* robot -> monitor: ssm_joint_input */
+    SSM_MSG_DECISION = 3, /* monitor -> robot: ssm_decision */
+    SSM_MSG_KIND_COUNT = 4
+} ssm_msg_kind;
+
+/* What a receiving check found (REQ-CHN-005). Bit (1 << fault) in the
+ * fault masks below. */
+typedef enum ssm_chan_fault {
+    SSM_CHAN_OK = 0,
+    SSM_CHAN_CORRUPT = 1,      /* CRC-32C mismatch, or a wrong magic, version or reserved field */
+    SSM_CHAN_WRONG_LENGTH = 2, /* length differs from the header's or from the payload's counts */
+    SSM_CHAN_WRONG_SOURCE = 3, /* source id is not the configured sender */
+    SSM_CHAN_WRONG_DESTINATION = 4, /* destination id is not this receiver */
+    SSM_CHAN_WRONG_KIND = 5,   /* another message kind than the endpoint's */
+    SSM_CHAN_REPEATED = 6,     /* the sequence number of the last accepted message */
+    SSM_CHAN_REORDERED = 7,    /* an older sequence number, or sent before the last accepted */
+    SSM_CHAN_LOST = 8,         /* sequence numbers skipped: messages in between were lost */
+    SSM_CHAN_STALE = 9,        /* sent more than max_delay_ns ago, sent in the future, or captured after sent */
+    SSM_CHAN_TIMEOUT = 10,     /* no valid message for more than timeout_ns */
+    SSM_CHAN_FAULT_COUNT = 11
+} ssm_chan_fault;
+
+/* One direction of one stream: who sends what to whom, and how late it may be. */
+typedef struct ssm_channel_config {
+    uint32_t struct_size;  /* = sizeof(ssm_channel_config) */
+    uint32_t kind;         /* ssm_msg_kind */
+    uint32_t source_id;    /* the sender, != 0 */
+    uint32_t dest_id;      /* the receiver, != 0 and != source_id */
+    uint32_t n_items;      /* HUMAN: human types per person (1..SSM_MAX_HUMAN_TYPES);
+                              JOINTS: joints (1..SSM_MAX_JOINTS); DECISION: 0 */
+    uint32_t reserved;     /* set to 0 */
+    int64_t max_delay_ns;  /* a message sent longer ago is STALE, (0, 10 s] */
+    int64_t timeout_ns;    /* no valid message for longer is TIMEOUT, (0, 10 s] */
+    int64_t hold_ns;       /* DECISION only: STOP held this long after a fault, [0, 60 s]; else 0 */
+} ssm_channel_config;
+
+/* Sender state: the next sequence number. Caller-owned, memcpy-able. */
+typedef struct ssm_channel_tx {
+    uint32_t struct_size;  /* set by ssm_channel_tx_init */
+    uint32_t magic;
+    ssm_channel_config cfg;
+    uint64_t next_seq;     /* the first message carries 1 */
+} ssm_channel_tx;
+
+/* Receiver state. Fields private to the kernel, visible for allocation. */
+typedef struct ssm_channel_rx {
+    uint32_t struct_size;  /* set by ssm_channel_rx_init */
+    uint32_t magic;
+    ssm_channel_config cfg;
+    uint64_t last_seq;      /* sequence number of the last accepted message */
+    int64_t last_send_ns;   /* its send time */
+    int64_t last_valid_ns;  /* receiver time it was accepted (init time before any) */
+    int64_t last_fault_ns;  /* receiver time of the last fault */
+    uint32_t have_seq;      /* 1 after the first message with a valid header */
+    uint32_t have_valid;    /* 1 after the first accepted message */
+    uint32_t pending;       /* fault bits found since they were last taken */
+    uint32_t last_fault;    /* ssm_chan_fault of the last receive */
+    uint64_t count[SSM_CHAN_FAULT_COUNT]; /* receives per result; [0] = accepted; [TIMEOUT] = timeouts found */
+    union {                 /* the last accepted payload, by cfg.kind */
+        ssm_human_input human;
+        ssm_joint_input joints;
+        ssm_decision decision;
+    } last;
+} ssm_channel_rx;
+
+SSM_API const char *ssm_chan_fault_name(uint32_t fault);
+SSM_API const char *ssm_msg_kind_name(uint32_t kind);
+
+/* Fills *cfg with struct_size and zeros (it does not validate as is). */
+SSM_API void ssm_channel_config_init(ssm_channel_config *cfg);
+
+/* REQ-CHN-004. Validate cfg and initialise a sender (next sequence 1) or a
+ * receiver (nothing accepted; its timeout runs from now_ns). On refusal the
+ * state is left uninitialised and err names the field. */
+SSM_API SSM_NODISCARD ssm_status ssm_channel_tx_init(ssm_channel_tx *tx, const ssm_channel_config *cfg,
+                                                     ssm_config_error *err);
+SSM_API SSM_NODISCARD ssm_status ssm_channel_rx_init(ssm_channel_rx *rx, const ssm_channel_config *cfg,
+                                                     int64_t now_ns, ssm_config_error *err);
+
+/* REQ-CHN-003. Encode one message into buf[0..capacity) and set *len; the
+ * sequence number advances on success only. HUMAN: n_persons <= SSM_MAX_PERSONS
+ * (else SSM_ERR_BAD_INPUT), cfg.n_items types per person, capture time
+ * human->capture_ns. JOINTS: n_joints must equal cfg.n_items (else
+ * SSM_ERR_BAD_INPUT). DECISION: capture_ns is the capture time the decision
+ * was made from. A tx of another kind gives SSM_ERR_WRONG_KIND. */
+SSM_API SSM_NODISCARD ssm_status ssm_channel_send_human(ssm_channel_tx *tx, const ssm_human_input *human,
+                                                        int64_t send_ns, uint8_t *buf, size_t capacity,
+                                                        size_t *len);
+SSM_API SSM_NODISCARD ssm_status ssm_channel_send_joints(ssm_channel_tx *tx, const ssm_joint_input *joints,
+                                                         int64_t send_ns, uint8_t *buf, size_t capacity,
+                                                         size_t *len);
+SSM_API SSM_NODISCARD ssm_status ssm_channel_send_decision(ssm_channel_tx *tx, const ssm_decision *decision,
+                                                           int64_t capture_ns, int64_t send_ns, uint8_t *buf,
+                                                           size_t capacity, size_t *len);
+
+/* REQ-CHN-005. The receiving check of one datagram msg[0..len) at receiver
+ * time now_ns. *fault is SSM_CHAN_OK when the message is accepted: its
+ * payload is then rx->last and its capture time the payload's capture_ns.
+ * Otherwise the payload is not used, and bit (1 << *fault) is added to the
+ * pending faults. Bounded by SSM_MSG_MAX_BYTES; no I/O. */
+SSM_API SSM_NODISCARD ssm_status ssm_channel_receive(ssm_channel_rx *rx, const uint8_t *msg, size_t len,
+                                                     int64_t now_ns, uint32_t *fault);
+
+/* REQ-CHN-006. The pending fault bits at now_ns, the TIMEOUT bit included
+ * when nothing was accepted for more than timeout_ns (or ever, since init,
+ * for that long); they are cleared by this call (a timeout is found again at
+ * the next call while it lasts). */
+SSM_API SSM_NODISCARD ssm_status ssm_channel_take_faults(ssm_channel_rx *rx, int64_t now_ns, uint32_t *faults);
+
+/* REQ-CHN-007. A monitoring step on the last payloads the two receivers
+ * accepted (HUMAN and JOINTS kinds, n_items matching the monitor's n_human
+ * and its chain's n_joints, else SSM_ERR_WRONG_KIND): as
+ * ssm_monitor_step_joints, plus SSM_FAULT_CHANNEL (STOP, latched under manual
+ * restart) when either receiver has pending faults, has timed out, or has
+ * accepted nothing yet. The faults taken are written to *human_faults and
+ * *robot_faults when those are non-NULL. */
+SSM_API SSM_NODISCARD ssm_status ssm_monitor_step_channel(ssm_monitor *mon, ssm_channel_rx *human_rx,
+                                                          ssm_channel_rx *robot_rx, int64_t now_ns,
+                                                          ssm_decision *out, uint32_t *human_faults,
+                                                          uint32_t *robot_faults);
+
+/* REQ-CHN-008. The robot side: the decision to apply at now_ns from a
+ * DECISION receiver. The last accepted decision when no fault is pending,
+ * nothing has timed out and the last fault is more than cfg.hold_ns ago;
+ * otherwise STOP (speed 0) with SSM_FAULT_CHANNEL (and SSM_FLAG_HOLDING while
+ * only the hold keeps it). The faults taken go to *faults when non-NULL. */
+SSM_API SSM_NODISCARD ssm_status ssm_channel_decision(ssm_channel_rx *rx, int64_t now_ns, ssm_decision *out,
+                                                      uint32_t *faults);
+
+/* The CRC-32C (Castagnoli, reflected polynomial 0x82F63B78, initial value and
+ * final xor 0xFFFFFFFF) of data[0..len), len <= SSM_MSG_MAX_BYTES (larger
+ * lengths give 0). "123456789" gives 0xE3069283. */
+SSM_API uint32_t ssm_crc32c(const uint8_t *data, size_t len);
 
 #ifdef __cplusplus
 }
