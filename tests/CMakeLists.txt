@@ -99,6 +99,14 @@ if(SSM_BUILD_ADAPTERS)
   add_test(NAME test_monitor_stream
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_monitor_stream.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
+  # The online pipeline (spec/channel.md): fault injection between the
+  # processes (10,000 faults) and the three processes against the offline replay.
+  add_test(NAME test_channel_faults
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_channel_faults.py $<TARGET_FILE:ssm>
+            ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json 10000)
+  add_test(NAME test_online
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_online.py $<TARGET_FILE:ssm>
+            ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_CURRENT_BINARY_DIR}/online)
   add_test(NAME test_outputs
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_outputs.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)
@@ -190,8 +198,8 @@ endif()
 # The longest tests start first under ctest -j (a clean checkout has no cost
 # data from earlier runs, so ctest would otherwise start them in file order and
 # one could run alone at the end): seconds measured under the sanitizers.
-foreach(t_cost test_sim_ground_truth:215 test_evidence:173 test_robustness:160 test_sim_ground_truth_errors:95
-        test_sim:87 proofs:71 test_plots_chromium:55)
+foreach(t_cost test_sim_ground_truth:215 test_evidence:173 proofs:165 test_robustness:160 test_sim_ground_truth_errors:95
+        test_sim:87 test_online:80 test_plots_chromium:55 test_channel_faults:40)
   string(REPLACE ":" ";" t_cost "${t_cost}")
   list(GET t_cost 0 t_name)
   list(GET t_cost 1 t_seconds)

@@ -15,6 +15,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "online.hpp"
 #include "ssm/pipeline/frames.hpp"
 
 namespace ssm::cli {
@@ -47,11 +48,27 @@ const CommandSpec& monitor_spec() {
         "With manual restart, latched faults hold STOP until the operator releases them:\n"
         "send SIGUSR1 (kill -USR1 PID); the release is written as a STOP decision line\n"
         "with the problem \"latch released (SIGUSR1)...\" and the next frames decide.\n"
-        "",
+        "\n"
+        "With --listen ADDR --decisions-to ADDR (spec/channel.md) it is the monitor process of\n"
+        "the online pipeline instead: it receives HUMAN messages from `ssm perceive` (id 1) and\n"
+        "JOINTS messages from `ssm robot` (id 3) on ADDR, checks each with the kernel's safety\n"
+        "channel, steps the kernel on every frame (ssm_monitor_step_channel: STOP with the\n"
+        "fault CHANNEL on any failed check or timeout), and sends each decision to\n"
+        "--decisions-to as a DECISION message; each step is also written as a decision line\n"
+        "with \"capture_ns\", \"now_ns\", \"channel\" (the faults found, per stream) and\n"
+        "\"joints\" (the robot's joint values the step used).\n"
+        "When nothing arrives within --timeout it steps anyway (TIMEOUT). On SIGINT or\n"
+        "SIGTERM it sends a last STOP and ends. Needs a cell with robot.chain or robot.urdf.\n"
+        "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",
         {{"deadline", "MS",
           "longest wait for a line before a STOP (default: the cell's smaller maximum\n"
           "data age; 0: none)"},
-         {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
+         {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"},
+         {"listen", "ADDR", "online: receive frames and joint values here (see above)"},
+         {"decisions-to", "ADDR", "online: send the decisions here"},
+         {"max-delay", "MS", "online: oldest message accepted (default 50)"},
+         {"timeout", "MS", "online: longest silence of a stream before STOP (default: the cell's smaller data age)"},
+         {"steps", "N", "online: end after N steps (default: run until SIGINT/SIGTERM)"}},
         "0 success, 1 failure, 2 usage error",
         1};
     return spec;
@@ -273,7 +290,15 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
     }
     if (a.positional.empty() || a.positional.size() > 2)
         throw UsageError("expected CONFIG [FRAMES] (see --help)");
+    const bool online = a.get("listen") || a.get("decisions-to");
+    for (const char* k : {"max-delay", "timeout", "steps"})
+        if (!online && a.get(k))
+            throw UsageError(std::string("--") + k + " is an option of the online monitor (--listen)");
+    if (online && (a.positional.size() != 1 || a.get("deadline")))
+        throw UsageError("--listen reads no FRAMES and has --timeout instead of --deadline (see --help)");
     const config::CellConfig cc = load_locked(a.positional[0], a, err);
+    if (online)
+        return monitor_listen(a, cc, out, err);
     const int64_t deadline_ms = deadline_ms_of(a, cc);
     // A descriptor (the real standard input or FRAMES) is read with the
     // deadline; a stream handed in by an embedding caller (tests) line by line.

@@ -144,13 +144,14 @@ std::vector<double> logged_arm_joints(const robots::JointLog& log, double t, con
 }
 
 // A robot's capsules at joint values q (its motion's joint order).
+}  // namespace
+
 std::vector<perception::RobotCapsule> robot_capsules(const sim::SimRobot& robot, const std::vector<double>& q) {
     std::vector<perception::RobotCapsule> out;
     for (const sim::Part& part : robot.body(q).parts)
         out.push_back({part.c.a, part.c.b, part.c.r});
     return out;
 }
-}  // namespace
 
 std::vector<perception::RobotCapsule> nao_arm_mask(const robots::JointLog& log, double t, const std::string& file) {
     const std::vector<double> q = logged_arm_joints(log, t, file);

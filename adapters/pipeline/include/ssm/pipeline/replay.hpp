@@ -117,6 +117,8 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
 // empty before the first sample. Throws RequestError for a log without one of
 // the arm's joints (`file` names the log).
 std::vector<perception::RobotCapsule> nao_arm_mask(const robots::JointLog& log, double t, const std::string& file);
+// The robot mask's geometry of any simulated robot at joint values q (its motion's order).
+std::vector<perception::RobotCapsule> robot_capsules(const sim::SimRobot& robot, const std::vector<double>& q);
 
 // A frame line for `ssm monitor` from lifted persons and joint values; with
 // `ids`, each person's tracker id ("id", left out when 0 = untracked). A

@@ -1,0 +1,462 @@
+// The online pipeline (spec/channel.md): `ssm perceive`, `ssm monitor
+// --listen` and `ssm robot`, three processes joined by the safety channel.
+// Every message is made and checked by the kernel (ssm_channel_*); these
+// commands only read clocks, sockets and the simulator.
+// Implements: REQ-CHN-010, REQ-CHN-011
+// SPDX-License-Identifier: Apache-2.0
+#include <signal.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "online.hpp"
+#include "ssm/channel/socket.hpp"
+#include "ssm/output/atomic.hpp"
+#include "ssm/pipeline/online.hpp"
+#include "ssm/robots/sim_nao.hpp"
+#include "ssm/sim/scene.hpp"
+
+namespace ssm::cli {
+using channel::Address;
+using channel::monotonic_ns;
+using channel::Socket;
+using nlohmann::json;
+
+namespace {
+
+volatile sig_atomic_t g_stop = 0;
+extern "C" void on_stop(int) { g_stop = 1; }
+
+// SIGINT and SIGTERM end the loops (no SA_RESTART: a wait returns at once).
+void catch_stop() {
+    struct sigaction sa {};
+    sa.sa_handler = on_stop;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    g_stop = 0;
+}
+
+Address address_option(const Args& a, const std::string& key) {
+    const auto v = a.get(key);
+    if (!v)
+        throw UsageError("--" + key + " ADDR is required (udp:127.0.0.1:PORT or unix:PATH)");
+    try {
+        return channel::parse_address(*v);
+    } catch (const channel::ChannelError& e) {
+        throw UsageError("--" + key + ": " + e.what());
+    }
+}
+
+// The names of the fault bits of a mask (ssm_chan_fault_name).
+json fault_names(uint32_t mask) {
+    json out = json::array();
+    for (uint32_t f = 1; f < SSM_CHAN_FAULT_COUNT; ++f)
+        if (mask & (1u << f))
+            out.push_back(ssm_chan_fault_name(f));
+    return out;
+}
+
+json counts_json(const ssm_channel_rx& rx) {
+    json out = json::object();
+    for (uint32_t f = 0; f < SSM_CHAN_FAULT_COUNT; ++f)
+        out[f == 0 ? "accepted" : ssm_chan_fault_name(f)] = rx.count[f];
+    return out;
+}
+
+// A joint-valued cell (the robot's keypoints by the kernel's FK), or a usage error.
+void need_chain(const config::CellConfig& cc, const std::string& cmd) {
+    if (!cc.chain)
+        throw UsageError(cmd + ": the cell " + cc.file +
+                         " gives robot keypoints, not joint values: the online pipeline needs robot.chain or "
+                         "robot.urdf (the robot sends its joint values)");
+}
+
+void sleep_until(int64_t t_ns) {
+    while (!g_stop) {
+        const int64_t left = t_ns - monotonic_ns();
+        if (left <= 0)
+            return;
+        const timespec ts{time_t(left / 1000000000), long(left % 1000000000)};
+        nanosleep(&ts, nullptr);
+    }
+}
+
+}  // namespace
+
+ChannelStream stream_config(uint32_t kind, uint32_t src, uint32_t dst, uint32_t items, const Args& a,
+                            double max_delay_ms, double timeout_ms, double hold_s) {
+    ChannelStream s;
+    ssm_channel_config_init(&s.cfg);
+    s.cfg.kind = kind;
+    s.cfg.source_id = src;
+    s.cfg.dest_id = dst;
+    s.cfg.n_items = items;
+    const double delay = whole_option(a, "max-delay", long(max_delay_ms), 1, 10000);
+    const double timeout = whole_option(a, "timeout", long(timeout_ms), 1, 10000);
+    s.cfg.max_delay_ns = int64_t(delay) * 1000000;
+    s.cfg.timeout_ns = int64_t(timeout) * 1000000;
+    s.cfg.hold_ns = kind == SSM_MSG_DECISION ? int64_t(std::llround(hold_s * 1e9)) : 0;
+    ssm_config_error e;
+    ssm_config_error_init(&e);
+    ssm_channel_tx probe;
+    if (ssm_channel_tx_init(&probe, &s.cfg, &e) != SSM_OK)
+        throw UsageError(std::string("channel ") + ssm_msg_kind_name(kind) + ": " + ssm_field_name(e.field) + " " +
+                         ssm_reason_text(e.reason) + " (" + std::to_string(e.value) + ")");
+    return s;
+}
+
+// ------------------------------------------------------------ ssm monitor --listen
+
+namespace {
+
+// The online monitor's state: the kernel monitor, the two receivers, the
+// decision sender and the sockets.
+struct Listener {
+    const config::CellConfig& cc;
+    Address to;
+    Socket sock, dsock;
+    std::unique_ptr<ssm_monitor> mon = std::make_unique<ssm_monitor>();
+    std::unique_ptr<ssm_channel_rx> hrx = std::make_unique<ssm_channel_rx>(), jrx = std::make_unique<ssm_channel_rx>();
+    ssm_channel_tx dtx{};
+    std::vector<uint8_t> msg = std::vector<uint8_t>(SSM_MSG_MAX_BYTES);
+
+    // A datagram through its stream's check; true when it calls for a step
+    // (every frame, and a joint message that failed a check).
+    bool on_datagram(const std::vector<uint8_t>& buf, size_t n, int64_t now) {
+        const bool joints = n >= 8 && (buf[6] | (buf[7] << 8)) == SSM_MSG_JOINTS;
+        uint32_t fault = SSM_CHAN_OK;
+        if (ssm_channel_receive(joints ? jrx.get() : hrx.get(), buf.data(), n, now, &fault) != SSM_OK)
+            throw std::runtime_error("kernel refused its own receiver");
+        return !joints || fault != SSM_CHAN_OK;
+    }
+    void send(const ssm_decision& d, int64_t capture) {
+        size_t len = 0;
+        if (ssm_channel_send_decision(&dtx, &d, capture, monotonic_ns(), msg.data(), msg.size(), &len) == SSM_OK)
+            dsock.send_to(to, msg.data(), len);
+    }
+    // One kernel step at now, its decision sent and written as a line.
+    void step(int64_t now, std::ostream& out) {
+        ssm_decision d;
+        ssm_decision_init(&d);
+        uint32_t hf = 0, rf = 0;
+        if (ssm_monitor_step_channel(mon.get(), hrx.get(), jrx.get(), now, &d, &hf, &rf) != SSM_OK)
+            throw std::runtime_error("kernel refused its own monitor step");
+        const int64_t capture = hrx->have_valid ? hrx->last.human.capture_ns : now;
+        send(d, capture);
+        json line = json::parse(pipeline::decision_line(d, cc, std::nullopt, "", std::nullopt));
+        line["capture_ns"] = capture;
+        line["now_ns"] = now;
+        line["channel"] = {{"human", fault_names(hf)}, {"robot", fault_names(rf)}};
+        const ssm_joint_input& q = jrx->last.joints;  // the robot's state the step used
+        line["joints"] = std::vector<double>(q.q, q.q + std::min<uint32_t>(q.n_joints, SSM_MAX_JOINTS));
+        out << line.dump() << "\n" << std::flush;
+    }
+};
+
+Listener make_listener(const Args& a, const config::CellConfig& cc) {
+    need_chain(cc, "--listen");
+    const Address listen = address_option(a, "listen"), to = address_option(a, "decisions-to");
+    const double age_ms = 1e3 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s);
+    const ChannelStream hs =
+        stream_config(SSM_MSG_HUMAN, kPerceptionId, kMonitorId, cc.kernel->n_human, a, 50, age_ms, 0);
+    const ChannelStream js = stream_config(SSM_MSG_JOINTS, kRobotId, kMonitorId, cc.chain->n_joints, a, 50, age_ms, 0);
+    const ChannelStream ds = stream_config(SSM_MSG_DECISION, kMonitorId, kRobotId, 0, a, 50, age_ms, 0);
+    Listener l{cc, to, Socket::bind(listen), Socket::sender(to)};
+    const int64_t t0 = monotonic_ns();
+    if (ssm_monitor_init(l.mon.get(), cc.kernel.get(), nullptr) != SSM_OK ||
+        ssm_monitor_set_chain(l.mon.get(), cc.chain.get(), nullptr) != SSM_OK ||
+        ssm_channel_rx_init(l.hrx.get(), &hs.cfg, t0, nullptr) != SSM_OK ||
+        ssm_channel_rx_init(l.jrx.get(), &js.cfg, t0, nullptr) != SSM_OK ||
+        ssm_channel_tx_init(&l.dtx, &ds.cfg, nullptr) != SSM_OK)
+        throw std::runtime_error("kernel refused a validated configuration");
+    return l;
+}
+
+}  // namespace
+
+// Implements: REQ-CHN-010
+int monitor_listen(const Args& a, const config::CellConfig& cc, std::ostream& out, std::ostream& err) {
+    Listener l = make_listener(a, cc);
+    const long steps = whole_option(a, "steps", 0, 0, 1L << 40);
+    const int deadline_ms = int(l.hrx->cfg.timeout_ns / 1000000);
+    err << "ssm monitor: listening on " << a.get("listen").value_or("") << ", decisions to " << l.to.text
+        << ", deadline " << deadline_ms << " ms\n";
+    catch_stop();
+    std::vector<uint8_t> buf;
+    long done = 0;
+    while (!g_stop && (steps == 0 || done < steps)) {
+        const auto n = l.sock.receive(buf, deadline_ms);
+        if (g_stop)
+            break;  // interrupted: no step of its own (the last STOP follows)
+        const int64_t now = monotonic_ns();
+        // Without a datagram the deadline passed: a step finds the timeout.
+        if (n && !l.on_datagram(buf, *n, now))
+            continue;
+        l.step(now, out);
+        ++done;
+    }
+    // Leaving: a last STOP, so that the robot does not wait for its timeout;
+    // with the last frame's capture time (it is not a decision on a new frame).
+    ssm_decision stop;
+    ssm_decision_init(&stop);
+    l.send(stop, l.hrx->have_valid ? l.hrx->last.human.capture_ns : monotonic_ns());
+    err << "ssm monitor: " << done << " steps; human " << counts_json(*l.hrx).dump() << "; robot "
+        << counts_json(*l.jrx).dump() << "\n";
+    return 0;
+}
+
+// ------------------------------------------------------------------ ssm robot
+
+const CommandSpec& robot_spec() {
+    static const CommandSpec spec{
+        "robot",
+        "CONFIG --listen ADDR --monitor ADDR",
+        "The robot side of the online pipeline (spec/channel.md): the cell's simulated robot\n"
+        "(the Nao arm, or the URDF arm of robot.urdf) in real time. It sends its joint values\n"
+        "to the monitor every period (JOINTS messages), receives the monitor's decisions\n"
+        "(DECISION messages), checks each with the kernel (ssm_channel_receive) and applies\n"
+        "only what ssm_channel_decision gives: the last checked decision while it is fresh,\n"
+        "STOP on any channel fault, when no valid decision came within the timeout, and for\n"
+        "the cell's hold time after a fault. Writes one JSON line per applied change of\n"
+        "speed; on SIGINT or SIGTERM (or after --duration) it commands speed 0 and writes\n"
+        "the latency summary (capture of the frame a decision was made from to the moment\n"
+        "the robot applied it) to standard error and to --stats.\n"
+        "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",
+        {{"listen", "ADDR", "where the decisions arrive"},
+         {"monitor", "ADDR", "where the monitor listens"},
+         {"period", "MS", "joint message period (default 10)"},
+         {"timeout", "MS", "longest wait for a valid decision before STOP (default: the cell's smaller data age)"},
+         {"max-delay", "MS", "oldest decision message accepted (default 50)"},
+         {"duration", "S", "stop after S seconds (default: run until SIGINT/SIGTERM)"},
+         {"stats", "FILE", "write the latency samples' summary (JSON)"},
+         {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
+        "0 success, 1 failure, 2 usage error"};
+    return spec;
+}
+
+namespace {
+
+json latency_json(std::vector<double> ms) {
+    json j = {{"samples", ms.size()}};
+    if (ms.empty())
+        return j;
+    std::sort(ms.begin(), ms.end());
+    auto at = [&](double q) { return ms[std::min(ms.size() - 1, size_t(std::ceil(q * double(ms.size())) - 1))]; };
+    j["p50_ms"] = at(0.50);
+    j["p99_ms"] = at(0.99);
+    j["max_ms"] = ms.back();
+    return j;
+}
+
+struct RobotLoop {
+    const config::CellConfig& cc;
+    Socket sock;
+    Socket msock;
+    Address monitor;
+    robots::SimulatedArm arm;
+    pipeline::JointMapper mapper;
+    std::unique_ptr<ssm_channel_rx> drx = std::make_unique<ssm_channel_rx>();
+    ssm_channel_tx jtx{};
+    std::vector<double> latency_ms;
+    int64_t last_capture = -1;
+    double speed = 0.0;
+    uint32_t last_faults = 0;
+    long sent = 0;
+
+    void on_datagram(const std::vector<uint8_t>& buf, size_t n, int64_t now, bool& fresh) {
+        uint32_t f = 0;
+        if (ssm_channel_receive(drx.get(), buf.data(), n, now, &f) != SSM_OK)
+            throw std::runtime_error("kernel refused its own receiver");
+        int64_t capture = 0;
+        if (f == SSM_CHAN_OK)
+            std::memcpy(&capture, buf.data() + 24, 8);  // little-endian host (x86-64, aarch64)
+        fresh = f == SSM_CHAN_OK && capture != last_capture;
+        if (fresh)
+            last_capture = capture;
+    }
+    void apply(int64_t now, double t, bool fresh, std::ostream& out) {
+        ssm_decision d;
+        ssm_decision_init(&d);
+        uint32_t f = 0;
+        if (ssm_channel_decision(drx.get(), now, &d, &f) != SSM_OK)
+            throw std::runtime_error("kernel refused its own decision receiver");
+        if (fresh && f == 0 && d.faults != SSM_FAULT_CHANNEL)
+            latency_ms.push_back(double(now - last_capture) * 1e-6);
+        arm.command(t, d.speed_fraction);
+        // A line per change of the applied speed, and per new kind of channel
+        // fault (not one per control period while a fault lasts).
+        if (d.speed_fraction != speed || (f != 0 && f != last_faults)) {
+            json line = {{"t", t}, {"speed", d.speed_fraction}, {"mode", ssm_mode_name(d.mode)}};
+            if (f != 0)
+                line["channel"] = fault_names(f);
+            out << line.dump() << "\n" << std::flush;
+            speed = d.speed_fraction;
+        }
+        last_faults = f;
+    }
+    void send_joints(int64_t now, double t) {
+        const ssm_joint_input& j = mapper.map(arm.sense(t), now);
+        std::vector<uint8_t> msg(SSM_MSG_MAX_BYTES);
+        size_t len = 0;
+        if (ssm_channel_send_joints(&jtx, &j, monotonic_ns(), msg.data(), msg.size(), &len) != SSM_OK)
+            throw std::runtime_error("kernel refused the joint message");
+        msock.send_to(monitor, msg.data(), len);
+        ++sent;
+    }
+};
+
+}  // namespace
+
+// Implements: REQ-CHN-011
+int cmd_robot(int argc, char** argv, std::ostream& out, std::ostream& err) {
+    const Args a = parse_args(argc, argv, 2, robot_spec());
+    if (a.help) {
+        out << help_text(robot_spec());
+        return 0;
+    }
+    if (a.positional.size() != 1)
+        throw UsageError("expected CONFIG (see --help)");
+    const config::CellConfig cc = load_locked(a.positional[0], a, err);
+    need_chain(cc, "ssm robot");
+    const auto robot = pipeline::cell_robot(cc);
+    const double age_ms = 1e3 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s);
+    const ChannelStream ds = stream_config(SSM_MSG_DECISION, kMonitorId, kRobotId, 0, a, 50, age_ms, cc.kernel->hold_s);
+    const ChannelStream js = stream_config(SSM_MSG_JOINTS, kRobotId, kMonitorId, cc.chain->n_joints, a, 50, age_ms, 0);
+    const long period_ms = whole_option(a, "period", 10, 1, 1000);
+    const long duration = whole_option(a, "duration", 0, 0, 86400);
+    const Address listen = address_option(a, "listen"), monitor = address_option(a, "monitor");
+    RobotLoop r{cc,
+                Socket::bind(listen),
+                Socket::sender(monitor),
+                monitor,
+                robots::SimulatedArm(robots::SimNaoParams{}, robot->motion),
+                pipeline::JointMapper(cc, robot->motion.joints)};
+    const int64_t t0 = monotonic_ns();
+    if (ssm_channel_rx_init(r.drx.get(), &ds.cfg, t0, nullptr) != SSM_OK ||
+        ssm_channel_tx_init(&r.jtx, &js.cfg, nullptr) != SSM_OK)
+        throw std::runtime_error("kernel refused a validated channel configuration");
+    err << "ssm robot: " << robot->name << ", joints every " << period_ms << " ms to " << monitor.text
+        << ", decisions on " << listen.text << "\n";
+    catch_stop();
+    std::vector<uint8_t> buf;
+    int64_t next = t0;
+    while (!g_stop && (duration == 0 || monotonic_ns() - t0 < int64_t(duration) * 1000000000)) {
+        const int wait = int(std::max<int64_t>(0, (next - monotonic_ns()) / 1000000));
+        const auto n = r.sock.receive(buf, wait);
+        const int64_t now = monotonic_ns();
+        const double t = double(now - t0) * 1e-9;
+        bool fresh = false;
+        if (n)
+            r.on_datagram(buf, *n, now, fresh);
+        r.apply(now, t, fresh, out);
+        if (now >= next) {
+            r.send_joints(now, t);
+            next += int64_t(period_ms) * 1000000;
+        }
+    }
+    const double t_end = double(monotonic_ns() - t0) * 1e-9;
+    r.arm.command(t_end, 0.0);  // leaving: the robot stays stopped
+    out << json{{"t", t_end}, {"speed", 0.0}, {"mode", "STOP"}, {"problem", "robot side stopped"}}.dump() << "\n"
+        << std::flush;
+    const json stats = {
+        {"latency", latency_json(r.latency_ms)}, {"joint_messages", r.sent}, {"decisions", counts_json(*r.drx)}};
+    err << "ssm robot: " << stats.dump() << "\n";
+    if (const auto f = a.get("stats"))
+        output::write_file(*f, stats.dump(1) + "\n");
+    return 0;
+}
+
+// --------------------------------------------------------------- ssm perceive
+
+const CommandSpec& perceive_spec() {
+    static const CommandSpec spec{
+        "perceive",
+        "CONFIG --source sim --script NAME --to ADDR",
+        "The perception side of the online pipeline (spec/channel.md): a simulated RGB-D\n"
+        "camera in real time. Frame k is captured at start + k / fps on the monotonic clock,\n"
+        "rendered by the simulator (the script's person; the robot pictured as its motion\n"
+        "runs at full speed), lifted to 3D in the robot frame as `ssm replay` lifts it, and\n"
+        "sent to the monitor as a HUMAN message with that capture time. A frame whose\n"
+        "rendering and lifting overrun the period is sent late, not skipped (the delay is\n"
+        "part of the measured latency). Other sources (a live RealSense camera, an OpenPose\n"
+        "directory written live) are not implemented.\n"
+        "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",
+        {{"source", "KIND", "sim (the only source)"},
+         {"script", "NAME", "wrist, head, workbench or random:SEED (ssm simulate --help)"},
+         {"seed", "S", "noise seed (default 1)"},
+         {"fps", "F", "camera rate (default 30)"},
+         {"frames", "N", "frames to send (default: the script's length)"},
+         {"loops", "N", "play the script N times (default 1)"},
+         {"to", "ADDR", "where the monitor listens"},
+         {"no-robot-mask", "", "do not mask the pictured robot out of the depth"},
+         {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
+        "0 success, 1 failure, 2 usage error"};
+    return spec;
+}
+
+// Implements: REQ-CHN-010
+int cmd_perceive(int argc, char** argv, std::ostream& out, std::ostream& err) {
+    const Args a = parse_args(argc, argv, 2, perceive_spec());
+    if (a.help) {
+        out << help_text(perceive_spec());
+        return 0;
+    }
+    if (a.positional.size() != 1)
+        throw UsageError("expected CONFIG (see --help)");
+    if (a.get("source").value_or("") != "sim")
+        throw UsageError("--source: '" + a.get("source").value_or("") +
+                         "': only 'sim' (the simulated camera) is implemented");
+    const config::CellConfig cc = load_locked(a.positional[0], a, err);
+    sim::Script script;
+    try {
+        script = sim::builtin_script(a.get("script").value_or(""));
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--script: ") + e.what());
+    }
+    sim::SimParams p;
+    p.seed = uint64_t(whole_option(a, "seed", 1, 0, 1L << 40));
+    p.fps = double(whole_option(a, "fps", 30, 1, 120));
+    if (cc.chain)
+        p.robot = pipeline::cell_robot(cc);
+    const pipeline::ReplaySource src = pipeline::simulated_source(script, p, true);
+    pipeline::Perceiver per(src, cc, !a.get("no-robot-mask"));
+    const long loops = whole_option(a, "loops", 1, 1, 1000);
+    const long frames = whole_option(a, "frames", long(src.frames) * loops, 1, 1L << 30);
+    const ChannelStream hs = stream_config(SSM_MSG_HUMAN, kPerceptionId, kMonitorId, cc.kernel->n_human, a, 50, 200, 0);
+    ssm_channel_tx tx;
+    if (ssm_channel_tx_init(&tx, &hs.cfg, nullptr) != SSM_OK)
+        throw std::runtime_error("kernel refused a validated channel configuration");
+    const Address to = address_option(a, "to");
+    Socket sock = Socket::sender(to);
+    err << "ssm perceive: script " << script.name << ", " << frames << " frames at " << p.fps << " fps to " << to.text
+        << "\n";
+    catch_stop();
+    const int64_t period = int64_t(std::llround(1e9 / p.fps)), t0 = monotonic_ns();
+    std::vector<uint8_t> msg(SSM_MSG_MAX_BYTES);
+    long sent = 0, late = 0;
+    for (long k = 0; k < frames && !g_stop; ++k) {
+        sleep_until(t0 + k * period);
+        const int64_t capture = monotonic_ns();
+        const ssm_human_input& h = per.lift(size_t(k % long(src.frames)), capture);
+        size_t len = 0;
+        if (ssm_channel_send_human(&tx, &h, monotonic_ns(), msg.data(), msg.size(), &len) != SSM_OK)
+            throw std::runtime_error("kernel refused the frame message");
+        sock.send_to(to, msg.data(), len);
+        ++sent;
+        late += monotonic_ns() - capture > period ? 1 : 0;
+        if ((k + 1) % 300 == 0)
+            err << "ssm perceive: " << (k + 1) << "/" << frames << " frames\n";
+    }
+    err << "ssm perceive: " << sent << " frames sent, " << late << " took longer than the frame period\n";
+    out << json{{"frames", sent}, {"late", late}}.dump() << "\n";
+    return 0;
+}
+
+}  // namespace ssm::cli

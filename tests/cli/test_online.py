@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+"""The online pipeline against the offline replay (spec/channel.md).
+
+`ssm perceive --source sim`, `ssm monitor --listen` and `ssm robot` run as three
+processes on one host, joined by the safety channel (UDP on 127.0.0.1 and a
+Unix datagram socket); the same script is simulated and replayed offline with
+the same cell. Checked:
+- every frame perceive sent was accepted by the monitor and stepped, with no
+  channel fault after the first frame;
+- the modes of the online steps equal the offline replay's frame by frame,
+  for at least MIN_SAME of the frames (the robot runs on the wall clock online;
+  the figure is printed);
+- the loop is closed through the processes: during every STOP that lasts, the
+  joint values the robot sends the monitor stop changing once the arm's
+  stopping time (0.08 s; 0.3 s allowed) has passed;
+- the robot applied decisions and reports latency; it ends stopped.
+Usage: test_online.py SSM CELL OUT_DIR [FPS]
+Verifies: REQ-CHN-010, REQ-CHN-011
+"""
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+
+ssm, cell, out = sys.argv[1:4]
+fps = sys.argv[4] if len(sys.argv) > 4 else "10"
+MIN_SAME = 0.95
+failures = []
+shutil.rmtree(out, ignore_errors=True)
+os.makedirs(out)
+
+
+def free_port():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    p = s.getsockname()[1]
+    s.close()
+    return p
+
+
+# Offline: the same script, seed and rate, simulated then replayed.
+sess, rep = os.path.join(out, "session"), os.path.join(out, "replay")
+for cmd in ([ssm, "simulate", "--script", "wrist", "--seed", "1", "--fps", fps, "--out", sess],
+            [ssm, "replay", sess, "--config", cell, "--out", rep]):
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        print("FAIL:", " ".join(cmd), r.stderr[-2000:])
+        sys.exit(1)
+offline = [json.loads(x) for x in open(os.path.join(rep, "decisions.jsonl"))]
+
+mon_addr = f"udp:127.0.0.1:{free_port()}"
+rob_addr = "unix:" + os.path.join(out, "robot.sock")
+stats = os.path.join(out, "robot_stats.json")
+with open(os.path.join(out, "monitor.jsonl"), "w") as mo, open(os.path.join(out, "robot.jsonl"), "w") as ro:
+    mon = subprocess.Popen([ssm, "monitor", cell, "--listen", mon_addr, "--decisions-to", rob_addr], stdout=mo,
+                           stderr=subprocess.PIPE, text=True)
+    rob = subprocess.Popen([ssm, "robot", cell, "--listen", rob_addr, "--monitor", mon_addr, "--stats", stats],
+                           stdout=ro, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    per = subprocess.run([ssm, "perceive", cell, "--source", "sim", "--script", "wrist", "--seed", "1", "--fps", fps,
+                          "--to", mon_addr], capture_output=True, text=True)
+    time.sleep(0.5)
+    mon.send_signal(2)
+    mon_err = mon.communicate(timeout=20)[1]
+    time.sleep(0.3)
+    rob.send_signal(2)
+    rob_err = rob.communicate(timeout=20)[1]
+if per.returncode != 0 or mon.returncode != 0 or rob.returncode != 0:
+    print("FAIL: exit status perceive", per.returncode, "monitor", mon.returncode, "robot", rob.returncode)
+    print(per.stderr[-1000:], mon_err[-1000:], rob_err[-1000:])
+    sys.exit(1)
+sent = json.loads(per.stdout)["frames"]
+steps = [json.loads(x) for x in open(os.path.join(out, "monitor.jsonl"))]
+framed = [s for s in steps if not s["channel"]["human"] and not s["channel"]["robot"]]
+faulty = [s for s in steps if s["channel"]["human"] or s["channel"]["robot"]]
+# Before the first frame the monitor times out (nothing sent yet); after it, nothing may fail.
+# After the last frame it times out again (perceive has ended): only the steps between count.
+first = next((k for k, s in enumerate(steps) if not s["channel"]["human"]), len(steps))
+last = max((k for k, s in enumerate(steps) if not s["channel"]["human"]), default=-1)
+late_faults = [s for s in steps[first:last + 1] if s["channel"]["human"] or s["channel"]["robot"]]
+if len(framed) != sent or sent != len(offline):
+    failures.append(f"{sent} frames sent, {len(framed)} stepped without a fault, offline {len(offline)}")
+if late_faults:
+    failures.append(f"{len(late_faults)} channel faults after the first frame: {late_faults[0]['channel']}")
+n = min(len(framed), len(offline))
+same = sum(1 for a, b in zip(framed, offline) if a["mode"] == b["mode"])
+if n == 0 or same < MIN_SAME * n:
+    failures.append(f"online modes equal the offline replay's for {same} of {n} frames (< {MIN_SAME:.0%})")
+# Closed loop: the robot holds still through a lasting STOP (its joints as the monitor received them).
+held, moved, run = 0, 0, []
+for s in framed + [None]:
+    if s is not None and s["mode"] == "STOP":
+        run.append(s)
+        continue
+    settled = [x for x in run if x["now_ns"] - run[0]["now_ns"] >= 300e6]
+    for a, b in zip(settled, settled[1:]):
+        if max(abs(u - v) for u, v in zip(a["joints"], b["joints"])) > 1e-9:
+            moved += 1
+        else:
+            held += 1
+    run = []
+if moved or held == 0:
+    failures.append(f"during lasting STOPs the robot moved in {moved} of {moved + held} steps")
+st = json.load(open(stats))
+robot_lines = [json.loads(x) for x in open(os.path.join(out, "robot.jsonl"))]
+if st["latency"]["samples"] < 0.9 * sent:
+    failures.append(f"the robot applied {st['latency']['samples']} fresh decisions of {sent} frames")
+if not robot_lines or robot_lines[-1].get("speed") != 0.0:
+    failures.append("the robot did not end stopped")
+modes = {m: sum(1 for s in framed if s["mode"] == m) for m in ("STOP", "REDUCED", "NORMAL")}
+print(f"{sent} frames at {fps} fps: online = offline for {same} of {n}; modes {modes}; "
+      f"latency p50 {st['latency'].get('p50_ms', 0):.1f} ms, p99 {st['latency'].get('p99_ms', 0):.1f} ms, "
+      f"max {st['latency'].get('max_ms', 0):.1f} ms (this build); held still in {held} STOP steps")
+for f in failures:
+    print("FAIL:", f)
+sys.exit(1 if failures else 0)
