@@ -45,6 +45,8 @@ QUICK_TESTS = ["test_paper_tables", "test_config_validation", "test_monitor", "t
                "test_alloc_trap", "audit_kernel_symbols", "audit_kernel_stack", "audit_kernel_includes",
                "audit_kernel_flags", "audit_trace", "audit_config_schema", "test_iso15066", "test_cell_config",
                "test_fk", "test_channel"]
+# Tests whose printed figures the report shows (the online pipeline, spec/channel.md).
+MEASURING_TESTS = ("test_online", "test_channel_faults")
 # Which ctest entries run a verifying file (others: the file's stem).
 FILE_TESTS = {
     "tests/property/test_properties.cpp": ["test_properties"],
@@ -148,6 +150,8 @@ def run_tests(build, names, tests, extra_args=None):
             os.remove(xml)
         if rc != 0:
             r["detail"] = (out + err)[-1500:]
+        elif name in MEASURING_TESTS:  # their figures (latency, faults injected) go into the report
+            r["summary"] = [x for x in out.strip().splitlines() if not x.startswith("FAIL")][-3:]
         results[name] = r
     return results
 

@@ -1,4 +1,4 @@
-add_library(ssm_cli STATIC cli.cpp cmd_matrix.cpp cmd_monitor.cpp cmd_iso.cpp cmd_calibrate.cpp cmd_lift.cpp cmd_verify.cpp cmd_simulate.cpp cmd_replay.cpp cmd_compensate.cpp cmd_evidence.cpp cmd_capture.cpp cmd_online.cpp)
+add_library(ssm_cli STATIC cli.cpp cmd_matrix.cpp cmd_monitor.cpp cmd_iso.cpp cmd_calibrate.cpp cmd_lift.cpp cmd_verify.cpp cmd_simulate.cpp cmd_replay.cpp cmd_compensate.cpp cmd_evidence.cpp cmd_capture.cpp cmd_online.cpp cmd_run.cpp)
 target_include_directories(ssm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ssm_cli PUBLIC ssm::adapter_config ssm::adapter_perception ssm::adapter_pipeline ssm::adapter_verify
                       ssm::adapter_channel)

@@ -66,7 +66,7 @@ Args parse_args(int argc, char** argv, int first, const CommandSpec& spec) {
 std::vector<const CommandSpec*> command_specs() {
     return {&matrix_spec(),  &iso_spec(),      &calibrate_spec(), &lift_spec(),       &monitor_spec(),
             &verify_spec(),  &replay_spec(),   &simulate_spec(),  &compensate_spec(), &evidence_spec(),
-            &capture_spec(), &perceive_spec(), &robot_spec()};
+            &capture_spec(), &perceive_spec(), &robot_spec(),     &run_spec()};
 }
 
 std::string help_text(const CommandSpec& spec) {
@@ -122,6 +122,7 @@ const char* kUsage =
     "          (or CONFIG --listen ADDR --decisions-to ADDR: the online monitor on the safety channel)\n"
     "  perceive CONFIG --source sim --script NAME --to ADDR  online: the simulated camera, lifted frames\n"
     "  robot CONFIG --listen ADDR --monitor ADDR         online: the simulated robot under the decisions\n"
+    "  run CONFIG --source sim --script NAME             online: the three processes, with a live status line\n"
     "  iso CONFIG                                        ISO/TS 15066 term audit of S_p\n"
     "  calibrate PAIRS [--out FILE]                      camera-to-robot transform from point pairs\n"
     "  lift SESSION [--out FILE]                         a recorded session to 3D frame lines\n"
@@ -134,7 +135,7 @@ const char* kUsage =
     "  version                                           kernel and ABI version\n"
     "\n"
     "Every command takes --help. Commands that read a cell configuration (matrix, monitor,\n"
-    "iso, verify, replay, compensate --cell, evidence, perceive, robot) take --expect-hash HASH and refuse\n"
+    "iso, verify, replay, compensate --cell, evidence, perceive, robot, run) take --expect-hash HASH and refuse\n"
     "any other configuration. Exit status: 0 success, 1 failure, 2 usage error.\n";
 }  // namespace
 
@@ -212,6 +213,8 @@ int dispatch(const std::string& cmd, int argc, char** argv, std::istream& in, st
         return cmd_perceive(argc, argv, out, err);
     if (cmd == "robot")
         return cmd_robot(argc, argv, out, err);
+    if (cmd == "run")
+        return cmd_run(argc, argv, out, err);
     err << "ssm: unknown command '" << cmd << "'\n" << kUsage;
     return 2;
 }

@@ -1,0 +1,260 @@
+// `ssm run CELL --source sim --script NAME`: the online pipeline's three
+// processes (ssm monitor --listen, ssm robot, ssm perceive) started together
+// on Unix datagram sockets, with a live status line (spec/channel.md).
+// Implements: REQ-CHN-012
+// SPDX-License-Identifier: Apache-2.0
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli.hpp"
+
+namespace ssm::cli {
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+const CommandSpec& run_spec() {
+    static const CommandSpec spec{
+        "run",
+        "CONFIG --source sim --script NAME",
+        "The online pipeline in one command (spec/channel.md): starts the online `ssm monitor`,\n"
+        "`ssm robot` and `ssm perceive` as three processes joined by the safety\n"
+        "channel on Unix datagram sockets in a fresh folder, and shows a live status line on\n"
+        "standard error: the time, the mode and speed, the deciding pair and its distance,\n"
+        "the perception latency (capture to the monitor's receipt) and any channel fault.\n"
+        "It ends when the script has played (--loops times), or on Ctrl-C (SIGINT) or\n"
+        "SIGTERM: perceive stops first, then the monitor (its last decision is STOP), then the\n"
+        "robot, which commands speed 0. The logs (monitor.jsonl, robot.jsonl,\n"
+        "robot_stats.json and each process's standard error) stay in --out, or in the\n"
+        "folder named at the start. Prints the robot's latency summary at the end.",
+        {{"source", "KIND", "sim (the only source)"},
+         {"script", "NAME", "wrist, head, workbench or random:SEED"},
+         {"seed", "S", "noise seed (default 1)"},
+         {"fps", "F", "camera rate (default 30)"},
+         {"loops", "N", "play the script N times (default 1)"},
+         {"out", "DIR", "where the logs go (a new folder; default: a fresh one under /tmp)"},
+         {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
+        "0 success, 1 failure, 2 usage error"};
+    return spec;
+}
+
+namespace {
+
+volatile sig_atomic_t g_run_stop = 0;
+extern "C" void on_run_stop(int) { g_run_stop = 1; }
+
+std::string self_exe() {
+    std::error_code ec;
+    const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+    if (ec)
+        throw std::runtime_error("cannot find the ssm executable (/proc/self/exe): " + ec.message());
+    return p.string();
+}
+
+// Starts `ssm ARGS` with its standard output to out_fd and its standard error to err_file.
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args, int out_fd, const std::string& err_file) {
+    std::vector<char*> argv;
+    std::vector<std::string> all = {"ssm"};
+    all.insert(all.end(), args.begin(), args.end());
+    for (std::string& a : all)
+        argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const pid_t pid = fork();
+    if (pid < 0)
+        throw std::runtime_error(std::string("cannot start a process: ") + std::strerror(errno));
+    if (pid == 0) {
+        const int e = open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (e >= 0)
+            dup2(e, 2);
+        dup2(out_fd, 1);
+        signal(SIGINT, SIG_DFL);
+        execv(exe.c_str(), argv.data());
+        _exit(127);
+    }
+    return pid;
+}
+
+int wait_exit(pid_t pid) {
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+    }
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+// A field of a decision line as text ("?" when absent or not a string / number).
+std::string text_of(const json& j, const char* k) {
+    if (!j.is_object() || !j.contains(k))
+        return "?";
+    const json& v = j[k];
+    if (v.is_string())
+        return v.get<std::string>();
+    if (v.is_number()) {
+        std::ostringstream s;
+        s.setf(std::ios::fixed);
+        s.precision(2);
+        s << v.get<double>();
+        return s.str();
+    }
+    return "?";
+}
+
+std::string status_of(const json& d, double t) {
+    std::ostringstream s;
+    s.setf(std::ios::fixed);
+    s.precision(1);
+    s << "t " << t << " s  " << text_of(d, "mode") << "  speed " << text_of(d, "speed");
+    if (d.contains("pair") && d["pair"].is_object())
+        s << "  " << text_of(d["pair"], "human") << "/" << text_of(d["pair"], "robot") << " " << text_of(d, "distance")
+          << " m";
+    if (d.contains("capture_ns") && d["capture_ns"].is_number() && d.contains("now_ns") && d["now_ns"].is_number())
+        s << "  latency " << std::lround(double(d["now_ns"].get<int64_t>() - d["capture_ns"].get<int64_t>()) * 1e-6)
+          << " ms";
+    if (d.contains("channel") && d["channel"].is_object()) {
+        const std::string h = d["channel"].value("human", json::array()).dump(),
+                          r = d["channel"].value("robot", json::array()).dump();
+        if (h != "[]" || r != "[]")
+            s << "  channel " << h << r;
+    }
+    return s.str();
+}
+
+// Reads the monitor's decision lines (a pipe), keeps the last, shows it twice a second.
+struct StatusLine {
+    int fd;
+    std::string buf;
+    json last;
+    int64_t t0 = 0, shown = 0;
+    std::ofstream log;
+
+    void pump(std::ostream& err, int wait_ms) {
+        pollfd p{fd, POLLIN, 0};
+        if (poll(&p, 1, wait_ms) > 0) {
+            char chunk[65536];
+            const ssize_t n = read(fd, chunk, sizeof chunk);
+            if (n > 0)
+                buf.append(chunk, size_t(n));
+        }
+        for (size_t nl; (nl = buf.find('\n')) != std::string::npos; buf.erase(0, nl + 1)) {
+            log << buf.substr(0, nl + 1);
+            try {
+                last = json::parse(buf.substr(0, nl));
+            } catch (const json::exception&) {
+            }
+        }
+        const int64_t now =
+            std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now().time_since_epoch())
+                .count();
+        if (!last.is_null() && now - shown >= 500) {
+            try {
+                err << "\r" << status_of(last, double(now - t0) * 1e-3) << "\x1b[K" << std::flush;
+            } catch (const json::exception&) {  // a line of another shape: no status this time
+            }
+            shown = now;
+        }
+    }
+};
+
+int run_three(const Args& a, const std::string& cell, const std::string& dir, std::ostream& out, std::ostream& err) {
+    const std::string exe = self_exe(), mon = "unix:" + dir + "/monitor.sock", rob = "unix:" + dir + "/robot.sock";
+    int pipe_fd[2];
+    if (pipe2(pipe_fd, O_CLOEXEC) != 0)
+        throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
+    const int robot_out = open((dir + "/robot.jsonl").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644),
+              perceive_out = open((dir + "/perceive.json").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    err << "ssm run: logs in " << dir << "\n";
+    struct sigaction sa {};
+    sa.sa_handler = on_run_stop;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    const pid_t m =
+        spawn(exe, {"monitor", cell, "--listen", mon, "--decisions-to", rob}, pipe_fd[1], dir + "/monitor.err");
+    const pid_t r = spawn(exe, {"robot", cell, "--listen", rob, "--monitor", mon, "--stats", dir + "/robot_stats.json"},
+                          robot_out, dir + "/robot.err");
+    close(pipe_fd[1]);
+    StatusLine status{pipe_fd[0]};
+    status.log.open(dir + "/monitor.jsonl");
+    status.t0 =
+        std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now().time_since_epoch())
+            .count();
+    status.pump(err, 500);  // the monitor and the robot are up before the first frame
+    std::vector<std::string> pargs = {"perceive", cell, "--source", "sim", "--script", *a.get("script"), "--to", mon};
+    for (const char* k : {"seed", "fps", "loops"})
+        if (a.get(k)) {
+            pargs.push_back(std::string("--") + k);
+            pargs.push_back(*a.get(k));
+        }
+    const pid_t p = spawn(exe, pargs, perceive_out, dir + "/perceive.err");
+    int pst = 0;
+    try {
+        while (!g_run_stop && waitpid(p, &pst, WNOHANG) == 0)
+            status.pump(err, 100);
+    } catch (...) {
+        g_run_stop = 1;  // stop the three in order below whatever went wrong here
+    }
+    // Stop in order: perception, then the monitor (a last STOP), then the robot (speed 0).
+    if (g_run_stop) {
+        kill(p, SIGINT);
+        wait_exit(p);
+    }
+    kill(m, SIGINT);
+    while (waitpid(m, nullptr, WNOHANG) == 0)
+        status.pump(err, 50);
+    kill(r, SIGINT);
+    const int rc = wait_exit(r);
+    close(robot_out);
+    close(perceive_out);
+    err << "\n";
+    std::ifstream stats(dir + "/robot_stats.json");
+    std::stringstream ss;
+    ss << stats.rdbuf();
+    out << (ss.str().empty() ? std::string("{}\n") : ss.str());
+    err << "ssm run: " << (g_run_stop ? "stopped by signal" : "script done") << "; the robot stopped (exit " << rc
+        << "); logs in " << dir << "\n";
+    return rc == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+// Implements: REQ-CHN-012
+int cmd_run(int argc, char** argv, std::ostream& out, std::ostream& err) {
+    const Args a = parse_args(argc, argv, 2, run_spec());
+    if (a.help) {
+        out << help_text(run_spec());
+        return 0;
+    }
+    if (a.positional.size() != 1)
+        throw UsageError("expected CONFIG (see --help)");
+    if (a.get("source").value_or("") != "sim")
+        throw UsageError("--source: '" + a.get("source").value_or("") + "': only 'sim' is implemented");
+    if (!a.get("script"))
+        throw UsageError("--script NAME is required (wrist, head, workbench, random:SEED)");
+    const std::string cell = a.positional[0];
+    (void)load_locked(cell, a, err);  // refuse a bad cell before anything starts
+    std::string dir = a.get("out").value_or("");
+    if (dir.empty()) {
+        char tmpl[] = "/tmp/ssm_run_XXXXXX";
+        if (!mkdtemp(tmpl))
+            throw std::runtime_error(std::string("cannot make a folder under /tmp: ") + std::strerror(errno));
+        dir = tmpl;
+    } else if (!fs::create_directory(dir)) {
+        throw UsageError("--out " + dir + ": exists already (give a new folder)");
+    }
+    return run_three(a, cell, dir, out, err);
+}
+
+}  // namespace ssm::cli
