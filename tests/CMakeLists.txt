@@ -96,6 +96,8 @@ if(SSM_BUILD_ADAPTERS)
   target_link_libraries(test_fk PRIVATE ssm::kernel_internal ssm::adapter_robots rapidcheck rapidcheck_gtest)
   set_tests_properties(test_fk PROPERTIES ENVIRONMENT "RC_PARAMS=${SSM_TEST_RC_PARAMS}")
   ssm_adapter_test(test_robot_side unit/test_robot_side.cpp)
+  ssm_adapter_test(test_channel_socket unit/test_channel_socket.cpp)
+  target_link_libraries(test_channel_socket PRIVATE ssm::adapter_channel)
   add_test(NAME test_monitor_stream
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_monitor_stream.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)

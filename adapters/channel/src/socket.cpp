@@ -100,21 +100,21 @@ Address parse_address(const std::string& text) {
 }
 
 Socket Socket::bind(const Address& local) {
-    const int fd = open_socket(local);
-    Socket s(fd, local.kind == Address::kUnix ? local.path : std::string());
+    Socket s(open_socket(local), std::string());  // closes the descriptor on any refusal below
     int r = 0;
     if (local.kind == Address::kUdp) {
         const sockaddr_in sa = udp_sockaddr(local);
-        r = ::bind(fd, reinterpret_cast<const sockaddr*>(&sa), sizeof sa);
+        r = ::bind(s.fd_, reinterpret_cast<const sockaddr*>(&sa), sizeof sa);
     } else {
         clear_unix_path(local);
         const sockaddr_un sa = unix_sockaddr(local);
-        r = ::bind(fd, reinterpret_cast<const sockaddr*>(&sa), sizeof sa);
+        r = ::bind(s.fd_, reinterpret_cast<const sockaddr*>(&sa), sizeof sa);
     }
-    if (r != 0) {
-        s.unlink_.clear();  // not ours
+    if (r != 0)
         fail("cannot bind", local.text);
-    }
+    // Only a path this socket was bound to is removed when it closes.
+    if (local.kind == Address::kUnix)
+        s.unlink_ = local.path;
     return s;
 }
 
