@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -225,9 +224,10 @@ const CommandSpec& robot_spec() {
         "only what ssm_channel_decision gives: the last checked decision while it is fresh,\n"
         "STOP on any channel fault, when no valid decision came within the timeout, and for\n"
         "the cell's hold time after a fault. Writes one JSON line per applied change of\n"
-        "speed; on SIGINT or SIGTERM (or after --duration) it commands speed 0 and writes\n"
-        "the latency summary (capture of the frame a decision was made from to the moment\n"
-        "the robot applied it) to standard error and to --stats.\n"
+        "speed and per new set of channel faults (not one per period while a fault lasts);\n"
+        "on SIGINT or SIGTERM (or after --duration) it commands speed 0 and writes a last\n"
+        "line \"robot side stopped\"; the latency summary (capture of the frame a decision\n"
+        "was made from to the moment the robot applied it) goes to standard error and --stats.\n"
         "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",
         {{"listen", "ADDR", "where the decisions arrive"},
          {"monitor", "ADDR", "where the monitor listens"},
@@ -256,7 +256,6 @@ json latency_json(std::vector<double> ms) {
 }
 
 struct RobotLoop {
-    const config::CellConfig& cc;
     Socket sock;
     Socket msock;
     Address monitor;
@@ -332,10 +331,7 @@ int cmd_robot(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const long period_ms = whole_option(a, "period", 10, 1, 1000);
     const long duration = whole_option(a, "duration", 0, 0, 86400);
     const Address listen = address_option(a, "listen"), monitor = address_option(a, "monitor");
-    RobotLoop r{cc,
-                Socket::bind(listen),
-                Socket::sender(monitor),
-                monitor,
+    RobotLoop r{Socket::bind(listen), Socket::sender(monitor), monitor,
                 robots::SimulatedArm(robots::SimNaoParams{}, robot->motion),
                 pipeline::JointMapper(cc, robot->motion.joints)};
     const int64_t t0 = monotonic_ns();

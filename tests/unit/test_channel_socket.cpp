@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/channel_cell.hpp"
 #include "ssm/channel/socket.hpp"
 #include "ssm/ssm.h"
 
@@ -85,13 +86,7 @@ void round_trip(const Address& a) {
     ASSERT_TRUE(n.has_value());
     EXPECT_EQ(kMaxDatagram, *n);
     EXPECT_EQ(size_t(SSM_MSG_MAX_BYTES) + 1, kMaxDatagram);
-    ssm_channel_config c;
-    ssm_channel_config_init(&c);
-    c.kind = SSM_MSG_HUMAN;
-    c.source_id = 1;
-    c.dest_id = 2;
-    c.n_items = 18;
-    c.max_delay_ns = c.timeout_ns = 100000000;
+    const ssm_channel_config c = ssm_test::human_cfg();
     static ssm_channel_rx krx;
     ASSERT_EQ(SSM_OK, ssm_channel_rx_init(&krx, &c, 0, nullptr));
     uint32_t f = 0;
