@@ -432,7 +432,9 @@ struct PixelHit {
 
 class Renderer {
 public:
-    Renderer(const Script& s, const Camera& cam, std::vector<Obj> objs) : s_(s), cam_(cam), objs_(std::move(objs)) {
+    // whole_frame: every pixel will be asked for (then each row's objects are listed once).
+    Renderer(const Script& s, const Camera& cam, std::vector<Obj> objs, bool whole_frame)
+        : s_(s), cam_(cam), objs_(std::move(objs)) {
         Rt_ = cam.pose.R.transpose();
         for (double c : cam.in.coeffs)
             distorted_ = distorted_ || c != 0.0;
@@ -466,6 +468,8 @@ public:
             else
                 boxes_.push_back({std::max(u0, 0), std::min(u1, W - 1), std::max(v0, 0), std::min(v1, H - 1)});
         }
+        if (whole_frame)
+            index_rows(H);
     }
     PixelHit pixel(int u, int v) const {
         PixelHit h;
@@ -501,7 +505,12 @@ public:
         // (the boxes are pinhole projections of each capsule's bounding box, conservative for the ray).
         const double bu = distorted_ ? cam_.in.fx * dc.x() + cam_.in.ppx : u;
         const double bv = distorted_ ? cam_.in.fy * dc.y() + cam_.in.ppy : v;
-        for (size_t i = 0; i < objs_.size(); ++i) {
+        // Without a lens, only the objects whose box spans this row (in scene order, as all of them).
+        const bool by_row = !row_start_.empty();
+        const size_t first = by_row ? row_start_[size_t(v)] : 0,
+                     last = by_row ? row_start_[size_t(v) + 1] : objs_.size();
+        for (size_t at = first; at < last; ++at) {
+            const size_t i = by_row ? row_objs_[at] : at;
             const Box& b = boxes_[i];
             if (bu < b.u0 || bu > b.u1 || bv < b.v0 || bv > b.v1)
                 continue;
@@ -520,10 +529,25 @@ private:
     struct Box {
         int u0, u1, v0, v1;
     };
+    // Row v's objects are row_objs_[row_start_[v] .. row_start_[v + 1]), in scene order (no lens:
+    // the boxes are clipped to the image).
+    void index_rows(int H) {
+        if (distorted_)
+            return;  // a pixel is placed in the boxes by its ray's pinhole pixel, not its row
+        row_start_.assign(size_t(H) + 1, 0);
+        for (int v = 0; v < H; ++v) {
+            row_start_[size_t(v)] = row_objs_.size();
+            for (size_t i = 0; i < boxes_.size(); ++i)
+                if (boxes_[i].v0 <= v && v <= boxes_[i].v1 && boxes_[i].u0 <= boxes_[i].u1)
+                    row_objs_.push_back(i);
+        }
+        row_start_[size_t(H)] = row_objs_.size();
+    }
     const Script& s_;
     const Camera& cam_;
     std::vector<Obj> objs_;
     std::vector<Box> boxes_;
+    std::vector<size_t> row_start_, row_objs_;
     Eigen::Matrix3d Rt_;
     bool distorted_ = false;
 };
@@ -854,7 +878,6 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
     Rng rng(p.seed * 0x9E3779B97F4A7C15ull + k * 0xD1B54A32D192ED03ull + 1);
     out.truth.t = t;
     out.truth.human = human_body(s.dims, pose_at(s, t), s.floor_z);
-    const Renderer R(s, cam, scene_objects(s, p, out.truth.human, t, robot_q));
     std::vector<KpDraw> kv = keypoint_draws(out.truth.human, p, cam, rng);
     add_jitter(kv, p, t);
     const std::optional<Ghost> ghost = ghost_draw(p, k, kv.size(), W, H);
@@ -869,6 +892,7 @@ void render_frame_into(const Script& s, const SimParams& p, const Camera& cam, s
         {},
         {},
         {}};
+    const Renderer R(s, cam, scene_objects(s, p, out.truth.human, t, robot_q), !p.windows_only);
     const size_t slots = p.windows_only ? b.list.size() : size_t(W) * size_t(H);
     b.zbuf.assign(slots, std::numeric_limits<double>::infinity());
     b.by_occluder.assign(slots, 0);
