@@ -42,3 +42,8 @@ endfunction()
 foreach(t ${SSM_FUZZ_TARGETS})
   ssm_fuzz_target(${t})
 endforeach()
+if(SSM_FUZZ)
+  # `cmake --build B --target fuzz_all`: the fuzz targets and what they link, not the CLI.
+  add_custom_target(fuzz_all)
+  add_dependencies(fuzz_all ${SSM_FUZZ_TARGETS})
+endif()

@@ -59,7 +59,7 @@ if [ "$fuzz_seconds" -gt 0 ]; then
   step "fuzz (clang-14 libFuzzer, ASan+UBSan, ${fuzz_seconds} s per target)"
   CC=clang-14 CXX=clang++-14 cmake -S . -B build/fuzz -DSSM_FUZZ=ON -DSSM_BUILD_TESTS=OFF \
     -DSSM_BUILD_BENCH=OFF -DSSM_BUILD_ADAPTERS=ON >/dev/null
-  cmake --build build/fuzz -j"$jobs"
+  cmake --build build/fuzz -j"$jobs" --target fuzz_all
   rm -f build/fuzz/source_state.json build/fuzz/fuzz_*.log
   fuzz_state=$(python3 tools/source_state.py)
   for t in build/fuzz/fuzz/fuzz_*; do

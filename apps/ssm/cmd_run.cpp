@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -73,10 +74,15 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, int ou
     for (std::string& a : all)
         argv.push_back(a.data());
     argv.push_back(nullptr);
+    const pid_t parent = getpid();
     const pid_t pid = fork();
     if (pid < 0)
         throw std::runtime_error(std::string("cannot start a process: ") + std::strerror(errno));
     if (pid == 0) {
+        // REQ-CHN-012: if ssm run dies (even by SIGKILL), each child gets SIGINT and ends as on
+        // Ctrl-C (the robot at speed 0); a parent already gone before this line: end now.
+        if (prctl(PR_SET_PDEATHSIG, SIGINT) != 0 || getppid() != parent)
+            _exit(127);
         const int e = open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
         if (e >= 0)
             dup2(e, 2);

@@ -16,7 +16,8 @@ the same cell. Checked:
 - the robot applied decisions and reports latency; it ends stopped;
 - `ssm run` starts the three itself: a whole script ends with every frame
   stepped and the robot stopped; SIGINT in the middle stops all three within
-  a few seconds, the robot's last line "robot side stopped" at speed 0.
+  a few seconds, the robot's last line "robot side stopped" at speed 0; SIGKILL
+  of `ssm run` itself ends the three the same way (parent-death signal).
 Usage: test_online.py SSM CELL OUT_DIR [FPS]
 Verifies: REQ-CHN-010, REQ-CHN-011, REQ-CHN-012
 """
@@ -29,7 +30,7 @@ import sys
 import time
 
 ssm, cell, out = sys.argv[1:4]
-fps = sys.argv[4] if len(sys.argv) > 4 else "10"
+fps = sys.argv[4] if len(sys.argv) > 4 else "5"
 MIN_SAME = 0.90  # the robot runs on the wall clock: a loaded machine shifts a few transitions
 failures = []
 shutil.rmtree(out, ignore_errors=True)
@@ -153,6 +154,46 @@ if p.returncode != 0 or "stopped by signal" not in run_err or end.get("speed") !
     failures.append(f"ssm run after SIGINT: exit {p.returncode}, robot {end}: {run_err[-300:]}")
 print(f"ssm run: {len(stepped)} frames to the end of the script; interrupted, all three ended {took:.1f} s "
       f"after SIGINT with the robot stopped")
+
+
+def children_of(pid):
+    kids = []
+    for d in os.listdir("/proc"):
+        try:
+            stat = open(f"/proc/{d}/stat").read()
+        except OSError:
+            continue
+        if d.isdigit() and int(stat.rsplit(")", 1)[1].split()[1]) == pid:
+            kids.append(int(d))
+    return kids
+
+
+def alive(pid):
+    try:
+        return open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+# `ssm run` killed with SIGKILL: its three children end by themselves (parent-death signal), the robot stopped.
+run3 = os.path.join(out, "run_killed")
+p = subprocess.Popen([ssm, "run", cell, "--source", "sim", "--script", "wrist", "--fps", fps, "--loops", "5",
+                      "--out", run3], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+time.sleep(4.0)
+kids = children_of(p.pid)
+p.kill()
+p.wait()
+t0 = time.monotonic()
+while any(alive(k) for k in kids) and time.monotonic() - t0 < 20:
+    time.sleep(0.05)
+left = [k for k in kids if alive(k)]
+end = robot_end(run3)
+if len(kids) != 3 or left or end.get("speed") != 0.0 or end.get("problem") != "robot side stopped":
+    failures.append(f"ssm run killed: children {kids}, still running after 20 s: {left}, robot {end}")
+    for k in left:
+        os.kill(k, 9)
+print(f"ssm run killed with SIGKILL: {len(kids) - len(left)} of its {len(kids)} processes ended within "
+      f"{time.monotonic() - t0:.1f} s; the robot's last line: {end.get('problem')}, speed {end.get('speed')}")
 for f in failures:
     print("FAIL:", f)
 sys.exit(1 if failures else 0)
