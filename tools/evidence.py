@@ -69,6 +69,7 @@ FILE_TESTS = {
     "tests/install/test_install_ssm.sh": ["test_install_ssm"],
     "tests/install/test_install_python.sh": ["test_install_python"],
     "tests/python/test_ssm_kernel.py": ["test_install_python"],
+    "tests/python/test_naoqi_channel.py": ["test_install_python"],
     "tests/cli/test_monitor_stream.py": ["test_monitor_stream"],
     "tests/cli/test_outputs.py": ["test_outputs"],
     "tests/audit/test_static_analysis.py": ["test_static_analysis_gate", "audit_kernel_static_analysis"],

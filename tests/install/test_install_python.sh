@@ -14,7 +14,7 @@
 # In a sanitizer build the consumers are built with the same sanitizers and
 # the interpreter runs with the ASan runtime (and libstdc++) preloaded.
 # Usage: test_install_python.sh BUILD_DIR SOURCE_DIR
-# Verifies: REQ-CLI-012, REQ-CLI-013
+# Verifies: REQ-CLI-012, REQ-CLI-013, REQ-CHN-013
 set -euo pipefail
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -144,7 +144,7 @@ else
   if ! (cd "$work" && env -i PATH=/usr/bin:/bin HOME="$work" LD_PRELOAD="$preload" \
         ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
         PYTHONPATH="$p/$libdir/python3/dist-packages" SSM_BIN="$p/bin/ssm" SSM_PREFIX="$p" SSM_SOURCE="$src" \
-        "$py" -s -m pytest -q -p no:cacheprovider --rootdir "$work" "$src/tests/python/test_ssm_kernel.py"); then
+        "$py" -s -m pytest -q -p no:cacheprovider --rootdir "$work" "$src/tests/python/test_ssm_kernel.py" "$src/tests/python/test_naoqi_channel.py"); then
     bad "pytest of the installed ssm_kernel package"
   fi
 fi

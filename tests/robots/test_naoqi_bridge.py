@@ -11,33 +11,11 @@ import sys
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "adapters", "robots", "naoqi_bridge"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import naoqi_bridge as nb  # noqa: E402
+from fake_motion import FakeMotion  # noqa: E402
 
 SSM, CONFIG = sys.argv[1], sys.argv[2]
-MAX_SPEED = 8.0  # rad/s at fractionMaxSpeed 1
-
-
-class FakeMotion:
-    def __init__(self):
-        self.q = [0.5, 0.1, -1.2, -1.0, 0.0]
-        self.goal = list(self.q)
-        self.fraction = 0.0
-        self.calls = []
-
-    def tick(self, dt):
-        for k in range(5):
-            step = MAX_SPEED * self.fraction * dt
-            d = self.goal[k] - self.q[k]
-            self.q[k] += max(-step, min(step, d))
-
-    def getAngles(self, names, use_sensors):
-        assert names == nb.JOINTS and use_sensors is True
-        return list(self.q)
-
-    def setAngles(self, names, angles, fraction):
-        assert names == nb.JOINTS and 0.0 < fraction <= 1.0
-        self.calls.append((list(angles), fraction))
-        self.goal, self.fraction = list(angles), fraction
 
 
 def decision(mode):

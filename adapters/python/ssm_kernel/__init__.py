@@ -14,7 +14,7 @@ or a stale time reaches the kernel, which answers STOP with its fault named.
 Only what cannot be represented (more persons than the capacity, a wrong
 array shape) is refused here, with ValueError.
 
-Implements: REQ-CLI-013
+Implements: REQ-CLI-013, REQ-CHN-013
 SPDX-License-Identifier: Apache-2.0
 """
 import ctypes as C
@@ -23,7 +23,8 @@ import os
 from . import _structs as S
 from ._structs import Chain, Config, Decision as RawDecision, HumanInput, JointInput, RobotInput
 
-__all__ = ["Cell", "CellError", "Decision", "KernelError", "Monitor", "SsmError", "load_cell", "version"]
+__all__ = ["Cell", "CellError", "ChannelReceiver", "ChannelSender", "Decision", "KernelError", "Monitor", "SsmError",
+           "load_cell", "version"]
 
 
 class SsmError(Exception):
@@ -90,6 +91,18 @@ _sig(_k, "ssm_chain_forward", C.c_int, _P(Chain), _P(C.c_double), C.c_size_t, _P
 _sig(_k, "ssm_monitor_step_joints", C.c_int, C.c_void_p, _P(HumanInput), _P(JointInput), C.c_int64,
      _P(RawDecision))
 
+# The safety channel (REQ-CHN-003..008).
+_sig(_k, "ssm_chan_fault_name", C.c_char_p, C.c_uint32)
+_sig(_k, "ssm_msg_kind_name", C.c_char_p, C.c_uint32)
+_sig(_k, "ssm_channel_config_init", None, _P(S.ChannelConfig))
+_sig(_k, "ssm_channel_tx_init", C.c_int, _P(S.ChannelTx), _P(S.ChannelConfig), _P(S.ConfigError))
+_sig(_k, "ssm_channel_rx_init", C.c_int, _P(S.ChannelRx), _P(S.ChannelConfig), C.c_int64, _P(S.ConfigError))
+_sig(_k, "ssm_channel_send_joints", C.c_int, _P(S.ChannelTx), _P(JointInput), C.c_int64, _P(C.c_uint8), C.c_size_t,
+     _P(C.c_size_t))
+_sig(_k, "ssm_channel_receive", C.c_int, _P(S.ChannelRx), _P(C.c_uint8), C.c_size_t, C.c_int64, _P(C.c_uint32))
+_sig(_k, "ssm_channel_take_faults", C.c_int, _P(S.ChannelRx), C.c_int64, _P(C.c_uint32))
+_sig(_k, "ssm_channel_decision", C.c_int, _P(S.ChannelRx), C.c_int64, _P(RawDecision), _P(C.c_uint32))
+
 _sig(_c, "ssm_cell_load", C.c_int, C.c_char_p, _P(C.c_void_p), C.c_char_p, C.c_size_t)
 _sig(_c, "ssm_cell_free", None, C.c_void_p)
 _sig(_c, "ssm_cell_config", _P(Config), C.c_void_p)
@@ -113,9 +126,20 @@ _MIRRORS = (("ssm_config_init", Config), ("ssm_config_error_init", S.ConfigError
 def _check_layout(mirrors=_MIRRORS):
     """Each mirror's size equals the library's (the initialisers write sizeof into struct_size)."""
     scratch = (C.c_uint64 * 65536)()  # 512 KiB, larger than any of the structs
+    sizes = []
     for name, struct in mirrors:
         getattr(_k, name)(scratch)
-        size = C.cast(scratch, _P(C.c_uint32))[0]
+        sizes.append((struct, C.cast(scratch, _P(C.c_uint32))[0]))
+    # The channel's sender and receiver: initialised from a valid DECISION configuration.
+    cfg = S.ChannelConfig()
+    _k.ssm_channel_config_init(C.byref(cfg))
+    sizes.append((S.ChannelConfig, cfg.struct_size))
+    cfg.kind, cfg.source_id, cfg.dest_id, cfg.max_delay_ns, cfg.timeout_ns = 3, 1, 2, 1, 1
+    for struct, init in ((S.ChannelTx, lambda: _k.ssm_channel_tx_init(C.cast(scratch, _P(S.ChannelTx)), cfg, None)),
+                         (S.ChannelRx, lambda: _k.ssm_channel_rx_init(C.cast(scratch, _P(S.ChannelRx)), cfg, 0,
+                                                                       None))):
+        sizes.append((struct, C.cast(scratch, _P(C.c_uint32))[0] if init() == 0 else 0))
+    for struct, size in sizes:
         if size != C.sizeof(struct):
             raise ImportError("ssm_kernel: %s is %d bytes in the library, %d in this package (a different "
                               "ssm.h)" % (struct.__name__, size, C.sizeof(struct)))
@@ -254,8 +278,11 @@ class Decision:
         self.flags = tuple(_k.ssm_flag_name(1 << b).decode() for b in range(32) if raw.flags >> b & 1)
         self.pair = None
         if raw.has_pair:
-            robot = None if raw.pair.robot == S.NO_INDEX else cell.robot_names[raw.pair.robot]
-            self.pair = (raw.pair.person, cell.human_names[raw.pair.human], robot)
+            # A decision off the channel was made by another process: an index this cell lacks is "?".
+            def name(names, i):
+                return names[i] if i < len(names) else "?"
+            robot = None if raw.pair.robot == S.NO_INDEX else name(cell.robot_names, raw.pair.robot)
+            self.pair = (raw.pair.person, name(cell.human_names, raw.pair.human), robot)
         self.distance_m = raw.distance_m
         self.threshold_m = raw.threshold_m
         self.margin_m = raw.margin_m
@@ -364,3 +391,89 @@ class Monitor:
         _k.ssm_decision_init(C.byref(out))
         status = _k.ssm_monitor_step_joints(self._mon, C.byref(h), C.byref(j), int(now_ns), C.byref(out))
         return self._finish("ssm_monitor_step_joints", status, out)
+
+
+# ------------------------------------------------------------ the safety channel (spec/channel.md)
+
+HUMAN, JOINTS, DECISION = 1, 2, 3  # ssm_msg_kind
+# The endpoints' ids of `ssm perceive`, `ssm monitor --listen` and `ssm robot` (spec/channel.md).
+PERCEPTION_ID, MONITOR_ID, ROBOT_ID = 1, 2, 3
+MSG_MAX_BYTES = S.MSG_MAX_BYTES  # the largest message (SSM_MSG_MAX_BYTES)
+
+
+def fault_names(bits):
+    """The channel fault names (ssm_chan_fault_name) of a mask of (1 << fault) bits."""
+    return tuple(_k.ssm_chan_fault_name(b).decode() for b in range(32) if bits >> b & 1)
+
+
+def _channel_config(kind, source_id, dest_id, n_items, max_delay_s, timeout_s, hold_s):
+    cfg = S.ChannelConfig()
+    _k.ssm_channel_config_init(C.byref(cfg))
+    cfg.kind, cfg.source_id, cfg.dest_id, cfg.n_items = kind, source_id, dest_id, n_items
+    cfg.max_delay_ns = int(round(max_delay_s * 1e9))
+    cfg.timeout_ns = int(round(timeout_s * 1e9))
+    cfg.hold_ns = int(round(hold_s * 1e9))
+    return cfg
+
+
+class ChannelSender:
+    """One stream's sender (ssm_channel_tx): the kernel encodes each message (header, sequence
+    number, times, payload, CRC-32C). Only JOINTS messages are sent from Python."""
+
+    def __init__(self, kind, source_id, dest_id, n_items, *, max_delay_s, timeout_s):
+        self._tx = S.ChannelTx()
+        err = S.ConfigError()
+        _k.ssm_config_error_init(C.byref(err))
+        cfg = _channel_config(kind, source_id, dest_id, n_items, max_delay_s, timeout_s, 0.0)
+        status = _k.ssm_channel_tx_init(C.byref(self._tx), C.byref(cfg), C.byref(err))
+        if status != 0:
+            raise KernelError("ssm_channel_tx_init: %s: %s" % (_status_name(status), _config_error_text(err)))
+        self._buf = (C.c_uint8 * S.MSG_MAX_BYTES)()
+
+    def send_joints(self, joints, send_ns):
+        """The datagram of a JOINTS message: joints is a JointInput (Cell.joint_input), its capture time
+        the message's."""
+        n = C.c_size_t(0)
+        status = _k.ssm_channel_send_joints(C.byref(self._tx), C.byref(joints), int(send_ns), self._buf,
+                                            S.MSG_MAX_BYTES, C.byref(n))
+        if status != 0:
+            raise KernelError("ssm_channel_send_joints: %s" % _status_name(status))
+        return bytes(self._buf[:n.value])
+
+
+class ChannelReceiver:
+    """One stream's receiver (ssm_channel_rx): every datagram goes through the kernel's receiving
+    check; decision() is the kernel's robot side (ssm_channel_decision)."""
+
+    def __init__(self, kind, source_id, dest_id, n_items, *, max_delay_s, timeout_s, hold_s=0.0, now_ns):
+        self._rx = S.ChannelRx()
+        err = S.ConfigError()
+        _k.ssm_config_error_init(C.byref(err))
+        cfg = _channel_config(kind, source_id, dest_id, n_items, max_delay_s, timeout_s, hold_s)
+        status = _k.ssm_channel_rx_init(C.byref(self._rx), C.byref(cfg), int(now_ns), C.byref(err))
+        if status != 0:
+            raise KernelError("ssm_channel_rx_init: %s: %s" % (_status_name(status), _config_error_text(err)))
+
+    def receive(self, datagram, now_ns):
+        """The check of one datagram at now_ns: None when accepted, else the fault's name."""
+        data = (C.c_uint8 * max(1, len(datagram))).from_buffer_copy(datagram or b"\0")
+        fault = C.c_uint32(0)
+        status = _k.ssm_channel_receive(C.byref(self._rx), data, len(datagram), int(now_ns), C.byref(fault))
+        if status != 0:
+            raise KernelError("ssm_channel_receive: %s" % _status_name(status))
+        return None if fault.value == 0 else _k.ssm_chan_fault_name(fault.value).decode()
+
+    def counts(self):
+        """Receives per result name ("OK" = accepted; TIMEOUT = timeouts found)."""
+        return {_k.ssm_chan_fault_name(i).decode(): self._rx.count[i] for i in range(S.CHAN_FAULT_COUNT)}
+
+    def decision(self, now_ns, cell):
+        """(Decision, fault names taken): the last accepted decision while it is fresh and the hold since
+        the last fault has passed, else STOP with the CHANNEL fault."""
+        out = RawDecision()
+        _k.ssm_decision_init(C.byref(out))
+        faults = C.c_uint32(0)
+        status = _k.ssm_channel_decision(C.byref(self._rx), int(now_ns), C.byref(out), C.byref(faults))
+        if status != 0:
+            raise KernelError("ssm_channel_decision: %s" % _status_name(status))
+        return Decision(out, cell), fault_names(faults.value)

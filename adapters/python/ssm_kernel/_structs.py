@@ -101,3 +101,30 @@ class Chain(C.Structure):
 class JointInput(C.Structure):
     _fields_ = [("struct_size", C.c_uint32), ("n_joints", C.c_uint32), ("capture_ns", C.c_int64),
                 ("q", C.c_double * MAX_JOINTS)]
+
+
+CHAN_FAULT_COUNT = 11
+MSG_MAX_BYTES = 10364
+
+
+class ChannelConfig(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("kind", C.c_uint32), ("source_id", C.c_uint32),
+                ("dest_id", C.c_uint32), ("n_items", C.c_uint32), ("reserved", C.c_uint32),
+                ("max_delay_ns", C.c_int64), ("timeout_ns", C.c_int64), ("hold_ns", C.c_int64)]
+
+
+class ChannelTx(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("magic", C.c_uint32), ("cfg", ChannelConfig),
+                ("next_seq", C.c_uint64)]
+
+
+class ChannelPayload(C.Union):
+    _fields_ = [("human", HumanInput), ("joints", JointInput), ("decision", Decision)]
+
+
+class ChannelRx(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("magic", C.c_uint32), ("cfg", ChannelConfig),
+                ("last_seq", C.c_uint64), ("last_send_ns", C.c_int64), ("last_valid_ns", C.c_int64),
+                ("last_fault_ns", C.c_int64), ("have_seq", C.c_uint32), ("have_valid", C.c_uint32),
+                ("pending", C.c_uint32), ("last_fault", C.c_uint32), ("count", C.c_uint64 * CHAN_FAULT_COUNT),
+                ("last", ChannelPayload)]

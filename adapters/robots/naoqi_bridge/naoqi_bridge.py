@@ -14,13 +14,32 @@ protocol `ssm monitor` reads in robot.joints frames (and the simulated Nao's).
   anything the bridge cannot read (bad JSON, unknown mode, missing speed)
               is treated as a stop
 
+On the safety channel (spec/channel.md, REQ-CHN-013) it is instead the robot
+side of `ssm monitor --listen`, as `ssm robot` is for the simulated arm: each
+decision datagram goes through the kernel's receiving check (the ssm_kernel
+package over libssm_kernel.so), the arm moves only on what the kernel's
+ssm_channel_decision gives (STOP on any fault, and when no valid decision
+came within --timeout-ms), and every period the sensed joint values go back
+to the monitor as a checked JOINTS message:
+  ssm monitor cell.json --listen udp:127.0.0.1:7001 --decisions-to udp:127.0.0.1:7002 &
+  naoqi_bridge.py --url tcp://NAO_IP:9559 --cell cell.json \
+      --listen udp:127.0.0.1:7002 --monitor udp:127.0.0.1:7001
+The channel is loopback only (one host, one clock, ASM-13): the bridge runs on
+the machine of the monitor, NAOqi's own connection reaches the robot.
+
 Run on a machine with the NAOqi Python SDK (qi), not available here:
   ssm monitor cell.json frames.jsonl | naoqi_bridge.py --url tcp://NAO_IP:9559
-The message handling is tested without a robot (tests/robots/test_naoqi_bridge.py).
-Implements: REQ-ROB-006
+The message handling is tested without a robot (tests/robots/test_naoqi_bridge.py;
+on the channel tests/python/test_naoqi_channel.py, against `ssm monitor --listen`).
+Implements: REQ-ROB-006, REQ-CHN-013
 SPDX-License-Identifier: Apache-2.0"""
 import argparse
+import ipaddress
 import json
+import os
+import signal
+import socket
+import stat
 import sys
 import time
 
@@ -54,7 +73,11 @@ class Bridge:
 
     def handle(self, line):
         """One decision line in, one joint line out."""
-        speed = self.speed_of(line)
+        self.apply(self.speed_of(line))
+        return json.dumps({"t": self.clock(), "joints": dict(zip(JOINTS, self.motion.getAngles(JOINTS, True)))})
+
+    def apply(self, speed):
+        """Drives the arm at this speed fraction (0: hold the sensed angles)."""
         sensed = list(self.motion.getAngles(JOINTS, True))
         if speed <= 0.0:
             if self.moving:
@@ -67,14 +90,122 @@ class Bridge:
                 goal = WAYPOINTS[self.target]
             self.motion.setAngles(JOINTS, goal, self.base_fraction * speed)
             self.moving = True
-        return json.dumps({"t": self.clock(), "joints": dict(zip(JOINTS, self.motion.getAngles(JOINTS, True)))})
+
+
+def parse_address(text):
+    """(family, address) of udp:127.x.y.z:PORT (loopback only) or unix:PATH, as `ssm` reads them."""
+    if text.startswith("unix:") and len(text) > 5:
+        return socket.AF_UNIX, text[5:]
+    if text.startswith("udp:"):
+        host, _, port = text[4:].rpartition(":")
+        try:
+            ip = ipaddress.IPv4Address(host)
+            number = int(port)
+        except ValueError:
+            ip, number = None, 0
+        if ip is not None and ip.is_loopback and 0 < number < 65536:
+            return socket.AF_INET, (host, number)
+    raise ValueError("%r: expected udp:127.x.y.z:PORT (loopback only) or unix:PATH" % text)
+
+
+def bind(text):
+    """A datagram socket bound at the address; a Unix path is replaced only when it is a socket."""
+    family, addr = parse_address(text)
+    if family == socket.AF_UNIX and os.path.lexists(addr):
+        if not stat.S_ISSOCK(os.lstat(addr).st_mode):
+            raise ValueError("%s: exists and is not a socket: not replaced" % addr)
+        os.unlink(addr)
+    s = socket.socket(family, socket.SOCK_DGRAM)
+    s.bind(addr)
+    s.setblocking(False)
+    return s
+
+
+class ChannelBridge:
+    """The bridge on the safety channel (REQ-CHN-013, spec/channel.md): the robot side of
+    `ssm monitor --listen`, as `ssm robot` is for the simulated arm. Every period it passes each
+    datagram that arrived through the kernel's receiving check (ssm_kernel.ChannelReceiver, the
+    C API's ssm_channel_receive), drives the arm with what the kernel's ssm_channel_decision
+    gives (STOP on any fault, and when no valid decision came within the timeout), and sends the
+    sensed joint values to the monitor as a checked JOINTS message."""
+
+    MAX_DATAGRAMS = 64  # per period: the loop is bounded
+
+    def __init__(self, motion, cell, sock, monitor, kernel, clock_ns=time.monotonic_ns, base_fraction=0.2,
+                 max_delay_s=0.05, timeout_s=None):
+        if sorted(cell.input_joint_names) != sorted(JOINTS):
+            raise ValueError("%s: the cell's joints %s are not the Nao left arm's %s" % (
+                cell.path, ", ".join(cell.input_joint_names), ", ".join(JOINTS)))
+        self.arm = Bridge(motion, base_fraction=base_fraction)
+        self.cell, self.sock, self.monitor, self.k, self.clock_ns = cell, sock, monitor, kernel, clock_ns
+        # As `ssm robot`: by default no valid decision for longer than the cell's smaller data age stops.
+        c = cell.config
+        self.timeout_s = min(c.max_human_age_s, c.max_robot_age_s) if timeout_s is None else timeout_s
+        timeout_s = self.timeout_s
+        self.rx = kernel.ChannelReceiver(kernel.DECISION, kernel.MONITOR_ID, kernel.ROBOT_ID, 0,
+                                         max_delay_s=max_delay_s, timeout_s=timeout_s, hold_s=cell.config.hold_s,
+                                         now_ns=clock_ns())
+        n = cell.joint_input([0.0] * len(JOINTS), 0).n_joints
+        self.tx = kernel.ChannelSender(kernel.JOINTS, kernel.ROBOT_ID, kernel.MONITOR_ID, n,
+                                       max_delay_s=max_delay_s, timeout_s=timeout_s)
+
+    def tick(self):
+        """One period: receive, decide, drive, report. Returns (decision, channel faults taken)."""
+        for _ in range(self.MAX_DATAGRAMS):
+            try:
+                data = self.sock.recv(self.k.MSG_MAX_BYTES + 1)  # one more: an over-long one is refused
+            except (BlockingIOError, InterruptedError):
+                break
+            self.rx.receive(data, self.clock_ns())
+        d, faults = self.rx.decision(self.clock_ns(), self.cell)
+        self.arm.apply(0.0 if d.mode == "STOP" else min(1.0, max(0.0, d.speed_fraction)))
+        self.send_joints()
+        return d, faults
+
+    def send_joints(self):
+        sensed = dict(zip(JOINTS, self.arm.motion.getAngles(JOINTS, True)))
+        now = self.clock_ns()
+        joints = self.cell.joint_input([sensed[n] for n in self.cell.input_joint_names], now)
+        try:
+            self.sock.sendto(self.tx.send_joints(joints, self.clock_ns()), self.monitor)
+        except OSError:
+            pass  # the monitor is not there: it finds the loss, and its silence stops the arm here
+
+    def run(self, period_s=0.01, duration_s=0.0, out=sys.stdout, should_stop=lambda: False):
+        """Ticks every period until should_stop() (or duration_s > 0 has passed); writes a line per new
+        mode or set of faults, and at the end holds the arm: {"problem": "robot side stopped"}."""
+        start = time.monotonic()
+        seen = None
+        nxt = start
+        while not should_stop() and (duration_s <= 0 or time.monotonic() - start < duration_s):
+            d, faults = self.tick()
+            if (d.mode, faults) != seen:
+                seen = (d.mode, faults)
+                out.write(json.dumps({"t_ns": self.clock_ns(), "mode": d.mode, "speed": d.speed_fraction,
+                                      "faults": list(d.faults), "channel": list(faults)}) + "\n")
+                out.flush()
+            nxt += period_s
+            time.sleep(max(0.0, nxt - time.monotonic()))
+        self.arm.apply(0.0)
+        out.write(json.dumps({"t_ns": self.clock_ns(), "problem": "robot side stopped", "speed": 0.0}) + "\n")
+        out.flush()
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--url", required=True, help="tcp://NAO_IP:9559")
     ap.add_argument("--fraction", type=float, default=0.2, help="fractionMaxSpeed at full speed (default 0.2)")
+    ap.add_argument("--cell", help="the cell configuration (on the channel: its joints and hold)")
+    ap.add_argument("--listen", help="on the safety channel: receive decisions here (udp:127.x.y.z:PORT or unix:PATH)")
+    ap.add_argument("--monitor", help="on the safety channel: the monitor's --listen address, for the joint messages")
+    ap.add_argument("--period-ms", type=int, default=10, help="the loop period on the channel (default 10)")
+    ap.add_argument("--max-delay-ms", type=int, default=50, help="a decision sent longer ago is STALE (default 50)")
+    ap.add_argument("--timeout-ms", type=int,
+                    help="no valid decision for longer: the arm stops (default: the cell's smaller data age)")
     a = ap.parse_args()
+    channel = [x is not None for x in (a.cell, a.listen, a.monitor)]
+    if any(channel) and not all(channel):
+        ap.error("--cell, --listen and --monitor go together (the safety channel)")
     try:
         import qi  # the NAOqi Python SDK; not a Debian package
     except ImportError:
@@ -83,6 +214,17 @@ def main():
     session.connect(a.url)
     motion = session.service("ALMotion")
     motion.setStiffnesses("LArm", 1.0)
+    if all(channel):
+        import ssm_kernel  # the kernel's C API (PYTHONPATH: the installed package)
+        stop = []
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, lambda *_: stop.append(1))
+        _, monitor = parse_address(a.monitor)
+        bridge = ChannelBridge(motion, ssm_kernel.load_cell(a.cell), bind(a.listen), monitor, ssm_kernel,
+                               base_fraction=a.fraction, max_delay_s=a.max_delay_ms / 1000.0,
+                               timeout_s=None if a.timeout_ms is None else a.timeout_ms / 1000.0)
+        bridge.run(period_s=a.period_ms / 1000.0, should_stop=lambda: bool(stop))
+        return
     bridge = Bridge(motion, base_fraction=a.fraction)
     for line in sys.stdin:
         print(bridge.handle(line), flush=True)
