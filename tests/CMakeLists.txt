@@ -109,6 +109,9 @@ if(SSM_BUILD_ADAPTERS)
   add_test(NAME test_online
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_online.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_CURRENT_BINARY_DIR}/online)
+  add_test(NAME test_perceive_folder
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_perceive_folder.py $<TARGET_FILE:ssm>
+            ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_CURRENT_BINARY_DIR}/perceive_folder)
   add_test(NAME test_outputs
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_outputs.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)

@@ -2,7 +2,7 @@
 // --listen` and `ssm robot`, three processes joined by the safety channel.
 // Every message is made and checked by the kernel (ssm_channel_*); these
 // commands only read clocks, sockets and the simulator.
-// Implements: REQ-CHN-010, REQ-CHN-011
+// Implements: REQ-CHN-010, REQ-CHN-011, REQ-CHN-014
 // SPDX-License-Identifier: Apache-2.0
 #include <signal.h>
 #include <time.h>
@@ -17,7 +17,9 @@
 #include "online.hpp"
 #include "ssm/channel/socket.hpp"
 #include "ssm/output/atomic.hpp"
+#include "ssm/pipeline/live_folder.hpp"
 #include "ssm/pipeline/online.hpp"
+#include "ssm/perception/session.hpp"
 #include "ssm/robots/sim_nao.hpp"
 #include "ssm/sim/scene.hpp"
 
@@ -374,42 +376,81 @@ int cmd_robot(int argc, char** argv, std::ostream& out, std::ostream& err) {
 const CommandSpec& perceive_spec() {
     static const CommandSpec spec{
         "perceive",
-        "CONFIG --source sim --script NAME --to ADDR",
-        "The perception side of the online pipeline (spec/channel.md): a simulated RGB-D\n"
-        "camera in real time. Frame k is captured at start + k / fps on the monotonic clock,\n"
-        "rendered by the simulator (the script's person; the robot pictured as its motion\n"
-        "runs at full speed), lifted to 3D in the robot frame as `ssm replay` lifts it, and\n"
-        "sent to the monitor as a HUMAN message with that capture time. A frame whose\n"
-        "rendering and lifting overrun the period is sent late, not skipped (the delay is\n"
-        "part of the measured latency). Other sources (a live RealSense camera, an OpenPose\n"
-        "directory written live) are not implemented.\n"
+        "CONFIG --source sim --script NAME --to ADDR | CONFIG --source folder:DIR --to ADDR",
+        "The perception side of the online pipeline (spec/channel.md). Each frame is lifted\n"
+        "to 3D in the robot frame as `ssm replay` lifts it and sent to the monitor as a\n"
+        "HUMAN message with its capture time. Two sources:\n"
+        "  sim         a simulated RGB-D camera in real time: frame k is captured at\n"
+        "              start + k / fps on the monotonic clock and rendered by the simulator\n"
+        "              (the script's person; the robot pictured as its motion runs at full\n"
+        "              speed, and masked out of the depth). A frame whose rendering and\n"
+        "              lifting overrun the period is sent late, not skipped.\n"
+        "  folder:DIR  a session folder being written live: DIR/session.json (the session\n"
+        "              format without \"frames\", spec/session.md) with its intrinsics and\n"
+        "              calibration, OpenPose write_json files DIR/keypoints/N_keypoints.json\n"
+        "              and aligned 16-bit depth DIR/depth/N.png (N a frame number). A frame is\n"
+        "              taken once both files are complete (closed after writing or renamed\n"
+        "              into place; files already there at the start are not, nor hidden\n"
+        "              ones, a producer's temporaries), in increasing N; its capture time\n"
+        "              is the depth file's modification time. A frame\n"
+        "              completed after a later one, one whose other file does not come within\n"
+        "              --pair-timeout, and one that does not read are not sent: each is named\n"
+        "              on standard error, and the monitor's deadline stops the robot if\n"
+        "              frames stop coming. No robot mask: the folder does not record the\n"
+        "              robot's pose.\n"
+        "A live RealSense camera is not a source (it is not implemented).\n"
+        "Ends after --frames, at the end of the script (sim), after --idle seconds without\n"
+        "a frame (folder), or on SIGINT/SIGTERM; then writes one JSON line of counts.\n"
         "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",
-        {{"source", "KIND", "sim (the only source)"},
-         {"script", "NAME", "wrist, head, workbench or random:SEED (ssm simulate --help)"},
-         {"seed", "S", "noise seed (default 1)"},
-         {"fps", "F", "camera rate (default 30)"},
-         {"frames", "N", "frames to send (default: the script's length)"},
-         {"loops", "N", "play the script N times (default 1)"},
+        {{"source", "KIND", "sim, or folder:DIR"},
+         {"script", "NAME", "sim: wrist, head, workbench or random:SEED (ssm simulate --help)"},
+         {"seed", "S", "sim: noise seed (default 1)"},
+         {"fps", "F", "sim: camera rate (default 30)"},
+         {"loops", "N", "sim: play the script N times (default 1)"},
+         {"no-robot-mask", "", "sim: do not mask the pictured robot out of the depth"},
+         {"pair-timeout", "MS", "folder: longest wait for a frame's other file (default 1000)"},
+         {"idle", "S", "folder: end after S seconds without a frame (default 0: never)"},
+         {"frames", "N", "frames to send (default: the script's length; folder: no limit)"},
+         {"log", "FILE", "folder: one JSON line per frame sent: its number, capture time and persons"},
          {"to", "ADDR", "where the monitor listens"},
-         {"no-robot-mask", "", "do not mask the pictured robot out of the depth"},
          {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
         "0 success, 1 failure, 2 usage error"};
     return spec;
 }
 
-// Implements: REQ-CHN-010
-int cmd_perceive(int argc, char** argv, std::ostream& out, std::ostream& err) {
-    const Args a = parse_args(argc, argv, 2, perceive_spec());
-    if (a.help) {
-        out << help_text(perceive_spec());
-        return 0;
+namespace {
+
+// The HUMAN stream to the monitor.
+struct FrameSender {
+    Address to;
+    Socket sock;
+    ssm_channel_tx tx{};
+    std::vector<uint8_t> msg = std::vector<uint8_t>(SSM_MSG_MAX_BYTES);
+    long sent = 0;
+
+    FrameSender(const Args& a, const config::CellConfig& cc) : to(address_option(a, "to")), sock(Socket::sender(to)) {
+        const ChannelStream hs =
+            stream_config(SSM_MSG_HUMAN, kPerceptionId, kMonitorId, cc.kernel->n_human, a, 50, 200, 0);
+        if (ssm_channel_tx_init(&tx, &hs.cfg, nullptr) != SSM_OK)
+            throw std::runtime_error("kernel refused a validated channel configuration");
     }
-    if (a.positional.size() != 1)
-        throw UsageError("expected CONFIG (see --help)");
-    if (a.get("source").value_or("") != "sim")
-        throw UsageError("--source: '" + a.get("source").value_or("") +
-                         "': only 'sim' (the simulated camera) is implemented");
-    const config::CellConfig cc = load_locked(a.positional[0], a, err);
+    void send(const ssm_human_input& h) {
+        size_t len = 0;
+        if (ssm_channel_send_human(&tx, &h, monotonic_ns(), msg.data(), msg.size(), &len) != SSM_OK)
+            throw std::runtime_error("kernel refused the frame message");
+        sock.send_to(to, msg.data(), len);
+        ++sent;
+    }
+};
+
+void refuse_options(const Args& a, std::initializer_list<const char*> keys, const char* source) {
+    for (const char* k : keys)
+        if (a.get(k))
+            throw UsageError(std::string("--") + k + ": not an option of --source " + source);
+}
+
+int perceive_sim(const Args& a, const config::CellConfig& cc, std::ostream& out, std::ostream& err) {
+    refuse_options(a, {"pair-timeout", "idle", "log"}, "sim");
     sim::Script script;
     try {
         script = sim::builtin_script(a.get("script").value_or(""));
@@ -425,34 +466,97 @@ int cmd_perceive(int argc, char** argv, std::ostream& out, std::ostream& err) {
     pipeline::Perceiver per(src, cc, !a.get("no-robot-mask"));
     const long loops = whole_option(a, "loops", 1, 1, 1000);
     const long frames = whole_option(a, "frames", long(src.frames) * loops, 1, 1L << 30);
-    const ChannelStream hs = stream_config(SSM_MSG_HUMAN, kPerceptionId, kMonitorId, cc.kernel->n_human, a, 50, 200, 0);
-    ssm_channel_tx tx;
-    if (ssm_channel_tx_init(&tx, &hs.cfg, nullptr) != SSM_OK)
-        throw std::runtime_error("kernel refused a validated channel configuration");
-    const Address to = address_option(a, "to");
-    Socket sock = Socket::sender(to);
-    err << "ssm perceive: script " << script.name << ", " << frames << " frames at " << p.fps << " fps to " << to.text
-        << "\n";
+    FrameSender fs(a, cc);
+    err << "ssm perceive: script " << script.name << ", " << frames << " frames at " << p.fps << " fps to "
+        << fs.to.text << "\n";
     catch_stop();
     const int64_t period = int64_t(std::llround(1e9 / p.fps)), t0 = monotonic_ns();
-    std::vector<uint8_t> msg(SSM_MSG_MAX_BYTES);
-    long sent = 0, late = 0;
+    long late = 0;
     for (long k = 0; k < frames && !g_stop; ++k) {
         sleep_until(t0 + k * period);
         const int64_t capture = monotonic_ns();
-        const ssm_human_input& h = per.lift(size_t(k % long(src.frames)), capture);
-        size_t len = 0;
-        if (ssm_channel_send_human(&tx, &h, monotonic_ns(), msg.data(), msg.size(), &len) != SSM_OK)
-            throw std::runtime_error("kernel refused the frame message");
-        sock.send_to(to, msg.data(), len);
-        ++sent;
+        fs.send(per.lift(size_t(k % long(src.frames)), capture));
         late += monotonic_ns() - capture > period ? 1 : 0;
         if ((k + 1) % 300 == 0)
             err << "ssm perceive: " << (k + 1) << "/" << frames << " frames\n";
     }
-    err << "ssm perceive: " << sent << " frames sent, " << late << " took longer than the frame period\n";
-    out << json{{"frames", sent}, {"late", late}}.dump() << "\n";
+    err << "ssm perceive: " << fs.sent << " frames sent, " << late << " took longer than the frame period\n";
+    out << json{{"frames", fs.sent}, {"late", late}}.dump() << "\n";
     return 0;
+}
+
+// Implements: REQ-CHN-014
+int perceive_folder(const Args& a, const config::CellConfig& cc, const std::string& dir, std::ostream& out,
+                    std::ostream& err) {
+    refuse_options(a, {"script", "seed", "fps", "loops", "no-robot-mask"}, "folder:DIR");
+    const perception::Session meta = perception::load_live_session(dir);
+    auto found = std::make_shared<std::vector<pipeline::LiveFrame>>();
+    const pipeline::ReplaySource src = pipeline::live_source(meta, found);
+    pipeline::Perceiver per(src, cc, false);
+    const long limit = whole_option(a, "frames", 0, 0, 1L << 30);
+    const int64_t idle_ns = int64_t(whole_option(a, "idle", 0, 0, 86400)) * 1000000000;
+    pipeline::LiveFolder folder(dir, int64_t(whole_option(a, "pair-timeout", 1000, 1, 60000)) * 1000000);
+    FrameSender fs(a, cc);
+    std::optional<output::AtomicFile> log;
+    if (const auto path = a.get("log"))
+        log.emplace(*path);
+    err << "ssm perceive: watching " << dir << "/keypoints and " << dir << "/depth, frames to " << fs.to.text << "\n";
+    catch_stop();
+    long unreadable = 0;
+    int64_t last_frame = monotonic_ns(), oldest_ms = 0;
+    std::vector<std::string> notes;
+    while (!g_stop && (limit == 0 || fs.sent < limit) && (idle_ns == 0 || monotonic_ns() - last_frame < idle_ns)) {
+        const auto f = folder.next(50, notes);
+        for (const std::string& n : notes)
+            err << "ssm perceive: " << n << "\n";
+        notes.clear();
+        if (!f)
+            continue;
+        last_frame = monotonic_ns();
+        found->push_back(*f);
+        try {
+            fs.send(per.lift(found->size() - 1, f->capture_ns));
+        } catch (const std::runtime_error& e) {  // PoseError, CameraError, InputError: the file is named
+            ++unreadable;
+            err << "ssm perceive: frame " << f->stem << " not sent: " << e.what() << "\n";
+            continue;
+        }
+        oldest_ms = std::max(oldest_ms, (monotonic_ns() - f->capture_ns) / 1000000);
+        if (log)
+            log->write(json{{"stem", f->stem},
+                            {"capture_ns", f->capture_ns},
+                            {"persons", json::parse(per.last_line())["persons"]}}
+                           .dump() +
+                       "\n");
+    }
+    if (log)
+        log->commit();
+    const pipeline::LiveCounts& c = folder.counts();
+    const json counts = {{"frames", fs.sent},      {"unreadable", unreadable}, {"out_of_order", c.out_of_order},
+                         {"unpaired", c.unpaired}, {"ignored", c.ignored},     {"max_age_at_send_ms", oldest_ms}};
+    err << "ssm perceive: " << fs.sent << " frames sent; " << counts.dump() << "\n";
+    out << counts.dump() << "\n";
+    return 0;
+}
+
+}  // namespace
+
+// Implements: REQ-CHN-010
+int cmd_perceive(int argc, char** argv, std::ostream& out, std::ostream& err) {
+    const Args a = parse_args(argc, argv, 2, perceive_spec());
+    if (a.help) {
+        out << help_text(perceive_spec());
+        return 0;
+    }
+    if (a.positional.size() != 1)
+        throw UsageError("expected CONFIG (see --help)");
+    const std::string source = a.get("source").value_or("");
+    if (source != "sim" && (source.rfind("folder:", 0) != 0 || source.size() == 7))
+        throw UsageError("--source: '" + source + "': expected sim or folder:DIR");
+    const config::CellConfig cc = load_locked(a.positional[0], a, err);
+    if (source == "sim")
+        return perceive_sim(a, cc, out, err);
+    return perceive_folder(a, cc, source.substr(7), out, err);
 }
 
 }  // namespace ssm::cli

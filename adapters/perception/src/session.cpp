@@ -59,7 +59,8 @@ void read_frames(ssm::json::Obj& o, const std::string& path, const std::string& 
 }
 }  // namespace
 
-Session load_session(const std::string& dir) {
+namespace {
+Session read_session(const std::string& dir, bool live) {
     const std::string path = (fs::path(dir) / "session.json").string();
     Session s;
     s.dir = dir;
@@ -105,13 +106,20 @@ Session load_session(const std::string& dir) {
             (void)c.integer("skipped_out_of_order", 0, INT64_MAX);
             c.finish();
         }
-        read_frames(o, path, dir, s);
+        if (!live)
+            read_frames(o, path, dir, s);
+        else if (o.has("frames"))
+            o.fail("frames", "[...]", "a live folder lists no frames: they are taken as they are written");
         o.finish();
     } catch (const ssm::json::InputError& e) {
         throw CameraError(e.what());
     }
     return s;
 }
+}  // namespace
+
+Session load_session(const std::string& dir) { return read_session(dir, false); }
+Session load_live_session(const std::string& dir) { return read_session(dir, true); }
 
 std::vector<SkeletonLimb> skeleton_limbs(PoseModel model) {
     // The cell configuration's default limbs: one table (ssm/model/body.hpp, ASM-04).

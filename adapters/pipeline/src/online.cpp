@@ -62,8 +62,8 @@ const ssm_human_input& Perceiver::lift(size_t k, int64_t capture_ns) {
         ids = tracker_->assign(in_.t, persons);
     // The robot part of the line is a placeholder the parser needs; only the
     // human input is used (the robot's state comes from the robot).
-    parse_own(frame_json(in_.t, kernel_names_, persons, &inputs_, &zeros_, in_.t, tracker_ ? &ids : nullptr).dump(),
-              cc_, scratch_);
+    line_ = frame_json(in_.t, kernel_names_, persons, &inputs_, &zeros_, in_.t, tracker_ ? &ids : nullptr).dump();
+    parse_own(line_, cc_, scratch_);
     scratch_.human->capture_ns = capture_ns;
     return *scratch_.human;
 }

@@ -64,6 +64,10 @@ struct LiftCounts {
 };
 
 Session load_session(const std::string& dir);  // throws CameraError/PoseError naming file and field
+// A folder being written live (`ssm perceive --source folder:DIR`): the same
+// session.json without "frames" (refused if it has them); the frames are
+// found as they are written (ssm/pipeline/live_folder.hpp).
+Session load_live_session(const std::string& dir);
 // Lifts one frame: OpenPose pixels + depth -> camera -> robot frame, then the
 // skeleton check of each person (skeleton_check).
 struct SkeletonLimb {

@@ -28,6 +28,8 @@ public:
     // capture_ns (the monotonic clock, not the frame's own time).
     const ssm_human_input& lift(size_t k, int64_t capture_ns);
     size_t persons() const { return persons_; }
+    // The last lifted frame as an `ssm monitor` frame line (its robot part a placeholder).
+    const std::string& last_line() const { return line_; }
 
 private:
     const ReplaySource& src_;
@@ -41,6 +43,7 @@ private:
     std::optional<perception::PersonTracker> tracker_;
     Frame scratch_;
     size_t persons_ = 0;
+    std::string line_;
 };
 
 class JointMapper {

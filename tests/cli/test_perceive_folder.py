@@ -1,0 +1,181 @@
+#!/usr/bin/env python3
+"""`ssm perceive --source folder:DIR`: a session folder written live (spec/channel.md).
+
+A simulated session (scenario A's wrist approach, 5 fps, 320 x 240) is written
+into a live folder frame by frame in real time, as a capture process and
+OpenPose --write_json would write it, while `ssm perceive` watches the folder
+and sends to `ssm monitor --listen`, which `ssm robot` closes the loop for.
+Each depth file is renamed into place with its modification time set to the
+frame's capture (start + k / 5 s); each keypoints file is written in two
+parts 0.25 s apart (read early, it would not parse). Injected on the way:
+- files already in the folder when perceive starts (not taken);
+- a keypoints file whose depth never comes (not used after --pair-timeout);
+- a keypoints file that is not JSON and a depth file that is not 16-bit
+  (each named, not sent);
+- a file named otherwise (ignored);
+- a frame completed after a later one (not used: out of order).
+Checked: perceive's counts name each injection once and nothing else; every
+other frame was sent once, in order, with the capture time of its depth file;
+its persons equal `ssm lift` of the same files exactly; the monitor accepted
+and stepped every one of them (no channel fault on the frames' stream).
+Usage: test_perceive_folder.py SSM CELL OUT_DIR
+Verifies: REQ-CHN-014
+"""
+import json
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import time
+import zlib
+
+ssm, cell, out = sys.argv[1:4]
+FPS, N = 5, 36
+UNPAIRED, NOT_JSON, NOT_16BIT, LATE = 8, 12, 16, 20  # frame numbers of the injections; LATE comes after LATE + 2
+failures = []
+shutil.rmtree(out, ignore_errors=True)
+os.makedirs(out)
+sess, live = os.path.join(out, "session"), os.path.join(out, "live")
+r = subprocess.run([ssm, "simulate", "--script", "wrist", "--seed", "1", "--fps", str(FPS), "--width", "320",
+                    "--height", "240", "--no-color", "--out", sess], capture_output=True, text=True)
+if r.returncode != 0:
+    sys.exit("ssm simulate failed: " + r.stderr)
+meta = json.load(open(os.path.join(sess, "session.json")))
+frames = meta.pop("frames")[:N]
+meta.pop("ground_truth", None)
+meta.pop("joints", None)
+os.makedirs(os.path.join(live, "keypoints"))
+os.makedirs(os.path.join(live, "depth"))
+for key in ("intrinsics", "calibration"):
+    shutil.copy(os.path.join(sess, meta[key]), os.path.join(live, os.path.basename(meta[key])))
+    meta[key] = os.path.basename(meta[key])
+json.dump(meta, open(os.path.join(live, "session.json"), "w"))
+
+
+def stem(k):
+    return "%06d" % k
+
+
+def write_keypoints(k, data, pause=0.0):
+    path = os.path.join(live, "keypoints", stem(k) + "_keypoints.json")
+    with open(path, "wb") as f:
+        f.write(data[:len(data) // 2])
+        f.flush()
+        time.sleep(pause)
+        f.write(data[len(data) // 2:])
+
+
+def write_depth(k, data, mtime):
+    tmp = os.path.join(live, "depth", "." + stem(k) + ".png.part")
+    open(tmp, "wb").write(data)
+    os.utime(tmp, (mtime, mtime))
+    os.rename(tmp, os.path.join(live, "depth", stem(k) + ".png"))
+
+
+def png8(w, h):
+    """An 8-bit greyscale PNG (a depth image must be 16-bit)."""
+    def chunk(t, d):
+        return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d))
+    raw = b"".join(b"\0" + b"\x80" * w for _ in range(h))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def files(k):
+    f = frames[k]
+    return open(os.path.join(sess, f["keypoints"]), "rb").read(), open(os.path.join(sess, f["depth"]), "rb").read()
+
+
+# Already there at the start: frames 0 and 1 (perceive must not take them).
+for k in (0, 1):
+    kp, dp = files(k)
+    write_depth(k, dp, time.time())
+    write_keypoints(k, kp)
+
+sock = lambda name: "unix:" + os.path.join(out, name)  # noqa: E731
+monitor = subprocess.Popen([ssm, "monitor", cell, "--listen", sock("monitor.sock"), "--decisions-to",
+                            sock("robot.sock")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+robot = subprocess.Popen([ssm, "robot", cell, "--listen", sock("robot.sock"), "--monitor", sock("monitor.sock")],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+log = os.path.join(out, "sent.jsonl")
+perceive = subprocess.Popen([ssm, "perceive", cell, "--source", "folder:" + live, "--to", sock("monitor.sock"),
+                             "--pair-timeout", "500", "--idle", "3", "--log", log],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+time.sleep(1.5)  # the three start (under the sanitizers)
+start = time.time()
+expected = []
+for k in range(2, N):
+    if k == LATE:
+        continue
+    at = start + (k - 2) / FPS
+    time.sleep(max(0.0, at - time.time()))
+    kp, dp = files(k)
+    if k == NOT_JSON:
+        kp = b'{"version": 1.3, "people": [' + b"x" * 40
+    if k == NOT_16BIT:
+        dp = png8(320, 240)
+    if k != UNPAIRED:
+        write_depth(k, dp, at)
+    write_keypoints(k, kp, 0.25 if k % 3 == 0 else 0.0)
+    if k not in (UNPAIRED, NOT_JSON, NOT_16BIT):
+        expected.append((stem(k), at))
+    if k == LATE + 2:  # the late frame, completed after a later one
+        kp, dp = files(LATE)
+        write_depth(LATE, dp, at)
+        write_keypoints(LATE, kp)
+open(os.path.join(live, "keypoints", "README.txt"), "w").write("not a frame\n")
+try:
+    p_out, p_err = perceive.communicate(timeout=60)
+except subprocess.TimeoutExpired:
+    perceive.kill()
+    p_out, p_err = perceive.communicate()
+    failures.append("perceive did not end 3 s after the last frame (--idle 3)")
+time.sleep(0.3)
+for p in (robot, monitor):
+    p.send_signal(2)
+m_out, m_err = monitor.communicate(timeout=30)
+robot.wait(timeout=30)
+
+counts = json.loads(p_out.strip().splitlines()[-1]) if p_out.strip() else {}
+want = {"frames": len(expected), "unreadable": 2, "out_of_order": 1, "unpaired": 1, "ignored": 1}
+for key, v in want.items():
+    if counts.get(key) != v:
+        failures.append(f"perceive counted {key} = {counts.get(key)}, expected {v}")
+for needle in (stem(NOT_JSON) + "_keypoints.json", stem(NOT_16BIT) + ".png", "frame " + stem(UNPAIRED),
+               "frame " + stem(LATE), "README.txt"):
+    if needle not in p_err:
+        failures.append(f"perceive's standard error does not name {needle}")
+sent = [json.loads(x) for x in open(log)] if os.path.exists(log) else []
+if [s["stem"] for s in sent] != [e[0] for e in expected]:
+    failures.append(f"sent frames {[s['stem'] for s in sent]}, expected {[e[0] for e in expected]}")
+# Capture times: the depth files' modification times on the monotonic clock (their spacing exact to 1 ms).
+for a, b in zip(zip(sent, sent[1:]), zip(expected, expected[1:])):
+    got, want_s = (a[1]["capture_ns"] - a[0]["capture_ns"]) * 1e-9, b[1][1] - b[0][1]
+    if abs(got - want_s) > 1e-3:
+        failures.append(f"frame {a[1]['stem']}: capture {got:.4f} s after the previous, expected {want_s:.4f}")
+        break
+# The persons equal `ssm lift` of the same files (the cell's keypoints).
+lift = subprocess.run([ssm, "lift", sess], capture_output=True, text=True)
+lifted = [json.loads(x) for x in lift.stdout.splitlines()]
+human = set(json.loads(subprocess.run([ssm, "matrix", cell, "--format", "json"], capture_output=True,
+                                      text=True).stdout)["human"])  # the cell's keypoints
+same = 0
+for s in sent:
+    ref = lifted[int(s["stem"])]["persons"]
+    ours = [{k: v for k, v in p["keypoints"].items()} for p in s["persons"]]
+    theirs = [{k: v for k, v in p["keypoints"].items() if k in human} for p in ref]
+    same += ours == theirs
+if same != len(sent) or not sent:
+    failures.append(f"persons equal to ssm lift's in {same} of {len(sent)} frames")
+# The monitor accepted and stepped every frame sent.
+steps = [json.loads(x) for x in m_out.splitlines() if x.strip()]
+stepped = {x.get("capture_ns") for x in steps if not x["channel"]["human"]}
+missing = [s["stem"] for s in sent if s["capture_ns"] not in stepped]
+if missing:
+    failures.append(f"the monitor did not step frames {missing}")
+print(f"folder source: {counts}; persons equal to ssm lift in {same} of {len(sent)}; "
+      f"{len(sent) - len(missing)} of {len(sent)} stepped by the monitor")
+for f in failures:
+    print("FAIL:", f)
+sys.exit(1 if failures else 0)
