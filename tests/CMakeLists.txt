@@ -4,6 +4,14 @@ find_package(GTest REQUIRED)
 find_package(rapidcheck CONFIG REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
+# Under the sanitizers the tests' own code is compiled at -O1 (ASan's advice):
+# about a third less compile time for the suite's largest files, while the
+# kernel and the adapters they test keep their own -O2 (only targets of this
+# folder take it). At -O1 GCC 12 warns falsely inside libstdc++'s <regex>.
+if(SSM_SANITIZE)
+  add_compile_options(-O1 -Wno-maybe-uninitialized)
+endif()
+
 set(SSM_TEST_RC_PARAMS "max_success=300 seed=20261213" CACHE STRING "RapidCheck parameters for ctest")
 
 function(ssm_gtest name)
