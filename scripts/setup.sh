@@ -6,7 +6,7 @@ set -euo pipefail
 set_name=${1:-all}
 core=(build-essential cmake g++ python3 libgtest-dev librapidcheck-dev libbenchmark-dev
       nlohmann-json3-dev libeigen3-dev clang-14 libclang-rt-14-dev gcovr cppcheck clang-tidy-14 clang-format-14 universal-ctags
-      python3-jsonschema python3-jinja2 python3-numpy python3-pytest liburdfdom-dev libtinyxml-dev libconsole-bridge-dev libopencv-dev pkg-config make ninja-build)
+      python3-jsonschema python3-jinja2 python3-numpy python3-pytest liburdfdom-dev libtinyxml-dev libconsole-bridge-dev libopencv-dev libpng-dev pkg-config make ninja-build)
 proofs=(spin gappa coq libcoq-gappa)
 # Headless rendering checks of the plots and the evidence report.
 browser=(chromium python3-pil fonts-dejavu-core)

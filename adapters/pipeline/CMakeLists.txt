@@ -1,6 +1,6 @@
 # The pipeline as a library: frame lines through the kernel, the replay of a
 # session (perception -> kernel -> simulated robot), its ground truth and plots.
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(nlohmann_json 3.10 REQUIRED)
 add_library(ssm_adapter_pipeline STATIC src/frames.cpp src/replay.cpp src/ground_truth.cpp src/plot.cpp src/online.cpp
             src/live_folder.cpp)

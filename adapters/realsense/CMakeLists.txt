@@ -2,7 +2,7 @@
 # -DSSM_WITH_REALSENSE=ON, since the SDK is not a Debian package
 # (scripts/build_librealsense.sh builds it; see README.md).
 find_package(realsense2 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(nlohmann_json 3.10 REQUIRED)
 add_library(ssm_adapter_realsense STATIC src/capture.cpp)
 add_library(ssm::adapter_realsense ALIAS ssm_adapter_realsense)

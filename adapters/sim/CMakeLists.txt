@@ -1,5 +1,5 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(urdfdom REQUIRED)
 add_library(ssm_adapter_sim STATIC src/geometry.cpp src/body.cpp src/scene.cpp src/compensate.cpp src/mesh.cpp src/urdf_geometry.cpp src/robot.cpp)

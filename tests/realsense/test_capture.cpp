@@ -11,10 +11,10 @@
 
 #include <librealsense2/hpp/rs_internal.hpp>
 #include <librealsense2/rs.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ssm/perception/lift.hpp"
+#include "ssm/perception/png.hpp"
 #include "ssm/perception/openpose.hpp"
 #include "ssm/perception/session.hpp"
 #include "ssm/realsense/capture.hpp"
@@ -162,7 +162,7 @@ TEST(Capture, SoftwareDeviceFramesBecomeASessionThatLiftsLikeTheSimulatorsOwn) {
                 }
         EXPECT_GT(compared, 5u) << "frame " << n;
     }
-    const cv::Mat c = cv::imread(ses.frames[2].color);
+    const cv::Mat c = ssm::perception::read_png_bgr(ses.frames[2].color);
     ASSERT_FALSE(c.empty());
     EXPECT_EQ(0, cv::norm(c, sent[complete[2]].color, cv::NORM_INF));  // colour written as BGR again, bit for bit
 }

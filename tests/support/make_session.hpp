@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "ssm/perception/camera.hpp"
 #include "ssm/perception/lift.hpp"
+#include "ssm/perception/png.hpp"
 
 namespace ssm_test {
 
@@ -60,7 +60,7 @@ inline SyntheticSession make_session(const std::string& dir, const std::string& 
         if (i == s.undetected) kp.insert(kp.end(), {0.0, 0.0, 0.0});
         else kp.insert(kp.end(), {px.x(), px.y(), 0.8});
     }
-    cv::imwrite(dir + "/depth/000000.png", depth);
+    ssm::perception::write_png(dir + "/depth/000000.png", depth);
     std::ofstream(dir + "/keypoints/000000_keypoints.json")
         << nlohmann::json({{"version", 1.3}, {"people", {{{"person_id", {-1}}, {"pose_keypoints_2d", kp}}}}}).dump();
     nlohmann::json sj = {{"format", "ssm-session/1"}, {"pose_model", "COCO18"}, {"intrinsics", "intrinsics.json"},

@@ -14,6 +14,7 @@
 
 #include "ssm/perception/camera.hpp"
 #include "ssm/perception/lift.hpp"
+#include "ssm/perception/png.hpp"
 #include "ssm/perception/openpose.hpp"
 #include "ssm/perception/session.hpp"
 #include "ssm/perception/tracking.hpp"
@@ -657,8 +658,8 @@ TEST(Session, EveryMissingKeypointIsCountedWithItsReason) {
     EXPECT_EQ(Missing::skeleton, dropped[0].kp[2].why);
 }
 
-// Only a 16-bit single-channel PNG is depth; OpenCV would turn the others into
-// a plausible grey image.
+// Only a 16-bit single-channel PNG is depth; a converting decoder would turn
+// the others into a plausible grey image.
 // Verifies: REQ-PER-009
 TEST(Depth, OnlySixteenBitGreyPngIsDepth) {
     const fs::path d = fs::temp_directory_path() / ("ssm_test_depth_" + std::to_string(::getpid()));
@@ -680,14 +681,14 @@ TEST(Depth, OnlySixteenBitGreyPngIsDepth) {
                  {"rgb8.png", CV_8UC3, "an 8-bit RGB PNG"}};
     for (const auto& c : cases) {
         const std::string p = (d / c.name).string();
-        ASSERT_TRUE(cv::imwrite(p, cv::Mat(4, 5, c.type, cv::Scalar::all(1000 % (c.type == CV_8UC1 || c.type == CV_8UC3 ? 256 : 65536))))) << c.name;
+        ASSERT_TRUE(write_png(p, cv::Mat(4, 5, c.type, cv::Scalar::all(1000 % (c.type == CV_8UC1 || c.type == CV_8UC3 ? 256 : 65536))))) << c.name;
         const std::string e = err(p);
         EXPECT_NE(std::string::npos, e.find(p + ": ")) << e;
         EXPECT_NE(std::string::npos, e.find("PNG, not a 16-bit single-channel depth image")) << e;
         EXPECT_NE(std::string::npos, e.find(std::string(c.what).substr(2))) << e;
     }
     const std::string good = (d / "grey16.png").string();
-    ASSERT_TRUE(cv::imwrite(good, cv::Mat(4, 5, CV_16UC1, cv::Scalar(1234))));
+    ASSERT_TRUE(write_png(good, cv::Mat(4, 5, CV_16UC1, cv::Scalar(1234))));
     // Grey+alpha (OpenCV does not write it): the header of a grey PNG with colour type 4.
     {
         std::ifstream g(good, std::ios::binary);
@@ -703,6 +704,50 @@ TEST(Depth, OnlySixteenBitGreyPngIsDepth) {
     std::ofstream(d / "fake.png") << "not a png at all, just text";
     EXPECT_NE(std::string::npos, err((d / "fake.png").string()).find("not a PNG image"));
     EXPECT_NE(std::string::npos, err(d.string()).find("is a directory, not a regular file"));
+    fs::remove_all(d);
+}
+
+// The PNG codec (libpng): 16-bit values round-trip exactly (both byte orders
+// matter), colour keeps its BGR order, any PNG reads as 8-bit BGR for the
+// overlay, and a truncated or corrupted depth file is refused, not decoded.
+// Verifies: REQ-PER-009
+TEST(Depth, PngRoundTripsAndRefusesBrokenFiles) {
+    const fs::path d = fs::temp_directory_path() / ("ssm_png_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    cv::Mat depth(3, 4, CV_16UC1);
+    for (int i = 0; i < 12; ++i)
+        depth.at<uint16_t>(i / 4, i % 4) = uint16_t(i * 5461 + 1);  // 1 .. 60072: both bytes vary
+    const std::string dp = (d / "d.png").string();
+    ASSERT_TRUE(write_png(dp, depth));
+    const DepthImage back = load_depth_png(dp);
+    ASSERT_EQ(4, back.width);
+    for (int i = 0; i < 12; ++i)
+        EXPECT_EQ(depth.at<uint16_t>(i / 4, i % 4), back.at(i % 4, i / 4)) << i;
+    cv::Mat bgr(2, 2, CV_8UC3, cv::Scalar(10, 20, 30));  // B, G, R
+    const std::string cp = (d / "c.png").string();
+    ASSERT_TRUE(write_png(cp, bgr));
+    const cv::Mat c = read_png_bgr(cp);
+    ASSERT_EQ(CV_8UC3, c.type());
+    EXPECT_EQ(cv::Vec3b(10, 20, 30), c.at<cv::Vec3b>(1, 1));
+    const cv::Mat g = read_png_bgr(dp);  // 16-bit grey as colour: its high byte in each channel
+    ASSERT_EQ(CV_8UC3, g.type());
+    EXPECT_EQ(cv::Vec3b(234, 234, 234), g.at<cv::Vec3b>(2, 3));  // 60072 = 0xEAA8
+    EXPECT_FALSE(write_png((d / "f.png").string(), cv::Mat(2, 2, CV_32FC1, cv::Scalar(1))));  // not 8 or 16 bits
+    std::ifstream in(dp, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream((d / "cut.png").string(), std::ios::binary) << bytes.substr(0, bytes.size() - 20);
+    std::string flipped = bytes;
+    flipped[flipped.size() - 20] = char(flipped[flipped.size() - 20] ^ 0x40);  // inside the image data
+    std::ofstream((d / "flip.png").string(), std::ios::binary) << flipped;
+    for (const char* bad : {"cut.png", "flip.png"}) {
+        try {
+            (void)load_depth_png((d / bad).string());
+            ADD_FAILURE() << bad << " was decoded";
+        } catch (const CameraError& e) {
+            EXPECT_NE(std::string::npos, std::string(e.what()).find("cannot decode the PNG")) << e.what();
+        }
+    }
+    EXPECT_TRUE(read_png_bgr((d / "cut.png").string()).empty());
     fs::remove_all(d);
 }
 

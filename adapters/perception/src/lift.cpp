@@ -13,7 +13,7 @@
 
 #include "ssm/json/strict.hpp"
 #include "ssm/output/atomic.hpp"
-#include <opencv2/imgcodecs.hpp>
+#include "ssm/perception/png.hpp"
 #include <sstream>
 
 namespace ssm::perception {
@@ -36,8 +36,10 @@ std::string png_kind(const std::string& bytes) {
 }
 }  // namespace
 
-// Only a single-channel 16-bit PNG is metric depth (REQ-PER-009): OpenCV would
-// turn a 16-bit RGB or grey+alpha image into a plausible grey one.
+// Only a single-channel 16-bit PNG is metric depth (REQ-PER-009): a decoder
+// that converts (as OpenCV's would) turns a 16-bit RGB or grey+alpha image
+// into a plausible grey one. The header is checked first, then libpng
+// decodes it exactly (png.cpp refuses any other kind too).
 DepthImage load_depth_png(const std::string& path) {
     std::string bytes;
     try {
@@ -52,7 +54,7 @@ DepthImage load_depth_png(const std::string& path) {
         throw CameraError(path + ": " + (kind[0] == '8' ? "an " : "a ") + kind +
                           " PNG, not a 16-bit single-channel depth image (a colourised or 8-bit "
                           "depth image is not metric)");
-    const cv::Mat m = cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, bytes.data()), cv::IMREAD_UNCHANGED);
+    const cv::Mat m = decode_png(bytes, true);
     if (m.empty())
         throw CameraError(path + ": cannot decode the PNG");
     if (m.type() != CV_16UC1)

@@ -13,13 +13,13 @@
 #include <fstream>
 #include <map>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ssm/pipeline/errors.hpp"
 #include "ssm/pipeline/frames.hpp"
 #include "ssm/pipeline/ground_truth.hpp"
 #include "ssm/pipeline/plot.hpp"
+#include "ssm/perception/png.hpp"
 #include "ssm/perception/tracking.hpp"
 #include "ssm/robots/joint_log.hpp"
 #include "ssm/robots/robots.hpp"
@@ -837,7 +837,7 @@ cv::Mat overlay(const ReplaySource& src, const config::CellConfig& cc, const Rep
     ReplayFrameIn in;
     src.frame(k, in);
     cv::Mat img =
-        in.color.empty() && !in.color_path.empty() ? cv::imread(in.color_path, cv::IMREAD_COLOR) : in.color.clone();
+        in.color.empty() && !in.color_path.empty() ? perception::read_png_bgr(in.color_path) : in.color.clone();
     if (img.empty())
         return img;
     const ReplayRecord& rec = r.records[k];
@@ -975,7 +975,7 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
         const size_t pick = overlay_frame(r);
         const cv::Mat img = overlay(src, cc, r, pick);
         if (!img.empty()) {
-            if (!cv::imwrite((tmp / "overlay.png").string(), img))
+            if (!perception::write_png((tmp / "overlay.png").string(), img))
                 throw std::runtime_error((tmp / "overlay.png").string() + ": cannot write");
             summary["overlay"] = {{"file", "overlay.png"}, {"frame", pick}, {"t", r.records[pick].t}};
             html += "<h2>Frame " + std::to_string(pick) +

@@ -9,11 +9,11 @@
 #include <fstream>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ssm/perception/camera.hpp"
 #include "ssm/perception/lift.hpp"
+#include "ssm/perception/png.hpp"
 
 namespace ssm::realsense {
 namespace fs = std::filesystem;
@@ -200,7 +200,7 @@ private:
         else
             bgr = c;
         const std::string cp = std::string("color/") + name + ".png";
-        if (!cv::imwrite((tmp_ / cp).string(), bgr))
+        if (!perception::write_png((tmp_ / cp).string(), bgr))
             throw CaptureError((tmp_ / cp).string() + ": cannot write PNG");
         return cp;
     }
@@ -212,7 +212,7 @@ private:
         const std::string dp = std::string("depth/") + name + ".png";
         const cv::Mat d(depth.get_height(), depth.get_width(), CV_16UC1, const_cast<void*>(depth.get_data()),
                         size_t(depth.get_stride_in_bytes()));
-        if (!cv::imwrite((tmp_ / dp).string(), d))
+        if (!perception::write_png((tmp_ / dp).string(), d))
             throw CaptureError((tmp_ / dp).string() + ": cannot write PNG");
         nlohmann::json fr = {
             {"t", t}, {"keypoints", std::string("keypoints/") + name + "_keypoints.json"}, {"depth", dp}};

@@ -13,8 +13,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
-
+#include "ssm/perception/png.hpp"
 #include "ssm/robots/joint_log.hpp"
 #include "ssm/robots/robots.hpp"
 #include "ssm/robots/sim_nao.hpp"
@@ -1039,12 +1038,12 @@ nlohmann::json write_frames(const fs::path& tmp, const Script& s, const SimParam
                           dp = std::string("depth/") + name + ".png";
         write_in_dir(tmp / kp, openpose_json(f.keypoints) + "\n");
         cv::Mat depth(p.height, p.width, CV_16UC1, f.depth.raw.data());
-        if (!cv::imwrite((tmp / dp).string(), depth))
+        if (!perception::write_png((tmp / dp).string(), depth))
             throw std::runtime_error((tmp / dp).string() + ": cannot write PNG");
         nlohmann::json fr = {{"t", f.t}, {"keypoints", kp}, {"depth", dp}};
         if (p.color) {
             const std::string cp = std::string("color/") + name + ".png";
-            if (!cv::imwrite((tmp / cp).string(), f.color))
+            if (!perception::write_png((tmp / cp).string(), f.color))
                 throw std::runtime_error((tmp / cp).string() + ": cannot write PNG");
             fr["color"] = cp;
         }
