@@ -346,7 +346,8 @@ int cmd_robot(int argc, char** argv, std::ostream& out, std::ostream& err) {
     std::vector<uint8_t> buf;
     int64_t next = t0;
     while (!g_stop && (duration == 0 || monotonic_ns() - t0 < int64_t(duration) * 1000000000)) {
-        const int wait = int(std::max<int64_t>(0, (next - monotonic_ns()) / 1000000));
+        // Rounded up: a wait of 0 below 1 ms would spin until the period ends.
+        const int wait = int(std::max<int64_t>(0, (next - monotonic_ns() + 999999) / 1000000));
         const auto n = r.sock.receive(buf, wait);
         const int64_t now = monotonic_ns();
         const double t = double(now - t0) * 1e-9;
