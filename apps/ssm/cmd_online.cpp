@@ -514,9 +514,9 @@ int perceive_folder(const Args& a, const config::CellConfig& cc, const std::stri
         if (!f)
             continue;
         last_frame = monotonic_ns();
-        found->push_back(*f);
+        found->assign(1, *f);  // only the frame being lifted: a long run does not grow
         try {
-            fs.send(per.lift(found->size() - 1, f->capture_ns));
+            fs.send(per.lift(0, f->capture_ns));
         } catch (const std::runtime_error& e) {  // PoseError, CameraError, InputError: the file is named
             ++unreadable;
             err << "ssm perceive: frame " << f->stem << " not sent: " << e.what() << "\n";

@@ -62,8 +62,9 @@ private:
     LiveCounts counts_;
 };
 
-// The frames found so far as a replay source (frame k is frames->at(k), its
-// time its capture time in seconds): what the Perceiver lifts.
+// Frames of a live folder as a replay source (frame k is frames->at(k), its
+// time its capture time in seconds): what the Perceiver lifts. The caller
+// keeps in *frames what it will ask for (ssm perceive: the current frame).
 ReplaySource live_source(const perception::Session& meta, std::shared_ptr<const std::vector<LiveFrame>> frames);
 
 }  // namespace ssm::pipeline
