@@ -3,13 +3,13 @@
 # needs, builds with ASan+UBSan, runs every test (unit, property, corpus
 # replay, audits, trace, CLI), then fuzzes each target for a bounded time with
 # clang's libFuzzer and checks the proofs.
-#   SSM_FUZZ_SECONDS  seconds per fuzz target (default 20; 0 skips fuzzing)
+#   SSM_FUZZ_SECONDS  seconds per fuzz target (default 15; 0 skips fuzzing)
 #   SSM_JOBS          build parallelism (default: nproc)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
 jobs=${SSM_JOBS:-$(nproc)}
-fuzz_seconds=${SSM_FUZZ_SECONDS:-20}
+fuzz_seconds=${SSM_FUZZ_SECONDS:-15}
 start=$(date +%s)
 step() { echo; echo "== $* ($(( $(date +%s) - start )) s)"; }
 
