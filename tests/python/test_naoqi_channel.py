@@ -15,6 +15,7 @@ Run by tests/install/test_install_python.sh (see test_ssm_kernel.py).
 Verifies: REQ-CHN-013
 SPDX-License-Identifier: Apache-2.0
 """
+import io
 import json
 import os
 import pathlib
@@ -127,6 +128,11 @@ def test_the_bridge_closes_the_loop_through_the_monitor_and_stops_on_every_fault
     assert first_stop["t"] - kill_at <= TIMEOUT + 2 * PERIOD + 0.05, first_stop["t"] - kill_at
     held = [t for t in after if t["t"] > first_stop["t"] + 0.1]
     assert held and all(t["q"] == held[0]["q"] and t["mode"] == "STOP" for t in held)
+    # The bridge's own loop (as naoqi_bridge.py runs it): a line per change, the arm held at the end.
+    log = io.StringIO()
+    bridge.run(duration_s=0.1, out=log)
+    end = [json.loads(x) for x in log.getvalue().splitlines()]
+    assert end[0]["mode"] == "STOP" and end[-1]["problem"] == "robot side stopped", end
     print(f"naoqi channel: {len(ticks)} ticks, modes {sorted(modes)}, {len(stepped)} monitor steps, "
           f"stopped {first_stop['t'] - kill_at:.3f} s after the monitor was killed")
 

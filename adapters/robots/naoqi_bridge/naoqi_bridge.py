@@ -177,16 +177,18 @@ class ChannelBridge:
         start = time.monotonic()
         seen = None
         nxt = start
-        while not should_stop() and (duration_s <= 0 or time.monotonic() - start < duration_s):
-            d, faults = self.tick()
-            if (d.mode, faults) != seen:
-                seen = (d.mode, faults)
-                out.write(json.dumps({"t_ns": self.clock_ns(), "mode": d.mode, "speed": d.speed_fraction,
-                                      "faults": list(d.faults), "channel": list(faults)}) + "\n")
-                out.flush()
-            nxt += period_s
-            time.sleep(max(0.0, nxt - time.monotonic()))
-        self.arm.apply(0.0)
+        try:
+            while not should_stop() and (duration_s <= 0 or time.monotonic() - start < duration_s):
+                d, faults = self.tick()
+                if (d.mode, faults) != seen:
+                    seen = (d.mode, faults)
+                    out.write(json.dumps({"t_ns": self.clock_ns(), "mode": d.mode, "speed": d.speed_fraction,
+                                          "faults": list(d.faults), "channel": list(faults)}) + "\n")
+                    out.flush()
+                nxt += period_s
+                time.sleep(max(0.0, nxt - time.monotonic()))
+        finally:
+            self.arm.apply(0.0)  # also when a NAOqi call failed: one more try to hold the arm
         out.write(json.dumps({"t_ns": self.clock_ns(), "problem": "robot side stopped", "speed": 0.0}) + "\n")
         out.flush()
 
