@@ -19,6 +19,9 @@
 #include "ssm/output/atomic.hpp"
 #include "ssm/pipeline/live_folder.hpp"
 #include "ssm/pipeline/online.hpp"
+#include "ssm/json/strict.hpp"
+#include "ssm/perception/camera.hpp"
+#include "ssm/perception/openpose.hpp"
 #include "ssm/perception/session.hpp"
 #include "ssm/robots/sim_nao.hpp"
 #include "ssm/sim/scene.hpp"
@@ -486,6 +489,15 @@ int perceive_sim(const Args& a, const config::CellConfig& cc, std::ostream& out,
     return 0;
 }
 
+// The folder source's last line: what was sent and what was passed over.
+void report_folder(const pipeline::LiveCounts& c, long sent, long unreadable, int64_t oldest_ms, std::ostream& out,
+                   std::ostream& err) {
+    const json counts = {{"frames", sent},         {"unreadable", unreadable}, {"out_of_order", c.out_of_order},
+                         {"unpaired", c.unpaired}, {"ignored", c.ignored},     {"max_age_at_send_ms", oldest_ms}};
+    err << "ssm perceive: " << sent << " frames sent; " << counts.dump() << "\n";
+    out << counts.dump() << "\n";
+}
+
 // Implements: REQ-CHN-014
 int perceive_folder(const Args& a, const config::CellConfig& cc, const std::string& dir, std::ostream& out,
                     std::ostream& err) {
@@ -515,13 +527,24 @@ int perceive_folder(const Args& a, const config::CellConfig& cc, const std::stri
             continue;
         last_frame = monotonic_ns();
         found->assign(1, *f);  // only the frame being lifted: a long run does not grow
-        try {
-            fs.send(per.lift(0, f->capture_ns));
-        } catch (const std::runtime_error& e) {  // PoseError, CameraError, InputError: the file is named
+        // What reading the two files throws (the file named) skips the frame; anything else is a defect.
+        const auto skip = [&](const std::exception& e) {
             ++unreadable;
             err << "ssm perceive: frame " << f->stem << " not sent: " << e.what() << "\n";
-            continue;
+        };
+        const ssm_human_input* h = nullptr;
+        try {
+            h = &per.lift(0, f->capture_ns);
+        } catch (const perception::PoseError& e) {
+            skip(e);
+        } catch (const perception::CameraError& e) {
+            skip(e);
+        } catch (const ssm::json::InputError& e) {
+            skip(e);
         }
+        if (!h)
+            continue;
+        fs.send(*h);
         oldest_ms = std::max(oldest_ms, (monotonic_ns() - f->capture_ns) / 1000000);
         if (log)
             log->write(json{{"stem", f->stem},
@@ -532,11 +555,7 @@ int perceive_folder(const Args& a, const config::CellConfig& cc, const std::stri
     }
     if (log)
         log->commit();
-    const pipeline::LiveCounts& c = folder.counts();
-    const json counts = {{"frames", fs.sent},      {"unreadable", unreadable}, {"out_of_order", c.out_of_order},
-                         {"unpaired", c.unpaired}, {"ignored", c.ignored},     {"max_age_at_send_ms", oldest_ms}};
-    err << "ssm perceive: " << fs.sent << " frames sent; " << counts.dump() << "\n";
-    out << counts.dump() << "\n";
+    report_folder(folder.counts(), fs.sent, unreadable, oldest_ms, out, err);
     return 0;
 }
 

@@ -3,7 +3,7 @@ commanded angles at fractionMaxSpeed times MAX_SPEED; every setAngles call is
 recorded. SPDX-License-Identifier: Apache-2.0"""
 import threading
 
-JOINTS = ["LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw"]
+from naoqi_bridge import JOINTS  # the importer puts adapters/robots/naoqi_bridge on sys.path
 MAX_SPEED = 8.0  # rad/s at fractionMaxSpeed 1
 
 

@@ -208,6 +208,14 @@ def main():
     channel = [x is not None for x in (a.cell, a.listen, a.monitor)]
     if any(channel) and not all(channel):
         ap.error("--cell, --listen and --monitor go together (the safety channel)")
+    if all(channel):  # the cell and the socket before the robot: a refusal leaves the arm untouched
+        import ssm_kernel  # the kernel's C API (PYTHONPATH: the installed package)
+        try:
+            cell = ssm_kernel.load_cell(a.cell)
+            _, monitor_addr = parse_address(a.monitor)
+            sock = bind(a.listen)
+        except (ssm_kernel.SsmError, ValueError, OSError) as e:
+            sys.exit("naoqi_bridge: %s" % e)
     try:
         import qi  # the NAOqi Python SDK; not a Debian package
     except ImportError:
@@ -217,13 +225,11 @@ def main():
     motion = session.service("ALMotion")
     motion.setStiffnesses("LArm", 1.0)
     if all(channel):
-        import ssm_kernel  # the kernel's C API (PYTHONPATH: the installed package)
         stop = []
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_: stop.append(1))
-        _, monitor = parse_address(a.monitor)
-        bridge = ChannelBridge(motion, ssm_kernel.load_cell(a.cell), bind(a.listen), monitor, ssm_kernel,
-                               base_fraction=a.fraction, max_delay_s=a.max_delay_ms / 1000.0,
+        bridge = ChannelBridge(motion, cell, sock, monitor_addr, ssm_kernel, base_fraction=a.fraction,
+                               max_delay_s=a.max_delay_ms / 1000.0,
                                timeout_s=None if a.timeout_ms is None else a.timeout_ms / 1000.0)
         bridge.run(period_s=a.period_ms / 1000.0, should_stop=lambda: bool(stop))
         return
