@@ -55,6 +55,7 @@ inline bool is_subnormal(double v) {
     return ((b >> 52) & 0x7FFu) == 0u && (b & 0x000FFFFFFFFFFFFFull) != 0u;
 }
 inline double abs_of(double v) { return v < 0.0 ? -v : v; }
+inline double max_of(double a, double b) { return b > a ? b : a; }
 
 // The caller's error record (may be NULL): write one error, or check its size
 // and clear it before a validation (false: wrong struct_size).

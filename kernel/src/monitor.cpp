@@ -172,31 +172,81 @@ inline vd sqrtv(vd v) {
 static_assert(SSM_MAX_HUMAN_TYPES % kLanes == 0u, "human capacity must be a multiple of the lanes");
 
 // track_column for a person with every keypoint present (ext 0, no second
-// bound), on the mode pass's squared distances d2c, a lane group at a time:
+// bound), on the mode pass's squared distances (recomputed here, the same
+// expression), a lane group at a time:
 // the group's square roots and margins are computed lane-wise (the same
 // IEEE operations as track_column's, so the same bits) when some lane passes
 // the filter with the margin at the group's start; then each lane, in
 // order, passes track_column's own filter with the margin as it is by then
 // (never larger, so no lane it admits was left out) before it is
 // considered. The result is track_column's.
-void track_present(const ssm_monitor& m, const double* d2c, uint32_t nh, uint32_t p, uint32_t j,
-                   Tracker& t) {
+void track_present(const ssm_monitor& m, const HumanSoA& h, double rx, double ry, double rz,
+                   uint32_t nh, uint32_t p, uint32_t j, Tracker& t) {
     const double* td = m.s_d_m[j];
     for (uint32_t i = 0; i < nh; i += kLanes) {
-        const vd q2 = loadv(d2c + i);  // the mode pass's squared distances
+        const vd dx = loadv(h.x + i) - rx;
+        const vd dy = loadv(h.y + i) - ry;
+        const vd dz = loadv(h.z + i) - rz;
+        const vd d2 = dx * dx + dy * dy + dz * dz;  // the mode pass's squared distances
         const vd s = loadv(td + i);
         const vd b = s + t.margin;
-        if (!anyv(q2 < b * b)) {
+        if (!anyv(d2 < b * b)) {
             continue;
         }
-        const vd d = sqrtv(q2);
+        const vd d = sqrtv(d2);
         const vd margin = d - s;
         for (uint32_t k = 0; k < kLanes && i + k < m.cfg.n_human; ++k) {
             const double bk = td[i + k] + t.margin;
-            if (q2[k] < bk * bk) {
+            if (d2[k] < bk * bk) {
                 consider(t, margin[k], d[k], p, i + k, j, false);
             }
         }
+    }
+}
+
+// The lane-wise smallest squared distance of column (rx, ry, rz), as
+// eval_column computes it (lanes past n_human repeat the last type).
+inline vd column_min(const HumanSoA& h, double rx, double ry, double rz, uint32_t nh) {
+    vd lo = vd{} + kFar;  // above every squared distance in range
+    for (uint32_t i = 0; i < nh; i += kLanes) {
+        const vd dx = loadv(h.x + i) - rx;
+        const vd dy = loadv(h.y + i) - ry;
+        const vd dz = loadv(h.z + i) - rz;
+        const vd d2 = dx * dx + dy * dy + dz * dz;  // as dist2()
+        lo = d2 < lo ? d2 : lo;
+    }
+    return lo;
+}
+
+// The modes of one column (REQ-KER-005: equality counts as a violation),
+// OR-reduced into the person's masks, and its exact pass when the bound
+// below admits it.
+struct Masks {
+    vl stop, red, stop_h, red_h;
+};
+template <bool kRelaxed>
+void eval_column(const ssm_monitor& m, const HumanSoA& h, double rx, double ry, double rz,
+                 uint32_t nh, uint32_t p, uint32_t j, double b2, Masks& k, Tracker& t) {
+    const double* td2 = m.s_d2[j];
+    const double* tr2 = m.s_d_red2[j];
+    const double* tdh2 = m.s_d_hys2[j];
+    const double* trh2 = m.s_d_red_hys2[j];
+    vd lo = vd{} + kFar;  // above every squared distance in range
+    for (uint32_t i = 0; i < nh; i += kLanes) {
+        const vd dx = loadv(h.x + i) - rx;
+        const vd dy = loadv(h.y + i) - ry;
+        const vd dz = loadv(h.z + i) - rz;
+        const vd d2 = dx * dx + dy * dy + dz * dz;  // as dist2()
+        k.stop |= d2 <= loadv(td2 + i);
+        k.red |= d2 <= loadv(tr2 + i);
+        if (kRelaxed) {
+            k.stop_h |= d2 <= loadv(tdh2 + i);
+            k.red_h |= d2 <= loadv(trh2 + i);
+        }
+        lo = d2 < lo ? d2 : lo;
+    }
+    if (anyv(lo < b2)) {
+        track_present(m, h, rx, ry, rz, nh, p, j, t);
     }
 }
 
@@ -218,41 +268,42 @@ void track_present(const ssm_monitor& m, const double* d2c, uint32_t nh, uint32_
 // then S_d + t < 0 and the pair's margin fl(sqrt(d2) - S_d) >= -S_d > t, so
 // it changes nothing. (Lanes past n_human repeat the last type, so the
 // nearest keypoint is a real one.)
+//
+// Most columns need less than eval_column (the same results, less work):
+// when fl(B * B) exceeds the column's largest
+// squared table value (s_cmp_max2, s_cmp_max_hys2 with kRelaxed), the
+// column's smallest squared distance lo decides first. If lo >= fl(B * B),
+// every squared distance lies above every threshold it would be compared
+// with (no violation) and eval_column's own bound test fails: nothing to
+// do. If the largest table value < lo < fl(B * B), there is no violation
+// either and only the exact pass runs, as eval_column would run it. The
+// common column (a person clear of it) so costs one comparison per lane
+// group instead of two or four.
 template <bool kRelaxed>
 void eval_present(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, uint32_t p, Eval& e) {
     const uint32_t nh = (m.cfg.n_human + kLanes - 1u) / kLanes * kLanes;
-    vl stop = {}, red = stop, stop_h = stop, red_h = stop;
-    double d2c[SSM_MAX_HUMAN_TYPES];  // the column's squared distances, for track_present
+    Masks k{};
+    const double* cmax = kRelaxed ? m.s_cmp_max_hys2 : m.s_cmp_max2;
     for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
         const double rx = r.x[j], ry = r.y[j], rz = r.z[j];
-        const double* td2 = m.s_d2[j];
-        const double* tr2 = m.s_d_red2[j];
-        const double* tdh2 = m.s_d_hys2[j];
-        const double* trh2 = m.s_d_red_hys2[j];
-        vd lo = vd{} + kFar;  // above every squared distance in range
-        for (uint32_t i = 0; i < nh; i += kLanes) {
-            const vd dx = loadv(h.x + i) - rx;
-            const vd dy = loadv(h.y + i) - ry;
-            const vd dz = loadv(h.z + i) - rz;
-            const vd d2 = dx * dx + dy * dy + dz * dz;  // as dist2()
-            __builtin_memcpy(d2c + i, &d2, sizeof d2);
-            // Equality counts as a violation (REQ-KER-005).
-            stop |= d2 <= loadv(td2 + i);
-            red |= d2 <= loadv(tr2 + i);
-            if (kRelaxed) {
-                stop_h |= d2 <= loadv(tdh2 + i);
-                red_h |= d2 <= loadv(trh2 + i);
-            }
-            lo = d2 < lo ? d2 : lo;
-        }
         const double bound = m.s_d_max_m[j] + e.best.margin;
-        if (anyv(lo < bound * bound)) {
-            track_present(m, d2c, nh, p, j, e.best);
+        const double b2 = bound * bound;
+        // See above: with b2 > cmax[j], lo decides first.
+        if (b2 > cmax[j]) {
+            const vd lo = column_min(h, rx, ry, rz, nh);
+            if (!anyv(lo < b2)) {
+                continue;
+            }
+            if (!anyv(lo <= cmax[j])) {
+                track_present(m, h, rx, ry, rz, nh, p, j, e.best);
+                continue;
+            }
         }
+        eval_column<kRelaxed>(m, h, rx, ry, rz, nh, p, j, b2, k, e.best);
     }
-    const uint32_t raw = level_of(anyv(stop), anyv(red));
+    const uint32_t raw = level_of(anyv(k.stop), anyv(k.red));
     e.raw = mode_min(e.raw, raw);
-    e.relaxed = mode_min(e.relaxed, kRelaxed ? level_of(anyv(stop_h), anyv(red_h)) : raw);
+    e.relaxed = mode_min(e.relaxed, kRelaxed ? level_of(anyv(k.stop_h), anyv(k.red_h)) : raw);
 }
 
 // General form: bounded missing keypoints (ext > 0) and unbounded ones
@@ -404,23 +455,12 @@ void build_human(const ssm_monitor& m, const ssm_person& person, uint32_t p, int
     }
 }
 
+// One person's pairs, on its positions as read_person left them in h; the
+// general form rebuilds every row when a keypoint is missing.
 // Implements: REQ-KER-024
 void eval_person(const ssm_monitor& m, const RobotSoA& r, const ssm_person& person, uint32_t p,
-                 int64_t capture_ns, Eval& e) {
+                 int64_t capture_ns, bool all_present, HumanSoA& h, Eval& e) {
     const ssm_config& c = m.cfg;
-    HumanSoA h;
-    // The positions only (the fast form reads nothing else), the last lane
-    // group padded with copies of the last type (see eval_present); the
-    // general form below rebuilds every row when a keypoint is missing.
-    const uint32_t padded = (c.n_human + kLanes - 1u) / kLanes * kLanes;
-    bool all_present = true;
-    for (uint32_t i = 0; i < padded; ++i) {
-        const ssm_human_keypoint& k = person.kp[i < c.n_human ? i : c.n_human - 1u];
-        all_present = all_present && present(k, c.min_confidence);
-        h.x[i] = k.p.x_m;
-        h.y[i] = k.p.y_m;
-        h.z[i] = k.p.z_m;
-    }
     if (all_present) {
         if (m.mode != SSM_MODE_NORMAL && c.hysteresis_m > 0.0) {
             eval_present<true>(m, r, h, p, e);
@@ -568,13 +608,9 @@ inline bool coord_ok(double v) { return abs_of(v) <= SSM_MAX_COORD_M; }
 // infinity lie above every finite value. True when v is finite and |v| <= lim.
 constexpr int64_t kMagBits = 0x7FFFFFFFFFFFFFFF;
 inline uint64_t mag_bits(double v) { return bits_of(v) & static_cast<uint64_t>(kMagBits); }
-#if defined(__AVX2__)
-// x, y, z and confidence of one keypoint, in memory order.
-typedef int64_t v4q __attribute__((vector_size(32)));
-static_assert(offsetof(ssm_human_keypoint, confidence) == 3u * sizeof(double) &&
-                  sizeof(v4q) == 4u * sizeof(double),
-              "the gate reads x, y, z and confidence as one vector");
-#endif
+static_assert(offsetof(ssm_human_keypoint, p) == 0u && sizeof(ssm_vec3) == 3u * sizeof(double) &&
+                  offsetof(ssm_human_keypoint, confidence) == 3u * sizeof(double),
+              "read_person reads x, y, z and confidence as four consecutive doubles");
 inline int64_t over(double v, uint64_t lim_bits) {
     return static_cast<int64_t>(mag_bits(v) > lim_bits);
 }
@@ -614,47 +650,97 @@ uint32_t classify_inputs(const ssm_monitor& m, const ssm_human_input& h, const s
     return f;
 }
 
-// The fast gate over the persons' keypoints (REQ-KER-020): nonzero when some
-// coordinate may be out of range or non-finite, some confidence may lie
-// outside [0, 1], or some valid flag is above 1. Conservative: also flags
-// out-of-range coordinates of invalid slots, which the detailed pass then
-// accepts.
-int64_t gate_human(const ssm_monitor& m, const ssm_human_input& h, uint32_t np, uint64_t lim) {
-#if defined(__AVX2__)
-    // x, y, z and confidence of a keypoint as four bit patterns at once: the
-    // magnitudes (sign cleared, so signed order is numeric order and NaN and
-    // infinity lie above every finite value) against 100 m, 100 m, 100 m
-    // and 1, and the confidence's sign (a negative confidence, -0 included):
-    // the same keypoints as the scalar form below flags.
-    const v4q mag = {kMagBits, kMagBits, kMagBits, kMagBits};
-    const int64_t slim = static_cast<int64_t>(lim);
-    const v4q top = {slim, slim, slim, static_cast<int64_t>(bits_of(1.0))};
-    const v4q sign = {0, 0, 0, INT64_MIN};
-    v4q badv = {};
-    uint32_t bad_valid = 0u;
-    for (uint32_t p = 0; p < np; ++p) {
-        for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
-            const ssm_human_keypoint& k = h.persons[p].kp[i];
-            v4q w;
-            __builtin_memcpy(&w, &k, sizeof w);
-            badv |= ((w & mag) > top) | (w & sign);
-            bad_valid |= static_cast<uint32_t>(k.valid > 1u);
-        }
+// The gate's accumulators over one person (read_person).
+struct Gate {
+    vl bad;          // sign bit set: some value failed
+    vl conf_ok;      // lane-wise: every confidence >= min_confidence so far
+    uint32_t v_or;   // the valid flags ORed (above 1: some flag above 1)
+    uint32_t v_and;  // the valid flags ANDed
+};
+
+// kLanes keypoints k[0..kLanes) into lane group i of h, through the gate g.
+// On bit patterns, immune to floating-point flags: for a magnitude (sign
+// cleared; NaN and infinity above every finite value) and a limit, both
+// below 2^63, lim - mag is negative exactly when mag > lim, so the gate is
+// the sign bit of an OR of such differences: the coordinates against
+// 100 m, the confidence against 1 and its own sign (a negative confidence,
+// -0 included), as over() and the unsigned test bits_of(c) > bits_of(1.0).
+inline void read_group(const ssm_human_keypoint* const* k, uint32_t i, int64_t slim, vd mc,
+                       HumanSoA& h, Gate& g) {
+    const int64_t sone = static_cast<int64_t>(bits_of(1.0));
+    const vl mag = vl{} + kMagBits;
+    for (uint32_t q = 0; q < kLanes; ++q) {
+        g.v_or |= k[q]->valid;
+        g.v_and &= k[q]->valid;
     }
-    return static_cast<int64_t>(bad_valid) | badv[0] | badv[1] | badv[2] | badv[3];
+#if defined(__AVX__)
+    // x, y, z and confidence of four keypoints, transposed.
+    vl w0, w1, w2, w3;
+    __builtin_memcpy(&w0, k[0], sizeof w0);
+    __builtin_memcpy(&w1, k[1], sizeof w1);
+    __builtin_memcpy(&w2, k[2], sizeof w2);
+    __builtin_memcpy(&w3, k[3], sizeof w3);
+    const vl t0 = __builtin_shufflevector(w0, w1, 0, 4, 2, 6);  // x0 x1 z0 z1
+    const vl t1 = __builtin_shufflevector(w0, w1, 1, 5, 3, 7);  // y0 y1 c0 c1
+    const vl t2 = __builtin_shufflevector(w2, w3, 0, 4, 2, 6);
+    const vl t3 = __builtin_shufflevector(w2, w3, 1, 5, 3, 7);
+    const vl x = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+    const vl z = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+    const vl y = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    const vl cf = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
 #else
-    const uint64_t one = bits_of(1.0);
-    int64_t bad = 0;
-    for (uint32_t p = 0; p < np; ++p) {
-        for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
-            const ssm_human_keypoint& k = h.persons[p].kp[i];
-            bad |= over(k.p.x_m, lim) | over(k.p.y_m, lim) | over(k.p.z_m, lim) |
-                   static_cast<int64_t>(bits_of(k.confidence) > one) |
-                   static_cast<int64_t>(k.valid > 1u);
-        }
-    }
-    return bad;
+    // x and y, z and confidence of two keypoints, transposed.
+    vl a0, b0, a1, b1;
+    __builtin_memcpy(&a0, &k[0]->p.x_m, sizeof a0);
+    __builtin_memcpy(&b0, &k[0]->p.z_m, sizeof b0);
+    __builtin_memcpy(&a1, &k[1]->p.x_m, sizeof a1);
+    __builtin_memcpy(&b1, &k[1]->p.z_m, sizeof b1);
+    const vl x = __builtin_shufflevector(a0, a1, 0, 2);
+    const vl y = __builtin_shufflevector(a0, a1, 1, 3);
+    const vl z = __builtin_shufflevector(b0, b1, 0, 2);
+    const vl cf = __builtin_shufflevector(b0, b1, 1, 3);
 #endif
+    g.bad |=
+        ((slim - (x & mag)) | (slim - (y & mag)) | (slim - (z & mag)) | (sone - (cf & mag)) | cf);
+    __builtin_memcpy(h.x + i, &x, sizeof x);
+    __builtin_memcpy(h.y + i, &y, sizeof y);
+    __builtin_memcpy(h.z + i, &z, sizeof z);
+    vd cd;
+    __builtin_memcpy(&cd, &cf, sizeof cd);
+    g.conf_ok &= cd >= mc;
+}
+
+// One person's keypoints, read once: the fast gate (REQ-KER-020), nonzero
+// when some coordinate may be out of range or non-finite, some confidence
+// may lie outside [0, 1], or some valid flag is above 1 (conservative: also
+// flags out-of-range coordinates of invalid slots, which the detailed pass
+// then accepts); the positions into h, the last lane group padded with
+// copies of the last type (see eval_present); and in all_present whether
+// every keypoint is present (REQ-KER-024).
+int64_t read_person(const ssm_monitor& m, const ssm_person& person, uint64_t lim, HumanSoA& h,
+                    bool& all_present) {
+    const uint32_t n = m.cfg.n_human;
+    const int64_t slim = static_cast<int64_t>(lim);
+    const vd mc = vd{} + m.cfg.min_confidence;
+    Gate g{vl{}, vl{} - 1, 0u, 1u};
+    const ssm_human_keypoint* k[kLanes];
+    uint32_t i = 0;
+    for (; i + kLanes <= n; i += kLanes) {  // whole lane groups
+        for (uint32_t q = 0; q < kLanes; ++q) {
+            k[q] = &person.kp[i + q];
+        }
+        read_group(k, i, slim, mc, h, g);
+    }
+    if (i < n) {  // the last group, padded with the last type
+        for (uint32_t q = 0; q < kLanes; ++q) {
+            k[q] = &person.kp[i + q < n ? i + q : n - 1u];
+        }
+        read_group(k, i, slim, mc, h, g);
+    }
+    // A valid flag above 1 is a fault (the gate flags it); with every flag 0
+    // or 1, v_and is 1 exactly when all are 1.
+    all_present = g.v_and == 1u && !anyv(~g.conf_ok);
+    return static_cast<int64_t>(g.v_or > 1u) | static_cast<int64_t>(anyv(g.bad < 0));
 }
 
 // Input checks: returns SSM_FAULT_* bits.
@@ -669,7 +755,7 @@ uint32_t check_inputs(const ssm_monitor& m, const ssm_human_input& h, const ssm_
         f |= SSM_FAULT_INPUT;
     }
     const uint64_t lim = bits_of(SSM_MAX_COORD_M);
-    int64_t bad = gate_human(m, h, np, lim);
+    int64_t bad = 0;
     for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
         bad |= over(r.kp[j].x_m, lim) | over(r.kp[j].y_m, lim) | over(r.kp[j].z_m, lim);
     }
@@ -677,6 +763,35 @@ uint32_t check_inputs(const ssm_monitor& m, const ssm_human_input& h, const ssm_
         f |= classify_inputs(m, h, r, np);
     }
     return f;
+}
+
+// Every person's keypoints through the gate (read_person), and with
+// `evaluate` (the other checks passed: at most SSM_MAX_PERSONS persons, a
+// checked robot) every person's pairs, each person evaluated only after its
+// own gate. The first gate that flags runs the detailed classification of
+// the whole input (REQ-KER-020), so the fault bits are those of checking
+// everything first; a fault ends the evaluation and is returned.
+// Implements: REQ-KER-020
+uint32_t eval_persons(const ssm_monitor& m, const RobotSoA& r, const ssm_human_input& human,
+                      const ssm_robot_input& robot, bool evaluate, Eval& e) {
+    const uint64_t lim = bits_of(SSM_MAX_COORD_M);
+    const uint32_t np = human.n_persons <= SSM_MAX_PERSONS ? human.n_persons : SSM_MAX_PERSONS;
+    bool classified = false;
+    for (uint32_t p = 0; p < np; ++p) {
+        HumanSoA h;
+        bool all_present = false;
+        if (read_person(m, human.persons[p], lim, h, all_present) != 0 && !classified) {
+            classified = true;
+            const uint32_t f = classify_inputs(m, human, robot, np);
+            if (f != 0u) {
+                return f;
+            }
+        }
+        if (evaluate) {
+            eval_person(m, r, human.persons[p], p, human.capture_ns, all_present, h, e);
+        }
+    }
+    return 0u;
 }
 
 // Implements: REQ-KER-073
@@ -796,6 +911,25 @@ double speed_of(uint32_t mode) {
                                    : (mode == SSM_MODE_REDUCED ? SSM_REDUCED_SPEED_FRACTION : 0.0);
 }
 
+// Each robot keypoint's row maxima over the tables (lanes past n_human
+// included: they repeat the last type): the largest S_d (s_d_max_m), and the
+// largest squared value the mode pass compares with, without and with the
+// hysteresis forms (s_cmp_max2, s_cmp_max_hys2; eval_present).
+void row_maxima(ssm_monitor& m) {
+    for (uint32_t j = 0; j < SSM_MAX_ROBOT_KEYPOINTS; ++j) {
+        double mx = m.s_d_m[j][0];
+        double c2 = 0.0, ch2 = 0.0;
+        for (uint32_t i = 0; i < SSM_MAX_HUMAN_TYPES; ++i) {
+            mx = max_of(mx, m.s_d_m[j][i]);
+            c2 = max_of(c2, max_of(m.s_d2[j][i], m.s_d_red2[j][i]));
+            ch2 = max_of(ch2, max_of(m.s_d_hys2[j][i], m.s_d_red_hys2[j][i]));
+        }
+        m.s_d_max_m[j] = mx;
+        m.s_cmp_max2[j] = c2;
+        m.s_cmp_max_hys2[j] = max_of(c2, ch2);
+    }
+}
+
 // Shortest skeleton paths (Floyd-Warshall, 32^3 bounded). -1 = unconnected.
 void skeleton_paths(ssm_monitor& m) {
     for (uint32_t a = 0; a < SSM_MAX_HUMAN_TYPES; ++a) {
@@ -904,13 +1038,7 @@ ssm_status ssm_monitor_init(ssm_monitor* mon, const ssm_config* cfg, ssm_config_
             mon->pair_extra_m[j][i] = j < c.n_robot ? pair_extra(c, ti, j) : 0.0;
         }
     }
-    for (uint32_t j = 0; j < SSM_MAX_ROBOT_KEYPOINTS; ++j) {
-        double mx = mon->s_d_m[j][0];
-        for (uint32_t i = 1; i < SSM_MAX_HUMAN_TYPES; ++i) {
-            mx = mon->s_d_m[j][i] > mx ? mon->s_d_m[j][i] : mx;
-        }
-        mon->s_d_max_m[j] = mx;
-    }
+    row_maxima(*mon);
     skeleton_paths(*mon);
     mon->max_human_age_ns = seconds_to_ns(c.max_human_age_s);
     mon->max_robot_age_ns = seconds_to_ns(c.max_robot_age_s);
@@ -1062,6 +1190,17 @@ void write_pair(const ssm_monitor& m, const Eval& e, const RobotSoA& r,
     out.margin_m = t.distance - thr;
 }
 
+// An evaluation before any pair: every person's modes start at `mode`.
+Eval fresh_eval(uint32_t mode) {
+    Eval e;
+    e.raw = mode;
+    e.relaxed = mode;
+    e.flags = 0u;
+    e.unbounded_person = e.unbounded_human = SSM_NO_INDEX;
+    e.best = Tracker{kFar, 0.0, SSM_NO_INDEX, SSM_NO_INDEX, SSM_NO_INDEX, 0u, false};
+    return e;
+}
+
 // The robot's keypoints, and their velocities when a directed-speed cell
 // gets them (REQ-KER-073), as the passes read them.
 void load_robot(const ssm_monitor& m, const ssm_robot_input& robot, RobotSoA& r) {
@@ -1090,22 +1229,17 @@ void step_impl(ssm_monitor& m, const ssm_human_input& human, const ssm_robot_inp
     faults |= check_velocity(m, robot);
     faults |= extra_faults;
 
-    Eval e;
-    e.raw = SSM_MODE_NORMAL;
-    e.relaxed = SSM_MODE_NORMAL;
-    e.flags = 0u;
-    e.unbounded_person = e.unbounded_human = SSM_NO_INDEX;
-    e.best = Tracker{kFar, 0.0, SSM_NO_INDEX, SSM_NO_INDEX, SSM_NO_INDEX, 0u, false};
+    Eval e = fresh_eval(SSM_MODE_NORMAL);
     RobotSoA r;
     r.has_v = 0u;
-    if (faults == 0u) {
+    const bool evaluate = faults == 0u;
+    if (evaluate) {
         load_robot(m, robot, r);
-        for (uint32_t p = 0; p < human.n_persons; ++p) {
-            eval_person(m, r, human.persons[p], p, human.capture_ns, e);
-        }
-    } else {
-        e.raw = SSM_MODE_STOP;
-        e.relaxed = SSM_MODE_STOP;
+    }
+    faults |= eval_persons(m, r, human, robot, evaluate, e);
+    if (faults != 0u) {  // nothing of a faulty input's evaluation is kept
+        e = fresh_eval(SSM_MODE_STOP);
+        r.has_v = 0u;
     }
 
     if (m.cfg.restart == SSM_RESTART_MANUAL) {

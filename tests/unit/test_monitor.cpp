@@ -931,6 +931,49 @@ TEST(Monitor, InputChecksAtTheirEdges) {
     EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
 }
 
+// Each person passes the gate just before its pairs are evaluated, and the
+// first gate that flags classifies the whole input: the fault bits are those
+// of checking everything first, a later person's fault discards what the
+// earlier ones gave, and a gate that flags after the classification accepted
+// the input (an invalid slot's out-of-range coordinate) changes nothing.
+// Verifies: REQ-KER-020, REQ-KER-008
+TEST(Monitor, GateOfEachPersonBeforeItsPairs) {
+    Fixture f(paper_config('A'));
+    // Person 0 at the end effector (STOP), person 1 with a NaN: a fault,
+    // STOP, and no pair from person 0's evaluation.
+    ssm_human_input h = f.person_with_wrist_at(0.05);
+    place_person(h, 1, kCocoCount, 3, -3, 3);
+    h.persons[1].kp[kCocoCount - 1].p.y_m = kNaN;
+    ssm_decision d = f.step(h);
+    EXPECT_EQ(uint32_t(SSM_FAULT_NONFINITE), d.faults);
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+    EXPECT_EQ(0u, d.has_pair);
+    // Person 0's invalid slot sends the step to the classification, which
+    // also finds person 1's NaN.
+    f.t += kMs;
+    h = f.person_with_wrist_at(2.0);
+    h.persons[0].kp[kNose].valid = 0;
+    h.persons[0].kp[kNose].p.x_m = 500.0;
+    place_person(h, 1, kCocoCount, 3, -3, 3);
+    h.persons[1].kp[2].p.z_m = kNaN;
+    EXPECT_EQ(uint32_t(SSM_FAULT_NONFINITE), f.step(h).faults);
+    // Both persons with such a slot: accepted, both evaluated (person 1's
+    // wrist at 0.3 m of the end effector gives REDUCED and the pair).
+    f.t += kMs;
+    h = f.person_with_wrist_at(2.0);
+    h.persons[0].kp[kNose].valid = 0;
+    h.persons[0].kp[kNose].p.x_m = 500.0;
+    h.n_persons = 2;
+    h.persons[1] = f.person_with_wrist_at(0.3).persons[0];
+    h.persons[1].kp[kNose].valid = 0;
+    h.persons[1].kp[kNose].p.x_m = -500.0;
+    d = f.step(h);
+    EXPECT_EQ(0u, d.faults);
+    EXPECT_EQ(1u, d.has_pair);
+    EXPECT_EQ(1u, d.pair.person);
+    EXPECT_EQ(uint32_t(kRWrist), d.pair.human);
+}
+
 // The time history keeps the latest accepted values: a step with a time
 // fault does not move it, so the clock stays checked against the last good step.
 // Verifies: REQ-KER-021

@@ -47,7 +47,7 @@ extern "C" {
 #define SSM_VERSION_MINOR 1
 #define SSM_VERSION_PATCH 0
 /* Incremented whenever a public struct changes layout or meaning. */
-#define SSM_ABI_VERSION 5u
+#define SSM_ABI_VERSION 6u
 
 /* ------------------------------------------------------------- capacities */
 #define SSM_MAX_HUMAN_TYPES 32u      /* human keypoint types (COCO-18, BODY_25, custom) */
@@ -491,6 +491,12 @@ typedef struct ssm_monitor {
      * smallest-margin pass skips a row whose nearest keypoint is beyond it
      * plus the smallest margin so far (REQ-KER-008). */
     double s_d_max_m[SSM_MAX_ROBOT_KEYPOINTS];
+    /* The largest value of each robot keypoint's row in the squared tables
+     * the mode pass compares with: s_d2 and s_d_red2, and with the
+     * hysteresis forms too (_hys2). A column whose squared distances all lie
+     * above it and above the smallest-margin bound needs no further pass. */
+    double s_cmp_max2[SSM_MAX_ROBOT_KEYPOINTS];
+    double s_cmp_max_hys2[SSM_MAX_ROBOT_KEYPOINTS];
 } ssm_monitor;
 
 /* --------------------------------------------------------------- functions */
