@@ -212,7 +212,7 @@ inline vd column_min(const HumanSoA& h, double rx, double ry, double rz, uint32_
         const vd dx = loadv(h.x + i) - rx;
         const vd dy = loadv(h.y + i) - ry;
         const vd dz = loadv(h.z + i) - rz;
-        const vd d2 = dx * dx + dy * dy + dz * dz;  // as dist2()
+        const vd d2 = dx * dx + dy * dy + dz * dz;  // as dist2(), for the minimum
         lo = d2 < lo ? d2 : lo;
     }
     return lo;

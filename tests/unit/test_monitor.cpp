@@ -483,6 +483,13 @@ TEST(Monitor, FastGateAtEveryFieldBoundary) {
     place_person(h, 0, kCocoCount, 3, 3, 3);
     for (unsigned i = 0; i < kCocoCount; ++i) h.persons[0].kp[i] = {{kNaN, -inf, inf}, kNaN, 1, 0};
     EXPECT_EQ(uint32_t(SSM_FAULT_NONFINITE), f.step(h).faults);
+    // A valid flag of 2 where every other slot of the person is invalid: the
+    // gate's OR of the flags is then 2 itself (3 beside a flag of 1).
+    h = empty_human(f.t += kMs);
+    place_person(h, 0, kCocoCount, 3, 3, 3);
+    for (unsigned i = 0; i < kCocoCount; ++i) h.persons[0].kp[i].valid = 0;
+    h.persons[0].kp[kCocoCount - 1].valid = 2;
+    EXPECT_EQ(uint32_t(SSM_FAULT_INPUT), f.step(h).faults);
 }
 
 // Every operand of the input checks and of the API checks, one at a time.
@@ -567,7 +574,7 @@ TEST(Monitor, SkeletonShortestPathThroughACycle) {
 // stops it although keypoint 31 is far away. (A mutant of the padding count,
 // (n + kLanes - 0) / kLanes * kLanes, wrote past the x row into y[0] and made
 // keypoint 0 look far.)
-// Verifies: REQ-KER-004, REQ-KER-005
+// Verifies: REQ-KER-004, REQ-KER-005, REQ-KER-008
 TEST(Monitor, FullHumanCapacityUsesEveryTypesOwnCoordinates) {
     ssm_config c;
     ssm_config_init(&c);
@@ -587,6 +594,21 @@ TEST(Monitor, FullHumanCapacityUsesEveryTypesOwnCoordinates) {
     EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
     EXPECT_EQ(0u, d.pair.human);
     EXPECT_NEAR(0.05, d.distance_m, 1e-12);
+    // The near keypoint in each lane group in turn, the rest 3 m away: the
+    // fast column test must see it in whichever group it stands (a pass that
+    // read another group's coordinates, h.y - i for h.y + i, found the column
+    // clear on the x86-64-v3 build), and the pair must name it.
+    for (unsigned k = 0; k < SSM_MAX_HUMAN_TYPES; ++k) {
+        h = empty_human(f.t += 10 * kMs);
+        place_person(h, 0, SSM_MAX_HUMAN_TYPES, 3.0, 3.0, 3.0);
+        h.persons[0].kp[k].p = {0.05, 0.0, 0.0};
+        r = robot_at(f.t, 1, 0, 0, 0);
+        d = blank_decision();
+        ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+        EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.raw_mode) << "type " << k;
+        EXPECT_EQ(k, d.pair.human) << "type " << k;
+        EXPECT_NEAR(0.05, d.distance_m, 1e-12) << "type " << k;
+    }
 }
 
 // The same for the robot side: 64 robot keypoints, the last one next to the
