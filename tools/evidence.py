@@ -5,7 +5,8 @@ Collects into OUT: the configuration and its hash, the separation matrices, the
 ISO/TS 15066 term audit, `ssm verify` (compensation coverage included), the
 requirements trace with a verdict per requirement from the tests, properties,
 fuzz targets and proofs that verify it, the test results, kernel coverage
-(gcovr), proof status, static analysis of the kernel (cppcheck, clang-tidy,
+(gcovr), proof status, the committed mutation and online latency runs (STALE
+when they ran other sources than this tree's), static analysis of the kernel (cppcheck, clang-tidy,
 the strict warning set), the allocation-free and stack-usage audits, tool and
 compiler versions, the source commit and the scenario plots; as a
 self-contained report.html and a deterministic index.json (no times, no
@@ -23,7 +24,7 @@ runs the fast kernel tests only and is never PASS. Exit 0 PASS, 1 FAIL,
 2 usage error (no such configuration or build), 3 INCOMPLETE.
 Every input file (configuration, URDF, meshes) is copied into DIR/inputs and
 everything runs on that copy.
-Implements: REQ-EVD-001, REQ-EVD-002, REQ-EVD-003, REQ-PER-008
+Implements: REQ-EVD-001, REQ-EVD-002, REQ-EVD-003, REQ-EVD-006, REQ-PER-008
 """
 import argparse
 import base64
@@ -553,6 +554,7 @@ def collect_proofs(results, proofs_json, index):
         why = results.get("proofs", {}).get("detail", "the proofs test is not in this build")
         index["proofs"] = {"verdict": "NOT RUN", "detail": why, "committed_counts": committed}
     index["mutation"] = mutation_result(os.path.join(ROOT, "tools/mutation/results.json"), ROOT)
+    index["online_latency"] = latency_result(os.path.join(ROOT, "tools/online/latency.json"), ROOT)
 
 
 def mutation_result(path, root):
@@ -571,6 +573,24 @@ def mutation_result(path, root):
                          f"{mut.get('files_sha256') or 'not recorded'}, this tree {now}): rerun tools/mutation/mutate.py")
     return mut
 
+
+
+def latency_result(path, root):
+    """The committed end-to-end latency measurement (tools/online/measure_latency.py), marked STALE
+    (its own verdict kept as verdict_of_run) when the pipeline's sources it ran are not this tree's."""
+    if not os.path.exists(path):
+        return {"verdict": "NOT RUN", "detail": "no latency measurement (tools/online/measure_latency.py)"}
+    rec = json.load(open(path))
+    sys.path.insert(0, os.path.join(ROOT, "tools/online"))
+    import measure_latency  # noqa: E402
+    now = measure_latency.sources_sha256(root)
+    if rec.get("files_sha256") != now:
+        rec["verdict_of_run"] = rec.get("verdict")
+        rec["verdict"] = "STALE"
+        rec["detail"] = ("the run measured other sources of the pipeline than this tree's (SHA-256 "
+                         f"{rec.get('files_sha256') or 'not recorded'}, this tree {now}): rerun "
+                         "tools/online/measure_latency.py")
+    return rec
 
 
 def collect_scenario(a, ssm, config, work, index, failed):

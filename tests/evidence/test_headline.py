@@ -2,14 +2,16 @@
 """The evidence verdict never overstates (REQ-EVD-003): on a synthetic index in
 which everything ran and passed the headline is PASS (so PASS is reachable),
 and each missing piece alone turns it into INCOMPLETE, each failure into FAIL.
-A mutation result of other kernel sources is STALE.
+A mutation result of other kernel sources is STALE, and so is a latency
+measurement of other pipeline sources.
 Also: a URDF cell's bundle copies the URDF and every collision mesh, and the
 copy loads with the same configuration hash.
 And every file that verifies a requirement maps to a ctest entry this build
 registers (a verifying file under a name the map does not know would be NOT
 RUN for ever), unless all its requirements are outside this build's scope.
 Usage: test_headline.py SSM BUILD
-Verifies: REQ-EVD-003, REQ-EVD-005 (a mutation result of other kernel sources is STALE)"""
+Verifies: REQ-EVD-003, REQ-EVD-005 (a mutation result of other kernel sources is STALE), REQ-EVD-006 (so is a
+latency measurement of other pipeline sources)"""
 import copy
 import json
 import os
@@ -154,7 +156,28 @@ try:
         failures.append("no mutation result is not NOT RUN")
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
+
+# The same for the committed latency measurement (REQ-EVD-006): it counts only
+# for the pipeline sources it ran; the report shows its figures either way.
+sys.path.insert(0, os.path.join(ROOT, "tools/online"))
+import measure_latency  # noqa: E402
+tmp = tempfile.mkdtemp(prefix="ssm_latency_")
+try:
+    res = os.path.join(tmp, "latency.json")
+    for name, sha, want in (("today's pipeline", measure_latency.sources_sha256(ROOT), "PASS"),
+                            ("another pipeline", "0" * 64, "STALE"), ("no hash recorded", None, "STALE")):
+        rec = {"verdict": "PASS", "capture_to_applied": {"samples": 10000}}
+        if sha is not None:
+            rec["files_sha256"] = sha
+        json.dump(rec, open(res, "w"))
+        got = evidence.latency_result(res, ROOT)
+        if got["verdict"] != want or (want == "STALE" and got.get("verdict_of_run") != "PASS"):
+            failures.append(f"latency result of {name}: {got.get('verdict')} (want {want})")
+    if evidence.latency_result(os.path.join(tmp, "none.json"), ROOT)["verdict"] != "NOT RUN":
+        failures.append("no latency result is not NOT RUN")
+finally:
+    shutil.rmtree(tmp, ignore_errors=True)
 for f in failures:
     print("FAIL:", f)
-print(f"{14 + 2 - len(failures)} passed, {len(failures)} failed")
+print(f"{14 + 2 + 2 - len(failures)} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)

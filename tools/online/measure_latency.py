@@ -1,0 +1,181 @@
+#!/usr/bin/env python3
+"""Measures the online pipeline's end-to-end latency (issue #20, spec/channel.md
+"Latency budget") and records it for the evidence bundle.
+
+  measure_latency.py [--ssm SSM] [--cell CELL] [--script NAME] [--loops N]
+                     [--budget-from CELL] [--out FILE]
+
+Runs scripts/run_online.sh: `ssm monitor --listen`, `ssm robot` and
+`ssm perceive --source sim` as three processes on UDP 127.0.0.1, SCRIPT played
+LOOPS times at 30 fps (601 frames per loop of the wrist script: 17 loops give
+10,217 frames, about 6 minutes). Run it on a quiet machine: the simulated
+camera's rendering is most of the latency and slows with the load.
+
+From the run's own files it records:
+- capture to decision applied by `ssm robot` (p50 / p99 / max, the robot's
+  --stats), the end-to-end figure;
+- capture to the monitor's step on the frame (from each decision line);
+- frames sent and how many took longer than the frame period, the monitor's
+  steps, the channel faults each receiver counted.
+
+Checks, each named in the record:
+- at least 10,000 samples (fewer: the verdict is INCOMPLETE);
+- the monitor stepped on every frame sent (one decision line per frame);
+- the largest capture-to-applied latency is within the sensing latency that
+  the cell of --budget-from carries in its T_r (separation.iso15066.
+  sensing_latency; default examples/paper/scenario_a_iso15066.json): a longer
+  one means the example's S_p assumes a faster chain than this one (FAIL).
+
+The record (default tools/online/latency.json, written atomically) holds the
+source state and the SHA-256 of the pipeline's sources (kernel/, adapters/,
+apps/, scripts/run_online.sh); the evidence bundle shows it STALE when they
+are not this tree's. Exit status: 0 PASS, 1 FAIL or INCOMPLETE, 2 the run did
+not happen (a message names why).
+Implements: REQ-EVD-006"""
+import argparse
+import hashlib
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import source_state  # noqa: E402
+
+# The sources whose change makes a recorded latency stale.
+SOURCES = ["kernel", "adapters", "apps", "scripts/run_online.sh"]
+MIN_SAMPLES = 10000
+
+
+def sources_sha256(root):
+    """SHA-256 over the tracked files under SOURCES (name and content, in git's order)."""
+    files = subprocess.run(["git", "-C", root, "ls-files", "--"] + SOURCES, capture_output=True, text=True,
+                           check=True).stdout.split()
+    h = hashlib.sha256()
+    for f in files:
+        h.update(f.encode() + b"\0" + open(os.path.join(root, f), "rb").read() + b"\0")
+    return h.hexdigest()
+
+
+def percentiles(xs):
+    """p50 / p99 / max (nearest rank) in ms of samples in ms."""
+    s = sorted(xs)
+    rank = lambda q: s[max(0, math.ceil(q * len(s)) - 1)]
+    return {"p50_ms": round(rank(0.50), 3), "p99_ms": round(rank(0.99), 3), "max_ms": round(s[-1], 3),
+            "samples": len(s)}
+
+
+def budget_ms(cell):
+    try:
+        v = json.load(open(cell))["separation"]["iso15066"]["sensing_latency"]
+    except (OSError, ValueError, KeyError, TypeError) as ex:
+        sys.exit(f"measure_latency: --budget-from {cell}: no separation.iso15066.sensing_latency ({ex})")
+    if not isinstance(v, (int, float)) or isinstance(v, bool) or not 0 < v < 10:
+        sys.exit(f"measure_latency: --budget-from {cell}: separation.iso15066.sensing_latency is {v!r}, "
+                 "not a time in seconds")
+    return 1e3 * v
+
+
+def run_pipeline(a, work):
+    """scripts/run_online.sh into work, with progress every 20 s from the monitor's decision lines."""
+    cmd = [os.path.join(ROOT, "scripts/run_online.sh"), a.ssm, a.cell, a.script, str(a.loops), work]
+    start = time.time()
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    while p.poll() is None:
+        try:
+            p.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            try:
+                n = sum(1 for _ in open(os.path.join(work, "monitor.jsonl")))
+            except OSError:
+                n = 0
+            print(f"measure_latency: {n} frames stepped ({time.time() - start:.0f} s)", flush=True)
+    err = p.stderr.read()
+    if p.returncode != 0:
+        sys.exit(f"measure_latency: scripts/run_online.sh failed ({p.returncode}): {err.strip()[-400:]}; see {work}")
+    return time.time() - start
+
+
+def read_run(work):
+    def load(name):
+        try:
+            return json.load(open(os.path.join(work, name)))
+        except (OSError, ValueError) as ex:
+            sys.exit(f"measure_latency: the run wrote no readable {name} ({ex}); see {work}")
+    robot, perceive = load("robot_stats.json"), load("perceive.json")
+    steps, faults = [], {"human": 0, "robot": 0}
+    for n, line in enumerate(open(os.path.join(work, "monitor.jsonl")), 1):
+        try:
+            d = json.loads(line)
+            steps.append((d["now_ns"] - d["capture_ns"]) * 1e-6)
+            for k in faults:
+                faults[k] += len(d["channel"][k])
+        except (ValueError, KeyError, TypeError) as ex:
+            sys.exit(f"measure_latency: monitor.jsonl line {n} is not a decision line ({ex})")
+    return robot, perceive, steps, faults
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--ssm", default=os.path.join(ROOT, "build/release/apps/ssm/ssm"),
+                    help="the ssm binary (default: the release build's)")
+    ap.add_argument("--cell", default=os.path.join(ROOT, "examples/paper/scenario_a.json"))
+    ap.add_argument("--script", default="wrist")
+    ap.add_argument("--loops", type=int, default=17, help="times the script is played (default 17)")
+    ap.add_argument("--budget-from", default=os.path.join(ROOT, "examples/paper/scenario_a_iso15066.json"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "tools/online/latency.json"))
+    a = ap.parse_args()
+    if not os.access(a.ssm, os.X_OK):
+        sys.exit(f"measure_latency: --ssm {a.ssm} is not an executable (build it: cmake --build build/release)")
+    if a.loops < 1:
+        sys.exit(f"measure_latency: --loops {a.loops}: at least 1")
+    budget = budget_ms(a.budget_from)
+    state, digest = source_state.state(), sources_sha256(ROOT)
+    version = subprocess.run([a.ssm, "--version"], capture_output=True, text=True).stdout.strip().splitlines()
+    work = tempfile.mkdtemp(prefix="ssm_latency_")  # kept when the run fails, for its logs
+    print(f"measure_latency: {a.script} x {a.loops} at 30 fps through three processes ({a.ssm})", flush=True)
+    wall = run_pipeline(a, work)
+    robot, perceive, steps, faults = read_run(work)
+    applied = {k: round(v, 3) if isinstance(v, float) else v for k, v in robot["latency"].items()}
+    if not steps or not applied.get("samples"):
+        sys.exit(f"measure_latency: {len(steps)} monitor steps, {applied.get('samples')} decisions applied by the "
+                 f"robot: no latency to measure; see {work}")
+    shutil.rmtree(work)
+    checks = [
+        {"check": f"at least {MIN_SAMPLES} samples", "value": applied["samples"],
+         "verdict": "PASS" if applied["samples"] >= MIN_SAMPLES else "INCOMPLETE"},
+        {"check": "the monitor stepped on every frame sent", "value": f"{len(steps)} steps, {perceive['frames']} frames",
+         "verdict": "PASS" if len(steps) == perceive["frames"] else "FAIL"},
+        {"check": f"largest capture-to-applied latency within the {budget:g} ms sensing latency of "
+                  f"{os.path.relpath(a.budget_from, ROOT)}", "value": applied["max_ms"],
+         "verdict": "PASS" if applied["max_ms"] <= budget else "FAIL"},
+    ]
+    vs = [c["verdict"] for c in checks]
+    verdict = "FAIL" if "FAIL" in vs else ("INCOMPLETE" if "INCOMPLETE" in vs else "PASS")
+    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown")
+    record = {"tool": "tools/online/measure_latency.py", "source": state, "files": SOURCES, "files_sha256": digest,
+              "ssm_version": version[0] if version else "unknown", "host": {"cpu": cpu, "cores": os.cpu_count()},
+              "cell": os.path.relpath(a.cell, ROOT), "script": a.script, "loops": a.loops,
+              "capture_to_applied": applied, "capture_to_step": percentiles(steps),
+              "frames_sent": perceive["frames"], "frames_late": perceive["late"],
+              "monitor_channel_faults": faults, "robot_decisions": robot["decisions"],
+              "budget_ms": budget, "checks": checks, "verdict": verdict, "wall_s": round(wall)}
+    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
+    with open(a.out + ".tmp", "w") as f:
+        json.dump(record, f, indent=1, sort_keys=True)
+        f.write("\n")
+    os.replace(a.out + ".tmp", a.out)
+    for c in checks:
+        print(f"measure_latency: {c['verdict']}: {c['check']} ({c['value']})")
+    print(f"measure_latency: {verdict}: capture to applied p50 {applied['p50_ms']} / p99 {applied['p99_ms']} / "
+          f"max {applied['max_ms']} ms over {applied['samples']} samples; {a.out}")
+    return 0 if verdict == "PASS" else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
