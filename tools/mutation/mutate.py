@@ -14,8 +14,13 @@ Operators: relational (< <= > >= == !=, each to its neighbours), logical
 (&& ||), arithmetic (+ - * /, binary only), boolean literals, and the integer
 and floating-point constants 0, 1, 2 (to a neighbour). A mutant that does not
 compile is not counted; a mutant is killed when a kernel test fails or times
-out. Mutants listed in tools/mutation/equivalent.json (file, code of the line, column, tokens,
-reason) are reported apart and left out of the score. Writes the score and every
+out. A mutant of a kernel .cpp file whose every object file (each target compiling
+that file, as the tests build it) is byte-identical to the unmutated one is "same object
+code": no test can tell it from the original (typically code the build does not compile,
+such as the AVX branches on the baseline ISA); it is listed apart and left out of the
+score. The copies are checked to recompile identically first; if they do not, the test
+is off and such mutants run as any other. Mutants listed in tools/mutation/equivalent.json
+(file, code of the line, column, tokens, reason) are reported apart and left out of the score. Writes the score and every
 surviving mutant to tools/mutation/results.json (the evidence bundle shows it),
 with the SHA-256 of the mutated files, so that a report can tell a result of
 today's kernel from one of an older kernel.
@@ -207,7 +212,7 @@ def choose(ap, a, allm):
 def prepare(work, src, build, jobs):
     """A copy of the tracked tree, configured and built as scripts/test.sh builds it (ASan and UBSan,
     which also catch a loop bound mutated past an array), whose unmutated tests must pass.
-    Returns True, or False (the log printed)."""
+    Returns the baseline objects (baseline_objects), or None (the log printed)."""
     shutil.rmtree(src, ignore_errors=True)
     shutil.rmtree(build, ignore_errors=True)
     files = subprocess.run(["git", "-C", ROOT, "ls-files"], capture_output=True, text=True, check=True).stdout.split()
@@ -218,27 +223,75 @@ def prepare(work, src, build, jobs):
     rc, log = sh(["cmake", "-S", src, "-B", build] + BUILD_FLAGS, work)
     if rc != 0:
         print(log[-2000:])
-        return False
+        return None
     rc, log = sh(["cmake", "--build", build, "-j", str(jobs), "--target"] + TESTS, work)
     if rc != 0:
         print(log[-2000:])
-        return False
+        return None
     rc, log = sh(["ctest", "--test-dir", build, "-R", "^(" + "|".join(TESTS) + ")$", "-j", str(jobs)], work, 900)
     if rc != 0:
         print("mutate: the unmutated kernel fails its tests:\n" + log[-2000:])
-        return False
-    return True
+        return None
+    return baseline_objects(src, build)
 
 
-def run_one(m, src, build, equiv):
+def objects_of(build, rel_path):
+    """{object path relative to build: SHA-256} of every object file compiled from the kernel
+    source rel_path (one per target that compiles it); {} for a header."""
+    if not rel_path.endswith(".cpp"):
+        return {}
+    name = os.path.basename(rel_path) + ".o"
+    out = {}
+    for d, _, files in os.walk(os.path.join(build, "kernel")):
+        if name in files and os.path.basename(d) == "src":
+            p = os.path.join(d, name)
+            out[os.path.relpath(p, build)] = hashlib.sha256(open(p, "rb").read()).hexdigest()
+    return out
+
+
+def rebuilt_objects(build, base):
+    """The objects of base rebuilt from the source as it is now: their hashes, or None when one fails."""
+    rc, _ = sh(["cmake", "--build", build, "-j", "1", "--target"] + sorted(base), os.path.dirname(build), 600)
+    if rc != 0:
+        return None
+    return {o: hashlib.sha256(open(os.path.join(build, o), "rb").read()).hexdigest() for o in base}
+
+
+def baseline_objects(src, build):
+    """{kernel .cpp: its objects' hashes} of the unmutated copy, when recompiling a file unchanged
+    gives the same bytes (checked on each file: rewritten, so rebuilt); {} when it does not."""
+    base = {}
+    for f in FILES:
+        objs = objects_of(build, f)
+        if not objs:
+            continue
+        path = os.path.join(src, f)
+        text = open(path).read()
+        open(path, "w").write(text)  # a new mtime: the objects are rebuilt
+        if rebuilt_objects(build, objs) != objs:
+            print(f"mutate: {f} does not recompile to the same object code: the same-object test is off", flush=True)
+            return {}
+        base[f] = objs
+    return base
+
+
+def run_one(m, src, build, equiv, base):
     """Applies one mutant, builds and runs the kernel tests one by one until one fails, restores
-    the file: 'killed', 'equivalent' (a listed one that survives), 'SURVIVED' or 'does not compile'."""
+    the file: 'killed', 'equivalent' (a listed one that survives), 'SURVIVED', 'does not compile'
+    or 'same object code' (every object of the mutated file as base has it: untestable)."""
     path = os.path.join(src, m["file"])
     orig = open(path).read()
     assert orig[m["pos"]:m["pos"] + len(m["old"])] == m["old"]
     open(path, "w").write(orig[:m["pos"]] + m["new"] + orig[m["pos"] + len(m["old"]):])
     first = FIRST.get(m["file"], ORDER[0])
     try:
+        objs = base.get(m["file"])
+        if objs:
+            now = rebuilt_objects(build, objs)
+            if now is None:
+                return "does not compile", None
+            if now == objs:
+                return "same object code", None
         for test in [first] + [t for t in ORDER if t != first]:
             rc, _ = sh(["cmake", "--build", build, "-j", "1", "--target", test], os.path.dirname(build), 600)
             if rc != 0:  # the kernel, or a white-box test including a mutated internal.hpp
@@ -261,12 +314,14 @@ def sources_sha256(root):
 
 
 def write_result(a, state, allm, chosen, outcome):
-    killed, survived, failed_build, equivalent = (outcome[k] for k in ("killed", "SURVIVED", "does not compile", "equivalent"))
+    killed, survived, failed_build, equivalent, same = (outcome[k] for k in ("killed", "SURVIVED", "does not compile",
+                                                                            "equivalent", "same object code"))
     compiled = len(killed) + len(survived)
     score = len(killed) / compiled if compiled else 0.0
     result = {"tool": "tools/mutation/mutate.py", "source": state, "mutants_total": len(allm),
               "sample": a.sample, "seed": a.seed, "rerun_of": a.rerun, "since": a.since, "run": len(chosen),
-              "not_compiling": len(failed_build),
+              "not_compiling": len(failed_build), "same_object_code": len(same),
+              "same_object_mutants": [{k: m[k] for k in ("file", "line", "mutation")} for m in same],
               "compiled": compiled, "killed": len(killed), "equivalent": len(equivalent), "score": score,
               # A sample never passes: the target is on every mutant.
               "verdict": ("PASS" if score >= 0.95 else "FAIL") if len(chosen) == len(allm) else "INCOMPLETE", "target": 0.95,
@@ -279,7 +334,7 @@ def write_result(a, state, allm, chosen, outcome):
         f.write("\n")
     os.replace(a.out + ".tmp", a.out)
     print(f"mutate: score {score:.1%} ({len(killed)} killed of {compiled} compiled; {len(survived)} survived, "
-          f"{len(equivalent)} equivalent, {len(failed_build)} did not compile); {a.out}")
+          f"{len(equivalent)} equivalent, {len(same)} same object code, {len(failed_build)} did not compile); {a.out}")
     return score
 
 
@@ -306,8 +361,9 @@ def main():
           "the kernel tests once in each", flush=True)
     os.makedirs(work, exist_ok=True)
     with concurrent.futures.ThreadPoolExecutor(jobs) as ex:
-        if not all(ex.map(lambda d: prepare(work, d[0], d[1], max(1, a.jobs // jobs)), dirs)):
-            return 2
+        bases = list(ex.map(lambda d: prepare(work, d[0], d[1], max(1, a.jobs // jobs)), dirs))
+    if any(b is None for b in bases):
+        return 2
     if sources_sha256(dirs[0][0]) != a.files_sha256:
         print("mutate: the kernel sources changed while they were copied; run again", flush=True)
         return 2
@@ -319,7 +375,7 @@ def main():
     def work_on(w):
         src, build = dirs[w]
         for m in share[w]:
-            verdict, reason = run_one(m, src, build, equiv)
+            verdict, reason = run_one(m, src, build, equiv, bases[w])
             verdicts[m["id"]] = (verdict, reason)
             n, el = len(verdicts), time.time() - start
             print(f"mutate: {n}/{len(chosen)} {m['file']}:{m['line']} {m['old']} -> {m['new']}: {verdict} "
@@ -328,7 +384,7 @@ def main():
     with concurrent.futures.ThreadPoolExecutor(jobs) as ex:
         list(ex.map(work_on, range(jobs)))  # re-raises a worker's error
     a.wall_s = time.time() - start
-    outcome = {"killed": [], "SURVIVED": [], "does not compile": [], "equivalent": []}
+    outcome = {"killed": [], "SURVIVED": [], "does not compile": [], "equivalent": [], "same object code": []}
     for m in chosen:
         verdict, reason = verdicts[m["id"]]
         outcome[verdict].append(dict(m, reason=reason) if verdict == "equivalent" else m)
