@@ -557,40 +557,35 @@ def collect_proofs(results, proofs_json, index):
     index["online_latency"] = latency_result(os.path.join(ROOT, "tools/online/latency.json"), ROOT)
 
 
-def mutation_result(path, root):
-    """The committed mutation run, marked STALE (its own verdict kept as verdict_of_run) when the
-    kernel files it mutated are not those of this tree: a score says nothing about code it never saw."""
+def committed_result(path, now, ran, tool, none):
+    """A committed run's record (path), marked STALE (its own verdict kept as verdict_of_run)
+    when the SHA-256 of the sources it ran is not `now`, this tree's; NOT RUN without one."""
     if not os.path.exists(path):
-        return {"verdict": "NOT RUN", "detail": "no mutation run"}
-    mut = json.load(open(path))
-    sys.path.insert(0, os.path.join(ROOT, "tools/mutation"))
-    import mutate  # noqa: E402
-    now = mutate.sources_sha256(root)
-    if mut.get("files_sha256") != now:
-        mut["verdict_of_run"] = mut.get("verdict")
-        mut["verdict"] = "STALE"
-        mut["detail"] = ("the run mutated other kernel sources than this tree's (SHA-256 "
-                         f"{mut.get('files_sha256') or 'not recorded'}, this tree {now}): rerun tools/mutation/mutate.py")
-    return mut
-
-
-
-def latency_result(path, root):
-    """The committed end-to-end latency measurement (tools/online/measure_latency.py), marked STALE
-    (its own verdict kept as verdict_of_run) when the pipeline's sources it ran are not this tree's."""
-    if not os.path.exists(path):
-        return {"verdict": "NOT RUN", "detail": "no latency measurement (tools/online/measure_latency.py)"}
+        return {"verdict": "NOT RUN", "detail": none}
     rec = json.load(open(path))
-    sys.path.insert(0, os.path.join(ROOT, "tools/online"))
-    import measure_latency  # noqa: E402
-    now = measure_latency.sources_sha256(root)
     if rec.get("files_sha256") != now:
         rec["verdict_of_run"] = rec.get("verdict")
         rec["verdict"] = "STALE"
-        rec["detail"] = ("the run measured other sources of the pipeline than this tree's (SHA-256 "
-                         f"{rec.get('files_sha256') or 'not recorded'}, this tree {now}): rerun "
-                         "tools/online/measure_latency.py")
+        rec["detail"] = (f"the run {ran} than this tree's (SHA-256 {rec.get('files_sha256') or 'not recorded'}, "
+                         f"this tree {now}): rerun {tool}")
     return rec
+
+
+def mutation_result(path, root):
+    """The committed mutation run: a score says nothing about kernel code it never saw."""
+    sys.path.insert(0, os.path.join(ROOT, "tools/mutation"))
+    import mutate  # noqa: E402
+    return committed_result(path, mutate.sources_sha256(root), "mutated other kernel sources",
+                            "tools/mutation/mutate.py", "no mutation run")
+
+
+def latency_result(path, root):
+    """The committed end-to-end latency measurement, of the pipeline's sources it ran."""
+    sys.path.insert(0, os.path.join(ROOT, "tools/online"))
+    import measure_latency  # noqa: E402
+    return committed_result(path, measure_latency.sources_sha256(root), "measured other sources of the pipeline",
+                            "tools/online/measure_latency.py",
+                            "no latency measurement (tools/online/measure_latency.py)")
 
 
 def collect_scenario(a, ssm, config, work, index, failed):

@@ -136,47 +136,38 @@ try:
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 
-# A mutation result counts only for the kernel it mutated: one recorded for
-# other kernel sources (or recording none) is STALE, its own verdict kept apart.
+# A committed result counts only for the sources it ran: one recorded for other
+# sources (or recording none) is STALE, its own verdict kept apart; none is NOT
+# RUN. The mutation run (REQ-EVD-005) of the kernel, the latency measurement
+# (REQ-EVD-006) of the pipeline.
 sys.path.insert(0, os.path.join(ROOT, "tools/mutation"))
-import mutate  # noqa: E402
-tmp = tempfile.mkdtemp(prefix="ssm_mutation_")
-try:
-    res = os.path.join(tmp, "results.json")
-    for name, sha, want in (("today's kernel", mutate.sources_sha256(ROOT), "PASS"), ("another kernel", "0" * 64, "STALE"),
-                            ("no hash recorded", None, "STALE")):
-        rec = {"verdict": "PASS", "score": 1.0}
-        if sha is not None:
-            rec["files_sha256"] = sha
-        json.dump(rec, open(res, "w"))
-        got = evidence.mutation_result(res, ROOT)
-        if got["verdict"] != want or (want == "STALE" and got.get("verdict_of_run") != "PASS"):
-            failures.append(f"mutation result of {name}: {got.get('verdict')} (want {want})")
-    if evidence.mutation_result(os.path.join(tmp, "none.json"), ROOT)["verdict"] != "NOT RUN":
-        failures.append("no mutation result is not NOT RUN")
-finally:
-    shutil.rmtree(tmp, ignore_errors=True)
-
-# The same for the committed latency measurement (REQ-EVD-006): it counts only
-# for the pipeline sources it ran; the report shows its figures either way.
 sys.path.insert(0, os.path.join(ROOT, "tools/online"))
 import measure_latency  # noqa: E402
-tmp = tempfile.mkdtemp(prefix="ssm_latency_")
-try:
-    res = os.path.join(tmp, "latency.json")
-    for name, sha, want in (("today's pipeline", measure_latency.sources_sha256(ROOT), "PASS"),
-                            ("another pipeline", "0" * 64, "STALE"), ("no hash recorded", None, "STALE")):
-        rec = {"verdict": "PASS", "capture_to_applied": {"samples": 10000}}
-        if sha is not None:
-            rec["files_sha256"] = sha
-        json.dump(rec, open(res, "w"))
-        got = evidence.latency_result(res, ROOT)
-        if got["verdict"] != want or (want == "STALE" and got.get("verdict_of_run") != "PASS"):
-            failures.append(f"latency result of {name}: {got.get('verdict')} (want {want})")
-    if evidence.latency_result(os.path.join(tmp, "none.json"), ROOT)["verdict"] != "NOT RUN":
-        failures.append("no latency result is not NOT RUN")
-finally:
-    shutil.rmtree(tmp, ignore_errors=True)
+import mutate  # noqa: E402
+
+
+def check_staleness(what, result_of, sha_now, rec):
+    tmp = tempfile.mkdtemp(prefix="ssm_committed_")
+    try:
+        res = os.path.join(tmp, "results.json")
+        for name, sha, want in (("today's sources", sha_now, "PASS"), ("other sources", "0" * 64, "STALE"),
+                                ("no hash recorded", None, "STALE")):
+            r = dict(rec, verdict="PASS")
+            if sha is not None:
+                r["files_sha256"] = sha
+            json.dump(r, open(res, "w"))
+            got = result_of(res, ROOT)
+            if got["verdict"] != want or (want == "STALE" and got.get("verdict_of_run") != "PASS"):
+                failures.append(f"{what} result of {name}: {got.get('verdict')} (want {want})")
+        if result_of(os.path.join(tmp, "none.json"), ROOT)["verdict"] != "NOT RUN":
+            failures.append(f"no {what} result is not NOT RUN")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+check_staleness("mutation", evidence.mutation_result, mutate.sources_sha256(ROOT), {"score": 1.0})
+check_staleness("latency", evidence.latency_result, measure_latency.sources_sha256(ROOT),
+                {"capture_to_applied": {"samples": 10000}})
 for f in failures:
     print("FAIL:", f)
 print(f"{14 + 2 + 2 - len(failures)} passed, {len(failures)} failed")
