@@ -65,25 +65,25 @@ TEST(Crc32c, TheTableIsTheCastagnoliPolynomialAndTheCheckValueHolds) {
 }
 
 TEST(ChannelConfig, EachBadFieldIsNamed) {
-    struct Case { const char* what; void (*mutate)(ssm_channel_config&); ssm_field field; ssm_reason reason; };
+    struct Case { const char* what; void (*mutate)(ssm_channel_config&); ssm_field field; ssm_reason reason; double value; };
     const Case cases[] = {
-        {"kind 0", [](ssm_channel_config& c) { c.kind = 0; }, SSM_FIELD_CHANNEL_KIND, SSM_REASON_BAD_ENUM},
-        {"kind 4", [](ssm_channel_config& c) { c.kind = 4; }, SSM_FIELD_CHANNEL_KIND, SSM_REASON_BAD_ENUM},
-        {"source 0", [](ssm_channel_config& c) { c.source_id = 0; }, SSM_FIELD_CHANNEL_SOURCE, SSM_REASON_NOT_POSITIVE},
-        {"dest 0", [](ssm_channel_config& c) { c.dest_id = 0; }, SSM_FIELD_CHANNEL_DESTINATION, SSM_REASON_NOT_POSITIVE},
-        {"dest = source", [](ssm_channel_config& c) { c.dest_id = c.source_id; }, SSM_FIELD_CHANNEL_DESTINATION, SSM_REASON_DUPLICATE},
-        {"no types", [](ssm_channel_config& c) { c.n_items = 0; }, SSM_FIELD_CHANNEL_N_ITEMS, SSM_REASON_ZERO_COUNT},
-        {"33 types", [](ssm_channel_config& c) { c.n_items = 33; }, SSM_FIELD_CHANNEL_N_ITEMS, SSM_REASON_OVER_CAPACITY},
-        {"17 joints", [](ssm_channel_config& c) { c.kind = SSM_MSG_JOINTS; c.n_items = 17; }, SSM_FIELD_CHANNEL_N_ITEMS, SSM_REASON_OVER_CAPACITY},
-        {"decision items", [](ssm_channel_config& c) { c.kind = SSM_MSG_DECISION; }, SSM_FIELD_CHANNEL_N_ITEMS, SSM_REASON_NOT_ZERO},
-        {"reserved", [](ssm_channel_config& c) { c.reserved = 1; }, SSM_FIELD_CHANNEL_STRUCT_SIZE, SSM_REASON_NOT_ZERO},
-        {"delay 0", [](ssm_channel_config& c) { c.max_delay_ns = 0; }, SSM_FIELD_CHANNEL_MAX_DELAY, SSM_REASON_NOT_POSITIVE},
-        {"delay 10 s + 1", [](ssm_channel_config& c) { c.max_delay_ns = 10000000001; }, SSM_FIELD_CHANNEL_MAX_DELAY, SSM_REASON_TOO_LARGE},
-        {"timeout -1", [](ssm_channel_config& c) { c.timeout_ns = -1; }, SSM_FIELD_CHANNEL_TIMEOUT, SSM_REASON_NOT_POSITIVE},
-        {"timeout 11 s", [](ssm_channel_config& c) { c.timeout_ns = 11000000000; }, SSM_FIELD_CHANNEL_TIMEOUT, SSM_REASON_TOO_LARGE},
-        {"hold on frames", [](ssm_channel_config& c) { c.hold_ns = 1; }, SSM_FIELD_CHANNEL_HOLD, SSM_REASON_NOT_ZERO},
-        {"hold -1", [](ssm_channel_config& c) { c.kind = SSM_MSG_DECISION; c.n_items = 0; c.hold_ns = -1; }, SSM_FIELD_CHANNEL_HOLD, SSM_REASON_NEGATIVE},
-        {"hold 61 s", [](ssm_channel_config& c) { c.kind = SSM_MSG_DECISION; c.n_items = 0; c.hold_ns = 61000000000; }, SSM_FIELD_CHANNEL_HOLD, SSM_REASON_TOO_LARGE},
+        {"kind 0", [](ssm_channel_config& c) { c.kind = 0; }, SSM_FIELD_CHANNEL_KIND, SSM_REASON_BAD_ENUM, 0},
+        {"kind 4", [](ssm_channel_config& c) { c.kind = 4; }, SSM_FIELD_CHANNEL_KIND, SSM_REASON_BAD_ENUM, 4},
+        {"source 0", [](ssm_channel_config& c) { c.source_id = 0; }, SSM_FIELD_CHANNEL_SOURCE, SSM_REASON_NOT_POSITIVE, 0},
+        {"dest 0", [](ssm_channel_config& c) { c.dest_id = 0; }, SSM_FIELD_CHANNEL_DESTINATION, SSM_REASON_NOT_POSITIVE, 0},
+        {"dest = source", [](ssm_channel_config& c) { c.dest_id = c.source_id; }, SSM_FIELD_CHANNEL_DESTINATION, SSM_REASON_DUPLICATE, 10},
+        {"no types", [](ssm_channel_config& c) { c.n_items = 0; }, SSM_FIELD_CHANNEL_N_ITEMS, SSM_REASON_ZERO_COUNT, 0},
+        {"33 types", [](ssm_channel_config& c) { c.n_items = 33; }, SSM_FIELD_CHANNEL_N_ITEMS, SSM_REASON_OVER_CAPACITY, 33},
+        {"17 joints", [](ssm_channel_config& c) { c.kind = SSM_MSG_JOINTS; c.n_items = 17; }, SSM_FIELD_CHANNEL_N_ITEMS, SSM_REASON_OVER_CAPACITY, 17},
+        {"decision items", [](ssm_channel_config& c) { c.kind = SSM_MSG_DECISION; }, SSM_FIELD_CHANNEL_N_ITEMS, SSM_REASON_NOT_ZERO, 18},
+        {"reserved", [](ssm_channel_config& c) { c.reserved = 1; }, SSM_FIELD_CHANNEL_STRUCT_SIZE, SSM_REASON_NOT_ZERO, 1},
+        {"delay 0", [](ssm_channel_config& c) { c.max_delay_ns = 0; }, SSM_FIELD_CHANNEL_MAX_DELAY, SSM_REASON_NOT_POSITIVE, 0},
+        {"delay 10 s + 1", [](ssm_channel_config& c) { c.max_delay_ns = 10000000001; }, SSM_FIELD_CHANNEL_MAX_DELAY, SSM_REASON_TOO_LARGE, 10000000001.0},
+        {"timeout -1", [](ssm_channel_config& c) { c.timeout_ns = -1; }, SSM_FIELD_CHANNEL_TIMEOUT, SSM_REASON_NOT_POSITIVE, -1},
+        {"timeout 11 s", [](ssm_channel_config& c) { c.timeout_ns = 11000000000; }, SSM_FIELD_CHANNEL_TIMEOUT, SSM_REASON_TOO_LARGE, 11e9},
+        {"hold on frames", [](ssm_channel_config& c) { c.hold_ns = 1; }, SSM_FIELD_CHANNEL_HOLD, SSM_REASON_NOT_ZERO, 1},
+        {"hold -1", [](ssm_channel_config& c) { c.kind = SSM_MSG_DECISION; c.n_items = 0; c.hold_ns = -1; }, SSM_FIELD_CHANNEL_HOLD, SSM_REASON_NEGATIVE, -1},
+        {"hold 61 s", [](ssm_channel_config& c) { c.kind = SSM_MSG_DECISION; c.n_items = 0; c.hold_ns = 61000000000; }, SSM_FIELD_CHANNEL_HOLD, SSM_REASON_TOO_LARGE, 61e9},
     };
     for (const Case& k : cases) {
         ssm_channel_config c = human_cfg();
@@ -94,6 +94,7 @@ TEST(ChannelConfig, EachBadFieldIsNamed) {
         EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_channel_rx_init(&rx, &c, 0, &e)) << k.what;
         EXPECT_EQ(static_cast<uint32_t>(k.field), e.field) << k.what;
         EXPECT_EQ(static_cast<uint32_t>(k.reason), e.reason) << k.what;
+        EXPECT_EQ(k.value, e.value) << k.what;  // the offending value itself
         EXPECT_STRNE("?", ssm_field_name(e.field)) << k.what;
         ssm_channel_tx tx;
         EXPECT_EQ(SSM_ERR_INVALID_CONFIG, ssm_channel_tx_init(&tx, &c, nullptr)) << k.what;
@@ -106,6 +107,9 @@ TEST(ChannelConfig, EachBadFieldIsNamed) {
     c.max_delay_ns = c.timeout_ns = 10000000000;
     c.hold_ns = 60000000000;
     ssm_channel_rx rx;
+    EXPECT_EQ(SSM_OK, ssm_channel_rx_init(&rx, &c, 0, nullptr));
+    c.max_delay_ns = c.timeout_ns = 1;  // and the smallest ones: 1 ns, and no hold
+    c.hold_ns = 0;
     EXPECT_EQ(SSM_OK, ssm_channel_rx_init(&rx, &c, 0, nullptr));
     EXPECT_EQ(10e9, ssm_field_max(SSM_FIELD_CHANNEL_MAX_DELAY));
     EXPECT_EQ(10e9, ssm_field_max(SSM_FIELD_CHANNEL_TIMEOUT));
