@@ -77,15 +77,18 @@ inline bool init_one_joint_cell(ssm_monitor& mon, uint32_t restart, double hold_
     return ssm_monitor_set_chain(&mon, &ch, nullptr) == SSM_OK;
 }
 
+// The senders' buffers start dirty: a byte the encoder leaves unwritten shows
+// (a reserved field is then nonzero, a value wrong).
+constexpr uint8_t kDirt = 0xA5;
 inline std::vector<uint8_t> encode_human(ssm_channel_tx& tx, const ssm_human_input& h, int64_t send_ns) {
-    std::vector<uint8_t> b(SSM_MSG_MAX_BYTES);
+    std::vector<uint8_t> b(SSM_MSG_MAX_BYTES, kDirt);
     size_t n = 0;
     EXPECT_EQ(SSM_OK, ssm_channel_send_human(&tx, &h, send_ns, b.data(), b.size(), &n));
     b.resize(n);
     return b;
 }
 inline std::vector<uint8_t> encode_joints(ssm_channel_tx& tx, const ssm_joint_input& j, int64_t send_ns) {
-    std::vector<uint8_t> b(SSM_MSG_MAX_BYTES);
+    std::vector<uint8_t> b(SSM_MSG_MAX_BYTES, kDirt);
     size_t n = 0;
     EXPECT_EQ(SSM_OK, ssm_channel_send_joints(&tx, &j, send_ns, b.data(), b.size(), &n));
     b.resize(n);

@@ -28,7 +28,7 @@ std::vector<uint8_t> send_joints(ssm_channel_tx& tx, const ssm_joint_input& j, i
     return encode_joints(tx, j, send_ns);
 }
 std::vector<uint8_t> send_decision(ssm_channel_tx& tx, const ssm_decision& d, int64_t capture_ns, int64_t send_ns) {
-    std::vector<uint8_t> b(SSM_MSG_MAX_BYTES);
+    std::vector<uint8_t> b(SSM_MSG_MAX_BYTES, ssm_test::kDirt);
     size_t n = 0;
     EXPECT_EQ(SSM_OK, ssm_channel_send_decision(&tx, &d, capture_ns, send_ns, b.data(), b.size(), &n));
     b.resize(n);
@@ -180,6 +180,16 @@ TEST_F(Fixture, AFrameArrivesBitForBitWithItsHeader) {
     EXPECT_EQ(2u, tx.next_seq);
 }
 
+TEST_F(Fixture, AnEmptyFrameArrives) {  // nobody in view is a frame too
+    ssm_human_input h = person_at(1.0, 5 * kMs);
+    h.n_persons = 0;
+    const std::vector<uint8_t> m = send_human(tx, h, 6 * kMs);
+    ASSERT_EQ(SSM_MSG_HEADER_BYTES + 8u + 4u, m.size());
+    EXPECT_EQ(SSM_CHAN_OK, receive(rx, m, 10 * kMs));
+    EXPECT_EQ(0u, rx.last.human.n_persons);
+    EXPECT_EQ(h.capture_ns, rx.last.human.capture_ns);
+}
+
 TEST_F(Fixture, EveryWayAMessageCanGoWrongHasItsNamedFault) {
     const ssm_human_input h = person_at(1.0, 0);
     const std::vector<uint8_t> good = send_human(tx, h, 1 * kMs);
@@ -201,6 +211,7 @@ TEST_F(Fixture, EveryWayAMessageCanGoWrongHasItsNamedFault) {
         {"type count", [](std::vector<uint8_t>& m) { m[52] = 17; reseal(m); }, SSM_CHAN_WRONG_LENGTH},
         {"person count", [](std::vector<uint8_t>& m) { m[48] = 2; reseal(m); }, SSM_CHAN_WRONG_LENGTH},
         {"9 persons", [](std::vector<uint8_t>& m) { m[48] = 9; reseal(m); }, SSM_CHAN_WRONG_LENGTH},
+        {"persons counted in an empty frame", [](std::vector<uint8_t>& m) { m.resize(SSM_MSG_HEADER_BYTES + 8 + 4); m[40] = 8; m[41] = 0; m[48] = 5; reseal(m); }, SSM_CHAN_WRONG_LENGTH},
         {"person reserved", [](std::vector<uint8_t>& m) { m[60] = 1; reseal(m); }, SSM_CHAN_CORRUPT},
         {"keypoint reserved", [](std::vector<uint8_t>& m) { m[64 + 36] = 1; reseal(m); }, SSM_CHAN_CORRUPT},
         {"captured after sent", [](std::vector<uint8_t>& m) { m[24 + 3] = 0x10; reseal(m); }, SSM_CHAN_STALE},
@@ -600,7 +611,7 @@ TEST(ChannelDecision, TheRobotAppliesOnlyFreshCheckedDecisionsAfterTheHold) {
     normal.mode = normal.raw_mode = SSM_MODE_NORMAL;
     normal.speed_fraction = 1.0;
     normal.has_pair = 1;
-    normal.pair = ssm_pair_ref{0, 4, 2, 0};
+    normal.pair = ssm_pair_ref{3, 4, 2, 0};  // every field nonzero: each must be encoded
     normal.distance_m = 2.5;
     normal.threshold_m = 0.4;
     normal.margin_m = 2.1;
