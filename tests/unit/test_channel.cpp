@@ -316,6 +316,47 @@ TEST_F(Fixture, SilenceTimesOutAndKeepsTimingOutUntilAMessageComes) {
     EXPECT_EQ(1u << SSM_CHAN_TIMEOUT, f);
 }
 
+TEST(ChannelSend, ABufferOfExactlyTheMessagesSizeIsEnough) {
+    // Heap buffers of exactly the message's size: the sanitizers see a byte
+    // written past the end.
+    const ssm_channel_config hc = human_cfg(), jc = joints_cfg(), dc = decision_cfg();
+    ssm_channel_tx ht, jt, dt;
+    ASSERT_EQ(SSM_OK, ssm_channel_tx_init(&ht, &hc, nullptr));
+    ASSERT_EQ(SSM_OK, ssm_channel_tx_init(&jt, &jc, nullptr));
+    ASSERT_EQ(SSM_OK, ssm_channel_tx_init(&dt, &dc, nullptr));
+    const ssm_human_input h = person_at(1.0, 0);
+    const ssm_joint_input j = joints_at(0.1, 0);
+    ssm_decision d;
+    ssm_decision_init(&d);
+    size_t n = 0;
+    std::vector<uint8_t> hb(52 + 8 + 8 + 18 * 40, kDirt), jb(52 + 16, kDirt), db(52 + 72, kDirt);
+    EXPECT_EQ(SSM_OK, ssm_channel_send_human(&ht, &h, 0, hb.data(), hb.size(), &n));
+    EXPECT_EQ(hb.size(), n);
+    EXPECT_EQ(SSM_OK, ssm_channel_send_joints(&jt, &j, 0, jb.data(), jb.size(), &n));
+    EXPECT_EQ(jb.size(), n);
+    EXPECT_EQ(SSM_OK, ssm_channel_send_decision(&dt, &d, 0, 0, db.data(), db.size(), &n));
+    EXPECT_EQ(db.size(), n);
+    // And each is received.
+    ssm_channel_rx hr, jr, dr;
+    ASSERT_EQ(SSM_OK, ssm_channel_rx_init(&hr, &hc, 0, nullptr));
+    ASSERT_EQ(SSM_OK, ssm_channel_rx_init(&jr, &jc, 0, nullptr));
+    ASSERT_EQ(SSM_OK, ssm_channel_rx_init(&dr, &dc, 0, nullptr));
+    EXPECT_EQ(SSM_CHAN_OK, receive(hr, hb, 1));
+    EXPECT_EQ(SSM_CHAN_OK, receive(jr, jb, 1));
+    EXPECT_EQ(SSM_CHAN_OK, receive(dr, db, 1));
+    // A receiver that is no receiver yields a fault, never none (fail safe).
+    ssm_channel_rx bad = hr;
+    bad.struct_size = 0;
+    uint32_t f = 0;
+    EXPECT_EQ(SSM_ERR_STRUCT_SIZE, ssm_channel_take_faults(&bad, 1, &f));
+    EXPECT_EQ(1u << SSM_CHAN_TIMEOUT, f);
+    bad = hr;
+    bad.magic = 0;
+    f = 0;
+    EXPECT_EQ(SSM_ERR_NOT_INITIALIZED, ssm_channel_take_faults(&bad, 1, &f));
+    EXPECT_EQ(1u << SSM_CHAN_TIMEOUT, f);
+}
+
 TEST_F(Fixture, SendAndReceiveMisuseIsRefused) {
     ssm_human_input h = person_at(1.0, 0);
     uint8_t buf[SSM_MSG_MAX_BYTES];

@@ -170,6 +170,14 @@ TEST(Monitor, RangeAndInputFaults) {
     r.kp[1].z_m = kNaN;
     ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &out));
     EXPECT_TRUE(out.faults & SSM_FAULT_NONFINITE);
+    // A robot out of range runs the detailed classification: it reads the
+    // given persons only, not the slots past n_persons (a NaN there is no
+    // fault of this input).
+    r.kp[1].z_m = -101;
+    h.persons[1].kp[0].p.x_m = kNaN;
+    h.persons[1].kp[0].valid = 1;
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &out));
+    EXPECT_EQ(uint32_t(SSM_FAULT_RANGE), out.faults);
 }
 
 // Verifies: REQ-KER-021
