@@ -333,7 +333,7 @@ def write_result(a, state, allm, chosen, outcome):
         json.dump(result, f, indent=1, sort_keys=True)
         f.write("\n")
     os.replace(a.out + ".tmp", a.out)
-    print(f"mutate: score {score:.1%} ({len(killed)} killed of {compiled} compiled; {len(survived)} survived, "
+    print(f"mutate: score {score:.1%} ({len(killed)} killed of {compiled} counted; {len(survived)} survived, "
           f"{len(equivalent)} equivalent, {len(same)} same object code, {len(failed_build)} did not compile); {a.out}")
     return score
 
