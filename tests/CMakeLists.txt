@@ -114,6 +114,10 @@ if(SSM_BUILD_ADAPTERS)
   add_test(NAME test_channel_faults
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_channel_faults.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json 10000)
+  # Real-time checks (each fault answered within half the 200 ms deadline):
+  # alone, so that another test's load cannot stall the monitor (a clean-clone
+  # run beside test_sim_ground_truth once answered in 100.7 ms).
+  set_tests_properties(test_channel_faults PROPERTIES RUN_SERIAL TRUE)
   add_test(NAME test_online
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_online.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_CURRENT_BINARY_DIR}/online)
