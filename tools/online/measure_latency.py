@@ -52,6 +52,25 @@ SOURCES = ["kernel", "adapters", "apps", "scripts/run_online.sh"]
 MIN_SAMPLES = 10000
 
 
+def die(msg):
+    """The run did not happen: the message on standard error, exit status 2 (as documented)."""
+    print(msg, file=sys.stderr)
+    sys.exit(2)
+
+
+def no_duplicates(pairs):
+    """json object_pairs_hook: a key given twice is refused, not silently the last one."""
+    keys = [k for k, _ in pairs]
+    dup = next((k for k in keys if keys.count(k) > 1), None)
+    if dup is not None:
+        raise ValueError(f"duplicate key {dup!r}")
+    return dict(pairs)
+
+
+def load_json(path):
+    return json.load(open(path), object_pairs_hook=no_duplicates)
+
+
 def sources_sha256(root):
     """SHA-256 over the tracked files under SOURCES (name and content, in git's order)."""
     files = subprocess.run(["git", "-C", root, "ls-files", "--"] + SOURCES, capture_output=True, text=True,
@@ -72,11 +91,11 @@ def percentiles(xs):
 
 def budget_ms(cell):
     try:
-        v = json.load(open(cell))["separation"]["iso15066"]["sensing_latency"]
+        v = load_json(cell)["separation"]["iso15066"]["sensing_latency"]
     except (OSError, ValueError, KeyError, TypeError) as ex:
-        sys.exit(f"measure_latency: --budget-from {cell}: no separation.iso15066.sensing_latency ({ex})")
+        die(f"measure_latency: --budget-from {cell}: no separation.iso15066.sensing_latency ({ex})")
     if not isinstance(v, (int, float)) or isinstance(v, bool) or not 0 < v < 10:
-        sys.exit(f"measure_latency: --budget-from {cell}: separation.iso15066.sensing_latency is {v!r}, "
+        die(f"measure_latency: --budget-from {cell}: separation.iso15066.sensing_latency is {v!r}, "
                  "not a time in seconds")
     return 1e3 * v
 
@@ -97,26 +116,26 @@ def run_pipeline(a, work):
             print(f"measure_latency: {n} frames stepped ({time.time() - start:.0f} s)", flush=True)
     err = p.stderr.read()
     if p.returncode != 0:
-        sys.exit(f"measure_latency: scripts/run_online.sh failed ({p.returncode}): {err.strip()[-400:]}; see {work}")
+        die(f"measure_latency: scripts/run_online.sh failed ({p.returncode}): {err.strip()[-400:]}; see {work}")
     return time.time() - start
 
 
 def read_run(work):
     def load(name):
         try:
-            return json.load(open(os.path.join(work, name)))
+            return load_json(os.path.join(work, name))
         except (OSError, ValueError) as ex:
-            sys.exit(f"measure_latency: the run wrote no readable {name} ({ex}); see {work}")
+            die(f"measure_latency: the run wrote no readable {name} ({ex}); see {work}")
     robot, perceive = load("robot_stats.json"), load("perceive.json")
     steps, faults = [], {"human": 0, "robot": 0}
     for n, line in enumerate(open(os.path.join(work, "monitor.jsonl")), 1):
         try:
-            d = json.loads(line)
+            d = json.loads(line, object_pairs_hook=no_duplicates)
             steps.append((d["now_ns"] - d["capture_ns"]) * 1e-6)
             for k in faults:
                 faults[k] += len(d["channel"][k])
         except (ValueError, KeyError, TypeError) as ex:
-            sys.exit(f"measure_latency: monitor.jsonl line {n} is not a decision line ({ex})")
+            die(f"measure_latency: monitor.jsonl line {n} is not a decision line ({ex})")
     return robot, perceive, steps, faults
 
 
@@ -131,9 +150,9 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "tools/online/latency.json"))
     a = ap.parse_args()
     if not os.access(a.ssm, os.X_OK):
-        sys.exit(f"measure_latency: --ssm {a.ssm} is not an executable (build it: cmake --build build/release)")
+        die(f"measure_latency: --ssm {a.ssm} is not an executable (build it: cmake --build build/release)")
     if a.loops < 1:
-        sys.exit(f"measure_latency: --loops {a.loops}: at least 1")
+        die(f"measure_latency: --loops {a.loops}: at least 1")
     budget = budget_ms(a.budget_from)
     state, digest = source_state.state(), sources_sha256(ROOT)
     version = subprocess.run([a.ssm, "--version"], capture_output=True, text=True).stdout.strip().splitlines()
@@ -143,7 +162,7 @@ def main():
     robot, perceive, steps, faults = read_run(work)
     applied = {k: round(v, 3) if isinstance(v, float) else v for k, v in robot["latency"].items()}
     if not steps or not applied.get("samples"):
-        sys.exit(f"measure_latency: {len(steps)} monitor steps, {applied.get('samples')} decisions applied by the "
+        die(f"measure_latency: {len(steps)} monitor steps, {applied.get('samples')} decisions applied by the "
                  f"robot: no latency to measure; see {work}")
     shutil.rmtree(work)
     checks = [
