@@ -20,6 +20,7 @@
           the same for the speed table's formula in the configuration adapter
           (iso15066.cpp) against its ranges (iso15066.hpp).
   margin  decision.g with a smaller margin must not be provable.
+  filter  proofs/coq/Filter.v with a slack of 2^-40 must not be accepted.
   --self-test plants a mutant for each static refusal and requires it.
 
 Fails on any failure, and when the proved/total counts differ from
@@ -43,7 +44,8 @@ ALLOWED_AXIOMS = {"ClassicalDedekindReals.sig_not_dec", "ClassicalDedekindReals.
                   "FunctionalExtensionality.functional_extensionality_dep", "Classical_Prop.classic"}
 MAIN_THEOREMS = ["separation_guaranteed", "skeleton_bound_sound", "reach_bound_sound", "two_bounds_sound",
                  "mode_monotone", "equality_is_violation", "table_entry_sound", "table_entry_sound_iso13855",
-                 "direction_sound", "velocity_check_sound", "fallback_sound"]
+                 "direction_sound", "velocity_check_sound", "fallback_sound", "filter_sound",
+                 "filter_sound_present"]
 problems = []
 
 
@@ -413,6 +415,27 @@ NEEDLES = [
     ("kernel/src/monitor.cpp", "if (m.cfg.directed_speed == 1u && !(v2 <= m.dir_v2)) {"),
     ("kernel/src/monitor.cpp", "if (r.has_v == 0u || h.own[i] == 0u) {"),
     ("kernel/src/config.cpp", "if (!c.failed && cfg->speed_v_r_m_s < SSM_MIN_ROBOT_SPEED_M_S) {"),
+    # The exact passes' filter (REQ-KER-008): the expressions proofs/coq/Filter.v
+    # models (filter_sound, filter_sound_present), verbatim, and its ranges.
+    ("kernel/src/monitor.cpp", "constexpr double kSlack = 0x1p-20;"),
+    ("kernel/src/monitor.cpp", "constexpr double kLeast = 0x1p-19;"),
+    ("kernel/src/monitor.cpp", "inline bool may_beat(double d2, double bb) { return bb < kLeast || d2 < bb * bb; }"),
+    ("kernel/src/monitor.cpp", "const double bb = ((m.s_d_m[j][i] + h.ext[i]) + t.margin) + kSlack;"),
+    ("kernel/src/monitor.cpp", "if (!may_beat(d2, bb)) {"),
+    ("kernel/src/monitor.cpp", "double d = __builtin_sqrt(d2) - h.ext[i];"),
+    ("kernel/src/monitor.cpp", "const double ab = ((m.s_d_m[j][i] + h.aext[i]) + t.margin) + kSlack;"),
+    ("kernel/src/monitor.cpp", "if (!may_beat(a2, ab)) {"),
+    ("kernel/src/monitor.cpp", "const double da = __builtin_sqrt(a2) - h.aext[i];"),
+    ("kernel/src/monitor.cpp", "consider(t, d - m.s_d_m[j][i], d, p, i, j, reach);"),
+    ("kernel/src/monitor.cpp", "const vd bb = (s + t.margin) + kSlack;"),
+    ("kernel/src/monitor.cpp", "const bool small = !(t.margin + kSlack >= kLeast);"),
+    ("kernel/src/monitor.cpp", "const uint32_t bits = small ? kAllLanes : lane_bits(d2 < bb * bb);  // may_beat"),
+    ("kernel/src/monitor.cpp", "const vd margin = d - s;"),
+    ("kernel/src/monitor.cpp", "const double bound = (m.s_d_max_m[j] + e.best.margin) + kSlack;"),
+    ("kernel/src/monitor.cpp", "const double b2 = bound < kLeast ? kFar * kFar : bound * bound;"),
+    ("proofs/coq/Filter.v", "0 <= S <= Sx -> Sx <= 64 -> 0 <= ext <= 256 -> -512 <= t <= 2097152 ->"),
+    ("proofs/coq/Filter.v", "Definition slack : R := / 1048576."),
+    ("proofs/coq/Filter.v", "Definition least : R := / 524288."),
     # The ranges Directed.v assumes, as Coq text, against ssm.h's constants.
     ("proofs/coq/Directed.v", "/ 1024 <= vr <= 10 -> 0 <= phi <= 1 ->"),
     ("proofs/coq/Directed.v", "Rabs vx <= 100 -> Rabs vy <= 100 -> Rabs vz <= 100 ->"),
@@ -680,6 +703,22 @@ def check_margin(work):
     return {"mutants": 1, "mutants_killed": 0 if r.returncode == 0 else 1}
 
 
+def check_filter_slack(work):
+    """Filter.v with a slack of 2^-40 must not be accepted (the slack is
+    needed: it must exceed the rounding errors). Runs after check_coq, which
+    leaves Directed.vo in work."""
+    v = open(os.path.join(ROOT, "proofs/coq/Filter.v")).read()
+    mutant = v.replace("/ 1048576", "/ 1099511627776")
+    if mutant == v:
+        problems.append("coq Filter.v: no slack of / 1048576 to plant a smaller one")
+        return {"mutants": 1, "mutants_killed": 0}
+    open(os.path.join(work, "FilterSmallSlack.v"), "w").write(mutant)
+    r = run(["coqc", "-R", ".", "SSM", "FilterSmallSlack.v"], cwd=work)
+    if r.returncode == 0:
+        problems.append("coq: Filter.v is still proved with a slack of 2^-40 (the proof does not depend on it)")
+    return {"mutants": 1, "mutants_killed": 0 if r.returncode == 0 else 1}
+
+
 # Planted faults that the static checks must refuse (--self-test): (name,
 # file, old, new, a word the refusal must contain).
 STATIC_MUTANTS = [
@@ -768,7 +807,7 @@ def main():
     os.makedirs(work, exist_ok=True)
     results = {}
     for tool, fn in (("static", lambda w: check_static(ROOT)), ("gappa", check_gappa), ("margin", check_margin),
-                     ("coq", check_coq), ("spin", check_spin)):
+                     ("coq", check_coq), ("filter", check_filter_slack), ("spin", check_spin)):
         print(f"proofs: checking {tool} ...", flush=True)
         results[tool] = fn(work)
         print(f"proofs: {tool}: {json.dumps(results[tool], sort_keys=True)}", flush=True)

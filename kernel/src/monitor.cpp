@@ -8,6 +8,16 @@ namespace {
 
 constexpr double kFar = 1.0e6;  // larger than any distance in range (m)
 
+// The exact passes' filter (REQ-KER-008, proofs/coq/Filter.v): a pair of
+// threshold S <= Sx and path ext is skipped only when
+// bb = fl(fl(fl(Sx + ext) + t) + kSlack) >= kLeast and fl(bb * bb) <= d2;
+// then its margin fl(fl(fl(sqrt(d2)) - ext) - S) >= t (filter_sound), so it
+// cannot replace a tracker whose margin is t. Every other pair is admitted
+// (its square root is taken and it is considered).
+constexpr double kSlack = 0x1p-20;
+constexpr double kLeast = 0x1p-19;
+inline bool may_beat(double d2, double bb) { return bb < kLeast || d2 < bb * bb; }
+
 inline uint32_t mode_min(uint32_t a, uint32_t b) { return a < b ? a : b; }
 inline uint32_t level_of(bool stop, bool red) {
     return stop ? SSM_MODE_STOP : (red ? SSM_MODE_REDUCED : SSM_MODE_NORMAL);
@@ -97,10 +107,11 @@ inline void consider(Tracker& t, double margin, double d, uint32_t p, uint32_t i
 }
 
 // Exact pass over one robot keypoint's column with square roots, on the
-// column's squared distances d2c (as dist2()); runs only when some pair of
-// the column may beat the current smallest margin. With a second bound the
-// pair's distance is the larger of the two lower bounds (both hold), so both
-// must be able to beat it.
+// column's squared distances d2c (as dist2()); a pair's square root is taken
+// only when the filter (may_beat) admits it. With a second bound the pair's
+// distance is the larger of the two lower bounds (both hold), so a pair the
+// filter skips for either bound has a margin >= t.margin (filter_sound, and
+// the margin of the larger distance is never smaller).
 void track_column(const ssm_monitor& m, const HumanSoA& h, const double* d2c, double rx, double ry,
                   double rz, uint32_t p, uint32_t j, Tracker& t) {
     for (uint32_t i = 0; i < m.cfg.n_human; ++i) {
@@ -108,16 +119,16 @@ void track_column(const ssm_monitor& m, const HumanSoA& h, const double* d2c, do
             continue;
         }
         const double d2 = d2c[i];
-        const double b = (m.s_d_m[j][i] + h.ext[i]) + t.margin;
-        if (!(d2 < b * b)) {  // cannot beat the current smallest margin
+        const double bb = ((m.s_d_m[j][i] + h.ext[i]) + t.margin) + kSlack;
+        if (!may_beat(d2, bb)) {  // cannot beat the current smallest margin
             continue;
         }
         double d = __builtin_sqrt(d2) - h.ext[i];
         bool reach = false;
         if (h.alt[i] != 0u) {
             const double a2 = dist2_alt(h, i, rx, ry, rz);
-            const double ab = (m.s_d_m[j][i] + h.aext[i]) + t.margin;
-            if (!(a2 < ab * ab)) {
+            const double ab = ((m.s_d_m[j][i] + h.aext[i]) + t.margin) + kSlack;
+            if (!may_beat(a2, ab)) {
                 continue;
             }
             const double da = __builtin_sqrt(a2) - h.aext[i];
@@ -141,20 +152,23 @@ inline vd loadv(const double* p) {
     __builtin_memcpy(&v, p, sizeof v);
     return v;
 }
-// True when some lane of a comparison mask is set (one movemask on x86).
-inline bool anyv(vl m) {
+// The lanes of a comparison mask as bits, lane k in bit k (one movemask on
+// x86), and whether some lane is set.
+inline uint32_t lane_bits(vl m) {
 #if defined(__AVX__)
-    return __builtin_ia32_movmskpd256(reinterpret_cast<vd>(m)) != 0;
+    return static_cast<uint32_t>(__builtin_ia32_movmskpd256(reinterpret_cast<vd>(m)));
 #elif defined(__SSE2__)
-    return __builtin_ia32_movmskpd(reinterpret_cast<vd>(m)) != 0;
+    return static_cast<uint32_t>(__builtin_ia32_movmskpd(reinterpret_cast<vd>(m)));
 #else
-    int64_t a = 0;
+    uint32_t a = 0u;
     for (uint32_t k = 0; k < kLanes; ++k) {
-        a |= m[k];
+        a |= static_cast<uint32_t>(m[k] != 0) << k;
     }
-    return a != 0;
+    return a;
 #endif
 }
+inline bool anyv(vl m) { return lane_bits(m) != 0u; }
+constexpr uint32_t kAllLanes = (1u << kLanes) - 1u;
 // Lane-wise square root: correctly rounded (IEEE), as __builtin_sqrt.
 inline vd sqrtv(vd v) {
 #if defined(__AVX__)
@@ -173,31 +187,37 @@ static_assert(SSM_MAX_HUMAN_TYPES % kLanes == 0u, "human capacity must be a mult
 
 // track_column for a person with every keypoint present (ext 0, no second
 // bound), on the mode pass's squared distances (recomputed here, the same
-// expression), a lane group at a time:
-// the group's square roots and margins are computed lane-wise (the same
-// IEEE operations as track_column's, so the same bits) when some lane passes
-// the filter with the margin at the group's start; then each lane, in
-// order, passes track_column's own filter with the margin as it is by then
-// (never larger, so no lane it admits was left out) before it is
-// considered. The result is track_column's.
+// expression), a lane group at a time: the filter (may_beat, lane-wise, with
+// the margin t0 at the group's start; filter_sound_present) admits the
+// lanes whose margin may be below t0; when it admits some, the group's
+// square roots and margins are computed lane-wise (the same IEEE operations
+// as track_column's, so the same bits) and each admitted lane is considered
+// in order. A lane it skips has a margin >= t0 >= the margin by then, so it
+// could not replace the tracker: the result is the smallest margin of the
+// column, the first of bit-identical ones (REQ-KER-008).
 void track_present(const ssm_monitor& m, const HumanSoA& h, double rx, double ry, double rz,
                    uint32_t nh, uint32_t p, uint32_t j, Tracker& t) {
     const double* td = m.s_d_m[j];
+    const uint32_t n = m.cfg.n_human;
     for (uint32_t i = 0; i < nh; i += kLanes) {
         const vd dx = loadv(h.x + i) - rx;
         const vd dy = loadv(h.y + i) - ry;
         const vd dz = loadv(h.z + i) - rz;
         const vd d2 = dx * dx + dy * dy + dz * dz;  // the mode pass's squared distances
         const vd s = loadv(td + i);
-        const vd b = s + t.margin;
-        if (!anyv(d2 < b * b)) {
+        const vd bb = (s + t.margin) + kSlack;
+        // Every lane's bb >= kLeast when fl(t0 + kSlack) >= kLeast (S_d >= 0,
+        // monotone rounding), so may_beat is d2 < bb * bb; otherwise every
+        // lane is admitted.
+        const bool small = !(t.margin + kSlack >= kLeast);
+        const uint32_t bits = small ? kAllLanes : lane_bits(d2 < bb * bb);  // may_beat
+        if (bits == 0u) {
             continue;
         }
         const vd d = sqrtv(d2);
         const vd margin = d - s;
-        for (uint32_t k = 0; k < kLanes && i + k < m.cfg.n_human; ++k) {
-            const double bk = td[i + k] + t.margin;
-            if (d2[k] < bk * bk) {
+        for (uint32_t k = 0; k < kLanes && i + k < n; ++k) {
+            if (((bits >> k) & 1u) != 0u) {
                 consider(t, margin[k], d[k], p, i + k, j, false);
             }
         }
@@ -258,24 +278,23 @@ void eval_column(const ssm_monitor& m, const HumanSoA& h, double rx, double ry, 
 // caller passes false when the mode is NORMAL or the hysteresis margin is 0
 // (then relaxed equals raw).
 //
-// The exact pass (track_present) runs for a column only when its nearest
-// keypoint is nearer than B = fl(S_max + mb) (S_max: the column's largest
-// S_d, s_d_max_m; mb: the smallest margin so far), squared: fl(B * B). This
-// skips no column where the exact pass would change the tracker. Its
-// filters admit a pair when d2 < fl(b * b), b = fl(S_d + t) with t <= mb
-// (the margin only decreases), so b <= B by monotone rounding; if b >= 0
-// then fl(b * b) <= fl(B * B) and the nearest keypoint passes; if b < 0
-// then S_d + t < 0 and the pair's margin fl(sqrt(d2) - S_d) >= -S_d > t, so
-// it changes nothing. (Lanes past n_human repeat the last type, so the
-// nearest keypoint is a real one.)
+// The exact pass (track_present) runs for a column only when the filter
+// admits its nearest keypoint with the column's largest S_d (s_d_max_m) in
+// place of each pair's: B = fl(fl(S_max + mb) + kSlack) (mb: the smallest
+// margin so far), b2 = fl(B * B), or b2 = kFar * kFar (above every squared
+// distance, so every column runs) when B < kLeast. A column whose smallest
+// squared distance lo >= b2 has no pair whose margin may be below mb
+// (filter_sound_present with Sx = S_max, every S_d of the column <= S_max),
+// so skipping it changes nothing. (Lanes past n_human repeat the last type,
+// so lo is a real keypoint's.)
 //
 // Most columns need less than eval_column (the same results, less work):
-// when fl(B * B) exceeds the column's largest
+// when b2 exceeds the column's largest
 // squared table value (s_cmp_max2, s_cmp_max_hys2 with kRelaxed), the
-// column's smallest squared distance lo decides first. If lo >= fl(B * B),
+// column's smallest squared distance lo decides first. If lo >= b2,
 // every squared distance lies above every threshold it would be compared
 // with (no violation) and eval_column's own bound test fails: nothing to
-// do. If the largest table value < lo < fl(B * B), there is no violation
+// do. If the largest table value < lo < b2, there is no violation
 // either and only the exact pass runs, as eval_column would run it. The
 // common column (a person clear of it) so costs one comparison per lane
 // group instead of two or four.
@@ -286,8 +305,8 @@ void eval_present(const ssm_monitor& m, const RobotSoA& r, const HumanSoA& h, ui
     const double* cmax = kRelaxed ? m.s_cmp_max_hys2 : m.s_cmp_max2;
     for (uint32_t j = 0; j < m.cfg.n_robot; ++j) {
         const double rx = r.x[j], ry = r.y[j], rz = r.z[j];
-        const double bound = m.s_d_max_m[j] + e.best.margin;
-        const double b2 = bound * bound;
+        const double bound = (m.s_d_max_m[j] + e.best.margin) + kSlack;
+        const double b2 = bound < kLeast ? kFar * kFar : bound * bound;
         // See above: with b2 > cmax[j], lo decides first.
         if (b2 > cmax[j]) {
             const vd lo = column_min(h, rx, ry, rz, nh);

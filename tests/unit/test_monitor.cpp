@@ -736,6 +736,50 @@ TEST(Monitor, ExactTieNamesTheFirstPair) {
     EXPECT_EQ(0u, d.pair.robot);
 }
 
+// The smallest margin within an ulp (REQ-KER-008): type 0 (S_d 0.3) at the
+// next double above 0.3 has margin 2^-54; type 1 (S_d 1.5) at exactly 1.5 has
+// margin 0, after it in pass order. A filter b = fl(S_d + t) squared would
+// skip type 1: fl(1.5 + 2^-54) = 1.5 and fl(1.5^2) = d^2 exactly (the
+// kernel's filter before Filter.v named type 0). Every pair the filter skips
+// must have a margin >= t, so type 1 is named, on both paths (with type 2
+// missing, bounded 0.25 m from type 0 with S_d 0: margin 0.05, the general
+// path).
+// Verifies: REQ-KER-008
+TEST(Monitor, TheSmallestMarginIsNamedWhenItIsAnUlpBelowAnother) {
+    const double x0 = std::nextafter(0.3, 1.0);
+    ASSERT_EQ(0x1p-54, x0 - 0.3);
+    ASSERT_EQ(1.5, 1.5 + 0x1p-54);
+    for (const bool general : {false, true}) {
+        ssm_config c;
+        ssm_config_init(&c);
+        c.n_human = 3;
+        c.n_robot = 1;
+        c.s_p_m = 0.0;
+        c.s_p_red_m = 0.5;
+        c.h_s_m[0] = 0.3;
+        c.h_s_m[1] = 1.5;
+        c.h_s_m[2] = 0.0;
+        c.n_limbs = 1;
+        c.limbs[0] = {2, 0, 0.25};
+        c.restart = SSM_RESTART_AUTOMATIC;
+        Fixture f(c);
+        ssm_human_input h = empty_human(f.t += 10 * kMs);
+        h.n_persons = 1;
+        h.persons[0].kp[0] = {{x0, 0.0, 0.0}, 0.9, 1, 0};
+        h.persons[0].kp[1] = {{1.5, 0.0, 0.0}, 0.9, 1, 0};
+        h.persons[0].kp[2] = {{9.0, 0.0, 0.0}, 0.9, general ? 0u : 1u, 0};
+        ssm_robot_input r = robot_at(f.t, 1, 0, 0, 0);
+        ssm_decision d = blank_decision();
+        ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+        EXPECT_EQ(general ? uint32_t(SSM_FLAG_MISSING_BOUNDED) : 0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+        EXPECT_EQ(uint32_t(SSM_MODE_STOP), d.mode);
+        ASSERT_EQ(1u, d.has_pair);
+        EXPECT_EQ(1u, d.pair.human) << (general ? "general path" : "all present");
+        EXPECT_EQ(0.0, d.margin_m);
+        EXPECT_EQ(1.5, d.distance_m);
+    }
+}
+
 // Exact equality at the squared thresholds of the data path (REQ-KER-005):
 // with S_d_red = 1.0 exactly, the stored squared threshold is 1 + 2^-30
 // (REQ-KER-032's margin), and x = 1 + 2^-31 has fl(x * x) = 1 + 2^-30
