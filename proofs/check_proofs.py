@@ -25,7 +25,8 @@
 
 Fails on any failure, and when the proved/total counts differ from
 proofs/results.json (--update rewrites it). Verifies: INV-02, INV-03, INV-04,
-INV-09, INV-10, INV-11, INV-12, INV-13, REQ-KER-032, REQ-KER-024, REQ-KER-072
+INV-09, INV-10, INV-11, INV-12, INV-13, REQ-KER-032, REQ-KER-024, REQ-KER-072,
+REQ-KER-008 (Filter.v)
 Implements: REQ-PRF-001 (the static refusals)
 Usage: check_proofs.py [--update] [--work DIR]"""
 import argparse
