@@ -780,6 +780,45 @@ TEST(Monitor, TheSmallestMarginIsNamedWhenItIsAnUlpBelowAnother) {
     }
 }
 
+// The filters' slack matters (REQ-KER-008): the smallest margin, 1e-7 m below
+// the first column's, is in the second column, 2 m away (both columns' only
+// near pair is type 0, S_d 0.5). A column test or lane filter that took
+// 2^-20 off instead of adding it, or squared the bound wrongly, would skip
+// that column and name robot keypoint 0; so would a filter that skipped every
+// column 1 m or more away. With type 1 missing (bounded 0.1 m from type 0,
+// S_d 0, margin 1.9) the general path's filter is held to the same.
+// Verifies: REQ-KER-008
+TEST(Monitor, TheSmallestMarginInALaterColumnOneTenthOfAMicronBelow) {
+    for (const bool general : {false, true}) {
+        ssm_config c;
+        ssm_config_init(&c);
+        c.n_human = 2;
+        c.n_robot = 2;
+        c.s_p_m = 0.0;
+        c.s_p_red_m = 0.5;
+        c.h_s_m[0] = 0.5;
+        c.n_limbs = 1;
+        c.limbs[0] = {1, 0, 0.1};
+        c.restart = SSM_RESTART_AUTOMATIC;
+        Fixture f(c);
+        ssm_human_input h = empty_human(f.t += 10 * kMs);
+        h.n_persons = 1;
+        h.persons[0].kp[0] = {{2.0, 0.0, 0.0}, 0.9, 1, 0};
+        h.persons[0].kp[1] = {{9.0, 0.0, 0.0}, 0.9, general ? 0u : 1u, 0};
+        ssm_robot_input r = robot_at(f.t, 2, 0, 0, 0);
+        r.kp[1] = {1e-7, 0.0, 0.0};
+        ssm_decision d = blank_decision();
+        ASSERT_EQ(SSM_OK, ssm_monitor_step(f.mon.get(), &h, &r, f.t, &d));
+        EXPECT_EQ(general ? uint32_t(SSM_FLAG_MISSING_BOUNDED) : 0u, d.flags & SSM_FLAG_MISSING_BOUNDED);
+        EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), d.mode);
+        ASSERT_EQ(1u, d.has_pair) << (general ? "general path" : "all present");
+        EXPECT_EQ(0u, d.pair.human);
+        EXPECT_EQ(1u, d.pair.robot) << (general ? "general path" : "all present");
+        const double dx = 2.0 - 1e-7;
+        EXPECT_EQ(std::sqrt(dx * dx), d.distance_m);
+    }
+}
+
 // Exact equality at the squared thresholds of the data path (REQ-KER-005):
 // with S_d_red = 1.0 exactly, the stored squared threshold is 1 + 2^-30
 // (REQ-KER-032's margin), and x = 1 + 2^-31 has fl(x * x) = 1 + 2^-30
