@@ -18,7 +18,7 @@
    skeleton path, at most 31 * SSM_MAX_LIMB_M = 93, or a reach bound's
    extent), t in [-512, 2^21] (a margin of coordinates within 100 m, or the
    tracker's start, 10^6).
-   Verifies: REQ-KER-008
+   (REQ-KER-008's proof citation is in proofs/check_proofs.py, the test that runs this file.)
    SPDX-License-Identifier: Apache-2.0 *)
 Require Import Reals Lra Psatz.
 From Flocq Require Import Core.
