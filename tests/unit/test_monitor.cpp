@@ -736,6 +736,23 @@ TEST(Monitor, ExactTieNamesTheFirstPair) {
     EXPECT_EQ(0u, d.pair.robot);
 }
 
+// A cell for the smallest-margin tests below: n_human types, n_robot keypoints,
+// S_p 0 (S_d is h_s), S_p_red 0.5, one limb, automatic restart.
+namespace {
+ssm_config margin_cell(uint32_t n_human, uint32_t n_robot, ssm_limb limb) {
+    ssm_config c;
+    ssm_config_init(&c);
+    c.n_human = n_human;
+    c.n_robot = n_robot;
+    c.s_p_m = 0.0;
+    c.s_p_red_m = 0.5;
+    c.n_limbs = 1;
+    c.limbs[0] = limb;
+    c.restart = SSM_RESTART_AUTOMATIC;
+    return c;
+}
+}  // namespace
+
 // The smallest margin within an ulp (REQ-KER-008): type 0 (S_d 0.3) at the
 // next double above 0.3 has margin 2^-54; type 1 (S_d 1.5) at exactly 1.5 has
 // margin 0, after it in pass order. A filter b = fl(S_d + t) squared would
@@ -750,18 +767,10 @@ TEST(Monitor, TheSmallestMarginIsNamedWhenItIsAnUlpBelowAnother) {
     ASSERT_EQ(0x1p-54, x0 - 0.3);
     ASSERT_EQ(1.5, 1.5 + 0x1p-54);
     for (const bool general : {false, true}) {
-        ssm_config c;
-        ssm_config_init(&c);
-        c.n_human = 3;
-        c.n_robot = 1;
-        c.s_p_m = 0.0;
-        c.s_p_red_m = 0.5;
+        ssm_config c = margin_cell(3, 1, {2, 0, 0.25});
         c.h_s_m[0] = 0.3;
         c.h_s_m[1] = 1.5;
         c.h_s_m[2] = 0.0;
-        c.n_limbs = 1;
-        c.limbs[0] = {2, 0, 0.25};
-        c.restart = SSM_RESTART_AUTOMATIC;
         Fixture f(c);
         ssm_human_input h = empty_human(f.t += 10 * kMs);
         h.n_persons = 1;
@@ -790,16 +799,8 @@ TEST(Monitor, TheSmallestMarginIsNamedWhenItIsAnUlpBelowAnother) {
 // Verifies: REQ-KER-008
 TEST(Monitor, TheSmallestMarginInALaterColumnOneTenthOfAMicronBelow) {
     for (const bool general : {false, true}) {
-        ssm_config c;
-        ssm_config_init(&c);
-        c.n_human = 2;
-        c.n_robot = 2;
-        c.s_p_m = 0.0;
-        c.s_p_red_m = 0.5;
+        ssm_config c = margin_cell(2, 2, {1, 0, 0.1});
         c.h_s_m[0] = 0.5;
-        c.n_limbs = 1;
-        c.limbs[0] = {1, 0, 0.1};
-        c.restart = SSM_RESTART_AUTOMATIC;
         Fixture f(c);
         ssm_human_input h = empty_human(f.t += 10 * kMs);
         h.n_persons = 1;
