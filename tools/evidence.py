@@ -553,7 +553,8 @@ def collect_proofs(results, proofs_json, index):
     else:
         why = results.get("proofs", {}).get("detail", "the proofs test is not in this build")
         index["proofs"] = {"verdict": "NOT RUN", "detail": why, "committed_counts": committed}
-    index["mutation"] = mutation_result(os.path.join(ROOT, "tools/mutation/results.json"), ROOT)
+    arch = kernel_arch(index.get("identity", {}).get("ssm", {}).get("version", ""))
+    index["mutation"] = mutation_result(os.path.join(ROOT, MUTATION_RECORDS[arch]), ROOT, arch)
     index["online_latency"] = latency_result(os.path.join(ROOT, "tools/online/latency.json"), ROOT)
 
 
@@ -571,12 +572,34 @@ def committed_result(path, now, ran, tool, none):
     return rec
 
 
-def mutation_result(path, root):
-    """The committed mutation run: a score says nothing about kernel code it never saw."""
+# The committed mutation record of each kernel ISA (REQ-KER-074): mutate.py
+# --kernel-arch builds its copies for that ISA, and only then compiles and
+# mutates for real the code of that ISA (the AVX branches for x86-64-v3).
+MUTATION_RECORDS = {"": "tools/mutation/results.json", "x86-64-v3": "tools/mutation/results-v3.json"}
+
+
+def kernel_arch(version):
+    """The kernel ISA of `ssm --version` ("... (kernel ABI 6, x86-64-v3, 4 lanes)"): "" for the baseline."""
+    return "x86-64-v3" if ", x86-64-v3, " in version else ""
+
+
+def mutation_result(path, root, arch=""):
+    """The committed mutation run: a score says nothing about kernel code it never saw,
+    nor about the kernel built for another ISA than the run built (`arch`, "" the baseline)."""
     sys.path.insert(0, os.path.join(ROOT, "tools/mutation"))
     import mutate  # noqa: E402
-    return committed_result(path, mutate.sources_sha256(root), "mutated other kernel sources",
-                            "tools/mutation/mutate.py", "no mutation run")
+    tool = "tools/mutation/mutate.py" + (f" --kernel-arch {arch}" if arch else "")
+    rec = committed_result(path, mutate.sources_sha256(root), "mutated other kernel sources", tool, "no mutation run")
+    if rec["verdict"] != "NOT RUN":
+        built = [f for f in rec.get("build", []) if f.startswith("-DSSM_KERNEL_ARCH=")]
+        if built != [f"-DSSM_KERNEL_ARCH={arch}"]:
+            ran = (built[0].split("=", 1)[1] or "the baseline") if len(built) == 1 else "an unrecorded ISA"
+            why = f"the run built the kernel for {ran}, this bundle's kernel is built for {arch or 'the baseline'}"
+            rec.setdefault("verdict_of_run", rec.get("verdict"))
+            rec["verdict"] = "STALE"
+            rec["detail"] = f"{why}; {rec['detail']}" if "detail" in rec else f"{why}: rerun {tool}"
+    rec["kernel_arch"] = arch or "baseline"
+    return rec
 
 
 def latency_result(path, root):

@@ -2,15 +2,16 @@
 """The evidence verdict never overstates (REQ-EVD-003): on a synthetic index in
 which everything ran and passed the headline is PASS (so PASS is reachable),
 and each missing piece alone turns it into INCOMPLETE, each failure into FAIL.
-A mutation result of other kernel sources is STALE, and so is a latency
-measurement of other pipeline sources.
+A mutation result of other kernel sources is STALE, and so is one of another
+kernel ISA than the bundle's, and a latency measurement of other pipeline
+sources.
 Also: a URDF cell's bundle copies the URDF and every collision mesh, and the
 copy loads with the same configuration hash.
 And every file that verifies a requirement maps to a ctest entry this build
 registers (a verifying file under a name the map does not know would be NOT
 RUN for ever), unless all its requirements are outside this build's scope.
 Usage: test_headline.py SSM BUILD
-Verifies: REQ-EVD-003, REQ-EVD-005 (a mutation result of other kernel sources is STALE), REQ-EVD-006 (so is a
+Verifies: REQ-EVD-003, REQ-EVD-005 (a mutation result of other kernel sources or of another ISA is STALE), REQ-EVD-006 (so is a
 latency measurement of other pipeline sources)"""
 import copy
 import json
@@ -165,10 +166,40 @@ def check_staleness(what, result_of, sha_now, rec):
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-check_staleness("mutation", evidence.mutation_result, mutate.sources_sha256(ROOT), {"score": 1.0})
+check_staleness("mutation", evidence.mutation_result, mutate.sources_sha256(ROOT),
+                {"score": 1.0, "build": ["-DSSM_KERNEL_ARCH="]})
+
+
+# A mutation run counts only for the kernel ISA it built (REQ-EVD-005): the
+# record of the baseline is STALE for a bundle of an x86-64-v3 kernel, and the
+# other way round, and so is one that does not say; each ISA has its own record.
+def check_isa():
+    tmp = tempfile.mkdtemp(prefix="ssm_isa_")
+    try:
+        res = os.path.join(tmp, "results.json")
+        for built, arch, want in (("", "", "PASS"), ("x86-64-v3", "x86-64-v3", "PASS"), ("", "x86-64-v3", "STALE"),
+                                  ("x86-64-v3", "", "STALE"), (None, "", "STALE")):
+            r = {"score": 1.0, "verdict": "PASS", "files_sha256": mutate.sources_sha256(ROOT)}
+            if built is not None:
+                r["build"] = ["-G", "Ninja", f"-DSSM_KERNEL_ARCH={built}"]
+            json.dump(r, open(res, "w"))
+            got = evidence.mutation_result(res, ROOT, arch)
+            if got["verdict"] != want or (want == "STALE" and got.get("verdict_of_run") != "PASS"):
+                failures.append(f"mutation run for ISA {built!r}, bundle for {arch!r}: {got.get('verdict')} (want {want})")
+        for version, arch in (("ssm 0.1.0 (kernel ABI 6, x86-64-v3, 4 lanes)", "x86-64-v3"),
+                              ("ssm 0.1.0 (kernel ABI 6, x86-64, 2 lanes)", "")):
+            if evidence.kernel_arch(version) != arch or not evidence.MUTATION_RECORDS[arch].startswith("tools/mutation/"):
+                failures.append(f"{version!r} is not the ISA {arch!r}")
+        if evidence.MUTATION_RECORDS[""] == evidence.MUTATION_RECORDS["x86-64-v3"]:
+            failures.append("both ISAs share one mutation record")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+check_isa()
 check_staleness("latency", evidence.latency_result, measure_latency.sources_sha256(ROOT),
                 {"capture_to_applied": {"samples": 10000}})
 for f in failures:
     print("FAIL:", f)
-print(f"{14 + 2 + 2 - len(failures)} passed, {len(failures)} failed")
+print(f"{14 + 2 + 2 + 1 - len(failures)} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)

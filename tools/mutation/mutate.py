@@ -21,7 +21,8 @@ such as the AVX branches on the baseline ISA); it is listed apart and left out o
 score. The copies are checked to recompile identically first; if they do not, the test
 is off and such mutants run as any other. Mutants listed in tools/mutation/equivalent.json
 (file, code of the line, column, tokens, reason) are reported apart and left out of the score. Writes the score and every
-surviving mutant to tools/mutation/results.json (the evidence bundle shows it),
+surviving mutant to tools/mutation/results.json, or results-v3.json with --kernel-arch x86-64-v3
+(the evidence bundle shows the record of its kernel's ISA),
 with the SHA-256 of the mutated files, so that a report can tell a result of
 today's kernel from one of an older kernel.
 The work happens in copies of the tree under build/mutation (one per job, each
@@ -139,12 +140,15 @@ def parse_args():
                          "build/mutation/since.json unless --out")
     ap.add_argument("--out", default=None)
     ap.add_argument("--kernel-arch", default="", choices=["", "x86-64-v3"],
-                    help="build the copies with -DSSM_KERNEL_ARCH=ARCH (default: the baseline ISA)")
+                    help="build the copies with -DSSM_KERNEL_ARCH=ARCH (default: the baseline ISA); with x86-64-v3 a full run "
+                         "writes tools/mutation/results-v3.json unless --out")
     a = ap.parse_args()
     BUILD_FLAGS.append(f"-DSSM_KERNEL_ARCH={a.kernel_arch}")
     if a.out is None:
+        # A full run is the record of its ISA (the evidence bundle reads the one of its kernel's ISA).
+        full = "tools/mutation/results-v3.json" if a.kernel_arch == "x86-64-v3" else "tools/mutation/results.json"
         a.out = os.path.join(ROOT, "build/mutation/rerun.json" if a.rerun else
-                             "build/mutation/since.json" if a.since else "tools/mutation/results.json")
+                             "build/mutation/since.json" if a.since else full)
     if a.sample < 0:
         ap.error("--sample must be >= 0")
     return ap, a
