@@ -46,7 +46,24 @@ for e in equiv:
             (e["file"], e["code"], e["col"], e["old"], e["new"]))
     if n != 1:
         failures.append(f"equivalent.json {e['file']}:{e['line']} {e['old']} -> {e['new']}: names {n} mutants")
-print(f"{len(allm)} mutants of {len(mutate.FILES)} files; operators {sorted(kinds)}; {len(equiv)} equivalents")
+# An entry whose reason holds for one ISA's build only ("kernel_arch") applies
+# to runs of that ISA alone, and every other entry to every run.
+class Parser:
+    def error(self, msg):
+        failures.append(msg)
+
+
+for e in equiv:
+    if e.get("kernel_arch", "x86-64-v3") != "x86-64-v3":
+        failures.append(f"equivalent.json {e['file']}:{e['line']}: unknown kernel_arch {e['kernel_arch']!r}")
+for arch in ("", "x86-64-v3"):
+    got = mutate.load_equivalents(Parser(), allm, arch)
+    want = [e for e in equiv if e.get("kernel_arch", arch) == arch]
+    if got != want:
+        failures.append(f"load_equivalents for ISA {arch!r}: {len(got)} entries, not the {len(want)} of that ISA")
+per_isa = sum(1 for e in equiv if "kernel_arch" in e)
+print(f"{len(allm)} mutants of {len(mutate.FILES)} files; operators {sorted(kinds)}; {len(equiv)} equivalents "
+      f"({per_isa} for one ISA only)")
 for f in failures[:20]:
     print("FAIL:", f)
 print(f"{1 if not failures else 0} passed, {1 if failures else 0} failed")

@@ -820,6 +820,38 @@ TEST(Monitor, TheSmallestMarginInALaterColumnOneTenthOfAMicronBelow) {
     }
 }
 
+// Only the configured types are evaluated (REQ-KER-004, REQ-KER-074): a cell
+// of 16 types fills whole lane groups at 2 and at 4 lanes, so no lane past
+// type 15 is read. A step of a 20-type cell with types 16..19 at the robot
+// comes first, so that whatever its person left on the stack where the next
+// step keeps its positions is a keypoint in violation; the 16-type step of a
+// person 3 m away is NORMAL, its pair one of its own types.
+// Verifies: REQ-KER-004, REQ-KER-074
+TEST(Monitor, NoLanePastTheLastTypeIsRead) {
+    ssm_config wide = margin_cell(20, 1, {1, 0, 0.1});
+    ssm_config narrow = margin_cell(16, 1, {1, 0, 0.1});
+    Fixture a(wide), b(narrow);
+    ssm_human_input near = empty_human(a.t);
+    near.n_persons = 1;
+    for (unsigned i = 0; i < 20; ++i) {
+        near.persons[0].kp[i] = {{i < 16 ? 3.0 : 0.0, 0.0, 0.0}, 0.9, 1, 0};
+    }
+    ssm_human_input far = near;
+    for (unsigned i = 16; i < 20; ++i) {
+        far.persons[0].kp[i] = ssm_human_keypoint{};  // not a type of the narrow cell
+    }
+    const ssm_robot_input r = robot_at(a.t, 1, 0, 0, 0);
+    ssm_decision da = blank_decision(), db = blank_decision();
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(a.mon.get(), &near, &r, a.t, &da));
+    ASSERT_EQ(SSM_OK, ssm_monitor_step(b.mon.get(), &far, &r, b.t, &db));
+    EXPECT_EQ(uint32_t(SSM_MODE_STOP), da.mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), db.mode);
+    EXPECT_EQ(uint32_t(SSM_MODE_NORMAL), db.raw_mode);
+    ASSERT_EQ(1u, db.has_pair);
+    EXPECT_LT(db.pair.human, 16u);
+    EXPECT_EQ(3.0, db.distance_m);
+}
+
 // Exact equality at the squared thresholds of the data path (REQ-KER-005):
 // with S_d_red = 1.0 exactly, the stored squared threshold is 1 + 2^-30
 // (REQ-KER-032's margin), and x = 1 + 2^-31 has fl(x * x) = 1 + 2^-30

@@ -159,9 +159,11 @@ def matches(e, m):
         and e["new"] == m["new"]
 
 
-def load_equivalents(ap, allm):
-    """tools/mutation/equivalent.json; each entry must name exactly one mutant of today's source."""
-    equiv = json.load(open(os.path.join(ROOT, "tools/mutation/equivalent.json")))["equivalent"]
+def load_equivalents(ap, allm, arch=""):
+    """tools/mutation/equivalent.json; each entry must name exactly one mutant of today's source. An entry
+    with "kernel_arch" (its reason holds for that ISA's build only) applies only to a run of that ISA."""
+    equiv = [e for e in json.load(open(os.path.join(ROOT, "tools/mutation/equivalent.json")))["equivalent"]
+             if e.get("kernel_arch", arch) == arch]
     for e in equiv:
         n = sum(1 for m in allm if matches(e, m))
         if n > 1:
@@ -352,7 +354,7 @@ def main():
             print(f"{m['id']}: {m['file']}:{m['line']}: {m['mutation']}")
         print(f"{len(allm)} mutants")
         return 0
-    equiv = load_equivalents(ap, allm)
+    equiv = load_equivalents(ap, allm, a.kernel_arch)
     chosen = choose(ap, a, allm)
     # The source state of the copy that is mutated, taken before copying (the
     # checkout may change while the run goes on).
