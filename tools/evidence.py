@@ -598,7 +598,7 @@ def mutation_result(path, root, arch=""):
             rec.setdefault("verdict_of_run", rec.get("verdict"))
             rec["verdict"] = "STALE"
             rec["detail"] = f"{why}; {rec['detail']}" if "detail" in rec else f"{why}: rerun {tool}"
-    rec["kernel_arch"] = arch or "baseline"
+    rec["bundle_kernel_arch"] = arch or "baseline"  # the ISA this record was checked against
     return rec
 
 
