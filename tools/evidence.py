@@ -6,7 +6,8 @@ ISO/TS 15066 term audit, `ssm verify` (compensation coverage included), the
 requirements trace with a verdict per requirement from the tests, properties,
 fuzz targets and proofs that verify it, the test results, kernel coverage
 (gcovr), proof status, the committed mutation and online latency runs (STALE
-when they ran other sources than this tree's), static analysis of the kernel (cppcheck, clang-tidy,
+when they ran other sources than this tree's; the mutation record is the one of
+the kernel's ISA, STALE when it built another), static analysis of the kernel (cppcheck, clang-tidy,
 the strict warning set), the allocation-free and stack-usage audits, tool and
 compiler versions, the source commit and the scenario plots; as a
 self-contained report.html and a deterministic index.json (no times, no
