@@ -402,7 +402,9 @@ const CommandSpec& perceive_spec() {
         "              on standard error, and the monitor's deadline stops the robot if\n"
         "              frames stop coming. No robot mask: the folder does not record the\n"
         "              robot's pose.\n"
-        "A live RealSense camera is not a source (it is not implemented).\n"
+        "A RealSense camera is not a source itself: `ssm capture` in its live mode (builds\n"
+        "with librealsense) writes such a folder while it captures, and an OpenPose beside\n"
+        "it must write its keypoints (OpenPose is not part of ssm-kernel).\n"
         "Ends after --frames, at the end of the script (sim), after --idle seconds without\n"
         "a frame (folder), or on SIGINT/SIGTERM; then writes one JSON line of counts.\n"
         "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",

@@ -98,14 +98,17 @@ with open(os.path.join(tmpc, "CMakeCache.txt"), "w") as f:
     f.write("SSM_WITH_REALSENSE:BOOL=OFF\nSSM_BUILD_TESTS:BOOL=ON\n")
 if evidence.cache_options(tmpc) != {"SSM_WITH_REALSENSE": False, "SSM_BUILD_TESTS": True}:
     failures.append(f"cache options: {evidence.cache_options(tmpc)}")
+# REQ-PER-014 (capture --live) likewise; REQ-PER-015 (publish_png, its part in every build) is not scoped.
 rows, _, _ = evidence.trace({}, evidence.cache_options(tmpc))
-per7 = [r for r in rows if r["id"] == "REQ-PER-007"]
-if not per7 or per7[0]["verdict"] != "NOT IN BUILD":
-    failures.append(f"REQ-PER-007 in a build without the SDK: {per7}")
+for rid, want in (("REQ-PER-007", "NOT IN BUILD"), ("REQ-PER-014", "NOT IN BUILD"), ("REQ-PER-015", "NOT RUN")):
+    got = [r for r in rows if r["id"] == rid]
+    if not got or got[0]["verdict"] != want:
+        failures.append(f"{rid} in a build without the SDK: {got}")
 rows, _, _ = evidence.trace({}, {"SSM_WITH_REALSENSE": True})
-per7 = [r for r in rows if r["id"] == "REQ-PER-007"]
-if not per7 or per7[0]["verdict"] != "NOT RUN":
-    failures.append(f"REQ-PER-007 in a build with the SDK and no test run: {per7}")
+for rid in ("REQ-PER-007", "REQ-PER-014"):
+    got = [r for r in rows if r["id"] == rid]
+    if not got or got[0]["verdict"] != "NOT RUN":
+        failures.append(f"{rid} in a build with the SDK and no test run: {got}")
 shutil.rmtree(tmpc)
 expect("a verify check skipped", lambda ix: ix["verify"]["checks"].append({"check": "c", "verdict": "SKIP"}), "INCOMPLETE")
 expect("no verify checks", lambda ix: ix["verify"].update(checks=[]), "INCOMPLETE")

@@ -5,9 +5,15 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <sys/inotify.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <librealsense2/hpp/rs_internal.hpp>
 #include <librealsense2/rs.hpp>
@@ -17,6 +23,7 @@
 #include "ssm/perception/png.hpp"
 #include "ssm/perception/openpose.hpp"
 #include "ssm/perception/session.hpp"
+#include "ssm/pipeline/live_folder.hpp"
 #include "ssm/realsense/capture.hpp"
 #include "ssm/sim/scene.hpp"
 
@@ -69,7 +76,12 @@ struct SoftCamera {
         depth.stop();
         color.stop();
     }
-    void push(const sim::SimFrame& f, double t_ms, int number) {
+    // arrival_ms >= 0: the frames' TIME_OF_ARRIVAL metadata (ms, system clock), as a device's.
+    void push(const sim::SimFrame& f, double t_ms, int number, long long arrival_ms = -1) {
+        if (arrival_ms >= 0) {
+            depth.set_metadata(RS2_FRAME_METADATA_TIME_OF_ARRIVAL, arrival_ms);
+            color.set_metadata(RS2_FRAME_METADATA_TIME_OF_ARRIVAL, arrival_ms);
+        }
         keep.emplace_back(f.depth.raw.size() * 2);
         std::memcpy(keep.back().data(), f.depth.raw.data(), keep.back().size());
         depth.on_video_frame({keep.back().data(), [](void*) {}, f.depth.width * 2, 2, t_ms, RS2_TIMESTAMP_DOMAIN_HARDWARE_CLOCK, number,
@@ -282,5 +294,205 @@ TEST(Capture, BagPlaybackWithoutExtrinsicsIsRefusedNotCrashed) {
         ADD_FAILURE() << "no error";
     } catch (const realsense::CaptureError& e) {
         EXPECT_NE(std::string::npos, std::string(e.what()).find("missing.bag: cannot open file")) << e.what();
+    }
+}
+
+// `ssm capture --live`: the folder is read live by the folder source of
+// `ssm perceive` (pipeline::LiveFolder). session.json (without frames) is
+// in place with the first frame; a watch started then takes each later frame
+// once OpenPose's keypoints file comes beside its depth, in order, and never
+// sees a file half-written (the PNGs are renamed into place). At the end
+// session.json has its frames: the folder is a recorded session too.
+// Verifies: REQ-PER-014
+TEST(Capture, LiveFolderIsTakenFrameByFrameByTheFolderSource) {
+    const sim::Script script = sim::builtin_script("wrist");
+    sim::SimParams p;
+    const sim::Camera cam = sim::default_camera(p.width, p.height);
+    SoftCamera sc(cam.in);
+    std::vector<sim::SimFrame> sent;
+    std::vector<size_t> complete;  // the sent frame of each complete frameset
+    std::vector<long long> arrival;  // of each sent frame
+    size_t k = 0;
+    auto next = [&](rs2::frameset& fs_out) {
+        if (k >= 12) return false;
+        sent.push_back(sim::render_frame(script, p, cam, 10 * k));
+        // Arrived 0.3 s ago (+ k ms): the depth file's modification time, not the write's.
+        arrival.push_back(std::chrono::duration_cast<std::chrono::milliseconds>(
+                              std::chrono::system_clock::now().time_since_epoch()).count() - 300 + static_cast<long long>(k));
+        sc.push(sent.back(), 1000.0 * sent.back().t + 5000.0, int(k + 1), arrival.back());
+        ++k;
+        fs_out = sc.sync.wait_for_frames(2000);
+        if (fs_out.get_depth_frame() && fs_out.get_color_frame())
+            complete.push_back(size_t(fs_out.get_color_frame().get_frame_number() - 1));
+        return true;
+    };
+    realsense::CaptureOptions o;
+    o.out = scratch("live").string();
+    o.calibration = calibration_file(cam).string();
+    o.frames = 6;
+    o.live = true;
+    std::unique_ptr<pipeline::LiveFolder> watch;
+    int raw = -1;  // how the PNGs arrive: written under a hidden name, renamed into place
+    std::vector<pipeline::LiveFrame> seen;
+    std::vector<std::string> notes;
+    const auto stem = [](size_t n) {
+        char b[16];
+        std::snprintf(b, sizeof b, "%06zu", n);
+        return std::string(b);
+    };
+    const auto keypoints = [&](size_t n) {
+        std::ofstream(o.out + "/keypoints/" + stem(n) + "_keypoints.json") << sim::openpose_json(sent[complete[n]].keypoints)
+                                                                           << "\n";
+    };
+    const realsense::CaptureSummary s = realsense::capture(next, 0.001f, o, [&](size_t n) {
+        EXPECT_TRUE(fs::exists(o.out + "/depth/" + stem(n - 1) + ".png")) << n;
+        EXPECT_TRUE(fs::exists(o.out + "/color/" + stem(n - 1) + ".png")) << n;
+        if (n == 1) {  // session.json is there with the first frame, without frames
+            const perception::Session meta = perception::load_live_session(o.out);
+            EXPECT_NEAR(cam.in.fx, meta.intrinsics.fx, 1e-3);
+            EXPECT_DOUBLE_EQ(0.001, meta.intrinsics.depth_scale);
+            watch = std::make_unique<pipeline::LiveFolder>(o.out, int64_t(1000000000));
+            raw = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+            for (const char* sub : {"/depth", "/color"})
+                EXPECT_GE(inotify_add_watch(raw, (o.out + sub).c_str(), IN_CLOSE_WRITE | IN_MOVED_TO), 0);
+            return;  // frame 0 was complete before the watch: it is not taken
+        }
+        keypoints(n - 1);  // OpenPose's part, as the colour frame comes
+        const auto f = watch->next(2000, notes);
+        ASSERT_TRUE(f.has_value()) << "frame " << n - 1;
+        seen.push_back(*f);
+        timespec now{};
+        clock_gettime(CLOCK_MONOTONIC, &now);  // the folder source's capture time is 0.3 s old
+        EXPECT_GT(int64_t(now.tv_sec) * 1000000000 + now.tv_nsec - f->capture_ns, 250000000) << n;
+    });
+    ASSERT_EQ(6u, s.frames);
+    ASSERT_EQ(5u, seen.size());
+    size_t renamed = 0;
+    alignas(inotify_event) char buf[8192];
+    for (ssize_t got; (got = read(raw, buf, sizeof buf)) > 0;)
+        for (char* c = buf; c < buf + got;) {
+            const auto* ev = reinterpret_cast<const inotify_event*>(c);
+            const std::string name = ev->len ? ev->name : "";
+            if (ev->mask & IN_CLOSE_WRITE) {
+                EXPECT_EQ('.', name[0]) << name << " was written in place";
+            }
+            renamed += (ev->mask & IN_MOVED_TO) != 0 && name[0] != '.';
+            c += sizeof(inotify_event) + ev->len;
+        }
+    close(raw);
+    EXPECT_EQ(10u, renamed);  // frames 1..5, depth and colour
+    EXPECT_TRUE(notes.empty()) << notes.front();
+    EXPECT_EQ(0u, watch->counts().out_of_order + watch->counts().unpaired + watch->counts().ignored);
+    keypoints(0);
+    const perception::Session ses = perception::load_session(o.out);  // now with its frames
+    ASSERT_EQ(6u, ses.frames.size());
+    for (size_t n = 1; n < 6; ++n) {
+        EXPECT_EQ(stem(n), seen[n - 1].stem);
+        EXPECT_EQ(ses.frames[n].depth, seen[n - 1].depth);
+        EXPECT_EQ(ses.frames[n].keypoints, seen[n - 1].keypoints);
+        EXPECT_EQ(sent[complete[n]].depth.raw.size(), perception::load_depth_png(seen[n - 1].depth).raw.size());
+        struct stat st {};
+        ASSERT_EQ(0, stat(seen[n - 1].depth.c_str(), &st));
+        EXPECT_EQ(arrival[complete[n]] * 1000000, int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec) << n;
+    }
+    for (const char* sub : {"", "/depth", "/color", "/keypoints"})
+        for (const auto& e : fs::directory_iterator(o.out + sub))
+            EXPECT_NE('.', e.path().filename().string()[0]) << e.path();  // no temporary left
+
+    // A failure after frames were published (a second camera of another size):
+    // they stay, with the live session.json, and the message counts them.
+    sim::SimParams small = p;
+    small.width = 320;
+    small.height = 240;
+    const sim::Camera cam2 = sim::default_camera(small.width, small.height);
+    SoftCamera sb(cam2.in);
+    size_t q = 0;
+    auto mixed = [&](rs2::frameset& fs_out) {
+        if (q >= 12) return false;
+        const bool second = q >= 4;
+        const sim::SimFrame f = second ? sim::render_frame(script, small, cam2, q) : sim::render_frame(script, p, cam, q);
+        (second ? sb : sc).push(f, 20000.0 + 100.0 * double(q), int(q + 1));
+        fs_out = (second ? sb : sc).sync.wait_for_frames(2000);
+        ++q;
+        return true;
+    };
+    realsense::CaptureOptions o2 = o;
+    o2.out = scratch("live_failed").string();
+    o2.frames = 10;
+    size_t published = 0;
+    try {
+        realsense::capture(mixed, 0.001f, o2, [&](size_t n) { published = n; });
+        ADD_FAILURE() << "no error";
+    } catch (const realsense::CaptureError& e) {
+        EXPECT_NE(std::string::npos, std::string(e.what()).find("colour is 320x240, the session's first frame 640x480"))
+            << e.what();
+        EXPECT_NE(std::string::npos, std::string(e.what()).find("keeps the " + std::to_string(published) + " frames"))
+            << e.what();
+    }
+    ASSERT_GT(published, 0u);
+    EXPECT_NO_THROW(perception::load_live_session(o2.out));
+    size_t depth_files = 0;
+    for (const char* sub : {"", "/depth", "/color"})
+        for (const auto& e : fs::directory_iterator(o2.out + sub)) {
+            EXPECT_NE('.', e.path().filename().string()[0]) << e.path();
+            depth_files += std::string(sub) == "/depth";
+        }
+    EXPECT_EQ(published, depth_files);
+
+    // A failure before the first frame: nothing is left.
+    realsense::CaptureOptions o3 = o;
+    o3.out = scratch("live_empty").string();
+    try {
+        realsense::capture([](rs2::frameset&) { return false; }, 0.001f, o3);
+        ADD_FAILURE() << "no error";
+    } catch (const realsense::CaptureError& e) {
+        EXPECT_NE(std::string::npos, std::string(e.what()).find("no complete frame")) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(o3.out));
+}
+
+// The stop flag (ssm capture's SIGINT and SIGTERM): set while a frameset is
+// taken, the capture ends after it and finishes the session as at a limit,
+// recorded (renamed into place) or live (session.json with its frames); with
+// it neither a frame count nor a duration is needed, without it one is.
+// Verifies: REQ-PER-007, REQ-PER-014
+TEST(Capture, StopFlagEndsTheCaptureAndFinishesTheSession) {
+    const sim::Script script = sim::builtin_script("head");
+    sim::SimParams p;
+    const sim::Camera cam = sim::default_camera(p.width, p.height);
+    for (const bool live : {false, true}) {
+        SoftCamera sc(cam.in);
+        volatile std::sig_atomic_t stop = 0;
+        size_t k = 0, complete = 0;
+        auto next = [&](rs2::frameset& fs_out) {
+            if (k >= 20) return false;
+            sc.push(sim::render_frame(script, p, cam, k), 3000.0 + 100.0 * double(k), int(k + 1));
+            ++k;
+            fs_out = sc.sync.wait_for_frames(2000);
+            complete += fs_out.get_depth_frame() && fs_out.get_color_frame();
+            if (complete == 3) stop = 1;  // the signal, while the third frameset is taken
+            return true;
+        };
+        realsense::CaptureOptions o;
+        o.out = scratch(live ? "stopped_live" : "stopped").string();
+        o.calibration = calibration_file(cam).string();
+        o.live = live;
+        try {
+            realsense::capture(next, 0.001f, o);
+            ADD_FAILURE() << "no limit and no stop flag: accepted";
+        } catch (const realsense::CaptureError& e) {
+            EXPECT_NE(std::string::npos, std::string(e.what()).find("give a frame count, a duration or a stop flag"));
+        }
+        EXPECT_FALSE(fs::exists(o.out));
+        o.stop = &stop;
+        const realsense::CaptureSummary s = realsense::capture(next, 0.001f, o);
+        EXPECT_EQ(3u, s.frames) << live;
+        EXPECT_FALSE(fs::exists(o.out + ".partial"));
+        for (size_t n = 0; n < 3; ++n) {
+            char name[48];
+            std::snprintf(name, sizeof name, "/keypoints/%06zu_keypoints.json", n);
+            std::ofstream(o.out + name) << "{\"version\":1.3,\"people\":[]}\n";
+        }
+        EXPECT_EQ(3u, perception::load_session(o.out).frames.size()) << live;
     }
 }

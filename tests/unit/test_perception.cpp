@@ -10,6 +10,8 @@
 #include <fstream>
 #include <functional>
 #include <random>
+#include <sys/inotify.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "ssm/perception/camera.hpp"
@@ -704,6 +706,54 @@ TEST(Depth, OnlySixteenBitGreyPngIsDepth) {
     std::ofstream(d / "fake.png") << "not a png at all, just text";
     EXPECT_NE(std::string::npos, err((d / "fake.png").string()).find("not a PNG image"));
     EXPECT_NE(std::string::npos, err(d.string()).find("is a directory, not a regular file"));
+    fs::remove_all(d);
+}
+
+// publish_png (a live folder's files, ssm capture --live): a watcher of the
+// folder sees the finished file arrive by a rename (IN_MOVED_TO) and never
+// sees it written in place, no temporary is left, an existing file is
+// replaced whole; a failure leaves neither the temporary nor a file.
+// Verifies: REQ-PER-015
+TEST(Depth, PublishedPngArrivesCompleteByRename) {
+    const fs::path d = fs::temp_directory_path() / ("ssm_publish_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    const int fd = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+    ASSERT_GE(fd, 0);
+    ASSERT_GE(inotify_add_watch(fd, d.c_str(), IN_CLOSE_WRITE | IN_MOVED_TO | IN_CREATE), 0);
+    const std::string p = (d / "000007.png").string();
+    ASSERT_TRUE(publish_png(p, cv::Mat(3, 4, CV_16UC1, cv::Scalar(700))));
+    ASSERT_TRUE(publish_png(p, cv::Mat(3, 4, CV_16UC1, cv::Scalar(900))));  // replaces the first
+    std::vector<std::string> events;
+    alignas(inotify_event) char buf[4096];
+    for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;)
+        for (char* q = buf; q < buf + n;) {
+            const auto* ev = reinterpret_cast<const inotify_event*>(q);
+            const std::string name = ev->len ? ev->name : "";
+            events.push_back(((ev->mask & IN_MOVED_TO) ? "moved " : (ev->mask & IN_CREATE) ? "created " : "closed ") +
+                             name);
+            q += sizeof(inotify_event) + ev->len;
+        }
+    close(fd);
+    const std::vector<std::string> want = {"created .000007.png.partial", "closed .000007.png.partial",
+                                           "moved 000007.png", "created .000007.png.partial",
+                                           "closed .000007.png.partial", "moved 000007.png"};
+    EXPECT_EQ(want, events);
+    EXPECT_EQ(900, load_depth_png(p).at(1, 1));
+    EXPECT_EQ(1, std::distance(fs::directory_iterator(d), fs::directory_iterator()));  // no temporary left
+    // A given modification time is the file's when it arrives (a frame's capture time).
+    const int64_t when = int64_t(1700000000) * 1000000000 + 123456789;
+    ASSERT_TRUE(publish_png(p, cv::Mat(3, 4, CV_16UC1, cv::Scalar(901)), when));
+    struct stat st {};
+    ASSERT_EQ(0, stat(p.c_str(), &st));
+    EXPECT_EQ(when, int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec);
+    // Failures: an image write_png refuses, a folder that is not there, and a
+    // rename that fails after the temporary was written (a folder in the way).
+    EXPECT_FALSE(publish_png((d / "f.png").string(), cv::Mat(2, 2, CV_32FC1, cv::Scalar(1))));
+    EXPECT_FALSE(publish_png((d / "no_such_folder" / "g.png").string(), cv::Mat(2, 2, CV_16UC1, cv::Scalar(1))));
+    fs::create_directories(d / "h.png");
+    EXPECT_FALSE(publish_png((d / "h.png").string(), cv::Mat(2, 2, CV_16UC1, cv::Scalar(1))));
+    EXPECT_EQ(2, std::distance(fs::directory_iterator(d), fs::directory_iterator()));  // 000007.png and h.png/
     fs::remove_all(d);
 }
 

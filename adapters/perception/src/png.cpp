@@ -5,7 +5,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/perception/png.hpp"
 
+#include <fcntl.h>
 #include <png.h>
+#include <sys/stat.h>
 #include <zlib.h>
 
 #include <csetjmp>
@@ -169,6 +171,23 @@ bool write_png(const std::string& path, const cv::Mat& image) {
         return false;
     const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
     return std::fclose(f) == 0 && written;
+}
+
+// Implements: REQ-PER-015
+bool publish_png(const std::string& path, const cv::Mat& image, int64_t mtime_ns) {
+    const size_t slash = path.rfind('/');
+    const size_t base = slash == std::string::npos ? 0 : slash + 1;
+    const std::string tmp = path.substr(0, base) + "." + path.substr(base) + ".partial";
+    bool ok = write_png(tmp, image);
+    if (ok && mtime_ns >= 0) {
+        const timespec t{time_t(mtime_ns / 1000000000), long(mtime_ns % 1000000000)};
+        const timespec times[2] = {t, t};  // access, modification
+        ok = utimensat(AT_FDCWD, tmp.c_str(), times, 0) == 0;
+    }
+    if (ok && std::rename(tmp.c_str(), path.c_str()) == 0)
+        return true;
+    std::remove(tmp.c_str());
+    return false;
 }
 
 }  // namespace ssm::perception

@@ -2,7 +2,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/realsense/capture.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -24,8 +28,26 @@ void write_text(const fs::path& f, const std::string& text) {
     if (!o)
         throw CaptureError(f.string() + ": cannot write");
     o << text;
+    o.close();
     if (!o)
         throw CaptureError(f.string() + ": write failed");
+}
+
+// A hidden temporary beside f, renamed onto it (a live folder's files).
+fs::path temporary_of(const fs::path& f) { return f.parent_path() / ("." + f.filename().string() + ".partial"); }
+void publish(const fs::path& f, const std::function<void(const fs::path&)>& write) {
+    const fs::path tmp = temporary_of(f);
+    std::error_code ec;
+    try {
+        write(tmp);
+        fs::rename(tmp, f);
+    } catch (const fs::filesystem_error& e) {
+        fs::remove(tmp, ec);
+        throw CaptureError(f.string() + ": cannot write (" + e.code().message() + ")");
+    } catch (...) {
+        fs::remove(tmp, ec);
+        throw;
+    }
 }
 
 // rs2_distortion values in librealsense's order (none, modified Brown-Conrady,
@@ -65,8 +87,8 @@ double shortest(float f) {
 void check_options(float depth_scale, const CaptureOptions& o) {
     if (o.out.empty())
         throw CaptureError("no output folder");
-    if (o.frames == 0 && !(o.seconds > 0))
-        throw CaptureError("give a frame count or a duration");
+    if (o.frames == 0 && !(o.seconds > 0) && o.stop == nullptr)
+        throw CaptureError("give a frame count, a duration or a stop flag");
     if (!(depth_scale > 0) || !std::isfinite(depth_scale))
         throw CaptureError("depth scale " + std::to_string(depth_scale) + " is not positive");
     if (o.pose_model != "COCO18" && o.pose_model != "BODY25" && o.pose_model != "BODY25B")
@@ -99,6 +121,7 @@ public:
             return true;
         }
         check_extrinsics(fs_in);
+        const int64_t arrival = arrival_ns(fs_in);  // before the alignment and the writing
         rs2::frameset al = align_.process(fs_in);
         rs2::depth_frame depth = al.get_depth_frame();
         rs2::video_frame color = al.get_color_frame();
@@ -120,7 +143,7 @@ public:
         }
         if (o_.seconds > 0 && t > o_.seconds)
             return false;
-        write_frame(depth, color, t);
+        write_frame(depth, color, t, arrival);
         return true;
     }
 
@@ -129,9 +152,17 @@ public:
     void finish() {
         if (s_.frames == 0)
             throw CaptureError("no complete frame (depth and colour) was received");
-        write_text(tmp_ / "intrinsics.json", intr_.dump(1) + "\n");
-        fs::copy_file(o_.calibration, tmp_ / "calibration.json");  // byte for byte (keeps its fit record)
-        const nlohmann::json sj = {
+        if (!o_.live)
+            write_description(tmp_, [](const fs::path& f, const std::function<void(const fs::path&)>& w) { w(f); });
+        else
+            publish(tmp_ / "session.json",
+                    [&](const fs::path& f) { write_text(f, session_json(true).dump(1) + "\n"); });
+    }
+
+private:
+    // session.json: with its frames (a recorded session) or without (a live folder's, REQ-CHN-014).
+    nlohmann::json session_json(bool with_frames) const {
+        nlohmann::json sj = {
             {"format", "ssm-session/1"},
             {"pose_model", o_.pose_model},
             {"intrinsics", "intrinsics.json"},
@@ -142,12 +173,30 @@ public:
               {"librealsense", std::to_string(RS2_API_MAJOR_VERSION) + "." + std::to_string(RS2_API_MINOR_VERSION) +
                                    "." + std::to_string(RS2_API_PATCH_VERSION)},
               {"skipped_incomplete", s_.skipped_incomplete},
-              {"skipped_out_of_order", s_.skipped_out_of_order}}},
-            {"frames", frames_}};
-        write_text(tmp_ / "session.json", sj.dump(1) + "\n");
+              {"skipped_out_of_order", s_.skipped_out_of_order}}}};
+        if (with_frames)
+            sj["frames"] = frames_;
+        return sj;
     }
 
-private:
+    // intrinsics.json, the calibration (byte for byte: it keeps its fit
+    // record) and session.json, each through `put` (written in place, or
+    // published); live, session.json has no frames yet.
+    template <typename Put>
+    void write_description(const fs::path& dir, Put put) const {
+        put(dir / "intrinsics.json", [&](const fs::path& f) { write_text(f, intr_.dump(1) + "\n"); });
+        put(dir / "calibration.json", [&](const fs::path& f) { fs::copy_file(o_.calibration, f); });
+        put(dir / "session.json", [&](const fs::path& f) { write_text(f, session_json(!o_.live).dump(1) + "\n"); });
+    }
+
+    // A PNG of the session: in place, or published (live, with its
+    // modification time when mtime_ns >= 0).
+    void png(const std::string& rel, const cv::Mat& m, int64_t mtime_ns = -1) const {
+        const std::string path = (tmp_ / rel).string();
+        if (!(o_.live ? perception::publish_png(path, m, mtime_ns) : perception::write_png(path, m)))
+            throw CaptureError(path + ": cannot write PNG");
+    }
+
     // rs2::align needs the depth-to-colour extrinsics; without them
     // librealsense 2.13 crashes instead of failing, so ask first.
     void check_extrinsics(const rs2::frameset& fs_in) {
@@ -200,20 +249,39 @@ private:
         else
             bgr = c;
         const std::string cp = std::string("color/") + name + ".png";
-        if (!perception::write_png((tmp_ / cp).string(), bgr))
-            throw CaptureError((tmp_ / cp).string() + ": cannot write PNG");
+        png(cp, bgr);
         return cp;
     }
 
-    void write_frame(const rs2::depth_frame& depth, const rs2::video_frame& color, double t) {
+    // Live, the depth file's modification time is the frame's capture time
+    // for the folder source (ASM-14): the frameset's arrival at the host,
+    // the earlier of its depth's and colour's librealsense TIME_OF_ARRIVAL
+    // (ms, system clock), when both carry it and it is not in the future;
+    // else -1 (the time of the write).
+    static int64_t arrival_ns(const rs2::frameset& fs_in) {
+        const rs2::frame fr[2] = {fs_in.get_depth_frame(), fs_in.get_color_frame()};
+        int64_t ms = INT64_MAX;
+        for (const rs2::frame& f : fr) {
+            if (!f.supports_frame_metadata(RS2_FRAME_METADATA_TIME_OF_ARRIVAL))
+                return -1;
+            ms = std::min<int64_t>(ms, f.get_frame_metadata(RS2_FRAME_METADATA_TIME_OF_ARRIVAL));
+        }
+        const int64_t now_ms =
+            std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+                .count();
+        return ms > 0 && ms <= now_ms ? ms * 1000000 : -1;
+    }
+
+    void write_frame(const rs2::depth_frame& depth, const rs2::video_frame& color, double t, int64_t arrival) {
         check_size(depth, color);
         char name[32];
         std::snprintf(name, sizeof name, "%06zu", s_.frames);
         const std::string dp = std::string("depth/") + name + ".png";
         const cv::Mat d(depth.get_height(), depth.get_width(), CV_16UC1, const_cast<void*>(depth.get_data()),
                         size_t(depth.get_stride_in_bytes()));
-        if (!perception::write_png((tmp_ / dp).string(), d))
-            throw CaptureError((tmp_ / dp).string() + ": cannot write PNG");
+        if (o_.live && s_.frames == 0)  // a reader of the live folder starts from session.json
+            write_description(tmp_, publish);
+        png(dp, d, arrival);
         nlohmann::json fr = {
             {"t", t}, {"keypoints", std::string("keypoints/") + name + "_keypoints.json"}, {"depth", dp}};
         if (o_.color)
@@ -233,33 +301,78 @@ private:
     bool extrinsics_checked_ = false;
 };
 
+// Frames from `next` into w until the frame limit or the end of the source.
+void run(SessionWriter& w, const std::function<bool(rs2::frameset&)>& next, const CaptureOptions& o,
+         const std::function<void(size_t)>& progress) {
+    rs2::frameset fs_in;
+    while (!(o.stop != nullptr && *o.stop != 0) && (o.frames == 0 || w.summary().frames < o.frames) && next(fs_in)) {
+        const size_t before = w.summary().frames;
+        if (!w.take(fs_in))
+            break;
+        if (progress && w.summary().frames != before)
+            progress(w.summary().frames);
+    }
+    w.finish();
+}
+
+CaptureError librealsense_error(const rs2::error& e) {
+    return CaptureError(std::string("librealsense: ") + e.get_failed_function() + ": " + e.what());
+}
+
+// Live: into the folder itself; what was published stays on failure.
+// Implements: REQ-PER-014
+CaptureSummary capture_live(const std::function<bool(rs2::frameset&)>& next, float depth_scale, const CaptureOptions& o,
+                            const std::function<void(size_t)>& progress) {
+    const fs::path dir(o.out);
+    fs::remove_all(dir);
+    size_t published = 0;
+    const auto note = [&](const std::string& what) {
+        if (published == 0) {
+            fs::remove_all(dir);
+            return CaptureError(what);
+        }
+        return CaptureError(what + " (" + o.out + " keeps the " + std::to_string(published) +
+                            " frames published before it, with the live session.json)");
+    };
+    try {
+        SessionWriter w(dir, o, depth_scale);
+        run(w, next, o, [&](size_t n) {
+            published = n;
+            if (progress)
+                progress(n);
+        });
+        return w.summary();
+    } catch (const rs2::error& e) {
+        throw note(librealsense_error(e).what());
+    } catch (const CaptureError& e) {
+        throw note(e.what());
+    } catch (...) {
+        if (published == 0)
+            fs::remove_all(dir);
+        throw;
+    }
+}
 }  // namespace
 
 CaptureSummary capture(const std::function<bool(rs2::frameset&)>& next, float depth_scale, const CaptureOptions& o,
                        const std::function<void(size_t)>& progress) {
     check_options(depth_scale, o);
+    if (o.live)
+        return capture_live(next, depth_scale, o, progress);
     const fs::path target(o.out);
     fs::path tmp = target;
     tmp += ".partial";
     fs::remove_all(tmp);
     try {
         SessionWriter w(tmp, o, depth_scale);
-        rs2::frameset fs_in;
-        while ((o.frames == 0 || w.summary().frames < o.frames) && next(fs_in)) {
-            const size_t before = w.summary().frames;
-            if (!w.take(fs_in))
-                break;
-            if (progress && w.summary().frames != before)
-                progress(w.summary().frames);
-        }
-        w.finish();
+        run(w, next, o, progress);
         if (fs::exists(target))
             fs::remove_all(target);
         fs::rename(tmp, target);
         return w.summary();
     } catch (const rs2::error& e) {
         fs::remove_all(tmp);
-        throw CaptureError(std::string("librealsense: ") + e.get_failed_function() + ": " + e.what());
+        throw librealsense_error(e);
     } catch (...) {
         fs::remove_all(tmp);
         throw;
@@ -303,7 +416,7 @@ CaptureSummary capture_pipeline(const std::string& serial, const std::string& ba
         pipe.stop();
         return s;
     } catch (const rs2::error& e) {
-        throw CaptureError(std::string("librealsense: ") + e.get_failed_function() + ": " + e.what());
+        throw librealsense_error(e);
     }
 }
 

@@ -7,6 +7,7 @@
 // not a Debian package; scripts/build_librealsense.sh). Adapter code.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
+#include <csignal>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -20,13 +21,22 @@ struct CaptureError : std::runtime_error {
 };
 
 struct CaptureOptions {
-    std::string out;                    // the session folder (written as OUT.partial, renamed at the end)
-    std::string calibration;            // camera-to-robot file (ssm calibrate --out), copied in; required
+    std::string out;          // the session folder (written as OUT.partial, renamed at the end; live: OUT itself)
+    std::string calibration;  // camera-to-robot file (ssm calibrate --out), copied in; required
     std::string pose_model = "COCO18";  // what OpenPose will be run with (COCO18, BODY25, BODY25B)
     size_t frames = 0;                  // stop after this many framesets (0: by seconds)
     double seconds = 0;                 // stop after this much stream time (0: by frames)
     bool overwrite = false;
     bool color = true;  // write the colour PNGs (OpenPose needs them)
+    // A live folder for `ssm perceive --source folder:OUT` (REQ-PER-014):
+    // written into OUT itself, session.json without frames before the first
+    // frame, each PNG renamed into place once complete; at the end
+    // session.json gains its frames (a recorded session).
+    bool live = false;
+    // When given, nonzero ends the capture after the frameset being taken,
+    // as its limit would (ssm capture: SIGINT, SIGTERM); then neither a frame
+    // count nor a duration is needed.
+    const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 struct CaptureSummary {
@@ -41,7 +51,11 @@ struct CaptureSummary {
 // The writer: pulls framesets from `next` (false: no more) until the frame
 // or time limit, aligns depth to colour, writes the session. Throws
 // CaptureError naming the frame and what is wrong; on any error the partial
-// folder is removed and nothing is left at `out`.
+// folder is removed and nothing is left at `out`. Live (o.live): progress(1)
+// comes once session.json and the first frame are in place; on an error
+// before the first frame nothing is left at `out`, after it the frames
+// already published stay (a reader may have taken them) with the live
+// session.json, and no temporary.
 CaptureSummary capture(const std::function<bool(rs2::frameset&)>& next, float depth_scale, const CaptureOptions& o,
                        const std::function<void(size_t)>& progress = {});
 
