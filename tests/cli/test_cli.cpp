@@ -578,6 +578,21 @@ TEST(Cli, CaptureSaysWhetherThisBuildHasTheSdk) {
     EXPECT_EQ(0, help.rc);
 #ifdef SSM_TEST_WITH_REALSENSE
     EXPECT_NE(std::string::npos, help.out.find("This build: with librealsense")) << help.out;
+    // The command line of a live capture with the SDK and no camera (this
+    // machine; librealsense gives up after about 15 s): the source's error is
+    // named and nothing is left.
+    const std::string dest = (fs::temp_directory_path() / ("ssm_capture_none_" + std::to_string(::getpid()))).string();
+    const fs::path cal = fs::temp_directory_path() / ("ssm_capture_cal_" + std::to_string(::getpid()) + ".json");
+    std::ofstream(cal) << "{\"rotation\": [1, 0, 0, 0, 1, 0, 0, 0, 1], \"translation_m\": [0, 0, 0]}\n";
+    const Result both = run({"capture", "--out", dest, "--calibration", cal.string(), "--frames", "1", "--seconds", "1"});
+    EXPECT_EQ(2, both.rc);
+    EXPECT_NE(std::string::npos, both.err.find("give at most one of --frames N and --seconds S")) << both.err;
+    const Result none = run({"capture", "--out", dest, "--calibration", cal.string(), "--live"});
+    EXPECT_EQ(1, none.rc) << none.err;
+    EXPECT_NE(std::string::npos, none.err.find(" until SIGINT (Ctrl-C) or SIGTERM")) << none.err;
+    EXPECT_NE(std::string::npos, none.err.find("librealsense: ")) << none.err;
+    EXPECT_FALSE(fs::exists(dest)) << "a failed capture left its destination";
+    fs::remove(cal);
 #else
     EXPECT_NE(std::string::npos, help.out.find("This build: without librealsense")) << help.out;
     const std::string dest = (fs::temp_directory_path() / ("ssm_capture_refused_" + std::to_string(::getpid()))).string();
