@@ -33,7 +33,7 @@ const CommandSpec& capture_spec() {
                     "calibration (copied), and session.json. Then run OpenPose on the colour frames,\n"
                     "  openpose --image_dir SESSION/color --write_json SESSION/keypoints\n"
                     "and `ssm lift SESSION` or `ssm replay SESSION`. Written as SESSION.partial and\n"
-                    "renamed at the end: an interrupted or failed capture leaves nothing at SESSION\n"
+                    "renamed at the end: a failed or killed capture leaves nothing at SESSION\n"
                     "(without --live).\n"
                     "Frames whose timestamp does not increase are dropped and counted. Without\n"
                     "--frames or --seconds it records until SIGINT (Ctrl-C) or SIGTERM; either signal\n"

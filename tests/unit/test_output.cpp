@@ -5,6 +5,7 @@
 
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -150,4 +151,33 @@ TEST(Output, AFailedStreamIsAnError) {
     ASSERT_TRUE(full.is_open());
     full << std::string(1 << 16, 'x');
     EXPECT_THROW(ssm::output::check_written(full, "standard output"), OutputError);
+}
+
+// A hidden temporary (a live folder's files, REQ-CHN-014): while it is being
+// written the folder holds only a dot-file, and the target arrives with the
+// modification time set before the commit; a negative time is refused and
+// the target is not written.
+TEST(Output, HiddenTemporaryAndModificationTime) {
+    const fs::path d = scratch() / "hidden";
+    fs::create_directories(d);
+    const std::string target = (d / "000003.png").string();
+    {
+        AtomicFile f(target, true);
+        f.write("bytes");
+        ASSERT_EQ(1, std::distance(fs::directory_iterator(d), fs::directory_iterator()));
+        const std::string tmp = fs::directory_iterator(d)->path().filename().string();
+        EXPECT_EQ(0u, tmp.rfind(".000003.png.tmp-", 0)) << tmp;
+        f.set_mtime_ns(int64_t(1600000000) * 1000000000 + 5);
+        f.commit();
+    }
+    EXPECT_EQ("bytes", slurp(target));
+    struct stat st {};
+    ASSERT_EQ(0, ::stat(target.c_str(), &st));
+    EXPECT_EQ(int64_t(1600000000) * 1000000000 + 5, int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec);
+    {
+        AtomicFile g((d / "000004.png").string(), true);
+        EXPECT_THROW(g.set_mtime_ns(-1), OutputError);
+    }
+    EXPECT_EQ(0u, leftovers(d, {"000003.png"}));
+    fs::remove_all(d);
 }

@@ -729,15 +729,17 @@ TEST(Depth, PublishedPngArrivesCompleteByRename) {
     for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;)
         for (char* q = buf; q < buf + n;) {
             const auto* ev = reinterpret_cast<const inotify_event*>(q);
-            const std::string name = ev->len ? ev->name : "";
+            std::string name = ev->len ? ev->name : "";
+            if (name.rfind(".000007.png.tmp-", 0) == 0)
+                name = ".000007.png.tmp-*";  // the output module's unique hidden temporary
             events.push_back(((ev->mask & IN_MOVED_TO) ? "moved " : (ev->mask & IN_CREATE) ? "created " : "closed ") +
                              name);
             q += sizeof(inotify_event) + ev->len;
         }
     close(fd);
-    const std::vector<std::string> want = {"created .000007.png.partial", "closed .000007.png.partial",
-                                           "moved 000007.png", "created .000007.png.partial",
-                                           "closed .000007.png.partial", "moved 000007.png"};
+    const std::vector<std::string> want = {"created .000007.png.tmp-*", "closed .000007.png.tmp-*",
+                                           "moved 000007.png", "created .000007.png.tmp-*",
+                                           "closed .000007.png.tmp-*", "moved 000007.png"};
     EXPECT_EQ(want, events);
     EXPECT_EQ(900, load_depth_png(p).at(1, 1));
     EXPECT_EQ(1, std::distance(fs::directory_iterator(d), fs::directory_iterator()));  // no temporary left

@@ -55,13 +55,15 @@ bool within(const fs::path& inner, const fs::path& outer) {
 
 }  // namespace
 
-AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
+AtomicFile::AtomicFile(std::string target, bool hidden) : target_(std::move(target)) {
     if (target_.empty() || target_ == "-")
         throw OutputError("'" + target_ + "': not a file name to write");
     std::error_code ec;
     if (fs::is_directory(target_, ec))
         throw OutputError(target_ + ": is a directory");
-    tmp_ = target_ + unique_suffix();
+    const fs::path t(target_);
+    tmp_ = hidden ? (t.parent_path() / ("." + t.filename().string() + unique_suffix())).string()
+                  : target_ + unique_suffix();
     fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd_ < 0)
         throw OutputError(sys(target_ + ": cannot create " + tmp_));
@@ -86,6 +88,13 @@ void AtomicFile::write(const std::string& data) {
         }
         off += size_t(n);
     }
+}
+
+void AtomicFile::set_mtime_ns(int64_t ns) {
+    const timespec t{time_t(ns / 1000000000), long(ns % 1000000000)};
+    const timespec times[2] = {t, t};  // access, modification
+    if (ns < 0 || ::futimens(fd_, times) != 0)
+        throw OutputError(sys(target_ + ": cannot set the modification time"));
 }
 
 void AtomicFile::commit() {

@@ -5,9 +5,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/perception/png.hpp"
 
-#include <fcntl.h>
 #include <png.h>
-#include <sys/stat.h>
 #include <zlib.h>
 
 #include <csetjmp>
@@ -16,6 +14,7 @@
 #include <vector>
 
 #include "ssm/json/strict.hpp"
+#include "ssm/output/atomic.hpp"
 
 namespace ssm::perception {
 namespace {
@@ -147,11 +146,13 @@ cv::Mat read_png_bgr(const std::string& path) {
     }
 }
 
-bool write_png(const std::string& path, const cv::Mat& image) {
+namespace {
+// The PNG bytes of an image write_png takes; empty for any other or on failure.
+std::string encode_png(const cv::Mat& image) {
     const int depth = image.depth() == CV_16U ? 16 : image.depth() == CV_8U ? 8 : 0;
     const int ch = image.channels();
     if (image.empty() || depth == 0 || (ch != 1 && ch != 3 && ch != 4))
-        return false;
+        return "";
     const Header h{png_uint_32(image.cols), png_uint_32(image.rows), depth,
                    ch == 1   ? PNG_COLOR_TYPE_GRAY
                    : ch == 3 ? PNG_COLOR_TYPE_RGB
@@ -164,7 +165,13 @@ bool write_png(const std::string& path, const cv::Mat& image) {
     std::vector<png_bytep> rows = row_pointers(m);
     const bool ok = info && write_all(png, info, &sink, &h, rows.data()) && !sink.failed;
     png_destroy_write_struct(&png, info ? &info : nullptr);
-    if (!ok)
+    return ok ? bytes : "";
+}
+}  // namespace
+
+bool write_png(const std::string& path, const cv::Mat& image) {
+    const std::string bytes = encode_png(image);
+    if (bytes.empty())
         return false;
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f)
@@ -174,20 +181,21 @@ bool write_png(const std::string& path, const cv::Mat& image) {
 }
 
 // Implements: REQ-PER-015
+// The output module's AtomicFile with a hidden temporary (REQ-OUT-001).
 bool publish_png(const std::string& path, const cv::Mat& image, int64_t mtime_ns) {
-    const size_t slash = path.rfind('/');
-    const size_t base = slash == std::string::npos ? 0 : slash + 1;
-    const std::string tmp = path.substr(0, base) + "." + path.substr(base) + ".partial";
-    bool ok = write_png(tmp, image);
-    if (ok && mtime_ns >= 0) {
-        const timespec t{time_t(mtime_ns / 1000000000), long(mtime_ns % 1000000000)};
-        const timespec times[2] = {t, t};  // access, modification
-        ok = utimensat(AT_FDCWD, tmp.c_str(), times, 0) == 0;
-    }
-    if (ok && std::rename(tmp.c_str(), path.c_str()) == 0)
+    const std::string bytes = encode_png(image);
+    if (bytes.empty())
+        return false;
+    try {
+        output::AtomicFile f(path, true);
+        f.write(bytes);
+        if (mtime_ns >= 0)
+            f.set_mtime_ns(mtime_ns);
+        f.commit();
         return true;
-    std::remove(tmp.c_str());
-    return false;
+    } catch (const output::OutputError&) {
+        return false;  // the temporary is removed; the previous file, if any, stays
+    }
 }
 
 }  // namespace ssm::perception

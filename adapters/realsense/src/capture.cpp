@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +17,8 @@
 #include "ssm/perception/camera.hpp"
 #include "ssm/perception/lift.hpp"
 #include "ssm/perception/png.hpp"
+#include "ssm/json/strict.hpp"
+#include "ssm/output/atomic.hpp"
 
 namespace ssm::realsense {
 namespace fs = std::filesystem;
@@ -31,23 +32,6 @@ void write_text(const fs::path& f, const std::string& text) {
     o.close();
     if (!o)
         throw CaptureError(f.string() + ": write failed");
-}
-
-// A hidden temporary beside f, renamed onto it (a live folder's files).
-fs::path temporary_of(const fs::path& f) { return f.parent_path() / ("." + f.filename().string() + ".partial"); }
-void publish(const fs::path& f, const std::function<void(const fs::path&)>& write) {
-    const fs::path tmp = temporary_of(f);
-    std::error_code ec;
-    try {
-        write(tmp);
-        fs::rename(tmp, f);
-    } catch (const fs::filesystem_error& e) {
-        fs::remove(tmp, ec);
-        throw CaptureError(f.string() + ": cannot write (" + e.code().message() + ")");
-    } catch (...) {
-        fs::remove(tmp, ec);
-        throw;
-    }
 }
 
 // rs2_distortion values in librealsense's order (none, modified Brown-Conrady,
@@ -152,11 +136,10 @@ public:
     void finish() {
         if (s_.frames == 0)
             throw CaptureError("no complete frame (depth and colour) was received");
-        if (!o_.live)
-            write_description(tmp_, [](const fs::path& f, const std::function<void(const fs::path&)>& w) { w(f); });
+        if (o_.live)
+            put("session.json", session_json(true).dump(1) + "\n");
         else
-            publish(tmp_ / "session.json",
-                    [&](const fs::path& f) { write_text(f, session_json(true).dump(1) + "\n"); });
+            write_description();
     }
 
 private:
@@ -179,14 +162,31 @@ private:
         return sj;
     }
 
+    // A file of the session: in place (into the folder renamed at the end),
+    // or live through the output module (whole when it appears).
+    void put(const char* name, const std::string& text) const {
+        const std::string f = (tmp_ / name).string();
+        if (!o_.live) {
+            write_text(f, text);
+            return;
+        }
+        try {
+            output::write_file(f, text);
+        } catch (const output::OutputError& e) {
+            throw CaptureError(e.what());
+        }
+    }
+
     // intrinsics.json, the calibration (byte for byte: it keeps its fit
-    // record) and session.json, each through `put` (written in place, or
-    // published); live, session.json has no frames yet.
-    template <typename Put>
-    void write_description(const fs::path& dir, Put put) const {
-        put(dir / "intrinsics.json", [&](const fs::path& f) { write_text(f, intr_.dump(1) + "\n"); });
-        put(dir / "calibration.json", [&](const fs::path& f) { fs::copy_file(o_.calibration, f); });
-        put(dir / "session.json", [&](const fs::path& f) { write_text(f, session_json(!o_.live).dump(1) + "\n"); });
+    // record) and session.json; live, session.json has no frames yet.
+    void write_description() const {
+        put("intrinsics.json", intr_.dump(1) + "\n");
+        try {
+            put("calibration.json", json::read_file(o_.calibration, size_t(1) << 20));
+        } catch (const json::InputError& e) {
+            throw CaptureError(std::string("calibration: ") + e.what());
+        }
+        put("session.json", session_json(!o_.live).dump(1) + "\n");
     }
 
     // A PNG of the session: in place, or published (live, with its
@@ -280,7 +280,7 @@ private:
         const cv::Mat d(depth.get_height(), depth.get_width(), CV_16UC1, const_cast<void*>(depth.get_data()),
                         size_t(depth.get_stride_in_bytes()));
         if (o_.live && s_.frames == 0)  // a reader of the live folder starts from session.json
-            write_description(tmp_, publish);
+            write_description();
         png(dp, d, arrival);
         nlohmann::json fr = {
             {"t", t}, {"keypoints", std::string("keypoints/") + name + "_keypoints.json"}, {"depth", dp}};

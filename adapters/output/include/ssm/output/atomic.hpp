@@ -3,6 +3,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <ostream>
 #include <stdexcept>
@@ -19,14 +20,21 @@ public:
 // A file written under a unique temporary name beside its target and moved
 // into place by commit(): every write, the fsync and the close are checked,
 // then rename(2). Destroyed without commit() (an error, an exception), it
-// removes the temporary and the target keeps its previous contents.
+// removes the temporary and the target keeps its previous contents. With
+// `hidden` the temporary's name starts with a dot (DIR/.NAME.tmp-...), so a
+// reader of the folder that skips hidden files never takes it (a live folder,
+// REQ-CHN-014).
 class AtomicFile {
 public:
-    explicit AtomicFile(std::string target);
+    explicit AtomicFile(std::string target, bool hidden = false);
     ~AtomicFile();
     AtomicFile(const AtomicFile&) = delete;
     AtomicFile& operator=(const AtomicFile&) = delete;
     void write(const std::string& data);
+    // The file's modification (and access) time, ns since the epoch on
+    // CLOCK_REALTIME, set after the last write: the target has it when it
+    // arrives.
+    void set_mtime_ns(int64_t ns);
     void commit();
     const std::string& target() const { return target_; }
 

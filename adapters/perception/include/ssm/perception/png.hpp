@@ -20,11 +20,11 @@ cv::Mat read_png_bgr(const std::string& path);
 // discard on failure).
 bool write_png(const std::string& path, const cv::Mat& image);
 // write_png for a folder read while it is written (a live folder,
-// REQ-CHN-014): the image goes into a hidden temporary beside `path`
-// (".NAME.partial") and is renamed into place, so a reader sees the file
-// complete or not at all. With mtime_ns >= 0 (ns since the epoch,
-// CLOCK_REALTIME) the file's modification time is set to it before the
-// rename. False on any failure, and then neither the temporary nor a new
+// REQ-CHN-014), through the output module: the image goes into a hidden
+// temporary beside `path` (".NAME.tmp-...") and is renamed into place, so a
+// reader sees the file complete or not at all. With mtime_ns >= 0 (ns since
+// the epoch, CLOCK_REALTIME) the file's modification time is set to it before
+// the rename. False on any failure, and then neither the temporary nor a new
 // file at `path` is left.
 bool publish_png(const std::string& path, const cv::Mat& image, int64_t mtime_ns = -1);
 
