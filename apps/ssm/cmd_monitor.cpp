@@ -57,8 +57,9 @@ const CommandSpec& monitor_spec() {
         "--decisions-to as a DECISION message; each step is also written as a decision line\n"
         "with \"capture_ns\", \"now_ns\", \"channel\" (the faults found, per stream) and\n"
         "\"joints\" (the robot's joint values the step used).\n"
-        "When nothing arrives within --timeout it steps anyway (TIMEOUT). On SIGINT or\n"
-        "SIGTERM it sends a last STOP and ends. Needs a cell with robot.chain or robot.urdf.\n"
+        "When no step came within --timeout it steps anyway (TIMEOUT), whatever joint\n"
+        "messages arrived meanwhile. On SIGINT or SIGTERM it sends a last STOP and ends.\n"
+        "Needs a cell with robot.chain or robot.urdf.\n"
         "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",
         {{"deadline", "MS",
           "longest wait for a line before a STOP (default: the cell's smaller maximum\n"

@@ -195,15 +195,23 @@ int monitor_listen(const Args& a, const config::CellConfig& cc, std::ostream& ou
     catch_stop();
     std::vector<uint8_t> buf;
     long done = 0;
+    // The deadline runs from the last step: joint messages that check (every
+    // 10 ms) do not hold it off, so a silent perception still steps (TIMEOUT).
+    const int64_t deadline_ns = l.hrx->cfg.timeout_ns;
+    int64_t last_step = monotonic_ns();
     while (!g_stop && (steps == 0 || done < steps)) {
-        const auto n = l.sock.receive(buf, deadline_ms);
+        const int64_t left_ns = last_step + deadline_ns - monotonic_ns();
+        const auto n = l.sock.receive(buf, left_ns <= 0 ? 0 : int((left_ns + 999999) / 1000000));
         if (g_stop)
             break;  // interrupted: no step of its own (the last STOP follows)
         const int64_t now = monotonic_ns();
-        // Without a datagram the deadline passed: a step finds the timeout.
-        if (n && !l.on_datagram(buf, *n, now))
+        // A frame or a refused message steps; so does the deadline, with or
+        // without a datagram (the step finds the timeout).
+        const bool calls = n && l.on_datagram(buf, *n, now);
+        if (!calls && now - last_step < deadline_ns)
             continue;
         l.step(now, out);
+        last_step = now;
         ++done;
     }
     // Leaving: a last STOP, so that the robot does not wait for its timeout;
@@ -406,7 +414,10 @@ const CommandSpec& perceive_spec() {
         "with librealsense) writes such a folder while it captures, and an OpenPose beside\n"
         "it must write its keypoints (OpenPose is not part of ssm-kernel).\n"
         "Ends after --frames, at the end of the script (sim), after --idle seconds without\n"
-        "a frame (folder), or on SIGINT/SIGTERM; then writes one JSON line of counts.\n"
+        "a frame (folder), or on SIGINT/SIGTERM; then writes one JSON line of counts:\n"
+        "\"frames\" made and handed to the socket, \"not_sent\" of them the socket refused\n"
+        "(nobody listening, or the listener's queue full; the monitor names the gap LOST).\n"
+        "A datagram the socket took may still be lost on the way (the same LOST).\n"
         "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",
         {{"source", "KIND", "sim, or folder:DIR"},
          {"script", "NAME", "sim: wrist, head, workbench or random:SEED (ssm simulate --help)"},
@@ -417,7 +428,9 @@ const CommandSpec& perceive_spec() {
          {"pair-timeout", "MS", "folder: longest wait for a frame's other file (default 1000)"},
          {"idle", "S", "folder: end after S seconds without a frame (default 0: never)"},
          {"frames", "N", "frames to send (default: the script's length; folder: no limit)"},
-         {"log", "FILE", "folder: one JSON line per frame sent: its number, capture time and persons"},
+         {"log", "FILE",
+          "one JSON line per frame: its number, capture time, whether the socket took it\n"
+          "(and, folder, its persons)"},
          {"to", "ADDR", "where the monitor listens"},
          {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
         "0 success, 1 failure, 2 usage error"};
@@ -432,7 +445,7 @@ struct FrameSender {
     Socket sock;
     ssm_channel_tx tx{};
     std::vector<uint8_t> msg = std::vector<uint8_t>(SSM_MSG_MAX_BYTES);
-    long sent = 0;
+    long sent = 0, not_sent = 0;
 
     FrameSender(const Args& a, const config::CellConfig& cc) : to(address_option(a, "to")), sock(Socket::sender(to)) {
         const ChannelStream hs =
@@ -440,12 +453,15 @@ struct FrameSender {
         if (ssm_channel_tx_init(&tx, &hs.cfg, nullptr) != SSM_OK)
             throw std::runtime_error("kernel refused a validated channel configuration");
     }
-    void send(const ssm_human_input& h) {
+    // False when the socket refused the datagram (counted in not_sent).
+    bool send(const ssm_human_input& h) {
         size_t len = 0;
         if (ssm_channel_send_human(&tx, &h, monotonic_ns(), msg.data(), msg.size(), &len) != SSM_OK)
             throw std::runtime_error("kernel refused the frame message");
-        sock.send_to(to, msg.data(), len);
+        const bool taken = sock.send_to(to, msg.data(), len);
         ++sent;
+        not_sent += taken ? 0 : 1;
+        return taken;
     }
 };
 
@@ -456,7 +472,7 @@ void refuse_options(const Args& a, std::initializer_list<const char*> keys, cons
 }
 
 int perceive_sim(const Args& a, const config::CellConfig& cc, std::ostream& out, std::ostream& err) {
-    refuse_options(a, {"pair-timeout", "idle", "log"}, "sim");
+    refuse_options(a, {"pair-timeout", "idle"}, "sim");
     sim::Script script;
     try {
         script = sim::builtin_script(a.get("script").value_or(""));
@@ -473,6 +489,9 @@ int perceive_sim(const Args& a, const config::CellConfig& cc, std::ostream& out,
     const long loops = whole_option(a, "loops", 1, 1, 1000);
     const long frames = whole_option(a, "frames", long(src.frames) * loops, 1, 1L << 30);
     FrameSender fs(a, cc);
+    std::optional<output::AtomicFile> log;
+    if (const auto path = a.get("log"))
+        log.emplace(*path);
     err << "ssm perceive: script " << script.name << ", " << frames << " frames at " << p.fps << " fps to "
         << fs.to.text << "\n";
     catch_stop();
@@ -481,22 +500,32 @@ int perceive_sim(const Args& a, const config::CellConfig& cc, std::ostream& out,
     for (long k = 0; k < frames && !g_stop; ++k) {
         sleep_until(t0 + k * period);
         const int64_t capture = monotonic_ns();
-        fs.send(per.lift(size_t(k % long(src.frames)), capture));
+        const bool taken = fs.send(per.lift(size_t(k % long(src.frames)), capture));
         late += monotonic_ns() - capture > period ? 1 : 0;
+        if (log)
+            log->write(json{{"frame", k}, {"capture_ns", capture}, {"sent", taken}}.dump() + "\n");
         if ((k + 1) % 300 == 0)
             err << "ssm perceive: " << (k + 1) << "/" << frames << " frames\n";
     }
-    err << "ssm perceive: " << fs.sent << " frames sent, " << late << " took longer than the frame period\n";
-    out << json{{"frames", fs.sent}, {"late", late}}.dump() << "\n";
+    if (log)
+        log->commit();
+    err << "ssm perceive: " << fs.sent << " frames sent (" << fs.not_sent << " refused by the socket), " << late
+        << " took longer than the frame period\n";
+    out << json{{"frames", fs.sent}, {"not_sent", fs.not_sent}, {"late", late}}.dump() << "\n";
     return 0;
 }
 
 // The folder source's last line: what was sent and what was passed over.
-void report_folder(const pipeline::LiveCounts& c, long sent, long unreadable, int64_t oldest_ms, std::ostream& out,
-                   std::ostream& err) {
-    const json counts = {{"frames", sent},         {"unreadable", unreadable}, {"out_of_order", c.out_of_order},
-                         {"unpaired", c.unpaired}, {"ignored", c.ignored},     {"max_age_at_send_ms", oldest_ms}};
-    err << "ssm perceive: " << sent << " frames sent; " << counts.dump() << "\n";
+void report_folder(const pipeline::LiveCounts& c, const FrameSender& fs, long unreadable, int64_t oldest_ms,
+                   std::ostream& out, std::ostream& err) {
+    const json counts = {{"frames", fs.sent},
+                         {"not_sent", fs.not_sent},
+                         {"unreadable", unreadable},
+                         {"out_of_order", c.out_of_order},
+                         {"unpaired", c.unpaired},
+                         {"ignored", c.ignored},
+                         {"max_age_at_send_ms", oldest_ms}};
+    err << "ssm perceive: " << fs.sent << " frames sent; " << counts.dump() << "\n";
     out << counts.dump() << "\n";
 }
 
@@ -546,18 +575,19 @@ int perceive_folder(const Args& a, const config::CellConfig& cc, const std::stri
         }
         if (!h)
             continue;
-        fs.send(*h);
+        const bool taken = fs.send(*h);
         oldest_ms = std::max(oldest_ms, (monotonic_ns() - f->capture_ns) / 1000000);
         if (log)
             log->write(json{{"stem", f->stem},
                             {"capture_ns", f->capture_ns},
+                            {"sent", taken},
                             {"persons", json::parse(per.last_line())["persons"]}}
                            .dump() +
                        "\n");
     }
     if (log)
         log->commit();
-    report_folder(folder.counts(), fs.sent, unreadable, oldest_ms, out, err);
+    report_folder(folder.counts(), fs, unreadable, oldest_ms, out, err);
     return 0;
 }
 

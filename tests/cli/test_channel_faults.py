@@ -18,7 +18,8 @@ and then injects one fault between the processes:
 every one must be answered by a STOP decision on the robot's socket, naming
 that fault in the monitor's decision line, from the step the faulty message
 itself caused (within half the deadline), before the next round. Silence (the
-perception process killed) must give STOP with TIMEOUT within one deadline; the
+perception process killed) must give STOP with TIMEOUT within one deadline,
+also while the robot's joint messages keep coming (every 10 ms); the
 real `ssm robot` must stop within its own deadline when the monitor is killed
 (SIGKILL). Counts per kind are printed; none may be missed.
 Usage: test_channel_faults.py SSM CELL [ROUNDS]
@@ -301,6 +302,33 @@ for r in range(20):
         failures.append(f"silence {r}: no STOP with TIMEOUT within {TIMEOUT_MS} ms (+0.1 s): {waited:.3f} s, {line}")
     drain()
 counts["silence"], missed["silence"] = silences, late
+
+
+def wait_sending_joints(pred, timeout):
+    """wait_for, with a joint message that checks every 10 ms meanwhile (the robot still talks)."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        out.sendto(joints.next(), dest)
+        got, line = next_decision(0.01)
+        if got is not None and pred(line):
+            return got, line
+    return None, None
+
+
+# Silence of the perception while the robot's joint messages keep coming: they must not hold the deadline off.
+silences, late = 0, 0
+for r in range(10):
+    good_round()
+    t0 = time.monotonic()
+    got, line = wait_sending_joints(lambda line: "TIMEOUT" in line["channel"]["human"], 2.0)
+    waited = time.monotonic() - t0
+    silences += 1
+    if got is None or got[0] != 0 or waited > TIMEOUT_MS * 1e-3 + 0.1:
+        late += 1
+        failures.append(f"silence with joints {r}: no STOP with TIMEOUT within {TIMEOUT_MS} ms (+0.1 s): "
+                        f"{waited:.3f} s, {line}")
+    drain()
+counts["silence_with_joints"], missed["silence_with_joints"] = silences, late
 mon.send_signal(2)
 mon.wait(10)
 

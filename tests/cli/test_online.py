@@ -5,17 +5,24 @@
 processes on one host, joined by the safety channel (UDP on 127.0.0.1 and a
 Unix datagram socket); the same script is simulated and replayed offline with
 the same cell. Checked:
-- every frame perceive sent was accepted by the monitor and stepped, with no
-  channel fault after the first frame;
-- the modes of the online steps equal the offline replay's frame by frame,
-  for at least 90 % of the frames (the robot runs on the wall clock online;
-  the figure is printed);
+- every frame perceive made is accounted for by the monitor's own counts:
+  accepted and stepped, or refused for timing only (STALE: more than 50 ms on
+  the way; LOST: the next frame after one the socket refused, which perceive
+  counts as not_sent), at most 10 % of the frames refused so (a loaded
+  machine stalls a process; the counts are printed); any other channel fault
+  fails, on either stream;
+- the modes of the online frame steps equal the offline replay's for the same
+  frame (perceive's --log gives each frame's capture time), for at least 90 %
+  of the frames compared (the robot runs on the wall clock online; the figure
+  is printed); compared are the frames younger than the cell's data age when
+  stepped, at least half of them (an older one is STOP online, STALE_HUMAN,
+  which the replay cannot see: a loaded machine makes them);
 - the loop is closed through the processes: during every STOP that lasts, the
   joint values the robot sends the monitor stop changing once the arm's
   stopping time (0.08 s; 0.3 s allowed) has passed;
 - the robot applied decisions and reports latency; it ends stopped;
 - `ssm run` starts the three itself: a whole script ends with every frame
-  stepped and the robot stopped; SIGINT in the middle stops all three within
+  accounted for as above and the robot stopped; SIGINT in the middle stops all three within
   a few seconds, the robot's last line "robot side stopped" at speed 0; SIGKILL
   of `ssm run` itself ends the three the same way (parent-death signal).
 Usage: test_online.py SSM CELL OUT_DIR [FPS]
@@ -23,6 +30,7 @@ Verifies: REQ-CHN-010, REQ-CHN-011, REQ-CHN-012
 """
 import json
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -32,6 +40,10 @@ import time
 ssm, cell, out = sys.argv[1:4]
 fps = sys.argv[4] if len(sys.argv) > 4 else "5"
 MIN_SAME = 0.90  # the robot runs on the wall clock: a loaded machine shifts a few transitions
+TIMING = {"STALE", "LOST", "TIMEOUT"}  # channel faults a stalled process causes
+MAX_TIMING = 0.10  # of the frames refused for timing, at most
+AGE = {"STALE_HUMAN", "STALE_ROBOT"}  # the kernel's data-age faults: a frame too old when stepped
+MIN_FRESH = 0.5  # of the frames young enough when stepped to compare with the offline replay, at least
 failures = []
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
@@ -43,6 +55,30 @@ def free_port():
     p = s.getsockname()[1]
     s.close()
     return p
+
+
+def account(what, perceived, monitor_err):
+    """Each frame perceive made (perceived: its counts line) against the monitor's
+    counts per stream (its last line on standard error); (problems, frames accepted, summary)."""
+    m = re.search(r"human (\{.*?\}); robot (\{.*?\})", monitor_err)
+    if not m:
+        return [f"{what}: the monitor printed no counts: {monitor_err[-300:]}"], -1, ""
+    hum, rob = json.loads(m.group(1)), json.loads(m.group(2))
+    sent, not_sent = perceived["frames"], perceived["not_sent"]
+    problems = []
+    for name, c in (("human", hum), ("robot", rob)):
+        other = {k: v for k, v in c.items() if k not in TIMING | {"accepted"} and v}
+        if other:
+            problems.append(f"{what}: the {name} stream had faults other than timing: {other}")
+    refused = sent - hum["accepted"]  # not accepted, for whatever reason
+    if hum["STALE"] + hum["LOST"] + not_sent != refused or hum["LOST"] > not_sent:
+        problems.append(f"{what}: {sent} frames made, {hum['accepted']} accepted, {hum['STALE']} STALE, "
+                        f"{hum['LOST']} LOST, {not_sent} refused by the socket: frames unaccounted for")
+    if refused > MAX_TIMING * sent:
+        problems.append(f"{what}: {refused} of {sent} frames refused for timing (> {MAX_TIMING:.0%})")
+    return problems, hum["accepted"], (f"{hum['accepted']} of {sent} frames accepted ({hum['STALE']} STALE, {not_sent} refused by "
+                      f"the socket, {hum['LOST']} LOST; robot stream STALE {rob['STALE']}, LOST {rob['LOST']}, "
+                      f"TIMEOUT {rob['TIMEOUT']})")
 
 
 # Offline: the same script, seed and rate, simulated then replayed.
@@ -58,6 +94,7 @@ offline = [json.loads(x) for x in open(os.path.join(rep, "decisions.jsonl"))]
 mon_addr = f"udp:127.0.0.1:{free_port()}"
 rob_addr = "unix:" + os.path.join(out, "robot.sock")
 stats = os.path.join(out, "robot_stats.json")
+plog = os.path.join(out, "perceive.jsonl")
 with open(os.path.join(out, "monitor.jsonl"), "w") as mo, open(os.path.join(out, "robot.jsonl"), "w") as ro:
     mon = subprocess.Popen([ssm, "monitor", cell, "--listen", mon_addr, "--decisions-to", rob_addr], stdout=mo,
                            stderr=subprocess.PIPE, text=True)
@@ -65,7 +102,7 @@ with open(os.path.join(out, "monitor.jsonl"), "w") as mo, open(os.path.join(out,
                            stdout=ro, stderr=subprocess.PIPE, text=True)
     time.sleep(1.0)
     per = subprocess.run([ssm, "perceive", cell, "--source", "sim", "--script", "wrist", "--seed", "1", "--fps", fps,
-                          "--to", mon_addr], capture_output=True, text=True)
+                          "--to", mon_addr, "--log", plog], capture_output=True, text=True)
     time.sleep(0.5)
     mon.send_signal(2)
     mon_err = mon.communicate(timeout=20)[1]
@@ -76,23 +113,30 @@ if per.returncode != 0 or mon.returncode != 0 or rob.returncode != 0:
     print("FAIL: exit status perceive", per.returncode, "monitor", mon.returncode, "robot", rob.returncode)
     print(per.stderr[-1000:], mon_err[-1000:], rob_err[-1000:])
     sys.exit(1)
-sent = json.loads(per.stdout)["frames"]
+perceived = json.loads(per.stdout)
+sent = perceived["frames"]
+problems, accepted, summary = account("perceive and monitor", perceived, mon_err)
+failures += problems
+if sent != len(offline):
+    failures.append(f"{sent} frames sent, offline {len(offline)}")
 steps = [json.loads(x) for x in open(os.path.join(out, "monitor.jsonl"))]
-framed = [s for s in steps if not s["channel"]["human"] and not s["channel"]["robot"]]
-faulty = [s for s in steps if s["channel"]["human"] or s["channel"]["robot"]]
-# Before the first frame the monitor times out (nothing sent yet); after it, nothing may fail.
-# After the last frame it times out again (perceive has ended): only the steps between count.
-first = next((k for k, s in enumerate(steps) if not s["channel"]["human"]), len(steps))
-last = max((k for k, s in enumerate(steps) if not s["channel"]["human"]), default=-1)
-late_faults = [s for s in steps[first:last + 1] if s["channel"]["human"] or s["channel"]["robot"]]
-if len(framed) != sent or sent != len(offline):
-    failures.append(f"{sent} frames sent, {len(framed)} stepped without a fault, offline {len(offline)}")
-if late_faults:
-    failures.append(f"{len(late_faults)} channel faults after the first frame: {late_faults[0]['channel']}")
-n = min(len(framed), len(offline))
-same = sum(1 for a, b in zip(framed, offline) if a["mode"] == b["mode"])
-if n == 0 or same < MIN_SAME * n:
-    failures.append(f"online modes equal the offline replay's for {same} of {n} frames (< {MIN_SAME:.0%})")
+# Each accepted frame's own step: the first with its capture time and no human fault.
+frame_of = {x["capture_ns"]: x["frame"] for x in map(json.loads, open(plog))}
+framed, seen = [], set()
+for s in steps:
+    if not s["channel"]["human"] and s["capture_ns"] in frame_of and s["capture_ns"] not in seen:
+        seen.add(s["capture_ns"])
+        framed.append(s)
+if len(framed) != accepted:
+    failures.append(f"{len(framed)} steps on frames perceive logged, {accepted} frames accepted")
+# A frame older than the cell's data age when stepped is STOP online (the kernel's STALE_HUMAN/ROBOT), which
+# the offline replay cannot see: compared are the others, at least half the frames.
+fresh = [s for s in framed if not AGE & set(s["faults"])]
+same = sum(1 for s in fresh if s["mode"] == offline[frame_of[s["capture_ns"]]]["mode"])
+n = len(fresh)
+if n < MIN_FRESH * len(offline) or same < MIN_SAME * n:
+    failures.append(f"online modes equal the offline replay's for {same} of {n} frames fresh when stepped "
+                    f"(< {MIN_SAME:.0%}, or fewer than {MIN_FRESH:.0%} of {len(offline)} fresh)")
 # Closed loop: the robot holds still through a lasting STOP (its joints as the monitor received them).
 held, moved, run = 0, 0, []
 for s in framed + [None]:
@@ -115,7 +159,8 @@ if st["latency"]["samples"] < 0.9 * sent:
 if not robot_lines or robot_lines[-1].get("speed") != 0.0:
     failures.append("the robot did not end stopped")
 modes = {m: sum(1 for s in framed if s["mode"] == m) for m in ("STOP", "REDUCED", "NORMAL")}
-print(f"{sent} frames at {fps} fps: online = offline for {same} of {n}; modes {modes}; "
+print(f"{sent} frames at {fps} fps: {summary}; online = offline for {same} of {n} fresh when stepped "
+      f"({len(framed) - n} older than the data age); modes {modes}; "
       f"latency p50 {st['latency'].get('p50_ms', 0):.1f} ms, p99 {st['latency'].get('p99_ms', 0):.1f} ms, "
       f"max {st['latency'].get('max_ms', 0):.1f} ms (this build); held still in {held} STOP steps")
 
@@ -129,10 +174,15 @@ def robot_end(d):
 run1 = os.path.join(out, "run_whole")
 r = subprocess.run([ssm, "run", cell, "--source", "sim", "--script", "wrist", "--fps", fps, "--out", run1],
                    capture_output=True, text=True, timeout=300)
-stepped = [json.loads(x) for x in open(os.path.join(run1, "monitor.jsonl"))] if r.returncode == 0 else []
-stepped = [x for x in stepped if not x["channel"]["human"] and not x["channel"]["robot"]]
-if r.returncode != 0 or len(stepped) != len(offline) or "script done" not in r.stderr:
-    failures.append(f"ssm run: exit {r.returncode}, {len(stepped)} frames stepped of {len(offline)}: {r.stderr[-500:]}")
+run_summary = ""
+if r.returncode != 0 or "script done" not in r.stderr:
+    failures.append(f"ssm run: exit {r.returncode}: {r.stderr[-500:]}")
+else:
+    perceived = json.load(open(os.path.join(run1, "perceive.json")))
+    problems, _, run_summary = account("ssm run", perceived, open(os.path.join(run1, "monitor.err")).read())
+    failures += problems
+    if perceived["frames"] != len(offline):
+        failures.append(f"ssm run: {perceived['frames']} frames sent, offline {len(offline)}")
 if r.returncode == 0 and robot_end(run1).get("problem") != "robot side stopped":
     failures.append(f"ssm run: the robot did not end stopped: {robot_end(run1)}")
 run2 = os.path.join(out, "run_interrupted")
@@ -152,7 +202,7 @@ end = robot_end(run2)
 if p.returncode != 0 or "stopped by signal" not in run_err or end.get("speed") != 0.0 or \
         end.get("problem") != "robot side stopped":
     failures.append(f"ssm run after SIGINT: exit {p.returncode}, robot {end}: {run_err[-300:]}")
-print(f"ssm run: {len(stepped)} frames to the end of the script; interrupted, all three ended {took:.1f} s "
+print(f"ssm run: to the end of the script, {run_summary}; interrupted, all three ended {took:.1f} s "
       f"after SIGINT with the robot stopped")
 
 

@@ -16,11 +16,13 @@ From the run's own files it records:
   --stats), the end-to-end figure;
 - capture to the monitor's step on the frame (from each decision line);
 - frames sent and how many took longer than the frame period, the monitor's
-  steps, the channel faults each receiver counted.
+  steps on frames and its steps at the deadline (no frame within --timeout:
+  before the first frame), the channel faults each receiver counted.
 
 Checks, each named in the record:
 - at least 10,000 samples (fewer: the verdict is INCOMPLETE);
-- the monitor stepped on every frame sent (one decision line per frame);
+- the monitor stepped on every frame sent (one decision line per frame,
+  besides its steps at the deadline);
 - the largest capture-to-applied latency is within the sensing latency that
   the cell of --budget-from carries in its T_r (separation.iso15066.
   sensing_latency; default examples/paper/scenario_a_iso15066.json): a longer
@@ -127,16 +129,23 @@ def read_run(work):
         except (OSError, ValueError) as ex:
             die(f"measure_latency: the run wrote no readable {name} ({ex}); see {work}")
     robot, perceive = load("robot_stats.json"), load("perceive.json")
-    steps, faults = [], {"human": 0, "robot": 0}
+    # A step on a frame: a new capture time accepted, or a frame refused (a human fault other than
+    # TIMEOUT alone). The others are the monitor's steps at its deadline (before the first frame).
+    steps, faults, deadline, seen = [], {"human": 0, "robot": 0}, 0, set()
     for n, line in enumerate(open(os.path.join(work, "monitor.jsonl")), 1):
         try:
             d = json.loads(line, object_pairs_hook=no_duplicates)
+            human = d["channel"]["human"]
+            if human == ["TIMEOUT"] or (not human and d["capture_ns"] in seen):
+                deadline += 1
+                continue
+            seen.add(d["capture_ns"])
             steps.append((d["now_ns"] - d["capture_ns"]) * 1e-6)
             for k in faults:
                 faults[k] += len(d["channel"][k])
         except (ValueError, KeyError, TypeError) as ex:
             die(f"measure_latency: monitor.jsonl line {n} is not a decision line ({ex})")
-    return robot, perceive, steps, faults
+    return robot, perceive, steps, faults, deadline
 
 
 def main():
@@ -159,7 +168,7 @@ def main():
     work = tempfile.mkdtemp(prefix="ssm_latency_")  # kept when the run fails, for its logs
     print(f"measure_latency: {a.script} x {a.loops} at 30 fps through three processes ({a.ssm})", flush=True)
     wall = run_pipeline(a, work)
-    robot, perceive, steps, faults = read_run(work)
+    robot, perceive, steps, faults, deadline = read_run(work)
     applied = {k: round(v, 3) if isinstance(v, float) else v for k, v in robot["latency"].items()}
     if not steps or not applied.get("samples"):
         die(f"measure_latency: {len(steps)} monitor steps, {applied.get('samples')} decisions applied by the "
@@ -168,7 +177,8 @@ def main():
     checks = [
         {"check": f"at least {MIN_SAMPLES} samples", "value": applied["samples"],
          "verdict": "PASS" if applied["samples"] >= MIN_SAMPLES else "INCOMPLETE"},
-        {"check": "the monitor stepped on every frame sent", "value": f"{len(steps)} steps, {perceive['frames']} frames",
+        {"check": "the monitor stepped on every frame sent",
+         "value": f"{len(steps)} steps on frames, {perceive['frames']} frames ({deadline} steps at the deadline besides)",
          "verdict": "PASS" if len(steps) == perceive["frames"] else "FAIL"},
         {"check": f"largest capture-to-applied latency within the {budget:g} ms sensing latency of "
                   f"{os.path.relpath(a.budget_from, ROOT)}", "value": applied["max_ms"],
@@ -182,7 +192,7 @@ def main():
               "cell": os.path.relpath(a.cell, ROOT), "script": a.script, "loops": a.loops,
               "capture_to_applied": applied, "capture_to_step": percentiles(steps),
               "frames_sent": perceive["frames"], "frames_late": perceive["late"],
-              "monitor_channel_faults": faults, "robot_decisions": robot["decisions"],
+              "monitor_channel_faults": faults, "monitor_deadline_steps": deadline, "robot_decisions": robot["decisions"],
               "budget_ms": budget, "checks": checks, "verdict": verdict, "wall_s": round(wall)}
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     with open(a.out + ".tmp", "w") as f:
