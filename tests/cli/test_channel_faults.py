@@ -289,21 +289,6 @@ for r in range(rounds):
             failures.append(f"round {r}: {kind}: no STOP naming {name} ({got}, {line})")
 inject_s = time.monotonic() - t_start
 
-# Silence: the perception process killed. STOP with TIMEOUT within one deadline.
-silences, late = 0, 0
-for r in range(20):
-    good_round()
-    t0 = time.monotonic()
-    got, line = wait_for(lambda line: "TIMEOUT" in line["channel"]["human"], 2.0)
-    waited = time.monotonic() - t0
-    silences += 1
-    if got is None or got[0] != 0 or "TIMEOUT" not in line["channel"]["human"] or waited > TIMEOUT_MS * 1e-3 + 0.1:
-        late += 1
-        failures.append(f"silence {r}: no STOP with TIMEOUT within {TIMEOUT_MS} ms (+0.1 s): {waited:.3f} s, {line}")
-    drain()
-counts["silence"], missed["silence"] = silences, late
-
-
 def wait_sending_joints(pred, timeout):
     """wait_for, with a joint message that checks every 10 ms meanwhile (the robot still talks)."""
     end = time.monotonic() + timeout
@@ -315,20 +300,25 @@ def wait_sending_joints(pred, timeout):
     return None, None
 
 
-# Silence of the perception while the robot's joint messages keep coming: they must not hold the deadline off.
-silences, late = 0, 0
-for r in range(10):
-    good_round()
-    t0 = time.monotonic()
-    got, line = wait_sending_joints(lambda line: "TIMEOUT" in line["channel"]["human"], 2.0)
-    waited = time.monotonic() - t0
-    silences += 1
-    if got is None or got[0] != 0 or waited > TIMEOUT_MS * 1e-3 + 0.1:
-        late += 1
-        failures.append(f"silence with joints {r}: no STOP with TIMEOUT within {TIMEOUT_MS} ms (+0.1 s): "
-                        f"{waited:.3f} s, {line}")
-    drain()
-counts["silence_with_joints"], missed["silence_with_joints"] = silences, late
+def silences(kind, rounds, wait):
+    """After a good frame, silence of the perception: STOP with TIMEOUT within one deadline."""
+    late = 0
+    for r in range(rounds):
+        good_round()
+        t0 = time.monotonic()
+        got, line = wait(lambda line: "TIMEOUT" in line["channel"]["human"], 2.0)
+        waited = time.monotonic() - t0
+        if got is None or got[0] != 0 or waited > TIMEOUT_MS * 1e-3 + 0.1:
+            late += 1
+            failures.append(f"{kind} {r}: no STOP with TIMEOUT within {TIMEOUT_MS} ms (+0.1 s): {waited:.3f} s, {line}")
+        drain()
+    counts[kind], missed[kind] = rounds, late
+
+
+# The perception process killed; then silent while the robot's joint messages keep coming (they must not
+# hold the deadline off).
+silences("silence", 20, wait_for)
+silences("silence_with_joints", 10, wait_sending_joints)
 mon.send_signal(2)
 mon.wait(10)
 
