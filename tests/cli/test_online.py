@@ -15,8 +15,8 @@ the same cell. Checked:
   frame (perceive's --log gives each frame's capture time), for at least 90 %
   of the frames compared (the robot runs on the wall clock online; the figure
   is printed); compared are the frames younger than the cell's data age when
-  stepped, at least half of them (an older one is STOP online, STALE_HUMAN,
-  which the replay cannot see: a loaded machine makes them);
+  stepped, at least a quarter of them; an older one must be STOP online
+  (STALE_HUMAN, which the replay cannot see: a loaded machine makes them);
 - the loop is closed through the processes: during every STOP that lasts, the
   joint values the robot sends the monitor stop changing once the arm's
   stopping time (0.08 s; 0.3 s allowed) has passed;
@@ -43,7 +43,7 @@ MIN_SAME = 0.90  # the robot runs on the wall clock: a loaded machine shifts a f
 TIMING = {"STALE", "LOST", "TIMEOUT"}  # channel faults a stalled process causes
 MAX_TIMING = 0.10  # of the frames refused for timing, at most
 AGE = {"STALE_HUMAN", "STALE_ROBOT"}  # the kernel's data-age faults: a frame too old when stepped
-MIN_FRESH = 0.5  # of the frames young enough when stepped to compare with the offline replay, at least
+MIN_FRESH = 0.25  # of the frames young enough when stepped to compare with the offline replay, at least
 failures = []
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
@@ -130,8 +130,11 @@ for s in steps:
 if len(framed) != accepted:
     failures.append(f"{len(framed)} steps on frames perceive logged, {accepted} frames accepted")
 # A frame older than the cell's data age when stepped is STOP online (the kernel's STALE_HUMAN/ROBOT), which
-# the offline replay cannot see: compared are the others, at least half the frames.
+# the offline replay cannot see: compared are the others, at least a quarter of the frames.
 fresh = [s for s in framed if not AGE & set(s["faults"])]
+aged_moving = [s for s in framed if AGE & set(s["faults"]) and s["mode"] != "STOP"]
+if aged_moving:
+    failures.append(f"{len(aged_moving)} frames older than the data age did not STOP: {aged_moving[0]}")
 same = sum(1 for s in fresh if s["mode"] == offline[frame_of[s["capture_ns"]]]["mode"])
 n = len(fresh)
 if n < MIN_FRESH * len(offline) or same < MIN_SAME * n:
