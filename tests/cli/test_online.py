@@ -21,6 +21,8 @@ the same cell. Checked:
   joint values the robot sends the monitor stop changing once the arm's
   stopping time (0.08 s; 0.3 s allowed) has passed;
 - the robot applied decisions and reports latency; it ends stopped;
+- with nobody listening, perceive counts every frame as refused by the socket
+  (not_sent) and logs each so;
 - `ssm run` starts the three itself: a whole script ends with every frame
   accounted for as above and the robot stopped; SIGINT in the middle stops all three within
   a few seconds, the robot's last line "robot side stopped" at speed 0; SIGKILL
@@ -166,6 +168,18 @@ print(f"{sent} frames at {fps} fps: {summary}; online = offline for {same} of {n
       f"({len(framed) - n} older than the data age); modes {modes}; "
       f"latency p50 {st['latency'].get('p50_ms', 0):.1f} ms, p99 {st['latency'].get('p99_ms', 0):.1f} ms, "
       f"max {st['latency'].get('max_ms', 0):.1f} ms (this build); held still in {held} STOP steps")
+
+# Nobody listening: every frame is counted as refused by the socket, and logged so.
+nobody_log = os.path.join(out, "nobody.jsonl")
+r = subprocess.run([ssm, "perceive", cell, "--source", "sim", "--script", "wrist", "--fps", "30", "--frames", "5",
+                    "--to", "unix:" + os.path.join(out, "nobody.sock"), "--log", nobody_log],
+                   capture_output=True, text=True)
+counted = json.loads(r.stdout) if r.returncode == 0 else {}
+logged = [json.loads(x) for x in open(nobody_log)] if r.returncode == 0 else []
+if counted.get("frames") != 5 or counted.get("not_sent") != 5 or [x["sent"] for x in logged] != [False] * 5:
+    failures.append(f"perceive with nobody listening: exit {r.returncode}, {counted}, log {logged}: {r.stderr[-300:]}")
+print(f"perceive with nobody listening: {counted}")
+
 
 def robot_end(d):
     f = os.path.join(d, "robot.jsonl")
