@@ -52,7 +52,8 @@ const CommandSpec& capture_spec() {
                     "itself is not part of ssm-kernel). At the end session.json gains its frames, so\n"
                     "SESSION is also a recorded session. On a failure after the first frame, the\n"
                     "frames already published stay (perceive may have sent them) with the live\n"
-                    "session.json, and the message says how many; before it nothing is left.\n"
+                    "session.json, and the message says how many; before it nothing of it is left, and\n"
+                    "a SESSION it was to replace (--force) stays until the first frame replaces it.\n"
                     "\n"
                     "Only in builds configured with -DSSM_WITH_REALSENSE=ON (the SDK is not a Debian\n"
                     "package; scripts/build_librealsense.sh builds it). This build: " +

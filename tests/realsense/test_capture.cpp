@@ -449,6 +449,16 @@ TEST(Capture, LiveFolderIsTakenFrameByFrameByTheFolderSource) {
         EXPECT_NE(std::string::npos, std::string(e.what()).find("no complete frame")) << e.what();
     }
     EXPECT_FALSE(fs::exists(o3.out));
+    // ... and a folder it was to replace (--force) is still there, whole.
+    fs::create_directories(o3.out);
+    std::ofstream(o3.out + "/session.json") << "the previous session\n";
+    o3.overwrite = true;
+    EXPECT_THROW(realsense::capture([](rs2::frameset&) { return false; }, 0.001f, o3), realsense::CaptureError);
+    std::ifstream kept(o3.out + "/session.json");
+    std::string line;
+    std::getline(kept, line);
+    EXPECT_EQ("the previous session", line);
+    EXPECT_EQ(1, std::distance(fs::directory_iterator(o3.out), fs::directory_iterator()));
 }
 
 // The stop flag (ssm capture's SIGINT and SIGTERM): set while a frameset is

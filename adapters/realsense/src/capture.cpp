@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -90,12 +91,12 @@ void check_options(float depth_scale, const CaptureOptions& o) {
 // Writes one session into `tmp`: frame by frame, then its description.
 class SessionWriter {
 public:
+    // Live, the folder is made (an existing one replaced, --force) only at
+    // the first frame: a capture that fails before it leaves the old one.
     SessionWriter(const fs::path& tmp, const CaptureOptions& o, float depth_scale) : tmp_(tmp), o_(o) {
         s_.depth_scale = depth_scale;
-        fs::create_directories(tmp_ / "depth");
-        fs::create_directories(tmp_ / "keypoints");
-        if (o_.color)
-            fs::create_directories(tmp_ / "color");
+        if (!o_.live)
+            make_folders();
     }
 
     // False when the time limit is passed (the capture ends).
@@ -132,6 +133,8 @@ public:
     }
 
     const CaptureSummary& summary() const { return s_; }
+    // Live: true once the folder was made (at the first frame).
+    bool started() const { return started_; }
 
     void finish() {
         if (s_.frames == 0)
@@ -279,8 +282,12 @@ private:
         const std::string dp = std::string("depth/") + name + ".png";
         const cv::Mat d(depth.get_height(), depth.get_width(), CV_16UC1, const_cast<void*>(depth.get_data()),
                         size_t(depth.get_stride_in_bytes()));
-        if (o_.live && s_.frames == 0)  // a reader of the live folder starts from session.json
+        if (o_.live && s_.frames == 0) {  // a reader of the live folder starts from session.json
+            started_ = true;
+            fs::remove_all(tmp_);
+            make_folders();
             write_description();
+        }
         png(dp, d, arrival);
         nlohmann::json fr = {
             {"t", t}, {"keypoints", std::string("keypoints/") + name + "_keypoints.json"}, {"depth", dp}};
@@ -299,6 +306,14 @@ private:
     nlohmann::json frames_ = nlohmann::json::array(), intr_;
     double t0_ = 0, last_ = -1;
     bool extrinsics_checked_ = false;
+    bool started_ = false;
+
+    void make_folders() const {
+        fs::create_directories(tmp_ / "depth");
+        fs::create_directories(tmp_ / "keypoints");
+        if (o_.color)
+            fs::create_directories(tmp_ / "color");
+    }
 };
 
 // Frames from `next` into w until the frame limit or the end of the source.
@@ -319,36 +334,40 @@ CaptureError librealsense_error(const rs2::error& e) {
     return CaptureError(std::string("librealsense: ") + e.get_failed_function() + ": " + e.what());
 }
 
-// Live: into the folder itself; what was published stays on failure.
+// Live: into the folder itself; what was published stays on failure. Before
+// the first frame was published: the folder this capture began is removed,
+// and a folder that was there (--force) stays unless the capture began its own.
 // Implements: REQ-PER-014
 CaptureSummary capture_live(const std::function<bool(rs2::frameset&)>& next, float depth_scale, const CaptureOptions& o,
                             const std::function<void(size_t)>& progress) {
     const fs::path dir(o.out);
-    fs::remove_all(dir);
+    std::optional<SessionWriter> w;
     size_t published = 0;
-    const auto note = [&](const std::string& what) {
-        if (published == 0) {
+    const auto undo = [&] {
+        if (published == 0 && w && w->started())
             fs::remove_all(dir);
+    };
+    const auto note = [&](const std::string& what) {
+        undo();
+        if (published == 0)
             return CaptureError(what);
-        }
         return CaptureError(what + " (" + o.out + " keeps the " + std::to_string(published) +
                             " frames published before it, with the live session.json)");
     };
     try {
-        SessionWriter w(dir, o, depth_scale);
-        run(w, next, o, [&](size_t n) {
+        w.emplace(dir, o, depth_scale);
+        run(*w, next, o, [&](size_t n) {
             published = n;
             if (progress)
                 progress(n);
         });
-        return w.summary();
+        return w->summary();
     } catch (const rs2::error& e) {
         throw note(librealsense_error(e).what());
     } catch (const CaptureError& e) {
         throw note(e.what());
     } catch (...) {
-        if (published == 0)
-            fs::remove_all(dir);
+        undo();
         throw;
     }
 }

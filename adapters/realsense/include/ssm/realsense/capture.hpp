@@ -53,7 +53,8 @@ struct CaptureSummary {
 // CaptureError naming the frame and what is wrong; on any error the partial
 // folder is removed and nothing is left at `out`. Live (o.live): progress(1)
 // comes once session.json and the first frame are in place; on an error
-// before the first frame nothing is left at `out`, after it the frames
+// before the first frame nothing of it is left at `out` (a folder it was
+// to replace, o.overwrite, is replaced only at the first frame), after it the frames
 // already published stay (a reader may have taken them) with the live
 // session.json, and no temporary.
 CaptureSummary capture(const std::function<bool(rs2::frameset&)>& next, float depth_scale, const CaptureOptions& o,
