@@ -429,8 +429,8 @@ const CommandSpec& perceive_spec() {
          {"idle", "S", "folder: end after S seconds without a frame (default 0: never)"},
          {"frames", "N", "frames to send (default: the script's length; folder: no limit)"},
          {"log", "FILE",
-          "one JSON line per frame: its number, capture time, whether the socket took it\n"
-          "(and, folder, its persons)"},
+          "one JSON line per frame handed to the socket: its number (folder: its file\n"
+          "stem), capture time, whether the socket took it (and, folder, its persons)"},
          {"to", "ADDR", "where the monitor listens"},
          {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
         "0 success, 1 failure, 2 usage error"};
