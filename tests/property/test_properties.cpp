@@ -48,7 +48,10 @@ ssm_config gen_config() {
             ssm_limb& l = c.limbs[c.n_limbs++];
             l.a = uint32_t(*rc::gen::inRange(0, int(i)));
             l.b = i;
-            l.max_length_m = *rc::gen::inRange(1, 600) / 1000.0;
+            // Sometimes one of two lengths, so that a missing keypoint's present
+            // neighbours tie (REQ-KER-024), as on a symmetric skeleton.
+            l.max_length_m = *rc::gen::inRange(0, 4) == 0 ? *rc::gen::element(0.15, 0.3)
+                                                          : *rc::gen::inRange(1, 600) / 1000.0;
         }
     }
     const int npairs = *rc::gen::inRange(0, 4);
@@ -125,6 +128,19 @@ struct Run {
     }
 };
 
+// The named pair's margin against the reference (REQ-KER-008): its smallest
+// margin; with present skeleton neighbours at the same path length, of which
+// the kernel takes one (REQ-KER-024: the lowest type index), between the
+// smallest margin over every bound of each pair and the one over the largest.
+void check_margin(const ssm_decision& got, const ref::Result& want) {
+    if (!got.has_pair || got.pair.robot == SSM_NO_INDEX || want.fault) return;
+    const bool stop = got.mode == SSM_MODE_STOP;
+    const long double hi = stop ? want.min_margin_stop : want.min_margin_red;
+    const long double lo = want.tied ? (stop ? want.min_margin_stop_lo : want.min_margin_red_lo) : hi;
+    RC_ASSERT((long double)got.margin_m >= lo - 1e-9L);
+    RC_ASSERT((long double)got.margin_m <= hi + 1e-9L);
+}
+
 // One step of a fresh monitor with hysteresis 0 and hold 0: the commanded mode
 // is the data's mode.
 ssm_decision decide_once(const ssm_config& c, const Scene& s) {
@@ -160,10 +176,8 @@ RC_GTEST_PROP(Invariants, DecisionEqualsReferenceAndIsNeverLessSevere, ()) {
         RC_ASSERT(got.raw_mode == want.mode);
     }
     RC_ASSERT((got.faults != 0u) == want.fault);
-    if (got.has_pair && got.pair.robot != SSM_NO_INDEX && !want.fault) {
-        const long double m = got.mode == SSM_MODE_STOP ? want.min_margin_stop : want.min_margin_red;
-        RC_ASSERT(std::fabs((long double)got.margin_m - m) < 1e-9L);
-    }
+    RC_CLASSIFY(want.tied);  // how often check_margin's tied branch ran (printed)
+    check_margin(got, want);
 }
 
 // Verifies: INV-03
@@ -234,10 +248,60 @@ RC_GTEST_PROP(Invariants, OrderOfPersonsAndKeypointsDoesNotMatter, ()) {
         for (uint32_t i = 0; i < c.n_human; ++i) s2.h.persons[pp[p]].kp[hp[i]] = s.h.persons[p].kp[i];
     for (uint32_t j = 0; j < c.n_robot; ++j) s2.r.kp[rp[j]] = s.r.kp[j];
     const ssm_decision perm = decide_once(c2, s2);
-    RC_ASSERT(perm.mode == base.mode);
     RC_ASSERT(perm.faults == base.faults);
     RC_ASSERT(perm.has_pair == base.has_pair);
+    const ref::Result want = ref::decide(c, s.h, s.r);
+    RC_CLASSIFY(want.tied);
+    if (want.tied) {
+        // Of present neighbours at the same path length the kernel takes the
+        // lowest type index (REQ-KER-024), so a permutation may take another,
+        // equally sound bound: each order is checked against the reference.
+        RC_ASSERT(base.mode <= want.mode);
+        RC_ASSERT(perm.mode <= want.mode);
+        check_margin(base, want);
+        check_margin(perm, want);
+        return;
+    }
+    RC_ASSERT(perm.mode == base.mode);
     if (base.has_pair && base.pair.robot != SSM_NO_INDEX) RC_ASSERT(std::fabs(perm.margin_m - base.margin_m) < 1e-12);
+}
+
+// A missing keypoint whose two present skeleton neighbours are at the same
+// limb length is evaluated at the one of the lower type index (REQ-KER-024):
+// the decision equals the reference's for the cell without the limb to the
+// other one. (Each neighbour is a sound bound; the permutation property above
+// checks every order against both.)
+// Verifies: REQ-KER-024
+RC_GTEST_PROP(Invariants, TiedNeighboursTakeTheLowerTypeIndex, ()) {
+    ssm_config c = gen_config();
+    RC_PRE(c.n_human >= 3u);
+    c.missing_policy = SSM_MISSING_SKELETON;
+    std::vector<uint32_t> types(c.n_human);
+    std::iota(types.begin(), types.end(), 0u);
+    types = shuffled(types);
+    const uint32_t i = types[0], a = std::min(types[1], types[2]), b = std::max(types[1], types[2]);
+    const double len = *rc::gen::inRange(1, 600) / 1000.0;
+    c.n_limbs = 2;
+    c.limbs[0] = ssm_limb{i, b, len};  // the higher neighbour first: limb order does not matter
+    c.limbs[1] = ssm_limb{i, a, len};
+    RC_ASSERT(ssm_config_validate(&c, nullptr) == SSM_OK);
+    Scene s = gen_scene(c, 1);
+    s.h.n_persons = 1;
+    for (uint32_t t = 0; t < c.n_human; ++t) {
+        s.h.persons[0].kp[t].valid = 1u;
+        s.h.persons[0].kp[t].confidence = 1.0;
+    }
+    s.h.persons[0].kp[i].valid = 0u;
+    ssm_config lower = c;  // the same cell with only the limb to the lower neighbour
+    lower.n_limbs = 1;
+    lower.limbs[0] = ssm_limb{i, a, len};
+    const ref::Result want = ref::decide(lower, s.h, s.r);
+    RC_ASSERT(!want.tied);
+    const ssm_decision got = decide_once(c, s);
+    RC_CLASSIFY(got.pair.human == i);  // the tied keypoint named (printed)
+    RC_ASSERT(got.mode <= want.mode);
+    if (!want.near_boundary) RC_ASSERT(got.mode == want.mode);
+    check_margin(got, want);
 }
 
 // Verifies: INV-06, REQ-KER-020

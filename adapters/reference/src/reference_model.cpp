@@ -165,6 +165,7 @@ void compare_pairs(const ssm_config& c, const ssm_robot_input& r, uint32_t i, co
                    Result& res, int level) {
     for (uint32_t j = 0; j < c.n_robot; ++j) {
         PairEval best{SSM_MODE_STOP, -1e9L, -1e9L, false};
+        long double lo_stop = 1e9L, lo_red = 1e9L;
         for (const Bound& b : bounds) {
             const long double sp = directed_sp(c, r, j, b, level, res.near_boundary);
             const PairEval e = eval_pair(c, r.kp[j], i, j, b, sp);
@@ -172,12 +173,16 @@ void compare_pairs(const ssm_config& c, const ssm_robot_input& r, uint32_t i, co
             best.margin_stop = std::max(best.margin_stop, e.margin_stop);
             best.margin_red = std::max(best.margin_red, e.margin_red);
             best.near = best.near || e.near;
+            lo_stop = std::min(lo_stop, e.margin_stop);
+            lo_red = std::min(lo_red, e.margin_red);
         }
         res.near_boundary = res.near_boundary || best.near;
         res.mode = std::min(res.mode, best.level);
         res.any_pair = true;
         res.min_margin_stop = std::min(res.min_margin_stop, best.margin_stop);
         res.min_margin_red = std::min(res.min_margin_red, best.margin_red);
+        res.min_margin_stop_lo = std::min(res.min_margin_stop_lo, lo_stop);
+        res.min_margin_red_lo = std::min(res.min_margin_red_lo, lo_red);
     }
 }
 
@@ -225,7 +230,7 @@ void Tracks::accept(const ssm_config& c, const ssm_human_input& h) {
 
 Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_input& r, const Tracks* tracks,
               int directed_level) {
-    Result res{SSM_MODE_NORMAL, false, false, 1e9L, 1e9L, false};
+    Result res{SSM_MODE_NORMAL, false, false, 1e9L, 1e9L, false, false, 1e9L, 1e9L};
     // Faults first: anything the kernel cannot vouch for.
     res.fault = has_fault(c, h, r);
     const uint32_t np = h.n_persons > SSM_MAX_PERSONS ? SSM_MAX_PERSONS : h.n_persons;
@@ -249,11 +254,12 @@ Result decide(const ssm_config& c, const ssm_human_input& h, const ssm_robot_inp
                     if (n != i && paths[n] > 0 && is_present(n) && (src < 0 || paths[n] < paths[uint32_t(src)]))
                         src = int(n);
                 // Neighbours whose paths tie (within rounding) are each a sound
-                // bound and the kernel may take any: take them all, and say so.
+                // bound and the kernel takes one (REQ-KER-024: the lowest type
+                // index): take them all, and say so (near_boundary, tied).
                 for (uint32_t n = 0; src >= 0 && n < c.n_human; ++n)
                     if (n != i && paths[n] > 0 && is_present(n) && paths[n] - paths[uint32_t(src)] <= 1e-9L) {
                         if (int(n) != src)
-                            res.near_boundary = true;
+                            res.near_boundary = res.tied = true;
                         bounds.push_back(Bound{person.kp[n].p, paths[n], false});
                     }
                 Bound reach{};

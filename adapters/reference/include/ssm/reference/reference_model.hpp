@@ -17,6 +17,14 @@ struct Result {
     long double min_margin_stop;  // min over pairs of d - S_d (lower bound form)
     long double min_margin_red;
     bool any_pair;
+    // A missing keypoint had present skeleton neighbours at the same path
+    // length (within 1e-9 m). Each is a sound bound: the margins above take
+    // the largest of them (as the reach bound's), the _lo ones below the
+    // smallest of every bound of the pair, so a kernel that takes any one of
+    // them (REQ-KER-024: the lowest type index) lies between the two.
+    bool tied;
+    long double min_margin_stop_lo;
+    long double min_margin_red_lo;
 };
 
 // Thresholds of pair (i, j) in long double.
