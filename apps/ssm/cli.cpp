@@ -1,6 +1,7 @@
 // Implements: REQ-CLI-003, REQ-CFG-006, REQ-CLI-007, REQ-CLI-010
 // SPDX-License-Identifier: Apache-2.0
 #include "cli.hpp"
+#include "ssm/json/strict.hpp"
 #include "ssm/output/atomic.hpp"
 
 #include <algorithm>
@@ -146,9 +147,21 @@ long whole_option(const Args& a, const std::string& key, long def, long lo, long
     char* end = nullptr;
     errno = 0;
     const long x = std::strtol(v->c_str(), &end, 10);
-    if (v->empty() || *end != '\0' || errno != 0 || x < lo || x > hi)
+    // Digits only, after an optional '-' (strtol also takes white space and '+').
+    const bool digits = v->find_first_not_of("0123456789", v->compare(0, 1, "-") == 0 ? 1 : 0) == std::string::npos;
+    if (v->empty() || !digits || *end != '\0' || errno != 0 || x < lo || x > hi)
         throw UsageError("--" + key + ": '" + *v + "' must be a whole number in " + std::to_string(lo) + ".." +
                          std::to_string(hi));
+    return x;
+}
+
+std::optional<double> decimal_option(const Args& a, const std::string& key) {
+    const auto v = a.get(key);
+    if (!v)
+        return std::nullopt;
+    const std::optional<double> x = ssm::json::decimal(*v);
+    if (!x)
+        throw UsageError("--" + key + ": '" + *v + "' is not a number");
     return x;
 }
 

@@ -59,6 +59,11 @@ std::vector<const CommandSpec*> command_specs();
 // throws UsageError naming the option and the value.
 long whole_option(const Args& a, const std::string& key, long def, long lo, long hi);
 
+// The decimal value of option `key` (the whole value, as json::decimal reads
+// it: no hexadecimal, inf, nan or trailing characters), or nullopt when
+// absent; throws UsageError naming the option and the value.
+std::optional<double> decimal_option(const Args& a, const std::string& key);
+
 // Loads CONFIG, prints "config: FILE sha256:HASH" to `log`, enforces
 // --expect-hash (REQ-CFG-006). Throws ConfigError or UsageError.
 config::CellConfig load_locked(const std::string& path, const Args& a, std::ostream& log);

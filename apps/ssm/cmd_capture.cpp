@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #ifdef SSM_HAVE_REALSENSE
+#include "ssm/json/strict.hpp"
 #include "ssm/realsense/capture.hpp"
 #endif
 
@@ -101,9 +102,8 @@ realsense::CaptureOptions capture_options(const Args& a) {
     o.stop = &g_capture_stop;
     o.frames = size_t(whole_option(a, "frames", 0, 1, 10000000));
     if (auto s = a.get("seconds")) {
-        char* end = nullptr;
-        o.seconds = std::strtod(s->c_str(), &end);
-        if (s->empty() || *end != '\0' || !(o.seconds > 0) || o.seconds > 1e6)
+        o.seconds = ssm::json::decimal(*s).value_or(0.0);
+        if (!(o.seconds > 0) || o.seconds > 1e6)
             throw UsageError("--seconds: '" + *s + "' must be a positive number of seconds");
     }
     return o;

@@ -16,6 +16,7 @@
 
 #include "cli.hpp"
 #include "online.hpp"
+#include "ssm/json/strict.hpp"
 #include "ssm/pipeline/frames.hpp"
 
 namespace ssm::cli {
@@ -200,9 +201,8 @@ int64_t deadline_ms_of(const Args& a, const config::CellConfig& cc) {
     int64_t deadline_ms =
         int64_t(std::llround(1000.0 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s)));
     if (const auto d = a.get("deadline")) {
-        char* end = nullptr;
-        const double v = std::strtod(d->c_str(), &end);
-        if (end == d->c_str() || *end != '\0' || !(v >= 0.0 && v <= 3600000.0) || v != std::floor(v))
+        const double v = ssm::json::decimal(*d).value_or(-1.0);
+        if (!(v >= 0.0 && v <= 3600000.0) || v != std::floor(v))
             throw UsageError("--deadline: '" + *d + "' is not a whole number of milliseconds in [0, 3600000]");
         deadline_ms = v == 0.0 ? -1 : int64_t(v);
     }

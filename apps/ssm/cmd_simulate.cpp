@@ -10,21 +10,7 @@
 namespace ssm::cli {
 namespace {
 
-double number(const Args& a, const char* k, double def) {
-    const auto v = a.get(k);
-    if (!v)
-        return def;
-    size_t used = 0;
-    double x = 0;
-    try {
-        x = std::stod(*v, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used != v->size())
-        throw UsageError(std::string("--") + k + ": '" + *v + "' is not a number");
-    return x;
-}
+double number(const Args& a, const char* k, double def) { return decimal_option(a, k).value_or(def); }
 }  // namespace
 
 const CommandSpec& simulate_spec() {

@@ -604,9 +604,9 @@ TEST(Cli, CaptureSaysWhetherThisBuildHasTheSdk) {
 #endif
 }
 
-// Verifies: REQ-CLI-007
+// Verifies: REQ-CLI-007, REQ-INP-005
 TEST(Cli, NumericOptionsAreRangeChecked) {
-    for (const char* bad : {"-1", "0", "2.5", "1e3", "", "99999999999"}) {
+    for (const char* bad : {"-1", "0", "2.5", "1e3", "", "99999999999", " 5", "+5", "5 "}) {
         const Result r = run({"verify", scenario('a'), "--cases", bad});
         EXPECT_EQ(2, r.rc) << bad;
         EXPECT_NE(std::string::npos, r.err.find("--cases: '" + std::string(bad) + "' must be a whole number in 1..10000000"))
@@ -618,6 +618,18 @@ TEST(Cli, NumericOptionsAreRangeChecked) {
     const Result dl = run({"monitor", scenario('a'), "--deadline", "1.5"});
     EXPECT_EQ(2, dl.rc);
     EXPECT_NE(std::string::npos, dl.err.find("--deadline: '1.5' is not a whole number of milliseconds")) << dl.err;
+    // A decimal option is the whole value as json::decimal reads it: no
+    // hexadecimal, no white space (strtod read "0x10" as 16 and " 20" as 20).
+    for (const char* bad : {"0x10", "20ms", " 20"}) {
+        const Result d = run({"monitor", scenario('a'), "--deadline", bad});
+        EXPECT_EQ(2, d.rc) << bad;
+        EXPECT_NE(std::string::npos, d.err.find("--deadline: '" + std::string(bad) + "' is not a whole number")) << d.err;
+    }
+    const fs::path out = fs::temp_directory_path() / ("ssm_sim_fps_" + std::to_string(::getpid()));
+    const Result fps = run({"simulate", "--script", "wrist", "--out", out.string(), "--fps", "0x10"});
+    EXPECT_EQ(2, fps.rc);
+    EXPECT_NE(std::string::npos, fps.err.find("--fps: '0x10' is not a number")) << fps.err;
+    EXPECT_FALSE(fs::exists(out));
 }
 
 // ssm simulate puts the Nao arm in the picture and says so in simulation.json;

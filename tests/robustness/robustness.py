@@ -27,7 +27,7 @@ The bases are the paper's scenario A cell, a frame line of it, a small
 simulated session (ssm simulate, deterministic), its JSON-lines joint log and
 a calibration pairs file. Each base is also run unchanged (control cases):
 a suite whose base is refused proves nothing.
-Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004, REQ-ROB-007, REQ-CMP-005
+Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004, REQ-INP-005, REQ-ROB-007, REQ-CMP-005
 """
 import concurrent.futures
 import copy
@@ -134,6 +134,10 @@ URDF_EDITS = {
                        "joint 'wrist': unsupported type", BOTH),
     "no_limit": ('<limit lower="-1.5" upper="1.5" effort="1" velocity="1"/>\n  </joint>\n  <joint name="flange"',
                  '\n  </joint>\n  <joint name="flange"', "not a valid URDF (liburdfdom:", BOTH),
+    # Each value the whole of a decimal (REQ-INP-005), named; liburdfdom also drops the first (not a valid float).
+    "sphere_hex": (SPHERE, '<sphere radius="0x1p-4"/>', "<sphere> radius '0x1p-4' is not 1 finite number", BOTH),
+    "box_cut_exponent": ('size="0.1 0.1 0.4"/></geometry></collision>', 'size="0.1 0.1 0.4e"/></geometry></collision>',
+                         "<box> size '0.1 0.1 0.4e' is not 3 finite numbers", BOTH),
 }
 # A special file as a mesh is refused naming the mesh (not the URDF).
 URDF_NAMED = {"mesh_fifo": "pipe.obj", "mesh_directory": "folder.obj"}

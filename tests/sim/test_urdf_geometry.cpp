@@ -78,7 +78,7 @@ TEST(Mesh, ReadsAsciiStlAndObjPolygonsAndNegativeIndices) {
     EXPECT_EQ(q.f[2][2], 2u);
 }
 
-// Verifies: REQ-CMP-004
+// Verifies: REQ-CMP-004, REQ-INP-005
 TEST(Mesh, RefusesBadFilesNamingFileLineAndToken) {
     const fs::path bad_idx = scratch("bad_index.obj");
     write(bad_idx, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n");
@@ -89,6 +89,17 @@ TEST(Mesh, RefusesBadFilesNamingFileLineAndToken) {
     const fs::path nan = scratch("nan.obj");
     write(nan, "v 0 nan 0\n");
     EXPECT_NE(error_of(nan.string()).find("line 1: 'v' needs three finite numbers"), std::string::npos) << error_of(nan.string());
+    // Each coordinate the whole of a decimal (REQ-INP-005); an OBJ vertex may
+    // carry a w or a colour, nothing else.
+    for (const char* v : {"v 0 1 0.5m\n", "v 0 1 0x1\n", "v 0 1 2 3 4 5 6\n", "v 0 1 2 w\n"}) {
+        write(nan, v);
+        EXPECT_NE(error_of(nan.string()).find("line 1: 'v' needs three finite numbers"), std::string::npos) << v;
+    }
+    write(nan, "v 0 0 0 1\nv 1 0 0 0.5 0.5 0.5\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_EQ("", error_of(nan.string()));
+    const fs::path stl = scratch("junk.stl");
+    write(stl, "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0mm\nendloop\nendfacet\nendsolid s\n");
+    EXPECT_NE(error_of(stl.string()).find("line 6: 'vertex' needs three finite numbers"), std::string::npos) << error_of(stl.string());
     // A binary STL cut short: the size no longer matches its count, and it is no ASCII STL.
     std::ifstream in(src("tests/data/urdf/meshes/ur5/collision/base.stl"), std::ios::binary);
     std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

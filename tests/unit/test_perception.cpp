@@ -256,6 +256,72 @@ TEST(Lift, RobustDepthWithHolesEdgesAndOutliers) {
     EXPECT_NEAR(1.0, *keypoint_depth(d, 0.001, 0, 0, p), 1e-12);  // corner: 9 valid pixels
 }
 
+// Every number of a ROS camera file is a whole token (REQ-INP-005): a token
+// that is not a number is refused by name, never skipped or read in part, and
+// a YAML list's items are the text between its commas.
+// Verifies: REQ-INP-005, REQ-PER-001
+TEST(Camera, EveryNumberOfARosCameraFileIsAWholeToken) {
+    const auto slurp = [](const std::string& path) {
+        std::ifstream in(path);
+        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    };
+    const std::string yaml = slurp(kData + "camera/ros/turtlebot3_autorace_camerav2_320x240_30fps.yaml");
+    const std::string ini = slurp(kData + "camera/ros/kinova_kortex_vision_default_color_calib_640x480.ini");
+    const auto edited = [](std::string text, const std::string& from, const std::string& to) {
+        const size_t at = text.find(from);
+        EXPECT_NE(std::string::npos, at) << from;
+        return at == std::string::npos ? text : text.replace(at, from.size(), to);
+    };
+    const std::string dir = (fs::temp_directory_path() / ("ssm_ros_" + std::to_string(::getpid()))).string();
+    fs::create_directories(dir);
+    const auto load = [&](const std::string& text, const char* ext) {
+        const std::string f = dir + "/cam" + ext;
+        std::ofstream(f) << text;
+        return msg([&] { (void)load_intrinsics(f); });
+    };
+    EXPECT_EQ("(no error)", load(yaml, ".yaml"));
+    EXPECT_EQ("(no error)", load(ini, ".ini"));
+    const std::string k = "data: [164.595714370777, 0, 155.7296974048595";
+    const std::pair<std::string, std::string> yaml_bad[] = {
+        {edited(yaml, k, "data: [164.595714370777, 0, 155.7296974048595, junk"), "camera_matrix/data: 'junk' is not a number"},
+        {edited(yaml, "image_width: 320", "image_width: 0x140"), "image_width: '0x140' is not a number"},
+        {edited(yaml, "image_height: 240", "image_height: 240abc"), "image_height: '240abc' is not a number"},
+        {edited(yaml, k, "data: [164.595714370777 0 155.7296974048595"), "'164.595714370777 0 155.7296974048595' is not a number"},
+        {edited(yaml, k, "data: [164.595714370777,, 0, 155.7296974048595"), "camera_matrix/data: '' is not a number"},
+        {edited(yaml, "0.05890305811963341", "0.05890305811963341x"), "distortion_coefficients/data: '0.05890305811963341x' is not a number"}};
+    for (const auto& [text, want] : yaml_bad)
+        EXPECT_NE(std::string::npos, load(text, ".yaml").find(want)) << load(text, ".yaml");
+    const std::pair<std::string, std::string> ini_bad[] = {
+        {edited(ini, "653.68229 0.00000 311.753415", "653.68229 0.00000 311.753415 oops"), "[camera matrix]: 'oops' is not a number"},
+        {edited(ini, "653.68229 0.00000", "653.68229x 0.00000"), "[camera matrix]: '653.68229x' is not a number"},
+        {edited(ini, "\n640\n", "\n640px\n"), "[width]: '640px' is not a number"}};
+    for (const auto& [text, want] : ini_bad)
+        EXPECT_NE(std::string::npos, load(text, ".ini").find(want)) << load(text, ".ini");
+    fs::remove_all(dir);
+}
+
+// Calibration pairs in CSV: each cell the whole of a number (white space around
+// it allowed), or the file and line are named with the cell.
+// Verifies: REQ-INP-005, REQ-PER-004
+TEST(Calibration, EveryCellOfAPairsCsvIsAWholeNumber) {
+    const std::string f = (fs::temp_directory_path() / ("ssm_pairs_" + std::to_string(::getpid()) + ".csv")).string();
+    const std::string head = "cx,cy,cz,rx,ry,rz\n0,0,0,1,1,1\n1,0,0,2,1,1\n0,1,0,1,2,1\n0,0,1,1,1,";
+    std::vector<Eigen::Vector3d> cam, rob;
+    std::ofstream(f) << head << " 2 \r\n";
+    EXPECT_EQ("(no error)", msg([&] { load_pairs(f, cam, rob); }));
+    ASSERT_EQ(4u, rob.size());
+    EXPECT_EQ(2.0, rob[3].z());
+    std::ofstream(f) << head << "1\n0,0,,1,1,1\n";  // an empty cell is no number (nor 0)
+    EXPECT_NE(std::string::npos, msg([&] { load_pairs(f, cam, rob); }).find(":6: '' is not a number"))
+        << msg([&] { load_pairs(f, cam, rob); });
+    for (const char* bad : {"1abc", "2e", "0x10", "nan", "inf", "1.5.2"}) {
+        std::ofstream(f) << head << bad << "\n";
+        EXPECT_NE(std::string::npos, msg([&] { load_pairs(f, cam, rob); }).find(":5: '" + std::string(bad) + "' is not a number"))
+            << bad << ": " << msg([&] { load_pairs(f, cam, rob); });
+    }
+    fs::remove(f);
+}
+
 TEST(Calibration, RecoversAKnownTransformUnderNoise) {
     CameraToRobot truth;
     truth.R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, -1.0, 0.4).normalized()).toRotationMatrix();

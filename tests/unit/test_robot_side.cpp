@@ -1,6 +1,6 @@
 // Robot side: joint logs, the simulated Nao and its stopping model, and the
 // closed loop kernel -> command sink -> simulated arm -> encoders -> kernel.
-// Verifies: REQ-ROB-004, REQ-ROB-005, REQ-KER-052
+// Verifies: REQ-ROB-004, REQ-ROB-005, REQ-KER-052, REQ-INP-005
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
@@ -52,7 +52,7 @@ TEST(JointLog, ReadsTheCommittedCsvAndRoundTrips) {
 
 TEST(JointLog, ErrorsNameFileLineAndField) {
     const std::string d = fs::temp_directory_path().string();
-    EXPECT_EQ(d + "/a.csv:3: LElbowRoll: 'x' is not a number",
+    EXPECT_EQ(d + "/a.csv:3: LElbowRoll: 'x' is not a finite number",
               err_of(d + "/a.csv", "t,LShoulderRoll,LElbowRoll\n0.0,0.1,-1\n0.1,0.2,x\n"));
     EXPECT_EQ(d + "/b.csv:3: time 0.050000 s goes backwards", err_of(d + "/b.csv", "t,J\n0.1,0\n0.05,0\n"));
     EXPECT_EQ(d + "/c.csv:2: 2 columns, header has 3", err_of(d + "/c.csv", "t,J,K\n0.1,0\n"));
@@ -61,6 +61,11 @@ TEST(JointLog, ErrorsNameFileLineAndField) {
               err_of(d + "/e.jsonl", "{\"t\":0,\"joints\":{\"J\":0}}\n{\"t\":1,\"joints\":{\"K\":0}}\n"));
     EXPECT_EQ(d + "/f.txt: unknown format (use .csv or .jsonl)", err_of(d + "/f.txt", "t,J\n"));
     EXPECT_EQ(d + "/g.csv:2: t: 'nan' is not a finite number", err_of(d + "/g.csv", "t,J\nnan,0\n"));
+    // Each cell is the whole of a decimal (REQ-INP-005): no hexadecimal, no
+    // trailing characters.
+    EXPECT_EQ(d + "/h.csv:2: J: '0x1p-2' is not a finite number", err_of(d + "/h.csv", "t,J\n0,0x1p-2\n"));
+    EXPECT_EQ(d + "/h.csv:2: J: '0.5rad' is not a finite number", err_of(d + "/h.csv", "t,J\n0,0.5rad\n"));
+    EXPECT_EQ(d + "/h.csv:2: t: '1e' is not a finite number", err_of(d + "/h.csv", "t,J\n1e,0\n"));
 }
 
 TEST(SimNao, StopsWithinTheModelledDistanceAndHolds) {

@@ -1,5 +1,5 @@
 // The strict reader: duplicates, nesting, sizes, special files, types, messages.
-// Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004
+// Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004, REQ-INP-005
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
@@ -7,10 +7,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "ssm/json/strict.hpp"
 
@@ -127,4 +129,24 @@ TEST(StrictJson, ObjRefusesUnknownKeysWrongTypesAndFractions) {
     EXPECT_EQ("in.json: /extra: [1]: unknown key", error_of([&] { o.finish(); }));
     EXPECT_EQ("in.json: /: [1]: must be an object",
               error_of([] { ssm::json::Obj("in.json", ssm::json::json::array({1}), ""); }));
+}
+
+// The one reader of numbers written as text (CSV cells, camera files, URDF and
+// mesh values, option values): the whole text a decimal, its value a normal
+// or zero binary64; nothing else is a number.
+// Verifies: REQ-INP-005
+TEST(StrictJson, ADecimalInTextIsTheWholeTextAndNothingElse) {
+    using ssm::json::decimal;
+    const std::pair<const char*, double> good[] = {{"1", 1.0},       {"-1", -1.0},     {"+1", 1.0},   {"1.", 1.0},
+                                                    {".5", 0.5},      {"0.25", 0.25},   {"1e3", 1e3},  {"1E-3", 1e-3},
+                                                    {"-2.5e+2", -250}, {"00012", 12.0}, {"0e-400", 0.0}};
+    for (const auto& [text, want] : good) {
+        ASSERT_TRUE(decimal(text).has_value()) << text;
+        EXPECT_EQ(want, *decimal(text)) << text;
+    }
+    EXPECT_TRUE(std::signbit(*decimal("-0")));
+    for (const char* bad : {"", " 1", "1 ", "1abc", "2e", "1e", "1e+", ".", "+", "-", "--1", "+-1", "1..2", "1.2.3",
+                            "1,5", "1e1.5", "0x10", "0x1p-3", "inf", "-inf", "nan", "infinity", "1e309", "-1e309",
+                            "1e-400", "4e-320", "1\n", "\t1", "1_000", "\xd9\xa1"})
+        EXPECT_FALSE(decimal(bad).has_value()) << "'" << bad << "'";
 }

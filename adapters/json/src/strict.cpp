@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -325,6 +326,43 @@ double number_at(const std::string& file, const std::string& ptr, const json& v)
     if (!std::isfinite(d))
         throw InputError(file, ptr, show(v), "must be finite");
     return d;
+}
+
+std::optional<double> decimal(const std::string& text) {
+    const size_t n = text.size();
+    size_t k = 0;
+    auto digits = [&] {
+        const size_t from = k;
+        while (k < n && text[k] >= '0' && text[k] <= '9')
+            ++k;
+        return k - from;
+    };
+    if (k < n && (text[k] == '+' || text[k] == '-'))
+        ++k;
+    const size_t whole = digits();
+    size_t frac = 0;
+    if (k < n && text[k] == '.') {
+        ++k;
+        frac = digits();
+    }
+    if (whole == 0 && frac == 0)
+        return std::nullopt;
+    if (k < n && (text[k] == 'e' || text[k] == 'E')) {
+        ++k;
+        if (k < n && (text[k] == '+' || text[k] == '-'))
+            ++k;
+        if (digits() == 0)
+            return std::nullopt;
+    }
+    if (k != n)
+        return std::nullopt;
+    // The grammar is checked; from_chars (no locale) converts, without the '+' it does not take.
+    const char* first = text.data() + (text[0] == '+' ? 1 : 0);
+    double v = 0;
+    const std::from_chars_result r = std::from_chars(first, text.data() + n, v);
+    if (r.ec != std::errc() || r.ptr != text.data() + n || !std::isfinite(v) || (v != 0 && !std::isnormal(v)))
+        return std::nullopt;
+    return v;
 }
 
 }  // namespace ssm::json

@@ -236,24 +236,33 @@ std::string slurp(const std::string& path) {
     }
 }
 
-std::vector<double> numbers_in(const std::string& s) {
-    std::vector<double> out;
-    std::stringstream ss(s);
-    std::string tok;
-    while (ss >> tok) {
-        while (!tok.empty() && (tok.back() == ',' || tok.back() == ']'))
-            tok.pop_back();
-        while (!tok.empty() && (tok.front() == '['))
-            tok.erase(tok.begin());
-        if (tok.empty())
-            continue;
-        try {
-            size_t used = 0;
-            const double v = std::stod(tok, &used);
-            if (used == tok.size())
-                out.push_back(v);
-        } catch (...) {
+// The numbers of a camera file's list, each item the whole of a decimal
+// (REQ-INP-005), or refused naming the item (`where`): `sep` ',' for a YAML
+// flow list (the items between commas, white space around them trimmed; an
+// empty list has none), ' ' for the INI format's white-space separated values.
+std::vector<double> numbers_in(const std::string& s, char sep, const std::string& where) {
+    std::vector<std::string> items;
+    const char* space = " \t\r\n";
+    if (sep == ' ') {
+        std::stringstream ss(s);
+        std::string tok;
+        while (ss >> tok)
+            items.push_back(tok);
+    } else if (s.find_first_not_of(space) != std::string::npos) {
+        size_t from = 0;
+        for (size_t at = s.find(sep); from != std::string::npos; at = s.find(sep, from)) {
+            const std::string item = s.substr(from, at == std::string::npos ? std::string::npos : at - from);
+            const size_t b = item.find_first_not_of(space), e = item.find_last_not_of(space);
+            items.push_back(b == std::string::npos ? std::string() : item.substr(b, e - b + 1));
+            from = at == std::string::npos ? at : at + 1;
         }
+    }
+    std::vector<double> out;
+    for (const std::string& item : items) {
+        const std::optional<double> v = ssm::json::decimal(item);
+        if (!v)
+            throw CameraError(where + ": '" + item + "' is not a number");
+        out.push_back(*v);
     }
     return out;
 }
@@ -516,7 +525,7 @@ void read_ros_ini(const std::string& text, const std::string& path, Intrinsics& 
     auto need = [&](const char* k) {
         if (!values.count(k))
             throw CameraError(path + ": [" + std::string(k) + "]: missing");
-        return numbers_in(values[k]);
+        return numbers_in(values[k], ' ', path + ": [" + std::string(k) + "]");
     };
     const auto w = need("width"), h = need("height");
     if (w.size() != 1 || h.size() != 1)
@@ -565,7 +574,7 @@ struct YamlLines {
             const size_t close = joined.find(']', open == std::string::npos ? 0 : open);
             if (d == std::string::npos || open == std::string::npos || close == std::string::npos)
                 break;
-            return numbers_in(joined.substr(open + 1, close - open - 1));
+            return numbers_in(joined.substr(open + 1, close - open - 1), ',', path + ": " + k + "/data");
         }
         throw CameraError(path + ": " + k + "/data: missing");
     }
@@ -592,14 +601,13 @@ void read_ros_yaml(const std::string& text, const std::string& path, Intrinsics&
     const auto w = y.scalar("image_width"), h = y.scalar("image_height");
     if (!w || !h)
         throw CameraError(path + ": image_width/image_height: missing");
-    try {
-        in.width = dimension(std::stod(*w), path, "image_width");
-        in.height = dimension(std::stod(*h), path, "image_height");
-    } catch (const CameraError&) {
-        throw;
-    } catch (const std::exception&) {
-        throw CameraError(path + ": image_width/image_height: not numbers");
-    }
+    const std::optional<double> wv = ssm::json::decimal(*w), hv = ssm::json::decimal(*h);
+    if (!wv)
+        throw CameraError(path + ": image_width: '" + *w + "' is not a number");
+    if (!hv)
+        throw CameraError(path + ": image_height: '" + *h + "' is not a number");
+    in.width = dimension(*wv, path, "image_width");
+    in.height = dimension(*hv, path, "image_height");
     from_k(in, y.data("camera_matrix"), path, "camera_matrix");
     yaml_distortion_model(y, in);
     const Distortion keep = in.model;

@@ -291,12 +291,12 @@ void pairs_from_csv(const std::string& text, const std::string& path, std::vecto
         std::string cell;
         std::vector<double> v;
         while (std::getline(ls, cell, ',')) {
-            try {
-                size_t used = 0;
-                v.push_back(std::stod(cell, &used));
-            } catch (...) {
+            const size_t b = cell.find_first_not_of(' '), e = cell.find_last_not_of(" \r");
+            const std::string t = b == std::string::npos ? std::string() : cell.substr(b, e - b + 1);
+            const std::optional<double> x = ssm::json::decimal(t);  // the whole cell, or refused (REQ-INP-005)
+            if (!x)
                 throw CalibrationError(path + ":" + std::to_string(lineno) + ": '" + cell + "' is not a number");
-            }
+            v.push_back(*x);
         }
         if (v.size() != 6)
             throw CalibrationError(path + ":" + std::to_string(lineno) + ": needs 6 numbers cx,cy,cz,rx,ry,rz");

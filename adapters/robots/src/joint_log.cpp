@@ -18,16 +18,10 @@ bool ends_with(const std::string& s, const std::string& e) {
     return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
 }
 double parse_number(const std::string& cell, const std::string& where) {
-    size_t used = 0;
-    double v = 0;
-    try {
-        v = std::stod(cell, &used);
-    } catch (const std::exception&) {
-        throw JointLogError(where + ": '" + cell + "' is not a number");
-    }
-    if (used != cell.size() || !std::isfinite(v))
+    const std::optional<double> v = ssm::json::decimal(cell);  // the whole cell (REQ-INP-005)
+    if (!v)
         throw JointLogError(where + ": '" + cell + "' is not a finite number");
-    return v;
+    return *v;
 }
 std::vector<std::string> split(const std::string& line) {
     std::vector<std::string> out;

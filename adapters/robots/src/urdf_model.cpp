@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/robots/urdf_model.hpp"
 
+#include "ssm/json/strict.hpp"
+
 #include <cmath>
 #include <console_bridge/console.h>
 #include <cstdlib>
@@ -46,11 +48,10 @@ bool numbers(const std::string& text, std::size_t n, std::vector<double>& out) {
     std::string tok;
     out.clear();
     while (in >> tok) {
-        char* end = nullptr;
-        const double v = std::strtod(tok.c_str(), &end);
-        if (end != tok.c_str() + tok.size() || !std::isfinite(v))
+        const std::optional<double> v = ssm::json::decimal(tok);  // REQ-INP-005
+        if (!v)
             return false;
-        out.push_back(v);
+        out.push_back(*v);
     }
     return out.size() == n;
 }

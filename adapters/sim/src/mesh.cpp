@@ -53,6 +53,23 @@ Mesh parse_binary_stl(const std::string& path, const std::string& b, uint32_t n)
     return m;
 }
 
+// A vertex's x, y, z: the next three tokens of ls, each the whole of a
+// decimal (REQ-INP-005), then at most `extra` more such numbers (an OBJ
+// vertex's w or colour, ignored) and nothing else.
+bool vertex_of(std::istringstream& ls, V& x, size_t extra) {
+    std::string tok;
+    for (int k = 0; k < 3; ++k) {
+        const std::optional<double> v = ls >> tok ? ssm::json::decimal(tok) : std::nullopt;
+        if (!v)
+            return false;
+        x[k] = *v;
+    }
+    for (size_t k = 0; ls >> tok; ++k)
+        if (k == extra || !ssm::json::decimal(tok))
+            return false;
+    return true;
+}
+
 Mesh parse_ascii_stl(const std::string& path, const std::string& b) {
     Mesh m;
     std::istringstream in(b);
@@ -69,7 +86,7 @@ Mesh parse_ascii_stl(const std::string& path, const std::string& b) {
             solid = true;
         else if (w == "vertex") {
             V x;
-            if (!(ls >> x.x() >> x.y() >> x.z()) || !finite(x))
+            if (!vertex_of(ls, x, 0))
                 throw MeshError(path + ": line " + std::to_string(ln) + ": 'vertex' needs three finite numbers");
             m.v.push_back(x);
             ++in_facet;
@@ -135,8 +152,9 @@ Mesh load_obj(const std::string& path) {
             continue;
         if (w == "v") {
             V x;
-            if (!(ls >> x.x() >> x.y() >> x.z()) || !finite(x))
-                throw MeshError(path + ": line " + std::to_string(ln) + ": 'v' needs three finite numbers");
+            if (!vertex_of(ls, x, 3))
+                throw MeshError(path + ": line " + std::to_string(ln) +
+                                ": 'v' needs three finite numbers (then at most a w or an r g b)");
             m.v.push_back(x);
         } else if (w == "f") {
             std::vector<long> idx;

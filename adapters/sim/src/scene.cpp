@@ -3,6 +3,7 @@
 #include "ssm/sim/scene.hpp"
 #include "ssm/sim/splitmix.hpp"
 
+#include "ssm/json/strict.hpp"
 #include "ssm/output/atomic.hpp"
 
 #include <algorithm>
@@ -297,14 +298,8 @@ struct ErrorField {
 };
 // The value of one NAME=VALUE item, checked against its field's range.
 double error_value(const ErrorField& f, const std::string& value) {
-    size_t used = 0;
-    double x = std::numeric_limits<double>::quiet_NaN();
-    try {
-        x = std::stod(value, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (value.empty() || used != value.size() || !(x >= f.lo && x <= f.hi) || (f.whole && x != std::floor(x))) {
+    const double x = ssm::json::decimal(value).value_or(std::numeric_limits<double>::quiet_NaN());  // REQ-INP-005
+    if (!(x >= f.lo && x <= f.hi) || (f.whole && x != std::floor(x))) {
         char range[96];
         std::snprintf(range, sizeof range, "must be %s in [%g, %g]", f.what, f.lo, f.hi);
         throw std::invalid_argument(std::string(f.name) + "='" + value + "': " + range);

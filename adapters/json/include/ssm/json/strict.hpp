@@ -99,4 +99,13 @@ private:
 int64_t integer_at(const std::string& file, const std::string& ptr, const json& v, int64_t lo, int64_t hi);
 double number_at(const std::string& file, const std::string& ptr, const json& v);
 
+// A number written as text in the other formats (CSV cells, camera files, URDF
+// and mesh values, command-line values; spec/inputs.md): the whole of `text`
+// is a decimal, [+-]? (D+ [. D*] | . D+) ([eE] [+-]? D+) with D a digit 0-9,
+// and its value is a normal or zero binary64. Anything else gives nullopt:
+// white space, a hexadecimal number, inf, nan, a trailing character ("1abc",
+// "2e"), and a value that overflows or underflows. The one reader of such text.
+// Implements: REQ-INP-005
+std::optional<double> decimal(const std::string& text);
+
 }  // namespace ssm::json
