@@ -122,6 +122,11 @@ TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     const Result script = run({"simulate", "--script", "cartwheel", "--out", "/tmp/x"});
     EXPECT_EQ(2, script.rc);
     EXPECT_NE(std::string::npos, script.err.find("--script: unknown script 'cartwheel' (wrist, head, workbench, random:SEED)")) << script.err;
+    for (const char* seed : {"random:-1", "random: 5", "random:+5", "random:99999999999999999999", "random:"}) {
+        const Result r = run({"simulate", "--script", seed, "--out", "/tmp/x"});
+        EXPECT_EQ(2, r.rc) << seed;
+        EXPECT_NE(std::string::npos, r.err.find("script '" + std::string(seed) + "': SEED must be a number")) << r.err;
+    }
     const Result fps = run({"simulate", "--script", "wrist", "--out", "/tmp/x", "--fps", "0"});
     EXPECT_NE(std::string::npos, fps.err.find("--fps: ")) << fps.err;
     const Result errs = run({"simulate", "--script", "wrist", "--out", "/tmp/x", "--errors", "swap=0.1,ghost=3"});

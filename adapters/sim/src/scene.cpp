@@ -7,6 +7,7 @@
 #include "ssm/output/atomic.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -135,8 +136,10 @@ Script builtin_script(const std::string& name) {
     } else if (name.rfind("random:", 0) == 0) {
         const std::string n = name.substr(7);
         char* end = nullptr;
+        errno = 0;
         const unsigned long long seed = std::strtoull(n.c_str(), &end, 10);
-        if (n.empty() || *end != '\0')
+        // Digits only: strtoull also takes white space, a sign ("-1" wraps) and overflows to its maximum.
+        if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos || *end != '\0' || errno != 0)
             throw std::invalid_argument("script '" + name + "': SEED must be a number");
         return random_script(seed);
     } else {
