@@ -148,6 +148,11 @@ TEST(Camera, LoadersOnEveryCameraFixture) {
     EXPECT_NE(std::string::npos, msg([&] { load_intrinsics(yml); }).find("not closed with ]"));
     std::ofstream(yml) << "%YAML:1.0\nname:\n  nested: 1\n";
     EXPECT_NE(std::string::npos, msg([&] { load_intrinsics(yml); }).find("line 2: a key without a scalar value"));
+    // Within the subset but refused by OpenCV: its message, as one line (spec/inputs.md rule 7).
+    std::ofstream(yml) << "%YAML:1.0\nK: !!opencv-matrix\n   rows: 1\n   cols: 1\n   dt: d\n   data: [ 1e5e ]\n";
+    const std::string cv_error = msg([&] { load_intrinsics(yml); });
+    EXPECT_NE(std::string::npos, cv_error.find("not OpenCV FileStorage: ")) << cv_error;
+    EXPECT_EQ(std::string::npos, cv_error.find('\n')) << cv_error;
     fs::remove(yml);
 }
 

@@ -289,6 +289,16 @@ void from_d(Intrinsics& in, const std::vector<double>& D, const std::string& pat
         in.model = Distortion::BrownConrady;
 }
 
+// An OpenCV error text as one line (spec/inputs.md rule 7): OpenCV ends it with
+// a line break and may hold more.
+std::string one_line(std::string m) {
+    for (char& c : m)
+        c = c == '\n' || c == '\r' ? ' ' : c;
+    while (!m.empty() && m.back() == ' ')
+        m.pop_back();
+    return m;
+}
+
 }  // namespace
 
 Intrinsics load_opencv_filestorage_unchecked(const std::string& path);
@@ -329,7 +339,7 @@ Intrinsics load_opencv_filestorage(const std::string& path) {
     try {
         return load_opencv_filestorage_unchecked(path);
     } catch (const cv::Exception& e) {
-        throw CameraError(path + ": not OpenCV FileStorage: " + e.msg);
+        throw CameraError(path + ": not OpenCV FileStorage: " + one_line(e.msg));
     }
 }
 
@@ -461,7 +471,7 @@ Intrinsics load_opencv_filestorage_unchecked(const std::string& path) {
         if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY))
             throw CameraError(path + ": cannot open as OpenCV FileStorage");
     } catch (const cv::Exception& e) {
-        throw CameraError(path + ": not OpenCV FileStorage: " + e.msg);
+        throw CameraError(path + ": not OpenCV FileStorage: " + one_line(e.msg));
     }
     auto node = [&](std::initializer_list<const char*> names) {
         for (const char* n : names) {
