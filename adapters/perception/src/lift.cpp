@@ -295,7 +295,7 @@ void pairs_from_csv(const std::string& text, const std::string& path, std::vecto
             const std::string t = b == std::string::npos ? std::string() : cell.substr(b, e - b + 1);
             const std::optional<double> x = ssm::json::decimal(t);  // the whole cell, or refused (REQ-INP-005)
             if (!x)
-                throw CalibrationError(path + ":" + std::to_string(lineno) + ": '" + cell + "' is not a number");
+                throw CalibrationError(path + ":" + std::to_string(lineno) + ": '" + t + "' is not a number");
             v.push_back(*x);
         }
         if (v.size() != 6)
