@@ -53,6 +53,16 @@ TEST(StrictJson, DuplicateKeysAreRefusedAtEveryDepthWithTheirPointer) {
               parse_error("{\"x\\ny\\u001f\x7f\":{\"a\":1,\"a\":2}}"));
     // The same key in sibling objects is no duplicate.
     EXPECT_NO_THROW((void)ssm::json::parse(R"({"p":[{"a":1},{"a":2}],"q":{"a":3}})", "in.json"));
+    // A long value is shortened before a whole character, never inside a
+    // multi-byte one (found by fuzz_strict_json: the cut left \xdb without its
+    // second byte, so the message was no valid UTF-8). Byte 57 of the shown
+    // key falls inside its first two-byte letter.
+    const std::string key = std::string(55, 'a') + "\xc3\xa9\xc3\xa9\xc3\xa9";
+    const std::string m = parse_error("{\"" + key + "\":1,\"" + key + "\":2}");
+    EXPECT_NE(std::string::npos, m.find(": \"" + std::string(55, 'a') + "...: duplicate key")) << m;
+    for (size_t i = 0; i < m.size(); ++i)  // no lead byte without its continuation byte
+        if ((static_cast<unsigned char>(m[i]) & 0xE0u) == 0xC0u)
+            EXPECT_TRUE(i + 1 < m.size() && (static_cast<unsigned char>(m[i + 1]) & 0xC0u) == 0x80u) << i << ": " << m;
 }
 
 TEST(StrictJson, NestingIsBoundedBeforeAnythingIsBuilt) {

@@ -144,9 +144,15 @@ std::string escape_pointer(const std::string& key) {
 }
 
 std::string show(const json& v) {
-    std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
-    if (s.size() > 60)
-        s = s.substr(0, 57) + "...";
+    std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);  // valid UTF-8
+    if (s.size() > 60) {
+        // Cut before a whole character: never inside a multi-byte UTF-8 sequence
+        // (a continuation byte is 10xxxxxx), so the message stays valid UTF-8.
+        size_t n = 57;
+        while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0u) == 0x80u)
+            --n;
+        s = s.substr(0, n) + "...";
+    }
     return s;
 }
 
