@@ -60,9 +60,11 @@ TEST(StrictJson, DuplicateKeysAreRefusedAtEveryDepthWithTheirPointer) {
     const std::string key = std::string(55, 'a') + "\xc3\xa9\xc3\xa9\xc3\xa9";
     const std::string m = parse_error("{\"" + key + "\":1,\"" + key + "\":2}");
     EXPECT_NE(std::string::npos, m.find(": \"" + std::string(55, 'a') + "...: duplicate key")) << m;
-    for (size_t i = 0; i < m.size(); ++i)  // no lead byte without its continuation byte
-        if ((static_cast<unsigned char>(m[i]) & 0xE0u) == 0xC0u)
+    for (size_t i = 0; i < m.size(); ++i) {  // no lead byte without its continuation byte
+        if ((static_cast<unsigned char>(m[i]) & 0xE0u) == 0xC0u) {
             EXPECT_TRUE(i + 1 < m.size() && (static_cast<unsigned char>(m[i + 1]) & 0xC0u) == 0x80u) << i << ": " << m;
+        }
+    }
 }
 
 TEST(StrictJson, NestingIsBoundedBeforeAnythingIsBuilt) {
@@ -141,8 +143,8 @@ TEST(StrictJson, ObjRefusesUnknownKeysWrongTypesAndFractions) {
               error_of([] { ssm::json::Obj("in.json", ssm::json::json::array({1}), ""); }));
 }
 
-// The one reader of numbers written as text (CSV cells, camera files, URDF and
-// mesh values, option values): the whole text a decimal, its value a normal
+// The one reader of numbers written as text (CSV cells, camera files, URDF
+// collision sizes, mesh vertices, option values): the whole text a decimal, its value a normal
 // or zero binary64; nothing else is a number.
 // Verifies: REQ-INP-005
 TEST(StrictJson, ADecimalInTextIsTheWholeTextAndNothingElse) {

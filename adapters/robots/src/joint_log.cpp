@@ -2,7 +2,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/robots/joint_log.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>

@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <console_bridge/console.h>
-#include <cstdlib>
 #include <map>
 #include <set>
 #include <sstream>

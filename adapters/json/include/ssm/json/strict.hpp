@@ -100,7 +100,7 @@ int64_t integer_at(const std::string& file, const std::string& ptr, const json& 
 double number_at(const std::string& file, const std::string& ptr, const json& v);
 
 // A number written as text in the other formats (CSV cells, camera files, URDF
-// and mesh values, command-line values; spec/inputs.md): the whole of `text`
+// collision sizes, mesh vertices, command-line values; spec/inputs.md): the whole of `text`
 // is a decimal, [+-]? (D+ [. D*] | . D+) ([eE] [+-]? D+) with D a digit 0-9,
 // and its value is a normal or zero binary64. Anything else gives nullopt:
 // white space, a hexadecimal number, inf, nan, a trailing character ("1abc",
