@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The online pipeline on one host (spec/channel.md): `ssm monitor --listen`,
 # `ssm robot` and `ssm perceive --source sim` as three processes joined by the
-# safety channel (UDP on 127.0.0.1), for the measured figures in README.md.
+# safety channel (UDP on 127.0.0.1; the frames and the joint values on ports of
+# their own at the monitor), for the measured figures in README.md.
 #   scripts/run_online.sh SSM CELL SCRIPT LOOPS OUT
 # Runs SCRIPT (wrist, head, ...) LOOPS times at 30 fps, then writes into OUT:
 # monitor.jsonl (every decision line), robot.jsonl (applied speed changes),
@@ -11,10 +12,10 @@ set -euo pipefail
 ssm=$1 cell=$2 script=$3 loops=$4 out=$5
 mkdir -p "$out"
 base=$(( 40000 + RANDOM % 20000 ))
-mon="udp:127.0.0.1:$base" rob="udp:127.0.0.1:$(( base + 1 ))"
-"$ssm" monitor "$cell" --listen "$mon" --decisions-to "$rob" >"$out/monitor.jsonl" 2>"$out/monitor.err" &
+mon="udp:127.0.0.1:$base" rob="udp:127.0.0.1:$(( base + 1 ))" joints="udp:127.0.0.1:$(( base + 2 ))"
+"$ssm" monitor "$cell" --listen "$mon" --listen-joints "$joints" --decisions-to "$rob" >"$out/monitor.jsonl" 2>"$out/monitor.err" &
 mpid=$!
-"$ssm" robot "$cell" --listen "$rob" --monitor "$mon" --stats "$out/robot_stats.json" >"$out/robot.jsonl" 2>"$out/robot.err" &
+"$ssm" robot "$cell" --listen "$rob" --monitor "$joints" --stats "$out/robot_stats.json" >"$out/robot.jsonl" 2>"$out/robot.err" &
 rpid=$!
 stop() { kill -INT "$mpid" 2>/dev/null || true; sleep 0.3; kill -INT "$rpid" 2>/dev/null || true; wait || true; }
 trap stop INT TERM

@@ -121,6 +121,11 @@ if(SSM_BUILD_ADAPTERS)
   add_test(NAME test_online
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_online.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_CURRENT_BINARY_DIR}/online)
+  # A monitor stopped (SIGSTOP) twice for 0.6 s: with one socket the joint
+  # messages fill its queue and frames are refused; with --listen-joints none.
+  add_test(NAME test_online_stall
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_online_stall.py $<TARGET_FILE:ssm>
+            ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_CURRENT_BINARY_DIR}/online_stall)
   add_test(NAME test_perceive_folder
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_perceive_folder.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_CURRENT_BINARY_DIR}/perceive_folder)
@@ -217,7 +222,7 @@ endif()
 # data from earlier runs, so ctest would otherwise start them in file order and
 # one could run alone at the end): seconds measured under the sanitizers.
 foreach(t_cost test_sim_ground_truth:215 test_evidence:173 proofs:165 test_robustness:160 test_sim_ground_truth_errors:95
-        test_sim:87 test_online:80 test_plots_chromium:55 test_channel_faults:40)
+        test_sim:87 test_online:80 test_plots_chromium:55 test_online_stall:40 test_channel_faults:40)
   string(REPLACE ":" ";" t_cost "${t_cost}")
   list(GET t_cost 0 t_name)
   list(GET t_cost 1 t_seconds)

@@ -60,6 +60,11 @@ const CommandSpec& monitor_spec() {
         "\"joints\" (the robot's joint values the step used).\n"
         "When no step came within --timeout it steps anyway (TIMEOUT), whatever joint\n"
         "messages arrived meanwhile. On SIGINT or SIGTERM it sends a last STOP and ends.\n"
+        "With --listen-joints ADDR2 the joint messages arrive on ADDR2 instead, in a queue of\n"
+        "their own: on a Unix socket Linux queues 10 datagrams, 0.1 s of joint messages, so a\n"
+        "stalled monitor's queue is then never filled by them and a frame still finds room\n"
+        "(the robot sends to ADDR2). When both have datagrams waiting, the joint messages are\n"
+        "taken first, so that a frame is stepped with the newest joint values.\n"
         "Needs a cell with robot.chain or robot.urdf.\n"
         "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",
         {{"deadline", "MS",
@@ -67,6 +72,7 @@ const CommandSpec& monitor_spec() {
           "data age; 0: none)"},
          {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"},
          {"listen", "ADDR", "online: receive frames and joint values here (see above)"},
+         {"listen-joints", "ADDR", "online: receive the joint values here instead, in a queue of their own"},
          {"decisions-to", "ADDR", "online: send the decisions here"},
          {"max-delay", "MS", "online: oldest message accepted (default 50)"},
          {"timeout", "MS", "online: longest silence of a stream before STOP (default: the cell's smaller data age)"},
@@ -292,7 +298,7 @@ int cmd_monitor(int argc, char** argv, std::istream& in, std::ostream& out, std:
     if (a.positional.empty() || a.positional.size() > 2)
         throw UsageError("expected CONFIG [FRAMES] (see --help)");
     const bool online = a.get("listen") || a.get("decisions-to");
-    for (const char* k : {"max-delay", "timeout", "steps"})
+    for (const char* k : {"max-delay", "timeout", "steps", "listen-joints"})
         if (!online && a.get(k))
             throw UsageError(std::string("--") + k + " is an option of the online monitor (--listen)");
     if (online && (a.positional.size() != 1 || a.get("deadline")))

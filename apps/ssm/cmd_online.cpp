@@ -126,6 +126,7 @@ struct Listener {
     const config::CellConfig& cc;
     Address to;
     Socket sock, dsock;
+    std::optional<Socket> jsock;  // --listen-joints: the joint messages' own queue
     std::unique_ptr<ssm_monitor> mon = std::make_unique<ssm_monitor>();
     std::unique_ptr<ssm_channel_rx> hrx = std::make_unique<ssm_channel_rx>(), jrx = std::make_unique<ssm_channel_rx>();
     ssm_channel_tx dtx{};
@@ -139,6 +140,16 @@ struct Listener {
         if (ssm_channel_receive(joints ? jrx.get() : hrx.get(), buf.data(), n, now, &fault) != SSM_OK)
             throw std::runtime_error("kernel refused its own receiver");
         return !joints || fault != SSM_CHAN_OK;
+    }
+    // One datagram from either socket, the joint messages' first: a frame is
+    // stepped with the newest joint values that have arrived. Which socket a
+    // message came on does not enter its check.
+    std::optional<size_t> receive(std::vector<uint8_t>& buf, int timeout_ms) {
+        if (!jsock)
+            return sock.receive(buf, timeout_ms);
+        Socket* const both[] = {&*jsock, &sock};
+        const auto r = Socket::receive_first(both, 2, buf, timeout_ms);
+        return r ? std::optional<size_t>(r->length) : std::nullopt;
     }
     void send(const ssm_decision& d, int64_t capture) {
         size_t len = 0;
@@ -173,6 +184,14 @@ Listener make_listener(const Args& a, const config::CellConfig& cc) {
     const ChannelStream js = stream_config(SSM_MSG_JOINTS, kRobotId, kMonitorId, cc.chain->n_joints, a, 50, age_ms, 0);
     const ChannelStream ds = stream_config(SSM_MSG_DECISION, kMonitorId, kRobotId, 0, a, 50, age_ms, 0);
     Listener l{cc, to, Socket::bind(listen), Socket::sender(to)};
+    if (a.get("listen-joints")) {
+        const Address joints = address_option(a, "listen-joints");
+        for (const Address* other : {&listen, &to})
+            if (channel::same_address(joints, *other))
+                throw UsageError("--listen-joints " + joints.text + " is also --" +
+                                 (other == &listen ? "listen" : "decisions-to") + ": it needs an address of its own");
+        l.jsock = Socket::bind(joints);
+    }
     const int64_t t0 = monotonic_ns();
     if (ssm_monitor_init(l.mon.get(), cc.kernel.get(), nullptr) != SSM_OK ||
         ssm_monitor_set_chain(l.mon.get(), cc.chain.get(), nullptr) != SSM_OK ||
@@ -190,8 +209,10 @@ int monitor_listen(const Args& a, const config::CellConfig& cc, std::ostream& ou
     Listener l = make_listener(a, cc);
     const long steps = whole_option(a, "steps", 0, 0, 1L << 40);
     const int deadline_ms = int(l.hrx->cfg.timeout_ns / 1000000);
-    err << "ssm monitor: listening on " << a.get("listen").value_or("") << ", decisions to " << l.to.text
-        << ", deadline " << deadline_ms << " ms\n";
+    err << "ssm monitor: listening on " << a.get("listen").value_or("");
+    if (l.jsock)
+        err << ", joint values on " << a.get("listen-joints").value_or("");
+    err << ", decisions to " << l.to.text << ", deadline " << deadline_ms << " ms\n";
     catch_stop();
     std::vector<uint8_t> buf;
     long done = 0;
@@ -201,7 +222,7 @@ int monitor_listen(const Args& a, const config::CellConfig& cc, std::ostream& ou
     int64_t last_step = monotonic_ns();
     while (!g_stop && (steps == 0 || done < steps)) {
         const int64_t left_ns = last_step + deadline_ns - monotonic_ns();
-        const auto n = l.sock.receive(buf, left_ns <= 0 ? 0 : int((left_ns + 999999) / 1000000));
+        const auto n = l.receive(buf, left_ns <= 0 ? 0 : int((left_ns + 999999) / 1000000));
         if (g_stop)
             break;  // interrupted: no step of its own (the last STOP follows)
         const int64_t now = monotonic_ns();

@@ -34,7 +34,8 @@ const CommandSpec& run_spec() {
         "CONFIG --source sim --script NAME",
         "The online pipeline in one command (spec/channel.md): starts the online `ssm monitor`,\n"
         "`ssm robot` and `ssm perceive` as three processes joined by the safety\n"
-        "channel on Unix datagram sockets in a fresh folder, and shows a live status line on\n"
+        "channel on Unix datagram sockets in a fresh folder (the frames and the joint values\n"
+        "on sockets of their own at the monitor), and shows a live status line on\n"
         "standard error: the time, the mode and speed, the deciding pair and its distance,\n"
         "the perception latency (capture to the monitor's receipt) and any channel fault.\n"
         "It ends when the script has played (--loops times), or on Ctrl-C (SIGINT) or\n"
@@ -174,23 +175,32 @@ struct StatusLine {
     }
 };
 
+// SIGINT and SIGTERM set g_run_stop: the three are then stopped in order.
+void catch_run_stop() {
+    struct sigaction sa {};
+    sa.sa_handler = on_run_stop;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+}
+
 int run_three(const Args& a, const std::string& cell, const std::string& dir, std::ostream& out, std::ostream& err) {
-    const std::string exe = self_exe(), mon = "unix:" + dir + "/monitor.sock", rob = "unix:" + dir + "/robot.sock";
+    // The joint messages have a socket of their own at the monitor, so that
+    // they never fill the queue the frames arrive on.
+    const std::string exe = self_exe(), mon = "unix:" + dir + "/monitor.sock",
+                      joints = "unix:" + dir + "/monitor_joints.sock", rob = "unix:" + dir + "/robot.sock";
     int pipe_fd[2];
     if (pipe2(pipe_fd, O_CLOEXEC) != 0)
         throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
     const int robot_out = open((dir + "/robot.jsonl").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644),
               perceive_out = open((dir + "/perceive.json").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     err << "ssm run: logs in " << dir << "\n";
-    struct sigaction sa {};
-    sa.sa_handler = on_run_stop;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
-    const pid_t m =
-        spawn(exe, {"monitor", cell, "--listen", mon, "--decisions-to", rob}, pipe_fd[1], dir + "/monitor.err");
-    const pid_t r = spawn(exe, {"robot", cell, "--listen", rob, "--monitor", mon, "--stats", dir + "/robot_stats.json"},
-                          robot_out, dir + "/robot.err");
+    catch_run_stop();
+    const pid_t m = spawn(exe, {"monitor", cell, "--listen", mon, "--listen-joints", joints, "--decisions-to", rob},
+                          pipe_fd[1], dir + "/monitor.err");
+    const pid_t r =
+        spawn(exe, {"robot", cell, "--listen", rob, "--monitor", joints, "--stats", dir + "/robot_stats.json"},
+              robot_out, dir + "/robot.err");
     close(pipe_fd[1]);
     StatusLine status{pipe_fd[0]};
     status.log.open(dir + "/monitor.jsonl");

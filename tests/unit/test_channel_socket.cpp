@@ -3,7 +3,8 @@
 // 127.0.0.1 and a Unix datagram socket, an over-long datagram handed to the
 // kernel one byte past the largest message (WRONG_LENGTH), a missing peer a
 // lost message rather than an error, and a Unix path that is not a socket
-// never replaced.
+// never replaced; several sockets read in a given precedence, and addresses
+// compared as endpoints.
 // Verifies: REQ-CHN-009
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../support/channel_cell.hpp"
@@ -132,6 +134,43 @@ TEST(ChannelSocket, UnixDatagramSocketsAndTheirPath) {
     Socket tx = Socket::sender(a);
     const uint8_t m[4] = {1, 2, 3, 4};
     EXPECT_FALSE(tx.send_to(parse_address("unix:" + d + "/nobody.sock"), m, 4));
+    fs::remove_all(d);
+}
+
+// Several sockets: the first ready in the order given is read first (the
+// online monitor puts the joint messages' socket first), and each socket's
+// datagrams stay in order; a wait on all of them is bounded.
+TEST(ChannelSocket, ReceiveFirstTakesTheEarlierReadySocketFirst) {
+    const std::string d = temp_dir();
+    const Address fa = parse_address("unix:" + d + "/frames.sock"), ja = parse_address("unix:" + d + "/joints.sock");
+    Socket frames = Socket::bind(fa), joints = Socket::bind(ja), tx = Socket::sender(fa);
+    Socket* const order[] = {&joints, &frames};
+    std::vector<uint8_t> buf;
+    EXPECT_FALSE(Socket::receive_first(order, 2, buf, 0).has_value());
+    const std::vector<uint8_t> f1(10, 1), f2(20, 2), j1(30, 3), j2(40, 4);
+    ASSERT_TRUE(tx.send_to(fa, f1.data(), f1.size()));
+    ASSERT_TRUE(tx.send_to(fa, f2.data(), f2.size()));
+    ASSERT_TRUE(tx.send_to(ja, j1.data(), j1.size()));
+    ASSERT_TRUE(tx.send_to(ja, j2.data(), j2.size()));
+    std::vector<std::pair<size_t, size_t>> got;  // (socket, length)
+    while (const auto r = Socket::receive_first(order, 2, buf, 100))
+        got.emplace_back(r->socket, r->length);
+    const std::vector<std::pair<size_t, size_t>> want = {{0, 30}, {0, 40}, {1, 10}, {1, 20}};
+    EXPECT_EQ(want, got);
+    fs::remove_all(d);
+}
+
+// The same endpoint in another spelling is the same address: a second bind
+// there would replace the first's socket file.
+TEST(ChannelSocket, SameAddressComparesEndpointsNotSpellings) {
+    const std::string d = temp_dir();
+    EXPECT_TRUE(same_address(parse_address("unix:" + d + "/m.sock"), parse_address("unix:" + d + "/./m.sock")));
+    EXPECT_TRUE(same_address(parse_address("unix:" + d + "/m.sock"), parse_address("unix:" + d + "/x/../m.sock")));
+    EXPECT_FALSE(same_address(parse_address("unix:" + d + "/m.sock"), parse_address("unix:" + d + "/n.sock")));
+    EXPECT_TRUE(same_address(parse_address("udp:127.0.0.1:5000"), parse_address("udp:127.0.0.1:5000")));
+    EXPECT_FALSE(same_address(parse_address("udp:127.0.0.1:5000"), parse_address("udp:127.0.0.1:5001")));
+    EXPECT_FALSE(same_address(parse_address("udp:127.0.0.1:5000"), parse_address("udp:127.0.0.2:5000")));
+    EXPECT_FALSE(same_address(parse_address("udp:127.0.0.1:5000"), parse_address("unix:5000")));
     fs::remove_all(d);
 }
 

@@ -14,6 +14,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 namespace ssm::channel {
 namespace {
@@ -99,6 +100,18 @@ Address parse_address(const std::string& text) {
     throw ChannelError("address '" + text + "': expected udp:127.0.0.1:PORT or unix:PATH");
 }
 
+bool same_address(const Address& a, const Address& b) {
+    if (a.kind != b.kind)
+        return false;
+    if (a.kind == Address::kUdp)
+        return a.ipv4 == b.ipv4 && a.port == b.port;
+    // Paths are compared as the file system resolves them (./a and a are one
+    // socket: binding the second would replace the first's).
+    std::error_code ea, eb;
+    const auto pa = std::filesystem::weakly_canonical(a.path, ea), pb = std::filesystem::weakly_canonical(b.path, eb);
+    return ea || eb ? a.path == b.path : pa == pb;
+}
+
 Socket Socket::bind(const Address& local) {
     Socket s(open_socket(local), std::string());  // closes the descriptor on any refusal below
     int r = 0;
@@ -159,20 +172,34 @@ bool Socket::send_to(const Address& remote, const uint8_t* data, size_t n) {
 }
 
 std::optional<size_t> Socket::receive(std::vector<uint8_t>& buf, int timeout_ms) {
+    Socket* self = this;
+    const auto r = receive_first(&self, 1, buf, timeout_ms);
+    return r ? std::optional<size_t>(r->length) : std::nullopt;
+}
+
+std::optional<Socket::Received> Socket::receive_first(Socket* const* sockets, size_t n, std::vector<uint8_t>& buf,
+                                                      int timeout_ms) {
     buf.resize(kMaxDatagram);
-    pollfd p{fd_, POLLIN, 0};
-    const int r = ::poll(&p, 1, timeout_ms < 0 ? 0 : timeout_ms);
+    std::vector<pollfd> p(n);
+    for (size_t i = 0; i < n; ++i)
+        p[i] = pollfd{sockets[i]->fd_, POLLIN, 0};
+    const int r = ::poll(p.data(), nfds_t(n), timeout_ms < 0 ? 0 : timeout_ms);
     if (r == 0 || (r < 0 && errno == EINTR))
         return std::nullopt;
     if (r < 0)
         fail("cannot wait on", "socket");
-    const ssize_t n = ::recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT);
-    if (n < 0) {
+    size_t i = 0;
+    while (i < n && p[i].revents == 0)
+        ++i;
+    if (i == n)
+        return std::nullopt;
+    const ssize_t got = ::recv(p[i].fd, buf.data(), buf.size(), MSG_DONTWAIT);
+    if (got < 0) {
         if (errno == EAGAIN || errno == EINTR || errno == ECONNREFUSED)
             return std::nullopt;
         fail("cannot receive on", "socket");
     }
-    return size_t(n);
+    return Received{size_t(got), i};
 }
 
 int64_t monotonic_ns() {

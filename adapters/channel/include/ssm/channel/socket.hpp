@@ -33,6 +33,9 @@ struct Address {
 };
 // Throws ChannelError naming the address and what is wrong with it.
 Address parse_address(const std::string& text);
+// The same endpoint: kind, host and port, or one path as the file system
+// resolves it (symbolic links and . or .. of its existing part).
+bool same_address(const Address& a, const Address& b);
 
 // The largest datagram handed on: one byte more than the largest message.
 constexpr size_t kMaxDatagram = 10364 + 1;
@@ -58,6 +61,16 @@ public:
     // length (at most kMaxDatagram: a longer one is cut there), or nothing
     // on timeout or when interrupted by a signal.
     std::optional<size_t> receive(std::vector<uint8_t>& buf, int timeout_ms);
+    // The same over several sockets: waits at most timeout_ms (>= 0) for a
+    // datagram on any of the n, then receives one from the first ready socket
+    // in the order given, so an earlier socket takes precedence. Its length
+    // and the socket's index, or nothing on timeout or a signal.
+    struct Received {
+        size_t length;
+        size_t socket;
+    };
+    static std::optional<Received> receive_first(Socket* const* sockets, size_t n, std::vector<uint8_t>& buf,
+                                                 int timeout_ms);
     int fd() const { return fd_; }
 
 private:
