@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ssm/json/strict.hpp"
+#include "text_check.hpp"
 
 #define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
 
@@ -55,18 +56,6 @@ struct Check : json::json_sax_t {
     }
     bool parse_error(std::size_t, const std::string&, const json::exception&) override { return false; }
 };
-// Valid UTF-8 without control characters (keys in pointers may be any text).
-bool utf8_text(const std::string& s) {
-    for (size_t i = 0; i < s.size();) {
-        const unsigned char c = static_cast<unsigned char>(s[i]);
-        size_t n = c < 0x80 ? 0 : (c >> 5) == 6 ? 1 : (c >> 4) == 14 ? 2 : (c >> 3) == 30 ? 3 : 9;
-        if (n == 9 || (n == 0 && c < 0x20) || i + n >= s.size()) return false;
-        for (size_t k = 1; k <= n; ++k)
-            if ((static_cast<unsigned char>(s[i + k]) >> 6) != 2) return false;
-        i += n + 1;
-    }
-    return true;
-}
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -87,7 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         FUZZ_CHECK(why.rfind("[json.exception", 0) != 0);
         FUZZ_CHECK(why.rfind("not valid JSON: [json.exception", 0) != 0);
         FUZZ_CHECK(why.rfind("number out of range: [json.exception", 0) != 0);
-        FUZZ_CHECK(utf8_text(msg));
+        FUZZ_CHECK(ssm_fuzz::utf8_text(msg));
         // The events before a syntax error still reach the independent check.
         if (e.reason() == "duplicate key") FUZZ_CHECK(c.dup);
         if (e.reason().rfind("nested deeper than", 0) == 0) FUZZ_CHECK(c.max_depth > 64);

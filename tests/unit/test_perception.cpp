@@ -324,6 +324,18 @@ TEST(Calibration, EveryCellOfAPairsCsvIsAWholeNumber) {
         EXPECT_NE(std::string::npos, msg([&] { load_pairs(f, cam, rob); }).find(":5: '" + std::string(bad) + "' is not a number"))
             << bad << ": " << msg([&] { load_pairs(f, cam, rob); });
     }
+    // A trailing comma is a seventh, empty cell (it was dropped unread).
+    std::ofstream(f) << head << "1,\n";
+    EXPECT_NE(std::string::npos, msg([&] { load_pairs(f, cam, rob); }).find(":5: '' is not a number"))
+        << msg([&] { load_pairs(f, cam, rob); });
+    // The first line is the header: a pair written there would be dropped.
+    std::ofstream(f) << "0,0,0,1,1,1\n1,0,0,2,1,1\n";
+    EXPECT_EQ(f + ":1: reads as numbers: the first line is a header (cx,cy,cz,rx,ry,rz)",
+              msg([&] { load_pairs(f, cam, rob); }));
+    // A cell is quoted as one line of UTF-8 text (found by fuzz_tables).
+    std::ofstream(f) << head << "1\xd9\xd9\x0a";
+    EXPECT_NE(std::string::npos, msg([&] { load_pairs(f, cam, rob); }).find(":5: '1\\xd9\\xd9' is not a number"))
+        << msg([&] { load_pairs(f, cam, rob); });
     fs::remove(f);
 }
 

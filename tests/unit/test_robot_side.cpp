@@ -66,6 +66,30 @@ TEST(JointLog, ErrorsNameFileLineAndField) {
     EXPECT_EQ(d + "/h.csv:2: J: '0x1p-2' is not a finite number", err_of(d + "/h.csv", "t,J\n0,0x1p-2\n"));
     EXPECT_EQ(d + "/h.csv:2: J: '0.5rad' is not a finite number", err_of(d + "/h.csv", "t,J\n0,0.5rad\n"));
     EXPECT_EQ(d + "/h.csv:2: t: '1e' is not a finite number", err_of(d + "/h.csv", "t,J\n1e,0\n"));
+    // A trailing comma is an empty last cell: a column more than the header.
+    EXPECT_EQ(d + "/i.csv:2: 3 columns, header has 2", err_of(d + "/i.csv", "t,J\n0,1,\n"));
+}
+
+// Every sample has one value per joint, and the joints are named by text
+// that can be quoted: found by fuzz_tables.
+TEST(JointLog, TheColumnsAreNamedJointsAndQuotedAsOneLine) {
+    const std::string d = fs::temp_directory_path().string();
+    // A first JSON line without joints named no column; the next line's
+    // joints were then taken as the columns, and the first sample had no
+    // value for them (a read past its end where a joint was looked up).
+    EXPECT_EQ(d + "/a.jsonl:1: /joints: {}: names no joint",
+              err_of(d + "/a.jsonl", "{\"t\":0,\"joints\":{}}\n{\"t\":1,\"joints\":{\"J\":0.5}}\n"));
+    EXPECT_EQ(d + "/b.csv:1: no joint column after t", err_of(d + "/b.csv", "t\n0\n"));
+    // A joint name must be UTF-8 text without control characters (a name
+    // that is not UTF-8 made joint_line throw the JSON library's exception).
+    EXPECT_EQ(d + "/c.csv:1: column 2: joint name 'J\\xff' is not UTF-8 text without control characters",
+              err_of(d + "/c.csv", "t,J\xff\n0,1\n"));
+    EXPECT_EQ(d + "/c.jsonl:1: /joints: joint name 'J\\x0aK' is not UTF-8 text without control characters",
+              err_of(d + "/c.jsonl", "{\"t\":0,\"joints\":{\"J\\nK\":0.5}}\n"));
+    // A cell is quoted as one line of UTF-8 text, cut at 60 bytes.
+    EXPECT_EQ(d + "/e.csv:2: J: '1\\x01\\xd9' is not a finite number", err_of(d + "/e.csv", "t,J\n0,1\x01\xd9\n"));
+    EXPECT_EQ(d + "/e.csv:2: J: '" + std::string(57, '7') + "...' is not a finite number",
+              err_of(d + "/e.csv", "t,J\n0," + std::string(5000, '7') + "x\n"));
 }
 
 TEST(SimNao, StopsWithinTheModelledDistanceAndHolds) {

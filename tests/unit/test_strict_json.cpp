@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 #include <utility>
 
 #include "ssm/json/strict.hpp"
@@ -161,4 +162,47 @@ TEST(StrictJson, ADecimalInTextIsTheWholeTextAndNothingElse) {
                             "1,5", "1e1.5", "0x10", "0x1p-3", "inf", "-inf", "nan", "infinity", "1e309", "-1e309",
                             "1e-400", "4e-320", "1\n", "\t1", "1_000", "\xd9\xa1"})
         EXPECT_FALSE(decimal(bad).has_value()) << "'" << bad << "'";
+}
+
+// Raw text quoted in a message (CSV cells, tokens and names of the text
+// formats, option values): control characters and bytes outside well-formed
+// UTF-8 as \xNN, at most 60 bytes cut before a whole character, so that a
+// message stays one line of UTF-8 text (spec/inputs.md rule 7).
+TEST(StrictJson, RawTextInAMessageIsOneLineOfUtf8) {
+    using ssm::json::show_text;
+    EXPECT_EQ("1abc", show_text("1abc"));
+    EXPECT_EQ("", show_text(""));
+    EXPECT_EQ("a\\x0ab", show_text("a\nb"));
+    EXPECT_EQ("\\x0d\\x00\\x7f", show_text(std::string("\r\0\x7f", 3)));
+    EXPECT_EQ("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x99\x82", show_text("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x99\x82"));
+    // Not well-formed: a stray continuation byte, an overlong form, a
+    // surrogate, beyond U+10FFFF, a sequence cut by the end.
+    EXPECT_EQ("\\x80", show_text("\x80"));
+    EXPECT_EQ("\\xc0\\x80", show_text("\xc0\x80"));
+    EXPECT_EQ("\\xed\\xa0\\x80", show_text("\xed\xa0\x80"));
+    EXPECT_EQ("\\xf4\\x90\\x80\\x80", show_text("\xf4\x90\x80\x80"));
+    EXPECT_EQ("x\\xe2\\x82", show_text("x\xe2\x82"));
+    // 60 bytes are shown whole; more are cut to at most 57 and "...", never
+    // inside a character or an escape.
+    EXPECT_EQ(std::string(60, 'a'), show_text(std::string(60, 'a')));
+    EXPECT_EQ(std::string(57, 'a') + "...", show_text(std::string(61, 'a')));
+    EXPECT_EQ(std::string(56, 'a') + "...", show_text(std::string(56, 'a') + "\xc3\xa9" + std::string(9, 'b')));
+    EXPECT_EQ(std::string(55, 'a') + "...", show_text(std::string(55, 'a') + "\n" + std::string(9, 'b')));
+    EXPECT_EQ(std::string(57, 'a') + "...", show_text(std::string(size_t(1) << 24, 'a')));
+    EXPECT_TRUE(ssm::json::is_text("caf\xc3\xa9 LShoulderPitch"));
+    for (const char* bad : {"a\tb", "a\nb", "\x7f", "\xff", "\xc3", "\xed\xa0\x80"})
+        EXPECT_FALSE(ssm::json::is_text(bad)) << show_text(bad);
+}
+
+// A CSV line's cells: the text between commas, trimmed; a trailing comma is
+// a last, empty cell, never dropped.
+TEST(StrictJson, CsvCellsKeepATrailingEmptyCell) {
+    using ssm::json::csv_cells;
+    using V = std::vector<std::string>;
+    EXPECT_EQ(V({"1", "2", "3"}), csv_cells(" 1 ,2,  3\r"));
+    EXPECT_EQ(V({"1", "2", ""}), csv_cells("1,2,"));
+    EXPECT_EQ(V({"1", "", "3"}), csv_cells("1,,3"));
+    EXPECT_EQ(V({""}), csv_cells(""));
+    EXPECT_EQ(V({"", ""}), csv_cells(","));
+    EXPECT_EQ(V({"a b"}), csv_cells(" a b "));
 }

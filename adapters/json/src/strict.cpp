@@ -143,6 +143,84 @@ std::string escape_pointer(const std::string& key) {
     return out;
 }
 
+std::size_t utf8_length(const std::string& text, std::size_t i) {
+    const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+    const std::size_t n = text.size();
+    if (i >= n)
+        return 0;
+    const unsigned char c = s[i];
+    std::size_t len = 0;
+    unsigned min = 0;
+    if (c < 0x80)
+        return 1;
+    if (c >= 0xC2 && c <= 0xDF)
+        len = 2, min = 0x80;
+    else if (c >= 0xE0 && c <= 0xEF)
+        len = 3, min = 0x800;
+    else if (c >= 0xF0 && c <= 0xF4)
+        len = 4, min = 0x10000;
+    else
+        return 0;
+    if (len > n - i)
+        return 0;
+    unsigned cp = c & (0x7Fu >> len);
+    for (std::size_t k = 1; k < len; ++k) {
+        if ((s[i + k] & 0xC0) != 0x80)
+            return 0;
+        cp = (cp << 6) | (s[i + k] & 0x3Fu);
+    }
+    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
+        return 0;
+    return len;
+}
+
+bool is_text(const std::string& s) {
+    for (std::size_t i = 0; i < s.size();) {
+        const std::size_t len = utf8_length(s, i);
+        if (len == 0 || (len == 1 && (static_cast<unsigned char>(s[i]) < 0x20 || s[i] == 0x7F)))
+            return false;
+        i += len;
+    }
+    return true;
+}
+
+std::string show_text(const std::string& raw) {
+    static const char* hex = "0123456789abcdef";
+    std::vector<std::string> units;  // each a whole character or an escape
+    std::size_t bytes = 0;
+    for (std::size_t i = 0; i < raw.size() && bytes <= 60;) {  // no further than needed
+        const unsigned char c = static_cast<unsigned char>(raw[i]);
+        const std::size_t len = utf8_length(raw, i);
+        if (len == 0 || (len == 1 && (c < 0x20 || c == 0x7F)))
+            units.push_back(std::string("\\x") + hex[c >> 4] + hex[c & 15]);
+        else
+            units.push_back(raw.substr(i, len));
+        bytes += units.back().size();
+        i += len == 0 ? 1 : len;
+    }
+    std::string out;
+    for (const std::string& u : units) {
+        if (bytes > 60 && out.size() + u.size() > 57)
+            return out + "...";
+        out += u;
+    }
+    return out;
+}
+
+std::vector<std::string> csv_cells(const std::string& line) {
+    std::vector<std::string> out;
+    std::size_t from = 0;
+    for (;;) {
+        const std::size_t at = line.find(',', from);
+        const std::string cell = line.substr(from, at == std::string::npos ? std::string::npos : at - from);
+        const std::size_t b = cell.find_first_not_of(" \r"), e = cell.find_last_not_of(" \r");
+        out.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
+        if (at == std::string::npos)
+            return out;
+        from = at + 1;
+    }
+}
+
 std::string show(const json& v) {
     std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);  // valid UTF-8
     if (s.size() > 60) {

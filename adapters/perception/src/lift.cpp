@@ -285,21 +285,25 @@ void pairs_from_csv(const std::string& text, const std::string& path, std::vecto
     size_t lineno = 0;
     while (std::getline(in, line)) {
         ++lineno;
-        if (lineno == 1 || line.find_first_not_of(" \r") == std::string::npos)
-            continue;  // header
-        std::stringstream ls(line);
-        std::string cell;
+        const std::string where = path + ":" + std::to_string(lineno);
+        const std::vector<std::string> cells = ssm::json::csv_cells(line);
+        if (lineno == 1) {
+            // The header: a pair written there would be dropped unread.
+            if (std::all_of(cells.begin(), cells.end(), [](const std::string& c) { return ssm::json::decimal(c); }))
+                throw CalibrationError(where + ": reads as numbers: the first line is a header (cx,cy,cz,rx,ry,rz)");
+            continue;
+        }
+        if (line.find_first_not_of(" \r") == std::string::npos)
+            continue;
         std::vector<double> v;
-        while (std::getline(ls, cell, ',')) {
-            const size_t b = cell.find_first_not_of(' '), e = cell.find_last_not_of(" \r");
-            const std::string t = b == std::string::npos ? std::string() : cell.substr(b, e - b + 1);
+        for (const std::string& t : cells) {
             const std::optional<double> x = ssm::json::decimal(t);  // the whole cell, or refused (REQ-INP-005)
             if (!x)
-                throw CalibrationError(path + ":" + std::to_string(lineno) + ": '" + t + "' is not a number");
+                throw CalibrationError(where + ": '" + ssm::json::show_text(t) + "' is not a number");
             v.push_back(*x);
         }
         if (v.size() != 6)
-            throw CalibrationError(path + ":" + std::to_string(lineno) + ": needs 6 numbers cx,cy,cz,rx,ry,rz");
+            throw CalibrationError(where + ": needs 6 numbers cx,cy,cz,rx,ry,rz");
         cam.emplace_back(v[0], v[1], v[2]);
         rob.emplace_back(v[3], v[4], v[5]);
     }

@@ -19,23 +19,8 @@ bool ends_with(const std::string& s, const std::string& e) {
 double parse_number(const std::string& cell, const std::string& where) {
     const std::optional<double> v = ssm::json::decimal(cell);  // the whole cell (REQ-INP-005)
     if (!v)
-        throw JointLogError(where + ": '" + cell + "' is not a finite number");
+        throw JointLogError(where + ": '" + ssm::json::show_text(cell) + "' is not a finite number");
     return *v;
-}
-std::vector<std::string> split(const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-        while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' '))
-            cell.pop_back();
-        while (!cell.empty() && cell.front() == ' ')
-            cell.erase(cell.begin());
-        out.push_back(cell);
-    }
-    if (!line.empty() && line.back() == ',')
-        out.push_back("");
-    return out;
 }
 void check_time(const JointLog& log, double t, const std::string& where) {
     if (!log.t.empty() && t < log.t.back())
@@ -51,13 +36,18 @@ void read_csv_log(std::istringstream& in, const std::string& path, JointLog& log
     if (!std::getline(in, line))
         throw JointLogError(path + ":1: empty file (needs a header t,<joint>,...)");
     ++lineno;
-    const auto head = split(line);
-    if (head.empty() || head[0] != "t")
+    const auto head = ssm::json::csv_cells(line);
+    if (head[0] != "t")
         throw JointLogError(path + ":1: the first column must be t");
+    if (head.size() < 2)
+        throw JointLogError(path + ":1: no joint column after t");
     std::set<std::string> seen;
     for (size_t k = 1; k < head.size(); ++k) {
         if (head[k].empty() || !seen.insert(head[k]).second)
             throw JointLogError(path + ":1: column " + std::to_string(k + 1) + ": empty or duplicate joint name");
+        if (!ssm::json::is_text(head[k]))
+            throw JointLogError(path + ":1: column " + std::to_string(k + 1) + ": joint name '" +
+                                ssm::json::show_text(head[k]) + "' is not UTF-8 text without control characters");
         log.joints.push_back(head[k]);
     }
     while (std::getline(in, line)) {
@@ -65,7 +55,7 @@ void read_csv_log(std::istringstream& in, const std::string& path, JointLog& log
         if (line.find_first_not_of(" \r") == std::string::npos)
             continue;
         const std::string where = path + ":" + std::to_string(lineno);
-        const auto cells = split(line);
+        const auto cells = ssm::json::csv_cells(line);
         if (cells.size() != head.size())
             throw JointLogError(where + ": " + std::to_string(cells.size()) + " columns, header has " +
                                 std::to_string(head.size()));
@@ -73,7 +63,7 @@ void read_csv_log(std::istringstream& in, const std::string& path, JointLog& log
         check_time(log, t, where);
         std::vector<double> q;
         for (size_t k = 1; k < cells.size(); ++k)
-            q.push_back(parse_number(cells[k], where + ": " + head[k]));
+            q.push_back(parse_number(cells[k], where + ": " + ssm::json::show_text(head[k])));
         log.t.push_back(t);
         log.q.push_back(q);
     }
@@ -104,16 +94,23 @@ void read_jsonl_log(std::istringstream& in, const std::string& path, JointLog& l
         } catch (const ssm::json::InputError& e) {
             throw JointLogError(e.what());
         }
-        if (log.joints.empty())
-            for (auto it = j["joints"].begin(); it != j["joints"].end(); ++it)
+        if (log.t.empty()) {
+            for (auto it = j["joints"].begin(); it != j["joints"].end(); ++it) {
+                if (!ssm::json::is_text(it.key()))
+                    throw JointLogError(where + ": /joints: joint name '" + ssm::json::show_text(it.key()) +
+                                        "' is not UTF-8 text without control characters");
                 log.joints.push_back(it.key());
+            }
+            if (log.joints.empty())  // the first sample names the columns: at least one
+                throw JointLogError(where + ": /joints: {}: names no joint");
+        }
         if (j["joints"].size() != log.joints.size())
             throw JointLogError(where + ": " + std::to_string(j["joints"].size()) + " joints, the first line has " +
                                 std::to_string(log.joints.size()));
         std::vector<double> q;
         for (const auto& n : log.joints) {
             if (!j["joints"].contains(n) || !j["joints"][n].is_number())
-                throw JointLogError(where + ": joint " + n + ": missing or not a number");
+                throw JointLogError(where + ": joint " + ssm::json::show_text(n) + ": missing or not a number");
             q.push_back(j["joints"][n].get<double>());
         }
         const double t = j["t"].get<double>();

@@ -55,6 +55,19 @@ json parse_file(const std::string& path, const Limits& lim = Limits{});
 // A value shortened for an error message (at most 60 characters).
 std::string show(const json& v);
 std::string escape_pointer(const std::string& key);
+// The length (1 to 4) of the well-formed UTF-8 sequence that starts at
+// text[i], or 0 when none does (a continuation byte, an overlong form, a
+// surrogate, a code point above U+10FFFF, a sequence cut by the end).
+std::size_t utf8_length(const std::string& text, std::size_t i);
+// Well-formed UTF-8 without a control character (below 0x20, or 0x7F): a
+// name that can be quoted in a message as it is.
+bool is_text(const std::string& s);
+// Raw text (a CSV cell, a token or name of a text format, a command-line
+// value) for an error message: a byte below 0x20, 0x7F and each byte outside
+// a well-formed UTF-8 sequence as \xNN, and at most 60 bytes (cut before a
+// whole character, then "..."), so a message stays one line of UTF-8 text
+// (spec/inputs.md rule 7).
+std::string show_text(const std::string& raw);
 
 // A JSON object read strictly: typed accessors, and finish() refuses every key
 // that was not read (REQ-INP-002).
@@ -107,5 +120,9 @@ double number_at(const std::string& file, const std::string& ptr, const json& v)
 // "2e"), and a value that overflows or underflows. The one reader of such text.
 // Implements: REQ-INP-005
 std::optional<double> decimal(const std::string& text);
+// The cells of a CSV line (the joint-log and calibration-pairs tables): the
+// text between its commas, white space and a carriage return around each
+// trimmed; a line ending in a comma has a last, empty cell (never dropped).
+std::vector<std::string> csv_cells(const std::string& line);
 
 }  // namespace ssm::json
