@@ -3,7 +3,7 @@
 // mesh that loads has only finite vertices and face indices in range, its
 // winding number is finite, and sampling either refuses it (MeshError) or
 // returns finite samples with a positive covering radius; every error names
-// the file; no other exception, no crash.
+// the file and is one line of UTF-8 text; no other exception, no crash.
 // Verifies: REQ-CMP-004
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
@@ -13,6 +13,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "text_check.hpp"
 #include "ssm/sim/mesh.hpp"
 
 #define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
@@ -51,6 +52,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         }
     } catch (const MeshError& e) {
         FUZZ_CHECK(std::string(e.what()).rfind(path, 0) == 0);
+        FUZZ_CHECK(ssm_fuzz::utf8_text(e.what()));
     }
     std::remove(path.c_str());
     return 0;

@@ -1,8 +1,8 @@
 // libFuzzer target: the OpenPose and COCO-17 readers and every intrinsics
 // loader, on arbitrary file contents. Invariants: each either returns a
 // usable result (intrinsics with fx, fy > 0 and a size; keypoints with
-// confidences in [0, 1]) or throws its own error type naming the file; no
-// other exception, no crash.
+// confidences in [0, 1]) or throws its own error type naming the file, as
+// one line of UTF-8 text; no other exception, no crash.
 // Verifies: REQ-PER-001, REQ-PER-002
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
@@ -12,6 +12,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "text_check.hpp"
 #include "ssm/perception/camera.hpp"
 #include "ssm/perception/openpose.hpp"
 
@@ -44,8 +45,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         }
     } catch (const PoseError& e) {
         FUZZ_CHECK(std::string(e.what()).rfind(path, 0) == 0);
+        FUZZ_CHECK(ssm_fuzz::utf8_text(e.what()));
     } catch (const CameraError& e) {
         FUZZ_CHECK(std::string(e.what()).rfind(path, 0) == 0);
+        FUZZ_CHECK(ssm_fuzz::utf8_text(e.what()));
     }
     std::remove(path.c_str());
     return 0;

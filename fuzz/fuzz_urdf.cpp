@@ -3,7 +3,7 @@
 // link with exactly one parent joint whose child it is), every mimic joint
 // names another existing joint, and every collision element has geometry of
 // one of the four URDF shapes with positive finite sizes; a refusal is a
-// UrdfError naming the file. No other exception, no crash, nothing printed
+// UrdfError naming the file, one line of UTF-8 text. No other exception, no crash, nothing printed
 // by liburdfdom.
 // Verifies: REQ-ROB-007
 // SPDX-License-Identifier: Apache-2.0
@@ -15,6 +15,7 @@
 #include <unistd.h>
 #include <urdf_model/model.h>
 
+#include "text_check.hpp"
 #include "ssm/robots/urdf_model.hpp"
 
 #define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
@@ -70,6 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             if (j->mimic) FUZZ_CHECK(j->mimic->joint_name != name && m->getJoint(j->mimic->joint_name) != nullptr);
     } catch (const ssm::robots::UrdfError& e) {
         FUZZ_CHECK(std::string(e.what()).rfind(path, 0) == 0);
+        FUZZ_CHECK(ssm_fuzz::utf8_text(e.what()));
     }
     std::remove(path.c_str());
     return 0;

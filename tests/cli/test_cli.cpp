@@ -241,6 +241,9 @@ TEST(Cli, EveryCommandRefusesRepeatedOptionsShortOptionsAndAStrayDash) {
                       parse(*spec, {"--" + o.name + "=-"}));
         }
         EXPECT_EQ("unknown option -x (options are --name; see --help)", parse(*spec, {"-x"}));
+        // An argument is quoted as one line of UTF-8 text (spec/inputs.md rule 7).
+        EXPECT_EQ("unknown option -x\\x0ay\\xff (options are --name; see --help)", parse(*spec, {"-x\ny\xff"}));
+        EXPECT_EQ("unknown option --x\\x0ay (see --help)", parse(*spec, {"--x\ny"}));
         // After "--" everything is an argument, even what looks like an option.
         EXPECT_EQ("(accepted)", parse(*spec, {"--", "--not-an-option", "-x"}));
         const std::string dash = parse(*spec, {"a", "-"});
@@ -248,6 +251,9 @@ TEST(Cli, EveryCommandRefusesRepeatedOptionsShortOptionsAndAStrayDash) {
                                              : "'-' (standard input) is not accepted as argument 2 (see --help)",
                   dash);
     }
+    const Result cmd = run({"no\nsuch"});
+    EXPECT_EQ(2, cmd.rc);
+    EXPECT_EQ(0u, cmd.err.rfind("ssm: unknown command 'no\\x0asuch'\n", 0)) << cmd.err;
     // "--" really ends the options: a CONFIG named like an option is a file to read.
     const Result named = run({"matrix", "--", "--help"});
     EXPECT_EQ(1, named.rc);

@@ -128,6 +128,12 @@ URDF_EDITS = {
     "utf8_cut": ('<link name="tool"/>', '<link name="tool\udceb"/>', "does not start a well-formed UTF-8 sequence", BOTH),
     "utf8_surrogate": ('<link name="tool"/>', '<link name="tool\udced\udca0\udc80"/>',
                        "does not start a well-formed UTF-8 sequence", BOTH),
+    # A control character in an attribute value, also as a character reference
+    # (names are quoted in messages, one line each: found by fuzz_urdf).
+    "control_in_name": ('<link name="tool"/>', '<link name="to\x05ol"/>',
+                        "<link> name 'to\\x05ol': a control character (0x05) in an attribute value", BOTH),
+    "newline_reference_in_name": ('<link name="tool"/>', '<link name="to&#10;ol"/>',
+                                  "<link> name 'to\\x0aol': a control character (0x0a) in an attribute value", BOTH),
     "nan_origin": ('<origin xyz="0.35 0 0"/>', '<origin xyz="nan 0 0"/>', "not a valid URDF (liburdfdom:", BOTH),
     "ball_joint": ('<joint name="wrist" type="revolute">', '<joint name="wrist" type="ball">', "not a valid URDF (liburdfdom:", BOTH),
     "floating_joint": ('<joint name="wrist" type="revolute">', '<joint name="wrist" type="floating">',

@@ -69,7 +69,7 @@ Distortion distortion_from_name(const std::string& n) {
         return Distortion::BrownConrady;
     if (n == "kannala_brandt4" || n == "equidistant" || n == "RS2_DISTORTION_KANNALA_BRANDT4")
         return Distortion::KannalaBrandt4;
-    throw CameraError("unknown distortion model '" + n +
+    throw CameraError("unknown distortion model '" + ssm::json::show_text(n) +
                       "' (none, modified_brown_conrady, inverse_brown_conrady, ftheta, brown_conrady/plumb_bob, "
                       "kannala_brandt4/equidistant)");
 }
@@ -261,7 +261,7 @@ std::vector<double> numbers_in(const std::string& s, char sep, const std::string
     for (const std::string& item : items) {
         const std::optional<double> v = ssm::json::decimal(item);
         if (!v)
-            throw CameraError(where + ": '" + item + "' is not a number");
+            throw CameraError(where + ": '" + ssm::json::show_text(item) + "' is not a number");
         out.push_back(*v);
     }
     return out;
@@ -597,7 +597,8 @@ void yaml_distortion_model(const YamlLines& y, Intrinsics& in) {
         while (!m.empty() && (m.back() == ' ' || m.back() == '\r'))
             m.pop_back();
         if (m != "plumb_bob" && m != "rational_polynomial" && m != "equidistant")
-            throw CameraError(y.path + ": distortion_model: '" + m + "': not supported (plumb_bob, equidistant)");
+            throw CameraError(y.path + ": distortion_model: '" + ssm::json::show_text(m) +
+                              "': not supported (plumb_bob, equidistant)");
         if (m == "rational_polynomial")
             throw CameraError(y.path + ": distortion_model: 'rational_polynomial': not supported (8 coefficients)");
         in.model = m == "equidistant" ? Distortion::KannalaBrandt4 : Distortion::BrownConrady;
@@ -613,9 +614,9 @@ void read_ros_yaml(const std::string& text, const std::string& path, Intrinsics&
         throw CameraError(path + ": image_width/image_height: missing");
     const std::optional<double> wv = ssm::json::decimal(*w), hv = ssm::json::decimal(*h);
     if (!wv)
-        throw CameraError(path + ": image_width: '" + *w + "' is not a number");
+        throw CameraError(path + ": image_width: '" + ssm::json::show_text(*w) + "' is not a number");
     if (!hv)
-        throw CameraError(path + ": image_height: '" + *h + "' is not a number");
+        throw CameraError(path + ": image_height: '" + ssm::json::show_text(*h) + "' is not a number");
     in.width = dimension(*wv, path, "image_width");
     in.height = dimension(*hv, path, "image_height");
     from_k(in, y.data("camera_matrix"), path, "camera_matrix");

@@ -2,8 +2,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/robots/urdf_model.hpp"
 
-#include "ssm/json/strict.hpp"
-
 #include <cmath>
 #include <console_bridge/console.h>
 #include <map>
@@ -60,33 +58,9 @@ bool numbers(const std::string& text, std::size_t n, std::vector<double>& out) {
 // its lead byte's length without looking for the end of the text, so a lead
 // byte near the end made it read past the buffer (found by fuzz_urdf).
 std::size_t bad_utf8(const std::string& text) {
-    const auto* s = reinterpret_cast<const unsigned char*>(text.data());
-    const std::size_t n = text.size();
-    for (std::size_t i = 0; i < n;) {
-        const unsigned char c = s[i];
-        std::size_t len = 0;
-        unsigned min = 0;
-        if (c == 0)
-            return i;
-        if (c < 0x80)
-            len = 1;
-        else if (c >= 0xC2 && c <= 0xDF)
-            len = 2, min = 0x80;
-        else if (c >= 0xE0 && c <= 0xEF)
-            len = 3, min = 0x800;
-        else if (c >= 0xF0 && c <= 0xF4)
-            len = 4, min = 0x10000;
-        else
-            return i;
-        if (len > n - i)
-            return i;
-        unsigned cp = len == 1 ? c : (c & (0x7Fu >> len));
-        for (std::size_t k = 1; k < len; ++k) {
-            if ((s[i + k] & 0xC0) != 0x80)
-                return i;
-            cp = (cp << 6) | (s[i + k] & 0x3Fu);
-        }
-        if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
+    for (std::size_t i = 0; i < text.size();) {
+        const std::size_t len = ssm::json::utf8_length(text, i);
+        if (len == 0 || text[i] == 0)
             return i;
         i += len;
     }
@@ -104,15 +78,16 @@ struct Checker {
             fail(where + ": <" + std::string(g->Value()) + "> without '" + name + "'");
         std::vector<double> x;
         if (!numbers(v, n, x))
-            fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + v + "' is not " + std::to_string(n) +
-                 " finite number" + (n > 1 ? "s" : ""));
+            fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + ssm::json::show_text(v) + "' is not " +
+                 std::to_string(n) + " finite number" + (n > 1 ? "s" : ""));
         for (double d : x)
             if (!(d > 0))
-                fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + v + "' must be positive");
+                fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + ssm::json::show_text(v) +
+                     "' must be positive");
     }
 
     void collision(const TiXmlElement* c, const std::string& link, int k) const {
-        const std::string where = "link '" + link + "': collision " + std::to_string(k + 1);
+        const std::string where = "link '" + ssm::json::show_text(link) + "': collision " + std::to_string(k + 1);
         const TiXmlElement* geo = c->FirstChildElement("geometry");
         if (!geo)
             fail(where + ": no <geometry>");
@@ -214,6 +189,27 @@ struct Checker {
         }
     }
 
+    // No attribute value holds a control character, a character reference
+    // such as &#10; included: names and values are quoted in messages, one line
+    // each (spec/inputs.md rule 7), and an XML parser that normalises attribute
+    // values (a tab or line break to a space) would read another name.
+    void text_attributes(const TiXmlElement* root) const {
+        std::vector<const TiXmlElement*> todo{root};  // no recursion: a deep file cannot exhaust the stack
+        while (!todo.empty()) {
+            const TiXmlElement* e = todo.back();
+            todo.pop_back();
+            for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+                const std::string v = a->ValueStr();
+                for (const char ch : v)
+                    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F)
+                        fail("<" + std::string(e->Value()) + "> " + a->Name() + " '" + ssm::json::show_text(v) +
+                             "': a control character (0x" + hex(ch) + ") in an attribute value");
+            }
+            for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
+                todo.push_back(c);
+        }
+    }
+
     // Returns, per link, the number of <collision> elements in the XML.
     std::map<std::string, int> check(const std::string& text) const {
         TiXmlDocument doc;
@@ -225,6 +221,7 @@ struct Checker {
             fail("the root element is not <robot>");
         if (robot->NextSiblingElement())
             fail("more than one top-level element (a URDF has one <robot>)");
+        text_attributes(robot);
         std::map<std::string, int> collisions = links(robot);
         mimics_and_cycles(joints(robot, collisions));
         return collisions;

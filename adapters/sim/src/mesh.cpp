@@ -98,7 +98,8 @@ Mesh parse_ascii_stl(const std::string& path, const std::string& b) {
             m.f.push_back({k - 3, k - 2, k - 1});
             in_facet = 0;
         } else if (w != "facet" && w != "outer" && w != "endfacet" && w != "endsolid") {
-            throw MeshError(path + ": line " + std::to_string(ln) + ": unexpected '" + w + "' in an ASCII STL");
+            throw MeshError(path + ": line " + std::to_string(ln) + ": unexpected '" + ssm::json::show_text(w) +
+                            "' in an ASCII STL");
         }
     }
     if (!solid)
@@ -164,12 +165,12 @@ Mesh load_obj(const std::string& path) {
                 char* end = nullptr;
                 const long i = std::strtol(head.c_str(), &end, 10);
                 if (head.empty() || *end != '\0' || i == 0)
-                    throw MeshError(path + ": line " + std::to_string(ln) + ": face index '" + tok +
-                                    "' is not a vertex number");
+                    throw MeshError(path + ": line " + std::to_string(ln) + ": face index '" +
+                                    ssm::json::show_text(tok) + "' is not a vertex number");
                 const long abs_i = i > 0 ? i - 1 : long(m.v.size()) + i;  // negative: relative to the vertices so far
                 if (abs_i < 0)
-                    throw MeshError(path + ": line " + std::to_string(ln) + ": face index '" + tok +
-                                    "' before the first vertex");
+                    throw MeshError(path + ": line " + std::to_string(ln) + ": face index '" +
+                                    ssm::json::show_text(tok) + "' before the first vertex");
                 idx.push_back(abs_i);
             }
             if (idx.size() < 3)

@@ -140,10 +140,11 @@ Script builtin_script(const std::string& name) {
         const unsigned long long seed = std::strtoull(n.c_str(), &end, 10);
         // Digits only: strtoull also takes white space, a sign ("-1" wraps) and overflows to its maximum.
         if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos || *end != '\0' || errno != 0)
-            throw std::invalid_argument("script '" + name + "': SEED must be a number");
+            throw std::invalid_argument("script '" + ssm::json::show_text(name) + "': SEED must be a number");
         return random_script(seed);
     } else {
-        throw std::invalid_argument("unknown script '" + name + "' (wrist, head, workbench, random:SEED)");
+        throw std::invalid_argument("unknown script '" + ssm::json::show_text(name) +
+                                    "' (wrist, head, workbench, random:SEED)");
     }
     for (Keyframe& k : s.keys)
         k.pose.yaw = kPi;
@@ -305,7 +306,7 @@ double error_value(const ErrorField& f, const std::string& value) {
     if (!(x >= f.lo && x <= f.hi) || (f.whole && x != std::floor(x))) {
         char range[96];
         std::snprintf(range, sizeof range, "must be %s in [%g, %g]", f.what, f.lo, f.hi);
-        throw std::invalid_argument(std::string(f.name) + "='" + value + "': " + range);
+        throw std::invalid_argument(std::string(f.name) + "='" + ssm::json::show_text(value) + "': " + range);
     }
     return x;
 }
@@ -339,7 +340,7 @@ ErrorModels parse_errors(const std::string& text) {
             if (name == c.name)
                 f = &c;
         if (!f)
-            throw std::invalid_argument("'" + item +
+            throw std::invalid_argument("'" + ssm::json::show_text(item) +
                                         "': unknown error model (realistic, or swap=, ghost=, jitter=, jitter-s=, "
                                         "edge=, shadow=, dark=, robot-person=, reported-visibility, comma-separated)");
         const double x = error_value(*f, value);
