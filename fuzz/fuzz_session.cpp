@@ -4,7 +4,7 @@
 // a loaded session has frames with finite, non-decreasing times, every path
 // inside the session folder, a positive finite depth scale and lift
 // parameters in their documented ranges; a refusal is the session reader's
-// own error type and names a file of the session. No other exception, no crash.
+// own error type, names a file of the session and is one line of UTF-8 text. No other exception, no crash.
 // Verifies: REQ-INP-001, REQ-INP-002, REQ-PER-005
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "ssm/perception/camera.hpp"
+#include "text_check.hpp"
 #include "ssm/perception/lift.hpp"
 #include "ssm/perception/openpose.hpp"
 #include "ssm/perception/session.hpp"
@@ -35,7 +36,14 @@ void put(const std::string& path, const char* data, size_t n) {
     std::ofstream f(path, std::ios::binary | std::ios::trunc);
     f.write(data, std::streamsize(n));
 }
-bool inside(const std::string& p, const std::string& dir) { return p.rfind(dir + "/", 0) == 0; }
+// A path inside the folder once '.' and '..' are resolved.
+bool inside(const std::string& p, const std::string& dir) {
+    return std::filesystem::path(p).lexically_normal().string().rfind(dir + "/", 0) == 0;
+}
+// A message that names a file of the session first, as one line of UTF-8 text.
+bool names_file(const std::string& m, const std::string& dir) {
+    return m.rfind(dir + "/", 0) == 0 && ssm_fuzz::utf8_text(m);
+}
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -68,11 +76,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         FUZZ_CHECK(std::isfinite(s.lift.max_spread_m) && std::isfinite(s.lift.skeleton_slack_m));
         FUZZ_CHECK(s.joints.empty() || inside(s.joints, dir));
     } catch (const CameraError& e) {
-        FUZZ_CHECK(inside(e.what(), dir));
+        FUZZ_CHECK(names_file(e.what(), dir));
     } catch (const CalibrationError& e) {
-        FUZZ_CHECK(inside(e.what(), dir));
+        FUZZ_CHECK(names_file(e.what(), dir));
     } catch (const PoseError& e) {
-        FUZZ_CHECK(inside(e.what(), dir));
+        FUZZ_CHECK(names_file(e.what(), dir));
     }
     return 0;
 }

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <random>
 #include <sys/inotify.h>
 #include <sys/stat.h>
@@ -390,6 +391,41 @@ TEST(Session, LiftsToTheRobotFrameAndLeavesUntrustworthyKeypointsMissing) {
     }
     std::ofstream(syn.dir + "/session.json") << R"({"format":"ssm-session/1","pose_model":"BODY26"})";
     EXPECT_NE(std::string::npos, msg([&] { load_session(syn.dir); }).find("/pose_model: \"BODY26\": unknown pose model 'BODY26'"));
+    fs::remove_all(syn.dir);
+}
+
+// Verifies: REQ-PER-005
+// Every file a session names is inside its folder: a relative path without
+// '..', of UTF-8 text without control characters. An absolute path was read
+// as it was (fuzz_session's invariant said otherwise; its fuzzing never made
+// one, the regression input in its corpus does).
+TEST(Session, EveryFileItNamesIsInsideTheFolder) {
+    const auto syn = ssm_test::make_session((fs::temp_directory_path() / "ssm_session_paths").string());
+    const std::string text = [&] {
+        std::ifstream in(syn.dir + "/session.json");
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    }();
+    const nlohmann::json base = nlohmann::json::parse(text);
+    const std::string why = "must be a relative path inside the session folder";
+    const std::pair<const char*, const char*> cases[] = {
+        {"/frames/0/keypoints", "/etc/hostname"}, {"/frames/0/depth", "../depth.png"},
+        {"/frames/0/keypoints", "keypoints/../../x.json"}, {"/intrinsics", "a\nb.json"},
+        {"/calibration", ""}, {"/frames/0/keypoints", "//host/x.json"}};
+    for (const auto& [ptr, value] : cases) {
+        nlohmann::json j = base;
+        j[nlohmann::json::json_pointer(ptr)] = value;
+        std::ofstream(syn.dir + "/session.json") << j.dump();
+        const std::string m = msg([&] { load_session(syn.dir); });
+        EXPECT_NE(std::string::npos, m.find(std::string(ptr) + ": ")) << ptr << " " << value << ": " << m;
+        EXPECT_NE(std::string::npos, m.find(why)) << ptr << " " << value << ": " << m;
+        EXPECT_EQ(std::string::npos, m.find('\n')) << m;
+    }
+    nlohmann::json j = base;
+    j["frames"][0]["keypoints"] = "./keypoints/../keypoints.json";  // '..' anywhere is refused
+    std::ofstream(syn.dir + "/session.json") << j.dump();
+    EXPECT_NE(std::string::npos, msg([&] { load_session(syn.dir); }).find(why));
+    std::ofstream(syn.dir + "/session.json") << base.dump();  // the folder's own names still load
+    EXPECT_EQ("(no error)", msg([&] { load_session(syn.dir); }));
     fs::remove_all(syn.dir);
 }
 

@@ -39,18 +39,32 @@ void read_lift(ssm::json::Obj& o, const nlohmann::json& j, Session& s) {
     }
 }
 
+// A file of the session named by `key`: a relative path inside the folder
+// (no root, no '..' component) of UTF-8 text without control characters,
+// joined to the folder; anything else is refused with its pointer (spec/session.md).
+std::string in_folder(ssm::json::Obj& o, const std::string& key, const std::string& dir) {
+    const std::string p = o.string(key);
+    const fs::path rel(p);
+    bool up = false;
+    for (const fs::path& part : rel)
+        up = up || part == "..";
+    if (p.empty() || rel.has_root_name() || rel.has_root_directory() || up || !ssm::json::is_text(p))
+        o.fail(key, ssm::json::show(nlohmann::json(p)),
+               "must be a relative path inside the session folder (no leading '/', no '..', no control characters)");
+    return (fs::path(dir) / rel).string();
+}
+
 // "frames": time-ordered, with their files resolved against the session folder.
 void read_frames(ssm::json::Obj& o, const std::string& path, const std::string& dir, Session& s) {
-    auto rel = [&](const std::string& p) { return (fs::path(dir) / p).string(); };
     const nlohmann::json& frames = o.array("frames");
     if (frames.empty())
         o.fail("frames", "[]", "no frames");
     for (size_t k = 0; k < frames.size(); ++k) {
         const std::string where = "/frames/" + std::to_string(k);
         ssm::json::Obj f(path, frames[k], where);
-        SessionFrame sf{f.number("t"), rel(f.string("keypoints")), rel(f.string("depth")), ""};
+        SessionFrame sf{f.number("t"), in_folder(f, "keypoints", dir), in_folder(f, "depth", dir), ""};
         if (f.has("color"))
-            sf.color = rel(f.string("color"));
+            sf.color = in_folder(f, "color", dir);
         f.finish();
         if (!s.frames.empty() && sf.t < s.frames.back().t)
             f.fail("t", ssm::json::show(frames[k]["t"]), "time goes backwards");
@@ -64,7 +78,6 @@ Session read_session(const std::string& dir, bool live) {
     const std::string path = (fs::path(dir) / "session.json").string();
     Session s;
     s.dir = dir;
-    auto rel = [&](const std::string& p) { return (fs::path(dir) / p).string(); };
     try {
         nlohmann::json j;
         try {
@@ -85,20 +98,20 @@ Session read_session(const std::string& dir, bool live) {
         }
         if (s.model == PoseModel::Coco17)
             o.fail("pose_model", "\"COCO17\"", "COCO17 files hold many images; convert to frames first");
-        s.intrinsics = load_intrinsics(rel(o.string("intrinsics")));
+        s.intrinsics = load_intrinsics(in_folder(o, "intrinsics", dir));
         if (o.has("depth_scale")) {
             const double ds = o.number("depth_scale");
             if (!(ds > 0))
                 o.fail("depth_scale", ssm::json::show(j["depth_scale"]), "must be a number > 0");
             s.intrinsics.depth_scale = ds;
         }
-        s.calibration = load_calibration(rel(o.string("calibration")));
+        s.calibration = load_calibration(in_folder(o, "calibration", dir));
         read_lift(o, j, s);
         if (o.has("joints"))
-            s.joints = rel(o.string("joints"));
+            s.joints = in_folder(o, "joints", dir);
         if (o.has("ground_truth"))
-            s.ground_truth = rel(o.string("ground_truth"));  // read by ssm replay
-        if (o.has("capture")) {                              // the record of ssm capture
+            s.ground_truth = in_folder(o, "ground_truth", dir);  // read by ssm replay
+        if (o.has("capture")) {                                  // the record of ssm capture
             ssm::json::Obj c = o.object("capture");
             (void)c.string("generator");
             (void)c.string("librealsense");
