@@ -4,6 +4,8 @@
 #include "ssm/json/strict.hpp"
 #include "ssm/output/atomic.hpp"
 
+#include <signal.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
@@ -163,6 +165,14 @@ std::optional<double> decimal_option(const Args& a, const std::string& key) {
     if (!x)
         throw UsageError("--" + key + ": '" + ssm::json::show_text(*v) + "' is not a number");
     return x;
+}
+
+void on_stop_signals(void (*handler)(int)) {
+    struct sigaction sa {};
+    sa.sa_handler = handler;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
 }
 
 int dispatch(const std::string& cmd, int argc, char** argv, std::istream& in, std::ostream& out, std::ostream& err);

@@ -63,6 +63,9 @@ long whole_option(const Args& a, const std::string& key, long def, long lo, long
 // it: no hexadecimal, inf, nan or trailing characters), or nullopt when
 // absent; throws UsageError naming the option and the value.
 std::optional<double> decimal_option(const Args& a, const std::string& key);
+// SIGINT and SIGTERM call `handler` (no SA_RESTART: a wait returns at once
+// with EINTR, so a loop sees the flag its handler sets).
+void on_stop_signals(void (*handler)(int));
 
 // Loads CONFIG, prints "config: FILE sha256:HASH" to `log`, enforces
 // --expect-hash (REQ-CFG-006). Throws ConfigError or UsageError.

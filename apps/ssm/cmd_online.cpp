@@ -37,13 +37,9 @@ namespace {
 volatile sig_atomic_t g_stop = 0;
 extern "C" void on_stop(int) { g_stop = 1; }
 
-// SIGINT and SIGTERM end the loops (no SA_RESTART: a wait returns at once).
+// SIGINT and SIGTERM end the loops.
 void catch_stop() {
-    struct sigaction sa {};
-    sa.sa_handler = on_stop;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    on_stop_signals(on_stop);
     g_stop = 0;
 }
 

@@ -175,15 +175,6 @@ struct StatusLine {
     }
 };
 
-// SIGINT and SIGTERM set g_run_stop: the three are then stopped in order.
-void catch_run_stop() {
-    struct sigaction sa {};
-    sa.sa_handler = on_run_stop;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
-}
-
 int run_three(const Args& a, const std::string& cell, const std::string& dir, std::ostream& out, std::ostream& err) {
     // The joint messages have a socket of their own at the monitor, so that
     // they never fill the queue the frames arrive on.
@@ -195,7 +186,7 @@ int run_three(const Args& a, const std::string& cell, const std::string& dir, st
     const int robot_out = open((dir + "/robot.jsonl").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644),
               perceive_out = open((dir + "/perceive.json").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     err << "ssm run: logs in " << dir << "\n";
-    catch_run_stop();
+    on_stop_signals(on_run_stop);  // g_run_stop: the three are then stopped in order
     const pid_t m = spawn(exe, {"monitor", cell, "--listen", mon, "--listen-joints", joints, "--decisions-to", rob},
                           pipe_fd[1], dir + "/monitor.err");
     const pid_t r =
