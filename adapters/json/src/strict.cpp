@@ -51,6 +51,12 @@ struct Fd {
     }
 };
 
+// A byte as \xNN in a message (spec/inputs.md rule 7).
+std::string escaped(unsigned char c) {
+    static const char* hex = "0123456789abcdef";
+    return std::string("\\x") + hex[c >> 4] + hex[c & 15];
+}
+
 // The library's message without its "[json.exception.parse_error.101] " tag.
 // Bytes of the input quoted by the library are shown as \xNN unless printable
 // ASCII, so a message is always valid UTF-8 text.
@@ -59,16 +65,8 @@ std::string without_prefix(const std::string& what) {
     const std::string m =
         what.compare(0, 16, "[json.exception.") == 0 && at != std::string::npos ? what.substr(at + 2) : what;
     std::string out;
-    for (unsigned char c : m) {
-        if (c >= 0x20 && c < 0x7F) {
-            out += char(c);
-        } else {
-            static const char* hex = "0123456789abcdef";
-            out += "\\x";
-            out += hex[c >> 4];
-            out += hex[c & 15];
-        }
-    }
+    for (unsigned char c : m)
+        out += c >= 0x20 && c < 0x7F ? std::string(1, char(c)) : escaped(c);
     return out;
 }
 
@@ -124,7 +122,6 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
 // a pointer is only ever displayed, and a key's line break or escape sequence
 // must not reach a terminal or split a message into two lines (REQ-INP-001).
 std::string escape_pointer(const std::string& key) {
-    static const char* hex = "0123456789abcdef";
     std::string out;
     for (char ch : key) {
         const unsigned char c = static_cast<unsigned char>(ch);
@@ -133,9 +130,7 @@ std::string escape_pointer(const std::string& key) {
         } else if (c == '/') {
             out += "~1";
         } else if (c < 0x20 || c == 0x7F) {
-            out += "\\x";
-            out += hex[c >> 4];
-            out += hex[c & 15];
+            out += escaped(c);
         } else {
             out += ch;
         }
@@ -185,14 +180,13 @@ bool is_text(const std::string& s) {
 }
 
 std::string show_text(const std::string& raw) {
-    static const char* hex = "0123456789abcdef";
     std::vector<std::string> units;  // each a whole character or an escape
     std::size_t bytes = 0;
     for (std::size_t i = 0; i < raw.size() && bytes <= 60;) {  // no further than needed
         const unsigned char c = static_cast<unsigned char>(raw[i]);
         const std::size_t len = utf8_length(raw, i);
         if (len == 0 || (len == 1 && (c < 0x20 || c == 0x7F)))
-            units.push_back(std::string("\\x") + hex[c >> 4] + hex[c & 15]);
+            units.push_back(escaped(c));
         else
             units.push_back(raw.substr(i, len));
         bytes += units.back().size();

@@ -63,7 +63,7 @@ void read_csv_log(std::istringstream& in, const std::string& path, JointLog& log
         check_time(log, t, where);
         std::vector<double> q;
         for (size_t k = 1; k < cells.size(); ++k)
-            q.push_back(parse_number(cells[k], where + ": " + ssm::json::show_text(head[k])));
+            q.push_back(parse_number(cells[k], where + ": " + head[k]));  // a name checked as text above
         log.t.push_back(t);
         log.q.push_back(q);
     }
@@ -110,7 +110,7 @@ void read_jsonl_log(std::istringstream& in, const std::string& path, JointLog& l
         std::vector<double> q;
         for (const auto& n : log.joints) {
             if (!j["joints"].contains(n) || !j["joints"][n].is_number())
-                throw JointLogError(where + ": joint " + ssm::json::show_text(n) + ": missing or not a number");
+                throw JointLogError(where + ": joint " + n + ": missing or not a number");
             q.push_back(j["joints"][n].get<double>());
         }
         const double t = j["t"].get<double>();

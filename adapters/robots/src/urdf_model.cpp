@@ -78,16 +78,15 @@ struct Checker {
             fail(where + ": <" + std::string(g->Value()) + "> without '" + name + "'");
         std::vector<double> x;
         if (!numbers(v, n, x))
-            fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + ssm::json::show_text(v) + "' is not " +
-                 std::to_string(n) + " finite number" + (n > 1 ? "s" : ""));
+            fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + v + "' is not " + std::to_string(n) +
+                 " finite number" + (n > 1 ? "s" : ""));
         for (double d : x)
             if (!(d > 0))
-                fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + ssm::json::show_text(v) +
-                     "' must be positive");
+                fail(where + ": <" + std::string(g->Value()) + "> " + name + " '" + v + "' must be positive");
     }
 
     void collision(const TiXmlElement* c, const std::string& link, int k) const {
-        const std::string where = "link '" + ssm::json::show_text(link) + "': collision " + std::to_string(k + 1);
+        const std::string where = "link '" + link + "': collision " + std::to_string(k + 1);
         const TiXmlElement* geo = c->FirstChildElement("geometry");
         if (!geo)
             fail(where + ": no <geometry>");
