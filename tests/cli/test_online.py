@@ -32,17 +32,17 @@ Verifies: REQ-CHN-010, REQ-CHN-011, REQ-CHN-012
 """
 import json
 import os
-import re
 import shutil
 import socket
 import subprocess
 import sys
 import time
 
+from online_support import account, children_of
+
 ssm, cell, out = sys.argv[1:4]
 fps = sys.argv[4] if len(sys.argv) > 4 else "5"
 MIN_SAME = 0.90  # the robot runs on the wall clock: a loaded machine shifts a few transitions
-TIMING = {"STALE", "LOST", "TIMEOUT"}  # channel faults a stalled process causes
 MAX_TIMING = 0.10  # of the frames refused for timing, at most
 AGE = {"STALE_HUMAN", "STALE_ROBOT"}  # the kernel's data-age faults: a frame too old when stepped
 MIN_FRESH = 0.25  # of the frames young enough when stepped to compare with the offline replay, at least
@@ -57,30 +57,6 @@ def free_port():
     p = s.getsockname()[1]
     s.close()
     return p
-
-
-def account(what, perceived, monitor_err):
-    """Each frame perceive made (perceived: its counts line) against the monitor's
-    counts per stream (its last line on standard error); (problems, frames accepted, summary)."""
-    m = re.search(r"human (\{.*?\}); robot (\{.*?\})", monitor_err)
-    if not m:
-        return [f"{what}: the monitor printed no counts: {monitor_err[-300:]}"], -1, ""
-    hum, rob = json.loads(m.group(1)), json.loads(m.group(2))
-    sent, not_sent = perceived["frames"], perceived["not_sent"]
-    problems = []
-    for name, c in (("human", hum), ("robot", rob)):
-        other = {k: v for k, v in c.items() if k not in TIMING | {"accepted"} and v}
-        if other:
-            problems.append(f"{what}: the {name} stream had faults other than timing: {other}")
-    refused = sent - hum["accepted"]  # not accepted, for whatever reason
-    if hum["STALE"] + hum["LOST"] + not_sent != refused or hum["LOST"] > not_sent:
-        problems.append(f"{what}: {sent} frames made, {hum['accepted']} accepted, {hum['STALE']} STALE, "
-                        f"{hum['LOST']} LOST, {not_sent} refused by the socket: frames unaccounted for")
-    if refused > MAX_TIMING * sent:
-        problems.append(f"{what}: {refused} of {sent} frames refused for timing (> {MAX_TIMING:.0%})")
-    return problems, hum["accepted"], (f"{hum['accepted']} of {sent} frames accepted ({hum['STALE']} STALE, {not_sent} refused by "
-                      f"the socket, {hum['LOST']} LOST; robot stream STALE {rob['STALE']}, LOST {rob['LOST']}, "
-                      f"TIMEOUT {rob['TIMEOUT']})")
 
 
 # Offline: the same script, seed and rate, simulated then replayed.
@@ -117,7 +93,7 @@ if per.returncode != 0 or mon.returncode != 0 or rob.returncode != 0:
     sys.exit(1)
 perceived = json.loads(per.stdout)
 sent = perceived["frames"]
-problems, accepted, summary = account("perceive and monitor", perceived, mon_err)
+problems, accepted, summary, _ = account("perceive and monitor", perceived, mon_err, MAX_TIMING)
 failures += problems
 if sent != len(offline):
     failures.append(f"{sent} frames sent, offline {len(offline)}")
@@ -196,7 +172,8 @@ if r.returncode != 0 or "script done" not in r.stderr:
     failures.append(f"ssm run: exit {r.returncode}: {r.stderr[-500:]}")
 else:
     perceived = json.load(open(os.path.join(run1, "perceive.json")))
-    problems, _, run_summary = account("ssm run", perceived, open(os.path.join(run1, "monitor.err")).read())
+    problems, _, run_summary, _ = account("ssm run", perceived, open(os.path.join(run1, "monitor.err")).read(),
+                                          MAX_TIMING)
     failures += problems
     if perceived["frames"] != len(offline):
         failures.append(f"ssm run: {perceived['frames']} frames sent, offline {len(offline)}")
@@ -223,18 +200,6 @@ print(f"ssm run: to the end of the script, {run_summary}; interrupted, all three
       f"after SIGINT with the robot stopped")
 
 
-def children_of(pid):
-    kids = []
-    for d in os.listdir("/proc"):
-        try:
-            stat = open(f"/proc/{d}/stat").read()
-        except OSError:
-            continue
-        if d.isdigit() and int(stat.rsplit(")", 1)[1].split()[1]) == pid:
-            kids.append(int(d))
-    return kids
-
-
 def alive(pid):
     try:
         return open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"
@@ -247,7 +212,7 @@ run3 = os.path.join(out, "run_killed")
 p = subprocess.Popen([ssm, "run", cell, "--source", "sim", "--script", "wrist", "--fps", fps, "--loops", "5",
                       "--out", run3], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 time.sleep(4.0)
-kids = children_of(p.pid)
+kids = list(children_of(p.pid).values())
 p.kill()
 p.wait()
 t0 = time.monotonic()

@@ -17,7 +17,10 @@ socket, so:
   or STALE/LOST for timing), no other channel fault occurs on either stream,
   every step the monitor made while a stream had a fault is STOP, and the
   monitor took the robot's joint messages (at least 300 of the about 700
-  sent, so a monitor that does not read the joints' socket fails);
+  sent, so a monitor that does not read the joints' socket fails); the
+  stalls met frames (at least one STALE or refused per stall), and perceive
+  made its 60 frames (under `ssm run`, interrupted after 6 s, as many as the
+  machine rendered: not counted);
 - --listen-joints is refused when it names the --listen or --decisions-to
   socket (also as another spelling of the same path), naming both options;
   it is refused without --listen.
@@ -26,18 +29,18 @@ Verifies: REQ-CHN-010, REQ-CHN-012
 """
 import json
 import os
-import re
 import shutil
 import signal
 import subprocess
 import sys
 import time
 
+from online_support import account, children_of
+
 ssm, cell, out = sys.argv[1:4]
 FRAMES, FPS = "60", "10"
 STALLS = (2.0, 4.0)  # seconds after perceive starts
 STALL_S = 0.6
-TIMING = {"STALE", "LOST", "TIMEOUT"}
 failures = []
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
@@ -76,49 +79,33 @@ def run(name, own_joint_socket):
         failures.append(f"{name}: exit status perceive {per.returncode}, monitor {mon.returncode}, robot "
                         f"{rob.returncode}: {per_err[-500:]} {mon_err[-500:]} {rob_err[-500:]}")
         return None
-    m = re.search(r"human (\{.*?\}); robot (\{.*?\})", mon_err)
-    if not m:
-        failures.append(f"{name}: the monitor printed no counts: {mon_err[-300:]}")
-        return None
     steps = [json.loads(x) for x in open(os.path.join(d, "monitor.jsonl"))]
-    return json.loads(per_out), json.loads(m.group(1)), json.loads(m.group(2)), steps
+    return json.loads(per_out), mon_err, steps
 
 
-def check(name, result):
-    perceived, hum, rob, steps = result
-    sent, not_sent = perceived["frames"], perceived["not_sent"]
-    for stream, c in (("human", hum), ("robot", rob)):
-        other = {k: v for k, v in c.items() if k not in TIMING | {"accepted"} and v}
-        if other:
-            failures.append(f"{name}: the {stream} stream had faults other than timing: {other}")
-    if sent != perceived.get("expected", int(FRAMES)):
-        failures.append(f"{name}: perceive made {sent} frames, not {FRAMES}")
-    # A refused frame never arrives; the next that does is LOST (refused too).
-    if hum["STALE"] + hum["LOST"] + not_sent != sent - hum["accepted"] or hum["LOST"] > not_sent:
-        failures.append(f"{name}: {sent} frames made, {hum['accepted']} accepted, {hum['STALE']} STALE, "
-                        f"{hum['LOST']} LOST, {not_sent} refused by the socket: frames unaccounted for")
+def check(name, result, frames):
+    """The counts of one run (perceive made `frames` frames, if given); the frames the socket refused."""
+    perceived, mon_err, steps = result
+    # Every frame of a stall waits longer than 50 ms (STALE): refused for timing, not counted against.
+    problems, _, summary, counts = account(name, perceived, mon_err, 1.0)
+    failures.extend(problems)
+    if not counts:
+        return -1
+    hum, rob = counts
+    if frames is not None and perceived["frames"] != frames:
+        failures.append(f"{name}: perceive made {perceived['frames']} frames, not {frames}")
+    # Frames were on the way during both stalls (they waited, or were refused): else a
+    # run without refusals would show nothing.
+    if hum["STALE"] + perceived["not_sent"] < len(STALLS):
+        failures.append(f"{name}: {hum['STALE']} frames STALE and {perceived['not_sent']} refused: the stalls "
+                        f"met no frame")
     moving = [s for s in steps if (s["channel"]["human"] or s["channel"]["robot"]) and s["mode"] != "STOP"]
     if moving:
         failures.append(f"{name}: {len(moving)} steps with a channel fault were not STOP: {moving[0]}")
     if rob["accepted"] < 300:
         failures.append(f"{name}: only {rob['accepted']} joint messages accepted")
-    print(f"{name}: {sent} frames, {not_sent} refused by the socket, {hum['accepted']} accepted, "
-          f"{hum['STALE']} STALE, {hum['LOST']} LOST; robot stream {rob['accepted']} accepted, "
-          f"LOST {rob['LOST']}, STALE {rob['STALE']}, TIMEOUT {rob['TIMEOUT']}")
-    return not_sent
-
-
-def children_of(pid):
-    kids = {}
-    for d in os.listdir("/proc"):
-        try:
-            stat = open(f"/proc/{d}/stat").read()
-            cmd = open(f"/proc/{d}/cmdline").read().split("\0")
-        except OSError:
-            continue
-        if d.isdigit() and int(stat.rsplit(")", 1)[1].split()[1]) == pid and len(cmd) > 1:
-            kids[cmd[1]] = int(d)
-    return kids
+    print(f"{name}: {summary}")
+    return perceived["not_sent"]
 
 
 def run_command():
@@ -145,25 +132,23 @@ def run_command():
     time.sleep(max(0.0, t0 + int(FRAMES) / int(FPS) - time.monotonic()))
     p.send_signal(signal.SIGINT)
     err = p.communicate(timeout=30)[1]
-    m = re.search(r"human (\{.*?\}); robot (\{.*?\})", open(os.path.join(d, "monitor.err")).read())
-    if p.returncode or not m:
-        failures.append(f"ssm run: exit {p.returncode}, monitor counts {bool(m)}: {err[-300:]}")
+    if p.returncode:
+        failures.append(f"ssm run: exit {p.returncode}: {err[-300:]}")
         return None
     steps = [json.loads(x) for x in open(os.path.join(d, "monitor.jsonl"))]
-    perceived = json.load(open(os.path.join(d, "perceive.json")))
-    perceived["expected"] = perceived["frames"]  # interrupted: as many as it made
-    return perceived, json.loads(m.group(1)), json.loads(m.group(2)), steps
+    return json.load(open(os.path.join(d, "perceive.json"))), open(os.path.join(d, "monitor.err")).read(), steps
 
 
 shared = run("one_socket", False)
 own = run("own_joint_socket", True)
-if shared and check("one socket", shared) < 1:
+if shared and check("one socket", shared, int(FRAMES)) < 1:
     failures.append("one socket: no frame was refused by the socket: the stalls did not fill its queue, so the "
                     "second run shows nothing")
-if own and check("--listen-joints", own) != 0:
+if own and check("--listen-joints", own, int(FRAMES)) != 0:
     failures.append("--listen-joints: the socket refused frames although the joint messages had their own queue")
 whole = run_command()
-if whole and check("ssm run", whole) != 0:
+# Interrupted FRAMES / FPS seconds after perceive started: as many frames as a loaded machine rendered.
+if whole and check("ssm run", whole, None) != 0:
     failures.append("ssm run: the socket refused frames although the joint messages had their own queue")
 
 # Refusals: the same socket twice, and the option outside the online monitor.
