@@ -13,8 +13,8 @@
 #include <string>
 #include <unistd.h>
 
-#include "text_check.hpp"
 #include "ssm/sim/mesh.hpp"
+#include "text_check.hpp"
 
 #define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
 

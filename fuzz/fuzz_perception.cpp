@@ -12,9 +12,9 @@
 #include <string>
 #include <unistd.h>
 
-#include "text_check.hpp"
 #include "ssm/perception/camera.hpp"
 #include "ssm/perception/openpose.hpp"
+#include "text_check.hpp"
 
 #define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
 

@@ -4,7 +4,8 @@
 // a loaded session has frames with finite, non-decreasing times, every path
 // inside the session folder, a positive finite depth scale and lift
 // parameters in their documented ranges; a refusal is the session reader's
-// own error type, names a file of the session and is one line of UTF-8 text. No other exception, no crash.
+// own error type, names a file of the session and is one line of UTF-8 text.
+// No other exception, no crash.
 // Verifies: REQ-INP-001, REQ-INP-002, REQ-PER-005
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
@@ -16,10 +17,10 @@
 #include <unistd.h>
 
 #include "ssm/perception/camera.hpp"
-#include "text_check.hpp"
 #include "ssm/perception/lift.hpp"
 #include "ssm/perception/openpose.hpp"
 #include "ssm/perception/session.hpp"
+#include "text_check.hpp"
 
 #define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
 

@@ -15,8 +15,8 @@
 #include <unistd.h>
 #include <urdf_model/model.h>
 
-#include "text_check.hpp"
 #include "ssm/robots/urdf_model.hpp"
+#include "text_check.hpp"
 
 #define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
 
