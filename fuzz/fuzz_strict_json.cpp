@@ -3,8 +3,11 @@
 // Invariants: accepted text is valid JSON without duplicate keys and at most
 // 64 levels deep, and parses to the same value as the plain parser; a
 // duplicate or over-deep input is refused with that reason; every message is
-// "FILE: POINTER: VALUE: REASON", valid UTF-8 text without library tags.
-// Verifies: REQ-INP-001
+// "FILE: POINTER: VALUE: REASON", valid UTF-8 text without library tags; in
+// an accepted object every value shows as one line of UTF-8, and a string
+// member read as a name is either text (no control character, checked here
+// independently of the reader) or refused, never both.
+// Verifies: REQ-INP-001, REQ-INP-006
 // SPDX-License-Identifier: Apache-2.0
 #include <cstdio>
 #include <cstdlib>
@@ -68,6 +71,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         FUZZ_CHECK(!c.dup);
         FUZZ_CHECK(c.max_depth <= 64);
         FUZZ_CHECK(v == json::parse(text));
+        if (v.is_object()) {
+            ssm::json::Obj o("fuzz.json", v, "");
+            for (const auto& [key, member] : v.items()) {
+                FUZZ_CHECK(ssm_fuzz::utf8_text(ssm::json::show(member)));
+                if (!member.is_string()) continue;
+                try {
+                    FUZZ_CHECK(ssm_fuzz::utf8_text(o.string(key)));
+                } catch (const ssm::json::InputError& e) {
+                    FUZZ_CHECK(ssm_fuzz::utf8_text(e.what()));
+                    FUZZ_CHECK(!ssm_fuzz::utf8_text(member.get<std::string>()));
+                }
+            }
+        }
     } catch (const ssm::json::InputError& e) {
         const std::string msg = e.what();
         FUZZ_CHECK(msg.rfind("fuzz.json: /", 0) == 0);

@@ -1,4 +1,4 @@
-// Implements: REQ-CLI-003, REQ-CFG-006, REQ-CLI-007, REQ-CLI-010
+// Implements: REQ-CLI-003, REQ-CFG-006, REQ-CLI-007, REQ-CLI-010, REQ-INP-006
 // SPDX-License-Identifier: Apache-2.0
 #include "cli.hpp"
 #include "ssm/json/strict.hpp"
@@ -16,6 +16,12 @@ namespace ssm::cli {
 Args parse_args(int argc, char** argv, int first, const CommandSpec& spec) {
     Args a;
     bool options_end = false;
+    // Arguments are quoted in messages and written into records (JSON, HTML, tables): each
+    // must be text, so none can break a message line or a record (spec/inputs.md rule 7).
+    for (int i = first; i < argc; ++i)
+        if (!ssm::json::is_text(argv[i]))
+            throw UsageError("argument " + std::to_string(i - first + 1) + " '" + ssm::json::show_text(argv[i]) +
+                             "' is not text (UTF-8 without control characters)");
     for (int i = first; i < argc; ++i) {
         const std::string s = argv[i];
         if (options_end || s == "-" || s.empty() || s[0] != '-') {
@@ -34,7 +40,7 @@ Args parse_args(int argc, char** argv, int first, const CommandSpec& spec) {
             continue;
         }
         if (s.rfind("--", 0) != 0)
-            throw UsageError("unknown option " + ssm::json::show_text(s) + " (options are --name; see --help)");
+            throw UsageError("unknown option " + s + " (options are --name; see --help)");
         std::string key = s.substr(2), val;
         const auto eq = key.find('=');
         const bool has_eq = eq != std::string::npos;
@@ -45,7 +51,7 @@ Args parse_args(int argc, char** argv, int first, const CommandSpec& spec) {
         const auto o =
             std::find_if(spec.options.begin(), spec.options.end(), [&](const Option& x) { return x.name == key; });
         if (o == spec.options.end())
-            throw UsageError("unknown option --" + ssm::json::show_text(key) + " (see --help)");
+            throw UsageError("unknown option --" + key + " (see --help)");
         if (a.options.count(key))
             throw UsageError("option --" + key + " given twice");
         if (o->metavar.empty()) {
@@ -107,8 +113,8 @@ config::CellConfig load_locked(const std::string& path, const Args& a, std::ostr
         if (w.rfind("sha256:", 0) == 0)
             w = w.substr(7);
         if (w != cc.hash) {
-            throw UsageError("configuration lock: " + path + " has sha256:" + cc.hash +
-                             ", expected sha256:" + ssm::json::show_text(w) + "; refusing to run");
+            throw UsageError("configuration lock: " + path + " has sha256:" + cc.hash + ", expected sha256:" + w +
+                             "; refusing to run");
         }
     }
     return cc;
@@ -152,8 +158,8 @@ long whole_option(const Args& a, const std::string& key, long def, long lo, long
     // Digits only, after an optional '-' (strtol also takes white space and '+').
     const bool digits = v->find_first_not_of("0123456789", v->compare(0, 1, "-") == 0 ? 1 : 0) == std::string::npos;
     if (v->empty() || !digits || *end != '\0' || errno != 0 || x < lo || x > hi)
-        throw UsageError("--" + key + ": '" + ssm::json::show_text(*v) + "' must be a whole number in " +
-                         std::to_string(lo) + ".." + std::to_string(hi));
+        throw UsageError("--" + key + ": '" + *v + "' must be a whole number in " + std::to_string(lo) + ".." +
+                         std::to_string(hi));
     return x;
 }
 
@@ -163,7 +169,7 @@ std::optional<double> decimal_option(const Args& a, const std::string& key) {
         return std::nullopt;
     const std::optional<double> x = ssm::json::decimal(*v);
     if (!x)
-        throw UsageError("--" + key + ": '" + ssm::json::show_text(*v) + "' is not a number");
+        throw UsageError("--" + key + ": '" + *v + "' is not a number");
     return x;
 }
 

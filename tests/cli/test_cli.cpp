@@ -213,7 +213,7 @@ TEST(Cli, HelpListsExactlyTheOptionsTheParserAccepts) {
 }
 
 // The parser is strict the same way for every command (REQ-CLI-010).
-// Verifies: REQ-CLI-010
+// Verifies: REQ-CLI-010, REQ-INP-006
 TEST(Cli, EveryCommandRefusesRepeatedOptionsShortOptionsAndAStrayDash) {
     auto parse = [](const ssm::cli::CommandSpec& spec, std::vector<std::string> args) {
         args.insert(args.begin(), {"ssm", spec.name});
@@ -241,9 +241,20 @@ TEST(Cli, EveryCommandRefusesRepeatedOptionsShortOptionsAndAStrayDash) {
                       parse(*spec, {"--" + o.name + "=-"}));
         }
         EXPECT_EQ("unknown option -x (options are --name; see --help)", parse(*spec, {"-x"}));
-        // An argument is quoted as one line of UTF-8 text (spec/inputs.md rule 7).
-        EXPECT_EQ("unknown option -x\\x0ay\\xff (options are --name; see --help)", parse(*spec, {"-x\ny\xff"}));
-        EXPECT_EQ("unknown option --x\\x0ay (see --help)", parse(*spec, {"--x\ny"}));
+        // Every argument must be text, and is quoted as one line of UTF-8 when it is not
+        // (spec/inputs.md rule 7): a path, an option, an option's value, after "--" too.
+        EXPECT_EQ("argument 1 '-x\\x0ay\\xff' is not text (UTF-8 without control characters)", parse(*spec, {"-x\ny\xff"}));
+        EXPECT_EQ("argument 2 '--x\\x0ay' is not text (UTF-8 without control characters)", parse(*spec, {"a", "--x\ny"}));
+        EXPECT_EQ("argument 1 'cell\\xff.json' is not text (UTF-8 without control characters)",
+                  parse(*spec, {"cell\xff.json"}));
+        EXPECT_EQ("argument 3 'a\\x09b' is not text (UTF-8 without control characters)", parse(*spec, {"--", "x", "a\tb"}));
+        if (!spec->options.empty() && !spec->options[0].metavar.empty()) {
+            const std::string o = "--" + spec->options[0].name;
+            EXPECT_EQ("argument 2 'x\\x7f' is not text (UTF-8 without control characters)", parse(*spec, {o, "x\x7f"}));
+            EXPECT_EQ("argument 1 '" + o + "=\\xc3' is not text (UTF-8 without control characters)",
+                      parse(*spec, {o + "=\xc3"}));
+        }
+        EXPECT_EQ("(accepted)", parse(*spec, {"--", "z\xc3\xa9.json"}));  // UTF-8 is text
         // After "--" everything is an argument, even what looks like an option.
         EXPECT_EQ("(accepted)", parse(*spec, {"--", "--not-an-option", "-x"}));
         const std::string dash = parse(*spec, {"a", "-"});

@@ -16,6 +16,8 @@ that input and the expected outcome:
            unknown     the object at `pointer` gets the key "zz_unknown"
            type        the value at `pointer` is replaced by one of a wrong type
            fraction    the integer at `pointer` becomes a number with a fraction
+           line_break  the string at `pointer` (a name, a path or a choice; not a
+                       description) gets a line break at its end (REQ-INP-006)
            fifo, directory, dev_zero, dev_urandom, empty, not_json, deep,
            huge, trailing, nan   the whole input replaced
   outcome  files: exit 1, standard error names the file and the pointer (and
@@ -27,7 +29,7 @@ The bases are the paper's scenario A cell, a frame line of it, a small
 simulated session (ssm simulate, deterministic), its JSON-lines joint log and
 a calibration pairs file. Each base is also run unchanged (control cases):
 a suite whose base is refused proves nothing.
-Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004, REQ-INP-005, REQ-ROB-007, REQ-CMP-005
+Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004, REQ-INP-005, REQ-INP-006, REQ-ROB-007, REQ-CMP-005
 """
 import concurrent.futures
 import copy
@@ -222,6 +224,8 @@ def mutate(doc, case):
         parent[key] = wrong(parent[key])
     elif op == "fraction":
         parent[key] = parent[key] + 0.5
+    elif op == "line_break":
+        parent[key] = parent[key] + "\n"
     return json.dumps(d)
 
 
@@ -301,6 +305,8 @@ def generate(ssm):
                 if target == "frame" and ptr.count("/") >= 4 and leaves % 5:
                     continue
                 cases.append({"target": target, "op": "type", "pointer": ptr, "expect_pointer": ptr})
+                if isinstance(v, str) and not ptr.endswith("/description"):
+                    cases.append({"target": target, "op": "line_break", "pointer": ptr, "expect_pointer": ptr})
         for ptr in INTEGERS.get(target, []):
             cases.append({"target": target, "op": "fraction", "pointer": ptr, "expect_pointer": ptr,
                           "expect_reason": "must be a whole number" if target == "intrinsics" else "must be an integer"})

@@ -1,5 +1,5 @@
 // Cell configuration files: loading, groups, precedence, hash, errors.
-// Verifies: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-005, REQ-CFG-013
+// Verifies: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-005, REQ-CFG-013, REQ-INP-006
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 

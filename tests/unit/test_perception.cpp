@@ -396,7 +396,7 @@ TEST(Session, LiftsToTheRobotFrameAndLeavesUntrustworthyKeypointsMissing) {
 
 // Verifies: REQ-PER-005
 // Every file a session names is inside its folder: a relative path without
-// '..', of UTF-8 text without control characters. An absolute path was read
+// '..', of UTF-8 text without control characters (REQ-INP-002). An absolute path was read
 // as it was (fuzz_session's invariant said otherwise; its fuzzing never made
 // one, the regression input in its corpus does).
 TEST(Session, EveryFileItNamesIsInsideTheFolder) {
@@ -410,14 +410,16 @@ TEST(Session, EveryFileItNamesIsInsideTheFolder) {
     const std::pair<const char*, const char*> cases[] = {
         {"/frames/0/keypoints", "/etc/hostname"}, {"/frames/0/depth", "../depth.png"},
         {"/frames/0/keypoints", "keypoints/../../x.json"}, {"/intrinsics", "a\nb.json"},
-        {"/calibration", ""}, {"/frames/0/keypoints", "//host/x.json"}};
+        {"/calibration", ""}, {"/frames/0/keypoints", "//host/x.json"}, {"/frames/0/depth", "d\x7f.png"}};
     for (const auto& [ptr, value] : cases) {
         nlohmann::json j = base;
         j[nlohmann::json::json_pointer(ptr)] = value;
         std::ofstream(syn.dir + "/session.json") << j.dump();
         const std::string m = msg([&] { load_session(syn.dir); });
+        // A control character is refused by the strict reader's string accessor, before the path rule.
+        const bool control = std::string(value).find_first_of("\n\x7f") != std::string::npos;
         EXPECT_NE(std::string::npos, m.find(std::string(ptr) + ": ")) << ptr << " " << value << ": " << m;
-        EXPECT_NE(std::string::npos, m.find(why)) << ptr << " " << value << ": " << m;
+        EXPECT_NE(std::string::npos, m.find(control ? "must be text without control characters" : why)) << m;
         EXPECT_EQ(std::string::npos, m.find('\n')) << m;
     }
     nlohmann::json j = base;

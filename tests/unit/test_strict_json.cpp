@@ -1,5 +1,5 @@
 // The strict reader: duplicates, nesting, sizes, special files, types, messages.
-// Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004, REQ-INP-005
+// Verifies: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004, REQ-INP-005, REQ-INP-006
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
@@ -119,8 +119,28 @@ TEST(StrictJson, SpecialFilesAreRefusedAtOnceNamingWhatTheyAre) {
     fs::remove(link);
     fs::create_symlink("/dev/zero", link);
     EXPECT_NE(std::string::npos, error_of([&] { (void)ssm::json::parse_file(link.string()); }).find("character device"));
+    // A file name that is not text is refused before it is opened, shown escaped, so the
+    // message stays one line of UTF-8 (it would name the file in every later message too).
+    const fs::path odd = scratch("cell\xff\n.json");
+    std::ofstream(odd) << "{}";
+    EXPECT_EQ(fifo.parent_path().string() + "/cell\\xff\\x0a.json: /: (file): the file name is not text (UTF-8 "
+                                            "without control characters)",
+              error_of([&] { (void)ssm::json::read_file(odd.string()); }));
     EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
     fs::remove_all(fifo.parent_path());
+}
+
+// A string read as a name, path or choice is text; a description may be any string.
+TEST(StrictJson, NamesAreTextAndOnlyProseTakesControlCharacters) {
+    const auto j = ssm::json::parse(R"({"a":"x\ny","b":"x\u007f","c":"caf\u00e9","d":"line 1\nline 2","n":1})", "in.json");
+    ssm::json::Obj o("in.json", j, "");
+    EXPECT_EQ("in.json: /a: \"x\\ny\": must be text without control characters (a name, a path or a choice)",
+              error_of([&] { o.string("a"); }));
+    EXPECT_EQ("in.json: /b: \"x\\u007f\": must be text without control characters (a name, a path or a choice)",
+              error_of([&] { o.string("b"); }));
+    EXPECT_EQ("caf\xc3\xa9", o.string("c"));
+    EXPECT_EQ("line 1\nline 2", o.prose("d"));
+    EXPECT_EQ("in.json: /n: 1: must be a string", error_of([&] { o.prose("n"); }));
 }
 
 TEST(StrictJson, ObjRefusesUnknownKeysWrongTypesAndFractions) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ssm/config/cell_config.hpp"
+#include "ssm/json/strict.hpp"
 
 struct ssm_cell {
     ssm::config::CellConfig cc;
@@ -22,7 +23,9 @@ namespace {
 void put(char* err, size_t size, const std::string& text) {
     if (err == nullptr || size == 0)
         return;
-    const size_t n = text.size() < size - 1 ? text.size() : size - 1;
+    size_t n = text.size() < size - 1 ? text.size() : size - 1;
+    while (n > 0 && n < text.size() && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80)
+        --n;  // a message cut to the buffer ends before a whole character, so it stays UTF-8
     std::memcpy(err, text.data(), n);
     err[n] = '\0';
 }
@@ -52,13 +55,13 @@ ssm_cell_status ssm_cell_load(const char* path, ssm_cell** out, char* err, size_
         *out = cell;
         return SSM_CELL_OK;
     } catch (const std::bad_alloc&) {
-        put(err, err_size, std::string(path) + ": out of memory");
+        put(err, err_size, ssm::json::show_text(path) + ": out of memory");
         return SSM_CELL_NO_MEMORY;
     } catch (const std::exception& e) {
         put(err, err_size, e.what());
         return SSM_CELL_REFUSED;
     } catch (...) {
-        put(err, err_size, std::string(path) + ": refused (unknown error)");
+        put(err, err_size, ssm::json::show_text(path) + ": refused (unknown error)");
         return SSM_CELL_REFUSED;
     }
 }

@@ -1,6 +1,6 @@
 // Cell configuration loader.
-// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013, REQ-CFG-020, REQ-CFG-021, REQ-CFG-022
-// SPDX-License-Identifier: Apache-2.0
+// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013, REQ-CFG-020, REQ-CFG-021, REQ-CFG-022,
+// REQ-INP-006 SPDX-License-Identifier: Apache-2.0
 #include "ssm/config/cell_config.hpp"
 
 #include <algorithm>
@@ -108,7 +108,7 @@ public:
             top_.fail("format", show(json(format)), "must be \"ssm-cell/1\"");
         cc_.name = top_.has("name") ? top_.string("name") : std::string();
         if (top_.has("description"))
-            (void)top_.string("description");
+            (void)top_.prose("description");
         human_section();
         robot_section();
         pairs_section();
@@ -173,8 +173,9 @@ private:
             std::set<std::string> seen;
             for (size_t i = 0; i < kp.size(); ++i) {
                 const std::string p = human.at("keypoints") + "/" + std::to_string(i);
-                if (!kp[i].is_string() || kp[i].get<std::string>().empty())
-                    throw ConfigError(file_, p, show(kp[i]), "must be a non-empty string");
+                if (!kp[i].is_string() || kp[i].get<std::string>().empty() ||
+                    !ssm::json::is_text(kp[i].get<std::string>()))
+                    throw ConfigError(file_, p, show(kp[i]), "must be a non-empty name without control characters");
                 if (!seen.insert(kp[i].get<std::string>()).second)
                     throw ConfigError(file_, p, show(kp[i]), "duplicate keypoint name");
                 names.push_back(kp[i].get<std::string>());

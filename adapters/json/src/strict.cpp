@@ -1,5 +1,5 @@
 // The strict JSON reader.
-// Implements: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004
+// Implements: REQ-INP-001, REQ-INP-002, REQ-INP-003, REQ-INP-004, REQ-INP-006
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/json/strict.hpp"
 
@@ -78,6 +78,10 @@ struct Stop {
 }  // namespace
 
 std::string read_file(const std::string& path, std::size_t max_bytes) {
+    // The name is quoted in every message about the file and in records: it must be text
+    // (spec/inputs.md rule 7), shown escaped when it is not.
+    if (!is_text(path))
+        file_error(show_text(path), "the file name is not text (UTF-8 without control characters)");
     // O_NONBLOCK: opening a FIFO without a writer must not block; the type is
     // checked on the descriptor (no race between a stat and the open).
     Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
@@ -217,6 +221,9 @@ std::vector<std::string> csv_cells(const std::string& line) {
 
 std::string show(const json& v) {
     std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);  // valid UTF-8
+    // The library escapes the control characters below 0x20 but writes DEL as it is.
+    for (size_t at = s.find('\x7f'); at != std::string::npos; at = s.find('\x7f', at))
+        s.replace(at, 1, "\\u007f");
     if (s.size() > 60) {
         // Cut before a whole character: never inside a multi-byte UTF-8 sequence
         // (a continuation byte is 10xxxxxx), so the message stays valid UTF-8.
@@ -339,6 +346,13 @@ bool Obj::boolean(const std::string& key) {
 }
 
 std::string Obj::string(const std::string& key) {
+    std::string s = prose(key);
+    if (!is_text(s))
+        fail(key, show(j_.at(key)), "must be text without control characters (a name, a path or a choice)");
+    return s;
+}
+
+std::string Obj::prose(const std::string& key) {
     const json& v = get(key);
     if (!v.is_string())
         fail(key, show(v), "must be a string");

@@ -40,7 +40,7 @@ void read_lift(ssm::json::Obj& o, const nlohmann::json& j, Session& s) {
 }
 
 // A file of the session named by `key`: a relative path inside the folder
-// (no root, no '..' component) of UTF-8 text without control characters,
+// (no root, no '..' component; Obj::string has refused control characters),
 // joined to the folder; anything else is refused with its pointer (spec/session.md).
 std::string in_folder(ssm::json::Obj& o, const std::string& key, const std::string& dir) {
     const std::string p = o.string(key);
@@ -48,9 +48,9 @@ std::string in_folder(ssm::json::Obj& o, const std::string& key, const std::stri
     bool up = false;
     for (const fs::path& part : rel)
         up = up || part == "..";
-    if (p.empty() || rel.has_root_name() || rel.has_root_directory() || up || !ssm::json::is_text(p))
+    if (p.empty() || rel.has_root_name() || rel.has_root_directory() || up)
         o.fail(key, ssm::json::show(nlohmann::json(p)),
-               "must be a relative path inside the session folder (no leading '/', no '..', no control characters)");
+               "must be a relative path inside the session folder (no leading '/', no '..')");
     return (fs::path(dir) / rel).string();
 }
 

@@ -84,7 +84,8 @@ std::string simulation_script(const std::string& dir) {
     ssm::json::Obj so(spath, sj, "");
     (void)so.string("generator");
     const std::string script = so.string("script");
-    (void)so.string_or("description", "");
+    if (so.has("description"))
+        (void)so.prose("description");
     if (!so.get("seed").is_number_integer())
         so.fail("seed", ssm::json::show(sj["seed"]), "must be an integer");
     (void)so.number("fps");

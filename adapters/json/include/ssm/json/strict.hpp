@@ -87,8 +87,12 @@ public:
     }
     bool boolean(const std::string& key);
     bool boolean_or(const std::string& key, bool def) { return has(key) ? boolean(key) : def; }
+    // A name, path or choice: a string that is text (is_text: no control
+    // character), since the program quotes it in messages and tables.
     std::string string(const std::string& key);
     std::string string_or(const std::string& key, const std::string& def) { return has(key) ? string(key) : def; }
+    // Free text (a description): any string, line breaks allowed; never quoted raw.
+    std::string prose(const std::string& key);
     std::string choice(const std::string& key, const std::vector<std::string>& options, const std::string& def);
     Obj object(const std::string& key) { return Obj(file_, get(key), at(key)); }
     const json& array(const std::string& key);
