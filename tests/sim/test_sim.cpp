@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <functional>
 #include <map>
 #include <set>
@@ -689,7 +690,7 @@ TEST(Sr300, TheUpperBodyLiftsWithinTheToleranceAtTheTable) {
     }
 }
 
-// Verifies: REQ-SIM-002, REQ-SIM-003
+// Verifies: REQ-SIM-002, REQ-SIM-003, REQ-INP-006
 TEST(Replay, ASimulatedSessionOnDiskReplaysExactlyLikeTheFrameInMemory) {
     const std::string dir = (fs::temp_directory_path() / "ssm_sim_roundtrip").string();
     fs::remove_all(dir);
@@ -715,8 +716,19 @@ TEST(Replay, ASimulatedSessionOnDiskReplaysExactlyLikeTheFrameInMemory) {
     for (const char* f : {"decisions.jsonl", "summary.json", "distance_r_wrist_end_effector.svg", "distance_nose_end_effector.svg",
                           "overlay.png", "index.html"})
         EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+    // A configuration path is text (REQ-INP-006) but may hold < & ": the page quotes it
+    // escaped, never as markup (it was written raw before 2026-12-25).
+    config::CellConfig odd = cc;
+    odd.file = dir + "/<b>cell&\"x\".json";
+    const std::string out2 = dir + "_out2";
+    pipeline::write_replay(out2, pipeline::session_source(dir), odd, {}, disk);
+    std::ifstream in(out2 + "/index.html");
+    const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(std::string::npos, page.find("/&lt;b&gt;cell&amp;&quot;x&quot;.json (sha256:")) << page.substr(0, 400);
+    EXPECT_EQ(std::string::npos, page.find("<b>")) << page.substr(0, 400);
     fs::remove_all(dir);
     fs::remove_all(out);
+    fs::remove_all(out2);
 }
 
 namespace {

@@ -219,6 +219,33 @@ std::vector<std::string> csv_cells(const std::string& line) {
     }
 }
 
+std::string xml_text(const std::string& text) {
+    std::string o;
+    o.reserve(text.size());
+    for (char c : text) {
+        switch (c) {
+            case '&':
+                o += "&amp;";
+                break;
+            case '<':
+                o += "&lt;";
+                break;
+            case '>':
+                o += "&gt;";
+                break;
+            case '"':
+                o += "&quot;";
+                break;
+            case '\'':
+                o += "&#39;";
+                break;
+            default:
+                o += c;
+        }
+    }
+    return o;
+}
+
 std::string show(const json& v) {
     std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);  // valid UTF-8
     // The library escapes the control characters below 0x20 but writes DEL as it is.

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "ssm/json/strict.hpp"
 #include "ssm/ssm.h"
 
 namespace ssm::pipeline {
@@ -15,20 +16,6 @@ std::string num(double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.1f", v);
     return b;
-}
-std::string esc(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '<')
-            o += "&lt;";
-        else if (c == '>')
-            o += "&gt;";
-        else if (c == '&')
-            o += "&amp;";
-        else
-            o += c;
-    }
-    return o;
 }
 }  // namespace
 
@@ -175,12 +162,12 @@ void legend_line(std::ostream& s, double x, double y, const char* colour, const 
     s << "<line x1=\"" << x << "\" x2=\"" << (x + 24) << "\" y1=\"" << (y - 4) << "\" y2=\"" << (y - 4)
       << "\" stroke=\"" << colour << "\" stroke-width=\"2\""
       << (dash[0] ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) << "/><text x=\"" << (x + 30)
-      << "\" y=\"" << y << "\">" << esc(text) << "</text>\n";
+      << "\" y=\"" << y << "\">" << ssm::json::xml_text(text) << "</text>\n";
 }
 void legend_swatch(std::ostream& s, double x, double y, int why, const std::string& text) {
     s << "<rect x=\"" << x << "\" y=\"" << (y - 10) << "\" width=\"11\" height=\"11\" " << band_fill(false, why)
       << "/><rect x=\"" << (x + 13) << "\" y=\"" << (y - 10) << "\" width=\"11\" height=\"11\" " << band_fill(true, why)
-      << "/><text x=\"" << (x + 30) << "\" y=\"" << y << "\">" << esc(text) << "</text>\n";
+      << "/><text x=\"" << (x + 30) << "\" y=\"" << y << "\">" << ssm::json::xml_text(text) << "</text>\n";
 }
 
 // The legend, in its own column right of the data.
@@ -227,7 +214,7 @@ std::string distance_svg(const DistancePlot& p) {
       << c.W << " " << c.H << "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"12\">\n";
     patterns(s);
     s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    s << "<text x=\"" << c.L << "\" y=\"22\" font-size=\"15\">" << esc(p.title) << "</text>\n";
+    s << "<text x=\"" << c.L << "\" y=\"22\" font-size=\"15\">" << ssm::json::xml_text(p.title) << "</text>\n";
     mode_shading(c, s);
     axes(c, s);
     // Thresholds.

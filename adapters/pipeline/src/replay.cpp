@@ -931,8 +931,9 @@ json write_distance_plots(const fs::path& tmp, const config::CellConfig& cc, con
         const std::string name = "distance_" + o.pairs[i].first + "_" + o.pairs[i].second + ".svg";
         write_in_dir(tmp / name, distance_svg(p));
         plots.push_back(name);
-        html += "<h2>" + o.pairs[i].first + " / " + o.pairs[i].second + "</h2><img src=\"" + name + "\" alt=\"" + name +
-                "\">\n";
+        using ssm::json::xml_text;  // names are text (REQ-INP-006), but may hold < & "
+        html += "<h2>" + xml_text(o.pairs[i].first + " / " + o.pairs[i].second) + "</h2><img src=\"" + xml_text(name) +
+                "\" alt=\"" + xml_text(name) + "\">\n";
     }
     return plots;
 }
@@ -970,7 +971,7 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
     std::string html =
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>ssm replay</title></head><body "
         "style=\"font-family:sans-serif\">\n<h1>ssm replay</h1>\n<p>configuration " +
-        cc.file + " (sha256:" + cc.hash + ")</p>\n";
+        ssm::json::xml_text(cc.file) + " (sha256:" + cc.hash + ")</p>\n";
     summary["plots"] = write_distance_plots(tmp, cc, o, r, html);
     if (!r.records.empty()) {
         const size_t pick = overlay_frame(r);
@@ -983,7 +984,7 @@ void write_replay(const std::string& dir, const ReplaySource& src, const config:
                     " (closest approach)</h2><img src=\"overlay.png\" alt=\"overlay\">\n";
         }
     }
-    html += "<h2>Summary</h2><pre>" + summary.dump(1) + "</pre>\n</body></html>\n";
+    html += "<h2>Summary</h2><pre>" + ssm::json::xml_text(summary.dump(1)) + "</pre>\n</body></html>\n";
     write_in_dir(tmp / "summary.json", summary.dump(1) + "\n");
     write_in_dir(tmp / "index.html", html);
     out.commit();

@@ -11,6 +11,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "ssm/json/strict.hpp"
 #include "ssm/reference/reference_model.hpp"
 #include "ssm/robots/robots.hpp"
 #include "ssm/sim/compensate.hpp"
@@ -513,22 +514,7 @@ std::vector<CheckResult> run_verify(const config::CellConfig& cc, size_t cases, 
 
 std::string junit_xml(const std::vector<CheckResult>& results, const std::string& config,
                       const std::string& config_hash) {
-    auto esc = [](const std::string& s) {
-        std::string o;
-        for (char ch : s) {
-            if (ch == '<')
-                o += "&lt;";
-            else if (ch == '>')
-                o += "&gt;";
-            else if (ch == '&')
-                o += "&amp;";
-            else if (ch == '"')
-                o += "&quot;";
-            else
-                o += ch;
-        }
-        return o;
-    };
+    using ssm::json::xml_text;
     size_t fail = 0, skip = 0;
     for (const auto& r : results) {
         fail += r.status == "FAIL";
@@ -538,16 +524,17 @@ std::string junit_xml(const std::vector<CheckResult>& results, const std::string
     x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"ssm verify\" tests=\"" << results.size()
       << "\" failures=\"" << fail << "\" skipped=\"" << skip << "\">\n";
     if (!config_hash.empty())
-        x << "  <properties><property name=\"config\" value=\"" << esc(config)
-          << "\"/><property name=\"config_hash\" value=\"" << esc(config_hash) << "\"/></properties>\n";
+        x << "  <properties><property name=\"config\" value=\"" << xml_text(config)
+          << "\"/><property name=\"config_hash\" value=\"" << xml_text(config_hash) << "\"/></properties>\n";
     for (const auto& r : results) {
-        x << "  <testcase classname=\"ssm.verify\" name=\"" << esc(r.name) << "\" time=\"" << r.seconds << "\">\n";
+        x << "  <testcase classname=\"ssm.verify\" name=\"" << xml_text(r.name) << "\" time=\"" << r.seconds << "\">\n";
         x << "    <properties><property name=\"cases\" value=\"" << r.cases << "\"/><property name=\"seed\" value=\""
           << r.seed << "\"/></properties>\n";
         if (r.status == "FAIL")
-            x << "    <failure message=\"" << esc(r.message) << "\">" << esc(r.counterexample) << "</failure>\n";
+            x << "    <failure message=\"" << xml_text(r.message) << "\">" << xml_text(r.counterexample)
+              << "</failure>\n";
         else if (r.status == "SKIP")
-            x << "    <skipped message=\"" << esc(r.message) << "\"/>\n";
+            x << "    <skipped message=\"" << xml_text(r.message) << "\"/>\n";
         x << "  </testcase>\n";
     }
     x << "</testsuite>\n";

@@ -68,6 +68,10 @@ bool is_text(const std::string& s);
 // whole character, then "..."), so a message stays one line of UTF-8 text
 // (spec/inputs.md rule 7).
 std::string show_text(const std::string& raw);
+// Text for HTML, SVG or XML, in an element or a quoted attribute: & < > " and '
+// as entity references. The one such escape (the replay page and plots, the
+// JUnit report); a name or path there is text already (REQ-INP-006).
+std::string xml_text(const std::string& text);
 
 // A JSON object read strictly: typed accessors, and finish() refuses every key
 // that was not read (REQ-INP-002).
