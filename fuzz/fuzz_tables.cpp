@@ -4,7 +4,8 @@
 // Invariants: a joint log that loads names at least one joint, each once, has
 // at least one sample, every sample a finite time (non-decreasing) and one
 // finite value per joint, and it reads back the same after being written as
-// JSON lines; loaded pairs are as many camera as robot points, all finite; a
+// JSON lines, and as CSV unless a name cannot be a CSV column (then that
+// write is refused); each joint name is non-empty; loaded pairs are as many camera as robot points, all finite; a
 // refusal is the reader's own error type, names the file first and is one
 // line of UTF-8 text (spec/inputs.md rule 7). No other exception, no crash.
 // Verifies: REQ-ROB-004, REQ-INP-005
@@ -44,6 +45,26 @@ void check_log(const ssm::robots::JointLog& log, const std::string& base) {
     const ssm::robots::JointLog back = ssm::robots::read_joint_log(again);
     std::remove(again.c_str());
     FUZZ_CHECK(back.joints == log.joints && back.t == log.t && back.q == log.q);
+    // Written as CSV: refused exactly when a name cannot be a column (a comma, a space at an
+    // end), else the same names and values (the times are written to 1 ns).
+    bool column_names = true;
+    for (const std::string& n : log.joints) {
+        FUZZ_CHECK(!n.empty());
+        column_names = column_names && n.find(',') == std::string::npos && n.front() != ' ' && n.back() != ' ';
+    }
+    const std::string csv = base + "_again.csv";
+    bool written = true;
+    try {
+        ssm::robots::write_joint_log(csv, log);
+    } catch (const ssm::robots::JointLogError&) {
+        written = false;
+    }
+    FUZZ_CHECK(written == column_names);
+    if (written) {
+        const ssm::robots::JointLog c = ssm::robots::read_joint_log(csv);
+        FUZZ_CHECK(c.joints == log.joints && c.q == log.q);
+    }
+    std::remove(csv.c_str());
 }
 
 void check_message(const std::string& what, const std::string& path) {

@@ -16,6 +16,31 @@ std::string fixed(double v, int digits) {
     std::snprintf(b, sizeof b, "%.*f", digits, v);
     return b;
 }
+
+// A name as a CSV field (RFC 4180): quoted, its quotes doubled, when it holds a comma or a quote.
+std::string csv_field(const std::string& name) {
+    if (name.find_first_of(",\"") == std::string::npos)
+        return name;
+    std::string q = "\"";
+    for (char c : name)
+        q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
+// A name as a markdown table cell: a '|' would end the cell, a '\\' escape what follows.
+std::string md_cell(const std::string& name) {
+    std::string o;
+    for (char c : name)
+        o += c == '|' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+    return o;
+}
+
+// A name padded to `width` bytes (left- or right-aligned), never cut: names are
+// text of any length (REQ-INP-006), and a cut could split a UTF-8 character.
+std::string padded(const std::string& name, size_t width, bool left) {
+    const std::string pad(name.size() < width ? width - name.size() : 0, ' ');
+    return left ? name + pad : pad + name;
+}
 }  // namespace
 
 const CommandSpec& matrix_spec() {
@@ -72,11 +97,11 @@ void print_csv(const config::CellConfig& cc, const Mats& mats, std::ostream& out
     out << "# config_hash=" << cc.hash << "\n";
     out << "matrix,human";
     for (const auto& rn : cc.robot)
-        out << "," << rn;
+        out << "," << csv_field(rn);
     out << "\n";
     for (const auto& [name, m] : mats)
         for (size_t i = 0; i < nh; ++i) {
-            out << name << "," << cc.human[i];
+            out << name << "," << csv_field(cc.human[i]);
             for (size_t k = 0; k < nr; ++k)
                 out << "," << nlohmann::json((*m)[i * nr + k]).dump();
             out << "\n";
@@ -90,28 +115,24 @@ void print_table(const config::CellConfig& cc, const std::vector<double>& m, boo
     if (md) {
         out << "\n| human \\ robot |";
         for (const auto& rn : cc.robot)
-            out << " " << rn << " |";
+            out << " " << md_cell(rn) << " |";
         out << "\n|---|";
         for (size_t k = 0; k < nr; ++k)
             out << "---|";
         out << "\n";
     } else {
-        std::snprintf(b, sizeof b, "%-12s", "");
-        out << b;
-        for (const auto& rn : cc.robot) {
-            std::snprintf(b, sizeof b, " %12s", rn.c_str());
-            out << b;
-        }
+        out << std::string(12, ' ');
+        for (const auto& rn : cc.robot)
+            out << " " << padded(rn, 12, false);
         out << "\n";
     }
     for (size_t i = 0; i < nh; ++i) {
         if (md) {
-            out << "| " << cc.human[i] << " |";
+            out << "| " << md_cell(cc.human[i]) << " |";
             for (size_t k = 0; k < nr; ++k)
                 out << " " << fixed(m[i * nr + k], 3) << " |";
         } else {
-            std::snprintf(b, sizeof b, "%-12s", cc.human[i].c_str());
-            out << b;
+            out << padded(cc.human[i], 12, true);
             for (size_t k = 0; k < nr; ++k) {
                 std::snprintf(b, sizeof b, " %12.3f", m[i * nr + k]);
                 out << b;

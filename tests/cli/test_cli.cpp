@@ -103,6 +103,31 @@ TEST(Cli, MatrixOtherFormats) {
     EXPECT_NE(std::string::npos, bad.err.find("--format: 'xml'"));
 }
 
+// Names are text of any length (REQ-INP-006) and may hold the formats' own
+// separators: each format quotes them, and the text table never cuts a name
+// (it cut at 63 bytes, inside a UTF-8 character here, before 2026-12-25).
+TEST(Cli, MatrixFormatsQuoteNamesWhole) {
+    const std::string longname = std::string(62, 'x') + "\xc3\xa9" + "end";  // é at bytes 62-63
+    nlohmann::json cell = {{"format", "ssm-cell/1"},
+                           {"human", {{"keypoints", {"a,b", "say \"hi\"", "p|q"}}, {"offsets", nlohmann::json::object()}}},
+                           {"robot", {{"keypoints", {{{"name", longname}, {"r_compen", 0.06}}, {{"name", "w,x"}}}}}},
+                           {"separation", {{"s_p", 0.05}, {"s_p_red", 0.2}}}};
+    const fs::path f = fs::temp_directory_path() / "ssm_cli_names.json";
+    std::ofstream(f) << cell.dump();
+    const Result c = run({"matrix", f.string(), "--format", "csv"});
+    ASSERT_EQ(0, c.rc) << c.err;
+    EXPECT_NE(std::string::npos, c.out.find("matrix,human," + longname + ",\"w,x\"\n")) << c.out;
+    EXPECT_NE(std::string::npos, c.out.find("\nS_g,\"a,b\",")) << c.out;
+    EXPECT_NE(std::string::npos, c.out.find("\nS_g,\"say \"\"hi\"\"\",")) << c.out;
+    const Result m = run({"matrix", f.string(), "--format", "markdown"});
+    ASSERT_EQ(0, m.rc) << m.err;
+    EXPECT_NE(std::string::npos, m.out.find("\n| p\\|q | ")) << m.out;
+    const Result t = run({"matrix", f.string()});
+    ASSERT_EQ(0, t.rc) << t.err;
+    EXPECT_NE(std::string::npos, t.out.find(" " + longname + "          w,x\n")) << t.out;
+    fs::remove(f);
+}
+
 // Verifies: REQ-KER-074
 TEST(Cli, HelpOnEveryCommandAndUsageErrors) {
     for (const char* c : {"matrix", "monitor", "iso", "calibrate", "lift", "verify", "simulate", "replay", "compensate", "capture", "evidence"}) {

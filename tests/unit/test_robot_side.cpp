@@ -46,6 +46,20 @@ TEST(JointLog, ReadsTheCommittedCsvAndRoundTrips) {
             EXPECT_NE(0u, e.path().filename().string().rfind(fs::path(p).filename().string() + ".tmp-", 0)) << e.path();
         fs::remove(p);
     }
+    // A name that would not read back as one CSV column is refused, nothing written; JSON
+    // lines take it (before 2026-12-25 "a,b" was written as two columns).
+    for (const char* name : {"a,b", " a", "a "}) {
+        JointLog odd = log;
+        odd.joints[1] = name;
+        const std::string p = (fs::temp_directory_path() / "ssm_joint_log_odd.csv").string();
+        fs::remove(p);
+        EXPECT_THROW(write_joint_log(p, odd), JointLogError) << name;
+        EXPECT_FALSE(fs::exists(p)) << name;
+        const std::string q = (fs::temp_directory_path() / "ssm_joint_log_odd.jsonl").string();
+        write_joint_log(q, odd);
+        EXPECT_EQ(odd.joints, read_joint_log(q).joints) << name;
+        fs::remove(q);
+    }
     EXPECT_EQ("{\"t\":0.0,\"joints\":{\"LShoulderPitch\":0.5,\"LShoulderRoll\":0.1,\"LElbowYaw\":-1.2,\"LElbowRoll\":-1.0,\"LWristYaw\":0.0}}",
               joint_line(log, 0));
 }
@@ -86,6 +100,9 @@ TEST(JointLog, TheColumnsAreNamedJointsAndQuotedAsOneLine) {
               err_of(d + "/c.csv", "t,J\xff\n0,1\n"));
     EXPECT_EQ(d + "/c.jsonl:1: /joints: joint name 'J\\x0aK' is not UTF-8 text without control characters",
               err_of(d + "/c.jsonl", "{\"t\":0,\"joints\":{\"J\\nK\":0.5}}\n"));
+    // Nor empty, in either format (JSON lines took "" before 2026-12-25; CSV never did).
+    EXPECT_EQ(d + "/c.jsonl:1: /joints: \"\": empty joint name", err_of(d + "/c.jsonl", "{\"t\":0,\"joints\":{\"\":0.5}}\n"));
+    EXPECT_EQ(d + "/c.csv:1: column 2: empty or duplicate joint name", err_of(d + "/c.csv", "t,\n0,1\n"));
     // A cell is quoted as one line of UTF-8 text, cut at 60 bytes.
     EXPECT_EQ(d + "/e.csv:2: J: '1\\x01\\xd9' is not a finite number", err_of(d + "/e.csv", "t,J\n0,1\x01\xd9\n"));
     EXPECT_EQ(d + "/e.csv:2: J: '" + std::string(57, '7') + "...' is not a finite number",

@@ -96,6 +96,8 @@ void read_jsonl_log(std::istringstream& in, const std::string& path, JointLog& l
         }
         if (log.t.empty()) {
             for (auto it = j["joints"].begin(); it != j["joints"].end(); ++it) {
+                if (it.key().empty())
+                    throw JointLogError(where + ": /joints: \"\": empty joint name");
                 if (!ssm::json::is_text(it.key()))
                     throw JointLogError(where + ": /joints: joint name '" + ssm::json::show_text(it.key()) +
                                         "' is not UTF-8 text without control characters");
@@ -152,8 +154,12 @@ void write_joint_log(const std::string& path, const JointLog& log) {
     std::ostringstream out;
     if (ends_with(path, ".csv")) {
         out << "t";
-        for (const auto& n : log.joints)
+        for (const auto& n : log.joints) {
+            if (ssm::json::csv_cells(n) != std::vector<std::string>{n})
+                throw JointLogError(path + ": joint name '" + ssm::json::show_text(n) +
+                                    "' cannot be a CSV column (a comma, or white space at an end); write .jsonl");
             out << "," << n;
+        }
         out << "\n";
         char b[64];
         for (size_t k = 0; k < log.t.size(); ++k) {

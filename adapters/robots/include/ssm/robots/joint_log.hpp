@@ -22,7 +22,9 @@ struct JointLog {
 
 // By extension: .csv or .jsonl/.ndjson. Errors: "FILE:LINE: what".
 JointLog read_joint_log(const std::string& path);
-// Writes atomically (temporary file, then rename): nothing half-written.
+// Writes atomically (temporary file, then rename): nothing half-written. A
+// .csv log whose joint name would not read back as itself (a comma, white
+// space at either end) is refused (JointLogError) before anything is written.
 void write_joint_log(const std::string& path, const JointLog& log);
 // One JSON line for sample k (the joint-line protocol of the robot side).
 std::string joint_line(const JointLog& log, size_t k);
