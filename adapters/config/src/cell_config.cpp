@@ -1,6 +1,7 @@
 // Cell configuration loader.
-// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013, REQ-CFG-020, REQ-CFG-021, REQ-CFG-022,
-// REQ-INP-006 SPDX-License-Identifier: Apache-2.0
+// Implements: REQ-CFG-001, REQ-CFG-002, REQ-CFG-003, REQ-CFG-004, REQ-CFG-013, REQ-CFG-020, REQ-CFG-021
+// Implements: REQ-CFG-022, REQ-INP-006
+// SPDX-License-Identifier: Apache-2.0
 #include "ssm/config/cell_config.hpp"
 
 #include <algorithm>
