@@ -107,7 +107,8 @@ TEST(Cli, MatrixOtherFormats) {
 // separators: each format quotes them, and the text table never cuts a name
 // (it cut at 63 bytes, inside a UTF-8 character here, before 2026-12-25).
 TEST(Cli, MatrixFormatsQuoteNamesWhole) {
-    const std::string longname = std::string(62, 'x') + "\xc3\xa9" + "end";  // é at bytes 62-63
+    // é at bytes 61-62: the old 64-byte buffer of " %12s" kept its first byte only.
+    const std::string longname = std::string(61, 'x') + "\xc3\xa9" + "end";
     nlohmann::json cell = {{"format", "ssm-cell/1"},
                            {"human", {{"keypoints", {"a,b", "say \"hi\"", "p|q"}}, {"offsets", nlohmann::json::object()}}},
                            {"robot", {{"keypoints", {{{"name", longname}, {"r_compen", 0.06}}, {{"name", "w,x"}}}}}},
