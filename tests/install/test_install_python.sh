@@ -14,7 +14,7 @@
 # In a sanitizer build the consumers are built with the same sanitizers and
 # the interpreter runs with the ASan runtime (and libstdc++) preloaded.
 # Usage: test_install_python.sh BUILD_DIR SOURCE_DIR
-# Verifies: REQ-CLI-012, REQ-CLI-013, REQ-CHN-013
+# Verifies: REQ-CLI-012, REQ-CLI-013, REQ-CHN-013, REQ-INP-006
 set -euo pipefail
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -84,6 +84,13 @@ int main(int argc, char **argv) {
     if (argc != 3) return 2;
     if (ssm_cell_load(argv[2], &cell, err, sizeof err) == SSM_CELL_OK) { puts("accepted a bad cell"); return 1; }
     printf("refused: %s\n", err);
+    /* A file name that is not text is shown escaped (REQ-INP-006); a message cut to a small
+       buffer ends before a whole character (here before the first byte of an e-acute). */
+    if (ssm_cell_load("cell\xff.json", &cell, err, sizeof err) == SSM_CELL_OK) { puts("accepted a bad name"); return 1; }
+    printf("refused: %s\n", err);
+    char small[15];
+    if (ssm_cell_load("/nonexistent/\xc3\xa9.json", &cell, small, sizeof small) == SSM_CELL_OK) return 1;
+    printf("cut: [%s] %u\n", small, (unsigned)strlen(small));
     if (ssm_cell_load(argv[1], &cell, err, sizeof err) != SSM_CELL_OK) { printf("load: %s\n", err); return 1; }
     const int rc = run(cell);
     ssm_cell_free(cell);
@@ -107,6 +114,9 @@ if cmake -S "$work/c" -B "$work/cb" -DCMAKE_PREFIX_PATH="$p" > "$work/cb.log" 2>
   case "$out" in *"sha256:$want_hash"*) ;; *) bad "cell_consumer's hash differs from ssm's ($want_hash)" ;; esac
   case "$out" in *"bad_cell.json: /name"*) ;; *) bad "cell_consumer's refusal does not name the file and field" ;; esac
   case "$out" in *"4 joint values given"*) ;; *) bad "cell_consumer's wrong joint count is not named" ;; esac
+  case "$out" in *'refused: cell\xff.json: /: (file): the file name is not text'*) ;;
+    *) bad "cell_consumer: a file name that is not text is not refused escaped" ;; esac
+  case "$out" in *"cut: [/nonexistent/] 13"*) ;; *) bad "cell_consumer: a cut message ends inside a character" ;; esac
 else
   tail -30 "$work/cb.log" "$work/cbb.log"; bad "the find_package COMPONENTS cell consumer does not build"
 fi

@@ -396,7 +396,7 @@ TEST(Session, LiftsToTheRobotFrameAndLeavesUntrustworthyKeypointsMissing) {
 
 // Verifies: REQ-PER-005
 // Every file a session names is inside its folder: a relative path without
-// '..', of UTF-8 text without control characters (REQ-INP-002). An absolute path was read
+// '..', of UTF-8 text without control characters (REQ-INP-006). An absolute path was read
 // as it was (fuzz_session's invariant said otherwise; its fuzzing never made
 // one, the regression input in its corpus does).
 TEST(Session, EveryFileItNamesIsInsideTheFolder) {
