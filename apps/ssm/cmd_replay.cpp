@@ -47,7 +47,9 @@ const CommandSpec& replay_spec() {
          {"force", "", "replace an existing non-empty DIR"},
          {"pairs", "H:R,H:R",
           "keypoint pairs to plot (default r_wrist:R,nose:R with R end_effector,\n"
-          "or the cell's last robot keypoint when it has none of that name)"},
+          "or the cell's last robot keypoint when it has none of that name); a pair\n"
+          "whose plot name distance_H_R.svg holds '/', is over 255 bytes or repeats\n"
+          "another pair's is refused before the first frame"},
          {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
         "0 success, 1 failure (the ground-truth check failed), 2 usage error"};
     return spec;

@@ -719,8 +719,9 @@ TEST(Cli, SimulateRendersTheArmUnlessToldNotTo) {
 
 // The industrial scenario from the command line: the UR5 cell's arm simulated
 // and replayed in closed loop like the Nao, the default plot pairs on its last
-// keypoint; the robot-as-person model and a cell without joints are refused.
-// Verifies: REQ-SIM-011
+// keypoint; the robot-as-person model and a cell without joints are refused, and
+// so are plots that cannot be written as one file each.
+// Verifies: REQ-SIM-011, REQ-SIM-004
 TEST(Cli, SimulateAndReplayTheUr5Workbench) {
     const fs::path base = fs::temp_directory_path() / "ssm_cli_sim_ur5";
     fs::remove_all(base);
@@ -744,6 +745,34 @@ TEST(Cli, SimulateAndReplayTheUr5Workbench) {
     const json sm = json::parse(std::ifstream(out + "/summary.json"));
     EXPECT_GT(sm["time_in_mode_s"]["STOP"].get<double>(), 3.0);
     EXPECT_GT(sm["time_in_mode_s"]["NORMAL"].get<double>(), 1.0);
+    // A plot that cannot be written as one file, or twice into the same file, is
+    // refused before the first frame (REQ-SIM-004), not after the whole run.
+    json slash = json::parse(std::ifstream(cell));
+    slash["robot"]["urdf"]["file"] = (kRoot / "tests/data/urdf/ur5.urdf").string();
+    slash["robot"]["urdf"]["keypoints"].back()["name"] = "tool/tcp";
+    std::ofstream(base / "slash.json") << slash.dump();
+    const Result sl = run({"replay", session, "--config", (base / "slash.json").string(), "--out", (base / "sl").string()});
+    EXPECT_EQ(2, sl.rc);
+    EXPECT_NE(std::string::npos,
+              sl.err.find("--pair r_wrist:tool/tcp: its plot's file name 'distance_r_wrist_tool/tcp.svg' cannot hold '/'"))
+        << sl.err;
+    EXPECT_EQ(std::string::npos, sl.err.find(" frames\n")) << sl.err;  // no progress: refused before the first frame
+    EXPECT_FALSE(fs::exists(base / "sl"));
+    const Result twice =
+        run({"replay", session, "--config", cell, "--out", (base / "tw").string(), "--pairs", "nose:tool,r_wrist:elbow,nose:tool"});
+    EXPECT_EQ(2, twice.rc);
+    EXPECT_NE(std::string::npos,
+              twice.err.find("--pairs: nose:tool and nose:tool would both be plotted into 'distance_nose_tool.svg'"))
+        << twice.err;
+    EXPECT_FALSE(fs::exists(base / "tw"));
+    slash["robot"]["urdf"]["keypoints"].back()["name"] = std::string(238, 'x');  // distance_nose_ (14) + 238 + .svg: 256 bytes
+    std::ofstream(base / "long.json") << slash.dump();
+    const Result lg = run({"replay", session, "--config", (base / "long.json").string(), "--out", (base / "lg").string(),
+                           "--pairs", "nose:" + std::string(238, 'x')});
+    EXPECT_EQ(2, lg.rc);
+    EXPECT_NE(std::string::npos, lg.err.find("its plot's file name is 256 bytes, longer than a file name can be (255)"))
+        << lg.err;
+    EXPECT_FALSE(fs::exists(base / "lg"));
     // The Nao's scenario cell does not fit this session's joint log.
     const Result nao = run({"replay", session, "--config", (kRoot / "examples/paper/scenario_a.json").string(), "--out",
                             (base / "nao").string()});

@@ -362,6 +362,23 @@ private:
             throw std::runtime_error("kernel refused the chain");
     }
 
+    // The pair's plot must be writable as one file of the output folder, and not
+    // the plot of an earlier pair (REQ-SIM-004): refused before the first frame.
+    static void check_plot_name(const std::string& h, const std::string& r,
+                                std::map<std::string, std::string>& plot_of) {
+        const std::string name = plot_file_name(h, r), pair = h + ":" + r;
+        if (name.find('/') != std::string::npos)
+            throw RequestError("--pair " + pair + ": its plot's file name '" + name +
+                               "' cannot hold '/'; choose other --pairs");
+        if (name.size() > 255)
+            throw RequestError("--pair " + pair + ": its plot's file name is " + std::to_string(name.size()) +
+                               " bytes, longer than a file name can be (255); choose other --pairs");
+        const auto [it, fresh] = plot_of.emplace(name, pair);
+        if (!fresh)
+            throw RequestError("--pairs: " + it->second + " and " + pair + " would both be plotted into '" + name +
+                               "'");
+    }
+
     // The thresholds of the requested pairs, and S_g in the bodies' keypoint
     // order (COCO-18 human; the robot body's, for the Nao arm end_effector,
     // wrist, elbow) when the cell monitors all of them.
@@ -373,12 +390,14 @@ private:
         if (ssm_separation_matrices(cc_.kernel.get(), sg.data(), sd.data(), sdr.data(), sg.size(), &e) != SSM_OK)
             throw std::runtime_error("kernel refused the matrices");
         res_.s_g_min = *std::min_element(sg.begin(), sg.end());
+        std::map<std::string, std::string> plot_of;  // file name -> the pair plotted into it
         for (const auto& [h, r] : o_.pairs) {
             const int hi = cc_.human_index(h), ri = cc_.robot_index(r);
             if (hi < 0)
                 throw RequestError("--pair " + h + ":" + r + ": '" + h + "' is not a human keypoint of " + cc_.file);
             if (ri < 0)
                 throw RequestError("--pair " + h + ":" + r + ": '" + r + "' is not a robot keypoint of " + cc_.file);
+            check_plot_name(h, r, plot_of);
             pidx_.push_back({hi, ri});
             res_.s_g.push_back(sg[size_t(hi) * nr + size_t(ri)]);
             res_.s_d.push_back(sd[size_t(hi) * nr + size_t(ri)]);
@@ -826,6 +845,10 @@ private:
 };
 }  // namespace
 
+std::string plot_file_name(const std::string& human, const std::string& robot) {
+    return "distance_" + human + "_" + robot + ".svg";
+}
+
 ReplayResult replay(const ReplaySource& src, const config::CellConfig& cc, const ReplayOptions& o) {
     return Replayer(src, cc, o).run();
 }
@@ -928,7 +951,7 @@ json write_distance_plots(const fs::path& tmp, const config::CellConfig& cc, con
         }
         if (truth)
             p.truth = tv;
-        const std::string name = "distance_" + o.pairs[i].first + "_" + o.pairs[i].second + ".svg";
+        const std::string name = plot_file_name(o.pairs[i].first, o.pairs[i].second);
         write_in_dir(tmp / name, distance_svg(p));
         plots.push_back(name);
         using ssm::json::xml_text;  // names are text (REQ-INP-006), but may hold < & "

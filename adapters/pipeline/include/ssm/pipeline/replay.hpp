@@ -66,6 +66,11 @@ ReplaySource simulated_source(const sim::Script& s, const sim::SimParams& p, boo
 // cell whose robot keypoints do not come from joint values.
 std::shared_ptr<const sim::SimRobot> cell_robot(const config::CellConfig& cc);
 
+// The file name of pair (human, robot)'s distance plot: distance_HUMAN_ROBOT.svg
+// (REQ-SIM-004). The replay refuses, before its first frame, a pair whose name
+// holds '/' or is longer than 255 bytes, and two pairs with the same name.
+std::string plot_file_name(const std::string& human, const std::string& robot);
+
 struct ReplayOptions {
     bool closed_loop = true;  // the simulated arm follows the decisions; else the session's joint log
     std::vector<std::pair<std::string, std::string>> pairs = {{"r_wrist", "end_effector"}, {"nose", "end_effector"}};
