@@ -129,6 +129,10 @@ if(SSM_BUILD_ADAPTERS)
   add_test(NAME test_perceive_folder
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_perceive_folder.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_CURRENT_BINARY_DIR}/perceive_folder)
+  # The same with the robot mask from the robot's joint reports (REQ-CHN-015).
+  add_test(NAME test_perceive_folder_mask
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_perceive_folder.py $<TARGET_FILE:ssm>
+            ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json ${CMAKE_CURRENT_BINARY_DIR}/perceive_folder_mask mask)
   add_test(NAME test_outputs
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_outputs.py $<TARGET_FILE:ssm>
             ${PROJECT_SOURCE_DIR}/examples/paper/scenario_a.json)

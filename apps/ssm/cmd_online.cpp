@@ -2,7 +2,7 @@
 // --listen` and `ssm robot`, three processes joined by the safety channel.
 // Every message is made and checked by the kernel (ssm_channel_*); these
 // commands only read clocks, sockets and the simulator.
-// Implements: REQ-CHN-010, REQ-CHN-011, REQ-CHN-014
+// Implements: REQ-CHN-010, REQ-CHN-011, REQ-CHN-014, REQ-CHN-015
 // SPDX-License-Identifier: Apache-2.0
 #include <signal.h>
 #include <time.h>
@@ -258,9 +258,14 @@ const CommandSpec& robot_spec() {
         "on SIGINT or SIGTERM (or after --duration) it commands speed 0 and writes a last\n"
         "line \"robot side stopped\"; the latency summary (capture of the frame a decision\n"
         "was made from to the moment the robot applied it) goes to standard error and --stats.\n"
+        "With --joints-to ADDR it also sends its joint values to ADDR, where `ssm perceive`\n"
+        "listens for them (its listen-joints option) to mask the robot out of the folder\n"
+        "source's depth: a stream of their own, robot to perception; what that socket\n"
+        "refuses is counted, nothing else.\n"
         "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",
         {{"listen", "ADDR", "where the decisions arrive"},
          {"monitor", "ADDR", "where the monitor listens"},
+         {"joints-to", "ADDR", "also send the joint values to ADDR (for ssm perceive's robot mask)"},
          {"period", "MS", "joint message period (default 10)"},
          {"timeout", "MS", "longest wait for a valid decision before STOP (default: the cell's smaller data age)"},
          {"max-delay", "MS", "oldest decision message accepted (default 50)"},
@@ -298,6 +303,11 @@ struct RobotLoop {
     double speed = 0.0;
     uint32_t last_faults = 0;
     long sent = 0;
+    // --joints-to: the same joint values to perception, a stream of its own (REQ-CHN-015).
+    std::optional<Address> pto;
+    std::optional<Socket> psock;
+    ssm_channel_tx ptx{};
+    long psent = 0, pnot_sent = 0;
 
     void on_datagram(const std::vector<uint8_t>& buf, size_t n, int64_t now, bool& fresh) {
         uint32_t f = 0;
@@ -330,6 +340,24 @@ struct RobotLoop {
         }
         last_faults = f;
     }
+    // --joints-to ADDR: an address of its own, and the stream to perception.
+    void joints_to(const Address& to, const Address& listen, const ChannelStream& ps) {
+        const Address* const others[] = {&listen, &monitor};
+        for (const Address* other : others)
+            if (channel::same_address(to, *other))
+                throw UsageError("--joints-to " + to.text + " is also --" + (other == &listen ? "listen" : "monitor") +
+                                 ": it needs an address of its own");
+        pto = to;
+        psock = Socket::sender(to);
+        if (ssm_channel_tx_init(&ptx, &ps.cfg, nullptr) != SSM_OK)
+            throw std::runtime_error("kernel refused a validated channel configuration");
+    }
+    json stats() const {
+        json j = {{"latency", latency_json(latency_ms)}, {"joint_messages", sent}, {"decisions", counts_json(*drx)}};
+        if (psock)
+            j["joint_messages_to_perception"] = {{"sent", psent}, {"not_sent", pnot_sent}};
+        return j;
+    }
     void send_joints(int64_t now, double t) {
         const ssm_joint_input& j = mapper.map(arm.sense(t), now);
         std::vector<uint8_t> msg(SSM_MSG_MAX_BYTES);
@@ -338,6 +366,12 @@ struct RobotLoop {
             throw std::runtime_error("kernel refused the joint message");
         msock.send_to(monitor, msg.data(), len);
         ++sent;
+        if (!psock)
+            return;
+        if (ssm_channel_send_joints(&ptx, &j, monotonic_ns(), msg.data(), msg.size(), &len) != SSM_OK)
+            throw std::runtime_error("kernel refused the joint message");
+        ++psent;
+        pnot_sent += psock->send_to(*pto, msg.data(), len) ? 0 : 1;
     }
 };
 
@@ -364,6 +398,9 @@ int cmd_robot(int argc, char** argv, std::ostream& out, std::ostream& err) {
     RobotLoop r{Socket::bind(listen), Socket::sender(monitor), monitor,
                 robots::SimulatedArm(robots::SimNaoParams{}, robot->motion),
                 pipeline::JointMapper(cc, robot->motion.joints)};
+    if (a.get("joints-to"))
+        r.joints_to(address_option(a, "joints-to"), listen,
+                    stream_config(SSM_MSG_JOINTS, kRobotId, kPerceptionId, cc.chain->n_joints, a, 50, age_ms, 0));
     const int64_t t0 = monotonic_ns();
     if (ssm_channel_rx_init(r.drx.get(), &ds.cfg, t0, nullptr) != SSM_OK ||
         ssm_channel_tx_init(&r.jtx, &js.cfg, nullptr) != SSM_OK)
@@ -392,8 +429,7 @@ int cmd_robot(int argc, char** argv, std::ostream& out, std::ostream& err) {
     r.arm.command(t_end, 0.0);  // leaving: the robot stays stopped
     out << json{{"t", t_end}, {"speed", 0.0}, {"mode", "STOP"}, {"problem", "robot side stopped"}}.dump() << "\n"
         << std::flush;
-    const json stats = {
-        {"latency", latency_json(r.latency_ms)}, {"joint_messages", r.sent}, {"decisions", counts_json(*r.drx)}};
+    const json stats = r.stats();
     err << "ssm robot: " << stats.dump() << "\n";
     if (const auto f = a.get("stats"))
         output::write_file(*f, stats.dump(1) + "\n");
@@ -425,8 +461,12 @@ const CommandSpec& perceive_spec() {
         "              completed after a later one, one whose other file does not come within\n"
         "              --pair-timeout, and one that does not read are not sent: each is named\n"
         "              on standard error, and the monitor's deadline stops the robot if\n"
-        "              frames stop coming. No robot mask: the folder does not record the\n"
-        "              robot's pose.\n"
+        "              frames stop coming. The folder does not record the robot's pose: with\n"
+        "              --listen-joints ADDR (where `ssm robot` sends its joint values, its\n"
+        "              joints-to option) each frame is lifted with the robot masked out of\n"
+        "              its depth at the pose the robot reported nearest to the frame's\n"
+        "              capture time, if that report is at most --mask-age away; else (and\n"
+        "              without --listen-joints) unmasked.\n"
         "A RealSense camera is not a source itself: `ssm capture` in its live mode (builds\n"
         "with librealsense) writes such a folder while it captures, and an OpenPose beside\n"
         "it must write its keypoints (OpenPose is not part of ssm-kernel).\n"
@@ -444,10 +484,15 @@ const CommandSpec& perceive_spec() {
          {"no-robot-mask", "", "sim: do not mask the pictured robot out of the depth"},
          {"pair-timeout", "MS", "folder: longest wait for a frame's other file (default 1000)"},
          {"idle", "S", "folder: end after S seconds without a frame (default 0: never)"},
+         {"listen-joints", "ADDR", "folder: the robot's joint values (from ssm robot's joints-to), for its mask"},
+         {"mask-age", "MS",
+          "folder: farthest the mask's joint report may be from the frame's capture\n"
+          "(default 20: two joint periods)"},
          {"frames", "N", "frames to send (default: the script's length; folder: no limit)"},
          {"log", "FILE",
           "one JSON line per frame handed to the socket: its number (folder: its file\n"
-          "stem), capture time, whether the socket took it (and, folder, its persons)"},
+          "stem), capture time, whether the socket took it (and, folder, its persons\n"
+          "and, with --listen-joints, the joint report its mask was made at, or null)"},
          {"to", "ADDR", "where the monitor listens"},
          {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
         "0 success, 1 failure, 2 usage error"};
@@ -482,6 +527,13 @@ struct FrameSender {
     }
 };
 
+// --log FILE: written atomically at the end (nothing at FILE before).
+std::optional<output::AtomicFile> log_option(const Args& a) {
+    if (const auto path = a.get("log"))
+        return std::optional<output::AtomicFile>(std::in_place, *path);
+    return std::nullopt;
+}
+
 void refuse_options(const Args& a, std::initializer_list<const char*> keys, const char* source) {
     for (const char* k : keys)
         if (a.get(k))
@@ -489,7 +541,7 @@ void refuse_options(const Args& a, std::initializer_list<const char*> keys, cons
 }
 
 int perceive_sim(const Args& a, const config::CellConfig& cc, std::ostream& out, std::ostream& err) {
-    refuse_options(a, {"pair-timeout", "idle"}, "sim");
+    refuse_options(a, {"pair-timeout", "idle", "listen-joints", "mask-age"}, "sim");
     sim::Script script;
     try {
         script = sim::builtin_script(a.get("script").value_or(""));
@@ -506,9 +558,7 @@ int perceive_sim(const Args& a, const config::CellConfig& cc, std::ostream& out,
     const long loops = whole_option(a, "loops", 1, 1, 1000);
     const long frames = whole_option(a, "frames", long(src.frames) * loops, 1, 1L << 30);
     FrameSender fs(a, cc);
-    std::optional<output::AtomicFile> log;
-    if (const auto path = a.get("log"))
-        log.emplace(*path);
+    std::optional<output::AtomicFile> log = log_option(a);
     err << "ssm perceive: script " << script.name << ", " << frames << " frames at " << p.fps << " fps to "
         << fs.to.text << "\n";
     catch_stop();
@@ -532,45 +582,120 @@ int perceive_sim(const Args& a, const config::CellConfig& cc, std::ostream& out,
     return 0;
 }
 
+// --listen-joints (REQ-CHN-015): the robot's joint reports, checked by the
+// kernel's receiver, kept for the folder source's robot mask.
+struct MaskJoints {
+    Address at;
+    Socket sock;
+    std::unique_ptr<ssm_channel_rx> rx = std::make_unique<ssm_channel_rx>();
+    pipeline::JointHistory history = pipeline::JointHistory(256);  // 2.56 s of reports at 10 ms
+    int64_t max_age_ns = 0;
+    long masked = 0, unmasked = 0, not_kept = 0;
+    std::vector<uint8_t> buf;
+
+    // The datagrams waiting (at most 64: a flood does not hold the frames up),
+    // through the check; the accepted ones kept.
+    void drain() {
+        for (int k = 0; k < 64; ++k) {
+            const auto n = sock.receive(buf, 0);
+            if (!n)
+                return;
+            uint32_t fault = SSM_CHAN_OK;
+            if (ssm_channel_receive(rx.get(), buf.data(), *n, monotonic_ns(), &fault) != SSM_OK)
+                throw std::runtime_error("kernel refused its own receiver");
+            if (fault != SSM_CHAN_OK)
+                continue;
+            const ssm_joint_input& j = rx->last.joints;
+            not_kept += history.add(j.capture_ns, std::vector<double>(j.q, j.q + j.n_joints)) ? 0 : 1;
+        }
+    }
+    json counts() const {
+        return {
+            {"masked", masked}, {"unmasked", unmasked}, {"joints", counts_json(*rx)}, {"joints_not_kept", not_kept}};
+    }
+};
+
+std::optional<MaskJoints> mask_joints(const Args& a, const config::CellConfig& cc, const pipeline::Perceiver& per,
+                                      const Address& to) {
+    if (!a.get("listen-joints")) {
+        if (a.get("mask-age"))
+            throw UsageError("--mask-age: needs --listen-joints ADDR");
+        return std::nullopt;
+    }
+    need_chain(cc, "--listen-joints");
+    if (const std::string j = per.joint_not_in_input(); !j.empty())
+        throw UsageError("--listen-joints: the cell's input joints do not give its robot's joint " + j +
+                         ", so the robot's pose cannot be made from its joint reports");
+    const Address at = address_option(a, "listen-joints");
+    if (channel::same_address(at, to))
+        throw UsageError("--listen-joints " + at.text + " is also --to: it needs an address of its own");
+    MaskJoints m{at, Socket::bind(at)};
+    m.max_age_ns = int64_t(whole_option(a, "mask-age", 20, 0, 10000)) * 1000000;
+    const double age_ms = 1e3 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s);
+    const ChannelStream js =
+        stream_config(SSM_MSG_JOINTS, kRobotId, kPerceptionId, cc.chain->n_joints, a, 50, age_ms, 0);
+    if (ssm_channel_rx_init(m.rx.get(), &js.cfg, monotonic_ns(), nullptr) != SSM_OK)
+        throw std::runtime_error("kernel refused a validated channel configuration");
+    return m;
+}
+
+// A --log line of the folder source: the frame, whether the socket took it,
+// its persons and (--listen-joints) the report its mask was made at.
+std::string folder_log_line(const pipeline::LiveFrame& f, bool taken, const pipeline::Perceiver& per,
+                            const std::optional<MaskJoints>& mj,
+                            const std::optional<std::pair<int64_t, std::vector<double>>>& pose) {
+    json line{{"stem", f.stem},
+              {"capture_ns", f.capture_ns},
+              {"sent", taken},
+              {"persons", json::parse(per.last_line())["persons"]}};
+    if (mj)
+        line["mask"] = pose ? json{{"capture_ns", pose->first}, {"q", pose->second}} : json(nullptr);
+    return line.dump();
+}
+
 // The folder source's last line: what was sent and what was passed over.
 void report_folder(const pipeline::LiveCounts& c, const FrameSender& fs, long unreadable, int64_t oldest_ms,
-                   std::ostream& out, std::ostream& err) {
-    const json counts = {{"frames", fs.sent},
-                         {"not_sent", fs.not_sent},
-                         {"unreadable", unreadable},
-                         {"out_of_order", c.out_of_order},
-                         {"unpaired", c.unpaired},
-                         {"ignored", c.ignored},
-                         {"max_age_at_send_ms", oldest_ms}};
+                   const std::optional<MaskJoints>& mj, std::ostream& out, std::ostream& err) {
+    json counts = {{"frames", fs.sent},
+                   {"not_sent", fs.not_sent},
+                   {"unreadable", unreadable},
+                   {"out_of_order", c.out_of_order},
+                   {"unpaired", c.unpaired},
+                   {"ignored", c.ignored},
+                   {"max_age_at_send_ms", oldest_ms}};
+    if (mj)
+        counts["mask"] = mj->counts();
     err << "ssm perceive: " << fs.sent << " frames sent; " << counts.dump() << "\n";
     out << counts.dump() << "\n";
 }
 
-// Implements: REQ-CHN-014
+// Implements: REQ-CHN-014, REQ-CHN-015
 int perceive_folder(const Args& a, const config::CellConfig& cc, const std::string& dir, std::ostream& out,
                     std::ostream& err) {
-    refuse_options(a, {"script", "seed", "fps", "loops", "no-robot-mask"}, "folder:DIR");
+    refuse_options(a, {"script", "seed", "fps", "loops", "no-robot-mask"}, "folder:DIR");  // the mask: --listen-joints
     const perception::Session meta = perception::load_live_session(dir);
     auto found = std::make_shared<std::vector<pipeline::LiveFrame>>();
     const pipeline::ReplaySource src = pipeline::live_source(meta, found);
-    pipeline::Perceiver per(src, cc, false);
+    pipeline::Perceiver per(src, cc, a.get("listen-joints").has_value());
     const long limit = whole_option(a, "frames", 0, 0, 1L << 30);
     const int64_t idle_ns = int64_t(whole_option(a, "idle", 0, 0, 86400)) * 1000000000;
     pipeline::LiveFolder folder(dir, int64_t(whole_option(a, "pair-timeout", 1000, 1, 60000)) * 1000000);
     FrameSender fs(a, cc);
-    std::optional<output::AtomicFile> log;
-    if (const auto path = a.get("log"))
-        log.emplace(*path);
-    err << "ssm perceive: watching " << dir << "/keypoints and " << dir << "/depth, frames to " << fs.to.text << "\n";
+    std::optional<MaskJoints> mj = mask_joints(a, cc, per, fs.to);
+    std::optional<output::AtomicFile> log = log_option(a);
+    err << "ssm perceive: watching " << dir << "/keypoints and " << dir << "/depth, frames to " << fs.to.text
+        << (mj ? ", the robot's joints on " + mj->at.text + " for its mask" : std::string(", no robot mask")) << "\n";
     catch_stop();
     long unreadable = 0;
     int64_t last_frame = monotonic_ns(), oldest_ms = 0;
     std::vector<std::string> notes;
     while (!g_stop && (limit == 0 || fs.sent < limit) && (idle_ns == 0 || monotonic_ns() - last_frame < idle_ns)) {
-        const auto f = folder.next(50, notes);
+        const auto f = folder.next(mj ? 10 : 50, notes);  // a wait shorter than ten joint periods (a Unix queue)
         for (const std::string& n : notes)
             err << "ssm perceive: " << n << "\n";
         notes.clear();
+        if (mj)
+            mj->drain();
         if (!f)
             continue;
         last_frame = monotonic_ns();
@@ -581,8 +706,9 @@ int perceive_folder(const Args& a, const config::CellConfig& cc, const std::stri
             err << "ssm perceive: frame " << f->stem << " not sent: " << e.what() << "\n";
         };
         const ssm_human_input* h = nullptr;
+        const auto pose = mj ? mj->history.nearest(f->capture_ns, mj->max_age_ns) : std::nullopt;
         try {
-            h = &per.lift(0, f->capture_ns);
+            h = &per.lift(0, f->capture_ns, pose ? &pose->second : nullptr);
         } catch (const perception::PoseError& e) {
             skip(e);
         } catch (const perception::CameraError& e) {
@@ -594,17 +720,14 @@ int perceive_folder(const Args& a, const config::CellConfig& cc, const std::stri
             continue;
         const bool taken = fs.send(*h);
         oldest_ms = std::max(oldest_ms, (monotonic_ns() - f->capture_ns) / 1000000);
+        if (mj)
+            ++(pose ? mj->masked : mj->unmasked);
         if (log)
-            log->write(json{{"stem", f->stem},
-                            {"capture_ns", f->capture_ns},
-                            {"sent", taken},
-                            {"persons", json::parse(per.last_line())["persons"]}}
-                           .dump() +
-                       "\n");
+            log->write(folder_log_line(*f, taken, per, mj, pose) + "\n");
     }
     if (log)
         log->commit();
-    report_folder(folder.counts(), fs, unreadable, oldest_ms, out, err);
+    report_folder(folder.counts(), fs, unreadable, oldest_ms, mj, out, err);
     return 0;
 }
 

@@ -18,8 +18,13 @@ Checked: perceive's counts name each injection once and nothing else; every
 other frame was sent once, in order, with the capture time of its depth file;
 its persons equal `ssm lift` of the same files exactly; the monitor accepted
 and stepped every one of them (no channel fault on the frames' stream).
-Usage: test_perceive_folder.py SSM CELL OUT_DIR
-Verifies: REQ-CHN-014
+With MODE "mask" the robot also sends its joint values to perceive
+(`ssm robot --joints-to`, `ssm perceive --listen-joints`): every frame must be
+lifted with the robot masked at a report at most --mask-age (20 ms) from its
+capture, and its persons must equal `ssm lift --robot-mask` of the same files
+with a joint log holding, at each frame's time, the values perceive logged.
+Usage: test_perceive_folder.py SSM CELL OUT_DIR [mask]
+Verifies: REQ-CHN-014, REQ-CHN-015
 """
 import json
 import os
@@ -31,6 +36,7 @@ import time
 import zlib
 
 ssm, cell, out = sys.argv[1:4]
+MASK = sys.argv[4:5] == ["mask"]
 FPS, N = 5, 36
 UNPAIRED, NOT_JSON, NOT_16BIT, LATE = 8, 12, 16, 20  # frame numbers of the injections; LATE comes after LATE + 2
 failures = []
@@ -96,11 +102,27 @@ for k in (0, 1):
 sock = lambda name: "unix:" + os.path.join(out, name)  # noqa: E731
 monitor = subprocess.Popen([ssm, "monitor", cell, "--listen", sock("monitor.sock"), "--decisions-to",
                             sock("robot.sock")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-robot = subprocess.Popen([ssm, "robot", cell, "--listen", sock("robot.sock"), "--monitor", sock("monitor.sock")],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+if MASK:  # usage errors, each named
+    for args, needle in (
+            (["perceive", cell, "--source", "folder:" + live, "--to", sock("u.sock"), "--mask-age", "5"],
+             "--mask-age: needs --listen-joints ADDR"),
+            (["perceive", cell, "--source", "folder:" + live, "--to", sock("u.sock"), "--listen-joints",
+              sock("u.sock")], "--listen-joints " + sock("u.sock") + " is also --to"),
+            (["perceive", cell, "--source", "sim", "--script", "wrist", "--to", sock("u.sock"), "--listen-joints",
+              sock("v.sock")], "--listen-joints: not an option of --source sim"),
+            (["robot", cell, "--listen", sock("u_robot.sock"), "--monitor", sock("u.sock"), "--joints-to",
+              sock("u.sock")], "--joints-to " + sock("u.sock") + " is also --monitor")):
+        u = subprocess.run([ssm] + args, capture_output=True, text=True, timeout=60)
+        if u.returncode != 2 or needle not in u.stderr:
+            failures.append(f"ssm {args[0]} {' '.join(args[3:])}: exit {u.returncode}, {u.stderr.strip()!r}; "
+                            f"expected exit 2 and {needle!r}")
+mask_to = ["--joints-to", sock("perceive_joints.sock")] if MASK else []
+mask_from = ["--listen-joints", sock("perceive_joints.sock")] if MASK else []
+robot = subprocess.Popen([ssm, "robot", cell, "--listen", sock("robot.sock"), "--monitor", sock("monitor.sock")] +
+                         mask_to, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 log = os.path.join(out, "sent.jsonl")
 perceive = subprocess.Popen([ssm, "perceive", cell, "--source", "folder:" + live, "--to", sock("monitor.sock"),
-                             "--pair-timeout", "500", "--idle", "3", "--log", log],
+                             "--pair-timeout", "500", "--idle", "3", "--log", log] + mask_from,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 time.sleep(1.5)  # the three start (under the sanitizers)
 start = time.time()
@@ -160,9 +182,36 @@ lift = subprocess.run([ssm, "lift", sess], capture_output=True, text=True)
 lifted = [json.loads(x) for x in lift.stdout.splitlines()]
 human = set(json.loads(subprocess.run([ssm, "matrix", cell, "--format", "json"], capture_output=True,
                                       text=True).stdout)["human"])  # the cell's keypoints
+masked_lift, mask_changed = {}, 0
+if MASK:
+    # Each frame masked at a report within 20 ms of its capture; the same lift
+    # offline: the session with a joint log of those values at the frames' times.
+    masks = [(s["stem"], s.get("mask")) for s in sent]
+    for name, m in masks:
+        if m is None:
+            failures.append(f"frame {name} was lifted without the robot mask")
+        elif abs(m["capture_ns"] - next(s["capture_ns"] for s in sent if s["stem"] == name)) > 20e6:
+            failures.append(f"frame {name}: its mask's joint report is more than 20 ms from its capture")
+    if counts.get("mask", {}).get("masked") != len(sent) or counts["mask"].get("unmasked") != 0:
+        failures.append(f"perceive's mask counts {counts.get('mask')}, expected {len(sent)} masked")
+    copy = os.path.join(out, "session_masked")
+    shutil.copytree(sess, copy)
+    names = open(os.path.join(sess, "joints.csv")).readline().strip().split(",")
+    with open(os.path.join(copy, "joints.csv"), "w") as f:
+        f.write(",".join(names) + "\n")
+        for name, m in masks:
+            if m is not None:
+                f.write(",".join([repr(frames[int(name)]["t"])] + [repr(v) for v in m["q"]]) + "\n")
+    ml = subprocess.run([ssm, "lift", copy, "--robot-mask"], capture_output=True, text=True)
+    if ml.returncode != 0:
+        failures.append("ssm lift --robot-mask failed: " + ml.stderr)
+    masked_lift = {k: json.loads(x) for k, x in enumerate(ml.stdout.splitlines())}
+    mask_changed = sum(masked_lift.get(int(s["stem"]), {}).get("persons") != lifted[int(s["stem"])]["persons"]
+                       for s in sent)
 same = 0
 for s in sent:
-    ref = lifted[int(s["stem"])]["persons"]
+    n = int(s["stem"])
+    ref = (masked_lift.get(n, {}) if s.get("mask") else lifted[n]).get("persons", [])  # masked: ssm lift --robot-mask
     ours = [{k: v for k, v in p["keypoints"].items()} for p in s["persons"]]
     theirs = [{k: v for k, v in p["keypoints"].items() if k in human} for p in ref]
     same += ours == theirs
@@ -174,7 +223,9 @@ stepped = {x.get("capture_ns") for x in steps if not x["channel"]["human"]}
 missing = [s["stem"] for s in sent if s["capture_ns"] not in stepped]
 if missing:
     failures.append(f"the monitor did not step frames {missing}")
-print(f"folder source: {counts}; persons equal to ssm lift in {same} of {len(sent)}; "
+print(f"folder source{' with the robot mask' if MASK else ''}: {counts}; persons equal to ssm lift"
+      f"{' --robot-mask' if MASK else ''} in {same} of {len(sent)}"
+      f"{f' (the mask changed {mask_changed} of them)' if MASK else ''}; "
       f"{len(sent) - len(missing)} of {len(sent)} stepped by the monitor")
 for f in failures:
     print("FAIL:", f)

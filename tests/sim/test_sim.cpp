@@ -15,6 +15,7 @@
 
 #include "ssm/pipeline/errors.hpp"
 #include "ssm/pipeline/ground_truth.hpp"
+#include "ssm/pipeline/online.hpp"
 #include "ssm/pipeline/replay.hpp"
 #include "ssm/config/cell_config.hpp"
 #include "ssm/robots/robots.hpp"
@@ -1107,4 +1108,69 @@ TEST(GroundTruth, FiftyApproachesUnderTheRealisticErrorModelsKeepEveryPairAboveI
     EXPECT_EQ(0u, c.verdicts.count("FAIL"));
     EXPECT_GT(c.verdicts.count("PASS") ? c.verdicts.at("PASS") : 0u, 25u);
     EXPECT_GT(c.moving_frames, c.frames / 4);
+}
+
+// The folder source's robot mask from the robot's joint reports (REQ-CHN-015):
+// a frame lifted with the pose given in the cell's input joints (as a JOINTS
+// message carries it) is lifted exactly as with the pose the source pictures,
+// and frames the mask changes show that it is applied; the history keeps
+// finite reports in increasing time and gives the nearest within the age.
+// Verifies: REQ-CHN-015
+TEST(Online, RobotMaskFromJointReportsIsThePicturedPosesMask) {
+    const config::CellConfig cc = config::load_cell_config(src("examples/paper/scenario_a.json"));
+    sim::SimParams p = fast();
+    p.fps = 5;
+    p.width = 320;  // where the mask changes frames 51 and 54 (the wrist by the arm)
+    p.height = 240;
+    p.robot = pipeline::cell_robot(cc);
+    const pipeline::ReplaySource s = pipeline::simulated_source(sim::builtin_script("wrist"), p, true);
+    pipeline::Perceiver pictured(s, cc, true), reported(s, cc, true), none(s, cc, false), first(s, cc, true);
+    EXPECT_EQ("", reported.joint_not_in_input());
+    pipeline::JointMapper to_input(cc, p.robot->motion.joints);
+    size_t changed = 0, moved = 0;
+    std::vector<double> q0;  // the arm's pose at frame 0, reported for every frame: not the pictured one
+    for (size_t k = 0; k < s.frames; ++k) {
+        pipeline::ReplayFrameIn in;
+        s.frame(k, in);
+        ASSERT_FALSE(in.pictured_q.empty());
+        const ssm_joint_input& j = to_input.map(in.pictured_q, 0);
+        const std::vector<double> q(j.q, j.q + j.n_joints);
+        pictured.lift(k, 0);
+        reported.lift(k, 0, &q);
+        none.lift(k, 0);
+        if (k == 0)
+            q0 = q;
+        first.lift(k, 0, &q0);
+        EXPECT_EQ(pictured.last_line(), reported.last_line()) << "frame " << k;
+        changed += none.last_line() != pictured.last_line();
+        moved += first.last_line() != pictured.last_line();
+    }
+    EXPECT_GT(changed, 0u) << "no frame where the mask changes the persons: the test shows nothing";
+    EXPECT_GT(moved, 0u) << "the reported pose does not enter the mask";
+    const std::vector<double> short_q(1, 0.0);
+    EXPECT_THROW(reported.lift(0, 0, &short_q), std::logic_error);
+    // A robot with a joint the cell's input does not give: its pose cannot come from the reports.
+    auto extra = std::make_shared<sim::SimRobot>(*p.robot);
+    extra->motion.joints.push_back("LHand");
+    pipeline::ReplaySource s2 = s;
+    s2.robot = extra;
+    const pipeline::Perceiver other(s2, cc, true);
+    EXPECT_EQ("LHand", other.joint_not_in_input());
+
+    pipeline::JointHistory h(3);
+    EXPECT_FALSE(h.nearest(0, 1000).has_value());
+    EXPECT_TRUE(h.add(100, {1.0}));
+    EXPECT_FALSE(h.add(100, {2.0}));                        // not after the last
+    EXPECT_FALSE(h.add(150, {std::nan("")}));               // not finite
+    EXPECT_FALSE(h.add(160, {HUGE_VAL}));
+    EXPECT_TRUE(h.add(200, {2.0}));
+    EXPECT_EQ(100, h.nearest(150, 50)->first);              // as near: the earlier
+    EXPECT_EQ(200, h.nearest(151, 50)->first);
+    EXPECT_EQ(2.0, h.nearest(151, 50)->second.at(0));
+    EXPECT_FALSE(h.nearest(260, 59).has_value());           // farther than the age
+    EXPECT_EQ(200, h.nearest(260, 60)->first);
+    EXPECT_TRUE(h.add(300, {3.0}));
+    EXPECT_TRUE(h.add(400, {4.0}));
+    EXPECT_EQ(3u, h.size());
+    EXPECT_EQ(200, h.nearest(0, 1000)->first);              // 100 left the history
 }

@@ -1,9 +1,11 @@
 // The online pipeline's perception source and joint map (REQ-CHN-010).
-// Implements: REQ-CHN-010
+// Implements: REQ-CHN-010, REQ-CHN-015
 // SPDX-License-Identifier: Apache-2.0
 #include "ssm/pipeline/online.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 #include "ssm/perception/openpose.hpp"
 
@@ -38,6 +40,8 @@ Perceiver::Perceiver(const ReplaySource& src, const config::CellConfig& cc, bool
             throw RequestError(cc.file + ": /human/keypoints: '" + n +
                                "' is not a keypoint of the source's pose model " +
                                perception::pose_model_name(src.session.model));
+    for (const std::string& j : robot_->motion.joints)
+        input_of_.push_back(size_t(std::find(inputs_.begin(), inputs_.end(), j) - inputs_.begin()));
     for (const std::string& n : names_)
         kernel_names_.push_back(std::find(cc.human.begin(), cc.human.end(), n) != cc.human.end() ? n : "");
     if (cc.kernel->reach_speed_m_s > 0.0) {  // REQ-PER-011
@@ -48,9 +52,23 @@ Perceiver::Perceiver(const ReplaySource& src, const config::CellConfig& cc, bool
     }
 }
 
-const ssm_human_input& Perceiver::lift(size_t k, int64_t capture_ns) {
+std::string Perceiver::joint_not_in_input() const {
+    for (size_t j = 0; j < input_of_.size(); ++j)
+        if (input_of_[j] >= inputs_.size())
+            return robot_->motion.joints[j];
+    return "";
+}
+
+const ssm_human_input& Perceiver::lift(size_t k, int64_t capture_ns, const std::vector<double>* robot_input) {
     in_.robot_q.clear();
     src_.frame(k, in_);
+    if (robot_input) {  // REQ-CHN-015: the pose the robot reported, in its motion's joint order
+        if (robot_input->size() != inputs_.size() || !joint_not_in_input().empty())
+            throw std::logic_error("Perceiver::lift: the robot's input joints do not give its pose");
+        in_.pictured_q.clear();
+        for (size_t slot : input_of_)
+            in_.pictured_q.push_back((*robot_input)[slot]);
+    }
     std::vector<perception::RobotCapsule> mask;
     if (mask_ && !in_.pictured_q.empty())
         mask = robot_capsules(*robot_, in_.pictured_q);
@@ -66,6 +84,28 @@ const ssm_human_input& Perceiver::lift(size_t k, int64_t capture_ns) {
     parse_own(line_, cc_, scratch_);
     scratch_.human->capture_ns = capture_ns;
     return *scratch_.human;
+}
+
+bool JointHistory::add(int64_t capture_ns, const std::vector<double>& q) {
+    if (!std::all_of(q.begin(), q.end(), [](double v) { return std::isfinite(v); }) ||
+        (!samples_.empty() && capture_ns <= samples_.back().first))
+        return false;
+    if (samples_.size() == capacity_)
+        samples_.erase(samples_.begin());
+    samples_.emplace_back(capture_ns, q);
+    return true;
+}
+
+std::optional<std::pair<int64_t, std::vector<double>>> JointHistory::nearest(int64_t t_ns, int64_t max_age_ns) const {
+    const std::pair<int64_t, std::vector<double>>* best = nullptr;
+    for (const auto& s : samples_) {
+        const int64_t d = s.first > t_ns ? s.first - t_ns : t_ns - s.first;
+        if (d <= max_age_ns && (!best || d < (best->first > t_ns ? best->first - t_ns : t_ns - best->first)))
+            best = &s;
+    }
+    if (!best)
+        return std::nullopt;
+    return *best;
 }
 
 JointMapper::JointMapper(const config::CellConfig& cc, const std::vector<std::string>& robot_joints)

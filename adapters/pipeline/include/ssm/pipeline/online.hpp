@@ -25,8 +25,14 @@ public:
     // cell monitors a keypoint the source's pose model does not have.
     Perceiver(const ReplaySource& src, const config::CellConfig& cc, bool robot_mask);
     // Frame k read or rendered, lifted and converted; its capture time is
-    // capture_ns (the monotonic clock, not the frame's own time).
-    const ssm_human_input& lift(size_t k, int64_t capture_ns);
+    // capture_ns (the monotonic clock, not the frame's own time). With
+    // robot_input (the cell's input joints, as a JOINTS message gives them)
+    // and robot_mask, the robot is masked at that pose instead of the one the
+    // source pictures (REQ-CHN-015).
+    const ssm_human_input& lift(size_t k, int64_t capture_ns, const std::vector<double>* robot_input = nullptr);
+    // The first joint of the cell's robot that the cell's input joints do not
+    // give (its pose cannot be made from a JOINTS message), or "" when none.
+    std::string joint_not_in_input() const;
     size_t persons() const { return persons_; }
     // The last lifted frame as an `ssm monitor` frame line (its robot part a placeholder).
     const std::string& last_line() const { return line_; }
@@ -37,6 +43,7 @@ private:
     bool mask_;
     std::shared_ptr<const sim::SimRobot> robot_;
     std::vector<std::string> names_, kernel_names_, inputs_;
+    std::vector<size_t> input_of_;  // per joint of robot_'s motion: its slot in inputs_ (inputs_.size(): none)
     std::vector<double> zeros_;
     ReplayFrameIn in_;
     perception::SkeletonHistory skeleton_;
@@ -44,6 +51,25 @@ private:
     Frame scratch_;
     size_t persons_ = 0;
     std::string line_;
+};
+
+// The robot's recent poses as its JOINTS messages gave them (capture time,
+// the cell's input joints), for the folder source's robot mask
+// (REQ-CHN-015). Keeps the last `capacity` samples in increasing capture time.
+class JointHistory {
+public:
+    explicit JointHistory(size_t capacity = 256) : capacity_(capacity) {}
+    // False (not kept) for a value that is not finite or a capture time not
+    // after the last one kept.
+    bool add(int64_t capture_ns, const std::vector<double>& q);
+    // The sample captured nearest to t_ns (the earlier of two as near), if
+    // that is at most max_age_ns away: its capture time and values.
+    std::optional<std::pair<int64_t, std::vector<double>>> nearest(int64_t t_ns, int64_t max_age_ns) const;
+    size_t size() const { return samples_.size(); }
+
+private:
+    size_t capacity_;
+    std::vector<std::pair<int64_t, std::vector<double>>> samples_;
 };
 
 class JointMapper {
