@@ -149,3 +149,31 @@ def tap_decision(bridge):
         bridge.rx.receive(data, time.monotonic_ns())
         return data
     raise AssertionError("no decision within 1 s")
+
+
+def test_the_bridge_sends_its_joint_values_to_perception_on_a_stream_of_its_own(tmp_path):
+    """--joints-to (REQ-CHN-015): every period the sensed values also go to perception, a JOINTS
+    stream robot -> perception that the kernel's receiver for it accepts (and the monitor's refuses
+    as WRONG_DESTINATION); a perception that is not there is counted, and nothing else changes.
+    Verifies: REQ-CHN-015"""
+    cell = ssm_kernel.load_cell(CELL)
+    perception = nb.bind(f"unix:{tmp_path}/perception.sock")
+    _, mon_addr = nb.parse_address(f"unix:{tmp_path}/no_monitor.sock")
+    bridge = nb.ChannelBridge(FakeMotion(), cell, nb.bind(f"unix:{tmp_path}/bridge.sock"), mon_addr, ssm_kernel,
+                              joints_to=nb.parse_address(f"unix:{tmp_path}/perception.sock"))
+    n = cell.joint_input([0.0] * len(nb.JOINTS), 0).n_joints
+    ours = ssm_kernel.ChannelReceiver(ssm_kernel.JOINTS, ssm_kernel.ROBOT_ID, ssm_kernel.PERCEPTION_ID, n,
+                                      max_delay_s=0.05, timeout_s=0.5, now_ns=time.monotonic_ns())
+    monitors = ssm_kernel.ChannelReceiver(ssm_kernel.JOINTS, ssm_kernel.ROBOT_ID, ssm_kernel.MONITOR_ID, n,
+                                          max_delay_s=0.05, timeout_s=0.5, now_ns=time.monotonic_ns())
+    results = []
+    for _ in range(5):
+        bridge.tick()
+        data = perception.recv(ssm_kernel.MSG_MAX_BYTES + 1)
+        results.append((ours.receive(data, time.monotonic_ns()), monitors.receive(data, time.monotonic_ns())))
+    assert results == [(None, "WRONG_DESTINATION")] * 5, results
+    assert bridge.perception_not_sent == 0
+    perception.close()
+    os.unlink(f"{tmp_path}/perception.sock")
+    bridge.tick()
+    assert bridge.perception_not_sent == 1

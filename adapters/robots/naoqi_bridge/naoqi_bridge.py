@@ -24,6 +24,9 @@ to the monitor as a checked JOINTS message:
   ssm monitor cell.json --listen udp:127.0.0.1:7001 --decisions-to udp:127.0.0.1:7002 &
   naoqi_bridge.py --url tcp://NAO_IP:9559 --cell cell.json \
       --listen udp:127.0.0.1:7002 --monitor udp:127.0.0.1:7001
+With --joints-to ADDR the sensed values also go to `ssm perceive --source
+folder:DIR --listen-joints ADDR` (REQ-CHN-015), a JOINTS stream of their own
+(robot to perception), for the folder source's robot mask.
 The channel is loopback only (one host, one clock, ASM-13): the bridge runs on
 the machine of the monitor, NAOqi's own connection reaches the robot.
 
@@ -31,7 +34,7 @@ Run on a machine with the NAOqi Python SDK (qi), not available here:
   ssm monitor cell.json frames.jsonl | naoqi_bridge.py --url tcp://NAO_IP:9559
 The message handling is tested without a robot (tests/robots/test_naoqi_bridge.py;
 on the channel tests/python/test_naoqi_channel.py, against `ssm monitor --listen`).
-Implements: REQ-ROB-006, REQ-CHN-013
+Implements: REQ-ROB-006, REQ-CHN-013, REQ-CHN-015
 SPDX-License-Identifier: Apache-2.0"""
 import argparse
 import ipaddress
@@ -132,7 +135,7 @@ class ChannelBridge:
     MAX_DATAGRAMS = 64  # per period: the loop is bounded
 
     def __init__(self, motion, cell, sock, monitor, kernel, clock_ns=time.monotonic_ns, base_fraction=0.2,
-                 max_delay_s=0.05, timeout_s=None):
+                 max_delay_s=0.05, timeout_s=None, joints_to=None):
         if sorted(cell.input_joint_names) != sorted(JOINTS):
             raise ValueError("%s: the cell's joints %s are not the Nao left arm's %s" % (
                 cell.path, ", ".join(cell.input_joint_names), ", ".join(JOINTS)))
@@ -148,6 +151,14 @@ class ChannelBridge:
         n = cell.joint_input([0.0] * len(JOINTS), 0).n_joints
         self.tx = kernel.ChannelSender(kernel.JOINTS, kernel.ROBOT_ID, kernel.MONITOR_ID, n,
                                        max_delay_s=max_delay_s, timeout_s=timeout_s)
+        # --joints-to (REQ-CHN-015): the same sensed values to `ssm perceive --listen-joints`, for
+        # the folder source's robot mask; a JOINTS stream of its own, robot to perception.
+        self.joints_to, self.ptx, self.perception_not_sent = joints_to, None, 0
+        if joints_to is not None:
+            self.psock = socket.socket(joints_to[0], socket.SOCK_DGRAM)
+            self.psock.setblocking(False)
+            self.ptx = kernel.ChannelSender(kernel.JOINTS, kernel.ROBOT_ID, kernel.PERCEPTION_ID, n,
+                                            max_delay_s=max_delay_s, timeout_s=timeout_s)
 
     def tick(self):
         """One period: receive, decide, drive, report. Returns (decision, channel faults taken)."""
@@ -170,6 +181,11 @@ class ChannelBridge:
             self.sock.sendto(self.tx.send_joints(joints, self.clock_ns()), self.monitor)
         except OSError:
             pass  # the monitor is not there: it finds the loss, and its silence stops the arm here
+        if self.ptx is not None:
+            try:
+                self.psock.sendto(self.ptx.send_joints(joints, self.clock_ns()), self.joints_to[1])
+            except OSError:
+                self.perception_not_sent += 1  # perception then lifts unmasked: nothing else depends on it
 
     def run(self, period_s=0.01, duration_s=0.0, out=sys.stdout, should_stop=lambda: False):
         """Ticks every period until should_stop() (or duration_s > 0 has passed); writes a line per new
@@ -200,6 +216,8 @@ def main():
     ap.add_argument("--cell", help="the cell configuration (on the channel: its joints and hold)")
     ap.add_argument("--listen", help="on the safety channel: receive decisions here (udp:127.x.y.z:PORT or unix:PATH)")
     ap.add_argument("--monitor", help="on the safety channel: the monitor's --listen address, for the joint messages")
+    ap.add_argument("--joints-to", help="on the safety channel: also send the sensed joint values here, for "
+                    "`ssm perceive --listen-joints` (the folder source's robot mask)")
     ap.add_argument("--period-ms", type=int, default=10, help="the loop period on the channel (default 10)")
     ap.add_argument("--max-delay-ms", type=int, default=50, help="a decision sent longer ago is STALE (default 50)")
     ap.add_argument("--timeout-ms", type=int,
@@ -208,11 +226,17 @@ def main():
     channel = [x is not None for x in (a.cell, a.listen, a.monitor)]
     if any(channel) and not all(channel):
         ap.error("--cell, --listen and --monitor go together (the safety channel)")
+    if a.joints_to is not None and not all(channel):
+        ap.error("--joints-to needs the safety channel (--cell, --listen and --monitor)")
     if all(channel):  # the cell and the socket before the robot: a refusal leaves the arm untouched
         import ssm_kernel  # the kernel's C API (PYTHONPATH: the installed package)
         try:
             cell = ssm_kernel.load_cell(a.cell)
             _, monitor_addr = parse_address(a.monitor)
+            joints_to = None if a.joints_to is None else parse_address(a.joints_to)
+            if joints_to is not None and a.joints_to in (a.listen, a.monitor):
+                raise ValueError("--joints-to %s is also --listen or --monitor: it needs an address of its own"
+                                 % a.joints_to)
             sock = bind(a.listen)
         except (ssm_kernel.SsmError, ValueError, OSError) as e:
             sys.exit("naoqi_bridge: %s" % e)
@@ -230,7 +254,8 @@ def main():
             signal.signal(sig, lambda *_: stop.append(1))
         bridge = ChannelBridge(motion, cell, sock, monitor_addr, ssm_kernel, base_fraction=a.fraction,
                                max_delay_s=a.max_delay_ms / 1000.0,
-                               timeout_s=None if a.timeout_ms is None else a.timeout_ms / 1000.0)
+                               timeout_s=None if a.timeout_ms is None else a.timeout_ms / 1000.0,
+                               joints_to=joints_to)
         bridge.run(period_s=a.period_ms / 1000.0, should_stop=lambda: bool(stop))
         return
     bridge = Bridge(motion, base_fraction=a.fraction)
