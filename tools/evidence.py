@@ -607,9 +607,15 @@ def latency_result(path, root):
     """The committed end-to-end latency measurement, of the pipeline's sources it ran."""
     sys.path.insert(0, os.path.join(ROOT, "tools/online"))
     import measure_latency  # noqa: E402
-    return committed_result(path, measure_latency.sources_sha256(root), "measured other sources of the pipeline",
-                            "tools/online/measure_latency.py",
-                            "no latency measurement (tools/online/measure_latency.py)")
+    rec = committed_result(path, measure_latency.sources_sha256(root), "measured other sources of the pipeline",
+                           "tools/online/measure_latency.py",
+                           "no latency measurement (tools/online/measure_latency.py)")
+    if rec["verdict"] not in ("STALE", "NOT RUN") and rec.get("ssm_built_by_tool") is not True:
+        rec["verdict_of_run"] = rec.get("verdict")
+        rec["verdict"] = "STALE"
+        rec["detail"] = ("the run measured a binary the tool did not build from these sources (--ssm, or a record "
+                         "that does not say): rerun tools/online/measure_latency.py without --ssm")
+    return rec
 
 
 def collect_scenario(a, ssm, config, work, index, failed):

@@ -201,8 +201,29 @@ def check_isa():
 
 check_isa()
 check_staleness("latency", evidence.latency_result, measure_latency.sources_sha256(ROOT),
-                {"capture_to_applied": {"samples": 10000}})
+                {"capture_to_applied": {"samples": 10000}, "ssm_built_by_tool": True})
+
+
+# A latency run counts only for a binary the tool built from the sources
+# (REQ-EVD-006): one measured with --ssm, or a record that does not say, is STALE.
+def check_latency_binary():
+    tmp = tempfile.mkdtemp(prefix="ssm_latency_bin_")
+    try:
+        res = os.path.join(tmp, "latency.json")
+        for built, want in ((True, "PASS"), (False, "STALE"), (None, "STALE")):
+            r = {"verdict": "PASS", "files_sha256": measure_latency.sources_sha256(ROOT)}
+            if built is not None:
+                r["ssm_built_by_tool"] = built
+            json.dump(r, open(res, "w"))
+            got = evidence.latency_result(res, ROOT)
+            if got["verdict"] != want or (want == "STALE" and got.get("verdict_of_run") != "PASS"):
+                failures.append(f"latency record built by the tool {built!r}: {got.get('verdict')} (want {want})")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+check_latency_binary()
 for f in failures:
     print("FAIL:", f)
-print(f"{14 + 2 + 2 + 1 - len(failures)} passed, {len(failures)} failed")
+print(f"{14 + 2 + 2 + 1 + 1 - len(failures)} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)

@@ -28,10 +28,14 @@ Checks, each named in the record:
   sensing_latency; default examples/paper/scenario_a_iso15066.json): a longer
   one means the example's S_p assumes a faster chain than this one (FAIL).
 
-The record (default tools/online/latency.json, written atomically) holds the
-source state and the SHA-256 of the pipeline's sources (kernel/, adapters/,
-apps/, scripts/run_online.sh); the evidence bundle shows it STALE when they
-are not this tree's. Exit status: 0 PASS, 1 FAIL or INCOMPLETE, 2 the run did
+Without --ssm the tool first builds build/release's ssm from this tree (as
+scripts/run_paper.sh does) and measures that binary; the sources must not
+change while it runs. The record (default tools/online/latency.json, written
+atomically) holds the source state, the SHA-256 of the pipeline's sources
+(kernel/, adapters/, apps/, scripts/run_online.sh), the measured binary's
+SHA-256 and whether the tool built it; the evidence bundle shows it STALE when
+those sources are not this tree's, or when the tool did not build the binary
+(--ssm: it cannot vouch for what that binary was built from). Exit status: 0 PASS, 1 FAIL or INCOMPLETE, 2 the run did
 not happen (a message names why).
 Implements: REQ-EVD-006"""
 import argparse
@@ -102,6 +106,24 @@ def budget_ms(cell):
     return 1e3 * v
 
 
+def build_release():
+    """build/release's ssm from this tree now, configured as scripts/run_paper.sh configures it."""
+    out = os.path.join(ROOT, "build/release")
+    print("measure_latency: building ssm in build/release from this tree", flush=True)
+    for cmd in (["cmake", "-S", ROOT, "-B", out, "-DCMAKE_BUILD_TYPE=Release", "-DSSM_BUILD_TESTS=OFF",
+                 "-DSSM_BUILD_BENCH=OFF"],
+                ["cmake", "--build", out, f"-j{os.cpu_count() or 1}", "--target", "ssm"]):
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            die(f"measure_latency: {' '.join(cmd)} failed: {(r.stdout + r.stderr).strip()[-600:]}")
+    return os.path.join(out, "apps/ssm/ssm")
+
+
+def file_sha256(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
 def run_pipeline(a, work):
     """scripts/run_online.sh into work, with progress every 20 s from the monitor's decision lines."""
     cmd = [os.path.join(ROOT, "scripts/run_online.sh"), a.ssm, a.cell, a.script, str(a.loops), work]
@@ -150,25 +172,34 @@ def read_run(work):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--ssm", default=os.path.join(ROOT, "build/release/apps/ssm/ssm"),
-                    help="the ssm binary (default: the release build's)")
+    ap.add_argument("--ssm", help="the ssm binary to measure (default: build/release's, built first from this "
+                    "tree; a binary given here makes the record STALE in the evidence bundle)")
     ap.add_argument("--cell", default=os.path.join(ROOT, "examples/paper/scenario_a.json"))
     ap.add_argument("--script", default="wrist")
     ap.add_argument("--loops", type=int, default=17, help="times the script is played (default 17)")
     ap.add_argument("--budget-from", default=os.path.join(ROOT, "examples/paper/scenario_a_iso15066.json"))
     ap.add_argument("--out", default=os.path.join(ROOT, "tools/online/latency.json"))
     a = ap.parse_args()
-    if not os.access(a.ssm, os.X_OK):
-        die(f"measure_latency: --ssm {a.ssm} is not an executable (build it: cmake --build build/release)")
     if a.loops < 1:
         die(f"measure_latency: --loops {a.loops}: at least 1")
     budget = budget_ms(a.budget_from)
     state, digest = source_state.state(), sources_sha256(ROOT)
+    built = a.ssm is None
+    if built:
+        a.ssm = build_release()
+    elif not os.access(a.ssm, os.X_OK):
+        die(f"measure_latency: --ssm {a.ssm} is not an executable")
+    else:
+        print(f"measure_latency: --ssm {a.ssm}: not built by the tool, so the record cannot vouch for its sources",
+              flush=True)
+    binary = file_sha256(a.ssm)
     version = subprocess.run([a.ssm, "--version"], capture_output=True, text=True).stdout.strip().splitlines()
     work = tempfile.mkdtemp(prefix="ssm_latency_")  # kept when the run fails, for its logs
     print(f"measure_latency: {a.script} x {a.loops} at 30 fps through three processes ({a.ssm})", flush=True)
     wall = run_pipeline(a, work)
     robot, perceive, steps, faults, deadline = read_run(work)
+    if sources_sha256(ROOT) != digest or file_sha256(a.ssm) != binary:
+        die(f"measure_latency: the pipeline's sources or the binary changed during the run: no record; see {work}")
     applied = {k: round(v, 3) if isinstance(v, float) else v for k, v in robot["latency"].items()}
     if not steps or not applied.get("samples"):
         die(f"measure_latency: {len(steps)} monitor steps, {applied.get('samples')} decisions applied by the "
@@ -188,7 +219,8 @@ def main():
     verdict = "FAIL" if "FAIL" in vs else ("INCOMPLETE" if "INCOMPLETE" in vs else "PASS")
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown")
     record = {"tool": "tools/online/measure_latency.py", "source": state, "files": SOURCES, "files_sha256": digest,
-              "ssm_version": version[0] if version else "unknown", "host": {"cpu": cpu, "cores": os.cpu_count()},
+              "ssm_version": version[0] if version else "unknown", "ssm_sha256": binary, "ssm_built_by_tool": built,
+              "host": {"cpu": cpu, "cores": os.cpu_count()},
               "cell": os.path.relpath(a.cell, ROOT), "script": a.script, "loops": a.loops,
               "capture_to_applied": applied, "capture_to_step": percentiles(steps),
               "frames_sent": perceive["frames"], "frames_late": perceive["late"],
