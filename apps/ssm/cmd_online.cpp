@@ -623,8 +623,8 @@ std::optional<MaskJoints> mask_joints(const Args& a, const config::CellConfig& c
         return std::nullopt;
     }
     need_chain(cc, "--listen-joints");
-    if (const std::string j = per.joint_not_in_input(); !j.empty())
-        throw UsageError("--listen-joints: the cell's input joints do not give its robot's joint " + j +
+    if (const std::string j = per.joint_not_in_chain(); !j.empty())
+        throw UsageError("--listen-joints: the cell's chain does not have its robot's joint " + j +
                          ", so the robot's pose cannot be made from its joint reports");
     const Address at = address_option(a, "listen-joints");
     if (channel::same_address(at, to))

@@ -1125,7 +1125,7 @@ TEST(Online, RobotMaskFromJointReportsIsThePicturedPosesMask) {
     p.robot = pipeline::cell_robot(cc);
     const pipeline::ReplaySource s = pipeline::simulated_source(sim::builtin_script("wrist"), p, true);
     pipeline::Perceiver pictured(s, cc, true), reported(s, cc, true), none(s, cc, false), first(s, cc, true);
-    EXPECT_EQ("", reported.joint_not_in_input());
+    EXPECT_EQ("", reported.joint_not_in_chain());
     pipeline::JointMapper to_input(cc, p.robot->motion.joints);
     size_t changed = 0, moved = 0;
     std::vector<double> q0;  // the arm's pose at frame 0, reported for every frame: not the pictured one
@@ -1149,13 +1149,33 @@ TEST(Online, RobotMaskFromJointReportsIsThePicturedPosesMask) {
     EXPECT_GT(moved, 0u) << "the reported pose does not enter the mask";
     const std::vector<double> short_q(1, 0.0);
     EXPECT_THROW(reported.lift(0, 0, &short_q), std::logic_error);
-    // A robot with a joint the cell's input does not give: its pose cannot come from the reports.
+    // The Panda cell's chain has a mimic finger joint the robot's input does not
+    // (9 kernel joints, 8 inputs): the reported values are the kernel's, in its order.
+    const config::CellConfig panda = config::load_cell_config(src("examples/urdf/panda_cell.json"));
+    ASSERT_NE(panda.joint_names.size(), panda.urdf->input_joints.size());
+    sim::SimParams pp = p;
+    pp.fps = 1;
+    pp.robot = pipeline::cell_robot(panda);
+    const pipeline::ReplaySource ps = pipeline::simulated_source(sim::builtin_script("workbench"), pp, true);
+    pipeline::Perceiver panda_pictured(ps, panda, true), panda_reported(ps, panda, true);
+    EXPECT_EQ("", panda_reported.joint_not_in_chain());
+    pipeline::JointMapper panda_map(panda, pp.robot->motion.joints);
+    for (size_t k = 0; k < ps.frames; ++k) {
+        pipeline::ReplayFrameIn in;
+        ps.frame(k, in);
+        const ssm_joint_input& j = panda_map.map(in.pictured_q, 0);
+        const std::vector<double> q(j.q, j.q + j.n_joints);
+        panda_pictured.lift(k, 0);
+        panda_reported.lift(k, 0, &q);
+        EXPECT_EQ(panda_pictured.last_line(), panda_reported.last_line()) << "Panda frame " << k;
+    }
+    // A robot with a joint the cell's chain does not have: its pose cannot come from the reports.
     auto extra = std::make_shared<sim::SimRobot>(*p.robot);
     extra->motion.joints.push_back("LHand");
     pipeline::ReplaySource s2 = s;
     s2.robot = extra;
     const pipeline::Perceiver other(s2, cc, true);
-    EXPECT_EQ("LHand", other.joint_not_in_input());
+    EXPECT_EQ("LHand", other.joint_not_in_chain());
 
     pipeline::JointHistory h(3);
     EXPECT_FALSE(h.nearest(0, 1000).has_value());

@@ -35,8 +35,8 @@ atomically) holds the source state, the SHA-256 of the pipeline's sources
 (kernel/, adapters/, apps/, scripts/run_online.sh), the measured binary's
 SHA-256 and whether the tool built it; the evidence bundle shows it STALE when
 those sources are not this tree's, or when the tool did not build the binary
-(--ssm: it cannot vouch for what that binary was built from). Exit status: 0 PASS, 1 FAIL or INCOMPLETE, 2 the run did
-not happen (a message names why).
+(--ssm: it cannot vouch for what that binary was built from). Exit status:
+0 PASS, 1 FAIL or INCOMPLETE, 2 the run did not happen (a message names why).
 Implements: REQ-EVD-006"""
 import argparse
 import hashlib
@@ -119,6 +119,17 @@ def build_release():
     return os.path.join(out, "apps/ssm/ssm")
 
 
+def ssm_to_measure(given):
+    """The binary to measure and whether the tool built it (from this tree, without --ssm)."""
+    if given is None:
+        return build_release(), True
+    if not os.access(given, os.X_OK):
+        die(f"measure_latency: --ssm {given} is not an executable")
+    print(f"measure_latency: --ssm {given}: not built by the tool, so the record cannot vouch for its sources",
+          flush=True)
+    return given, False
+
+
 def file_sha256(path):
     with open(path, "rb") as f:
         return hashlib.sha256(f.read()).hexdigest()
@@ -184,14 +195,7 @@ def main():
         die(f"measure_latency: --loops {a.loops}: at least 1")
     budget = budget_ms(a.budget_from)
     state, digest = source_state.state(), sources_sha256(ROOT)
-    built = a.ssm is None
-    if built:
-        a.ssm = build_release()
-    elif not os.access(a.ssm, os.X_OK):
-        die(f"measure_latency: --ssm {a.ssm} is not an executable")
-    else:
-        print(f"measure_latency: --ssm {a.ssm}: not built by the tool, so the record cannot vouch for its sources",
-              flush=True)
+    a.ssm, built = ssm_to_measure(a.ssm)
     binary = file_sha256(a.ssm)
     version = subprocess.run([a.ssm, "--version"], capture_output=True, text=True).stdout.strip().splitlines()
     work = tempfile.mkdtemp(prefix="ssm_latency_")  # kept when the run fails, for its logs

@@ -41,7 +41,8 @@ Perceiver::Perceiver(const ReplaySource& src, const config::CellConfig& cc, bool
                                "' is not a keypoint of the source's pose model " +
                                perception::pose_model_name(src.session.model));
     for (const std::string& j : robot_->motion.joints)
-        input_of_.push_back(size_t(std::find(inputs_.begin(), inputs_.end(), j) - inputs_.begin()));
+        chain_of_.push_back(
+            size_t(std::find(cc.joint_names.begin(), cc.joint_names.end(), j) - cc.joint_names.begin()));
     for (const std::string& n : names_)
         kernel_names_.push_back(std::find(cc.human.begin(), cc.human.end(), n) != cc.human.end() ? n : "");
     if (cc.kernel->reach_speed_m_s > 0.0) {  // REQ-PER-011
@@ -52,22 +53,22 @@ Perceiver::Perceiver(const ReplaySource& src, const config::CellConfig& cc, bool
     }
 }
 
-std::string Perceiver::joint_not_in_input() const {
-    for (size_t j = 0; j < input_of_.size(); ++j)
-        if (input_of_[j] >= inputs_.size())
+std::string Perceiver::joint_not_in_chain() const {
+    for (size_t j = 0; j < chain_of_.size(); ++j)
+        if (chain_of_[j] >= cc_.joint_names.size())
             return robot_->motion.joints[j];
     return "";
 }
 
-const ssm_human_input& Perceiver::lift(size_t k, int64_t capture_ns, const std::vector<double>* robot_input) {
+const ssm_human_input& Perceiver::lift(size_t k, int64_t capture_ns, const std::vector<double>* robot_q) {
     in_.robot_q.clear();
     src_.frame(k, in_);
-    if (robot_input) {  // REQ-CHN-015: the pose the robot reported, in its motion's joint order
-        if (robot_input->size() != inputs_.size() || !joint_not_in_input().empty())
-            throw std::logic_error("Perceiver::lift: the robot's input joints do not give its pose");
+    if (robot_q) {  // REQ-CHN-015: the pose the robot reported, in its motion's joint order
+        if (robot_q->size() != cc_.joint_names.size() || !joint_not_in_chain().empty())
+            throw std::logic_error("Perceiver::lift: the chain's joint values do not give the robot's pose");
         in_.pictured_q.clear();
-        for (size_t slot : input_of_)
-            in_.pictured_q.push_back((*robot_input)[slot]);
+        for (size_t slot : chain_of_)
+            in_.pictured_q.push_back((*robot_q)[slot]);
     }
     std::vector<perception::RobotCapsule> mask;
     if (mask_ && !in_.pictured_q.empty())

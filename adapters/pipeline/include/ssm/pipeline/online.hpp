@@ -26,13 +26,14 @@ public:
     Perceiver(const ReplaySource& src, const config::CellConfig& cc, bool robot_mask);
     // Frame k read or rendered, lifted and converted; its capture time is
     // capture_ns (the monotonic clock, not the frame's own time). With
-    // robot_input (the cell's input joints, as a JOINTS message gives them)
-    // and robot_mask, the robot is masked at that pose instead of the one the
-    // source pictures (REQ-CHN-015).
-    const ssm_human_input& lift(size_t k, int64_t capture_ns, const std::vector<double>* robot_input = nullptr);
-    // The first joint of the cell's robot that the cell's input joints do not
-    // give (its pose cannot be made from a JOINTS message), or "" when none.
-    std::string joint_not_in_input() const;
+    // robot_q (the kernel's joints of the cell's chain, in its order, as a
+    // JOINTS message carries them, mimic joints included) and robot_mask, the
+    // robot is masked at that pose instead of the one the source pictures
+    // (REQ-CHN-015).
+    const ssm_human_input& lift(size_t k, int64_t capture_ns, const std::vector<double>* robot_q = nullptr);
+    // The first joint of the cell's robot that the cell's chain does not have
+    // (its pose cannot be made from a JOINTS message), or "" when none.
+    std::string joint_not_in_chain() const;
     size_t persons() const { return persons_; }
     // The last lifted frame as an `ssm monitor` frame line (its robot part a placeholder).
     const std::string& last_line() const { return line_; }
@@ -43,7 +44,7 @@ private:
     bool mask_;
     std::shared_ptr<const sim::SimRobot> robot_;
     std::vector<std::string> names_, kernel_names_, inputs_;
-    std::vector<size_t> input_of_;  // per joint of robot_'s motion: its slot in inputs_ (inputs_.size(): none)
+    std::vector<size_t> chain_of_;  // per joint of robot_'s motion: its slot in cc_.joint_names (size(): none)
     std::vector<double> zeros_;
     ReplayFrameIn in_;
     perception::SkeletonHistory skeleton_;
