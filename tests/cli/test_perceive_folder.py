@@ -118,8 +118,9 @@ if MASK:  # usage errors, each named
                             f"expected exit 2 and {needle!r}")
 mask_to = ["--joints-to", sock("perceive_joints.sock")] if MASK else []
 mask_from = ["--listen-joints", sock("perceive_joints.sock")] if MASK else []
-robot = subprocess.Popen([ssm, "robot", cell, "--listen", sock("robot.sock"), "--monitor", sock("monitor.sock")] +
-                         mask_to, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+robot_stats = os.path.join(out, "robot_stats.json")
+robot = subprocess.Popen([ssm, "robot", cell, "--listen", sock("robot.sock"), "--monitor", sock("monitor.sock"),
+                          "--stats", robot_stats] + mask_to, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 log = os.path.join(out, "sent.jsonl")
 perceive = subprocess.Popen([ssm, "perceive", cell, "--source", "folder:" + live, "--to", sock("monitor.sock"),
                              "--pair-timeout", "500", "--idle", "3", "--log", log] + mask_from,
@@ -194,6 +195,14 @@ if MASK:
             failures.append(f"frame {name}: its mask's joint report is more than 20 ms from its capture")
     if counts.get("mask", {}).get("masked") != len(sent) or counts["mask"].get("unmasked") != 0:
         failures.append(f"perceive's mask counts {counts.get('mask')}, expected {len(sent)} masked")
+    # The robot sent perception a report with each one to the monitor, and counted what the socket
+    # refused: perception cannot have accepted more than the socket took.
+    rs = json.load(open(robot_stats)) if os.path.exists(robot_stats) else {}
+    to_p = rs.get("joint_messages_to_perception", {})
+    accepted = counts.get("mask", {}).get("joints", {}).get("accepted", 0)
+    if to_p.get("sent") != rs.get("joint_messages") or not 0 < accepted <= to_p["sent"] - to_p["not_sent"]:
+        failures.append(f"robot's reports to perception {to_p} (to the monitor {rs.get('joint_messages')}), "
+                        f"perception accepted {accepted}")
     copy = os.path.join(out, "session_masked")
     shutil.copytree(sess, copy)
     names = open(os.path.join(sess, "joints.csv")).readline().strip().split(",")

@@ -177,3 +177,16 @@ def test_the_bridge_sends_its_joint_values_to_perception_on_a_stream_of_its_own(
     os.unlink(f"{tmp_path}/perception.sock")
     bridge.tick()
     assert bridge.perception_not_sent == 1
+
+
+def test_the_bridge_refuses_a_perception_address_that_is_another_of_its_own(tmp_path):
+    """--joints-to must be an address of its own, and needs the safety channel (REQ-CHN-015): both are
+    refused before NAOqi is reached. Verifies: REQ-CHN-015"""
+    bridge = str(SRC / "adapters/robots/naoqi_bridge/naoqi_bridge.py")
+    listen, monitor = f"unix:{tmp_path}/bridge.sock", f"unix:{tmp_path}/monitor.sock"
+    same = subprocess.run([sys.executable, bridge, "--url", "tcp://127.0.0.1:9559", "--cell", str(CELL), "--listen",
+                           listen, "--monitor", monitor, "--joints-to", monitor], capture_output=True, text=True)
+    assert same.returncode == 1 and f"--joints-to {monitor} is also --listen or --monitor" in same.stderr, same.stderr
+    alone = subprocess.run([sys.executable, bridge, "--url", "tcp://127.0.0.1:9559", "--joints-to", monitor],
+                           capture_output=True, text=True)
+    assert alone.returncode == 2 and "--joints-to needs the safety channel" in alone.stderr, alone.stderr
