@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <iostream>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
@@ -76,6 +78,19 @@ void need_chain(const config::CellConfig& cc, const std::string& cmd) {
         throw UsageError(cmd + ": the cell " + cc.file +
                          " gives robot keypoints, not joint values: the online pipeline needs robot.chain or "
                          "robot.urdf (the robot sends its joint values)");
+}
+
+// The cell's smaller maximum data age (ms): the streams' age limit.
+double data_age_ms(const config::CellConfig& cc) {
+    return 1e3 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s);
+}
+
+// --option ADDR must differ from each of the others (named), or a usage error.
+void own_address(const std::string& option, const Address& at,
+                 std::initializer_list<std::pair<const char*, const Address*>> others) {
+    for (const auto& [name, other] : others)
+        if (channel::same_address(at, *other))
+            throw UsageError("--" + option + " " + at.text + " is also --" + name + ": it needs an address of its own");
 }
 
 void sleep_until(int64_t t_ns) {
@@ -174,7 +189,7 @@ struct Listener {
 Listener make_listener(const Args& a, const config::CellConfig& cc) {
     need_chain(cc, "--listen");
     const Address listen = address_option(a, "listen"), to = address_option(a, "decisions-to");
-    const double age_ms = 1e3 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s);
+    const double age_ms = data_age_ms(cc);
     const ChannelStream hs =
         stream_config(SSM_MSG_HUMAN, kPerceptionId, kMonitorId, cc.kernel->n_human, a, 50, age_ms, 0);
     const ChannelStream js = stream_config(SSM_MSG_JOINTS, kRobotId, kMonitorId, cc.chain->n_joints, a, 50, age_ms, 0);
@@ -182,10 +197,7 @@ Listener make_listener(const Args& a, const config::CellConfig& cc) {
     Listener l{cc, to, Socket::bind(listen), Socket::sender(to)};
     if (a.get("listen-joints")) {
         const Address joints = address_option(a, "listen-joints");
-        for (const Address* other : {&listen, &to})
-            if (channel::same_address(joints, *other))
-                throw UsageError("--listen-joints " + joints.text + " is also --" +
-                                 (other == &listen ? "listen" : "decisions-to") + ": it needs an address of its own");
+        own_address("listen-joints", joints, {{"listen", &listen}, {"decisions-to", &to}});
         l.jsock = Socket::bind(joints);
     }
     const int64_t t0 = monotonic_ns();
@@ -342,11 +354,7 @@ struct RobotLoop {
     }
     // --joints-to ADDR: an address of its own, and the stream to perception.
     void joints_to(const Address& to, const Address& listen, const ChannelStream& ps) {
-        const Address* const others[] = {&listen, &monitor};
-        for (const Address* other : others)
-            if (channel::same_address(to, *other))
-                throw UsageError("--joints-to " + to.text + " is also --" + (other == &listen ? "listen" : "monitor") +
-                                 ": it needs an address of its own");
+        own_address("joints-to", to, {{"listen", &listen}, {"monitor", &monitor}});
         pto = to;
         psock = Socket::sender(to);
         if (ssm_channel_tx_init(&ptx, &ps.cfg, nullptr) != SSM_OK)
@@ -389,7 +397,7 @@ int cmd_robot(int argc, char** argv, std::ostream& out, std::ostream& err) {
     const config::CellConfig cc = load_locked(a.positional[0], a, err);
     need_chain(cc, "ssm robot");
     const auto robot = pipeline::cell_robot(cc);
-    const double age_ms = 1e3 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s);
+    const double age_ms = data_age_ms(cc);
     const ChannelStream ds = stream_config(SSM_MSG_DECISION, kMonitorId, kRobotId, 0, a, 50, age_ms, cc.kernel->hold_s);
     const ChannelStream js = stream_config(SSM_MSG_JOINTS, kRobotId, kMonitorId, cc.chain->n_joints, a, 50, age_ms, 0);
     const long period_ms = whole_option(a, "period", 10, 1, 1000);
@@ -622,16 +630,15 @@ std::optional<MaskJoints> mask_joints(const Args& a, const config::CellConfig& c
             throw UsageError("--mask-age: needs --listen-joints ADDR");
         return std::nullopt;
     }
-    need_chain(cc, "--listen-joints");
+    // The Perceiver has refused a cell without joint values (cell_robot), so cc.chain is set.
     if (const std::string j = per.joint_not_in_chain(); !j.empty())
         throw UsageError("--listen-joints: the cell's chain does not have its robot's joint " + j +
                          ", so the robot's pose cannot be made from its joint reports");
     const Address at = address_option(a, "listen-joints");
-    if (channel::same_address(at, to))
-        throw UsageError("--listen-joints " + at.text + " is also --to: it needs an address of its own");
+    own_address("listen-joints", at, {{"to", &to}});
     MaskJoints m{at, Socket::bind(at)};
     m.max_age_ns = int64_t(whole_option(a, "mask-age", 20, 0, 10000)) * 1000000;
-    const double age_ms = 1e3 * std::min(cc.kernel->max_human_age_s, cc.kernel->max_robot_age_s);
+    const double age_ms = data_age_ms(cc);
     const ChannelStream js =
         stream_config(SSM_MSG_JOINTS, kRobotId, kPerceptionId, cc.chain->n_joints, a, 50, age_ms, 0);
     if (ssm_channel_rx_init(m.rx.get(), &js.cfg, monotonic_ns(), nullptr) != SSM_OK)

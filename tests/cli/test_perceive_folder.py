@@ -111,8 +111,20 @@ if MASK:  # usage errors, each named
             (["perceive", cell, "--source", "sim", "--script", "wrist", "--to", sock("u.sock"), "--listen-joints",
               sock("v.sock")], "--listen-joints: not an option of --source sim"),
             (["robot", cell, "--listen", sock("u_robot.sock"), "--monitor", sock("u.sock"), "--joints-to",
-              sock("u.sock")], "--joints-to " + sock("u.sock") + " is also --monitor")):
-        u = subprocess.run([ssm] + args, capture_output=True, text=True, timeout=60)
+              sock("u.sock")], "--joints-to " + sock("u.sock") + " is also --monitor"),
+            # the same socket spelt otherwise is the same address
+            (["robot", cell, "--listen", sock("u_robot2.sock"), "--monitor", sock("u.sock"), "--joints-to",
+              sock("./u_robot2.sock")], "--joints-to " + sock("./u_robot2.sock") + " is also --listen"),
+            (["monitor", cell, "--listen", sock("u_mon.sock"), "--decisions-to", sock("u.sock"), "--listen-joints",
+              sock("u_mon.sock")], "--listen-joints " + sock("u_mon.sock") + " is also --listen"),
+            (["monitor", cell, "--listen", sock("u_mon2.sock"), "--decisions-to", sock("u.sock"), "--listen-joints",
+              sock("./u.sock")], "--listen-joints " + sock("./u.sock") + " is also --decisions-to")):
+        try:
+            u = subprocess.run([ssm] + args, capture_output=True, text=True, timeout=20)
+        except subprocess.TimeoutExpired:  # not refused: it ran
+            failures.append(f"ssm {args[0]} {' '.join(args[3:])}: still running after 20 s; expected exit 2 and "
+                            f"{needle!r}")
+            continue
         if u.returncode != 2 or needle not in u.stderr:
             failures.append(f"ssm {args[0]} {' '.join(args[3:])}: exit {u.returncode}, {u.stderr.strip()!r}; "
                             f"expected exit 2 and {needle!r}")

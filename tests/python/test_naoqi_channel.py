@@ -187,6 +187,12 @@ def test_the_bridge_refuses_a_perception_address_that_is_another_of_its_own(tmp_
     same = subprocess.run([sys.executable, bridge, "--url", "tcp://127.0.0.1:9559", "--cell", str(CELL), "--listen",
                            listen, "--monitor", monitor, "--joints-to", monitor], capture_output=True, text=True)
     assert same.returncode == 1 and f"--joints-to {monitor} is also --listen or --monitor" in same.stderr, same.stderr
+    # The same sockets spelt otherwise: compared as the sockets they name, not as text.
+    for args, spelt in ((["--listen", listen, "--monitor", monitor], f"unix:{tmp_path}/./bridge.sock"),
+                        (["--listen", listen, "--monitor", "udp:127.0.0.1:5000"], "udp:127.0.0.1:05000")):
+        again = subprocess.run([sys.executable, bridge, "--url", "tcp://127.0.0.1:9559", "--cell", str(CELL), *args,
+                                "--joints-to", spelt], capture_output=True, text=True)
+        assert again.returncode == 1 and f"--joints-to {spelt} is also" in again.stderr, again.stderr
     alone = subprocess.run([sys.executable, bridge, "--url", "tcp://127.0.0.1:9559", "--joints-to", monitor],
                            capture_output=True, text=True)
     assert alone.returncode == 2 and "--joints-to needs the safety channel" in alone.stderr, alone.stderr

@@ -111,6 +111,18 @@ def parse_address(text):
     raise ValueError("%r: expected udp:127.x.y.z:PORT (loopback only) or unix:PATH" % text)
 
 
+def same_address(a, b):
+    """Whether two address texts name one socket, as `ssm` compares them: the same IPv4 address
+    and port (udp:127.0.0.1:5000 and udp:127.0.0.1:05000 are one), or Unix paths the file system
+    resolves to one file (unix:./a and unix:a)."""
+    (fa, xa), (fb, xb) = parse_address(a), parse_address(b)
+    if fa != fb:
+        return False
+    if fa == socket.AF_INET:
+        return ipaddress.IPv4Address(xa[0]) == ipaddress.IPv4Address(xb[0]) and xa[1] == xb[1]
+    return os.path.realpath(xa) == os.path.realpath(xb)
+
+
 def bind(text):
     """A datagram socket bound at the address; a Unix path is replaced only when it is a socket."""
     family, addr = parse_address(text)
@@ -234,7 +246,7 @@ def main():
             cell = ssm_kernel.load_cell(a.cell)
             _, monitor_addr = parse_address(a.monitor)
             joints_to = None if a.joints_to is None else parse_address(a.joints_to)
-            if joints_to is not None and a.joints_to in (a.listen, a.monitor):
+            if joints_to is not None and any(same_address(a.joints_to, x) for x in (a.listen, a.monitor)):
                 raise ValueError("--joints-to %s is also --listen or --monitor: it needs an address of its own"
                                  % a.joints_to)
             sock = bind(a.listen)
