@@ -34,6 +34,13 @@ using channel::monotonic_ns;
 using channel::Socket;
 using nlohmann::json;
 
+void need_chain(const config::CellConfig& cc, const std::string& option) {
+    if (!cc.chain)
+        throw UsageError((option.empty() ? "" : option + ": ") + "the cell " + cc.file +
+                         " gives robot keypoints, not joint values: the online pipeline needs robot.chain or "
+                         "robot.urdf (the robot sends its joint values)");
+}
+
 namespace {
 
 volatile sig_atomic_t g_stop = 0;
@@ -70,14 +77,6 @@ json counts_json(const ssm_channel_rx& rx) {
     for (uint32_t f = 0; f < SSM_CHAN_FAULT_COUNT; ++f)
         out[f == 0 ? "accepted" : ssm_chan_fault_name(f)] = rx.count[f];
     return out;
-}
-
-// A joint-valued cell (the robot's keypoints by the kernel's FK), or a usage error.
-void need_chain(const config::CellConfig& cc, const std::string& cmd) {
-    if (!cc.chain)
-        throw UsageError(cmd + ": the cell " + cc.file +
-                         " gives robot keypoints, not joint values: the online pipeline needs robot.chain or "
-                         "robot.urdf (the robot sends its joint values)");
 }
 
 // The cell's smaller maximum data age (ms): the streams' age limit.
@@ -395,7 +394,7 @@ int cmd_robot(int argc, char** argv, std::ostream& out, std::ostream& err) {
     if (a.positional.size() != 1)
         throw UsageError("expected CONFIG (see --help)");
     const config::CellConfig cc = load_locked(a.positional[0], a, err);
-    need_chain(cc, "ssm robot");
+    need_chain(cc);
     const auto robot = pipeline::cell_robot(cc);
     const double age_ms = data_age_ms(cc);
     const ChannelStream ds = stream_config(SSM_MSG_DECISION, kMonitorId, kRobotId, 0, a, 50, age_ms, cc.kernel->hold_s);
@@ -559,8 +558,7 @@ int perceive_sim(const Args& a, const config::CellConfig& cc, std::ostream& out,
     sim::SimParams p;
     p.seed = uint64_t(whole_option(a, "seed", 1, 0, 1L << 40));
     p.fps = double(whole_option(a, "fps", 30, 1, 120));
-    if (cc.chain)
-        p.robot = pipeline::cell_robot(cc);
+    p.robot = pipeline::cell_robot(cc);
     const pipeline::ReplaySource src = pipeline::simulated_source(script, p, true);
     pipeline::Perceiver per(src, cc, !a.get("no-robot-mask"));
     const long loops = whole_option(a, "loops", 1, 1, 1000);
@@ -630,7 +628,7 @@ std::optional<MaskJoints> mask_joints(const Args& a, const config::CellConfig& c
             throw UsageError("--mask-age: needs --listen-joints ADDR");
         return std::nullopt;
     }
-    // The Perceiver has refused a cell without joint values (cell_robot), so cc.chain is set.
+    // cmd_perceive has refused a cell without joint values, so cc.chain is set.
     if (const std::string j = per.joint_not_in_chain(); !j.empty())
         throw UsageError("--listen-joints: the cell's chain does not have its robot's joint " + j +
                          ", so the robot's pose cannot be made from its joint reports");
@@ -753,6 +751,7 @@ int cmd_perceive(int argc, char** argv, std::ostream& out, std::ostream& err) {
     if (source != "sim" && (source.rfind("folder:", 0) != 0 || source.size() == 7))
         throw UsageError("--source: '" + source + "': expected sim or folder:DIR");
     const config::CellConfig cc = load_locked(a.positional[0], a, err);
+    need_chain(cc);  // its frames carry the robot's joint values (the monitor needs them)
     if (source == "sim")
         return perceive_sim(a, cc, out, err);
     return perceive_folder(a, cc, source.substr(7), out, err);

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -18,11 +19,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli.hpp"
+#include "online.hpp"
 
 namespace ssm::cli {
 using nlohmann::json;
@@ -42,7 +45,11 @@ const CommandSpec& run_spec() {
         "SIGTERM: perceive stops first, then the monitor (its last decision is STOP), then the\n"
         "robot, which commands speed 0. The logs (monitor.jsonl, robot.jsonl,\n"
         "robot_stats.json and each process's standard error) stay in --out, or in the\n"
-        "folder named at the start. Prints the robot's latency summary at the end.",
+        "folder named at the start. Prints the robot's latency summary at the end.\n"
+        "A cell without joint values (robot.chain or robot.urdf) is refused before anything\n"
+        "starts. If one of the three fails (refuses an argument, or ends while the script\n"
+        "plays), the others are stopped in the same order and the run fails, naming it with\n"
+        "its exit code and the last line of its standard error.",
         {{"source", "KIND", "sim (the only source)"},
          {"script", "NAME", "wrist, head, workbench or random:SEED"},
          {"seed", "S", "noise seed (default 1)"},
@@ -50,7 +57,7 @@ const CommandSpec& run_spec() {
          {"loops", "N", "play the script N times (default 1)"},
          {"out", "DIR", "where the logs go (a new folder; default: a fresh one under /tmp)"},
          {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
-        "0 success, 1 failure, 2 usage error"};
+        "0 success (all three ended well), 1 failure, 2 usage error (also one of the three's)"};
     return spec;
 }
 
@@ -95,12 +102,46 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, int ou
     return pid;
 }
 
-int wait_exit(pid_t pid) {
-    int st = 0;
-    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+int exit_code(int st) { return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st); }
+
+// One of the three: its exit code once it has ended (-1 while it runs).
+struct Child {
+    const char* name;
+    pid_t pid;
+    std::string err_file;
+    int rc = -1;
+
+    bool ended() {
+        int st = 0;
+        if (rc < 0 && waitpid(pid, &st, WNOHANG) == pid)
+            rc = exit_code(st);
+        return rc >= 0;
     }
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
+    int wait() {
+        int st = 0;
+        while (rc < 0) {
+            const pid_t w = waitpid(pid, &st, 0);
+            if (w == pid)
+                rc = exit_code(st);
+            else if (errno != EINTR)
+                throw std::runtime_error(std::string("cannot wait for ssm ") + name + ": " + std::strerror(errno));
+        }
+        return rc;
+    }
+    void stop() {
+        if (rc < 0)
+            kill(pid, SIGINT);
+    }
+    // The last line it wrote to its standard error (its error message, when it refused).
+    std::string last_error() const {
+        std::ifstream in(err_file);
+        std::string line, last;
+        while (std::getline(in, line))
+            if (!line.empty())
+                last = line;
+        return last;
+    }
+};
 
 // A field of a decision line as text ("?" when absent or not a string / number).
 std::string text_of(const json& j, const char* k) {
@@ -175,6 +216,26 @@ struct StatusLine {
     }
 };
 
+// The last lines of `ssm run`: how it ended, and each process that failed
+// with its exit code and last error line. 0 when all three ended well, 2
+// when one refused its arguments (a usage error), 1 otherwise.
+int report_end(const Child& p, const Child& m, const Child& r, const Child* early, const std::string& dir,
+               std::ostream& err) {
+    int code = early ? 1 : 0;
+    for (const Child* c : {&p, &m, &r})
+        if (c->rc != 0) {
+            err << "ssm run: ssm " << c->name << " ended with exit " << c->rc << "; the last line of " << c->name
+                << ".err: " << c->last_error() << "\n";
+            code = c->rc == 2 ? 2 : std::max(code, 1);
+        }
+    const std::string how = g_run_stop ? "stopped by signal"
+                            : early    ? std::string("ssm ") + early->name + " ended while the script played"
+                            : p.rc     ? std::string("ssm perceive failed")
+                                       : std::string("script done");
+    err << "ssm run: " << how << "; the robot stopped (exit " << r.rc << "); logs in " << dir << "\n";
+    return code;
+}
+
 int run_three(const Args& a, const std::string& cell, const std::string& dir, std::ostream& out, std::ostream& err) {
     // The joint messages have a socket of their own at the monitor, so that
     // they never fill the queue the frames arrive on.
@@ -187,11 +248,14 @@ int run_three(const Args& a, const std::string& cell, const std::string& dir, st
               perceive_out = open((dir + "/perceive.json").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     err << "ssm run: logs in " << dir << "\n";
     on_stop_signals(on_run_stop);  // g_run_stop: the three are then stopped in order
-    const pid_t m = spawn(exe, {"monitor", cell, "--listen", mon, "--listen-joints", joints, "--decisions-to", rob},
-                          pipe_fd[1], dir + "/monitor.err");
-    const pid_t r =
-        spawn(exe, {"robot", cell, "--listen", rob, "--monitor", joints, "--stats", dir + "/robot_stats.json"},
-              robot_out, dir + "/robot.err");
+    Child m{"monitor",
+            spawn(exe, {"monitor", cell, "--listen", mon, "--listen-joints", joints, "--decisions-to", rob}, pipe_fd[1],
+                  dir + "/monitor.err"),
+            dir + "/monitor.err"};
+    Child r{"robot",
+            spawn(exe, {"robot", cell, "--listen", rob, "--monitor", joints, "--stats", dir + "/robot_stats.json"},
+                  robot_out, dir + "/robot.err"),
+            dir + "/robot.err"};
     close(pipe_fd[1]);
     StatusLine status{pipe_fd[0]};
     status.log.open(dir + "/monitor.jsonl");
@@ -205,24 +269,24 @@ int run_three(const Args& a, const std::string& cell, const std::string& dir, st
             pargs.push_back(std::string("--") + k);
             pargs.push_back(*a.get(k));
         }
-    const pid_t p = spawn(exe, pargs, perceive_out, dir + "/perceive.err");
-    int pst = 0;
+    Child p{"perceive", spawn(exe, pargs, perceive_out, dir + "/perceive.err"), dir + "/perceive.err"};
+    const Child* early = nullptr;  // the monitor or the robot, ended while perception ran
     try {
-        while (!g_run_stop && waitpid(p, &pst, WNOHANG) == 0)
+        while (!g_run_stop && !p.ended() && !early) {
             status.pump(err, 100);
+            early = m.ended() ? &m : r.ended() ? &r : nullptr;
+        }
     } catch (...) {
         g_run_stop = 1;  // stop the three in order below whatever went wrong here
     }
     // Stop in order: perception, then the monitor (a last STOP), then the robot (speed 0).
-    if (g_run_stop) {
-        kill(p, SIGINT);
-        wait_exit(p);
-    }
-    kill(m, SIGINT);
-    while (waitpid(m, nullptr, WNOHANG) == 0)
+    p.stop();
+    p.wait();
+    m.stop();
+    while (!m.ended())
         status.pump(err, 50);
-    kill(r, SIGINT);
-    const int rc = wait_exit(r);
+    r.stop();
+    r.wait();
     close(robot_out);
     close(perceive_out);
     err << "\n";
@@ -230,9 +294,7 @@ int run_three(const Args& a, const std::string& cell, const std::string& dir, st
     std::stringstream ss;
     ss << stats.rdbuf();
     out << (ss.str().empty() ? std::string("{}\n") : ss.str());
-    err << "ssm run: " << (g_run_stop ? "stopped by signal" : "script done") << "; the robot stopped (exit " << rc
-        << "); logs in " << dir << "\n";
-    return rc == 0 ? 0 : 1;
+    return report_end(p, m, r, early, dir, err);
 }
 
 }  // namespace
@@ -251,7 +313,7 @@ int cmd_run(int argc, char** argv, std::ostream& out, std::ostream& err) {
     if (!a.get("script"))
         throw UsageError("--script NAME is required (wrist, head, workbench, random:SEED)");
     const std::string cell = a.positional[0];
-    (void)load_locked(cell, a, err);  // refuse a bad cell before anything starts
+    need_chain(load_locked(cell, a, err));  // refuse a bad cell before anything starts
     std::string dir = a.get("out").value_or("");
     if (dir.empty()) {
         char tmpl[] = "/tmp/ssm_run_XXXXXX";

@@ -21,6 +21,11 @@ struct ChannelStream {
 ChannelStream stream_config(uint32_t kind, uint32_t src, uint32_t dst, uint32_t items, const Args& a,
                             double max_delay_ms, double timeout_ms, double hold_s);
 
+// A joint-valued cell (the robot's keypoints by the kernel's FK), or a usage
+// error (its option named first, when there is one): every online process
+// needs the robot's joint values.
+void need_chain(const config::CellConfig& cc, const std::string& option = "");
+
 // `ssm monitor CONFIG --listen ADDR --decisions-to ADDR`.
 int monitor_listen(const Args& a, const config::CellConfig& cc, std::ostream& out, std::ostream& err);
 

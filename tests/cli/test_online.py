@@ -26,7 +26,10 @@ the same cell. Checked:
 - `ssm run` starts the three itself: a whole script ends with every frame
   accounted for as above and the robot stopped; SIGINT in the middle stops all three within
   a few seconds, the robot's last line "robot side stopped" at speed 0; SIGKILL
-  of `ssm run` itself ends the three the same way (parent-death signal).
+  of `ssm run` itself ends the three the same way (parent-death signal);
+- a process of `ssm run` that fails fails the run, named with its exit and last line: perceive
+  refusing an argument (exit 2), the monitor killed mid-script (exit 1, the robot stopped); a cell
+  without joint values is refused before anything starts.
 Usage: test_online.py SSM CELL OUT_DIR [FPS]
 Verifies: REQ-CHN-010, REQ-CHN-011, REQ-CHN-012
 """
@@ -226,6 +229,42 @@ if len(kids) != 3 or left or end.get("speed") != 0.0 or end.get("problem") != "r
         os.kill(k, 9)
 print(f"ssm run killed with SIGKILL: {len(kids) - len(left)} of its {len(kids)} processes ended within "
       f"{time.monotonic() - t0:.1f} s; the robot's last line: {end.get('problem')}, speed {end.get('speed')}")
+
+# A process of `ssm run` that fails is named, with its exit and last line, and fails the run:
+# a refused argument (perceive's --seed) before the script, and the monitor killed while it plays
+# (the other two are stopped, the robot at speed 0). A cell without joint values is refused first.
+run4 = os.path.join(out, "run_bad_seed")
+r = subprocess.run([ssm, "run", cell, "--source", "sim", "--script", "wrist", "--seed", "x", "--out", run4],
+                   capture_output=True, text=True, timeout=60)
+if r.returncode != 2 or "ssm perceive ended with exit 2" not in r.stderr or "--seed: 'x'" not in r.stderr or \
+        "ssm perceive failed" not in r.stderr or robot_end(run4).get("speed") != 0.0:
+    failures.append(f"ssm run with perceive refusing --seed x: exit {r.returncode}: {r.stderr[-400:]}")
+keypoint_cell = os.path.join(out, "keypoint_cell.json")
+with open(keypoint_cell, "w") as f:
+    json.dump({"format": "ssm-cell/1", "human": {"keypoints": "COCO18"},
+               "robot": {"keypoints": [{"name": "end_effector", "r_s": 0.0, "r_compen": 0.06}]},
+               "separation": {"s_p": 0.05, "s_p_red": 0.20}}, f)
+run5 = os.path.join(out, "run_keypoint_cell")
+r = subprocess.run([ssm, "run", keypoint_cell, "--source", "sim", "--script", "wrist", "--out", run5],
+                   capture_output=True, text=True, timeout=60)
+if r.returncode != 2 or "gives robot keypoints, not joint values" not in r.stderr or os.path.exists(run5):
+    failures.append(f"ssm run with a keypoint cell: exit {r.returncode}, folder made {os.path.exists(run5)}: "
+                    f"{r.stderr[-300:]}")
+run6 = os.path.join(out, "run_monitor_killed")
+p = subprocess.Popen([ssm, "run", cell, "--source", "sim", "--script", "wrist", "--fps", fps, "--loops", "5",
+                      "--out", run6], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+time.sleep(4.0)
+os.kill(children_of(p.pid)["monitor"], 9)
+try:
+    _, run_err = p.communicate(timeout=20)
+except subprocess.TimeoutExpired:
+    p.kill()
+    run_err = "(still running 20 s after its monitor was killed)"
+end = robot_end(run6)
+if p.returncode != 1 or "ssm monitor ended with exit 137" not in run_err or \
+        "ssm monitor ended while the script played" not in run_err or end.get("speed") != 0.0:
+    failures.append(f"ssm run with its monitor killed: exit {p.returncode}, robot {end}: {run_err[-400:]}")
+print("ssm run: a refused --seed, a keypoint cell and a killed monitor each fail the run, named")
 for f in failures:
     print("FAIL:", f)
 sys.exit(1 if failures else 0)

@@ -103,7 +103,21 @@ sock = lambda name: "unix:" + os.path.join(out, name)  # noqa: E731
 monitor = subprocess.Popen([ssm, "monitor", cell, "--listen", sock("monitor.sock"), "--decisions-to",
                             sock("robot.sock")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 if MASK:  # usage errors, each named
+    keypoint_cell = os.path.join(out, "keypoint_cell.json")  # robot keypoints, no joint values
+    with open(keypoint_cell, "w") as f:
+        json.dump({"format": "ssm-cell/1", "human": {"keypoints": "COCO18"},
+                   "robot": {"keypoints": [{"name": "end_effector", "r_s": 0.0, "r_compen": 0.06}]},
+                   "separation": {"s_p": 0.05, "s_p_red": 0.20},
+                   "resume": {"hysteresis": 0.0, "hold": 0.0, "restart": "manual"},
+                   "data": {"max_human_age": 0.2, "max_robot_age": 0.2}}, f)
+    no_joints = "the cell " + keypoint_cell + " gives robot keypoints, not joint values"
     for args, needle in (
+            (["perceive", keypoint_cell, "--source", "folder:" + live, "--to", sock("u.sock")], no_joints),
+            (["perceive", keypoint_cell, "--source", "sim", "--script", "wrist", "--to", sock("u.sock")], no_joints),
+            (["robot", keypoint_cell, "--listen", sock("u_robot.sock"), "--monitor", sock("u.sock")],
+             "\nssm robot: " + no_joints),  # named once, not "ssm robot: ssm robot: "
+            (["monitor", keypoint_cell, "--listen", sock("u_mon.sock"), "--decisions-to", sock("u.sock")],
+             "--listen: " + no_joints),
             (["perceive", cell, "--source", "folder:" + live, "--to", sock("u.sock"), "--mask-age", "5"],
              "--mask-age: needs --listen-joints ADDR"),
             (["perceive", cell, "--source", "folder:" + live, "--to", sock("u.sock"), "--listen-joints",
@@ -112,13 +126,9 @@ if MASK:  # usage errors, each named
               sock("v.sock")], "--listen-joints: not an option of --source sim"),
             (["robot", cell, "--listen", sock("u_robot.sock"), "--monitor", sock("u.sock"), "--joints-to",
               sock("u.sock")], "--joints-to " + sock("u.sock") + " is also --monitor"),
-            # the same socket spelt otherwise is the same address
+            # the same socket spelt otherwise is the same address (the monitor's: test_online_stall)
             (["robot", cell, "--listen", sock("u_robot2.sock"), "--monitor", sock("u.sock"), "--joints-to",
-              sock("./u_robot2.sock")], "--joints-to " + sock("./u_robot2.sock") + " is also --listen"),
-            (["monitor", cell, "--listen", sock("u_mon.sock"), "--decisions-to", sock("u.sock"), "--listen-joints",
-              sock("u_mon.sock")], "--listen-joints " + sock("u_mon.sock") + " is also --listen"),
-            (["monitor", cell, "--listen", sock("u_mon2.sock"), "--decisions-to", sock("u.sock"), "--listen-joints",
-              sock("./u.sock")], "--listen-joints " + sock("./u.sock") + " is also --decisions-to")):
+              sock("./u_robot2.sock")], "--joints-to " + sock("./u_robot2.sock") + " is also --listen")):
         try:
             u = subprocess.run([ssm] + args, capture_output=True, text=True, timeout=20)
         except subprocess.TimeoutExpired:  # not refused: it ran
