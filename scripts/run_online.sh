@@ -8,6 +8,7 @@
 # monitor.jsonl (every decision line), robot.jsonl (applied speed changes),
 # robot_stats.json (latency p50/p99/max: capture to applied), perceive.json,
 # and each process's standard error. Ctrl-C stops all three, the robot last.
+# Exits 1, naming it, when one of the three did not end with 0.
 set -euo pipefail
 ssm=$1 cell=$2 script=$3 loops=$4 out=$5
 mkdir -p "$out"
@@ -17,11 +18,25 @@ mon="udp:127.0.0.1:$base" rob="udp:127.0.0.1:$(( base + 1 ))" joints="udp:127.0.
 mpid=$!
 "$ssm" robot "$cell" --listen "$rob" --monitor "$joints" --stats "$out/robot_stats.json" >"$out/robot.jsonl" 2>"$out/robot.err" &
 rpid=$!
-stop() { kill -INT "$mpid" 2>/dev/null || true; sleep 0.3; kill -INT "$rpid" 2>/dev/null || true; wait || true; }
+stop() { kill -INT "$mpid" 2>/dev/null || true; sleep 0.3; kill -INT "$rpid" 2>/dev/null || true; }
 trap stop INT TERM
 sleep 0.5
-"$ssm" perceive "$cell" --source sim --script "$script" --loops "$loops" --to "$mon" >"$out/perceive.json" 2>"$out/perceive.err" || true
+prc=0
+"$ssm" perceive "$cell" --source sim --script "$script" --loops "$loops" --to "$mon" >"$out/perceive.json" 2>"$out/perceive.err" || prc=$?
 sleep 0.3
 stop
+mrc=0 rrc=0
+wait "$mpid" || mrc=$?
+wait "$rpid" || rrc=$?
 trap - INT TERM
-cat "$out/perceive.json" "$out/robot_stats.json"
+cat "$out/perceive.json" "$out/robot_stats.json" 2>/dev/null || true
+# Each process must have ended well (Ctrl-C included): one that did not fails the run, named.
+failed=0
+for p in "perceive $prc" "monitor $mrc" "robot $rrc"; do
+  set -- $p
+  if [ "$2" != 0 ]; then
+    echo "run_online.sh: ssm $1 ended with exit $2; the last line of $out/$1.err: $(tail -n 1 "$out/$1.err")" >&2
+    failed=1
+  fi
+done
+exit "$failed"

@@ -29,9 +29,10 @@ the same cell. Checked:
   of `ssm run` itself ends the three the same way (parent-death signal);
 - a process of `ssm run` that fails fails the run, named with its exit and last line: perceive
   refusing an argument (exit 2), the monitor killed mid-script (exit 1, the robot stopped); a cell
-  without joint values is refused before anything starts.
+  without joint values is refused before anything starts; scripts/run_online.sh exits 1 naming
+  perceive when it refuses an argument.
 Usage: test_online.py SSM CELL OUT_DIR [FPS]
-Verifies: REQ-CHN-010, REQ-CHN-011, REQ-CHN-012
+Verifies: REQ-CHN-010, REQ-CHN-011, REQ-CHN-012, REQ-EVD-006
 """
 import json
 import os
@@ -264,7 +265,15 @@ end = robot_end(run6)
 if p.returncode != 1 or "ssm monitor ended with exit 137" not in run_err or \
         "ssm monitor ended while the script played" not in run_err or end.get("speed") != 0.0:
     failures.append(f"ssm run with its monitor killed: exit {p.returncode}, robot {end}: {run_err[-400:]}")
-print("ssm run: a refused --seed, a keypoint cell and a killed monitor each fail the run, named")
+# scripts/run_online.sh (the measurements' pipeline, REQ-EVD-006) fails the same way: perceive
+# refusing --loops x is named and the script exits 1 (so measure_latency writes no record).
+script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "run_online.sh")
+r = subprocess.run([script, ssm, cell, "wrist", "x", os.path.join(out, "run_online_bad_loops")], capture_output=True,
+                   text=True, timeout=60)
+if r.returncode != 1 or "ssm perceive ended with exit 2" not in r.stderr or "--loops: 'x'" not in r.stderr:
+    failures.append(f"run_online.sh with perceive refusing --loops x: exit {r.returncode}: {r.stderr[-400:]}")
+print("ssm run: a refused --seed, a keypoint cell and a killed monitor each fail the run, named; "
+      "run_online.sh names a refused --loops")
 for f in failures:
     print("FAIL:", f)
 sys.exit(1 if failures else 0)
