@@ -130,6 +130,7 @@ const char* kUsage =
     "  monitor CONFIG [FRAMES]                           the kernel on a stream of JSON frames\n"
     "          (or CONFIG --listen ADDR --decisions-to ADDR: the online monitor on the safety channel)\n"
     "  perceive CONFIG --source sim --script NAME --to ADDR  online: the simulated camera, lifted frames\n"
+    "          (or --source folder:DIR: a session folder written live by a camera and OpenPose)\n"
     "  robot CONFIG --listen ADDR --monitor ADDR         online: the simulated robot under the decisions\n"
     "  run CONFIG --source sim --script NAME             online: the three processes, with a live status line\n"
     "  iso CONFIG                                        ISO/TS 15066 term audit of S_p\n"
