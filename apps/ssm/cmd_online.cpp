@@ -281,7 +281,9 @@ const CommandSpec& robot_spec() {
          {"timeout", "MS", "longest wait for a valid decision before STOP (default: the cell's smaller data age)"},
          {"max-delay", "MS", "oldest decision message accepted (default 50)"},
          {"duration", "S", "stop after S seconds (default: run until SIGINT/SIGTERM)"},
-         {"stats", "FILE", "write the latency samples' summary (JSON)"},
+         {"stats", "FILE",
+          "write the latency samples' summary, the joint messages sent and those the\n"
+          "socket refused (not_sent), and the decision receiver's counts (JSON)"},
          {"expect-hash", "HASH", "refuse to run unless the configuration's sha256 is HASH"}},
         "0 success, 1 failure, 2 usage error"};
     return spec;
@@ -313,7 +315,7 @@ struct RobotLoop {
     int64_t last_capture = -1;
     double speed = 0.0;
     uint32_t last_faults = 0;
-    long sent = 0;
+    long sent = 0, not_sent = 0;  // joint messages to the monitor; not_sent: refused by the socket
     // --joints-to: the same joint values to perception, a stream of its own (REQ-CHN-015).
     std::optional<Address> pto;
     std::optional<Socket> psock;
@@ -360,7 +362,9 @@ struct RobotLoop {
             throw std::runtime_error("kernel refused a validated channel configuration");
     }
     json stats() const {
-        json j = {{"latency", latency_json(latency_ms)}, {"joint_messages", sent}, {"decisions", counts_json(*drx)}};
+        json j = {{"latency", latency_json(latency_ms)},
+                  {"joint_messages", {{"sent", sent}, {"not_sent", not_sent}}},
+                  {"decisions", counts_json(*drx)}};
         if (psock)
             j["joint_messages_to_perception"] = {{"sent", psent}, {"not_sent", pnot_sent}};
         return j;
@@ -371,7 +375,7 @@ struct RobotLoop {
         size_t len = 0;
         if (ssm_channel_send_joints(&jtx, &j, monotonic_ns(), msg.data(), msg.size(), &len) != SSM_OK)
             throw std::runtime_error("kernel refused the joint message");
-        msock.send_to(monitor, msg.data(), len);
+        not_sent += msock.send_to(monitor, msg.data(), len) ? 0 : 1;
         ++sent;
         if (!psock)
             return;

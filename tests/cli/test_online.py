@@ -265,6 +265,11 @@ end = robot_end(run6)
 if p.returncode != 1 or "ssm monitor ended with exit 137" not in run_err or \
         "ssm monitor ended while the script played" not in run_err or end.get("speed") != 0.0:
     failures.append(f"ssm run with its monitor killed: exit {p.returncode}, robot {end}: {run_err[-400:]}")
+# The robot's joint messages after the monitor died were refused by the socket, and counted so.
+stats6 = os.path.join(run6, "robot_stats.json")
+jm = json.load(open(stats6)).get("joint_messages", {}) if os.path.exists(stats6) else {}
+if not 0 < jm.get("not_sent", 0) < jm.get("sent", 0):
+    failures.append(f"ssm run with its monitor killed: the robot's joint messages {jm}, expected some not sent")
 # scripts/run_online.sh (the measurements' pipeline, REQ-EVD-006) fails the same way: perceive
 # refusing --loops x is named and the script exits 1 (so measure_latency writes no record).
 script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "run_online.sh")
