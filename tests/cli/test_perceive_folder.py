@@ -222,7 +222,8 @@ if MASK:
     rs = json.load(open(robot_stats)) if os.path.exists(robot_stats) else {}
     to_p = rs.get("joint_messages_to_perception", {})
     accepted = counts.get("mask", {}).get("joints", {}).get("accepted", 0)
-    if to_p.get("sent") != rs.get("joint_messages", {}).get("sent") or not 0 < accepted <= to_p["sent"] - to_p["not_sent"]:
+    to_monitor = rs.get("joint_messages", {}).get("sent")
+    if to_p.get("sent") != to_monitor or not 0 < accepted <= to_p["sent"] - to_p["not_sent"]:
         failures.append(f"robot's reports to perception {to_p} (to the monitor {rs.get('joint_messages')}), "
                         f"perception accepted {accepted}")
     copy = os.path.join(out, "session_masked")
