@@ -133,6 +133,9 @@ def test_the_bridge_closes_the_loop_through_the_monitor_and_stops_on_every_fault
     bridge.run(duration_s=0.1, out=log)
     end = [json.loads(x) for x in log.getvalue().splitlines()]
     assert end[0]["mode"] == "STOP" and end[-1]["problem"] == "robot side stopped", end
+    # Its joint messages since the monitor died were refused by the socket, and counted so.
+    jm = end[-1]["joint_messages"]
+    assert 0 < jm["not_sent"] < jm["sent"] == bridge.sent, jm
     print(f"naoqi channel: {len(ticks)} ticks, modes {sorted(modes)}, {len(stepped)} monitor steps, "
           f"stopped {first_stop['t'] - kill_at:.3f} s after the monitor was killed")
 
@@ -177,6 +180,8 @@ def test_the_bridge_sends_its_joint_values_to_perception_on_a_stream_of_its_own(
     os.unlink(f"{tmp_path}/perception.sock")
     bridge.tick()
     assert bridge.perception_not_sent == 1
+    # No monitor at all: every joint message to it was refused, and counted.
+    assert (bridge.sent, bridge.not_sent, bridge.perception_sent) == (6, 6, 6)
 
 
 def test_the_bridge_refuses_a_perception_address_that_is_another_of_its_own(tmp_path):

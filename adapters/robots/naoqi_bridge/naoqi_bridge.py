@@ -165,7 +165,8 @@ class ChannelBridge:
                                        max_delay_s=max_delay_s, timeout_s=timeout_s)
         # --joints-to (REQ-CHN-015): the same sensed values to `ssm perceive --listen-joints`, for
         # the folder source's robot mask; a JOINTS stream of its own, robot to perception.
-        self.joints_to, self.ptx, self.perception_not_sent = joints_to, None, 0
+        self.sent, self.not_sent = 0, 0  # joint messages to the monitor; not_sent: the socket refused them
+        self.joints_to, self.ptx, self.perception_sent, self.perception_not_sent = joints_to, None, 0, 0
         if joints_to is not None:
             self.psock = socket.socket(joints_to[0], socket.SOCK_DGRAM)
             self.psock.setblocking(False)
@@ -189,11 +190,13 @@ class ChannelBridge:
         sensed = dict(zip(JOINTS, self.arm.motion.getAngles(JOINTS, True)))
         now = self.clock_ns()
         joints = self.cell.joint_input([sensed[n] for n in self.cell.input_joint_names], now)
+        self.sent += 1
         try:
             self.sock.sendto(self.tx.send_joints(joints, self.clock_ns()), self.monitor)
         except OSError:
-            pass  # the monitor is not there: it finds the loss, and its silence stops the arm here
+            self.not_sent += 1  # the monitor is not there: it finds the loss, and its silence stops the arm here
         if self.ptx is not None:
+            self.perception_sent += 1
             try:
                 self.psock.sendto(self.ptx.send_joints(joints, self.clock_ns()), self.joints_to[1])
             except OSError:
@@ -201,7 +204,8 @@ class ChannelBridge:
 
     def run(self, period_s=0.01, duration_s=0.0, out=sys.stdout, should_stop=lambda: False):
         """Ticks every period until should_stop() (or duration_s > 0 has passed); writes a line per new
-        mode or set of faults, and at the end holds the arm: {"problem": "robot side stopped"}."""
+        mode or set of faults, and at the end holds the arm: {"problem": "robot side stopped"}, with the
+        joint messages sent and those the socket refused (as `ssm robot --stats` counts them)."""
         start = time.monotonic()
         seen = None
         nxt = start
@@ -217,7 +221,11 @@ class ChannelBridge:
                 time.sleep(max(0.0, nxt - time.monotonic()))
         finally:
             self.arm.apply(0.0)  # also when a NAOqi call failed: one more try to hold the arm
-        out.write(json.dumps({"t_ns": self.clock_ns(), "problem": "robot side stopped", "speed": 0.0}) + "\n")
+        end = {"t_ns": self.clock_ns(), "problem": "robot side stopped", "speed": 0.0,
+               "joint_messages": {"sent": self.sent, "not_sent": self.not_sent}}
+        if self.ptx is not None:
+            end["joint_messages_to_perception"] = {"sent": self.perception_sent, "not_sent": self.perception_not_sent}
+        out.write(json.dumps(end) + "\n")
         out.flush()
 
 
