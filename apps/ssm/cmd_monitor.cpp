@@ -59,14 +59,15 @@ const CommandSpec& monitor_spec() {
         "with \"capture_ns\", \"now_ns\", \"channel\" (the faults found, per stream) and\n"
         "\"joints\" (the robot's joint values the step used).\n"
         "When no step came within --timeout it steps anyway (TIMEOUT), whatever joint\n"
-        "messages arrived meanwhile. On SIGINT or SIGTERM it sends a last STOP and ends.\n"
+        "messages arrived meanwhile. On SIGINT or SIGTERM it sends a last STOP and ends; its\n"
+        "last line on standard error counts the steps, each stream's checks, and the decision\n"
+        "messages sent and those the socket refused (not_sent).\n"
         "With --listen-joints ADDR2 the joint messages arrive on ADDR2 instead, in a queue of\n"
         "their own: on a Unix socket Linux queues 10 datagrams, 0.1 s of joint messages, so a\n"
         "stalled monitor's queue is then never filled by them and a frame still finds room\n"
         "(the robot sends to ADDR2). When both have datagrams waiting, the joint messages are\n"
-        "taken first, so that a frame is stepped with the newest joint values.\n"
-        "Needs a cell with robot.chain or robot.urdf.\n"
-        "Addresses: udp:127.0.0.1:PORT (loopback only) or unix:PATH.",
+        "taken first, so that a frame is stepped with the newest joint values. Needs a cell\n"
+        "with robot.chain or robot.urdf. Addresses: udp:127.0.0.1:PORT (loopback only), unix:PATH.",
         {{"deadline", "MS",
           "longest wait for a line before a STOP (default: the cell's smaller maximum\n"
           "data age; 0: none)"},

@@ -141,6 +141,7 @@ struct Listener {
     std::unique_ptr<ssm_channel_rx> hrx = std::make_unique<ssm_channel_rx>(), jrx = std::make_unique<ssm_channel_rx>();
     ssm_channel_tx dtx{};
     std::vector<uint8_t> msg = std::vector<uint8_t>(SSM_MSG_MAX_BYTES);
+    long sent = 0, not_sent = 0;  // decision messages; not_sent: refused by the socket
 
     // A datagram through its stream's check; true when it calls for a step
     // (every frame, and a joint message that failed a check).
@@ -163,8 +164,10 @@ struct Listener {
     }
     void send(const ssm_decision& d, int64_t capture) {
         size_t len = 0;
-        if (ssm_channel_send_decision(&dtx, &d, capture, monotonic_ns(), msg.data(), msg.size(), &len) == SSM_OK)
-            dsock.send_to(to, msg.data(), len);
+        if (ssm_channel_send_decision(&dtx, &d, capture, monotonic_ns(), msg.data(), msg.size(), &len) != SSM_OK)
+            throw std::runtime_error("kernel refused the decision message");
+        ++sent;
+        not_sent += dsock.send_to(to, msg.data(), len) ? 0 : 1;
     }
     // One kernel step at now, its decision sent and written as a line.
     void step(int64_t now, std::ostream& out) {
@@ -248,7 +251,8 @@ int monitor_listen(const Args& a, const config::CellConfig& cc, std::ostream& ou
     ssm_decision_init(&stop);
     l.send(stop, l.hrx->have_valid ? l.hrx->last.human.capture_ns : monotonic_ns());
     err << "ssm monitor: " << done << " steps; human " << counts_json(*l.hrx).dump() << "; robot "
-        << counts_json(*l.jrx).dump() << "\n";
+        << counts_json(*l.jrx).dump() << "; decisions " << json{{"sent", l.sent}, {"not_sent", l.not_sent}}.dump()
+        << "\n";
     return 0;
 }
 

@@ -36,6 +36,7 @@ Verifies: REQ-CHN-010, REQ-CHN-011, REQ-CHN-012, REQ-EVD-006
 """
 import json
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -270,6 +271,17 @@ stats6 = os.path.join(run6, "robot_stats.json")
 jm = json.load(open(stats6)).get("joint_messages", {}) if os.path.exists(stats6) else {}
 if not 0 < jm.get("not_sent", 0) < jm.get("sent", 0):
     failures.append(f"ssm run with its monitor killed: the robot's joint messages {jm}, expected some not sent")
+# The monitor counts its decision messages and those the socket refused: with nobody at
+# --decisions-to, every one of its 3 steps' and its last STOP's.
+nobody = os.path.join(out, "monitor_nobody")
+os.makedirs(nobody)
+r = subprocess.run([ssm, "monitor", cell, "--listen", f"unix:{nobody}/m.sock", "--decisions-to",
+                    f"unix:{nobody}/nobody.sock", "--steps", "3", "--timeout", "50"], capture_output=True, text=True,
+                   timeout=60)
+m = re.search(r"(\d+) steps; .*; decisions (\{.*?\})", r.stderr)
+if r.returncode != 0 or not m or (m.group(1), json.loads(m.group(2))) != ("3", {"sent": 4, "not_sent": 4}):
+    failures.append(f"monitor with nobody at --decisions-to: exit {r.returncode}: {r.stderr[-400:]}")
+
 # scripts/run_online.sh (the measurements' pipeline, REQ-EVD-006) fails the same way: perceive
 # refusing --loops x is named and the script exits 1 (so measure_latency writes no record).
 script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "run_online.sh")
