@@ -136,6 +136,12 @@ URDF_EDITS = {
                         "<link> name 'to\\x05ol': a control character (0x05) in an attribute value", BOTH),
     "newline_reference_in_name": ('<link name="tool"/>', '<link name="to&#10;ol"/>',
                                   "<link> name 'to\\x0aol': a control character (0x0a) in an attribute value", BOTH),
+    # ... and in an element or attribute name (TinyXML takes DEL into a name; found by fuzz_urdf).
+    "control_in_attribute_name": ('<link name="tool"/>', '<link na\x7fme="tool"/>',
+                                  "<link> attribute 'na\\x7fme': a control character (0x7f) in an attribute name",
+                                  BOTH),
+    "control_in_element_name": ('<link name="tool"/>', '<link name="tool"/><li\x7fnk name="x"/>',
+                                "element <li\\x7fnk>: a control character (0x7f) in an element name", BOTH),
     "nan_origin": ('<origin xyz="0.35 0 0"/>', '<origin xyz="nan 0 0"/>', "not a valid URDF (liburdfdom:", BOTH),
     "ball_joint": ('<joint name="wrist" type="revolute">', '<joint name="wrist" type="ball">', "not a valid URDF (liburdfdom:", BOTH),
     "floating_joint": ('<joint name="wrist" type="revolute">', '<joint name="wrist" type="floating">',

@@ -188,21 +188,33 @@ struct Checker {
         }
     }
 
-    // No attribute value holds a control character, a character reference
-    // such as &#10; included: names and values are quoted in messages, one line
-    // each (spec/inputs.md rule 7), and an XML parser that normalises attribute
-    // values (a tab or line break to a space) would read another name.
+    // No element name, attribute name or attribute value holds a control
+    // character, a character reference such as &#10; included: names and
+    // values are quoted in messages, one line each (spec/inputs.md rule 7),
+    // and an XML parser that normalises attribute values (a tab or line break
+    // to a space) would read another name.
     void text_attributes(const TiXmlElement* root) const {
+        const auto control = [](const std::string& s) {  // the first control character, or 0
+            for (const char ch : s)
+                if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F)
+                    return ch;
+            return '\0';
+        };
         std::vector<const TiXmlElement*> todo{root};  // no recursion: a deep file cannot exhaust the stack
         while (!todo.empty()) {
             const TiXmlElement* e = todo.back();
             todo.pop_back();
+            const std::string element = e->ValueStr(), shown = ssm::json::show_text(element);
+            if (const char ch = control(element))
+                fail("element <" + shown + ">: a control character (0x" + hex(ch) + ") in an element name");
             for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-                const std::string v = a->ValueStr();
-                for (const char ch : v)
-                    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F)
-                        fail("<" + std::string(e->Value()) + "> " + a->Name() + " '" + ssm::json::show_text(v) +
-                             "': a control character (0x" + hex(ch) + ") in an attribute value");
+                const std::string name = a->Name(), v = a->ValueStr();
+                if (const char ch = control(name))
+                    fail("<" + shown + "> attribute '" + ssm::json::show_text(name) + "': a control character (0x" +
+                         hex(ch) + ") in an attribute name");
+                if (const char ch = control(v))
+                    fail("<" + shown + "> " + name + " '" + ssm::json::show_text(v) + "': a control character (0x" +
+                         hex(ch) + ") in an attribute value");
             }
             for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
                 todo.push_back(c);
