@@ -1,6 +1,7 @@
 // libFuzzer target: `ssm monitor` frame lines on the paper's scenario A cell.
 // Invariants: every line yields a decision; a line that does not parse gives
-// STOP with a problem; speed matches mode; no crash on any text.
+// STOP with a problem, one line of UTF-8 text (it goes to standard error;
+// spec/inputs.md rule 7); speed matches mode; no crash on any text.
 // Verifies: REQ-CLI-002
 // SPDX-License-Identifier: Apache-2.0
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "ssm/pipeline/frames.hpp"
+#include "text_check.hpp"
 
 #define FUZZ_CHECK(c) do { if (!(c)) { std::fprintf(stderr, "invariant failed: %s\n", #c); std::abort(); } } while (0)
 
@@ -35,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     FUZZ_CHECK(d.mode < SSM_MODE_COUNT);
     FUZZ_CHECK(d.speed_fraction == speed[d.mode]);
     FUZZ_CHECK(d.mode <= d.raw_mode);
-    if (!r.problem.empty()) FUZZ_CHECK(d.mode == SSM_MODE_STOP && d.faults != 0u);
+    if (!r.problem.empty()) FUZZ_CHECK(d.mode == SSM_MODE_STOP && d.faults != 0u && ssm_fuzz::utf8_text(r.problem));
     const std::string out = ssm::pipeline::decision_line(d, cc, r.t, r.problem, std::nullopt);
     FUZZ_CHECK(out.find("\"config_hash\"") != std::string::npos);
     ssm_monitor_reset(&mon) == SSM_OK ? void() : std::abort();

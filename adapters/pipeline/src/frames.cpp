@@ -80,7 +80,8 @@ bool parse_joints(const json& rj, const config::CellConfig& cc, Frame& f, std::s
     const std::vector<std::string>& inputs = cc.urdf ? cc.urdf->input_joints : cc.joint_names;
     for (auto it = js.begin(); it != js.end(); ++it) {
         if (std::find(inputs.begin(), inputs.end(), it.key()) == inputs.end()) {
-            problem = "/robot/joints/" + it.key() + ": unknown joint of chain " + cc.chain_name;
+            problem =
+                "/robot/joints/" + ssm::json::escape_pointer(it.key()) + ": unknown joint of chain " + cc.chain_name;
             return false;
         }
     }
@@ -123,7 +124,7 @@ bool parse_robot_keypoints(const json& rj, const config::CellConfig& cc, Frame& 
     }
     for (auto it = rj["keypoints"].begin(); it != rj["keypoints"].end(); ++it) {
         if (cc.robot_index(it.key()) < 0) {
-            problem = "/robot/keypoints/" + it.key() + ": unknown robot keypoint";
+            problem = "/robot/keypoints/" + ssm::json::escape_pointer(it.key()) + ": unknown robot keypoint";
             return false;
         }
     }
@@ -159,7 +160,7 @@ bool parse_robot_velocities(const json& rj, const config::CellConfig& cc, Frame&
     }
     for (auto it = vj.begin(); it != vj.end(); ++it) {
         if (cc.robot_index(it.key()) < 0) {
-            problem = "/robot/velocities/" + it.key() + ": unknown robot keypoint";
+            problem = "/robot/velocities/" + ssm::json::escape_pointer(it.key()) + ": unknown robot keypoint";
             return false;
         }
     }
@@ -236,7 +237,7 @@ bool parse_persons(const json& j, const config::CellConfig& cc, Frame& f, std::s
         for (auto it = ps[p]["keypoints"].begin(); it != ps[p]["keypoints"].end(); ++it) {
             const int i = cc.human_index(it.key());
             if (i < 0) {
-                problem = where + "/keypoints/" + it.key() + ": unknown human keypoint";
+                problem = where + "/keypoints/" + ssm::json::escape_pointer(it.key()) + ": unknown human keypoint";
                 return false;
             }
             double v[4];
