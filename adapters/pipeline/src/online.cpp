@@ -63,7 +63,7 @@ std::string Perceiver::joint_not_in_chain() const {
 const ssm_human_input& Perceiver::lift(size_t k, int64_t capture_ns, const std::vector<double>* robot_q) {
     in_.robot_q.clear();
     src_.frame(k, in_);
-    if (robot_q) {  // REQ-CHN-015: the pose the robot reported, in its motion's joint order
+    if (robot_q) {  // REQ-CHN-015: the pose the robot reported (chain order), put in its motion's joint order
         if (robot_q->size() != cc_.joint_names.size() || !joint_not_in_chain().empty())
             throw std::logic_error("Perceiver::lift: the chain's joint values do not give the robot's pose");
         in_.pictured_q.clear();
